@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.25)
+project(vistf VERSION 0.1.0 LANGUAGES C CXX)
+
+# Importance-driven transfer-function design for medical volume visualization.
+# One core library (engine + compute + embedded shaders) linked by the CLI, the
+# viewer and the tests. Dependencies run one way: shaders <- engine <- compute <- ui/tests.
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(VISTF_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(VISTF_BUILD_FUZZERS "Build libFuzzer targets with clang (separate sub-build)" ON)
+
+find_package(Vulkan REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(GDCM REQUIRED)
+find_path(STB_INCLUDE_DIR stb_image_write.h PATH_SUFFIXES stb REQUIRED)
+find_program(GLSLC glslc REQUIRED)
+
+include(cmake/Warnings.cmake)
+include(cmake/Shaders.cmake)
+
+add_library(vistf_core STATIC)
+target_include_directories(vistf_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(vistf_core PUBLIC Vulkan::Vulkan ZLIB::ZLIB nlohmann_json::nlohmann_json
+                      Eigen3::Eigen gdcmMSFF)
+target_include_directories(vistf_core SYSTEM PUBLIC ${STB_INCLUDE_DIR})
+# Vulkan-Hpp: dynamic dispatch is not needed (we link the loader); keep exceptions on so an
+# unexpected VkResult throws vk::SystemError naming the call.
+target_compile_definitions(vistf_core PUBLIC VULKAN_HPP_NO_CONSTRUCTORS VULKAN_HPP_NO_SPACESHIP_OPERATOR)
+vistf_warnings(vistf_core)
+
+include(shaders/shaders.cmake)
+add_subdirectory(engine)
+add_subdirectory(compute)
+add_subdirectory(ui)
+
+if(VISTF_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,4 @@
+# The methods: each GPU kernel beside its plain C++ reference.
+target_sources(vistf_core PRIVATE
+  histogram/volume_histogram.cpp
+)

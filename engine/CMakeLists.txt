@@ -1,0 +1,17 @@
+# Vulkan and data, no algorithms.
+include(${CMAKE_CURRENT_SOURCE_DIR}/io/sources.cmake)
+list(TRANSFORM VISTF_IO_SOURCES PREPEND ${CMAKE_SOURCE_DIR}/)
+target_sources(vistf_core PRIVATE
+  ${VISTF_IO_SOURCES}
+  util/atomic_file.cpp
+  volume/texture_encoding.cpp
+  volume/volume_stats.cpp
+  gpu/context.cpp
+  gpu/buffer.cpp
+  gpu/image3d.cpp
+  gpu/compute_pipeline.cpp
+  gpu/gpu_timer.cpp
+  gpu/volume_texture.cpp
+)
+# vulkan_raii.hpp is large: precompile it once for every engine/compute source.
+target_precompile_headers(vistf_core PRIVATE <vulkan/vulkan_raii.hpp>)

@@ -1,0 +1,69 @@
+#include "engine/gpu/buffer.hpp"
+
+#include <cstring>
+
+#include "engine/io/payload.hpp"
+#include "engine/util/errors.hpp"
+
+namespace vistf::gpu {
+
+Buffer::Buffer(const Context& ctx, vk::DeviceSize size, vk::BufferUsageFlags usage, MemoryUse use) : ctx_(&ctx), size_(size) {
+    if (size == 0) throw DeviceError("cannot create an empty buffer");
+    if ((usage & vk::BufferUsageFlagBits::eStorageBuffer) && size > ctx.limits().maxStorageBufferRange)
+        throw DeviceError(ctx.device_name() + ": a storage buffer of " + io::format_bytes(static_cast<double>(size)) +
+                          " exceeds the device's maxStorageBufferRange of " +
+                          io::format_bytes(static_cast<double>(ctx.limits().maxStorageBufferRange)) + "; split the data");
+    // Device-local buffers are reached by staging copies, so they take part in transfers.
+    if (use == MemoryUse::device) usage |= vk::BufferUsageFlagBits::eTransferDst | vk::BufferUsageFlagBits::eTransferSrc;
+    buffer_ = vk::raii::Buffer(ctx.device(), vk::BufferCreateInfo{.size = size, .usage = usage, .sharingMode = vk::SharingMode::eExclusive});
+    const auto req = buffer_.getMemoryRequirements();
+    using M = vk::MemoryPropertyFlagBits;
+    std::uint32_t type = 0;
+    switch (use) {
+        case MemoryUse::device: type = ctx.memory_type(req.memoryTypeBits, M::eDeviceLocal); break;
+        case MemoryUse::upload: type = ctx.memory_type(req.memoryTypeBits, M::eHostVisible | M::eHostCoherent); break;
+        case MemoryUse::readback: type = ctx.memory_type(req.memoryTypeBits, M::eHostVisible, M::eHostCached | M::eHostCoherent); break;
+    }
+    try {
+        memory_ = vk::raii::DeviceMemory(ctx.device(), vk::MemoryAllocateInfo{.allocationSize = req.size, .memoryTypeIndex = type});
+    } catch (const vk::SystemError& e) {
+        throw DeviceError(ctx.device_name() + ": cannot allocate " + io::format_bytes(static_cast<double>(req.size)) + " (" + e.what() + ")");
+    }
+    buffer_.bindMemory(*memory_, 0);
+    if (ctx.memory_type_has(type, M::eHostVisible)) {
+        mapped_ = static_cast<std::byte*>(memory_.mapMemory(0, VK_WHOLE_SIZE));
+        coherent_ = ctx.memory_type_has(type, M::eHostCoherent);
+    }
+}
+
+void Buffer::upload(std::span<const std::byte> bytes, vk::DeviceSize offset) {
+    if (offset + bytes.size() > size_) throw std::out_of_range("Buffer::upload past the end");
+    if (bytes.empty()) return;
+    if (mapped_) {
+        std::memcpy(mapped_ + offset, bytes.data(), bytes.size());
+        if (!coherent_) memory_.getDevice().flushMappedMemoryRanges(vk::MappedMemoryRange{.memory = *memory_, .offset = 0, .size = VK_WHOLE_SIZE});
+        return;
+    }
+    Buffer staging(*ctx_, bytes.size(), vk::BufferUsageFlagBits::eTransferSrc, MemoryUse::upload);
+    staging.upload(bytes);
+    ctx_->submit_and_wait([&](vk::CommandBuffer cmd) {
+        cmd.copyBuffer(staging.handle(), *buffer_, vk::BufferCopy{.srcOffset = 0, .dstOffset = offset, .size = bytes.size()});
+    });
+}
+
+void Buffer::download(std::span<std::byte> out, vk::DeviceSize offset) const {
+    if (offset + out.size() > size_) throw std::out_of_range("Buffer::download past the end");
+    if (out.empty()) return;
+    if (mapped_) {
+        if (!coherent_) memory_.getDevice().invalidateMappedMemoryRanges(vk::MappedMemoryRange{.memory = *memory_, .offset = 0, .size = VK_WHOLE_SIZE});
+        std::memcpy(out.data(), mapped_ + offset, out.size());
+        return;
+    }
+    Buffer staging(*ctx_, out.size(), vk::BufferUsageFlagBits::eTransferDst, MemoryUse::readback);
+    ctx_->submit_and_wait([&](vk::CommandBuffer cmd) {
+        cmd.copyBuffer(*buffer_, staging.handle(), vk::BufferCopy{.srcOffset = offset, .dstOffset = 0, .size = out.size()});
+    });
+    staging.download(out);
+}
+
+}  // namespace vistf::gpu

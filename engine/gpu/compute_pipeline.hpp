@@ -1,0 +1,68 @@
+#pragma once
+// A compute shader plus its bindings, push constants and specialization constants — what
+// Kompute calls an algorithm. Workgroup sizes are specialization constants 0, 1, 2 by
+// convention (`layout(local_size_x_id = 0, ...)`); per-dispatch values are push constants.
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "engine/gpu/context.hpp"
+
+namespace vistf::gpu {
+
+class Buffer;
+class Image3D;
+
+/// One descriptor: a storage buffer, a sampled 3-D image or a storage 3-D image.
+struct Resource {
+    vk::DescriptorType type;
+    vk::Buffer buffer{};
+    vk::DeviceSize range = VK_WHOLE_SIZE;
+    vk::ImageView view{};
+    vk::Sampler sampler{};
+
+    static Resource storage_buffer(const Buffer& b);
+    static Resource sampled_image(const Image3D& image, vk::Sampler sampler);
+    static Resource storage_image(const Image3D& image);
+};
+
+struct PipelineDesc {
+    std::span<const std::uint32_t> spirv;
+    std::vector<vk::DescriptorType> bindings;    ///< binding i has type bindings[i], set 0
+    std::uint32_t push_constant_bytes = 0;
+    std::vector<std::uint32_t> specialization;  ///< constant_id i takes specialization[i]
+    std::uint32_t max_sets = 4;                  ///< descriptor sets make_set can hand out
+};
+
+class ComputePipeline {
+public:
+    ComputePipeline(const Context& ctx, const PipelineDesc& desc);
+
+    /// A descriptor set with `resources` in binding order (owned by this pipeline).
+    vk::DescriptorSet make_set(std::span<const Resource> resources);
+
+    /// Records bind + push + dispatch of `groups` workgroups.
+    void dispatch(vk::CommandBuffer cmd, vk::DescriptorSet set, std::array<std::uint32_t, 3> groups,
+                  std::span<const std::byte> push = {}) const;
+
+    template <class Push>
+    void dispatch(vk::CommandBuffer cmd, vk::DescriptorSet set, std::array<std::uint32_t, 3> groups, const Push& push) const {
+        dispatch(cmd, set, groups, std::as_bytes(std::span(&push, 1)));
+    }
+
+private:
+    const Context* ctx_;
+    std::vector<vk::DescriptorType> bindings_;
+    std::uint32_t push_bytes_;
+    vk::raii::DescriptorSetLayout set_layout_{nullptr};
+    vk::raii::PipelineLayout layout_{nullptr};
+    vk::raii::Pipeline pipeline_{nullptr};
+    vk::raii::DescriptorPool pool_{nullptr};
+    std::vector<vk::raii::DescriptorSet> sets_;
+};
+
+/// Workgroups needed to cover `n` items with groups of `size`.
+constexpr std::uint32_t groups_for(std::uint64_t n, std::uint32_t size) { return static_cast<std::uint32_t>((n + size - 1) / size); }
+
+}  // namespace vistf::gpu

@@ -1,0 +1,93 @@
+#pragma once
+// The headless Vulkan context: instance (with validation when asked), the chosen physical
+// device, one compute queue and a command pool. It outlives every resource made from it.
+//
+// Device choice: a discrete GPU if present, else any other GPU, else a CPU device
+// (lavapipe). `ContextOptions::device_name` (from --device or VISTF_DEVICE) picks by a
+// case-insensitive substring of the device name instead.
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include <vulkan/vulkan_raii.hpp>
+
+namespace vistf::gpu {
+
+namespace detail {
+/// Validation messages collected by the debug-utils callback (thread-safe).
+struct ValidationLog {
+    std::mutex mutex;
+    std::vector<std::string> list;
+};
+}  // namespace detail
+
+struct ContextOptions {
+    std::string device_name;  ///< substring of the device to use; empty: automatic
+    bool validation = false;  ///< enable VK_LAYER_KHRONOS_validation and collect messages
+};
+
+/// Fills unset fields from VISTF_DEVICE and VISTF_VALIDATION=1.
+ContextOptions with_environment(ContextOptions options);
+
+/// One physical device as seen by the survey: what it is, and whether we can use it.
+struct DeviceCandidate {
+    std::string name;
+    std::string type;         ///< "discrete", "integrated", "virtual", "cpu", "other"
+    std::string api_version;  ///< "1.3.230"
+    std::string driver;
+    bool usable = false;
+    std::string reason;       ///< why not usable, or why not chosen
+    bool chosen = false;
+};
+
+/// Every device the loader reports, each with whether it is usable and which would be chosen.
+std::vector<DeviceCandidate> survey_devices(const ContextOptions& options);
+
+class Context {
+public:
+    /// Throws DeviceError listing each device and why it was rejected when none is usable.
+    explicit Context(const ContextOptions& options);
+    ~Context();
+    Context(const Context&) = delete;
+    Context& operator=(const Context&) = delete;
+
+    const vk::raii::Device& device() const { return device_; }
+    const vk::raii::PhysicalDevice& physical() const { return physical_; }
+    vk::Queue queue() const { return *queue_; }
+    std::uint32_t queue_family() const { return queue_family_; }
+    const vk::PhysicalDeviceLimits& limits() const { return limits_; }
+    const std::string& device_name() const { return device_name_; }
+    bool validation_enabled() const { return messenger_ != nullptr; }
+
+    /// Validation messages (warnings and errors) received so far.
+    std::vector<std::string> validation_messages() const;
+    void clear_validation_messages();
+
+    /// A memory type among `type_bits` that has all of `required`, preferring `preferred`.
+    /// Throws DeviceError when none has the required properties.
+    std::uint32_t memory_type(std::uint32_t type_bits, vk::MemoryPropertyFlags required,
+                              vk::MemoryPropertyFlags preferred = {}) const;
+    bool memory_type_has(std::uint32_t index, vk::MemoryPropertyFlags flags) const;
+
+    /// Records `record` into a fresh primary command buffer, submits it and waits on a fence.
+    /// One-shot: use it for uploads, readbacks and whole batches of dispatches.
+    void submit_and_wait(const std::function<void(vk::CommandBuffer)>& record) const;
+
+private:
+    std::unique_ptr<detail::ValidationLog> messages_;  // stable address for the debug callback
+    vk::raii::Context loader_;
+    vk::raii::Instance instance_{nullptr};
+    std::unique_ptr<vk::raii::DebugUtilsMessengerEXT> messenger_;
+    vk::raii::PhysicalDevice physical_{nullptr};
+    vk::raii::Device device_{nullptr};
+    vk::raii::Queue queue_{nullptr};
+    vk::raii::CommandPool pool_{nullptr};
+    std::uint32_t queue_family_ = 0;
+    vk::PhysicalDeviceLimits limits_{};
+    vk::PhysicalDeviceMemoryProperties memory_{};
+    std::string device_name_;
+};
+
+}  // namespace vistf::gpu

@@ -1,0 +1,130 @@
+// MetaImage (.mha with the voxels inline, .mhd with ElementDataFile), per ITK's MetaIO:
+// raw or zlib-compressed (CompressedData = True), either byte order, one channel.
+#include <algorithm>
+#include <map>
+#include <string>
+
+#include "engine/io/header_lines.hpp"
+#include "engine/io/payload.hpp"
+#include "engine/io/readers.hpp"
+#include "engine/util/errors.hpp"
+#include "engine/util/text.hpp"
+
+namespace vistf::io {
+
+namespace {
+
+std::optional<ScalarType> met_type(const std::string& t) {
+    static const std::map<std::string, ScalarType> types = {
+        {"MET_UCHAR", ScalarType::u8},  {"MET_CHAR", ScalarType::i8},   {"MET_USHORT", ScalarType::u16},
+        {"MET_SHORT", ScalarType::i16}, {"MET_UINT", ScalarType::u32},  {"MET_INT", ScalarType::i32},
+        {"MET_ULONG", ScalarType::u32}, {"MET_LONG", ScalarType::i32},  {"MET_FLOAT", ScalarType::f32},
+        {"MET_DOUBLE", ScalarType::f64},
+    };
+    const auto it = types.find(t);
+    return it == types.end() ? std::nullopt : std::optional(it->second);
+}
+
+bool is_true(const std::string& v) { return text::lower(v) == "true" || v == "1"; }
+
+}  // namespace
+
+Volume read_metaimage(ByteView file, const std::string& name, const DataFileLoader& load) {
+    // The header ends with the ElementDataFile line.
+    const HeaderLines lines = read_header_lines(file, /*stop_at_blank=*/false, [](std::string_view l) {
+        return text::starts_with_nocase(text::trim(l), "ElementDataFile");
+    });
+    std::map<std::string, std::string> kv;  // keys lower-cased
+    for (std::size_t i = 0; i < lines.lines.size(); ++i) {
+        const std::string& line = lines.lines[i];
+        if (text::trim(line).empty()) continue;
+        const auto eq = line.find('=');
+        if (eq == std::string::npos)
+            throw InputError(name + ": line " + std::to_string(i + 1) + ": not a MetaImage \"Key = Value\" line");
+        kv[text::lower(text::trim(line.substr(0, eq)))] = std::string(text::trim(line.substr(eq + 1)));
+    }
+    auto need = [&](const char* key) -> const std::string& {
+        const auto it = kv.find(text::lower(key));
+        if (it == kv.end()) throw InputError(name + ": MetaImage header has no " + std::string(key));
+        return it->second;
+    };
+    auto get = [&](const char* key) -> std::optional<std::string> {
+        const auto it = kv.find(text::lower(key));
+        return it == kv.end() ? std::nullopt : std::optional(it->second);
+    };
+    if (kv.empty() || lines.lines.empty() || !text::starts_with_nocase(text::trim(lines.lines.back()), "ElementDataFile"))
+        throw InputError(name + ": not a MetaImage file (no ElementDataFile line)");
+    if (const auto ot = get("ObjectType"); ot && text::lower(*ot) != "image")
+        throw InputError(name + ": MetaImage ObjectType is \"" + *ot + "\", not Image");
+
+    VolumeHeader vh;
+    vh.format = "metaimage";
+    const auto ndims = text::parse_int(need("NDims"));
+    if (!ndims || *ndims < 1 || *ndims > 3) throw InputError(name + ": unsupported NDims = " + need("NDims") + " (1 to 3)");
+    const auto dims = text::parse_ints(need("DimSize"), static_cast<std::size_t>(*ndims));
+    if (!dims) throw InputError(name + ": DimSize must list " + std::to_string(*ndims) + " integers");
+    for (int a = 0; a < 3; ++a) vh.dims[a] = a < *ndims ? (*dims)[a] : 1;
+    const auto spacing_text = get("ElementSpacing") ? get("ElementSpacing") : get("ElementSize");
+    if (spacing_text) {
+        const auto sp = text::parse_doubles(*spacing_text, static_cast<std::size_t>(*ndims));
+        if (!sp) throw InputError(name + ": ElementSpacing must list " + std::to_string(*ndims) + " numbers");
+        for (int a = 0; a < *ndims; ++a) vh.spacing[a] = (*sp)[a];
+    }
+    const auto type = met_type(need("ElementType"));
+    if (!type) throw InputError(name + ": unsupported ElementType \"" + need("ElementType") + "\"");
+    vh.type = *type;
+    if (const auto ch = get("ElementNumberOfChannels"); ch && text::parse_int(*ch) != 1)
+        throw InputError(name + ": " + *ch + " channels per voxel; only scalar volumes are supported");
+    const auto msb = get("BinaryDataByteOrderMSB") ? get("BinaryDataByteOrderMSB") : get("ElementByteOrderMSB");
+    vh.big_endian = msb && is_true(*msb);
+    if (const auto bin = get("BinaryData"); bin && !is_true(*bin))
+        throw InputError(name + ": ASCII MetaImage data is not supported");
+    const bool compressed = get("CompressedData") && is_true(*get("CompressedData"));
+    std::int64_t header_size = 0;
+    if (const auto hs = get("HeaderSize")) {
+        const auto v = text::parse_int(*hs);
+        if (!v || *v < -1) throw InputError(name + ": invalid HeaderSize \"" + *hs + "\"");
+        header_size = *v;
+    }
+    const std::size_t total = checked_payload_bytes(vh, name);
+
+    // Data: LOCAL (after the header), one file, LIST of files, or "pattern min max step".
+    const std::string data_file = need("ElementDataFile");
+    std::vector<Bytes> sources;
+    const auto parts = text::split(data_file);
+    if (text::lower(data_file) == "local") {
+        sources.emplace_back(file.begin() + static_cast<std::ptrdiff_t>(lines.data_offset), file.end());
+    } else if (!parts.empty() && text::lower(parts[0]) == "list") {
+        const HeaderLines rest = read_header_lines(file.subspan(lines.data_offset), false, [](std::string_view) { return false; });
+        for (const auto& l : rest.lines)
+            if (!text::trim(l).empty()) sources.push_back(load(std::string(text::trim(l))));
+    } else if (parts.size() >= 4 && data_file.find('%') != std::string::npos) {
+        const auto lo = text::parse_int(parts[1]), hi = text::parse_int(parts[2]), step = text::parse_int(parts[3]);
+        if (!lo || !hi || !step || *step == 0 || (*hi - *lo) / *step < 0 || (*hi - *lo) / *step > 1000000)
+            throw InputError(name + ": malformed ElementDataFile pattern \"" + data_file + "\"");
+        for (std::int64_t k = *lo; *step > 0 ? k <= *hi : k >= *hi; k += *step)
+            sources.push_back(load(expand_file_pattern(std::string(parts[0]), k, name)));
+    } else {
+        sources.push_back(load(data_file));
+    }
+
+    Bytes payload;
+    payload.reserve(total);
+    for (Bytes& src : sources) {
+        if (payload.size() >= total) break;
+        ByteView b(src);
+        const std::size_t want = total - payload.size();
+        if (compressed) {
+            Bytes piece = inflate(b, want, name, /*allow_short=*/sources.size() > 1);
+            payload.insert(payload.end(), piece.begin(), piece.end());
+            continue;
+        }
+        if (header_size == -1) b = b.size() >= want ? b.subspan(b.size() - std::min(want, b.size())) : b;
+        else if (static_cast<std::size_t>(header_size) <= b.size()) b = b.subspan(static_cast<std::size_t>(header_size));
+        else throw InputError(name + ": HeaderSize " + std::to_string(header_size) + " is larger than the data file");
+        payload.insert(payload.end(), b.begin(), b.begin() + static_cast<std::ptrdiff_t>(std::min(want, b.size())));
+    }
+    return make_volume(std::move(vh), std::move(payload), name);
+}
+
+}  // namespace vistf::io

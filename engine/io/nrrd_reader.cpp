@@ -1,0 +1,280 @@
+// NRRD (.nrrd attached, .nhdr detached), per the NRRD0001-5 file format specification:
+// raw, gzip, ascii and hex encodings, both endians, "data file" as one name, a LIST, or a
+// printf-style pattern with min max step.
+#include <algorithm>
+#include <cctype>
+#include <cstdio>
+#include <cstring>
+#include <cmath>
+#include <map>
+#include <string>
+
+#include "engine/io/header_lines.hpp"
+#include "engine/io/payload.hpp"
+#include "engine/io/readers.hpp"
+#include "engine/util/errors.hpp"
+#include "engine/util/text.hpp"
+
+namespace vistf::io {
+
+namespace {
+
+enum class Encoding { raw, gzip, ascii, hex };
+
+struct NrrdHeader {
+    VolumeHeader vh;
+    Encoding encoding = Encoding::raw;
+    std::vector<std::string> data_files;  ///< empty: attached data
+    std::int64_t line_skip = 0;
+    std::int64_t byte_skip = 0;
+};
+
+double norm_of_vector(std::string_view v, const std::string& name) {
+    // "(a,b,c)" -> length
+    v = text::trim(v);
+    if (v.size() < 2 || v.front() != '(' || v.back() != ')') throw InputError(name + ": malformed space direction " + std::string(v));
+    const auto comps = text::split(v.substr(1, v.size() - 2), ", ");
+    double s2 = 0;
+    for (auto c : comps) {
+        const auto d = text::parse_double(c);
+        if (!d) throw InputError(name + ": malformed space direction " + std::string(v));
+        s2 += *d * *d;
+    }
+    return std::sqrt(s2);
+}
+
+Bytes decode_ascii(std::string_view t, const VolumeHeader& vh, std::size_t count, const std::string& name) {
+    Bytes out(count * scalar_size(vh.type));
+    std::size_t i = 0;
+    for (auto tok : text::split(t, " \t\r\n,")) {
+        if (i == count) break;
+        const auto d = text::parse_double(tok);
+        if (!d) throw InputError(name + ": non-numeric value \"" + std::string(tok.substr(0, 32)) + "\" in ascii data");
+        const double v = *d;
+        std::byte* p = out.data() + i * scalar_size(vh.type);
+        switch (vh.type) {
+            case ScalarType::u8: { auto x = static_cast<std::uint8_t>(v); std::memcpy(p, &x, 1); break; }
+            case ScalarType::i8: { auto x = static_cast<std::int8_t>(v); std::memcpy(p, &x, 1); break; }
+            case ScalarType::u16: { auto x = static_cast<std::uint16_t>(v); std::memcpy(p, &x, 2); break; }
+            case ScalarType::i16: { auto x = static_cast<std::int16_t>(v); std::memcpy(p, &x, 2); break; }
+            case ScalarType::u32: { auto x = static_cast<std::uint32_t>(v); std::memcpy(p, &x, 4); break; }
+            case ScalarType::i32: { auto x = static_cast<std::int32_t>(v); std::memcpy(p, &x, 4); break; }
+            case ScalarType::f32: { auto x = static_cast<float>(v); std::memcpy(p, &x, 4); break; }
+            case ScalarType::f64: std::memcpy(p, &v, 8); break;
+        }
+        ++i;
+    }
+    if (i < count) throw InputError(name + ": ascii data is truncated: " + std::to_string(i) + " of " + std::to_string(count) + " values");
+    return out;
+}
+
+Bytes decode_hex(std::string_view t, std::size_t nbytes, const std::string& name) {
+    Bytes out;
+    out.reserve(nbytes);
+    int hi = -1;
+    for (char c : t) {
+        if (out.size() == nbytes) break;
+        int v;
+        if (c >= '0' && c <= '9') v = c - '0';
+        else if (c >= 'a' && c <= 'f') v = c - 'a' + 10;
+        else if (c >= 'A' && c <= 'F') v = c - 'A' + 10;
+        else if (c == ' ' || c == '\n' || c == '\r' || c == '\t') continue;
+        else throw InputError(name + ": invalid character in hex data");
+        if (hi < 0) hi = v;
+        else { out.push_back(static_cast<std::byte>(hi * 16 + v)); hi = -1; }
+    }
+    if (out.size() < nbytes) throw InputError(name + ": hex data is truncated");
+    return out;
+}
+
+ByteView skip_lines(ByteView b, std::int64_t lines, const std::string& name) {
+    std::size_t pos = 0;
+    for (std::int64_t l = 0; l < lines; ++l) {
+        const auto nl = std::find(b.begin() + static_cast<std::ptrdiff_t>(pos), b.end(), std::byte{'\n'});
+        if (nl == b.end()) throw InputError(name + ": \"line skip\" goes past the end of the data");
+        pos = static_cast<std::size_t>(nl - b.begin()) + 1;
+    }
+    return b.subspan(pos);
+}
+
+// Decodes one data file's (or the attached section's) bytes, producing at most `want` bytes.
+Bytes decode_piece(ByteView b, const NrrdHeader& h, std::size_t want, const std::string& name) {
+    b = skip_lines(b, h.line_skip, name);
+    const std::size_t elem = scalar_size(h.vh.type);
+    auto apply_byte_skip = [&](ByteView data) -> ByteView {
+        if (h.byte_skip == -1) {
+            if (data.size() < want) throw InputError(name + ": voxel data is truncated: " + std::to_string(data.size()) + " bytes, expected " + std::to_string(want));
+            return data.subspan(data.size() - want);
+        }
+        if (static_cast<std::size_t>(h.byte_skip) > data.size()) throw InputError(name + ": \"byte skip\" goes past the end of the data");
+        return data.subspan(static_cast<std::size_t>(h.byte_skip));
+    };
+    switch (h.encoding) {
+        case Encoding::raw: {
+            const ByteView d = apply_byte_skip(b);
+            return Bytes(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(std::min(want, d.size())));
+        }
+        case Encoding::gzip: {
+            if (h.byte_skip == -1) throw InputError(name + ": \"byte skip: -1\" is only allowed with raw encoding");
+            const Bytes all = inflate(b, want + static_cast<std::size_t>(h.byte_skip), name, /*allow_short=*/true);
+            const ByteView d = apply_byte_skip(all);
+            return Bytes(d.begin(), d.end());
+        }
+        case Encoding::ascii:
+            return decode_ascii(as_text(b), h.vh, want / elem, name);
+        case Encoding::hex:
+            return decode_hex(as_text(b), want, name);
+    }
+    return {};
+}
+
+NrrdHeader parse_header(const HeaderLines& lines, const std::string& name) {
+    NrrdHeader h;
+    h.vh.format = "nrrd";
+    std::map<std::string, std::string> fields;
+    std::size_t i = 1;  // line 0 is the magic
+    for (; i < lines.lines.size(); ++i) {
+        const std::string& line = lines.lines[i];
+        if (line.empty() || line[0] == '#') continue;
+        if (line.find(":=") != std::string::npos) continue;  // key/value pair: not a field
+        const auto colon = line.find(": ");
+        if (colon == std::string::npos)
+            throw InputError(name + ": line " + std::to_string(i + 1) + ": malformed header line \"" + line.substr(0, 60) + "\"");
+        const std::string field = text::lower(text::trim(line.substr(0, colon)));
+        const std::string value(text::trim(line.substr(colon + 2)));
+        if (field == "data file" || field == "datafile") {
+            // The LIST form consumes every remaining line as a file name.
+            const auto parts = text::split(value);
+            if (!parts.empty() && parts[0] == "LIST") {
+                for (++i; i < lines.lines.size(); ++i)
+                    if (!text::trim(lines.lines[i]).empty()) h.data_files.emplace_back(text::trim(lines.lines[i]));
+                break;
+            }
+            if (parts.size() >= 4) {
+                const auto lo = text::parse_int(parts[1]), hi = text::parse_int(parts[2]), step = text::parse_int(parts[3]);
+                if (!lo || !hi || !step || *step == 0 || (*hi - *lo) / *step < 0 || (*hi - *lo) / *step > 1000000)
+                    throw InputError(name + ": malformed \"data file\" pattern \"" + value + "\"");
+                for (std::int64_t k = *lo; *step > 0 ? k <= *hi : k >= *hi; k += *step)
+                    h.data_files.push_back(expand_file_pattern(std::string(parts[0]), k, name));
+            } else {
+                h.data_files.push_back(value);
+            }
+            continue;
+        }
+        fields[field] = value;
+    }
+    auto need = [&](const char* f) -> const std::string& {
+        const auto it = fields.find(f);
+        if (it == fields.end()) throw InputError(name + ": NRRD header has no \"" + std::string(f) + "\" field");
+        return it->second;
+    };
+    const auto dim = text::parse_int(need("dimension"));
+    if (!dim || *dim < 1 || *dim > 4) throw InputError(name + ": unsupported dimension " + need("dimension") + " (1 to 3 spatial axes)");
+    const auto sizes = text::parse_ints(need("sizes"), static_cast<std::size_t>(*dim));
+    if (!sizes) throw InputError(name + ": \"sizes\" must list " + std::to_string(*dim) + " integers");
+    std::vector<std::int64_t> s = *sizes;
+    int first_axis = 0;
+    if (*dim == 4) {
+        // A leading axis of size 1 (e.g. a scalar "kinds" axis) can be dropped.
+        if (s[0] != 1) throw InputError(name + ": 4-D NRRD with " + std::to_string(s[0]) + " components per voxel is not supported");
+        first_axis = 1;
+    }
+    for (int a = 0; a < 3; ++a) h.vh.dims[a] = first_axis + a < *dim ? s[first_axis + a] : 1;
+
+    const auto type = parse_scalar_type(need("type"));
+    if (!type) throw InputError(name + ": unsupported NRRD type \"" + need("type") + "\"");
+    h.vh.type = *type;
+
+    const std::string enc = text::lower(need("encoding"));
+    if (enc == "raw") h.encoding = Encoding::raw;
+    else if (enc == "gzip" || enc == "gz") h.encoding = Encoding::gzip;
+    else if (enc == "ascii" || enc == "text" || enc == "txt") h.encoding = Encoding::ascii;
+    else if (enc == "hex") h.encoding = Encoding::hex;
+    else throw InputError(name + ": unsupported NRRD encoding \"" + enc + "\"");
+
+    if (scalar_size(h.vh.type) > 1 && (h.encoding == Encoding::raw || h.encoding == Encoding::gzip || h.encoding == Encoding::hex)) {
+        const std::string endian = text::lower(need("endian"));
+        if (endian != "little" && endian != "big") throw InputError(name + ": invalid endian \"" + endian + "\"");
+        h.vh.big_endian = endian == "big";
+    }
+
+    if (const auto it = fields.find("space directions"); it != fields.end()) {
+        std::vector<std::string_view> vecs;
+        std::string_view rest = it->second;
+        while (!(rest = text::trim(rest)).empty()) {
+            if (rest.substr(0, 4) == "none") { vecs.push_back("none"); rest.remove_prefix(4); continue; }
+            const auto close = rest.find(')');
+            if (rest.front() != '(' || close == std::string_view::npos) throw InputError(name + ": malformed \"space directions\"");
+            vecs.push_back(rest.substr(0, close + 1));
+            rest.remove_prefix(close + 1);
+        }
+        if (static_cast<std::int64_t>(vecs.size()) != *dim) throw InputError(name + ": \"space directions\" must have " + std::to_string(*dim) + " entries");
+        for (int a = 0; a + first_axis < *dim && a < 3; ++a)
+            if (vecs[a + first_axis] != "none") h.vh.spacing[a] = norm_of_vector(vecs[a + first_axis], name);
+    } else if (const auto sp = fields.find("spacings"); sp != fields.end()) {
+        const auto parts = text::split(sp->second);
+        if (static_cast<std::int64_t>(parts.size()) != *dim) throw InputError(name + ": \"spacings\" must list " + std::to_string(*dim) + " values");
+        for (int a = 0; a + first_axis < *dim && a < 3; ++a) {
+            const auto v = text::lower(parts[a + first_axis]) == "nan" ? std::optional<double>(1.0) : text::parse_double(parts[a + first_axis]);
+            if (!v) throw InputError(name + ": malformed \"spacings\" value \"" + std::string(parts[a + first_axis]) + "\"");
+            h.vh.spacing[a] = *v;
+        }
+    }
+    if (const auto it = fields.find("line skip"); it != fields.end()) {
+        const auto v = text::parse_int(it->second);
+        if (!v || *v < 0) throw InputError(name + ": invalid \"line skip\"");
+        h.line_skip = *v;
+    }
+    if (const auto it = fields.find("byte skip"); it != fields.end()) {
+        const auto v = text::parse_int(it->second);
+        if (!v || *v < -1) throw InputError(name + ": invalid \"byte skip\"");
+        h.byte_skip = *v;
+    }
+    return h;
+}
+
+}  // namespace
+
+std::string expand_file_pattern(const std::string& pattern, long long i, const std::string& name) {
+    // Accept exactly one %d-style conversion (with optional flags/width), nothing else.
+    const auto pct = pattern.find('%');
+    if (pct == std::string::npos) throw InputError(name + ": file pattern \"" + pattern + "\" has no %d");
+    std::size_t j = pct + 1;
+    while (j < pattern.size() && (std::isdigit(static_cast<unsigned char>(pattern[j])) || pattern[j] == '0' || pattern[j] == '-')) ++j;
+    if (j >= pattern.size() || (pattern[j] != 'd' && pattern[j] != 'i' && pattern[j] != 'u') || pattern.find('%', j) != std::string::npos ||
+        j - pct > 4)
+        throw InputError(name + ": unsupported file pattern \"" + pattern + "\" (one %d conversion expected)");
+    const std::string spec = pattern.substr(pct, j - pct) + "lld";
+    char buf[64];
+    std::snprintf(buf, sizeof buf, spec.c_str(), i);
+    return pattern.substr(0, pct) + buf + pattern.substr(j + 1);
+}
+
+Volume read_nrrd(ByteView file, const std::string& name, const DataFileLoader& load) {
+    const std::string_view head = as_text(file.subspan(0, std::min<std::size_t>(file.size(), 8)));
+    if (head.size() < 8 || head.substr(0, 7) != "NRRD000" || head[7] < '1' || head[7] > '9')
+        throw InputError(name + ": not a NRRD file (missing \"NRRD000x\" magic)");
+    const HeaderLines lines = read_header_lines(file, /*stop_at_blank=*/true, [](std::string_view) { return false; });
+    NrrdHeader h = parse_header(lines, name);
+    const std::size_t total = checked_payload_bytes(h.vh, name);
+
+    Bytes payload;
+    if (h.data_files.empty()) {
+        if (!lines.ended_by_blank) throw InputError(name + ": header has no blank line and no \"data file\": no voxel data");
+        payload = decode_piece(file.subspan(lines.data_offset), h, total, name);
+    } else {
+        payload.reserve(total);
+        // Each file holds an equal share when the total divides evenly (one slice per file).
+        const std::size_t n = h.data_files.size();
+        const std::size_t share = total % n == 0 ? total / n : total;
+        for (const std::string& f : h.data_files) {
+            if (payload.size() >= total) break;
+            const Bytes piece_file = load(f);
+            const Bytes piece = decode_piece(piece_file, h, std::min(share, total - payload.size()), f);
+            payload.insert(payload.end(), piece.begin(), piece.end());
+        }
+    }
+    return make_volume(std::move(h.vh), std::move(payload), name);
+}
+
+}  // namespace vistf::io

@@ -1,0 +1,42 @@
+#pragma once
+// What every reader agrees on: a parsed header (grid, type, byte order, rescale) and the
+// checks that turn header + payload bytes into a Volume, or a clear InputError.
+#include <array>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "engine/io/bytes.hpp"
+#include "engine/volume/volume.hpp"
+
+namespace vistf::io {
+
+struct VolumeHeader {
+    std::array<std::int64_t, 3> dims{0, 0, 0};
+    std::array<double, 3> spacing{1, 1, 1};
+    ScalarType type = ScalarType::u8;
+    bool big_endian = false;
+    double slope = 1;      ///< value = stored * slope + intercept
+    double intercept = 0;
+    std::string format;
+    std::vector<std::string> warnings;
+};
+
+/// Largest volume we will allocate, in bytes (default: this machine's physical memory).
+std::size_t max_volume_bytes();
+void set_max_volume_bytes(std::size_t bytes);
+
+/// Validates dims (each >= 1, product without overflow, fits in memory) and returns the
+/// payload size in bytes. Throws InputError naming `name`.
+std::size_t checked_payload_bytes(const VolumeHeader& h, const std::string& name);
+
+/// Replaces non-positive or non-finite spacings by 1 with a warning.
+void sanitize_spacing(VolumeHeader& h, const std::string& name);
+
+/// Builds the volume: checks the payload size, converts byte order, rejects NaN/Inf and
+/// applies the rescale (integral rescales stay integral where the range fits, else f32).
+Volume make_volume(VolumeHeader h, Bytes payload, const std::string& name);
+
+std::string format_bytes(double bytes);
+
+}  // namespace vistf::io

@@ -1,0 +1,41 @@
+#pragma once
+// One parser per volume format. Each takes the file's bytes (so fuzz targets can drive it
+// without a file system) plus, for formats with detached payloads, a loader that fetches
+// a file named in the header relative to it. Each returns a whole Volume or throws an
+// InputError naming the file and the problem: never a partial volume.
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "engine/io/bytes.hpp"
+#include "engine/volume/volume.hpp"
+
+namespace vistf::io {
+
+/// Fetches a file named inside a header (relative to the header's folder).
+using DataFileLoader = std::function<Bytes(const std::string& name)>;
+
+/// Layout of a headerless raw file, given on the command line.
+struct RawLayout {
+    std::array<std::int64_t, 3> dims{0, 0, 0};
+    ScalarType type = ScalarType::u8;
+    std::array<double, 3> spacing{1, 1, 1};
+    bool big_endian = false;
+    std::size_t header_bytes = 0;  ///< bytes to skip before the voxels
+};
+
+Volume read_nifti(ByteView file, const std::string& name, const DataFileLoader& load);
+Volume read_nrrd(ByteView file, const std::string& name, const DataFileLoader& load);
+Volume read_metaimage(ByteView file, const std::string& name, const DataFileLoader& load);
+Volume read_vti(ByteView file, const std::string& name);
+Volume read_slc(ByteView file, const std::string& name);
+Volume read_raw(ByteView file, const std::string& name, const RawLayout& layout);
+/// A DICOM series: every file of `folder` (or one file) via GDCM, one series only, slices
+/// sorted by image position along the slice normal, rescale slope/intercept applied.
+Volume read_dicom(const std::filesystem::path& folder_or_file);
+
+/// Expands a detached-file pattern like "slice.%03d" for index i (NRRD / MetaImage).
+std::string expand_file_pattern(const std::string& pattern, long long i, const std::string& name);
+
+}  // namespace vistf::io

@@ -1,0 +1,17 @@
+# Volume I/O sources, relative to the repository root. Shared by vistf_core and by the
+# libFuzzer sub-build (tests/fuzz), which compiles them with clang and sanitizers.
+set(VISTF_IO_SOURCES
+  engine/util/text.cpp
+  engine/util/progress.cpp
+  engine/volume/scalar_type.cpp
+  engine/volume/volume.cpp
+  engine/io/bytes.cpp
+  engine/io/payload.cpp
+  engine/io/nifti_reader.cpp
+  engine/io/nrrd_reader.cpp
+  engine/io/metaimage_reader.cpp
+  engine/io/vti_reader.cpp
+  engine/io/slc_reader.cpp
+  engine/io/dicom_reader.cpp
+  engine/io/volume_reader.cpp
+)

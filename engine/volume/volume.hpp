@@ -1,0 +1,59 @@
+#pragma once
+// A scalar volume on a regular grid: the data every reader produces and every method uses.
+//
+// Conventions: dims are x, y, z as stored (x fastest); voxel (x, y, z) is at linear index
+// x + dims.x * (y + dims.y * z). Spacing is the physical voxel size in millimetres, so
+// anisotropic voxels keep their proportions. Data is held in native byte order.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "engine/volume/scalar_type.hpp"
+
+namespace vistf {
+
+struct Volume {
+    std::array<std::size_t, 3> dims{0, 0, 0};
+    std::array<double, 3> spacing{1, 1, 1};
+    ScalarType type = ScalarType::u8;
+    std::vector<std::byte> data;  ///< voxel_count() * scalar_size(type) bytes
+    std::string source;           ///< file or folder it came from
+    std::string format;           ///< reader that produced it ("nifti", "nrrd", ...)
+    std::vector<std::string> warnings;  ///< things the reader repaired or ignored
+
+    std::size_t voxel_count() const { return dims[0] * dims[1] * dims[2]; }
+    std::size_t byte_count() const { return voxel_count() * scalar_size(type); }
+    std::size_t index(std::size_t x, std::size_t y, std::size_t z) const { return x + dims[0] * (y + dims[1] * z); }
+    /// Value of voxel i converted to double (exact for all types but 64-bit).
+    double value(std::size_t i) const;
+};
+
+/// Calls f(const T* values, count) with the data viewed as its C++ element type.
+template <class F>
+decltype(auto) visit_voxels(const Volume& v, F&& f) {
+    const void* p = v.data.data();
+    const std::size_t n = v.voxel_count();
+    switch (v.type) {
+        case ScalarType::u8: return f(static_cast<const std::uint8_t*>(p), n);
+        case ScalarType::i8: return f(static_cast<const std::int8_t*>(p), n);
+        case ScalarType::u16: return f(static_cast<const std::uint16_t*>(p), n);
+        case ScalarType::i16: return f(static_cast<const std::int16_t*>(p), n);
+        case ScalarType::u32: return f(static_cast<const std::uint32_t*>(p), n);
+        case ScalarType::i32: return f(static_cast<const std::int32_t*>(p), n);
+        case ScalarType::f32: return f(static_cast<const float*>(p), n);
+        case ScalarType::f64: return f(static_cast<const double*>(p), n);
+    }
+    return f(static_cast<const std::uint8_t*>(p), std::size_t{0});
+}
+
+struct ValueRange {
+    double min = 0;
+    double max = 0;
+};
+
+/// Minimum and maximum voxel value. Requires a non-empty volume without NaNs.
+ValueRange value_range(const Volume& v);
+
+}  // namespace vistf

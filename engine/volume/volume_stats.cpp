@@ -1,0 +1,45 @@
+#include "engine/volume/volume_stats.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace vistf {
+
+VolumeStats compute_stats(const Volume& v, std::size_t bins) {
+    VolumeStats s;
+    s.range = value_range(v);
+    constexpr std::size_t fine_bins = 4096;
+    std::vector<std::uint64_t> fine(fine_bins, 0);
+    const double span = s.range.max - s.range.min;
+    const double scale = span > 0 ? fine_bins / span : 0;
+    double sum = 0, sum2 = 0;
+    visit_voxels(v, [&](const auto* p, std::size_t n) {
+        for (std::size_t i = 0; i < n; ++i) {
+            const double x = static_cast<double>(p[i]);
+            sum += x;
+            sum2 += x * x;
+            fine[std::min(fine_bins - 1, static_cast<std::size_t>((x - s.range.min) * scale))]++;
+            s.at_minimum += x == s.range.min;
+        }
+    });
+    const double n = static_cast<double>(v.voxel_count());
+    if (n == 0) return s;
+    s.mean = sum / n;
+    s.stddev = std::sqrt(std::max(0.0, sum2 / n - s.mean * s.mean));
+    for (std::size_t k = 0; k < percentile_levels.size(); ++k) {
+        const double target = percentile_levels[k] / 100.0 * n;
+        double acc = 0;
+        std::size_t b = 0;
+        for (; b < fine_bins; ++b) {
+            acc += static_cast<double>(fine[b]);
+            if (acc >= target) break;
+        }
+        s.percentiles[k] = span > 0 ? s.range.min + (static_cast<double>(std::min(b, fine_bins - 1)) + 0.5) / scale : s.range.min;
+        if (v.type == ScalarType::u8 || (!is_float(v.type) && span < fine_bins)) s.percentiles[k] = std::floor(s.percentiles[k]);
+    }
+    s.histogram.assign(bins, 0);
+    for (std::size_t b = 0; b < fine_bins; ++b) s.histogram[b * bins / fine_bins] += fine[b];
+    return s;
+}
+
+}  // namespace vistf

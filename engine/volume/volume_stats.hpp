@@ -1,0 +1,26 @@
+#pragma once
+// Summary statistics for `vistf info`: range, mean, standard deviation, percentiles and a
+// coarse histogram. Percentiles come from a 4096-bin histogram over the value range, so
+// they are exact to 1/4096 of the range (exact for u8 data).
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "engine/volume/volume.hpp"
+
+namespace vistf {
+
+struct VolumeStats {
+    ValueRange range;
+    double mean = 0;
+    double stddev = 0;
+    std::array<double, 5> percentiles{};  ///< at percentile_levels
+    std::size_t at_minimum = 0;           ///< voxels equal to the minimum (background, often)
+    std::vector<std::uint64_t> histogram; ///< `bins` equal-width bins over range
+};
+
+inline constexpr std::array<double, 5> percentile_levels{1, 5, 50, 95, 99};
+
+VolumeStats compute_stats(const Volume& v, std::size_t bins = 32);
+
+}  // namespace vistf

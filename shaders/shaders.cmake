@@ -1,0 +1,6 @@
+# Every compute shader of the engine, compiled by glslc and embedded into vistf_core.
+# Included from the top level: custom-command outputs must live in the directory of the
+# target that compiles them.
+vistf_add_shaders(TARGET vistf_core SOURCES
+  ${CMAKE_SOURCE_DIR}/shaders/volume_histogram.comp
+)

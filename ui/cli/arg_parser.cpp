@@ -1,0 +1,82 @@
+#include "ui/cli/arg_parser.hpp"
+
+#include <cstdio>
+
+#include "engine/util/errors.hpp"
+#include "engine/util/text.hpp"
+
+namespace vistf::cli {
+
+ArgParser::ArgParser(std::string command, std::vector<std::string> args)
+    : command_(std::move(command)), args_(std::move(args)), used_(args_.size(), false) {}
+
+bool ArgParser::flag(std::string_view name) {
+    bool found = false;
+    for (std::size_t i = 0; i < args_.size(); ++i)
+        if (!used_[i] && args_[i] == name) used_[i] = found = true;
+    return found;
+}
+
+std::vector<std::string> ArgParser::values(std::string_view name) {
+    std::vector<std::string> out;
+    const std::string eq = std::string(name) + "=";
+    for (std::size_t i = 0; i < args_.size(); ++i) {
+        if (used_[i]) continue;
+        if (args_[i] == name) {
+            if (i + 1 >= args_.size())
+                throw UsageError(std::string(name) + " needs a value (see vistf " + command_ + " --help)");
+            used_[i] = used_[i + 1] = true;
+            out.push_back(args_[i + 1]);
+            ++i;
+        } else if (args_[i].rfind(eq, 0) == 0) {
+            used_[i] = true;
+            out.push_back(args_[i].substr(eq.size()));
+        }
+    }
+    return out;
+}
+
+std::optional<std::string> ArgParser::value(std::string_view name) {
+    const auto v = values(name);
+    if (v.size() > 1) throw UsageError(std::string(name) + " given " + std::to_string(v.size()) + " times");
+    return v.empty() ? std::nullopt : std::optional(v[0]);
+}
+
+std::optional<double> ArgParser::number(std::string_view name, double lo, double hi) {
+    const auto v = value(name);
+    if (!v) return std::nullopt;
+    const auto d = text::parse_double(*v);
+    if (!d || !(*d >= lo && *d <= hi))
+    {
+        char range[96];
+        std::snprintf(range, sizeof range, "[%g, %g]", lo, hi);
+        throw UsageError(std::string(name) + " must be a number in " + range + ", got \"" + *v + "\"");
+    }
+    return d;
+}
+
+std::optional<long long> ArgParser::integer(std::string_view name, long long lo, long long hi) {
+    const auto v = value(name);
+    if (!v) return std::nullopt;
+    const auto d = text::parse_int(*v);
+    if (!d || *d < lo || *d > hi)
+        throw UsageError(std::string(name) + " must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got \"" + *v + "\"");
+    return d;
+}
+
+std::vector<std::string> ArgParser::positionals() {
+    std::vector<std::string> out;
+    for (std::size_t i = 0; i < args_.size(); ++i)
+        if (!used_[i] && (args_[i].size() < 2 || args_[i][0] != '-' || args_[i] == "-")) {
+            used_[i] = true;
+            out.push_back(args_[i]);
+        }
+    return out;
+}
+
+void ArgParser::finish() {
+    for (std::size_t i = 0; i < args_.size(); ++i)
+        if (!used_[i]) throw UsageError("unknown option or extra argument \"" + args_[i] + "\" (see vistf " + command_ + " --help)");
+}
+
+}  // namespace vistf::cli

@@ -1,0 +1,39 @@
+#pragma once
+// A small command-line parser: options are looked up by name (--name VALUE or
+// --name=VALUE), what remains are positionals; finish() rejects anything unrecognised.
+// All failures are UsageErrors (exit 2) naming the option.
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace vistf::cli {
+
+class ArgParser {
+public:
+    ArgParser(std::string command, std::vector<std::string> args);
+
+    /// True if `--name` is present (consumed).
+    bool flag(std::string_view name);
+    /// Value of `--name`, if present (consumed). Throws when the value is missing.
+    std::optional<std::string> value(std::string_view name);
+    /// Every value of a repeatable option, in order.
+    std::vector<std::string> values(std::string_view name);
+
+    std::optional<double> number(std::string_view name, double lo, double hi);
+    std::optional<long long> integer(std::string_view name, long long lo, long long hi);
+
+    /// The remaining arguments that are not options; call after all lookups.
+    std::vector<std::string> positionals();
+    /// Throws UsageError for any option that was not looked up.
+    void finish();
+
+    const std::string& command() const { return command_; }
+
+private:
+    std::string command_;
+    std::vector<std::string> args_;
+    std::vector<bool> used_;
+};
+
+}  // namespace vistf::cli

@@ -1,0 +1,132 @@
+// `vistf info FILE`: what a volume is — grid, spacing, type, value range, a histogram
+// summary and what it will occupy on the device.
+#include <cstdio>
+#include <string>
+
+#include <cmath>
+
+#include "engine/gpu/context.hpp"
+#include "engine/util/errors.hpp"
+#include "engine/io/payload.hpp"
+#include "engine/io/volume_reader.hpp"
+#include "engine/volume/texture_encoding.hpp"
+#include "engine/volume/volume_stats.hpp"
+#include "ui/cli/arg_parser.hpp"
+#include "ui/cli/commands.hpp"
+#include "ui/cli/report.hpp"
+#include "ui/cli/volume_options.hpp"
+
+namespace vistf::cli {
+
+namespace {
+
+const char* const kHelp =
+    "usage: vistf info FILE [--check-device] [--report FILE.json] [raw options]\n"
+    "\n"
+    "Prints a volume's dimensions, spacing, type, value range, histogram summary and its\n"
+    "memory footprint on the device. FILE is .nii/.nii.gz/.hdr, .nrrd/.nhdr, .mha/.mhd,\n"
+    ".vti, .slc, a DICOM folder, or a raw file with the options below.\n"
+    "  --check-device   also open the Vulkan device and check that the volume fits it\n"
+    "  --report FILE    write dims, spacing, type, range, histogram, timings_s as JSON\n"
+    "\n";
+
+std::string sparkline(const std::vector<std::uint64_t>& h) {
+    // Log-scaled so that background peaks do not flatten everything else.
+    static const char* levels[] = {" ", "▁", "▂", "▃", "▄", "▅", "▆", "▇", "█"};
+    double top = 0;
+    for (auto c : h) top = std::max(top, std::log1p(static_cast<double>(c)));
+    std::string s;
+    for (auto c : h) s += levels[top > 0 ? static_cast<int>(std::round(8 * std::log1p(static_cast<double>(c)) / top)) : 0];
+    return s;
+}
+
+nlohmann::json device_check(const Volume& v, const TextureEncoding& enc, const GlobalOptions& global) {
+    gpu::ContextOptions options;
+    options.device_name = global.device;
+    gpu::Context ctx(gpu::with_environment(options));
+    const auto& lim = ctx.limits();
+    vk::DeviceSize heap = 0;
+    const auto mem = ctx.physical().getMemoryProperties();
+    for (std::uint32_t i = 0; i < mem.memoryHeapCount; ++i)
+        if (mem.memoryHeaps[i].flags & vk::MemoryHeapFlagBits::eDeviceLocal) heap = std::max(heap, mem.memoryHeaps[i].size);
+    const double bytes = static_cast<double>(v.voxel_count() * enc.texel_bytes());
+    std::string problem;
+    for (int a = 0; a < 3; ++a)
+        if (v.dims[a] > lim.maxImageDimension3D)
+            problem = "axis " + std::to_string(a) + " has " + std::to_string(v.dims[a]) + " voxels, more than maxImageDimension3D " +
+                      std::to_string(lim.maxImageDimension3D);
+    if (problem.empty() && bytes > static_cast<double>(heap))
+        problem = "needs " + io::format_bytes(bytes) + ", more than the largest device heap (" + io::format_bytes(static_cast<double>(heap)) + ")";
+    return {{"name", ctx.device_name()}, {"max_image_dimension_3d", lim.maxImageDimension3D},
+            {"max_storage_buffer_range", lim.maxStorageBufferRange}, {"device_local_heap_bytes", heap},
+            {"fits", problem.empty()}, {"problem", problem}};
+}
+
+}  // namespace
+
+int cmd_info(std::vector<std::string> argv, const GlobalOptions& global) {
+    ArgParser args("info", std::move(argv));
+    if (args.flag("--help")) {
+        std::fputs(kHelp, stdout);
+        std::fputs(kVolumeOptionsHelp, stdout);
+        return 0;
+    }
+    Report report("info", args.value("--report"));
+    const bool check_device = args.flag("--check-device");
+    const io::ReadOptions read_options = parse_volume_options(args);
+    const auto files = args.positionals();
+    args.finish();
+    if (files.size() != 1) throw UsageError("info takes exactly one FILE (see vistf info --help)");
+
+    const Volume v = io::read_volume(files[0], read_options);
+    report.stage("read");
+    const VolumeStats s = compute_stats(v);
+    const TextureEncoding enc = choose_texture_encoding(v, s.range);
+    report.stage("stats");
+
+    const double mib = static_cast<double>(v.byte_count());
+    const double device_bytes = static_cast<double>(v.voxel_count() * enc.texel_bytes());
+    std::printf("file      %s (%s)\n", v.source.c_str(), v.format.c_str());
+    std::printf("dims      %zu x %zu x %zu  (%zu voxels)\n", v.dims[0], v.dims[1], v.dims[2], v.voxel_count());
+    std::printf("spacing   %g x %g x %g mm  (extent %.1f x %.1f x %.1f mm)\n", v.spacing[0], v.spacing[1], v.spacing[2],
+                v.spacing[0] * v.dims[0], v.spacing[1] * v.dims[1], v.spacing[2] * v.dims[2]);
+    std::printf("type      %s  (%s in memory)\n", std::string(scalar_name(v.type)).c_str(), io::format_bytes(mib).c_str());
+    std::printf("range     %g ... %g   mean %g   std %g\n", s.range.min, s.range.max, s.mean, s.stddev);
+    std::printf("pctiles   1%%: %g  5%%: %g  50%%: %g  95%%: %g  99%%: %g\n", s.percentiles[0], s.percentiles[1], s.percentiles[2],
+                s.percentiles[3], s.percentiles[4]);
+    std::printf("at min    %.1f%% of voxels\n", 100.0 * static_cast<double>(s.at_minimum) / static_cast<double>(v.voxel_count()));
+    std::printf("histogram |%s|  (%zu bins, log scale)\n", sparkline(s.histogram).c_str(), s.histogram.size());
+    std::printf("device    %s 3-D image, %s%s\n", std::string(enc.texel_name()).c_str(), io::format_bytes(device_bytes).c_str(),
+                enc.lossless ? " (lossless)" : " (quantised to 65536 levels)");
+    for (const auto& w : v.warnings) std::fprintf(stderr, "vistf: warning: %s\n", w.c_str());
+
+    auto& j = report.json();
+    j["input"] = files[0];
+    j["format"] = v.format;
+    j["dims"] = {v.dims[0], v.dims[1], v.dims[2]};
+    j["spacing"] = {v.spacing[0], v.spacing[1], v.spacing[2]};
+    j["type"] = scalar_name(v.type);
+    j["range"] = {s.range.min, s.range.max};
+    j["voxels"] = v.voxel_count();
+    j["bytes"] = v.byte_count();
+    j["mean"] = s.mean;
+    j["std"] = s.stddev;
+    j["percentiles"] = nlohmann::json::object();
+    for (std::size_t k = 0; k < percentile_levels.size(); ++k)
+        j["percentiles"]["p" + std::to_string(static_cast<int>(percentile_levels[k]))] = s.percentiles[k];
+    j["fraction_at_min"] = static_cast<double>(s.at_minimum) / static_cast<double>(v.voxel_count());
+    j["histogram"] = {{"bins", s.histogram.size()}, {"min", s.range.min}, {"max", s.range.max}, {"counts", s.histogram}};
+    j["device_footprint"] = {{"format", enc.texel_name()}, {"bytes", v.voxel_count() * enc.texel_bytes()}, {"lossless", enc.lossless}};
+    j["warnings"] = v.warnings;
+    if (check_device) {
+        const nlohmann::json d = device_check(v, enc, global);
+        report.stage("device");
+        j["device"] = d;
+        std::printf("fits      %s: %s\n", d["name"].get<std::string>().c_str(),
+                    d["fits"].get<bool>() ? "yes" : d["problem"].get<std::string>().c_str());
+    }
+    report.write();
+    return 0;
+}
+
+}  // namespace vistf::cli

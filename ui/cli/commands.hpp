@@ -1,0 +1,17 @@
+#pragma once
+// Every `vistf` subcommand: takes its arguments (after the subcommand name), returns the
+// exit code, throws vistf::Error for usage/input/device failures.
+#include <string>
+#include <vector>
+
+namespace vistf::cli {
+
+struct GlobalOptions {
+    std::string device;  ///< --device NAME
+    bool quiet = false;  ///< --quiet: no progress on stderr
+};
+
+int cmd_devices(std::vector<std::string> args, const GlobalOptions& global);
+int cmd_info(std::vector<std::string> args, const GlobalOptions& global);
+
+}  // namespace vistf::cli

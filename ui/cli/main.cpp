@@ -1,0 +1,94 @@
+// vistf: importance-driven transfer-function design for medical volume visualization.
+// Dispatches to a subcommand and maps errors to exit codes: 0 ok, 2 usage, 3 bad input,
+// 4 device error.
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include <vulkan/vulkan_raii.hpp>
+
+#include "engine/util/errors.hpp"
+#include "engine/util/progress.hpp"
+#include "ui/cli/commands.hpp"
+
+namespace {
+
+const char* const kUsage =
+    "usage: vistf [--device NAME] [--quiet] COMMAND [options]\n"
+    "\n"
+    "commands:\n"
+    "  devices   list Vulkan devices and which one is used\n"
+    "  info      describe a volume: grid, spacing, type, range, histogram, device footprint\n"
+    "\n"
+    "Every command takes --help and --report FILE.json. Exit codes: 0 ok, 2 usage error,\n"
+    "3 bad input, 4 device error. VISTF_DEVICE picks a device, VISTF_VALIDATION=1 turns on\n"
+    "the Vulkan validation layers.\n";
+
+int run(int argc, char** argv) {
+    using namespace vistf::cli;
+    GlobalOptions global;
+    int i = 1;
+    for (; i < argc && argv[i][0] == '-'; ++i) {
+        const std::string a = argv[i];
+        if (a == "--help" || a == "-h") {
+            std::fputs(kUsage, stdout);
+            return 0;
+        } else if (a == "--version") {
+            std::printf("vistf 0.1.0\n");
+            return 0;
+        } else if (a == "--quiet") {
+            global.quiet = true;
+        } else if (a == "--device" && i + 1 < argc) {
+            global.device = argv[++i];
+        } else {
+            throw vistf::UsageError("unknown option \"" + a + "\" before the command (see vistf --help)");
+        }
+    }
+    if (i >= argc) {
+        std::fputs(kUsage, stderr);
+        return 2;
+    }
+    const std::string command = argv[i];
+    std::vector<std::string> args(argv + i + 1, argv + argc);
+    // --device and --quiet are also accepted after the command.
+    for (std::size_t k = 0; k < args.size(); ++k) {
+        if (args[k] == "--device" && k + 1 < args.size()) {
+            global.device = args[k + 1];
+            args.erase(args.begin() + static_cast<std::ptrdiff_t>(k), args.begin() + static_cast<std::ptrdiff_t>(k + 2));
+            --k;
+        } else if (args[k] == "--quiet") {
+            global.quiet = true;
+            args.erase(args.begin() + static_cast<std::ptrdiff_t>(k));
+            --k;
+        }
+    }
+    vistf::Progress::set_enabled(!global.quiet);
+    if (command == "devices") return cmd_devices(args, global);
+    if (command == "info") return cmd_info(args, global);
+    if (command == "help") {
+        std::fputs(kUsage, stdout);
+        return 0;
+    }
+    throw vistf::UsageError("unknown command \"" + command + "\" (see vistf --help)");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    try {
+        return run(argc, argv);
+    } catch (const vistf::Error& e) {
+        std::fprintf(stderr, "vistf: error: %s\n", e.what());
+        return static_cast<int>(e.code());
+    } catch (const vk::SystemError& e) {
+        std::fprintf(stderr, "vistf: Vulkan error: %s\n", e.what());
+        return static_cast<int>(vistf::ExitCode::device);
+    } catch (const std::bad_alloc&) {
+        std::fprintf(stderr, "vistf: error: out of memory\n");
+        return 1;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "vistf: internal error: %s\n", e.what());
+        return 1;
+    }
+}

@@ -1,0 +1,35 @@
+#include "ui/cli/report.hpp"
+
+#include <filesystem>
+
+#include "engine/util/atomic_file.hpp"
+#include "engine/util/errors.hpp"
+
+namespace vistf::cli {
+
+Report::Report(std::string command, std::optional<std::string> path)
+    : command_(std::move(command)), path_(std::move(path)), start_(Clock::now()), last_(start_) {
+    if (path_) {
+        const std::filesystem::path p(*path_);
+        std::error_code ec;
+        if (p.filename().empty() || std::filesystem::is_directory(p, ec))
+            throw UsageError("--report must name a file, got \"" + *path_ + "\"");
+        if (p.has_parent_path() && !std::filesystem::is_directory(p.parent_path(), ec))
+            throw UsageError("--report: folder " + p.parent_path().string() + " does not exist");
+    }
+    json_["command"] = command_;
+    json_["timings_s"] = nlohmann::json::object();
+}
+
+void Report::stage(const std::string& name) {
+    const auto now = Clock::now();
+    json_["timings_s"][name] = std::chrono::duration<double>(now - last_).count();
+    last_ = now;
+}
+
+void Report::write() {
+    json_["timings_s"]["total"] = std::chrono::duration<double>(Clock::now() - start_).count();
+    if (path_) write_file_atomically(*path_, json_.dump(2) + "\n");
+}
+
+}  // namespace vistf::cli

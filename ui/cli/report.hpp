@@ -1,0 +1,32 @@
+#pragma once
+// The --report JSON every subcommand writes: the command, its input and parameters,
+// per-stage wall times under "timings_s" (seconds) and its results. Written atomically,
+// and only when the command succeeds.
+#include <chrono>
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace vistf::cli {
+
+class Report {
+public:
+    /// `path` empty: no report. Fails early (UsageError) if its folder does not exist.
+    Report(std::string command, std::optional<std::string> path);
+
+    nlohmann::json& json() { return json_; }
+    /// Records the seconds since the previous stage ended (or since construction).
+    void stage(const std::string& name);
+    /// Adds "total" and writes the file (if a path was given).
+    void write();
+
+private:
+    using Clock = std::chrono::steady_clock;
+    std::string command_;
+    std::optional<std::string> path_;
+    nlohmann::json json_;
+    Clock::time_point start_, last_;
+};
+
+}  // namespace vistf::cli

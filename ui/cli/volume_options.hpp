@@ -1,0 +1,14 @@
+#pragma once
+// Options shared by every subcommand that reads a volume: the raw layout
+// (--dims XxYxZ --type T [--spacing a,b,c] [--endian little|big] [--header-bytes N]).
+#include <string>
+
+#include "engine/io/volume_reader.hpp"
+#include "ui/cli/arg_parser.hpp"
+
+namespace vistf::cli {
+
+io::ReadOptions parse_volume_options(ArgParser& args);
+extern const char* const kVolumeOptionsHelp;
+
+}  // namespace vistf::cli
