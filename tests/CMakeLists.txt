@@ -1,1 +1,63 @@
-# placeholder replaced below
+# GoogleTest under CTest. GPU tests run the real shaders on lavapipe, pinned through
+# VK_DRIVER_FILES, with the validation layers on (tests/support/gpu_env.hpp).
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+set(VISTF_LAVAPIPE_ICD /usr/share/vulkan/icd.d/lvp_icd.x86_64.json CACHE FILEPATH "lavapipe ICD manifest for tests")
+set(VISTF_TEST_ENV "VK_DRIVER_FILES=${VISTF_LAVAPIPE_ICD}" "VK_ICD_FILENAMES=${VISTF_LAVAPIPE_ICD}")
+
+function(vistf_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE vistf_core GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE VISTF_SOURCE_DIR="${CMAKE_SOURCE_DIR}" VISTF_CLI="$<TARGET_FILE:vistf>")
+  vistf_warnings(${name})
+  gtest_discover_tests(${name} PROPERTIES ENVIRONMENT "${VISTF_TEST_ENV}" DISCOVERY_TIMEOUT 60)
+endfunction()
+
+vistf_test(unit_tests
+  unit/test_text.cpp
+  unit/test_readers_corpus.cpp
+  unit/test_shared_data.cpp
+  unit/test_dicom.cpp
+  unit/test_volume_math.cpp
+)
+vistf_test(gpu_tests
+  gpu/test_context.cpp
+  gpu/test_volume_histogram.cpp
+)
+target_precompile_headers(gpu_tests PRIVATE <vulkan/vulkan_raii.hpp>)
+vistf_test(cli_tests cli/test_cli.cpp)
+add_dependencies(cli_tests vistf)
+
+# libFuzzer targets need clang; build them as a sub-project and run each for a short time.
+if(VISTF_BUILD_FUZZERS)
+  find_program(CLANGXX clang++)
+  if(CLANGXX)
+    include(ExternalProject)
+    ExternalProject_Add(vistf_fuzzers
+      SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/fuzz
+      BINARY_DIR ${CMAKE_BINARY_DIR}/fuzz
+      CMAKE_ARGS -DCMAKE_CXX_COMPILER=${CLANGXX} -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVISTF_ROOT=${CMAKE_SOURCE_DIR}
+                 -DCMAKE_CXX_FLAGS=-Wno-unused-command-line-argument
+      INSTALL_COMMAND ""
+      BUILD_ALWAYS ON)
+    set(VISTF_FUZZ_SECONDS 10 CACHE STRING "seconds each fuzzer runs in the test suite")
+    set(seeds ${CMAKE_CURRENT_SOURCE_DIR}/corpus)
+    set(exts_nifti .nii .nii.gz .hdr)
+    set(exts_nrrd .nrrd .nhdr)
+    set(exts_metaimage .mha .mhd)
+    set(exts_vti .vti)
+    set(exts_slc .slc)
+    set(exts_dicom .dcm .nii)
+    foreach(format nifti nrrd metaimage vti slc dicom)
+      add_test(NAME fuzz_${format}
+               COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzzer.sh ${CMAKE_BINARY_DIR}/fuzz/fuzz_${format}
+                       ${VISTF_FUZZ_SECONDS} ${seeds} ${exts_${format}})
+      set_tests_properties(fuzz_${format} PROPERTIES TIMEOUT 120 LABELS fuzz)
+    endforeach()
+  elseif(DEFINED ENV{CI})
+    message(FATAL_ERROR "clang++ not found: the fuzz tests need it (apt-get install clang libclang-rt-14-dev)")
+  else()
+    message(WARNING "clang++ not found: libFuzzer targets are not built and their tests do not run")
+  endif()
+endif()

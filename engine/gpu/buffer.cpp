@@ -13,8 +13,8 @@ Buffer::Buffer(const Context& ctx, vk::DeviceSize size, vk::BufferUsageFlags usa
         throw DeviceError(ctx.device_name() + ": a storage buffer of " + io::format_bytes(static_cast<double>(size)) +
                           " exceeds the device's maxStorageBufferRange of " +
                           io::format_bytes(static_cast<double>(ctx.limits().maxStorageBufferRange)) + "; split the data");
-    // Device-local buffers are reached by staging copies, so they take part in transfers.
-    if (use == MemoryUse::device) usage |= vk::BufferUsageFlagBits::eTransferDst | vk::BufferUsageFlagBits::eTransferSrc;
+    // Every buffer may be cleared (vkCmdFillBuffer) or reached by staging copies.
+    usage |= vk::BufferUsageFlagBits::eTransferDst | vk::BufferUsageFlagBits::eTransferSrc;
     buffer_ = vk::raii::Buffer(ctx.device(), vk::BufferCreateInfo{.size = size, .usage = usage, .sharingMode = vk::SharingMode::eExclusive});
     const auto req = buffer_.getMemoryRequirements();
     using M = vk::MemoryPropertyFlagBits;

@@ -10,8 +10,6 @@ namespace vistf::gpu {
 
 namespace {
 
-constexpr vk::DeviceSize kStagingBytes = 64ull << 20;  // well under lavapipe's 128 MiB buffer range
-
 vk::ImageSubresourceRange whole() {
     return {.aspectMask = vk::ImageAspectFlagBits::eColor, .baseMipLevel = 0, .levelCount = 1, .baseArrayLayer = 0, .layerCount = 1};
 }
@@ -79,10 +77,10 @@ Image3D::Image3D(const Context& ctx, std::array<std::uint32_t, 3> extent, vk::Fo
     });
 }
 
-void Image3D::upload(std::span<const std::byte> texels) {
+void Image3D::upload(std::span<const std::byte> texels, std::size_t staging_bytes) {
     if (texels.size() != byte_size()) throw std::invalid_argument("Image3D::upload: size mismatch");
     const std::size_t slice = texel_size(format_) * extent_[0] * extent_[1];
-    const std::uint32_t slab = static_cast<std::uint32_t>(std::max<std::size_t>(1, kStagingBytes / slice));
+    const std::uint32_t slab = static_cast<std::uint32_t>(std::max<std::size_t>(1, staging_bytes / slice));
     Buffer staging(*ctx_, std::min<std::size_t>(texels.size(), static_cast<std::size_t>(slab) * slice), vk::BufferUsageFlagBits::eTransferSrc,
                    MemoryUse::upload);
     for (std::uint32_t z0 = 0; z0 < extent_[2]; z0 += slab) {
@@ -103,10 +101,10 @@ void Image3D::upload(std::span<const std::byte> texels) {
     }
 }
 
-std::vector<std::byte> Image3D::download() const {
+std::vector<std::byte> Image3D::download(std::size_t staging_bytes) const {
     std::vector<std::byte> out(byte_size());
     const std::size_t slice = texel_size(format_) * extent_[0] * extent_[1];
-    const std::uint32_t slab = static_cast<std::uint32_t>(std::max<std::size_t>(1, kStagingBytes / slice));
+    const std::uint32_t slab = static_cast<std::uint32_t>(std::max<std::size_t>(1, staging_bytes / slice));
     Buffer staging(*ctx_, std::min<std::size_t>(out.size(), static_cast<std::size_t>(slab) * slice), vk::BufferUsageFlagBits::eTransferDst,
                    MemoryUse::readback);
     for (std::uint32_t z0 = 0; z0 < extent_[2]; z0 += slab) {

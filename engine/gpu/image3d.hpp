@@ -22,10 +22,14 @@ public:
     Image3D(const Context& ctx, std::array<std::uint32_t, 3> extent, vk::Format format,
             vk::ImageUsageFlags usage = vk::ImageUsageFlagBits::eSampled);
 
-    /// Uploads all texels (x fastest), tightly packed; waits for completion.
-    void upload(std::span<const std::byte> texels);
-    /// Reads all texels back; waits for completion.
-    std::vector<std::byte> download() const;
+    /// Staging buffers stay well under lavapipe's 128 MiB maxStorageBufferRange.
+    static constexpr std::size_t default_staging_bytes = 64ull << 20;
+
+    /// Uploads all texels (x fastest), tightly packed, in z-slabs of at most
+    /// `staging_bytes`; waits for completion.
+    void upload(std::span<const std::byte> texels, std::size_t staging_bytes = default_staging_bytes);
+    /// Reads all texels back (in slabs, as upload); waits for completion.
+    std::vector<std::byte> download(std::size_t staging_bytes = default_staging_bytes) const;
 
     vk::Image image() const { return *image_; }
     vk::ImageView view() const { return *view_; }

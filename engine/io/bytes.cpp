@@ -1,6 +1,8 @@
 #include "engine/io/bytes.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cstring>
 #include <cerrno>
 #include <fstream>
 #include <zlib.h>
@@ -59,6 +61,21 @@ Bytes inflate(ByteView in, std::size_t max_out, const std::string& name, bool al
         }
         if (rc == Z_BUF_ERROR && s.avail_in == 0 && in_pos == in.size() && s.avail_out > 0) break;  // input ran out
         if (rc != Z_OK && rc != Z_BUF_ERROR) {
+            const std::string msg = s.msg ? s.msg : "error " + std::to_string(rc);
+            inflateEnd(&s);
+            throw InputError(name + ": corrupt compressed data (" + msg + ")");
+        }
+    }
+    if (produced == max_out && !stream_ended && in_pos < in.size()) {
+        // We have what we need, but the stream's trailer (adler32 / crc32) may follow right
+        // after: let zlib read on a little so that a corrupt stream cannot pass as valid.
+        std::byte scratch[256];
+        s.next_in = reinterpret_cast<Bytef*>(const_cast<std::byte*>(in.data() + in_pos));
+        s.avail_in = static_cast<uInt>(std::min<std::size_t>(in.size() - in_pos, 1u << 30));
+        s.next_out = reinterpret_cast<Bytef*>(scratch);
+        s.avail_out = sizeof scratch;
+        rc = ::inflate(&s, Z_NO_FLUSH);
+        if (rc == Z_DATA_ERROR || rc == Z_STREAM_ERROR || rc == Z_MEM_ERROR) {
             const std::string msg = s.msg ? s.msg : "error " + std::to_string(rc);
             inflateEnd(&s);
             throw InputError(name + ": corrupt compressed data (" + msg + ")");

@@ -1,11 +1,19 @@
 // DICOM series via GDCM: one folder (or one file), a single SeriesInstanceUID, slices
 // sorted by their Image Position (Patient) projected on the slice normal, and each
-// slice's Modality LUT (rescale slope/intercept) applied.
+// slice's Modality LUT (rescale slope/intercept) applied. Slices without a position all
+// sit at the origin and are reported as duplicates rather than silently misordered.
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
 #include <string>
+
+#include <cerrno>
+#include <csignal>
+#include <cstring>
+#include <sys/mman.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <gdcmImageReader.h>
 #include <gdcmScanner.h>
@@ -21,14 +29,7 @@ namespace vistf::io {
 
 namespace {
 
-const gdcm::Tag kSeriesUid(0x0020, 0x000e), kPosition(0x0020, 0x0032), kOrientation(0x0020, 0x0037);
-
-std::optional<std::vector<double>> parse_ds(const char* v, std::size_t n) {
-    if (!v) return std::nullopt;
-    std::string s(v);
-    std::replace(s.begin(), s.end(), '\\', ' ');
-    return text::parse_doubles(s, n);
-}
+const gdcm::Tag kSeriesUid(0x0020, 0x000e);
 
 std::optional<ScalarType> gdcm_type(const gdcm::PixelFormat& pf) {
     switch (pf.GetScalarType()) {
@@ -44,14 +45,130 @@ std::optional<ScalarType> gdcm_type(const gdcm::PixelFormat& pf) {
     }
 }
 
-struct Slice {
-    std::string file;
-    double position = 0;  ///< along the slice normal, mm
+}  // namespace
+
+// Everything GDCM does happens here; read_dicom runs it in a child process.
+static Volume read_dicom_in_process(const std::filesystem::path& folder_or_file);
+
+namespace {
+
+// The child hands the volume back through a memfd: header, warnings, then voxels.
+void write_all(int fd, const void* p, std::size_t n) {
+    const auto* b = static_cast<const char*>(p);
+    while (n > 0) {
+        const ssize_t w = ::write(fd, b, n);
+        if (w < 0 && errno == EINTR) continue;
+        if (w <= 0) ::_exit(1);
+        b += w;
+        n -= static_cast<std::size_t>(w);
+    }
+}
+
+bool read_all(int fd, void* p, std::size_t n) {
+    auto* b = static_cast<char*>(p);
+    while (n > 0) {
+        const ssize_t r = ::read(fd, b, n);
+        if (r < 0 && errno == EINTR) continue;
+        if (r <= 0) return false;
+        b += r;
+        n -= static_cast<std::size_t>(r);
+    }
+    return true;
+}
+
+struct WireHeader {
+    std::uint64_t dims[3];
+    double spacing[3];
+    std::uint32_t type;
+    std::uint32_t warnings;
+    std::uint64_t bytes;
 };
+
+[[noreturn]] void child_main(const std::filesystem::path& path, int data_fd, int error_fd) {
+    int code = 1;
+    std::string message;
+    try {
+        const Volume v = read_dicom_in_process(path);
+        const WireHeader h{{v.dims[0], v.dims[1], v.dims[2]}, {v.spacing[0], v.spacing[1], v.spacing[2]},
+                           static_cast<std::uint32_t>(v.type), static_cast<std::uint32_t>(v.warnings.size()), v.data.size()};
+        write_all(data_fd, &h, sizeof h);
+        for (const auto& w : v.warnings) {
+            const std::uint32_t n = static_cast<std::uint32_t>(w.size());
+            write_all(data_fd, &n, sizeof n);
+            write_all(data_fd, w.data(), n);
+        }
+        write_all(data_fd, v.data.data(), v.data.size());
+        ::_exit(0);
+    } catch (const InputError& e) {
+        code = 3;
+        message = e.what();
+    } catch (const std::exception& e) {
+        message = path.string() + ": " + e.what();
+    }
+    write_all(error_fd, message.data(), message.size());
+    ::_exit(code);
+}
 
 }  // namespace
 
 Volume read_dicom(const std::filesystem::path& folder_or_file) {
+    // Debian's GDCM asserts (and so aborts the process) on some malformed files. Reading in
+    // a child process turns such a crash into an InputError that names the folder.
+    const std::string name = folder_or_file.string();
+    const int data_fd = ::memfd_create("vistf-dicom", MFD_CLOEXEC);
+    int error_pipe[2];
+    if (data_fd < 0 || ::pipe(error_pipe) != 0) throw InputError(name + ": cannot create a pipe (" + std::strerror(errno) + ")");
+    std::fflush(nullptr);
+    const pid_t pid = ::fork();
+    if (pid < 0) throw InputError(name + ": cannot fork (" + std::strerror(errno) + ")");
+    if (pid == 0) {
+        ::close(error_pipe[0]);
+        child_main(folder_or_file, data_fd, error_pipe[1]);
+    }
+    ::close(error_pipe[1]);
+    std::string message;
+    char buf[4096];
+    for (ssize_t r; (r = ::read(error_pipe[0], buf, sizeof buf)) != 0;) {
+        if (r < 0 && errno == EINTR) continue;
+        if (r < 0) break;
+        message.append(buf, static_cast<std::size_t>(r));
+    }
+    ::close(error_pipe[0]);
+    int status = 0;
+    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {}
+    struct FdCloser { int fd; ~FdCloser() { ::close(fd); } } closer{data_fd};
+    if (WIFSIGNALED(status))
+        throw InputError(name + ": the DICOM decoder (GDCM) crashed with signal " + std::to_string(WTERMSIG(status)) +
+                         " (" + strsignal(WTERMSIG(status)) + "); a file in it is malformed");
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+        if (WIFEXITED(status) && WEXITSTATUS(status) == 3) throw InputError(message);
+        throw InputError(message.empty() ? name + ": reading the DICOM series failed" : message);
+    }
+    WireHeader h{};
+    ::lseek(data_fd, 0, SEEK_SET);
+    if (!read_all(data_fd, &h, sizeof h)) throw InputError(name + ": reading the DICOM series failed (no result)");
+    Volume v;
+    for (int a = 0; a < 3; ++a) {
+        v.dims[a] = h.dims[a];
+        v.spacing[a] = h.spacing[a];
+    }
+    v.type = static_cast<ScalarType>(h.type);
+    v.source = name;
+    v.format = "dicom";
+    for (std::uint32_t i = 0; i < h.warnings; ++i) {
+        std::uint32_t n = 0;
+        std::string w;
+        if (!read_all(data_fd, &n, sizeof n)) break;
+        w.resize(n);
+        if (!read_all(data_fd, w.data(), n)) break;
+        v.warnings.push_back(std::move(w));
+    }
+    v.data.resize(h.bytes);
+    if (!read_all(data_fd, v.data.data(), h.bytes)) throw InputError(name + ": reading the DICOM series failed (short result)");
+    return v;
+}
+
+Volume read_dicom_in_process(const std::filesystem::path& folder_or_file) {
     const std::string name = folder_or_file.string();
     std::vector<std::string> files;
     std::error_code ec;
@@ -66,8 +183,6 @@ Volume read_dicom(const std::filesystem::path& folder_or_file) {
 
     gdcm::Scanner scanner;
     scanner.AddTag(kSeriesUid);
-    scanner.AddTag(kPosition);
-    scanner.AddTag(kOrientation);
     if (!scanner.Scan(files)) throw InputError(name + ": GDCM could not scan the folder");
     std::vector<std::string> dicom;
     for (const auto& f : files)
@@ -82,66 +197,67 @@ Volume read_dicom(const std::filesystem::path& folder_or_file) {
                          "); give a folder holding one series");
     }
 
-    // Sort along the normal of the first slice's orientation (row x column cosines).
-    std::vector<Slice> slices;
-    std::optional<std::vector<double>> iop = parse_ds(scanner.GetValue(dicom[0].c_str(), kOrientation), 6);
-    std::array<double, 3> normal{0, 0, 1};
-    if (iop) {
-        const auto& o = *iop;
-        normal = {o[1] * o[5] - o[2] * o[4], o[2] * o[3] - o[0] * o[5], o[0] * o[4] - o[1] * o[3]};
-    }
-    bool have_positions = true;
-    for (const auto& f : dicom) {
-        const auto ipp = parse_ds(scanner.GetValue(f.c_str(), kPosition), 3);
-        if (!ipp) have_positions = false;
-        slices.push_back({f, ipp ? (*ipp)[0] * normal[0] + (*ipp)[1] * normal[1] + (*ipp)[2] * normal[2] : 0.0});
-    }
-    std::vector<std::string> warnings;
-    if (slices.size() > 1 && !have_positions) {
-        warnings.push_back(name + ": some slices have no Image Position (Patient); ordered by file name");
-    } else {
-        std::stable_sort(slices.begin(), slices.end(), [](const Slice& a, const Slice& b) { return a.position < b.position; });
-        for (std::size_t i = 1; i < slices.size(); ++i)
-            if (std::fabs(slices[i].position - slices[i - 1].position) < 1e-6)
-                throw InputError(name + ": two slices at the same position (" + slices[i - 1].file + ", " + slices[i].file + ")");
-    }
-
+    // Decode every slice first: gdcm::Image knows position and orientation for classic and
+    // enhanced (functional-group) objects alike. Then sort along the first slice's normal.
+    struct Decoded {
+        std::string file;
+        double position = 0;
+        Bytes pixels;
+        double slope = 1, intercept = 0;
+    };
+    std::vector<Decoded> slices;
     VolumeHeader vh;
     vh.format = "dicom";
-    Bytes payload;
-    std::vector<std::pair<double, double>> rescale;  // per slice (slope, intercept)
-    std::size_t slice_bytes = 0;
+    std::array<double, 3> normal{0, 0, 1};
     std::int64_t frames_per_file = 1;
-    Progress progress("reading DICOM " + name, static_cast<double>(slices.size()));
-    for (std::size_t i = 0; i < slices.size(); ++i) {
+    std::size_t slice_bytes = 0;
+    Progress progress("reading DICOM " + name, static_cast<double>(dicom.size()));
+    for (std::size_t i = 0; i < dicom.size(); ++i) {
+        const std::string& file = dicom[i];
         gdcm::ImageReader reader;
-        reader.SetFileName(slices[i].file.c_str());
-        if (!reader.Read()) throw InputError(slices[i].file + ": GDCM cannot read this file as an image");
+        reader.SetFileName(file.c_str());
+        if (!reader.Read()) throw InputError(file + ": GDCM cannot read this file as an image");
         const gdcm::Image& img = reader.GetImage();
         const auto type = gdcm_type(img.GetPixelFormat());
-        if (!type) throw InputError(slices[i].file + ": unsupported pixel format " + std::string(img.GetPixelFormat().GetScalarTypeAsString()));
+        if (!type) throw InputError(file + ": unsupported pixel format " + std::string(img.GetPixelFormat().GetScalarTypeAsString()));
         if (img.GetPixelFormat().GetSamplesPerPixel() != 1)
-            throw InputError(slices[i].file + ": " + std::to_string(img.GetPixelFormat().GetSamplesPerPixel()) + " samples per pixel; only greyscale is supported");
+            throw InputError(file + ": " + std::to_string(img.GetPixelFormat().GetSamplesPerPixel()) + " samples per pixel; only greyscale is supported");
         const std::int64_t cols = img.GetDimension(0), rows = img.GetDimension(1);
         const std::int64_t frames = img.GetNumberOfDimensions() > 2 ? img.GetDimension(2) : 1;
         if (i == 0) {
+            const double* o = img.GetDirectionCosines();
+            normal = {o[1] * o[5] - o[2] * o[4], o[2] * o[3] - o[0] * o[5], o[0] * o[4] - o[1] * o[3]};
             vh.type = *type;
-            vh.dims = {cols, rows, frames * static_cast<std::int64_t>(slices.size())};
+            vh.dims = {cols, rows, frames * static_cast<std::int64_t>(dicom.size())};
             frames_per_file = frames;
             vh.spacing = {img.GetSpacing(0), img.GetSpacing(1), frames > 1 ? img.GetSpacing(2) : 1.0};
             slice_bytes = static_cast<std::size_t>(cols * rows * frames) * scalar_size(vh.type);
-            payload.reserve(checked_payload_bytes(vh, name));
+            checked_payload_bytes(vh, name);  // before decoding everything
         } else if (*type != vh.type || cols != vh.dims[0] || rows != vh.dims[1] || frames != frames_per_file) {
-            throw InputError(slices[i].file + ": " + std::to_string(cols) + " x " + std::to_string(rows) + " " + std::string(scalar_name(*type)) +
+            throw InputError(file + ": " + std::to_string(cols) + " x " + std::to_string(rows) + " " + std::string(scalar_name(*type)) +
                              " differs from the first slice (" + std::to_string(vh.dims[0]) + " x " + std::to_string(vh.dims[1]) + " " +
                              std::string(scalar_name(vh.type)) + ")");
         }
-        if (img.GetBufferLength() != slice_bytes) throw InputError(slices[i].file + ": pixel data length does not match its dimensions");
-        const std::size_t at = payload.size();
-        payload.resize(at + slice_bytes);
-        if (!img.GetBuffer(reinterpret_cast<char*>(payload.data() + at))) throw InputError(slices[i].file + ": cannot decode pixel data");
-        rescale.emplace_back(img.GetSlope(), img.GetIntercept());
+        if (img.GetBufferLength() != slice_bytes) throw InputError(file + ": pixel data length does not match its dimensions");
+        Decoded d{file, 0, Bytes(slice_bytes), img.GetSlope(), img.GetIntercept()};
+        if (!img.GetBuffer(reinterpret_cast<char*>(d.pixels.data()))) throw InputError(file + ": cannot decode pixel data");
+        const double* p = img.GetOrigin();
+        d.position = p[0] * normal[0] + p[1] * normal[1] + p[2] * normal[2];
+        slices.push_back(std::move(d));
         progress.update(static_cast<double>(i + 1));
+    }
+    std::stable_sort(slices.begin(), slices.end(), [](const Decoded& a, const Decoded& b) { return a.position < b.position; });
+    for (std::size_t i = 1; i < slices.size(); ++i)
+        if (std::fabs(slices[i].position - slices[i - 1].position) < 1e-6)
+            throw InputError(name + ": two slices at the same position (" + slices[i - 1].file + ", " + slices[i].file + ")");
+    std::vector<std::string> warnings;
+    Bytes payload;
+    payload.reserve(slice_bytes * slices.size());
+    std::vector<std::pair<double, double>> rescale;  // per slice (slope, intercept)
+    for (Decoded& d : slices) {
+        payload.insert(payload.end(), d.pixels.begin(), d.pixels.end());
+        Bytes().swap(d.pixels);
+        rescale.emplace_back(d.slope, d.intercept);
     }
     if (slices.size() > 1) {
         // Slice spacing from positions: the median step, and a warning if steps vary.
@@ -150,7 +266,7 @@ Volume read_dicom(const std::filesystem::path& folder_or_file) {
         std::vector<double> sorted = steps;
         std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
         const double median = sorted[sorted.size() / 2];
-        if (have_positions) vh.spacing[2] = median;
+        vh.spacing[2] = median;
         for (double s : steps)
             if (std::fabs(s - median) > 1e-3 * std::max(1.0, median)) {
                 warnings.push_back(name + ": slice spacing varies (" + std::to_string(s) + " vs " + std::to_string(median) + " mm); using the median");

@@ -50,18 +50,8 @@ Bytes decode_ascii(std::string_view t, const VolumeHeader& vh, std::size_t count
         if (i == count) break;
         const auto d = text::parse_double(tok);
         if (!d) throw InputError(name + ": non-numeric value \"" + std::string(tok.substr(0, 32)) + "\" in ascii data");
-        const double v = *d;
-        std::byte* p = out.data() + i * scalar_size(vh.type);
-        switch (vh.type) {
-            case ScalarType::u8: { auto x = static_cast<std::uint8_t>(v); std::memcpy(p, &x, 1); break; }
-            case ScalarType::i8: { auto x = static_cast<std::int8_t>(v); std::memcpy(p, &x, 1); break; }
-            case ScalarType::u16: { auto x = static_cast<std::uint16_t>(v); std::memcpy(p, &x, 2); break; }
-            case ScalarType::i16: { auto x = static_cast<std::int16_t>(v); std::memcpy(p, &x, 2); break; }
-            case ScalarType::u32: { auto x = static_cast<std::uint32_t>(v); std::memcpy(p, &x, 4); break; }
-            case ScalarType::i32: { auto x = static_cast<std::int32_t>(v); std::memcpy(p, &x, 4); break; }
-            case ScalarType::f32: { auto x = static_cast<float>(v); std::memcpy(p, &x, 4); break; }
-            case ScalarType::f64: std::memcpy(p, &v, 8); break;
-        }
+        if (!store_scalar(*d, vh.type, out.data() + i * scalar_size(vh.type)))
+            throw InputError(name + ": ascii value " + std::string(tok.substr(0, 32)) + " does not fit type " + std::string(scalar_name(vh.type)));
         ++i;
     }
     if (i < count) throw InputError(name + ": ascii data is truncated: " + std::to_string(i) + " of " + std::to_string(count) + " values");

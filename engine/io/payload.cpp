@@ -1,6 +1,7 @@
 #include "engine/io/payload.hpp"
 
 #include <cmath>
+#include <cstring>
 #include <cstdint>
 #include <limits>
 #include <unistd.h>
@@ -73,6 +74,26 @@ std::string format_bytes(double bytes) {
     char buf[64];
     std::snprintf(buf, sizeof buf, u == 0 ? "%.0f %s" : "%.1f %s", bytes, units[u]);
     return buf;
+}
+
+bool store_scalar(double v, ScalarType t, std::byte* out) {
+    if (std::isnan(v)) return false;
+    if (!is_float(t) && (std::trunc(v) < scalar_lowest(t) || std::trunc(v) > scalar_highest(t))) return false;
+    auto put = [out](auto x) { std::memcpy(out, &x, sizeof x); };
+    switch (t) {
+        case ScalarType::u8: put(static_cast<std::uint8_t>(v)); break;
+        case ScalarType::i8: put(static_cast<std::int8_t>(v)); break;
+        case ScalarType::u16: put(static_cast<std::uint16_t>(v)); break;
+        case ScalarType::i16: put(static_cast<std::int16_t>(v)); break;
+        case ScalarType::u32: put(static_cast<std::uint32_t>(v)); break;
+        case ScalarType::i32: put(static_cast<std::int32_t>(v)); break;
+        case ScalarType::f32:
+            if (std::fabs(v) > std::numeric_limits<float>::max() && std::isfinite(v)) return false;
+            put(static_cast<float>(v));
+            break;
+        case ScalarType::f64: put(v); break;
+    }
+    return true;
 }
 
 std::size_t checked_payload_bytes(const VolumeHeader& h, const std::string& name) {

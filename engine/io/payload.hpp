@@ -39,4 +39,9 @@ Volume make_volume(VolumeHeader h, Bytes payload, const std::string& name);
 
 std::string format_bytes(double bytes);
 
+/// Stores `v` as one value of type `t` at `out` (integers truncate toward zero, as a cast).
+/// Returns false, writing nothing, when `v` is not representable (NaN, or out of range
+/// for an integer type): callers report that as bad input instead of invoking UB.
+bool store_scalar(double v, ScalarType t, std::byte* out);
+
 }  // namespace vistf::io

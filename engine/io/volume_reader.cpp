@@ -26,9 +26,14 @@ std::string format_from_magic(ByteView b) {
 
 DataFileLoader loader_beside(const std::filesystem::path& header) {
     const std::filesystem::path dir = header.has_parent_path() ? header.parent_path() : ".";
-    return [dir](const std::string& file) {
+    return [dir, header](const std::string& file) {
         const std::filesystem::path p = std::filesystem::path(file).is_absolute() ? std::filesystem::path(file) : dir / file;
-        return read_file(p);
+        try {
+            return read_file(p);
+        } catch (const InputError& e) {
+            // Name the header too: that is the file the user gave us.
+            throw InputError(header.string() + ": data file \"" + file + "\": " + e.what());
+        }
     };
 }
 

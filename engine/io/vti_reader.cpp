@@ -226,17 +226,9 @@ Volume read_vti(ByteView file, const std::string& name) {
         for (std::size_t i = 0; i < n; ++i) {
             const auto d = text::parse_double(tokens[i]);
             if (!d) throw InputError(name + ": non-numeric value in ascii array");
-            std::byte* p = payload.data() + i * scalar_size(vh.type);
-            switch (vh.type) {
-                case ScalarType::u8: { auto x = static_cast<std::uint8_t>(*d); std::memcpy(p, &x, 1); break; }
-                case ScalarType::i8: { auto x = static_cast<std::int8_t>(*d); std::memcpy(p, &x, 1); break; }
-                case ScalarType::u16: { auto x = static_cast<std::uint16_t>(*d); std::memcpy(p, &x, 2); break; }
-                case ScalarType::i16: { auto x = static_cast<std::int16_t>(*d); std::memcpy(p, &x, 2); break; }
-                case ScalarType::u32: { auto x = static_cast<std::uint32_t>(*d); std::memcpy(p, &x, 4); break; }
-                case ScalarType::i32: { auto x = static_cast<std::int32_t>(*d); std::memcpy(p, &x, 4); break; }
-                case ScalarType::f32: { auto x = static_cast<float>(*d); std::memcpy(p, &x, 4); break; }
-                case ScalarType::f64: std::memcpy(p, &*d, 8); break;
-            }
+            if (!store_scalar(*d, vh.type, payload.data() + i * scalar_size(vh.type)))
+                throw InputError(name + ": ascii value " + std::string(tokens[i].substr(0, 32)) + " does not fit type " +
+                                 std::string(scalar_name(vh.type)));
         }
         vh.big_endian = false;  // text values are already native
     } else if (format == "binary") {

@@ -1,0 +1,100 @@
+// The vistf command line: exit codes (0 ok, 2 usage, 3 bad input, 4 device), reports, and
+// that a failed command leaves no output behind and overwrites nothing.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "tests/support/gpu_env.hpp"
+#include "tests/support/paths.hpp"
+#include "tests/support/run_cli.hpp"
+
+using namespace vistf;
+using test::run_vistf;
+
+namespace {
+std::string q(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+}  // namespace
+
+TEST(Cli, HelpListsTheCommands) {
+    const auto r = run_vistf("--help");
+    EXPECT_EQ(r.code, 0);
+    EXPECT_NE(r.out.find("devices"), std::string::npos);
+    EXPECT_NE(r.out.find("info"), std::string::npos);
+    EXPECT_EQ(run_vistf("info --help").code, 0);
+    EXPECT_EQ(run_vistf("devices --help").code, 0);
+}
+
+TEST(Cli, UsageErrorsExitWith2) {
+    EXPECT_EQ(run_vistf("").code, 2);
+    EXPECT_EQ(run_vistf("frobnicate").code, 2);
+    EXPECT_EQ(run_vistf("info").code, 2);
+    const auto r = run_vistf("info " + q(test::corpus("good/le.nii")) + " --no-such-option");
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find("--no-such-option"), std::string::npos) << r.err;
+    EXPECT_EQ(run_vistf("info " + q(test::corpus("good/volume.raw")) + " --dims 4x3 --type i16").code, 2);
+    EXPECT_EQ(run_vistf("info " + q(test::corpus("good/volume.raw")) + " --dims 4x3x2 --type i17").code, 2);
+    EXPECT_EQ(run_vistf("info " + q(test::corpus("good/le.nii")) + " --report /no/such/folder/r.json").code, 2);
+}
+
+TEST(Cli, InfoReportHasTheNamedFields) {
+    const auto report = test::scratch_dir() / "r.json";
+    const auto r = run_vistf("info " + q(test::corpus("good/gz.nii.gz")) + " --report " + q(report));
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(test::slurp(report));
+    EXPECT_EQ(j["dims"], nlohmann::json::array({4, 3, 2}));
+    EXPECT_EQ(j["spacing"], nlohmann::json::array({0.5, 0.75, 2.0}));
+    EXPECT_EQ(j["type"], "i16");
+    EXPECT_EQ(j["range"], nlohmann::json::array({0.0, 123.0}));
+    EXPECT_TRUE(j["timings_s"].contains("read"));
+    EXPECT_TRUE(j["timings_s"].contains("total"));
+    EXPECT_EQ(j["device_footprint"]["bytes"], 48);
+}
+
+TEST(Cli, RawInputNeedsMatchingLayout) {
+    const auto raw = q(test::corpus("good/volume.raw"));
+    const auto ok = run_vistf("info " + raw + " --dims 4x3x2 --type i16 --spacing 0.5,0.75,2");
+    EXPECT_EQ(ok.code, 0) << ok.err;
+    EXPECT_NE(ok.out.find("0.5 x 0.75 x 2"), std::string::npos) << ok.out;
+    const auto bad = run_vistf("info " + raw + " --dims 4x3x3 --type i16");
+    EXPECT_EQ(bad.code, 3);
+    EXPECT_NE(bad.err.find("volume.raw"), std::string::npos) << bad.err;
+}
+
+TEST(Cli, BadInputExits3AndLeavesExistingOutputsAlone) {
+    const auto dir = test::scratch_dir();
+    const auto report = dir / "r.json";
+    std::ofstream(report) << "previous";
+    std::ifstream list(test::corpus("bad/EXPECTED.txt"));
+    std::string line;
+    while (std::getline(list, line)) {
+        if (line.empty() || line[0] == '#') continue;
+        const std::string file = line.substr(0, line.find('\t'));
+        const auto r = run_vistf("info " + q(test::corpus("bad/" + file)) + " --report " + q(report));
+        EXPECT_EQ(r.code, 3) << file << ": " << r.err;
+        EXPECT_NE(r.err.find(file), std::string::npos) << file << ": the message does not name the file: " << r.err;
+        EXPECT_EQ(test::slurp(report), "previous") << file << " overwrote the report";
+    }
+    EXPECT_EQ(run_vistf("info " + q(dir / "does-not-exist.nii")).code, 3);
+}
+
+TEST(Cli, DevicesListsTheChosenDevice) {
+    const auto report = test::scratch_dir() / "d.json";
+    const auto r = run_vistf("devices --report " + q(report));
+    if (r.code == 4 && !test::in_ci()) GTEST_SKIP() << "skipped: no usable Vulkan device: " << r.out;
+    ASSERT_EQ(r.code, 0) << r.out << r.err;
+    const auto j = nlohmann::json::parse(test::slurp(report));
+    ASSERT_TRUE(j.contains("chosen"));
+    EXPECT_NE(r.out.find("*"), std::string::npos);
+}
+
+TEST(Cli, UnknownDeviceExits4) {
+    const auto r = run_vistf("--device no-such-gpu info " + q(test::corpus("good/le.nii")) + " --check-device");
+    EXPECT_EQ(r.code, 4) << r.err;
+    EXPECT_NE(r.err.find("no-such-gpu"), std::string::npos) << r.err;
+}
+
+TEST(Cli, ValidationRunIsClean) {
+    const auto r = run_vistf("info " + q(test::corpus("good/le.nii")) + " --check-device", "VISTF_VALIDATION=1");
+    if (r.code == 4 && !test::in_ci()) GTEST_SKIP() << "skipped: no usable Vulkan device: " << r.err;
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(r.err.find("validation"), std::string::npos) << r.err;
+}

@@ -1,0 +1,227 @@
+#!/usr/bin/env python3
+"""Writes the reader test corpus (small files, checked in; run again only to change them).
+
+good/: one tiny volume, value(x, y, z) = x + 10*y + 100*z on a 4 x 3 x 2 grid with spacing
+       (0.5, 0.75, 2.0), in every format variant the readers support. tests/unit check that
+       each decodes to exactly that; the fuzzers use them as seeds.
+bad/:  broken files, one problem each; tests check the error message and exit code 3.
+       EXPECTED maps each file to a fragment its error message must contain.
+Only the standard library: struct, zlib, gzip, base64.
+"""
+import base64, gzip, os, struct, zlib
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+GOOD, BAD = os.path.join(HERE, "good"), os.path.join(HERE, "bad")
+DIMS, SPACING = (4, 3, 2), (0.5, 0.75, 2.0)
+VALUES = [x + 10 * y + 100 * z for z in range(DIMS[2]) for y in range(DIMS[1]) for x in range(DIMS[0])]
+
+
+def pack(fmt, vals, endian="<"):
+    return struct.pack(endian + fmt * len(vals), *vals)
+
+
+def write(folder, name, data):
+    mode = "w" if isinstance(data, str) else "wb"
+    with open(os.path.join(folder, name), mode) as f:
+        f.write(data)
+
+
+def gz(data):
+    return gzip.compress(data, mtime=0)
+
+
+def nifti_header(dims=DIMS, datatype=4, bitpix=16, spacing=SPACING, endian="<", magic=b"n+1\0",
+                 vox_offset=352.0, slope=0.0, inter=0.0, sform=None):
+    h = bytearray(348)
+    struct.pack_into(endian + "i", h, 0, 348)
+    dim = [len(dims)] + list(dims) + [1] * (7 - len(dims))
+    struct.pack_into(endian + "8h", h, 40, *dim)
+    struct.pack_into(endian + "hh", h, 70, datatype, bitpix)
+    struct.pack_into(endian + "8f", h, 76, 1.0, *spacing, 1, 1, 1, 1)
+    struct.pack_into(endian + "fff", h, 108, vox_offset, slope, inter)
+    if sform:
+        struct.pack_into(endian + "h", h, 254, 1)
+        struct.pack_into(endian + "12f", h, 280, *sform)
+    h[344:348] = magic
+    return bytes(h) + b"\0\0\0\0"
+
+
+def vti(array_xml, appended=b"", header_type="UInt32", compressor=True, byte_order="LittleEndian"):
+    comp = ' compressor="vtkZLibDataCompressor"' if compressor else ""
+    ext = "0 3 0 2 0 1"
+    head = (f'<?xml version="1.0"?>\n<VTKFile type="ImageData" version="1.0" byte_order="{byte_order}" '
+            f'header_type="{header_type}"{comp}>\n  <ImageData WholeExtent="{ext}" Origin="0 0 0" Spacing="0.5 0.75 2">\n'
+            f'  <Piece Extent="{ext}">\n    <PointData Scalars="v">\n{array_xml}\n    </PointData>\n  </Piece>\n  </ImageData>\n')
+    tail = b"</VTKFile>\n"
+    if appended:
+        return head.encode() + b'  <AppendedData encoding="raw">\n   _' + appended + b"\n  </AppendedData>\n" + tail
+    return head.encode() + tail
+
+
+def vti_blocks(data, hfmt="I", endian="<", block=64):
+    blocks = [data[i:i + block] for i in range(0, len(data), block)]
+    comp = [zlib.compress(b) for b in blocks]
+    last = len(blocks[-1]) if len(blocks[-1]) != block else 0
+    header = struct.pack(endian + hfmt * (3 + len(comp)), len(comp), block, last, *[len(c) for c in comp])
+    return header, b"".join(comp)
+
+
+def slc(values, rle=True, magic="11111"):
+    head = f"{magic}\n4 3 2 8\n0.500000 0.750000 2.000000\n1 6 0 {1 if rle else 0}\n2 2 X".encode()
+    icon = bytes(12)
+    out = head + icon
+    plane = DIMS[0] * DIMS[1]
+    for z in range(DIMS[2]):
+        s = bytes(values[z * plane:(z + 1) * plane])
+        if not rle:
+            out += s
+            continue
+        # literal run of the first half, then repeat runs for the rest, then a 0 terminator
+        enc = bytes([0x80 | 6]) + s[:6]
+        for v in s[6:]:
+            enc += bytes([1, v])
+        enc += b"\0"
+        out += f"{len(enc)} X".encode() + enc
+    return out
+
+
+def good():
+    os.makedirs(GOOD, exist_ok=True)
+    i16 = pack("h", VALUES)
+    # NIfTI: little and big endian, gzip, sform spacing, a .hdr/.img pair, rescale to f32
+    write(GOOD, "le.nii", nifti_header() + i16)
+    write(GOOD, "be.nii", nifti_header(endian=">") + pack("h", VALUES, ">"))
+    write(GOOD, "gz.nii.gz", gz(nifti_header() + i16))
+    write(GOOD, "sform.nii", nifti_header(spacing=(9, 9, 9), sform=(0, -0.75, 0, 1, 0.5, 0, 0, 2, 0, 0, 2.0, 3)) + i16)
+    write(GOOD, "pair.hdr", nifti_header(magic=b"ni1\0", vox_offset=0.0)[:348])
+    write(GOOD, "pair.img", i16)
+    write(GOOD, "u8_f32.nii", nifti_header(datatype=16, bitpix=32) + pack("f", VALUES))
+    nrrd_head = "NRRD0004\n# test\ntype: short\ndimension: 3\nsizes: 4 3 2\nspacings: 0.5 0.75 2\nendian: {e}\nencoding: {enc}\n"
+    write(GOOD, "raw.nrrd", nrrd_head.format(e="little", enc="raw").encode() + b"\n" + i16)
+    write(GOOD, "big.nrrd", nrrd_head.format(e="big", enc="raw").encode() + b"\n" + pack("h", VALUES, ">"))
+    write(GOOD, "gzip.nrrd", nrrd_head.format(e="little", enc="gzip").encode() + b"\n" + gz(i16))
+    write(GOOD, "ascii.nrrd", nrrd_head.format(e="little", enc="ascii") + "\n" + " ".join(map(str, VALUES)) + "\n")
+    dirs = "NRRD0005\ntype: int16\ndimension: 3\nsizes: 4 3 2\nspace dimension: 3\n" \
+           "space directions: (0.5,0,0) (0,0.75,0) (0,0,2)\nendian: little\nencoding: raw\n"
+    write(GOOD, "directions.nrrd", dirs.encode() + b"\n" + i16)
+    half = len(i16) // 2
+    write(GOOD, "list.nhdr", nrrd_head.format(e="little", enc="raw") + "data file: LIST\nlist_a.raw\nlist_b.raw\n")
+    write(GOOD, "list_a.raw", i16[:half])
+    write(GOOD, "list_b.raw", i16[half:])
+    write(GOOD, "pattern.nhdr", nrrd_head.format(e="little", enc="gzip") + "data file: slice.%02d 1 2 1\n")
+    write(GOOD, "slice.01", gz(i16[:half]))
+    write(GOOD, "slice.02", gz(i16[half:]))
+    write(GOOD, "skip.nhdr", nrrd_head.format(e="little", enc="raw") + "byte skip: -1\ndata file: skip.raw\n")
+    write(GOOD, "skip.raw", b"JUNKHEADER" + i16)
+    mha = "ObjectType = Image\nNDims = 3\nDimSize = 4 3 2\nElementSpacing = 0.5 0.75 2\nElementType = MET_SHORT\n" \
+          "BinaryDataByteOrderMSB = {msb}\nCompressedData = {c}\nElementDataFile = {f}\n"
+    write(GOOD, "raw.mha", mha.format(msb="False", c="False", f="LOCAL").encode() + i16)
+    write(GOOD, "msb.mha", mha.format(msb="True", c="False", f="LOCAL").encode() + pack("h", VALUES, ">"))
+    write(GOOD, "zlib.mha", mha.format(msb="False", c="True", f="LOCAL").encode() + zlib.compress(i16))
+    write(GOOD, "detached.mhd", mha.format(msb="False", c="False", f="detached.raw"))
+    write(GOOD, "detached.raw", i16)
+    # VTI: appended raw with zlib blocks (UInt64 header, as VTK writes engine.vti), inline
+    # base64 uncompressed and compressed, appended uncompressed, ascii, big endian
+    h, c = vti_blocks(i16, "Q")
+    write(GOOD, "appended_zlib.vti", vti('      <DataArray type="Int16" Name="v" format="appended" offset="0"/>', h + c, "UInt64"))
+    b64 = base64.b64encode(struct.pack("<I", len(i16))).decode() + base64.b64encode(i16).decode()
+    write(GOOD, "base64.vti", vti(f'      <DataArray type="Int16" Name="v" format="binary">\n        {b64}\n      </DataArray>', compressor=False))
+    h, c = vti_blocks(i16)
+    b64 = base64.b64encode(h).decode() + base64.b64encode(c).decode()
+    write(GOOD, "base64_zlib.vti", vti(f'      <DataArray type="Int16" Name="v" format="binary">{b64}</DataArray>'))
+    write(GOOD, "appended_raw.vti", vti('      <DataArray type="Int16" Name="v" format="appended" offset="0"/>',
+                                         struct.pack("<I", len(i16)) + i16, compressor=False))
+    write(GOOD, "ascii.vti", vti('      <DataArray type="Int16" Name="v" format="ascii">' + " ".join(map(str, VALUES)) +
+                                 "</DataArray>", compressor=False))
+    be = pack("h", VALUES, ">")
+    h, c = vti_blocks(be, "I", ">")
+    write(GOOD, "big_endian.vti", vti('      <DataArray type="Int16" Name="v" format="appended" offset="0"/>', h + c,
+                                      byte_order="BigEndian"))
+    # SLC holds u8 only: values mod 256 (all of ours are < 256 except none: max 123)
+    write(GOOD, "rle.slc", slc(VALUES))
+    write(GOOD, "plain.slc", slc(VALUES, rle=False))
+    write(GOOD, "volume.raw", i16)
+
+
+EXPECTED = {}
+
+
+def bad(name, data, fragment):
+    EXPECTED[name] = fragment
+    write(BAD, name, data)
+
+
+def bads():
+    os.makedirs(BAD, exist_ok=True)
+    i16 = pack("h", VALUES)
+    full = nifti_header() + i16
+    bad("nifti_truncated.nii", full[:-10], "truncated")
+    bad("nifti_short_header.nii", full[:100], "too short for a NIfTI-1 header")
+    bad("nifti_bad_magic.nii", full[:344] + b"xyz\0" + full[348:], "wrong NIfTI magic")
+    bad("nifti_bad_header_size.nii", b"\x10\x00\x00\x00" + full[4:], "not a NIfTI-1 file")
+    bad("nifti_huge.nii", nifti_header(dims=(32767, 32767, 32767), datatype=64, bitpix=64) + i16, "of memory available")
+    bad("nifti_zero_dim.nii", nifti_header(dims=(4, 0, 2)) + i16, "invalid dim[2]")
+    bad("nifti_rgb.nii", nifti_header(datatype=128, bitpix=24) + i16, "unsupported NIfTI datatype 128 (rgb24)")
+    bad("nifti_nan.nii", nifti_header(datatype=16, bitpix=32) + pack("f", [float("nan")] + VALUES[1:]), "NaN or infinite")
+    z = gz(full)
+    corrupt = bytearray(z)
+    for i in range(20, 40):
+        corrupt[i] ^= 0x5A
+    bad("nifti_corrupt.nii.gz", bytes(corrupt), "corrupt compressed data")
+    bad("nifti_cut.nii.gz", z[: len(z) // 2], "truncated")
+    bad("nifti_vox_offset.nii", nifti_header(vox_offset=100.0) + i16, "lies inside the header")
+    head = "NRRD0004\ntype: short\ndimension: 3\nsizes: 4 3 2\nendian: little\nencoding: {enc}\n"
+    bad("nrrd_bad_magic.nrrd", b"NRRX0004\n" + head.encode()[9:] + b"\n" + i16, "not a NRRD file")
+    bad("nrrd_truncated.nrrd", head.format(enc="raw").encode() + b"\n" + i16[:-5], "truncated")
+    bad("nrrd_no_sizes.nrrd", b"NRRD0004\ntype: short\ndimension: 3\nendian: little\nencoding: raw\n\n" + i16, "no \"sizes\" field")
+    bad("nrrd_block_type.nrrd", head.format(enc="raw").replace("short", "block").encode() + b"\n" + i16, "unsupported NRRD type")
+    bad("nrrd_bzip2.nrrd", head.format(enc="bzip2").encode() + b"\n" + i16, "unsupported NRRD encoding")
+    gzd = bytearray(gz(i16))
+    for i in range(12, 30):
+        gzd[i] ^= 0xFF
+    bad("nrrd_corrupt_gzip.nrrd", head.format(enc="gzip").encode() + b"\n" + bytes(gzd), "corrupt compressed data")
+    bad("nrrd_overflow.nrrd", head.format(enc="raw").replace("4 3 2", "4000000000 4000000000 4000000000").encode() + b"\n" + i16,
+        "of memory available")
+    bad("nrrd_missing_file.nhdr", head.format(enc="raw") + "data file: does_not_exist.raw\n", "does_not_exist.raw: cannot open")
+    bad("nrrd_bad_line.nrrd", b"NRRD0004\ntype short\n\n", "malformed header line")
+    mha = "ObjectType = Image\nNDims = 3\nDimSize = {d}\nElementType = {t}\nCompressedData = {c}\nElementDataFile = LOCAL\n"
+    bad("mha_truncated.mha", mha.format(d="4 3 2", t="MET_SHORT", c="False").encode() + i16[:-3], "truncated")
+    bad("mha_bad_type.mha", mha.format(d="4 3 2", t="MET_STRING", c="False").encode() + i16, "unsupported ElementType")
+    zd = bytearray(zlib.compress(i16))
+    for i in range(4, 14):
+        zd[i] ^= 0xFF
+    bad("mha_corrupt_zlib.mha", mha.format(d="4 3 2", t="MET_SHORT", c="True").encode() + bytes(zd), "corrupt compressed data")
+    bad("mha_rgb.mha", (mha.format(d="4 3 2", t="MET_UCHAR", c="False").replace("ElementType", "ElementNumberOfChannels = 3\nElementType")).encode() + bytes(72),
+        "channels per voxel")
+    bad("mha_negative_dim.mha", mha.format(d="4 -3 2", t="MET_SHORT", c="False").encode() + i16, "invalid dimensions")
+    bad("mha_no_datafile.mha", b"ObjectType = Image\nNDims = 3\nDimSize = 4 3 2\n", "no ElementDataFile")
+    h, c = vti_blocks(i16, "Q")
+    bad("vti_truncated.vti", vti('      <DataArray type="Int16" Name="v" format="appended" offset="0"/>', h + c, "UInt64")[:-60],
+        "truncated")
+    bad("vti_polydata.vti", b'<?xml version="1.0"?>\n<VTKFile type="PolyData" version="1.0"></VTKFile>\n', "expected ImageData")
+    bad("vti_bad_base64.vti", vti('      <DataArray type="Int16" Name="v" format="binary">AAAA!!!!$$$$</DataArray>', compressor=False),
+        "invalid base64")
+    cc = bytearray(c)
+    for i in range(2, len(cc), 7):
+        cc[i] ^= 0xFF
+    bad("vti_corrupt_zlib.vti", vti('      <DataArray type="Int16" Name="v" format="appended" offset="0"/>', h + bytes(cc), "UInt64"),
+        "corrupt compressed data")
+    bad("vti_int64.vti", vti('      <DataArray type="Int64" Name="v" format="ascii">1 2 3</DataArray>', compressor=False),
+        "unsupported DataArray type")
+    bad("vti_no_array.vti", vti("", compressor=False), "no scalar point-data array")
+    good_slc = slc(VALUES)
+    bad("slc_bad_magic.slc", slc(VALUES, magic="22222"), "not an SLC file")
+    bad("slc_truncated.slc", good_slc[:-8], "truncated")
+    icon_end = good_slc.index(b"X") + 1 + 12  # header, 'X', a 2 x 2 RGB icon
+    bad("slc_rle_overflow.slc", good_slc[:icon_end] + b"20 X" + bytes([0x7f, 1]) * 10, "overflows the slice")
+    bad("unknown_format.xyz", b"hello, this is not a volume\n", "unknown volume format")
+    bad("empty.nii", b"", "too short for a NIfTI-1 header")
+    with open(os.path.join(BAD, "EXPECTED.txt"), "w") as f:
+        f.write("# file<TAB>fragment the error message must contain (written by make_corpus.py)\n")
+        for k in sorted(EXPECTED):
+            f.write(f"{k}\t{EXPECTED[k]}\n")
+
+
+if __name__ == "__main__":
+    good()
+    bads()

@@ -1,0 +1,26 @@
+# libFuzzer targets for every volume parser, built with clang, ASan and UBSan. This is a
+# separate CMake project, configured and built by the main build (tests/CMakeLists.txt)
+# because the main build may use another compiler. Run by CTest for a bounded time.
+cmake_minimum_required(VERSION 3.25)
+project(vistf_fuzz CXX)
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+
+find_package(ZLIB REQUIRED)
+find_package(GDCM REQUIRED)
+
+include(${VISTF_ROOT}/engine/io/sources.cmake)
+list(TRANSFORM VISTF_IO_SOURCES PREPEND ${VISTF_ROOT}/)
+set(SAN -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+
+add_library(vistf_io_fuzz STATIC ${VISTF_IO_SOURCES})
+target_include_directories(vistf_io_fuzz PUBLIC ${VISTF_ROOT})
+target_compile_options(vistf_io_fuzz PUBLIC ${SAN} -fsanitize=fuzzer-no-link)
+target_link_options(vistf_io_fuzz PUBLIC ${SAN})
+target_link_libraries(vistf_io_fuzz PUBLIC ZLIB::ZLIB gdcmMSFF)
+
+foreach(format nifti nrrd metaimage vti slc dicom)
+  add_executable(fuzz_${format} fuzz_${format}.cpp)
+  target_link_libraries(fuzz_${format} PRIVATE vistf_io_fuzz)
+  target_link_options(fuzz_${format} PRIVATE -fsanitize=fuzzer)
+endforeach()

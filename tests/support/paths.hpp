@@ -1,0 +1,33 @@
+#pragma once
+// Where test inputs live: the checked-in corpus, the shared real data beside the repo
+// (../shared, present in CI, skipped with a message when absent), and a scratch folder.
+#include <filesystem>
+#include <string>
+
+#include <gtest/gtest.h>
+
+namespace vistf::test {
+
+inline std::filesystem::path source_dir() { return VISTF_SOURCE_DIR; }
+inline std::filesystem::path corpus(const std::string& rel) { return source_dir() / "tests" / "corpus" / rel; }
+inline std::filesystem::path shared_root() { return source_dir().parent_path() / "shared"; }
+inline std::filesystem::path shared_data(const std::string& rel) { return shared_root() / "data" / rel; }
+
+/// A fresh, empty folder for this test's outputs.
+inline std::filesystem::path scratch_dir() {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    const auto dir = std::filesystem::temp_directory_path() / "vistf-tests" / (std::string(info->test_suite_name()) + "." + info->name());
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    return dir;
+}
+
+}  // namespace vistf::test
+
+/// Skips the current test (with the reason) when a shared-data path is missing.
+#define VISTF_REQUIRE_SHARED(path)                                                                   \
+    do {                                                                                             \
+        if (!std::filesystem::exists(path))                                                          \
+            GTEST_SKIP() << "skipped: " << (path).string() << " is not present (../shared/data is "   \
+                         << "provided in CI; see its README)";                                       \
+    } while (0)

@@ -1,0 +1,88 @@
+// DICOM series written by GDCM in the test: slices given out of order with a rescale, and a
+// folder that mixes two series.
+#include <gdcmImageWriter.h>
+#include <gdcmUIDGenerator.h>
+#include <gdcmAttribute.h>
+#include <gtest/gtest.h>
+
+#include "engine/io/volume_reader.hpp"
+#include "engine/util/errors.hpp"
+#include "tests/support/paths.hpp"
+
+using namespace vistf;
+
+namespace {
+
+// Writes a 4 x 3 CT slice at z (mm) whose stored values are base + x + 10 y.
+void write_slice(const std::filesystem::path& file, const std::string& series_uid, double z, int base, double slope, double intercept) {
+    gdcm::ImageWriter writer;
+    gdcm::Image& img = writer.GetImage();
+    img.SetNumberOfDimensions(2);
+    img.SetDimension(0, 4);
+    img.SetDimension(1, 3);
+    img.SetPixelFormat(gdcm::PixelFormat(gdcm::PixelFormat::UINT16));
+    img.SetPhotometricInterpretation(gdcm::PhotometricInterpretation::MONOCHROME2);
+    img.SetSpacing(0, 0.5);
+    img.SetSpacing(1, 0.75);
+    img.SetOrigin(0, 0.0);
+    img.SetOrigin(1, 0.0);
+    img.SetOrigin(2, z);
+    const double cosines[6] = {1, 0, 0, 0, 1, 0};
+    img.SetDirectionCosines(cosines);
+    img.SetSlope(slope);
+    img.SetIntercept(intercept);
+    std::vector<std::uint16_t> pixels(12);
+    for (int y = 0; y < 3; ++y)
+        for (int x = 0; x < 4; ++x) pixels[static_cast<std::size_t>(x + 4 * y)] = static_cast<std::uint16_t>(base + x + 10 * y);
+    gdcm::DataElement pixel_data(gdcm::Tag(0x7fe0, 0x0010));
+    pixel_data.SetByteValue(reinterpret_cast<const char*>(pixels.data()), static_cast<std::uint32_t>(pixels.size() * 2));
+    img.SetDataElement(pixel_data);
+    gdcm::DataSet& ds = writer.GetFile().GetDataSet();
+    gdcm::Attribute<0x0020, 0x000e> series{series_uid};
+    ds.Replace(series.GetAsDataElement());
+    gdcm::Attribute<0x0008, 0x0060> modality{"CT"};
+    ds.Replace(modality.GetAsDataElement());
+    gdcm::Attribute<0x0008, 0x0016> sop_class{"1.2.840.10008.5.1.4.1.1.2"};  // CT Image Storage
+    ds.Replace(sop_class.GetAsDataElement());
+    writer.SetFileName(file.c_str());
+    ASSERT_TRUE(writer.Write()) << "GDCM could not write " << file;
+}
+
+}  // namespace
+
+TEST(Dicom, SortsSlicesByPositionAndAppliesRescale) {
+    const auto dir = test::scratch_dir();
+    // File names in the wrong order on purpose: positions decide.
+    write_slice(dir / "a.dcm", "1.2.3.4.1", 4.0, 200, 2.0, -100.0);
+    write_slice(dir / "b.dcm", "1.2.3.4.1", 0.0, 0, 2.0, -100.0);
+    write_slice(dir / "c.dcm", "1.2.3.4.1", 2.0, 100, 2.0, -100.0);
+    const Volume v = io::read_volume(dir);
+    ASSERT_EQ(v.dims, (std::array<std::size_t, 3>{4, 3, 3}));
+    EXPECT_NEAR(v.spacing[0], 0.5, 1e-6);
+    EXPECT_NEAR(v.spacing[1], 0.75, 1e-6);
+    EXPECT_NEAR(v.spacing[2], 2.0, 1e-6);
+    for (std::size_t z = 0; z < 3; ++z)
+        for (std::size_t y = 0; y < 3; ++y)
+            for (std::size_t x = 0; x < 4; ++x)
+                ASSERT_EQ(v.value(v.index(x, y, z)), 2.0 * static_cast<double>(100 * z + x + 10 * y) - 100.0);
+    EXPECT_TRUE(is_signed(v.type));  // the intercept makes values negative
+}
+
+TEST(Dicom, RejectsAFolderWithTwoSeries) {
+    const auto dir = test::scratch_dir();
+    write_slice(dir / "s1.dcm", "1.2.3.4.1", 0.0, 0, 1.0, 0.0);
+    write_slice(dir / "s2.dcm", "1.2.3.4.2", 1.0, 0, 1.0, 0.0);
+    try {
+        io::read_volume(dir);
+        FAIL() << "a mixed-series folder was accepted";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("mixes 2 DICOM series"), std::string::npos) << e.what();
+    }
+}
+
+TEST(Dicom, RejectsAFolderWithoutDicom) {
+    const auto dir = test::scratch_dir();
+    std::ofstream(dir / "notes.txt") << "not an image\n";
+    EXPECT_THROW(io::read_volume(dir), InputError);
+    EXPECT_THROW(io::read_volume(test::scratch_dir()), InputError);  // empty folder
+}

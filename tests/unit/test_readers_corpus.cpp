@@ -1,0 +1,109 @@
+// Every good fixture decodes to value(x,y,z) = x + 10y + 100z on 4 x 3 x 2 voxels with
+// spacing (0.5, 0.75, 2); every bad fixture fails with its expected message.
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include <cctype>
+
+#include "engine/io/payload.hpp"
+#include "engine/io/volume_reader.hpp"
+#include "engine/util/errors.hpp"
+#include "tests/support/paths.hpp"
+
+using namespace vistf;
+
+namespace {
+
+void expect_fixture_volume(const Volume& v) {
+    ASSERT_EQ(v.dims, (std::array<std::size_t, 3>{4, 3, 2}));
+    EXPECT_NEAR(v.spacing[0], 0.5, 1e-6);
+    EXPECT_NEAR(v.spacing[1], 0.75, 1e-6);
+    EXPECT_NEAR(v.spacing[2], 2.0, 1e-6);
+    for (std::size_t z = 0; z < 2; ++z)
+        for (std::size_t y = 0; y < 3; ++y)
+            for (std::size_t x = 0; x < 4; ++x)
+                ASSERT_EQ(v.value(v.index(x, y, z)), static_cast<double>(x + 10 * y + 100 * z)) << "at " << x << "," << y << "," << z;
+}
+
+class GoodFixture : public ::testing::TestWithParam<std::string> {};
+
+}  // namespace
+
+TEST_P(GoodFixture, DecodesToTheKnownVolume) {
+    const Volume v = io::read_volume(test::corpus("good/" + GetParam()));
+    expect_fixture_volume(v);
+    EXPECT_TRUE(v.warnings.empty());
+}
+
+INSTANTIATE_TEST_SUITE_P(Formats, GoodFixture,
+                         ::testing::Values("le.nii", "be.nii", "gz.nii.gz", "sform.nii", "pair.hdr", "u8_f32.nii", "raw.nrrd",
+                                           "big.nrrd", "gzip.nrrd", "ascii.nrrd", "directions.nrrd", "list.nhdr", "pattern.nhdr",
+                                           "skip.nhdr", "raw.mha", "msb.mha", "zlib.mha", "detached.mhd", "appended_zlib.vti",
+                                           "base64.vti", "base64_zlib.vti", "appended_raw.vti", "ascii.vti", "big_endian.vti",
+                                           "rle.slc", "plain.slc"),
+                         [](const auto& param_info) {
+                             std::string n = param_info.param;
+                             for (char& c : n) if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                             return n;
+                         });
+
+TEST(Readers, KeepTheStoredType) {
+    EXPECT_EQ(io::read_volume(test::corpus("good/le.nii")).type, ScalarType::i16);
+    EXPECT_EQ(io::read_volume(test::corpus("good/u8_f32.nii")).type, ScalarType::f32);
+    EXPECT_EQ(io::read_volume(test::corpus("good/rle.slc")).type, ScalarType::u8);
+}
+
+TEST(Readers, RawNeedsTheExactSize) {
+    io::RawLayout raw{.dims = {4, 3, 2}, .type = ScalarType::i16, .spacing = {0.5, 0.75, 2.0}};
+    expect_fixture_volume(io::read_volume(test::corpus("good/volume.raw"), {.raw = raw}));
+    raw.dims = {4, 3, 3};
+    EXPECT_THROW(io::read_volume(test::corpus("good/volume.raw"), {.raw = raw}), InputError);
+}
+
+TEST(BadCorpus, EveryFileFailsWithItsMessage) {
+    std::ifstream list(test::corpus("bad/EXPECTED.txt"));
+    ASSERT_TRUE(list) << "missing tests/corpus/bad/EXPECTED.txt";
+    std::string line;
+    int checked = 0;
+    while (std::getline(list, line)) {
+        if (line.empty() || line[0] == '#') continue;
+        const auto tab = line.find('\t');
+        const std::string file = line.substr(0, tab), fragment = line.substr(tab + 1);
+        const auto path = test::corpus("bad/" + file);
+        try {
+            io::read_volume(path);
+            ADD_FAILURE() << file << ": read without error, expected \"" << fragment << "\"";
+        } catch (const InputError& e) {
+            const std::string msg = e.what();
+            EXPECT_NE(msg.find(fragment), std::string::npos) << file << ": message \"" << msg << "\" lacks \"" << fragment << "\"";
+            EXPECT_NE(msg.find(file), std::string::npos) << file << ": message \"" << msg << "\" does not name the file";
+        }
+        ++checked;
+    }
+    EXPECT_GE(checked, 30);
+}
+
+TEST(Readers, RescaleFollowsTheSlope) {
+    // scl_slope 2, scl_inter -5 on i16 data in [0, 123]: stays integral, range [-5, 241].
+    const Volume v = io::read_volume(test::corpus("good/le.nii"));
+    io::VolumeHeader h;
+    h.dims = {4, 3, 2};
+    h.type = ScalarType::i16;
+    h.slope = 2;
+    h.intercept = -5;
+    const Volume r = io::make_volume(h, v.data, "rescaled");
+    EXPECT_EQ(r.type, ScalarType::i16);
+    EXPECT_EQ(r.value(r.index(3, 2, 1)), 2.0 * 123 - 5);
+    h.slope = 0.5;
+    const Volume f = io::make_volume(h, v.data, "rescaled");
+    EXPECT_EQ(f.type, ScalarType::f32);
+    EXPECT_FLOAT_EQ(static_cast<float>(f.value(f.index(1, 0, 0))), 0.5f - 5);
+}
+
+TEST(Readers, MemoryLimitIsEnforcedBeforeAllocating) {
+    const std::size_t saved = io::max_volume_bytes();
+    io::set_max_volume_bytes(40);  // the fixture needs 48 bytes
+    EXPECT_THROW(io::read_volume(test::corpus("good/raw.nrrd")), InputError);
+    io::set_max_volume_bytes(saved);
+}
