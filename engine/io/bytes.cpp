@@ -8,6 +8,7 @@
 #include <zlib.h>
 
 #include "engine/util/errors.hpp"
+#include "engine/util/progress.hpp"
 
 namespace vistf::io {
 
@@ -39,7 +40,9 @@ Bytes inflate(ByteView in, std::size_t max_out, const std::string& name, bool al
     std::size_t in_pos = 0, produced = 0;
     bool stream_ended = false;
     int rc = Z_OK;
+    Progress progress("decompressing " + name, static_cast<double>(in.size()));
     while (produced < max_out) {
+        progress.update(static_cast<double>(in_pos));
         if (produced == out.size()) out.resize(std::min(max_out, out.size() * 2));
         const std::size_t in_chunk = std::min<std::size_t>(in.size() - in_pos, 1u << 30);
         const std::size_t out_chunk = std::min<std::size_t>(out.size() - produced, 1u << 30);

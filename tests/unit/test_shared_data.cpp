@@ -20,6 +20,8 @@ struct Expected {
     std::array<double, 3> spacing;   ///< {0,0,0}: "see header", not checked
 };
 
+void PrintTo(const Expected& e, std::ostream* os) { *os << e.file; }
+
 class SharedVolume : public ::testing::TestWithParam<Expected> {};
 
 }  // namespace

@@ -112,8 +112,12 @@ int cmd_info(std::vector<std::string> argv, const GlobalOptions& global) {
     j["mean"] = s.mean;
     j["std"] = s.stddev;
     j["percentiles"] = nlohmann::json::object();
-    for (std::size_t k = 0; k < percentile_levels.size(); ++k)
-        j["percentiles"]["p" + std::to_string(static_cast<int>(percentile_levels[k]))] = s.percentiles[k];
+    for (std::size_t k = 0; k < percentile_levels.size(); ++k) {
+        // Appending (not "p" + ...) avoids GCC 12's false -Wrestrict on string concatenation.
+        std::string key = "p";
+        key += std::to_string(static_cast<int>(percentile_levels[k]));
+        j["percentiles"][key] = s.percentiles[k];
+    }
     j["fraction_at_min"] = static_cast<double>(s.at_minimum) / static_cast<double>(v.voxel_count());
     j["histogram"] = {{"bins", s.histogram.size()}, {"min", s.range.min}, {"max", s.range.max}, {"counts", s.histogram}};
     j["device_footprint"] = {{"format", enc.texel_name()}, {"bytes", v.voxel_count() * enc.texel_bytes()}, {"lossless", enc.lossless}};

@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# Set-up in one command on Debian 12: install what vistf needs (only what is missing),
+# configure and build into build/, then run the main job on the embedded default volume
+# (the Colin27 T1 MRI head from Debian's mricron-data).
+#
+#   scripts/setup.sh            install, build, run the main job
+#   scripts/setup.sh --no-run   install and build only
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+packages=(
+  build-essential cmake ninja-build python3
+  libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers vulkan-tools glslc glslang-tools
+  libglfw3-dev libglm-dev libeigen3-dev libimgui-dev libgtest-dev
+  zlib1g-dev nlohmann-json3-dev libstb-dev libgdcm-dev libgdcm-tools
+  clang libclang-rt-14-dev
+  mricron-data
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}"
+  sudo=""
+  [ "$(id -u)" -ne 0 ] && sudo=sudo
+  $sudo apt-get update -qq
+  $sudo env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release
+cmake --build build
+
+if [ "${1:-}" != "--no-run" ]; then
+  default=/usr/share/mricron/templates/ch2.nii.gz
+  echo
+  echo "setup: main job: vistf info on the embedded default ($default)"
+  build/vistf info "$default" --check-device --report build/ch2-info.json
+  echo "setup: report written to build/ch2-info.json"
+fi
