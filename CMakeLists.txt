@@ -21,6 +21,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(GDCM REQUIRED)
 find_path(STB_INCLUDE_DIR stb_image_write.h PATH_SUFFIXES stb REQUIRED)
+find_library(STB_LIBRARY stb REQUIRED)  # Debian's libstb-dev ships the implementations
 find_program(GLSLC glslc REQUIRED)
 
 include(cmake/Warnings.cmake)
@@ -29,7 +30,7 @@ include(cmake/Shaders.cmake)
 add_library(vistf_core STATIC)
 target_include_directories(vistf_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(vistf_core PUBLIC Vulkan::Vulkan ZLIB::ZLIB nlohmann_json::nlohmann_json
-                      Eigen3::Eigen gdcmMSFF)
+                      Eigen3::Eigen gdcmMSFF ${STB_LIBRARY})
 target_include_directories(vistf_core SYSTEM PUBLIC ${STB_INCLUDE_DIR})
 # Vulkan-Hpp: dynamic dispatch is not needed (we link the loader); keep exceptions on so an
 # unexpected VkResult throws vk::SystemError naming the call.
@@ -37,6 +38,7 @@ target_compile_definitions(vistf_core PUBLIC VULKAN_HPP_NO_CONSTRUCTORS VULKAN_H
 vistf_warnings(vistf_core)
 
 include(shaders/shaders.cmake)
+include(engine/tf/presets.cmake)
 add_subdirectory(engine)
 add_subdirectory(compute)
 add_subdirectory(ui)

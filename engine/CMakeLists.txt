@@ -12,6 +12,13 @@ target_sources(vistf_core PRIVATE
   gpu/compute_pipeline.cpp
   gpu/gpu_timer.cpp
   gpu/volume_texture.cpp
+  tf/transfer_function.cpp
+  render/camera.cpp
+  render/render_inputs.cpp
+  render/reference_renderer.cpp
+  render/gpu_renderer.cpp
+  render/image_io.cpp
 )
 # vulkan_raii.hpp is large: precompile it once for every engine/compute source.
 target_precompile_headers(vistf_core PRIVATE <vulkan/vulkan_raii.hpp>)
+

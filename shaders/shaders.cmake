@@ -3,4 +3,5 @@
 # target that compiles them.
 vistf_add_shaders(TARGET vistf_core SOURCES
   ${CMAKE_SOURCE_DIR}/shaders/volume_histogram.comp
+  ${CMAKE_SOURCE_DIR}/shaders/raycast.comp
 )

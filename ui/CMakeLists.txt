@@ -6,6 +6,7 @@ add_executable(vistf
   cli/volume_options.cpp
   cli/cmd_devices.cpp
   cli/cmd_info.cpp
+  cli/cmd_render.cpp
 )
 target_link_libraries(vistf PRIVATE vistf_core)
 vistf_warnings(vistf)

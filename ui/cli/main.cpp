@@ -20,6 +20,7 @@ const char* const kUsage =
     "commands:\n"
     "  devices   list Vulkan devices and which one is used\n"
     "  info      describe a volume: grid, spacing, type, range, histogram, device footprint\n"
+    "  render    direct volume rendering (GPU ray casting) to PNG\n"
     "\n"
     "Every command takes --help and --report FILE.json. Exit codes: 0 ok, 2 usage error,\n"
     "3 bad input, 4 device error. VISTF_DEVICE picks a device, VISTF_VALIDATION=1 turns on\n"
@@ -66,6 +67,7 @@ int run(int argc, char** argv) {
     vistf::Progress::set_enabled(!global.quiet);
     if (command == "devices") return cmd_devices(args, global);
     if (command == "info") return cmd_info(args, global);
+    if (command == "render") return cmd_render(args, global);
     if (command == "help") {
         std::fputs(kUsage, stdout);
         return 0;

@@ -1,0 +1,40 @@
+#pragma once
+// Cameras around a volume centred at the origin of its physical (mm) frame, whose box is
+// [-extent/2, extent/2]. World up is +z. An orbit camera sits at azimuth A (degrees, about
+// +z, 0 = on +x, 90 = on +y) and elevation E (degrees above the xy plane), looking at the
+// centre. The six axis views put the camera on that side of the volume, looking at the
+// centre: "+x" looks from +x towards -x. Views along z use +y as up.
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace vistf {
+
+using Vec3 = std::array<double, 3>;
+
+struct CameraSpec {
+    double azimuth_deg = 30;
+    double elevation_deg = 20;
+    /// Eye distance in bounding-sphere radii; 0: close enough that the sphere just fits.
+    double distance = 0;
+    double fov_deg = 30;  ///< vertical field of view (perspective)
+    bool orthographic = false;
+    std::optional<std::string> axis_view;  ///< "+x" ... "-z" overrides azimuth/elevation
+};
+
+struct Camera {
+    Vec3 eye, forward, right, up;
+    bool orthographic = false;
+    /// Perspective: tan(fov/2). Orthographic: half the view height in mm.
+    double half_extent = 0;
+};
+
+/// The six axis view names, in contact-sheet order.
+const std::vector<std::string>& axis_view_names();
+bool is_axis_view(const std::string& name);
+
+/// `extent_mm` is the volume's physical size; throws UsageError for an unknown view.
+Camera make_camera(const CameraSpec& spec, const Vec3& extent_mm);
+
+}  // namespace vistf

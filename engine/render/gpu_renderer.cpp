@@ -1,0 +1,146 @@
+#include "engine/render/gpu_renderer.hpp"
+
+#include <cstring>
+
+#include <shaders/spirv.hpp>
+
+#include "engine/gpu/volume_texture.hpp"
+#include "engine/io/payload.hpp"
+#include "engine/util/errors.hpp"
+
+namespace vistf {
+
+namespace {
+
+constexpr std::uint32_t kGroup = 8;
+constexpr std::uint32_t kMaxBatch = 8;  // descriptor sets the pipeline hands out
+
+using DT = vk::DescriptorType;
+
+vk::raii::Sampler make_nearest_sampler(const gpu::Context& ctx) {
+    // Only texelFetch is used; a nearest sampler is valid for every format, integer ones too.
+    return vk::raii::Sampler(ctx.device(), vk::SamplerCreateInfo{.magFilter = vk::Filter::eNearest, .minFilter = vk::Filter::eNearest,
+                                                                 .mipmapMode = vk::SamplerMipmapMode::eNearest,
+                                                                 .addressModeU = vk::SamplerAddressMode::eClampToEdge,
+                                                                 .addressModeV = vk::SamplerAddressMode::eClampToEdge,
+                                                                 .addressModeW = vk::SamplerAddressMode::eClampToEdge});
+}
+
+template <class T>
+std::span<const std::byte> bytes_of(const std::vector<T>& v) { return std::as_bytes(std::span(v)); }
+
+}  // namespace
+
+GpuRenderer::GpuRenderer(const gpu::Context& ctx, const VolumeRenderData& vol)
+    : ctx_(ctx), dims_(vol.dims), sampler_(make_nearest_sampler(ctx)),
+      pipeline_(ctx, {.spirv = spirv::raycast,
+                      .bindings = {DT::eUniformBuffer, DT::eCombinedImageSampler, DT::eCombinedImageSampler, DT::eStorageBuffer,
+                                   DT::eCombinedImageSampler, DT::eStorageBuffer, DT::eCombinedImageSampler, DT::eCombinedImageSampler,
+                                   DT::eStorageBuffer},
+                      .specialization = {kGroup, kGroup},
+                      .max_sets = kMaxBatch}) {
+    const auto fmt = gpu::texture_format(vol.encoding);
+    const double bytes = static_cast<double>(vol.levels.size() + vol.gradient.size());
+    const auto mem = ctx.physical().getMemoryProperties();
+    vk::DeviceSize heap = 0;
+    for (std::uint32_t i = 0; i < mem.memoryHeapCount; ++i)
+        if (mem.memoryHeaps[i].flags & vk::MemoryHeapFlagBits::eDeviceLocal) heap = std::max(heap, mem.memoryHeaps[i].size);
+    if (bytes > static_cast<double>(heap))
+        throw DeviceError(ctx.device_name() + ": the volume and its gradients need " + io::format_bytes(bytes) +
+                          ", more than the device's largest memory heap (" + io::format_bytes(static_cast<double>(heap)) + ")");
+    volume_ = std::make_unique<gpu::Image3D>(ctx, vol.dims, fmt);
+    volume_->upload(vol.levels);
+    gradient_ = std::make_unique<gpu::Image3D>(ctx, vol.dims, vk::Format::eR8G8B8A8Unorm);
+    gradient_->upload(bytes_of(vol.gradient));
+    // Hooks: real volumes when given, else 1-voxel placeholders (the shader's flags skip them).
+    if (vol.labels) {
+        labels_ = std::make_unique<gpu::Image3D>(ctx, vol.dims, vk::Format::eR16Uint);
+        labels_->upload(bytes_of(vol.labels->ids));
+        label_table_ = std::make_unique<gpu::Buffer>(ctx, std::max<std::size_t>(16, vol.labels->rgba.size() * 16),
+                                                     vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::device);
+        if (!vol.labels->rgba.empty()) label_table_->upload(bytes_of(vol.labels->rgba));
+    } else {
+        labels_ = std::make_unique<gpu::Image3D>(ctx, std::array<std::uint32_t, 3>{1, 1, 1}, vk::Format::eR16Uint);
+        labels_->upload(std::as_bytes(std::span<const std::uint16_t>(std::array<std::uint16_t, 1>{0})));
+        label_table_ = std::make_unique<gpu::Buffer>(ctx, 16, vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::device);
+    }
+    if (vol.opacity_multiplier) {
+        multiplier_ = std::make_unique<gpu::Image3D>(ctx, vol.dims, vk::Format::eR32Sfloat);
+        multiplier_->upload(bytes_of(*vol.opacity_multiplier));
+    } else {
+        multiplier_ = std::make_unique<gpu::Image3D>(ctx, std::array<std::uint32_t, 3>{1, 1, 1}, vk::Format::eR32Sfloat);
+        multiplier_->upload(std::as_bytes(std::span<const float>(std::array<float, 1>{1.0f})));
+    }
+    occupancy_ = std::make_unique<gpu::Image3D>(ctx, vol.blocks, vk::Format::eR8Uint);
+}
+
+void GpuRenderer::set_transfer_function(const TfRenderData& tf) {
+    const std::size_t bytes = tf.table.size() * sizeof(float);
+    if (!tf_ || tf_->size() != bytes) {
+        tf_ = std::make_unique<gpu::Buffer>(ctx_, bytes, vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::device);
+        targets_.clear();  // descriptor sets point at the old buffer
+    }
+    tf_->upload(bytes_of(tf.table));
+    occupancy_->upload(bytes_of(tf.occupancy));
+}
+
+void GpuRenderer::ensure_targets(std::size_t count, std::uint32_t width, std::uint32_t height) {
+    if (count > kMaxBatch) throw std::invalid_argument("GpuRenderer: at most 8 images per batch");
+    if (width != target_w_ || height != target_h_) {
+        targets_.clear();
+        target_w_ = width;
+        target_h_ = height;
+    }
+    while (targets_.size() < count) {
+        Target t;
+        t.params = std::make_unique<gpu::Buffer>(ctx_, sizeof(RenderParams), vk::BufferUsageFlagBits::eUniformBuffer, gpu::MemoryUse::upload);
+        t.pixels = std::make_unique<gpu::Buffer>(ctx_, std::size_t{width} * height * 16, vk::BufferUsageFlagBits::eStorageBuffer,
+                                                 gpu::MemoryUse::readback);
+        const gpu::Resource res[] = {
+            {.type = DT::eUniformBuffer, .buffer = t.params->handle(), .range = sizeof(RenderParams)},
+            gpu::Resource::sampled_image(*volume_, *sampler_),
+            gpu::Resource::sampled_image(*gradient_, *sampler_),
+            gpu::Resource::storage_buffer(*tf_),
+            gpu::Resource::sampled_image(*labels_, *sampler_),
+            gpu::Resource::storage_buffer(*label_table_),
+            gpu::Resource::sampled_image(*multiplier_, *sampler_),
+            gpu::Resource::sampled_image(*occupancy_, *sampler_),
+            gpu::Resource::storage_buffer(*t.pixels),
+        };
+        t.set = pipeline_.make_set(res);
+        targets_.push_back(std::move(t));
+    }
+}
+
+RgbaImage GpuRenderer::render(const RenderParams& params) { return std::move(render_batch({params})[0]); }
+
+std::vector<RgbaImage> GpuRenderer::render_batch(const std::vector<RenderParams>& params) {
+    if (!tf_) throw std::logic_error("GpuRenderer: set_transfer_function first");
+    if (params.empty()) return {};
+    const std::uint32_t w = params[0].image[0], h = params[0].image[1];
+    for (const auto& p : params)
+        if (p.image[0] != w || p.image[1] != h) throw std::invalid_argument("GpuRenderer: a batch must share one image size");
+    std::vector<RgbaImage> out;
+    for (std::size_t first = 0; first < params.size(); first += kMaxBatch) {
+        const std::size_t n = std::min<std::size_t>(kMaxBatch, params.size() - first);
+        ensure_targets(n, w, h);
+        for (std::size_t i = 0; i < n; ++i) targets_[i].params->upload(std::as_bytes(std::span(&params[first + i], 1)));
+        ctx_.submit_and_wait([&](vk::CommandBuffer cmd) {
+            for (std::size_t i = 0; i < n; ++i)
+                pipeline_.dispatch(cmd, targets_[i].set, {gpu::groups_for(w, kGroup), gpu::groups_for(h, kGroup), 1});
+            // The host reads the pixels after the fence.
+            const vk::MemoryBarrier done{.srcAccessMask = vk::AccessFlagBits::eShaderWrite, .dstAccessMask = vk::AccessFlagBits::eHostRead};
+            cmd.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader, vk::PipelineStageFlagBits::eHost, {}, done, {}, {});
+        });
+        for (std::size_t i = 0; i < n; ++i) {
+            RgbaImage img;
+            img.width = w;
+            img.height = h;
+            img.rgba = targets_[i].pixels->download_vector<float>(4 * std::size_t{w} * h);
+            out.push_back(std::move(img));
+        }
+    }
+    return out;
+}
+
+}  // namespace vistf

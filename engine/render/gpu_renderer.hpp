@@ -1,0 +1,40 @@
+#pragma once
+// The GPU ray caster (shaders/raycast.comp): the volume, its gradients and hooks live on the
+// device once; a TF (table + occupancy grid) can be swapped cheaply; each render() is one
+// dispatch into a float RGBA buffer read back to the host.
+#include <memory>
+
+#include "engine/gpu/buffer.hpp"
+#include "engine/gpu/compute_pipeline.hpp"
+#include "engine/gpu/image3d.hpp"
+#include "engine/render/render_inputs.hpp"
+
+namespace vistf {
+
+class GpuRenderer {
+public:
+    GpuRenderer(const gpu::Context& ctx, const VolumeRenderData& vol);
+    void set_transfer_function(const TfRenderData& tf);
+    /// Renders one image; `params` from make_render_params with this volume and TF.
+    RgbaImage render(const RenderParams& params);
+    /// Renders several images in one submission (one dispatch each).
+    std::vector<RgbaImage> render_batch(const std::vector<RenderParams>& params);
+
+private:
+    void ensure_targets(std::size_t count, std::uint32_t width, std::uint32_t height);
+
+    const gpu::Context& ctx_;
+    std::array<std::uint32_t, 3> dims_;
+    std::unique_ptr<gpu::Image3D> volume_, gradient_, labels_, multiplier_, occupancy_;
+    std::unique_ptr<gpu::Buffer> tf_, label_table_;
+    vk::raii::Sampler sampler_{nullptr};
+    gpu::ComputePipeline pipeline_;
+    struct Target {
+        std::unique_ptr<gpu::Buffer> params, pixels;
+        vk::DescriptorSet set{};
+    };
+    std::vector<Target> targets_;
+    std::uint32_t target_w_ = 0, target_h_ = 0;
+};
+
+}  // namespace vistf

@@ -1,0 +1,233 @@
+#include "engine/render/render_inputs.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <thread>
+
+#include "engine/util/errors.hpp"
+
+namespace vistf {
+
+namespace {
+
+// Calls f(z0, z1) on slabs of z, one per hardware thread.
+template <class F>
+void parallel_slabs(std::size_t nz, F&& f) {
+    const std::size_t threads = std::max(1u, std::min(8u, std::thread::hardware_concurrency()));
+    std::vector<std::thread> pool;
+    for (std::size_t t = 0; t < threads; ++t) {
+        const std::size_t z0 = nz * t / threads, z1 = nz * (t + 1) / threads;
+        if (z0 < z1) pool.emplace_back([&, z0, z1] { f(z0, z1); });
+    }
+    for (auto& th : pool) th.join();
+}
+
+std::vector<float> values_as_float(const Volume& v) {
+    std::vector<float> out(v.voxel_count());
+    visit_voxels(v, [&](const auto* p, std::size_t n) {
+        for (std::size_t i = 0; i < n; ++i) out[i] = static_cast<float>(p[i]);
+    });
+    return out;
+}
+
+// Central differences in data units per mm; one-sided at the border.
+std::array<float, 3> gradient_at(const std::vector<float>& f, const std::array<std::size_t, 3>& d, const Vec3& sp,
+                                 std::size_t x, std::size_t y, std::size_t z) {
+    const std::size_t c[3] = {x, y, z};
+    const std::size_t stride[3] = {1, d[0], d[0] * d[1]};
+    const std::size_t i = x + d[0] * (y + d[1] * z);
+    std::array<float, 3> g{};
+    for (int a = 0; a < 3; ++a) {
+        if (d[a] < 2) continue;
+        const std::size_t lo = c[a] > 0 ? i - stride[a] : i, hi = c[a] + 1 < d[a] ? i + stride[a] : i;
+        const double dist = (static_cast<double>((c[a] + 1 < d[a] ? 1 : 0) + (c[a] > 0 ? 1 : 0))) * sp[a];
+        g[a] = static_cast<float>((f[hi] - f[lo]) / dist);
+    }
+    return g;
+}
+
+std::vector<float> gradient_magnitudes(const Volume& v, const std::vector<float>& f) {
+    std::vector<float> m(v.voxel_count());
+    parallel_slabs(v.dims[2], [&](std::size_t z0, std::size_t z1) {
+        for (std::size_t z = z0; z < z1; ++z)
+            for (std::size_t y = 0; y < v.dims[1]; ++y)
+                for (std::size_t x = 0; x < v.dims[0]; ++x) {
+                    const auto g = gradient_at(f, v.dims, v.spacing, x, y, z);
+                    m[v.index(x, y, z)] = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+                }
+    });
+    return m;
+}
+
+double percentile_999(std::vector<float> m) {
+    if (m.empty()) return 1;
+    const std::size_t k = std::min(m.size() - 1, static_cast<std::size_t>(0.999 * static_cast<double>(m.size())));
+    std::nth_element(m.begin(), m.begin() + static_cast<std::ptrdiff_t>(k), m.end());
+    return m[k] > 0 ? m[k] : 1.0;
+}
+
+std::uint32_t level_at(const VolumeRenderData& r, std::size_t i) {
+    if (r.encoding.texel == TextureEncoding::Texel::unorm8) return static_cast<std::uint8_t>(r.levels[i]);
+    std::uint16_t q;
+    std::memcpy(&q, r.levels.data() + 2 * i, 2);
+    return q;
+}
+
+// Min/max of levels and gradient over each block's footprint: voxels [b*B, b*B + B] per
+// axis (one voxel beyond the block, which trilinear samples inside the block also read).
+void build_blocks(VolumeRenderData& r) {
+    const std::uint32_t B = VolumeRenderData::block;
+    for (int a = 0; a < 3; ++a) r.blocks[a] = (r.dims[a] + B - 1) / B;
+    const std::size_t nb = std::size_t{r.blocks[0]} * r.blocks[1] * r.blocks[2];
+    r.block_min.assign(nb, 0xffff);
+    r.block_max.assign(nb, 0);
+    r.block_gradient_max.assign(nb, 0);
+    for (std::uint32_t bz = 0; bz < r.blocks[2]; ++bz)
+        for (std::uint32_t by = 0; by < r.blocks[1]; ++by)
+            for (std::uint32_t bx = 0; bx < r.blocks[0]; ++bx) {
+                const std::size_t b = bx + r.blocks[0] * (by + std::size_t{r.blocks[1]} * bz);
+                std::uint32_t lo = 0xffff, hi = 0, g = 0;
+                for (std::uint32_t z = bz * B; z <= std::min(bz * B + B, r.dims[2] - 1); ++z)
+                    for (std::uint32_t y = by * B; y <= std::min(by * B + B, r.dims[1] - 1); ++y)
+                        for (std::uint32_t x = bx * B; x <= std::min(bx * B + B, r.dims[0] - 1); ++x) {
+                            const std::size_t i = x + std::size_t{r.dims[0]} * (y + std::size_t{r.dims[1]} * z);
+                            const std::uint32_t q = level_at(r, i);
+                            lo = std::min(lo, q);
+                            hi = std::max(hi, q);
+                            g = std::max<std::uint32_t>(g, r.gradient[4 * i + 3]);
+                        }
+                r.block_min[b] = static_cast<std::uint16_t>(lo);
+                r.block_max[b] = static_cast<std::uint16_t>(hi);
+                r.block_gradient_max[b] = static_cast<std::uint8_t>(g);
+            }
+}
+
+}  // namespace
+
+double robust_gradient_max(const Volume& v) { return percentile_999(gradient_magnitudes(v, values_as_float(v))); }
+
+VolumeRenderData prepare_volume(const Volume& v, std::optional<double> gradient_max) {
+    for (int a = 0; a < 3; ++a)
+        if (v.dims[a] == 0 || v.dims[a] > 65535) throw InputError(v.source + ": cannot render a volume with " + std::to_string(v.dims[a]) + " voxels along an axis");
+    VolumeRenderData r;
+    for (int a = 0; a < 3; ++a) {
+        r.dims[a] = static_cast<std::uint32_t>(v.dims[a]);
+        r.spacing[a] = v.spacing[a];
+        r.extent[a] = v.spacing[a] * static_cast<double>(v.dims[a]);
+    }
+    r.range = value_range(v);
+    r.encoding = choose_texture_encoding(v, r.range);
+    r.levels = encode_texels(v, r.encoding);
+    const std::vector<float> f = values_as_float(v);
+    const std::vector<float> mags = gradient_magnitudes(v, f);
+    r.gradient_max = gradient_max ? *gradient_max : percentile_999(mags);
+    if (!(r.gradient_max > 0)) r.gradient_max = 1;
+    r.gradient.resize(4 * v.voxel_count());
+    const float inv_max = static_cast<float>(1.0 / r.gradient_max);
+    parallel_slabs(v.dims[2], [&](std::size_t z0, std::size_t z1) {
+        for (std::size_t z = z0; z < z1; ++z)
+            for (std::size_t y = 0; y < v.dims[1]; ++y)
+                for (std::size_t x = 0; x < v.dims[0]; ++x) {
+                    const std::size_t i = v.index(x, y, z);
+                    const auto g = gradient_at(f, v.dims, v.spacing, x, y, z);
+                    const float m = mags[i];
+                    std::uint8_t* out = &r.gradient[4 * i];
+                    for (int a = 0; a < 3; ++a) {
+                        const float n = m > 0 ? -g[a] / m : 0.0f;  // normal points towards lower values
+                        out[a] = static_cast<std::uint8_t>(std::lround((n * 0.5f + 0.5f) * 255.0f));
+                    }
+                    out[3] = static_cast<std::uint8_t>(std::lround(std::min(1.0f, m * inv_max) * 255.0f));
+                }
+    });
+    build_blocks(r);
+    return r;
+}
+
+TfRenderData prepare_tf(const TransferFunction& tf, const VolumeRenderData& vol) {
+    if (tf.rgba.size() != tf.bin_count()) throw UsageError("transfer function has " + std::to_string(tf.rgba.size()) + " entries for " + std::to_string(tf.bin_count()) + " bins");
+    TfRenderData t;
+    t.intensity_bins = tf.intensity_bins;
+    t.gradient_bins = tf.gradient_bins;
+    t.table.reserve(4 * tf.rgba.size());
+    for (const auto& c : tf.rgba) t.table.insert(t.table.end(), c.begin(), c.end());
+    t.intensity_domain = tf.intensity_domain ? *tf.intensity_domain : std::array<double, 2>{vol.range.min, vol.range.max};
+    const double span = t.intensity_domain[1] - t.intensity_domain[0];
+    // texel (0..1) -> level -> data value -> normalised intensity over the domain
+    const double value_per_texel = vol.encoding.max_level * vol.encoding.step;
+    t.map_scale = span > 0 ? static_cast<float>(value_per_texel / span) : 0.0f;
+    t.map_offset = span > 0 ? static_cast<float>((vol.encoding.offset - t.intensity_domain[0]) / span) : 0.0f;
+
+    // A block is visible if any bin its footprint can reach is not transparent. The bin
+    // range is widened by one on each side against float rounding at bin edges.
+    const std::size_t nb = vol.block_min.size();
+    t.occupancy.assign(nb, 0);
+    auto bin_of = [&](double texel) {
+        const double x = std::clamp(t.map_scale * texel + t.map_offset, 0.0, 1.0);
+        return std::min<std::int64_t>(t.intensity_bins - 1, static_cast<std::int64_t>(x * t.intensity_bins));
+    };
+    std::vector<std::uint8_t> gradient_row_opaque(std::size_t{t.intensity_bins} * t.gradient_bins);
+    for (std::size_t i = 0; i < gradient_row_opaque.size(); ++i) gradient_row_opaque[i] = t.table[4 * i + 3] > 0;
+    const double ml = vol.encoding.max_level;
+    for (std::size_t b = 0; b < nb; ++b) {
+        const std::int64_t i0 = std::max<std::int64_t>(0, bin_of(vol.block_min[b] / ml) - 1);
+        const std::int64_t i1 = std::min<std::int64_t>(t.intensity_bins - 1, bin_of(vol.block_max[b] / ml) + 1);
+        const std::int64_t g1 = std::min<std::int64_t>(t.gradient_bins - 1,
+                                                       static_cast<std::int64_t>(vol.block_gradient_max[b] / 255.0 * t.gradient_bins) + 1);
+        bool any = false;
+        for (std::int64_t g = 0; g <= g1 && !any; ++g)
+            for (std::int64_t i = i0; i <= i1 && !any; ++i) any = gradient_row_opaque[static_cast<std::size_t>(i + t.intensity_bins * g)];
+        t.occupancy[b] = any;
+    }
+    return t;
+}
+
+RenderParams make_render_params(const Camera& cam, const RenderSettings& s, const VolumeRenderData& vol, const TfRenderData& tf) {
+    RenderParams p{};
+    auto put = [](float* dst, const Vec3& v, double w) {
+        for (int a = 0; a < 3; ++a) dst[a] = static_cast<float>(v[a]);
+        dst[3] = static_cast<float>(w);
+    };
+    const double ref = vol.min_spacing();
+    put(p.eye, cam.eye, cam.orthographic ? 1.0 : 0.0);
+    put(p.forward, cam.forward, cam.half_extent);
+    put(p.right, cam.right, static_cast<double>(s.width) / s.height);
+    put(p.up, cam.up, s.step * ref);
+    put(p.extent, vol.extent, s.step);  // opacity correction exponent: step (mm) / reference (mm)
+    put(p.spacing, vol.spacing, s.early_termination);
+    for (int a = 0; a < 3; ++a) p.dims[a] = vol.dims[a];
+    p.dims[3] = VolumeRenderData::block;
+    std::uint32_t flags = 0;
+    if (s.jitter) flags |= flag_jitter;
+    if (s.shading) flags |= flag_shading | flag_gradient;
+    if (tf.gradient_bins > 1) flags |= flag_gradient;
+    if (vol.labels) flags |= vol.labels->replace ? flag_labels_replace : flag_labels_modulate;
+    if (vol.opacity_multiplier) flags |= flag_multiplier;
+    // Label replacement ignores the TF, so TF-based occupancy would be wrong: no skipping then.
+    if (s.skipping && !(flags & flag_labels_replace)) flags |= flag_skipping;
+    p.image[0] = s.width;
+    p.image[1] = s.height;
+    p.image[2] = s.seed;
+    p.image[3] = flags;
+    p.tf_dims[0] = tf.intensity_bins;
+    p.tf_dims[1] = tf.gradient_bins;
+    p.tf_dims[2] = vol.labels ? static_cast<std::uint32_t>(vol.labels->rgba.size()) : 0;
+    for (int a = 0; a < 3; ++a) p.blocks[a] = vol.blocks[a];
+    p.intensity_map[0] = tf.map_scale;
+    p.intensity_map[1] = tf.map_offset;
+    p.intensity_map[2] = static_cast<float>(s.shading_threshold);
+    p.intensity_map[3] = static_cast<float>(s.shininess);
+    p.lighting[0] = static_cast<float>(s.ambient);
+    p.lighting[1] = static_cast<float>(s.diffuse);
+    p.lighting[2] = static_cast<float>(s.specular);
+    for (int k = 0; k < 4; ++k) p.background[k] = s.background[k];
+    return p;
+}
+
+std::vector<std::uint8_t> RgbaImage::to_rgba8() const {
+    std::vector<std::uint8_t> out(rgba.size());
+    for (std::size_t i = 0; i < rgba.size(); ++i) out[i] = static_cast<std::uint8_t>(std::lround(std::clamp(rgba[i], 0.0f, 1.0f) * 255.0f));
+    return out;
+}
+
+}  // namespace vistf

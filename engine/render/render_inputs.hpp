@@ -1,0 +1,88 @@
+#pragma once
+// Everything the ray caster reads, prepared on the host and shared by the GPU renderer and
+// its C++ reference, so both see the very same bytes:
+//   VolumeRenderData  per volume: texel levels, gradient volume, occupancy min/max blocks,
+//                     optional label and opacity-multiplier volumes;
+//   TfRenderData      per transfer function: the bin table, the intensity mapping, and which
+//                     blocks can be visible under it (for empty-space skipping).
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "engine/render/camera.hpp"
+#include "engine/render/render_params.hpp"
+#include "engine/tf/transfer_function.hpp"
+#include "engine/volume/texture_encoding.hpp"
+
+namespace vistf {
+
+struct RenderSettings {
+    std::uint32_t width = 512, height = 512;
+    double step = 0.5;               ///< sample distance in voxels (of the smallest spacing)
+    bool shading = true;
+    double shading_threshold = 0.02; ///< normalised gradient magnitude below which a sample is unshaded
+    double ambient = 0.35, diffuse = 0.65, specular = 0.25, shininess = 24;
+    bool jitter = true;
+    std::uint32_t seed = 1;
+    bool skipping = true;            ///< empty-space skipping (never changes the image)
+    double early_termination = 0.99; ///< stop a ray once its opacity reaches this
+    std::array<float, 4> background{0, 0, 0, 1};
+};
+
+/// Label hook (two-level clustering): a u16 id per voxel (nearest voxel), an RGBA per id.
+/// An id whose alpha is 0 is hidden (the visibility mask).
+struct LabelHook {
+    std::vector<std::uint16_t> ids;                 ///< one per voxel
+    std::vector<std::array<float, 4>> rgba;         ///< per id
+    bool replace = true;                            ///< replace the TF (true) or modulate it
+};
+
+struct VolumeRenderData {
+    std::array<std::uint32_t, 3> dims{};
+    Vec3 spacing{1, 1, 1};
+    Vec3 extent{0, 0, 0};  ///< mm
+    TextureEncoding encoding;
+    ValueRange range;
+    std::vector<std::byte> levels;       ///< u8 or u16 texels (encoding.texel)
+    std::vector<std::uint8_t> gradient;  ///< RGBA8 per voxel: -g/|g| * 0.5 + 0.5, min(1, |g| / gradient_max)
+    double gradient_max = 1;             ///< data units per mm that maps to 1
+    static constexpr std::uint32_t block = 8;
+    std::array<std::uint32_t, 3> blocks{};
+    std::vector<std::uint16_t> block_min, block_max;  ///< level range over each block's footprint
+    std::vector<std::uint8_t> block_gradient_max;     ///< over the same footprint
+    std::optional<LabelHook> labels;
+    std::optional<std::vector<float>> opacity_multiplier;  ///< per voxel (nearest), rule-enhanced TF
+
+    double min_spacing() const { return std::min({spacing[0], spacing[1], spacing[2]}); }
+};
+
+/// Robust gradient maximum: the 99.9th percentile of the gradient magnitude (data/mm).
+double robust_gradient_max(const Volume& v);
+
+/// Builds texels, gradients (central differences on the physical grid, one-sided at the
+/// border) and the block grid. `gradient_max` nullopt: robust_gradient_max.
+VolumeRenderData prepare_volume(const Volume& v, std::optional<double> gradient_max = std::nullopt);
+
+struct TfRenderData {
+    std::uint32_t intensity_bins = 256, gradient_bins = 1;
+    std::vector<float> table;  ///< RGBA per bin, intensity fastest
+    float map_scale = 1, map_offset = 0;  ///< normalised intensity = scale * texel + offset
+    std::array<double, 2> intensity_domain{0, 1};
+    std::vector<std::uint8_t> occupancy;  ///< per block: 1 if any sample in it can be visible
+};
+
+/// `tf`'s intensity domain "auto" resolves to the volume's range.
+TfRenderData prepare_tf(const TransferFunction& tf, const VolumeRenderData& vol);
+
+/// The parameter block for one image.
+RenderParams make_render_params(const Camera& cam, const RenderSettings& s, const VolumeRenderData& vol, const TfRenderData& tf);
+
+/// A rendered image: linear RGBA floats, row 0 at the top.
+struct RgbaImage {
+    std::uint32_t width = 0, height = 0;
+    std::vector<float> rgba;
+    std::vector<std::uint8_t> to_rgba8() const;
+};
+
+}  // namespace vistf

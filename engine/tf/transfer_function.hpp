@@ -1,0 +1,53 @@
+#pragma once
+// A transfer function: colour and opacity per bin of intensity (1-D) or of intensity x
+// gradient magnitude (2-D, the IGM space). Bins are looked up by nearest bin, so a TF bin
+// is exactly what the visibility-driven methods optimise.
+//
+// Domain: intensity in data units (after rescale), gradient magnitude in data units per
+// mm. Either may be "auto": the volume's value range, and the robust maximum (99.9th
+// percentile) of its gradient magnitude. What "auto" resolved to is written back when a TF
+// is saved with a volume, so a TF means the same thing on reload.
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace vistf {
+
+struct TransferFunction {
+    std::uint32_t intensity_bins = 256;
+    std::uint32_t gradient_bins = 1;  ///< 1: a 1-D TF
+    /// RGBA in [0, 1] per bin, intensity fastest: index = i + intensity_bins * g.
+    /// Opacity is per reference length (the smallest voxel spacing).
+    std::vector<std::array<float, 4>> rgba;
+    std::optional<std::array<double, 2>> intensity_domain;  ///< nullopt: "auto"
+    std::optional<double> gradient_max;                     ///< nullopt: "auto"
+    nlohmann::json control_points = nullptr;                ///< as given (kept for editing)
+    nlohmann::json provenance = nlohmann::json::object();   ///< which method and parameters made it
+
+    bool is_2d() const { return gradient_bins > 1; }
+    std::size_t bin_count() const { return std::size_t{intensity_bins} * gradient_bins; }
+    const std::array<float, 4>& at(std::uint32_t i, std::uint32_t g) const { return rgba[i + std::size_t{intensity_bins} * g]; }
+};
+
+/// Reads a TF file (format in README). Throws UsageError (exit 2) naming the file for a
+/// wrong shape, values outside [0, 1], or malformed JSON.
+TransferFunction load_transfer_function(const std::filesystem::path& path);
+TransferFunction parse_transfer_function(const nlohmann::json& j, const std::string& name);
+nlohmann::json to_json(const TransferFunction& tf);
+/// Writes atomically.
+void save_transfer_function(const std::filesystem::path& path, const TransferFunction& tf);
+
+/// A 1-D TF from control points at normalised intensities x in [0, 1] (piecewise linear
+/// between points, constant outside), sampled at bin centres.
+struct ControlPoint {
+    double x;
+    std::array<float, 4> rgba;
+};
+TransferFunction from_control_points(std::vector<ControlPoint> points, std::uint32_t bins = 256);
+
+}  // namespace vistf

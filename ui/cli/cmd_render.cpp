@@ -1,0 +1,196 @@
+// `vistf render FILE --tf TF -o out.png`: headless direct volume rendering to PNG.
+#include <cstdio>
+#include <filesystem>
+
+#include "engine/gpu/context.hpp"
+#include "engine/io/payload.hpp"
+#include "engine/io/volume_reader.hpp"
+#include "engine/render/gpu_renderer.hpp"
+#include "engine/render/image_io.hpp"
+#include "engine/render/reference_renderer.hpp"
+#include "engine/tf/presets.hpp"
+#include "engine/util/errors.hpp"
+#include "engine/util/text.hpp"
+#include "ui/cli/arg_parser.hpp"
+#include "ui/cli/commands.hpp"
+#include "ui/cli/report.hpp"
+#include "ui/cli/volume_options.hpp"
+
+namespace vistf::cli {
+
+namespace {
+
+const char* const kHelp =
+    "usage: vistf render FILE --tf TF -o OUT.png [options] [--report FILE.json]\n"
+    "\n"
+    "Direct volume rendering by GPU ray casting, written to PNG.\n"
+    "  --tf TF                 transfer-function file, or a preset: ct-bone ct-soft-tissue mr-brain\n"
+    "  --view V                +x -x +y -y +z -z (camera on that side); repeat for several\n"
+    "  --views all6            the six axis views\n"
+    "  --azimuth A             orbit camera: degrees about +z (0 = on +x), default 30\n"
+    "  --elevation E           degrees above the xy plane, default 20\n"
+    "  --distance D            eye distance in bounding-sphere radii (default: just fits)\n"
+    "  --fov F                 vertical field of view in degrees, default 30\n"
+    "  --ortho                 orthographic projection\n"
+    "  --size WxH              image size, default 512x512\n"
+    "  --step S                sample distance in voxels, default 0.5\n"
+    "  --shading on|off        Blinn-Phong shading from the gradient, default on\n"
+    "  --background R,G,B[,A]  background colour in [0, 1], default 0,0,0,1\n"
+    "  --seed N                seed of the jittered ray starts, default 1; --no-jitter turns jitter off\n"
+    "  --no-skipping           turn empty-space skipping off (the image is the same)\n"
+    "  --reference             render with the C++ reference renderer instead of the GPU\n"
+    "With several views, each is written as OUT_<view>.png (px mx py my pz mz) and OUT.png\n"
+    "is a contact sheet of all of them.\n\n";
+
+std::array<std::uint32_t, 2> parse_size(const std::string& s) {
+    const auto parts = text::split(s, "x");
+    const auto w = parts.size() == 2 ? text::parse_int(parts[0]) : std::nullopt, h = parts.size() == 2 ? text::parse_int(parts[1]) : std::nullopt;
+    if (!w || !h || *w < 1 || *h < 1 || *w > 16384 || *h > 16384)
+        throw UsageError("--size must be WxH with each in 1..16384, got \"" + s + "\"");
+    return {static_cast<std::uint32_t>(*w), static_cast<std::uint32_t>(*h)};
+}
+
+std::string view_suffix(const std::string& v) { return std::string(v[0] == '+' ? "p" : "m") + v[1]; }
+
+std::filesystem::path with_suffix(const std::filesystem::path& out, const std::string& suffix) {
+    return out.parent_path() / (out.stem().string() + "_" + suffix + out.extension().string());
+}
+
+}  // namespace
+
+int cmd_render(std::vector<std::string> argv, const GlobalOptions& global) {
+    ArgParser args("render", std::move(argv));
+    if (args.flag("--help")) {
+        std::fputs(kHelp, stdout);
+        std::fputs(kVolumeOptionsHelp, stdout);
+        return 0;
+    }
+    Report report("render", args.value("--report"));
+    const auto tf_arg = args.value("--tf");
+    const auto out_arg = args.value("-o");
+    std::vector<std::string> views = args.values("--view");
+    if (const auto all = args.value("--views")) {
+        if (*all != "all6") throw UsageError("--views takes \"all6\", got \"" + *all + "\"");
+        views = axis_view_names();
+    }
+    CameraSpec cam;
+    const auto az = args.number("--azimuth", -360, 360), el = args.number("--elevation", -90, 90);
+    if (az) cam.azimuth_deg = *az;
+    if (el) cam.elevation_deg = *el;
+    if ((az || el) && !views.empty()) throw UsageError("give either --view/--views or --azimuth/--elevation, not both");
+    if (const auto d = args.number("--distance", 1.01, 1000)) cam.distance = *d;
+    if (const auto f = args.number("--fov", 1, 150)) cam.fov_deg = *f;
+    cam.orthographic = args.flag("--ortho");
+    RenderSettings s;
+    if (const auto sz = args.value("--size")) {
+        const auto wh = parse_size(*sz);
+        s.width = wh[0];
+        s.height = wh[1];
+    }
+    if (const auto st = args.number("--step", 0.01, 16)) s.step = *st;
+    if (const auto sh = args.value("--shading")) {
+        if (*sh != "on" && *sh != "off") throw UsageError("--shading must be on or off, got \"" + *sh + "\"");
+        s.shading = *sh == "on";
+    }
+    if (const auto bg = args.value("--background")) {
+        const auto parts = text::split(*bg, ",");
+        if (parts.size() != 3 && parts.size() != 4) throw UsageError("--background must be R,G,B or R,G,B,A in [0, 1]");
+        for (std::size_t k = 0; k < parts.size(); ++k) {
+            const auto v = text::parse_double(parts[k]);
+            if (!v || *v < 0 || *v > 1) throw UsageError("--background values must be numbers in [0, 1], got \"" + *bg + "\"");
+            s.background[k] = static_cast<float>(*v);
+        }
+    }
+    if (const auto seed = args.integer("--seed", 0, 0xffffffffll)) s.seed = static_cast<std::uint32_t>(*seed);
+    if (args.flag("--no-jitter")) s.jitter = false;
+    if (args.flag("--no-skipping")) s.skipping = false;
+    const bool reference = args.flag("--reference");
+    const io::ReadOptions read_options = parse_volume_options(args);
+    const auto files = args.positionals();
+    args.finish();
+    if (files.size() != 1) throw UsageError("render takes exactly one FILE (see vistf render --help)");
+    if (!tf_arg) throw UsageError("render needs --tf (a file or a preset)");
+    if (!out_arg) throw UsageError("render needs -o OUT.png");
+    for (const auto& v : views)
+        if (!is_axis_view(v)) throw UsageError("unknown view \"" + v + "\" (use +x -x +y -y +z -z, or --views all6)");
+    const std::filesystem::path out(*out_arg);
+    std::error_code ec;
+    if (out.has_parent_path() && !std::filesystem::is_directory(out.parent_path(), ec))
+        throw UsageError("-o: folder " + out.parent_path().string() + " does not exist");
+    const TransferFunction tf = load_tf_or_preset(*tf_arg);
+
+    const Volume volume = io::read_volume(files[0], read_options);
+    report.stage("read");
+    const VolumeRenderData vol = prepare_volume(volume, tf.gradient_max);
+    const TfRenderData tfd = prepare_tf(tf, vol);
+    report.stage("prepare");
+
+    std::vector<CameraSpec> cams;
+    if (views.empty()) cams.push_back(cam);
+    for (const auto& v : views) {
+        CameraSpec c = cam;
+        c.axis_view = v;
+        cams.push_back(c);
+    }
+    std::vector<RenderParams> params;
+    for (const auto& c : cams) params.push_back(make_render_params(make_camera(c, vol.extent), s, vol, tfd));
+
+    std::vector<RgbaImage> images;
+    std::string device = "cpu reference";
+    if (reference) {
+        for (const auto& p : params) images.push_back(render_reference(vol, tfd, p));
+        report.stage("render");
+    } else {
+        gpu::ContextOptions options;
+        options.device_name = global.device;
+        gpu::Context ctx(gpu::with_environment(options));
+        device = ctx.device_name();
+        const std::uint64_t pixel_bytes = std::uint64_t{s.width} * s.height * 16;
+        if (pixel_bytes > ctx.limits().maxStorageBufferRange)
+            throw UsageError("--size " + std::to_string(s.width) + "x" + std::to_string(s.height) + " needs a " + io::format_bytes(static_cast<double>(pixel_bytes)) +
+                             " image buffer, more than " + device + " allows (maxStorageBufferRange " +
+                             io::format_bytes(static_cast<double>(ctx.limits().maxStorageBufferRange)) + ")");
+        GpuRenderer renderer(ctx, vol);
+        renderer.set_transfer_function(tfd);
+        report.stage("upload");
+        images = renderer.render_batch(params);
+        report.stage("render");
+    }
+
+    std::vector<std::string> written;
+    if (images.size() == 1) {
+        write_png(out, images[0]);
+        written.push_back(out.string());
+    } else {
+        for (std::size_t i = 0; i < images.size(); ++i) {
+            const auto path = with_suffix(out, view_suffix(views[i]));
+            write_png(path, images[i]);
+            written.push_back(path.string());
+        }
+        write_png(out, contact_sheet(images, 3));
+        written.push_back(out.string());
+    }
+    report.stage("write");
+    for (const auto& w : written) std::printf("wrote %s\n", w.c_str());
+
+    auto& j = report.json();
+    j["input"] = files[0];
+    j["tf"] = *tf_arg;
+    j["device"] = device;
+    j["outputs"] = written;
+    j["views"] = views.empty() ? nlohmann::json::array({{{"azimuth", cam.azimuth_deg}, {"elevation", cam.elevation_deg}}}) : nlohmann::json(views);
+    j["size"] = {s.width, s.height};
+    j["step_voxels"] = s.step;
+    j["shading"] = s.shading;
+    j["orthographic"] = cam.orthographic;
+    j["seed"] = s.seed;
+    j["jitter"] = s.jitter;
+    j["intensity_domain"] = tfd.intensity_domain;
+    j["gradient_max"] = vol.gradient_max;
+    j["dims"] = {vol.dims[0], vol.dims[1], vol.dims[2]};
+    j["spacing"] = {vol.spacing[0], vol.spacing[1], vol.spacing[2]};
+    report.write();
+    return 0;
+}
+
+}  // namespace vistf::cli
