@@ -9,7 +9,7 @@ set(VISTF_TEST_ENV "VK_DRIVER_FILES=${VISTF_LAVAPIPE_ICD}" "VK_ICD_FILENAMES=${V
 function(vistf_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE vistf_core GTest::gtest_main)
-  target_compile_definitions(${name} PRIVATE VISTF_SOURCE_DIR="${CMAKE_SOURCE_DIR}" VISTF_CLI="$<TARGET_FILE:vistf>")
+  target_compile_definitions(${name} PRIVATE VISTF_SOURCE_DIR="${CMAKE_SOURCE_DIR}" VISTF_BINARY_DIR="${CMAKE_BINARY_DIR}" VISTF_CLI="$<TARGET_FILE:vistf>")
   vistf_warnings(${name})
   gtest_discover_tests(${name} PROPERTIES ENVIRONMENT "${VISTF_TEST_ENV}" DISCOVERY_TIMEOUT 60)
 endfunction()
@@ -24,9 +24,12 @@ vistf_test(unit_tests
 vistf_test(gpu_tests
   gpu/test_context.cpp
   gpu/test_volume_histogram.cpp
+  gpu/test_raycast.cpp
+  gpu/test_raycast_analytic.cpp
+  gpu/test_golden.cpp
 )
 target_precompile_headers(gpu_tests PRIVATE <vulkan/vulkan_raii.hpp>)
-vistf_test(cli_tests cli/test_cli.cpp)
+vistf_test(cli_tests cli/test_cli.cpp cli/test_cli_render.cpp)
 add_dependencies(cli_tests vistf)
 
 # libFuzzer targets need clang; build them as a sub-project and run each for a short time.

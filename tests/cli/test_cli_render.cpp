@@ -1,0 +1,100 @@
+// `vistf render`: outputs, report, and bad input (TF shape, values, view, size) exiting 2
+// without writing anything.
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "engine/render/image_io.hpp"
+#include "tests/support/gpu_env.hpp"
+#include "tests/support/paths.hpp"
+#include "tests/support/run_cli.hpp"
+
+using namespace vistf;
+using test::run_vistf;
+
+namespace {
+
+std::string q(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+
+std::filesystem::path write_tf(const std::filesystem::path& dir, const std::string& name, const nlohmann::json& j) {
+    const auto p = dir / name;
+    std::ofstream(p) << j.dump();
+    return p;
+}
+
+nlohmann::json one_d_tf(std::size_t entries, double value) {
+    nlohmann::json rgba = nlohmann::json::array();
+    for (std::size_t i = 0; i < entries; ++i) rgba.push_back({value, value, value, value});
+    return {{"resolution", {4, 1}}, {"rgba", rgba}};
+}
+
+const std::filesystem::path volume() { return test::corpus("good/le.nii"); }
+
+void skip_without_device(const test::CliResult& r) {
+    if (r.code == 4 && !test::in_ci()) GTEST_SKIP() << "skipped: no usable Vulkan device: " << r.err;
+}
+
+}  // namespace
+
+TEST(CliRender, WritesThePngAndTheReport) {
+    const auto dir = test::scratch_dir();
+    const auto r = run_vistf("render " + q(volume()) + " --tf ct-bone --size 64x48 -o " + q(dir / "out.png") + " --report " + q(dir / "r.json"));
+    skip_without_device(r);
+    ASSERT_EQ(r.code, 0) << r.err;
+    std::uint32_t w = 0, h = 0;
+    read_png_rgba(dir / "out.png", w, h);
+    EXPECT_EQ(w, 64u);
+    EXPECT_EQ(h, 48u);
+    const auto j = nlohmann::json::parse(test::slurp(dir / "r.json"));
+    for (const char* key : {"read", "prepare", "upload", "render", "write", "total"}) EXPECT_TRUE(j["timings_s"].contains(key)) << key;
+    EXPECT_EQ(j["size"], nlohmann::json::array({64, 48}));
+}
+
+TEST(CliRender, SeveralViewsGiveOneImageEachAndASheet) {
+    const auto dir = test::scratch_dir();
+    const auto r = run_vistf("render " + q(volume()) + " --tf ct-bone --size 32x32 --views all6 -o " + q(dir / "v.png"));
+    skip_without_device(r);
+    ASSERT_EQ(r.code, 0) << r.err;
+    for (const char* s : {"px", "mx", "py", "my", "pz", "mz"}) EXPECT_TRUE(std::filesystem::exists(dir / ("v_" + std::string(s) + ".png"))) << s;
+    std::uint32_t w = 0, h = 0;
+    read_png_rgba(dir / "v.png", w, h);
+    EXPECT_EQ(w, 3 * 32u + 4 * 4);
+    EXPECT_EQ(h, 2 * 32u + 3 * 4);
+}
+
+TEST(CliRender, ReferenceRendererNeedsNoDevice) {
+    const auto dir = test::scratch_dir();
+    const auto r = run_vistf("--device no-such-gpu render " + q(volume()) + " --tf ct-bone --size 16x16 --reference -o " + q(dir / "o.png"));
+    EXPECT_EQ(r.code, 0) << r.err;
+}
+
+TEST(CliRender, BadInputExits2AndWritesNothing) {
+    const auto dir = test::scratch_dir();
+    const auto out = dir / "out.png";
+    const auto wrong_shape = write_tf(dir, "shape.json", one_d_tf(3, 0.5));
+    const auto out_of_range = write_tf(dir, "range.json", one_d_tf(4, 1.5));
+    const auto not_json = dir / "broken.json";
+    std::ofstream(not_json) << "{ \"rgba\": [";
+    const std::string base = "render " + q(volume()) + " -o " + q(out) + " ";
+    const std::pair<std::string, std::string> cases[] = {
+        {"--tf " + q(wrong_shape), "entries"},
+        {"--tf " + q(out_of_range), "outside [0, 1]"},
+        {"--tf " + q(not_json), "not valid JSON"},
+        {"--tf no-such-preset", "neither a file nor a preset"},
+        {"--tf ct-bone --view +w", "unknown view"},
+        {"--tf ct-bone --size 0x64", "--size"},
+        {"--tf ct-bone --size 64", "--size"},
+        {"--tf ct-bone --size 8000x8000", "maxStorageBufferRange"},
+        {"--tf ct-bone --step 0", "--step"},
+        {"--tf ct-bone --shading maybe", "--shading"},
+        {"", "--tf"},
+    };
+    for (const auto& [args, fragment] : cases) {
+        const auto r = run_vistf(base + args);
+        if (r.code == 4 && !test::in_ci()) continue;  // the size check needs a device
+        EXPECT_EQ(r.code, 2) << args << ": " << r.err;
+        EXPECT_NE(r.err.find(fragment), std::string::npos) << args << ": " << r.err;
+        EXPECT_FALSE(std::filesystem::exists(out)) << args << " wrote an output";
+    }
+}

@@ -1,0 +1,171 @@
+// shaders/raycast.comp against the C++ reference renderer on phantoms and real data, plus
+// empty-space skipping invariance and the label / multiplier hooks.
+#include <cmath>
+
+#include "engine/io/volume_reader.hpp"
+#include "engine/render/gpu_renderer.hpp"
+#include "engine/render/reference_renderer.hpp"
+#include "engine/tf/presets.hpp"
+#include "tests/support/gpu_env.hpp"
+#include "tests/support/image_compare.hpp"
+#include "tests/support/paths.hpp"
+#include "tests/support/phantoms.hpp"
+
+using namespace vistf;
+using vistf::test::GpuTest;
+
+namespace {
+
+RenderSettings small_settings() {
+    RenderSettings s;
+    s.width = 128;
+    s.height = 112;  // not square, not a multiple of the workgroup
+    return s;
+}
+
+// A 2-D TF: opacity grows with gradient magnitude (boundaries), colour with intensity.
+TransferFunction boundary_tf_2d() {
+    TransferFunction tf;
+    tf.intensity_bins = 64;
+    tf.gradient_bins = 16;
+    for (std::uint32_t g = 0; g < 16; ++g)
+        for (std::uint32_t i = 0; i < 64; ++i) {
+            const float x = (i + 0.5f) / 64, y = (g + 0.5f) / 16;
+            tf.rgba.push_back({x, 0.5f + 0.5f * y, 1 - x, i < 8 ? 0.0f : 0.6f * y});
+        }
+    return tf;
+}
+
+void expect_gpu_equals_reference(const gpu::Context& ctx, const std::string& name, const Volume& v, const TransferFunction& tf,
+                                 const RenderSettings& s, const CameraSpec& cam) {
+    const VolumeRenderData vol = prepare_volume(v, tf.gradient_max);
+    const TfRenderData tfd = prepare_tf(tf, vol);
+    const RenderParams p = make_render_params(make_camera(cam, vol.extent), s, vol, tfd);
+    GpuRenderer r(ctx, vol);
+    r.set_transfer_function(tfd);
+    const RgbaImage gpu = r.render(p);
+    const RgbaImage cpu = render_reference(vol, tfd, p);
+    EXPECT_TRUE(test::images_match(name, gpu.width, gpu.height, gpu.to_rgba8(), cpu.to_rgba8()));
+    // Not a blank image: something was rendered.
+    double alpha = 0;
+    for (std::size_t i = 3; i < cpu.rgba.size(); i += 4) alpha += cpu.rgba[i];
+    EXPECT_GT(alpha, 0.0) << name << " is empty";
+}
+
+struct Case {
+    const char* name;
+    Volume (*volume)();
+    bool two_d, shading, ortho, jitter;
+};
+
+}  // namespace
+
+TEST_F(GpuTest, RaycastMatchesReferenceOnPhantoms) {
+    const Case cases[] = {
+        {"sphere_1d", &test::sphere_phantom, false, false, false, true},
+        {"sphere_2d_shaded", &test::sphere_phantom, true, true, false, true},
+        {"shells_aniso_shaded", &test::shells_phantom, false, true, true, false},
+        {"shells_2d", &test::shells_phantom, true, false, false, true},
+        {"ramp_ortho", &test::ramp_phantom, false, false, true, true},
+        {"checkerboard_shaded", &test::checkerboard_phantom, false, true, false, true},
+    };
+    const TransferFunction soft = *find_preset("ct-soft-tissue");
+    for (const Case& c : cases) {
+        SCOPED_TRACE(c.name);
+        RenderSettings s = small_settings();
+        s.shading = c.shading;
+        s.jitter = c.jitter;
+        CameraSpec cam;
+        cam.orthographic = c.ortho;
+        cam.azimuth_deg = 35;
+        cam.elevation_deg = 25;
+        expect_gpu_equals_reference(ctx(), std::string("raycast_") + c.name, c.volume(), c.two_d ? boundary_tf_2d() : soft, s, cam);
+    }
+}
+
+TEST_F(GpuTest, RaycastMatchesReferenceOnRealData) {
+    const std::pair<const char*, const char*> cases[] = {
+        {"ct/tooth.nrrd", "ct-bone"}, {"ct/headsq/quarter.nhdr", "ct-soft-tissue"}, {"sim/hydrogen.vti", "mr-brain"}, {"mr/pyradiomics/brain1_image.nrrd", "mr-brain"}};
+    for (const auto& [file, preset] : cases) {
+        const auto path = test::shared_data(file);
+        VISTF_REQUIRE_SHARED(path);
+        SCOPED_TRACE(file);
+        std::string name = std::string("raycast_real_") + file;
+        for (char& ch : name) if (ch == '/' || ch == '.') ch = '_';
+        expect_gpu_equals_reference(ctx(), name, io::read_volume(path), *find_preset(preset), small_settings(), CameraSpec{});
+    }
+}
+
+TEST_F(GpuTest, EmptySpaceSkippingDoesNotChangeTheImage) {
+    const Volume v = test::shells_phantom();
+    const TransferFunction tf = *find_preset("ct-bone");
+    const VolumeRenderData vol = prepare_volume(v);
+    const TfRenderData tfd = prepare_tf(tf, vol);
+    std::size_t empty = 0;
+    for (auto o : tfd.occupancy) empty += o == 0;
+    ASSERT_GT(empty, tfd.occupancy.size() / 4) << "the phantom should have transparent blocks to skip";
+    RenderSettings with = small_settings(), without = small_settings();
+    without.skipping = false;
+    const Camera cam = make_camera(CameraSpec{}, vol.extent);
+    GpuRenderer r(ctx(), vol);
+    r.set_transfer_function(tfd);
+    const RgbaImage a = r.render(make_render_params(cam, with, vol, tfd));
+    const RgbaImage b = r.render(make_render_params(cam, without, vol, tfd));
+    ASSERT_EQ(a.rgba.size(), b.rgba.size());
+    float worst = 0;
+    for (std::size_t i = 0; i < a.rgba.size(); ++i) worst = std::max(worst, std::fabs(a.rgba[i] - b.rgba[i]));
+    EXPECT_EQ(worst, 0.0f) << "skipping changed the image (max difference " << worst << ")";
+}
+
+TEST_F(GpuTest, LabelHookHidesAndRecoloursLabels) {
+    const Volume v = test::sphere_phantom();
+    VolumeRenderData vol = prepare_volume(v);
+    LabelHook labels;
+    labels.ids.resize(v.voxel_count());
+    for (std::size_t z = 0; z < v.dims[2]; ++z)
+        for (std::size_t y = 0; y < v.dims[1]; ++y)
+            for (std::size_t x = 0; x < v.dims[0]; ++x) labels.ids[v.index(x, y, z)] = x < v.dims[0] / 2 ? 1 : 2;
+    labels.rgba = {{0, 0, 0, 0}, {1, 0, 0, 0.3f}, {0, 0, 1, 0.0f}};  // label 2 hidden
+    vol.labels = labels;
+    const TfRenderData tfd = prepare_tf(*find_preset("ct-bone"), vol);
+    RenderSettings s = small_settings();
+    s.shading = false;
+    CameraSpec cam;
+    cam.axis_view = "+z";  // screen x follows +x: the left half holds label 1
+    const RenderParams p = make_render_params(make_camera(cam, vol.extent), s, vol, tfd);
+    GpuRenderer r(ctx(), vol);
+    r.set_transfer_function(tfd);
+    const RgbaImage gpu = r.render(p);
+    const RgbaImage cpu = render_reference(vol, tfd, p);
+    EXPECT_TRUE(test::images_match("raycast_labels", gpu.width, gpu.height, gpu.to_rgba8(), cpu.to_rgba8()));
+    double left = 0, right = 0, blue = 0;
+    for (std::uint32_t y = 0; y < gpu.height; ++y)
+        for (std::uint32_t x = 0; x < gpu.width; ++x) {
+            const float* px = &gpu.rgba[4 * (x + std::size_t{gpu.width} * y)];
+            (x < gpu.width / 2 ? left : right) += px[0];
+            blue += px[2];
+        }
+    EXPECT_GT(left, 10.0);
+    EXPECT_LT(right, 1.0) << "the hidden label is visible";
+    EXPECT_LT(blue, 1e-3);
+}
+
+TEST_F(GpuTest, OpacityMultiplierHookScalesOpacity) {
+    const Volume v = test::sphere_phantom();
+    VolumeRenderData vol = prepare_volume(v);
+    std::vector<float> m(v.voxel_count());
+    for (std::size_t z = 0; z < v.dims[2]; ++z)
+        for (std::size_t y = 0; y < v.dims[1]; ++y)
+            for (std::size_t x = 0; x < v.dims[0]; ++x) m[v.index(x, y, z)] = y < v.dims[1] / 2 ? 0.0f : 3.0f;
+    vol.opacity_multiplier = m;
+    const TfRenderData tfd = prepare_tf(*find_preset("ct-soft-tissue"), vol);
+    RenderSettings s = small_settings();
+    CameraSpec cam;
+    cam.axis_view = "+x";
+    const RenderParams p = make_render_params(make_camera(cam, vol.extent), s, vol, tfd);
+    GpuRenderer r(ctx(), vol);
+    r.set_transfer_function(tfd);
+    const RgbaImage gpu = r.render(p);
+    const RgbaImage cpu = render_reference(vol, tfd, p);
+    EXPECT_TRUE(test::images_match("raycast_multiplier", gpu.width, gpu.height, gpu.to_rgba8(), cpu.to_rgba8()));
+}
