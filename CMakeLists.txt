@@ -42,6 +42,7 @@ include(engine/tf/presets.cmake)
 add_subdirectory(engine)
 add_subdirectory(compute)
 add_subdirectory(ui)
+add_subdirectory(bench)
 
 if(VISTF_BUILD_TESTS)
   enable_testing()

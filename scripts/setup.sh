@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Set-up in one command on Debian 12: install what vistf needs (only what is missing),
 # configure and build into build/, then run the main job on the embedded default volume
-# (the Colin27 T1 MRI head from Debian's mricron-data).
+# (the Colin27 T1 MRI head from Debian's mricron-data): a rendering of its six views.
 #
 #   scripts/setup.sh            install, build, run the main job
 #   scripts/setup.sh --no-run   install and build only
@@ -34,7 +34,8 @@ cmake --build build
 if [ "${1:-}" != "--no-run" ]; then
   default=/usr/share/mricron/templates/ch2.nii.gz
   echo
-  echo "setup: main job: vistf info on the embedded default ($default)"
-  build/vistf info "$default" --check-device --report build/ch2-info.json
-  echo "setup: report written to build/ch2-info.json"
+  echo "setup: main job: render the embedded default ($default) with the mr-brain preset"
+  build/vistf info "$default"
+  build/vistf render "$default" --tf mr-brain --views all6 -o build/ch2.png --report build/ch2-render.json
+  echo "setup: look at build/ch2.png (contact sheet of the six views) and build/ch2-render.json"
 fi

@@ -4,7 +4,8 @@
 //
 // Rays run in the volume's physical frame (mm, box centred at the origin), are clipped to
 // the box, sampled every `step` mm from a (jittered) start, and composited front to back
-// with opacity correction alpha' = 1 - (1 - alpha)^(step / reference length). Samples are
+// with opacity correction alpha' = 1 - (1 - alpha)^(step / reference length), which the
+// host has applied to the TF table per bin (it is constant per bin). Samples are
 // trilinear interpolations done here from texelFetch, not by the sampler, so the CPU
 // reference can reproduce them exactly. TF lookup is by bin (nearest).
 #extension GL_GOOGLE_include_directive : require
@@ -12,6 +13,10 @@
 #include "hash.glsl"
 
 layout(local_size_x_id = 0, local_size_y_id = 1) in;
+// The feature flags are a specialization constant, not a uniform: each combination is its
+// own pipeline, and disabled features are compiled out. (llvmpipe runs invocations as SIMD
+// lanes under masks, where even an untaken uniform branch costs time.)
+layout(constant_id = 2) const uint FLAGS = 0u;
 
 layout(std140, binding = 0) uniform Params { RenderParams p; };
 layout(binding = 1) uniform sampler3D volume_tex;      // texel levels (R8/R16 UNORM)
@@ -71,7 +76,7 @@ vec3 safe_inverse(vec3 d) {
 void main() {
     const uvec2 px = gl_GlobalInvocationID.xy;
     if (px.x >= p.image.x || px.y >= p.image.y) return;
-    const uint flags = p.image.w;
+    const uint flags = FLAGS;
 
     const float sx = (2.0 * (float(px.x) + 0.5) / float(p.image.x) - 1.0) * p.right.w;
     const float sy = 1.0 - 2.0 * (float(px.y) + 0.5) / float(p.image.y);
@@ -103,13 +108,14 @@ void main() {
         const int block = int(p.dims.w);
         const ivec3 last_block = ivec3(p.blocks.xyz) - 1;
         uint k = 0u;
+        ivec3 current_block = ivec3(-1);  // occupancy is looked up only when the block changes
         for (;;) {
             const float t = t_start + float(k) * step;
             if (t > t_far) break;
             const vec3 v = o_v + d_v * t;
             if ((flags & FLAG_SKIPPING) != 0u) {
                 const ivec3 b = clamp(ivec3(floor(v)) / block, ivec3(0), last_block);
-                if (texelFetch(occupancy_tex, b, 0).r == 0u) {
+                if (any(notEqual(b, current_block)) && texelFetch(occupancy_tex, b, 0).r == 0u) {
                     // Jump to the block's exit, staying on the sample lattice; step back one
                     // sample so that none beyond the exit is ever skipped.
                     const vec3 lo = mix(vec3(b * block), vec3(-1.0), equal(b, ivec3(0)));
@@ -119,6 +125,7 @@ void main() {
                     k = max(k + 1u, uint(max(k_exit, 0.0)));
                     continue;
                 }
+                current_block = b;
             }
             const float level = trilinear_level(v);
             const float intensity = clamp(level * p.intensity_map.x + p.intensity_map.y, 0.0, 1.0);
@@ -140,7 +147,7 @@ void main() {
                 if ((flags & FLAG_MULTIPLIER) != 0u) c.a = clamp(c.a * texelFetch(multiplier_tex, nearest, 0).r, 0.0, 1.0);
             }
             if (c.a > 0.0) {
-                const float alpha = 1.0 - pow(1.0 - c.a, p.extent.w);
+                const float alpha = c.a;  // corrected for the step on the host
                 vec3 rgb = c.rgb;
                 if ((flags & FLAG_SHADING) != 0u && g.w >= p.intensity_map.z) {
                     vec3 n = g.xyz * 2.0 - 1.0;

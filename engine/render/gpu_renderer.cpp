@@ -32,13 +32,7 @@ std::span<const std::byte> bytes_of(const std::vector<T>& v) { return std::as_by
 }  // namespace
 
 GpuRenderer::GpuRenderer(const gpu::Context& ctx, const VolumeRenderData& vol)
-    : ctx_(ctx), dims_(vol.dims), sampler_(make_nearest_sampler(ctx)),
-      pipeline_(ctx, {.spirv = spirv::raycast,
-                      .bindings = {DT::eUniformBuffer, DT::eCombinedImageSampler, DT::eCombinedImageSampler, DT::eStorageBuffer,
-                                   DT::eCombinedImageSampler, DT::eStorageBuffer, DT::eCombinedImageSampler, DT::eCombinedImageSampler,
-                                   DT::eStorageBuffer},
-                      .specialization = {kGroup, kGroup},
-                      .max_sets = kMaxBatch}) {
+    : ctx_(ctx), dims_(vol.dims), sampler_(make_nearest_sampler(ctx)) {
     const auto fmt = gpu::texture_format(vol.encoding);
     const double bytes = static_cast<double>(vol.levels.size() + vol.gradient.size());
     const auto mem = ctx.physical().getMemoryProperties();
@@ -79,6 +73,7 @@ void GpuRenderer::set_transfer_function(const TfRenderData& tf) {
     if (!tf_ || tf_->size() != bytes) {
         tf_ = std::make_unique<gpu::Buffer>(ctx_, bytes, vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::device);
         targets_.clear();  // descriptor sets point at the old buffer
+        pipelines_.clear();
     }
     tf_->upload(bytes_of(tf.table));
     occupancy_->upload(bytes_of(tf.occupancy));
@@ -88,6 +83,7 @@ void GpuRenderer::ensure_targets(std::size_t count, std::uint32_t width, std::ui
     if (count > kMaxBatch) throw std::invalid_argument("GpuRenderer: at most 8 images per batch");
     if (width != target_w_ || height != target_h_) {
         targets_.clear();
+        pipelines_.clear();  // their pools hold the old targets' sets
         target_w_ = width;
         target_h_ = height;
     }
@@ -96,20 +92,39 @@ void GpuRenderer::ensure_targets(std::size_t count, std::uint32_t width, std::ui
         t.params = std::make_unique<gpu::Buffer>(ctx_, sizeof(RenderParams), vk::BufferUsageFlagBits::eUniformBuffer, gpu::MemoryUse::upload);
         t.pixels = std::make_unique<gpu::Buffer>(ctx_, std::size_t{width} * height * 16, vk::BufferUsageFlagBits::eStorageBuffer,
                                                  gpu::MemoryUse::readback);
-        const gpu::Resource res[] = {
-            {.type = DT::eUniformBuffer, .buffer = t.params->handle(), .range = sizeof(RenderParams)},
-            gpu::Resource::sampled_image(*volume_, *sampler_),
-            gpu::Resource::sampled_image(*gradient_, *sampler_),
-            gpu::Resource::storage_buffer(*tf_),
-            gpu::Resource::sampled_image(*labels_, *sampler_),
-            gpu::Resource::storage_buffer(*label_table_),
-            gpu::Resource::sampled_image(*multiplier_, *sampler_),
-            gpu::Resource::sampled_image(*occupancy_, *sampler_),
-            gpu::Resource::storage_buffer(*t.pixels),
-        };
-        t.set = pipeline_.make_set(res);
         targets_.push_back(std::move(t));
     }
+}
+
+gpu::ComputePipeline& GpuRenderer::pipeline_for(std::uint32_t flags) {
+    auto& p = pipelines_[flags];
+    if (!p)
+        p = std::make_unique<gpu::ComputePipeline>(
+            ctx_, gpu::PipelineDesc{.spirv = spirv::raycast,
+                                    .bindings = {DT::eUniformBuffer, DT::eCombinedImageSampler, DT::eCombinedImageSampler, DT::eStorageBuffer,
+                                                 DT::eCombinedImageSampler, DT::eStorageBuffer, DT::eCombinedImageSampler,
+                                                 DT::eCombinedImageSampler, DT::eStorageBuffer},
+                                    .specialization = {kGroup, kGroup, flags},
+                                    .max_sets = kMaxBatch * 4});
+    return *p;
+}
+
+vk::DescriptorSet GpuRenderer::set_for(std::size_t target, std::uint32_t flags) {
+    Target& t = targets_[target];
+    const auto it = t.sets.find(flags);
+    if (it != t.sets.end()) return it->second;
+    const gpu::Resource res[] = {
+        {.type = DT::eUniformBuffer, .buffer = t.params->handle(), .range = sizeof(RenderParams)},
+        gpu::Resource::sampled_image(*volume_, *sampler_),
+        gpu::Resource::sampled_image(*gradient_, *sampler_),
+        gpu::Resource::storage_buffer(*tf_),
+        gpu::Resource::sampled_image(*labels_, *sampler_),
+        gpu::Resource::storage_buffer(*label_table_),
+        gpu::Resource::sampled_image(*multiplier_, *sampler_),
+        gpu::Resource::sampled_image(*occupancy_, *sampler_),
+        gpu::Resource::storage_buffer(*t.pixels),
+    };
+    return t.sets[flags] = pipeline_for(flags).make_set(res);
 }
 
 RgbaImage GpuRenderer::render(const RenderParams& params) { return std::move(render_batch({params})[0]); }
@@ -126,8 +141,10 @@ std::vector<RgbaImage> GpuRenderer::render_batch(const std::vector<RenderParams>
         ensure_targets(n, w, h);
         for (std::size_t i = 0; i < n; ++i) targets_[i].params->upload(std::as_bytes(std::span(&params[first + i], 1)));
         ctx_.submit_and_wait([&](vk::CommandBuffer cmd) {
-            for (std::size_t i = 0; i < n; ++i)
-                pipeline_.dispatch(cmd, targets_[i].set, {gpu::groups_for(w, kGroup), gpu::groups_for(h, kGroup), 1});
+            for (std::size_t i = 0; i < n; ++i) {
+                const std::uint32_t flags = params[first + i].image[3];
+                pipeline_for(flags).dispatch(cmd, set_for(i, flags), {gpu::groups_for(w, kGroup), gpu::groups_for(h, kGroup), 1});
+            }
             // The host reads the pixels after the fence.
             const vk::MemoryBarrier done{.srcAccessMask = vk::AccessFlagBits::eShaderWrite, .dstAccessMask = vk::AccessFlagBits::eHostRead};
             cmd.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader, vk::PipelineStageFlagBits::eHost, {}, done, {}, {});

@@ -2,6 +2,7 @@
 // The GPU ray caster (shaders/raycast.comp): the volume, its gradients and hooks live on the
 // device once; a TF (table + occupancy grid) can be swapped cheaply; each render() is one
 // dispatch into a float RGBA buffer read back to the host.
+#include <map>
 #include <memory>
 
 #include "engine/gpu/buffer.hpp"
@@ -22,16 +23,19 @@ public:
 
 private:
     void ensure_targets(std::size_t count, std::uint32_t width, std::uint32_t height);
+    /// The pipeline for one combination of feature flags (built on first use).
+    gpu::ComputePipeline& pipeline_for(std::uint32_t flags);
+    vk::DescriptorSet set_for(std::size_t target, std::uint32_t flags);
 
     const gpu::Context& ctx_;
     std::array<std::uint32_t, 3> dims_;
     std::unique_ptr<gpu::Image3D> volume_, gradient_, labels_, multiplier_, occupancy_;
     std::unique_ptr<gpu::Buffer> tf_, label_table_;
     vk::raii::Sampler sampler_{nullptr};
-    gpu::ComputePipeline pipeline_;
+    std::map<std::uint32_t, std::unique_ptr<gpu::ComputePipeline>> pipelines_;
     struct Target {
         std::unique_ptr<gpu::Buffer> params, pixels;
-        vk::DescriptorSet set{};
+        std::map<std::uint32_t, vk::DescriptorSet> sets;  ///< per pipeline
     };
     std::vector<Target> targets_;
     std::uint32_t target_w_ = 0, target_h_ = 0;

@@ -133,7 +133,7 @@ std::array<float, 4> render_pixel(const Sampler& s, const VolumeRenderData& vol,
                 if (flags & flag_multiplier) c[3] = std::clamp(c[3] * (*vol.opacity_multiplier)[nearest], 0.0f, 1.0f);
             }
             if (c[3] > 0.0f) {
-                const float alpha = 1.0f - std::pow(1.0f - c[3], p.extent[3]);
+                const float alpha = c[3];  // corrected for the step in TfRenderData::table
                 float cr = c[0], cg = c[1], cb = c[2];
                 if ((flags & flag_shading) && grad[3] >= p.intensity_map[2]) {
                     V3 n{grad[0] * 2.0f - 1.0f, grad[1] * 2.0f - 1.0f, grad[2] * 2.0f - 1.0f};

@@ -144,13 +144,18 @@ VolumeRenderData prepare_volume(const Volume& v, std::optional<double> gradient_
     return r;
 }
 
-TfRenderData prepare_tf(const TransferFunction& tf, const VolumeRenderData& vol) {
+TfRenderData prepare_tf(const TransferFunction& tf, const VolumeRenderData& vol, double step) {
     if (tf.rgba.size() != tf.bin_count()) throw UsageError("transfer function has " + std::to_string(tf.rgba.size()) + " entries for " + std::to_string(tf.bin_count()) + " bins");
     TfRenderData t;
     t.intensity_bins = tf.intensity_bins;
     t.gradient_bins = tf.gradient_bins;
+    t.step = step;
     t.table.reserve(4 * tf.rgba.size());
-    for (const auto& c : tf.rgba) t.table.insert(t.table.end(), c.begin(), c.end());
+    for (const auto& c : tf.rgba) {
+        t.table.insert(t.table.end(), c.begin(), c.begin() + 3);
+        // The reference length is the smallest spacing and the step is in those voxels.
+        t.table.push_back(c[3] > 0 ? static_cast<float>(1.0 - std::pow(1.0 - c[3], step)) : 0.0f);
+    }
     t.intensity_domain = tf.intensity_domain ? *tf.intensity_domain : std::array<double, 2>{vol.range.min, vol.range.max};
     const double span = t.intensity_domain[1] - t.intensity_domain[0];
     // texel (0..1) -> level -> data value -> normalised intensity over the domain
@@ -183,6 +188,7 @@ TfRenderData prepare_tf(const TransferFunction& tf, const VolumeRenderData& vol)
 }
 
 RenderParams make_render_params(const Camera& cam, const RenderSettings& s, const VolumeRenderData& vol, const TfRenderData& tf) {
+    if (tf.step != s.step) throw std::invalid_argument("make_render_params: the TF was prepared for another step");
     RenderParams p{};
     auto put = [](float* dst, const Vec3& v, double w) {
         for (int a = 0; a < 3; ++a) dst[a] = static_cast<float>(v[a]);
@@ -193,7 +199,7 @@ RenderParams make_render_params(const Camera& cam, const RenderSettings& s, cons
     put(p.forward, cam.forward, cam.half_extent);
     put(p.right, cam.right, static_cast<double>(s.width) / s.height);
     put(p.up, cam.up, s.step * ref);
-    put(p.extent, vol.extent, s.step);  // opacity correction exponent: step (mm) / reference (mm)
+    put(p.extent, vol.extent, s.step);  // opacity correction exponent (applied in TfRenderData::table)
     put(p.spacing, vol.spacing, s.early_termination);
     for (int a = 0; a < 3; ++a) p.dims[a] = vol.dims[a];
     p.dims[3] = VolumeRenderData::block;

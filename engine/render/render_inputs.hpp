@@ -66,16 +66,21 @@ VolumeRenderData prepare_volume(const Volume& v, std::optional<double> gradient_
 
 struct TfRenderData {
     std::uint32_t intensity_bins = 256, gradient_bins = 1;
-    std::vector<float> table;  ///< RGBA per bin, intensity fastest
+    /// RGBA per bin, intensity fastest, with opacity already corrected for the sampling
+    /// step: alpha' = 1 - (1 - alpha)^(step / reference length). Per bin, not per sample.
+    std::vector<float> table;
+    double step = 0.5;  ///< the step (voxels) the table is corrected for
     float map_scale = 1, map_offset = 0;  ///< normalised intensity = scale * texel + offset
     std::array<double, 2> intensity_domain{0, 1};
     std::vector<std::uint8_t> occupancy;  ///< per block: 1 if any sample in it can be visible
 };
 
-/// `tf`'s intensity domain "auto" resolves to the volume's range.
-TfRenderData prepare_tf(const TransferFunction& tf, const VolumeRenderData& vol);
+/// `tf`'s intensity domain "auto" resolves to the volume's range; opacities are corrected
+/// for a sampling step of `step` voxels (RenderSettings::step).
+TfRenderData prepare_tf(const TransferFunction& tf, const VolumeRenderData& vol, double step);
 
-/// The parameter block for one image.
+/// The parameter block for one image. Throws std::invalid_argument if `tf` was prepared for
+/// another step than `s.step`.
 RenderParams make_render_params(const Camera& cam, const RenderSettings& s, const VolumeRenderData& vol, const TfRenderData& tf);
 
 /// A rendered image: linear RGBA floats, row 0 at the top.

@@ -19,7 +19,7 @@ struct RenderParams {
     vec4 extent;         // xyz: volume extent (mm); w: opacity-correction exponent (step / reference length)
     vec4 spacing;        // xyz: voxel size (mm); w: early ray termination opacity
     uvec4 dims;          // xyz: voxels; w: block size (voxels) of the occupancy grid
-    uvec4 image;         // x: width, y: height, z: seed, w: flags
+    uvec4 image;         // x: width, y: height, z: seed, w: flags (also the FLAGS specialization constant)
     uvec4 tf_dims;       // x: intensity bins, y: gradient bins, z: labels in the table
     uvec4 blocks;        // xyz: occupancy grid size
     vec4 intensity_map;  // x, y: normalised intensity = x * texel + y; z: shading gradient threshold; w: shininess

@@ -31,8 +31,8 @@ TEST_F(GpuTest, GoldenImagesOfRealData) {
         SCOPED_TRACE(name);
         const TransferFunction tf = *find_preset(c["tf"].get<std::string>());
         const VolumeRenderData vol = prepare_volume(io::read_volume(path), tf.gradient_max);
-        const TfRenderData tfd = prepare_tf(tf, vol);
         RenderSettings s;
+        const TfRenderData tfd = prepare_tf(tf, vol, s.step);
         s.width = c["size"][0];
         s.height = c["size"][1];
         CameraSpec cam;

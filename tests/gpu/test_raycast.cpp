@@ -39,7 +39,7 @@ TransferFunction boundary_tf_2d() {
 void expect_gpu_equals_reference(const gpu::Context& ctx, const std::string& name, const Volume& v, const TransferFunction& tf,
                                  const RenderSettings& s, const CameraSpec& cam) {
     const VolumeRenderData vol = prepare_volume(v, tf.gradient_max);
-    const TfRenderData tfd = prepare_tf(tf, vol);
+    const TfRenderData tfd = prepare_tf(tf, vol, s.step);
     const RenderParams p = make_render_params(make_camera(cam, vol.extent), s, vol, tfd);
     GpuRenderer r(ctx, vol);
     r.set_transfer_function(tfd);
@@ -100,7 +100,7 @@ TEST_F(GpuTest, EmptySpaceSkippingDoesNotChangeTheImage) {
     const Volume v = test::shells_phantom();
     const TransferFunction tf = *find_preset("ct-bone");
     const VolumeRenderData vol = prepare_volume(v);
-    const TfRenderData tfd = prepare_tf(tf, vol);
+    const TfRenderData tfd = prepare_tf(tf, vol, RenderSettings{}.step);
     std::size_t empty = 0;
     for (auto o : tfd.occupancy) empty += o == 0;
     ASSERT_GT(empty, tfd.occupancy.size() / 4) << "the phantom should have transparent blocks to skip";
@@ -127,7 +127,7 @@ TEST_F(GpuTest, LabelHookHidesAndRecoloursLabels) {
             for (std::size_t x = 0; x < v.dims[0]; ++x) labels.ids[v.index(x, y, z)] = x < v.dims[0] / 2 ? 1 : 2;
     labels.rgba = {{0, 0, 0, 0}, {1, 0, 0, 0.3f}, {0, 0, 1, 0.0f}};  // label 2 hidden
     vol.labels = labels;
-    const TfRenderData tfd = prepare_tf(*find_preset("ct-bone"), vol);
+    const TfRenderData tfd = prepare_tf(*find_preset("ct-bone"), vol, small_settings().step);
     RenderSettings s = small_settings();
     s.shading = false;
     CameraSpec cam;
@@ -158,7 +158,7 @@ TEST_F(GpuTest, OpacityMultiplierHookScalesOpacity) {
         for (std::size_t y = 0; y < v.dims[1]; ++y)
             for (std::size_t x = 0; x < v.dims[0]; ++x) m[v.index(x, y, z)] = y < v.dims[1] / 2 ? 0.0f : 3.0f;
     vol.opacity_multiplier = m;
-    const TfRenderData tfd = prepare_tf(*find_preset("ct-soft-tissue"), vol);
+    const TfRenderData tfd = prepare_tf(*find_preset("ct-soft-tissue"), vol, small_settings().step);
     RenderSettings s = small_settings();
     CameraSpec cam;
     cam.axis_view = "+x";

@@ -29,9 +29,7 @@ TEST_F(GpuTest, SlabTransmittanceFollowsBeerLambertForEveryStep) {
     const float alpha = 0.02f;
     const double expected = std::pow(1.0 - alpha, 64.0);
     const VolumeRenderData vol = prepare_volume(v);
-    const TfRenderData tfd = prepare_tf(constant_tf(alpha), vol);
     GpuRenderer r(ctx(), vol);
-    r.set_transfer_function(tfd);
     CameraSpec cam;
     cam.axis_view = "+z";
     cam.orthographic = true;
@@ -42,6 +40,8 @@ TEST_F(GpuTest, SlabTransmittanceFollowsBeerLambertForEveryStep) {
         s.shading = false;
         s.jitter = false;
         s.background = {0, 0, 0, 0};
+        const TfRenderData tfd = prepare_tf(constant_tf(alpha), vol, step);
+        r.set_transfer_function(tfd);
         const RenderParams p = make_render_params(make_camera(cam, vol.extent), s, vol, tfd);
         const std::size_t centre = 4 * (16 + 33 * 16);
         for (const RgbaImage& img : {r.render(p), render_reference(vol, tfd, p)}) {
@@ -62,7 +62,7 @@ TEST_F(GpuTest, SingleBrightVoxelAppearsWhereTheCameraProjectsIt) {
     tf.intensity_bins = 256;
     for (int i = 0; i < 256; ++i) tf.rgba.push_back({1, 1, 1, i >= 128 ? 1.0f : 0.0f});
     const VolumeRenderData vol = prepare_volume(v);
-    const TfRenderData tfd = prepare_tf(tf, vol);
+    const TfRenderData tfd = prepare_tf(tf, vol, 0.1);
     GpuRenderer r(ctx(), vol);
     r.set_transfer_function(tfd);
     // The voxel's centre in the physical frame (box centred at the origin).

@@ -39,6 +39,7 @@ const char* const kHelp =
     "  --seed N                seed of the jittered ray starts, default 1; --no-jitter turns jitter off\n"
     "  --no-skipping           turn empty-space skipping off (the image is the same)\n"
     "  --reference             render with the C++ reference renderer instead of the GPU\n"
+    "  --save-tf FILE.json     write the TF with its \"auto\" domains resolved for this volume\n"
     "With several views, each is written as OUT_<view>.png (px mx py my pz mz) and OUT.png\n"
     "is a contact sheet of all of them.\n\n";
 
@@ -105,6 +106,7 @@ int cmd_render(std::vector<std::string> argv, const GlobalOptions& global) {
     if (args.flag("--no-jitter")) s.jitter = false;
     if (args.flag("--no-skipping")) s.skipping = false;
     const bool reference = args.flag("--reference");
+    const auto save_tf = args.value("--save-tf");
     const io::ReadOptions read_options = parse_volume_options(args);
     const auto files = args.positionals();
     args.finish();
@@ -122,7 +124,7 @@ int cmd_render(std::vector<std::string> argv, const GlobalOptions& global) {
     const Volume volume = io::read_volume(files[0], read_options);
     report.stage("read");
     const VolumeRenderData vol = prepare_volume(volume, tf.gradient_max);
-    const TfRenderData tfd = prepare_tf(tf, vol);
+    const TfRenderData tfd = prepare_tf(tf, vol, s.step);
     report.stage("prepare");
 
     std::vector<CameraSpec> cams;
@@ -169,6 +171,14 @@ int cmd_render(std::vector<std::string> argv, const GlobalOptions& global) {
         }
         write_png(out, contact_sheet(images, 3));
         written.push_back(out.string());
+    }
+    if (save_tf) {
+        // Pin the resolved domain so the TF means the same thing when loaded again.
+        TransferFunction resolved = tf;
+        resolved.intensity_domain = tfd.intensity_domain;
+        resolved.gradient_max = vol.gradient_max;
+        save_transfer_function(*save_tf, resolved);
+        written.push_back(*save_tf);
     }
     report.stage("write");
     for (const auto& w : written) std::printf("wrote %s\n", w.c_str());

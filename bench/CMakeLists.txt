@@ -1,0 +1,5 @@
+# Benchmarks (not tests): run bench/run_render_bench.sh; results go in BENCHMARKS.md.
+add_executable(render_bench render_bench.cpp)
+target_link_libraries(render_bench PRIVATE vistf_core)
+vistf_warnings(render_bench)
+set_target_properties(render_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
