@@ -14,15 +14,21 @@ endif()
 
 option(VISTF_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(VISTF_BUILD_FUZZERS "Build libFuzzer targets with clang (separate sub-build)" ON)
+# vistf is built from source on the machine that runs it; the host-side numerics (Lanczos,
+# Newton, SVDs) are 1.5-2x faster with the CPU's full vector width. Turn off for a
+# portable binary.
+option(VISTF_NATIVE "Compile for this machine's CPU (-march=native)" ON)
 
 find_package(Vulkan REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(GDCM REQUIRED)
+find_package(OpenMP REQUIRED)  # Eigen's dense products (normalized cut) on all cores
 find_path(STB_INCLUDE_DIR stb_image_write.h PATH_SUFFIXES stb REQUIRED)
 find_library(STB_LIBRARY stb REQUIRED)  # Debian's libstb-dev ships the implementations
 find_program(GLSLC glslc REQUIRED)
+find_path(SPECTRA_INCLUDE_DIR Spectra/SymEigsSolver.h REQUIRED)  # Debian libspectra-dev: Lanczos on Eigen
 
 include(cmake/Warnings.cmake)
 include(cmake/Shaders.cmake)
@@ -30,12 +36,16 @@ include(cmake/Shaders.cmake)
 add_library(vistf_core STATIC)
 target_include_directories(vistf_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(vistf_core PUBLIC Vulkan::Vulkan ZLIB::ZLIB nlohmann_json::nlohmann_json
-                      Eigen3::Eigen gdcmMSFF ${STB_LIBRARY})
-target_include_directories(vistf_core SYSTEM PUBLIC ${STB_INCLUDE_DIR})
+                      Eigen3::Eigen gdcmMSFF ${STB_LIBRARY} OpenMP::OpenMP_CXX)
+target_include_directories(vistf_core SYSTEM PUBLIC ${STB_INCLUDE_DIR} ${SPECTRA_INCLUDE_DIR})
 # Vulkan-Hpp: dynamic dispatch is not needed (we link the loader); keep exceptions on so an
 # unexpected VkResult throws vk::SystemError naming the call.
 target_compile_definitions(vistf_core PUBLIC VULKAN_HPP_NO_CONSTRUCTORS VULKAN_HPP_NO_SPACESHIP_OPERATOR)
 vistf_warnings(vistf_core)
+if(VISTF_NATIVE AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  # PUBLIC: everything that shares Eigen types with the core must agree on vector width.
+  target_compile_options(vistf_core PUBLIC -march=native)
+endif()
 
 include(shaders/shaders.cmake)
 include(engine/tf/presets.cmake)

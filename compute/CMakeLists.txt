@@ -1,4 +1,7 @@
 # The methods: each GPU kernel beside its plain C++ reference.
 target_sources(vistf_core PRIVATE
   histogram/volume_histogram.cpp
+  histogram/igm_histogram.cpp
+  ncut/ncut.cpp
+  ncut/ncut_discretize.cpp
 )

@@ -3,7 +3,6 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/io/sources.cmake)
 list(TRANSFORM VISTF_IO_SOURCES PREPEND ${CMAKE_SOURCE_DIR}/)
 target_sources(vistf_core PRIVATE
   ${VISTF_IO_SOURCES}
-  util/atomic_file.cpp
   volume/texture_encoding.cpp
   volume/volume_stats.cpp
   gpu/context.cpp

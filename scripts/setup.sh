@@ -12,7 +12,7 @@ packages=(
   build-essential cmake ninja-build python3
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers vulkan-tools glslc glslang-tools
   libglfw3-dev libglm-dev libeigen3-dev libimgui-dev libgtest-dev
-  zlib1g-dev nlohmann-json3-dev libstb-dev libgdcm-dev libgdcm-tools
+  zlib1g-dev nlohmann-json3-dev libstb-dev libgdcm-dev libgdcm-tools libspectra-dev
   clang libclang-rt-14-dev
   mricron-data
 )

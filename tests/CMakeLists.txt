@@ -20,6 +20,7 @@ vistf_test(unit_tests
   unit/test_shared_data.cpp
   unit/test_dicom.cpp
   unit/test_volume_math.cpp
+  unit/test_ncut.cpp
 )
 vistf_test(gpu_tests
   gpu/test_context.cpp
@@ -29,7 +30,7 @@ vistf_test(gpu_tests
   gpu/test_golden.cpp
 )
 target_precompile_headers(gpu_tests PRIVATE <vulkan/vulkan_raii.hpp>)
-vistf_test(cli_tests cli/test_cli.cpp cli/test_cli_render.cpp)
+vistf_test(cli_tests cli/test_cli.cpp cli/test_cli_render.cpp cli/test_cli_ncut.cpp)
 add_dependencies(cli_tests vistf)
 
 # libFuzzer targets need clang; build them as a sub-project and run each for a short time.
@@ -52,7 +53,8 @@ if(VISTF_BUILD_FUZZERS)
     set(exts_vti .vti)
     set(exts_slc .slc)
     set(exts_dicom .dcm .nii)
-    foreach(format nifti nrrd metaimage vti slc dicom)
+    set(exts_map .npy .csv)
+    foreach(format nifti nrrd metaimage vti slc dicom map)
       add_test(NAME fuzz_${format}
                COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzzer.sh ${CMAKE_BINARY_DIR}/fuzz/fuzz_${format}
                        ${VISTF_FUZZ_SECONDS} ${seeds} ${exts_${format}})

@@ -7,6 +7,7 @@ add_executable(vistf
   cli/cmd_devices.cpp
   cli/cmd_info.cpp
   cli/cmd_render.cpp
+  cli/cmd_ncut.cpp
 )
 target_link_libraries(vistf PRIVATE vistf_core)
 vistf_warnings(vistf)

@@ -3,6 +3,7 @@
 set(VISTF_IO_SOURCES
   engine/util/text.cpp
   engine/util/progress.cpp
+  engine/util/atomic_file.cpp
   engine/volume/scalar_type.cpp
   engine/volume/volume.cpp
   engine/io/bytes.cpp
@@ -14,4 +15,5 @@ set(VISTF_IO_SOURCES
   engine/io/slc_reader.cpp
   engine/io/dicom_reader.cpp
   engine/io/volume_reader.cpp
+  engine/io/map_io.cpp
 )

@@ -14,5 +14,7 @@ struct GlobalOptions {
 int cmd_devices(std::vector<std::string> args, const GlobalOptions& global);
 int cmd_info(std::vector<std::string> args, const GlobalOptions& global);
 int cmd_render(std::vector<std::string> args, const GlobalOptions& global);
+int cmd_ncut(std::vector<std::string> args, const GlobalOptions& global);
+int cmd_igm_histogram(std::vector<std::string> args, const GlobalOptions& global);
 
 }  // namespace vistf::cli

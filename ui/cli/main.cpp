@@ -21,6 +21,8 @@ const char* const kUsage =
     "  devices   list Vulkan devices and which one is used\n"
     "  info      describe a volume: grid, spacing, type, range, histogram, device footprint\n"
     "  render    direct volume rendering (GPU ray casting) to PNG\n"
+    "  ncut      normalized-cut segmentation of a 2-D map (PNG, CSV, .npy)\n"
+    "  igm-histogram  the log intensity x gradient-magnitude histogram of a volume (.npy)\n"
     "\n"
     "Every command takes --help and --report FILE.json. Exit codes: 0 ok, 2 usage error,\n"
     "3 bad input, 4 device error. VISTF_DEVICE picks a device, VISTF_VALIDATION=1 turns on\n"
@@ -68,6 +70,8 @@ int run(int argc, char** argv) {
     if (command == "devices") return cmd_devices(args, global);
     if (command == "info") return cmd_info(args, global);
     if (command == "render") return cmd_render(args, global);
+    if (command == "ncut") return cmd_ncut(args, global);
+    if (command == "igm-histogram") return cmd_igm_histogram(args, global);
     if (command == "help") {
         std::fputs(kUsage, stdout);
         return 0;

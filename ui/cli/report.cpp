@@ -33,3 +33,9 @@ void Report::write() {
 }
 
 }  // namespace vistf::cli
+
+namespace vistf::cli {
+void Report::write_again() {
+    if (path_) write_file_atomically(*path_, json_.dump(2) + "\n");
+}
+}  // namespace vistf::cli

@@ -20,6 +20,8 @@ public:
     void stage(const std::string& name);
     /// Adds "total" and writes the file (if a path was given).
     void write();
+    /// Writes the JSON as it is now, without touching "timings_s".
+    void write_again();
 
 private:
     using Clock = std::chrono::steady_clock;

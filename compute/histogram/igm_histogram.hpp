@@ -1,0 +1,26 @@
+#pragma once
+// The IGM histogram: voxel counts over intensity x gradient magnitude, the space of the 2-D
+// transfer functions. Intensity is quantised over the volume's range, gradient magnitude
+// over [0, gradient_max] (the robust maximum unless given), clamped into the top bin.
+// Host reference; the GPU version arrives with the visibility-driven TF (issue 5).
+#include <optional>
+#include <vector>
+
+#include "engine/io/map_io.hpp"
+#include "engine/volume/volume.hpp"
+
+namespace vistf {
+
+struct IgmHistogram {
+    int intensity_bins = 256, gradient_bins = 256;
+    std::vector<double> counts;  ///< intensity fastest: counts[i + intensity_bins * g]
+    ValueRange intensity_range;
+    double gradient_max = 1;
+};
+
+IgmHistogram igm_histogram(const Volume& v, int intensity_bins, int gradient_bins, std::optional<double> gradient_max = std::nullopt);
+
+/// log(1 + count) as a map with gradient along rows (row g) and intensity along columns.
+io::Map2D log_map(const IgmHistogram& h);
+
+}  // namespace vistf

@@ -1,0 +1,69 @@
+// `vistf ncut` and `vistf igm-histogram` from the command line.
+#include <cmath>
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "engine/io/map_io.hpp"
+#include "tests/support/paths.hpp"
+#include "tests/support/run_cli.hpp"
+
+using namespace vistf;
+using test::run_vistf;
+
+namespace {
+std::string q(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+}  // namespace
+
+TEST(CliNcut, SegmentsACsvMapAndReports) {
+    const auto dir = test::scratch_dir();
+    std::ofstream csv(dir / "map.csv");
+    for (int y = 0; y < 20; ++y) {
+        for (int x = 0; x < 30; ++x) csv << (x ? "," : "") << (x < 15 ? 0.0 : 5.0) + 0.01 * ((x * 7 + y * 3) % 5);
+        csv << "\n";
+    }
+    csv.close();
+    const auto r = run_vistf("ncut " + q(dir / "map.csv") + " --k 2 -o " + q(dir / "labels.png") + " --report " + q(dir / "r.json"));
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(test::slurp(dir / "r.json"));
+    EXPECT_EQ(j["segment_sizes"].size(), 2u);
+    EXPECT_EQ(j["segment_sizes"][0].get<int>() + j["segment_sizes"][1].get<int>(), 600);
+    for (const char* t : {"affinity", "eigen", "discretize", "total"}) EXPECT_TRUE(j["timings_s"].contains(t)) << t;
+    EXPECT_TRUE(j["ncut_value"].is_number());
+    const io::Map2D labels = io::read_map(dir / "labels.csv");
+    EXPECT_EQ(labels.width, 30);
+    EXPECT_EQ(labels.height, 20);
+    EXPECT_NE(labels.values[0], labels.values[29]);
+    EXPECT_TRUE(std::filesystem::exists(dir / "labels.png"));
+}
+
+TEST(CliNcut, NpyRoundTripAndBadInput) {
+    const auto dir = test::scratch_dir();
+    io::Map2D m{16, 8, std::vector<float>(128)};
+    for (int i = 0; i < 128; ++i) m.values[static_cast<std::size_t>(i)] = (i % 16) < 8 ? 0.f : 1.f;
+    io::write_npy(dir / "m.npy", m);
+    EXPECT_EQ(io::read_map(dir / "m.npy").values, m.values);
+    EXPECT_EQ(run_vistf("ncut " + q(dir / "m.npy") + " --k 2 -o " + q(dir / "l.png")).code, 0);
+    EXPECT_EQ(run_vistf("ncut " + q(dir / "m.npy") + " --k 500 -o " + q(dir / "l2.png")).code, 2);
+    EXPECT_FALSE(std::filesystem::exists(dir / "l2.png"));
+    EXPECT_EQ(run_vistf("ncut " + q(dir / "m.npy") + " --k 2 --method spectral -o " + q(dir / "l3.png")).code, 2);
+    std::ofstream(dir / "bad.csv") << "1,2,3\n4,5\n";
+    const auto r = run_vistf("ncut " + q(dir / "bad.csv") + " --k 2 -o " + q(dir / "l4.png"));
+    EXPECT_EQ(r.code, 3);
+    EXPECT_NE(r.err.find("line 2"), std::string::npos) << r.err;
+    std::ofstream(dir / "bad.npy") << "\x93NUMPY garbage";
+    EXPECT_EQ(run_vistf("ncut " + q(dir / "bad.npy") + " --k 2 -o " + q(dir / "l5.png")).code, 3);
+}
+
+TEST(CliNcut, IgmHistogramOfAVolume) {
+    const auto dir = test::scratch_dir();
+    const auto r = run_vistf("igm-histogram " + q(test::corpus("good/le.nii")) + " --bins 16x8 -o " + q(dir / "h.npy") + " --png " + q(dir / "h.png"));
+    ASSERT_EQ(r.code, 0) << r.err;
+    const io::Map2D h = io::read_map(dir / "h.npy");
+    EXPECT_EQ(h.width, 16);
+    EXPECT_EQ(h.height, 8);
+    double voxels = 0;
+    for (float v : h.values) voxels += std::expm1(v);
+    EXPECT_NEAR(voxels, 24.0, 1e-3);  // every voxel of the 4 x 3 x 2 fixture counted once
+}

@@ -1,0 +1,215 @@
+// `vistf ncut MAP --k K -o labels.png`: normalized-cut segmentation of a 2-D map, and
+// `vistf igm-histogram FILE -o hist.npy`: the log IGM histogram of a volume, the map the
+// colour TF segments.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "compute/histogram/igm_histogram.hpp"
+#include "compute/ncut/ncut.hpp"
+#include "engine/io/map_io.hpp"
+#include "engine/io/volume_reader.hpp"
+#include "engine/render/image_io.hpp"
+#include "engine/util/errors.hpp"
+#include "engine/util/text.hpp"
+#include "ui/cli/arg_parser.hpp"
+#include "ui/cli/commands.hpp"
+#include "ui/cli/report.hpp"
+#include "ui/cli/volume_options.hpp"
+
+namespace vistf::cli {
+
+namespace {
+
+const char* const kNcutHelp =
+    "usage: vistf ncut MAP --k K -o LABELS.png [options] [--report FILE.json]\n"
+    "\n"
+    "Normalized-cut segmentation (Shi & Malik) of a 2-D map: a 16-bit grey PNG, a float CSV\n"
+    "(one row per line) or a 2-D float .npy. NaN pixels are left out.\n"
+    "  --k K                  number of segments (default 10)\n"
+    "  --radius R             pixels at distance <= R are joined (default 1: 4-neighbours; for\n"
+    "                         noisy maps a wider graph, R = 5 as in Shi & Malik, segments better)\n"
+    "  --sigma-i S            value scale of the affinity (default 0.1 x value range)\n"
+    "  --sigma-x S            distance scale in pixels (default R)\n"
+    "  --method multiclass|recursive   Yu-Shi discretisation (default) or recursive 2-way cuts\n"
+    "  --mask FILE            a map of the same size; pixels <= 0 there are left out\n"
+    "  --seed N               seed of the random choices (default 0)\n"
+    "Writes LABELS.png (segments in colour, boundaries dark, left-out pixels black) and\n"
+    "LABELS.csv (one label per pixel, -1 for left out). The report has ncut_value,\n"
+    "segment_sizes and timings_s (affinity, eigen, discretize, total).\n";
+
+const char* const kIgmHelp =
+    "usage: vistf igm-histogram FILE -o HIST.npy [--bins IxG] [--png HIST.png] [--report FILE.json]\n"
+    "\n"
+    "The IGM histogram of a volume: log(1 + voxel count) over intensity (columns, quantised over\n"
+    "the volume's range) x gradient magnitude (rows, over [0, robust maximum]). Default 256x256.\n";
+
+std::array<float, 3> label_colour(int label) {
+    // Golden-angle hues: neighbouring labels get clearly different colours.
+    const double h = std::fmod(label * 137.508, 360.0) / 60.0, s = 0.65, v = 0.95;
+    const double c = v * s, x = c * (1 - std::fabs(std::fmod(h, 2.0) - 1)), m = v - c;
+    double r = 0, g = 0, b = 0;
+    switch (static_cast<int>(h)) {
+        case 0: r = c; g = x; break;
+        case 1: r = x; g = c; break;
+        case 2: g = c; b = x; break;
+        case 3: g = x; b = c; break;
+        case 4: r = x; b = c; break;
+        default: r = c; b = x; break;
+    }
+    return {static_cast<float>(r + m), static_cast<float>(g + m), static_cast<float>(b + m)};
+}
+
+void write_label_png(const std::filesystem::path& path, int w, int h, const std::vector<int>& labels) {
+    std::vector<std::uint8_t> rgba(4 * static_cast<std::size_t>(w) * h, 255);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const std::size_t i = static_cast<std::size_t>(y) * w + x;
+            const int l = labels[i];
+            std::array<float, 3> c{0, 0, 0};
+            if (l >= 0) {
+                c = label_colour(l);
+                const bool boundary = (x + 1 < w && labels[i + 1] >= 0 && labels[i + 1] != l) ||
+                                      (y + 1 < h && labels[i + static_cast<std::size_t>(w)] >= 0 && labels[i + static_cast<std::size_t>(w)] != l);
+                if (boundary) c = {0.1f, 0.1f, 0.1f};
+            }
+            for (int k = 0; k < 3; ++k) rgba[4 * i + k] = static_cast<std::uint8_t>(std::lround(c[k] * 255));
+        }
+    write_png(path, static_cast<std::uint32_t>(w), static_cast<std::uint32_t>(h), rgba);
+}
+
+}  // namespace
+
+int cmd_ncut(std::vector<std::string> argv, const GlobalOptions&) {
+    ArgParser args("ncut", std::move(argv));
+    if (args.flag("--help")) {
+        std::fputs(kNcutHelp, stdout);
+        return 0;
+    }
+    Report report("ncut", args.value("--report"));
+    NcutParams p;
+    if (const auto k = args.integer("--k", 1, 100000)) p.k = static_cast<int>(*k);
+    if (const auto r = args.number("--radius", 1e-6, 20)) p.radius = *r;
+    if (const auto s = args.number("--sigma-i", 1e-12, 1e12)) p.sigma_i = *s;
+    if (const auto s = args.number("--sigma-x", 1e-12, 1e12)) p.sigma_x = *s;
+    if (const auto s = args.integer("--seed", 0, 0xffffffffll)) p.seed = static_cast<std::uint32_t>(*s);
+    if (const auto m = args.value("--method")) {
+        if (*m == "multiclass") p.method = NcutParams::Method::multiclass;
+        else if (*m == "recursive") p.method = NcutParams::Method::recursive;
+        else throw UsageError("--method must be multiclass or recursive, got \"" + *m + "\"");
+    }
+    const auto mask_path = args.value("--mask");
+    const auto out = args.value("-o");
+    const auto files = args.positionals();
+    args.finish();
+    if (files.size() != 1) throw UsageError("ncut takes exactly one MAP (see vistf ncut --help)");
+    if (!out) throw UsageError("ncut needs -o LABELS.png");
+    const std::filesystem::path out_png(*out);
+    std::error_code ec;
+    if (out_png.has_parent_path() && !std::filesystem::is_directory(out_png.parent_path(), ec))
+        throw UsageError("-o: folder " + out_png.parent_path().string() + " does not exist");
+
+    const auto csv = out_png.parent_path() / (out_png.stem().string() + ".csv");
+    for (const auto& o : {out_png, csv})
+        for (const std::string& input : {files[0], mask_path.value_or("")})
+            if (!input.empty() && std::filesystem::exists(o, ec) && std::filesystem::equivalent(o, input, ec))
+                throw UsageError("-o " + out_png.string() + " would overwrite the input " + input + " (labels go to " + csv.string() + ")");
+    const io::Map2D map = io::read_map(files[0]);
+    NcutInput in{map.width, map.height, map.values, {}};
+    if (mask_path) {
+        const io::Map2D mask = io::read_map(*mask_path);
+        if (mask.width != map.width || mask.height != map.height)
+            throw InputError(*mask_path + ": mask is " + std::to_string(mask.width) + " x " + std::to_string(mask.height) + ", the map " +
+                             std::to_string(map.width) + " x " + std::to_string(map.height));
+        in.valid.resize(mask.values.size());
+        for (std::size_t i = 0; i < mask.values.size(); ++i) in.valid[i] = mask.values[i] > 0;
+    }
+    report.stage("read");
+    std::fprintf(stderr, "ncut: %d x %d map, k = %d\n", map.width, map.height, p.k);
+    const NcutResult res = normalized_cut(in, p);
+    report.stage("segment");
+    write_label_png(out_png, map.width, map.height, res.labels);
+    io::write_label_csv(csv, map.width, map.height, res.labels);
+    std::printf("wrote %s and %s: %zu segments, Ncut %.6g (eigen %.3f s, discretize %.3f s)\n", out_png.c_str(), csv.c_str(),
+                res.segment_sizes.size(), res.ncut_value, res.timings_s.eigen, res.timings_s.discretize);
+
+    auto& j = report.json();
+    j["input"] = files[0];
+    j["size"] = {map.width, map.height};
+    j["k"] = p.k;
+    j["method"] = p.method == NcutParams::Method::multiclass ? "multiclass" : "recursive";
+    j["radius"] = p.radius;
+    j["sigma_i"] = res.sigma_i;
+    j["sigma_x"] = res.sigma_x;
+    j["seed"] = p.seed;
+    j["ncut_value"] = res.ncut_value;
+    j["segment_sizes"] = res.segment_sizes;
+    j["eigenvalues"] = res.eigenvalues;
+    j["eigen_iterations"] = res.eigen_iterations;
+    j["invalid_pixels"] = res.invalid_pixels;
+    j["outputs"] = {out_png.string(), csv.string()};
+    report.write();
+    // The algorithm's own stage times (the report's stage clock measured read + segment).
+    nlohmann::json t = {{"affinity", res.timings_s.affinity}, {"eigen", res.timings_s.eigen},
+                        {"discretize", res.timings_s.discretize}, {"total", res.timings_s.total}};
+    if (j.contains("timings_s")) {
+        t["read"] = j["timings_s"]["read"];
+        t["command_total"] = j["timings_s"]["total"];
+    }
+    j["timings_s"] = t;
+    report.write_again();
+    return 0;
+}
+
+int cmd_igm_histogram(std::vector<std::string> argv, const GlobalOptions&) {
+    ArgParser args("igm-histogram", std::move(argv));
+    if (args.flag("--help")) {
+        std::fputs(kIgmHelp, stdout);
+        std::fputs(kVolumeOptionsHelp, stdout);
+        return 0;
+    }
+    Report report("igm-histogram", args.value("--report"));
+    int bi = 256, bg = 256;
+    if (const auto b = args.value("--bins")) {
+        const auto parts = text::split(*b, "x");
+        const auto a = parts.size() == 2 ? text::parse_int(parts[0]) : std::nullopt, c = parts.size() == 2 ? text::parse_int(parts[1]) : std::nullopt;
+        if (!a || !c || *a < 1 || *c < 1 || *a > 4096 || *c > 4096) throw UsageError("--bins must be IxG with each in 1..4096");
+        bi = static_cast<int>(*a);
+        bg = static_cast<int>(*c);
+    }
+    const auto out = args.value("-o");
+    const auto png = args.value("--png");
+    const io::ReadOptions ro = parse_volume_options(args);
+    const auto files = args.positionals();
+    args.finish();
+    if (files.size() != 1 || !out) throw UsageError("usage: vistf igm-histogram FILE -o HIST.npy (see --help)");
+    const Volume v = io::read_volume(files[0], ro);
+    report.stage("read");
+    const IgmHistogram h = igm_histogram(v, bi, bg);
+    const io::Map2D m = log_map(h);
+    report.stage("histogram");
+    io::write_npy(*out, m);
+    if (png) {
+        float top = 0;
+        for (float x : m.values) top = std::max(top, x);
+        std::vector<std::uint8_t> rgba(4 * m.values.size(), 255);
+        // Gradient magnitude upwards: row 0 of the image is the top gradient bin.
+        for (int y = 0; y < m.height; ++y)
+            for (int x = 0; x < m.width; ++x) {
+                const float t = top > 0 ? m.values[static_cast<std::size_t>(m.height - 1 - y) * m.width + x] / top : 0;
+                const auto g = static_cast<std::uint8_t>(std::lround(255 * t));
+                for (int k = 0; k < 3; ++k) rgba[4 * (static_cast<std::size_t>(y) * m.width + x) + k] = g;
+            }
+        write_png(*png, static_cast<std::uint32_t>(m.width), static_cast<std::uint32_t>(m.height), rgba);
+    }
+    std::printf("wrote %s (%d x %d, log scale)\n", out->c_str(), bi, bg);
+    auto& j = report.json();
+    j["input"] = files[0];
+    j["bins"] = {bi, bg};
+    j["intensity_range"] = {h.intensity_range.min, h.intensity_range.max};
+    j["gradient_max"] = h.gradient_max;
+    report.write();
+    return 0;
+}
+
+}  // namespace vistf::cli
