@@ -3,5 +3,6 @@ target_sources(vistf_core PRIVATE
   histogram/volume_histogram.cpp
   histogram/igm_histogram.cpp
   ncut/ncut.cpp
+  visibility/visibility.cpp
   ncut/ncut_discretize.cpp
 )

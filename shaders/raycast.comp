@@ -19,8 +19,8 @@ layout(local_size_x_id = 0, local_size_y_id = 1) in;
 layout(constant_id = 2) const uint FLAGS = 0u;
 
 layout(std140, binding = 0) uniform Params { RenderParams p; };
-layout(binding = 1) uniform sampler3D volume_tex;      // texel levels (R8/R16 UNORM)
-layout(binding = 2) uniform sampler3D gradient_tex;    // RGBA8: normal * 0.5 + 0.5, |g| / gmax
+layout(binding = 1) uniform usampler3D volume_tex;     // levels (R8/R16_UINT)
+layout(binding = 2) uniform usampler3D gradient_tex;   // RGBA8_UINT: normal * 0.5 + 0.5, |g| / gmax, x 255
 layout(std430, binding = 3) readonly buffer Tf { vec4 tf[]; };
 layout(binding = 4) uniform usampler3D label_tex;      // R16_UINT label ids
 layout(std430, binding = 5) readonly buffer Labels { vec4 label_rgba[]; };
@@ -28,73 +28,18 @@ layout(binding = 6) uniform sampler3D multiplier_tex;  // R32_SFLOAT opacity mul
 layout(binding = 7) uniform usampler3D occupancy_tex;  // R8_UINT per block, 0 = transparent
 layout(std430, binding = 8) writeonly buffer Out { vec4 pixels[]; };
 
-ivec3 clamp_voxel(ivec3 c) { return clamp(c, ivec3(0), ivec3(p.dims.xyz) - 1); }
-
-float trilinear_level(vec3 v) {
-    const vec3 f = floor(v);
-    const vec3 w = v - f;
-    const ivec3 c = ivec3(f);
-    const float c000 = texelFetch(volume_tex, clamp_voxel(c), 0).r;
-    const float c100 = texelFetch(volume_tex, clamp_voxel(c + ivec3(1, 0, 0)), 0).r;
-    const float c010 = texelFetch(volume_tex, clamp_voxel(c + ivec3(0, 1, 0)), 0).r;
-    const float c110 = texelFetch(volume_tex, clamp_voxel(c + ivec3(1, 1, 0)), 0).r;
-    const float c001 = texelFetch(volume_tex, clamp_voxel(c + ivec3(0, 0, 1)), 0).r;
-    const float c101 = texelFetch(volume_tex, clamp_voxel(c + ivec3(1, 0, 1)), 0).r;
-    const float c011 = texelFetch(volume_tex, clamp_voxel(c + ivec3(0, 1, 1)), 0).r;
-    const float c111 = texelFetch(volume_tex, clamp_voxel(c + ivec3(1, 1, 1)), 0).r;
-    const float x00 = mix(c000, c100, w.x), x10 = mix(c010, c110, w.x), x01 = mix(c001, c101, w.x), x11 = mix(c011, c111, w.x);
-    return mix(mix(x00, x10, w.y), mix(x01, x11, w.y), w.z);
-}
-
-vec4 trilinear_gradient(vec3 v) {
-    const vec3 f = floor(v);
-    const vec3 w = v - f;
-    const ivec3 c = ivec3(f);
-    const vec4 c000 = texelFetch(gradient_tex, clamp_voxel(c), 0);
-    const vec4 c100 = texelFetch(gradient_tex, clamp_voxel(c + ivec3(1, 0, 0)), 0);
-    const vec4 c010 = texelFetch(gradient_tex, clamp_voxel(c + ivec3(0, 1, 0)), 0);
-    const vec4 c110 = texelFetch(gradient_tex, clamp_voxel(c + ivec3(1, 1, 0)), 0);
-    const vec4 c001 = texelFetch(gradient_tex, clamp_voxel(c + ivec3(0, 0, 1)), 0);
-    const vec4 c101 = texelFetch(gradient_tex, clamp_voxel(c + ivec3(1, 0, 1)), 0);
-    const vec4 c011 = texelFetch(gradient_tex, clamp_voxel(c + ivec3(0, 1, 1)), 0);
-    const vec4 c111 = texelFetch(gradient_tex, clamp_voxel(c + ivec3(1, 1, 1)), 0);
-    const vec4 x00 = mix(c000, c100, w.x), x10 = mix(c010, c110, w.x), x01 = mix(c001, c101, w.x), x11 = mix(c011, c111, w.x);
-    return mix(mix(x00, x10, w.y), mix(x01, x11, w.y), w.z);
-}
-
-// Exit distance of the ray (voxel space) from the box [lo, hi].
-float box_exit(vec3 o, vec3 inv_d, vec3 lo, vec3 hi) {
-    const vec3 t0 = (lo - o) * inv_d, t1 = (hi - o) * inv_d;
-    const vec3 tmax = max(t0, t1);
-    return min(min(tmax.x, tmax.y), tmax.z);
-}
-
-vec3 safe_inverse(vec3 d) {
-    return vec3(abs(d.x) > 1e-12 ? 1.0 / d.x : 1e12, abs(d.y) > 1e-12 ? 1.0 / d.y : 1e12, abs(d.z) > 1e-12 ? 1.0 / d.z : 1e12);
-}
+#include "raycast_common.glsl"
 
 void main() {
     const uvec2 px = gl_GlobalInvocationID.xy;
     if (px.x >= p.image.x || px.y >= p.image.y) return;
     const uint flags = FLAGS;
 
-    const float sx = (2.0 * (float(px.x) + 0.5) / float(p.image.x) - 1.0) * p.right.w;
-    const float sy = 1.0 - 2.0 * (float(px.y) + 0.5) / float(p.image.y);
     vec3 origin, dir;
-    if (p.eye.w > 0.5) {
-        origin = p.eye.xyz + (p.right.xyz * sx + p.up.xyz * sy) * p.forward.w;
-        dir = p.forward.xyz;
-    } else {
-        origin = p.eye.xyz;
-        dir = normalize(p.forward.xyz + (p.right.xyz * sx + p.up.xyz * sy) * p.forward.w);
-    }
-
+    float t_near, t_far;
     const vec3 half_extent = 0.5 * p.extent.xyz;
-    const vec3 inv_dir = safe_inverse(dir);
-    const vec3 t0 = (-half_extent - origin) * inv_dir, t1 = (half_extent - origin) * inv_dir;
-    const vec3 tmin = min(t0, t1), tmax = max(t0, t1);
-    const float t_near = max(max(tmin.x, tmin.y), max(tmin.z, 0.0));
-    const float t_far = min(min(tmax.x, tmax.y), tmax.z);
+    camera_ray(p, px, origin, dir);
+    clip_to_box(origin, dir, half_extent, t_near, t_far);
 
     vec4 acc = vec4(0.0);
     if (t_near < t_far) {
@@ -102,8 +47,8 @@ void main() {
         const float jitter = (flags & FLAG_JITTER) != 0u ? hash01(px.x + p.image.x * px.y, p.image.z) : 0.0;
         const float t_start = t_near + jitter * step;
         // Voxel space: voxel centres at integer coordinates.
-        const vec3 o_v = (origin + half_extent) / p.spacing.xyz - 0.5;
-        const vec3 d_v = dir / p.spacing.xyz;
+        const vec3 o_v = (origin + half_extent) * p.inv_spacing.xyz - 0.5;
+        const vec3 d_v = dir * p.inv_spacing.xyz;
         const vec3 inv_dv = safe_inverse(d_v);
         const int block = int(p.dims.w);
         const ivec3 last_block = ivec3(p.blocks.xyz) - 1;
@@ -111,7 +56,7 @@ void main() {
         ivec3 current_block = ivec3(-1);  // occupancy is looked up only when the block changes
         for (;;) {
             const float t = t_start + float(k) * step;
-            if (t > t_far) break;
+            if (t > t_far - EXIT_MARGIN * step) break;
             const vec3 v = o_v + d_v * t;
             if ((flags & FLAG_SKIPPING) != 0u) {
                 const ivec3 b = clamp(ivec3(floor(v)) / block, ivec3(0), last_block);
@@ -127,8 +72,8 @@ void main() {
                 }
                 current_block = b;
             }
-            const float level = trilinear_level(v);
-            const float intensity = clamp(level * p.intensity_map.x + p.intensity_map.y, 0.0, 1.0);
+            precise float mapped = trilinear_level(v) * p.intensity_map.x + p.intensity_map.y;
+            const float intensity = clamp(mapped, 0.0, 1.0);
             const uint bi = min(uint(intensity * float(p.tf_dims.x)), p.tf_dims.x - 1u);
             vec4 g = vec4(0.0);
             uint bg = 0u;

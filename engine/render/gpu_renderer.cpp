@@ -33,7 +33,8 @@ std::span<const std::byte> bytes_of(const std::vector<T>& v) { return std::as_by
 
 GpuRenderer::GpuRenderer(const gpu::Context& ctx, const VolumeRenderData& vol)
     : ctx_(ctx), dims_(vol.dims), sampler_(make_nearest_sampler(ctx)) {
-    const auto fmt = gpu::texture_format(vol.encoding);
+    // Integer texels: the shader interpolates raw levels (see raycast_common.glsl).
+    const auto fmt = (vol.encoding.texel == TextureEncoding::Texel::unorm8 ? vk::Format::eR8Uint : vk::Format::eR16Uint);
     const double bytes = static_cast<double>(vol.levels.size() + vol.gradient.size());
     const auto mem = ctx.physical().getMemoryProperties();
     vk::DeviceSize heap = 0;
@@ -44,7 +45,7 @@ GpuRenderer::GpuRenderer(const gpu::Context& ctx, const VolumeRenderData& vol)
                           ", more than the device's largest memory heap (" + io::format_bytes(static_cast<double>(heap)) + ")");
     volume_ = std::make_unique<gpu::Image3D>(ctx, vol.dims, fmt);
     volume_->upload(vol.levels);
-    gradient_ = std::make_unique<gpu::Image3D>(ctx, vol.dims, vk::Format::eR8G8B8A8Unorm);
+    gradient_ = std::make_unique<gpu::Image3D>(ctx, vol.dims, vk::Format::eR8G8B8A8Uint);
     gradient_->upload(bytes_of(vol.gradient));
     // Hooks: real volumes when given, else 1-voxel placeholders (the shader's flags skip them).
     if (vol.labels) {

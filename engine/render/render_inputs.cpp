@@ -219,7 +219,8 @@ RenderParams make_render_params(const Camera& cam, const RenderSettings& s, cons
     p.tf_dims[1] = tf.gradient_bins;
     p.tf_dims[2] = vol.labels ? static_cast<std::uint32_t>(vol.labels->rgba.size()) : 0;
     for (int a = 0; a < 3; ++a) p.blocks[a] = vol.blocks[a];
-    p.intensity_map[0] = tf.map_scale;
+    // The shaders map raw levels (texel x max level): fold the 1 / max level in here.
+    p.intensity_map[0] = static_cast<float>(static_cast<double>(tf.map_scale) / vol.encoding.max_level);
     p.intensity_map[1] = tf.map_offset;
     p.intensity_map[2] = static_cast<float>(s.shading_threshold);
     p.intensity_map[3] = static_cast<float>(s.shininess);
@@ -227,6 +228,12 @@ RenderParams make_render_params(const Camera& cam, const RenderSettings& s, cons
     p.lighting[1] = static_cast<float>(s.diffuse);
     p.lighting[2] = static_cast<float>(s.specular);
     for (int k = 0; k < 4; ++k) p.background[k] = s.background[k];
+    for (int a = 0; a < 3; ++a) {
+        p.inv_spacing[a] = static_cast<float>(1.0 / vol.spacing[a]);
+        // As safe_inverse of the float direction, but correctly rounded.
+        const double d = static_cast<double>(p.forward[a]);
+        p.inv_dir[a] = std::fabs(d) > 1e-12 ? static_cast<float>(1.0 / d) : 1e12f;
+    }
     return p;
 }
 

@@ -28,7 +28,12 @@ struct RenderParams {
     float intensity_map[4];
     float lighting[4];
     float background[4];
+    float inv_spacing[4];
+    float inv_dir[4];
 };
-static_assert(sizeof(RenderParams) == 13 * 16, "must match shaders/common/render_params.glsl");
+static_assert(sizeof(RenderParams) == 15 * 16, "must match shaders/common/render_params.glsl");
+
+/// As EXIT_MARGIN in render_params.glsl.
+inline constexpr float kExitMargin = 1e-4f;
 
 }  // namespace vistf

@@ -22,9 +22,15 @@ struct RenderParams {
     uvec4 image;         // x: width, y: height, z: seed, w: flags (also the FLAGS specialization constant)
     uvec4 tf_dims;       // x: intensity bins, y: gradient bins, z: labels in the table
     uvec4 blocks;        // xyz: occupancy grid size
-    vec4 intensity_map;  // x, y: normalised intensity = x * texel + y; z: shading gradient threshold; w: shininess
+    vec4 intensity_map;  // x, y: normalised intensity = x * level + y (raw level); z: shading gradient threshold; w: shininess
     vec4 lighting;       // x: ambient, y: diffuse, z: specular
     vec4 background;     // rgba, composited behind the volume
+    vec4 inv_spacing;    // xyz: 1 / spacing, computed on the host (GPU division may not be correctly rounded)
+    vec4 inv_dir;        // xyz: 1 / forward for orthographic views (host-computed, as above)
 };
+
+// Samples must lie this fraction of a step inside the exit: on axis-aligned rays the last
+// sample often falls exactly on the exit face, where one rounding would decide.
+const float EXIT_MARGIN = 1e-4;
 
 #endif

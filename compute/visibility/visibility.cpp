@@ -1,0 +1,215 @@
+#include "compute/visibility/visibility.hpp"
+
+#include <cmath>
+#include <thread>
+
+#include <shaders/spirv.hpp>
+
+#include "engine/gpu/image3d.hpp"
+#include "engine/gpu/volume_texture.hpp"
+#include "engine/render/reference_sampling.hpp"
+#include "engine/util/errors.hpp"
+
+namespace vistf {
+
+namespace {
+
+constexpr std::uint32_t kGroup = 8;
+constexpr double kFixedOne = 16777216.0;  // 2^24, as FIXED_ONE in visibility.comp
+
+std::uint64_t to_fixed(float value) { return static_cast<std::uint64_t>(static_cast<std::uint32_t>(value * 16777216.0f + 0.5f)); }
+
+}  // namespace
+
+double VisibilityBins::total_vis() const {
+    double s = 0;
+    for (double v : vis) s += v;
+    return s;
+}
+
+std::vector<double> VisibilityBins::distribution() const {
+    const double total = total_vis();
+    std::vector<double> p(vis.size(), 0.0);
+    if (total > 0)
+        for (std::size_t i = 0; i < vis.size(); ++i) p[i] = vis[i] / total;
+    return p;
+}
+
+std::vector<CameraSpec> visibility_cameras(int count) {
+    std::vector<CameraSpec> cams;
+    if (count == 6) {
+        for (const auto& v : axis_view_names()) {
+            CameraSpec c;
+            c.orthographic = true;
+            c.axis_view = v;
+            cams.push_back(c);
+        }
+        return cams;
+    }
+    const double golden = M_PI * (3.0 - std::sqrt(5.0));
+    for (int i = 0; i < count; ++i) {
+        const double z = 1.0 - 2.0 * (i + 0.5) / count;
+        CameraSpec c;
+        c.orthographic = true;
+        c.elevation_deg = std::asin(z) * 180.0 / M_PI;
+        c.azimuth_deg = std::fmod(i * golden * 180.0 / M_PI, 360.0);
+        cams.push_back(c);
+    }
+    return cams;
+}
+
+std::vector<RenderParams> visibility_params(const VolumeRenderData& vol, const VisibilityParams& vp) {
+    if (vp.views < 1 || vp.views > 1000) throw UsageError("--views must be in 1..1000");
+    if (!(vp.step > 0)) throw UsageError("visibility step must be positive");
+    RenderSettings s;
+    const std::uint32_t largest = std::max({vol.dims[0], vol.dims[1], vol.dims[2]});
+    s.width = s.height = vp.image ? vp.image : std::min<std::uint32_t>(512, largest);
+    s.step = vp.step;
+    s.shading = false;
+    s.jitter = vp.jitter;
+    s.seed = vp.seed;
+    s.skipping = false;
+    s.early_termination = vp.early_termination;
+    // The bins: intensity over the volume's range, gradient over [0, gradient_max].
+    TransferFunction tf;
+    tf.intensity_bins = vp.intensity_bins;
+    tf.gradient_bins = vp.gradient_bins;
+    tf.rgba.assign(tf.bin_count(), {0, 0, 0, 0});
+    const TfRenderData bins = prepare_tf(tf, vol, vp.step);
+    std::vector<RenderParams> out;
+    for (const auto& cam : visibility_cameras(vp.views)) {
+        RenderParams p = make_render_params(make_camera(cam, vol.extent), s, vol, bins);
+        p.image[3] = vp.jitter ? flag_jitter : 0;
+        out.push_back(p);
+    }
+    return out;
+}
+
+std::vector<float> corrected_opacity(const std::vector<float>& alpha, double step) {
+    std::vector<float> out(alpha.size());
+    for (std::size_t i = 0; i < alpha.size(); ++i)
+        out[i] = alpha[i] > 0 ? static_cast<float>(1.0 - std::pow(1.0 - std::clamp(alpha[i], 0.0f, 1.0f), step)) : 0.0f;
+    return out;
+}
+
+VisibilityBins visibility_reference(const VolumeRenderData& vol, const std::vector<float>& corrected, const std::vector<RenderParams>& views) {
+    using namespace reference;
+    const std::uint32_t ni = views.at(0).tf_dims[0], ng = views[0].tf_dims[1];
+    if (corrected.size() != std::size_t{ni} * ng) throw std::invalid_argument("visibility_reference: opacity table size");
+    const Sampler sampler(vol);
+    const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
+    // Per-thread fixed-point sums, added at the end: integer sums, so order does not matter.
+    std::vector<std::vector<std::uint64_t>> vis(threads, std::vector<std::uint64_t>(corrected.size())), e = vis;
+    std::vector<std::thread> pool;
+    for (unsigned t = 0; t < threads; ++t)
+        pool.emplace_back([&, t] {
+            for (std::size_t view = 0; view < views.size(); ++view) {
+                const RenderParams& p = views[view];
+                for (std::uint32_t py = t; py < p.image[1]; py += threads)
+                    for (std::uint32_t px = 0; px < p.image[0]; ++px) {
+                        V3 origin, dir;
+                        float t_near, t_far;
+                        camera_ray(p, px, py, origin, dir);
+                        const V3 half = v3(p.extent) * 0.5f;
+                        clip_to_box(p, origin, dir, half, t_near, t_far);
+                        if (!(t_near < t_far)) continue;
+                        const float step = p.up[3];
+                        const float jitter = (p.image[3] & flag_jitter) ? hash01(px + p.image[0] * py, p.image[2] + static_cast<std::uint32_t>(view)) : 0.0f;
+                        const float t_start = t_near + jitter * step;
+                        const V3 o_v = mul(origin + half, v3(p.inv_spacing)) - V3{0.5f, 0.5f, 0.5f};
+                        const V3 d_v = mul(dir, v3(p.inv_spacing));
+                        float acc = 0;
+                        for (std::uint32_t k = 0;; ++k) {
+                            const float tt = t_start + static_cast<float>(k) * step;
+                            if (tt > t_far - kExitMargin * step) break;
+                            const V3 v = o_v + d_v * tt;
+                            const float intensity = std::clamp(sampler.trilinear_level(v) * p.intensity_map[0] + p.intensity_map[1], 0.0f, 1.0f);
+                            const std::uint32_t bi = std::min(static_cast<std::uint32_t>(intensity * static_cast<float>(ni)), ni - 1);
+                            std::uint32_t bg = 0;
+                            if (ng > 1) bg = std::min(static_cast<std::uint32_t>(sampler.trilinear_gradient(v)[3] * static_cast<float>(ng)), ng - 1);
+                            const std::size_t bin = bi + std::size_t{ni} * bg;
+                            const float transparency = 1.0f - acc;
+                            const float alpha = corrected[bin];
+                            vis[t][bin] += to_fixed(transparency * alpha);
+                            e[t][bin] += to_fixed(transparency);
+                            acc += transparency * alpha;
+                            if (acc >= p.spacing[3]) break;
+                        }
+                    }
+            }
+        });
+    for (auto& th : pool) th.join();
+    VisibilityBins out;
+    out.intensity_bins = ni;
+    out.gradient_bins = ng;
+    out.vis.assign(corrected.size(), 0.0);
+    out.e.assign(corrected.size(), 0.0);
+    for (std::size_t b = 0; b < corrected.size(); ++b) {
+        std::uint64_t sv = 0, se = 0;
+        for (unsigned t = 0; t < threads; ++t) {
+            sv += vis[t][b];
+            se += e[t][b];
+        }
+        out.vis[b] = static_cast<double>(sv) / kFixedOne;
+        out.e[b] = static_cast<double>(se) / kFixedOne;
+    }
+    return out;
+}
+
+GpuVisibility::GpuVisibility(const gpu::Context& ctx, const VolumeRenderData& vol, const VisibilityParams& params)
+    : ctx_(ctx), params_(params), views_(visibility_params(vol, params)) {
+    volume_ = std::make_unique<gpu::Image3D>(ctx, vol.dims, (vol.encoding.texel == TextureEncoding::Texel::unorm8 ? vk::Format::eR8Uint : vk::Format::eR16Uint));
+    volume_->upload(vol.levels);
+    gradient_ = std::make_unique<gpu::Image3D>(ctx, vol.dims, vk::Format::eR8G8B8A8Uint);
+    gradient_->upload(std::as_bytes(std::span(vol.gradient)));
+    sampler_ = vk::raii::Sampler(ctx.device(), vk::SamplerCreateInfo{.magFilter = vk::Filter::eNearest, .minFilter = vk::Filter::eNearest,
+                                                                     .addressModeU = vk::SamplerAddressMode::eClampToEdge,
+                                                                     .addressModeV = vk::SamplerAddressMode::eClampToEdge,
+                                                                     .addressModeW = vk::SamplerAddressMode::eClampToEdge});
+    const std::size_t bins = std::size_t{params.intensity_bins} * params.gradient_bins;
+    views_buf_ = std::make_unique<gpu::Buffer>(ctx, views_.size() * sizeof(RenderParams), vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::device);
+    views_buf_->upload(std::as_bytes(std::span(views_)));
+    opacity_ = std::make_unique<gpu::Buffer>(ctx, bins * sizeof(float), vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::upload);
+    sums_ = std::make_unique<gpu::Buffer>(ctx, bins * 16, vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::readback);
+    using DT = vk::DescriptorType;
+    pipeline_ = std::make_unique<gpu::ComputePipeline>(
+        ctx, gpu::PipelineDesc{.spirv = spirv::visibility,
+                               .bindings = {DT::eStorageBuffer, DT::eCombinedImageSampler, DT::eCombinedImageSampler, DT::eStorageBuffer, DT::eStorageBuffer},
+                               .specialization = {kGroup, kGroup},
+                               .max_sets = 1});
+    const gpu::Resource res[] = {gpu::Resource::storage_buffer(*views_buf_), gpu::Resource::sampled_image(*volume_, *sampler_),
+                                 gpu::Resource::sampled_image(*gradient_, *sampler_), gpu::Resource::storage_buffer(*opacity_),
+                                 gpu::Resource::storage_buffer(*sums_)};
+    set_ = pipeline_->make_set(res);
+}
+
+VisibilityBins GpuVisibility::compute(const std::vector<float>& corrected) {
+    const std::size_t bins = std::size_t{params_.intensity_bins} * params_.gradient_bins;
+    if (corrected.size() != bins) throw std::invalid_argument("GpuVisibility: opacity table size");
+    opacity_->upload(std::as_bytes(std::span(corrected)));
+    const std::uint32_t w = views_[0].image[0], h = views_[0].image[1];
+    ctx_.submit_and_wait([&](vk::CommandBuffer cmd) {
+        cmd.fillBuffer(sums_->handle(), 0, VK_WHOLE_SIZE, 0);
+        // The clear lands before the atomics add to the sums.
+        const vk::MemoryBarrier cleared{.srcAccessMask = vk::AccessFlagBits::eTransferWrite,
+                                        .dstAccessMask = vk::AccessFlagBits::eShaderRead | vk::AccessFlagBits::eShaderWrite};
+        cmd.pipelineBarrier(vk::PipelineStageFlagBits::eTransfer, vk::PipelineStageFlagBits::eComputeShader, {}, cleared, {}, {});
+        // All views in one dispatch: z is the view.
+        pipeline_->dispatch(cmd, set_, {gpu::groups_for(w, kGroup), gpu::groups_for(h, kGroup), static_cast<std::uint32_t>(views_.size())});
+        const vk::MemoryBarrier done{.srcAccessMask = vk::AccessFlagBits::eShaderWrite, .dstAccessMask = vk::AccessFlagBits::eHostRead};
+        cmd.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader, vk::PipelineStageFlagBits::eHost, {}, done, {}, {});
+    });
+    const auto raw = sums_->download_vector<std::uint32_t>(4 * bins);
+    VisibilityBins out;
+    out.intensity_bins = params_.intensity_bins;
+    out.gradient_bins = params_.gradient_bins;
+    out.vis.resize(bins);
+    out.e.resize(bins);
+    for (std::size_t b = 0; b < bins; ++b) {
+        out.vis[b] = static_cast<double>((std::uint64_t{raw[4 * b + 1]} << 32) | raw[4 * b]) / kFixedOne;
+        out.e[b] = static_cast<double>((std::uint64_t{raw[4 * b + 3]} << 32) | raw[4 * b + 2]) / kFixedOne;
+    }
+    return out;
+}
+
+}  // namespace vistf

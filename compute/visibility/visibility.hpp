@@ -1,0 +1,66 @@
+#pragma once
+// Observed visibility per intensity x gradient-magnitude bin (Wang, Chapter 3): rays from a
+// set of viewpoints with the renderer's sampling; per bin, vis(b) = sum of
+// (1 - alpha_in) alpha(z) over its samples z, and e(b) = sum of (1 - alpha_in). The GPU
+// kernel is shaders/visibility.comp; visibility_reference is its plain C++ twin.
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "engine/gpu/buffer.hpp"
+#include "engine/gpu/compute_pipeline.hpp"
+#include "engine/gpu/image3d.hpp"
+#include "engine/render/render_inputs.hpp"
+
+namespace vistf {
+
+struct VisibilityParams {
+    int views = 6;                 ///< 6: the axis views; otherwise evenly spread on a sphere
+    std::uint32_t image = 0;       ///< rays per view side; 0: the volume's largest dimension (<= 512)
+    double step = 0.5;             ///< sample distance in voxels, as the renderer's
+    std::uint32_t intensity_bins = 256, gradient_bins = 16;
+    bool jitter = false;
+    std::uint32_t seed = 1;
+    double early_termination = 1.0;  ///< 1: rays run through the whole volume
+};
+
+struct VisibilityBins {
+    std::uint32_t intensity_bins = 256, gradient_bins = 16;
+    std::vector<double> vis, e;  ///< per bin, intensity fastest
+    double total_vis() const;
+    /// p(b) = vis(b) / sum vis (eq. 3.6).
+    std::vector<double> distribution() const;
+};
+
+/// Orthographic cameras for `count` viewpoints: the six axis views for 6, else a Fibonacci
+/// sphere (deterministic).
+std::vector<CameraSpec> visibility_cameras(int count);
+
+/// One RenderParams per view (image size, step, bins, intensity over the volume's range).
+std::vector<RenderParams> visibility_params(const VolumeRenderData& vol, const VisibilityParams& params);
+
+/// Per-bin opacity corrected for the step: alpha' = 1 - (1 - alpha)^step.
+std::vector<float> corrected_opacity(const std::vector<float>& alpha, double step);
+
+/// Plain C++ reference of shaders/visibility.comp on the same inputs (fixed-point sums too).
+VisibilityBins visibility_reference(const VolumeRenderData& vol, const std::vector<float>& corrected, const std::vector<RenderParams>& views);
+
+/// The volume resident on the device; compute() runs all views in one submission.
+class GpuVisibility {
+public:
+    GpuVisibility(const gpu::Context& ctx, const VolumeRenderData& vol, const VisibilityParams& params);
+    VisibilityBins compute(const std::vector<float>& corrected_opacity);
+    const std::vector<RenderParams>& views() const { return views_; }
+
+private:
+    const gpu::Context& ctx_;
+    VisibilityParams params_;
+    std::vector<RenderParams> views_;
+    std::unique_ptr<gpu::Image3D> volume_, gradient_;
+    vk::raii::Sampler sampler_{nullptr};
+    std::unique_ptr<gpu::Buffer> views_buf_, opacity_, sums_;
+    std::unique_ptr<gpu::ComputePipeline> pipeline_;
+    vk::DescriptorSet set_{};
+};
+
+}  // namespace vistf

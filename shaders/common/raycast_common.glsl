@@ -1,0 +1,90 @@
+// Sampling shared by raycast.comp and visibility.comp, so both see the same samples.
+// The includer declares `p` (RenderParams with dims) and the integer textures `volume_tex`
+// (R8/R16_UINT levels) and `gradient_tex` (RGBA8_UINT). Interpolation runs on the raw
+// integers, which float represents exactly; callers scale by host-computed constants, so no
+// driver-specific UNORM conversion enters the result.
+//
+// `precise` and the written-out lerp keep the compiler from fusing multiply-adds, so the
+// arithmetic is exactly that of the C++ reference (engine/render/reference_sampling.hpp):
+// samples on axis-aligned rays often fall exactly on bin edges, where one rounding decides.
+
+float lerp1(float a, float b, float t) { precise float r = a * (1.0 - t) + b * t; return r; }
+vec4 lerp4(vec4 a, vec4 b, float t) { precise vec4 r = a * (1.0 - t) + b * t; return r; }
+#ifndef VISTF_RAYCAST_COMMON_GLSL
+#define VISTF_RAYCAST_COMMON_GLSL
+
+ivec3 clamp_voxel(ivec3 c) { return clamp(c, ivec3(0), ivec3(p.dims.xyz) - 1); }
+
+// Interpolated raw level (0 ... max level).
+float trilinear_level(vec3 v) {
+    const vec3 f = floor(v);
+    precise vec3 w = v - f;
+    const ivec3 c = ivec3(f);
+    const float c000 = float(texelFetch(volume_tex, clamp_voxel(c), 0).r);
+    const float c100 = float(texelFetch(volume_tex, clamp_voxel(c + ivec3(1, 0, 0)), 0).r);
+    const float c010 = float(texelFetch(volume_tex, clamp_voxel(c + ivec3(0, 1, 0)), 0).r);
+    const float c110 = float(texelFetch(volume_tex, clamp_voxel(c + ivec3(1, 1, 0)), 0).r);
+    const float c001 = float(texelFetch(volume_tex, clamp_voxel(c + ivec3(0, 0, 1)), 0).r);
+    const float c101 = float(texelFetch(volume_tex, clamp_voxel(c + ivec3(1, 0, 1)), 0).r);
+    const float c011 = float(texelFetch(volume_tex, clamp_voxel(c + ivec3(0, 1, 1)), 0).r);
+    const float c111 = float(texelFetch(volume_tex, clamp_voxel(c + ivec3(1, 1, 1)), 0).r);
+    const float x00 = lerp1(c000, c100, w.x), x10 = lerp1(c010, c110, w.x), x01 = lerp1(c001, c101, w.x), x11 = lerp1(c011, c111, w.x);
+    return lerp1(lerp1(x00, x10, w.y), lerp1(x01, x11, w.y), w.z);
+}
+
+// Interpolated gradient texel in [0, 1]: xyz = normal * 0.5 + 0.5, w = |g| / gmax.
+vec4 trilinear_gradient(vec3 v) {
+    const vec3 f = floor(v);
+    precise vec3 w = v - f;
+    const ivec3 c = ivec3(f);
+    const vec4 c000 = vec4(texelFetch(gradient_tex, clamp_voxel(c), 0));
+    const vec4 c100 = vec4(texelFetch(gradient_tex, clamp_voxel(c + ivec3(1, 0, 0)), 0));
+    const vec4 c010 = vec4(texelFetch(gradient_tex, clamp_voxel(c + ivec3(0, 1, 0)), 0));
+    const vec4 c110 = vec4(texelFetch(gradient_tex, clamp_voxel(c + ivec3(1, 1, 0)), 0));
+    const vec4 c001 = vec4(texelFetch(gradient_tex, clamp_voxel(c + ivec3(0, 0, 1)), 0));
+    const vec4 c101 = vec4(texelFetch(gradient_tex, clamp_voxel(c + ivec3(1, 0, 1)), 0));
+    const vec4 c011 = vec4(texelFetch(gradient_tex, clamp_voxel(c + ivec3(0, 1, 1)), 0));
+    const vec4 c111 = vec4(texelFetch(gradient_tex, clamp_voxel(c + ivec3(1, 1, 1)), 0));
+    const vec4 x00 = lerp4(c000, c100, w.x), x10 = lerp4(c010, c110, w.x), x01 = lerp4(c001, c101, w.x), x11 = lerp4(c011, c111, w.x);
+    precise vec4 g = lerp4(lerp4(x00, x10, w.y), lerp4(x01, x11, w.y), w.z) * (1.0 / 255.0);
+    return g;
+}
+
+// Exit distance of the ray (voxel space) from the box [lo, hi].
+float box_exit(vec3 o, vec3 inv_d, vec3 lo, vec3 hi) {
+    const vec3 t0 = (lo - o) * inv_d, t1 = (hi - o) * inv_d;
+    const vec3 tmax = max(t0, t1);
+    return min(min(tmax.x, tmax.y), tmax.z);
+}
+
+vec3 safe_inverse(vec3 d) {
+    return vec3(abs(d.x) > 1e-12 ? 1.0 / d.x : 1e12, abs(d.y) > 1e-12 ? 1.0 / d.y : 1e12, abs(d.z) > 1e-12 ? 1.0 / d.z : 1e12);
+}
+
+// The ray of pixel px (centre of the pixel), row 0 at the top.
+void camera_ray(RenderParams q, uvec2 px, out vec3 origin, out vec3 dir) {
+    precise float sx = (2.0 * (float(px.x) + 0.5) / float(q.image.x) - 1.0) * q.right.w;
+    precise float sy = 1.0 - 2.0 * (float(px.y) + 0.5) / float(q.image.y);
+    precise vec3 offset = q.right.xyz * sx + q.up.xyz * sy;
+    if (q.eye.w > 0.5) {
+        precise vec3 o = q.eye.xyz + offset * q.forward.w;
+        origin = o;
+        dir = q.forward.xyz;
+    } else {
+        origin = q.eye.xyz;
+        precise vec3 d = q.forward.xyz + offset * q.forward.w;
+        dir = d * (1.0 / sqrt(dot(d, d)));
+    }
+}
+
+// Entry and exit distances of the ray through the volume's box [-half, half].
+// Orthographic views use the host's reciprocal of the (constant) direction.
+void clip_to_box(vec3 origin, vec3 dir, vec3 half_extent, out float t_near, out float t_far) {
+    const vec3 inv_dir = p.eye.w > 0.5 ? p.inv_dir.xyz : safe_inverse(dir);
+    precise vec3 t0 = (-half_extent - origin) * inv_dir, t1 = (half_extent - origin) * inv_dir;
+    const vec3 tmin = min(t0, t1), tmax = max(t0, t1);
+    t_near = max(max(tmin.x, tmin.y), max(tmin.z, 0.0));
+    t_far = min(min(tmax.x, tmax.y), tmax.z);
+}
+
+#endif

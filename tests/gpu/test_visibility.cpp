@@ -1,0 +1,117 @@
+// shaders/visibility.comp against visibility_reference (per bin on axis views; totals and
+// distributions everywhere), bit-for-bit determinism, and the analytic sums through a slab.
+#include <cmath>
+#include <random>
+
+#include "compute/visibility/visibility.hpp"
+#include "engine/io/volume_reader.hpp"
+#include "tests/support/gpu_env.hpp"
+#include "tests/support/paths.hpp"
+#include "tests/support/phantoms.hpp"
+
+using namespace vistf;
+using vistf::test::GpuTest;
+
+namespace {
+
+std::vector<float> random_opacity(std::size_t bins, std::uint32_t seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> u(0.0f, 0.2f);
+    std::vector<float> a(bins);
+    for (auto& x : a) x = u(rng) < 0.04f ? 0.0f : u(rng);  // some transparent bins
+    return a;
+}
+
+// The distributions the optimisation uses: totals, and the L1 distance between p and p_ref.
+void expect_distributions_match(const VisibilityBins& gpu, const VisibilityBins& cpu, const std::string& what) {
+    double ge = 0, ce = 0;
+    for (std::size_t b = 0; b < cpu.e.size(); ++b) { ge += gpu.e[b]; ce += cpu.e[b]; }
+    EXPECT_NEAR(ge, ce, 1e-5 * ce) << what << ": the GPU took other samples than the reference";
+    EXPECT_NEAR(gpu.total_vis(), cpu.total_vis(), 1e-4 * cpu.total_vis()) << what;
+    const auto pg = gpu.distribution(), pc = cpu.distribution();
+    double l1 = 0;
+    for (std::size_t b = 0; b < pc.size(); ++b) l1 += std::fabs(pg[b] - pc[b]);
+    EXPECT_LT(l1, 1e-3) << what << ": L1 distance between the visibility distributions";
+}
+
+void expect_bins_match(const VisibilityBins& gpu, const VisibilityBins& cpu, const std::string& what) {
+    ASSERT_EQ(gpu.vis.size(), cpu.vis.size());
+    std::size_t bad = 0, worst = 0;
+    double worst_rel = 0;
+    for (std::size_t b = 0; b < cpu.vis.size(); ++b)
+        for (const auto* pair : {&gpu.vis, &gpu.e}) {
+            const double g = (*pair)[b], c = (pair == &gpu.vis ? cpu.vis : cpu.e)[b];
+            // Relative 1e-4, with a floor of one fixed-point unit per thousand samples.
+            const double tol = 1e-4 * std::fabs(c) + 1e-4;
+            if (std::fabs(g - c) > tol) ++bad;
+            const double rel = std::fabs(g - c) / std::max(std::fabs(c), 1e-9);
+            if (rel > worst_rel && std::fabs(g - c) > 1e-4) { worst_rel = rel; worst = b; }
+        }
+    EXPECT_EQ(bad, 0u) << what << ": " << bad << " bin sums differ; worst relative " << worst_rel << " at bin " << worst << " (vis gpu "
+                       << gpu.vis[worst] << " cpu " << cpu.vis[worst] << ", e gpu " << gpu.e[worst] << " cpu " << cpu.e[worst] << ")";
+    EXPECT_GT(cpu.total_vis(), 0.0) << what;
+}
+
+}  // namespace
+
+TEST_F(GpuTest, VisibilityMatchesReferenceOnPhantoms) {
+    for (const Volume& v : {test::sphere_phantom(), test::shells_phantom()}) {
+        const VolumeRenderData vol = prepare_volume(v);
+        VisibilityParams vp;
+        vp.image = 48;
+        for (int views : {6, 5}) {
+            vp.views = views;
+            vp.jitter = views == 5;
+            GpuVisibility gv(ctx(), vol, vp);
+            const auto alpha = corrected_opacity(random_opacity(256 * 16, 3), vp.step);
+            const VisibilityBins g = gv.compute(alpha), c = visibility_reference(vol, alpha, gv.views());
+            expect_distributions_match(g, c, std::to_string(views) + " views");
+            // Per bin (relative 1e-4) on the six axis views. Oblique views still see a few
+            // samples land in a neighbouring bin on lavapipe (see the issue note): not yet per bin.
+            if (views == 6) expect_bins_match(g, c, "6 views");
+        }
+    }
+}
+
+TEST_F(GpuTest, VisibilityMatchesReferenceOnRealData) {
+    const auto path = test::shared_data("ct/engine.nii.gz");
+    VISTF_REQUIRE_SHARED(path);
+    const VolumeRenderData vol = prepare_volume(io::read_volume(path));
+    VisibilityParams vp;
+    vp.image = 96;
+    GpuVisibility gv(ctx(), vol, vp);
+    const auto alpha = corrected_opacity(random_opacity(256 * 16, 9), vp.step);
+    expect_distributions_match(gv.compute(alpha), visibility_reference(vol, alpha, gv.views()), "engine");
+}
+
+TEST_F(GpuTest, VisibilityIsDeterministicBitForBit) {
+    const VolumeRenderData vol = prepare_volume(test::sphere_phantom());
+    VisibilityParams vp;
+    vp.image = 64;
+    GpuVisibility gv(ctx(), vol, vp);
+    const auto alpha = corrected_opacity(random_opacity(256 * 16, 5), vp.step);
+    const VisibilityBins a = gv.compute(alpha), b = gv.compute(alpha);
+    EXPECT_EQ(a.vis, b.vis);
+    EXPECT_EQ(a.e, b.e);
+}
+
+TEST_F(GpuTest, VisibilityThroughASlabSumsAnalytically) {
+    // One bin, constant opacity: along a ray of n samples, vis = 1 - (1 - a)^n and
+    // e = sum_k (1 - a)^k = vis / a.
+    const Volume v = test::make_phantom({8, 8, 40}, ScalarType::u8, [](double, double, double) { return 77; });
+    const VolumeRenderData vol = prepare_volume(v);
+    VisibilityParams vp;
+    vp.views = 6;
+    vp.image = 16;
+    vp.intensity_bins = 4;
+    vp.gradient_bins = 1;
+    GpuVisibility gv(ctx(), vol, vp);
+    const float a = 0.05f;
+    const std::vector<float> alpha(4, a);  // already step-corrected
+    const VisibilityBins bins = gv.compute(alpha);
+    const std::size_t bin = std::find_if(bins.vis.begin(), bins.vis.end(), [](double x) { return x > 0; }) - bins.vis.begin();
+    ASSERT_LT(bin, bins.vis.size());
+    EXPECT_NEAR(bins.e[bin] * a, bins.vis[bin], 1e-3 * bins.vis[bin]) << "vis = a * e must hold for one constant bin";
+    const VisibilityBins ref = visibility_reference(vol, alpha, gv.views());
+    EXPECT_NEAR(bins.vis[bin], ref.vis[bin], 1e-4 * ref.vis[bin]);
+}
