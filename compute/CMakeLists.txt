@@ -4,5 +4,7 @@ target_sources(vistf_core PRIVATE
   histogram/igm_histogram.cpp
   ncut/ncut.cpp
   visibility/visibility.cpp
+  autotf/target.cpp
+  autotf/optimize.cpp
   ncut/ncut_discretize.cpp
 )

@@ -21,6 +21,7 @@ vistf_test(unit_tests
   unit/test_dicom.cpp
   unit/test_volume_math.cpp
   unit/test_ncut.cpp
+  unit/test_autotf_core.cpp
 )
 vistf_test(gpu_tests
   gpu/test_context.cpp

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <random>
 
+#include "compute/autotf/optimize.hpp"
 #include "compute/visibility/visibility.hpp"
 #include "engine/io/volume_reader.hpp"
 #include "tests/support/gpu_env.hpp"
@@ -114,4 +115,33 @@ TEST_F(GpuTest, VisibilityThroughASlabSumsAnalytically) {
     EXPECT_NEAR(bins.e[bin] * a, bins.vis[bin], 1e-3 * bins.vis[bin]) << "vis = a * e must hold for one constant bin";
     const VisibilityBins ref = visibility_reference(vol, alpha, gv.views());
     EXPECT_NEAR(bins.vis[bin], ref.vis[bin], 1e-4 * ref.vis[bin]);
+}
+
+TEST_F(GpuTest, NewtonLowersTheDivergenceWithGpuVisibility) {
+    const Volume v = test::shells_phantom();
+    const VolumeRenderData vol = prepare_volume(v);
+    VisibilityParams vp;
+    vp.image = 48;
+    GpuVisibility gv(ctx(), vol, vp);
+    // Target: half the visibility on the inner shell's bins, half on the outer shell's.
+    std::vector<double> q(256 * 16, 0.0);
+    const std::vector<float> probe(256 * 16, 0.05f);
+    const VisibilityBins seen = gv.compute(probe);
+    for (std::size_t b = 0; b < q.size(); ++b)
+        if (seen.e[b] > 0 && (b % 256) > 64) q[b] = seen.e[b];
+    double s = 0;
+    for (double x : q) s += x;
+    ASSERT_GT(s, 0.0);
+    for (double& x : q) x /= s;
+    std::vector<float> init(q.size());
+    for (std::size_t b = 0; b < init.size(); ++b) init[b] = 0.5f * ((b % 256) + 0.5f) / 256.0f;
+    NewtonParams np;
+    const auto r = optimize_opacity([&](const std::vector<float>& a) { return gv.compute(a); }, init, q, vp.step, np);
+    ASSERT_EQ(r.js_divergence.size(), 11u);
+    EXPECT_LT(r.js_divergence.back(), r.js_divergence.front());
+    for (std::size_t k = 1; k < r.js_divergence.size(); ++k) EXPECT_LE(r.js_divergence[k], r.js_divergence[k - 1] + 1e-3) << "iteration " << k;
+    double hidden = 0;
+    for (std::size_t b = 0; b < q.size(); ++b)
+        if (q[b] == 0) hidden += r.final_visibility.vis[b];
+    EXPECT_LT(hidden, 1e-9 * r.final_visibility.total_vis() + 1e-9) << "bins with q = 0 must end invisible";
 }
