@@ -6,5 +6,6 @@ target_sources(vistf_core PRIVATE
   visibility/visibility.cpp
   autotf/target.cpp
   autotf/optimize.cpp
+  autotf/color_tf.cpp
   ncut/ncut_discretize.cpp
 )

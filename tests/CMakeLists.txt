@@ -22,6 +22,7 @@ vistf_test(unit_tests
   unit/test_volume_math.cpp
   unit/test_ncut.cpp
   unit/test_autotf_core.cpp
+  unit/test_color_tf.cpp
 )
 vistf_test(gpu_tests
   gpu/test_context.cpp

@@ -8,6 +8,7 @@ add_executable(vistf
   cli/cmd_info.cpp
   cli/cmd_render.cpp
   cli/cmd_ncut.cpp
+  cli/cmd_auto_tf.cpp
 )
 target_link_libraries(vistf PRIVATE vistf_core)
 vistf_warnings(vistf)

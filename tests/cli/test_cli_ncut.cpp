@@ -67,3 +67,20 @@ TEST(CliNcut, IgmHistogramOfAVolume) {
     for (float v : h.values) voxels += std::expm1(v);
     EXPECT_NEAR(voxels, 24.0, 1e-3);  // every voxel of the 4 x 3 x 2 fixture counted once
 }
+
+TEST(CliAutoTf, WritesATfAndReportsTheDivergence) {
+    const auto dir = test::scratch_dir();
+    const auto r = run_vistf("auto-tf " + q(test::corpus("good/sform.nii")) + " --iterations 3 -o " + q(dir / "tf.json") + " --report " + q(dir / "r.json"));
+    if (r.code == 4 && !std::getenv("CI")) GTEST_SKIP() << "skipped: no usable Vulkan device: " << r.err;
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(test::slurp(dir / "r.json"));
+    EXPECT_EQ(j["js_divergence"].size(), 4u);
+    for (const char* t : {"histogram", "optimization", "ncut", "color", "total"}) EXPECT_TRUE(j["timings_s"].contains(t)) << t;
+    const auto tf = nlohmann::json::parse(test::slurp(dir / "tf.json"));
+    EXPECT_EQ(tf["resolution"], nlohmann::json::array({256, 16}));
+    EXPECT_EQ(tf["rgba"].size(), 256u * 16u);
+    EXPECT_TRUE(tf["provenance"].contains("parameters"));
+    EXPECT_EQ(run_vistf("auto-tf " + q(test::corpus("good/sform.nii")) + " --target nope -o " + q(dir / "x.json")).code, 2);
+    EXPECT_EQ(run_vistf("auto-tf " + q(test::corpus("good/sform.nii")) + " --prior-int 300 -o " + q(dir / "x.json")).code, 2);
+    EXPECT_FALSE(std::filesystem::exists(dir / "x.json"));
+}

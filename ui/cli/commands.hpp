@@ -15,6 +15,7 @@ int cmd_devices(std::vector<std::string> args, const GlobalOptions& global);
 int cmd_info(std::vector<std::string> args, const GlobalOptions& global);
 int cmd_render(std::vector<std::string> args, const GlobalOptions& global);
 int cmd_ncut(std::vector<std::string> args, const GlobalOptions& global);
+int cmd_auto_tf(std::vector<std::string> args, const GlobalOptions& global);
 int cmd_igm_histogram(std::vector<std::string> args, const GlobalOptions& global);
 
 }  // namespace vistf::cli

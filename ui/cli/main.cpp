@@ -21,6 +21,7 @@ const char* const kUsage =
     "  devices   list Vulkan devices and which one is used\n"
     "  info      describe a volume: grid, spacing, type, range, histogram, device footprint\n"
     "  render    direct volume rendering (GPU ray casting) to PNG\n"
+    "  auto-tf   visibility-driven 2-D transfer function (JS divergence, Newton, CIELAB colours)\n"
     "  ncut      normalized-cut segmentation of a 2-D map (PNG, CSV, .npy)\n"
     "  igm-histogram  the log intensity x gradient-magnitude histogram of a volume (.npy)\n"
     "\n"
@@ -71,6 +72,7 @@ int run(int argc, char** argv) {
     if (command == "info") return cmd_info(args, global);
     if (command == "render") return cmd_render(args, global);
     if (command == "ncut") return cmd_ncut(args, global);
+    if (command == "auto-tf") return cmd_auto_tf(args, global);
     if (command == "igm-histogram") return cmd_igm_histogram(args, global);
     if (command == "help") {
         std::fputs(kUsage, stdout);
