@@ -18,6 +18,7 @@
 #include <gdcmImageReader.h>
 #include <gdcmScanner.h>
 #include <gdcmTag.h>
+#include <gdcmTrace.h>
 
 #include "engine/io/payload.hpp"
 #include "engine/io/readers.hpp"
@@ -85,6 +86,11 @@ struct WireHeader {
 };
 
 [[noreturn]] void child_main(const std::filesystem::path& path, int data_fd, int error_fd) {
+    // Die by the signal if GDCM aborts or faults: handlers inherited from the host (a crash
+    // reporter, a sanitizer, libFuzzer) must not treat the child's crash as their own.
+    for (int sig : {SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL}) std::signal(sig, SIG_DFL);
+    gdcm::Trace::WarningOff();  // vistf reports what matters as one message
+    gdcm::Trace::DebugOff();
     int code = 1;
     std::string message;
     try {

@@ -215,6 +215,10 @@ def bads():
     icon_end = good_slc.index(b"X") + 1 + 12  # header, 'X', a 2 x 2 RGB icon
     bad("slc_rle_overflow.slc", good_slc[:icon_end] + b"20 X" + bytes([0x7f, 1]) * 10, "overflows the slice")
     bad("unknown_format.xyz", b"hello, this is not a volume\n", "unknown volume format")
+    # A libFuzzer find: Debian's GDCM asserts (aborts) on this; vistf must report it instead.
+    os.makedirs(os.path.join(BAD, "dicom_gdcm_abort"), exist_ok=True)
+    write(os.path.join(BAD, "dicom_gdcm_abort"), "slice", bytes([2, 0, 1] + [0x7f] * 25 + [0xfc, 0, 0x5b, 0, 0, 0, 0, 0, 0xfc, 0, 0x10, 0]))
+    EXPECTED["dicom_gdcm_abort"] = "DICOM"
     bad("empty.nii", b"", "too short for a NIfTI-1 header")
     with open(os.path.join(BAD, "EXPECTED.txt"), "w") as f:
         f.write("# file<TAB>fragment the error message must contain (written by make_corpus.py)\n")
