@@ -1,6 +1,7 @@
 #include "ui/cli/arg_parser.hpp"
 
 #include <cstdio>
+#include <filesystem>
 
 #include "engine/util/errors.hpp"
 #include "engine/util/text.hpp"
@@ -77,6 +78,13 @@ std::vector<std::string> ArgParser::positionals() {
 void ArgParser::finish() {
     for (std::size_t i = 0; i < args_.size(); ++i)
         if (!used_[i]) throw UsageError("unknown option or extra argument \"" + args_[i] + "\" (see vistf " + command_ + " --help)");
+}
+
+void require_output_folder(const std::string& path, const std::string& option) {
+    const std::filesystem::path p(path);
+    std::error_code ec;
+    if (p.has_parent_path() && !std::filesystem::is_directory(p.parent_path(), ec))
+        throw UsageError(option + ": folder " + p.parent_path().string() + " does not exist");
 }
 
 }  // namespace vistf::cli

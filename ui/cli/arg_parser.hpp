@@ -36,4 +36,8 @@ private:
     std::vector<bool> used_;
 };
 
+/// Throws UsageError naming `option` when `path`'s folder does not exist, so that a
+/// command fails before its work, not after it.
+void require_output_folder(const std::string& path, const std::string& option);
+
 }  // namespace vistf::cli

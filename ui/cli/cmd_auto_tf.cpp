@@ -77,11 +77,8 @@ int cmd_auto_tf(std::vector<std::string> argv, const GlobalOptions& global) {
     args.finish();
     if (files.size() != 1) throw UsageError("auto-tf takes exactly one FILE (see vistf auto-tf --help)");
     if (!out) throw UsageError("auto-tf needs -o TF.json");
-    for (const std::optional<std::string>& o : {out, render_out}) {
-        std::error_code ec;
-        if (o && std::filesystem::path(*o).has_parent_path() && !std::filesystem::is_directory(std::filesystem::path(*o).parent_path(), ec))
-            throw UsageError("folder " + std::filesystem::path(*o).parent_path().string() + " does not exist");
-    }
+    require_output_folder(*out, "-o");
+    if (render_out) require_output_folder(*render_out, "--render");
 
     const Volume volume = io::read_volume(files[0], ro);
     report.stage("read");

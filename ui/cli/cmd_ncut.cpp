@@ -104,10 +104,9 @@ int cmd_ncut(std::vector<std::string> argv, const GlobalOptions&) {
     args.finish();
     if (files.size() != 1) throw UsageError("ncut takes exactly one MAP (see vistf ncut --help)");
     if (!out) throw UsageError("ncut needs -o LABELS.png");
+    require_output_folder(*out, "-o");
     const std::filesystem::path out_png(*out);
     std::error_code ec;
-    if (out_png.has_parent_path() && !std::filesystem::is_directory(out_png.parent_path(), ec))
-        throw UsageError("-o: folder " + out_png.parent_path().string() + " does not exist");
 
     const auto csv = out_png.parent_path() / (out_png.stem().string() + ".csv");
     for (const auto& o : {out_png, csv})

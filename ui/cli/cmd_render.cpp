@@ -115,10 +115,9 @@ int cmd_render(std::vector<std::string> argv, const GlobalOptions& global) {
     if (!out_arg) throw UsageError("render needs -o OUT.png");
     for (const auto& v : views)
         if (!is_axis_view(v)) throw UsageError("unknown view \"" + v + "\" (use +x -x +y -y +z -z, or --views all6)");
+    require_output_folder(*out_arg, "-o");
+    if (save_tf) require_output_folder(*save_tf, "--save-tf");
     const std::filesystem::path out(*out_arg);
-    std::error_code ec;
-    if (out.has_parent_path() && !std::filesystem::is_directory(out.parent_path(), ec))
-        throw UsageError("-o: folder " + out.parent_path().string() + " does not exist");
     const TransferFunction tf = load_tf_or_preset(*tf_arg);
 
     const Volume volume = io::read_volume(files[0], read_options);
