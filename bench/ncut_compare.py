@@ -68,12 +68,13 @@ Dm = sp.diags(1 / np.sqrt(np.maximum(d, 1e-12)))
 M = Dm @ W @ Dm
 print(f"map {args.map}: {w}x{h}, radius {args.radius}, sigma_i {sigma_i:.4g}, {W.nnz} edges")
 results = []
+# vistf first, for every k: OpenBLAS threads keep spinning for a while after SciPy and
+# scikit-learn calls, which would steal the cores from a vistf run that follows them.
 for k in args.k:
-    out = os.path.join(tmp, f"labels{k}.png")
-    rep = os.path.join(tmp, f"r{k}.json")
-    subprocess.run([args.vistf, "ncut", args.map, "--k", str(k), "--radius", str(args.radius), "-o", out, "--report", rep],
-                   check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    r = json.load(open(rep))
+    subprocess.run([args.vistf, "ncut", args.map, "--k", str(k), "--radius", str(args.radius), "-o", os.path.join(tmp, f"labels{k}.png"),
+                    "--report", os.path.join(tmp, f"r{k}.json")], check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+for k in args.k:
+    r = json.load(open(os.path.join(tmp, f"r{k}.json")))
     ours = np.loadtxt(os.path.join(tmp, f"labels{k}.csv"), delimiter=",", dtype=int).ravel()
     ours_t = r["timings_s"]["eigen"] + r["timings_s"]["discretize"]
     t0 = time.perf_counter()
