@@ -3,29 +3,105 @@
 #include <algorithm>
 #include <cmath>
 
-#include "engine/render/render_inputs.hpp"
+#include <cstring>
+
+#include <shaders/spirv.hpp>
+
+#include "engine/gpu/buffer.hpp"
+#include "engine/gpu/compute_pipeline.hpp"
+#include "engine/gpu/image3d.hpp"
 
 namespace vistf {
 
-IgmHistogram igm_histogram(const Volume& v, int intensity_bins, int gradient_bins, std::optional<double> gradient_max) {
-    // The renderer's gradient volume: the same central differences and robust maximum.
-    const VolumeRenderData r = prepare_volume(v, gradient_max);
+namespace {
+
+// normalised intensity = scale * level + offset over the volume's range, as the renderer.
+std::array<float, 2> intensity_map(const VolumeRenderData& vol) {
+    TransferFunction bins;
+    bins.intensity_bins = 1;
+    bins.rgba.assign(1, {0, 0, 0, 0});
+    const TfRenderData t = prepare_tf(bins, vol, 1.0);
+    return {static_cast<float>(static_cast<double>(t.map_scale) / vol.encoding.max_level), t.map_offset};
+}
+
+IgmHistogram empty_histogram(const VolumeRenderData& vol, int ni, int ng) {
+    if (ni < 1 || ng < 1 || ni > 4096 || ng > 4096) throw std::invalid_argument("igm histogram: bins must be 1..4096");
     IgmHistogram h;
-    h.intensity_bins = intensity_bins;
-    h.gradient_bins = gradient_bins;
-    h.intensity_range = r.range;
-    h.gradient_max = r.gradient_max;
-    h.counts.assign(static_cast<std::size_t>(intensity_bins) * gradient_bins, 0.0);
-    const double span = r.range.max - r.range.min;
-    visit_voxels(v, [&](const auto* p, std::size_t n) {
-        for (std::size_t i = 0; i < n; ++i) {
-            const double t = span > 0 ? (static_cast<double>(p[i]) - r.range.min) / span : 0.0;
-            const int bi = std::min(intensity_bins - 1, static_cast<int>(t * intensity_bins));
-            const int bg = std::min(gradient_bins - 1, static_cast<int>(r.gradient[4 * i + 3] / 255.0 * gradient_bins));
-            h.counts[static_cast<std::size_t>(bi + intensity_bins * bg)] += 1;
-        }
-    });
+    h.intensity_bins = ni;
+    h.gradient_bins = ng;
+    h.intensity_range = vol.range;
+    h.gradient_max = vol.gradient_max;
+    h.counts.assign(static_cast<std::size_t>(ni) * ng, 0.0);
     return h;
+}
+
+struct Push {
+    std::uint32_t dims[4];
+    std::uint32_t bins[4];
+    float map[4];
+};
+static_assert(sizeof(Push) == 48);
+
+}  // namespace
+
+IgmHistogram igm_histogram_reference(const VolumeRenderData& vol, int ni, int ng) {
+    IgmHistogram h = empty_histogram(vol, ni, ng);
+    const auto map = intensity_map(vol);
+    const std::size_t n = std::size_t{vol.dims[0]} * vol.dims[1] * vol.dims[2];
+    for (std::size_t i = 0; i < n; ++i) {
+        std::uint32_t q;
+        if (vol.encoding.texel == TextureEncoding::Texel::unorm8) q = static_cast<std::uint8_t>(vol.levels[i]);
+        else {
+            std::uint16_t s;
+            std::memcpy(&s, vol.levels.data() + 2 * i, 2);
+            q = s;
+        }
+        const float intensity = std::clamp(static_cast<float>(q) * map[0] + map[1], 0.0f, 1.0f);
+        const int bi = std::min(ni - 1, static_cast<int>(static_cast<std::uint32_t>(intensity * static_cast<float>(ni))));
+        const float g = static_cast<float>(vol.gradient[4 * i + 3]) * (1.0f / 255.0f);
+        const int bg = std::min(ng - 1, static_cast<int>(static_cast<std::uint32_t>(g * static_cast<float>(ng))));
+        h.counts[static_cast<std::size_t>(bi + ni * bg)] += 1;
+    }
+    return h;
+}
+
+IgmHistogram igm_histogram_gpu(const gpu::Context& ctx, const VolumeRenderData& vol, int ni, int ng) {
+    IgmHistogram h = empty_histogram(vol, ni, ng);
+    const auto map = intensity_map(vol);
+    gpu::Image3D volume(ctx, vol.dims, vol.encoding.texel == TextureEncoding::Texel::unorm8 ? vk::Format::eR8Uint : vk::Format::eR16Uint);
+    volume.upload(vol.levels);
+    gpu::Image3D gradient(ctx, vol.dims, vk::Format::eR8G8B8A8Uint);
+    gradient.upload(std::as_bytes(std::span(vol.gradient)));
+    const vk::raii::Sampler sampler(ctx.device(), vk::SamplerCreateInfo{.magFilter = vk::Filter::eNearest, .minFilter = vk::Filter::eNearest});
+    gpu::Buffer counts(ctx, h.counts.size() * 4, vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::readback);
+    constexpr std::uint32_t g[3] = {8, 8, 4};
+    gpu::ComputePipeline pipeline(ctx, {.spirv = spirv::igm_histogram,
+                                        .bindings = {vk::DescriptorType::eCombinedImageSampler, vk::DescriptorType::eCombinedImageSampler,
+                                                     vk::DescriptorType::eStorageBuffer},
+                                        .push_constant_bytes = sizeof(Push),
+                                        .specialization = {g[0], g[1], g[2]},
+                                        .max_sets = 1});
+    const gpu::Resource res[] = {gpu::Resource::sampled_image(volume, *sampler), gpu::Resource::sampled_image(gradient, *sampler),
+                                 gpu::Resource::storage_buffer(counts)};
+    const vk::DescriptorSet set = pipeline.make_set(res);
+    const Push push{{vol.dims[0], vol.dims[1], vol.dims[2], 0}, {static_cast<std::uint32_t>(ni), static_cast<std::uint32_t>(ng), 0, 0}, {map[0], map[1], 0, 0}};
+    ctx.submit_and_wait([&](vk::CommandBuffer cmd) {
+        cmd.fillBuffer(counts.handle(), 0, VK_WHOLE_SIZE, 0);
+        // The clear lands before the atomics; the host reads after the fence.
+        const vk::MemoryBarrier cleared{.srcAccessMask = vk::AccessFlagBits::eTransferWrite,
+                                        .dstAccessMask = vk::AccessFlagBits::eShaderRead | vk::AccessFlagBits::eShaderWrite};
+        cmd.pipelineBarrier(vk::PipelineStageFlagBits::eTransfer, vk::PipelineStageFlagBits::eComputeShader, {}, cleared, {}, {});
+        pipeline.dispatch(cmd, set, {gpu::groups_for(vol.dims[0], g[0]), gpu::groups_for(vol.dims[1], g[1]), gpu::groups_for(vol.dims[2], g[2])}, push);
+        const vk::MemoryBarrier done{.srcAccessMask = vk::AccessFlagBits::eShaderWrite, .dstAccessMask = vk::AccessFlagBits::eHostRead};
+        cmd.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader, vk::PipelineStageFlagBits::eHost, {}, done, {}, {});
+    });
+    const auto c = counts.download_vector<std::uint32_t>(h.counts.size());
+    for (std::size_t i = 0; i < c.size(); ++i) h.counts[i] = c[i];
+    return h;
+}
+
+IgmHistogram igm_histogram(const Volume& v, int intensity_bins, int gradient_bins, std::optional<double> gradient_max) {
+    return igm_histogram_reference(prepare_volume(v, gradient_max), intensity_bins, gradient_bins);
 }
 
 io::Map2D log_map(const IgmHistogram& h) {

@@ -2,11 +2,14 @@
 // The IGM histogram: voxel counts over intensity x gradient magnitude, the space of the 2-D
 // transfer functions. Intensity is quantised over the volume's range, gradient magnitude
 // over [0, gradient_max] (the robust maximum unless given), clamped into the top bin.
-// Host reference; the GPU version arrives with the visibility-driven TF (issue 5).
+// Binned exactly as the renderer and the visibility pass bin a sample at a voxel centre.
+// GPU kernel: shaders/igm_histogram.comp; igm_histogram_reference is its C++ twin.
 #include <optional>
 #include <vector>
 
+#include "engine/gpu/context.hpp"
 #include "engine/io/map_io.hpp"
+#include "engine/render/render_inputs.hpp"
 #include "engine/volume/volume.hpp"
 
 namespace vistf {
@@ -18,6 +21,11 @@ struct IgmHistogram {
     double gradient_max = 1;
 };
 
+/// The host reference on the renderer's inputs (texel levels and gradient volume).
+IgmHistogram igm_histogram_reference(const VolumeRenderData& vol, int intensity_bins, int gradient_bins);
+/// The same on the GPU (one dispatch, integer atomics).
+IgmHistogram igm_histogram_gpu(const gpu::Context& ctx, const VolumeRenderData& vol, int intensity_bins, int gradient_bins);
+/// Convenience: prepares the volume (gradients, robust maximum) and runs the reference.
 IgmHistogram igm_histogram(const Volume& v, int intensity_bins, int gradient_bins, std::optional<double> gradient_max = std::nullopt);
 
 /// log(1 + count) as a map with gradient along rows (row g) and intensity along columns.

@@ -2,6 +2,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "compute/histogram/igm_histogram.hpp"
 #include "compute/histogram/volume_histogram.hpp"
 #include "engine/io/volume_reader.hpp"
 #include "tests/support/gpu_env.hpp"
@@ -63,5 +64,27 @@ TEST_F(GpuTest, HistogramOfRealVolumesMatchesReference) {
         VISTF_REQUIRE_SHARED(path);
         SCOPED_TRACE(file);
         expect_gpu_matches_reference(ctx(), io::read_volume(path), 256);
+    }
+}
+
+TEST_F(GpuTest, IgmHistogramMatchesReferenceExactly) {
+    std::vector<Volume> volumes{phantom_sphere(37, ScalarType::u8), phantom_sphere(29, ScalarType::i16)};
+    for (const char* file : {"ct/engine.nii.gz", "ct/headsq/quarter.nhdr"}) {
+        const auto path = test::shared_data(file);
+        if (std::filesystem::exists(path)) volumes.push_back(io::read_volume(path));
+    }
+    for (const Volume& v : volumes) {
+        const VolumeRenderData vol = prepare_volume(v);
+        for (auto [ni, ng] : {std::pair{256, 16}, std::pair{256, 256}}) {
+            const IgmHistogram gpu = igm_histogram_gpu(ctx(), vol, ni, ng), cpu = igm_histogram_reference(vol, ni, ng);
+            std::size_t bad = 0;
+            double total = 0;
+            for (std::size_t b = 0; b < cpu.counts.size(); ++b) {
+                bad += gpu.counts[b] != cpu.counts[b];
+                total += gpu.counts[b];
+            }
+            EXPECT_EQ(bad, 0u) << v.source << " " << ni << "x" << ng << ": bins differ";
+            EXPECT_EQ(total, static_cast<double>(v.voxel_count()));
+        }
     }
 }

@@ -83,8 +83,12 @@ int cmd_auto_tf(std::vector<std::string> argv, const GlobalOptions& global) {
     const Volume volume = io::read_volume(files[0], ro);
     report.stage("read");
     const VolumeRenderData vol = prepare_volume(volume);
-    const IgmHistogram occ16 = igm_histogram(volume, 256, 16, vol.gradient_max);
-    const IgmHistogram occ256 = igm_histogram(volume, 256, 256, vol.gradient_max);
+    gpu::ContextOptions co;
+    co.device_name = global.device;
+    gpu::Context ctx(gpu::with_environment(co));
+    report.stage("prepare");
+    const IgmHistogram occ16 = igm_histogram_gpu(ctx, vol, 256, 16);
+    const IgmHistogram occ256 = igm_histogram_gpu(ctx, vol, 256, 256);
     report.stage("histogram");
 
     const std::size_t bins = 256 * 16;
@@ -95,9 +99,6 @@ int cmd_auto_tf(std::vector<std::string> argv, const GlobalOptions& global) {
         const double x = target_name == "prop-gmag" ? ((b / 256) + 0.5) / 16.0 : ((b % 256) + 0.5) / 256.0;
         opacity[b] = occ16.counts[b] > 0 ? static_cast<float>(0.5 * x) : 0.0f;
     }
-    gpu::ContextOptions co;
-    co.device_name = global.device;
-    gpu::Context ctx(gpu::with_environment(co));
     GpuVisibility gv(ctx, vol, vp);
     std::vector<double> js;
     std::vector<double> q;
