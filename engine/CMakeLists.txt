@@ -17,6 +17,7 @@ target_sources(vistf_core PRIVATE
   render/reference_renderer.cpp
   render/gpu_renderer.cpp
   render/image_io.cpp
+  render/plot.cpp
 )
 # vulkan_raii.hpp is large: precompile it once for every engine/compute source.
 target_precompile_headers(vistf_core PRIVATE <vulkan/vulkan_raii.hpp>)

@@ -80,6 +80,8 @@ TEST(CliAutoTf, WritesATfAndReportsTheDivergence) {
     EXPECT_EQ(tf["resolution"], nlohmann::json::array({256, 16}));
     EXPECT_EQ(tf["rgba"].size(), 256u * 16u);
     EXPECT_TRUE(tf["provenance"].contains("parameters"));
+    for (const char* image : {"tf_histogram.png", "tf_visibility.png", "tf_convergence.png"})
+        EXPECT_TRUE(std::filesystem::exists(dir / image)) << image;
     EXPECT_EQ(run_vistf("auto-tf " + q(test::corpus("good/sform.nii")) + " --target nope -o " + q(dir / "x.json")).code, 2);
     EXPECT_EQ(run_vistf("auto-tf " + q(test::corpus("good/sform.nii")) + " --prior-int 300 -o " + q(dir / "x.json")).code, 2);
     EXPECT_FALSE(std::filesystem::exists(dir / "x.json"));

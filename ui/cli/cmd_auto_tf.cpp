@@ -13,6 +13,7 @@
 #include "engine/io/volume_reader.hpp"
 #include "engine/render/gpu_renderer.hpp"
 #include "engine/render/image_io.hpp"
+#include "engine/render/plot.hpp"
 #include "engine/util/errors.hpp"
 #include "ui/cli/arg_parser.hpp"
 #include "ui/cli/commands.hpp"
@@ -39,7 +40,80 @@ const char* const kHelp =
     "  --iterations N      Newton iterations (default 10); --tolerance D stops earlier\n"
     "  --step S            Newton step (default 0.05)\n"
     "  --segments K        colour segments (default 10)\n"
-    "  --render OUT.png    render the TF: OUT.png (default view) and OUT_views.png (six views)\n";
+    "  --render OUT.png    render the TF: OUT.png (default view) and OUT_views.png (six views)\n"
+    "Beside TF.json it writes TF_histogram.png (the log IGM histogram, gradient upwards, with the\n"
+    "colour segments' boundaries and centroids), TF_visibility.png (intensity marginals of the\n"
+    "target in black, the visibility before in blue and after in red) and TF_convergence.png\n"
+    "(D_JS per iteration).\n";
+
+std::filesystem::path beside(const std::string& out, const std::string& suffix) {
+    const std::filesystem::path p(out);
+    return p.parent_path() / (p.stem().string() + suffix);
+}
+
+// Intensity marginal of a 256 x G distribution.
+std::vector<double> intensity_marginal(const std::vector<double>& p, std::size_t ni = 256) {
+    std::vector<double> m(ni, 0.0);
+    for (std::size_t b = 0; b < p.size(); ++b) m[b % ni] += p[b];
+    return m;
+}
+
+// The images people look at: the log IGM histogram with segment boundaries and centroids,
+// target vs observed visibility (intensity marginals) before and after, the D_JS curve.
+std::vector<std::string> write_diagnostics(const std::string& out, const IgmHistogram& h, const ColorTf& colors, const std::vector<double>& q,
+                                           const std::optional<NewtonResult>& newton) {
+    std::vector<std::string> written;
+    const int w = h.intensity_bins, ht = h.gradient_bins, scale = 2;
+    double top = 0;
+    for (double c : h.counts) top = std::max(top, std::log1p(c));
+    RgbaImage img;
+    img.width = static_cast<std::uint32_t>(w * scale);
+    img.height = static_cast<std::uint32_t>(ht * scale);
+    img.rgba.assign(4 * std::size_t{img.width} * img.height, 1.0f);
+    const auto& labels = colors.segmentation.labels;
+    for (int y = 0; y < ht; ++y)
+        for (int x = 0; x < w; ++x) {
+            const std::size_t i = static_cast<std::size_t>(y) * w + x;
+            const float grey = top > 0 ? static_cast<float>(1.0 - std::log1p(h.counts[i]) / top) : 1.0f;
+            std::array<float, 3> c{grey, grey, grey};
+            const int l = labels[i];
+            // A boundary between two segments (not the fringe against empty bins).
+            auto other = [&](std::size_t j) { return labels[j] >= 0 && labels[j] != l; };
+            const bool edge = l >= 0 && ((x + 1 < w && other(i + 1)) || (y + 1 < ht && other(i + static_cast<std::size_t>(w))));
+            if (edge) for (int k = 0; k < 3; ++k) c[k] = static_cast<float>(colors.rgb[static_cast<std::size_t>(l)][k] * 0.8);
+            // Gradient magnitude upwards: image row 0 is the top gradient bin.
+            for (int dy = 0; dy < scale; ++dy)
+                for (int dx = 0; dx < scale; ++dx) {
+                    float* px = &img.rgba[4 * ((static_cast<std::size_t>(ht - 1 - y) * scale + dy) * img.width + static_cast<std::size_t>(x) * scale + dx)];
+                    px[0] = c[0]; px[1] = c[1]; px[2] = c[2];
+                }
+        }
+    for (const auto& cen : colors.centroids)  // a dark cross on each centroid
+        for (int d = -4; d <= 4; ++d)
+            for (const auto [dx, dy] : {std::pair{d, 0}, std::pair{0, d}}) {
+                const int x = static_cast<int>(cen[0] * scale) + dx, y = static_cast<int>((ht - cen[1]) * scale) + dy;
+                if (x < 0 || y < 0 || x >= static_cast<int>(img.width) || y >= static_cast<int>(img.height)) continue;
+                float* px = &img.rgba[4 * (static_cast<std::size_t>(y) * img.width + static_cast<std::size_t>(x))];
+                px[0] = 0.8f; px[1] = 0.0f; px[2] = 0.0f;
+            }
+    const auto hist = beside(out, "_histogram.png");
+    write_png(hist, img);
+    written.push_back(hist.string());
+    if (!newton) return written;
+    // Target (black), observed before (blue) and after (red): intensity marginals.
+    const auto vis = beside(out, "_visibility.png");
+    write_png(vis, line_plot({{intensity_marginal(q), {0, 0, 0}},
+                              {intensity_marginal(newton->initial_visibility.distribution()), {0.2f, 0.35f, 0.9f}},
+                              {intensity_marginal(newton->final_visibility.distribution()), {0.85f, 0.15f, 0.1f}}},
+                             512, 256));
+    written.push_back(vis.string());
+    const auto conv = beside(out, "_convergence.png");
+    double jmax = 0;
+    for (double v : newton->js_divergence) jmax = std::max(jmax, v);
+    write_png(conv, line_plot({{newton->js_divergence, {0.85f, 0.15f, 0.1f}}}, 400, 200, 0.0, std::max(jmax, 1e-6)));
+    written.push_back(conv.string());
+    return written;
+}
 
 }  // namespace
 
@@ -102,10 +176,12 @@ int cmd_auto_tf(std::vector<std::string> argv, const GlobalOptions& global) {
     GpuVisibility gv(ctx, vol, vp);
     std::vector<double> js;
     std::vector<double> q;
+    std::optional<NewtonResult> newton;
     if (!baseline) {
         q = target_visibility(occ16.counts, 256, tp);
         std::fprintf(stderr, "auto-tf: %d Newton iterations over %d views\n", np.iterations, vp.views);
-        const NewtonResult r = optimize_opacity([&](const std::vector<float>& a) { return gv.compute(a); }, opacity, q, vp.step, np);
+        newton = optimize_opacity([&](const std::vector<float>& a) { return gv.compute(a); }, opacity, q, vp.step, np);
+        const NewtonResult& r = *newton;
         opacity = r.opacity;
         js = r.js_divergence;
         for (std::size_t k = 0; k < js.size(); ++k) std::fprintf(stderr, "auto-tf: iteration %zu: D_JS %.4f\n", k, js[k]);
@@ -132,6 +208,9 @@ int cmd_auto_tf(std::vector<std::string> argv, const GlobalOptions& global) {
                      {"js_divergence", js}};
     save_transfer_function(*out, tf);
     std::printf("wrote %s%s\n", out->c_str(), js.empty() ? "" : (" (D_JS " + std::to_string(js.front()) + " -> " + std::to_string(js.back()) + ")").c_str());
+
+    const std::vector<std::string> images = write_diagnostics(*out, occ256, colors, q, newton);
+    for (const auto& im : images) std::printf("wrote %s\n", im.c_str());
 
     if (render_out) {
         RenderSettings s;
@@ -165,6 +244,7 @@ int cmd_auto_tf(std::vector<std::string> argv, const GlobalOptions& global) {
     j["ncut_value"] = colors.segmentation.ncut_value;
     j["views"] = vp.views;
     j["output"] = *out;
+    j["images"] = images;
     report.write();
     return 0;
 }
