@@ -2,8 +2,9 @@ function(vistf_warnings target)
   if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
     target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wno-missing-field-initializers)
     if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-      # GCC 12 reports false "maybe-uninitialized" inside Eigen's AVX-512 kernels (-march=native).
-      target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized)
+      # GCC 12 false positives: "maybe-uninitialized" inside Eigen's AVX-512 kernels
+      # (-march=native), and "restrict" on std::string concatenation (GCC bug 105329).
+      target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized -Wno-restrict)
     endif()
   endif()
 endfunction()
