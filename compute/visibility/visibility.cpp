@@ -79,7 +79,7 @@ std::vector<RenderParams> visibility_params(const VolumeRenderData& vol, const V
     std::vector<RenderParams> out;
     for (const auto& cam : visibility_cameras(vp.views)) {
         RenderParams p = make_render_params(make_camera(cam, vol.extent), s, vol, bins);
-        p.image[3] = vp.jitter ? flag_jitter : 0;
+        p.image[3] = vp.jitter ? static_cast<std::uint32_t>(flag_jitter) : 0u;
         out.push_back(p);
     }
     return out;

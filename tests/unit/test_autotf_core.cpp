@@ -101,6 +101,7 @@ TEST(NewtonStep, ConvergesOnTheIndependentModel) {
     const auto r = optimize_opacity([&](const std::vector<float>& a) { return independent(a, e); }, std::vector<float>(n, 0.1f), q, 1.0, np);
     for (std::size_t k = 1; k < r.js_divergence.size(); ++k) EXPECT_LE(r.js_divergence[k], r.js_divergence[k - 1] + 1e-12);
     EXPECT_LT(r.js_divergence.back(), 0.01);
-    for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t i = 0; i < n; ++i) {
         if (q[i] == 0) EXPECT_EQ(r.final_visibility.vis[i], 0.0) << "bin " << i << " has no target but is visible";
+    }
 }

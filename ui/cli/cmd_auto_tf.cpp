@@ -90,7 +90,7 @@ std::vector<std::string> write_diagnostics(const std::string& out, const IgmHist
         }
     for (const auto& cen : colors.centroids)  // a dark cross on each centroid
         for (int d = -4; d <= 4; ++d)
-            for (const auto [dx, dy] : {std::pair{d, 0}, std::pair{0, d}}) {
+            for (const auto& [dx, dy] : {std::pair{d, 0}, std::pair{0, d}}) {
                 const int x = static_cast<int>(cen[0] * scale) + dx, y = static_cast<int>((ht - cen[1]) * scale) + dy;
                 if (x < 0 || y < 0 || x >= static_cast<int>(img.width) || y >= static_cast<int>(img.height)) continue;
                 float* px = &img.rgba[4 * (static_cast<std::size_t>(y) * img.width + static_cast<std::size_t>(x))];
