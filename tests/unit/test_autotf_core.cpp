@@ -102,6 +102,8 @@ TEST(NewtonStep, ConvergesOnTheIndependentModel) {
     for (std::size_t k = 1; k < r.js_divergence.size(); ++k) EXPECT_LE(r.js_divergence[k], r.js_divergence[k - 1] + 1e-12);
     EXPECT_LT(r.js_divergence.back(), 0.01);
     for (std::size_t i = 0; i < n; ++i) {
-        if (q[i] == 0) EXPECT_EQ(r.final_visibility.vis[i], 0.0) << "bin " << i << " has no target but is visible";
+        if (q[i] == 0) {
+            EXPECT_EQ(r.final_visibility.vis[i], 0.0) << "bin " << i << " has no target but is visible";
+        }
     }
 }
