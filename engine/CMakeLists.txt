@@ -16,6 +16,7 @@ target_sources(vistf_core PRIVATE
   render/render_inputs.cpp
   render/reference_renderer.cpp
   render/gpu_renderer.cpp
+  render/gpu_volume.cpp
   render/image_io.cpp
   render/plot.cpp
 )

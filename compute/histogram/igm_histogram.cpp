@@ -10,6 +10,7 @@
 #include "engine/gpu/buffer.hpp"
 #include "engine/gpu/compute_pipeline.hpp"
 #include "engine/gpu/image3d.hpp"
+#include "engine/render/gpu_volume.hpp"
 
 namespace vistf {
 
@@ -68,11 +69,10 @@ IgmHistogram igm_histogram_reference(const VolumeRenderData& vol, int ni, int ng
 IgmHistogram igm_histogram_gpu(const gpu::Context& ctx, const VolumeRenderData& vol, int ni, int ng) {
     IgmHistogram h = empty_histogram(vol, ni, ng);
     const auto map = intensity_map(vol);
-    gpu::Image3D volume(ctx, vol.dims, vol.encoding.texel == TextureEncoding::Texel::unorm8 ? vk::Format::eR8Uint : vk::Format::eR16Uint);
-    volume.upload(vol.levels);
-    gpu::Image3D gradient(ctx, vol.dims, vk::Format::eR8G8B8A8Uint);
-    gradient.upload(std::as_bytes(std::span(vol.gradient)));
-    const vk::raii::Sampler sampler(ctx.device(), vk::SamplerCreateInfo{.magFilter = vk::Filter::eNearest, .minFilter = vk::Filter::eNearest});
+    const GpuVolumeImages images = upload_volume_images(ctx, vol);
+    const gpu::Image3D& volume = *images.levels;
+    const gpu::Image3D& gradient = *images.gradient;
+    const vk::raii::Sampler sampler = gpu::make_nearest_sampler(ctx);
     gpu::Buffer counts(ctx, h.counts.size() * 4, vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::readback);
     constexpr std::uint32_t g[3] = {8, 8, 4};
     gpu::ComputePipeline pipeline(ctx, {.spirv = spirv::igm_histogram,

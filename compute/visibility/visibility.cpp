@@ -6,7 +6,7 @@
 #include <shaders/spirv.hpp>
 
 #include "engine/gpu/image3d.hpp"
-#include "engine/gpu/volume_texture.hpp"
+#include "engine/render/gpu_volume.hpp"
 #include "engine/render/reference_sampling.hpp"
 #include "engine/util/errors.hpp"
 
@@ -158,14 +158,10 @@ VisibilityBins visibility_reference(const VolumeRenderData& vol, const std::vect
 
 GpuVisibility::GpuVisibility(const gpu::Context& ctx, const VolumeRenderData& vol, const VisibilityParams& params)
     : ctx_(ctx), params_(params), views_(visibility_params(vol, params)) {
-    volume_ = std::make_unique<gpu::Image3D>(ctx, vol.dims, (vol.encoding.texel == TextureEncoding::Texel::unorm8 ? vk::Format::eR8Uint : vk::Format::eR16Uint));
-    volume_->upload(vol.levels);
-    gradient_ = std::make_unique<gpu::Image3D>(ctx, vol.dims, vk::Format::eR8G8B8A8Uint);
-    gradient_->upload(std::as_bytes(std::span(vol.gradient)));
-    sampler_ = vk::raii::Sampler(ctx.device(), vk::SamplerCreateInfo{.magFilter = vk::Filter::eNearest, .minFilter = vk::Filter::eNearest,
-                                                                     .addressModeU = vk::SamplerAddressMode::eClampToEdge,
-                                                                     .addressModeV = vk::SamplerAddressMode::eClampToEdge,
-                                                                     .addressModeW = vk::SamplerAddressMode::eClampToEdge});
+    GpuVolumeImages images = upload_volume_images(ctx, vol);
+    volume_ = std::move(images.levels);
+    gradient_ = std::move(images.gradient);
+    sampler_ = gpu::make_nearest_sampler(ctx);
     const std::size_t bins = std::size_t{params.intensity_bins} * params.gradient_bins;
     views_buf_ = std::make_unique<gpu::Buffer>(ctx, views_.size() * sizeof(RenderParams), vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::device);
     views_buf_->upload(std::as_bytes(std::span(views_)));

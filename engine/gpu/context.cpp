@@ -223,6 +223,13 @@ std::uint32_t Context::memory_type(std::uint32_t type_bits, vk::MemoryPropertyFl
     throw DeviceError(device_name_ + ": no memory type with the required properties " + vk::to_string(required));
 }
 
+vk::DeviceSize Context::largest_device_heap() const {
+    vk::DeviceSize heap = 0;
+    for (std::uint32_t i = 0; i < memory_.memoryHeapCount; ++i)
+        if (memory_.memoryHeaps[i].flags & vk::MemoryHeapFlagBits::eDeviceLocal) heap = std::max(heap, memory_.memoryHeaps[i].size);
+    return heap;
+}
+
 void Context::submit_and_wait(const std::function<void(vk::CommandBuffer)>& record) const {
     vk::raii::CommandBuffers cmds(device_, vk::CommandBufferAllocateInfo{.commandPool = *pool_, .level = vk::CommandBufferLevel::ePrimary,
                                                                          .commandBufferCount = 1});

@@ -70,6 +70,8 @@ public:
     std::uint32_t memory_type(std::uint32_t type_bits, vk::MemoryPropertyFlags required,
                               vk::MemoryPropertyFlags preferred = {}) const;
     bool memory_type_has(std::uint32_t index, vk::MemoryPropertyFlags flags) const;
+    /// Size of the largest device-local memory heap, in bytes (what one resource can hope for).
+    vk::DeviceSize largest_device_heap() const;
 
     /// Records `record` into a fresh primary command buffer, submits it and waits on a fence.
     /// One-shot: use it for uploads, readbacks and whole batches of dispatches.

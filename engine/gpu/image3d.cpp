@@ -128,6 +128,15 @@ std::vector<std::byte> Image3D::download(std::size_t staging_bytes) const {
     return out;
 }
 
+vk::raii::Sampler make_nearest_sampler(const Context& ctx) {
+    return vk::raii::Sampler(ctx.device(), vk::SamplerCreateInfo{.magFilter = vk::Filter::eNearest,
+                                                                 .minFilter = vk::Filter::eNearest,
+                                                                 .mipmapMode = vk::SamplerMipmapMode::eNearest,
+                                                                 .addressModeU = vk::SamplerAddressMode::eClampToEdge,
+                                                                 .addressModeV = vk::SamplerAddressMode::eClampToEdge,
+                                                                 .addressModeW = vk::SamplerAddressMode::eClampToEdge});
+}
+
 vk::raii::Sampler make_linear_sampler(const Context& ctx) {
     return vk::raii::Sampler(ctx.device(), vk::SamplerCreateInfo{.magFilter = vk::Filter::eLinear,
                                                                  .minFilter = vk::Filter::eLinear,

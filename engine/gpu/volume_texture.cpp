@@ -16,10 +16,7 @@ VolumeTexture upload_volume(const Context& ctx, const Volume& v) {
     const TextureEncoding enc = choose_texture_encoding(v, range);
     // Say how large the volume is and what the device holds before trying to allocate.
     const double bytes = static_cast<double>(v.voxel_count() * enc.texel_bytes());
-    const auto mem = ctx.physical().getMemoryProperties();
-    vk::DeviceSize heap = 0;
-    for (std::uint32_t i = 0; i < mem.memoryHeapCount; ++i)
-        if (mem.memoryHeaps[i].flags & vk::MemoryHeapFlagBits::eDeviceLocal) heap = std::max(heap, mem.memoryHeaps[i].size);
+    const vk::DeviceSize heap = ctx.largest_device_heap();
     if (bytes > static_cast<double>(heap))
         throw DeviceError(ctx.device_name() + ": the volume needs " + io::format_bytes(bytes) + " as a " + std::string(enc.texel_name()) +
                           " 3-D image, more than the device's largest memory heap (" + io::format_bytes(static_cast<double>(heap)) + ")");

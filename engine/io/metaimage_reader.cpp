@@ -99,11 +99,8 @@ Volume read_metaimage(ByteView file, const std::string& name, const DataFileLoad
         for (const auto& l : rest.lines)
             if (!text::trim(l).empty()) sources.push_back(load(std::string(text::trim(l))));
     } else if (parts.size() >= 4 && data_file.find('%') != std::string::npos) {
-        const auto lo = text::parse_int(parts[1]), hi = text::parse_int(parts[2]), step = text::parse_int(parts[3]);
-        if (!lo || !hi || !step || *step == 0 || (*hi - *lo) / *step < 0 || (*hi - *lo) / *step > 1000000)
-            throw InputError(name + ": malformed ElementDataFile pattern \"" + data_file + "\"");
-        for (std::int64_t k = *lo; *step > 0 ? k <= *hi : k >= *hi; k += *step)
-            sources.push_back(load(expand_file_pattern(std::string(parts[0]), k, name)));
+        for (const auto& f : expand_file_range(std::string(parts[0]), parts[1], parts[2], parts[3], "ElementDataFile pattern \"" + data_file + "\"", name))
+            sources.push_back(load(f));
     } else {
         sources.push_back(load(data_file));
     }

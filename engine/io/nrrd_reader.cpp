@@ -141,11 +141,7 @@ NrrdHeader parse_header(const HeaderLines& lines, const std::string& name) {
                 break;
             }
             if (parts.size() >= 4) {
-                const auto lo = text::parse_int(parts[1]), hi = text::parse_int(parts[2]), step = text::parse_int(parts[3]);
-                if (!lo || !hi || !step || *step == 0 || (*hi - *lo) / *step < 0 || (*hi - *lo) / *step > 1000000)
-                    throw InputError(name + ": malformed \"data file\" pattern \"" + value + "\"");
-                for (std::int64_t k = *lo; *step > 0 ? k <= *hi : k >= *hi; k += *step)
-                    h.data_files.push_back(expand_file_pattern(std::string(parts[0]), k, name));
+                h.data_files = expand_file_range(std::string(parts[0]), parts[1], parts[2], parts[3], "\"data file\" pattern \"" + value + "\"", name);
             } else {
                 h.data_files.push_back(value);
             }
@@ -224,6 +220,16 @@ NrrdHeader parse_header(const HeaderLines& lines, const std::string& name) {
 }
 
 }  // namespace
+
+std::vector<std::string> expand_file_range(const std::string& pattern, std::string_view lo_text, std::string_view hi_text,
+                                           std::string_view step_text, const std::string& spec, const std::string& name) {
+    const auto lo = text::parse_int(lo_text), hi = text::parse_int(hi_text), step = text::parse_int(step_text);
+    if (!lo || !hi || !step || *step == 0 || (*hi - *lo) / *step < 0 || (*hi - *lo) / *step > 1000000)
+        throw InputError(name + ": malformed " + spec);
+    std::vector<std::string> files;
+    for (std::int64_t k = *lo; *step > 0 ? k <= *hi : k >= *hi; k += *step) files.push_back(expand_file_pattern(pattern, k, name));
+    return files;
+}
 
 std::string expand_file_pattern(const std::string& pattern, long long i, const std::string& name) {
     // Accept exactly one %d-style conversion (with optional flags/width), nothing else.

@@ -37,5 +37,9 @@ Volume read_dicom(const std::filesystem::path& folder_or_file);
 
 /// Expands a detached-file pattern like "slice.%03d" for index i (NRRD / MetaImage).
 std::string expand_file_pattern(const std::string& pattern, long long i, const std::string& name);
+/// The file names of "pattern min max step" (NRRD "data file", MetaImage ElementDataFile);
+/// throws InputError quoting `spec` when the range is malformed or absurdly long.
+std::vector<std::string> expand_file_range(const std::string& pattern, std::string_view lo, std::string_view hi, std::string_view step,
+                                           const std::string& spec, const std::string& name);
 
 }  // namespace vistf::io

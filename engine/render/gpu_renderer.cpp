@@ -1,11 +1,11 @@
 #include "engine/render/gpu_renderer.hpp"
 
+#include "engine/render/gpu_volume.hpp"
+
 #include <cstring>
 
 #include <shaders/spirv.hpp>
 
-#include "engine/gpu/volume_texture.hpp"
-#include "engine/io/payload.hpp"
 #include "engine/util/errors.hpp"
 
 namespace vistf {
@@ -17,36 +17,16 @@ constexpr std::uint32_t kMaxBatch = 8;  // descriptor sets the pipeline hands ou
 
 using DT = vk::DescriptorType;
 
-vk::raii::Sampler make_nearest_sampler(const gpu::Context& ctx) {
-    // Only texelFetch is used; a nearest sampler is valid for every format, integer ones too.
-    return vk::raii::Sampler(ctx.device(), vk::SamplerCreateInfo{.magFilter = vk::Filter::eNearest, .minFilter = vk::Filter::eNearest,
-                                                                 .mipmapMode = vk::SamplerMipmapMode::eNearest,
-                                                                 .addressModeU = vk::SamplerAddressMode::eClampToEdge,
-                                                                 .addressModeV = vk::SamplerAddressMode::eClampToEdge,
-                                                                 .addressModeW = vk::SamplerAddressMode::eClampToEdge});
-}
-
 template <class T>
 std::span<const std::byte> bytes_of(const std::vector<T>& v) { return std::as_bytes(std::span(v)); }
 
 }  // namespace
 
 GpuRenderer::GpuRenderer(const gpu::Context& ctx, const VolumeRenderData& vol)
-    : ctx_(ctx), dims_(vol.dims), sampler_(make_nearest_sampler(ctx)) {
-    // Integer texels: the shader interpolates raw levels (see raycast_common.glsl).
-    const auto fmt = (vol.encoding.texel == TextureEncoding::Texel::unorm8 ? vk::Format::eR8Uint : vk::Format::eR16Uint);
-    const double bytes = static_cast<double>(vol.levels.size() + vol.gradient.size());
-    const auto mem = ctx.physical().getMemoryProperties();
-    vk::DeviceSize heap = 0;
-    for (std::uint32_t i = 0; i < mem.memoryHeapCount; ++i)
-        if (mem.memoryHeaps[i].flags & vk::MemoryHeapFlagBits::eDeviceLocal) heap = std::max(heap, mem.memoryHeaps[i].size);
-    if (bytes > static_cast<double>(heap))
-        throw DeviceError(ctx.device_name() + ": the volume and its gradients need " + io::format_bytes(bytes) +
-                          ", more than the device's largest memory heap (" + io::format_bytes(static_cast<double>(heap)) + ")");
-    volume_ = std::make_unique<gpu::Image3D>(ctx, vol.dims, fmt);
-    volume_->upload(vol.levels);
-    gradient_ = std::make_unique<gpu::Image3D>(ctx, vol.dims, vk::Format::eR8G8B8A8Uint);
-    gradient_->upload(bytes_of(vol.gradient));
+    : ctx_(ctx), dims_(vol.dims), sampler_(gpu::make_nearest_sampler(ctx)) {
+    GpuVolumeImages images = upload_volume_images(ctx, vol);
+    volume_ = std::move(images.levels);
+    gradient_ = std::move(images.gradient);
     // Hooks: real volumes when given, else 1-voxel placeholders (the shader's flags skip them).
     if (vol.labels) {
         labels_ = std::make_unique<gpu::Image3D>(ctx, vol.dims, vk::Format::eR16Uint);

@@ -221,12 +221,10 @@ int cmd_auto_tf(std::vector<std::string> argv, const GlobalOptions& global) {
         std::vector<RenderParams> views;
         RenderSettings small = s;
         small.width = small.height = 256;
-        const TfRenderData tfs = prepare_tf(tf, vol, small.step);
-        renderer.set_transfer_function(tfs);
-        for (const auto& v : axis_view_names()) {
+        for (const auto& v : axis_view_names()) {  // same step, so the same TF table
             CameraSpec c;
             c.axis_view = v;
-            views.push_back(make_render_params(make_camera(c, vol.extent), small, vol, tfs));
+            views.push_back(make_render_params(make_camera(c, vol.extent), small, vol, tfd));
         }
         const std::filesystem::path rp(*render_out);
         const auto sheet = rp.parent_path() / (rp.stem().string() + "_views" + rp.extension().string());

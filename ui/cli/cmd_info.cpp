@@ -45,10 +45,7 @@ nlohmann::json device_check(const Volume& v, const TextureEncoding& enc, const G
     options.device_name = global.device;
     gpu::Context ctx(gpu::with_environment(options));
     const auto& lim = ctx.limits();
-    vk::DeviceSize heap = 0;
-    const auto mem = ctx.physical().getMemoryProperties();
-    for (std::uint32_t i = 0; i < mem.memoryHeapCount; ++i)
-        if (mem.memoryHeaps[i].flags & vk::MemoryHeapFlagBits::eDeviceLocal) heap = std::max(heap, mem.memoryHeaps[i].size);
+    const vk::DeviceSize heap = ctx.largest_device_heap();
     const double bytes = static_cast<double>(v.voxel_count() * enc.texel_bytes());
     std::string problem;
     for (int a = 0; a < 3; ++a)

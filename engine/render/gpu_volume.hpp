@@ -1,0 +1,19 @@
+#pragma once
+// The renderer's inputs on the device as integer textures: levels (R8/R16_UINT) and the
+// gradient volume (RGBA8_UINT). Shared by the ray caster, the visibility pass and the IGM
+// histogram, which all interpolate or read raw texels (see raycast_common.glsl).
+#include <memory>
+
+#include "engine/gpu/image3d.hpp"
+#include "engine/render/render_inputs.hpp"
+
+namespace vistf {
+
+struct GpuVolumeImages {
+    std::unique_ptr<gpu::Image3D> levels, gradient;
+};
+
+/// Uploads `vol`; throws DeviceError (with sizes and the limit) when the device cannot hold it.
+GpuVolumeImages upload_volume_images(const gpu::Context& ctx, const VolumeRenderData& vol);
+
+}  // namespace vistf
