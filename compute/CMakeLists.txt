@@ -1,5 +1,10 @@
-# The methods: each GPU kernel beside its plain C++ reference.
+# The methods: each GPU kernel beside its plain C++ reference; attention analysis is host-only.
 target_sources(vistf_core PRIVATE
+  attention/map.cpp
+  attention/image_files.cpp
+  attention/fixation_selection.cpp
+  attention/fixation_map.cpp
+  attention/saliency_metrics.cpp
   histogram/volume_histogram.cpp
   histogram/igm_histogram.cpp
   ncut/ncut.cpp

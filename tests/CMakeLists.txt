@@ -23,6 +23,7 @@ vistf_test(unit_tests
   unit/test_ncut.cpp
   unit/test_autotf_core.cpp
   unit/test_color_tf.cpp
+  unit/test_attention_metrics.cpp
 )
 vistf_test(gpu_tests
   gpu/test_context.cpp

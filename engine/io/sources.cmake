@@ -16,4 +16,6 @@ set(VISTF_IO_SOURCES
   engine/io/dicom_reader.cpp
   engine/io/volume_reader.cpp
   engine/io/map_io.cpp
+  engine/io/eyelink_asc.cpp
+  engine/io/fixation_csv.cpp
 )

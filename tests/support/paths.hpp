@@ -31,3 +31,7 @@ inline std::filesystem::path scratch_dir() {
             GTEST_SKIP() << "skipped: " << (path).string() << " is not present (../shared/data is "   \
                          << "provided in CI; see its README)";                                       \
     } while (0)
+
+namespace vistf::test {
+inline std::filesystem::path shared_attention(const std::string& rel) { return shared_root() / "attention" / rel; }
+}  // namespace vistf::test

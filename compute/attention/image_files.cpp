@@ -1,0 +1,160 @@
+#include "compute/attention/image_files.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+#include <stb_image.h>
+#include <zlib.h>
+
+#include "engine/io/bytes.hpp"
+#include "engine/render/image_io.hpp"
+#include "engine/util/atomic_file.hpp"
+#include "engine/util/errors.hpp"
+
+namespace vistf::attention {
+
+namespace {
+
+constexpr int kMaxSide = 1 << 15;
+
+void check_size(int w, int h, const std::string& name) {
+    if (w < 1 || h < 1 || w > kMaxSide || h > kMaxSide)
+        throw InputError(name + ": image size " + std::to_string(w) + " x " + std::to_string(h) + " is outside 1..32768 per side");
+}
+
+}  // namespace
+
+Map read_grey_map(const std::filesystem::path& path) {
+    const std::string name = path.string();
+    const io::Bytes b = io::read_file(path);
+    const auto* data = reinterpret_cast<const stbi_uc*>(b.data());
+    const int len = static_cast<int>(std::min<std::size_t>(b.size(), INT32_MAX));
+    int w = 0, h = 0, n = 0;
+    if (!stbi_info_from_memory(data, len, &w, &h, &n)) throw InputError(name + ": cannot read image (" + stbi_failure_reason() + ")");
+    check_size(w, h, name);
+    Map m(w, h);
+    const bool sixteen = stbi_is_16_bit_from_memory(data, len);
+    if (sixteen) {
+        stbi_us* px = stbi_load_16_from_memory(data, len, &w, &h, &n, 0);
+        if (!px) throw InputError(name + ": cannot read image (" + stbi_failure_reason() + ")");
+        const int colour = n >= 3 ? 3 : 1;  // alpha is ignored
+        for (std::size_t i = 0; i < m.size(); ++i) {
+            double s = 0;
+            for (int c = 0; c < colour; ++c) s += px[i * static_cast<std::size_t>(n) + static_cast<std::size_t>(c)];
+            m.v[i] = s / (65535.0 * colour);
+        }
+        stbi_image_free(px);
+    } else {
+        stbi_uc* px = stbi_load_from_memory(data, len, &w, &h, &n, 0);
+        if (!px) throw InputError(name + ": cannot read image (" + stbi_failure_reason() + ")");
+        const int colour = n >= 3 ? 3 : 1;
+        for (std::size_t i = 0; i < m.size(); ++i) {
+            double s = 0;
+            for (int c = 0; c < colour; ++c) s += px[i * static_cast<std::size_t>(n) + static_cast<std::size_t>(c)];
+            m.v[i] = s / (255.0 * colour);
+        }
+        stbi_image_free(px);
+    }
+    return m;
+}
+
+RgbImage read_rgb_image(const std::filesystem::path& path) {
+    const std::string name = path.string();
+    const io::Bytes b = io::read_file(path);
+    int w = 0, h = 0, n = 0;
+    stbi_uc* px = stbi_load_from_memory(reinterpret_cast<const stbi_uc*>(b.data()), static_cast<int>(std::min<std::size_t>(b.size(), INT32_MAX)), &w, &h, &n, 3);
+    if (!px) throw InputError(name + ": cannot read image (" + stbi_failure_reason() + ")");
+    RgbImage img;
+    try {
+        check_size(w, h, name);
+    } catch (...) {
+        stbi_image_free(px);
+        throw;
+    }
+    img.width = w;
+    img.height = h;
+    img.rgb.resize(3 * static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
+    for (std::size_t i = 0; i < img.rgb.size(); ++i) img.rgb[i] = px[i] / 255.0f;
+    stbi_image_free(px);
+    return img;
+}
+
+void write_grey16_png(const std::filesystem::path& path, const Map& map) {
+    // stb writes 8-bit PNGs only, so the 16-bit grey PNG is assembled here with zlib:
+    // signature, IHDR, one IDAT (filter 0 on every row), IEND.
+    std::vector<std::uint8_t> raw;
+    raw.reserve((2 * static_cast<std::size_t>(map.width) + 1) * static_cast<std::size_t>(map.height));
+    for (int y = 0; y < map.height; ++y) {
+        raw.push_back(0);
+        for (int x = 0; x < map.width; ++x) {
+            const auto q = static_cast<std::uint16_t>(std::lround(std::clamp(map.at(x, y), 0.0, 1.0) * 65535.0));
+            raw.push_back(static_cast<std::uint8_t>(q >> 8));
+            raw.push_back(static_cast<std::uint8_t>(q & 0xff));
+        }
+    }
+    uLongf zlen = compressBound(static_cast<uLong>(raw.size()));
+    std::vector<std::uint8_t> z(zlen);
+    if (compress2(z.data(), &zlen, raw.data(), static_cast<uLong>(raw.size()), 6) != Z_OK) throw Error(ExitCode::failure, "cannot encode PNG " + path.string());
+    std::vector<std::byte> png;
+    auto put = [&](const void* p, std::size_t n) {
+        const auto* b = static_cast<const std::byte*>(p);
+        png.insert(png.end(), b, b + n);
+    };
+    auto be32 = [&](std::uint32_t v) {
+        const std::uint8_t b[4] = {static_cast<std::uint8_t>(v >> 24), static_cast<std::uint8_t>(v >> 16), static_cast<std::uint8_t>(v >> 8), static_cast<std::uint8_t>(v)};
+        put(b, 4);
+    };
+    auto chunk = [&](const char* type, const std::uint8_t* data, std::size_t n) {
+        be32(static_cast<std::uint32_t>(n));
+        const std::size_t start = png.size();
+        put(type, 4);
+        if (n) put(data, n);
+        std::uint32_t crc = 0xffffffffu;  // CRC-32 over type and data (PNG spec, annex D)
+        for (std::size_t i = start; i < png.size(); ++i) {
+            crc ^= static_cast<std::uint8_t>(png[i]);
+            for (int k = 0; k < 8; ++k) crc = (crc >> 1) ^ (0xedb88320u & (0u - (crc & 1u)));
+        }
+        be32(crc ^ 0xffffffffu);
+    };
+    const std::uint8_t signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    put(signature, 8);
+    const auto w = static_cast<std::uint32_t>(map.width), h = static_cast<std::uint32_t>(map.height);
+    const std::uint8_t ihdr[13] = {static_cast<std::uint8_t>(w >> 24), static_cast<std::uint8_t>(w >> 16), static_cast<std::uint8_t>(w >> 8), static_cast<std::uint8_t>(w),
+                                   static_cast<std::uint8_t>(h >> 24), static_cast<std::uint8_t>(h >> 16), static_cast<std::uint8_t>(h >> 8), static_cast<std::uint8_t>(h),
+                                   16, 0, 0, 0, 0};
+    chunk("IHDR", ihdr, 13);
+    chunk("IDAT", z.data(), static_cast<std::size_t>(zlen));
+    chunk("IEND", nullptr, 0);
+    write_file_atomically(path, png);
+}
+
+std::array<float, 3> jet(double t) {
+    t = std::clamp(t, 0.0, 1.0);
+    auto ramp = [](double x) { return static_cast<float>(std::clamp(1.5 - std::abs(x), 0.0, 1.0)); };
+    return {ramp(4 * t - 3), ramp(4 * t - 2), ramp(4 * t - 1)};
+}
+
+RgbImage heat_overlay(const RgbImage& stimulus, const Map& map, double opacity) {
+    if (stimulus.width != map.width || stimulus.height != map.height)
+        throw InputError("overlay: the map is " + std::to_string(map.width) + " x " + std::to_string(map.height) + " but the stimulus is " +
+                         std::to_string(stimulus.width) + " x " + std::to_string(stimulus.height));
+    RgbImage out = stimulus;
+    for (std::size_t i = 0; i < map.size(); ++i) {
+        const double m = std::clamp(map.v[i], 0.0, 1.0), a = opacity * m;
+        const auto c = jet(m);
+        for (int k = 0; k < 3; ++k) out.rgb[3 * i + static_cast<std::size_t>(k)] = static_cast<float>((1 - a) * stimulus.rgb[3 * i + static_cast<std::size_t>(k)] + a * c[static_cast<std::size_t>(k)]);
+    }
+    return out;
+}
+
+void write_rgb_png(const std::filesystem::path& path, const RgbImage& image) {
+    std::vector<std::uint8_t> rgba(4 * static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height));
+    for (std::size_t i = 0; i < rgba.size() / 4; ++i) {
+        for (int k = 0; k < 3; ++k) rgba[4 * i + static_cast<std::size_t>(k)] = static_cast<std::uint8_t>(std::lround(std::clamp(image.rgb[3 * i + static_cast<std::size_t>(k)], 0.0f, 1.0f) * 255.0f));
+        rgba[4 * i + 3] = 255;
+    }
+    write_png(path, static_cast<std::uint32_t>(image.width), static_cast<std::uint32_t>(image.height), rgba);
+}
+
+}  // namespace vistf::attention

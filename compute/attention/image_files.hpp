@@ -1,0 +1,29 @@
+#pragma once
+// Stimuli and maps as image files. Maps are read as grey values in [0, 1] (16-bit PNG as
+// value/65535, 8-bit images as value/255, colour images as the mean of their channels) and
+// written as 16-bit grey PNG. Stimuli are read as RGB in [0, 1] (PNG, JPEG, BMP, ...).
+// Unreadable files throw an InputError naming them; writes are atomic.
+#include <array>
+#include <filesystem>
+
+#include "compute/attention/map.hpp"
+
+namespace vistf::attention {
+
+struct RgbImage {
+    int width = 0, height = 0;
+    std::vector<float> rgb;  ///< 3 per pixel, row-major, in [0, 1]
+};
+
+Map read_grey_map(const std::filesystem::path& path);
+RgbImage read_rgb_image(const std::filesystem::path& path);
+/// Values are clamped to [0, 1] and quantised to 16 bits.
+void write_grey16_png(const std::filesystem::path& path, const Map& map);
+/// The map on a cold-to-hot (jet) colour scale blended over the stimulus: each pixel is
+/// (1 - a) * stimulus + a * colour(m) with a = `opacity` * m, so unattended parts stay visible.
+RgbImage heat_overlay(const RgbImage& stimulus, const Map& map, double opacity = 0.7);
+void write_rgb_png(const std::filesystem::path& path, const RgbImage& image);
+/// Jet colour of t in [0, 1]: blue, cyan, yellow, red.
+std::array<float, 3> jet(double t);
+
+}  // namespace vistf::attention

@@ -1,0 +1,89 @@
+#include "engine/io/fixation_csv.hpp"
+
+#include <cmath>
+#include <map>
+
+#include "engine/io/bytes.hpp"
+#include "engine/util/errors.hpp"
+#include "engine/util/text.hpp"
+
+namespace vistf::io {
+
+namespace {
+
+std::vector<std::string_view> cells(std::string_view line) {
+    std::vector<std::string_view> out;
+    std::size_t pos = 0;
+    while (true) {
+        const auto comma = line.find(',', pos);
+        out.push_back(text::trim(line.substr(pos, comma == std::string_view::npos ? std::string_view::npos : comma - pos)));
+        if (comma == std::string_view::npos) return out;
+        pos = comma + 1;
+    }
+}
+
+}  // namespace
+
+GazeRecording parse_fixation_csv(std::string_view t, const std::string& name, bool zero_based) {
+    if (t.find('\0') != std::string_view::npos) throw InputError(name + ": not a CSV fixation list (binary data)");
+    GazeRecording rec;
+    rec.source = name;
+    rec.coordinate_base = zero_based ? 0 : 1;
+    std::map<std::string, int> column;
+    std::map<std::pair<std::string, std::string>, int> trial_of;
+    std::size_t pos = 0, line_no = 0;
+    while (pos < t.size()) {
+        auto end = t.find('\n', pos);
+        if (end == std::string_view::npos) end = t.size();
+        const std::string_view line = text::trim(t.substr(pos, end - pos));
+        pos = end + 1;
+        ++line_no;
+        if (line.empty() || line[0] == '#') continue;
+        const auto row = cells(line);
+        const std::string where = name + ": line " + std::to_string(line_no);
+        if (column.empty()) {
+            for (std::size_t i = 0; i < row.size(); ++i) column[text::lower(row[i])] = static_cast<int>(i);
+            for (const char* required : {"image", "subject", "x", "y"})
+                if (!column.count(required)) throw InputError(where + ": header has no \"" + required + "\" column (expected image,subject,x,y[,duration_ms])");
+            continue;
+        }
+        if (row.size() != column.size()) throw InputError(where + ": " + std::to_string(row.size()) + " fields, the header has " + std::to_string(column.size()));
+        auto field = [&](const char* key) { return row[static_cast<std::size_t>(column.at(key))]; };
+        auto number = [&](const char* key) {
+            const auto v = text::parse_double(field(key));
+            if (!v || !std::isfinite(*v)) throw InputError(where + ": " + key + " \"" + std::string(field(key).substr(0, 24)) + "\" is not a finite number");
+            return *v;
+        };
+        GazeFixation f;
+        f.x = number("x");
+        f.y = number("y");
+        if (column.count("duration_ms")) f.duration_ms = number("duration_ms");
+        else if (column.count("duration")) f.duration_ms = number("duration");
+        if (f.duration_ms < 0) throw InputError(where + ": negative fixation duration");
+        if (column.count("eye")) {
+            const auto e = text::lower(field("eye"));
+            if (e == "l" || e == "left") f.eye = 'L';
+            else if (e == "r" || e == "right") f.eye = 'R';
+            else throw InputError(where + ": eye \"" + e.substr(0, 8) + "\" is not L or R");
+        }
+        const std::string image(field("image")), subject(field("subject"));
+        if (image.empty() || subject.empty()) throw InputError(where + ": empty image or subject");
+        const auto key = std::make_pair(image, subject);
+        auto it = trial_of.find(key);
+        if (it == trial_of.end()) {
+            it = trial_of.emplace(key, static_cast<int>(rec.trials.size())).first;
+            rec.trials.push_back({image + "/" + subject, subject, image, line_no});
+        }
+        f.trial = it->second;
+        rec.fixations.push_back(f);
+    }
+    if (column.empty()) throw InputError(name + ": empty fixation list (no header row)");
+    return rec;
+}
+
+GazeRecording read_fixation_csv(const std::filesystem::path& path, bool zero_based) {
+    const Bytes b = read_file(path);
+    return parse_fixation_csv(as_text(b), path.string(), zero_based);
+}
+
+}  // namespace vistf::io
