@@ -24,6 +24,7 @@ vistf_test(unit_tests
   unit/test_autotf_core.cpp
   unit/test_color_tf.cpp
   unit/test_attention_metrics.cpp
+  unit/test_gaze_files.cpp
 )
 vistf_test(gpu_tests
   gpu/test_context.cpp
@@ -58,7 +59,8 @@ if(VISTF_BUILD_FUZZERS)
     set(exts_slc .slc)
     set(exts_dicom .dcm .nii)
     set(exts_map .npy .csv)
-    foreach(format nifti nrrd metaimage vti slc dicom map)
+    set(exts_gaze .asc .csv)
+    foreach(format nifti nrrd metaimage vti slc dicom map gaze)
       add_test(NAME fuzz_${format}
                COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzzer.sh ${CMAKE_BINARY_DIR}/fuzz/fuzz_${format}
                        ${VISTF_FUZZ_SECONDS} ${seeds} ${exts_${format}})

@@ -78,7 +78,7 @@ private:
         if (key == "EFIX") return fixation(tokens);
         if (kSkippedKeywords.count(key)) { saw_asc_line_ = true; return; }
         const bool word = std::all_of(key.begin(), key.end(), [](char ch) { return std::isupper(static_cast<unsigned char>(ch)) || ch == '_'; });
-        if (!word) fail("\"" + std::string(key.substr(0, 24)) + "\" is neither an ASC keyword nor a sample line");
+        if (!word) fail("\"" + std::string(key.substr(0, 24)) + "\" is neither an ASC keyword nor a sample line (is this an EyeLink ASC file?)");
         warn("unknown event type \"" + std::string(key) + "\" skipped");
     }
 

@@ -1,5 +1,6 @@
 #include "engine/io/fixation_csv.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -42,9 +43,13 @@ GazeRecording parse_fixation_csv(std::string_view t, const std::string& name, bo
         const auto row = cells(line);
         const std::string where = name + ": line " + std::to_string(line_no);
         if (column.empty()) {
-            for (std::size_t i = 0; i < row.size(); ++i) column[text::lower(row[i])] = static_cast<int>(i);
+            std::vector<std::string> names;
+            for (auto c : row) names.push_back(text::lower(c));
             for (const char* required : {"image", "subject", "x", "y"})
-                if (!column.count(required)) throw InputError(where + ": header has no \"" + required + "\" column (expected image,subject,x,y[,duration_ms])");
+                if (std::find(names.begin(), names.end(), required) == names.end())
+                    throw InputError(where + ": header has no \"" + required + "\" column (expected image,subject,x,y[,duration_ms])");
+            for (std::size_t i = 0; i < names.size(); ++i)
+                if (!column.emplace(names[i], static_cast<int>(i)).second) throw InputError(where + ": header names column \"" + names[i].substr(0, 24) + "\" twice");
             continue;
         }
         if (row.size() != column.size()) throw InputError(where + ": " + std::to_string(row.size()) + " fields, the header has " + std::to_string(column.size()));

@@ -22,7 +22,7 @@ find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
 target_include_directories(vistf_io_fuzz SYSTEM PUBLIC ${STB_INCLUDE_DIR})
 target_link_libraries(vistf_io_fuzz PUBLIC ZLIB::ZLIB gdcmMSFF ${STB_LIBRARY})
 
-foreach(format nifti nrrd metaimage vti slc dicom map)
+foreach(format nifti nrrd metaimage vti slc dicom map gaze)
   add_executable(fuzz_${format} fuzz_${format}.cpp)
   target_link_libraries(fuzz_${format} PRIVATE vistf_io_fuzz)
   target_link_options(fuzz_${format} PRIVATE -fsanitize=fuzzer)
