@@ -5,6 +5,7 @@ target_sources(vistf_core PRIVATE
   attention/fixation_selection.cpp
   attention/fixation_map.cpp
   attention/saliency_metrics.cpp
+  attention/itti_koch.cpp
   histogram/volume_histogram.cpp
   histogram/igm_histogram.cpp
   ncut/ncut.cpp

@@ -25,6 +25,7 @@ vistf_test(unit_tests
   unit/test_color_tf.cpp
   unit/test_attention_metrics.cpp
   unit/test_gaze_files.cpp
+  unit/test_itti_koch.cpp
 )
 vistf_test(gpu_tests
   gpu/test_context.cpp
