@@ -6,6 +6,7 @@ target_sources(vistf_core PRIVATE
   attention/fixation_map.cpp
   attention/saliency_metrics.cpp
   attention/itti_koch.cpp
+  attention/aoi.cpp
   histogram/volume_histogram.cpp
   histogram/igm_histogram.cpp
   ncut/ncut.cpp

@@ -36,7 +36,7 @@ vistf_test(gpu_tests
   gpu/test_visibility.cpp
 )
 target_precompile_headers(gpu_tests PRIVATE <vulkan/vulkan_raii.hpp>)
-vistf_test(cli_tests cli/test_cli.cpp cli/test_cli_render.cpp cli/test_cli_ncut.cpp)
+vistf_test(cli_tests cli/test_cli.cpp cli/test_cli_render.cpp cli/test_cli_ncut.cpp cli/test_cli_attention.cpp)
 add_dependencies(cli_tests vistf)
 
 # libFuzzer targets need clang; build them as a sub-project and run each for a short time.

@@ -9,6 +9,8 @@ add_executable(vistf
   cli/cmd_render.cpp
   cli/cmd_ncut.cpp
   cli/cmd_auto_tf.cpp
+  cli/cmd_attention.cpp
+  cli/attention_inputs.cpp
 )
 target_link_libraries(vistf PRIVATE vistf_core)
 vistf_warnings(vistf)

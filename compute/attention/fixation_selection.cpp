@@ -1,5 +1,6 @@
 #include "compute/attention/fixation_selection.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -56,7 +57,8 @@ SelectedFixations select_fixations(const std::vector<io::GazeRecording>& recordi
         else if (opt.eye == EyeChoice::right) eye = 'R';
         else if (opt.eye == EyeChoice::dominant) {
             eye = dominant_eye(rec);
-            sel.notes.push_back(rec.source + ": dominant eye " + std::string(1, eye) + " (larger total fixation duration)");
+            const bool both_eyes = std::any_of(rec.fixations.begin(), rec.fixations.end(), [&](const auto& f) { return f.eye != eye; });
+            if (both_eyes) sel.notes.push_back(rec.source + ": dominant eye " + std::string(1, eye) + " (larger total fixation duration)");
         }
         // Stimulus placement on the screen: centred unless given.
         const double s = opt.placement.scale;

@@ -65,6 +65,22 @@ std::optional<long long> ArgParser::integer(std::string_view name, long long lo,
     return d;
 }
 
+std::vector<std::string> ArgParser::list(std::string_view name) {
+    std::vector<std::string> out;
+    for (std::size_t i = 0; i < args_.size(); ++i) {
+        if (used_[i] || args_[i] != name) continue;
+        used_[i] = true;
+        std::size_t k = i + 1;
+        for (; k < args_.size() && !used_[k] && !(args_[k].size() > 1 && args_[k][0] == '-'); ++k) {
+            used_[k] = true;
+            out.push_back(args_[k]);
+        }
+        if (k == i + 1) throw UsageError(std::string(name) + " needs at least one value (see vistf " + command_ + " --help)");
+        i = k - 1;
+    }
+    return out;
+}
+
 std::vector<std::string> ArgParser::positionals() {
     std::vector<std::string> out;
     for (std::size_t i = 0; i < args_.size(); ++i)

@@ -20,6 +20,10 @@ public:
     /// Every value of a repeatable option, in order.
     std::vector<std::string> values(std::string_view name);
 
+    /// Every value after `--name` up to the next option (so `--images a.png b.png`), over all
+    /// occurrences. Throws when an occurrence has no value.
+    std::vector<std::string> list(std::string_view name);
+
     std::optional<double> number(std::string_view name, double lo, double hi);
     std::optional<long long> integer(std::string_view name, long long lo, long long hi);
 

@@ -17,5 +17,6 @@ int cmd_render(std::vector<std::string> args, const GlobalOptions& global);
 int cmd_ncut(std::vector<std::string> args, const GlobalOptions& global);
 int cmd_auto_tf(std::vector<std::string> args, const GlobalOptions& global);
 int cmd_igm_histogram(std::vector<std::string> args, const GlobalOptions& global);
+int cmd_attention(std::vector<std::string> args, const GlobalOptions& global);
 
 }  // namespace vistf::cli

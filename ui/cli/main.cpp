@@ -24,6 +24,7 @@ const char* const kUsage =
     "  auto-tf   visibility-driven 2-D transfer function (JS divergence, Newton, CIELAB colours)\n"
     "  ncut      normalized-cut segmentation of a 2-D map (PNG, CSV, .npy)\n"
     "  igm-histogram  the log intensity x gradient-magnitude histogram of a volume (.npy)\n"
+    "  attention fixation maps, AOI attention and ranking, Itti-Koch saliency, benchmark metrics\n"
     "\n"
     "Every command takes --help and --report FILE.json. Exit codes: 0 ok, 2 usage error,\n"
     "3 bad input, 4 device error. VISTF_DEVICE picks a device, VISTF_VALIDATION=1 turns on\n"
@@ -74,6 +75,7 @@ int run(int argc, char** argv) {
     if (command == "ncut") return cmd_ncut(args, global);
     if (command == "auto-tf") return cmd_auto_tf(args, global);
     if (command == "igm-histogram") return cmd_igm_histogram(args, global);
+    if (command == "attention") return cmd_attention(args, global);
     if (command == "help") {
         std::fputs(kUsage, stdout);
         return 0;

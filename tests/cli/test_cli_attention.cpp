@@ -1,0 +1,194 @@
+// `vistf attention ...` from the command line: real OSIE and EyeLink data where present, the
+// hand-written ASC fixture otherwise, and the bad-input contract (exit code, message, no
+// output overwritten).
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <fstream>
+
+#include "compute/attention/image_files.hpp"
+#include "tests/support/paths.hpp"
+#include "tests/support/run_cli.hpp"
+
+using namespace vistf;
+using test::run_vistf;
+
+namespace {
+
+std::string q(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+std::filesystem::path osie(const std::string& f) { return test::shared_attention("osie/" + f); }
+
+/// Two 400 x 300 stimuli named as the fixture's IMAGE messages (a.png, b.png).
+void write_fixture_stimuli(const std::filesystem::path& dir) {
+    for (const char* name : {"a.png", "b.png"}) {
+        attention::RgbImage img;
+        img.width = 400;
+        img.height = 300;
+        img.rgb.assign(3 * 400 * 300, 0.4f);
+        attention::write_rgb_png(dir / name, img);
+    }
+}
+
+nlohmann::json report(const std::filesystem::path& p) { return nlohmann::json::parse(test::slurp(p)); }
+
+}  // namespace
+
+TEST(CliAttention, FixmapOfOsie1001MatchesTheReferenceAndReportsCounts) {
+    VISTF_REQUIRE_SHARED(osie("osie1001_fixmap_fc8.png"));
+    const auto dir = test::scratch_dir();
+    const auto r = run_vistf("attention fixmap --fixations " + q(osie("osie_fixations_1001-1011.csv")) + " --image " + q(osie("1001.jpg")) + " -o " +
+                             q(dir / "map.png") + " --overlay " + q(dir / "over.png") + " --report " + q(dir / "r.json"));
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto ours = attention::read_grey_map(dir / "map.png"), ref = attention::read_grey_map(osie("osie1001_fixmap_fc8.png"));
+    ASSERT_TRUE(ours.same_size(ref));
+    double worst = 0;
+    for (std::size_t i = 0; i < ref.size(); ++i) worst = std::max(worst, std::abs(ours.v[i] - ref.v[i]));
+    EXPECT_LE(worst, 1e-3);
+    const auto j = report(dir / "r.json");
+    EXPECT_EQ(j["fixations_read"], 1524);
+    EXPECT_EQ(j["fixations_used"], 141);
+    EXPECT_EQ(j["fixations_dropped"], 1383);
+    EXPECT_EQ(j["dropped_by_reason"]["other_stimulus"], 1383);
+    EXPECT_EQ(j["participants"].size(), 15u);
+    EXPECT_EQ(j["per_trial"].size(), 165u);  // 11 images x 15 subjects
+    EXPECT_TRUE(std::filesystem::exists(dir / "over.png"));
+}
+
+TEST(CliAttention, ScoreReproducesTheBenchmarkValues) {
+    VISTF_REQUIRE_SHARED(osie("osie1001_fixmap_fc8.png"));
+    const auto dir = test::scratch_dir();
+    const auto r = run_vistf("attention score --saliency " + q(osie("osie1001_gbvs_ittikochmap_resized16.png")) + " --fixations " +
+                             q(osie("osie_fixations_1001-1011.csv")) + " --stimulus 1001.jpg --fixation-map " + q(osie("osie1001_fixmap_fc8.png")) +
+                             " --seed 3 --report " + q(dir / "r.json"));
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto m = report(dir / "r.json")["metrics"];
+    EXPECT_NEAR(m["auc_judd"].get<double>(), 0.643022, 1e-5);
+    EXPECT_NEAR(m["nss"].get<double>(), 0.361208, 1e-5);
+    EXPECT_NEAR(m["cc"].get<double>(), 0.186307, 1e-5);
+    EXPECT_NEAR(m["sim"].get<double>(), 0.408121, 1e-5);
+    EXPECT_NEAR(m["kl"].get<double>(), 1.187856, 1e-5);
+    EXPECT_NEAR(m["auc_borji"].get<double>(), 0.586970, 0.01);
+    EXPECT_NEAR(m["auc_shuffled"].get<double>(), 0.449801, 0.01);  // the other ten images' fixations
+    EXPECT_TRUE(m.contains("ig"));
+    EXPECT_EQ(report(dir / "r.json")["other_stimuli"], 10);
+    // With the continuous map built from the fixations instead of the reference PNG.
+    const auto r2 = run_vistf("attention score --saliency " + q(osie("osie1001_gbvs_ittikochmap_resized16.png")) + " --fixations " +
+                              q(osie("osie_fixations_1001-1011.csv")) + " --image " + q(osie("1001.jpg")) + " --metrics cc,kl --report " + q(dir / "r2.json"));
+    ASSERT_EQ(r2.code, 0) << r2.err;
+    const auto m2 = report(dir / "r2.json")["metrics"];
+    EXPECT_NEAR(m2["cc"].get<double>(), 0.186307, 1e-4);
+    EXPECT_NEAR(m2["kl"].get<double>(), 1.187856, 1e-4);
+    EXPECT_EQ(m2.size(), 2u);
+}
+
+TEST(CliAttention, SaliencyThenScoreOnOsie) {
+    VISTF_REQUIRE_SHARED(osie("1001.jpg"));
+    const auto dir = test::scratch_dir();
+    const auto r = run_vistf("attention saliency --image " + q(osie("1001.jpg")) + " -o " + q(dir / "sal.png") + " --conspicuity --report " + q(dir / "s.json"));
+    ASSERT_EQ(r.code, 0) << r.err;
+    for (const char* f : {"sal.png", "sal_intensity.png", "sal_color.png", "sal_orientation.png"}) EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+    EXPECT_EQ(report(dir / "s.json")["fixations_read"], 0);
+    const auto s = run_vistf("attention score --saliency " + q(dir / "sal.png") + " --fixations " + q(osie("osie_fixations_1001-1011.csv")) + " --image " +
+                             q(osie("1001.jpg")) + " --metrics auc_judd,nss --report " + q(dir / "r.json"));
+    ASSERT_EQ(s.code, 0) << s.err;
+    const auto m = report(dir / "r.json")["metrics"];
+    EXPECT_GE(m["auc_judd"].get<double>(), 0.643022);  // no worse than GBVS's Itti-Koch map
+    EXPECT_GE(m["nss"].get<double>(), 0.361208);
+}
+
+TEST(CliAttention, EyelinkFixtureAoiAndRank) {
+    const auto dir = test::scratch_dir();
+    write_fixture_stimuli(dir);
+    std::ofstream(dir / "aoi.json") << R"({"aois": [{"name": "centre", "importance": 2, "circle": [200, 150, 20]},
+                                                   {"name": "corner", "polygon": [[0, 0], [40, 0], [40, 40], [0, 40]]}]})";
+    const std::string fix = "--fixations " + q(test::corpus("gaze/good/tiny.asc")) + " --stimulus-msg 'IMAGE %s'";
+    const auto f = run_vistf("attention fixmap " + fix + " --image " + q(dir / "a.png") + " -o " + q(dir / "map.png") + " --report " + q(dir / "f.json"));
+    ASSERT_EQ(f.code, 0) << f.err;
+    EXPECT_NE(f.err.find("unknown event type \"FOO\""), std::string::npos) << f.err;  // warnings are shown
+    const auto fj = report(dir / "f.json");
+    EXPECT_EQ(fj["fixations_read"], 4);
+    EXPECT_EQ(fj["fixations_used"], 1);
+    EXPECT_EQ(fj["dropped_by_reason"]["outside_stimulus"], 1);
+    EXPECT_EQ(fj["per_eye"]["R"]["read"], 4);
+    EXPECT_EQ(fj["per_trial"][0]["trial"], "T1");
+    EXPECT_EQ(fj["per_trial"][0]["used"], 1);
+
+    const auto a = run_vistf("attention aoi --map " + q(dir / "map.png") + " --aoi " + q(dir / "aoi.json") + " --report " + q(dir / "a.json"));
+    ASSERT_EQ(a.code, 0) << a.err;
+    const auto aj = report(dir / "a.json");
+    // The one fixation sits at the stimulus centre: most attention there, little in the corner.
+    EXPECT_GT(aj["aois"][0]["ap"].get<double>(), 10.0);
+    EXPECT_LT(aj["aois"][1]["ap"].get<double>(), 0.1);
+    EXPECT_NEAR(aj["Q"].get<double>(), 2 * aj["aois"][0]["ap"].get<double>() / 100 + aj["aois"][1]["ap"].get<double>() / 100, 1e-12);
+
+    // Drawn at twice the size from the screen's corner: screen (x, y) is stimulus (x, y) / 2.
+    const auto k = run_vistf("attention rank " + fix + " --stimulus-offset 0,0 --stimulus-scale 2 --images " + q(dir / "a.png") + " " + q(dir / "b.png") + " --aoi " + q(dir / "aoi.json") +
+                             " --csv " + q(dir / "rank.csv") + " --markdown " + q(dir / "rank.md") + " --report " + q(dir / "k.json"));
+    ASSERT_EQ(k.code, 0) << k.err;
+    const auto kj = report(dir / "k.json");
+    ASSERT_EQ(kj["ranking"].size(), 2u);
+    EXPECT_NE(kj["ranking"][0]["image"].get<std::string>().find("a.png"), std::string::npos);  // a: fixation on the centre AOI
+    EXPECT_EQ(kj["ranking"][0]["rank"], 1);
+    EXPECT_EQ(kj["fixations_read"], 4);
+    EXPECT_EQ(kj["fixations_used"], 2);  // a: (200, 150); b: (5, 5); the others fall outside
+    EXPECT_NE(test::slurp(dir / "rank.csv").find("rank,image,fixations_used,participants,ap_centre,ap_corner,ap_outside,Q"), std::string::npos);
+    EXPECT_NE(k.out.find("| rank | visualisation |"), std::string::npos);
+}
+
+TEST(CliAttention, RealEyelinkRecordingGivesAFixationMap) {
+    const auto path = test::shared_attention("eyelink/bino250.asc.gz");
+    VISTF_REQUIRE_SHARED(path);
+    const auto dir = test::scratch_dir();
+    attention::RgbImage screen;
+    screen.width = 1024;
+    screen.height = 768;
+    screen.rgb.assign(3 * 1024 * 768, 0.5f);
+    attention::write_rgb_png(dir / "screen.png", screen);
+    const auto r = run_vistf("attention fixmap --fixations " + q(path) + " --image " + q(dir / "screen.png") + " --eye both -o " + q(dir / "map.png") +
+                             " --weighting duration --report " + q(dir / "r.json"));
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = report(dir / "r.json");
+    EXPECT_EQ(j["fixations_read"], 18);
+    EXPECT_EQ(j["per_eye"]["L"]["read"], 9);
+    EXPECT_EQ(j["per_eye"]["R"]["read"], 9);
+    EXPECT_EQ(j["per_trial"].size(), 4u);
+    EXPECT_EQ(j["weighting"], "duration");
+}
+
+TEST(CliAttention, BadInputFailsClearlyAndOverwritesNothing) {
+    const auto dir = test::scratch_dir();
+    write_fixture_stimuli(dir);
+    std::ofstream(dir / "map.png") << "keep me";
+    // A malformed ASC file: exit 3, file and line named, the existing output untouched.
+    auto r = run_vistf("attention fixmap --fixations " + q(test::corpus("gaze/bad/asc_non_numeric.asc")) + " --image " + q(dir / "a.png") + " -o " + q(dir / "map.png"));
+    EXPECT_EQ(r.code, 3);
+    EXPECT_NE(r.err.find("asc_non_numeric.asc: line 3"), std::string::npos) << r.err;
+    EXPECT_EQ(test::slurp(dir / "map.png"), "keep me");
+    // No fixation on the stimulus.
+    r = run_vistf("attention fixmap --fixations " + q(test::corpus("gaze/good/tiny.asc")) + " --stimulus-msg 'IMAGE %s' --stimulus nothing.png --image " +
+                  q(dir / "a.png") + " -o " + q(dir / "m2.png"));
+    EXPECT_EQ(r.code, 3);
+    EXPECT_NE(r.err.find("no fixation falls on nothing.png"), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "m2.png"));
+    // Options out of range or unknown.
+    r = run_vistf("attention fixmap --fixations " + q(test::corpus("gaze/good/tiny.asc")) + " --image " + q(dir / "a.png") + " -o " + q(dir / "m3.png") + " --eye middle");
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find("--eye"), std::string::npos) << r.err;
+    r = run_vistf("attention fixmap --fixations " + q(test::corpus("gaze/good/tiny.asc")) + " --image " + q(dir / "a.png") + " -o " + q(dir / "a.png"));
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find("would overwrite the input"), std::string::npos) << r.err;
+    r = run_vistf("attention score --saliency " + q(dir / "a.png") + " --fixations " + q(test::corpus("gaze/good/tiny.asc")) + " --metrics auc,nss");
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find("unknown metric \"auc\""), std::string::npos) << r.err;
+    r = run_vistf("attention saliency --image " + q(dir / "a.png") + " -o " + q(dir / "s.png") + " --model gbvs");
+    EXPECT_EQ(r.code, 2);
+    r = run_vistf("attention aoi --map " + q(dir / "map.png") + " --aoi " + q(dir / "none.json"));
+    EXPECT_EQ(r.code, 3);
+    std::ofstream(dir / "bad_aoi.json") << R"({"aois": [{"name": "x", "circle": [10, 10]}]})";
+    r = run_vistf("attention aoi --map " + q(dir / "a.png") + " --aoi " + q(dir / "bad_aoi.json"));
+    EXPECT_EQ(r.code, 3);
+    EXPECT_NE(r.err.find("bad_aoi.json: aois[0].circle must be [cx, cy, r]"), std::string::npos) << r.err;
+    r = run_vistf("attention tally");
+    EXPECT_EQ(r.code, 2);
+}

@@ -1,0 +1,146 @@
+#include "ui/cli/attention_inputs.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <set>
+
+#include "engine/io/bytes.hpp"
+#include "engine/io/eyelink_asc.hpp"
+#include "engine/io/fixation_csv.hpp"
+#include "engine/util/errors.hpp"
+#include "engine/util/text.hpp"
+
+namespace vistf::cli {
+
+const char* const kFixationOptionsHelp =
+    "fixation options:\n"
+    "  --fixations F...       EyeLink ASC files (edf2asc output, plain or .gz) or CSV lists with a\n"
+    "                         header naming image,subject,x,y[,duration_ms][,eye]; several allowed.\n"
+    "                         Each ASC file is one participant; in a CSV, the subject column says\n"
+    "  --stimulus-msg PATTERN ASC message naming a trial's stimulus, e.g. \"IMAGE %s\" or\n"
+    "                         \"!V IMGLOAD FILL %s\"; without it all trials count for the stimulus\n"
+    "  --stimulus NAME        use the trials that showed NAME (compared by file name; default: the\n"
+    "                         --image file name)\n"
+    "  --eye left|right|both|dominant   which eye's fixations (default dominant: per recording the\n"
+    "                         eye with the larger total fixation duration; ties go to the right)\n"
+    "  --stimulus-offset X,Y  screen position of the stimulus's top-left corner (default: centred\n"
+    "                         on the screen given by DISPLAY_COORDS; 0,0 for CSV lists)\n"
+    "  --stimulus-scale S     screen pixels per stimulus pixel (default 1)\n"
+    "  --zero-based           CSV positions are 0-based (default 1-based, as MATLAB and OSIE)\n"
+    "  --weighting participants|duration   fixation map from per-participant binary maps summed\n"
+    "                         (default, the MIT benchmark's) or from summed fixation durations\n"
+    "  --cutoff C             Gaussian low-pass cut-off in cycles per image (default 8)\n"
+    "Fixations outside the stimulus are dropped and counted.\n";
+
+namespace {
+
+bool looks_like_csv(const std::string& file) {
+    const io::Bytes b = io::read_file(file);
+    std::string_view t = io::as_text(b);
+    if (io::is_gzip(b)) return false;
+    const auto nl = t.find('\n');
+    const std::string first = text::lower(text::trim(t.substr(0, nl)));
+    return first.find(',') != std::string::npos && first.find("image") != std::string::npos;
+}
+
+std::string file_name(const std::string& s) { return std::filesystem::path(s).filename().string(); }
+
+}  // namespace
+
+void FixationInputs::parse_options(ArgParser& args, bool required) {
+    files = args.list("--fixations");
+    if (required && files.empty()) throw UsageError("--fixations F... is required (see vistf attention " + args.command() + " --help)");
+    if (const auto m = args.value("--stimulus-msg")) stimulus_msg = *m;
+    if (const auto s = args.value("--stimulus")) selection.stimulus = *s;
+    if (const auto e = args.value("--eye")) selection.eye = attention::parse_eye_choice(*e);
+    if (const auto o = args.value("--stimulus-offset")) {
+        const auto v = text::parse_doubles(*o, 2);
+        if (!v || !std::isfinite((*v)[0]) || !std::isfinite((*v)[1])) throw UsageError("--stimulus-offset must be X,Y in screen pixels, got \"" + *o + "\"");
+        selection.placement.offset_x = (*v)[0];
+        selection.placement.offset_y = (*v)[1];
+    }
+    if (const auto s = args.number("--stimulus-scale", 1e-6, 1e6)) selection.placement.scale = *s;
+    zero_based = args.flag("--zero-based");
+    if (const auto w = args.value("--weighting")) {
+        if (*w == "participants") weighting = attention::FixationWeighting::participants;
+        else if (*w == "duration") weighting = attention::FixationWeighting::duration;
+        else throw UsageError("--weighting must be participants or duration, got \"" + *w + "\"");
+    }
+    if (const auto c = args.number("--cutoff", 0.01, 10000)) cutoff = *c;
+}
+
+void FixationInputs::load() {
+    io::AscOptions opt;
+    opt.stimulus_msg = stimulus_msg;
+    for (const auto& f : files) {
+        recordings.push_back(looks_like_csv(f) ? io::read_fixation_csv(f, zero_based) : io::read_eyelink_asc(f, opt));
+        const auto& rec = recordings.back();
+        for (const auto& w : rec.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+    }
+}
+
+attention::SelectedFixations FixationInputs::select(const std::string& stimulus, int width, int height) const {
+    attention::SelectionOptions opt = selection;
+    opt.stimulus = stimulus;
+    return attention::select_fixations(recordings, width, height, opt);
+}
+
+attention::Map FixationInputs::others_binary(const std::string& stimulus, int width, int height, std::size_t& stimuli) const {
+    std::set<std::string> names;
+    for (const auto& rec : recordings)
+        for (const auto& t : rec.trials)
+            if (!t.stimulus.empty() && !attention::same_stimulus(t.stimulus, stimulus)) names.insert(file_name(t.stimulus));
+    stimuli = names.size();
+    attention::Map other(width, height);
+    for (const auto& name : names) {
+        const auto m = attention::binary_fixation_map(select(name, width, height));
+        for (std::size_t i = 0; i < m.size(); ++i) other.v[i] = std::max(other.v[i], m.v[i]);
+    }
+    return other;
+}
+
+nlohmann::json fixation_report(const attention::SelectedFixations& sel, const std::vector<io::GazeRecording>& recordings) {
+    auto counts = [](const attention::FixationCounts& c) { return nlohmann::json{{"read", c.read}, {"used", c.used}, {"dropped", c.dropped}}; };
+    nlohmann::json j;
+    j["fixations_read"] = sel.total.read;
+    j["fixations_used"] = sel.total.used;
+    j["fixations_dropped"] = sel.total.dropped;
+    j["dropped_by_reason"] = sel.dropped_by_reason;
+    j["per_eye"] = nlohmann::json::object();
+    for (const auto& [eye, c] : sel.per_eye) j["per_eye"][eye] = counts(c);
+    j["per_trial"] = nlohmann::json::array();
+    for (const auto& t : sel.per_trial) {
+        auto row = counts(t.counts);
+        row["source"] = t.source;
+        row["trial"] = t.trial;
+        row["subject"] = t.subject;
+        row["stimulus"] = t.stimulus;
+        j["per_trial"].push_back(row);
+    }
+    j["participants"] = sel.participants;
+    j["notes"] = sel.notes;
+    nlohmann::json files = nlohmann::json::array();
+    for (const auto& r : recordings)
+        files.push_back({{"file", r.source}, {"trials", r.trials.size()}, {"fixations", r.fixations.size()}, {"screen", {r.screen_width, r.screen_height}}, {"warnings", r.warnings}});
+    j["fixation_files"] = files;
+    return j;
+}
+
+void print_fixation_summary(const attention::SelectedFixations& sel, const std::string& stimulus) {
+    std::string why;
+    for (const auto& [reason, n] : sel.dropped_by_reason) why += (why.empty() ? " (" : ", ") + std::to_string(n) + " " + reason;
+    if (!why.empty()) why += ")";
+    std::fprintf(stderr, "fixations%s%s: %zu read, %zu used, %zu dropped%s; %zu participants\n", stimulus.empty() ? "" : " on ", stimulus.c_str(), sel.total.read,
+                 sel.total.used, sel.total.dropped, why.c_str(), sel.participants.size());
+    for (const auto& n : sel.notes) std::fprintf(stderr, "  %s\n", n.c_str());
+}
+
+void refuse_overwrite(const std::string& output, const std::vector<std::string>& inputs, const std::string& option) {
+    std::error_code ec;
+    for (const auto& in : inputs)
+        if (!in.empty() && std::filesystem::exists(output, ec) && std::filesystem::equivalent(output, in, ec))
+            throw UsageError(option + " " + output + " would overwrite the input " + in);
+}
+
+}  // namespace vistf::cli

@@ -1,0 +1,47 @@
+#pragma once
+// What every `vistf attention` subcommand shares: reading fixation files (EyeLink ASC or
+// CSV, chosen by content), choosing eye and stimulus placement, and reporting what was read.
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "compute/attention/fixation_map.hpp"
+#include "compute/attention/fixation_selection.hpp"
+#include "engine/io/gaze_recording.hpp"
+#include "ui/cli/arg_parser.hpp"
+
+namespace vistf::cli {
+
+extern const char* const kFixationOptionsHelp;
+
+struct FixationInputs {
+    std::vector<std::string> files;
+    std::string stimulus_msg;
+    bool zero_based = false;
+    attention::SelectionOptions selection;
+    attention::FixationWeighting weighting = attention::FixationWeighting::participants;
+    double cutoff = 8.0;
+    std::vector<io::GazeRecording> recordings;
+
+    /// Reads the options (before ArgParser::finish); `required`: --fixations must be given.
+    void parse_options(ArgParser& args, bool required);
+    /// Reads the files; prints their warnings (counted) to stderr.
+    void load();
+    /// The fixations on `stimulus` (a file name; empty: all) placed on a width x height grid.
+    attention::SelectedFixations select(const std::string& stimulus, int width, int height) const;
+    /// The binary map of fixations on every stimulus other than `stimulus` (for shuffled AUC
+    /// and the information-gain baseline); empty map when there are none.
+    attention::Map others_binary(const std::string& stimulus, int width, int height, std::size_t& stimuli) const;
+};
+
+/// "fixations_read", "fixations_used", "fixations_dropped", with the breakdown per eye,
+/// per trial and by reason, the participants, warnings and notes.
+nlohmann::json fixation_report(const attention::SelectedFixations& sel, const std::vector<io::GazeRecording>& recordings);
+/// One line on stderr: read, used, dropped and why.
+void print_fixation_summary(const attention::SelectedFixations& sel, const std::string& stimulus);
+
+/// Throws UsageError when writing `output` would replace one of `inputs`.
+void refuse_overwrite(const std::string& output, const std::vector<std::string>& inputs, const std::string& option);
+
+}  // namespace vistf::cli

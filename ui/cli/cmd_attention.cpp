@@ -1,0 +1,432 @@
+// `vistf attention fixmap|aoi|rank|saliency|score`: where people looked at renderings, how
+// much of it fell on the areas that matter, and how well a saliency model predicts it.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+
+#include "compute/attention/aoi.hpp"
+#include "compute/attention/fixation_map.hpp"
+#include "compute/attention/image_files.hpp"
+#include "compute/attention/itti_koch.hpp"
+#include "compute/attention/saliency_metrics.hpp"
+#include "engine/util/atomic_file.hpp"
+#include "engine/util/errors.hpp"
+#include "engine/util/text.hpp"
+#include "ui/cli/arg_parser.hpp"
+#include "ui/cli/attention_inputs.hpp"
+#include "ui/cli/commands.hpp"
+#include "ui/cli/report.hpp"
+
+namespace vistf::cli {
+
+namespace {
+
+using attention::Map;
+
+const char* const kAttentionHelp =
+    "usage: vistf attention SUBCOMMAND [options] [--report FILE.json]\n"
+    "\n"
+    "  fixmap    --fixations F... --image STIM.png -o MAP.png [--overlay OVER.png]\n"
+    "            the fixation map (MIT benchmark: per-participant binary maps summed, Gaussian\n"
+    "            low-pass at --cutoff cycles per image, min-max to [0, 1]) as a 16-bit PNG\n"
+    "  aoi       (--map MAP.png | --fixations F... --image STIM.png) --aoi AOI.json\n"
+    "            attention percentage ap per area of interest (eq. 6.1) and quality Q (eq. 6.2)\n"
+    "  rank      --fixations F... --images A.png B.png ... --aoi AOI.json [--csv T.csv]\n"
+    "            [--markdown T.md] [--overlays DIR]   ranks visualisations of one dataset by Q\n"
+    "  saliency  --image STIM.png [--model itti] -o SAL.png [--overlay OVER.png] [--conspicuity]\n"
+    "            Itti-Koch-Niebur saliency\n"
+    "  score     --saliency SAL.png --fixations F... [--image STIM.png] [--metrics all|LIST]\n"
+    "            saliency-benchmark metrics against the fixations\n"
+    "\n"
+    "`vistf attention SUBCOMMAND --help` says more. Every --report has fixations_read,\n"
+    "fixations_used and fixations_dropped (with per_eye, per_trial and dropped_by_reason).\n";
+
+const char* const kAoiFormatHelp =
+    "AOI.json: {\"aois\": [{\"name\": \"tumour\", \"importance\": 2, \"circle\": [cx, cy, r]},\n"
+    "  {\"name\": \"vessel\", \"polygon\": [[x, y], ...]}, {\"name\": \"bone\", \"mask\": \"bone.png\"}]}\n"
+    "in stimulus pixels, origin at the top-left corner; masks (non-zero = inside) relative to the\n"
+    "JSON file. ap_i = 100 x (fixation map summed over AOI i) / (summed over the stimulus);\n"
+    "Q = sum_i importance_i x ap_i / 100.\n";
+
+const char* const kMetricNames[] = {"auc_judd", "auc_judd_jitter", "auc_borji", "auc_shuffled", "nss", "cc", "sim", "kl", "ig"};
+
+std::string file_name(const std::string& s) { return std::filesystem::path(s).filename().string(); }
+
+void add_fixation_fields(nlohmann::json& j, const attention::SelectedFixations& sel, const std::vector<io::GazeRecording>& recs) {
+    j.update(fixation_report(sel, recs));
+}
+
+void no_fixation_fields(nlohmann::json& j) {
+    j["fixations_read"] = 0;
+    j["fixations_used"] = 0;
+    j["fixations_dropped"] = 0;
+}
+
+void require_fixations(const attention::SelectedFixations& sel, const std::string& stimulus) {
+    if (sel.total.used == 0)
+        throw InputError("no fixation falls on " + (stimulus.empty() ? std::string("the stimulus") : stimulus) + " (" + std::to_string(sel.total.read) +
+                         " read; check --stimulus, --stimulus-msg, --eye and the placement options)");
+}
+
+std::string help_of(const char* usage) { return std::string(usage) + "\n" + kFixationOptionsHelp; }
+
+int fixmap(ArgParser& args, Report& report) {
+    if (args.flag("--help")) {
+        std::fputs(help_of("usage: vistf attention fixmap --fixations F... --image STIM.png -o MAP.png [--overlay OVER.png]\n"
+                           "  [--binary BIN.png] [--report FILE.json]\n"
+                           "Writes the normalised fixation map as a 16-bit grey PNG, optionally the map blended over the\n"
+                           "stimulus on a cold-to-hot scale, and the binary map of fixated pixels.\n").c_str(), stdout);
+        return 0;
+    }
+    FixationInputs in;
+    in.parse_options(args, true);
+    const auto image = args.value("--image");
+    const auto out = args.value("-o");
+    const auto overlay = args.value("--overlay");
+    const auto binary = args.value("--binary");
+    args.finish();
+    if (!image || !out) throw UsageError("fixmap needs --image STIM.png and -o MAP.png (see --help)");
+    std::vector<std::string> inputs = in.files;
+    inputs.push_back(*image);
+    for (const auto& [o, name] : {std::pair{out, "-o"}, std::pair{overlay, "--overlay"}, std::pair{binary, "--binary"}})
+        if (o) {
+            require_output_folder(*o, name);
+            refuse_overwrite(*o, inputs, name);
+        }
+    const auto stim = attention::read_rgb_image(*image);
+    in.load();
+    const std::string stimulus = in.selection.stimulus.empty() ? file_name(*image) : in.selection.stimulus;
+    const auto sel = in.select(stimulus, stim.width, stim.height);
+    report.stage("read");
+    print_fixation_summary(sel, stimulus);
+    require_fixations(sel, stimulus);
+    const Map m = attention::fixation_map(sel, in.weighting, in.cutoff);
+    report.stage("fixation_map");
+    attention::write_grey16_png(*out, m);
+    if (overlay) attention::write_rgb_png(*overlay, attention::heat_overlay(stim, m));
+    if (binary) attention::write_grey16_png(*binary, attention::binary_fixation_map(sel));
+    std::printf("wrote %s (%d x %d, %zu fixations of %zu participants)\n", out->c_str(), m.width, m.height, sel.total.used, sel.participants.size());
+    auto& j = report.json();
+    j["image"] = *image;
+    j["stimulus"] = stimulus;
+    j["weighting"] = in.weighting == attention::FixationWeighting::duration ? "duration" : "participants";
+    j["cutoff_cycles"] = in.cutoff;
+    add_fixation_fields(j, sel, in.recordings);
+    j["fixated_pixels"] = attention::sum(attention::binary_fixation_map(sel));
+    j["outputs"] = {*out};
+    if (overlay) j["outputs"].push_back(*overlay);
+    if (binary) j["outputs"].push_back(*binary);
+    report.write();
+    return 0;
+}
+
+nlohmann::json quality_json(const attention::AttentionQuality& q) {
+    nlohmann::json aois = nlohmann::json::array();
+    for (const auto& a : q.aois) aois.push_back({{"name", a.name}, {"importance", a.importance}, {"ap", a.ap}, {"pixels", a.pixels}});
+    return {{"aois", aois}, {"ap_outside", q.ap_outside}, {"Q", q.quality}};
+}
+
+int aoi(ArgParser& args, Report& report) {
+    if (args.flag("--help")) {
+        std::fputs(help_of("usage: vistf attention aoi (--map MAP.png | --fixations F... --image STIM.png) --aoi AOI.json\n"
+                           "  [--report FILE.json]\n").c_str(), stdout);
+        std::fputs(kAoiFormatHelp, stdout);
+        return 0;
+    }
+    FixationInputs in;
+    in.parse_options(args, false);
+    const auto map_path = args.value("--map");
+    const auto image = args.value("--image");
+    const auto aoi_path = args.value("--aoi");
+    args.finish();
+    if (!aoi_path) throw UsageError("aoi needs --aoi AOI.json (see --help)");
+    if (static_cast<bool>(map_path) == !in.files.empty()) throw UsageError("aoi takes either --map MAP.png or --fixations F... with --image STIM.png");
+    const auto aois = attention::read_aois(*aoi_path);
+    Map m;
+    auto& j = report.json();
+    if (map_path) {
+        m = attention::read_grey_map(*map_path);
+        no_fixation_fields(j);
+        j["map"] = *map_path;
+    } else {
+        if (!image) throw UsageError("aoi with --fixations needs --image STIM.png");
+        const auto stim = attention::read_rgb_image(*image);
+        in.load();
+        const std::string stimulus = in.selection.stimulus.empty() ? file_name(*image) : in.selection.stimulus;
+        const auto sel = in.select(stimulus, stim.width, stim.height);
+        print_fixation_summary(sel, stimulus);
+        require_fixations(sel, stimulus);
+        m = attention::fixation_map(sel, in.weighting, in.cutoff);
+        add_fixation_fields(j, sel, in.recordings);
+        j["image"] = *image;
+    }
+    report.stage("read");
+    const auto q = attention::attention_quality(m, aois);
+    report.stage("attention");
+    for (const auto& a : q.aois) std::printf("%-20s importance %6.3f  ap %7.3f%%  (%zu px)\n", a.name.c_str(), a.importance, a.ap, a.pixels);
+    std::printf("%-20s                   ap %7.3f%%\nQ = %.6f\n", "(outside all AOIs)", q.ap_outside, q.quality);
+    j["aoi_file"] = *aoi_path;
+    j.update(quality_json(q));
+    report.write();
+    return 0;
+}
+
+int rank(ArgParser& args, Report& report) {
+    if (args.flag("--help")) {
+        std::fputs(help_of("usage: vistf attention rank --fixations F... --images A.png B.png ... --aoi AOI.json\n"
+                           "  [--csv T.csv] [--markdown T.md] [--overlays DIR] [--report FILE.json]\n"
+                           "Each image's fixations are the trials that showed it (by file name). Prints the table\n"
+                           "(Markdown) and writes it as CSV/Markdown; --overlays writes NAME_attention.png per image.\n").c_str(), stdout);
+        std::fputs(kAoiFormatHelp, stdout);
+        return 0;
+    }
+    FixationInputs in;
+    in.parse_options(args, true);
+    const auto images = args.list("--images");
+    const auto aoi_path = args.value("--aoi");
+    const auto csv = args.value("--csv");
+    const auto md = args.value("--markdown");
+    const auto overlays = args.value("--overlays");
+    args.finish();
+    if (images.size() < 1 || !aoi_path) throw UsageError("rank needs --images A.png B.png ... and --aoi AOI.json (see --help)");
+    if (!in.selection.stimulus.empty()) throw UsageError("rank takes each image's own fixations; --stimulus does not apply");
+    std::vector<std::string> inputs = in.files;
+    inputs.insert(inputs.end(), images.begin(), images.end());
+    inputs.push_back(*aoi_path);
+    for (const auto& [o, name] : {std::pair{csv, "--csv"}, std::pair{md, "--markdown"}})
+        if (o) {
+            require_output_folder(*o, name);
+            refuse_overwrite(*o, inputs, name);
+        }
+    std::error_code ec;
+    if (overlays && !std::filesystem::is_directory(*overlays, ec)) throw UsageError("--overlays: folder " + *overlays + " does not exist");
+    const auto aois = attention::read_aois(*aoi_path);
+    in.load();
+    report.stage("read");
+    std::vector<attention::RankedVisualization> rows;
+    nlohmann::json per_image = nlohmann::json::array();
+    std::size_t read = 0, used = 0;  // every image's selection reads all fixations once
+    for (const auto& image : images) {
+        const auto stim = attention::read_rgb_image(image);
+        const auto sel = in.select(file_name(image), stim.width, stim.height);
+        print_fixation_summary(sel, file_name(image));
+        require_fixations(sel, file_name(image));
+        const Map m = attention::fixation_map(sel, in.weighting, in.cutoff);
+        rows.push_back({image, sel.total.used, sel.participants.size(), attention::attention_quality(m, aois), 0});
+        if (overlays) attention::write_rgb_png(std::filesystem::path(*overlays) / (std::filesystem::path(image).stem().string() + "_attention.png"), attention::heat_overlay(stim, m));
+        nlohmann::json r = fixation_report(sel, in.recordings);
+        r.erase("fixation_files");
+        r["image"] = image;
+        per_image.push_back(r);
+        read = sel.total.read;
+        used += sel.total.used;
+    }
+    report.stage("attention");
+    attention::rank_by_quality(rows);
+    const std::string table = attention::ranking_markdown(rows);
+    std::fputs(table.c_str(), stdout);
+    if (csv) write_file_atomically(*csv, attention::ranking_csv(rows));
+    if (md) write_file_atomically(*md, table);
+    auto& j = report.json();
+    j["fixations_read"] = read;
+    j["fixations_used"] = used;
+    j["fixations_dropped"] = read - used;  // on none of the ranked images, off the stimulus, or the other eye
+    j["per_image"] = per_image;
+    j["aoi_file"] = *aoi_path;
+    nlohmann::json ranking = nlohmann::json::array();
+    for (const auto& r : rows) {
+        auto q = quality_json(r.quality);
+        q["rank"] = r.rank;
+        q["image"] = r.image;
+        q["fixations_used"] = r.fixations_used;
+        q["participants"] = r.participants;
+        ranking.push_back(q);
+    }
+    j["ranking"] = ranking;
+    report.write();
+    return 0;
+}
+
+int saliency(ArgParser& args, Report& report) {
+    if (args.flag("--help")) {
+        std::fputs("usage: vistf attention saliency --image STIM.png [--model itti] -o SAL.png [--overlay OVER.png]\n"
+                   "  [--conspicuity] [--map-level L] [--border F] [--blur F] [--report FILE.json]\n"
+                   "Itti-Koch-Niebur (1998) saliency as a 16-bit grey PNG of the image's size, in [0, 1].\n"
+                   "  --conspicuity   also write SAL_intensity.png, SAL_color.png, SAL_orientation.png\n"
+                   "  --map-level L   pyramid level of the conspicuity maps (default 3, 1/8 of the image)\n"
+                   "  --border F      border attenuation, fraction of the larger side (default 0.1)\n"
+                   "  --blur F        final Gaussian blur sigma, fraction of the larger side (default 0)\n"
+                   "  --weights I,C,O channel weights (default 1,1,1)\n"
+                   "Centres at levels {2, 3}, surrounds 1 and 2 levels coarser, 4 Gabor orientations.\n",
+                   stdout);
+        return 0;
+    }
+    const auto image = args.value("--image");
+    const auto model = args.value("--model").value_or("itti");
+    const auto out = args.value("-o");
+    const auto overlay = args.value("--overlay");
+    const bool conspicuity = args.flag("--conspicuity");
+    attention::IttiKochParams p;
+    if (const auto l = args.integer("--map-level", 0, 8)) p.map_level = static_cast<int>(*l);
+    if (const auto b = args.number("--border", 0, 0.49)) p.border_fraction = *b;
+    if (const auto b = args.number("--blur", 0, 1)) p.blur_fraction = *b;
+    if (const auto w = args.value("--weights")) {
+        const auto v = text::parse_doubles(*w, 3);
+        if (!v || (*v)[0] < 0 || (*v)[1] < 0 || (*v)[2] < 0 || (*v)[0] + (*v)[1] + (*v)[2] <= 0) throw UsageError("--weights must be I,C,O (non-negative, not all zero)");
+        p.weight_intensity = (*v)[0];
+        p.weight_color = (*v)[1];
+        p.weight_orientation = (*v)[2];
+    }
+    args.finish();
+    if (model != "itti") throw UsageError("--model: only \"itti\" (Itti-Koch-Niebur) is available, got \"" + model + "\"");
+    if (!image || !out) throw UsageError("saliency needs --image STIM.png and -o SAL.png (see --help)");
+    for (const auto& [o, name] : {std::pair{std::optional<std::string>(out), "-o"}, std::pair{overlay, "--overlay"}})
+        if (o) {
+            require_output_folder(*o, name);
+            refuse_overwrite(*o, {*image}, name);
+        }
+    const auto stim = attention::read_rgb_image(*image);
+    report.stage("read");
+    const auto maps = attention::itti_koch(stim, p);
+    report.stage("saliency");
+    attention::write_grey16_png(*out, maps.saliency);
+    auto& j = report.json();
+    j["outputs"] = {*out};
+    if (overlay) {
+        attention::write_rgb_png(*overlay, attention::heat_overlay(stim, maps.saliency));
+        j["outputs"].push_back(*overlay);
+    }
+    if (conspicuity) {
+        const std::filesystem::path o(*out);
+        for (const auto& [name, m] : {std::pair{"intensity", &maps.intensity}, std::pair{"color", &maps.color}, std::pair{"orientation", &maps.orientation}}) {
+            const auto path = o.parent_path() / (o.stem().string() + "_" + name + ".png");
+            attention::write_grey16_png(path, attention::min_max_normalized(attention::resized_bilinear(*m, stim.width, stim.height)));
+            j["outputs"].push_back(path.string());
+        }
+    }
+    std::printf("wrote %s (%d x %d, Itti-Koch, maps at level %d)\n", out->c_str(), stim.width, stim.height, p.map_level);
+    no_fixation_fields(j);
+    j["image"] = *image;
+    j["model"] = "itti";
+    j["parameters"] = {{"map_level", p.map_level}, {"centre_levels", p.centre_levels}, {"surround_deltas", p.surround_deltas},
+                       {"border_fraction", p.border_fraction}, {"blur_fraction", p.blur_fraction},
+                       {"weights", {p.weight_intensity, p.weight_color, p.weight_orientation}}};
+    report.write();
+    return 0;
+}
+
+int score(ArgParser& args, Report& report) {
+    if (args.flag("--help")) {
+        std::fputs(help_of("usage: vistf attention score --saliency SAL.png --fixations F... [--image STIM.png] [--stimulus NAME]\n"
+                           "  [--metrics all|LIST] [--fixation-map FC.png] [--baseline B.png] [--seed N] [--splits N]\n"
+                           "  [--report FILE.json]\n"
+                           "MIT saliency-benchmark metrics: auc_judd (no jitter), auc_judd_jitter, auc_borji, auc_shuffled,\n"
+                           "nss, cc, sim, kl, ig. The binary map is the fixated pixels of the given fixations; the\n"
+                           "continuous map (cc, sim, kl) is built from them as in fixmap unless --fixation-map is given.\n"
+                           "Shuffled AUC draws negatives from the fixations on the other stimuli of the same files;\n"
+                           "ig needs --baseline, else the fixation map of those other stimuli is the baseline.\n"
+                           "The grid is the --image's size, else the saliency map's.\n").c_str(), stdout);
+        return 0;
+    }
+    FixationInputs in;
+    in.parse_options(args, true);
+    const auto sal_path = args.value("--saliency");
+    const auto image = args.value("--image");
+    const auto fc_path = args.value("--fixation-map");
+    const auto baseline_path = args.value("--baseline");
+    const std::string metrics_arg = args.value("--metrics").value_or("all");
+    std::uint64_t seed = 1;
+    if (const auto s = args.integer("--seed", 0, 0x7fffffffffffffffll)) seed = static_cast<std::uint64_t>(*s);
+    int splits = 100;
+    if (const auto s = args.integer("--splits", 1, 100000)) splits = static_cast<int>(*s);
+    args.finish();
+    if (!sal_path) throw UsageError("score needs --saliency SAL.png (see --help)");
+    std::vector<std::string> wanted;
+    if (metrics_arg == "all") wanted.assign(std::begin(kMetricNames), std::end(kMetricNames));
+    else
+        for (auto t : text::split(metrics_arg, ", ")) {
+            const std::string name = text::lower(t);
+            if (std::find(std::begin(kMetricNames), std::end(kMetricNames), name) == std::end(kMetricNames))
+                throw UsageError("--metrics: unknown metric \"" + name + "\" (auc_judd, auc_judd_jitter, auc_borji, auc_shuffled, nss, cc, sim, kl, ig, or all)");
+            wanted.push_back(name);
+        }
+    const Map sal = attention::read_grey_map(*sal_path);
+    int w = sal.width, h = sal.height;
+    std::string stimulus = in.selection.stimulus;
+    if (image) {
+        const auto stim = attention::read_rgb_image(*image);
+        w = stim.width;
+        h = stim.height;
+        if (stimulus.empty()) stimulus = file_name(*image);
+    }
+    in.load();
+    const auto sel = in.select(stimulus, w, h);
+    print_fixation_summary(sel, stimulus);
+    require_fixations(sel, stimulus);
+    const Map fixated = attention::binary_fixation_map(sel);
+    Map fc = fc_path ? attention::read_grey_map(*fc_path) : attention::fixation_map(sel, in.weighting, in.cutoff);
+    if (!fc.same_size(fixated)) throw InputError(*fc_path + ": fixation map is " + std::to_string(fc.width) + " x " + std::to_string(fc.height) + ", the grid " + std::to_string(w) + " x " + std::to_string(h));
+    std::size_t other_stimuli = 0;
+    const Map other = in.others_binary(stimulus, w, h, other_stimuli);
+    report.stage("read");
+
+    auto& j = report.json();
+    nlohmann::json metrics = nlohmann::json::object(), skipped = nlohmann::json::object();
+    for (const auto& name : wanted) {
+        if (name == "auc_judd") metrics[name] = attention::auc_judd(sal, fixated);
+        else if (name == "auc_judd_jitter") metrics[name] = attention::auc_judd(sal, fixated, true, seed);
+        else if (name == "auc_borji") metrics[name] = attention::auc_borji(sal, fixated, splits, 0.1, seed);
+        else if (name == "auc_shuffled") {
+            if (other_stimuli == 0 || attention::sum(other) == 0) skipped[name] = "no fixations on other stimuli in the fixation files";
+            else metrics[name] = attention::auc_shuffled(sal, fixated, other, splits, 0.1, seed);
+        } else if (name == "nss") metrics[name] = attention::nss(sal, fixated);
+        else if (name == "cc") metrics[name] = attention::cc(sal, fc);
+        else if (name == "sim") metrics[name] = attention::sim(sal, fc);
+        else if (name == "kl") metrics[name] = attention::kl_divergence(sal, fc);
+        else if (name == "ig") {
+            if (baseline_path) metrics[name] = attention::information_gain(sal, fixated, attention::read_grey_map(*baseline_path));
+            else if (other_stimuli > 0 && attention::sum(other) > 0) {
+                j["ig_baseline"] = "fixation map of the " + std::to_string(other_stimuli) + " other stimuli";
+                metrics[name] = attention::information_gain(sal, fixated, attention::min_max_normalized(attention::mit_gaussian_blur(other, in.cutoff)));
+            } else skipped[name] = "needs --baseline or fixations on other stimuli";
+        }
+    }
+    report.stage("metrics");
+    for (const auto& [k, v] : metrics.items()) std::printf("%-16s %.6f\n", k.c_str(), v.get<double>());
+    for (const auto& [k, v] : skipped.items()) std::printf("%-16s skipped: %s\n", k.c_str(), v.get<std::string>().c_str());
+    add_fixation_fields(j, sel, in.recordings);
+    j["saliency"] = *sal_path;
+    j["stimulus"] = stimulus;
+    j["grid"] = {w, h};
+    j["fixated_pixels"] = attention::sum(fixated);
+    j["fixation_map"] = fc_path ? *fc_path : std::string("built from the fixations");
+    j["other_stimuli"] = other_stimuli;
+    j["seed"] = seed;
+    j["splits"] = splits;
+    j["metrics"] = metrics;
+    if (!skipped.empty()) j["skipped_metrics"] = skipped;
+    report.write();
+    return 0;
+}
+
+}  // namespace
+
+int cmd_attention(std::vector<std::string> argv, const GlobalOptions&) {
+    if (argv.empty() || argv[0] == "--help" || argv[0] == "-h") {
+        std::fputs(kAttentionHelp, argv.empty() ? stderr : stdout);
+        return argv.empty() ? 2 : 0;
+    }
+    const std::string sub = argv[0];
+    argv.erase(argv.begin());
+    ArgParser args(sub, std::move(argv));
+    Report report("attention " + sub, args.value("--report"));
+    if (sub == "fixmap") return fixmap(args, report);
+    if (sub == "aoi") return aoi(args, report);
+    if (sub == "rank") return rank(args, report);
+    if (sub == "saliency") return saliency(args, report);
+    if (sub == "score") return score(args, report);
+    throw UsageError("unknown attention subcommand \"" + sub + "\" (fixmap, aoi, rank, saliency, score)");
+}
+
+}  // namespace vistf::cli
