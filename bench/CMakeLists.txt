@@ -3,3 +3,8 @@ add_executable(render_bench render_bench.cpp)
 target_link_libraries(render_bench PRIVATE vistf_core)
 vistf_warnings(render_bench)
 set_target_properties(render_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+
+add_executable(attention_bench attention_bench.cpp)
+target_link_libraries(attention_bench PRIVATE vistf_core)
+vistf_warnings(attention_bench)
+set_target_properties(attention_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
