@@ -26,6 +26,7 @@ vistf_test(unit_tests
   unit/test_attention_metrics.cpp
   unit/test_gaze_files.cpp
   unit/test_itti_koch.cpp
+  unit/test_aoi.cpp
 )
 vistf_test(gpu_tests
   gpu/test_context.cpp
