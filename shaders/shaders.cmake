@@ -5,5 +5,7 @@ vistf_add_shaders(TARGET vistf_core SOURCES
   ${CMAKE_SOURCE_DIR}/shaders/volume_histogram.comp
   ${CMAKE_SOURCE_DIR}/shaders/raycast.comp
   ${CMAKE_SOURCE_DIR}/shaders/visibility.comp
+  ${CMAKE_SOURCE_DIR}/shaders/visibility_runs.comp
+  ${CMAKE_SOURCE_DIR}/shaders/visibility_replay.comp
   ${CMAKE_SOURCE_DIR}/shaders/igm_histogram.comp
 )

@@ -15,6 +15,7 @@ namespace vistf {
 namespace {
 
 constexpr std::uint32_t kGroup = 8;
+constexpr std::uint32_t kReplayGroup = 64;
 constexpr double kFixedOne = 16777216.0;  // 2^24, as FIXED_ONE in visibility.comp
 
 std::uint64_t to_fixed(float value) { return static_cast<std::uint64_t>(static_cast<std::uint32_t>(value * 16777216.0f + 0.5f)); }
@@ -177,6 +178,58 @@ GpuVisibility::GpuVisibility(const gpu::Context& ctx, const VolumeRenderData& vo
                                  gpu::Resource::sampled_image(*gradient_, *sampler_), gpu::Resource::storage_buffer(*opacity_),
                                  gpu::Resource::storage_buffer(*sums_)};
     set_ = pipeline_->make_set(res);
+    if (params.replay) record_runs();
+}
+
+void GpuVisibility::record_runs() {
+    using DT = vk::DescriptorType;
+    const std::uint32_t w = views_[0].image[0], h = views_[0].image[1];
+    const std::uint64_t rays = std::uint64_t{w} * h * views_.size();
+    const vk::DeviceSize limit = std::min<vk::DeviceSize>(ctx_.limits().maxStorageBufferRange, ctx_.largest_device_heap() / 4);
+    if ((rays + 1) * 4 > limit || rays > std::uint64_t{ctx_.limits().maxComputeWorkGroupCount[0]} * kReplayGroup) return;
+    auto counts = std::make_unique<gpu::Buffer>(ctx_, (rays + 1) * 4, vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::readback);
+    // The runs kernel, once per pass: WRITE = 0 counts, WRITE = 1 writes at the offsets.
+    auto pass = [&](std::uint32_t write, gpu::Buffer& ray_runs, gpu::Buffer& runs) {
+        gpu::ComputePipeline pipe(ctx_, gpu::PipelineDesc{.spirv = spirv::visibility_runs,
+                                                          .bindings = {DT::eStorageBuffer, DT::eCombinedImageSampler, DT::eCombinedImageSampler,
+                                                                       DT::eStorageBuffer, DT::eStorageBuffer},
+                                                          .specialization = {kGroup, kGroup, write},
+                                                          .max_sets = 1});
+        const gpu::Resource res[] = {gpu::Resource::storage_buffer(*views_buf_), gpu::Resource::sampled_image(*volume_, *sampler_),
+                                     gpu::Resource::sampled_image(*gradient_, *sampler_), gpu::Resource::storage_buffer(ray_runs),
+                                     gpu::Resource::storage_buffer(runs)};
+        const vk::DescriptorSet set = pipe.make_set(res);
+        ctx_.submit_and_wait([&](vk::CommandBuffer cmd) {
+            pipe.dispatch(cmd, set, {gpu::groups_for(w, kGroup), gpu::groups_for(h, kGroup), static_cast<std::uint32_t>(views_.size())});
+            const vk::MemoryBarrier done{.srcAccessMask = vk::AccessFlagBits::eShaderWrite, .dstAccessMask = vk::AccessFlagBits::eHostRead};
+            cmd.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader, vk::PipelineStageFlagBits::eHost, {}, done, {}, {});
+        });
+    };
+    gpu::Buffer placeholder(ctx_, 4, vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::device);
+    pass(0, *counts, placeholder);
+    std::vector<std::uint32_t> offsets = counts->download_vector<std::uint32_t>(rays + 1);
+    std::uint64_t total = 0;
+    for (std::uint64_t r = 0; r < rays; ++r) {
+        const std::uint32_t n = offsets[r];
+        offsets[r] = static_cast<std::uint32_t>(total);
+        total += n;
+        if (total * 4 > limit) return;  // too many runs for one buffer: keep marching
+    }
+    offsets[rays] = static_cast<std::uint32_t>(total);
+    offsets_ = std::make_unique<gpu::Buffer>(ctx_, (rays + 1) * 4, vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::device);
+    offsets_->upload(std::as_bytes(std::span(offsets)));
+    runs_ = std::make_unique<gpu::Buffer>(ctx_, std::max<std::uint64_t>(total, 1) * 4, vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::device);
+    pass(1, *offsets_, *runs_);
+    replay_ = std::make_unique<gpu::ComputePipeline>(
+        ctx_, gpu::PipelineDesc{.spirv = spirv::visibility_replay,
+                                .bindings = {DT::eStorageBuffer, DT::eStorageBuffer, DT::eStorageBuffer, DT::eStorageBuffer, DT::eStorageBuffer},
+                                .push_constant_bytes = 8,
+                                .specialization = {kReplayGroup},
+                                .max_sets = 1});
+    const gpu::Resource res[] = {gpu::Resource::storage_buffer(*views_buf_), gpu::Resource::storage_buffer(*offsets_), gpu::Resource::storage_buffer(*runs_),
+                                 gpu::Resource::storage_buffer(*opacity_), gpu::Resource::storage_buffer(*sums_)};
+    replay_set_ = replay_->make_set(res);
+    recorded_runs_ = total;
 }
 
 VisibilityBins GpuVisibility::compute(const std::vector<float>& corrected) {
@@ -190,8 +243,12 @@ VisibilityBins GpuVisibility::compute(const std::vector<float>& corrected) {
         const vk::MemoryBarrier cleared{.srcAccessMask = vk::AccessFlagBits::eTransferWrite,
                                         .dstAccessMask = vk::AccessFlagBits::eShaderRead | vk::AccessFlagBits::eShaderWrite};
         cmd.pipelineBarrier(vk::PipelineStageFlagBits::eTransfer, vk::PipelineStageFlagBits::eComputeShader, {}, cleared, {}, {});
-        // All views in one dispatch: z is the view.
-        pipeline_->dispatch(cmd, set_, {gpu::groups_for(w, kGroup), gpu::groups_for(h, kGroup), static_cast<std::uint32_t>(views_.size())});
+        if (replay_) {  // one invocation per ray of every view
+            const std::uint32_t push[2] = {static_cast<std::uint32_t>(std::uint64_t{w} * h * views_.size()), w * h};
+            replay_->dispatch(cmd, replay_set_, {gpu::groups_for(std::uint64_t{push[0]}, kReplayGroup), 1, 1}, push);
+        } else {  // all views in one dispatch: z is the view
+            pipeline_->dispatch(cmd, set_, {gpu::groups_for(w, kGroup), gpu::groups_for(h, kGroup), static_cast<std::uint32_t>(views_.size())});
+        }
         const vk::MemoryBarrier done{.srcAccessMask = vk::AccessFlagBits::eShaderWrite, .dstAccessMask = vk::AccessFlagBits::eHostRead};
         cmd.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader, vk::PipelineStageFlagBits::eHost, {}, done, {}, {});
     });

@@ -22,6 +22,10 @@ struct VisibilityParams {
     bool jitter = false;
     std::uint32_t seed = 1;
     double early_termination = 1.0;  ///< 1: rays run through the whole volume
+    /// Record each ray's bin runs once (visibility_runs.comp) and re-accumulate them for
+    /// every new opacity table (visibility_replay.comp): the same sums bit for bit, without
+    /// sampling the volume again. Falls back to marching when the runs would not fit.
+    bool replay = true;
 };
 
 struct VisibilityBins {
@@ -51,8 +55,12 @@ public:
     GpuVisibility(const gpu::Context& ctx, const VolumeRenderData& vol, const VisibilityParams& params);
     VisibilityBins compute(const std::vector<float>& corrected_opacity);
     const std::vector<RenderParams>& views() const { return views_; }
+    /// Runs recorded for replay; 0 when compute() marches the volume every time.
+    std::uint64_t recorded_runs() const { return recorded_runs_; }
 
 private:
+    void record_runs();
+
     const gpu::Context& ctx_;
     VisibilityParams params_;
     std::vector<RenderParams> views_;
@@ -61,6 +69,11 @@ private:
     std::unique_ptr<gpu::Buffer> views_buf_, opacity_, sums_;
     std::unique_ptr<gpu::ComputePipeline> pipeline_;
     vk::DescriptorSet set_{};
+    // Replay (when the runs fit): per-ray offsets, the runs, and the replay kernel.
+    std::uint64_t recorded_runs_ = 0;
+    std::unique_ptr<gpu::Buffer> offsets_, runs_;
+    std::unique_ptr<gpu::ComputePipeline> replay_;
+    vk::DescriptorSet replay_set_{};
 };
 
 }  // namespace vistf

@@ -96,6 +96,32 @@ TEST_F(GpuTest, VisibilityIsDeterministicBitForBit) {
     EXPECT_EQ(a.e, b.e);
 }
 
+TEST_F(GpuTest, ReplayOfRecordedRunsEqualsMarchingBitForBit) {
+    // visibility_runs.comp + visibility_replay.comp against visibility.comp: the same samples
+    // and fixed-point values, summed per run instead of per sample.
+    const VolumeRenderData vol = prepare_volume(test::shells_phantom());
+    for (int views : {6, 5})
+        for (double et : {1.0, 0.9}) {
+            VisibilityParams vp;
+            vp.image = 40;
+            vp.views = views;
+            vp.jitter = views == 5;
+            vp.early_termination = et;
+            vp.replay = false;
+            GpuVisibility march(ctx(), vol, vp);
+            vp.replay = true;
+            GpuVisibility replay(ctx(), vol, vp);
+            EXPECT_EQ(march.recorded_runs(), 0u);
+            ASSERT_GT(replay.recorded_runs(), 0u);
+            for (std::uint32_t seed : {2u, 8u}) {
+                const auto alpha = corrected_opacity(random_opacity(256 * 16, seed), vp.step);
+                const VisibilityBins a = march.compute(alpha), b = replay.compute(alpha);
+                EXPECT_EQ(a.vis, b.vis) << views << " views, early termination " << et;
+                EXPECT_EQ(a.e, b.e) << views << " views, early termination " << et;
+            }
+        }
+}
+
 TEST_F(GpuTest, VisibilityThroughASlabSumsAnalytically) {
     // One bin, constant opacity: along a ray of n samples, vis = 1 - (1 - a)^n and
     // e = sum_k (1 - a)^k = vis / a.

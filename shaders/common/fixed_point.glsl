@@ -1,0 +1,6 @@
+// 2^-24 fixed point: what every sample adds to the 64-bit visibility sums, identical in
+// visibility.comp and visibility_replay.comp (and to_fixed in compute/visibility).
+uint to_fixed(float value) {
+    precise float scaled = value * 16777216.0 + 0.5;
+    return uint(scaled);
+}
