@@ -17,8 +17,9 @@ layout(std430, binding = 3) readonly buffer Opacity { float opacity[]; };
 layout(std430, binding = 4) buffer Sums { uvec4 sums[]; };
 
 layout(push_constant) uniform Push {
-    uint rays;           // views * width * height
+    uint rays;           // of this chunk of views: views * width * height
     uint rays_per_view;  // width * height
+    uint view_base;      // first view of the chunk
 };
 
 // 64-bit (lo, hi) accumulation in registers, then into the sums with carry.
@@ -37,7 +38,7 @@ void flush(uint bin, uint component, uvec2 s) {
 void main() {
     const uint ray = gl_GlobalInvocationID.x;
     if (ray >= rays) return;
-    const float early_termination = views[ray / rays_per_view].spacing.w;
+    const float early_termination = views[view_base + ray / rays_per_view].spacing.w;
     float acc = 0.0;
     for (uint i = offsets[ray]; i < offsets[ray + 1u]; ++i) {
         const uint bin = runs[i] >> 16, length = runs[i] & 0xffffu;

@@ -4,7 +4,9 @@
 // volume again: the samples do not depend on the opacities, only the compositing does.
 // Two passes with the same sampling as visibility.comp: WRITE = 0 counts each ray's runs
 // (the host turns the counts into offsets), WRITE = 1 writes them as (bin << 16 | length),
-// runs longer than 65535 samples split. Ray id = view * width * height + y * width + x.
+// runs longer than 65535 samples split. The host dispatches views [view_base, view_base + z
+// count); ray ids are local to the dispatch: (z * height + y) * width + x. Runs of all views
+// may exceed one buffer, so the write pass runs once per chunk of views.
 #extension GL_GOOGLE_include_directive : require
 #include "render_params.glsl"
 #include "hash.glsl"
@@ -17,19 +19,21 @@ layout(binding = 1) uniform usampler3D volume_tex;
 layout(binding = 2) uniform usampler3D gradient_tex;
 layout(std430, binding = 3) buffer RayRuns { uint ray_runs[]; };  // WRITE = 0: counts out; 1: offsets in
 layout(std430, binding = 4) writeonly buffer Runs { uint runs[]; };
+layout(push_constant) uniform Push { uint view_base; };
 
 RenderParams p;
 #include "raycast_common.glsl"
 #include "visibility_ray.glsl"
 
 void main() {
-    p = views[gl_GlobalInvocationID.z];
+    const uint view = view_base + gl_GlobalInvocationID.z;
+    p = views[view];
     const uvec2 px = gl_GlobalInvocationID.xy;
     if (px.x >= p.image.x || px.y >= p.image.y) return;
     const uint ray = (gl_GlobalInvocationID.z * p.image.y + px.y) * p.image.x + px.x;
     VisRay r;
     uint count = 0u;
-    if (visibility_ray(px, gl_GlobalInvocationID.z, r)) {
+    if (visibility_ray(px, view, r)) {
         uint at = WRITE == 1u ? ray_runs[ray] : 0u;
         uint bin = 0xffffffffu, length = 0u;
         for (uint k = 0u;; ++k) {

@@ -184,51 +184,80 @@ GpuVisibility::GpuVisibility(const gpu::Context& ctx, const VolumeRenderData& vo
 void GpuVisibility::record_runs() {
     using DT = vk::DescriptorType;
     const std::uint32_t w = views_[0].image[0], h = views_[0].image[1];
-    const std::uint64_t rays = std::uint64_t{w} * h * views_.size();
-    const vk::DeviceSize limit = std::min<vk::DeviceSize>(ctx_.limits().maxStorageBufferRange, ctx_.largest_device_heap() / 4);
-    if ((rays + 1) * 4 > limit || rays > std::uint64_t{ctx_.limits().maxComputeWorkGroupCount[0]} * kReplayGroup) return;
-    auto counts = std::make_unique<gpu::Buffer>(ctx_, (rays + 1) * 4, vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::readback);
-    // The runs kernel, once per pass: WRITE = 0 counts, WRITE = 1 writes at the offsets.
-    auto pass = [&](std::uint32_t write, gpu::Buffer& ray_runs, gpu::Buffer& runs) {
-        gpu::ComputePipeline pipe(ctx_, gpu::PipelineDesc{.spirv = spirv::visibility_runs,
-                                                          .bindings = {DT::eStorageBuffer, DT::eCombinedImageSampler, DT::eCombinedImageSampler,
-                                                                       DT::eStorageBuffer, DT::eStorageBuffer},
-                                                          .specialization = {kGroup, kGroup, write},
-                                                          .max_sets = 1});
-        const gpu::Resource res[] = {gpu::Resource::storage_buffer(*views_buf_), gpu::Resource::sampled_image(*volume_, *sampler_),
-                                     gpu::Resource::sampled_image(*gradient_, *sampler_), gpu::Resource::storage_buffer(ray_runs),
-                                     gpu::Resource::storage_buffer(runs)};
-        const vk::DescriptorSet set = pipe.make_set(res);
+    const std::uint64_t per_view = std::uint64_t{w} * h, rays = per_view * views_.size();
+    // Runs may take half the device heap (lavapipe reports 2 GiB); beyond that we march.
+    const vk::DeviceSize device_limit = ctx_.limits().maxStorageBufferRange, budget = ctx_.largest_device_heap() / 2;
+    const vk::DeviceSize limit = params_.run_buffer_bytes ? std::min<vk::DeviceSize>(params_.run_buffer_bytes, device_limit) : device_limit;
+    const std::uint64_t max_dispatch_rays = std::uint64_t{ctx_.limits().maxComputeWorkGroupCount[0]} * kReplayGroup;
+    if (rays * 4 > device_limit || per_view > max_dispatch_rays) return;
+    gpu::ComputePipeline runs_count(ctx_, gpu::PipelineDesc{.spirv = spirv::visibility_runs,
+                                                            .bindings = {DT::eStorageBuffer, DT::eCombinedImageSampler, DT::eCombinedImageSampler,
+                                                                         DT::eStorageBuffer, DT::eStorageBuffer},
+                                                            .push_constant_bytes = 4,
+                                                            .specialization = {kGroup, kGroup, 0u},
+                                                            .max_sets = 1});
+    auto run_pass = [&](gpu::ComputePipeline& pipe, vk::DescriptorSet set, std::uint32_t first_view, std::uint32_t count) {
         ctx_.submit_and_wait([&](vk::CommandBuffer cmd) {
-            pipe.dispatch(cmd, set, {gpu::groups_for(w, kGroup), gpu::groups_for(h, kGroup), static_cast<std::uint32_t>(views_.size())});
+            pipe.dispatch(cmd, set, {gpu::groups_for(w, kGroup), gpu::groups_for(h, kGroup), count}, first_view);
             const vk::MemoryBarrier done{.srcAccessMask = vk::AccessFlagBits::eShaderWrite, .dstAccessMask = vk::AccessFlagBits::eHostRead};
             cmd.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader, vk::PipelineStageFlagBits::eHost, {}, done, {}, {});
         });
     };
+    auto resources = [&](gpu::Buffer& ray_runs, gpu::Buffer& runs) {
+        return std::array{gpu::Resource::storage_buffer(*views_buf_), gpu::Resource::sampled_image(*volume_, *sampler_),
+                          gpu::Resource::sampled_image(*gradient_, *sampler_), gpu::Resource::storage_buffer(ray_runs), gpu::Resource::storage_buffer(runs)};
+    };
+    // Pass 1: runs per ray, all views at once.
+    gpu::Buffer counts(ctx_, rays * 4, vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::readback);
     gpu::Buffer placeholder(ctx_, 4, vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::device);
-    pass(0, *counts, placeholder);
-    std::vector<std::uint32_t> offsets = counts->download_vector<std::uint32_t>(rays + 1);
-    std::uint64_t total = 0;
-    for (std::uint64_t r = 0; r < rays; ++r) {
-        const std::uint32_t n = offsets[r];
-        offsets[r] = static_cast<std::uint32_t>(total);
-        total += n;
-        if (total * 4 > limit) return;  // too many runs for one buffer: keep marching
+    run_pass(runs_count, runs_count.make_set(resources(counts, placeholder)), 0, static_cast<std::uint32_t>(views_.size()));
+    const std::vector<std::uint32_t> n = counts.download_vector<std::uint32_t>(rays);
+    // Chunks of consecutive views whose runs fit one buffer; offsets local to each chunk.
+    std::vector<std::vector<std::uint32_t>> offsets;
+    std::uint64_t total = 0, in_chunk = 0;
+    for (std::uint32_t v = 0; v < views_.size(); ++v) {
+        std::uint64_t view_runs = 0;
+        for (std::uint64_t r = v * per_view; r < (v + 1) * per_view; ++r) view_runs += n[r];
+        total += view_runs;
+        if (view_runs * 4 > limit || total * 4 > budget) {  // too large for replay: keep marching
+            chunks_.clear();
+            return;
+        }
+        const std::uint64_t chunk_rays = chunks_.empty() ? 0 : (chunks_.back().views + 1) * per_view;
+        if (chunks_.empty() || (in_chunk + view_runs) * 4 > limit || chunk_rays + 1 > limit / 4 || chunk_rays > max_dispatch_rays) {
+            chunks_.push_back({v, 0, nullptr, nullptr, {}});
+            offsets.emplace_back(1, 0u);
+            in_chunk = 0;
+        }
+        auto& off = offsets.back();
+        for (std::uint64_t r = v * per_view; r < (v + 1) * per_view; ++r) off.push_back(off.back() + n[r]);
+        in_chunk += view_runs;
+        ++chunks_.back().views;
     }
-    offsets[rays] = static_cast<std::uint32_t>(total);
-    offsets_ = std::make_unique<gpu::Buffer>(ctx_, (rays + 1) * 4, vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::device);
-    offsets_->upload(std::as_bytes(std::span(offsets)));
-    runs_ = std::make_unique<gpu::Buffer>(ctx_, std::max<std::uint64_t>(total, 1) * 4, vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::device);
-    pass(1, *offsets_, *runs_);
+    // Pass 2, per chunk: write the runs at the offsets.
+    gpu::ComputePipeline runs_write(ctx_, gpu::PipelineDesc{.spirv = spirv::visibility_runs,
+                                                            .bindings = {DT::eStorageBuffer, DT::eCombinedImageSampler, DT::eCombinedImageSampler,
+                                                                         DT::eStorageBuffer, DT::eStorageBuffer},
+                                                            .push_constant_bytes = 4,
+                                                            .specialization = {kGroup, kGroup, 1u},
+                                                            .max_sets = static_cast<std::uint32_t>(chunks_.size())});
     replay_ = std::make_unique<gpu::ComputePipeline>(
         ctx_, gpu::PipelineDesc{.spirv = spirv::visibility_replay,
                                 .bindings = {DT::eStorageBuffer, DT::eStorageBuffer, DT::eStorageBuffer, DT::eStorageBuffer, DT::eStorageBuffer},
-                                .push_constant_bytes = 8,
+                                .push_constant_bytes = 12,
                                 .specialization = {kReplayGroup},
-                                .max_sets = 1});
-    const gpu::Resource res[] = {gpu::Resource::storage_buffer(*views_buf_), gpu::Resource::storage_buffer(*offsets_), gpu::Resource::storage_buffer(*runs_),
-                                 gpu::Resource::storage_buffer(*opacity_), gpu::Resource::storage_buffer(*sums_)};
-    replay_set_ = replay_->make_set(res);
+                                .max_sets = static_cast<std::uint32_t>(chunks_.size())});
+    for (std::size_t c = 0; c < chunks_.size(); ++c) {
+        RunChunk& chunk = chunks_[c];
+        chunk.offsets = std::make_unique<gpu::Buffer>(ctx_, offsets[c].size() * 4, vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::device);
+        chunk.offsets->upload(std::as_bytes(std::span(offsets[c])));
+        chunk.runs = std::make_unique<gpu::Buffer>(ctx_, std::max<std::uint64_t>(offsets[c].back(), 1) * 4, vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::device);
+        run_pass(runs_write, runs_write.make_set(resources(*chunk.offsets, *chunk.runs)), chunk.first_view, chunk.views);
+        const gpu::Resource res[] = {gpu::Resource::storage_buffer(*views_buf_), gpu::Resource::storage_buffer(*chunk.offsets),
+                                     gpu::Resource::storage_buffer(*chunk.runs), gpu::Resource::storage_buffer(*opacity_),
+                                     gpu::Resource::storage_buffer(*sums_)};
+        chunk.set = replay_->make_set(res);
+    }
     recorded_runs_ = total;
 }
 
@@ -243,9 +272,11 @@ VisibilityBins GpuVisibility::compute(const std::vector<float>& corrected) {
         const vk::MemoryBarrier cleared{.srcAccessMask = vk::AccessFlagBits::eTransferWrite,
                                         .dstAccessMask = vk::AccessFlagBits::eShaderRead | vk::AccessFlagBits::eShaderWrite};
         cmd.pipelineBarrier(vk::PipelineStageFlagBits::eTransfer, vk::PipelineStageFlagBits::eComputeShader, {}, cleared, {}, {});
-        if (replay_) {  // one invocation per ray of every view
-            const std::uint32_t push[2] = {static_cast<std::uint32_t>(std::uint64_t{w} * h * views_.size()), w * h};
-            replay_->dispatch(cmd, replay_set_, {gpu::groups_for(std::uint64_t{push[0]}, kReplayGroup), 1, 1}, push);
+        if (replay_) {  // one invocation per ray, one dispatch per chunk of views (the atomics commute)
+            for (const RunChunk& chunk : chunks_) {
+                const std::uint32_t push[3] = {chunk.views * w * h, w * h, chunk.first_view};
+                replay_->dispatch(cmd, chunk.set, {gpu::groups_for(std::uint64_t{push[0]}, kReplayGroup), 1, 1}, push);
+            }
         } else {  // all views in one dispatch: z is the view
             pipeline_->dispatch(cmd, set_, {gpu::groups_for(w, kGroup), gpu::groups_for(h, kGroup), static_cast<std::uint32_t>(views_.size())});
         }

@@ -26,6 +26,7 @@ struct VisibilityParams {
     /// every new opacity table (visibility_replay.comp): the same sums bit for bit, without
     /// sampling the volume again. Falls back to marching when the runs would not fit.
     bool replay = true;
+    std::uint64_t run_buffer_bytes = 0;  ///< largest run buffer (0: maxStorageBufferRange); tests force chunks
 };
 
 struct VisibilityBins {
@@ -57,6 +58,8 @@ public:
     const std::vector<RenderParams>& views() const { return views_; }
     /// Runs recorded for replay; 0 when compute() marches the volume every time.
     std::uint64_t recorded_runs() const { return recorded_runs_; }
+    /// Buffers (chunks of consecutive views) the runs are kept in.
+    std::size_t run_chunks() const { return chunks_.size(); }
 
 private:
     void record_runs();
@@ -69,11 +72,16 @@ private:
     std::unique_ptr<gpu::Buffer> views_buf_, opacity_, sums_;
     std::unique_ptr<gpu::ComputePipeline> pipeline_;
     vk::DescriptorSet set_{};
-    // Replay (when the runs fit): per-ray offsets, the runs, and the replay kernel.
+    // Replay (when the runs fit): per chunk of consecutive views, the per-ray offsets and
+    // the runs (each within maxStorageBufferRange), and the replay kernel.
+    struct RunChunk {
+        std::uint32_t first_view = 0, views = 0;
+        std::unique_ptr<gpu::Buffer> offsets, runs;
+        vk::DescriptorSet set{};
+    };
     std::uint64_t recorded_runs_ = 0;
-    std::unique_ptr<gpu::Buffer> offsets_, runs_;
+    std::vector<RunChunk> chunks_;
     std::unique_ptr<gpu::ComputePipeline> replay_;
-    vk::DescriptorSet replay_set_{};
 };
 
 }  // namespace vistf

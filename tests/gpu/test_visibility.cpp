@@ -120,6 +120,19 @@ TEST_F(GpuTest, ReplayOfRecordedRunsEqualsMarchingBitForBit) {
                 EXPECT_EQ(a.e, b.e) << views << " views, early termination " << et;
             }
         }
+    // Runs split over several buffers (chunks of views), as large volumes need.
+    VisibilityParams vp;
+    vp.image = 40;
+    vp.replay = false;
+    GpuVisibility march(ctx(), vol, vp);
+    vp.replay = true;
+    vp.run_buffer_bytes = 96 * 1024;
+    GpuVisibility chunked(ctx(), vol, vp);
+    EXPECT_GT(chunked.run_chunks(), 1u);
+    const auto alpha = corrected_opacity(random_opacity(256 * 16, 4), vp.step);
+    const VisibilityBins a = march.compute(alpha), b = chunked.compute(alpha);
+    EXPECT_EQ(a.vis, b.vis);
+    EXPECT_EQ(a.e, b.e);
 }
 
 TEST_F(GpuTest, VisibilityThroughASlabSumsAnalytically) {
