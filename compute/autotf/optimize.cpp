@@ -56,7 +56,10 @@ NewtonResult optimize_opacity(const std::function<VisibilityBins(const std::vect
         for (std::size_t i = 0; i < alpha.size(); ++i) {
             if (q[i] <= 0) { next_corrected[i] = 0; continue; }
             double a = corrected[i];
-            if (h[i] > 0) a -= np.step * g[i] / h[i];
+            if (h[i] > 0) {
+                const double newton = g[i] / h[i];
+                a -= np.rule == NewtonParams::StepRule::limit ? std::clamp(newton, -np.step, np.step) : np.step * newton;
+            }
             next_corrected[i] = static_cast<float>(std::clamp(a, np.alpha_min, 1.0));
         }
         for (std::size_t i = 0; i < alpha.size(); ++i)

@@ -7,7 +7,13 @@
 //   d2D/dp_i2    = q_i / (2 ln2 p_i (p_i + q_i))
 //   dp_i/dalpha_i = (e_i / V)(1 - p_i)      (V = sum vis; e_i as observed, so alpha_i = 0 works)
 //   g_i = dD/dp_i dp_i/dalpha_i,  h_i = d2D/dp_i2 (dp_i/dalpha_i)^2
-//   alpha_i <- clamp(alpha_i - s g_i / h_i, alpha_min, 1);  q_i = 0 bins get alpha_i = 0.
+//   alpha_i <- clamp(alpha_i - step_i, alpha_min, 1);  q_i = 0 bins get alpha_i = 0,
+// where the step of eq. 3.13 is read in one of two ways (the thesis's text was not at hand):
+//   limit (default): step_i = clamp(g_i / h_i, -s, s), the full diagonal Newton step with
+//                    each opacity moving by at most s per iteration (a trust region);
+//   scale:           step_i = s g_i / h_i, a damped Newton step.
+// With s = 0.05 and 10 iterations, `limit` brings D_JS below 0.1 on 8 of the 10 CT/MR
+// volumes of ../shared/data; `scale` leaves it at 0.16-0.30 (it needs s ~ 0.3 for that).
 // (The thesis's eqs. 3.13, 3.20 and 3.21; see the issue note on how they were read.)
 #include <functional>
 #include <vector>
@@ -20,8 +26,10 @@ namespace vistf {
 double js_divergence(const std::vector<double>& p, const std::vector<double>& q);
 
 struct NewtonParams {
+    enum class StepRule { limit, scale };
     int iterations = 10;
     double step = 0.05;       ///< s in the update
+    StepRule rule = StepRule::limit;
     double tolerance = 0;     ///< stop when D_JS changes by less (0: run all iterations)
     double alpha_min = 1e-4;  ///< floor for bins with q > 0, so they can recover
 };

@@ -44,4 +44,14 @@ std::vector<double> target_visibility(const std::vector<double>& occ, std::uint3
     return q;
 }
 
+std::vector<float> proportional_opacity(const std::vector<double>& occurrence, std::uint32_t intensity_bins, bool by_gradient) {
+    const std::size_t gradient_bins = occurrence.size() / intensity_bins;
+    std::vector<float> opacity(occurrence.size());
+    for (std::size_t b = 0; b < opacity.size(); ++b) {
+        const double x = by_gradient ? ((b / intensity_bins) + 0.5) / static_cast<double>(gradient_bins) : ((b % intensity_bins) + 0.5) / intensity_bins;
+        opacity[b] = occurrence[b] > 0 ? static_cast<float>(0.5 * x) : 0.0f;
+    }
+    return opacity;
+}
+
 }  // namespace vistf

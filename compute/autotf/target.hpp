@@ -27,4 +27,9 @@ struct TargetParams {
 /// or all zeros when no bin qualifies.
 std::vector<double> target_visibility(const std::vector<double>& occurrence, std::uint32_t intensity_bins, const TargetParams& params);
 
+/// The initial TF of the optimisation, and the prop-int / prop-gmag baselines (Fig. 3.4 e, f):
+/// opacity 0.5 x the bin's normalised intensity (or gradient magnitude) per reference
+/// length; empty bins transparent.
+std::vector<float> proportional_opacity(const std::vector<double>& occurrence, std::uint32_t intensity_bins, bool by_gradient);
+
 }  // namespace vistf

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/io/map_io.hpp"
+#include "engine/render/image_io.hpp"
 #include "tests/support/paths.hpp"
 #include "tests/support/run_cli.hpp"
 
@@ -85,4 +86,24 @@ TEST(CliAutoTf, WritesATfAndReportsTheDivergence) {
     EXPECT_EQ(run_vistf("auto-tf " + q(test::corpus("good/sform.nii")) + " --target nope -o " + q(dir / "x.json")).code, 2);
     EXPECT_EQ(run_vistf("auto-tf " + q(test::corpus("good/sform.nii")) + " --prior-int 300 -o " + q(dir / "x.json")).code, 2);
     EXPECT_FALSE(std::filesystem::exists(dir / "x.json"));
+    EXPECT_EQ(run_vistf("auto-tf " + q(test::corpus("good/sform.nii")) + " --step-rule sideways -o " + q(dir / "x.json")).code, 2);
+}
+
+TEST(CliAutoTf, CompareRendersTheSixVariants) {
+    const auto dir = test::scratch_dir();
+    const auto r = run_vistf("auto-tf --compare " + q(test::corpus("good/sform.nii")) + " --iterations 2 -o " + q(dir / "sheet.png") + " --report " + q(dir / "r.json"));
+    if (r.code == 4 && !std::getenv("CI")) GTEST_SKIP() << "skipped: no usable Vulkan device: " << r.err;
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(test::slurp(dir / "r.json"));
+    ASSERT_EQ(j["compare"].size(), 6u);
+    const char* expected[] = {"int", "gmag", "occ-int", "occ-gmag", "prop-int", "prop-gmag"};
+    for (std::size_t i = 0; i < 6; ++i) {
+        EXPECT_EQ(j["compare"][i]["target"], expected[i]);
+        EXPECT_EQ(j["compare"][i]["js_divergence"].size(), i < 4 ? 3u : 0u);  // the baselines are not optimised
+        EXPECT_TRUE(j["compare"][i]["js_divergence_to_int_target"].is_number());
+    }
+    std::uint32_t w = 0, h = 0;
+    read_png_rgba(dir / "sheet.png", w, h);
+    EXPECT_EQ(w, 3 * 384 + 4 * 4);  // 3 x 2 tiles of 384 px with 4 px gaps
+    EXPECT_EQ(h, 2 * 384 + 3 * 4);
 }

@@ -26,6 +26,7 @@ namespace {
 
 const char* const kHelp =
     "usage: vistf auto-tf FILE -o TF.json [options] [--render OUT.png] [--report FILE.json]\n"
+    "       vistf auto-tf --compare FILE -o SHEET.png [options]\n"
     "\n"
     "An automatic 2-D TF (256 intensity x 16 gradient-magnitude bins): opacities by Newton's\n"
     "method on the Jensen-Shannon divergence between the visibility seen from --views\n"
@@ -38,9 +39,13 @@ const char* const kHelp =
     "  --prior-sigma S     its width in intensity bins (default 20)\n"
     "  --views N           viewpoints (default 6: the axis views)\n"
     "  --iterations N      Newton iterations (default 10); --tolerance D stops earlier\n"
-    "  --step S            Newton step (default 0.05)\n"
+    "  --step S            Newton step s (default 0.05)\n"
+    "  --step-rule R       limit (default): the full diagonal Newton step, each opacity moving by\n"
+    "                      at most s per iteration; scale: s times the Newton step\n"
     "  --segments K        colour segments (default 10)\n"
     "  --render OUT.png    render the TF: OUT.png (default view) and OUT_views.png (six views)\n"
+    "  --compare           instead, render the six variants of Fig. 3.4 side by side into -o (PNG):\n"
+    "                      int, gmag, occ-int / occ-gmag, prop-int, prop-gmag (same colours)\n"
     "Beside TF.json it writes TF_histogram.png (the log IGM histogram, gradient upwards, with the\n"
     "colour segments' boundaries and centroids), TF_visibility.png (intensity marginals of the\n"
     "target in black, the visibility before in blue and after in red) and TF_convergence.png\n"
@@ -117,6 +122,42 @@ std::vector<std::string> write_diagnostics(const std::string& out, const IgmHist
 
 }  // namespace
 
+bool is_baseline(const std::string& target) { return target == "prop-int" || target == "prop-gmag"; }
+
+struct DesignedOpacity {
+    std::vector<float> opacity;
+    std::vector<double> q;                ///< empty for the baselines
+    std::optional<NewtonResult> newton;   ///< empty for the baselines
+};
+
+DesignedOpacity design_opacity(const std::string& target, TargetParams tp, const NewtonParams& np, const IgmHistogram& occ16, GpuVisibility& gv,
+                               double step_voxels) {
+    DesignedOpacity d;
+    if (is_baseline(target)) {
+        d.opacity = proportional_opacity(occ16.counts, 256, target == "prop-gmag");
+        return d;
+    }
+    tp.strategy = *parse_target_strategy(target);
+    d.q = target_visibility(occ16.counts, 256, tp);
+    d.newton = optimize_opacity([&](const std::vector<float>& a) { return gv.compute(a); }, proportional_opacity(occ16.counts, 256, false), d.q, step_voxels, np);
+    d.opacity = d.newton->opacity;
+    return d;
+}
+
+TransferFunction assemble_tf(const std::vector<float>& opacity, const ColorTf& colors, const VolumeRenderData& vol) {
+    TransferFunction tf;
+    tf.intensity_bins = 256;
+    tf.gradient_bins = 16;
+    for (std::size_t b = 0; b < opacity.size(); ++b) tf.rgba.push_back({colors.bin_rgb[b][0], colors.bin_rgb[b][1], colors.bin_rgb[b][2], opacity[b]});
+    tf.intensity_domain = std::array<double, 2>{vol.range.min, vol.range.max};
+    tf.gradient_max = vol.gradient_max;
+    return tf;
+}
+
+// Fig. 3.4's six variants, left to right and top to bottom: the four targets optimised,
+// then the two proportional baselines.
+const char* const kCompareVariants[] = {"int", "gmag", "occ-int", "occ-gmag", "prop-int", "prop-gmag"};
+
 int cmd_auto_tf(std::vector<std::string> argv, const GlobalOptions& global) {
     ArgParser args("auto-tf", std::move(argv));
     if (args.flag("--help")) {
@@ -125,14 +166,12 @@ int cmd_auto_tf(std::vector<std::string> argv, const GlobalOptions& global) {
         return 0;
     }
     Report report("auto-tf", args.value("--report"));
+    const bool compare = args.flag("--compare");
     const std::string target_name = args.value("--target").value_or("int");
-    const bool baseline = target_name == "prop-int" || target_name == "prop-gmag";
+    const bool baseline = is_baseline(target_name);
     TargetParams tp;
-    if (!baseline) {
-        const auto t = parse_target_strategy(target_name);
-        if (!t) throw UsageError("--target must be int, gmag, occ-int, occ-gmag, prop-int or prop-gmag, got \"" + target_name + "\"");
-        tp.strategy = *t;
-    }
+    if (!baseline && !parse_target_strategy(target_name))
+        throw UsageError("--target must be int, gmag, occ-int, occ-gmag, prop-int or prop-gmag, got \"" + target_name + "\"");
     if (const auto x = args.number("--threshold", 0, 1)) tp.threshold = *x;
     if (const auto x = args.number("--prior-int", 0, 255)) tp.prior_intensity = *x;
     if (const auto x = args.number("--prior-sigma", 0.1, 1000)) tp.prior_sigma = *x;
@@ -142,6 +181,11 @@ int cmd_auto_tf(std::vector<std::string> argv, const GlobalOptions& global) {
     if (const auto x = args.integer("--iterations", 0, 1000)) np.iterations = static_cast<int>(*x);
     if (const auto x = args.number("--tolerance", 0, 1)) np.tolerance = *x;
     if (const auto x = args.number("--step", 1e-6, 10)) np.step = *x;
+    if (const auto r = args.value("--step-rule")) {
+        if (*r == "limit") np.rule = NewtonParams::StepRule::limit;
+        else if (*r == "scale") np.rule = NewtonParams::StepRule::scale;
+        else throw UsageError("--step-rule must be limit or scale, got \"" + *r + "\"");
+    }
     ColorTfParams cp;
     if (const auto x = args.integer("--segments", 1, 1000)) cp.segments = static_cast<int>(*x);
     const auto out = args.value("-o");
@@ -153,6 +197,11 @@ int cmd_auto_tf(std::vector<std::string> argv, const GlobalOptions& global) {
     if (!out) throw UsageError("auto-tf needs -o TF.json");
     require_output_folder(*out, "-o");
     if (render_out) require_output_folder(*render_out, "--render");
+    if (compare && render_out) throw UsageError("--compare writes its sheet to -o; --render does not apply");
+    for (const auto& o : {std::optional<std::string>(out), render_out}) {
+        std::error_code ec;
+        if (o && std::filesystem::exists(*o, ec) && std::filesystem::equivalent(*o, files[0], ec)) throw UsageError(*o + " would overwrite the input volume");
+    }
 
     const Volume volume = io::read_volume(files[0], ro);
     report.stage("read");
@@ -165,44 +214,75 @@ int cmd_auto_tf(std::vector<std::string> argv, const GlobalOptions& global) {
     const IgmHistogram occ256 = igm_histogram_gpu(ctx, vol, 256, 256);
     report.stage("histogram");
 
-    const std::size_t bins = 256 * 16;
-    std::vector<float> opacity(bins);
-    for (std::size_t b = 0; b < bins; ++b) {
-        // Initial TF (and the prop-* baselines): opacity proportional to the bin's intensity
-        // or gradient magnitude, at most 0.5 per reference length.
-        const double x = target_name == "prop-gmag" ? ((b / 256) + 0.5) / 16.0 : ((b % 256) + 0.5) / 256.0;
-        opacity[b] = occ16.counts[b] > 0 ? static_cast<float>(0.5 * x) : 0.0f;
+    cp.ncut.seed = 0;
+    auto visibility = [&] {  // records every ray's bin runs: part of the optimisation's time
+        const auto t0 = std::chrono::steady_clock::now();
+        auto gv = std::make_unique<GpuVisibility>(ctx, vol, vp);
+        report.json()["timings_s"]["visibility_setup"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        report.json()["visibility_runs"] = gv->recorded_runs();
+        return gv;
+    };
+    if (compare) {
+        // Colours are the same for every variant: the normalized cut of the IGM histogram.
+        const ColorTf colors = color_transfer_function(occ256.counts, 256, 256, {256, 16}, cp);
+        report.stage("color");
+        const auto gvp = visibility();
+        GpuVisibility& gv = *gvp;
+        RenderSettings s;
+        s.width = s.height = 384;
+        GpuRenderer renderer(ctx, vol);
+        std::vector<RgbaImage> tiles;
+        nlohmann::json variants = nlohmann::json::array();
+        TargetParams int_target = tp;
+        int_target.strategy = TargetStrategy::int_;
+        const std::vector<double> q_int = target_visibility(occ16.counts, 256, int_target);
+        for (const char* target : kCompareVariants) {
+            std::fprintf(stderr, "auto-tf --compare: %s\n", target);
+            const DesignedOpacity d = design_opacity(target, tp, np, occ16, gv, vp.step);
+            const TfRenderData tfd = prepare_tf(assemble_tf(d.opacity, colors, vol), vol, s.step);
+            renderer.set_transfer_function(tfd);
+            tiles.push_back(renderer.render(make_render_params(make_camera(CameraSpec{}, vol.extent), s, vol, tfd)));
+            // Every variant's divergence from the int target, so that the baselines compare too.
+            const double js_int = js_divergence(gv.compute(corrected_opacity(d.opacity, vp.step)).distribution(), q_int);
+            variants.push_back({{"target", target}, {"js_divergence", d.newton ? nlohmann::json(d.newton->js_divergence) : nlohmann::json::array()},
+                                {"js_divergence_to_int_target", js_int}});
+        }
+        report.stage("optimization_and_render");
+        write_png(*out, contact_sheet(tiles, 3));
+        std::printf("wrote %s: int, gmag, occ-int / occ-gmag, prop-int, prop-gmag\n", out->c_str());
+        auto& j = report.json();
+        j["input"] = files[0];
+        j["compare"] = variants;
+        j["layout"] = "3 columns: int, gmag, occ-int / occ-gmag, prop-int, prop-gmag";
+        j["output"] = *out;
+        report.write();
+        return 0;
     }
-    GpuVisibility gv(ctx, vol, vp);
-    std::vector<double> js;
-    std::vector<double> q;
+    std::vector<double> js, q;
     std::optional<NewtonResult> newton;
-    if (!baseline) {
-        q = target_visibility(occ16.counts, 256, tp);
-        std::fprintf(stderr, "auto-tf: %d Newton iterations over %d views\n", np.iterations, vp.views);
-        newton = optimize_opacity([&](const std::vector<float>& a) { return gv.compute(a); }, opacity, q, vp.step, np);
-        const NewtonResult& r = *newton;
-        opacity = r.opacity;
-        js = r.js_divergence;
+    std::vector<float> opacity;
+    {
+        const auto gvp = visibility();
+        GpuVisibility& gv = *gvp;
+        if (!baseline) std::fprintf(stderr, "auto-tf: %d Newton iterations over %d views\n", np.iterations, vp.views);
+        DesignedOpacity d = design_opacity(target_name, tp, np, occ16, gv, vp.step);
+        opacity = std::move(d.opacity);
+        q = std::move(d.q);
+        newton = std::move(d.newton);
+        if (newton) js = newton->js_divergence;
         for (std::size_t k = 0; k < js.size(); ++k) std::fprintf(stderr, "auto-tf: iteration %zu: D_JS %.4f\n", k, js[k]);
     }
     report.stage("optimization");
 
-    cp.ncut.seed = 0;
     const ColorTf colors = color_transfer_function(occ256.counts, 256, 256, {256, 16}, cp);
     report.json()["timings_s"]["ncut"] = colors.segmentation.timings_s.total;
     report.stage("color");
 
-    TransferFunction tf;
-    tf.intensity_bins = 256;
-    tf.gradient_bins = 16;
-    for (std::size_t b = 0; b < bins; ++b) tf.rgba.push_back({colors.bin_rgb[b][0], colors.bin_rgb[b][1], colors.bin_rgb[b][2], opacity[b]});
-    tf.intensity_domain = std::array<double, 2>{vol.range.min, vol.range.max};
-    tf.gradient_max = vol.gradient_max;
+    TransferFunction tf = assemble_tf(opacity, colors, vol);
     tf.provenance = {{"method", "visibility-driven 2-D TF (JS divergence, Newton; Wang ch. 3)"},
                      {"input", files[0]},
                      {"parameters", {{"target", target_name}, {"threshold", tp.threshold}, {"views", vp.views}, {"iterations", np.iterations},
-                                     {"step", np.step}, {"segments", cp.segments},
+                                     {"step", np.step}, {"step_rule", np.rule == NewtonParams::StepRule::limit ? "limit" : "scale"}, {"segments", cp.segments},
                                      {"prior_int", tp.prior_intensity ? nlohmann::json(*tp.prior_intensity) : nlohmann::json(nullptr)},
                                      {"prior_sigma", tp.prior_sigma}}},
                      {"js_divergence", js}};
