@@ -8,3 +8,8 @@ add_executable(attention_bench attention_bench.cpp)
 target_link_libraries(attention_bench PRIVATE vistf_core)
 vistf_warnings(attention_bench)
 set_target_properties(attention_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+
+add_executable(visibility_bench visibility_bench.cpp)
+target_link_libraries(visibility_bench PRIVATE vistf_core)
+vistf_warnings(visibility_bench)
+set_target_properties(visibility_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)

@@ -2,10 +2,12 @@
 // Observed visibility per TF bin (Wang, Chapter 3): rays from several viewpoints with the
 // renderer's sampling (visibility_ray.glsl); each sample z falls in one bin b of the
 // intensity x gradient-magnitude grid, and adds
-//     vis(b) += (1 - alpha_in) * alpha(z)    (eq. 3.2)
-//     e(b)   += (1 - alpha_in)               (eq. 3.14's e_i)
-// where alpha_in is the opacity accumulated in front of z and alpha(z) its bin's opacity
-// (step-corrected on the host). No empty-space skipping: transparent samples count in e.
+//     e(b) += (1 - alpha_in)                 (eq. 3.14's e_i)
+// where alpha_in is the opacity accumulated in front of z. Every sample of bin b has the
+// bin's opacity alpha(b) (step-corrected on the host), so its visibility (eq. 3.2) sums to
+//     vis(b) = sum (1 - alpha_in) * alpha(b) = alpha(b) * e(b),
+// which the host forms; only e is accumulated here. No empty-space skipping: transparent
+// samples count in e.
 // Reference: compute/visibility/visibility.cpp (visibility_reference). For repeated
 // evaluations, visibility_runs.comp + visibility_replay.comp give the same sums faster.
 //
@@ -22,17 +24,17 @@ layout(std430, binding = 0) readonly buffer Views { RenderParams views[]; };  //
 layout(binding = 1) uniform usampler3D volume_tex;
 layout(binding = 2) uniform usampler3D gradient_tex;
 layout(std430, binding = 3) readonly buffer Opacity { float opacity[]; };  // per bin, step-corrected
-layout(std430, binding = 4) buffer Sums { uvec4 sums[]; };              // per bin: vis lo, hi; e lo, hi
+layout(std430, binding = 4) buffer Sums { uvec2 sums[]; };              // per bin: e lo, hi
 
 RenderParams p;  // the current view; raycast_common.glsl reads it
 #include "raycast_common.glsl"
 #include "visibility_ray.glsl"
 
-void add_fixed(uint bin, uint component, float value) {
+void add_fixed(uint bin, float value) {
     const uint v = to_fixed(value);
     if (v == 0u) return;
-    const uint old = atomicAdd(sums[bin][component], v);
-    if (old > 0xffffffffu - v) atomicAdd(sums[bin][component + 1u], 1u);  // carry into the high word
+    const uint old = atomicAdd(sums[bin].x, v);
+    if (old > 0xffffffffu - v) atomicAdd(sums[bin].y, 1u);  // carry into the high word
 }
 
 void main() {
@@ -49,8 +51,7 @@ void main() {
         const float transparency = 1.0 - acc;
         const float alpha = opacity[bin];
         precise float contribution = transparency * alpha;
-        add_fixed(bin, 0u, contribution);
-        add_fixed(bin, 2u, transparency);
+        add_fixed(bin, transparency);
         acc += contribution;
         if (acc >= p.spacing.w) break;  // only when the caller asks for early termination
     }

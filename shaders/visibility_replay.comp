@@ -1,9 +1,9 @@
 #version 450
-// Visibility per TF bin from the recorded bin runs of every ray (visibility_runs.comp):
-// the same per-sample compositing and 2^-24 fixed-point values as visibility.comp, summed
-// per run in registers and added to the global sums once per run. Integer sums are
+// e(b) per TF bin (and so vis(b) = alpha(b) e(b)) from the recorded bin runs of every ray
+// (visibility_runs.comp): the same per-sample compositing and 2^-24 fixed-point values as
+// visibility.comp, summed per run in registers and added to the global sums once per run. Integer sums are
 // associative, so the result equals visibility.comp's bit for bit, at a fraction of its
-// cost: no texture fetches, and one pair of atomics per run instead of per sample.
+// cost: no texture fetches, and one atomic per run instead of per sample.
 #extension GL_GOOGLE_include_directive : require
 #include "render_params.glsl"
 #include "fixed_point.glsl"
@@ -14,7 +14,7 @@ layout(std430, binding = 0) readonly buffer Views { RenderParams views[]; };
 layout(std430, binding = 1) readonly buffer Offsets { uint offsets[]; };  // rays + 1
 layout(std430, binding = 2) readonly buffer Runs { uint runs[]; };
 layout(std430, binding = 3) readonly buffer Opacity { float opacity[]; };
-layout(std430, binding = 4) buffer Sums { uvec4 sums[]; };
+layout(std430, binding = 4) buffer Sums { uvec2 sums[]; };  // per bin: e lo, hi
 
 layout(push_constant) uniform Push {
     uint rays;           // of this chunk of views: views * width * height
@@ -28,11 +28,11 @@ void add64(inout uvec2 s, uint v) {
     if (s.x < v) s.y += 1u;
 }
 
-void flush(uint bin, uint component, uvec2 s) {
+void flush(uint bin, uvec2 s) {
     if (s.x == 0u && s.y == 0u) return;
-    const uint old = atomicAdd(sums[bin][component], s.x);
+    const uint old = atomicAdd(sums[bin].x, s.x);
     const uint high = s.y + (old > 0xffffffffu - s.x ? 1u : 0u);
-    if (high != 0u) atomicAdd(sums[bin][component + 1u], high);
+    if (high != 0u) atomicAdd(sums[bin].y, high);
 }
 
 void main() {
@@ -43,12 +43,11 @@ void main() {
     for (uint i = offsets[ray]; i < offsets[ray + 1u]; ++i) {
         const uint bin = runs[i] >> 16, length = runs[i] & 0xffffu;
         const float alpha = opacity[bin];
-        uvec2 vis = uvec2(0u), e = uvec2(0u);
+        uvec2 e = uvec2(0u);
         bool done = false;
         for (uint k = 0u; k < length; ++k) {
             const float transparency = 1.0 - acc;
             precise float contribution = transparency * alpha;
-            add64(vis, to_fixed(contribution));
             add64(e, to_fixed(transparency));
             acc += contribution;
             if (acc >= early_termination) {
@@ -56,8 +55,7 @@ void main() {
                 break;
             }
         }
-        flush(bin, 0u, vis);
-        flush(bin, 2u, e);
+        flush(bin, e);
         if (done) return;
     }
 }

@@ -100,7 +100,7 @@ VisibilityBins visibility_reference(const VolumeRenderData& vol, const std::vect
     const Sampler sampler(vol);
     const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
     // Per-thread fixed-point sums, added at the end: integer sums, so order does not matter.
-    std::vector<std::vector<std::uint64_t>> vis(threads, std::vector<std::uint64_t>(corrected.size())), e = vis;
+    std::vector<std::vector<std::uint64_t>> e(threads, std::vector<std::uint64_t>(corrected.size()));
     std::vector<std::thread> pool;
     for (unsigned t = 0; t < threads; ++t)
         pool.emplace_back([&, t] {
@@ -131,7 +131,6 @@ VisibilityBins visibility_reference(const VolumeRenderData& vol, const std::vect
                             const std::size_t bin = bi + std::size_t{ni} * bg;
                             const float transparency = 1.0f - acc;
                             const float alpha = corrected[bin];
-                            vis[t][bin] += to_fixed(transparency * alpha);
                             e[t][bin] += to_fixed(transparency);
                             acc += transparency * alpha;
                             if (acc >= p.spacing[3]) break;
@@ -146,13 +145,10 @@ VisibilityBins visibility_reference(const VolumeRenderData& vol, const std::vect
     out.vis.assign(corrected.size(), 0.0);
     out.e.assign(corrected.size(), 0.0);
     for (std::size_t b = 0; b < corrected.size(); ++b) {
-        std::uint64_t sv = 0, se = 0;
-        for (unsigned t = 0; t < threads; ++t) {
-            sv += vis[t][b];
-            se += e[t][b];
-        }
-        out.vis[b] = static_cast<double>(sv) / kFixedOne;
+        std::uint64_t se = 0;
+        for (unsigned t = 0; t < threads; ++t) se += e[t][b];
         out.e[b] = static_cast<double>(se) / kFixedOne;
+        out.vis[b] = corrected[b] * out.e[b];  // every sample of bin b has opacity corrected[b]
     }
     return out;
 }
@@ -167,7 +163,7 @@ GpuVisibility::GpuVisibility(const gpu::Context& ctx, const VolumeRenderData& vo
     views_buf_ = std::make_unique<gpu::Buffer>(ctx, views_.size() * sizeof(RenderParams), vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::device);
     views_buf_->upload(std::as_bytes(std::span(views_)));
     opacity_ = std::make_unique<gpu::Buffer>(ctx, bins * sizeof(float), vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::upload);
-    sums_ = std::make_unique<gpu::Buffer>(ctx, bins * 16, vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::readback);
+    sums_ = std::make_unique<gpu::Buffer>(ctx, bins * 8, vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::readback);
     using DT = vk::DescriptorType;
     pipeline_ = std::make_unique<gpu::ComputePipeline>(
         ctx, gpu::PipelineDesc{.spirv = spirv::visibility,
@@ -283,15 +279,15 @@ VisibilityBins GpuVisibility::compute(const std::vector<float>& corrected) {
         const vk::MemoryBarrier done{.srcAccessMask = vk::AccessFlagBits::eShaderWrite, .dstAccessMask = vk::AccessFlagBits::eHostRead};
         cmd.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader, vk::PipelineStageFlagBits::eHost, {}, done, {}, {});
     });
-    const auto raw = sums_->download_vector<std::uint32_t>(4 * bins);
+    const auto raw = sums_->download_vector<std::uint32_t>(2 * bins);
     VisibilityBins out;
     out.intensity_bins = params_.intensity_bins;
     out.gradient_bins = params_.gradient_bins;
     out.vis.resize(bins);
     out.e.resize(bins);
     for (std::size_t b = 0; b < bins; ++b) {
-        out.vis[b] = static_cast<double>((std::uint64_t{raw[4 * b + 1]} << 32) | raw[4 * b]) / kFixedOne;
-        out.e[b] = static_cast<double>((std::uint64_t{raw[4 * b + 3]} << 32) | raw[4 * b + 2]) / kFixedOne;
+        out.e[b] = static_cast<double>((std::uint64_t{raw[2 * b + 1]} << 32) | raw[2 * b]) / kFixedOne;
+        out.vis[b] = corrected[b] * out.e[b];  // vis(b) = alpha(b) e(b): one opacity per bin
     }
     return out;
 }

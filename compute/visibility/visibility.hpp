@@ -1,8 +1,10 @@
 #pragma once
 // Observed visibility per intensity x gradient-magnitude bin (Wang, Chapter 3): rays from a
-// set of viewpoints with the renderer's sampling; per bin, vis(b) = sum of
-// (1 - alpha_in) alpha(z) over its samples z, and e(b) = sum of (1 - alpha_in). The GPU
-// kernel is shaders/visibility.comp; visibility_reference is its plain C++ twin.
+// set of viewpoints with the renderer's sampling; per bin, e(b) = sum of (1 - alpha_in)
+// over its samples z, and vis(b) = sum of (1 - alpha_in) alpha(z) = alpha(b) e(b), since all
+// samples of a bin share its opacity. The GPU kernels are shaders/visibility.comp (march)
+// and visibility_runs.comp + visibility_replay.comp (record once, replay per opacity
+// table); visibility_reference is their plain C++ twin.
 #include <cstdint>
 #include <memory>
 #include <vector>
