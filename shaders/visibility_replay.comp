@@ -1,6 +1,6 @@
 #version 450
 // e(b) per TF bin (and so vis(b) = alpha(b) e(b)) from the recorded bin runs of every ray
-// (visibility_runs.comp): the same per-sample compositing and 2^-24 fixed-point values as
+// (visibility_runs.comp, in linked 16-word blocks): the same per-sample compositing and 2^-24 fixed-point values as
 // visibility.comp, summed per run in registers and added to the global sums once per run. Integer sums are
 // associative, so the result equals visibility.comp's bit for bit, at a fraction of its
 // cost: no texture fetches, and one atomic per run instead of per sample.
@@ -11,8 +11,8 @@
 layout(local_size_x_id = 0) in;
 
 layout(std430, binding = 0) readonly buffer Views { RenderParams views[]; };
-layout(std430, binding = 1) readonly buffer Offsets { uint offsets[]; };  // rays + 1
-layout(std430, binding = 2) readonly buffer Runs { uint runs[]; };
+layout(std430, binding = 1) readonly buffer Heads { uint heads[]; };    // first block of each ray
+layout(std430, binding = 2) readonly buffer Blocks { uint blocks[]; };  // 15 runs + next block
 layout(std430, binding = 3) readonly buffer Opacity { float opacity[]; };
 layout(std430, binding = 4) buffer Sums { uvec2 sums[]; };  // per bin: e lo, hi
 
@@ -40,8 +40,16 @@ void main() {
     if (ray >= rays) return;
     const float early_termination = views[view_base + ray / rays_per_view].spacing.w;
     float acc = 0.0;
-    for (uint i = offsets[ray]; i < offsets[ray + 1u]; ++i) {
-        const uint bin = runs[i] >> 16, length = runs[i] & 0xffffu;
+    uint block = heads[ray], slot = 0u;
+    while (block != 0xffffffffu) {
+        if (slot == 15u) {  // on to the ray's next block
+            block = blocks[block * 16u + 15u];
+            slot = 0u;
+            continue;
+        }
+        const uint run = blocks[block * 16u + slot++];
+        if (run == 0u) break;  // the end of a partly filled last block
+        const uint bin = run >> 16, length = run & 0xffffu;
         const float alpha = opacity[bin];
         uvec2 e = uvec2(0u);
         bool done = false;

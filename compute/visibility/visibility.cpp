@@ -155,6 +155,8 @@ VisibilityBins visibility_reference(const VolumeRenderData& vol, const std::vect
 
 GpuVisibility::GpuVisibility(const gpu::Context& ctx, const VolumeRenderData& vol, const VisibilityParams& params)
     : ctx_(ctx), params_(params), views_(visibility_params(vol, params)) {
+    const double diagonal_mm = std::sqrt(vol.extent[0] * vol.extent[0] + vol.extent[1] * vol.extent[1] + vol.extent[2] * vol.extent[2]);
+    max_samples_per_ray_ = static_cast<std::uint64_t>(diagonal_mm / (params.step * vol.min_spacing())) + 4;
     GpuVolumeImages images = upload_volume_images(ctx, vol);
     volume_ = std::move(images.levels);
     gradient_ = std::move(images.gradient);
@@ -179,82 +181,90 @@ GpuVisibility::GpuVisibility(const gpu::Context& ctx, const VolumeRenderData& vo
 
 void GpuVisibility::record_runs() {
     using DT = vk::DescriptorType;
+    constexpr std::uint64_t kBlockBytes = 16 * 4, kRunsPerBlock = 15;  // as visibility_runs.comp
     const std::uint32_t w = views_[0].image[0], h = views_[0].image[1];
-    const std::uint64_t per_view = std::uint64_t{w} * h, rays = per_view * views_.size();
+    const std::uint32_t view_count = static_cast<std::uint32_t>(views_.size());
+    const std::uint64_t per_view = std::uint64_t{w} * h;
     // Runs may take half the device heap (lavapipe reports 2 GiB); beyond that we march.
     const vk::DeviceSize device_limit = ctx_.limits().maxStorageBufferRange, budget = ctx_.largest_device_heap() / 2;
     const vk::DeviceSize limit = params_.run_buffer_bytes ? std::min<vk::DeviceSize>(params_.run_buffer_bytes, device_limit) : device_limit;
     const std::uint64_t max_dispatch_rays = std::uint64_t{ctx_.limits().maxComputeWorkGroupCount[0]} * kReplayGroup;
-    if (rays * 4 > device_limit || per_view > max_dispatch_rays) return;
-    gpu::ComputePipeline runs_count(ctx_, gpu::PipelineDesc{.spirv = spirv::visibility_runs,
-                                                            .bindings = {DT::eStorageBuffer, DT::eCombinedImageSampler, DT::eCombinedImageSampler,
-                                                                         DT::eStorageBuffer, DT::eStorageBuffer},
-                                                            .push_constant_bytes = 4,
-                                                            .specialization = {kGroup, kGroup, 0u},
-                                                            .max_sets = 1});
-    auto run_pass = [&](gpu::ComputePipeline& pipe, vk::DescriptorSet set, std::uint32_t first_view, std::uint32_t count) {
+    if (per_view * 4 > device_limit || per_view > max_dispatch_rays) return;
+    // A group's block pool: at most one buffer, and no more than every sample as its own run.
+    const std::uint64_t samples_per_ray = max_samples_per_ray_;
+    auto pool_blocks = [&](std::uint32_t views) {
+        const std::uint64_t bound = views * per_view * (1 + samples_per_ray / kRunsPerBlock + 1);
+        return std::max<std::uint64_t>(1, std::min<std::uint64_t>(bound, std::min(limit, budget) / kBlockBytes));
+    };
+
+    gpu::ComputePipeline recorder(ctx_, gpu::PipelineDesc{.spirv = spirv::visibility_runs,
+                                                          .bindings = {DT::eStorageBuffer, DT::eCombinedImageSampler, DT::eCombinedImageSampler,
+                                                                       DT::eStorageBuffer, DT::eStorageBuffer, DT::eStorageBuffer},
+                                                          .push_constant_bytes = 4,
+                                                          .specialization = {kGroup, kGroup},
+                                                          .max_sets = view_count + 1});
+    gpu::Buffer pool(ctx_, (4 + view_count) * 4, vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::readback);
+    // Records views [first, first + count) into a new chunk; false when its pool overflowed.
+    // `view_runs` receives every view's run count either way.
+    std::vector<std::uint32_t> view_runs(view_count, 0);
+    auto record = [&](std::uint32_t first, std::uint32_t count, RunChunk& chunk) {
+        const std::uint64_t blocks = pool_blocks(count);
+        chunk = {first, count, nullptr, nullptr, {}};
+        chunk.heads = std::make_unique<gpu::Buffer>(ctx_, count * per_view * 4, vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::device);
+        chunk.runs = std::make_unique<gpu::Buffer>(ctx_, blocks * kBlockBytes, vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::device);
+        std::vector<std::uint32_t> header(4 + view_count, 0);
+        header[1] = static_cast<std::uint32_t>(blocks);
+        pool.upload(std::as_bytes(std::span(header)));
+        const gpu::Resource res[] = {gpu::Resource::storage_buffer(*views_buf_), gpu::Resource::sampled_image(*volume_, *sampler_),
+                                     gpu::Resource::sampled_image(*gradient_, *sampler_), gpu::Resource::storage_buffer(*chunk.heads),
+                                     gpu::Resource::storage_buffer(*chunk.runs), gpu::Resource::storage_buffer(pool)};
+        const vk::DescriptorSet set = recorder.make_set(res);
         ctx_.submit_and_wait([&](vk::CommandBuffer cmd) {
-            pipe.dispatch(cmd, set, {gpu::groups_for(w, kGroup), gpu::groups_for(h, kGroup), count}, first_view);
+            recorder.dispatch(cmd, set, {gpu::groups_for(w, kGroup), gpu::groups_for(h, kGroup), count}, first);
             const vk::MemoryBarrier done{.srcAccessMask = vk::AccessFlagBits::eShaderWrite, .dstAccessMask = vk::AccessFlagBits::eHostRead};
             cmd.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader, vk::PipelineStageFlagBits::eHost, {}, done, {}, {});
         });
+        const auto got = pool.download_vector<std::uint32_t>(4 + view_count);
+        for (std::uint32_t v = first; v < first + count; ++v) view_runs[v] = got[4 + v];
+        return got[2] == 0;
     };
-    auto resources = [&](gpu::Buffer& ray_runs, gpu::Buffer& runs) {
-        return std::array{gpu::Resource::storage_buffer(*views_buf_), gpu::Resource::sampled_image(*volume_, *sampler_),
-                          gpu::Resource::sampled_image(*gradient_, *sampler_), gpu::Resource::storage_buffer(ray_runs), gpu::Resource::storage_buffer(runs)};
-    };
-    // Pass 1: runs per ray, all views at once.
-    gpu::Buffer counts(ctx_, rays * 4, vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::readback);
-    gpu::Buffer placeholder(ctx_, 4, vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::device);
-    run_pass(runs_count, runs_count.make_set(resources(counts, placeholder)), 0, static_cast<std::uint32_t>(views_.size()));
-    const std::vector<std::uint32_t> n = counts.download_vector<std::uint32_t>(rays);
-    // Chunks of consecutive views whose runs fit one buffer; offsets local to each chunk.
-    std::vector<std::vector<std::uint32_t>> offsets;
-    std::uint64_t total = 0, in_chunk = 0;
-    for (std::uint32_t v = 0; v < views_.size(); ++v) {
-        std::uint64_t view_runs = 0;
-        for (std::uint64_t r = v * per_view; r < (v + 1) * per_view; ++r) view_runs += n[r];
-        total += view_runs;
-        if (view_runs * 4 > limit || total * 4 > budget) {  // too large for replay: keep marching
-            chunks_.clear();
-            return;
+    // Usually one pass holds every view. Otherwise the run counts it returned say how to
+    // group the views so that each group's runs fit one buffer; one more pass per group.
+    chunks_.resize(1);
+    if (!record(0, view_count, chunks_[0])) {
+        chunks_.clear();
+        std::uint64_t total = 0, chunk_need = 0;  // blocks: all chunks, the last chunk
+        for (std::uint32_t v = 0; v < view_count; ++v) {
+            const std::uint64_t need = view_runs[v] / kRunsPerBlock + per_view + 1;  // blocks, at worst one partial block per ray
+            total += need;
+            if (need > pool_blocks(1) || total * kBlockBytes > budget) {  // too large for replay: keep marching
+                chunks_.clear();
+                return;
+            }
+            if (chunks_.empty() || (chunks_.back().views + 1) * per_view > max_dispatch_rays ||
+                (chunks_.back().views + 1) * per_view * 4 > limit || chunk_need + need > pool_blocks(chunks_.back().views + 1)) {
+                chunks_.push_back({v, 0, nullptr, nullptr, {}});
+                chunk_need = 0;
+            }
+            ++chunks_.back().views;
+            chunk_need += need;
         }
-        const std::uint64_t chunk_rays = chunks_.empty() ? 0 : (chunks_.back().views + 1) * per_view;
-        if (chunks_.empty() || (in_chunk + view_runs) * 4 > limit || chunk_rays + 1 > limit / 4 || chunk_rays > max_dispatch_rays) {
-            chunks_.push_back({v, 0, nullptr, nullptr, {}});
-            offsets.emplace_back(1, 0u);
-            in_chunk = 0;
-        }
-        auto& off = offsets.back();
-        for (std::uint64_t r = v * per_view; r < (v + 1) * per_view; ++r) off.push_back(off.back() + n[r]);
-        in_chunk += view_runs;
-        ++chunks_.back().views;
+        for (RunChunk& chunk : chunks_)
+            if (!record(chunk.first_view, chunk.views, chunk)) throw DeviceError("visibility: the ray-run pool overflowed after planning (internal error)");
     }
-    // Pass 2, per chunk: write the runs at the offsets.
-    gpu::ComputePipeline runs_write(ctx_, gpu::PipelineDesc{.spirv = spirv::visibility_runs,
-                                                            .bindings = {DT::eStorageBuffer, DT::eCombinedImageSampler, DT::eCombinedImageSampler,
-                                                                         DT::eStorageBuffer, DT::eStorageBuffer},
-                                                            .push_constant_bytes = 4,
-                                                            .specialization = {kGroup, kGroup, 1u},
-                                                            .max_sets = static_cast<std::uint32_t>(chunks_.size())});
     replay_ = std::make_unique<gpu::ComputePipeline>(
         ctx_, gpu::PipelineDesc{.spirv = spirv::visibility_replay,
                                 .bindings = {DT::eStorageBuffer, DT::eStorageBuffer, DT::eStorageBuffer, DT::eStorageBuffer, DT::eStorageBuffer},
                                 .push_constant_bytes = 12,
                                 .specialization = {kReplayGroup},
                                 .max_sets = static_cast<std::uint32_t>(chunks_.size())});
-    for (std::size_t c = 0; c < chunks_.size(); ++c) {
-        RunChunk& chunk = chunks_[c];
-        chunk.offsets = std::make_unique<gpu::Buffer>(ctx_, offsets[c].size() * 4, vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::device);
-        chunk.offsets->upload(std::as_bytes(std::span(offsets[c])));
-        chunk.runs = std::make_unique<gpu::Buffer>(ctx_, std::max<std::uint64_t>(offsets[c].back(), 1) * 4, vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::device);
-        run_pass(runs_write, runs_write.make_set(resources(*chunk.offsets, *chunk.runs)), chunk.first_view, chunk.views);
-        const gpu::Resource res[] = {gpu::Resource::storage_buffer(*views_buf_), gpu::Resource::storage_buffer(*chunk.offsets),
-                                     gpu::Resource::storage_buffer(*chunk.runs), gpu::Resource::storage_buffer(*opacity_),
-                                     gpu::Resource::storage_buffer(*sums_)};
+    recorded_runs_ = 0;
+    for (std::uint32_t v = 0; v < view_count; ++v) recorded_runs_ += view_runs[v];
+    for (RunChunk& chunk : chunks_) {
+        const gpu::Resource res[] = {gpu::Resource::storage_buffer(*views_buf_), gpu::Resource::storage_buffer(*chunk.heads), gpu::Resource::storage_buffer(*chunk.runs),
+                                     gpu::Resource::storage_buffer(*opacity_), gpu::Resource::storage_buffer(*sums_)};
         chunk.set = replay_->make_set(res);
     }
-    recorded_runs_ = total;
 }
 
 VisibilityBins GpuVisibility::compute(const std::vector<float>& corrected) {

@@ -74,13 +74,14 @@ private:
     std::unique_ptr<gpu::Buffer> views_buf_, opacity_, sums_;
     std::unique_ptr<gpu::ComputePipeline> pipeline_;
     vk::DescriptorSet set_{};
-    // Replay (when the runs fit): per chunk of consecutive views, the per-ray offsets and
-    // the runs (each within maxStorageBufferRange), and the replay kernel.
+    // Replay (when the runs fit): per chunk of consecutive views, the first block of each
+    // ray and the linked 16-word blocks of runs (each within maxStorageBufferRange).
     struct RunChunk {
         std::uint32_t first_view = 0, views = 0;
-        std::unique_ptr<gpu::Buffer> offsets, runs;
+        std::unique_ptr<gpu::Buffer> heads, runs;
         vk::DescriptorSet set{};
     };
+    std::uint64_t max_samples_per_ray_ = 0;  // bounds the block pool of small volumes
     std::uint64_t recorded_runs_ = 0;
     std::vector<RunChunk> chunks_;
     std::unique_ptr<gpu::ComputePipeline> replay_;
