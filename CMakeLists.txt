@@ -46,6 +46,12 @@ if(VISTF_NATIVE AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   # PUBLIC: everything that shares Eigen types with the core must agree on vector width.
   target_compile_options(vistf_core PUBLIC -march=native)
 endif()
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  # The C++ references must do exactly the arithmetic the shaders do (`precise`: no fused
+  # multiply-add). GCC contracts a * b + c into an FMA by default in C++ whenever the target
+  # has one (-march=native does), which moved samples across bin edges on oblique rays.
+  target_compile_options(vistf_core PUBLIC -ffp-contract=off)
+endif()
 
 include(shaders/shaders.cmake)
 include(engine/tf/presets.cmake)

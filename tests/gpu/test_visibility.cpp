@@ -1,5 +1,6 @@
-// shaders/visibility.comp against visibility_reference (per bin on axis views; totals and
-// distributions everywhere), bit-for-bit determinism, and the analytic sums through a slab.
+// shaders/visibility.comp (and its record/replay twins) against visibility_reference: per bin
+// (relative 1e-4) on axis and oblique, jittered views, phantoms and real data; bit-for-bit
+// determinism; replay equal to marching; the sums through a slab.
 #include <cmath>
 #include <random>
 
@@ -67,9 +68,7 @@ TEST_F(GpuTest, VisibilityMatchesReferenceOnPhantoms) {
             const auto alpha = corrected_opacity(random_opacity(256 * 16, 3), vp.step);
             const VisibilityBins g = gv.compute(alpha), c = visibility_reference(vol, alpha, gv.views());
             expect_distributions_match(g, c, std::to_string(views) + " views");
-            // Per bin (relative 1e-4) on the six axis views. Oblique views still see a few
-            // samples land in a neighbouring bin on lavapipe (see the issue note): not yet per bin.
-            if (views == 6) expect_bins_match(g, c, "6 views");
+            expect_bins_match(g, c, std::to_string(views) + " views");
         }
     }
 }
@@ -82,7 +81,15 @@ TEST_F(GpuTest, VisibilityMatchesReferenceOnRealData) {
     vp.image = 96;
     GpuVisibility gv(ctx(), vol, vp);
     const auto alpha = corrected_opacity(random_opacity(256 * 16, 9), vp.step);
-    expect_distributions_match(gv.compute(alpha), visibility_reference(vol, alpha, gv.views()), "engine");
+    const VisibilityBins g = gv.compute(alpha), c = visibility_reference(vol, alpha, gv.views());
+    expect_distributions_match(g, c, "engine");
+    expect_bins_match(g, c, "engine, 6 views");
+    vp.views = 7;  // oblique views, jittered
+    vp.jitter = true;
+    vp.image = 64;
+    GpuVisibility oblique(ctx(), vol, vp);
+    const VisibilityBins go = oblique.compute(alpha), co = visibility_reference(vol, alpha, oblique.views());
+    expect_bins_match(go, co, "engine, 7 oblique views");
 }
 
 TEST_F(GpuTest, VisibilityIsDeterministicBitForBit) {
