@@ -10,13 +10,17 @@
 // scheduling; the sums replayed from them do not. When the pool runs out, `overflow` is set
 // and writing stops, but every ray still adds its run count to view_runs[view], so that the
 // host can split the views into groups that fit and record each group again.
+// With ACCUMULATE = 1 (the first pass) it also composites each sample with the opacity
+// table, as visibility.comp does, and adds e(b) per run: the first evaluation comes free.
 // The host dispatches views [view_base, view_base + z count); rays are numbered within the
 // dispatch: (z * height + y) * width + x.
 #extension GL_GOOGLE_include_directive : require
 #include "render_params.glsl"
 #include "hash.glsl"
+#include "fixed_point.glsl"
 
 layout(local_size_x_id = 0, local_size_y_id = 1) in;
+layout(constant_id = 2) const uint ACCUMULATE = 0u;
 
 layout(std430, binding = 0) readonly buffer Views { RenderParams views[]; };
 layout(binding = 1) uniform usampler3D volume_tex;
@@ -30,6 +34,8 @@ layout(std430, binding = 5) buffer Pool {
     uint pad;
     uint view_runs[];  // per view (all views, not only this dispatch's)
 };
+layout(std430, binding = 6) readonly buffer Opacity { float opacity[]; };  // per bin, step-corrected
+layout(std430, binding = 7) buffer Sums { uvec2 sums[]; };                // per bin: e lo, hi
 layout(push_constant) uniform Push { uint view_base; };
 
 const uint NONE = 0xffffffffu;
@@ -61,6 +67,18 @@ void emit(uint ray, uint run) {
     blocks[block * 16u + slot++] = run;
 }
 
+void add64(inout uvec2 s, uint v) {
+    s.x += v;
+    if (s.x < v) s.y += 1u;
+}
+
+void flush(uint bin, uvec2 s) {
+    if (ACCUMULATE == 0u || (s.x == 0u && s.y == 0u)) return;
+    const uint old = atomicAdd(sums[bin].x, s.x);
+    const uint high = s.y + (old > 0xffffffffu - s.x ? 1u : 0u);
+    if (high != 0u) atomicAdd(sums[bin].y, high);
+}
+
 void main() {
     const uint view = view_base + gl_GlobalInvocationID.z;
     p = views[view];
@@ -71,19 +89,35 @@ void main() {
     VisRay r;
     if (!visibility_ray(px, view, r)) return;
     uint bin = NONE, length = 0u;
+    float acc = 0.0;
+    bool live = true;           // compositing until early termination (recording goes on)
+    uvec2 e = uvec2(0u);        // this run's e
     for (uint k = 0u;; ++k) {
         const float t = sample_t(r, k);
         if (past_exit(r, t)) break;
         const uint b = sample_bin(r, t);
-        if (b == bin && length < 65535u) {
-            ++length;
-            continue;
+        if (b != bin || length == 65535u) {
+            if (length > 0u) {
+                emit(ray, (bin << 16) | length);
+                flush(bin, e);
+            }
+            bin = b;
+            length = 0u;
+            e = uvec2(0u);
         }
-        if (length > 0u) emit(ray, (bin << 16) | length);
-        bin = b;
-        length = 1u;
+        ++length;
+        if (ACCUMULATE == 1u && live) {  // exactly visibility.comp's per-sample arithmetic
+            const float transparency = 1.0 - acc;
+            precise float contribution = transparency * opacity[b];
+            add64(e, to_fixed(transparency));
+            acc += contribution;
+            live = acc < p.spacing.w;
+        }
     }
-    if (length > 0u) emit(ray, (bin << 16) | length);
+    if (length > 0u) {
+        emit(ray, (bin << 16) | length);
+        flush(bin, e);
+    }
     if (writing && block != NONE && slot < RUNS_PER_BLOCK) blocks[block * 16u + slot] = 0u;  // end of the ray's runs
     atomicAdd(view_runs[view], count);
 }

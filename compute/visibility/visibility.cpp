@@ -1,6 +1,7 @@
 #include "compute/visibility/visibility.hpp"
 
 #include <cmath>
+#include <optional>
 #include <thread>
 
 #include <shaders/spirv.hpp>
@@ -157,7 +158,7 @@ GpuVisibility::GpuVisibility(const gpu::Context& ctx, const VolumeRenderData& vo
     : ctx_(ctx), params_(params), views_(visibility_params(vol, params)) {
     const double diagonal_mm = std::sqrt(vol.extent[0] * vol.extent[0] + vol.extent[1] * vol.extent[1] + vol.extent[2] * vol.extent[2]);
     max_samples_per_ray_ = static_cast<std::uint64_t>(diagonal_mm / (params.step * vol.min_spacing())) + 4;
-    GpuVolumeImages images = upload_volume_images(ctx, vol);
+    GpuVolumeImages images = upload_volume_images(ctx, vol, /*magnitude_only=*/true);
     volume_ = std::move(images.levels);
     gradient_ = std::move(images.gradient);
     sampler_ = gpu::make_nearest_sampler(ctx);
@@ -176,10 +177,9 @@ GpuVisibility::GpuVisibility(const gpu::Context& ctx, const VolumeRenderData& vo
                                  gpu::Resource::sampled_image(*gradient_, *sampler_), gpu::Resource::storage_buffer(*opacity_),
                                  gpu::Resource::storage_buffer(*sums_)};
     set_ = pipeline_->make_set(res);
-    if (params.replay) record_runs();
 }
 
-void GpuVisibility::record_runs() {
+bool GpuVisibility::record_runs() {
     using DT = vk::DescriptorType;
     constexpr std::uint64_t kBlockBytes = 16 * 4, kRunsPerBlock = 15;  // as visibility_runs.comp
     const std::uint32_t w = views_[0].image[0], h = views_[0].image[1];
@@ -189,7 +189,7 @@ void GpuVisibility::record_runs() {
     const vk::DeviceSize device_limit = ctx_.limits().maxStorageBufferRange, budget = ctx_.largest_device_heap() / 2;
     const vk::DeviceSize limit = params_.run_buffer_bytes ? std::min<vk::DeviceSize>(params_.run_buffer_bytes, device_limit) : device_limit;
     const std::uint64_t max_dispatch_rays = std::uint64_t{ctx_.limits().maxComputeWorkGroupCount[0]} * kReplayGroup;
-    if (per_view * 4 > device_limit || per_view > max_dispatch_rays) return;
+    if (per_view * 4 > device_limit || per_view > max_dispatch_rays) return false;
     // A group's block pool: at most one buffer, and no more than every sample as its own run.
     const std::uint64_t samples_per_ray = max_samples_per_ray_;
     auto pool_blocks = [&](std::uint32_t views) {
@@ -197,17 +197,22 @@ void GpuVisibility::record_runs() {
         return std::max<std::uint64_t>(1, std::min<std::uint64_t>(bound, std::min(limit, budget) / kBlockBytes));
     };
 
-    gpu::ComputePipeline recorder(ctx_, gpu::PipelineDesc{.spirv = spirv::visibility_runs,
-                                                          .bindings = {DT::eStorageBuffer, DT::eCombinedImageSampler, DT::eCombinedImageSampler,
-                                                                       DT::eStorageBuffer, DT::eStorageBuffer, DT::eStorageBuffer},
-                                                          .push_constant_bytes = 4,
-                                                          .specialization = {kGroup, kGroup},
-                                                          .max_sets = view_count + 1});
+    // The first pass also accumulates e for the current opacity table; re-recordings do not.
+    auto recorder = [&](std::uint32_t accumulate) {
+        return gpu::ComputePipeline(ctx_, gpu::PipelineDesc{.spirv = spirv::visibility_runs,
+                                                            .bindings = {DT::eStorageBuffer, DT::eCombinedImageSampler, DT::eCombinedImageSampler, DT::eStorageBuffer,
+                                                                         DT::eStorageBuffer, DT::eStorageBuffer, DT::eStorageBuffer, DT::eStorageBuffer},
+                                                            .push_constant_bytes = 4,
+                                                            .specialization = {kGroup, kGroup, accumulate},
+                                                            .max_sets = accumulate ? 1u : view_count});
+    };
+    gpu::ComputePipeline first_recorder = recorder(1);
+    std::optional<gpu::ComputePipeline> re_recorder;
     gpu::Buffer pool(ctx_, (4 + view_count) * 4, vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::readback);
     // Records views [first, first + count) into a new chunk; false when its pool overflowed.
     // `view_runs` receives every view's run count either way.
     std::vector<std::uint32_t> view_runs(view_count, 0);
-    auto record = [&](std::uint32_t first, std::uint32_t count, RunChunk& chunk) {
+    auto record = [&](gpu::ComputePipeline& pipe, std::uint32_t first, std::uint32_t count, RunChunk& chunk) {
         const std::uint64_t blocks = pool_blocks(count);
         chunk = {first, count, nullptr, nullptr, {}};
         chunk.heads = std::make_unique<gpu::Buffer>(ctx_, count * per_view * 4, vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::device);
@@ -217,10 +222,18 @@ void GpuVisibility::record_runs() {
         pool.upload(std::as_bytes(std::span(header)));
         const gpu::Resource res[] = {gpu::Resource::storage_buffer(*views_buf_), gpu::Resource::sampled_image(*volume_, *sampler_),
                                      gpu::Resource::sampled_image(*gradient_, *sampler_), gpu::Resource::storage_buffer(*chunk.heads),
-                                     gpu::Resource::storage_buffer(*chunk.runs), gpu::Resource::storage_buffer(pool)};
-        const vk::DescriptorSet set = recorder.make_set(res);
+                                     gpu::Resource::storage_buffer(*chunk.runs), gpu::Resource::storage_buffer(pool),
+                                     gpu::Resource::storage_buffer(*opacity_), gpu::Resource::storage_buffer(*sums_)};
+        const vk::DescriptorSet set = pipe.make_set(res);
         ctx_.submit_and_wait([&](vk::CommandBuffer cmd) {
-            recorder.dispatch(cmd, set, {gpu::groups_for(w, kGroup), gpu::groups_for(h, kGroup), count}, first);
+            if (&pipe == &first_recorder) {
+                cmd.fillBuffer(sums_->handle(), 0, VK_WHOLE_SIZE, 0);
+                // The clear lands before the atomics add to the sums.
+                const vk::MemoryBarrier cleared{.srcAccessMask = vk::AccessFlagBits::eTransferWrite,
+                                                .dstAccessMask = vk::AccessFlagBits::eShaderRead | vk::AccessFlagBits::eShaderWrite};
+                cmd.pipelineBarrier(vk::PipelineStageFlagBits::eTransfer, vk::PipelineStageFlagBits::eComputeShader, {}, cleared, {}, {});
+            }
+            pipe.dispatch(cmd, set, {gpu::groups_for(w, kGroup), gpu::groups_for(h, kGroup), count}, first);
             const vk::MemoryBarrier done{.srcAccessMask = vk::AccessFlagBits::eShaderWrite, .dstAccessMask = vk::AccessFlagBits::eHostRead};
             cmd.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader, vk::PipelineStageFlagBits::eHost, {}, done, {}, {});
         });
@@ -230,8 +243,9 @@ void GpuVisibility::record_runs() {
     };
     // Usually one pass holds every view. Otherwise the run counts it returned say how to
     // group the views so that each group's runs fit one buffer; one more pass per group.
+    // The first pass composites all views: its sums are complete even when its pool overflowed.
     chunks_.resize(1);
-    if (!record(0, view_count, chunks_[0])) {
+    if (!record(first_recorder, 0, view_count, chunks_[0])) {
         chunks_.clear();
         std::uint64_t total = 0, chunk_need = 0;  // blocks: all chunks, the last chunk
         for (std::uint32_t v = 0; v < view_count; ++v) {
@@ -239,7 +253,7 @@ void GpuVisibility::record_runs() {
             total += need;
             if (need > pool_blocks(1) || total * kBlockBytes > budget) {  // too large for replay: keep marching
                 chunks_.clear();
-                return;
+                return true;
             }
             if (chunks_.empty() || (chunks_.back().views + 1) * per_view > max_dispatch_rays ||
                 (chunks_.back().views + 1) * per_view * 4 > limit || chunk_need + need > pool_blocks(chunks_.back().views + 1)) {
@@ -249,8 +263,9 @@ void GpuVisibility::record_runs() {
             ++chunks_.back().views;
             chunk_need += need;
         }
+        re_recorder.emplace(recorder(0));
         for (RunChunk& chunk : chunks_)
-            if (!record(chunk.first_view, chunk.views, chunk)) throw DeviceError("visibility: the ray-run pool overflowed after planning (internal error)");
+            if (!record(*re_recorder, chunk.first_view, chunk.views, chunk)) throw DeviceError("visibility: the ray-run pool overflowed after planning (internal error)");
     }
     replay_ = std::make_unique<gpu::ComputePipeline>(
         ctx_, gpu::PipelineDesc{.spirv = spirv::visibility_replay,
@@ -265,6 +280,7 @@ void GpuVisibility::record_runs() {
                                      gpu::Resource::storage_buffer(*opacity_), gpu::Resource::storage_buffer(*sums_)};
         chunk.set = replay_->make_set(res);
     }
+    return true;
 }
 
 VisibilityBins GpuVisibility::compute(const std::vector<float>& corrected) {
@@ -272,7 +288,12 @@ VisibilityBins GpuVisibility::compute(const std::vector<float>& corrected) {
     if (corrected.size() != bins) throw std::invalid_argument("GpuVisibility: opacity table size");
     opacity_->upload(std::as_bytes(std::span(corrected)));
     const std::uint32_t w = views_[0].image[0], h = views_[0].image[1];
-    ctx_.submit_and_wait([&](vk::CommandBuffer cmd) {
+    bool accumulated = false;  // the first call records the runs, with this table's sums on the way
+    if (params_.replay && !recording_tried_) {
+        recording_tried_ = true;
+        accumulated = record_runs();
+    }
+    if (!accumulated) ctx_.submit_and_wait([&](vk::CommandBuffer cmd) {
         cmd.fillBuffer(sums_->handle(), 0, VK_WHOLE_SIZE, 0);
         // The clear lands before the atomics add to the sums.
         const vk::MemoryBarrier cleared{.srcAccessMask = vk::AccessFlagBits::eTransferWrite,

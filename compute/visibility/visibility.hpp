@@ -58,13 +58,17 @@ public:
     GpuVisibility(const gpu::Context& ctx, const VolumeRenderData& vol, const VisibilityParams& params);
     VisibilityBins compute(const std::vector<float>& corrected_opacity);
     const std::vector<RenderParams>& views() const { return views_; }
-    /// Runs recorded for replay; 0 when compute() marches the volume every time.
+    /// Runs recorded for replay (by the first compute(), which also gives its result); 0 before
+    /// that, and when compute() marches the volume every time.
     std::uint64_t recorded_runs() const { return recorded_runs_; }
     /// Buffers (chunks of consecutive views) the runs are kept in.
     std::size_t run_chunks() const { return chunks_.size(); }
 
 private:
-    void record_runs();
+    /// Records the runs (first compute() call); true when that pass also left the sums of the
+    /// current opacity table in sums_.
+    bool record_runs();
+    bool recording_tried_ = false;
 
     const gpu::Context& ctx_;
     VisibilityParams params_;

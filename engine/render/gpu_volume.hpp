@@ -14,6 +14,8 @@ struct GpuVolumeImages {
 };
 
 /// Uploads `vol`; throws DeviceError (with sizes and the limit) when the device cannot hold it.
-GpuVolumeImages upload_volume_images(const gpu::Context& ctx, const VolumeRenderData& vol);
+/// `magnitude_only`: the gradient image is R8_UINT with only |g| / gradient_max (the RGBA
+/// texels' w channel), all that the visibility kernels read: a quarter of the texel data.
+GpuVolumeImages upload_volume_images(const gpu::Context& ctx, const VolumeRenderData& vol, bool magnitude_only = false);
 
 }  // namespace vistf

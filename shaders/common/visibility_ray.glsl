@@ -1,7 +1,8 @@
 // The samples of one visibility ray, shared by visibility.comp (which marches and
 // accumulates) and visibility_runs.comp (which records each ray's bin sequence once, so that
 // visibility_replay.comp can re-accumulate it for new opacities without sampling again).
-// The includer declares `p` (the view's RenderParams) and includes raycast_common.glsl.
+// The includer declares `p` (the view's RenderParams) and includes raycast_common.glsl;
+// its `gradient_tex` is the R8_UINT gradient-magnitude image (the renderer's RGBA texels' w).
 // Reference: compute/visibility/visibility.cpp (visibility_reference).
 
 struct VisRay {
@@ -30,6 +31,25 @@ bool visibility_ray(uvec2 px, uint view, out VisRay r) {
 float sample_t(VisRay r, uint k) { precise float t = r.t_start + float(k) * r.step; return t; }
 bool past_exit(VisRay r, float t) { return t > r.t_far - EXIT_MARGIN * r.step; }
 
+// |g| / gradient_max interpolated from the R8 magnitude texels: the same arithmetic as
+// trilinear_gradient(v).w on the RGBA texels (interpolation is component-wise).
+float trilinear_gradient_magnitude(vec3 v) {
+    const vec3 f = floor(v);
+    precise vec3 w = v - f;
+    const ivec3 c = ivec3(f);
+    const float c000 = float(texelFetch(gradient_tex, clamp_voxel(c), 0).r);
+    const float c100 = float(texelFetch(gradient_tex, clamp_voxel(c + ivec3(1, 0, 0)), 0).r);
+    const float c010 = float(texelFetch(gradient_tex, clamp_voxel(c + ivec3(0, 1, 0)), 0).r);
+    const float c110 = float(texelFetch(gradient_tex, clamp_voxel(c + ivec3(1, 1, 0)), 0).r);
+    const float c001 = float(texelFetch(gradient_tex, clamp_voxel(c + ivec3(0, 0, 1)), 0).r);
+    const float c101 = float(texelFetch(gradient_tex, clamp_voxel(c + ivec3(1, 0, 1)), 0).r);
+    const float c011 = float(texelFetch(gradient_tex, clamp_voxel(c + ivec3(0, 1, 1)), 0).r);
+    const float c111 = float(texelFetch(gradient_tex, clamp_voxel(c + ivec3(1, 1, 1)), 0).r);
+    const float x00 = lerp1(c000, c100, w.x), x10 = lerp1(c010, c110, w.x), x01 = lerp1(c001, c101, w.x), x11 = lerp1(c011, c111, w.x);
+    precise float g = lerp1(lerp1(x00, x10, w.y), lerp1(x01, x11, w.y), w.z) * (1.0 / 255.0);
+    return g;
+}
+
 // The TF bin (intensity fastest) of the sample at distance t.
 uint sample_bin(VisRay r, float t) {
     precise vec3 v = r.o_v + r.d_v * t;
@@ -37,6 +57,6 @@ uint sample_bin(VisRay r, float t) {
     const float intensity = clamp(mapped, 0.0, 1.0);
     const uint bi = min(uint(intensity * float(p.tf_dims.x)), p.tf_dims.x - 1u);
     uint bg = 0u;
-    if (p.tf_dims.y > 1u) bg = min(uint(trilinear_gradient(v).w * float(p.tf_dims.y)), p.tf_dims.y - 1u);
+    if (p.tf_dims.y > 1u) bg = min(uint(trilinear_gradient_magnitude(v) * float(p.tf_dims.y)), p.tf_dims.y - 1u);
     return bi + p.tf_dims.x * bg;
 }

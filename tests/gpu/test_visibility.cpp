@@ -118,14 +118,15 @@ TEST_F(GpuTest, ReplayOfRecordedRunsEqualsMarchingBitForBit) {
             GpuVisibility march(ctx(), vol, vp);
             vp.replay = true;
             GpuVisibility replay(ctx(), vol, vp);
-            EXPECT_EQ(march.recorded_runs(), 0u);
-            ASSERT_GT(replay.recorded_runs(), 0u);
-            for (std::uint32_t seed : {2u, 8u}) {
+            // The first call records the runs and accumulates on the way; later calls replay.
+            for (std::uint32_t seed : {2u, 8u, 11u}) {
                 const auto alpha = corrected_opacity(random_opacity(256 * 16, seed), vp.step);
                 const VisibilityBins a = march.compute(alpha), b = replay.compute(alpha);
                 EXPECT_EQ(a.vis, b.vis) << views << " views, early termination " << et;
                 EXPECT_EQ(a.e, b.e) << views << " views, early termination " << et;
             }
+            EXPECT_EQ(march.recorded_runs(), 0u);
+            EXPECT_GT(replay.recorded_runs(), 0u);
         }
     // Runs split over several buffers (chunks of views), as large volumes need.
     VisibilityParams vp;
@@ -135,11 +136,13 @@ TEST_F(GpuTest, ReplayOfRecordedRunsEqualsMarchingBitForBit) {
     vp.replay = true;
     vp.run_buffer_bytes = 300 * 1024;  // about one view per buffer
     GpuVisibility chunked(ctx(), vol, vp);
+    for (std::uint32_t seed : {4u, 5u}) {
+        const auto alpha = corrected_opacity(random_opacity(256 * 16, seed), vp.step);
+        const VisibilityBins a = march.compute(alpha), b = chunked.compute(alpha);
+        EXPECT_EQ(a.vis, b.vis);
+        EXPECT_EQ(a.e, b.e);
+    }
     EXPECT_GT(chunked.run_chunks(), 1u);
-    const auto alpha = corrected_opacity(random_opacity(256 * 16, 4), vp.step);
-    const VisibilityBins a = march.compute(alpha), b = chunked.compute(alpha);
-    EXPECT_EQ(a.vis, b.vis);
-    EXPECT_EQ(a.e, b.e);
 }
 
 TEST_F(GpuTest, VisibilityThroughASlabSumsAnalytically) {

@@ -215,11 +215,10 @@ int cmd_auto_tf(std::vector<std::string> argv, const GlobalOptions& global) {
     report.stage("histogram");
 
     cp.ncut.seed = 0;
-    auto visibility = [&] {  // records every ray's bin runs: part of the optimisation's time
+    auto visibility = [&] {  // the volume on the device: part of the optimisation's time
         const auto t0 = std::chrono::steady_clock::now();
         auto gv = std::make_unique<GpuVisibility>(ctx, vol, vp);
         report.json()["timings_s"]["visibility_setup"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        report.json()["visibility_runs"] = gv->recorded_runs();
         return gv;
     };
     if (compare) {
@@ -248,6 +247,7 @@ int cmd_auto_tf(std::vector<std::string> argv, const GlobalOptions& global) {
                                 {"js_divergence_to_int_target", js_int}});
         }
         report.stage("optimization_and_render");
+        report.json()["visibility_runs"] = gv.recorded_runs();
         write_png(*out, contact_sheet(tiles, 3));
         std::printf("wrote %s: int, gmag, occ-int / occ-gmag, prop-int, prop-gmag\n", out->c_str());
         auto& j = report.json();
@@ -270,6 +270,7 @@ int cmd_auto_tf(std::vector<std::string> argv, const GlobalOptions& global) {
         q = std::move(d.q);
         newton = std::move(d.newton);
         if (newton) js = newton->js_divergence;
+        report.json()["visibility_runs"] = gv.recorded_runs();  // recorded by the first evaluation
         for (std::size_t k = 0; k < js.size(); ++k) std::fprintf(stderr, "auto-tf: iteration %zu: D_JS %.4f\n", k, js[k]);
     }
     report.stage("optimization");
