@@ -1,7 +1,8 @@
 // One visibility-driven Newton step on a volume (default: the Engine CT), as in auto-tf:
-// 6 axis views, 256 x 16 bins, step 0.5 voxel, 10 iterations. Prints JSON with the one-off
-// set-up (volume upload and ray-run recording), the median step (visibility on the GPU +
-// the host's Newton update) and the whole optimisation; writes the inputs of the NumPy peer
+// 6 axis views, 256 x 16 bins, step 0.5 voxel, 10 iterations. Prints JSON with the set-up
+// (volume upload), the first evaluation (which records every ray's bin runs while it
+// composites), the median later step (visibility replayed on the GPU + the host's Newton
+// update) and the whole optimisation; writes the inputs of the NumPy peer
 // (bench/visibility_numpy.py) into OUT_DIR: levels, gradient magnitudes, the corrected
 // opacity table of the first step, the target q and the GPU's first distribution.
 //   visibility_bench VOLUME OUT_DIR
@@ -51,6 +52,7 @@ int main(int argc, char** argv) {
     const auto t1 = Clock::now();
     std::vector<double> steps;  // visibility + Newton update, from one evaluation to the next
     auto last = Clock::now();
+    double first_evaluation = 0;
     bool first = true;
     std::vector<double> first_p;
     const NewtonResult r = optimize_opacity(
@@ -61,6 +63,7 @@ int main(int argc, char** argv) {
             }
             VisibilityBins v = gv.compute(corrected);
             const auto now = Clock::now();
+            if (first) first_evaluation = seconds(last, now);
             if (!first) steps.push_back(seconds(last, now));
             if (first) first_p = v.distribution();
             first = false;
@@ -93,6 +96,7 @@ int main(int argc, char** argv) {
                         {"views", vp.views},
                         {"runs", gv.recorded_runs()},
                         {"setup_s", seconds(t0, t1)},
+                        {"first_evaluation_s", first_evaluation},
                         {"step_median_s", sorted.empty() ? 0.0 : sorted[sorted.size() / 2]},
                         {"step_min_s", sorted.empty() ? 0.0 : sorted.front()},
                         {"optimization_s", seconds(t0, t2)},
