@@ -7,6 +7,7 @@ target_sources(vistf_core PRIVATE
   attention/saliency_metrics.cpp
   attention/itti_koch.cpp
   attention/aoi.cpp
+  attention/aoi_file.cpp
   histogram/volume_histogram.cpp
   histogram/igm_histogram.cpp
   ncut/ncut.cpp

@@ -63,7 +63,8 @@ if(VISTF_BUILD_FUZZERS)
     set(exts_dicom .dcm .nii)
     set(exts_map .npy .csv)
     set(exts_gaze .asc .csv)
-    foreach(format nifti nrrd metaimage vti slc dicom map gaze)
+    set(exts_aoi .json)
+    foreach(format nifti nrrd metaimage vti slc dicom map gaze aoi)
       add_test(NAME fuzz_${format}
                COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzzer.sh ${CMAKE_BINARY_DIR}/fuzz/fuzz_${format}
                        ${VISTF_FUZZ_SECONDS} ${seeds} ${exts_${format}})

@@ -7,8 +7,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include "compute/attention/image_files.hpp"
-#include "engine/io/bytes.hpp"
 #include "engine/util/errors.hpp"
 
 namespace vistf::attention {
@@ -40,11 +38,12 @@ std::string format(double v, int digits) {
 
 }  // namespace
 
-std::vector<Aoi> parse_aois(const std::string& text, const std::string& name, const std::filesystem::path& base_dir) {
+std::vector<Aoi> parse_aois(const std::string& text, const std::string& name, const std::filesystem::path& base_dir,
+                            const std::function<Map(const std::filesystem::path&)>& load_mask) {
     nlohmann::json j;
     try {
         j = nlohmann::json::parse(text);
-    } catch (const nlohmann::json::parse_error& e) {
+    } catch (const nlohmann::json::exception& e) {  // parse errors, and numbers out of range
         throw InputError(name + ": not valid JSON (" + e.what() + ")");
     }
     if (!j.is_object() || !j.contains("aois") || !j["aois"].is_array() || j["aois"].empty())
@@ -80,16 +79,11 @@ std::vector<Aoi> parse_aois(const std::string& text, const std::string& name, co
             if (!a["mask"].is_string()) throw InputError(where + ".mask must be a file name");
             aoi.shape = Aoi::Shape::mask;
             const std::filesystem::path m(a["mask"].get<std::string>());
-            aoi.mask = read_grey_map(m.is_absolute() ? m : base_dir / m);
+            aoi.mask = load_mask(m.is_absolute() ? m : base_dir / m);
         }
         out.push_back(std::move(aoi));
     }
     return out;
-}
-
-std::vector<Aoi> read_aois(const std::filesystem::path& path) {
-    const auto bytes = io::read_file(path);
-    return parse_aois(std::string(io::as_text(bytes)), path.string(), path.parent_path());
 }
 
 Map rasterize(const Aoi& aoi, int width, int height) {

@@ -14,6 +14,7 @@
 // to 1, Q is in [0, 1]. Visualisations of one dataset are ranked by Q, highest first.
 #include <array>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -30,7 +31,10 @@ struct Aoi {
     Map mask;  ///< loaded mask (Shape::mask)
 };
 
-std::vector<Aoi> parse_aois(const std::string& json_text, const std::string& name, const std::filesystem::path& base_dir);
+/// `load_mask` reads a mask image (given the path resolved against the JSON file's folder).
+std::vector<Aoi> parse_aois(const std::string& json_text, const std::string& name, const std::filesystem::path& base_dir,
+                            const std::function<Map(const std::filesystem::path&)>& load_mask);
+/// Reads an AOI file; masks are read with read_grey_map (aoi_file.cpp).
 std::vector<Aoi> read_aois(const std::filesystem::path& path);
 
 /// 1 inside the AOI, 0 outside, on a width x height grid. Throws InputError when a mask has

@@ -15,7 +15,7 @@ using namespace vistf::attention;
 
 TEST(Aoi, ShapesRasteriseAtPixelCentres) {
     const auto aois = parse_aois(R"({"aois": [{"name": "disc", "circle": [50, 40, 20]},
-        {"name": "tri", "importance": 0.5, "polygon": [[0, 0], [10, 0], [0, 10]]}]})", "t.json", ".");
+        {"name": "tri", "importance": 0.5, "polygon": [[0, 0], [10, 0], [0, 10]]}]})", "t.json", ".", read_grey_map);
     ASSERT_EQ(aois.size(), 2u);
     const Map disc = rasterize(aois[0], 100, 80), tri = rasterize(aois[1], 100, 80);
     EXPECT_NEAR(sum(disc), std::numbers::pi * 400, 30);
@@ -31,7 +31,7 @@ TEST(Aoi, MaskFilesAreRelativeToTheJson) {
     Map mask(20, 10);
     for (int x = 0; x < 5; ++x) mask.at(x, 2) = 1;
     write_grey16_png(dir / "m.png", mask);
-    const auto aois = parse_aois(R"({"aois": [{"name": "row", "mask": "m.png"}]})", "t.json", dir);
+    const auto aois = parse_aois(R"({"aois": [{"name": "row", "mask": "m.png"}]})", "t.json", dir, read_grey_map);
     EXPECT_EQ(sum(rasterize(aois[0], 20, 10)), 5.0);
     EXPECT_THROW(rasterize(aois[0], 30, 10), InputError);  // wrong size
 }
@@ -41,7 +41,7 @@ TEST(Aoi, AttentionPercentagesAndQuality) {
     for (int y = 0; y < 10; ++y)
         for (int x = 0; x < 10; ++x) f.at(x, y) = x < 5 ? 3.0 : 1.0;  // 75% of the mass on the left half
     const auto aois = parse_aois(R"({"aois": [{"name": "left", "importance": 2, "polygon": [[0, 0], [5, 0], [5, 10], [0, 10]]},
-        {"name": "right", "importance": 1, "polygon": [[5, 0], [10, 0], [10, 10], [5, 10]]}]})", "t.json", ".");
+        {"name": "right", "importance": 1, "polygon": [[5, 0], [10, 0], [10, 10], [5, 10]]}]})", "t.json", ".", read_grey_map);
     const auto q = attention_quality(f, aois);
     EXPECT_NEAR(q.aois[0].ap, 75.0, 1e-12);
     EXPECT_NEAR(q.aois[1].ap, 25.0, 1e-12);
@@ -67,6 +67,7 @@ TEST(Aoi, RankingOrdersByQualityAndSharesTies) {
 TEST(Aoi, MalformedFilesNameTheProblem) {
     const std::vector<std::pair<std::string, std::string>> cases = {
         {"not json", "not valid JSON"},
+        {R"({"aois": [{"circle": [1, 2, 55555E55555555]}]})", "not valid JSON"},  // found by fuzz_aoi
         {R"({"aois": []})", "at least one AOI"},
         {R"({"aois": [{"name": "x"}]})", "aois[0] (x) needs exactly one of"},
         {R"({"aois": [{"circle": [1, 2, 3], "polygon": [[0,0],[1,0],[0,1]]}]})", "needs exactly one of"},
@@ -78,13 +79,13 @@ TEST(Aoi, MalformedFilesNameTheProblem) {
     };
     for (const auto& [json, fragment] : cases) {
         try {
-            parse_aois(json, "aoi.json", ".");
+            parse_aois(json, "aoi.json", ".", read_grey_map);
             ADD_FAILURE() << json << ": parsed";
         } catch (const InputError& e) {
             EXPECT_NE(std::string(e.what()).find("aoi.json"), std::string::npos) << e.what();
             EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
         }
     }
-    const auto far = parse_aois(R"({"aois": [{"name": "far", "circle": [500, 500, 3]}]})", "aoi.json", ".");
+    const auto far = parse_aois(R"({"aois": [{"name": "far", "circle": [500, 500, 3]}]})", "aoi.json", ".", read_grey_map);
     EXPECT_THROW(rasterize(far[0], 10, 10), InputError);  // covers no pixel
 }

@@ -1,0 +1,14 @@
+// AOI files from disk, with their mask images (kept apart from aoi.cpp so that the parser
+// builds without the image codecs, e.g. in the fuzz targets).
+#include "compute/attention/aoi.hpp"
+#include "compute/attention/image_files.hpp"
+#include "engine/io/bytes.hpp"
+
+namespace vistf::attention {
+
+std::vector<Aoi> read_aois(const std::filesystem::path& path) {
+    const auto bytes = io::read_file(path);
+    return parse_aois(std::string(io::as_text(bytes)), path.string(), path.parent_path(), read_grey_map);
+}
+
+}  // namespace vistf::attention
