@@ -6,13 +6,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 osie=../shared/attention/osie
 [ -d "$osie" ] || { echo "skipped: $osie is not present (see ../shared/attention/README.md)"; exit 0; }
-for p in python3-opencv python3-numpy; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="${missing:-} $p"
-done
-if [ -n "${missing:-}" ]; then
-  sudo=""; [ "$(id -u)" -ne 0 ] && sudo=sudo
-  $sudo env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends $missing
-fi
+. bench/need_packages.sh
+need_packages python3-opencv python3-numpy
 cmake --build build --target attention_bench
 echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs); $(date -u +%F)"
 # vistf first: NumPy's OpenBLAS threads keep spinning after its calls.

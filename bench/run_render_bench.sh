@@ -4,13 +4,8 @@
 # and xvfb (installed here if missing).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-for p in python3-vtk9 python3-numpy xvfb xauth; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="${missing:-} $p"
-done
-if [ -n "${missing:-}" ]; then
-  sudo=""; [ "$(id -u)" -ne 0 ] && sudo=sudo
-  $sudo env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends $missing
-fi
+. bench/need_packages.sh
+need_packages python3-vtk9 python3-numpy xvfb xauth
 cmake --build build --target render_bench
 echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs); $(date -u +%F)"
 VK_DRIVER_FILES=/usr/share/vulkan/icd.d/lvp_icd.x86_64.json build/bench/render_bench ../shared/data/ct/engine.nii.gz build/bench

@@ -6,10 +6,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 volume=${1:-../shared/data/ct/engine.nii.gz}
 [ -f "$volume" ] || { echo "skipped: $volume is not present (see ../shared/data/README.md)"; exit 0; }
-dpkg-query -W -f='${Status}' python3-numpy 2>/dev/null | grep -q "install ok installed" || {
-  sudo=""; [ "$(id -u)" -ne 0 ] && sudo=sudo
-  $sudo env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends python3-numpy
-}
+. bench/need_packages.sh
+need_packages python3-numpy
 cmake --build build --target visibility_bench
 echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs); $(date -u +%F)"
 out=build/bench/visibility

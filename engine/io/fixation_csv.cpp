@@ -32,14 +32,7 @@ GazeRecording parse_fixation_csv(std::string_view t, const std::string& name, bo
     rec.coordinate_base = zero_based ? 0 : 1;
     std::map<std::string, int> column;
     std::map<std::pair<std::string, std::string>, int> trial_of;
-    std::size_t pos = 0, line_no = 0;
-    while (pos < t.size()) {
-        auto end = t.find('\n', pos);
-        if (end == std::string_view::npos) end = t.size();
-        const std::string_view line = text::trim(t.substr(pos, end - pos));
-        pos = end + 1;
-        ++line_no;
-        if (line.empty() || line[0] == '#') continue;
+    text::for_each_content_line(t, [&](std::size_t line_no, std::string_view line) {
         const auto row = cells(line);
         const std::string where = name + ": line " + std::to_string(line_no);
         if (column.empty()) {
@@ -50,7 +43,7 @@ GazeRecording parse_fixation_csv(std::string_view t, const std::string& name, bo
                     throw InputError(where + ": header has no \"" + required + "\" column (expected image,subject,x,y[,duration_ms])");
             for (std::size_t i = 0; i < names.size(); ++i)
                 if (!column.emplace(names[i], static_cast<int>(i)).second) throw InputError(where + ": header names column \"" + names[i].substr(0, 24) + "\" twice");
-            continue;
+            return;
         }
         if (row.size() != column.size()) throw InputError(where + ": " + std::to_string(row.size()) + " fields, the header has " + std::to_string(column.size()));
         auto field = [&](const char* key) { return row[static_cast<std::size_t>(column.at(key))]; };
@@ -81,7 +74,7 @@ GazeRecording parse_fixation_csv(std::string_view t, const std::string& name, bo
         }
         f.trial = it->second;
         rec.fixations.push_back(f);
-    }
+    });
     if (column.empty()) throw InputError(name + ": empty fixation list (no header row)");
     return rec;
 }

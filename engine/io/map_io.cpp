@@ -64,14 +64,7 @@ Map2D parse_npy(ByteView b, const std::string& name) {
 
 Map2D parse_csv_map(std::string_view t, const std::string& name) {
     Map2D m;
-    std::size_t line_no = 0, pos = 0;
-    while (pos < t.size()) {
-        auto end = t.find('\n', pos);
-        if (end == std::string_view::npos) end = t.size();
-        const std::string_view line = text::trim(t.substr(pos, end - pos));
-        pos = end + 1;
-        ++line_no;
-        if (line.empty() || line[0] == '#') continue;
+    text::for_each_content_line(t, [&](std::size_t line_no, std::string_view line) {
         const auto cells = text::split(line, ", \t;");
         if (m.width == 0) m.width = static_cast<int>(cells.size());
         if (static_cast<int>(cells.size()) != m.width)
@@ -85,7 +78,7 @@ Map2D parse_csv_map(std::string_view t, const std::string& name) {
         }
         ++m.height;
         check_size(m.width, m.height, name);
-    }
+    });
     if (m.height == 0) throw InputError(name + ": no values");
     return m;
 }

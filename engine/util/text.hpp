@@ -11,6 +11,21 @@ namespace vistf::text {
 
 std::string_view trim(std::string_view s);
 std::string lower(std::string_view s);
+/// Calls f(line_number, line) for each '\n'-separated line, trimmed, skipping blank lines and
+/// '#' comments; line numbers are 1-based, for messages.
+template <class F>
+void for_each_content_line(std::string_view t, F&& f) {
+    std::size_t pos = 0, line_no = 0;
+    while (pos < t.size()) {
+        auto end = t.find('\n', pos);
+        if (end == std::string_view::npos) end = t.size();
+        const std::string_view line = trim(t.substr(pos, end - pos));
+        pos = end + 1;
+        ++line_no;
+        if (!line.empty() && line[0] != '#') f(line_no, line);
+    }
+}
+
 /// Splits on any run of the given delimiter characters; empty tokens are dropped.
 std::vector<std::string_view> split(std::string_view s, std::string_view delims = " \t\r\n");
 bool starts_with_nocase(std::string_view s, std::string_view prefix);

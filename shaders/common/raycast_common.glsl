@@ -15,22 +15,25 @@ vec4 lerp4(vec4 a, vec4 b, float t) { precise vec4 r = a * (1.0 - t) + b * t; re
 
 ivec3 clamp_voxel(ivec3 c) { return clamp(c, ivec3(0), ivec3(p.dims.xyz) - 1); }
 
-// Interpolated raw level (0 ... max level).
-float trilinear_level(vec3 v) {
+// Trilinear interpolation of the raw integers in the red channel of `tex`.
+float trilinear_red(usampler3D tex, vec3 v) {
     const vec3 f = floor(v);
     precise vec3 w = v - f;
     const ivec3 c = ivec3(f);
-    const float c000 = float(texelFetch(volume_tex, clamp_voxel(c), 0).r);
-    const float c100 = float(texelFetch(volume_tex, clamp_voxel(c + ivec3(1, 0, 0)), 0).r);
-    const float c010 = float(texelFetch(volume_tex, clamp_voxel(c + ivec3(0, 1, 0)), 0).r);
-    const float c110 = float(texelFetch(volume_tex, clamp_voxel(c + ivec3(1, 1, 0)), 0).r);
-    const float c001 = float(texelFetch(volume_tex, clamp_voxel(c + ivec3(0, 0, 1)), 0).r);
-    const float c101 = float(texelFetch(volume_tex, clamp_voxel(c + ivec3(1, 0, 1)), 0).r);
-    const float c011 = float(texelFetch(volume_tex, clamp_voxel(c + ivec3(0, 1, 1)), 0).r);
-    const float c111 = float(texelFetch(volume_tex, clamp_voxel(c + ivec3(1, 1, 1)), 0).r);
+    const float c000 = float(texelFetch(tex, clamp_voxel(c), 0).r);
+    const float c100 = float(texelFetch(tex, clamp_voxel(c + ivec3(1, 0, 0)), 0).r);
+    const float c010 = float(texelFetch(tex, clamp_voxel(c + ivec3(0, 1, 0)), 0).r);
+    const float c110 = float(texelFetch(tex, clamp_voxel(c + ivec3(1, 1, 0)), 0).r);
+    const float c001 = float(texelFetch(tex, clamp_voxel(c + ivec3(0, 0, 1)), 0).r);
+    const float c101 = float(texelFetch(tex, clamp_voxel(c + ivec3(1, 0, 1)), 0).r);
+    const float c011 = float(texelFetch(tex, clamp_voxel(c + ivec3(0, 1, 1)), 0).r);
+    const float c111 = float(texelFetch(tex, clamp_voxel(c + ivec3(1, 1, 1)), 0).r);
     const float x00 = lerp1(c000, c100, w.x), x10 = lerp1(c010, c110, w.x), x01 = lerp1(c001, c101, w.x), x11 = lerp1(c011, c111, w.x);
     return lerp1(lerp1(x00, x10, w.y), lerp1(x01, x11, w.y), w.z);
 }
+
+// Interpolated raw level (0 ... max level).
+float trilinear_level(vec3 v) { return trilinear_red(volume_tex, v); }
 
 // Interpolated gradient texel in [0, 1]: xyz = normal * 0.5 + 0.5, w = |g| / gmax.
 vec4 trilinear_gradient(vec3 v) {

@@ -34,19 +34,7 @@ bool past_exit(VisRay r, float t) { return t > r.t_far - EXIT_MARGIN * r.step; }
 // |g| / gradient_max interpolated from the R8 magnitude texels: the same arithmetic as
 // trilinear_gradient(v).w on the RGBA texels (interpolation is component-wise).
 float trilinear_gradient_magnitude(vec3 v) {
-    const vec3 f = floor(v);
-    precise vec3 w = v - f;
-    const ivec3 c = ivec3(f);
-    const float c000 = float(texelFetch(gradient_tex, clamp_voxel(c), 0).r);
-    const float c100 = float(texelFetch(gradient_tex, clamp_voxel(c + ivec3(1, 0, 0)), 0).r);
-    const float c010 = float(texelFetch(gradient_tex, clamp_voxel(c + ivec3(0, 1, 0)), 0).r);
-    const float c110 = float(texelFetch(gradient_tex, clamp_voxel(c + ivec3(1, 1, 0)), 0).r);
-    const float c001 = float(texelFetch(gradient_tex, clamp_voxel(c + ivec3(0, 0, 1)), 0).r);
-    const float c101 = float(texelFetch(gradient_tex, clamp_voxel(c + ivec3(1, 0, 1)), 0).r);
-    const float c011 = float(texelFetch(gradient_tex, clamp_voxel(c + ivec3(0, 1, 1)), 0).r);
-    const float c111 = float(texelFetch(gradient_tex, clamp_voxel(c + ivec3(1, 1, 1)), 0).r);
-    const float x00 = lerp1(c000, c100, w.x), x10 = lerp1(c010, c110, w.x), x01 = lerp1(c001, c101, w.x), x11 = lerp1(c011, c111, w.x);
-    precise float g = lerp1(lerp1(x00, x10, w.y), lerp1(x01, x11, w.y), w.z) * (1.0 / 255.0);
+    precise float g = trilinear_red(gradient_tex, v) * (1.0 / 255.0);
     return g;
 }
 

@@ -143,4 +143,12 @@ void refuse_overwrite(const std::string& output, const std::vector<std::string>&
             throw UsageError(option + " " + output + " would overwrite the input " + in);
 }
 
+void check_outputs(std::initializer_list<std::pair<const char*, std::optional<std::string>>> outputs, const std::vector<std::string>& inputs) {
+    for (const auto& [option, path] : outputs)
+        if (path) {
+            require_output_folder(*path, option);
+            refuse_overwrite(*path, inputs, option);
+        }
+}
+
 }  // namespace vistf::cli

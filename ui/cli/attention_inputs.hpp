@@ -1,6 +1,8 @@
 #pragma once
 // What every `vistf attention` subcommand shares: reading fixation files (EyeLink ASC or
 // CSV, chosen by content), choosing eye and stimulus placement, and reporting what was read.
+#include <initializer_list>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -43,5 +45,9 @@ void print_fixation_summary(const attention::SelectedFixations& sel, const std::
 
 /// Throws UsageError when writing `output` would replace one of `inputs`.
 void refuse_overwrite(const std::string& output, const std::vector<std::string>& inputs, const std::string& option);
+
+/// Before any work: each given output (option name, path) must have an existing folder and
+/// must not be one of the inputs.
+void check_outputs(std::initializer_list<std::pair<const char*, std::optional<std::string>>> outputs, const std::vector<std::string>& inputs);
 
 }  // namespace vistf::cli

@@ -89,11 +89,7 @@ int fixmap(ArgParser& args, Report& report) {
     if (!image || !out) throw UsageError("fixmap needs --image STIM.png and -o MAP.png (see --help)");
     std::vector<std::string> inputs = in.files;
     inputs.push_back(*image);
-    for (const auto& [o, name] : {std::pair{out, "-o"}, std::pair{overlay, "--overlay"}, std::pair{binary, "--binary"}})
-        if (o) {
-            require_output_folder(*o, name);
-            refuse_overwrite(*o, inputs, name);
-        }
+    check_outputs({{"-o", out}, {"--overlay", overlay}, {"--binary", binary}}, inputs);
     const auto stim = attention::read_rgb_image(*image);
     in.load();
     const std::string stimulus = in.selection.stimulus.empty() ? file_name(*image) : in.selection.stimulus;
@@ -194,11 +190,7 @@ int rank(ArgParser& args, Report& report) {
     std::vector<std::string> inputs = in.files;
     inputs.insert(inputs.end(), images.begin(), images.end());
     inputs.push_back(*aoi_path);
-    for (const auto& [o, name] : {std::pair{csv, "--csv"}, std::pair{md, "--markdown"}})
-        if (o) {
-            require_output_folder(*o, name);
-            refuse_overwrite(*o, inputs, name);
-        }
+    check_outputs({{"--csv", csv}, {"--markdown", md}}, inputs);
     std::error_code ec;
     if (overlays && !std::filesystem::is_directory(*overlays, ec)) throw UsageError("--overlays: folder " + *overlays + " does not exist");
     const auto aois = attention::read_aois(*aoi_path);
@@ -281,11 +273,7 @@ int saliency(ArgParser& args, Report& report) {
     args.finish();
     if (model != "itti") throw UsageError("--model: only \"itti\" (Itti-Koch-Niebur) is available, got \"" + model + "\"");
     if (!image || !out) throw UsageError("saliency needs --image STIM.png and -o SAL.png (see --help)");
-    for (const auto& [o, name] : {std::pair{std::optional<std::string>(out), "-o"}, std::pair{overlay, "--overlay"}})
-        if (o) {
-            require_output_folder(*o, name);
-            refuse_overwrite(*o, {*image}, name);
-        }
+    check_outputs({{"-o", out}, {"--overlay", overlay}}, {*image});
     const auto stim = attention::read_rgb_image(*image);
     report.stage("read");
     const auto maps = attention::itti_koch(stim, p);
