@@ -34,7 +34,8 @@ struct Aoi {
 /// `load_mask` reads a mask image (given the path resolved against the JSON file's folder).
 std::vector<Aoi> parse_aois(const std::string& json_text, const std::string& name, const std::filesystem::path& base_dir,
                             const std::function<Map(const std::filesystem::path&)>& load_mask);
-/// Reads an AOI file; masks are read with read_grey_map (aoi_file.cpp).
+/// Reads an AOI file; masks are read with read_grey_map (aoi_file.cpp). A mask image given
+/// directly (.png, .bmp, .tga, .pgm) is one AOI named after the file, importance 1.
 std::vector<Aoi> read_aois(const std::filesystem::path& path);
 
 /// 1 inside the AOI, 0 outside, on a width x height grid. Throws InputError when a mask has

@@ -34,6 +34,10 @@ TEST(Aoi, MaskFilesAreRelativeToTheJson) {
     const auto aois = parse_aois(R"({"aois": [{"name": "row", "mask": "m.png"}]})", "t.json", dir, read_grey_map);
     EXPECT_EQ(sum(rasterize(aois[0], 20, 10)), 5.0);
     EXPECT_THROW(rasterize(aois[0], 30, 10), InputError);  // wrong size
+    const auto direct = read_aois(dir / "m.png");  // a mask image as the AOI file
+    ASSERT_EQ(direct.size(), 1u);
+    EXPECT_EQ(direct[0].name, "m");
+    EXPECT_EQ(sum(rasterize(direct[0], 20, 10)), 5.0);
 }
 
 TEST(Aoi, AttentionPercentagesAndQuality) {

@@ -46,7 +46,8 @@ const char* const kAoiFormatHelp =
     "AOI.json: {\"aois\": [{\"name\": \"tumour\", \"importance\": 2, \"circle\": [cx, cy, r]},\n"
     "  {\"name\": \"vessel\", \"polygon\": [[x, y], ...]}, {\"name\": \"bone\", \"mask\": \"bone.png\"}]}\n"
     "in stimulus pixels, origin at the top-left corner; masks (non-zero = inside) relative to the\n"
-    "JSON file. ap_i = 100 x (fixation map summed over AOI i) / (summed over the stimulus);\n"
+    "JSON file. --aoi MASK.png is a single AOI. ap_i = 100 x (fixation map summed over AOI i) /\n"
+    "(summed over the stimulus);\n"
     "Q = sum_i importance_i x ap_i / 100.\n";
 
 const char* const kMetricNames[] = {"auc_judd", "auc_judd_jitter", "auc_borji", "auc_shuffled", "nss", "cc", "sim", "kl", "ig"};
