@@ -43,6 +43,7 @@ NewtonResult optimize_opacity(const std::function<VisibilityBins(const std::vect
     auto evaluate = [&](const std::vector<float>& a) {
         VisibilityBins v = observe(corrected_opacity(a, step_voxels));
         r.js_divergence.push_back(js_divergence(v.distribution(), q));
+        if (np.on_evaluation) np.on_evaluation(static_cast<int>(r.js_divergence.size()) - 1, r.js_divergence.back());
         return v;
     };
     VisibilityBins vis = evaluate(alpha);

@@ -32,6 +32,8 @@ struct NewtonParams {
     StepRule rule = StepRule::limit;
     double tolerance = 0;     ///< stop when D_JS changes by less (0: run all iterations)
     double alpha_min = 1e-4;  ///< floor for bins with q > 0, so they can recover
+    /// Called after each evaluation with its index (0: the initial TF) and D_JS: progress.
+    std::function<void(int, double)> on_evaluation;
 };
 
 struct NewtonResult {

@@ -178,6 +178,8 @@ int cmd_auto_tf(std::vector<std::string> argv, const GlobalOptions& global) {
     VisibilityParams vp;
     if (const auto x = args.integer("--views", 1, 1000)) vp.views = static_cast<int>(*x);
     NewtonParams np;
+    if (!global.quiet)  // progress: each evaluation as it lands (the first also records the rays)
+        np.on_evaluation = [](int k, double js) { std::fprintf(stderr, "auto-tf: iteration %d: D_JS %.4f\n", k, js); };
     if (const auto x = args.integer("--iterations", 0, 1000)) np.iterations = static_cast<int>(*x);
     if (const auto x = args.number("--tolerance", 0, 1)) np.tolerance = *x;
     if (const auto x = args.number("--step", 1e-6, 10)) np.step = *x;
@@ -236,7 +238,7 @@ int cmd_auto_tf(std::vector<std::string> argv, const GlobalOptions& global) {
         int_target.strategy = TargetStrategy::int_;
         const std::vector<double> q_int = target_visibility(occ16.counts, 256, int_target);
         for (const char* target : kCompareVariants) {
-            std::fprintf(stderr, "auto-tf --compare: %s\n", target);
+            if (!global.quiet) std::fprintf(stderr, "auto-tf --compare: %s\n", target);
             const DesignedOpacity d = design_opacity(target, tp, np, occ16, gv, vp.step);
             const TfRenderData tfd = prepare_tf(assemble_tf(d.opacity, colors, vol), vol, s.step);
             renderer.set_transfer_function(tfd);
@@ -264,14 +266,13 @@ int cmd_auto_tf(std::vector<std::string> argv, const GlobalOptions& global) {
     {
         const auto gvp = visibility();
         GpuVisibility& gv = *gvp;
-        if (!baseline) std::fprintf(stderr, "auto-tf: %d Newton iterations over %d views\n", np.iterations, vp.views);
+        if (!baseline && !global.quiet) std::fprintf(stderr, "auto-tf: %d Newton iterations over %d views\n", np.iterations, vp.views);
         DesignedOpacity d = design_opacity(target_name, tp, np, occ16, gv, vp.step);
         opacity = std::move(d.opacity);
         q = std::move(d.q);
         newton = std::move(d.newton);
         if (newton) js = newton->js_divergence;
         report.json()["visibility_runs"] = gv.recorded_runs();  // recorded by the first evaluation
-        for (std::size_t k = 0; k < js.size(); ++k) std::fprintf(stderr, "auto-tf: iteration %zu: D_JS %.4f\n", k, js[k]);
     }
     report.stage("optimization");
 
