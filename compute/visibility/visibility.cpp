@@ -17,7 +17,7 @@ namespace {
 
 constexpr std::uint32_t kGroup = 8;
 constexpr std::uint32_t kReplayGroup = 64;
-constexpr double kFixedOne = 16777216.0;  // 2^24, as FIXED_ONE in visibility.comp
+constexpr double kFixedOne = 16777216.0;  // 2^24, as to_fixed in shaders/common/fixed_point.glsl
 
 std::uint64_t to_fixed(float value) { return static_cast<std::uint64_t>(static_cast<std::uint32_t>(value * 16777216.0f + 0.5f)); }
 
