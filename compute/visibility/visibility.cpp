@@ -158,7 +158,7 @@ GpuVisibility::GpuVisibility(const gpu::Context& ctx, const VolumeRenderData& vo
     : ctx_(ctx), params_(params), views_(visibility_params(vol, params)) {
     const double diagonal_mm = std::sqrt(vol.extent[0] * vol.extent[0] + vol.extent[1] * vol.extent[1] + vol.extent[2] * vol.extent[2]);
     max_samples_per_ray_ = static_cast<std::uint64_t>(diagonal_mm / (params.step * vol.min_spacing())) + 4;
-    GpuVolumeImages images = upload_volume_images(ctx, vol, /*magnitude_only=*/true);
+    GpuVolumeImages images = upload_volume_images(ctx, vol, VolumeImageLayout::magnitude_only);
     volume_ = std::move(images.levels);
     gradient_ = std::move(images.gradient);
     sampler_ = gpu::make_nearest_sampler(ctx);

@@ -19,9 +19,9 @@ vk::ImageSubresourceRange whole() {
 std::size_t texel_size(vk::Format format) {
     switch (format) {
         case vk::Format::eR8Unorm: case vk::Format::eR8Uint: return 1;
-        case vk::Format::eR16Unorm: case vk::Format::eR16Uint: case vk::Format::eR16Sfloat: return 2;
-        case vk::Format::eR32Sfloat: case vk::Format::eR32Uint: case vk::Format::eR8G8B8A8Unorm: case vk::Format::eR8G8B8A8Uint: return 4;
-        case vk::Format::eR16G16B16A16Sfloat: return 8;
+        case vk::Format::eR16Unorm: case vk::Format::eR16Uint: case vk::Format::eR16Sfloat: case vk::Format::eR8G8Uint: return 2;
+        case vk::Format::eR32Sfloat: case vk::Format::eR32Uint: case vk::Format::eR8G8B8A8Unorm: case vk::Format::eR8G8B8A8Uint: case vk::Format::eR16G16Uint: return 4;
+        case vk::Format::eR16G16B16A16Sfloat: case vk::Format::eR16G16B16A16Uint: return 8;
         case vk::Format::eR32G32B32A32Sfloat: return 16;
         default: throw std::invalid_argument("texel_size: unsupported format " + vk::to_string(format));
     }

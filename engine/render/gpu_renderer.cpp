@@ -24,7 +24,7 @@ std::span<const std::byte> bytes_of(const std::vector<T>& v) { return std::as_by
 
 GpuRenderer::GpuRenderer(const gpu::Context& ctx, const VolumeRenderData& vol)
     : ctx_(ctx), dims_(vol.dims), sampler_(gpu::make_nearest_sampler(ctx)) {
-    GpuVolumeImages images = upload_volume_images(ctx, vol);
+    GpuVolumeImages images = upload_volume_images(ctx, vol, VolumeImageLayout::x_pairs);
     volume_ = std::move(images.levels);
     gradient_ = std::move(images.gradient);
     // Hooks: real volumes when given, else 1-voxel placeholders (the shader's flags skip them).

@@ -13,9 +13,17 @@ struct GpuVolumeImages {
     std::unique_ptr<gpu::Image3D> levels, gradient;
 };
 
+enum class VolumeImageLayout {
+    plain,           ///< levels R8/R16_UINT, gradient RGBA8_UINT, one texel per voxel
+    magnitude_only,  ///< gradient R8_UINT with only |g| / gradient_max (the RGBA texels' w):
+                     ///< all the visibility kernels read, a quarter of the gradient data
+    x_pairs,         ///< texel i of a row holds voxels clamp(i - 1) and clamp(i) of that row
+                     ///< (width + 1 texels): levels RG8/RG16_UINT, gradient RGBA16_UINT with
+                     ///< each channel lo | hi << 8. A trilinear sample takes 4 fetches, not 8
+                     ///< (raycast_pairs.glsl); llvmpipe renders 15-22% faster with it.
+};
+
 /// Uploads `vol`; throws DeviceError (with sizes and the limit) when the device cannot hold it.
-/// `magnitude_only`: the gradient image is R8_UINT with only |g| / gradient_max (the RGBA
-/// texels' w channel), all that the visibility kernels read: a quarter of the texel data.
-GpuVolumeImages upload_volume_images(const gpu::Context& ctx, const VolumeRenderData& vol, bool magnitude_only = false);
+GpuVolumeImages upload_volume_images(const gpu::Context& ctx, const VolumeRenderData& vol, VolumeImageLayout layout = VolumeImageLayout::plain);
 
 }  // namespace vistf
