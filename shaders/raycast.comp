@@ -6,8 +6,9 @@
 // the box, sampled every `step` mm from a (jittered) start, and composited front to back
 // with opacity correction alpha' = 1 - (1 - alpha)^(step / reference length), which the
 // host has applied to the TF table per bin (it is constant per bin). Samples are
-// trilinear interpolations done here from texelFetch of x-paired texels (raycast_pairs.glsl),
-// not by the sampler, so the CPU reference can reproduce them exactly. TF lookup is by bin (nearest).
+// trilinear interpolations done here from texelFetch (of x-paired texels, raycast_pairs.glsl,
+// when the volume fits twice), not by the sampler, so the CPU reference can reproduce them
+// exactly. TF lookup is by bin (nearest).
 #extension GL_GOOGLE_include_directive : require
 #include "render_params.glsl"
 #include "hash.glsl"
@@ -19,8 +20,8 @@ layout(local_size_x_id = 0, local_size_y_id = 1) in;
 layout(constant_id = 2) const uint FLAGS = 0u;
 
 layout(std140, binding = 0) uniform Params { RenderParams p; };
-layout(binding = 1) uniform usampler3D volume_tex;     // levels, x-paired (RG8/RG16_UINT)
-layout(binding = 2) uniform usampler3D gradient_tex;   // x-paired RGBA8 (RGBA16_UINT): normal * 0.5 + 0.5, |g| / gmax, x 255
+layout(binding = 1) uniform usampler3D volume_tex;     // levels: R8/R16_UINT, or x-paired RG8/RG16_UINT (FLAG_X_PAIRS)
+layout(binding = 2) uniform usampler3D gradient_tex;   // RGBA8_UINT (x-paired: RGBA16_UINT): normal * 0.5 + 0.5, |g| / gmax, x 255
 layout(std430, binding = 3) readonly buffer Tf { vec4 tf[]; };
 layout(binding = 4) uniform usampler3D label_tex;      // R16_UINT label ids
 layout(std430, binding = 5) readonly buffer Labels { vec4 label_rgba[]; };
@@ -73,13 +74,14 @@ void main() {
                 }
                 current_block = b;
             }
-            precise float mapped = trilinear_level_pairs(v) * p.intensity_map.x + p.intensity_map.y;
+            const bool pairs = (flags & FLAG_X_PAIRS) != 0u;
+            precise float mapped = (pairs ? trilinear_level_pairs(v) : trilinear_level(v)) * p.intensity_map.x + p.intensity_map.y;
             const float intensity = clamp(mapped, 0.0, 1.0);
             const uint bi = min(uint(intensity * float(p.tf_dims.x)), p.tf_dims.x - 1u);
             vec4 g = vec4(0.0);
             uint bg = 0u;
             if ((flags & FLAG_GRADIENT) != 0u) {
-                g = trilinear_gradient_pairs(v);
+                g = pairs ? trilinear_gradient_pairs(v) : trilinear_gradient(v);
                 bg = min(uint(g.w * float(p.tf_dims.y)), p.tf_dims.y - 1u);
             }
             vec4 c = tf[bi + p.tf_dims.x * bg];

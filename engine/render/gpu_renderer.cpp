@@ -22,9 +22,14 @@ std::span<const std::byte> bytes_of(const std::vector<T>& v) { return std::as_by
 
 }  // namespace
 
-GpuRenderer::GpuRenderer(const gpu::Context& ctx, const VolumeRenderData& vol)
+GpuRenderer::GpuRenderer(const gpu::Context& ctx, const VolumeRenderData& vol, bool x_pairs)
     : ctx_(ctx), dims_(vol.dims), sampler_(gpu::make_nearest_sampler(ctx)) {
-    GpuVolumeImages images = upload_volume_images(ctx, vol, VolumeImageLayout::x_pairs);
+    // x-paired texels halve the fetches per sample but double the memory: used when the
+    // paired images take at most half the largest heap and fit the image size limit.
+    const double paired_bytes = 2.0 * static_cast<double>(vol.levels.size() + vol.gradient.size());
+    const bool pairs = x_pairs && paired_bytes <= 0.5 * static_cast<double>(ctx.largest_device_heap()) && vol.dims[0] + 1 <= ctx.limits().maxImageDimension3D;
+    pair_flag_ = pairs ? flag_x_pairs : 0u;
+    GpuVolumeImages images = upload_volume_images(ctx, vol, pairs ? VolumeImageLayout::x_pairs : VolumeImageLayout::plain);
     volume_ = std::move(images.levels);
     gradient_ = std::move(images.gradient);
     // Hooks: real volumes when given, else 1-voxel placeholders (the shader's flags skip them).
@@ -123,7 +128,7 @@ std::vector<RgbaImage> GpuRenderer::render_batch(const std::vector<RenderParams>
         for (std::size_t i = 0; i < n; ++i) targets_[i].params->upload(std::as_bytes(std::span(&params[first + i], 1)));
         ctx_.submit_and_wait([&](vk::CommandBuffer cmd) {
             for (std::size_t i = 0; i < n; ++i) {
-                const std::uint32_t flags = params[first + i].image[3];
+                const std::uint32_t flags = params[first + i].image[3] | pair_flag_;
                 pipeline_for(flags).dispatch(cmd, set_for(i, flags), {gpu::groups_for(w, kGroup), gpu::groups_for(h, kGroup), 1});
             }
             // The host reads the pixels after the fence.

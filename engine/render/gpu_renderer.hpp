@@ -14,7 +14,10 @@ namespace vistf {
 
 class GpuRenderer {
 public:
-    GpuRenderer(const gpu::Context& ctx, const VolumeRenderData& vol);
+    /// `x_pairs`: allow x-paired volume images (half the texel fetches, twice the memory);
+    /// they are used only when they fit comfortably.
+    GpuRenderer(const gpu::Context& ctx, const VolumeRenderData& vol, bool x_pairs = true);
+    bool x_paired() const { return pair_flag_ != 0; }
     void set_transfer_function(const TfRenderData& tf);
     /// Renders one image; `params` from make_render_params with this volume and TF.
     RgbaImage render(const RenderParams& params);
@@ -30,6 +33,7 @@ private:
     const gpu::Context& ctx_;
     std::array<std::uint32_t, 3> dims_;
     std::unique_ptr<gpu::Image3D> volume_, gradient_, labels_, multiplier_, occupancy_;
+    std::uint32_t pair_flag_ = 0;  ///< flag_x_pairs when the volume images are x-paired
     std::unique_ptr<gpu::Buffer> tf_, label_table_;
     vk::raii::Sampler sampler_{nullptr};
     std::map<std::uint32_t, std::unique_ptr<gpu::ComputePipeline>> pipelines_;

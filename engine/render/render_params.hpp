@@ -12,6 +12,7 @@ enum RenderFlags : std::uint32_t {
     flag_labels_replace = 16,
     flag_labels_modulate = 32,
     flag_multiplier = 64,
+    flag_x_pairs = 128,  ///< set by GpuRenderer when its volume images are x-paired
 };
 
 struct RenderParams {

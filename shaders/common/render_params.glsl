@@ -10,6 +10,7 @@ const uint FLAG_SKIPPING = 8u;          // empty-space skipping through the occu
 const uint FLAG_LABELS_REPLACE = 16u;   // colour/opacity from the per-label table
 const uint FLAG_LABELS_MODULATE = 32u;  // TF colour/opacity times the per-label table
 const uint FLAG_MULTIPLIER = 64u;       // opacity times the per-voxel multiplier
+const uint FLAG_X_PAIRS = 128u;         // the volume images are x-paired (raycast_pairs.glsl)
 
 struct RenderParams {
     vec4 eye;            // xyz: eye (mm); w: 1 for orthographic

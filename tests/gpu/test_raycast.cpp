@@ -117,6 +117,24 @@ TEST_F(GpuTest, EmptySpaceSkippingDoesNotChangeTheImage) {
     EXPECT_EQ(worst, 0.0f) << "skipping changed the image (max difference " << worst << ")";
 }
 
+TEST_F(GpuTest, PairedAndPlainTexelsGiveTheSameImage) {
+    // x-paired images (4 fetches per sample) and plain ones (8): the same values, so the same
+    // image bit for bit, with the 2-D TF and shading (gradient fetches) and without.
+    const VolumeRenderData vol = prepare_volume(test::shells_phantom());
+    GpuRenderer paired(ctx(), vol), plain(ctx(), vol, /*x_pairs=*/false);
+    ASSERT_TRUE(paired.x_paired());
+    ASSERT_FALSE(plain.x_paired());
+    for (const char* preset : {"ct-bone", "ct-soft-tissue"}) {
+        const TfRenderData tfd = prepare_tf(*find_preset(preset), vol, RenderSettings{}.step);
+        RenderSettings s = small_settings();
+        s.shading = std::string(preset) == "ct-soft-tissue";
+        const RenderParams p = make_render_params(make_camera(CameraSpec{}, vol.extent), s, vol, tfd);
+        paired.set_transfer_function(tfd);
+        plain.set_transfer_function(tfd);
+        EXPECT_EQ(paired.render(p).rgba, plain.render(p).rgba) << preset;
+    }
+}
+
 TEST_F(GpuTest, LabelHookHidesAndRecoloursLabels) {
     const Volume v = test::sphere_phantom();
     VolumeRenderData vol = prepare_volume(v);
