@@ -202,9 +202,10 @@ GazeRecording parse_eyelink_asc(std::string_view text, const std::string& name, 
     return AscParser(text, name, options).parse();
 }
 
-GazeRecording read_eyelink_asc(const std::filesystem::path& path, const AscOptions& options) {
+GazeRecording read_eyelink_asc(const std::filesystem::path& path, const AscOptions& options) { return eyelink_from_bytes(read_file(path), path, options); }
+
+GazeRecording eyelink_from_bytes(Bytes bytes, const std::filesystem::path& path, const AscOptions& options) {
     const std::string name = path.string();
-    Bytes bytes = read_file(path);
     if (is_gzip(bytes)) bytes = inflate(bytes, kMaxAscBytes, name, /*allow_short=*/true);
     AscOptions opts = options;
     if (opts.subject.empty()) {

@@ -17,6 +17,7 @@
 #include <string>
 #include <string_view>
 
+#include "engine/io/bytes.hpp"
 #include "engine/io/gaze_recording.hpp"
 
 namespace vistf::io {
@@ -29,6 +30,8 @@ struct AscOptions {
 GazeRecording parse_eyelink_asc(std::string_view text, const std::string& name, const AscOptions& options = {});
 /// Reads a .asc or .asc.gz file (gzip is detected by content, not by name).
 GazeRecording read_eyelink_asc(const std::filesystem::path& path, const AscOptions& options = {});
+/// The same from the file's bytes, already read (`path` names it and gives the subject).
+GazeRecording eyelink_from_bytes(Bytes bytes, const std::filesystem::path& path, const AscOptions& options = {});
 
 /// Matches `message` against a pattern with one "%s": the literal text before it must
 /// start the message, the text after it (if any) must follow the capture; the capture

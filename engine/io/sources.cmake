@@ -18,4 +18,5 @@ set(VISTF_IO_SOURCES
   engine/io/map_io.cpp
   engine/io/eyelink_asc.cpp
   engine/io/fixation_csv.cpp
+  engine/io/gaze_file.cpp
 )

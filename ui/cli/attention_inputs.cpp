@@ -5,9 +5,7 @@
 #include <filesystem>
 #include <set>
 
-#include "engine/io/bytes.hpp"
-#include "engine/io/eyelink_asc.hpp"
-#include "engine/io/fixation_csv.hpp"
+#include "engine/io/gaze_file.hpp"
 #include "engine/util/errors.hpp"
 #include "engine/util/text.hpp"
 
@@ -34,15 +32,6 @@ const char* const kFixationOptionsHelp =
     "Fixations outside the stimulus are dropped and counted.\n";
 
 namespace {
-
-bool looks_like_csv(const std::string& file) {
-    const io::Bytes b = io::read_file(file);
-    std::string_view t = io::as_text(b);
-    if (io::is_gzip(b)) return false;
-    const auto nl = t.find('\n');
-    const std::string first = text::lower(text::trim(t.substr(0, nl)));
-    return first.find(',') != std::string::npos && first.find("image") != std::string::npos;
-}
 
 std::string file_name(const std::string& s) { return std::filesystem::path(s).filename().string(); }
 
@@ -74,7 +63,7 @@ void FixationInputs::load() {
     io::AscOptions opt;
     opt.stimulus_msg = stimulus_msg;
     for (const auto& f : files) {
-        recordings.push_back(looks_like_csv(f) ? io::read_fixation_csv(f, zero_based) : io::read_eyelink_asc(f, opt));
+        recordings.push_back(io::read_gaze_file(f, opt, zero_based));
         const auto& rec = recordings.back();
         for (const auto& w : rec.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     }

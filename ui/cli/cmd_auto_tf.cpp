@@ -243,8 +243,10 @@ int cmd_auto_tf(std::vector<std::string> argv, const GlobalOptions& global) {
             const TfRenderData tfd = prepare_tf(assemble_tf(d.opacity, colors, vol), vol, s.step);
             renderer.set_transfer_function(tfd);
             tiles.push_back(renderer.render(make_render_params(make_camera(CameraSpec{}, vol.extent), s, vol, tfd)));
-            // Every variant's divergence from the int target, so that the baselines compare too.
-            const double js_int = js_divergence(gv.compute(corrected_opacity(d.opacity, vp.step)).distribution(), q_int);
+            // Every variant's divergence from the int target, so that the baselines compare too
+            // (the optimised ones already observed their final TF).
+            const VisibilityBins seen = d.newton ? d.newton->final_visibility : gv.compute(corrected_opacity(d.opacity, vp.step));
+            const double js_int = js_divergence(seen.distribution(), q_int);
             variants.push_back({{"target", target}, {"js_divergence", d.newton ? nlohmann::json(d.newton->js_divergence) : nlohmann::json::array()},
                                 {"js_divergence_to_int_target", js_int}});
         }
