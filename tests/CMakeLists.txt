@@ -16,6 +16,7 @@ endfunction()
 
 vistf_test(unit_tests
   unit/test_text.cpp
+  unit/test_map_io.cpp
   unit/test_readers_corpus.cpp
   unit/test_shared_data.cpp
   unit/test_dicom.cpp

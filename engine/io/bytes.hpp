@@ -19,6 +19,8 @@ using ByteView = std::span<const std::byte>;
 Bytes read_file(const std::filesystem::path& path);
 bool is_gzip(ByteView b);
 inline std::string_view as_text(ByteView b) { return {reinterpret_cast<const char*>(b.data()), b.size()}; }
+/// A view of a temporary buffer (e.g. `as_text(read_file(p))`) would dangle: name it first.
+std::string_view as_text(Bytes&&) = delete;
 
 /// Inflates gzip (any number of members) or zlib data, stopping after `max_out` bytes.
 /// Throws on corrupt data or on a stream that ends early while fewer than `max_out`

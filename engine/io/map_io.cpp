@@ -43,12 +43,15 @@ Map2D parse_npy(ByteView b, const std::string& name) {
     const std::string descr = field("descr");
     const bool f4 = descr.find("'<f4'") != std::string::npos, f8 = descr.find("'<f8'") != std::string::npos;
     if (!f4 && !f8) throw InputError(name + ": .npy dtype must be little-endian float32 or float64 ('<f4', '<f8')");
-    if (text::trim(field("fortran_order")).substr(0, 4) != "Fals") throw InputError(name + ": Fortran-ordered .npy is not supported");
+    const std::string fortran_order = field("fortran_order");
+    if (text::trim(fortran_order).substr(0, 4) != "Fals") throw InputError(name + ": Fortran-ordered .npy is not supported");
     const std::string shape = field("shape");
     const auto open = shape.find('('), close = shape.find(')');
     if (open == std::string::npos || close == std::string::npos) throw InputError(name + ": malformed .npy shape");
-    const auto dims = text::split(shape.substr(open + 1, close - open - 1), ", ");
-    if (dims.size() != 2) throw InputError(name + ": .npy map must be 2-D, got shape (" + shape.substr(open + 1, close - open - 1) + ")");
+    // Named: split() returns views into it, which must outlive the parse below.
+    const std::string shape_list = shape.substr(open + 1, close - open - 1);
+    const auto dims = text::split(shape_list, ", ");
+    if (dims.size() != 2) throw InputError(name + ": .npy map must be 2-D, got shape (" + shape_list + ")");
     const auto h = text::parse_int(dims[0]), w = text::parse_int(dims[1]);
     if (!h || !w) throw InputError(name + ": malformed .npy shape");
     check_size(*w, *h, name);

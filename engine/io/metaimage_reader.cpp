@@ -41,7 +41,8 @@ Volume read_metaimage(ByteView file, const std::string& name, const DataFileLoad
         const auto eq = line.find('=');
         if (eq == std::string::npos)
             throw InputError(name + ": line " + std::to_string(i + 1) + ": not a MetaImage \"Key = Value\" line");
-        kv[text::lower(text::trim(line.substr(0, eq)))] = std::string(text::trim(line.substr(eq + 1)));
+        const std::string_view line_view(line);
+        kv[text::lower(text::trim(line_view.substr(0, eq)))] = std::string(text::trim(line_view.substr(eq + 1)));
     }
     auto need = [&](const char* key) -> const std::string& {
         const auto it = kv.find(text::lower(key));

@@ -130,8 +130,9 @@ NrrdHeader parse_header(const HeaderLines& lines, const std::string& name) {
         const auto colon = line.find(": ");
         if (colon == std::string::npos)
             throw InputError(name + ": line " + std::to_string(i + 1) + ": malformed header line \"" + line.substr(0, 60) + "\"");
-        const std::string field = text::lower(text::trim(line.substr(0, colon)));
-        const std::string value(text::trim(line.substr(colon + 2)));
+        const std::string_view line_view(line);
+        const std::string field = text::lower(text::trim(line_view.substr(0, colon)));
+        const std::string value(text::trim(line_view.substr(colon + 2)));
         if (field == "data file" || field == "datafile") {
             // The LIST form consumes every remaining line as a file name.
             const auto parts = text::split(value);

@@ -9,7 +9,12 @@
 
 namespace vistf::text {
 
+// trim and split return views into their argument. Their rvalue-string overloads are deleted:
+// a view into a temporary std::string (e.g. `split(s.substr(1))`) would dangle once the full
+// expression ends. Name the string first, or pass a view of storage that outlives the result.
 std::string_view trim(std::string_view s);
+std::string_view trim(std::string&&) = delete;
+inline std::string_view trim(const char* s) { return trim(std::string_view(s)); }
 std::string lower(std::string_view s);
 /// Calls f(line_number, line) for each '\n'-separated line, trimmed, skipping blank lines and
 /// '#' comments; line numbers are 1-based, for messages.
@@ -28,6 +33,8 @@ void for_each_content_line(std::string_view t, F&& f) {
 
 /// Splits on any run of the given delimiter characters; empty tokens are dropped.
 std::vector<std::string_view> split(std::string_view s, std::string_view delims = " \t\r\n");
+std::vector<std::string_view> split(std::string&&, std::string_view = {}) = delete;
+inline std::vector<std::string_view> split(const char* s, std::string_view delims = " \t\r\n") { return split(std::string_view(s), delims); }
 bool starts_with_nocase(std::string_view s, std::string_view prefix);
 
 std::optional<double> parse_double(std::string_view s);

@@ -146,6 +146,58 @@ def good():
 EXPECTED = {}
 
 
+def dicom_element(group, elem, vr, value):
+    if isinstance(value, str):
+        value = value.encode()
+        if len(value) % 2:
+            value += b"\0" if vr == "UI" else b" "
+    head = struct.pack("<HH", group, elem) + vr.encode()
+    if vr in ("OB", "OW", "SQ", "UN", "UT"):
+        return head + b"\0\0" + struct.pack("<I", len(value)) + value
+    return head + struct.pack("<H", len(value)) + value
+
+
+def dicom_slice(z, values):
+    """One explicit-VR little-endian CT slice of the fixture (4 x 3 pixels, i16), written by hand."""
+    uid = "1.2.826.0.1.3680043.2.1125.77"
+    sop_class = "1.2.840.10008.5.1.4.1.1.2"
+    sop = f"{uid}.3.{z + 1}"
+    meta = (dicom_element(2, 1, "OB", b"\0\1") + dicom_element(2, 2, "UI", sop_class) + dicom_element(2, 3, "UI", sop) +
+            dicom_element(2, 0x10, "UI", "1.2.840.10008.1.2.1"))
+    us = lambda v: struct.pack("<H", v)
+    data = b"".join([
+        dicom_element(8, 0x16, "UI", sop_class), dicom_element(8, 0x18, "UI", sop), dicom_element(8, 0x60, "CS", "CT"),
+        dicom_element(0x18, 0x50, "DS", "2"), dicom_element(0x20, 0xD, "UI", uid + ".1"), dicom_element(0x20, 0xE, "UI", uid + ".2"),
+        dicom_element(0x20, 0x13, "IS", str(z + 1)), dicom_element(0x20, 0x32, "DS", f"0\\0\\{2 * z}"),
+        dicom_element(0x20, 0x37, "DS", "1\\0\\0\\0\\1\\0"), dicom_element(0x28, 2, "US", us(1)),
+        dicom_element(0x28, 4, "CS", "MONOCHROME2"), dicom_element(0x28, 0x10, "US", us(DIMS[1])),
+        dicom_element(0x28, 0x11, "US", us(DIMS[0])), dicom_element(0x28, 0x30, "DS", "0.75\\0.5"),
+        dicom_element(0x28, 0x100, "US", us(16)), dicom_element(0x28, 0x101, "US", us(16)), dicom_element(0x28, 0x102, "US", us(15)),
+        dicom_element(0x28, 0x103, "US", us(1)), dicom_element(0x7FE0, 0x10, "OW", pack("h", values))])
+    return b"\0" * 128 + b"DICM" + dicom_element(2, 0, "UL", struct.pack("<I", len(meta))) + meta + data
+
+
+def npy(values, rows, cols, version=1, dtype="<f4", shape_text=None):
+    shape_text = shape_text or f"({rows}, {cols})"
+    header = "{'descr': '%s', 'fortran_order': False, 'shape': %s, }" % (dtype, shape_text)
+    prefix = 10 if version == 1 else 12
+    header += " " * ((64 - (prefix + len(header) + 1) % 64) % 64) + "\n"
+    size = struct.pack("<H", len(header)) if version == 1 else struct.pack("<I", len(header))
+    return b"\x93NUMPY" + bytes([version, 0]) + size + header.encode() + pack(dtype[-2:].replace("f4", "f").replace("f8", "d"), values)
+
+
+def maps():
+    """2-D maps for `vistf ncut` (and the map fuzzer's seeds): m(x, y) = x + 10 y on 4 x 3."""
+    m = [float(x + 10 * y) for y in range(3) for x in range(4)]
+    write(GOOD, "map_v1_f4.npy", npy(m, 3, 4))
+    write(GOOD, "map_v2_f8.npy", npy(m, 3, 4, version=2, dtype="<f8", shape_text="(3,4)"))
+    write(GOOD, "map.csv", "# x + 10 y\n" + "".join(", ".join(str(int(v)) for v in m[4 * y:4 * y + 4]) + "\n" for y in range(3)))
+    os.makedirs(os.path.join(GOOD, "dicom_series"), exist_ok=True)
+    for z in range(DIMS[2]):
+        plane = VALUES[z * DIMS[0] * DIMS[1]:(z + 1) * DIMS[0] * DIMS[1]]
+        write(os.path.join(GOOD, "dicom_series"), f"slice{z + 1}.dcm", dicom_slice(z, plane))
+
+
 def bad(name, data, fragment):
     EXPECTED[name] = fragment
     write(BAD, name, data)
@@ -228,4 +280,5 @@ def bads():
 
 if __name__ == "__main__":
     good()
+    maps()
     bads()

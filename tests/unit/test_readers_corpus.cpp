@@ -41,7 +41,7 @@ INSTANTIATE_TEST_SUITE_P(Formats, GoodFixture,
                                            "big.nrrd", "gzip.nrrd", "ascii.nrrd", "directions.nrrd", "list.nhdr", "pattern.nhdr",
                                            "skip.nhdr", "raw.mha", "msb.mha", "zlib.mha", "detached.mhd", "appended_zlib.vti",
                                            "base64.vti", "base64_zlib.vti", "appended_raw.vti", "ascii.vti", "big_endian.vti",
-                                           "rle.slc", "plain.slc"),
+                                           "rle.slc", "plain.slc", "dicom_series"),
                          [](const auto& param_info) {
                              std::string n = param_info.param;
                              for (char& c : n) if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
