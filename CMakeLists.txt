@@ -18,6 +18,13 @@ option(VISTF_BUILD_FUZZERS "Build libFuzzer targets with clang (separate sub-bui
 # Newton, SVDs) are 1.5-2x faster with the CPU's full vector width. Turn off for a
 # portable binary.
 option(VISTF_NATIVE "Compile for this machine's CPU (-march=native)" ON)
+# AddressSanitizer + UBSan on everything this build compiles (library, CLI, tests); CI runs
+# the whole suite this way. UB aborts (no recovery) so a test cannot pass over it.
+option(VISTF_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(VISTF_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(Vulkan REQUIRED)
 find_package(ZLIB REQUIRED)
@@ -42,6 +49,10 @@ target_include_directories(vistf_core SYSTEM PUBLIC ${STB_INCLUDE_DIR} ${SPECTRA
 # unexpected VkResult throws vk::SystemError naming the call.
 target_compile_definitions(vistf_core PUBLIC VULKAN_HPP_NO_CONSTRUCTORS VULKAN_HPP_NO_SPACESHIP_OPERATOR)
 vistf_warnings(vistf_core)
+if(VISTF_SANITIZE)
+  # Compiled into every executable that links the core (see the file for why).
+  target_sources(vistf_core INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/tests/sanitizers/sanitizer_defaults.cpp)
+endif()
 if(VISTF_NATIVE AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   # PUBLIC: everything that shares Eigen types with the core must agree on vector width.
   target_compile_options(vistf_core PUBLIC -march=native)

@@ -5,8 +5,19 @@
 #
 #   scripts/setup.sh            install, build, run the main job
 #   scripts/setup.sh --no-run   install and build only
+#   scripts/setup.sh --sanitize  build with AddressSanitizer + UBSan (RelWithDebInfo), as CI does
+#                                (combine with --no-run)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+
+run=1 sanitize=OFF build_type=Release
+for arg in "$@"; do
+  case "$arg" in
+    --no-run) run=0 ;;
+    --sanitize) sanitize=ON build_type=RelWithDebInfo ;;
+    *) echo "setup: unknown option $arg (known: --no-run, --sanitize)" >&2; exit 2 ;;
+  esac
+done
 
 packages=(
   build-essential cmake ninja-build python3
@@ -28,10 +39,11 @@ if [ ${#missing[@]} -gt 0 ]; then
   $sudo env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release
+
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=$build_type -DVISTF_SANITIZE=$sanitize
 cmake --build build
 
-if [ "${1:-}" != "--no-run" ]; then
+if [ $run = 1 ]; then
   default=/usr/share/mricron/templates/ch2.nii.gz
   echo
   echo "setup: main job: render the embedded default ($default) with the mr-brain preset"

@@ -5,6 +5,8 @@ include(GoogleTest)
 
 set(VISTF_LAVAPIPE_ICD /usr/share/vulkan/icd.d/lvp_icd.x86_64.json CACHE FILEPATH "lavapipe ICD manifest for tests")
 set(VISTF_TEST_ENV "VK_DRIVER_FILES=${VISTF_LAVAPIPE_ICD}" "VK_ICD_FILENAMES=${VISTF_LAVAPIPE_ICD}")
+# Sanitizer builds take their options and leak suppressions from sanitizers/sanitizer_defaults.cpp,
+# compiled into each executable, so the CLI tests' child processes get them too.
 
 function(vistf_test name)
   add_executable(${name} ${ARGN})
