@@ -15,5 +15,7 @@ target_sources(vistf_core PRIVATE
   autotf/target.cpp
   autotf/optimize.cpp
   autotf/color_tf.cpp
+  autotf/auto_tf.cpp
+  autotf/diagnostics.cpp
   ncut/ncut_discretize.cpp
 )

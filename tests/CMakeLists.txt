@@ -39,6 +39,7 @@ vistf_test(gpu_tests
   gpu/test_golden.cpp
   gpu/test_visibility.cpp
   gpu/test_autotf_real.cpp
+  gpu/test_autotf_pipeline.cpp
 )
 target_precompile_headers(gpu_tests PRIVATE <vulkan/vulkan_raii.hpp>)
 vistf_test(cli_tests cli/test_cli.cpp cli/test_cli_render.cpp cli/test_cli_ncut.cpp cli/test_cli_attention.cpp)

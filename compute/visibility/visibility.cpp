@@ -60,9 +60,17 @@ std::vector<CameraSpec> visibility_cameras(int count) {
     return cams;
 }
 
+void validate(const VisibilityParams& vp) {
+    if (vp.views < 1 || vp.views > 1000) throw InvalidParameter("views", vp.views, "1..1000");
+    if (!(vp.step > 0 && vp.step <= 16)) throw InvalidParameter("step", vp.step, "(0, 16] voxels");
+    if (vp.image > 4096) throw InvalidParameter("rays", vp.image, "0..4096 per view side (0: automatic)");
+    if (vp.intensity_bins < 1 || vp.intensity_bins > 4096 || vp.gradient_bins < 1 || vp.gradient_bins > 4096)
+        throw InvalidParameter("bins", std::to_string(vp.intensity_bins) + "x" + std::to_string(vp.gradient_bins), "1..4096 per axis");
+    if (!(vp.early_termination > 0 && vp.early_termination <= 1)) throw InvalidParameter("early-termination", vp.early_termination, "(0, 1]");
+}
+
 std::vector<RenderParams> visibility_params(const VolumeRenderData& vol, const VisibilityParams& vp) {
-    if (vp.views < 1 || vp.views > 1000) throw UsageError("--views must be in 1..1000");
-    if (!(vp.step > 0)) throw UsageError("visibility step must be positive");
+    validate(vp);
     RenderSettings s;
     const std::uint32_t largest = std::max({vol.dims[0], vol.dims[1], vol.dims[2]});
     s.width = s.height = vp.image ? vp.image : std::min<std::uint32_t>(512, largest);

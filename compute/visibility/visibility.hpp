@@ -39,6 +39,9 @@ struct VisibilityBins {
     std::vector<double> distribution() const;
 };
 
+/// Throws InvalidParameter naming the first parameter out of range.
+void validate(const VisibilityParams& params);
+
 /// Orthographic cameras for `count` viewpoints: the six axis views for 6, else a Fibonacci
 /// sphere (deterministic).
 std::vector<CameraSpec> visibility_cameras(int count);

@@ -32,7 +32,7 @@ bool is_gzip(ByteView b) {
     return b.size() >= 2 && b[0] == std::byte{0x1f} && b[1] == std::byte{0x8b};
 }
 
-Bytes inflate(ByteView in, std::size_t max_out, const std::string& name, bool allow_short) {
+Bytes inflate(ByteView in, std::size_t max_out, const std::string& name, bool allow_short, const Progress& progress) {
     Bytes out(std::min<std::size_t>(max_out, std::max<std::size_t>(in.size() * 4, 4096)));
     z_stream s{};
     // 15 + 32: accept zlib or gzip headers, detected automatically.
@@ -40,9 +40,10 @@ Bytes inflate(ByteView in, std::size_t max_out, const std::string& name, bool al
     std::size_t in_pos = 0, produced = 0;
     bool stream_ended = false;
     int rc = Z_OK;
-    Progress progress("decompressing " + name, static_cast<double>(in.size()));
+    const std::string stage = "decompressing " + name;
     while (produced < max_out) {
-        progress.update(static_cast<double>(in_pos));
+        progress.report(stage, in.empty() ? 1.0 : static_cast<double>(in_pos) / static_cast<double>(in.size()));
+        progress.throw_if_cancelled(stage);
         if (produced == out.size()) out.resize(std::min(max_out, out.size() * 2));
         const std::size_t in_chunk = std::min<std::size_t>(in.size() - in_pos, 1u << 30);
         const std::size_t out_chunk = std::min<std::size_t>(out.size() - produced, 1u << 30);

@@ -9,6 +9,8 @@
 #include <span>
 #include <string>
 #include <string_view>
+
+#include "engine/util/progress.hpp"
 #include <vector>
 
 namespace vistf::io {
@@ -25,7 +27,7 @@ std::string_view as_text(Bytes&&) = delete;
 /// Inflates gzip (any number of members) or zlib data, stopping after `max_out` bytes.
 /// Throws on corrupt data or on a stream that ends early while fewer than `max_out`
 /// bytes were produced, unless `allow_short` is set (the caller then checks the size).
-Bytes inflate(ByteView in, std::size_t max_out, const std::string& name, bool allow_short = false);
+Bytes inflate(ByteView in, std::size_t max_out, const std::string& name, bool allow_short = false, const Progress& progress = Progress::none());
 
 Bytes base64_decode(std::string_view text, const std::string& name);
 

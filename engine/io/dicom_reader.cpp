@@ -49,7 +49,7 @@ std::optional<ScalarType> gdcm_type(const gdcm::PixelFormat& pf) {
 }  // namespace
 
 // Everything GDCM does happens here; read_dicom runs it in a child process.
-static Volume read_dicom_in_process(const std::filesystem::path& folder_or_file);
+static Volume read_dicom_in_process(const std::filesystem::path& folder_or_file, const Progress& progress);
 
 namespace {
 
@@ -85,7 +85,7 @@ struct WireHeader {
     std::uint64_t bytes;
 };
 
-[[noreturn]] void child_main(const std::filesystem::path& path, int data_fd, int error_fd) {
+[[noreturn]] void child_main(const std::filesystem::path& path, int data_fd, int error_fd, const Progress& progress) {
     // Die by the signal if GDCM aborts or faults: handlers inherited from the host (a crash
     // reporter, a sanitizer, libFuzzer) must not treat the child's crash as their own.
     for (int sig : {SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL}) std::signal(sig, SIG_DFL);
@@ -94,7 +94,7 @@ struct WireHeader {
     int code = 1;
     std::string message;
     try {
-        const Volume v = read_dicom_in_process(path);
+        const Volume v = read_dicom_in_process(path, progress);
         const WireHeader h{{v.dims[0], v.dims[1], v.dims[2]}, {v.spacing[0], v.spacing[1], v.spacing[2]},
                            static_cast<std::uint32_t>(v.type), static_cast<std::uint32_t>(v.warnings.size()), v.data.size()};
         write_all(data_fd, &h, sizeof h);
@@ -117,7 +117,7 @@ struct WireHeader {
 
 }  // namespace
 
-Volume read_dicom(const std::filesystem::path& folder_or_file) {
+Volume read_dicom(const std::filesystem::path& folder_or_file, const Progress& progress) {
     // Debian's GDCM asserts (and so aborts the process) on some malformed files. Reading in
     // a child process turns such a crash into an InputError that names the folder.
     const std::string name = folder_or_file.string();
@@ -129,7 +129,7 @@ Volume read_dicom(const std::filesystem::path& folder_or_file) {
     if (pid < 0) throw InputError(name + ": cannot fork (" + std::strerror(errno) + ")");
     if (pid == 0) {
         ::close(error_pipe[0]);
-        child_main(folder_or_file, data_fd, error_pipe[1]);
+        child_main(folder_or_file, data_fd, error_pipe[1], progress);  // reports through its copy of progress
     }
     ::close(error_pipe[1]);
     std::string message;
@@ -143,6 +143,7 @@ Volume read_dicom(const std::filesystem::path& folder_or_file) {
     int status = 0;
     while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {}
     struct FdCloser { int fd; ~FdCloser() { ::close(fd); } } closer{data_fd};
+    progress.throw_if_cancelled("reading DICOM " + name);  // an interrupt reaches the child too
     if (WIFSIGNALED(status))
         throw InputError(name + ": the DICOM decoder (GDCM) crashed with signal " + std::to_string(WTERMSIG(status)) +
                          " (" + strsignal(WTERMSIG(status)) + "); a file in it is malformed");
@@ -174,7 +175,7 @@ Volume read_dicom(const std::filesystem::path& folder_or_file) {
     return v;
 }
 
-Volume read_dicom_in_process(const std::filesystem::path& folder_or_file) {
+Volume read_dicom_in_process(const std::filesystem::path& folder_or_file, const Progress& progress) {
     const std::string name = folder_or_file.string();
     std::vector<std::string> files;
     std::error_code ec;
@@ -217,7 +218,7 @@ Volume read_dicom_in_process(const std::filesystem::path& folder_or_file) {
     std::array<double, 3> normal{0, 0, 1};
     std::int64_t frames_per_file = 1;
     std::size_t slice_bytes = 0;
-    Progress progress("reading DICOM " + name, static_cast<double>(dicom.size()));
+    const std::string stage = "reading DICOM " + name;
     for (std::size_t i = 0; i < dicom.size(); ++i) {
         const std::string& file = dicom[i];
         gdcm::ImageReader reader;
@@ -250,7 +251,8 @@ Volume read_dicom_in_process(const std::filesystem::path& folder_or_file) {
         const double* p = img.GetOrigin();
         d.position = p[0] * normal[0] + p[1] * normal[1] + p[2] * normal[2];
         slices.push_back(std::move(d));
-        progress.update(static_cast<double>(i + 1));
+        progress.report(stage, static_cast<double>(i + 1) / static_cast<double>(dicom.size()));
+        progress.throw_if_cancelled(stage);
     }
     std::stable_sort(slices.begin(), slices.end(), [](const Decoded& a, const Decoded& b) { return a.position < b.position; });
     for (std::size_t i = 1; i < slices.size(); ++i)

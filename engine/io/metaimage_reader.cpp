@@ -29,7 +29,7 @@ bool is_true(const std::string& v) { return text::lower(v) == "true" || v == "1"
 
 }  // namespace
 
-Volume read_metaimage(ByteView file, const std::string& name, const DataFileLoader& load) {
+Volume read_metaimage(ByteView file, const std::string& name, const DataFileLoader& load, const Progress& progress) {
     // The header ends with the ElementDataFile line.
     const HeaderLines lines = read_header_lines(file, /*stop_at_blank=*/false, [](std::string_view l) {
         return text::starts_with_nocase(text::trim(l), "ElementDataFile");
@@ -113,7 +113,7 @@ Volume read_metaimage(ByteView file, const std::string& name, const DataFileLoad
         ByteView b(src);
         const std::size_t want = total - payload.size();
         if (compressed) {
-            Bytes piece = inflate(b, want, name, /*allow_short=*/sources.size() > 1);
+            Bytes piece = inflate(b, want, name, /*allow_short=*/sources.size() > 1, progress);
             payload.insert(payload.end(), piece.begin(), piece.end());
             continue;
         }

@@ -56,12 +56,12 @@ std::string nifti_type_name(std::int16_t code) {
 
 }  // namespace
 
-Volume read_nifti(ByteView file, const std::string& name, const DataFileLoader& load) {
+Volume read_nifti(ByteView file, const std::string& name, const DataFileLoader& load, const Progress& progress) {
     Bytes inflated;
     const bool gz = is_gzip(file);
     ByteView bytes = file;
     if (gz) {
-        inflated = inflate(file, kHeaderSize, name, /*allow_short=*/true);
+        inflated = inflate(file, kHeaderSize, name, /*allow_short=*/true, progress);
         bytes = inflated;
     }
     if (bytes.size() < kHeaderSize)
@@ -140,7 +140,7 @@ Volume read_nifti(ByteView file, const std::string& name, const DataFileLoader& 
         img = dot != std::string::npos ? img.substr(0, dot) + ".img" : img + ".img";
         const std::string img_name = img.substr(img.find_last_of('/') + 1);
         Bytes data = load(img_name);
-        if (is_gzip(data)) data = inflate(data, static_cast<std::size_t>(vox_offset_f) + payload_bytes, img, true);
+        if (is_gzip(data)) data = inflate(data, static_cast<std::size_t>(vox_offset_f) + payload_bytes, img, true, progress);
         const std::size_t off = static_cast<std::size_t>(vox_offset_f);
         if (data.size() < off) throw InputError(img + ": shorter than vox_offset");
         return make_volume(std::move(vh), Bytes(data.begin() + static_cast<std::ptrdiff_t>(off), data.end()), img);
@@ -148,7 +148,7 @@ Volume read_nifti(ByteView file, const std::string& name, const DataFileLoader& 
     const std::size_t offset = static_cast<std::size_t>(vox_offset_f);
     if (offset < kHeaderSize) throw InputError(name + ": vox_offset " + std::to_string(offset) + " lies inside the header");
     if (gz) {
-        inflated = inflate(file, offset + payload_bytes, name, /*allow_short=*/true);
+        inflated = inflate(file, offset + payload_bytes, name, /*allow_short=*/true, progress);
         bytes = inflated;
     }
     if (bytes.size() < offset + payload_bytes)

@@ -88,7 +88,7 @@ ByteView skip_lines(ByteView b, std::int64_t lines, const std::string& name) {
 }
 
 // Decodes one data file's (or the attached section's) bytes, producing at most `want` bytes.
-Bytes decode_piece(ByteView b, const NrrdHeader& h, std::size_t want, const std::string& name) {
+Bytes decode_piece(ByteView b, const NrrdHeader& h, std::size_t want, const std::string& name, const Progress& progress) {
     b = skip_lines(b, h.line_skip, name);
     const std::size_t elem = scalar_size(h.vh.type);
     auto apply_byte_skip = [&](ByteView data) -> ByteView {
@@ -106,7 +106,7 @@ Bytes decode_piece(ByteView b, const NrrdHeader& h, std::size_t want, const std:
         }
         case Encoding::gzip: {
             if (h.byte_skip == -1) throw InputError(name + ": \"byte skip: -1\" is only allowed with raw encoding");
-            const Bytes all = inflate(b, want + static_cast<std::size_t>(h.byte_skip), name, /*allow_short=*/true);
+            const Bytes all = inflate(b, want + static_cast<std::size_t>(h.byte_skip), name, /*allow_short=*/true, progress);
             const ByteView d = apply_byte_skip(all);
             return Bytes(d.begin(), d.end());
         }
@@ -247,7 +247,7 @@ std::string expand_file_pattern(const std::string& pattern, long long i, const s
     return pattern.substr(0, pct) + buf + pattern.substr(j + 1);
 }
 
-Volume read_nrrd(ByteView file, const std::string& name, const DataFileLoader& load) {
+Volume read_nrrd(ByteView file, const std::string& name, const DataFileLoader& load, const Progress& progress) {
     const std::string_view head = as_text(file.subspan(0, std::min<std::size_t>(file.size(), 8)));
     if (head.size() < 8 || head.substr(0, 7) != "NRRD000" || head[7] < '1' || head[7] > '9')
         throw InputError(name + ": not a NRRD file (missing \"NRRD000x\" magic)");
@@ -258,7 +258,7 @@ Volume read_nrrd(ByteView file, const std::string& name, const DataFileLoader& l
     Bytes payload;
     if (h.data_files.empty()) {
         if (!lines.ended_by_blank) throw InputError(name + ": header has no blank line and no \"data file\": no voxel data");
-        payload = decode_piece(file.subspan(lines.data_offset), h, total, name);
+        payload = decode_piece(file.subspan(lines.data_offset), h, total, name, progress);
     } else {
         payload.reserve(total);
         // Each file holds an equal share when the total divides evenly (one slice per file).
@@ -267,7 +267,7 @@ Volume read_nrrd(ByteView file, const std::string& name, const DataFileLoader& l
         for (const std::string& f : h.data_files) {
             if (payload.size() >= total) break;
             const Bytes piece_file = load(f);
-            const Bytes piece = decode_piece(piece_file, h, std::min(share, total - payload.size()), f);
+            const Bytes piece = decode_piece(piece_file, h, std::min(share, total - payload.size()), f, progress);
             payload.insert(payload.end(), piece.begin(), piece.end());
         }
     }

@@ -13,6 +13,8 @@
 
 namespace vistf::io {
 
+// Decompression and DICOM decoding report to `progress` and stop when it is cancelled.
+
 /// Fetches a file named inside a header (relative to the header's folder).
 using DataFileLoader = std::function<Bytes(const std::string& name)>;
 
@@ -25,15 +27,15 @@ struct RawLayout {
     std::size_t header_bytes = 0;  ///< bytes to skip before the voxels
 };
 
-Volume read_nifti(ByteView file, const std::string& name, const DataFileLoader& load);
-Volume read_nrrd(ByteView file, const std::string& name, const DataFileLoader& load);
-Volume read_metaimage(ByteView file, const std::string& name, const DataFileLoader& load);
+Volume read_nifti(ByteView file, const std::string& name, const DataFileLoader& load, const Progress& progress = Progress::none());
+Volume read_nrrd(ByteView file, const std::string& name, const DataFileLoader& load, const Progress& progress = Progress::none());
+Volume read_metaimage(ByteView file, const std::string& name, const DataFileLoader& load, const Progress& progress = Progress::none());
 Volume read_vti(ByteView file, const std::string& name);
 Volume read_slc(ByteView file, const std::string& name);
 Volume read_raw(ByteView file, const std::string& name, const RawLayout& layout);
 /// A DICOM series: every file of `folder` (or one file) via GDCM, one series only, slices
 /// sorted by image position along the slice normal, rescale slope/intercept applied.
-Volume read_dicom(const std::filesystem::path& folder_or_file);
+Volume read_dicom(const std::filesystem::path& folder_or_file, const Progress& progress = Progress::none());
 
 /// Expands a detached-file pattern like "slice.%03d" for index i (NRRD / MetaImage).
 std::string expand_file_pattern(const std::string& pattern, long long i, const std::string& name);

@@ -58,14 +58,15 @@ Volume read_volume(const std::filesystem::path& path, const ReadOptions& options
     std::error_code ec;
     if (!std::filesystem::exists(path, ec)) throw InputError(name + ": no such file or folder");
     std::string format = detect_format(path, options);
-    if (format == "dicom") return read_dicom(path);
+    const Progress& progress = options.progress ? *options.progress : Progress::none();
+    if (format == "dicom") return read_dicom(path, progress);
     const Bytes bytes = read_file(path);
     if (format.empty()) format = format_from_magic(bytes);
-    if (format == "dicom") return read_dicom(path);
+    if (format == "dicom") return read_dicom(path, progress);
     if (format == "raw") return read_raw(bytes, name, *options.raw);
-    if (format == "nifti") return read_nifti(bytes, name, loader_beside(path));
-    if (format == "nrrd") return read_nrrd(bytes, name, loader_beside(path));
-    if (format == "metaimage") return read_metaimage(bytes, name, loader_beside(path));
+    if (format == "nifti") return read_nifti(bytes, name, loader_beside(path), progress);
+    if (format == "nrrd") return read_nrrd(bytes, name, loader_beside(path), progress);
+    if (format == "metaimage") return read_metaimage(bytes, name, loader_beside(path), progress);
     if (format == "vti") return read_vti(bytes, name);
     if (format == "slc") return read_slc(bytes, name);
     throw InputError(name + ": unknown volume format (supported: .nii .nii.gz .hdr/.img .nrrd .nhdr .mha .mhd .vti .slc, "

@@ -13,6 +13,8 @@ struct ReadOptions {
     /// Layout for headerless raw files (`--dims --type --spacing --endian`); when set, the
     /// file is read as raw whatever its extension.
     std::optional<RawLayout> raw;
+    /// Where decompression and DICOM decoding report; polled for cancellation.
+    const Progress* progress = nullptr;
 };
 
 /// Throws InputError naming the path on any problem; never returns a partial volume.

@@ -1,13 +1,16 @@
 #pragma once
-// Error kinds that front ends map to exit codes (README: 2 usage, 3 bad input, 4 device).
+// Error kinds that front ends map to exit codes (README: 2 usage, 3 bad input, 4 device,
+// 130 cancelled).
 // Library code throws these for expected failures with a message that names the file,
 // option or device feature; it never calls exit() or abort().
 #include <stdexcept>
+#include <sstream>
 #include <string>
+#include <type_traits>
 
 namespace vistf {
 
-enum class ExitCode : int { ok = 0, failure = 1, usage = 2, bad_input = 3, device = 4 };
+enum class ExitCode : int { ok = 0, failure = 1, usage = 2, bad_input = 3, device = 4, cancelled = 130 };
 
 class Error : public std::runtime_error {
 public:
@@ -21,6 +24,31 @@ private:
 /// A command-line option or parameter is missing, malformed or out of range (exit 2).
 struct UsageError : Error {
     explicit UsageError(const std::string& what) : Error(ExitCode::usage, what) {}
+};
+
+/// A parameter of a library call is out of its range (exit 2). Library code names the
+/// parameter as the command line's option does, without dashes ("views", "newton-step");
+/// each front end words it its own way (the CLI says "--views must be in 1..1000, got 0").
+class InvalidParameter : public Error {
+public:
+    InvalidParameter(std::string name, std::string value, std::string range)
+        : Error(ExitCode::usage, name + " must be in " + range + ", got " + value),
+          name_(std::move(name)), value_(std::move(value)), range_(std::move(range)) {}
+    template <class T>
+        requires std::is_arithmetic_v<T>
+    InvalidParameter(std::string name, T value, std::string range) : InvalidParameter(std::move(name), format(value), std::move(range)) {}
+    const std::string& name() const noexcept { return name_; }
+    const std::string& value() const noexcept { return value_; }
+    const std::string& range() const noexcept { return range_; }
+
+private:
+    template <class T>
+    static std::string format(T v) {
+        std::ostringstream s;
+        s << v;
+        return s.str();
+    }
+    std::string name_, value_, range_;
 };
 
 /// An input file is unreadable, truncated, inconsistent or unsupported (exit 3).

@@ -107,3 +107,26 @@ TEST(CliAutoTf, CompareRendersTheSixVariants) {
     EXPECT_EQ(w, 3 * 384 + 4 * 4);  // 3 x 2 tiles of 384 px with 4 px gaps
     EXPECT_EQ(h, 2 * 384 + 3 * 4);
 }
+
+TEST(CliAutoTf, InterruptStopsAndWritesNothing) {
+    // 1000 Newton iterations take minutes: the interrupt lands while they run (or while the
+    // volume is read), and the command stops with exit 130 leaving no output behind.
+    const auto dir = test::scratch_dir();
+    const auto path = test::shared_data("ct/engine.nii.gz");
+    VISTF_REQUIRE_SHARED(path);
+    const auto r = run_vistf("auto-tf " + q(path) + " --iterations 1000 -o " + q(dir / "tf.json") + " --report " + q(dir / "r.json") + " --render " +
+                                 q(dir / "view.png"),
+                             "timeout -s INT --preserve-status 4");
+    if (r.code == 4 && !std::getenv("CI")) GTEST_SKIP() << "skipped: no usable Vulkan device: " << r.err;
+    EXPECT_EQ(r.code, 130) << r.err;
+    EXPECT_NE(r.err.find("cancelled"), std::string::npos) << r.err;
+    EXPECT_TRUE(std::filesystem::is_empty(dir)) << "something was written";
+}
+
+TEST(CliAutoTf, ParameterOutOfRangeNamesTheOption) {
+    const auto dir = test::scratch_dir();
+    const auto r = run_vistf("auto-tf " + q(test::corpus("good/sform.nii")) + " --views 0 -o " + q(dir / "tf.json"));
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find("--views"), std::string::npos) << r.err;
+    EXPECT_TRUE(std::filesystem::is_empty(dir));
+}

@@ -39,6 +39,5 @@ int run(F&& parse) {
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
     vistf::io::set_max_volume_bytes(64u << 20);
-    vistf::Progress::set_enabled(false);
     return 0;
 }

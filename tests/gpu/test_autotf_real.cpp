@@ -4,10 +4,7 @@
 // visibility-weighted mean intensity towards int_u.
 #include <cmath>
 
-#include "compute/autotf/optimize.hpp"
-#include "compute/autotf/target.hpp"
-#include "compute/histogram/igm_histogram.hpp"
-#include "compute/visibility/visibility.hpp"
+#include "compute/autotf/auto_tf.hpp"
 #include "engine/io/volume_reader.hpp"
 #include "tests/support/gpu_env.hpp"
 #include "tests/support/paths.hpp"
@@ -22,19 +19,17 @@ struct Outcome {
     std::vector<double> q;
 };
 
+// The command line's pipeline with its defaults (the int target unless tp says otherwise).
 Outcome optimise(const gpu::Context& ctx, const VolumeRenderData& vol, const TargetParams& tp) {
-    const IgmHistogram occ = igm_histogram_gpu(ctx, vol, 256, 16);
-    VisibilityParams vp;
-    GpuVisibility gv(ctx, vol, vp);
-    Outcome o;
-    o.q = target_visibility(occ.counts, 256, tp);
-    o.newton = optimize_opacity([&](const std::vector<float>& a) { return gv.compute(a); }, proportional_opacity(occ.counts, 256, false), o.q, vp.step, NewtonParams{});
-    return o;
+    AutoTfParams p;
+    p.target_params = tp;
+    AutoTfResult r = run_auto_tf(ctx, vol, p);
+    return {std::move(*r.newton), std::move(r.q)};
 }
 
 double mean_intensity_bin(const std::vector<double>& p) {
     double m = 0;
-    for (std::size_t b = 0; b < p.size(); ++b) m += p[b] * static_cast<double>(b % 256);
+    for (std::size_t b = 0; b < p.size(); ++b) m += p[b] * static_cast<double>(b % kAutoTfIntensityBins);
     return m;
 }
 

@@ -70,7 +70,7 @@ int cmd_info(std::vector<std::string> argv, const GlobalOptions& global) {
     }
     Report report("info", args.value("--report"));
     const bool check_device = args.flag("--check-device");
-    const io::ReadOptions read_options = parse_volume_options(args);
+    const io::ReadOptions read_options = parse_volume_options(args, global);
     const auto files = args.positionals();
     args.finish();
     if (files.size() != 1) throw UsageError("info takes exactly one FILE (see vistf info --help)");

@@ -160,7 +160,7 @@ int cmd_ncut(std::vector<std::string> argv, const GlobalOptions&) {
     return 0;
 }
 
-int cmd_igm_histogram(std::vector<std::string> argv, const GlobalOptions&) {
+int cmd_igm_histogram(std::vector<std::string> argv, const GlobalOptions& global) {
     ArgParser args("igm-histogram", std::move(argv));
     if (args.flag("--help")) {
         std::fputs(kIgmHelp, stdout);
@@ -178,7 +178,7 @@ int cmd_igm_histogram(std::vector<std::string> argv, const GlobalOptions&) {
     }
     const auto out = args.value("-o");
     const auto png = args.value("--png");
-    const io::ReadOptions ro = parse_volume_options(args);
+    const io::ReadOptions ro = parse_volume_options(args, global);
     const auto files = args.positionals();
     args.finish();
     if (files.size() != 1 || !out) throw UsageError("usage: vistf igm-histogram FILE -o HIST.npy (see --help)");

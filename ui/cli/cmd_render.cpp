@@ -107,7 +107,7 @@ int cmd_render(std::vector<std::string> argv, const GlobalOptions& global) {
     if (args.flag("--no-skipping")) s.skipping = false;
     const bool reference = args.flag("--reference");
     const auto save_tf = args.value("--save-tf");
-    const io::ReadOptions read_options = parse_volume_options(args);
+    const io::ReadOptions read_options = parse_volume_options(args, global);
     const auto files = args.positionals();
     args.finish();
     if (files.size() != 1) throw UsageError("render takes exactly one FILE (see vistf render --help)");

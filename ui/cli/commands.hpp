@@ -4,11 +4,15 @@
 #include <string>
 #include <vector>
 
+#include "engine/util/progress.hpp"
+
 namespace vistf::cli {
 
 struct GlobalOptions {
     std::string device;  ///< --device NAME
     bool quiet = false;  ///< --quiet: no progress on stderr
+    /// Where long work reports (stderr lines, Ctrl-C cancels): set by main.
+    const Progress* progress = &Progress::none();
 };
 
 int cmd_devices(std::vector<std::string> args, const GlobalOptions& global);

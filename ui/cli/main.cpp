@@ -11,6 +11,7 @@
 #include "engine/util/errors.hpp"
 #include "engine/util/progress.hpp"
 #include "ui/cli/commands.hpp"
+#include "ui/cli/stderr_progress.hpp"
 
 namespace {
 
@@ -68,7 +69,8 @@ int run(int argc, char** argv) {
             --k;
         }
     }
-    vistf::Progress::set_enabled(!global.quiet);
+    const vistf::cli::StderrProgress progress(global.quiet);
+    global.progress = &progress;
     if (command == "devices") return cmd_devices(args, global);
     if (command == "info") return cmd_info(args, global);
     if (command == "render") return cmd_render(args, global);
@@ -88,6 +90,9 @@ int run(int argc, char** argv) {
 int main(int argc, char** argv) {
     try {
         return run(argc, argv);
+    } catch (const vistf::InvalidParameter& e) {
+        std::fprintf(stderr, "vistf: error: --%s must be in %s, got %s\n", e.name().c_str(), e.range().c_str(), e.value().c_str());
+        return static_cast<int>(e.code());
     } catch (const vistf::Error& e) {
         std::fprintf(stderr, "vistf: error: %s\n", e.what());
         return static_cast<int>(e.code());

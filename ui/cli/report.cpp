@@ -27,6 +27,11 @@ void Report::stage(const std::string& name) {
     last_ = now;
 }
 
+void Report::stages(std::initializer_list<std::pair<const char*, double>> timed) {
+    for (const auto& [name, seconds] : timed) json_["timings_s"][name] = seconds;
+    last_ = Clock::now();
+}
+
 void Report::write() {
     json_["timings_s"]["total"] = std::chrono::duration<double>(Clock::now() - start_).count();
     if (path_) write_file_atomically(*path_, json_.dump(2) + "\n");

@@ -3,6 +3,8 @@
 // per-stage wall times under "timings_s" (seconds) and its results. Written atomically,
 // and only when the command succeeds.
 #include <chrono>
+#include <initializer_list>
+#include <utility>
 #include <optional>
 #include <string>
 
@@ -18,6 +20,8 @@ public:
     nlohmann::json& json() { return json_; }
     /// Records the seconds since the previous stage ended (or since construction).
     void stage(const std::string& name);
+    /// Records stages timed elsewhere (a pipeline's own timings); the next stage() starts now.
+    void stages(std::initializer_list<std::pair<const char*, double>> timed);
     /// Adds "total" and writes the file (if a path was given).
     void write();
     /// Writes the JSON as it is now, without touching "timings_s".

@@ -13,8 +13,9 @@ const char* const kVolumeOptionsHelp =
     "  --endian little|big   byte order (default little)\n"
     "  --header-bytes N      bytes to skip before the voxels (default 0)\n";
 
-io::ReadOptions parse_volume_options(ArgParser& args) {
+io::ReadOptions parse_volume_options(ArgParser& args, const GlobalOptions& global) {
     io::ReadOptions o;
+    o.progress = global.progress;
     const auto dims = args.value("--dims");
     const auto type = args.value("--type");
     const auto spacing = args.value("--spacing");

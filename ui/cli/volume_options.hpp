@@ -5,10 +5,12 @@
 
 #include "engine/io/volume_reader.hpp"
 #include "ui/cli/arg_parser.hpp"
+#include "ui/cli/commands.hpp"
 
 namespace vistf::cli {
 
-io::ReadOptions parse_volume_options(ArgParser& args);
+/// Also wires the reader to the command line's progress printer.
+io::ReadOptions parse_volume_options(ArgParser& args, const GlobalOptions& global);
 extern const char* const kVolumeOptionsHelp;
 
 }  // namespace vistf::cli

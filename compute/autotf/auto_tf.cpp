@@ -1,0 +1,227 @@
+#include "compute/autotf/auto_tf.hpp"
+
+#include <chrono>
+#include <memory>
+
+#include "compute/visibility/visibility.hpp"
+#include "engine/render/camera.hpp"
+#include "engine/render/gpu_renderer.hpp"
+#include "engine/render/image_io.hpp"
+#include "engine/util/errors.hpp"
+
+namespace vistf {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+struct DesignedOpacity {
+    std::vector<float> opacity;
+    std::vector<double> q;               ///< empty for the baselines
+    std::optional<NewtonResult> newton;  ///< empty for the baselines
+};
+
+// Opacities for one target: proportional for the baselines, else Newton from the
+// int-proportional start. `stage` names the Newton iterations in progress reports.
+DesignedOpacity design_opacity(const std::string& target, const AutoTfParams& params, const IgmHistogram& occurrence, GpuVisibility& gv,
+                               const Progress& progress, const std::string& stage) {
+    DesignedOpacity d;
+    if (is_baseline_target(target)) {
+        d.opacity = proportional_opacity(occurrence.counts, kAutoTfIntensityBins, target == "prop-gmag");
+        return d;
+    }
+    TargetParams tp = params.target_params;
+    tp.strategy = *parse_target_strategy(target);
+    d.q = target_visibility(occurrence.counts, kAutoTfIntensityBins, tp);
+    NewtonParams np = params.newton;
+    const int evaluations = np.iterations + 1;
+    np.on_evaluation = [&, user = params.newton.on_evaluation](int k, double js) {
+        progress.report(stage, static_cast<double>(k + 1) / evaluations);
+        if (user) user(k, js);
+    };
+    d.newton = optimize_opacity(
+        [&](const std::vector<float>& corrected) {
+            progress.throw_if_cancelled(stage);  // between evaluations: each is one GPU submission
+            return gv.compute(corrected);
+        },
+        proportional_opacity(occurrence.counts, kAutoTfIntensityBins, false), d.q, params.visibility.step, np);
+    d.opacity = d.newton->opacity;
+    return d;
+}
+
+TransferFunction assemble_tf(const std::vector<float>& opacity, const ColorTf& colors, const VolumeRenderData& vol) {
+    TransferFunction tf;
+    tf.intensity_bins = kAutoTfIntensityBins;
+    tf.gradient_bins = kAutoTfGradientBins;
+    for (std::size_t b = 0; b < opacity.size(); ++b) tf.rgba.push_back({colors.bin_rgb[b][0], colors.bin_rgb[b][1], colors.bin_rgb[b][2], opacity[b]});
+    tf.intensity_domain = std::array<double, 2>{vol.range.min, vol.range.max};
+    tf.gradient_max = vol.gradient_max;
+    return tf;
+}
+
+nlohmann::json provenance(const AutoTfParams& p, const std::string& target, const std::vector<double>& js) {
+    return {{"method", "visibility-driven 2-D TF (JS divergence, Newton; Wang ch. 3)"},
+            {"parameters",
+             {{"target", target},
+              {"threshold", p.target_params.threshold},
+              {"views", p.visibility.views},
+              {"iterations", p.newton.iterations},
+              {"step", p.newton.step},
+              {"step_rule", p.newton.rule == NewtonParams::StepRule::limit ? "limit" : "scale"},
+              {"segments", p.color.segments},
+              {"prior_int", p.target_params.prior_intensity ? nlohmann::json(*p.target_params.prior_intensity) : nlohmann::json(nullptr)},
+              {"prior_sigma", p.target_params.prior_sigma}}},
+            {"js_divergence", js}};
+}
+
+ColorTf colour_segments(const AutoTfParams& params, const AutoTfHistograms& h, const Progress& progress) {
+    progress.throw_if_cancelled("colour");
+    progress.report("colour", 0);
+    ColorTfParams cp = params.color;
+    ColorTf colors = color_transfer_function(h.colour.counts, static_cast<int>(kAutoTfIntensityBins), static_cast<int>(kColorHistogramGradientBins),
+                                             {static_cast<int>(kAutoTfIntensityBins), static_cast<int>(kAutoTfGradientBins)}, cp);
+    progress.report("colour", 1);
+    return colors;
+}
+
+std::unique_ptr<GpuVisibility> make_visibility(const gpu::Context& ctx, const VolumeRenderData& vol, const AutoTfParams& params,
+                                               const Progress& progress, double& seconds) {
+    progress.throw_if_cancelled("visibility");
+    progress.report("visibility", 0);
+    const auto t0 = Clock::now();
+    auto gv = std::make_unique<GpuVisibility>(ctx, vol, params.visibility);
+    seconds = since(t0);
+    progress.report("visibility", 1);
+    return gv;
+}
+
+}  // namespace
+
+bool is_baseline_target(const std::string& target) { return target == "prop-int" || target == "prop-gmag"; }
+
+void validate(const AutoTfParams& p) {
+    if (!is_baseline_target(p.target) && !parse_target_strategy(p.target))
+        throw InvalidParameter("target", p.target, "int, gmag, occ-int, occ-gmag, prop-int, prop-gmag");
+    const auto& t = p.target_params;
+    if (!(t.threshold >= 0 && t.threshold <= 1)) throw InvalidParameter("threshold", t.threshold, "[0, 1]");
+    if (t.prior_intensity && !(*t.prior_intensity >= 0 && *t.prior_intensity <= 255)) throw InvalidParameter("prior-int", *t.prior_intensity, "[0, 255]");
+    if (!(t.prior_sigma > 0 && t.prior_sigma <= 1000)) throw InvalidParameter("prior-sigma", t.prior_sigma, "(0, 1000]");
+    if (p.newton.iterations < 0 || p.newton.iterations > 1000) throw InvalidParameter("iterations", p.newton.iterations, "0..1000");
+    if (!(p.newton.step > 0 && p.newton.step <= 10)) throw InvalidParameter("newton-step", p.newton.step, "(0, 10]");
+    if (!(p.newton.tolerance >= 0 && p.newton.tolerance <= 1)) throw InvalidParameter("tolerance", p.newton.tolerance, "[0, 1]");
+    if (p.color.segments < 1 || p.color.segments > 1000) throw InvalidParameter("segments", p.color.segments, "1..1000");
+    validate(p.visibility);
+}
+
+const std::vector<double>& AutoTfResult::js_divergence() const {
+    static const std::vector<double> none;
+    return newton ? newton->js_divergence : none;
+}
+
+AutoTfHistograms auto_tf_histograms(const gpu::Context& ctx, const VolumeRenderData& vol) {
+    return {igm_histogram_gpu(ctx, vol, kAutoTfIntensityBins, kAutoTfGradientBins),
+            igm_histogram_gpu(ctx, vol, kAutoTfIntensityBins, kColorHistogramGradientBins)};
+}
+
+AutoTfResult run_auto_tf(const gpu::Context& ctx, const VolumeRenderData& vol, const AutoTfParams& params, const Progress& progress) {
+    validate(params);
+    AutoTfResult r;
+    auto t = Clock::now();
+    progress.report("histogram", 0);
+    r.histograms = auto_tf_histograms(ctx, vol);
+    progress.report("histogram", 1);
+    r.timings_s.histogram = since(t);
+
+    t = Clock::now();
+    {
+        const auto gv = make_visibility(ctx, vol, params, progress, r.timings_s.visibility_setup);
+        DesignedOpacity d = design_opacity(params.target, params, r.histograms.occurrence, *gv, progress, "newton");
+        r.opacity = std::move(d.opacity);
+        r.q = std::move(d.q);
+        r.newton = std::move(d.newton);
+        r.visibility_runs = gv->recorded_runs();  // recorded by the first evaluation
+    }
+    r.timings_s.optimization = since(t);
+
+    t = Clock::now();
+    r.colors = colour_segments(params, r.histograms, progress);
+    r.timings_s.ncut = r.colors.segmentation.timings_s.total;
+    r.timings_s.color = since(t);
+
+    r.tf = assemble_tf(r.opacity, r.colors, vol);
+    r.tf.provenance = provenance(params, params.target, r.js_divergence());
+    return r;
+}
+
+AutoTfComparison run_auto_tf_comparison(const gpu::Context& ctx, const VolumeRenderData& vol, const AutoTfParams& params, std::uint32_t tile_size,
+                                        const Progress& progress) {
+    AutoTfParams checked = params;
+    checked.target = "int";
+    validate(checked);
+    if (tile_size < 16 || tile_size > 4096) throw InvalidParameter("tile-size", tile_size, "16..4096");
+    AutoTfComparison c;
+    auto t = Clock::now();
+    progress.report("histogram", 0);
+    const AutoTfHistograms h = auto_tf_histograms(ctx, vol);
+    progress.report("histogram", 1);
+    c.timings_s.histogram = since(t);
+
+    t = Clock::now();
+    c.colors = colour_segments(params, h, progress);  // the same for every variant
+    c.timings_s.color = since(t);
+
+    t = Clock::now();
+    const auto gv = make_visibility(ctx, vol, params, progress, c.timings_s.visibility_setup);
+    RenderSettings s;
+    s.width = s.height = tile_size;
+    GpuRenderer renderer(ctx, vol);
+    TargetParams int_target = params.target_params;
+    int_target.strategy = TargetStrategy::int_;
+    const std::vector<double> q_int = target_visibility(h.occurrence.counts, kAutoTfIntensityBins, int_target);
+    std::vector<RgbaImage> tiles;
+    for (const char* target : kAutoTfComparisonTargets) {
+        const std::string stage = std::string("variant ") + target;
+        progress.report(stage, 0);
+        const DesignedOpacity d = design_opacity(target, params, h.occurrence, *gv, progress, stage);
+        AutoTfVariant v;
+        v.target = target;
+        if (d.newton) v.js_divergence = d.newton->js_divergence;
+        v.tf = assemble_tf(d.opacity, c.colors, vol);
+        v.tf.provenance = provenance(params, target, v.js_divergence);
+        const TfRenderData tfd = prepare_tf(v.tf, vol, s.step);
+        renderer.set_transfer_function(tfd);
+        v.image = renderer.render(make_render_params(make_camera(CameraSpec{}, vol.extent), s, vol, tfd));
+        // The optimised variants already observed their final TF; the baselines are observed here.
+        const VisibilityBins seen = d.newton ? d.newton->final_visibility : gv->compute(corrected_opacity(d.opacity, params.visibility.step));
+        v.js_divergence_to_int_target = js_divergence(seen.distribution(), q_int);
+        tiles.push_back(v.image);
+        c.variants.push_back(std::move(v));
+        progress.report(stage, 1);
+    }
+    c.visibility_runs = gv->recorded_runs();
+    c.sheet = contact_sheet(tiles, 3);
+    c.timings_s.optimization_and_render = since(t);
+    return c;
+}
+
+TfRenderings render_default_and_axis_views(const gpu::Context& ctx, const VolumeRenderData& vol, const TransferFunction& tf,
+                                           const RenderSettings& settings, std::uint32_t sheet_tile) {
+    const TfRenderData tfd = prepare_tf(tf, vol, settings.step);
+    GpuRenderer renderer(ctx, vol);
+    renderer.set_transfer_function(tfd);
+    TfRenderings r;
+    r.view = renderer.render(make_render_params(make_camera(CameraSpec{}, vol.extent), settings, vol, tfd));
+    RenderSettings small = settings;
+    small.width = small.height = sheet_tile;
+    std::vector<RenderParams> views;
+    for (const auto& name : axis_view_names()) {
+        CameraSpec c;
+        c.axis_view = name;
+        views.push_back(make_render_params(make_camera(c, vol.extent), small, vol, tfd));
+    }
+    r.sheet = contact_sheet(renderer.render_batch(views), 3);
+    return r;
+}
+
+}  // namespace vistf

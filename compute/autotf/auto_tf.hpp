@@ -1,0 +1,106 @@
+#pragma once
+// The visibility-driven 2-D TF (Wang, Chapter 3) as one call for every front end: the IGM
+// histograms, the target visibility, Newton's method on D_JS over GPU visibility, the colours
+// by normalized cut in CIELAB, and the TF assembled from them. The command line, the viewer,
+// the tests and the benchmarks call these; none re-assembles the pipeline.
+//
+//   histogram  -> 256 x 16 occurrence (opacity bins) and 256 x 256 log IGM histogram (colours)
+//   target     -> q(b) from the strategy, threshold and prior (target.hpp)
+//   newton     -> opacities minimising D_JS(p, q), p observed by ray casting (optimize.hpp)
+//   colour     -> normalized cut of the 256 x 256 histogram, segments into CIELAB (color_tf.hpp)
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "compute/autotf/color_tf.hpp"
+#include "compute/autotf/optimize.hpp"
+#include "compute/autotf/target.hpp"
+#include "compute/histogram/igm_histogram.hpp"
+#include "engine/gpu/context.hpp"
+#include "engine/render/render_inputs.hpp"
+#include "engine/tf/transfer_function.hpp"
+#include "engine/util/progress.hpp"
+
+namespace vistf {
+
+/// The thesis's grid: opacities per 256 intensity x 16 gradient-magnitude bins, colours from
+/// the 256 x 256 histogram.
+inline constexpr std::uint32_t kAutoTfIntensityBins = 256, kAutoTfGradientBins = 16, kColorHistogramGradientBins = 256;
+
+struct AutoTfParams {
+    /// int, gmag, occ-int, occ-gmag (optimised); prop-int, prop-gmag (baselines: opacity
+    /// proportional to intensity or gradient magnitude, no optimisation).
+    std::string target = "int";
+    TargetParams target_params;  ///< its strategy is taken from `target`
+    VisibilityParams visibility;
+    NewtonParams newton;
+    ColorTfParams color;
+};
+
+/// True for prop-int and prop-gmag.
+bool is_baseline_target(const std::string& target);
+/// Throws InvalidParameter naming the first parameter out of range.
+void validate(const AutoTfParams& params);
+
+struct AutoTfHistograms {
+    IgmHistogram occurrence;  ///< kAutoTfIntensityBins x kAutoTfGradientBins
+    IgmHistogram colour;      ///< kAutoTfIntensityBins x kColorHistogramGradientBins
+};
+AutoTfHistograms auto_tf_histograms(const gpu::Context& ctx, const VolumeRenderData& vol);
+
+struct AutoTfResult {
+    TransferFunction tf;                ///< colours and opacities, with provenance
+    std::vector<float> opacity;         ///< per bin, uncorrected
+    std::vector<double> q;              ///< target visibility; empty for the baselines
+    std::optional<NewtonResult> newton; ///< empty for the baselines
+    ColorTf colors;
+    AutoTfHistograms histograms;
+    std::uint64_t visibility_runs = 0;  ///< runs recorded for replay (0: marched every time)
+    struct Timings {
+        double histogram = 0, visibility_setup = 0, optimization = 0, color = 0, ncut = 0;
+    } timings_s;
+    /// D_JS per evaluation (empty for the baselines).
+    const std::vector<double>& js_divergence() const;
+};
+
+/// Reports the stages "histogram", "visibility", "newton" (per evaluation) and "colour";
+/// cancellation is checked between them and between Newton evaluations.
+AutoTfResult run_auto_tf(const gpu::Context& ctx, const VolumeRenderData& vol, const AutoTfParams& params,
+                         const Progress& progress = Progress::none());
+
+/// Fig. 3.4's six variants, in order: the four optimised targets, then the two baselines.
+inline const char* const kAutoTfComparisonTargets[] = {"int", "gmag", "occ-int", "occ-gmag", "prop-int", "prop-gmag"};
+
+struct AutoTfVariant {
+    std::string target;
+    TransferFunction tf;
+    std::vector<double> js_divergence;       ///< per evaluation; empty for the baselines
+    double js_divergence_to_int_target = 0;  ///< of what it shows, so that baselines compare too
+    RgbaImage image;
+};
+
+struct AutoTfComparison {
+    std::vector<AutoTfVariant> variants;
+    ColorTf colors;  ///< shared by every variant
+    std::uint64_t visibility_runs = 0;
+    RgbaImage sheet;  ///< 3 columns, the variants in order
+    struct Timings {
+        double histogram = 0, visibility_setup = 0, color = 0, optimization_and_render = 0;
+    } timings_s;
+};
+
+/// `params.target` is ignored; each variant is rendered from the default camera at
+/// `tile_size` pixels. Reports "histogram", "colour", "visibility", then one stage per variant.
+AutoTfComparison run_auto_tf_comparison(const gpu::Context& ctx, const VolumeRenderData& vol, const AutoTfParams& params,
+                                        std::uint32_t tile_size = 384, const Progress& progress = Progress::none());
+
+/// What `--render` shows: the default view at `settings` and a 3-column sheet of the six axis
+/// views at `sheet_tile` pixels each, with the same sample step (so the same TF table).
+struct TfRenderings {
+    RgbaImage view, sheet;
+};
+TfRenderings render_default_and_axis_views(const gpu::Context& ctx, const VolumeRenderData& vol, const TransferFunction& tf,
+                                           const RenderSettings& settings, std::uint32_t sheet_tile = 256);
+
+}  // namespace vistf

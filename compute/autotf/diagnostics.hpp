@@ -1,0 +1,22 @@
+#pragma once
+// The images people look at after an automatic TF: the log IGM histogram with the colour
+// segments' boundaries and centroids (gradient magnitude upwards), the target and observed
+// visibility (intensity marginals) before and after, and the D_JS convergence curve.
+#include <optional>
+
+#include "compute/autotf/auto_tf.hpp"
+#include "engine/render/render_inputs.hpp"
+
+namespace vistf {
+
+struct AutoTfDiagnostics {
+    RgbaImage histogram;
+    std::optional<RgbaImage> visibility, convergence;  ///< only when Newton ran
+};
+
+AutoTfDiagnostics auto_tf_diagnostics(const AutoTfResult& result);
+
+/// Sum over gradient bins of a distribution over intensity x gradient bins (intensity fastest).
+std::vector<double> intensity_marginal(const std::vector<double>& p, std::size_t intensity_bins = kAutoTfIntensityBins);
+
+}  // namespace vistf

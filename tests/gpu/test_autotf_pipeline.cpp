@@ -1,0 +1,127 @@
+// The auto-TF pipeline call below the front ends: stages reported in order with fractions in
+// [0, 1], cancellation between Newton evaluations, parameters checked before any work, and
+// the same result as assembling the steps by hand.
+#include <string>
+#include <vector>
+
+#include "compute/autotf/auto_tf.hpp"
+#include "compute/autotf/diagnostics.hpp"
+#include "compute/visibility/visibility.hpp"
+#include "tests/support/gpu_env.hpp"
+#include "tests/support/phantoms.hpp"
+
+using namespace vistf;
+using vistf::test::GpuTest;
+
+namespace {
+
+struct Recorder : Progress {
+    mutable std::vector<std::pair<std::string, double>> reports;
+    int cancel_after_newton = -1;  ///< cancel once this many "newton" reports came in (-1: never)
+    void report(std::string_view stage, double fraction) const override { reports.emplace_back(std::string(stage), fraction); }
+    bool cancelled() const override {
+        if (cancel_after_newton < 0) return false;
+        int n = 0;
+        for (const auto& r : reports) n += r.first == "newton";
+        return n >= cancel_after_newton;
+    }
+};
+
+AutoTfParams small_params() {
+    AutoTfParams p;
+    p.newton.iterations = 3;
+    p.color.segments = 3;
+    return p;
+}
+
+}  // namespace
+
+TEST_F(GpuTest, AutoTfPipelineReportsItsStagesInOrder) {
+    const VolumeRenderData vol = prepare_volume(test::shells_phantom());
+    Recorder rec;
+    const AutoTfResult r = run_auto_tf(ctx(), vol, small_params(), rec);
+    std::vector<std::string> order;
+    for (const auto& [stage, fraction] : rec.reports) {
+        EXPECT_GE(fraction, 0.0) << stage;
+        EXPECT_LE(fraction, 1.0) << stage;
+        if (order.empty() || order.back() != stage) order.push_back(stage);
+    }
+    EXPECT_EQ(order, (std::vector<std::string>{"histogram", "visibility", "newton", "colour"}));
+    int newton_reports = 0;
+    for (const auto& rep : rec.reports) newton_reports += rep.first == "newton";
+    EXPECT_EQ(newton_reports, 4);  // the initial evaluation and one per iteration
+    ASSERT_TRUE(r.newton);
+    EXPECT_EQ(r.js_divergence().size(), 4u);
+    EXPECT_EQ(r.tf.rgba.size(), std::size_t{kAutoTfIntensityBins} * kAutoTfGradientBins);
+    EXPECT_EQ(r.tf.provenance["parameters"]["target"], "int");
+    const AutoTfDiagnostics d = auto_tf_diagnostics(r);
+    EXPECT_TRUE(d.visibility && d.convergence);
+    EXPECT_EQ(d.histogram.width, 2 * kAutoTfIntensityBins);
+}
+
+TEST_F(GpuTest, AutoTfPipelineEqualsTheStepsByHand) {
+    const VolumeRenderData vol = prepare_volume(test::shells_phantom());
+    const AutoTfParams p = small_params();
+    const AutoTfResult r = run_auto_tf(ctx(), vol, p);
+    const IgmHistogram occ = igm_histogram_gpu(ctx(), vol, kAutoTfIntensityBins, kAutoTfGradientBins);
+    const std::vector<double> q = target_visibility(occ.counts, kAutoTfIntensityBins, p.target_params);
+    GpuVisibility gv(ctx(), vol, p.visibility);
+    const NewtonResult n = optimize_opacity([&](const std::vector<float>& a) { return gv.compute(a); },
+                                            proportional_opacity(occ.counts, kAutoTfIntensityBins, false), q, p.visibility.step, p.newton);
+    EXPECT_EQ(r.q, q);
+    EXPECT_EQ(r.opacity, n.opacity);
+    EXPECT_EQ(r.js_divergence(), n.js_divergence);
+}
+
+TEST_F(GpuTest, AutoTfPipelineStopsWhenCancelled) {
+    const VolumeRenderData vol = prepare_volume(test::shells_phantom());
+    Recorder rec;
+    rec.cancel_after_newton = 2;
+    AutoTfParams p = small_params();
+    p.newton.iterations = 50;
+    EXPECT_THROW(run_auto_tf(ctx(), vol, p, rec), Cancelled);
+    int newton_reports = 0;
+    for (const auto& rep : rec.reports) {
+        newton_reports += rep.first == "newton";
+        EXPECT_NE(rep.first, "colour") << "work went on after the cancel";
+    }
+    EXPECT_EQ(newton_reports, 2);
+}
+
+TEST_F(GpuTest, AutoTfPipelineRejectsParametersBeforeWork) {
+    const VolumeRenderData vol = prepare_volume(test::shells_phantom());
+    Recorder rec;
+    AutoTfParams p = small_params();
+    p.visibility.views = 0;
+    try {
+        run_auto_tf(ctx(), vol, p, rec);
+        FAIL() << "views = 0 was accepted";
+    } catch (const InvalidParameter& e) {
+        EXPECT_EQ(e.name(), "views");
+        EXPECT_EQ(e.value(), "0");
+        EXPECT_EQ(e.range(), "1..1000");
+    }
+    EXPECT_TRUE(rec.reports.empty());
+    p = small_params();
+    p.target = "brightest";
+    EXPECT_THROW(run_auto_tf(ctx(), vol, p, rec), InvalidParameter);
+    p = small_params();
+    p.newton.step = -1;
+    EXPECT_THROW(run_auto_tf_comparison(ctx(), vol, p, 64, rec), InvalidParameter);
+}
+
+TEST_F(GpuTest, AutoTfComparisonHasTheSixVariantsInOrder) {
+    const VolumeRenderData vol = prepare_volume(test::shells_phantom());
+    AutoTfParams p = small_params();
+    p.newton.iterations = 1;
+    const AutoTfComparison c = run_auto_tf_comparison(ctx(), vol, p, 64);
+    ASSERT_EQ(c.variants.size(), 6u);
+    for (std::size_t i = 0; i < 6; ++i) {
+        EXPECT_EQ(c.variants[i].target, kAutoTfComparisonTargets[i]);
+        EXPECT_EQ(c.variants[i].js_divergence.empty(), i >= 4) << c.variants[i].target;
+        EXPECT_EQ(c.variants[i].image.width, 64u);
+    }
+    // The int variant's divergence to the int target is its own last D_JS.
+    EXPECT_NEAR(c.variants[0].js_divergence_to_int_target, c.variants[0].js_divergence.back(), 1e-12);
+    EXPECT_EQ(c.sheet.width, 3 * 64 + 4 * 4);
+}

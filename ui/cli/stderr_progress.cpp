@@ -1,0 +1,50 @@
+#include "ui/cli/stderr_progress.hpp"
+
+#include <algorithm>
+#include <csignal>
+#include <cstdio>
+
+namespace vistf::cli {
+
+namespace {
+
+volatile std::sig_atomic_t g_interrupted = 0;
+
+extern "C" void on_interrupt(int) {
+    g_interrupted = 1;
+    std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C ends the process at once
+}
+
+}  // namespace
+
+StderrProgress::StderrProgress(bool quiet) : quiet_(quiet) { std::signal(SIGINT, on_interrupt); }
+
+StderrProgress::~StderrProgress() {
+    std::signal(SIGINT, SIG_DFL);
+    const std::lock_guard lock(mutex_);
+    finish_stage();
+}
+
+void StderrProgress::finish_stage() const {
+    if (printed_ && !quiet_ && !cancelled())
+        std::fprintf(stderr, "%s: done in %.1f s\n", stage_.c_str(), std::chrono::duration<double>(Clock::now() - start_).count());
+    printed_ = false;
+}
+
+void StderrProgress::report(std::string_view stage, double fraction) const {
+    const std::lock_guard lock(mutex_);
+    const auto now = Clock::now();
+    if (stage != stage_) {
+        finish_stage();
+        stage_ = stage;
+        start_ = last_print_ = now;
+    }
+    if (quiet_ || now - start_ < std::chrono::seconds(1) || now - last_print_ < std::chrono::milliseconds(500)) return;
+    last_print_ = now;
+    printed_ = true;
+    std::fprintf(stderr, "%s: %3.0f%%\n", stage_.c_str(), 100.0 * std::clamp(fraction, 0.0, 1.0));
+}
+
+bool StderrProgress::cancelled() const { return g_interrupted != 0; }
+
+}  // namespace vistf::cli
