@@ -13,9 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "compute/autotf/optimize.hpp"
-#include "compute/autotf/target.hpp"
-#include "compute/histogram/igm_histogram.hpp"
+#include "compute/autotf/auto_tf.hpp"
 #include "compute/visibility/visibility.hpp"
 #include "engine/gpu/context.hpp"
 #include "engine/io/volume_reader.hpp"
@@ -32,6 +30,16 @@ void write_raw(const std::string& path, const std::vector<T>& v) {
 
 double seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
 
+// When each stage ended and each Newton evaluation landed.
+struct Stopwatch : Progress {
+    mutable Clock::time_point visibility_ready{};
+    mutable std::vector<Clock::time_point> evaluations;
+    void report(std::string_view stage, double fraction) const override {
+        if (stage == "visibility" && fraction == 1) visibility_ready = Clock::now();
+        if (stage == "newton") evaluations.push_back(Clock::now());
+    }
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -42,36 +50,18 @@ int main(int argc, char** argv) {
     const std::string out = argv[2];
     const VolumeRenderData vol = prepare_volume(io::read_volume(argv[1]));
     gpu::Context ctx(gpu::with_environment({}));
-    const IgmHistogram occ = igm_histogram_gpu(ctx, vol, 256, 16);
-    const std::vector<double> q = target_visibility(occ.counts, 256, TargetParams{});
-    const std::vector<float> initial = proportional_opacity(occ.counts, 256, false);
-    VisibilityParams vp;
-
-    const auto t0 = Clock::now();
-    GpuVisibility gv(ctx, vol, vp);
-    const auto t1 = Clock::now();
-    std::vector<double> steps;  // visibility + Newton update, from one evaluation to the next
-    auto last = Clock::now();
-    double first_evaluation = 0;
-    bool first = true;
-    std::vector<double> first_p;
-    const NewtonResult r = optimize_opacity(
-        [&](const std::vector<float>& corrected) {
-            if (first) {
-                write_raw(out + "/opacity_corrected.f32", corrected);
-                last = Clock::now();
-            }
-            VisibilityBins v = gv.compute(corrected);
-            const auto now = Clock::now();
-            if (first) first_evaluation = seconds(last, now);
-            if (!first) steps.push_back(seconds(last, now));
-            if (first) first_p = v.distribution();
-            first = false;
-            last = now;
-            return v;
-        },
-        initial, q, vp.step, NewtonParams{});
-    const auto t2 = Clock::now();
+    const AutoTfParams params;  // auto-tf's defaults
+    Stopwatch watch;
+    const AutoTfResult r = run_auto_tf(ctx, vol, params, watch);
+    const VisibilityParams& vp = params.visibility;
+    const std::vector<double>& q = r.q;
+    write_raw(out + "/opacity_corrected.f32", corrected_opacity(proportional_opacity(r.histograms.occurrence.counts, kAutoTfIntensityBins, false), vp.step));
+    const std::vector<double> first_p = r.newton->initial_visibility.distribution();
+    // The first evaluation records the runs; each later one is a replay plus the host's update.
+    const double first_evaluation = seconds(watch.visibility_ready, watch.evaluations.front());
+    std::vector<double> steps;
+    for (std::size_t k = 1; k < watch.evaluations.size(); ++k) steps.push_back(seconds(watch.evaluations[k - 1], watch.evaluations[k]));
+    const std::vector<RenderParams> views = visibility_params(vol, vp);
 
     // The peer's inputs: levels as u16, the gradient magnitude channel as u8 (x fastest).
     std::vector<std::uint16_t> levels(static_cast<std::size_t>(vol.dims[0]) * vol.dims[1] * vol.dims[2]);
@@ -87,20 +77,20 @@ int main(int argc, char** argv) {
 
     std::vector<double> sorted = steps;
     std::sort(sorted.begin(), sorted.end());
-    const RenderParams& p0 = gv.views()[0];
+    const RenderParams& p0 = views[0];
     nlohmann::json j = {{"volume", argv[1]},
                         {"dims", vol.dims},
                         {"max_level", vol.encoding.max_level},
                         {"intensity_map", {p0.intensity_map[0], p0.intensity_map[1]}},
                         {"rays_per_view", {p0.image[0], p0.image[1]}},
                         {"views", vp.views},
-                        {"runs", gv.recorded_runs()},
-                        {"setup_s", seconds(t0, t1)},
+                        {"runs", r.visibility_runs},
+                        {"setup_s", r.timings_s.visibility_setup},
                         {"first_evaluation_s", first_evaluation},
                         {"step_median_s", sorted.empty() ? 0.0 : sorted[sorted.size() / 2]},
                         {"step_min_s", sorted.empty() ? 0.0 : sorted.front()},
-                        {"optimization_s", seconds(t0, t2)},
-                        {"js_divergence", r.js_divergence}};
+                        {"optimization_s", r.timings_s.optimization},
+                        {"js_divergence", r.js_divergence()}};
     std::ofstream(out + "/vistf.json") << j.dump(2) << "\n";
     std::printf("%s\n", j.dump(2).c_str());
 }
