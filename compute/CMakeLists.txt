@@ -8,6 +8,7 @@ target_sources(vistf_core PRIVATE
   attention/itti_koch.cpp
   attention/aoi.cpp
   attention/aoi_file.cpp
+  attention/ranking.cpp
   histogram/volume_histogram.cpp
   histogram/igm_histogram.cpp
   ncut/ncut.cpp

@@ -6,6 +6,7 @@
 #include <map>
 
 #include "compute/attention/aoi.hpp"
+#include "compute/attention/ranking.hpp"
 #include "compute/attention/fixation_map.hpp"
 #include "compute/attention/image_files.hpp"
 #include "compute/attention/itti_koch.hpp"
@@ -169,7 +170,7 @@ int aoi(ArgParser& args, Report& report) {
     return 0;
 }
 
-int rank(ArgParser& args, Report& report) {
+int rank(ArgParser& args, Report& report, const Progress& progress) {
     if (args.flag("--help")) {
         std::fputs(help_of("usage: vistf attention rank --fixations F... --images A.png B.png ... --aoi AOI.json\n"
                            "  [--csv T.csv] [--markdown T.md] [--overlays DIR] [--report FILE.json]\n"
@@ -197,26 +198,24 @@ int rank(ArgParser& args, Report& report) {
     const auto aois = attention::read_aois(*aoi_path);
     in.load();
     report.stage("read");
-    std::vector<attention::RankedVisualization> rows;
+    attention::RankingParams rp{in.selection, in.weighting, in.cutoff};
+    const attention::Ranking ranked = attention::rank_visualizations(in.recordings, images, aois, rp, progress);
     nlohmann::json per_image = nlohmann::json::array();
     std::size_t read = 0, used = 0;  // every image's selection reads all fixations once
-    for (const auto& image : images) {
-        const auto stim = attention::read_rgb_image(image);
-        const auto sel = in.select(file_name(image), stim.width, stim.height);
-        print_fixation_summary(sel, file_name(image));
-        require_fixations(sel, file_name(image));
-        const Map m = attention::fixation_map(sel, in.weighting, in.cutoff);
-        rows.push_back({image, sel.total.used, sel.participants.size(), attention::attention_quality(m, aois), 0});
-        if (overlays) attention::write_rgb_png(std::filesystem::path(*overlays) / (std::filesystem::path(image).stem().string() + "_attention.png"), attention::heat_overlay(stim, m));
-        nlohmann::json r = fixation_report(sel, in.recordings);
+    for (const auto& im : ranked.images) {
+        print_fixation_summary(im.fixations, file_name(im.path));
+        if (overlays)
+            attention::write_rgb_png(std::filesystem::path(*overlays) / (std::filesystem::path(im.path).stem().string() + "_attention.png"),
+                                     attention::heat_overlay(im.stimulus, im.fixation_map));
+        nlohmann::json r = fixation_report(im.fixations, in.recordings);
         r.erase("fixation_files");
-        r["image"] = image;
+        r["image"] = im.path;
         per_image.push_back(r);
-        read = sel.total.read;
-        used += sel.total.used;
+        read = im.fixations.total.read;
+        used += im.fixations.total.used;
     }
     report.stage("attention");
-    attention::rank_by_quality(rows);
+    const std::vector<attention::RankedVisualization>& rows = ranked.rows;
     const std::string table = attention::ranking_markdown(rows);
     std::fputs(table.c_str(), stdout);
     if (csv) write_file_atomically(*csv, attention::ranking_csv(rows));
@@ -401,7 +400,7 @@ int score(ArgParser& args, Report& report) {
 
 }  // namespace
 
-int cmd_attention(std::vector<std::string> argv, const GlobalOptions&) {
+int cmd_attention(std::vector<std::string> argv, const GlobalOptions& global) {
     if (argv.empty() || argv[0] == "--help" || argv[0] == "-h") {
         std::fputs(kAttentionHelp, argv.empty() ? stderr : stdout);
         return argv.empty() ? 2 : 0;
@@ -412,7 +411,7 @@ int cmd_attention(std::vector<std::string> argv, const GlobalOptions&) {
     Report report("attention " + sub, args.value("--report"));
     if (sub == "fixmap") return fixmap(args, report);
     if (sub == "aoi") return aoi(args, report);
-    if (sub == "rank") return rank(args, report);
+    if (sub == "rank") return rank(args, report, *global.progress);
     if (sub == "saliency") return saliency(args, report);
     if (sub == "score") return score(args, report);
     throw UsageError("unknown attention subcommand \"" + sub + "\" (fixmap, aoi, rank, saliency, score)");

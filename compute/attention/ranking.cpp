@@ -1,0 +1,33 @@
+#include "compute/attention/ranking.hpp"
+
+#include <filesystem>
+
+#include "engine/util/errors.hpp"
+
+namespace vistf::attention {
+
+Ranking rank_visualizations(const std::vector<io::GazeRecording>& recordings, const std::vector<std::string>& image_paths,
+                            const std::vector<Aoi>& aois, const RankingParams& params, const Progress& progress) {
+    if (image_paths.empty()) throw InvalidParameter("images", "none", "one or more images");
+    Ranking r;
+    for (std::size_t i = 0; i < image_paths.size(); ++i) {
+        progress.throw_if_cancelled("attention");
+        RankedImage im;
+        im.path = image_paths[i];
+        im.stimulus = read_rgb_image(im.path);
+        SelectionOptions opt = params.selection;
+        opt.stimulus = std::filesystem::path(im.path).filename().string();
+        im.fixations = select_fixations(recordings, im.stimulus.width, im.stimulus.height, opt);
+        if (im.fixations.total.used == 0)
+            throw InputError("no fixation falls on " + opt.stimulus + " (" + std::to_string(im.fixations.total.read) +
+                             " read; check --stimulus-msg, --eye and the placement options)");
+        im.fixation_map = fixation_map(im.fixations, params.weighting, params.cutoff);
+        r.rows.push_back({im.path, im.fixations.total.used, im.fixations.participants.size(), attention_quality(im.fixation_map, aois), 0});
+        r.images.push_back(std::move(im));
+        progress.report("attention", static_cast<double>(i + 1) / static_cast<double>(image_paths.size()));
+    }
+    rank_by_quality(r.rows);
+    return r;
+}
+
+}  // namespace vistf::attention
