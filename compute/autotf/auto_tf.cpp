@@ -55,9 +55,7 @@ TransferFunction assemble_tf(const std::vector<float>& opacity, const ColorTf& c
     tf.intensity_bins = kAutoTfIntensityBins;
     tf.gradient_bins = kAutoTfGradientBins;
     for (std::size_t b = 0; b < opacity.size(); ++b) tf.rgba.push_back({colors.bin_rgb[b][0], colors.bin_rgb[b][1], colors.bin_rgb[b][2], opacity[b]});
-    tf.intensity_domain = std::array<double, 2>{vol.range.min, vol.range.max};
-    tf.gradient_max = vol.gradient_max;
-    return tf;
+    return pin_domains(std::move(tf), vol);
 }
 
 nlohmann::json provenance(const AutoTfParams& p, const std::string& target, const std::vector<double>& js) {

@@ -144,6 +144,12 @@ VolumeRenderData prepare_volume(const Volume& v, std::optional<double> gradient_
     return r;
 }
 
+TransferFunction pin_domains(TransferFunction tf, const VolumeRenderData& vol) {
+    if (!tf.intensity_domain) tf.intensity_domain = std::array<double, 2>{vol.range.min, vol.range.max};
+    tf.gradient_max = vol.gradient_max;
+    return tf;
+}
+
 TfRenderData prepare_tf(const TransferFunction& tf, const VolumeRenderData& vol, double step) {
     if (tf.rgba.size() != tf.bin_count()) throw UsageError("transfer function has " + std::to_string(tf.rgba.size()) + " entries for " + std::to_string(tf.bin_count()) + " bins");
     TfRenderData t;

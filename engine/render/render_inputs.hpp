@@ -78,6 +78,10 @@ struct TfRenderData {
 /// `tf`'s intensity domain "auto" resolves to the volume's range; opacities are corrected
 /// for a sampling step of `step` voxels (RenderSettings::step).
 TfRenderData prepare_tf(const TransferFunction& tf, const VolumeRenderData& vol, double step);
+/// `tf` with an "auto" intensity domain pinned to the volume's value range and the gradient
+/// maximum to the volume's (which the renderer normalises by), so that a saved TF means the
+/// same when it is loaded again.
+TransferFunction pin_domains(TransferFunction tf, const VolumeRenderData& vol);
 
 /// The parameter block for one image. Throws std::invalid_argument if `tf` was prepared for
 /// another step than `s.step`.

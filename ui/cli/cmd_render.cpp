@@ -173,10 +173,7 @@ int cmd_render(std::vector<std::string> argv, const GlobalOptions& global) {
     }
     if (save_tf) {
         // Pin the resolved domain so the TF means the same thing when loaded again.
-        TransferFunction resolved = tf;
-        resolved.intensity_domain = tfd.intensity_domain;
-        resolved.gradient_max = vol.gradient_max;
-        save_transfer_function(*save_tf, resolved);
+        save_transfer_function(*save_tf, pin_domains(tf, vol));
         written.push_back(*save_tf);
     }
     report.stage("write");
