@@ -2,8 +2,8 @@ cmake_minimum_required(VERSION 3.25)
 project(vistf VERSION 0.1.0 LANGUAGES C CXX)
 
 # Importance-driven transfer-function design for medical volume visualization.
-# One core library (engine + compute + embedded shaders) linked by the CLI, the
-# viewer and the tests. Dependencies run one way: shaders <- engine <- compute <- ui/tests.
+# One core (engine + compute + embedded shaders) linked by the CLI, the viewer and the
+# tests. Dependencies run one way: shaders <- engine <- compute <- ui/tests.
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -40,28 +40,41 @@ find_path(SPECTRA_INCLUDE_DIR Spectra/SymEigsSolver.h REQUIRED)  # Debian libspe
 include(cmake/Warnings.cmake)
 include(cmake/Shaders.cmake)
 
-add_library(vistf_core STATIC)
-target_include_directories(vistf_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(vistf_core PUBLIC Vulkan::Vulkan ZLIB::ZLIB nlohmann_json::nlohmann_json
+# The layers, each a library, so that the build enforces the direction of dependencies:
+#   vistf_engine  (engine/ + the embedded SPIR-V of shaders/): Vulkan and data, no methods
+#   vistf_compute (compute/): the thesis's methods and their pipelines, on top of the engine
+#   vistf_core    (interface): what every front end links (the CLI, the viewer, tests, bench)
+# tests/layering checks the includes (engine never includes compute/ or ui/, compute never
+# ui/, and the host-only numerics never reach a Vulkan header).
+add_library(vistf_engine STATIC)
+target_include_directories(vistf_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(vistf_engine PUBLIC Vulkan::Vulkan ZLIB::ZLIB nlohmann_json::nlohmann_json
                       Eigen3::Eigen gdcmMSFF ${STB_LIBRARY} OpenMP::OpenMP_CXX)
-target_include_directories(vistf_core SYSTEM PUBLIC ${STB_INCLUDE_DIR} ${SPECTRA_INCLUDE_DIR})
+target_include_directories(vistf_engine SYSTEM PUBLIC ${STB_INCLUDE_DIR} ${SPECTRA_INCLUDE_DIR})
 # Vulkan-Hpp: dynamic dispatch is not needed (we link the loader); keep exceptions on so an
 # unexpected VkResult throws vk::SystemError naming the call.
-target_compile_definitions(vistf_core PUBLIC VULKAN_HPP_NO_CONSTRUCTORS VULKAN_HPP_NO_SPACESHIP_OPERATOR)
-vistf_warnings(vistf_core)
-if(VISTF_SANITIZE)
-  # Compiled into every executable that links the core (see the file for why).
-  target_sources(vistf_core INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/tests/sanitizers/sanitizer_defaults.cpp)
-endif()
+target_compile_definitions(vistf_engine PUBLIC VULKAN_HPP_NO_CONSTRUCTORS VULKAN_HPP_NO_SPACESHIP_OPERATOR)
+vistf_warnings(vistf_engine)
 if(VISTF_NATIVE AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   # PUBLIC: everything that shares Eigen types with the core must agree on vector width.
-  target_compile_options(vistf_core PUBLIC -march=native)
+  target_compile_options(vistf_engine PUBLIC -march=native)
 endif()
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   # The C++ references must do exactly the arithmetic the shaders do (`precise`: no fused
   # multiply-add). GCC contracts a * b + c into an FMA by default in C++ whenever the target
   # has one (-march=native does), which moved samples across bin edges on oblique rays.
-  target_compile_options(vistf_core PUBLIC -ffp-contract=off)
+  target_compile_options(vistf_engine PUBLIC -ffp-contract=off)
+endif()
+
+add_library(vistf_compute STATIC)
+target_link_libraries(vistf_compute PUBLIC vistf_engine)
+vistf_warnings(vistf_compute)
+
+add_library(vistf_core INTERFACE)
+target_link_libraries(vistf_core INTERFACE vistf_compute)
+if(VISTF_SANITIZE)
+  # Compiled into every executable that links the core (see the file for why).
+  target_sources(vistf_core INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/tests/sanitizers/sanitizer_defaults.cpp)
 endif()
 
 include(shaders/shaders.cmake)

@@ -1,5 +1,5 @@
 # The methods: each GPU kernel beside its plain C++ reference; attention analysis is host-only.
-target_sources(vistf_core PRIVATE
+target_sources(vistf_compute PRIVATE
   attention/map.cpp
   attention/image_files.cpp
   attention/fixation_selection.cpp
@@ -13,6 +13,7 @@ target_sources(vistf_core PRIVATE
   histogram/igm_histogram.cpp
   ncut/ncut.cpp
   visibility/visibility.cpp
+  visibility/visibility_bins.cpp
   autotf/target.cpp
   autotf/optimize.cpp
   autotf/color_tf.cpp

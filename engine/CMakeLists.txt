@@ -1,7 +1,7 @@
 # Vulkan and data, no algorithms.
 include(${CMAKE_CURRENT_SOURCE_DIR}/io/sources.cmake)
 list(TRANSFORM VISTF_IO_SOURCES PREPEND ${CMAKE_SOURCE_DIR}/)
-target_sources(vistf_core PRIVATE
+target_sources(vistf_engine PRIVATE
   ${VISTF_IO_SOURCES}
   volume/texture_encoding.cpp
   volume/volume_stats.cpp
@@ -20,6 +20,7 @@ target_sources(vistf_core PRIVATE
   render/image_io.cpp
   render/plot.cpp
 )
-# vulkan_raii.hpp is large: precompile it once for every engine/compute source.
-target_precompile_headers(vistf_core PRIVATE <vulkan/vulkan_raii.hpp>)
+# vulkan_raii.hpp is large: precompile it once for every engine source. (compute/ has none:
+# most of it is host-only numerics, which must not see Vulkan even by a forced include.)
+target_precompile_headers(vistf_engine PRIVATE <vulkan/vulkan_raii.hpp>)
 

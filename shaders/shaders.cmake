@@ -1,7 +1,7 @@
 # Every compute shader of the engine, compiled by glslc and embedded into vistf_core.
 # Included from the top level: custom-command outputs must live in the directory of the
 # target that compiles them.
-vistf_add_shaders(TARGET vistf_core SOURCES
+vistf_add_shaders(TARGET vistf_engine SOURCES
   ${CMAKE_SOURCE_DIR}/shaders/volume_histogram.comp
   ${CMAKE_SOURCE_DIR}/shaders/raycast.comp
   ${CMAKE_SOURCE_DIR}/shaders/visibility.comp

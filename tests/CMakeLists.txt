@@ -80,3 +80,8 @@ if(VISTF_BUILD_FUZZERS)
     message(WARNING "clang++ not found: libFuzzer targets are not built and their tests do not run")
   endif()
 endif()
+
+# The build's layers, checked on the sources (cmake/CheckLayers.cmake says what is checked).
+add_test(NAME layering
+         COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_SOURCE_DIR} -DCXX=${CMAKE_CXX_COMPILER}
+                 "-DINCLUDES=$<TARGET_PROPERTY:vistf_engine,INCLUDE_DIRECTORIES>" -P ${CMAKE_SOURCE_DIR}/cmake/CheckLayers.cmake)

@@ -17,6 +17,7 @@
 #include "compute/autotf/optimize.hpp"
 #include "compute/autotf/target.hpp"
 #include "compute/histogram/igm_histogram.hpp"
+#include "compute/visibility/visibility.hpp"
 #include "engine/gpu/context.hpp"
 #include "engine/render/render_inputs.hpp"
 #include "engine/tf/transfer_function.hpp"

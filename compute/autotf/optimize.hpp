@@ -18,7 +18,7 @@
 #include <functional>
 #include <vector>
 
-#include "compute/visibility/visibility.hpp"
+#include "compute/visibility/visibility_bins.hpp"
 
 namespace vistf {
 

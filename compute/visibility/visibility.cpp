@@ -23,20 +23,6 @@ std::uint64_t to_fixed(float value) { return static_cast<std::uint64_t>(static_c
 
 }  // namespace
 
-double VisibilityBins::total_vis() const {
-    double s = 0;
-    for (double v : vis) s += v;
-    return s;
-}
-
-std::vector<double> VisibilityBins::distribution() const {
-    const double total = total_vis();
-    std::vector<double> p(vis.size(), 0.0);
-    if (total > 0)
-        for (std::size_t i = 0; i < vis.size(); ++i) p[i] = vis[i] / total;
-    return p;
-}
-
 std::vector<CameraSpec> visibility_cameras(int count) {
     std::vector<CameraSpec> cams;
     if (count == 6) {
@@ -92,13 +78,6 @@ std::vector<RenderParams> visibility_params(const VolumeRenderData& vol, const V
         p.image[3] = vp.jitter ? static_cast<std::uint32_t>(flag_jitter) : 0u;
         out.push_back(p);
     }
-    return out;
-}
-
-std::vector<float> corrected_opacity(const std::vector<float>& alpha, double step) {
-    std::vector<float> out(alpha.size());
-    for (std::size_t i = 0; i < alpha.size(); ++i)
-        out[i] = alpha[i] > 0 ? static_cast<float>(1.0 - std::pow(1.0 - std::clamp(alpha[i], 0.0f, 1.0f), step)) : 0.0f;
     return out;
 }
 

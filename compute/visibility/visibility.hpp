@@ -9,6 +9,7 @@
 #include <memory>
 #include <vector>
 
+#include "compute/visibility/visibility_bins.hpp"
 #include "engine/gpu/buffer.hpp"
 #include "engine/gpu/compute_pipeline.hpp"
 #include "engine/gpu/image3d.hpp"
@@ -31,14 +32,6 @@ struct VisibilityParams {
     std::uint64_t run_buffer_bytes = 0;  ///< largest run buffer (0: maxStorageBufferRange); tests force chunks
 };
 
-struct VisibilityBins {
-    std::uint32_t intensity_bins = 256, gradient_bins = 16;
-    std::vector<double> vis, e;  ///< per bin, intensity fastest
-    double total_vis() const;
-    /// p(b) = vis(b) / sum vis (eq. 3.6).
-    std::vector<double> distribution() const;
-};
-
 /// Throws InvalidParameter naming the first parameter out of range.
 void validate(const VisibilityParams& params);
 
@@ -48,9 +41,6 @@ std::vector<CameraSpec> visibility_cameras(int count);
 
 /// One RenderParams per view (image size, step, bins, intensity over the volume's range).
 std::vector<RenderParams> visibility_params(const VolumeRenderData& vol, const VisibilityParams& params);
-
-/// Per-bin opacity corrected for the step: alpha' = 1 - (1 - alpha)^step.
-std::vector<float> corrected_opacity(const std::vector<float>& alpha, double step);
 
 /// Plain C++ reference of shaders/visibility.comp on the same inputs (fixed-point sums too).
 VisibilityBins visibility_reference(const VolumeRenderData& vol, const std::vector<float>& corrected, const std::vector<RenderParams>& views);

@@ -7,4 +7,4 @@ add_custom_command(OUTPUT ${presets_cpp}
   COMMAND ${CMAKE_COMMAND} -DOUT=${presets_cpp} "-DFILES=${VISTF_PRESETS}" -P ${CMAKE_SOURCE_DIR}/cmake/EmbedText.cmake
   DEPENDS ${VISTF_PRESETS} ${CMAKE_SOURCE_DIR}/cmake/EmbedText.cmake
   COMMENT "embed transfer-function presets" VERBATIM)
-target_sources(vistf_core PRIVATE ${presets_cpp} ${CMAKE_SOURCE_DIR}/engine/tf/presets.cpp)
+target_sources(vistf_engine PRIVATE ${presets_cpp} ${CMAKE_SOURCE_DIR}/engine/tf/presets.cpp)
