@@ -52,7 +52,7 @@ int main(int argc, char** argv) {
     gpu::Context ctx(gpu::with_environment({}));
     const AutoTfParams params;  // auto-tf's defaults
     Stopwatch watch;
-    const AutoTfResult r = run_auto_tf(ctx, vol, params, watch);
+    const AutoTfResult r = run_auto_tf(DeviceVolume(ctx, vol), params, watch);
     const VisibilityParams& vp = params.visibility;
     const std::vector<double>& q = r.q;
     write_raw(out + "/opacity_corrected.f32", corrected_opacity(proportional_opacity(r.histograms.occurrence.counts, kAutoTfIntensityBins, false), vp.step));

@@ -17,6 +17,7 @@ target_sources(vistf_engine PRIVATE
   render/reference_renderer.cpp
   render/gpu_renderer.cpp
   render/gpu_volume.cpp
+  render/device_volume.cpp
   render/image_io.cpp
   render/plot.cpp
 )

@@ -83,12 +83,11 @@ ColorTf colour_segments(const AutoTfParams& params, const AutoTfHistograms& h, c
     return colors;
 }
 
-std::unique_ptr<GpuVisibility> make_visibility(const gpu::Context& ctx, const VolumeRenderData& vol, const AutoTfParams& params,
-                                               const Progress& progress, double& seconds) {
+std::unique_ptr<GpuVisibility> make_visibility(const DeviceVolume& volume, const AutoTfParams& params, const Progress& progress, double& seconds) {
     progress.throw_if_cancelled("visibility");
     progress.report("visibility", 0);
     const auto t0 = Clock::now();
-    auto gv = std::make_unique<GpuVisibility>(ctx, vol, params.visibility);
+    auto gv = std::make_unique<GpuVisibility>(volume, params.visibility);
     seconds = since(t0);
     progress.report("visibility", 1);
     return gv;
@@ -117,23 +116,23 @@ const std::vector<double>& AutoTfResult::js_divergence() const {
     return newton ? newton->js_divergence : none;
 }
 
-AutoTfHistograms auto_tf_histograms(const gpu::Context& ctx, const VolumeRenderData& vol) {
-    return {igm_histogram_gpu(ctx, vol, kAutoTfIntensityBins, kAutoTfGradientBins),
-            igm_histogram_gpu(ctx, vol, kAutoTfIntensityBins, kColorHistogramGradientBins)};
+AutoTfHistograms auto_tf_histograms(const DeviceVolume& volume) {
+    return {igm_histogram_gpu(volume, kAutoTfIntensityBins, kAutoTfGradientBins), igm_histogram_gpu(volume, kAutoTfIntensityBins, kColorHistogramGradientBins)};
 }
 
-AutoTfResult run_auto_tf(const gpu::Context& ctx, const VolumeRenderData& vol, const AutoTfParams& params, const Progress& progress) {
+AutoTfResult run_auto_tf(const DeviceVolume& volume, const AutoTfParams& params, const Progress& progress) {
     validate(params);
+    const VolumeRenderData& vol = volume.data();
     AutoTfResult r;
     auto t = Clock::now();
     progress.report("histogram", 0);
-    r.histograms = auto_tf_histograms(ctx, vol);
+    r.histograms = auto_tf_histograms(volume);
     progress.report("histogram", 1);
     r.timings_s.histogram = since(t);
 
     t = Clock::now();
     {
-        const auto gv = make_visibility(ctx, vol, params, progress, r.timings_s.visibility_setup);
+        const auto gv = make_visibility(volume, params, progress, r.timings_s.visibility_setup);
         DesignedOpacity d = design_opacity(params.target, params, r.histograms.occurrence, *gv, progress, "newton");
         r.opacity = std::move(d.opacity);
         r.q = std::move(d.q);
@@ -152,8 +151,8 @@ AutoTfResult run_auto_tf(const gpu::Context& ctx, const VolumeRenderData& vol, c
     return r;
 }
 
-AutoTfComparison run_auto_tf_comparison(const gpu::Context& ctx, const VolumeRenderData& vol, const AutoTfParams& params, std::uint32_t tile_size,
-                                        const Progress& progress) {
+AutoTfComparison run_auto_tf_comparison(const DeviceVolume& volume, const AutoTfParams& params, std::uint32_t tile_size, const Progress& progress) {
+    const VolumeRenderData& vol = volume.data();
     AutoTfParams checked = params;
     checked.target = "int";
     validate(checked);
@@ -161,7 +160,7 @@ AutoTfComparison run_auto_tf_comparison(const gpu::Context& ctx, const VolumeRen
     AutoTfComparison c;
     auto t = Clock::now();
     progress.report("histogram", 0);
-    const AutoTfHistograms h = auto_tf_histograms(ctx, vol);
+    const AutoTfHistograms h = auto_tf_histograms(volume);
     progress.report("histogram", 1);
     c.timings_s.histogram = since(t);
 
@@ -170,10 +169,10 @@ AutoTfComparison run_auto_tf_comparison(const gpu::Context& ctx, const VolumeRen
     c.timings_s.color = since(t);
 
     t = Clock::now();
-    const auto gv = make_visibility(ctx, vol, params, progress, c.timings_s.visibility_setup);
+    const auto gv = make_visibility(volume, params, progress, c.timings_s.visibility_setup);
     RenderSettings s;
     s.width = s.height = tile_size;
-    GpuRenderer renderer(ctx, vol);
+    GpuRenderer renderer(volume);
     TargetParams int_target = params.target_params;
     int_target.strategy = TargetStrategy::int_;
     const std::vector<double> q_int = target_visibility(h.occurrence.counts, kAutoTfIntensityBins, int_target);
@@ -203,10 +202,11 @@ AutoTfComparison run_auto_tf_comparison(const gpu::Context& ctx, const VolumeRen
     return c;
 }
 
-TfRenderings render_default_and_axis_views(const gpu::Context& ctx, const VolumeRenderData& vol, const TransferFunction& tf,
-                                           const RenderSettings& settings, std::uint32_t sheet_tile) {
+TfRenderings render_default_and_axis_views(const DeviceVolume& volume, const TransferFunction& tf, const RenderSettings& settings,
+                                           std::uint32_t sheet_tile) {
+    const VolumeRenderData& vol = volume.data();
     const TfRenderData tfd = prepare_tf(tf, vol, settings.step);
-    GpuRenderer renderer(ctx, vol);
+    GpuRenderer renderer(volume);
     renderer.set_transfer_function(tfd);
     TfRenderings r;
     r.view = renderer.render(make_render_params(make_camera(CameraSpec{}, vol.extent), settings, vol, tfd));

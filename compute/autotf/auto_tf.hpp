@@ -18,7 +18,7 @@
 #include "compute/autotf/target.hpp"
 #include "compute/histogram/igm_histogram.hpp"
 #include "compute/visibility/visibility.hpp"
-#include "engine/gpu/context.hpp"
+#include "engine/render/device_volume.hpp"
 #include "engine/render/render_inputs.hpp"
 #include "engine/tf/transfer_function.hpp"
 #include "engine/util/progress.hpp"
@@ -48,7 +48,7 @@ struct AutoTfHistograms {
     IgmHistogram occurrence;  ///< kAutoTfIntensityBins x kAutoTfGradientBins
     IgmHistogram colour;      ///< kAutoTfIntensityBins x kColorHistogramGradientBins
 };
-AutoTfHistograms auto_tf_histograms(const gpu::Context& ctx, const VolumeRenderData& vol);
+AutoTfHistograms auto_tf_histograms(const DeviceVolume& volume);
 
 struct AutoTfResult {
     TransferFunction tf;                ///< colours and opacities, with provenance
@@ -67,8 +67,8 @@ struct AutoTfResult {
 
 /// Reports the stages "histogram", "visibility", "newton" (per evaluation) and "colour";
 /// cancellation is checked between them and between Newton evaluations.
-AutoTfResult run_auto_tf(const gpu::Context& ctx, const VolumeRenderData& vol, const AutoTfParams& params,
-                         const Progress& progress = Progress::none());
+/// `volume` is uploaded once (DeviceVolume) and shared by the histograms and the visibility.
+AutoTfResult run_auto_tf(const DeviceVolume& volume, const AutoTfParams& params, const Progress& progress = Progress::none());
 
 /// Fig. 3.4's six variants, in order: the four optimised targets, then the two baselines.
 inline const char* const kAutoTfComparisonTargets[] = {"int", "gmag", "occ-int", "occ-gmag", "prop-int", "prop-gmag"};
@@ -93,15 +93,15 @@ struct AutoTfComparison {
 
 /// `params.target` is ignored; each variant is rendered from the default camera at
 /// `tile_size` pixels. Reports "histogram", "colour", "visibility", then one stage per variant.
-AutoTfComparison run_auto_tf_comparison(const gpu::Context& ctx, const VolumeRenderData& vol, const AutoTfParams& params,
-                                        std::uint32_t tile_size = 384, const Progress& progress = Progress::none());
+AutoTfComparison run_auto_tf_comparison(const DeviceVolume& volume, const AutoTfParams& params, std::uint32_t tile_size = 384,
+                                        const Progress& progress = Progress::none());
 
 /// What `--render` shows: the default view at `settings` and a 3-column sheet of the six axis
 /// views at `sheet_tile` pixels each, with the same sample step (so the same TF table).
 struct TfRenderings {
     RgbaImage view, sheet;
 };
-TfRenderings render_default_and_axis_views(const gpu::Context& ctx, const VolumeRenderData& vol, const TransferFunction& tf,
-                                           const RenderSettings& settings, std::uint32_t sheet_tile = 256);
+TfRenderings render_default_and_axis_views(const DeviceVolume& volume, const TransferFunction& tf, const RenderSettings& settings,
+                                           std::uint32_t sheet_tile = 256);
 
 }  // namespace vistf

@@ -67,9 +67,15 @@ IgmHistogram igm_histogram_reference(const VolumeRenderData& vol, int ni, int ng
 }
 
 IgmHistogram igm_histogram_gpu(const gpu::Context& ctx, const VolumeRenderData& vol, int ni, int ng) {
+    return igm_histogram_gpu(DeviceVolume(ctx, vol), ni, ng);
+}
+
+IgmHistogram igm_histogram_gpu(const DeviceVolume& device_volume, int ni, int ng) {
+    const gpu::Context& ctx = device_volume.context();
+    const VolumeRenderData& vol = device_volume.data();
     IgmHistogram h = empty_histogram(vol, ni, ng);
     const auto map = intensity_map(vol);
-    const GpuVolumeImages images = upload_volume_images(ctx, vol);
+    const GpuVolumeImages& images = device_volume.images(VolumeImageLayout::magnitude_only);
     const gpu::Image3D& volume = *images.levels;
     const gpu::Image3D& gradient = *images.gradient;
     const vk::raii::Sampler sampler = gpu::make_nearest_sampler(ctx);

@@ -9,6 +9,7 @@
 
 #include "engine/gpu/context.hpp"
 #include "engine/io/map_io.hpp"
+#include "engine/render/device_volume.hpp"
 #include "engine/render/render_inputs.hpp"
 #include "engine/volume/volume.hpp"
 
@@ -24,6 +25,8 @@ struct IgmHistogram {
 /// The host reference on the renderer's inputs (texel levels and gradient volume).
 IgmHistogram igm_histogram_reference(const VolumeRenderData& vol, int intensity_bins, int gradient_bins);
 /// The same on the GPU (one dispatch, integer atomics).
+IgmHistogram igm_histogram_gpu(const DeviceVolume& volume, int intensity_bins, int gradient_bins);
+/// Uploads `vol` for this one histogram.
 IgmHistogram igm_histogram_gpu(const gpu::Context& ctx, const VolumeRenderData& vol, int intensity_bins, int gradient_bins);
 /// Convenience: prepares the volume (gradients, robust maximum) and runs the reference.
 IgmHistogram igm_histogram(const Volume& v, int intensity_bins, int gradient_bins, std::optional<double> gradient_max = std::nullopt);

@@ -142,12 +142,21 @@ VisibilityBins visibility_reference(const VolumeRenderData& vol, const std::vect
 }
 
 GpuVisibility::GpuVisibility(const gpu::Context& ctx, const VolumeRenderData& vol, const VisibilityParams& params)
-    : ctx_(ctx), params_(params), views_(visibility_params(vol, params)) {
+    : GpuVisibility(std::make_unique<DeviceVolume>(ctx, vol), params) {}
+
+GpuVisibility::GpuVisibility(std::unique_ptr<DeviceVolume> owned, const VisibilityParams& params) : GpuVisibility(*owned, params) {
+    owned_ = std::move(owned);
+}
+
+GpuVisibility::GpuVisibility(const DeviceVolume& device_volume, const VisibilityParams& params)
+    : ctx_(device_volume.context()), params_(params), views_(visibility_params(device_volume.data(), params)) {
+    const gpu::Context& ctx = ctx_;
+    const VolumeRenderData& vol = device_volume.data();
     const double diagonal_mm = std::sqrt(vol.extent[0] * vol.extent[0] + vol.extent[1] * vol.extent[1] + vol.extent[2] * vol.extent[2]);
     max_samples_per_ray_ = static_cast<std::uint64_t>(diagonal_mm / (params.step * vol.min_spacing())) + 4;
-    GpuVolumeImages images = upload_volume_images(ctx, vol, VolumeImageLayout::magnitude_only);
-    volume_ = std::move(images.levels);
-    gradient_ = std::move(images.gradient);
+    const GpuVolumeImages& images = device_volume.images(VolumeImageLayout::magnitude_only);
+    volume_ = images.levels.get();
+    gradient_ = images.gradient.get();
     sampler_ = gpu::make_nearest_sampler(ctx);
     const std::size_t bins = std::size_t{params.intensity_bins} * params.gradient_bins;
     views_buf_ = std::make_unique<gpu::Buffer>(ctx, views_.size() * sizeof(RenderParams), vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::device);

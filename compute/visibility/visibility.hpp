@@ -13,6 +13,7 @@
 #include "engine/gpu/buffer.hpp"
 #include "engine/gpu/compute_pipeline.hpp"
 #include "engine/gpu/image3d.hpp"
+#include "engine/render/device_volume.hpp"
 #include "engine/render/render_inputs.hpp"
 
 namespace vistf {
@@ -48,6 +49,10 @@ VisibilityBins visibility_reference(const VolumeRenderData& vol, const std::vect
 /// The volume resident on the device; compute() runs all views in one submission.
 class GpuVisibility {
 public:
+    /// Reads `volume`'s magnitude-only images (uploaded there once, shared with the histograms);
+    /// `volume` must outlive this object.
+    GpuVisibility(const DeviceVolume& volume, const VisibilityParams& params);
+    /// Uploads `vol` for itself (tests, one-off uses).
     GpuVisibility(const gpu::Context& ctx, const VolumeRenderData& vol, const VisibilityParams& params);
     VisibilityBins compute(const std::vector<float>& corrected_opacity);
     const std::vector<RenderParams>& views() const { return views_; }
@@ -58,6 +63,7 @@ public:
     std::size_t run_chunks() const { return chunks_.size(); }
 
 private:
+    GpuVisibility(std::unique_ptr<DeviceVolume> owned, const VisibilityParams& params);
     /// Records the runs (first compute() call); true when that pass also left the sums of the
     /// current opacity table in sums_.
     bool record_runs();
@@ -66,7 +72,9 @@ private:
     const gpu::Context& ctx_;
     VisibilityParams params_;
     std::vector<RenderParams> views_;
-    std::unique_ptr<gpu::Image3D> volume_, gradient_;
+    std::unique_ptr<DeviceVolume> owned_;  // only with the uploading constructor
+    const gpu::Image3D* volume_ = nullptr;
+    const gpu::Image3D* gradient_ = nullptr;
     vk::raii::Sampler sampler_{nullptr};
     std::unique_ptr<gpu::Buffer> views_buf_, opacity_, sums_;
     std::unique_ptr<gpu::ComputePipeline> pipeline_;

@@ -1,5 +1,6 @@
 #include "engine/render/gpu_renderer.hpp"
 
+#include "engine/render/device_volume.hpp"
 #include "engine/render/gpu_volume.hpp"
 
 #include <cstring>
@@ -23,15 +24,20 @@ std::span<const std::byte> bytes_of(const std::vector<T>& v) { return std::as_by
 }  // namespace
 
 GpuRenderer::GpuRenderer(const gpu::Context& ctx, const VolumeRenderData& vol, bool x_pairs)
-    : ctx_(ctx), dims_(vol.dims), sampler_(gpu::make_nearest_sampler(ctx)) {
-    // x-paired texels halve the fetches per sample but double the memory: used when the
-    // paired images take at most half the largest heap and fit the image size limit.
-    const double paired_bytes = 2.0 * static_cast<double>(vol.levels.size() + vol.gradient.size());
-    const bool pairs = x_pairs && paired_bytes <= 0.5 * static_cast<double>(ctx.largest_device_heap()) && vol.dims[0] + 1 <= ctx.limits().maxImageDimension3D;
+    : GpuRenderer(std::make_unique<DeviceVolume>(ctx, vol), x_pairs) {}
+
+GpuRenderer::GpuRenderer(std::unique_ptr<DeviceVolume> owned, bool x_pairs) : GpuRenderer(*owned, x_pairs) { owned_ = std::move(owned); }
+
+GpuRenderer::GpuRenderer(const DeviceVolume& device_volume, bool x_pairs)
+    : ctx_(device_volume.context()), dims_(device_volume.data().dims), sampler_(gpu::make_nearest_sampler(ctx_)) {
+    const gpu::Context& ctx = ctx_;
+    const VolumeRenderData& vol = device_volume.data();
+    // x-paired texels halve the fetches per sample but double the memory: used when they fit.
+    const bool pairs = x_pairs && device_volume.x_pairs_fit();
     pair_flag_ = pairs ? flag_x_pairs : 0u;
-    GpuVolumeImages images = upload_volume_images(ctx, vol, pairs ? VolumeImageLayout::x_pairs : VolumeImageLayout::plain);
-    volume_ = std::move(images.levels);
-    gradient_ = std::move(images.gradient);
+    const GpuVolumeImages& images = device_volume.images(pairs ? VolumeImageLayout::x_pairs : VolumeImageLayout::plain);
+    volume_ = images.levels.get();
+    gradient_ = images.gradient.get();
     // Hooks: real volumes when given, else 1-voxel placeholders (the shader's flags skip them).
     if (vol.labels) {
         labels_ = std::make_unique<gpu::Image3D>(ctx, vol.dims, vk::Format::eR16Uint);

@@ -8,6 +8,7 @@
 #include "engine/gpu/buffer.hpp"
 #include "engine/gpu/compute_pipeline.hpp"
 #include "engine/gpu/image3d.hpp"
+#include "engine/render/device_volume.hpp"
 #include "engine/render/render_inputs.hpp"
 
 namespace vistf {
@@ -16,6 +17,9 @@ class GpuRenderer {
 public:
     /// `x_pairs`: allow x-paired volume images (half the texel fetches, twice the memory);
     /// they are used only when they fit comfortably.
+    /// Reads `volume`'s images (uploaded there once); `volume` must outlive this renderer.
+    explicit GpuRenderer(const DeviceVolume& volume, bool x_pairs = true);
+    /// Uploads `vol` for itself.
     GpuRenderer(const gpu::Context& ctx, const VolumeRenderData& vol, bool x_pairs = true);
     bool x_paired() const { return pair_flag_ != 0; }
     void set_transfer_function(const TfRenderData& tf);
@@ -32,7 +36,11 @@ private:
 
     const gpu::Context& ctx_;
     std::array<std::uint32_t, 3> dims_;
-    std::unique_ptr<gpu::Image3D> volume_, gradient_, labels_, multiplier_, occupancy_;
+    GpuRenderer(std::unique_ptr<DeviceVolume> owned, bool x_pairs);
+    std::unique_ptr<DeviceVolume> owned_;  // only with the uploading constructor
+    const gpu::Image3D* volume_ = nullptr;
+    const gpu::Image3D* gradient_ = nullptr;
+    std::unique_ptr<gpu::Image3D> labels_, multiplier_, occupancy_;
     std::uint32_t pair_flag_ = 0;  ///< flag_x_pairs when the volume images are x-paired
     std::unique_ptr<gpu::Buffer> tf_, label_table_;
     vk::raii::Sampler sampler_{nullptr};

@@ -39,7 +39,7 @@ AutoTfParams small_params() {
 TEST_F(GpuTest, AutoTfPipelineReportsItsStagesInOrder) {
     const VolumeRenderData vol = prepare_volume(test::shells_phantom());
     Recorder rec;
-    const AutoTfResult r = run_auto_tf(ctx(), vol, small_params(), rec);
+    const AutoTfResult r = run_auto_tf(DeviceVolume(ctx(), vol), small_params(), rec);
     std::vector<std::string> order;
     for (const auto& [stage, fraction] : rec.reports) {
         EXPECT_GE(fraction, 0.0) << stage;
@@ -62,7 +62,7 @@ TEST_F(GpuTest, AutoTfPipelineReportsItsStagesInOrder) {
 TEST_F(GpuTest, AutoTfPipelineEqualsTheStepsByHand) {
     const VolumeRenderData vol = prepare_volume(test::shells_phantom());
     const AutoTfParams p = small_params();
-    const AutoTfResult r = run_auto_tf(ctx(), vol, p);
+    const AutoTfResult r = run_auto_tf(DeviceVolume(ctx(), vol), p);
     const IgmHistogram occ = igm_histogram_gpu(ctx(), vol, kAutoTfIntensityBins, kAutoTfGradientBins);
     const std::vector<double> q = target_visibility(occ.counts, kAutoTfIntensityBins, p.target_params);
     GpuVisibility gv(ctx(), vol, p.visibility);
@@ -79,7 +79,7 @@ TEST_F(GpuTest, AutoTfPipelineStopsWhenCancelled) {
     rec.cancel_after_newton = 2;
     AutoTfParams p = small_params();
     p.newton.iterations = 50;
-    EXPECT_THROW(run_auto_tf(ctx(), vol, p, rec), Cancelled);
+    EXPECT_THROW(run_auto_tf(DeviceVolume(ctx(), vol), p, rec), Cancelled);
     int newton_reports = 0;
     for (const auto& rep : rec.reports) {
         newton_reports += rep.first == "newton";
@@ -94,7 +94,7 @@ TEST_F(GpuTest, AutoTfPipelineRejectsParametersBeforeWork) {
     AutoTfParams p = small_params();
     p.visibility.views = 0;
     try {
-        run_auto_tf(ctx(), vol, p, rec);
+        run_auto_tf(DeviceVolume(ctx(), vol), p, rec);
         FAIL() << "views = 0 was accepted";
     } catch (const InvalidParameter& e) {
         EXPECT_EQ(e.name(), "views");
@@ -104,17 +104,17 @@ TEST_F(GpuTest, AutoTfPipelineRejectsParametersBeforeWork) {
     EXPECT_TRUE(rec.reports.empty());
     p = small_params();
     p.target = "brightest";
-    EXPECT_THROW(run_auto_tf(ctx(), vol, p, rec), InvalidParameter);
+    EXPECT_THROW(run_auto_tf(DeviceVolume(ctx(), vol), p, rec), InvalidParameter);
     p = small_params();
     p.newton.step = -1;
-    EXPECT_THROW(run_auto_tf_comparison(ctx(), vol, p, 64, rec), InvalidParameter);
+    EXPECT_THROW(run_auto_tf_comparison(DeviceVolume(ctx(), vol), p, 64, rec), InvalidParameter);
 }
 
 TEST_F(GpuTest, AutoTfComparisonHasTheSixVariantsInOrder) {
     const VolumeRenderData vol = prepare_volume(test::shells_phantom());
     AutoTfParams p = small_params();
     p.newton.iterations = 1;
-    const AutoTfComparison c = run_auto_tf_comparison(ctx(), vol, p, 64);
+    const AutoTfComparison c = run_auto_tf_comparison(DeviceVolume(ctx(), vol), p, 64);
     ASSERT_EQ(c.variants.size(), 6u);
     for (std::size_t i = 0; i < 6; ++i) {
         EXPECT_EQ(c.variants[i].target, kAutoTfComparisonTargets[i]);
@@ -124,4 +124,17 @@ TEST_F(GpuTest, AutoTfComparisonHasTheSixVariantsInOrder) {
     // The int variant's divergence to the int target is its own last D_JS.
     EXPECT_NEAR(c.variants[0].js_divergence_to_int_target, c.variants[0].js_divergence.back(), 1e-12);
     EXPECT_EQ(c.sheet.width, 3 * 64 + 4 * 4);
+}
+
+TEST_F(GpuTest, AutoTfAndItsRenderingUploadTheVolumeOncePerLayout) {
+    const VolumeRenderData vol = prepare_volume(test::shells_phantom());
+    const DeviceVolume volume(ctx(), vol);
+    const AutoTfResult r = run_auto_tf(volume, small_params());
+    EXPECT_EQ(volume.uploads(), 1);  // both histograms and the visibility read the same images
+    const TfRenderings images = render_default_and_axis_views(volume, r.tf, RenderSettings{}, 64);
+    EXPECT_EQ(volume.uploads(), 2);  // plus the renderer's layout
+    EXPECT_EQ(images.sheet.width, 3 * 64 + 4 * 4);
+    // The shared images give what a private upload gives.
+    EXPECT_EQ(igm_histogram_gpu(volume, 256, 16).counts, igm_histogram_gpu(ctx(), vol, 256, 16).counts);
+    EXPECT_EQ(igm_histogram_gpu(volume, 256, 16).counts, igm_histogram_reference(vol, 256, 16).counts);
 }

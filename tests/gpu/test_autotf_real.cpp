@@ -23,7 +23,7 @@ struct Outcome {
 Outcome optimise(const gpu::Context& ctx, const VolumeRenderData& vol, const TargetParams& tp) {
     AutoTfParams p;
     p.target_params = tp;
-    AutoTfResult r = run_auto_tf(ctx, vol, p);
+    AutoTfResult r = run_auto_tf(DeviceVolume(ctx, vol), p);
     return {std::move(*r.newton), std::move(r.q)};
 }
 

@@ -78,9 +78,9 @@ AutoTfParams parse_params(ArgParser& args, const GlobalOptions& global) {
     return p;
 }
 
-int compare(const std::string& input, const VolumeRenderData& vol, const gpu::Context& ctx, const AutoTfParams& params, const std::string& out,
-            Report& report, const GlobalOptions& global) {
-    const AutoTfComparison c = run_auto_tf_comparison(ctx, vol, params, 384, *global.progress);
+int compare(const std::string& input, const DeviceVolume& volume, const AutoTfParams& params, const std::string& out, Report& report,
+            const GlobalOptions& global) {
+    const AutoTfComparison c = run_auto_tf_comparison(volume, params, 384, *global.progress);
     report.stages({{"histogram", c.timings_s.histogram},
                    {"color", c.timings_s.color},
                    {"visibility_setup", c.timings_s.visibility_setup},
@@ -134,12 +134,13 @@ int cmd_auto_tf(std::vector<std::string> argv, const GlobalOptions& global) {
     gpu::ContextOptions co;
     co.device_name = global.device;
     gpu::Context ctx(gpu::with_environment(co));
+    const DeviceVolume device_volume(ctx, vol);  // uploaded once per layout, shared by every kernel
     report.stage("prepare");
-    if (compare_variants) return compare(files[0], vol, ctx, params, *out, report, global);
+    if (compare_variants) return compare(files[0], device_volume, params, *out, report, global);
 
     if (!is_baseline_target(params.target) && !global.quiet)
         std::fprintf(stderr, "auto-tf: %d Newton iterations over %d views\n", params.newton.iterations, params.visibility.views);
-    AutoTfResult r = run_auto_tf(ctx, vol, params, *global.progress);
+    AutoTfResult r = run_auto_tf(device_volume, params, *global.progress);
     report.stages({{"histogram", r.timings_s.histogram},
                    {"visibility_setup", r.timings_s.visibility_setup},
                    {"optimization", r.timings_s.optimization},
@@ -162,7 +163,7 @@ int cmd_auto_tf(std::vector<std::string> argv, const GlobalOptions& global) {
     }
 
     if (render_out) {
-        const TfRenderings rendered = render_default_and_axis_views(ctx, vol, r.tf, RenderSettings{});
+        const TfRenderings rendered = render_default_and_axis_views(device_volume, r.tf, RenderSettings{});
         write_png(*render_out, rendered.view);
         const std::filesystem::path rp(*render_out);
         const auto sheet = rp.parent_path() / (rp.stem().string() + "_views" + rp.extension().string());
@@ -180,6 +181,7 @@ int cmd_auto_tf(std::vector<std::string> argv, const GlobalOptions& global) {
     j["segment_rgb"] = r.colors.rgb;
     j["ncut_value"] = r.colors.segmentation.ncut_value;
     j["views"] = params.visibility.views;
+    j["volume_uploads"] = device_volume.uploads();
     j["output"] = *out;
     j["images"] = images;
     report.write();
