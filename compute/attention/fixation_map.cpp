@@ -73,7 +73,7 @@ Map duration_map(const SelectedFixations& sel) {
 }
 
 Map mit_gaussian_blur(const Map& in, double cutoff) {
-    if (!(cutoff > 0) || !std::isfinite(cutoff)) throw UsageError("fixation-map cut-off must be a positive number of cycles per image");
+    if (!(cutoff > 0) || !std::isfinite(cutoff)) throw InvalidParameter("cutoff", cutoff, "(0, inf) cycles per image");
     const int w = in.width, h = in.height, n = padded_size(w, h);
     const auto k = circular_kernel(n, cutoff);
     auto kd = [&](int d) { return k[static_cast<std::size_t>(((d % n) + n) % n)]; };

@@ -34,14 +34,14 @@ EyeChoice parse_eye_choice(const std::string& t) {
     if (t == "right" || t == "R") return EyeChoice::right;
     if (t == "both") return EyeChoice::both;
     if (t == "dominant") return EyeChoice::dominant;
-    throw UsageError("--eye: \"" + t + "\" is not one of left, right, both, dominant");
+    throw InvalidParameter("eye", t, "left, right, both, dominant");
 }
 
 bool same_stimulus(const std::string& a, const std::string& b) { return a == b || file_name(a) == file_name(b); }
 
 SelectedFixations select_fixations(const std::vector<io::GazeRecording>& recordings, int width, int height, const SelectionOptions& opt) {
     if (width < 1 || height < 1) throw InputError("fixation selection: stimulus size " + std::to_string(width) + " x " + std::to_string(height) + " is empty");
-    if (!(opt.placement.scale > 0) || !std::isfinite(opt.placement.scale)) throw UsageError("--stimulus-scale must be a positive number");
+    if (!(opt.placement.scale > 0) || !std::isfinite(opt.placement.scale)) throw InvalidParameter("stimulus-scale", opt.placement.scale, "(0, inf)");
     SelectedFixations sel;
     sel.width = width;
     sel.height = height;

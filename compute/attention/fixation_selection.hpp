@@ -15,7 +15,7 @@ namespace vistf::attention {
 /// tracker followed best; for monocular recordings the recorded eye); ties go to the right
 /// eye, the dominant one for about two thirds of people. `both`: fixations of both eyes.
 enum class EyeChoice { left, right, both, dominant };
-EyeChoice parse_eye_choice(const std::string& text);  ///< throws UsageError naming --eye
+EyeChoice parse_eye_choice(const std::string& text);  ///< throws InvalidParameter "eye"
 
 struct Placement {
     /// Screen position of the stimulus's top-left corner (screen pixels). Unset: centred on

@@ -159,13 +159,17 @@ Map itti_normalize(const Map& m) {
 }
 
 IttiKochMaps itti_koch(const RgbImage& image, const IttiKochParams& p) {
-    if (p.map_level < 0 || p.map_level > 8) throw UsageError("Itti-Koch: map level must be 0..8");
-    if (p.centre_levels.empty() || p.surround_deltas.empty()) throw UsageError("Itti-Koch: no centre levels or surround deltas");
+    if (p.map_level < 0 || p.map_level > 8) throw InvalidParameter("map-level", p.map_level, "0..8");
+    if (p.centre_levels.empty()) throw InvalidParameter("centre-levels", "none", "one or more of 0..7");
+    if (p.surround_deltas.empty()) throw InvalidParameter("surround-deltas", "none", "one or more of 1..8");
     for (int c : p.centre_levels)
         for (int d : p.surround_deltas)
-            if (c < 0 || d < 1 || c + d >= kLevels) throw UsageError("Itti-Koch: centre level + surround delta must lie in 1..8");
-    if (!(p.border_fraction >= 0 && p.border_fraction < 0.5)) throw UsageError("Itti-Koch: border fraction must be in [0, 0.5)");
-    if (!(p.blur_fraction >= 0) || !(p.gabor_wavelength > 0) || !(p.gabor_sigma > 0)) throw UsageError("Itti-Koch: blur, Gabor wavelength and sigma must be positive");
+            if (c < 0 || d < 1 || c + d >= kLevels)
+                throw InvalidParameter("centre-levels", std::to_string(c) + " + " + std::to_string(d), "centre >= 0, delta >= 1, their sum 1..8");
+    if (!(p.border_fraction >= 0 && p.border_fraction < 0.5)) throw InvalidParameter("border-fraction", p.border_fraction, "[0, 0.5)");
+    if (!(p.blur_fraction >= 0)) throw InvalidParameter("blur-fraction", p.blur_fraction, "[0, inf)");
+    if (!(p.gabor_wavelength > 0)) throw InvalidParameter("gabor-wavelength", p.gabor_wavelength, "(0, inf)");
+    if (!(p.gabor_sigma > 0)) throw InvalidParameter("gabor-sigma", p.gabor_sigma, "(0, inf)");
     const int w = image.width, h = image.height;
     Map I(w, h), RG(w, h), BY(w, h);
     for (std::size_t i = 0; i < I.size(); ++i) {
@@ -207,7 +211,7 @@ IttiKochMaps itti_koch(const RgbImage& image, const IttiKochParams& p) {
     out.orientation = itti_normalize(co);
     Map s;
     const double wsum = p.weight_intensity + p.weight_color + p.weight_orientation;
-    if (!(wsum > 0)) throw UsageError("Itti-Koch: channel weights must not all be zero");
+    if (!(wsum > 0)) throw InvalidParameter("the channel weights", "all zero", "weights with a positive sum");
     accumulate(s, out.intensity, p.weight_intensity / wsum);
     accumulate(s, out.color, p.weight_color / wsum);
     accumulate(s, out.orientation, p.weight_orientation / wsum);

@@ -8,7 +8,7 @@ namespace vistf::attention {
 
 Ranking rank_visualizations(const std::vector<io::GazeRecording>& recordings, const std::vector<std::string>& image_paths,
                             const std::vector<Aoi>& aois, const RankingParams& params, const Progress& progress) {
-    if (image_paths.empty()) throw InvalidParameter("images", "none", "one or more images");
+    if (image_paths.empty()) throw InvalidParameter("the images", "none", "one or more images");
     Ranking r;
     for (std::size_t i = 0; i < image_paths.size(); ++i) {
         progress.throw_if_cancelled("attention");

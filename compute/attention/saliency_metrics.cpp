@@ -96,7 +96,8 @@ double auc_judd(const Map& saliency, const Map& fixated, bool jitter, std::uint6
 }
 
 double auc_borji(const Map& saliency, const Map& fixated, int splits, double step, std::uint64_t seed) {
-    if (splits < 1 || !(step > 0)) throw UsageError("AUC-Borji: splits must be >= 1 and the step > 0");
+    if (splits < 1) throw InvalidParameter("splits", splits, "1 or more");
+    if (!(step > 0)) throw InvalidParameter("auc-step", step, "(0, 1]");
     const Map s = min_max_normalized(on_grid(saliency, fixated));
     const std::vector<double> pos = values_at_fixations(s, fixated);
     std::mt19937_64 rng(seed);
@@ -111,7 +112,8 @@ double auc_borji(const Map& saliency, const Map& fixated, int splits, double ste
 }
 
 double auc_shuffled(const Map& saliency, const Map& fixated, const Map& other, int splits, double step, std::uint64_t seed) {
-    if (splits < 1 || !(step > 0)) throw UsageError("shuffled AUC: splits must be >= 1 and the step > 0");
+    if (splits < 1) throw InvalidParameter("splits", splits, "1 or more");
+    if (!(step > 0)) throw InvalidParameter("auc-step", step, "(0, 1]");
     check_same_grid(fixated, other, "shuffled AUC");
     const Map s = min_max_normalized(on_grid(saliency, fixated));
     const std::vector<double> pos = values_at_fixations(s, fixated);

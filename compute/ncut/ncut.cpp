@@ -143,19 +143,21 @@ NcutEigen leading_eigenvectors(const Eigen::SparseMatrix<double>& w, int k, std:
 NcutResult normalized_cut(const NcutInput& in, const NcutParams& p) {
     const auto t0 = Clock::now();
     if (in.width < 1 || in.height < 1 || in.values.size() != static_cast<std::size_t>(in.width) * in.height)
-        throw UsageError("ncut: the map is empty or its size does not match its values");
-    if (!in.valid.empty() && in.valid.size() != in.values.size()) throw UsageError("ncut: the mask does not match the map's size");
-    if (p.k < 1) throw UsageError("--k must be at least 1");
-    if (!(p.radius > 0) || p.radius > 20) throw UsageError("--radius must be in (0, 20]");
-    if (p.sigma_i < 0 || p.sigma_x < 0 || !std::isfinite(p.sigma_i) || !std::isfinite(p.sigma_x))
-        throw UsageError("--sigma-i and --sigma-x must be positive");
+        throw InvalidParameter("the map", std::to_string(in.width) + "x" + std::to_string(in.height) + " with " + std::to_string(in.values.size()) + " values",
+                               "a non-empty map with width x height values");
+    if (!in.valid.empty() && in.valid.size() != in.values.size())
+        throw InvalidParameter("the mask", std::to_string(in.valid.size()) + " pixels", std::to_string(in.values.size()) + " pixels (the map's size)");
+    if (p.k < 1) throw InvalidParameter("k", p.k, "1 or more");
+    if (!(p.radius > 0) || p.radius > 20) throw InvalidParameter("radius", p.radius, "(0, 20]");
+    if (p.sigma_i < 0 || !std::isfinite(p.sigma_i)) throw InvalidParameter("sigma-i", p.sigma_i, "[0, inf) (0: automatic)");
+    if (p.sigma_x < 0 || !std::isfinite(p.sigma_x)) throw InvalidParameter("sigma-x", p.sigma_x, "[0, inf) (0: automatic)");
     NcutResult res;
     std::vector<int> node_of_pixel;
     const Eigen::SparseMatrix<double> w = ncut_affinity(in, p, node_of_pixel, res.sigma_i, res.sigma_x);
     const int n = static_cast<int>(w.rows());
     res.invalid_pixels = in.values.size() - static_cast<std::size_t>(n);
-    if (n == 0) throw UsageError("ncut: the map has no valid pixels");
-    if (p.k > n) throw UsageError("--k " + std::to_string(p.k) + " is more than the " + std::to_string(n) + " valid pixels");
+    if (n == 0) throw InvalidParameter("the map", "no valid pixels", "at least one valid (finite, unmasked) pixel");
+    if (p.k > n) throw InvalidParameter("k", p.k, "1.." + std::to_string(n) + " (the valid pixels)");
     res.timings_s.affinity = since(t0);
 
     std::vector<int> node_labels(static_cast<std::size_t>(n), 0);

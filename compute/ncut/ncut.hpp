@@ -44,7 +44,7 @@ struct NcutResult {
     double sigma_i = 0, sigma_x = 0;        ///< as used
 };
 
-/// Throws UsageError for k < 1, k above the number of valid pixels, r <= 0 or bad sigmas.
+/// Throws InvalidParameter for k < 1, k above the number of valid pixels, r <= 0 or bad sigmas.
 NcutResult normalized_cut(const NcutInput& input, const NcutParams& params);
 
 /// The affinity graph over valid pixels; `node_of_pixel[p]` is -1 or p's node index.

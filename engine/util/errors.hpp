@@ -27,8 +27,9 @@ struct UsageError : Error {
 };
 
 /// A parameter of a library call is out of its range (exit 2). Library code names the
-/// parameter as the command line's option does, without dashes ("views", "newton-step");
-/// each front end words it its own way (the CLI says "--views must be in 1..1000, got 0").
+/// parameter as the command line's option does, without dashes ("views", "newton-step"), or,
+/// for an argument that is no option, in words with a space ("the map"); each front end
+/// words it its own way (the CLI says "--views must be in 1..1000, got 0").
 class InvalidParameter : public Error {
 public:
     InvalidParameter(std::string name, std::string value, std::string range)

@@ -119,9 +119,9 @@ TEST(Ncut, EdgeCasesAreWellDefined) {
     EXPECT_EQ(one.ncut_value, 0.0);
 
     p.k = static_cast<int>(in.values.size()) + 1;
-    EXPECT_THROW(normalized_cut(in, p), UsageError);
+    EXPECT_THROW(normalized_cut(in, p), InvalidParameter);
     p.k = 0;
-    EXPECT_THROW(normalized_cut(in, p), UsageError);
+    EXPECT_THROW(normalized_cut(in, p), InvalidParameter);
 
     NcutInput constant{20, 20, std::vector<float>(400, 3.0f), {}};
     p.k = 4;
@@ -142,7 +142,7 @@ TEST(Ncut, EdgeCasesAreWellDefined) {
     p.k = 1;
     EXPECT_EQ(normalized_cut(single, p).labels[123], 0);
     p.k = 2;
-    EXPECT_THROW(normalized_cut(single, p), UsageError);
+    EXPECT_THROW(normalized_cut(single, p), InvalidParameter);
     single.valid.assign(400, 0);
-    EXPECT_THROW(normalized_cut(single, p), UsageError);  // nothing valid
+    EXPECT_THROW(normalized_cut(single, p), InvalidParameter);  // nothing valid
 }

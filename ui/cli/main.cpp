@@ -91,7 +91,8 @@ int main(int argc, char** argv) {
     try {
         return run(argc, argv);
     } catch (const vistf::InvalidParameter& e) {
-        std::fprintf(stderr, "vistf: error: --%s must be in %s, got %s\n", e.name().c_str(), e.range().c_str(), e.value().c_str());
+        const bool option = e.name().find(' ') == std::string::npos;
+        std::fprintf(stderr, "vistf: error: %s%s must be in %s, got %s\n", option ? "--" : "", e.name().c_str(), e.range().c_str(), e.value().c_str());
         return static_cast<int>(e.code());
     } catch (const vistf::Error& e) {
         std::fprintf(stderr, "vistf: error: %s\n", e.what());
