@@ -66,8 +66,7 @@ int main(int argc, char** argv) {
     // The peer's inputs: levels as u16, the gradient magnitude channel as u8 (x fastest).
     std::vector<std::uint16_t> levels(static_cast<std::size_t>(vol.dims[0]) * vol.dims[1] * vol.dims[2]);
     for (std::size_t i = 0; i < levels.size(); ++i)
-        levels[i] = vol.encoding.texel == TextureEncoding::Texel::unorm8 ? std::to_integer<std::uint16_t>(vol.levels[i])
-                                                          : static_cast<std::uint16_t>(std::to_integer<std::uint16_t>(vol.levels[2 * i]) | std::to_integer<std::uint16_t>(vol.levels[2 * i + 1]) << 8);
+        levels[i] = static_cast<std::uint16_t>(level_at(vol.levels, vol.encoding.texel, i));
     std::vector<std::uint8_t> gmag(levels.size());
     for (std::size_t i = 0; i < gmag.size(); ++i) gmag[i] = vol.gradient[4 * i + 3];
     write_raw(out + "/levels.u16", levels);

@@ -9,7 +9,6 @@ target_sources(vistf_compute PRIVATE
   attention/aoi.cpp
   attention/aoi_file.cpp
   attention/ranking.cpp
-  histogram/volume_histogram.cpp
   histogram/igm_histogram.cpp
   ncut/ncut.cpp
   visibility/visibility.cpp

@@ -10,7 +10,6 @@ target_sources(vistf_engine PRIVATE
   gpu/image3d.cpp
   gpu/compute_pipeline.cpp
   gpu/gpu_timer.cpp
-  gpu/volume_texture.cpp
   tf/transfer_function.cpp
   render/camera.cpp
   render/render_inputs.cpp

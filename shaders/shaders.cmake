@@ -2,7 +2,6 @@
 # Included from the top level: custom-command outputs must live in the directory of the
 # target that compiles them.
 vistf_add_shaders(TARGET vistf_engine SOURCES
-  ${CMAKE_SOURCE_DIR}/shaders/volume_histogram.comp
   ${CMAKE_SOURCE_DIR}/shaders/raycast.comp
   ${CMAKE_SOURCE_DIR}/shaders/visibility.comp
   ${CMAKE_SOURCE_DIR}/shaders/visibility_runs.comp

@@ -50,13 +50,7 @@ IgmHistogram igm_histogram_reference(const VolumeRenderData& vol, int ni, int ng
     const auto map = intensity_map(vol);
     const std::size_t n = std::size_t{vol.dims[0]} * vol.dims[1] * vol.dims[2];
     for (std::size_t i = 0; i < n; ++i) {
-        std::uint32_t q;
-        if (vol.encoding.texel == TextureEncoding::Texel::unorm8) q = static_cast<std::uint8_t>(vol.levels[i]);
-        else {
-            std::uint16_t s;
-            std::memcpy(&s, vol.levels.data() + 2 * i, 2);
-            q = s;
-        }
+        const std::uint32_t q = level_at(vol.levels, vol.encoding.texel, i);
         const float intensity = std::clamp(static_cast<float>(q) * map[0] + map[1], 0.0f, 1.0f);
         const int bi = std::min(ni - 1, static_cast<int>(static_cast<std::uint32_t>(intensity * static_cast<float>(ni))));
         const float g = static_cast<float>(vol.gradient[4 * i + 3]) * (1.0f / 255.0f);

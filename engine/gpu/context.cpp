@@ -55,11 +55,16 @@ std::string rejection(const vk::raii::PhysicalDevice& pd) {
     const auto props = pd.getProperties();
     if (props.apiVersion < kApiVersion) return "Vulkan " + version_text(props.apiVersion) + " < 1.2 required";
     if (!compute_family(pd)) return "no compute queue";
-    const auto need = vk::FormatFeatureFlagBits::eSampledImage | vk::FormatFeatureFlagBits::eSampledImageFilterLinear |
-                      vk::FormatFeatureFlagBits::eTransferDst;
-    for (vk::Format f : {vk::Format::eR8Unorm, vk::Format::eR16Unorm})
-        if ((pd.getFormatProperties(f).optimalTilingFeatures & need) != need)
-            return std::string("cannot sample ") + (f == vk::Format::eR8Unorm ? "R8_UNORM" : "R16_UNORM") + " images with linear filtering";
+    // The integer formats of the volume images (gpu_volume.cpp), fetched with texelFetch, and
+    // the storage images the renderer writes. No filtering: the shaders interpolate themselves.
+    const auto sampled = vk::FormatFeatureFlagBits::eSampledImage | vk::FormatFeatureFlagBits::eTransferDst;
+    const std::pair<vk::Format, const char*> formats[] = {
+        {vk::Format::eR8Uint, "R8_UINT"},         {vk::Format::eR16Uint, "R16_UINT"},           {vk::Format::eR8G8Uint, "R8G8_UINT"},
+        {vk::Format::eR16G16Uint, "R16G16_UINT"}, {vk::Format::eR8G8B8A8Uint, "R8G8B8A8_UINT"}, {vk::Format::eR16G16B16A16Uint, "R16G16B16A16_UINT"},
+        {vk::Format::eR32Sfloat, "R32_SFLOAT"}};
+    for (const auto& [f, name] : formats)
+        if ((pd.getFormatProperties(f).optimalTilingFeatures & sampled) != sampled) return std::string("cannot sample ") + name + " 3-D images";
+    if (props.limits.maxComputeWorkGroupInvocations < 256) return "fewer than 256 compute invocations per workgroup";
     return "";
 }
 

@@ -137,15 +137,4 @@ vk::raii::Sampler make_nearest_sampler(const Context& ctx) {
                                                                  .addressModeW = vk::SamplerAddressMode::eClampToEdge});
 }
 
-vk::raii::Sampler make_linear_sampler(const Context& ctx) {
-    return vk::raii::Sampler(ctx.device(), vk::SamplerCreateInfo{.magFilter = vk::Filter::eLinear,
-                                                                 .minFilter = vk::Filter::eLinear,
-                                                                 .mipmapMode = vk::SamplerMipmapMode::eNearest,
-                                                                 .addressModeU = vk::SamplerAddressMode::eClampToEdge,
-                                                                 .addressModeV = vk::SamplerAddressMode::eClampToEdge,
-                                                                 .addressModeW = vk::SamplerAddressMode::eClampToEdge,
-                                                                 .maxLod = 0.0f,
-                                                                 .unnormalizedCoordinates = VK_FALSE});
-}
-
 }  // namespace vistf::gpu

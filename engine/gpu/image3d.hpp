@@ -47,8 +47,6 @@ private:
     std::array<std::uint32_t, 3> extent_;
 };
 
-/// Trilinear, clamp-to-edge, unnormalised off: texture coordinates in [0, 1].
-vk::raii::Sampler make_linear_sampler(const Context& ctx);
 /// Nearest, clamp-to-edge: for texelFetch, and valid for integer formats too.
 vk::raii::Sampler make_nearest_sampler(const Context& ctx);
 

@@ -33,14 +33,24 @@ std::vector<std::byte> x_pairs(std::span<const std::byte> voxels, std::array<std
 
 }  // namespace
 
+std::uint64_t volume_image_bytes(const std::array<std::size_t, 3>& dims, TextureEncoding::Texel texel, VolumeImageLayout layout) {
+    const std::uint64_t level = texel == TextureEncoding::Texel::u8 ? 1 : 2;
+    switch (layout) {
+        case VolumeImageLayout::plain: return std::uint64_t{dims[0]} * dims[1] * dims[2] * (level + 4);           // + RGBA8 gradient
+        case VolumeImageLayout::magnitude_only: return std::uint64_t{dims[0]} * dims[1] * dims[2] * (level + 1);  // + R8 |g|
+        case VolumeImageLayout::x_pairs: return std::uint64_t{dims[0] + 1} * dims[1] * dims[2] * (2 * level + 8);  // pairs, RGBA16
+    }
+    return 0;
+}
+
 GpuVolumeImages upload_volume_images(const gpu::Context& ctx, const VolumeRenderData& vol, VolumeImageLayout layout) {
     const bool pairs = layout == VolumeImageLayout::x_pairs, magnitude_only = layout == VolumeImageLayout::magnitude_only;
-    const double bytes = static_cast<double>(vol.levels.size() + vol.gradient.size() / (magnitude_only ? 4 : 1)) * (pairs ? 2.0 : 1.0);
+    const double bytes = static_cast<double>(volume_image_bytes({vol.dims[0], vol.dims[1], vol.dims[2]}, vol.encoding.texel, layout));
     const vk::DeviceSize heap = ctx.largest_device_heap();
     if (bytes > static_cast<double>(heap))
         throw DeviceError(ctx.device_name() + ": the volume and its gradients need " + io::format_bytes(bytes) +
                           ", more than the device's largest memory heap (" + io::format_bytes(static_cast<double>(heap)) + ")");
-    const bool u8 = vol.encoding.texel == TextureEncoding::Texel::unorm8;
+    const bool u8 = vol.encoding.texel == TextureEncoding::Texel::u8;
     GpuVolumeImages g;
     if (pairs) {
         const std::array<std::uint32_t, 3> paired{vol.dims[0] + 1, vol.dims[1], vol.dims[2]};

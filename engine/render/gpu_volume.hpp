@@ -23,6 +23,9 @@ enum class VolumeImageLayout {
                      ///< (raycast_pairs.glsl); llvmpipe renders 15-22% faster with it.
 };
 
+/// Device memory of the images of a volume of `dims` voxels in `layout`, in bytes.
+std::uint64_t volume_image_bytes(const std::array<std::size_t, 3>& dims, TextureEncoding::Texel texel, VolumeImageLayout layout);
+
 /// Uploads `vol`; throws DeviceError (with sizes and the limit) when the device cannot hold it.
 GpuVolumeImages upload_volume_images(const gpu::Context& ctx, const VolumeRenderData& vol, VolumeImageLayout layout = VolumeImageLayout::plain);
 

@@ -46,10 +46,7 @@ public:
     }
     /// Raw level (0 ... max level), as float(texelFetch(...)) of the integer texture.
     float level(std::size_t i) const {
-        if (v_.encoding.texel == TextureEncoding::Texel::unorm8) return static_cast<float>(static_cast<std::uint8_t>(v_.levels[i]));
-        std::uint16_t q;
-        std::memcpy(&q, v_.levels.data() + 2 * i, 2);
-        return static_cast<float>(q);
+        return static_cast<float>(level_at(v_.levels, v_.encoding.texel, i));
     }
     float trilinear_level(V3 v) const {
         const float fx = std::floor(v.x), fy = std::floor(v.y), fz = std::floor(v.z);

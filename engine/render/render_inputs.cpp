@@ -68,10 +68,7 @@ double percentile_999(std::vector<float> m) {
 }
 
 std::uint32_t level_at(const VolumeRenderData& r, std::size_t i) {
-    if (r.encoding.texel == TextureEncoding::Texel::unorm8) return static_cast<std::uint8_t>(r.levels[i]);
-    std::uint16_t q;
-    std::memcpy(&q, r.levels.data() + 2 * i, 2);
-    return q;
+    return vistf::level_at(r.levels, r.encoding.texel, i);
 }
 
 // Min/max of levels and gradient over each block's footprint: voxels [b*B, b*B + B] per

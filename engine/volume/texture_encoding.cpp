@@ -9,7 +9,7 @@ namespace vistf {
 TextureEncoding choose_texture_encoding(const Volume& v, ValueRange range) {
     TextureEncoding e;
     if (v.type == ScalarType::u8) {
-        e.texel = TextureEncoding::Texel::unorm8;
+        e.texel = TextureEncoding::Texel::u8;
         e.max_level = 255;
         return e;
     }
@@ -29,7 +29,7 @@ std::vector<std::byte> encode_texels(const Volume& v, const TextureEncoding& e) 
     visit_voxels(v, [&](const auto* p, std::size_t n) {
         const double inv = 1.0 / e.step;
         const double top = e.max_level;
-        if (e.texel == TextureEncoding::Texel::unorm8) {
+        if (e.texel == TextureEncoding::Texel::u8) {
             auto* o = reinterpret_cast<std::uint8_t*>(out.data());
             for (std::size_t i = 0; i < n; ++i)
                 o[i] = static_cast<std::uint8_t>(std::clamp(std::round((static_cast<double>(p[i]) - e.offset) * inv), 0.0, top));

@@ -46,7 +46,12 @@ TEST(Cli, InfoReportHasTheNamedFields) {
     EXPECT_EQ(j["range"], nlohmann::json::array({0.0, 123.0}));
     EXPECT_TRUE(j["timings_s"].contains("read"));
     EXPECT_TRUE(j["timings_s"].contains("total"));
-    EXPECT_EQ(j["device_footprint"]["bytes"], 48);
+    // 4 x 3 x 2 i16 voxels as the renderer holds them: (4 + 1) x 3 x 2 texels of paired R16 levels
+    // (4 B) and paired RGBA8 gradients (8 B).
+    EXPECT_EQ(j["device_footprint"]["bytes"], 360);
+    EXPECT_EQ(j["device_footprint"]["format"], "R16_UINT");
+    EXPECT_EQ(j["device_footprint"]["layouts"]["plain"], 24 * (2 + 4));
+    EXPECT_EQ(j["device_footprint"]["layouts"]["magnitude_only"], 24 * (2 + 1));
 }
 
 TEST(Cli, RawInputNeedsMatchingLayout) {

@@ -43,7 +43,7 @@ TEST(VolumeStats, RangeMeanStdAndPercentiles) {
 TEST(TextureEncoding, U8IsStoredAsIs) {
     const Volume v = make<std::uint8_t>({0, 17, 255}, ScalarType::u8);
     const auto e = choose_texture_encoding(v, value_range(v));
-    EXPECT_EQ(e.texel, TextureEncoding::Texel::unorm8);
+    EXPECT_EQ(e.texel, TextureEncoding::Texel::u8);
     const auto t = encode_texels(v, e);
     EXPECT_EQ(static_cast<int>(t[1]), 17);
 }

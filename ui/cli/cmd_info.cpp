@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "engine/gpu/context.hpp"
+#include "engine/render/gpu_volume.hpp"
 #include "engine/util/errors.hpp"
 #include "engine/io/payload.hpp"
 #include "engine/io/volume_reader.hpp"
@@ -46,7 +47,7 @@ nlohmann::json device_check(const Volume& v, const TextureEncoding& enc, const G
     gpu::Context ctx(gpu::with_environment(options));
     const auto& lim = ctx.limits();
     const vk::DeviceSize heap = ctx.largest_device_heap();
-    const double bytes = static_cast<double>(v.voxel_count() * enc.texel_bytes());
+    const double bytes = static_cast<double>(volume_image_bytes(v.dims, enc.texel, VolumeImageLayout::x_pairs));
     std::string problem;
     for (int a = 0; a < 3; ++a)
         if (v.dims[a] > lim.maxImageDimension3D)
@@ -82,7 +83,10 @@ int cmd_info(std::vector<std::string> argv, const GlobalOptions& global) {
     report.stage("stats");
 
     const double mib = static_cast<double>(v.byte_count());
-    const double device_bytes = static_cast<double>(v.voxel_count() * enc.texel_bytes());
+    // What the kernels hold on the device: the renderer's x-paired images (levels and gradients),
+    // and the magnitude-only images that auto-tf's histograms and visibility share.
+    const std::uint64_t render_bytes = volume_image_bytes(v.dims, enc.texel, VolumeImageLayout::x_pairs);
+    const std::uint64_t autotf_bytes = volume_image_bytes(v.dims, enc.texel, VolumeImageLayout::magnitude_only);
     std::printf("file      %s (%s)\n", v.source.c_str(), v.format.c_str());
     std::printf("dims      %zu x %zu x %zu  (%zu voxels)\n", v.dims[0], v.dims[1], v.dims[2], v.voxel_count());
     std::printf("spacing   %g x %g x %g mm  (extent %.1f x %.1f x %.1f mm)\n", v.spacing[0], v.spacing[1], v.spacing[2],
@@ -93,8 +97,9 @@ int cmd_info(std::vector<std::string> argv, const GlobalOptions& global) {
                 s.percentiles[3], s.percentiles[4]);
     std::printf("at min    %.1f%% of voxels\n", 100.0 * static_cast<double>(s.at_minimum) / static_cast<double>(v.voxel_count()));
     std::printf("histogram |%s|  (%zu bins, log scale)\n", sparkline(s.histogram).c_str(), s.histogram.size());
-    std::printf("device    %s 3-D image, %s%s\n", std::string(enc.texel_name()).c_str(), io::format_bytes(device_bytes).c_str(),
-                enc.lossless ? " (lossless)" : " (quantised to 65536 levels)");
+    std::printf("device    %s levels%s; with gradients %s to render (x-paired), %s for auto-tf's visibility\n", std::string(enc.texel_name()).c_str(),
+                enc.lossless ? " (lossless)" : " (quantised to 65536 levels)", io::format_bytes(static_cast<double>(render_bytes)).c_str(),
+                io::format_bytes(static_cast<double>(autotf_bytes)).c_str());
     for (const auto& w : v.warnings) std::fprintf(stderr, "vistf: warning: %s\n", w.c_str());
 
     auto& j = report.json();
@@ -117,7 +122,13 @@ int cmd_info(std::vector<std::string> argv, const GlobalOptions& global) {
     }
     j["fraction_at_min"] = static_cast<double>(s.at_minimum) / static_cast<double>(v.voxel_count());
     j["histogram"] = {{"bins", s.histogram.size()}, {"min", s.range.min}, {"max", s.range.max}, {"counts", s.histogram}};
-    j["device_footprint"] = {{"format", enc.texel_name()}, {"bytes", v.voxel_count() * enc.texel_bytes()}, {"lossless", enc.lossless}};
+    j["device_footprint"] = {{"format", enc.texel_name()},
+                             {"bytes", render_bytes},
+                             {"lossless", enc.lossless},
+                             {"layouts",
+                              {{"plain", volume_image_bytes(v.dims, enc.texel, VolumeImageLayout::plain)},
+                               {"magnitude_only", autotf_bytes},
+                               {"x_pairs", render_bytes}}}};
     j["warnings"] = v.warnings;
     if (check_device) {
         const nlohmann::json d = device_check(v, enc, global);
