@@ -10,6 +10,8 @@ target_sources(vistf_engine PRIVATE
   gpu/image3d.cpp
   gpu/compute_pipeline.cpp
   gpu/gpu_timer.cpp
+  gpu/barriers.cpp
+  gpu/sequence.cpp
   tf/transfer_function.cpp
   render/camera.cpp
   render/render_inputs.cpp

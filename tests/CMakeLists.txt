@@ -33,6 +33,7 @@ vistf_test(unit_tests
 )
 vistf_test(gpu_tests
   gpu/test_context.cpp
+  gpu/test_sequence.cpp
   gpu/test_raycast.cpp
   gpu/test_raycast_analytic.cpp
   gpu/test_golden.cpp

@@ -7,6 +7,8 @@
 
 #include <shaders/spirv.hpp>
 
+#include "engine/gpu/barriers.hpp"
+
 #include "engine/gpu/buffer.hpp"
 #include "engine/gpu/compute_pipeline.hpp"
 #include "engine/gpu/image3d.hpp"
@@ -86,14 +88,9 @@ IgmHistogram igm_histogram_gpu(const DeviceVolume& device_volume, int ni, int ng
     const vk::DescriptorSet set = pipeline.make_set(res);
     const Push push{{vol.dims[0], vol.dims[1], vol.dims[2], 0}, {static_cast<std::uint32_t>(ni), static_cast<std::uint32_t>(ng), 0, 0}, {map[0], map[1], 0, 0}};
     ctx.submit_and_wait([&](vk::CommandBuffer cmd) {
-        cmd.fillBuffer(counts.handle(), 0, VK_WHOLE_SIZE, 0);
-        // The clear lands before the atomics; the host reads after the fence.
-        const vk::MemoryBarrier cleared{.srcAccessMask = vk::AccessFlagBits::eTransferWrite,
-                                        .dstAccessMask = vk::AccessFlagBits::eShaderRead | vk::AccessFlagBits::eShaderWrite};
-        cmd.pipelineBarrier(vk::PipelineStageFlagBits::eTransfer, vk::PipelineStageFlagBits::eComputeShader, {}, cleared, {}, {});
+        gpu::barrier::clear_for_accumulation(cmd, counts.handle());
         pipeline.dispatch(cmd, set, {gpu::groups_for(vol.dims[0], g[0]), gpu::groups_for(vol.dims[1], g[1]), gpu::groups_for(vol.dims[2], g[2])}, push);
-        const vk::MemoryBarrier done{.srcAccessMask = vk::AccessFlagBits::eShaderWrite, .dstAccessMask = vk::AccessFlagBits::eHostRead};
-        cmd.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader, vk::PipelineStageFlagBits::eHost, {}, done, {}, {});
+        gpu::barrier::compute_to_host(cmd);
     });
     const auto c = counts.download_vector<std::uint32_t>(h.counts.size());
     for (std::size_t i = 0; i < c.size(); ++i) h.counts[i] = c[i];

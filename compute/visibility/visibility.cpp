@@ -6,6 +6,7 @@
 
 #include <shaders/spirv.hpp>
 
+#include "engine/gpu/barriers.hpp"
 #include "engine/gpu/image3d.hpp"
 #include "engine/render/gpu_volume.hpp"
 #include "engine/render/reference_sampling.hpp"
@@ -222,16 +223,9 @@ bool GpuVisibility::record_runs() {
                                      gpu::Resource::storage_buffer(*opacity_), gpu::Resource::storage_buffer(*sums_)};
         const vk::DescriptorSet set = pipe.make_set(res);
         ctx_.submit_and_wait([&](vk::CommandBuffer cmd) {
-            if (&pipe == &first_recorder) {
-                cmd.fillBuffer(sums_->handle(), 0, VK_WHOLE_SIZE, 0);
-                // The clear lands before the atomics add to the sums.
-                const vk::MemoryBarrier cleared{.srcAccessMask = vk::AccessFlagBits::eTransferWrite,
-                                                .dstAccessMask = vk::AccessFlagBits::eShaderRead | vk::AccessFlagBits::eShaderWrite};
-                cmd.pipelineBarrier(vk::PipelineStageFlagBits::eTransfer, vk::PipelineStageFlagBits::eComputeShader, {}, cleared, {}, {});
-            }
+            if (&pipe == &first_recorder) gpu::barrier::clear_for_accumulation(cmd, sums_->handle());
             pipe.dispatch(cmd, set, {gpu::groups_for(w, kGroup), gpu::groups_for(h, kGroup), count}, first);
-            const vk::MemoryBarrier done{.srcAccessMask = vk::AccessFlagBits::eShaderWrite, .dstAccessMask = vk::AccessFlagBits::eHostRead};
-            cmd.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader, vk::PipelineStageFlagBits::eHost, {}, done, {}, {});
+            gpu::barrier::compute_to_host(cmd);
         });
         const auto got = pool.download_vector<std::uint32_t>(4 + view_count);
         for (std::uint32_t v = first; v < first + count; ++v) view_runs[v] = got[4 + v];
@@ -289,23 +283,24 @@ VisibilityBins GpuVisibility::compute(const std::vector<float>& corrected) {
         recording_tried_ = true;
         accumulated = record_runs();
     }
-    if (!accumulated) ctx_.submit_and_wait([&](vk::CommandBuffer cmd) {
-        cmd.fillBuffer(sums_->handle(), 0, VK_WHOLE_SIZE, 0);
-        // The clear lands before the atomics add to the sums.
-        const vk::MemoryBarrier cleared{.srcAccessMask = vk::AccessFlagBits::eTransferWrite,
-                                        .dstAccessMask = vk::AccessFlagBits::eShaderRead | vk::AccessFlagBits::eShaderWrite};
-        cmd.pipelineBarrier(vk::PipelineStageFlagBits::eTransfer, vk::PipelineStageFlagBits::eComputeShader, {}, cleared, {}, {});
-        if (replay_) {  // one invocation per ray, one dispatch per chunk of views (the atomics commute)
-            for (const RunChunk& chunk : chunks_) {
-                const std::uint32_t push[3] = {chunk.views * w * h, w * h, chunk.first_view};
-                replay_->dispatch(cmd, chunk.set, {gpu::groups_for(std::uint64_t{push[0]}, kReplayGroup), 1, 1}, push);
+    if (!accumulated && !evaluate_) {
+        // The same dispatches for every opacity table (only the table's contents change):
+        // recorded once, submitted again for each evaluation of the Newton loop.
+        evaluate_ = std::make_unique<gpu::Sequence>(ctx_);
+        evaluate_->record([&](vk::CommandBuffer cmd) {
+            gpu::barrier::clear_for_accumulation(cmd, sums_->handle());
+            if (replay_) {  // one invocation per ray, one dispatch per chunk of views (the atomics commute)
+                for (const RunChunk& chunk : chunks_) {
+                    const std::uint32_t push[3] = {chunk.views * w * h, w * h, chunk.first_view};
+                    replay_->dispatch(cmd, chunk.set, {gpu::groups_for(std::uint64_t{push[0]}, kReplayGroup), 1, 1}, push);
+                }
+            } else {  // all views in one dispatch: z is the view
+                pipeline_->dispatch(cmd, set_, {gpu::groups_for(w, kGroup), gpu::groups_for(h, kGroup), static_cast<std::uint32_t>(views_.size())});
             }
-        } else {  // all views in one dispatch: z is the view
-            pipeline_->dispatch(cmd, set_, {gpu::groups_for(w, kGroup), gpu::groups_for(h, kGroup), static_cast<std::uint32_t>(views_.size())});
-        }
-        const vk::MemoryBarrier done{.srcAccessMask = vk::AccessFlagBits::eShaderWrite, .dstAccessMask = vk::AccessFlagBits::eHostRead};
-        cmd.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader, vk::PipelineStageFlagBits::eHost, {}, done, {}, {});
-    });
+            gpu::barrier::compute_to_host(cmd);
+        });
+    }
+    if (!accumulated) evaluate_->run();
     const auto raw = sums_->download_vector<std::uint32_t>(2 * bins);
     VisibilityBins out;
     out.intensity_bins = params_.intensity_bins;

@@ -13,6 +13,7 @@
 #include "engine/gpu/buffer.hpp"
 #include "engine/gpu/compute_pipeline.hpp"
 #include "engine/gpu/image3d.hpp"
+#include "engine/gpu/sequence.hpp"
 #include "engine/render/device_volume.hpp"
 #include "engine/render/render_inputs.hpp"
 
@@ -90,6 +91,7 @@ private:
     std::uint64_t recorded_runs_ = 0;
     std::vector<RunChunk> chunks_;
     std::unique_ptr<gpu::ComputePipeline> replay_;
+    std::unique_ptr<gpu::Sequence> evaluate_;  // every evaluation after the first: recorded once
 };
 
 }  // namespace vistf

@@ -235,7 +235,13 @@ vk::DeviceSize Context::largest_device_heap() const {
     return heap;
 }
 
+void Context::submit(const vk::SubmitInfo& info, vk::Fence fence) const {
+    const std::lock_guard lock(mutex_);
+    queue_.submit(info, fence);
+}
+
 void Context::submit_and_wait(const std::function<void(vk::CommandBuffer)>& record) const {
+    const std::lock_guard lock(mutex_);  // held until the command buffer is freed to pool_
     vk::raii::CommandBuffers cmds(device_, vk::CommandBufferAllocateInfo{.commandPool = *pool_, .level = vk::CommandBufferLevel::ePrimary,
                                                                          .commandBufferCount = 1});
     vk::CommandBuffer cmd = *cmds[0];
@@ -243,7 +249,7 @@ void Context::submit_and_wait(const std::function<void(vk::CommandBuffer)>& reco
     record(cmd);
     cmd.end();
     const vk::raii::Fence fence(device_, vk::FenceCreateInfo{});
-    queue_.submit(vk::SubmitInfo{.commandBufferCount = 1, .pCommandBuffers = &cmd}, *fence);
+    queue_.submit(vk::SubmitInfo{.commandBufferCount = 1, .pCommandBuffers = &cmd}, *fence);  // under the lock already
     // Wait without a timeout: a slow software device may take many seconds for big batches.
     if (device_.waitForFences({*fence}, VK_TRUE, UINT64_MAX) != vk::Result::eSuccess)
         throw DeviceError(device_name_ + ": waiting for the GPU failed");

@@ -74,8 +74,11 @@ public:
     vk::DeviceSize largest_device_heap() const;
 
     /// Records `record` into a fresh primary command buffer, submits it and waits on a fence.
-    /// One-shot: use it for uploads, readbacks and whole batches of dispatches.
+    /// One-shot: use it for uploads, readbacks and single passes; work that is submitted again
+    /// and again records a gpu::Sequence once instead. Thread-safe.
     void submit_and_wait(const std::function<void(vk::CommandBuffer)>& record) const;
+    /// Submits to the queue (whose use Vulkan requires to be externally synchronised). Thread-safe.
+    void submit(const vk::SubmitInfo& info, vk::Fence fence) const;
 
 private:
     std::unique_ptr<detail::ValidationLog> messages_;  // stable address for the debug callback
@@ -85,7 +88,8 @@ private:
     vk::raii::PhysicalDevice physical_{nullptr};
     vk::raii::Device device_{nullptr};
     vk::raii::Queue queue_{nullptr};
-    vk::raii::CommandPool pool_{nullptr};
+    vk::raii::CommandPool pool_{nullptr};  // submit_and_wait's; guarded by mutex_
+    mutable std::mutex mutex_;             // the queue and pool_
     std::uint32_t queue_family_ = 0;
     vk::PhysicalDeviceLimits limits_{};
     vk::PhysicalDeviceMemoryProperties memory_{};

@@ -1,5 +1,6 @@
 #include "engine/render/gpu_renderer.hpp"
 
+#include "engine/gpu/barriers.hpp"
 #include "engine/render/device_volume.hpp"
 #include "engine/render/gpu_volume.hpp"
 
@@ -137,9 +138,7 @@ std::vector<RgbaImage> GpuRenderer::render_batch(const std::vector<RenderParams>
                 const std::uint32_t flags = params[first + i].image[3] | pair_flag_;
                 pipeline_for(flags).dispatch(cmd, set_for(i, flags), {gpu::groups_for(w, kGroup), gpu::groups_for(h, kGroup), 1});
             }
-            // The host reads the pixels after the fence.
-            const vk::MemoryBarrier done{.srcAccessMask = vk::AccessFlagBits::eShaderWrite, .dstAccessMask = vk::AccessFlagBits::eHostRead};
-            cmd.pipelineBarrier(vk::PipelineStageFlagBits::eComputeShader, vk::PipelineStageFlagBits::eHost, {}, done, {}, {});
+            gpu::barrier::compute_to_host(cmd);  // the host reads the pixels after the fence
         });
         for (std::size_t i = 0; i < n; ++i) {
             RgbaImage img;
