@@ -1,6 +1,8 @@
 #include "engine/gpu/compute_pipeline.hpp"
 
+#include <algorithm>
 #include <map>
+#include <stdexcept>
 
 #include "engine/gpu/buffer.hpp"
 #include "engine/gpu/image3d.hpp"
@@ -46,7 +48,7 @@ ComputePipeline::ComputePipeline(const Context& ctx, const PipelineDesc& desc)
 
     std::vector<vk::DescriptorPoolSize> sizes;
     for (const auto& [type, n] : counts) sizes.push_back({.type = type, .descriptorCount = n});
-    if (!sizes.empty())
+    if (!sizes.empty() && desc.max_sets > 0)  // 0: every set comes from a DescriptorArena
         pool_ = vk::raii::DescriptorPool(ctx.device(), vk::DescriptorPoolCreateInfo{
             .flags = vk::DescriptorPoolCreateFlagBits::eFreeDescriptorSet, .maxSets = desc.max_sets,
             .poolSizeCount = static_cast<std::uint32_t>(sizes.size()), .pPoolSizes = sizes.data()});
@@ -59,12 +61,18 @@ vk::DescriptorSet ComputePipeline::make_set(std::span<const Resource> resources)
                                                                                 .pSetLayouts = &layout});
     sets_.push_back(std::move(sets[0]));
     const vk::DescriptorSet set = *sets_.back();
+    write_set(*ctx_, set, bindings_, resources);
+    return set;
+}
+
+void write_set(const Context& ctx, vk::DescriptorSet set, const std::vector<vk::DescriptorType>& bindings, std::span<const Resource> resources) {
+    if (resources.size() != bindings.size()) throw std::invalid_argument("write_set: wrong number of resources");
     std::vector<vk::DescriptorBufferInfo> buffers(resources.size());
     std::vector<vk::DescriptorImageInfo> images(resources.size());
     std::vector<vk::WriteDescriptorSet> writes;
     for (std::uint32_t i = 0; i < resources.size(); ++i) {
         const Resource& r = resources[i];
-        if (r.type != bindings_[i]) throw std::invalid_argument("ComputePipeline::make_set: resource type differs from binding " + std::to_string(i));
+        if (r.type != bindings[i]) throw std::invalid_argument("write_set: resource type differs from binding " + std::to_string(i));
         vk::WriteDescriptorSet w{.dstSet = set, .dstBinding = i, .descriptorCount = 1, .descriptorType = r.type};
         if (r.type == vk::DescriptorType::eStorageBuffer || r.type == vk::DescriptorType::eUniformBuffer) {
             buffers[i] = vk::DescriptorBufferInfo{.buffer = r.buffer, .offset = 0, .range = r.range};
@@ -75,8 +83,39 @@ vk::DescriptorSet ComputePipeline::make_set(std::span<const Resource> resources)
         }
         writes.push_back(w);
     }
-    ctx_->device().updateDescriptorSets(writes, {});
+    ctx.device().updateDescriptorSets(writes, {});
+}
+
+DescriptorArena::DescriptorArena(const Context& ctx, std::vector<vk::DescriptorType> bindings, std::uint32_t sets_per_pool)
+    : ctx_(&ctx), bindings_(std::move(bindings)), sets_per_pool_(std::max<std::uint32_t>(1, sets_per_pool)) {}
+
+void DescriptorArena::add_pool() {
+    std::map<vk::DescriptorType, std::uint32_t> counts;
+    for (const auto t : bindings_) counts[t] += sets_per_pool_;
+    std::vector<vk::DescriptorPoolSize> sizes;
+    for (const auto& [type, n] : counts) sizes.push_back({.type = type, .descriptorCount = n});
+    pools_.emplace_back(ctx_->device(), vk::DescriptorPoolCreateInfo{.maxSets = sets_per_pool_,
+                                                                     .poolSizeCount = static_cast<std::uint32_t>(sizes.size()),
+                                                                     .pPoolSizes = sizes.data()});
+    used_in_last_ = 0;
+}
+
+vk::DescriptorSet DescriptorArena::allocate(vk::DescriptorSetLayout layout, std::span<const Resource> resources) {
+    if (pools_.empty() || used_in_last_ == sets_per_pool_) add_pool();
+    // Sets are freed with their pool (reset), not one by one: the raw handle is what callers keep.
+    const vk::DescriptorPool pool = *pools_.back();
+    vk::DescriptorSet set{};
+    const vk::DescriptorSetAllocateInfo info{.descriptorPool = pool, .descriptorSetCount = 1, .pSetLayouts = &layout};
+    if ((*ctx_->device()).allocateDescriptorSets(&info, &set) != vk::Result::eSuccess) throw std::runtime_error("DescriptorArena: allocation failed");
+    ++used_in_last_;
+    write_set(*ctx_, set, bindings_, resources);
     return set;
+}
+
+void DescriptorArena::reset() {
+    for (auto& p : pools_) p.reset();
+    if (pools_.size() > 1) pools_.erase(pools_.begin() + 1, pools_.end());
+    used_in_last_ = 0;
 }
 
 void ComputePipeline::dispatch(vk::CommandBuffer cmd, vk::DescriptorSet set, std::array<std::uint32_t, 3> groups,

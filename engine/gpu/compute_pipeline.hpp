@@ -32,15 +32,18 @@ struct PipelineDesc {
     std::vector<vk::DescriptorType> bindings;    ///< binding i has type bindings[i], set 0
     std::uint32_t push_constant_bytes = 0;
     std::vector<std::uint32_t> specialization;  ///< constant_id i takes specialization[i]
-    std::uint32_t max_sets = 4;                  ///< descriptor sets make_set can hand out
+    std::uint32_t max_sets = 4;                  ///< descriptor sets make_set can hand out (0: none)
 };
 
 class ComputePipeline {
 public:
     ComputePipeline(const Context& ctx, const PipelineDesc& desc);
 
-    /// A descriptor set with `resources` in binding order (owned by this pipeline).
+    /// A descriptor set with `resources` in binding order (owned by this pipeline, for kernels
+    /// whose resources never change; others allocate from a DescriptorArena).
     vk::DescriptorSet make_set(std::span<const Resource> resources);
+    vk::DescriptorSetLayout set_layout() const { return *set_layout_; }
+    const std::vector<vk::DescriptorType>& bindings() const { return bindings_; }
 
     /// Records bind + push + dispatch of `groups` workgroups.
     void dispatch(vk::CommandBuffer cmd, vk::DescriptorSet set, std::array<std::uint32_t, 3> groups,
@@ -60,6 +63,32 @@ private:
     vk::raii::Pipeline pipeline_{nullptr};
     vk::raii::DescriptorPool pool_{nullptr};
     std::vector<vk::raii::DescriptorSet> sets_;
+};
+
+/// Writes `resources` into `set`, binding i from resources[i]; throws std::invalid_argument
+/// when they do not match `bindings`.
+void write_set(const Context& ctx, vk::DescriptorSet set, const std::vector<vk::DescriptorType>& bindings, std::span<const Resource> resources);
+
+/// Descriptor sets owned apart from pipelines: a front end that resizes its images or TF
+/// drops every set with reset() and allocates new ones, keeping its compiled pipelines.
+/// Grows by whole pools when one runs out.
+class DescriptorArena {
+public:
+    /// `bindings`: the layout every set has; `sets_per_pool` how many one pool holds.
+    DescriptorArena(const Context& ctx, std::vector<vk::DescriptorType> bindings, std::uint32_t sets_per_pool = 32);
+    /// A set of `layout` (made for `bindings`) holding `resources`.
+    vk::DescriptorSet allocate(vk::DescriptorSetLayout layout, std::span<const Resource> resources);
+    /// Frees every set allocated so far (none may still be in use by the GPU).
+    void reset();
+    std::size_t pools() const { return pools_.size(); }
+
+private:
+    void add_pool();
+    const Context* ctx_;
+    std::vector<vk::DescriptorType> bindings_;
+    std::uint32_t sets_per_pool_;
+    std::vector<vk::raii::DescriptorPool> pools_;
+    std::uint32_t used_in_last_ = 0;
 };
 
 /// Workgroups needed to cover `n` items with groups of `size`.

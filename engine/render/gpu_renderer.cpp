@@ -15,9 +15,14 @@ namespace vistf {
 namespace {
 
 constexpr std::uint32_t kGroup = 8;
-constexpr std::uint32_t kMaxBatch = 8;  // descriptor sets the pipeline hands out
+constexpr std::uint32_t kMaxBatch = 8;  // images per submission
 
 using DT = vk::DescriptorType;
+// raycast.comp's bindings: params, levels, gradients, TF table, labels, label colours,
+// opacity multiplier, occupancy, pixels.
+const std::vector<DT> kBindings = {DT::eUniformBuffer,        DT::eCombinedImageSampler, DT::eCombinedImageSampler,
+                                   DT::eStorageBuffer,        DT::eCombinedImageSampler, DT::eStorageBuffer,
+                                   DT::eCombinedImageSampler, DT::eCombinedImageSampler, DT::eStorageBuffer};
 
 template <class T>
 std::span<const std::byte> bytes_of(const std::vector<T>& v) { return std::as_bytes(std::span(v)); }
@@ -30,7 +35,7 @@ GpuRenderer::GpuRenderer(const gpu::Context& ctx, const VolumeRenderData& vol, b
 GpuRenderer::GpuRenderer(std::unique_ptr<DeviceVolume> owned, bool x_pairs) : GpuRenderer(*owned, x_pairs) { owned_ = std::move(owned); }
 
 GpuRenderer::GpuRenderer(const DeviceVolume& device_volume, bool x_pairs)
-    : ctx_(device_volume.context()), dims_(device_volume.data().dims), sampler_(gpu::make_nearest_sampler(ctx_)) {
+    : ctx_(device_volume.context()), dims_(device_volume.data().dims), sampler_(gpu::make_nearest_sampler(ctx_)), sets_(ctx_, kBindings, 4 * kMaxBatch) {
     const gpu::Context& ctx = ctx_;
     const VolumeRenderData& vol = device_volume.data();
     // x-paired texels halve the fetches per sample but double the memory: used when they fit.
@@ -65,8 +70,7 @@ void GpuRenderer::set_transfer_function(const TfRenderData& tf) {
     const std::size_t bytes = tf.table.size() * sizeof(float);
     if (!tf_ || tf_->size() != bytes) {
         tf_ = std::make_unique<gpu::Buffer>(ctx_, bytes, vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::device);
-        targets_.clear();  // descriptor sets point at the old buffer
-        pipelines_.clear();
+        drop_sets();  // they point at the old buffer; the pipelines stay
     }
     tf_->upload(bytes_of(tf.table));
     occupancy_->upload(bytes_of(tf.occupancy));
@@ -75,8 +79,8 @@ void GpuRenderer::set_transfer_function(const TfRenderData& tf) {
 void GpuRenderer::ensure_targets(std::size_t count, std::uint32_t width, std::uint32_t height) {
     if (count > kMaxBatch) throw std::invalid_argument("GpuRenderer: at most 8 images per batch");
     if (width != target_w_ || height != target_h_) {
+        drop_sets();
         targets_.clear();
-        pipelines_.clear();  // their pools hold the old targets' sets
         target_w_ = width;
         target_h_ = height;
     }
@@ -89,16 +93,19 @@ void GpuRenderer::ensure_targets(std::size_t count, std::uint32_t width, std::ui
     }
 }
 
+void GpuRenderer::drop_sets() {
+    // Every submission has completed (submit_and_wait), so no set is in use.
+    for (Target& t : targets_) t.sets.clear();
+    sets_.reset();
+}
+
 gpu::ComputePipeline& GpuRenderer::pipeline_for(std::uint32_t flags) {
     auto& p = pipelines_[flags];
-    if (!p)
+    if (!p) {
         p = std::make_unique<gpu::ComputePipeline>(
-            ctx_, gpu::PipelineDesc{.spirv = spirv::raycast,
-                                    .bindings = {DT::eUniformBuffer, DT::eCombinedImageSampler, DT::eCombinedImageSampler, DT::eStorageBuffer,
-                                                 DT::eCombinedImageSampler, DT::eStorageBuffer, DT::eCombinedImageSampler,
-                                                 DT::eCombinedImageSampler, DT::eStorageBuffer},
-                                    .specialization = {kGroup, kGroup, flags},
-                                    .max_sets = kMaxBatch * 4});
+            ctx_, gpu::PipelineDesc{.spirv = spirv::raycast, .bindings = kBindings, .specialization = {kGroup, kGroup, flags}, .max_sets = 0});
+        ++pipelines_built_;
+    }
     return *p;
 }
 
@@ -117,7 +124,7 @@ vk::DescriptorSet GpuRenderer::set_for(std::size_t target, std::uint32_t flags) 
         gpu::Resource::sampled_image(*occupancy_, *sampler_),
         gpu::Resource::storage_buffer(*t.pixels),
     };
-    return t.sets[flags] = pipeline_for(flags).make_set(res);
+    return t.sets[flags] = sets_.allocate(pipeline_for(flags).set_layout(), res);
 }
 
 RgbaImage GpuRenderer::render(const RenderParams& params) { return std::move(render_batch({params})[0]); }

@@ -22,6 +22,9 @@ public:
     /// Uploads `vol` for itself.
     GpuRenderer(const gpu::Context& ctx, const VolumeRenderData& vol, bool x_pairs = true);
     bool x_paired() const { return pair_flag_ != 0; }
+    /// Pipelines compiled so far (one per flag combination used; never again for a new TF
+    /// size or image size, whose descriptor sets come from an arena).
+    int pipelines_built() const { return pipelines_built_; }
     void set_transfer_function(const TfRenderData& tf);
     /// Renders one image; `params` from make_render_params with this volume and TF.
     RgbaImage render(const RenderParams& params);
@@ -33,6 +36,7 @@ private:
     /// The pipeline for one combination of feature flags (built on first use).
     gpu::ComputePipeline& pipeline_for(std::uint32_t flags);
     vk::DescriptorSet set_for(std::size_t target, std::uint32_t flags);
+    void drop_sets();
 
     const gpu::Context& ctx_;
     std::array<std::uint32_t, 3> dims_;
@@ -45,6 +49,8 @@ private:
     std::unique_ptr<gpu::Buffer> tf_, label_table_;
     vk::raii::Sampler sampler_{nullptr};
     std::map<std::uint32_t, std::unique_ptr<gpu::ComputePipeline>> pipelines_;
+    int pipelines_built_ = 0;
+    gpu::DescriptorArena sets_;
     struct Target {
         std::unique_ptr<gpu::Buffer> params, pixels;
         std::map<std::uint32_t, vk::DescriptorSet> sets;  ///< per pipeline

@@ -187,3 +187,31 @@ TEST_F(GpuTest, OpacityMultiplierHookScalesOpacity) {
     const RgbaImage cpu = render_reference(vol, tfd, p);
     EXPECT_TRUE(test::images_match("raycast_multiplier", gpu.width, gpu.height, gpu.to_rgba8(), cpu.to_rgba8()));
 }
+
+TEST_F(GpuTest, NewTfAndImageSizesKeepThePipelines) {
+    // A viewer changes the TF resolution and the window size all the time: descriptor sets are
+    // made anew from an arena, the compiled pipelines stay, and the images stay right.
+    const VolumeRenderData vol = prepare_volume(test::shells_phantom());
+    GpuRenderer r(ctx(), vol);
+    TransferFunction small = boundary_tf_2d(), large = boundary_tf_2d();
+    large.intensity_bins = 128;
+    large.rgba.clear();
+    for (std::uint32_t g = 0; g < 16; ++g)
+        for (std::uint32_t i = 0; i < 128; ++i) large.rgba.push_back({0.5f, (i + 0.5f) / 128, 0.2f, i < 16 ? 0.0f : 0.4f * (g + 1) / 16});
+    int built = -1;
+    for (int round = 0; round < 2; ++round)
+        for (const TransferFunction* tf : {&small, &large}) {
+            for (const std::uint32_t side : {48u, 40u, 64u}) {
+                const TfRenderData tfd = prepare_tf(*tf, vol, RenderSettings{}.step);
+                RenderSettings s;
+                s.width = s.height = side;
+                const RenderParams p = make_render_params(make_camera(CameraSpec{}, vol.extent), s, vol, tfd);
+                r.set_transfer_function(tfd);
+                const RgbaImage gpu = r.render(p);
+                EXPECT_TRUE(test::images_match("resized", gpu.width, gpu.height, gpu.to_rgba8(), render_reference(vol, tfd, p).to_rgba8()));
+                if (built < 0) built = r.pipelines_built();
+                EXPECT_EQ(r.pipelines_built(), built) << "a pipeline was compiled again";
+            }
+        }
+    EXPECT_EQ(built, 1);
+}
