@@ -12,6 +12,7 @@
 #include <csignal>
 #include <cstring>
 #include <sys/mman.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -85,12 +86,45 @@ struct WireHeader {
     std::uint64_t bytes;
 };
 
-[[noreturn]] void child_main(const std::filesystem::path& path, int data_fd, int error_fd, const Progress& progress) {
+// The memory a series may take while it is decoded: room for the slices and the assembled
+// volume of even a strongly compressed series, never more than twice the volume limit. A
+// lying length field in a 100-byte file made GDCM allocate and touch 4 GiB (a libFuzzer
+// find); under this limit the allocation fails and the file is reported instead.
+std::uint64_t decode_budget(const std::filesystem::path& folder_or_file) {
+    std::uint64_t input = 0;
+    std::error_code ec;
+    if (std::filesystem::is_directory(folder_or_file, ec)) {
+        for (const auto& e : std::filesystem::directory_iterator(folder_or_file, ec))
+            if (e.is_regular_file(ec)) input += e.file_size(ec);
+    } else {
+        input = std::filesystem::file_size(folder_or_file, ec);
+    }
+    const std::uint64_t cap = 2 * static_cast<std::uint64_t>(max_volume_bytes());
+    return std::min<std::uint64_t>(cap, 64 * input + (256ull << 20));
+}
+
+// Limits the child's private memory to what it uses now plus `budget` (RLIMIT_DATA counts
+// malloc's mmaps on Linux >= 4.7). Relative to the current size, so that a sanitizer's
+// reserved shadow memory does not count against it.
+void limit_memory(std::uint64_t budget) {
+    std::uint64_t data_kb = 0;
+    if (FILE* f = std::fopen("/proc/self/status", "r")) {
+        char line[256];
+        while (std::fgets(line, sizeof line, f))
+            if (std::strncmp(line, "VmData:", 7) == 0) data_kb = std::strtoull(line + 7, nullptr, 10);
+        std::fclose(f);
+    }
+    const rlimit lim{static_cast<rlim_t>(data_kb * 1024 + budget), static_cast<rlim_t>(data_kb * 1024 + budget)};
+    ::setrlimit(RLIMIT_DATA, &lim);
+}
+
+[[noreturn]] void child_main(const std::filesystem::path& path, int data_fd, int error_fd, const Progress& progress, std::uint64_t budget) {
     // Die by the signal if GDCM aborts or faults: handlers inherited from the host (a crash
     // reporter, a sanitizer, libFuzzer) must not treat the child's crash as their own.
     for (int sig : {SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL}) std::signal(sig, SIG_DFL);
     gdcm::Trace::WarningOff();  // vistf reports what matters as one message
     gdcm::Trace::DebugOff();
+    limit_memory(budget);
     int code = 1;
     std::string message;
     try {
@@ -108,6 +142,10 @@ struct WireHeader {
     } catch (const InputError& e) {
         code = 3;
         message = e.what();
+    } catch (const std::bad_alloc&) {
+        code = 3;
+        message = path.string() + ": decoding needs more than " + format_bytes(static_cast<double>(budget)) +
+                  " of memory; a length field in a file is probably wrong";
     } catch (const std::exception& e) {
         message = path.string() + ": " + e.what();
     }
@@ -124,12 +162,13 @@ Volume read_dicom(const std::filesystem::path& folder_or_file, const Progress& p
     const int data_fd = ::memfd_create("vistf-dicom", MFD_CLOEXEC);
     int error_pipe[2];
     if (data_fd < 0 || ::pipe(error_pipe) != 0) throw InputError(name + ": cannot create a pipe (" + std::strerror(errno) + ")");
+    const std::uint64_t budget = decode_budget(folder_or_file);
     std::fflush(nullptr);
     const pid_t pid = ::fork();
     if (pid < 0) throw InputError(name + ": cannot fork (" + std::strerror(errno) + ")");
     if (pid == 0) {
         ::close(error_pipe[0]);
-        child_main(folder_or_file, data_fd, error_pipe[1], progress);  // reports through its copy of progress
+        child_main(folder_or_file, data_fd, error_pipe[1], progress, budget);  // reports through its copy of progress
     }
     ::close(error_pipe[1]);
     std::string message;

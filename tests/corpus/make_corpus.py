@@ -271,6 +271,9 @@ def bads():
     os.makedirs(os.path.join(BAD, "dicom_gdcm_abort"), exist_ok=True)
     write(os.path.join(BAD, "dicom_gdcm_abort"), "slice", bytes([2, 0, 1] + [0x7f] * 25 + [0xfc, 0, 0x5b, 0, 0, 0, 0, 0, 0xfc, 0, 0x10, 0]))
     EXPECTED["dicom_gdcm_abort"] = "DICOM"
+    # A libFuzzer find: the length of (0002,0001) says 4 GiB, and GDCM allocated (and touched)
+    # all of it for this 266-byte file; the decoder's memory is now bounded.
+    bad("dicom_lying_length.dcm", b"\0" * 128 + bytes.fromhex("4449434d02000000554c040076000000020001004f420000020002ffffff0200020055491a00312e322e3834302e31303030382e352e312e342e312e312e32000200030055492200312e322e3832362e302e312e333638303034332e322e313132352e37372e332e3200020032202000000064006500660067006e00706f0000710088ff83007a007b00"), "DICOM")
     bad("empty.nii", b"", "too short for a NIfTI-1 header")
     with open(os.path.join(BAD, "EXPECTED.txt"), "w") as f:
         f.write("# file<TAB>fragment the error message must contain (written by make_corpus.py)\n")

@@ -3,6 +3,8 @@
 #include <gdcmImageWriter.h>
 #include <gdcmUIDGenerator.h>
 #include <gdcmAttribute.h>
+#include <sys/resource.h>
+
 #include <gtest/gtest.h>
 
 #include "engine/io/volume_reader.hpp"
@@ -85,4 +87,13 @@ TEST(Dicom, RejectsAFolderWithoutDicom) {
     std::ofstream(dir / "notes.txt") << "not an image\n";
     EXPECT_THROW(io::read_volume(dir), InputError);
     EXPECT_THROW(io::read_volume(test::scratch_dir()), InputError);  // empty folder
+}
+
+TEST(Dicom, LyingLengthFieldIsReportedWithoutTheMemoryItClaims) {
+    // 266 bytes whose (0002,0001) length says 4 GiB: GDCM allocated and touched all of it
+    // (a libFuzzer find). The decoder child's memory is bounded now, so it fails fast.
+    EXPECT_THROW(io::read_volume(test::corpus("bad/dicom_lying_length.dcm")), InputError);
+    rusage usage{};
+    ASSERT_EQ(::getrusage(RUSAGE_CHILDREN, &usage), 0);
+    EXPECT_LT(usage.ru_maxrss, 512L * 1024) << "the DICOM child peaked at " << usage.ru_maxrss / 1024 << " MiB";
 }
