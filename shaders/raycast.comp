@@ -37,29 +37,23 @@ void main() {
     if (px.x >= p.image.x || px.y >= p.image.y) return;
     const uint flags = FLAGS;
 
-    vec3 origin, dir;
-    float t_near, t_far;
-    const vec3 half_extent = 0.5 * p.extent.xyz;
-    camera_ray(p, px, origin, dir);
-    clip_to_box(origin, dir, half_extent, t_near, t_far);
+    VoxelRay ray;
+    const bool hit = voxel_ray(px, p.image.z, ray);
+    const vec3 dir = ray.dir;
 
     vec4 acc = vec4(0.0);
-    if (t_near < t_far) {
-        const float step = p.up.w;
-        const float jitter = (flags & FLAG_JITTER) != 0u ? hash01(px.x + p.image.x * px.y, p.image.z) : 0.0;
-        const float t_start = t_near + jitter * step;
-        // Voxel space: voxel centres at integer coordinates.
-        const vec3 o_v = (origin + half_extent) * p.inv_spacing.xyz - 0.5;
-        const vec3 d_v = dir * p.inv_spacing.xyz;
+    if (hit) {
+        const float step = ray.step, t_start = ray.t_start, t_far = ray.t_far;
+        const vec3 o_v = ray.o_v, d_v = ray.d_v;
         const vec3 inv_dv = safe_inverse(d_v);
         const int block = int(p.dims.w);
         const ivec3 last_block = ivec3(p.blocks.xyz) - 1;
         uint k = 0u;
         ivec3 current_block = ivec3(-1);  // occupancy is looked up only when the block changes
         for (;;) {
-            const float t = t_start + float(k) * step;
-            if (t > t_far - EXIT_MARGIN * step) break;
-            const vec3 v = o_v + d_v * t;
+            const float t = sample_t(ray, k);
+            if (past_exit(ray, t)) break;
+            precise vec3 v = o_v + d_v * t;
             if ((flags & FLAG_SKIPPING) != 0u) {
                 const ivec3 b = clamp(ivec3(floor(v)) / block, ivec3(0), last_block);
                 if (any(notEqual(b, current_block)) && texelFetch(occupancy_tex, b, 0).r == 0u) {

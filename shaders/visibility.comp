@@ -30,12 +30,9 @@ RenderParams p;  // the current view; raycast_common.glsl reads it
 #include "raycast_common.glsl"
 #include "visibility_ray.glsl"
 
-void add_fixed(uint bin, float value) {
-    const uint v = to_fixed(value);
-    if (v == 0u) return;
-    const uint old = atomicAdd(sums[bin].x, v);
-    if (old > 0xffffffffu - v) atomicAdd(sums[bin].y, 1u);  // carry into the high word
-}
+#include "sums_flush.glsl"
+
+void add_fixed(uint bin, float value) { flush_sums(bin, uvec2(to_fixed(value), 0u)); }
 
 void main() {
     p = views[gl_GlobalInvocationID.z];

@@ -22,18 +22,9 @@ layout(push_constant) uniform Push {
     uint view_base;      // first view of the chunk
 };
 
-// 64-bit (lo, hi) accumulation in registers, then into the sums with carry.
-void add64(inout uvec2 s, uint v) {
-    s.x += v;
-    if (s.x < v) s.y += 1u;
-}
+#include "sums_flush.glsl"
 
-void flush(uint bin, uvec2 s) {
-    if (s.x == 0u && s.y == 0u) return;
-    const uint old = atomicAdd(sums[bin].x, s.x);
-    const uint high = s.y + (old > 0xffffffffu - s.x ? 1u : 0u);
-    if (high != 0u) atomicAdd(sums[bin].y, high);
-}
+void flush(uint bin, uvec2 s) { flush_sums(bin, s); }
 
 void main() {
     const uint ray = gl_GlobalInvocationID.x;

@@ -67,16 +67,10 @@ void emit(uint ray, uint run) {
     blocks[block * 16u + slot++] = run;
 }
 
-void add64(inout uvec2 s, uint v) {
-    s.x += v;
-    if (s.x < v) s.y += 1u;
-}
+#include "sums_flush.glsl"
 
 void flush(uint bin, uvec2 s) {
-    if (ACCUMULATE == 0u || (s.x == 0u && s.y == 0u)) return;
-    const uint old = atomicAdd(sums[bin].x, s.x);
-    const uint high = s.y + (old > 0xffffffffu - s.x ? 1u : 0u);
-    if (high != 0u) atomicAdd(sums[bin].y, high);
+    if (ACCUMULATE != 0u) flush_sums(bin, s);
 }
 
 void main() {

@@ -11,6 +11,7 @@
 #include "engine/render/gpu_volume.hpp"
 #include "engine/render/reference_sampling.hpp"
 #include "engine/util/errors.hpp"
+#include "engine/util/parallel.hpp"
 
 namespace vistf {
 
@@ -87,27 +88,18 @@ VisibilityBins visibility_reference(const VolumeRenderData& vol, const std::vect
     const std::uint32_t ni = views.at(0).tf_dims[0], ng = views[0].tf_dims[1];
     if (corrected.size() != std::size_t{ni} * ng) throw std::invalid_argument("visibility_reference: opacity table size");
     const Sampler sampler(vol);
-    const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
+    const unsigned threads = worker_count();
     // Per-thread fixed-point sums, added at the end: integer sums, so order does not matter.
     std::vector<std::vector<std::uint64_t>> e(threads, std::vector<std::uint64_t>(corrected.size()));
-    std::vector<std::thread> pool;
-    for (unsigned t = 0; t < threads; ++t)
-        pool.emplace_back([&, t] {
+    on_each_worker(threads, [&](unsigned t, unsigned) {
             for (std::size_t view = 0; view < views.size(); ++view) {
                 const RenderParams& p = views[view];
                 for (std::uint32_t py = t; py < p.image[1]; py += threads)
                     for (std::uint32_t px = 0; px < p.image[0]; ++px) {
-                        V3 origin, dir;
-                        float t_near, t_far;
-                        camera_ray(p, px, py, origin, dir);
-                        const V3 half = v3(p.extent) * 0.5f;
-                        clip_to_box(p, origin, dir, half, t_near, t_far);
-                        if (!(t_near < t_far)) continue;
-                        const float step = p.up[3];
-                        const float jitter = (p.image[3] & flag_jitter) ? hash01(px + p.image[0] * py, p.image[2] + static_cast<std::uint32_t>(view)) : 0.0f;
-                        const float t_start = t_near + jitter * step;
-                        const V3 o_v = mul(origin + half, v3(p.inv_spacing)) - V3{0.5f, 0.5f, 0.5f};
-                        const V3 d_v = mul(dir, v3(p.inv_spacing));
+                        const VoxelRay ray = voxel_ray(p, px, py, p.image[2] + static_cast<std::uint32_t>(view));
+                        if (!ray.hit) continue;
+                        const float step = ray.step, t_start = ray.t_start, t_far = ray.t_far;
+                        const V3 o_v = ray.o_v, d_v = ray.d_v;
                         float acc = 0;
                         for (std::uint32_t k = 0;; ++k) {
                             const float tt = t_start + static_cast<float>(k) * step;
@@ -126,8 +118,7 @@ VisibilityBins visibility_reference(const VolumeRenderData& vol, const std::vect
                         }
                     }
             }
-        });
-    for (auto& th : pool) th.join();
+    });
     VisibilityBins out;
     out.intensity_bins = ni;
     out.gradient_bins = ng;

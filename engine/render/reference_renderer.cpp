@@ -1,5 +1,7 @@
 #include "engine/render/reference_renderer.hpp"
 
+#include "engine/util/parallel.hpp"
+
 #include "engine/render/reference_sampling.hpp"
 
 #include <algorithm>
@@ -16,19 +18,13 @@ using namespace reference;
 std::array<float, 4> render_pixel(const Sampler& s, const VolumeRenderData& vol, const TfRenderData& tf, const RenderParams& p,
                                   std::uint32_t px, std::uint32_t py) {
     const std::uint32_t flags = p.image[3];
-    V3 origin, dir;
-    float t_near, t_far;
-    camera_ray(p, px, py, origin, dir);
-    const V3 half = v3(p.extent) * 0.5f;
-    clip_to_box(p, origin, dir, half, t_near, t_far);
+    const VoxelRay ray = voxel_ray(p, px, py, p.image[2]);
+    const V3 dir = ray.dir;
 
     float r = 0, g = 0, b = 0, a = 0;
-    if (t_near < t_far) {
-        const float step = p.up[3];
-        const float jitter = (flags & flag_jitter) ? hash01(px + p.image[0] * py, p.image[2]) : 0.0f;
-        const float t_start = t_near + jitter * step;
-        const V3 o_v = mul(origin + half, v3(p.inv_spacing)) - V3{0.5f, 0.5f, 0.5f};
-        const V3 d_v = mul(dir, v3(p.inv_spacing));
+    if (ray.hit) {
+        const float step = ray.step, t_start = ray.t_start, t_far = ray.t_far;
+        const V3 o_v = ray.o_v, d_v = ray.d_v;
         for (std::uint32_t k = 0;; ++k) {
             const float t = t_start + static_cast<float>(k) * step;
             if (t > t_far - kExitMargin * step) break;
@@ -89,17 +85,13 @@ RgbaImage render_reference(const VolumeRenderData& vol, const TfRenderData& tf, 
     img.height = p.image[1];
     img.rgba.resize(4 * std::size_t{img.width} * img.height);
     const Sampler sampler(vol);
-    const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
-    std::vector<std::thread> pool;
-    for (unsigned t = 0; t < threads; ++t)
-        pool.emplace_back([&, t] {
-            for (std::uint32_t y = t; y < img.height; y += threads)
-                for (std::uint32_t x = 0; x < img.width; ++x) {
-                    const auto c = render_pixel(sampler, vol, tf, p, x, y);
-                    std::copy(c.begin(), c.end(), img.rgba.begin() + 4 * (x + std::size_t{img.width} * y));
-                }
-        });
-    for (auto& th : pool) th.join();
+    on_each_worker(worker_count(), [&](unsigned t, unsigned threads) {
+        for (std::uint32_t y = t; y < img.height; y += threads)
+            for (std::uint32_t x = 0; x < img.width; ++x) {
+                const auto c = render_pixel(sampler, vol, tf, p, x, y);
+                std::copy(c.begin(), c.end(), img.rgba.begin() + 4 * (x + std::size_t{img.width} * y));
+            }
+    });
     return img;
 }
 

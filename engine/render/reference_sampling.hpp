@@ -105,4 +105,33 @@ inline void clip_to_box(const RenderParams& p, V3 origin, V3 dir, V3 half, float
     t_far = std::min(std::min(std::max(t0.x, t1.x), std::max(t0.y, t1.y)), std::max(t0.z, t1.z));
 }
 
+/// A pixel's ray in voxel coordinates, as raycast.comp and visibility_ray.glsl set it up:
+/// sample k lies at o_v + d_v * (t_start + k * step) until t_far; hit false when the ray
+/// misses the box. `seed` picks the jitter (the renderer's seed, plus the view for visibility).
+struct VoxelRay {
+    bool hit = false;
+    float t_start = 0, t_far = 0, step = 0;
+    V3 o_v{}, d_v{};
+    V3 dir{};  ///< in world space (the headlight's direction)
+};
+
+inline VoxelRay voxel_ray(const RenderParams& p, std::uint32_t px, std::uint32_t py, std::uint32_t seed) {
+    VoxelRay r;
+    V3 origin, dir;
+    float t_near, t_far;
+    camera_ray(p, px, py, origin, dir);
+    r.dir = dir;
+    const V3 half = v3(p.extent) * 0.5f;
+    clip_to_box(p, origin, dir, half, t_near, t_far);
+    if (!(t_near < t_far)) return r;
+    r.hit = true;
+    r.step = p.up[3];
+    const float jitter = (p.image[3] & flag_jitter) ? hash01(px + p.image[0] * py, seed) : 0.0f;
+    r.t_start = t_near + jitter * r.step;
+    r.t_far = t_far;
+    r.o_v = mul(origin + half, v3(p.inv_spacing)) - V3{0.5f, 0.5f, 0.5f};
+    r.d_v = mul(dir, v3(p.inv_spacing));
+    return r;
+}
+
 }  // namespace vistf::reference

@@ -1,5 +1,7 @@
 #include "engine/render/render_inputs.hpp"
 
+#include "engine/util/parallel.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -11,16 +13,10 @@ namespace vistf {
 
 namespace {
 
-// Calls f(z0, z1) on slabs of z, one per hardware thread.
+// Calls f(z0, z1) on slabs of z, one per hardware thread (at most 8: memory-bound beyond).
 template <class F>
 void parallel_slabs(std::size_t nz, F&& f) {
-    const std::size_t threads = std::max(1u, std::min(8u, std::thread::hardware_concurrency()));
-    std::vector<std::thread> pool;
-    for (std::size_t t = 0; t < threads; ++t) {
-        const std::size_t z0 = nz * t / threads, z1 = nz * (t + 1) / threads;
-        if (z0 < z1) pool.emplace_back([&, z0, z1] { f(z0, z1); });
-    }
-    for (auto& th : pool) th.join();
+    parallel_ranges(nz, f, 8);
 }
 
 std::vector<float> values_as_float(const Volume& v) {

@@ -4,3 +4,9 @@ uint to_fixed(float value) {
     precise float scaled = value * 16777216.0 + 0.5;
     return uint(scaled);
 }
+
+// 64-bit (lo, hi) accumulation in registers...
+void add64(inout uvec2 s, uint v) {
+    s.x += v;
+    if (s.x < v) s.y += 1u;
+}

@@ -90,4 +90,36 @@ void clip_to_box(vec3 origin, vec3 dir, vec3 half_extent, out float t_near, out 
     t_far = min(min(tmax.x, tmax.y), tmax.z);
 }
 
+
+// A pixel's ray in voxel space (voxel centres at integer coordinates), set up the same way
+// for rendering and visibility; the C++ twin is voxel_ray in engine/render/reference_sampling.hpp.
+// `precise` everywhere the references compute without fused multiply-adds.
+struct VoxelRay {
+    vec3 o_v, d_v;  // voxel-space origin and direction
+    vec3 dir;       // world-space direction (the headlight's)
+    float t_start, t_far, step;
+};
+
+// False when the pixel's ray misses the volume; `seed` picks the jitter.
+bool voxel_ray(uvec2 px, uint seed, out VoxelRay r) {
+    vec3 origin, dir;
+    float t_near;
+    const vec3 half_extent = 0.5 * p.extent.xyz;
+    camera_ray(p, px, origin, dir);
+    clip_to_box(origin, dir, half_extent, t_near, r.t_far);
+    r.dir = dir;
+    r.step = p.up.w;
+    const float jitter = (p.image.w & FLAG_JITTER) != 0u ? hash01(px.x + p.image.x * px.y, seed) : 0.0;
+    precise float t_start = t_near + jitter * r.step;
+    precise vec3 o_v = (origin + half_extent) * p.inv_spacing.xyz - 0.5;
+    r.t_start = t_start;
+    r.o_v = o_v;
+    r.d_v = dir * p.inv_spacing.xyz;
+    return t_near < r.t_far;
+}
+
+// Distance of sample k, and whether it lies past the exit.
+float sample_t(VoxelRay r, uint k) { precise float t = r.t_start + float(k) * r.step; return t; }
+bool past_exit(VoxelRay r, float t) { return t > r.t_far - EXIT_MARGIN * r.step; }
+
 #endif

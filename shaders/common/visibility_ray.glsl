@@ -5,31 +5,10 @@
 // its `gradient_tex` is the R8_UINT gradient-magnitude image (the renderer's RGBA texels' w).
 // Reference: compute/visibility/visibility.cpp (visibility_reference).
 
-struct VisRay {
-    vec3 o_v, d_v;  // voxel-space origin and direction
-    float t_start, t_far, step;
-};
+#define VisRay VoxelRay
 
-// False when the pixel's ray misses the volume.
-bool visibility_ray(uvec2 px, uint view, out VisRay r) {
-    vec3 origin, dir;
-    float t_near;
-    const vec3 half_extent = 0.5 * p.extent.xyz;
-    camera_ray(p, px, origin, dir);
-    clip_to_box(origin, dir, half_extent, t_near, r.t_far);
-    r.step = p.up.w;
-    const float jitter = (p.image.w & FLAG_JITTER) != 0u ? hash01(px.x + p.image.x * px.y, p.image.z + view) : 0.0;
-    precise float t_start = t_near + jitter * r.step;
-    precise vec3 o_v = (origin + half_extent) * p.inv_spacing.xyz - 0.5;
-    r.t_start = t_start;
-    r.o_v = o_v;
-    r.d_v = dir * p.inv_spacing.xyz;
-    return t_near < r.t_far;
-}
-
-// Distance of sample k, and whether it lies past the exit.
-float sample_t(VisRay r, uint k) { precise float t = r.t_start + float(k) * r.step; return t; }
-bool past_exit(VisRay r, float t) { return t > r.t_far - EXIT_MARGIN * r.step; }
+// False when the pixel's ray misses the volume. Each view jitters with its own seed.
+bool visibility_ray(uvec2 px, uint view, out VisRay r) { return voxel_ray(px, p.image.z + view, r); }
 
 // |g| / gradient_max interpolated from the R8 magnitude texels: the same arithmetic as
 // trilinear_gradient(v).w on the RGBA texels (interpolation is component-wise).
