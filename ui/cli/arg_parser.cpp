@@ -103,4 +103,33 @@ void require_output_folder(const std::string& path, const std::string& option) {
         throw UsageError(option + ": folder " + p.parent_path().string() + " does not exist");
 }
 
+void refuse_overwrite(const std::string& output, const std::vector<std::string>& inputs, const std::string& option) {
+    std::error_code ec;
+    for (const auto& in : inputs)
+        if (!in.empty() && std::filesystem::exists(output, ec) && std::filesystem::equivalent(output, in, ec))
+            throw UsageError(option + " " + output + " would overwrite the input " + in);
+}
+
+void check_outputs(std::initializer_list<std::pair<const char*, std::optional<std::string>>> outputs, const std::vector<std::string>& inputs) {
+    for (const auto& [option, path] : outputs)
+        if (path) {
+            require_output_folder(*path, option);
+            refuse_overwrite(*path, inputs, option);
+        }
+}
+
+std::vector<std::int64_t> parse_extent(const std::string& text, std::size_t count, const std::string& option, std::int64_t lo, std::int64_t hi,
+                                       const char* form) {
+    const auto parts = text::split(text, "x");
+    std::vector<std::int64_t> out;
+    for (const auto part : parts) {
+        const auto v = text::parse_int(part);
+        if (!v || *v < lo || *v > hi) break;
+        out.push_back(*v);
+    }
+    if (parts.size() != count || out.size() != count)
+        throw UsageError(option + " must be " + form + " with each in " + std::to_string(lo) + ".." + std::to_string(hi) + ", got \"" + text + "\"");
+    return out;
+}
+
 }  // namespace vistf::cli

@@ -2,6 +2,8 @@
 // A small command-line parser: options are looked up by name (--name VALUE or
 // --name=VALUE), what remains are positionals; finish() rejects anything unrecognised.
 // All failures are UsageErrors (exit 2) naming the option.
+#include <cstdint>
+#include <initializer_list>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -43,5 +45,13 @@ private:
 /// Throws UsageError naming `option` when `path`'s folder does not exist, so that a
 /// command fails before its work, not after it.
 void require_output_folder(const std::string& path, const std::string& option);
+/// Throws UsageError when writing `output` would replace one of `inputs`.
+void refuse_overwrite(const std::string& output, const std::vector<std::string>& inputs, const std::string& option);
+/// Before any work: each given output (option name, path) must have an existing folder and
+/// must not be one of the inputs.
+void check_outputs(std::initializer_list<std::pair<const char*, std::optional<std::string>>> outputs, const std::vector<std::string>& inputs);
+/// `count` integers in lo..hi joined by 'x' ("512x384"); `form` names them in the message ("WxH").
+std::vector<std::int64_t> parse_extent(const std::string& text, std::size_t count, const std::string& option, std::int64_t lo, std::int64_t hi,
+                                       const char* form);
 
 }  // namespace vistf::cli

@@ -125,19 +125,4 @@ void print_fixation_summary(const attention::SelectedFixations& sel, const std::
     for (const auto& n : sel.notes) std::fprintf(stderr, "  %s\n", n.c_str());
 }
 
-void refuse_overwrite(const std::string& output, const std::vector<std::string>& inputs, const std::string& option) {
-    std::error_code ec;
-    for (const auto& in : inputs)
-        if (!in.empty() && std::filesystem::exists(output, ec) && std::filesystem::equivalent(output, in, ec))
-            throw UsageError(option + " " + output + " would overwrite the input " + in);
-}
-
-void check_outputs(std::initializer_list<std::pair<const char*, std::optional<std::string>>> outputs, const std::vector<std::string>& inputs) {
-    for (const auto& [option, path] : outputs)
-        if (path) {
-            require_output_folder(*path, option);
-            refuse_overwrite(*path, inputs, option);
-        }
-}
-
 }  // namespace vistf::cli

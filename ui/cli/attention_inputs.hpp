@@ -43,11 +43,5 @@ nlohmann::json fixation_report(const attention::SelectedFixations& sel, const st
 /// One line on stderr: read, used, dropped and why.
 void print_fixation_summary(const attention::SelectedFixations& sel, const std::string& stimulus);
 
-/// Throws UsageError when writing `output` would replace one of `inputs`.
-void refuse_overwrite(const std::string& output, const std::vector<std::string>& inputs, const std::string& option);
-
-/// Before any work: each given output (option name, path) must have an existing folder and
-/// must not be one of the inputs.
-void check_outputs(std::initializer_list<std::pair<const char*, std::optional<std::string>>> outputs, const std::vector<std::string>& inputs);
 
 }  // namespace vistf::cli

@@ -120,13 +120,8 @@ int cmd_auto_tf(std::vector<std::string> argv, const GlobalOptions& global) {
     args.finish();
     if (files.size() != 1) throw UsageError("auto-tf takes exactly one FILE (see vistf auto-tf --help)");
     if (!out) throw UsageError("auto-tf needs -o TF.json");
-    require_output_folder(*out, "-o");
-    if (render_out) require_output_folder(*render_out, "--render");
     if (compare_variants && render_out) throw UsageError("--compare writes its sheet to -o; --render does not apply");
-    for (const auto& o : {std::optional<std::string>(out), render_out}) {
-        std::error_code ec;
-        if (o && std::filesystem::exists(*o, ec) && std::filesystem::equivalent(*o, files[0], ec)) throw UsageError(*o + " would overwrite the input volume");
-    }
+    check_outputs({{"-o", out}, {"--render", render_out}}, {files[0]});
 
     const Volume volume = io::read_volume(files[0], ro);
     report.stage("read");

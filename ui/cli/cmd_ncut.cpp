@@ -170,11 +170,9 @@ int cmd_igm_histogram(std::vector<std::string> argv, const GlobalOptions& global
     Report report("igm-histogram", args.value("--report"));
     int bi = 256, bg = 256;
     if (const auto b = args.value("--bins")) {
-        const auto parts = text::split(*b, "x");
-        const auto a = parts.size() == 2 ? text::parse_int(parts[0]) : std::nullopt, c = parts.size() == 2 ? text::parse_int(parts[1]) : std::nullopt;
-        if (!a || !c || *a < 1 || *c < 1 || *a > 4096 || *c > 4096) throw UsageError("--bins must be IxG with each in 1..4096");
-        bi = static_cast<int>(*a);
-        bg = static_cast<int>(*c);
+        const auto ig = parse_extent(*b, 2, "--bins", 1, 4096, "IxG");
+        bi = static_cast<int>(ig[0]);
+        bg = static_cast<int>(ig[1]);
     }
     const auto out = args.value("-o");
     const auto png = args.value("--png");

@@ -44,11 +44,8 @@ const char* const kHelp =
     "is a contact sheet of all of them.\n\n";
 
 std::array<std::uint32_t, 2> parse_size(const std::string& s) {
-    const auto parts = text::split(s, "x");
-    const auto w = parts.size() == 2 ? text::parse_int(parts[0]) : std::nullopt, h = parts.size() == 2 ? text::parse_int(parts[1]) : std::nullopt;
-    if (!w || !h || *w < 1 || *h < 1 || *w > 16384 || *h > 16384)
-        throw UsageError("--size must be WxH with each in 1..16384, got \"" + s + "\"");
-    return {static_cast<std::uint32_t>(*w), static_cast<std::uint32_t>(*h)};
+    const auto wh = parse_extent(s, 2, "--size", 1, 16384, "WxH");
+    return {static_cast<std::uint32_t>(wh[0]), static_cast<std::uint32_t>(wh[1])};
 }
 
 std::string view_suffix(const std::string& v) { return std::string(v[0] == '+' ? "p" : "m") + v[1]; }
@@ -115,8 +112,7 @@ int cmd_render(std::vector<std::string> argv, const GlobalOptions& global) {
     if (!out_arg) throw UsageError("render needs -o OUT.png");
     for (const auto& v : views)
         if (!is_axis_view(v)) throw UsageError("unknown view \"" + v + "\" (use +x -x +y -y +z -z, or --views all6)");
-    require_output_folder(*out_arg, "-o");
-    if (save_tf) require_output_folder(*save_tf, "--save-tf");
+    check_outputs({{"-o", out_arg}, {"--save-tf", save_tf}}, {files[0]});
     const std::filesystem::path out(*out_arg);
     const TransferFunction tf = load_tf_or_preset(*tf_arg);
 
