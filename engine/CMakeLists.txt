@@ -22,7 +22,7 @@ target_sources(vistf_engine PRIVATE
   render/image_io.cpp
   render/plot.cpp
 )
-# vulkan_raii.hpp is large: precompile it once for every engine source. (compute/ has none:
-# most of it is host-only numerics, which must not see Vulkan even by a forced include.)
+# vulkan_raii.hpp is large: precompile it once for every engine source (compute/CMakeLists.txt
+# does the same for its GPU sources only).
 target_precompile_headers(vistf_engine PRIVATE <vulkan/vulkan_raii.hpp>)
 

@@ -33,6 +33,7 @@ vistf_test(unit_tests
 )
 vistf_test(gpu_tests
   gpu/test_context.cpp
+  gpu/test_igm_histogram.cpp
   gpu/test_sequence.cpp
   gpu/test_raycast.cpp
   gpu/test_raycast_analytic.cpp
@@ -42,6 +43,9 @@ vistf_test(gpu_tests
   gpu/test_autotf_pipeline.cpp
 )
 target_precompile_headers(gpu_tests PRIVATE <vulkan/vulkan_raii.hpp>)
+# The GPU suite again with the discrete-GPU memory paths (staging for all device data), so a
+# missing barrier there fails under synchronization validation on lavapipe too.
+gtest_discover_tests(gpu_tests TEST_PREFIX "discrete_memory." PROPERTIES ENVIRONMENT "${VISTF_TEST_ENV};VISTF_MEMORY=discrete" DISCOVERY_TIMEOUT 60)
 vistf_test(cli_tests cli/test_cli.cpp cli/test_cli_render.cpp cli/test_cli_ncut.cpp cli/test_cli_attention.cpp)
 add_dependencies(cli_tests vistf)
 

@@ -75,7 +75,7 @@ IgmHistogram igm_histogram_gpu(const DeviceVolume& device_volume, int ni, int ng
     const gpu::Image3D& volume = *images.levels;
     const gpu::Image3D& gradient = *images.gradient;
     const vk::raii::Sampler sampler = gpu::make_nearest_sampler(ctx);
-    gpu::Buffer counts(ctx, h.counts.size() * 4, vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::readback);
+    gpu::Buffer counts(ctx, h.counts.size() * 4, vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::device);  // atomics stay on the device; read back once
     constexpr std::uint32_t g[3] = {8, 8, 4};
     gpu::ComputePipeline pipeline(ctx, {.spirv = spirv::igm_histogram,
                                         .bindings = {vk::DescriptorType::eCombinedImageSampler, vk::DescriptorType::eCombinedImageSampler,

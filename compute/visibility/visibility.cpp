@@ -154,7 +154,7 @@ GpuVisibility::GpuVisibility(const DeviceVolume& device_volume, const Visibility
     views_buf_ = std::make_unique<gpu::Buffer>(ctx, views_.size() * sizeof(RenderParams), vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::device);
     views_buf_->upload(std::as_bytes(std::span(views_)));
     opacity_ = std::make_unique<gpu::Buffer>(ctx, bins * sizeof(float), vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::upload);
-    sums_ = std::make_unique<gpu::Buffer>(ctx, bins * 8, vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::readback);
+    sums_ = std::make_unique<gpu::Buffer>(ctx, bins * 8, vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::device);  // atomics stay on the device; read back once
     using DT = vk::DescriptorType;
     pipeline_ = std::make_unique<gpu::ComputePipeline>(
         ctx, gpu::PipelineDesc{.spirv = spirv::visibility,
@@ -185,6 +185,10 @@ bool GpuVisibility::record_runs() {
         return std::max<std::uint64_t>(1, std::min<std::uint64_t>(bound, std::min(limit, budget) / kBlockBytes));
     };
 
+    // The first pass records the views in groups whose ray heads fit one buffer and one
+    // dispatch (usually all views at once), compositing every view on the way.
+    const std::uint32_t group = static_cast<std::uint32_t>(std::min<std::uint64_t>(view_count, std::max<std::uint64_t>(1, std::min(limit / (per_view * 4), max_dispatch_rays / per_view))));
+    const std::uint32_t groups = (view_count + group - 1) / group;
     // The first pass also accumulates e for the current opacity table; re-recordings do not.
     auto recorder = [&](std::uint32_t accumulate) {
         return gpu::ComputePipeline(ctx_, gpu::PipelineDesc{.spirv = spirv::visibility_runs,
@@ -192,15 +196,15 @@ bool GpuVisibility::record_runs() {
                                                                          DT::eStorageBuffer, DT::eStorageBuffer, DT::eStorageBuffer, DT::eStorageBuffer},
                                                             .push_constant_bytes = 4,
                                                             .specialization = {kGroup, kGroup, accumulate},
-                                                            .max_sets = accumulate ? 1u : view_count});
+                                                            .max_sets = accumulate ? groups : view_count});
     };
     gpu::ComputePipeline first_recorder = recorder(1);
     std::optional<gpu::ComputePipeline> re_recorder;
-    gpu::Buffer pool(ctx_, (4 + view_count) * 4, vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::readback);
+    gpu::Buffer pool(ctx_, (4 + view_count) * 4, vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::device);  // atomics stay on the device; read back once
     // Records views [first, first + count) into a new chunk; false when its pool overflowed.
     // `view_runs` receives every view's run count either way.
     std::vector<std::uint32_t> view_runs(view_count, 0);
-    auto record = [&](gpu::ComputePipeline& pipe, std::uint32_t first, std::uint32_t count, RunChunk& chunk) {
+    auto record = [&](gpu::ComputePipeline& pipe, std::uint32_t first, std::uint32_t count, RunChunk& chunk, bool clear_sums) {
         const std::uint64_t blocks = pool_blocks(count);
         chunk = {first, count, nullptr, nullptr, {}};
         chunk.heads = std::make_unique<gpu::Buffer>(ctx_, count * per_view * 4, vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::device);
@@ -214,7 +218,7 @@ bool GpuVisibility::record_runs() {
                                      gpu::Resource::storage_buffer(*opacity_), gpu::Resource::storage_buffer(*sums_)};
         const vk::DescriptorSet set = pipe.make_set(res);
         ctx_.submit_and_wait([&](vk::CommandBuffer cmd) {
-            if (&pipe == &first_recorder) gpu::barrier::clear_for_accumulation(cmd, sums_->handle());
+            if (clear_sums) gpu::barrier::clear_for_accumulation(cmd, sums_->handle());
             pipe.dispatch(cmd, set, {gpu::groups_for(w, kGroup), gpu::groups_for(h, kGroup), count}, first);
             gpu::barrier::compute_to_host(cmd);
         });
@@ -222,11 +226,15 @@ bool GpuVisibility::record_runs() {
         for (std::uint32_t v = first; v < first + count; ++v) view_runs[v] = got[4 + v];
         return got[2] == 0;
     };
-    // Usually one pass holds every view. Otherwise the run counts it returned say how to
-    // group the views so that each group's runs fit one buffer; one more pass per group.
-    // The first pass composites all views: its sums are complete even when its pool overflowed.
-    chunks_.resize(1);
-    if (!record(first_recorder, 0, view_count, chunks_[0])) {
+    // Usually the first pass's groups hold every view's runs. Otherwise the run counts it
+    // returned say how to group the views so that each group's runs fit one buffer; one more
+    // pass per group. The first pass composites all views: its sums are complete even when a
+    // pool overflowed.
+    chunks_.resize(groups);
+    bool fitted = true;
+    for (std::uint32_t g = 0; g < groups; ++g)
+        fitted = record(first_recorder, g * group, std::min(group, view_count - g * group), chunks_[g], g == 0) && fitted;
+    if (!fitted) {
         chunks_.clear();
         std::uint64_t total = 0, chunk_need = 0;  // blocks: all chunks, the last chunk
         for (std::uint32_t v = 0; v < view_count; ++v) {
@@ -246,7 +254,7 @@ bool GpuVisibility::record_runs() {
         }
         re_recorder.emplace(recorder(0));
         for (RunChunk& chunk : chunks_)
-            if (!record(*re_recorder, chunk.first_view, chunk.views, chunk)) throw DeviceError("visibility: the ray-run pool overflowed after planning (internal error)");
+            if (!record(*re_recorder, chunk.first_view, chunk.views, chunk, false)) throw DeviceError("visibility: the ray-run pool overflowed after planning (internal error)");
     }
     replay_ = std::make_unique<gpu::ComputePipeline>(
         ctx_, gpu::PipelineDesc{.spirv = spirv::visibility_replay,

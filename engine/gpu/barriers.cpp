@@ -28,6 +28,10 @@ void compute_to_transfer(vk::CommandBuffer cmd) {
     memory(cmd, Stage::eComputeShader, Access::eShaderWrite, Stage::eTransfer, Access::eTransferRead);
 }
 
+void compute_to_transfer_write(vk::CommandBuffer cmd) {
+    memory(cmd, Stage::eComputeShader, Access::eShaderWrite, Stage::eTransfer, Access::eTransferWrite);
+}
+
 void transfer_to_host(vk::CommandBuffer cmd) { memory(cmd, Stage::eTransfer, Access::eTransferWrite, Stage::eHost, Access::eHostRead); }
 
 void clear_for_accumulation(vk::CommandBuffer cmd, vk::Buffer buffer) {

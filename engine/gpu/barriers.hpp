@@ -14,6 +14,8 @@ void compute_to_compute(vk::CommandBuffer cmd);
 void compute_to_host(vk::CommandBuffer cmd);
 /// Shader writes are complete before a copy reads them (to a readback buffer).
 void compute_to_transfer(vk::CommandBuffer cmd);
+/// Earlier shaders are done with a resource (reads and writes) before a copy overwrites it.
+void compute_to_transfer_write(vk::CommandBuffer cmd);
 /// A copy's writes are seen by the host once the fence has signalled.
 void transfer_to_host(vk::CommandBuffer cmd);
 

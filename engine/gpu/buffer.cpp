@@ -2,6 +2,7 @@
 
 #include <cstring>
 
+#include "engine/gpu/barriers.hpp"
 #include "engine/io/payload.hpp"
 #include "engine/util/errors.hpp"
 
@@ -30,7 +31,8 @@ Buffer::Buffer(const Context& ctx, vk::DeviceSize size, vk::BufferUsageFlags usa
         throw DeviceError(ctx.device_name() + ": cannot allocate " + io::format_bytes(static_cast<double>(req.size)) + " (" + e.what() + ")");
     }
     buffer_.bindMemory(*memory_, 0);
-    if (ctx.memory_type_has(type, M::eHostVisible)) {
+    // Device data under VISTF_MEMORY=discrete stays unmapped: staging, as on a discrete GPU.
+    if (ctx.memory_type_has(type, M::eHostVisible) && (use != MemoryUse::device || ctx.maps_device_memory())) {
         mapped_ = static_cast<std::byte*>(memory_.mapMemory(0, VK_WHOLE_SIZE));
         coherent_ = ctx.memory_type_has(type, M::eHostCoherent);
     }
@@ -47,7 +49,9 @@ void Buffer::upload(std::span<const std::byte> bytes, vk::DeviceSize offset) {
     Buffer staging(*ctx_, bytes.size(), vk::BufferUsageFlagBits::eTransferSrc, MemoryUse::upload);
     staging.upload(bytes);
     ctx_->submit_and_wait([&](vk::CommandBuffer cmd) {
+        barrier::compute_to_transfer_write(cmd);  // earlier shaders are done with the old contents
         cmd.copyBuffer(staging.handle(), *buffer_, vk::BufferCopy{.srcOffset = 0, .dstOffset = offset, .size = bytes.size()});
+        barrier::transfer_to_compute(cmd);  // later shaders see the new contents
     });
 }
 
@@ -61,7 +65,9 @@ void Buffer::download(std::span<std::byte> out, vk::DeviceSize offset) const {
     }
     Buffer staging(*ctx_, out.size(), vk::BufferUsageFlagBits::eTransferDst, MemoryUse::readback);
     ctx_->submit_and_wait([&](vk::CommandBuffer cmd) {
+        barrier::compute_to_transfer(cmd);  // shader writes land before the copy reads them
         cmd.copyBuffer(*buffer_, staging.handle(), vk::BufferCopy{.srcOffset = offset, .dstOffset = 0, .size = out.size()});
+        barrier::transfer_to_host(cmd);  // the host reads the staging buffer after the fence
     });
     staging.download(out);
 }

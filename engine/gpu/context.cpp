@@ -19,6 +19,17 @@ std::string version_text(std::uint32_t v) {
            std::to_string(VK_API_VERSION_PATCH(v));
 }
 
+// driverVersion is vendor-defined: NVIDIA packs 10.8.8.6 bits, Intel's Windows driver 18.14,
+// most others (Mesa included) use the Vulkan version encoding.
+std::string driver_version_text(std::uint32_t vendor, std::uint32_t v) {
+    if (vendor == 0x10de)
+        return std::to_string(v >> 22) + "." + std::to_string((v >> 14) & 0xff) + "." + std::to_string((v >> 6) & 0xff) + "." + std::to_string(v & 0x3f);
+#ifdef _WIN32
+    if (vendor == 0x8086) return std::to_string(v >> 14) + "." + std::to_string(v & 0x3fff);
+#endif
+    return version_text(v);
+}
+
 std::string type_text(vk::PhysicalDeviceType t) {
     switch (t) {
         case vk::PhysicalDeviceType::eDiscreteGpu: return "discrete";
@@ -72,7 +83,7 @@ bool name_matches(const std::string& device, const std::string& wanted) {
     return wanted.empty() || text::lower(device).find(text::lower(wanted)) != std::string::npos;
 }
 
-vk::raii::Instance make_instance(const vk::raii::Context& loader, bool validation) {
+vk::raii::Instance make_instance(const vk::raii::Context& loader, bool validation, bool sync_validation = false) {
     vk::ApplicationInfo app{.pApplicationName = "vistf", .applicationVersion = 1, .pEngineName = "vistf", .engineVersion = 1,
                             .apiVersion = kApiVersion};
     std::vector<const char*> layers, extensions;
@@ -85,8 +96,12 @@ vk::raii::Instance make_instance(const vk::raii::Context& loader, bool validatio
                               " is not installed (apt-get install vulkan-validationlayers)");
         layers.push_back(kValidationLayer);
         extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
+        if (sync_validation) extensions.push_back(VK_EXT_VALIDATION_FEATURES_EXTENSION_NAME);  // provided by the layer
     }
-    vk::InstanceCreateInfo info{.pApplicationInfo = &app,
+    const vk::ValidationFeatureEnableEXT enables[] = {vk::ValidationFeatureEnableEXT::eSynchronizationValidation};
+    const vk::ValidationFeaturesEXT features{.enabledValidationFeatureCount = 1, .pEnabledValidationFeatures = enables};
+    vk::InstanceCreateInfo info{.pNext = validation && sync_validation ? &features : nullptr,
+                                .pApplicationInfo = &app,
                                 .enabledLayerCount = static_cast<std::uint32_t>(layers.size()),
                                 .ppEnabledLayerNames = layers.data(),
                                 .enabledExtensionCount = static_cast<std::uint32_t>(extensions.size()),
@@ -114,7 +129,7 @@ Survey survey(const vk::raii::Instance& instance, const ContextOptions& options)
         c.name = props.deviceName.data();
         c.type = type_text(props.deviceType);
         c.api_version = version_text(props.apiVersion);
-        c.driver = version_text(props.driverVersion);
+        c.driver = driver_version_text(props.vendorID, props.driverVersion);
         c.reason = rejection(devices[i]);
         c.usable = c.reason.empty();
         if (c.usable && !name_matches(c.name, options.device_name))
@@ -155,6 +170,11 @@ ContextOptions with_environment(ContextOptions options) {
     if (options.device_name.empty())
         if (const char* d = std::getenv("VISTF_DEVICE")) options.device_name = d;
     if (const char* v = std::getenv("VISTF_VALIDATION"); v && std::string(v) == "1") options.validation = true;
+    if (const char* m = std::getenv("VISTF_MEMORY")) {
+        const std::string mode = m;
+        if (mode == "discrete") options.emulate_discrete_memory = true;
+        else if (!mode.empty() && mode != "auto") throw UsageError("VISTF_MEMORY must be auto or discrete, got \"" + mode + "\"");
+    }
     return options;
 }
 
@@ -165,7 +185,8 @@ std::vector<DeviceCandidate> survey_devices(const ContextOptions& options) {
 }
 
 Context::Context(const ContextOptions& options) : messages_(std::make_unique<detail::ValidationLog>()) {
-    instance_ = make_instance(loader_, options.validation);
+    instance_ = make_instance(loader_, options.validation, options.sync_validation);
+    emulate_discrete_ = options.emulate_discrete_memory;
     if (options.validation) {
         // The callback's user pointer must outlive the messenger: messages_ is on the heap
         // and, declared first, destroyed last.

@@ -26,9 +26,14 @@ struct ValidationLog {
 struct ContextOptions {
     std::string device_name;  ///< substring of the device to use; empty: automatic
     bool validation = false;  ///< enable VK_LAYER_KHRONOS_validation and collect messages
+    /// With validation: also its synchronization checks (missing barriers become messages).
+    bool sync_validation = true;
+    /// Run the discrete-GPU memory paths on any device: device data never lives in mapped
+    /// memory, so every upload and readback of it takes the staging copies (VISTF_MEMORY=discrete).
+    bool emulate_discrete_memory = false;
 };
 
-/// Fills unset fields from VISTF_DEVICE and VISTF_VALIDATION=1.
+/// Fills unset fields from VISTF_DEVICE, VISTF_VALIDATION=1 and VISTF_MEMORY=discrete.
 ContextOptions with_environment(ContextOptions options);
 
 /// One physical device as seen by the survey: what it is, and whether we can use it.
@@ -60,6 +65,9 @@ public:
     const vk::PhysicalDeviceLimits& limits() const { return limits_; }
     const std::string& device_name() const { return device_name_; }
     bool validation_enabled() const { return messenger_ != nullptr; }
+    /// False under VISTF_MEMORY=discrete: device-local data is then never mapped, even where
+    /// its memory type is host-visible (lavapipe's only one is).
+    bool maps_device_memory() const { return !emulate_discrete_; }
 
     /// Validation messages (warnings and errors) received so far.
     std::vector<std::string> validation_messages() const;
@@ -94,6 +102,7 @@ private:
     vk::PhysicalDeviceLimits limits_{};
     vk::PhysicalDeviceMemoryProperties memory_{};
     std::string device_name_;
+    bool emulate_discrete_ = false;
 };
 
 }  // namespace vistf::gpu

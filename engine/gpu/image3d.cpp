@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "engine/gpu/barriers.hpp"
 #include "engine/gpu/buffer.hpp"
 #include "engine/io/payload.hpp"
 #include "engine/util/errors.hpp"
@@ -91,6 +92,7 @@ void Image3D::upload(std::span<const std::byte> texels, std::size_t staging_byte
                                              .imageSubresource = {vk::ImageAspectFlagBits::eColor, 0, 0, 1},
                                              .imageOffset = {0, 0, static_cast<std::int32_t>(z0)},
                                              .imageExtent = {extent_[0], extent_[1], depth}};
+            barrier::compute_to_transfer_write(cmd);  // earlier shaders are done with the old texels
             cmd.copyBufferToImage(staging.handle(), *image_, layout, region);
             // Later submissions read the image in shaders: make the transfer visible to them.
             const vk::MemoryBarrier b{.srcAccessMask = vk::AccessFlagBits::eTransferWrite,

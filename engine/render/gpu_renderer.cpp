@@ -88,7 +88,7 @@ void GpuRenderer::ensure_targets(std::size_t count, std::uint32_t width, std::ui
         Target t;
         t.params = std::make_unique<gpu::Buffer>(ctx_, sizeof(RenderParams), vk::BufferUsageFlagBits::eUniformBuffer, gpu::MemoryUse::upload);
         t.pixels = std::make_unique<gpu::Buffer>(ctx_, std::size_t{width} * height * 16, vk::BufferUsageFlagBits::eStorageBuffer,
-                                                 gpu::MemoryUse::readback);
+                                                 gpu::MemoryUse::device);  // written on the device, read back once
         targets_.push_back(std::move(t));
     }
 }

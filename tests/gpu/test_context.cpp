@@ -91,3 +91,25 @@ TEST_F(GpuTest, TimestampsMeasureSubmittedWork) {
     EXPECT_GE(*s, 0.0);
     EXPECT_LT(*s, 10.0);
 }
+
+TEST_F(GpuTest, DiscreteMemoryEmulationTakesTheStagingPaths) {
+    // VISTF_MEMORY=discrete: device data is never mapped, so uploads and readbacks go through
+    // staging copies and their barriers, as on a discrete GPU (under sync validation here).
+    gpu::ContextOptions o;
+    o.validation = true;
+    o.emulate_discrete_memory = true;
+    const gpu::Context discrete(o);
+    EXPECT_FALSE(discrete.maps_device_memory());
+    gpu::Buffer device(discrete, 64, vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::device);
+    EXPECT_EQ(device.mapped(), nullptr);
+    std::vector<std::uint32_t> values(16);
+    for (std::uint32_t i = 0; i < 16; ++i) values[i] = 3 * i + 1;
+    device.upload(std::as_bytes(std::span(values)));
+    EXPECT_EQ(device.download_vector<std::uint32_t>(16), values);
+    gpu::Buffer upload(discrete, 64, vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::upload);
+    EXPECT_NE(upload.mapped(), nullptr);  // host data stays mapped
+    for (const auto& m : discrete.validation_messages()) ADD_FAILURE() << "validation message: " << m;
+    // The suite's own context follows VISTF_MEMORY (CTest runs the GPU suite both ways).
+    const char* env = std::getenv("VISTF_MEMORY");
+    EXPECT_EQ(ctx().maps_device_memory(), !(env && std::string(env) == "discrete"));
+}

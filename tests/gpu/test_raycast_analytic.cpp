@@ -99,3 +99,33 @@ TEST_F(GpuTest, SingleBrightVoxelAppearsWhereTheCameraProjectsIt) {
         EXPECT_NEAR(sy / n, py, 1.5) << (ortho ? "orthographic" : "perspective");
     }
 }
+
+TEST_F(GpuTest, OpacityMultiplierScalesASlabsOpacityAnalytically) {
+    // The slab above at step 1, with a per-voxel multiplier m on the sample opacity:
+    // T = (1 - m a)^64. m = 0.5 lets about twice as much light through as m = 1; m = 0 all.
+    const Volume v = test::make_phantom({16, 16, 64}, ScalarType::u8, [](double, double, double) { return 100; });
+    const float alpha = 0.02f;
+    CameraSpec cam;
+    cam.axis_view = "+z";
+    cam.orthographic = true;
+    RenderSettings s;
+    s.width = s.height = 33;
+    s.step = 1.0;
+    s.shading = false;
+    s.jitter = false;
+    s.background = {0, 0, 0, 0};
+    const std::size_t centre = 4 * (16 + 33 * 16);
+    for (const float m : {1.0f, 0.5f, 0.0f}) {
+        VolumeRenderData vol = prepare_volume(v);
+        vol.opacity_multiplier = std::vector<float>(v.voxel_count(), m);
+        GpuRenderer r(ctx(), vol);
+        const TfRenderData tfd = prepare_tf(constant_tf(alpha), vol, s.step);
+        r.set_transfer_function(tfd);
+        const RenderParams p = make_render_params(make_camera(cam, vol.extent), s, vol, tfd);
+        const double expected = std::pow(1.0 - m * alpha, 64.0);
+        for (const RgbaImage& img : {r.render(p), render_reference(vol, tfd, p)}) {
+            const double transmittance = 1.0 - img.rgba[centre + 3];
+            EXPECT_NEAR(transmittance, expected, expected * m * alpha + 1e-4) << "multiplier " << m;
+        }
+    }
+}

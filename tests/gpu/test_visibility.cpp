@@ -166,6 +166,38 @@ TEST_F(GpuTest, VisibilityThroughASlabSumsAnalytically) {
     EXPECT_NEAR(bins.vis[bin], ref.vis[bin], 1e-4 * ref.vis[bin]);
 }
 
+TEST_F(GpuTest, VisibilityOfACubeFollowsTheGeometricSeries) {
+    // A 16 mm cube seen along the axes: every ray that hits it takes the same n samples, so
+    // e = R (1 - (1 - a)^n) / a for R rays. The ratio of e at two opacities does not depend
+    // on R: it must equal the formula's for one n near 16 mm / 0.5 voxel.
+    const Volume v = test::make_phantom({16, 16, 16}, ScalarType::u8, [](double, double, double) { return 77; });
+    const VolumeRenderData vol = prepare_volume(v);
+    VisibilityParams vp;
+    vp.image = 20;
+    vp.intensity_bins = 4;
+    vp.gradient_bins = 1;
+    GpuVisibility gv(ctx(), vol, vp);
+    auto total_e = [&](float a) {
+        const VisibilityBins b = gv.compute(std::vector<float>(4, a));
+        double e = 0;
+        for (double x : b.e) e += x;
+        return e;
+    };
+    const double a1 = 0.02, a2 = 0.1;
+    const double ratio = total_e(static_cast<float>(a1)) / total_e(static_cast<float>(a2));
+    auto series = [](double a, int n) { return (1 - std::pow(1 - a, n)) / a; };
+    int best_n = 0;
+    double best = 1e9;
+    for (int n = 1; n <= 100; ++n)
+        if (std::fabs(series(a1, n) / series(a2, n) - ratio) < best) {
+            best = std::fabs(series(a1, n) / series(a2, n) - ratio);
+            best_n = n;
+        }
+    EXPECT_GE(best_n, 31);
+    EXPECT_LE(best_n, 33);
+    EXPECT_LT(best, 1e-4 * ratio) << "ratio " << ratio << " matches n = " << best_n << " only to " << best;
+}
+
 TEST_F(GpuTest, NewtonLowersTheDivergenceWithGpuVisibility) {
     const Volume v = test::shells_phantom();
     const VolumeRenderData vol = prepare_volume(v);
@@ -193,4 +225,29 @@ TEST_F(GpuTest, NewtonLowersTheDivergenceWithGpuVisibility) {
     for (std::size_t b = 0; b < q.size(); ++b)
         if (q[b] == 0) hidden += r.final_visibility.vis[b];
     EXPECT_LT(hidden, 1e-9 * r.final_visibility.total_vis() + 1e-9) << "bins with q = 0 must end invisible";
+}
+
+TEST_F(GpuTest, ManyViewsRecordTheirRayHeadsInGroups) {
+    // 130 views whose ray heads do not fit one buffer together (the --views 130 case of a
+    // 512 x 512 series against a 128 MiB storage-buffer limit, scaled down): the first pass
+    // records them in groups, composites every view, and replays to the marching sums.
+    const VolumeRenderData vol = prepare_volume(test::shells_phantom());
+    VisibilityParams vp;
+    vp.views = 130;
+    vp.image = 24;
+    vp.replay = false;
+    GpuVisibility march(ctx(), vol, vp);
+    vp.replay = true;
+    // Buffers of 144 KiB: the first pass's heads in groups of 64 views (3 groups), whose runs
+    // then overflow and are recorded again in chunks of a few views each.
+    vp.run_buffer_bytes = 24 * 24 * 4 * 64;
+    GpuVisibility grouped(ctx(), vol, vp);
+    for (std::uint32_t seed : {6u, 7u}) {  // the first call records, the second replays
+        const auto alpha = corrected_opacity(random_opacity(256 * 16, seed), vp.step);
+        const VisibilityBins a = march.compute(alpha), b = grouped.compute(alpha);
+        EXPECT_EQ(a.e, b.e) << "seed " << seed;
+        EXPECT_EQ(a.vis, b.vis) << "seed " << seed;
+    }
+    EXPECT_GT(grouped.run_chunks(), 3u);
+    EXPECT_GT(grouped.recorded_runs(), 0u);
 }
