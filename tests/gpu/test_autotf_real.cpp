@@ -57,6 +57,9 @@ TEST_F(GpuTest, AutoTfConvergesOnEveryRealVolume) {
         EXPECT_LT(off_target, 1e-6) << name;
         std::printf("%-40s D_JS %.3f -> %.3f\n", name, js.front(), js.back());
     }
+    if (test::shared_data_required()) {
+        EXPECT_EQ(present, 9) << "CI provides every volume of ../shared/data";
+    }
     if (present == 0) GTEST_SKIP() << "skipped: ../shared/data is not present (provided in CI; see its README)";
     EXPECT_GE(below, present * 2 / 3) << below << " of " << present << " volumes end below D_JS 0.1";
 }

@@ -57,5 +57,6 @@ TEST_F(GpuTest, GoldenImagesOfRealData) {
         EXPECT_TRUE(test::images_match("golden_" + name, w, h, img.to_rgba8(), expected, tol));
         ++compared;
     }
+    if (!update && compared == 0 && test::shared_data_required()) FAIL() << "no golden case has its data, and CI provides ../shared";
     if (!update && compared == 0) GTEST_SKIP() << "skipped: no golden case has its data in ../shared/data";
 }

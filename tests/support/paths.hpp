@@ -1,6 +1,7 @@
 #pragma once
 // Where test inputs live: the checked-in corpus, the shared real data beside the repo
 // (../shared, present in CI, skipped with a message when absent), and a scratch folder.
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 
@@ -24,12 +25,23 @@ inline std::filesystem::path scratch_dir() {
 
 }  // namespace vistf::test
 
-/// Skips the current test (with the reason) when a shared-data path is missing.
+namespace vistf::test {
+/// True in CI (CI=true), where ../shared is always present: a missing file there is a failure.
+inline bool shared_data_required() {
+    const char* ci = std::getenv("CI");
+    return ci && std::string(ci) == "true";
+}
+}  // namespace vistf::test
+
+/// Skips the current test (with the reason) when a shared-data path is missing; fails it in CI.
 #define VISTF_REQUIRE_SHARED(path)                                                                   \
     do {                                                                                             \
-        if (!std::filesystem::exists(path))                                                          \
+        if (!std::filesystem::exists(path)) {                                                        \
+            if (vistf::test::shared_data_required())                                                 \
+                FAIL() << (path).string() << " is missing, and CI provides ../shared";               \
             GTEST_SKIP() << "skipped: " << (path).string() << " is not present (../shared/data is "   \
                          << "provided in CI; see its README)";                                       \
+        }                                                                                            \
     } while (0)
 
 namespace vistf::test {
