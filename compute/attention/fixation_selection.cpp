@@ -39,6 +39,12 @@ EyeChoice parse_eye_choice(const std::string& t) {
 
 bool same_stimulus(const std::string& a, const std::string& b) { return a == b || file_name(a) == file_name(b); }
 
+void require_fixations(const SelectedFixations& fixations, const std::string& stimulus) {
+    if (fixations.total.used == 0)
+        throw InputError("no fixation falls on " + (stimulus.empty() ? std::string("the stimulus") : stimulus) + " (" +
+                         std::to_string(fixations.total.read) + " read; check --stimulus, --stimulus-msg, --eye and the placement options)");
+}
+
 SelectedFixations select_fixations(const std::vector<io::GazeRecording>& recordings, int width, int height, const SelectionOptions& opt) {
     if (width < 1 || height < 1) throw InputError("fixation selection: stimulus size " + std::to_string(width) + " x " + std::to_string(height) + " is empty");
     if (!(opt.placement.scale > 0) || !std::isfinite(opt.placement.scale)) throw InvalidParameter("stimulus-scale", opt.placement.scale, "(0, inf)");

@@ -62,4 +62,7 @@ SelectedFixations select_fixations(const std::vector<io::GazeRecording>& recordi
 /// True when the two stimulus names refer to the same file name ("img/1001.jpg" ~ "1001.jpg").
 bool same_stimulus(const std::string& a, const std::string& b);
 
+/// Throws InputError naming `stimulus` when no fixation of `fixations` falls on it.
+void require_fixations(const SelectedFixations& fixations, const std::string& stimulus);
+
 }  // namespace vistf::attention

@@ -18,9 +18,7 @@ Ranking rank_visualizations(const std::vector<io::GazeRecording>& recordings, co
         SelectionOptions opt = params.selection;
         opt.stimulus = std::filesystem::path(im.path).filename().string();
         im.fixations = select_fixations(recordings, im.stimulus.width, im.stimulus.height, opt);
-        if (im.fixations.total.used == 0)
-            throw InputError("no fixation falls on " + opt.stimulus + " (" + std::to_string(im.fixations.total.read) +
-                             " read; check --stimulus-msg, --eye and the placement options)");
+        require_fixations(im.fixations, opt.stimulus);
         im.fixation_map = fixation_map(im.fixations, params.weighting, params.cutoff);
         r.rows.push_back({im.path, im.fixations.total.used, im.fixations.participants.size(), attention_quality(im.fixation_map, aois), 0});
         r.images.push_back(std::move(im));

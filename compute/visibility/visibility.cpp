@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <optional>
-#include <thread>
 
 #include <shaders/spirv.hpp>
 

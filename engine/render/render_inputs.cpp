@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <thread>
 
 #include "engine/util/errors.hpp"
 
@@ -13,11 +12,8 @@ namespace vistf {
 
 namespace {
 
-// Calls f(z0, z1) on slabs of z, one per hardware thread (at most 8: memory-bound beyond).
-template <class F>
-void parallel_slabs(std::size_t nz, F&& f) {
-    parallel_ranges(nz, f, 8);
-}
+// Slabs of z, one per hardware thread; at most 8, since this is memory-bound beyond.
+constexpr unsigned kMaxSlabThreads = 8;
 
 std::vector<float> values_as_float(const Volume& v) {
     std::vector<float> out(v.voxel_count());
@@ -45,14 +41,14 @@ std::array<float, 3> gradient_at(const std::vector<float>& f, const std::array<s
 
 std::vector<float> gradient_magnitudes(const Volume& v, const std::vector<float>& f) {
     std::vector<float> m(v.voxel_count());
-    parallel_slabs(v.dims[2], [&](std::size_t z0, std::size_t z1) {
+    parallel_ranges(v.dims[2], [&](std::size_t z0, std::size_t z1) {
         for (std::size_t z = z0; z < z1; ++z)
             for (std::size_t y = 0; y < v.dims[1]; ++y)
                 for (std::size_t x = 0; x < v.dims[0]; ++x) {
                     const auto g = gradient_at(f, v.dims, v.spacing, x, y, z);
                     m[v.index(x, y, z)] = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
                 }
-    });
+    }, kMaxSlabThreads);
     return m;
 }
 
@@ -118,7 +114,7 @@ VolumeRenderData prepare_volume(const Volume& v, std::optional<double> gradient_
     if (!(r.gradient_max > 0)) r.gradient_max = 1;
     r.gradient.resize(4 * v.voxel_count());
     const float inv_max = static_cast<float>(1.0 / r.gradient_max);
-    parallel_slabs(v.dims[2], [&](std::size_t z0, std::size_t z1) {
+    parallel_ranges(v.dims[2], [&](std::size_t z0, std::size_t z1) {
         for (std::size_t z = z0; z < z1; ++z)
             for (std::size_t y = 0; y < v.dims[1]; ++y)
                 for (std::size_t x = 0; x < v.dims[0]; ++x) {
@@ -132,7 +128,7 @@ VolumeRenderData prepare_volume(const Volume& v, std::optional<double> gradient_
                     }
                     out[3] = static_cast<std::uint8_t>(std::lround(std::min(1.0f, m * inv_max) * 255.0f));
                 }
-    });
+    }, kMaxSlabThreads);
     build_blocks(r);
     return r;
 }

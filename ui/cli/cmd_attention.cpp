@@ -65,12 +65,6 @@ void no_fixation_fields(nlohmann::json& j) {
     j["fixations_dropped"] = 0;
 }
 
-void require_fixations(const attention::SelectedFixations& sel, const std::string& stimulus) {
-    if (sel.total.used == 0)
-        throw InputError("no fixation falls on " + (stimulus.empty() ? std::string("the stimulus") : stimulus) + " (" + std::to_string(sel.total.read) +
-                         " read; check --stimulus, --stimulus-msg, --eye and the placement options)");
-}
-
 std::string help_of(const char* usage) { return std::string(usage) + "\n" + kFixationOptionsHelp; }
 
 int fixmap(ArgParser& args, Report& report) {
@@ -98,7 +92,7 @@ int fixmap(ArgParser& args, Report& report) {
     const auto sel = in.select(stimulus, stim.width, stim.height);
     report.stage("read");
     print_fixation_summary(sel, stimulus);
-    require_fixations(sel, stimulus);
+    attention::require_fixations(sel, stimulus);
     const Map m = attention::fixation_map(sel, in.weighting, in.cutoff);
     report.stage("fixation_map");
     attention::write_grey16_png(*out, m);
@@ -154,7 +148,7 @@ int aoi(ArgParser& args, Report& report) {
         const std::string stimulus = in.selection.stimulus.empty() ? file_name(*image) : in.selection.stimulus;
         const auto sel = in.select(stimulus, stim.width, stim.height);
         print_fixation_summary(sel, stimulus);
-        require_fixations(sel, stimulus);
+        attention::require_fixations(sel, stimulus);
         m = attention::fixation_map(sel, in.weighting, in.cutoff);
         add_fixation_fields(j, sel, in.recordings);
         j["image"] = *image;
@@ -351,7 +345,7 @@ int score(ArgParser& args, Report& report) {
     in.load();
     const auto sel = in.select(stimulus, w, h);
     print_fixation_summary(sel, stimulus);
-    require_fixations(sel, stimulus);
+    attention::require_fixations(sel, stimulus);
     const Map fixated = attention::binary_fixation_map(sel);
     Map fc = fc_path ? attention::read_grey_map(*fc_path) : attention::fixation_map(sel, in.weighting, in.cutoff);
     if (!fc.same_size(fixated)) throw InputError(*fc_path + ": fixation map is " + std::to_string(fc.width) + " x " + std::to_string(fc.height) + ", the grid " + std::to_string(w) + " x " + std::to_string(h));

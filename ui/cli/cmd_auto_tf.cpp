@@ -55,9 +55,7 @@ std::filesystem::path beside(const std::string& out, const std::string& suffix) 
 // Options to parameters; ranges are checked again by validate() below the CLI.
 AutoTfParams parse_params(ArgParser& args, const GlobalOptions& global) {
     AutoTfParams p;
-    p.target = args.value("--target").value_or("int");
-    if (!is_baseline_target(p.target) && !parse_target_strategy(p.target))
-        throw UsageError("--target must be int, gmag, occ-int, occ-gmag, prop-int or prop-gmag, got \"" + p.target + "\"");
+    p.target = args.value("--target").value_or("int");  // checked by validate()
     if (const auto x = args.number("--threshold", 0, 1)) p.target_params.threshold = *x;
     if (const auto x = args.number("--prior-int", 0, 255)) p.target_params.prior_intensity = *x;
     if (const auto x = args.number("--prior-sigma", 0.1, 1000)) p.target_params.prior_sigma = *x;
