@@ -66,8 +66,8 @@ std::string rejection(const vk::raii::PhysicalDevice& pd) {
     const auto props = pd.getProperties();
     if (props.apiVersion < kApiVersion) return "Vulkan " + version_text(props.apiVersion) + " < 1.2 required";
     if (!compute_family(pd)) return "no compute queue";
-    // The integer formats of the volume images (gpu_volume.cpp), fetched with texelFetch, and
-    // the storage images the renderer writes. No filtering: the shaders interpolate themselves.
+    // The integer formats of the volume images (gpu_volume.cpp) and the R32_SFLOAT opacity
+    // multiplier, all fetched with texelFetch: no filtering, the shaders interpolate themselves.
     const auto sampled = vk::FormatFeatureFlagBits::eSampledImage | vk::FormatFeatureFlagBits::eTransferDst;
     const std::pair<vk::Format, const char*> formats[] = {
         {vk::Format::eR8Uint, "R8_UINT"},         {vk::Format::eR16Uint, "R16_UINT"},           {vk::Format::eR8G8Uint, "R8G8_UINT"},
