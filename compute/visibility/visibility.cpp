@@ -173,7 +173,8 @@ bool GpuVisibility::record_runs() {
     const std::uint32_t view_count = static_cast<std::uint32_t>(views_.size());
     const std::uint64_t per_view = std::uint64_t{w} * h;
     // Runs may take half the device heap (lavapipe reports 2 GiB); beyond that we march.
-    const vk::DeviceSize device_limit = ctx_.limits().maxStorageBufferRange, budget = ctx_.largest_device_heap() / 2;
+    const vk::DeviceSize device_limit = std::min<vk::DeviceSize>(ctx_.limits().maxStorageBufferRange, ctx_.max_allocation()),
+                         budget = ctx_.device_memory_budget() / 2;
     const vk::DeviceSize limit = params_.run_buffer_bytes ? std::min<vk::DeviceSize>(params_.run_buffer_bytes, device_limit) : device_limit;
     const std::uint64_t max_dispatch_rays = std::uint64_t{ctx_.limits().maxComputeWorkGroupCount[0]} * kReplayGroup;
     if (per_view * 4 > device_limit || per_view > max_dispatch_rays) return false;

@@ -18,6 +18,7 @@ Buffer::Buffer(const Context& ctx, vk::DeviceSize size, vk::BufferUsageFlags usa
     usage |= vk::BufferUsageFlagBits::eTransferDst | vk::BufferUsageFlagBits::eTransferSrc;
     buffer_ = vk::raii::Buffer(ctx.device(), vk::BufferCreateInfo{.size = size, .usage = usage, .sharingMode = vk::SharingMode::eExclusive});
     const auto req = buffer_.getMemoryRequirements();
+    ctx.check_allocation(req.size, "a buffer");
     using M = vk::MemoryPropertyFlagBits;
     std::uint32_t type = 0;
     switch (use) {

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "engine/io/payload.hpp"
 #include "engine/util/errors.hpp"
 #include "engine/util/text.hpp"
 
@@ -61,6 +62,38 @@ std::optional<std::uint32_t> compute_family(const vk::raii::PhysicalDevice& pd) 
     return std::nullopt;
 }
 
+// The least memory a useful run needs: one 128 MiB storage buffer (lavapipe's limit, what the
+// run pools and views are sized for) in a heap that also holds a 256^3 volume's images.
+constexpr vk::DeviceSize kMinAllocation = vk::DeviceSize{128} << 20, kMinDeviceMemory = vk::DeviceSize{512} << 20;
+
+vk::DeviceSize max_allocation_size(const vk::raii::PhysicalDevice& pd) {
+    const auto chain = pd.getProperties2<vk::PhysicalDeviceProperties2, vk::PhysicalDeviceMaintenance3Properties>();
+    return chain.get<vk::PhysicalDeviceMaintenance3Properties>().maxMemoryAllocationSize;
+}
+
+bool has_extension(const vk::raii::PhysicalDevice& pd, const char* name) {
+    const auto exts = pd.enumerateDeviceExtensionProperties();
+    return std::any_of(exts.begin(), exts.end(), [&](const vk::ExtensionProperties& e) { return std::string(e.extensionName.data()) == name; });
+}
+
+// The largest device-local heap, and what is left of its budget where the driver reports one.
+vk::DeviceSize device_memory(const vk::raii::PhysicalDevice& pd, bool budget_ext) {
+    vk::DeviceSize best = 0;
+    if (budget_ext) {
+        const auto chain = pd.getMemoryProperties2<vk::PhysicalDeviceMemoryProperties2, vk::PhysicalDeviceMemoryBudgetPropertiesEXT>();
+        const auto& heaps = chain.get<vk::PhysicalDeviceMemoryProperties2>().memoryProperties;
+        const auto& budget = chain.get<vk::PhysicalDeviceMemoryBudgetPropertiesEXT>();
+        for (std::uint32_t i = 0; i < heaps.memoryHeapCount; ++i)
+            if (heaps.memoryHeaps[i].flags & vk::MemoryHeapFlagBits::eDeviceLocal)
+                best = std::max(best, budget.heapBudget[i] > budget.heapUsage[i] ? budget.heapBudget[i] - budget.heapUsage[i] : 0);
+        return best;
+    }
+    const auto heaps = pd.getMemoryProperties();
+    for (std::uint32_t i = 0; i < heaps.memoryHeapCount; ++i)
+        if (heaps.memoryHeaps[i].flags & vk::MemoryHeapFlagBits::eDeviceLocal) best = std::max(best, heaps.memoryHeaps[i].size);
+    return best;
+}
+
 // Empty string when usable, else the reason.
 std::string rejection(const vk::raii::PhysicalDevice& pd) {
     const auto props = pd.getProperties();
@@ -76,6 +109,10 @@ std::string rejection(const vk::raii::PhysicalDevice& pd) {
     for (const auto& [f, name] : formats)
         if ((pd.getFormatProperties(f).optimalTilingFeatures & sampled) != sampled) return std::string("cannot sample ") + name + " 3-D images";
     if (props.limits.maxComputeWorkGroupInvocations < 256) return "fewer than 256 compute invocations per workgroup";
+    if (max_allocation_size(pd) < kMinAllocation)
+        return "allocations are limited to " + io::format_bytes(static_cast<double>(max_allocation_size(pd))) + " (maxMemoryAllocationSize; 128 MiB needed)";
+    const vk::DeviceSize memory = device_memory(pd, has_extension(pd, VK_EXT_MEMORY_BUDGET_EXTENSION_NAME));
+    if (memory < kMinDeviceMemory) return "only " + io::format_bytes(static_cast<double>(memory)) + " of device memory available (512 MiB needed)";
     return "";
 }
 
@@ -130,6 +167,8 @@ Survey survey(const vk::raii::Instance& instance, const ContextOptions& options)
         c.type = type_text(props.deviceType);
         c.api_version = version_text(props.apiVersion);
         c.driver = driver_version_text(props.vendorID, props.driverVersion);
+        c.device_memory = device_memory(devices[i], has_extension(devices[i], VK_EXT_MEMORY_BUDGET_EXTENSION_NAME));
+        c.max_allocation = max_allocation_size(devices[i]);
         c.reason = rejection(devices[i]);
         c.usable = c.reason.empty();
         if (c.usable && !name_matches(c.name, options.device_name))
@@ -212,10 +251,15 @@ Context::Context(const ContextOptions& options) : messages_(std::make_unique<det
     memory_ = physical_.getMemoryProperties();
     device_name_ = props.deviceName.data();
     queue_family_ = *compute_family(physical_);
+    max_allocation_ = max_allocation_size(physical_);
+    if (options.max_allocation_bytes) max_allocation_ = std::min<vk::DeviceSize>(max_allocation_, options.max_allocation_bytes);
+    memory_budget_ext_ = has_extension(physical_, VK_EXT_MEMORY_BUDGET_EXTENSION_NAME);
 
     const float priority = 1.0f;
     vk::DeviceQueueCreateInfo queue_info{.queueFamilyIndex = queue_family_, .queueCount = 1, .pQueuePriorities = &priority};
-    vk::DeviceCreateInfo device_info{.queueCreateInfoCount = 1, .pQueueCreateInfos = &queue_info};
+    const char* budget_ext = VK_EXT_MEMORY_BUDGET_EXTENSION_NAME;
+    vk::DeviceCreateInfo device_info{.queueCreateInfoCount = 1, .pQueueCreateInfos = &queue_info,
+                                     .enabledExtensionCount = memory_budget_ext_ ? 1u : 0u, .ppEnabledExtensionNames = &budget_ext};
     device_ = vk::raii::Device(physical_, device_info);
     queue_ = vk::raii::Queue(device_, queue_family_, 0);
     pool_ = vk::raii::CommandPool(device_, vk::CommandPoolCreateInfo{.flags = vk::CommandPoolCreateFlagBits::eTransient,
@@ -254,6 +298,14 @@ vk::DeviceSize Context::largest_device_heap() const {
     for (std::uint32_t i = 0; i < memory_.memoryHeapCount; ++i)
         if (memory_.memoryHeaps[i].flags & vk::MemoryHeapFlagBits::eDeviceLocal) heap = std::max(heap, memory_.memoryHeaps[i].size);
     return heap;
+}
+
+vk::DeviceSize Context::device_memory_budget() const { return device_memory(physical_, memory_budget_ext_); }
+
+void Context::check_allocation(vk::DeviceSize bytes, const std::string& what) const {
+    if (bytes > max_allocation_)
+        throw DeviceError(device_name_ + ": " + what + " needs one allocation of " + io::format_bytes(static_cast<double>(bytes)) +
+                          ", more than the device's maxMemoryAllocationSize of " + io::format_bytes(static_cast<double>(max_allocation_)));
 }
 
 void Context::submit(const vk::SubmitInfo& info, vk::Fence fence) const {

@@ -31,6 +31,9 @@ struct ContextOptions {
     /// Run the discrete-GPU memory paths on any device: device data never lives in mapped
     /// memory, so every upload and readback of it takes the staging copies (VISTF_MEMORY=discrete).
     bool emulate_discrete_memory = false;
+    /// Caps one allocation below the device's maxMemoryAllocationSize (0: the device's own);
+    /// lets tests reach the allocation-limit paths without allocating gigabytes.
+    std::uint64_t max_allocation_bytes = 0;
 };
 
 /// Fills unset fields from VISTF_DEVICE, VISTF_VALIDATION=1 and VISTF_MEMORY=discrete.
@@ -42,6 +45,8 @@ struct DeviceCandidate {
     std::string type;         ///< "discrete", "integrated", "virtual", "cpu", "other"
     std::string api_version;  ///< "1.3.230"
     std::string driver;
+    std::uint64_t device_memory = 0;   ///< largest device-local heap (its budget where reported), bytes
+    std::uint64_t max_allocation = 0;  ///< maxMemoryAllocationSize, bytes
     bool usable = false;
     std::string reason;       ///< why not usable, or why not chosen
     bool chosen = false;
@@ -78,8 +83,15 @@ public:
     std::uint32_t memory_type(std::uint32_t type_bits, vk::MemoryPropertyFlags required,
                               vk::MemoryPropertyFlags preferred = {}) const;
     bool memory_type_has(std::uint32_t index, vk::MemoryPropertyFlags flags) const;
-    /// Size of the largest device-local memory heap, in bytes (what one resource can hope for).
+    /// Size of the largest device-local memory heap, in bytes.
     vk::DeviceSize largest_device_heap() const;
+    /// What vistf may still allocate on that heap now: VK_EXT_memory_budget's heapBudget minus
+    /// heapUsage where the driver offers it, else the heap's size.
+    vk::DeviceSize device_memory_budget() const;
+    /// The largest single allocation (maxMemoryAllocationSize, or ContextOptions' lower cap).
+    vk::DeviceSize max_allocation() const { return max_allocation_; }
+    /// Throws DeviceError naming `what` when `bytes` exceed max_allocation().
+    void check_allocation(vk::DeviceSize bytes, const std::string& what) const;
 
     /// Records `record` into a fresh primary command buffer, submits it and waits on a fence.
     /// One-shot: use it for uploads, readbacks and single passes; work that is submitted again
@@ -103,6 +115,8 @@ private:
     vk::PhysicalDeviceMemoryProperties memory_{};
     std::string device_name_;
     bool emulate_discrete_ = false;
+    bool memory_budget_ext_ = false;
+    vk::DeviceSize max_allocation_ = 0;
 };
 
 }  // namespace vistf::gpu

@@ -53,6 +53,7 @@ Image3D::Image3D(const Context& ctx, std::array<std::uint32_t, 3> extent, vk::Fo
                                                                .sharingMode = vk::SharingMode::eExclusive,
                                                                .initialLayout = vk::ImageLayout::eUndefined});
     const auto req = image_.getMemoryRequirements();
+    ctx.check_allocation(req.size, "a " + std::to_string(extent[0]) + " x " + std::to_string(extent[1]) + " x " + std::to_string(extent[2]) + " 3-D image");
     try {
         memory_ = vk::raii::DeviceMemory(ctx.device(), vk::MemoryAllocateInfo{
             .allocationSize = req.size, .memoryTypeIndex = ctx.memory_type(req.memoryTypeBits, vk::MemoryPropertyFlagBits::eDeviceLocal)});

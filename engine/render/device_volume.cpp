@@ -14,8 +14,11 @@ const GpuVolumeImages& DeviceVolume::images(VolumeImageLayout layout) const {
 }
 
 bool DeviceVolume::x_pairs_fit() const {
+    // Pairs double the images; the gradient image (RGBA16 per pair) is the largest allocation.
     const double paired_bytes = 2.0 * static_cast<double>(vol_.levels.size() + vol_.gradient.size());
-    return paired_bytes <= 0.5 * static_cast<double>(ctx_.largest_device_heap()) && vol_.dims[0] + 1 <= ctx_.limits().maxImageDimension3D;
+    const double gradient_image = 8.0 * (vol_.dims[0] + 1.0) * vol_.dims[1] * vol_.dims[2];
+    return paired_bytes <= 0.5 * static_cast<double>(ctx_.device_memory_budget()) &&
+           gradient_image <= static_cast<double>(ctx_.max_allocation()) && vol_.dims[0] + 1 <= ctx_.limits().maxImageDimension3D;
 }
 
 }  // namespace vistf

@@ -25,8 +25,8 @@ public:
     /// The images in `layout`, uploading them on first use. Throws DeviceError when the device
     /// cannot hold them.
     const GpuVolumeImages& images(VolumeImageLayout layout) const;
-    /// Whether the x-paired layout fits comfortably: at most half the largest heap, and within
-    /// the image size limit.
+    /// Whether the x-paired layout fits comfortably: at most half the device memory budget, its
+    /// largest image within maxMemoryAllocationSize, and within maxImageDimension3D.
     bool x_pairs_fit() const;
     /// Uploads so far (for tests and reports: one per layout used).
     int uploads() const { return uploads_; }

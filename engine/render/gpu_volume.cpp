@@ -46,10 +46,10 @@ std::uint64_t volume_image_bytes(const std::array<std::size_t, 3>& dims, Texture
 GpuVolumeImages upload_volume_images(const gpu::Context& ctx, const VolumeRenderData& vol, VolumeImageLayout layout) {
     const bool pairs = layout == VolumeImageLayout::x_pairs, magnitude_only = layout == VolumeImageLayout::magnitude_only;
     const double bytes = static_cast<double>(volume_image_bytes({vol.dims[0], vol.dims[1], vol.dims[2]}, vol.encoding.texel, layout));
-    const vk::DeviceSize heap = ctx.largest_device_heap();
-    if (bytes > static_cast<double>(heap))
+    const vk::DeviceSize budget = ctx.device_memory_budget();
+    if (bytes > static_cast<double>(budget))
         throw DeviceError(ctx.device_name() + ": the volume and its gradients need " + io::format_bytes(bytes) +
-                          ", more than the device's largest memory heap (" + io::format_bytes(static_cast<double>(heap)) + ")");
+                          ", more than the device memory available (" + io::format_bytes(static_cast<double>(budget)) + ")");
     const bool u8 = vol.encoding.texel == TextureEncoding::Texel::u8;
     GpuVolumeImages g;
     if (pairs) {

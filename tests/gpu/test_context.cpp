@@ -113,3 +113,40 @@ TEST_F(GpuTest, DiscreteMemoryEmulationTakesTheStagingPaths) {
     const char* env = std::getenv("VISTF_MEMORY");
     EXPECT_EQ(ctx().maps_device_memory(), !(env && std::string(env) == "discrete"));
 }
+
+TEST_F(GpuTest, AllocationLimitGivesAClearError) {
+    // maxMemoryAllocationSize, capped at 1 MiB so that the limit is reached cheaply.
+    gpu::ContextOptions o;
+    o.validation = true;
+    o.max_allocation_bytes = 1 << 20;
+    const gpu::Context small(o);
+    EXPECT_EQ(small.max_allocation(), vk::DeviceSize{1} << 20);
+    gpu::Buffer fits(small, 1 << 19, vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::device);
+    try {
+        gpu::Buffer b(small, 2 << 20, vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::device);
+        FAIL() << "a buffer over maxMemoryAllocationSize was created";
+    } catch (const DeviceError& e) {
+        EXPECT_NE(std::string(e.what()).find("maxMemoryAllocationSize"), std::string::npos) << e.what();
+    }
+    try {
+        gpu::Image3D img(small, {128, 128, 128}, vk::Format::eR8Unorm);
+        FAIL() << "an image over maxMemoryAllocationSize was created";
+    } catch (const DeviceError& e) {
+        EXPECT_NE(std::string(e.what()).find("128 x 128 x 128 3-D image"), std::string::npos) << e.what();
+    }
+    for (const auto& m : small.validation_messages()) ADD_FAILURE() << "validation message: " << m;
+}
+
+TEST_F(GpuTest, DeviceChoiceReportsMemoryAndAllocationSize) {
+    bool chosen = false;
+    for (const auto& d : gpu::survey_devices(gpu::ContextOptions{})) {
+        if (!d.chosen) continue;
+        chosen = true;
+        EXPECT_GE(d.max_allocation, std::uint64_t{128} << 20) << d.name;
+        EXPECT_GE(d.device_memory, std::uint64_t{512} << 20) << d.name;
+        EXPECT_EQ(d.name, ctx().device_name());
+        EXPECT_EQ(d.max_allocation, ctx().max_allocation());
+    }
+    EXPECT_TRUE(chosen);
+    EXPECT_LE(ctx().device_memory_budget(), ctx().largest_device_heap());
+}

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "engine/io/volume_reader.hpp"
+#include "engine/render/device_volume.hpp"
 #include "engine/render/gpu_renderer.hpp"
 #include "engine/render/reference_renderer.hpp"
 #include "engine/tf/presets.hpp"
@@ -133,6 +134,29 @@ TEST_F(GpuTest, PairedAndPlainTexelsGiveTheSameImage) {
         plain.set_transfer_function(tfd);
         EXPECT_EQ(paired.render(p).rgba, plain.render(p).rgba) << preset;
     }
+}
+
+TEST_F(GpuTest, PairedImagesGiveWayUnderTheAllocationLimit) {
+    // A device whose maxMemoryAllocationSize cannot hold the x-paired gradient image (RGBA16
+    // per pair) renders with plain images instead, and the image is the same.
+    const VolumeRenderData vol = prepare_volume(test::shells_phantom());
+    const std::uint64_t paired_gradient = 8ull * (vol.dims[0] + 1) * vol.dims[1] * vol.dims[2];
+    gpu::ContextOptions o;
+    o.validation = true;
+    o.max_allocation_bytes = paired_gradient - 1;
+    const gpu::Context capped(o);
+    const DeviceVolume on_capped(capped, vol), on_full(ctx(), vol);
+    EXPECT_FALSE(on_capped.x_pairs_fit());
+    EXPECT_TRUE(on_full.x_pairs_fit());
+    GpuRenderer plain(on_capped), paired(on_full);
+    EXPECT_FALSE(plain.x_paired());
+    EXPECT_TRUE(paired.x_paired());
+    const TfRenderData tfd = prepare_tf(*find_preset("ct-bone"), vol, RenderSettings{}.step);
+    const RenderParams p = make_render_params(make_camera(CameraSpec{}, vol.extent), small_settings(), vol, tfd);
+    plain.set_transfer_function(tfd);
+    paired.set_transfer_function(tfd);
+    EXPECT_EQ(plain.render(p).rgba, paired.render(p).rgba);
+    for (const auto& m : capped.validation_messages()) ADD_FAILURE() << "validation message: " << m;
 }
 
 TEST_F(GpuTest, LabelHookHidesAndRecoloursLabels) {

@@ -46,17 +46,18 @@ nlohmann::json device_check(const Volume& v, const TextureEncoding& enc, const G
     options.device_name = global.device;
     gpu::Context ctx(gpu::with_environment(options));
     const auto& lim = ctx.limits();
-    const vk::DeviceSize heap = ctx.largest_device_heap();
+    const vk::DeviceSize heap = ctx.largest_device_heap(), budget = ctx.device_memory_budget();
     const double bytes = static_cast<double>(volume_image_bytes(v.dims, enc.texel, VolumeImageLayout::x_pairs));
     std::string problem;
     for (int a = 0; a < 3; ++a)
         if (v.dims[a] > lim.maxImageDimension3D)
             problem = "axis " + std::to_string(a) + " has " + std::to_string(v.dims[a]) + " voxels, more than maxImageDimension3D " +
                       std::to_string(lim.maxImageDimension3D);
-    if (problem.empty() && bytes > static_cast<double>(heap))
-        problem = "needs " + io::format_bytes(bytes) + ", more than the largest device heap (" + io::format_bytes(static_cast<double>(heap)) + ")";
+    if (problem.empty() && bytes > static_cast<double>(budget))
+        problem = "needs " + io::format_bytes(bytes) + ", more than the device memory available (" + io::format_bytes(static_cast<double>(budget)) + ")";
     return {{"name", ctx.device_name()}, {"max_image_dimension_3d", lim.maxImageDimension3D},
             {"max_storage_buffer_range", lim.maxStorageBufferRange}, {"device_local_heap_bytes", heap},
+            {"device_memory_budget_bytes", budget}, {"max_allocation_bytes", ctx.max_allocation()},
             {"fits", problem.empty()}, {"problem", problem}};
 }
 
