@@ -26,12 +26,12 @@ double nominal_samples(const RenderParams& p) {
     const float* e = p.eye;
     for (std::uint32_t y = 0; y < p.image[1]; ++y)
         for (std::uint32_t x = 0; x < p.image[0]; ++x) {
-            const double sx = (2.0 * (x + 0.5) / p.image[0] - 1.0) * p.right[3], sy = 1.0 - 2.0 * (y + 0.5) / p.image[1];
+            const double sx = (2.0 * (x + 0.5) / p.image[0] - 1.0) * p.aspect, sy = 1.0 - 2.0 * (y + 0.5) / p.image[1];
             double o[3], d[3];
             for (int a = 0; a < 3; ++a) {
-                const double off = (p.right[a] * sx + p.up[a] * sy) * p.forward[3];
-                o[a] = p.eye[3] > 0.5 ? e[a] + off : e[a];
-                d[a] = p.eye[3] > 0.5 ? p.forward[a] : p.forward[a] + off;
+                const double off = (p.right[a] * sx + p.up[a] * sy) * p.half_height;
+                o[a] = p.orthographic > 0.5 ? e[a] + off : e[a];
+                d[a] = p.orthographic > 0.5 ? p.forward[a] : p.forward[a] + off;
             }
             const double n = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
             double t0 = 0, t1 = 1e30;
@@ -42,7 +42,7 @@ double nominal_samples(const RenderParams& p) {
                 t0 = std::max(t0, ta);
                 t1 = std::min(t1, tb);
             }
-            if (t1 > t0) total += (t1 - t0) / p.up[3];
+            if (t1 > t0) total += (t1 - t0) / p.step;
         }
     return total;
 }

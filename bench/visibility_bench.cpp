@@ -80,7 +80,7 @@ int main(int argc, char** argv) {
     nlohmann::json j = {{"volume", argv[1]},
                         {"dims", vol.dims},
                         {"max_level", vol.encoding.max_level},
-                        {"intensity_map", {p0.intensity_map[0], p0.intensity_map[1]}},
+                        {"intensity_map", {p0.level_scale, p0.level_offset}},
                         {"rays_per_view", {p0.image[0], p0.image[1]}},
                         {"views", vp.views},
                         {"runs", r.visibility_runs},

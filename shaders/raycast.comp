@@ -38,7 +38,7 @@ void main() {
     const uint flags = FLAGS;
 
     VoxelRay ray;
-    const bool hit = voxel_ray(px, p.image.z, ray);
+    const bool hit = voxel_ray(px, p.seed, ray);
     const vec3 dir = ray.dir;
 
     vec4 acc = vec4(0.0);
@@ -46,7 +46,7 @@ void main() {
         const float step = ray.step, t_start = ray.t_start, t_far = ray.t_far;
         const vec3 o_v = ray.o_v, d_v = ray.d_v;
         const vec3 inv_dv = safe_inverse(d_v);
-        const int block = int(p.dims.w);
+        const int block = int(p.block_size);
         const ivec3 last_block = ivec3(p.blocks.xyz) - 1;
         uint k = 0u;
         ivec3 current_block = ivec3(-1);  // occupancy is looked up only when the block changes
@@ -69,21 +69,21 @@ void main() {
                 current_block = b;
             }
             const bool pairs = (flags & FLAG_X_PAIRS) != 0u;
-            precise float mapped = (pairs ? trilinear_level_pairs(v) : trilinear_level(v)) * p.intensity_map.x + p.intensity_map.y;
+            precise float mapped = (pairs ? trilinear_level_pairs(v) : trilinear_level(v)) * p.level_scale + p.level_offset;
             const float intensity = clamp(mapped, 0.0, 1.0);
-            const uint bi = min(uint(intensity * float(p.tf_dims.x)), p.tf_dims.x - 1u);
+            const uint bi = min(uint(intensity * float(p.intensity_bins)), p.intensity_bins - 1u);
             vec4 g = vec4(0.0);
             uint bg = 0u;
             if ((flags & FLAG_GRADIENT) != 0u) {
                 g = pairs ? trilinear_gradient_pairs(v) : trilinear_gradient(v);
-                bg = min(uint(g.w * float(p.tf_dims.y)), p.tf_dims.y - 1u);
+                bg = min(uint(g.w * float(p.gradient_bins)), p.gradient_bins - 1u);
             }
-            vec4 c = tf[bi + p.tf_dims.x * bg];
+            vec4 c = tf[bi + p.intensity_bins * bg];
             if ((flags & (FLAG_LABELS_REPLACE | FLAG_LABELS_MODULATE | FLAG_MULTIPLIER)) != 0u) {
                 const ivec3 nearest = clamp_voxel(ivec3(floor(v + 0.5)));
                 if ((flags & (FLAG_LABELS_REPLACE | FLAG_LABELS_MODULATE)) != 0u) {
                     const uint id = texelFetch(label_tex, nearest, 0).r;
-                    const vec4 lc = id < p.tf_dims.z ? label_rgba[id] : vec4(0.0);
+                    const vec4 lc = id < p.label_count ? label_rgba[id] : vec4(0.0);
                     c = (flags & FLAG_LABELS_REPLACE) != 0u ? lc : c * lc;
                 }
                 if ((flags & FLAG_MULTIPLIER) != 0u) c.a = clamp(c.a * texelFetch(multiplier_tex, nearest, 0).r, 0.0, 1.0);
@@ -91,19 +91,19 @@ void main() {
             if (c.a > 0.0) {
                 const float alpha = c.a;  // corrected for the step on the host
                 vec3 rgb = c.rgb;
-                if ((flags & FLAG_SHADING) != 0u && g.w >= p.intensity_map.z) {
+                if ((flags & FLAG_SHADING) != 0u && g.w >= p.shade_threshold) {
                     vec3 n = g.xyz * 2.0 - 1.0;
                     const float len = length(n);
                     if (len > 1e-3) {
                         n /= len;
                         // Headlight: light and view along -dir, so the half vector is -dir too.
                         const float ndl = abs(dot(n, dir));
-                        rgb = min(rgb * (p.lighting.x + p.lighting.y * ndl) + p.lighting.z * pow(ndl, p.intensity_map.w), vec3(1.0));
+                        rgb = min(rgb * (p.ambient + p.diffuse * ndl) + p.specular * pow(ndl, p.shininess), vec3(1.0));
                     }
                 }
                 acc.rgb += (1.0 - acc.a) * alpha * rgb;
                 acc.a += (1.0 - acc.a) * alpha;
-                if (acc.a >= p.spacing.w) break;
+                if (acc.a >= p.termination_opacity) break;
             }
             k += 1u;
         }

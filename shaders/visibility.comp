@@ -50,6 +50,6 @@ void main() {
         precise float contribution = transparency * alpha;
         add_fixed(bin, transparency);
         acc += contribution;
-        if (acc >= p.spacing.w) break;  // only when the caller asks for early termination
+        if (acc >= p.termination_opacity) break;  // only when the caller asks for early termination
     }
 }

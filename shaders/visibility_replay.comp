@@ -29,7 +29,7 @@ void flush(uint bin, uvec2 s) { flush_sums(bin, s); }
 void main() {
     const uint ray = gl_GlobalInvocationID.x;
     if (ray >= rays) return;
-    const float early_termination = views[view_base + ray / rays_per_view].spacing.w;
+    const float early_termination = views[view_base + ray / rays_per_view].termination_opacity;
     float acc = 0.0;
     uint block = heads[ray], slot = 0u;
     while (block != 0xffffffffu) {

@@ -105,7 +105,7 @@ void main() {
             precise float contribution = transparency * opacity[b];
             add64(e, to_fixed(transparency));
             acc += contribution;
-            live = acc < p.spacing.w;
+            live = acc < p.termination_opacity;
         }
     }
     if (length > 0u) {

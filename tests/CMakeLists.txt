@@ -16,7 +16,24 @@ function(vistf_test name)
   gtest_discover_tests(${name} PROPERTIES ENVIRONMENT "${VISTF_TEST_ENV}" DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# glslang's reflection of RenderParams as the shaders see it: in raycast.comp's uniform block
+# (std140) and visibility.comp's views buffer (std430); test_render_params_layout.cpp checks
+# every field's offset against the C++ struct.
+find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
+set(render_params_reflect ${CMAKE_CURRENT_BINARY_DIR}/render_params.reflect.txt)
+add_custom_command(
+  OUTPUT ${render_params_reflect}
+  COMMAND ${GLSLANG_VALIDATOR} --target-env vulkan1.2 -q --reflect-all-block-variables -I${CMAKE_SOURCE_DIR}/shaders/common
+          ${CMAKE_SOURCE_DIR}/shaders/raycast.comp > ${render_params_reflect}
+  COMMAND ${GLSLANG_VALIDATOR} --target-env vulkan1.2 -q --reflect-all-block-variables --reflect-separate-buffers
+          -I${CMAKE_SOURCE_DIR}/shaders/common ${CMAKE_SOURCE_DIR}/shaders/visibility.comp >> ${render_params_reflect}
+  DEPENDS ${CMAKE_SOURCE_DIR}/shaders/raycast.comp ${CMAKE_SOURCE_DIR}/shaders/visibility.comp
+          ${CMAKE_SOURCE_DIR}/shaders/common/render_params.glsl
+  COMMENT "glslang reflection of RenderParams")
+add_custom_target(render_params_reflection DEPENDS ${render_params_reflect})
+
 vistf_test(unit_tests
+  unit/test_render_params_layout.cpp
   unit/test_text.cpp
   unit/test_map_io.cpp
   unit/test_readers_corpus.cpp
@@ -31,6 +48,8 @@ vistf_test(unit_tests
   unit/test_itti_koch.cpp
   unit/test_aoi.cpp
 )
+add_dependencies(unit_tests render_params_reflection)
+target_compile_definitions(unit_tests PRIVATE VISTF_RENDER_PARAMS_REFLECTION="${render_params_reflect}")
 vistf_test(gpu_tests
   gpu/test_context.cpp
   gpu/test_igm_histogram.cpp

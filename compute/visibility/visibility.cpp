@@ -76,7 +76,7 @@ std::vector<RenderParams> visibility_params(const VolumeRenderData& vol, const V
     std::vector<RenderParams> out;
     for (const auto& cam : visibility_cameras(vp.views)) {
         RenderParams p = make_render_params(make_camera(cam, vol.extent), s, vol, bins);
-        p.image[3] = vp.jitter ? static_cast<std::uint32_t>(flag_jitter) : 0u;
+        p.flags = vp.jitter ? static_cast<std::uint32_t>(flag_jitter) : 0u;
         out.push_back(p);
     }
     return out;
@@ -84,7 +84,7 @@ std::vector<RenderParams> visibility_params(const VolumeRenderData& vol, const V
 
 VisibilityBins visibility_reference(const VolumeRenderData& vol, const std::vector<float>& corrected, const std::vector<RenderParams>& views) {
     using namespace reference;
-    const std::uint32_t ni = views.at(0).tf_dims[0], ng = views[0].tf_dims[1];
+    const std::uint32_t ni = views.at(0).intensity_bins, ng = views[0].gradient_bins;
     if (corrected.size() != std::size_t{ni} * ng) throw std::invalid_argument("visibility_reference: opacity table size");
     const Sampler sampler(vol);
     const unsigned threads = worker_count();
@@ -95,7 +95,7 @@ VisibilityBins visibility_reference(const VolumeRenderData& vol, const std::vect
                 const RenderParams& p = views[view];
                 for (std::uint32_t py = t; py < p.image[1]; py += threads)
                     for (std::uint32_t px = 0; px < p.image[0]; ++px) {
-                        const VoxelRay ray = voxel_ray(p, px, py, p.image[2] + static_cast<std::uint32_t>(view));
+                        const VoxelRay ray = voxel_ray(p, px, py, p.seed + static_cast<std::uint32_t>(view));
                         if (!ray.hit) continue;
                         const float step = ray.step, t_start = ray.t_start, t_far = ray.t_far;
                         const V3 o_v = ray.o_v, d_v = ray.d_v;
@@ -104,7 +104,7 @@ VisibilityBins visibility_reference(const VolumeRenderData& vol, const std::vect
                             const float tt = t_start + static_cast<float>(k) * step;
                             if (tt > t_far - kExitMargin * step) break;
                             const V3 v = o_v + d_v * tt;
-                            const float intensity = std::clamp(sampler.trilinear_level(v) * p.intensity_map[0] + p.intensity_map[1], 0.0f, 1.0f);
+                            const float intensity = std::clamp(sampler.trilinear_level(v) * p.level_scale + p.level_offset, 0.0f, 1.0f);
                             const std::uint32_t bi = std::min(static_cast<std::uint32_t>(intensity * static_cast<float>(ni)), ni - 1);
                             std::uint32_t bg = 0;
                             if (ng > 1) bg = std::min(static_cast<std::uint32_t>(sampler.trilinear_gradient(v)[3] * static_cast<float>(ng)), ng - 1);
@@ -113,7 +113,7 @@ VisibilityBins visibility_reference(const VolumeRenderData& vol, const std::vect
                             const float alpha = corrected[bin];
                             e[t][bin] += to_fixed(transparency);
                             acc += transparency * alpha;
-                            if (acc >= p.spacing[3]) break;
+                            if (acc >= p.termination_opacity) break;
                         }
                     }
             }

@@ -142,7 +142,7 @@ std::vector<RgbaImage> GpuRenderer::render_batch(const std::vector<RenderParams>
         for (std::size_t i = 0; i < n; ++i) targets_[i].params->upload(std::as_bytes(std::span(&params[first + i], 1)));
         ctx_.submit_and_wait([&](vk::CommandBuffer cmd) {
             for (std::size_t i = 0; i < n; ++i) {
-                const std::uint32_t flags = params[first + i].image[3] | pair_flag_;
+                const std::uint32_t flags = params[first + i].flags | pair_flag_;
                 pipeline_for(flags).dispatch(cmd, set_for(i, flags), {gpu::groups_for(w, kGroup), gpu::groups_for(h, kGroup), 1});
             }
             gpu::barrier::compute_to_host(cmd);  // the host reads the pixels after the fence

@@ -16,8 +16,8 @@ using namespace reference;
 
 std::array<float, 4> render_pixel(const Sampler& s, const VolumeRenderData& vol, const TfRenderData& tf, const RenderParams& p,
                                   std::uint32_t px, std::uint32_t py) {
-    const std::uint32_t flags = p.image[3];
-    const VoxelRay ray = voxel_ray(p, px, py, p.image[2]);
+    const std::uint32_t flags = p.flags;
+    const VoxelRay ray = voxel_ray(p, px, py, p.seed);
     const V3 dir = ray.dir;
 
     float r = 0, g = 0, b = 0, a = 0;
@@ -29,21 +29,21 @@ std::array<float, 4> render_pixel(const Sampler& s, const VolumeRenderData& vol,
             if (t > t_far - kExitMargin * step) break;
             const V3 v = o_v + d_v * t;
             const float level = s.trilinear_level(v);
-            const float intensity = std::clamp(level * p.intensity_map[0] + p.intensity_map[1], 0.0f, 1.0f);
-            const std::uint32_t bi = std::min(static_cast<std::uint32_t>(intensity * static_cast<float>(p.tf_dims[0])), p.tf_dims[0] - 1);
+            const float intensity = std::clamp(level * p.level_scale + p.level_offset, 0.0f, 1.0f);
+            const std::uint32_t bi = std::min(static_cast<std::uint32_t>(intensity * static_cast<float>(p.intensity_bins)), p.intensity_bins - 1);
             std::array<float, 4> grad{};
             std::uint32_t bg = 0;
             if (flags & flag_gradient) {
                 grad = s.trilinear_gradient(v);
-                bg = std::min(static_cast<std::uint32_t>(grad[3] * static_cast<float>(p.tf_dims[1])), p.tf_dims[1] - 1);
+                bg = std::min(static_cast<std::uint32_t>(grad[3] * static_cast<float>(p.gradient_bins)), p.gradient_bins - 1);
             }
-            const float* tc = &tf.table[4 * (bi + std::size_t{p.tf_dims[0]} * bg)];
+            const float* tc = &tf.table[4 * (bi + std::size_t{p.intensity_bins} * bg)];
             std::array<float, 4> c{tc[0], tc[1], tc[2], tc[3]};
             if (flags & (flag_labels_replace | flag_labels_modulate | flag_multiplier)) {
                 const std::size_t nearest = s.nearest(v);
                 if (flags & (flag_labels_replace | flag_labels_modulate)) {
                     const std::uint16_t id = vol.labels->ids[nearest];
-                    const std::array<float, 4> lc = id < p.tf_dims[2] ? vol.labels->rgba[id] : std::array<float, 4>{0, 0, 0, 0};
+                    const std::array<float, 4> lc = id < p.label_count ? vol.labels->rgba[id] : std::array<float, 4>{0, 0, 0, 0};
                     for (int ch = 0; ch < 4; ++ch) c[ch] = (flags & flag_labels_replace) ? lc[ch] : c[ch] * lc[ch];
                 }
                 if (flags & flag_multiplier) c[3] = std::clamp(c[3] * (*vol.opacity_multiplier)[nearest], 0.0f, 1.0f);
@@ -51,14 +51,14 @@ std::array<float, 4> render_pixel(const Sampler& s, const VolumeRenderData& vol,
             if (c[3] > 0.0f) {
                 const float alpha = c[3];  // corrected for the step in TfRenderData::table
                 float cr = c[0], cg = c[1], cb = c[2];
-                if ((flags & flag_shading) && grad[3] >= p.intensity_map[2]) {
+                if ((flags & flag_shading) && grad[3] >= p.shade_threshold) {
                     V3 n{grad[0] * 2.0f - 1.0f, grad[1] * 2.0f - 1.0f, grad[2] * 2.0f - 1.0f};
                     const float len = std::sqrt(dot(n, n));
                     if (len > 1e-3f) {
                         n = n * (1.0f / len);
                         const float ndl = std::fabs(dot(n, dir));
-                        const float spec = p.lighting[2] * std::pow(ndl, p.intensity_map[3]);
-                        const float k_light = p.lighting[0] + p.lighting[1] * ndl;
+                        const float spec = p.specular * std::pow(ndl, p.shininess);
+                        const float k_light = p.ambient + p.diffuse * ndl;
                         cr = std::min(cr * k_light + spec, 1.0f);
                         cg = std::min(cg * k_light + spec, 1.0f);
                         cb = std::min(cb * k_light + spec, 1.0f);
@@ -69,7 +69,7 @@ std::array<float, 4> render_pixel(const Sampler& s, const VolumeRenderData& vol,
                 g += w * cg;
                 b += w * cb;
                 a += w;
-                if (a >= p.spacing[3]) break;
+                if (a >= p.termination_opacity) break;
             }
         }
     }

@@ -84,22 +84,22 @@ private:
 
 /// The ray of pixel (px, py), as camera_ray in raycast_common.glsl.
 inline void camera_ray(const RenderParams& p, std::uint32_t px, std::uint32_t py, V3& origin, V3& dir) {
-    const float sx = (2.0f * (static_cast<float>(px) + 0.5f) / static_cast<float>(p.image[0]) - 1.0f) * p.right[3];
+    const float sx = (2.0f * (static_cast<float>(px) + 0.5f) / static_cast<float>(p.image[0]) - 1.0f) * p.aspect;
     const float sy = 1.0f - 2.0f * (static_cast<float>(py) + 0.5f) / static_cast<float>(p.image[1]);
     const V3 offset = v3(p.right) * sx + v3(p.up) * sy;
-    if (p.eye[3] > 0.5f) {
-        origin = v3(p.eye) + offset * p.forward[3];
+    if (p.orthographic > 0.5f) {
+        origin = v3(p.eye) + offset * p.half_height;
         dir = v3(p.forward);
     } else {
         origin = v3(p.eye);
-        const V3 d = v3(p.forward) + offset * p.forward[3];
+        const V3 d = v3(p.forward) + offset * p.half_height;
         dir = d * (1.0f / std::sqrt(dot(d, d)));
     }
 }
 
 /// Entry and exit distances through the box [-half, half], as clip_to_box.
 inline void clip_to_box(const RenderParams& p, V3 origin, V3 dir, V3 half, float& t_near, float& t_far) {
-    const V3 inv = p.eye[3] > 0.5f ? v3(p.inv_dir) : V3{safe_inv(dir.x), safe_inv(dir.y), safe_inv(dir.z)};
+    const V3 inv = p.orthographic > 0.5f ? v3(p.inv_dir) : V3{safe_inv(dir.x), safe_inv(dir.y), safe_inv(dir.z)};
     const V3 t0 = mul(V3{-half.x, -half.y, -half.z} - origin, inv), t1 = mul(half - origin, inv);
     t_near = std::max(std::max(std::min(t0.x, t1.x), std::min(t0.y, t1.y)), std::max(std::min(t0.z, t1.z), 0.0f));
     t_far = std::min(std::min(std::max(t0.x, t1.x), std::max(t0.y, t1.y)), std::max(t0.z, t1.z));
@@ -125,8 +125,8 @@ inline VoxelRay voxel_ray(const RenderParams& p, std::uint32_t px, std::uint32_t
     clip_to_box(p, origin, dir, half, t_near, t_far);
     if (!(t_near < t_far)) return r;
     r.hit = true;
-    r.step = p.up[3];
-    const float jitter = (p.image[3] & flag_jitter) ? hash01(px + p.image[0] * py, seed) : 0.0f;
+    r.step = p.step;
+    const float jitter = (p.flags & flag_jitter) ? hash01(px + p.image[0] * py, seed) : 0.0f;
     r.t_start = t_near + jitter * r.step;
     r.t_far = t_far;
     r.o_v = mul(origin + half, v3(p.inv_spacing)) - V3{0.5f, 0.5f, 0.5f};

@@ -185,19 +185,24 @@ TfRenderData prepare_tf(const TransferFunction& tf, const VolumeRenderData& vol,
 RenderParams make_render_params(const Camera& cam, const RenderSettings& s, const VolumeRenderData& vol, const TfRenderData& tf) {
     if (tf.step != s.step) throw std::invalid_argument("make_render_params: the TF was prepared for another step");
     RenderParams p{};
-    auto put = [](float* dst, const Vec3& v, double w) {
+    auto put = [](float* dst, const Vec3& v) {
         for (int a = 0; a < 3; ++a) dst[a] = static_cast<float>(v[a]);
-        dst[3] = static_cast<float>(w);
     };
     const double ref = vol.min_spacing();
-    put(p.eye, cam.eye, cam.orthographic ? 1.0 : 0.0);
-    put(p.forward, cam.forward, cam.half_extent);
-    put(p.right, cam.right, static_cast<double>(s.width) / s.height);
-    put(p.up, cam.up, s.step * ref);
-    put(p.extent, vol.extent, s.step);  // opacity correction exponent (applied in TfRenderData::table)
-    put(p.spacing, vol.spacing, s.early_termination);
+    put(p.eye, cam.eye);
+    p.orthographic = cam.orthographic ? 1.0f : 0.0f;
+    put(p.forward, cam.forward);
+    p.half_height = static_cast<float>(cam.half_extent);
+    put(p.right, cam.right);
+    p.aspect = static_cast<float>(static_cast<double>(s.width) / s.height);
+    put(p.up, cam.up);
+    p.step = static_cast<float>(s.step * ref);
+    put(p.extent, vol.extent);
+    p.opacity_exponent = static_cast<float>(s.step);  // applied in TfRenderData::table
+    put(p.spacing, vol.spacing);
+    p.termination_opacity = static_cast<float>(s.early_termination);
     for (int a = 0; a < 3; ++a) p.dims[a] = vol.dims[a];
-    p.dims[3] = VolumeRenderData::block;
+    p.block_size = VolumeRenderData::block;
     std::uint32_t flags = 0;
     if (s.jitter) flags |= flag_jitter;
     if (s.shading) flags |= flag_shading | flag_gradient;
@@ -208,20 +213,20 @@ RenderParams make_render_params(const Camera& cam, const RenderSettings& s, cons
     if (s.skipping && !(flags & flag_labels_replace)) flags |= flag_skipping;
     p.image[0] = s.width;
     p.image[1] = s.height;
-    p.image[2] = s.seed;
-    p.image[3] = flags;
-    p.tf_dims[0] = tf.intensity_bins;
-    p.tf_dims[1] = tf.gradient_bins;
-    p.tf_dims[2] = vol.labels ? static_cast<std::uint32_t>(vol.labels->rgba.size()) : 0;
+    p.seed = s.seed;
+    p.flags = flags;
+    p.intensity_bins = tf.intensity_bins;
+    p.gradient_bins = tf.gradient_bins;
+    p.label_count = vol.labels ? static_cast<std::uint32_t>(vol.labels->rgba.size()) : 0;
     for (int a = 0; a < 3; ++a) p.blocks[a] = vol.blocks[a];
     // The shaders map raw levels (texel x max level): fold the 1 / max level in here.
-    p.intensity_map[0] = static_cast<float>(static_cast<double>(tf.map_scale) / vol.encoding.max_level);
-    p.intensity_map[1] = tf.map_offset;
-    p.intensity_map[2] = static_cast<float>(s.shading_threshold);
-    p.intensity_map[3] = static_cast<float>(s.shininess);
-    p.lighting[0] = static_cast<float>(s.ambient);
-    p.lighting[1] = static_cast<float>(s.diffuse);
-    p.lighting[2] = static_cast<float>(s.specular);
+    p.level_scale = static_cast<float>(static_cast<double>(tf.map_scale) / vol.encoding.max_level);
+    p.level_offset = tf.map_offset;
+    p.shade_threshold = static_cast<float>(s.shading_threshold);
+    p.shininess = static_cast<float>(s.shininess);
+    p.ambient = static_cast<float>(s.ambient);
+    p.diffuse = static_cast<float>(s.diffuse);
+    p.specular = static_cast<float>(s.specular);
     for (int k = 0; k < 4; ++k) p.background[k] = s.background[k];
     for (int a = 0; a < 3; ++a) {
         p.inv_spacing[a] = static_cast<float>(1.0 / vol.spacing[a]);

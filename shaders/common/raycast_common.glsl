@@ -66,16 +66,16 @@ vec3 safe_inverse(vec3 d) {
 
 // The ray of pixel px (centre of the pixel), row 0 at the top.
 void camera_ray(RenderParams q, uvec2 px, out vec3 origin, out vec3 dir) {
-    precise float sx = (2.0 * (float(px.x) + 0.5) / float(q.image.x) - 1.0) * q.right.w;
+    precise float sx = (2.0 * (float(px.x) + 0.5) / float(q.image.x) - 1.0) * q.aspect;
     precise float sy = 1.0 - 2.0 * (float(px.y) + 0.5) / float(q.image.y);
     precise vec3 offset = q.right.xyz * sx + q.up.xyz * sy;
-    if (q.eye.w > 0.5) {
-        precise vec3 o = q.eye.xyz + offset * q.forward.w;
+    if (q.orthographic > 0.5) {
+        precise vec3 o = q.eye.xyz + offset * q.half_height;
         origin = o;
         dir = q.forward.xyz;
     } else {
         origin = q.eye.xyz;
-        precise vec3 d = q.forward.xyz + offset * q.forward.w;
+        precise vec3 d = q.forward.xyz + offset * q.half_height;
         dir = d * (1.0 / sqrt(dot(d, d)));
     }
 }
@@ -83,7 +83,7 @@ void camera_ray(RenderParams q, uvec2 px, out vec3 origin, out vec3 dir) {
 // Entry and exit distances of the ray through the volume's box [-half, half].
 // Orthographic views use the host's reciprocal of the (constant) direction.
 void clip_to_box(vec3 origin, vec3 dir, vec3 half_extent, out float t_near, out float t_far) {
-    const vec3 inv_dir = p.eye.w > 0.5 ? p.inv_dir.xyz : safe_inverse(dir);
+    const vec3 inv_dir = p.orthographic > 0.5 ? p.inv_dir.xyz : safe_inverse(dir);
     precise vec3 t0 = (-half_extent - origin) * inv_dir, t1 = (half_extent - origin) * inv_dir;
     const vec3 tmin = min(t0, t1), tmax = max(t0, t1);
     t_near = max(max(tmin.x, tmin.y), max(tmin.z, 0.0));
@@ -108,8 +108,8 @@ bool voxel_ray(uvec2 px, uint seed, out VoxelRay r) {
     camera_ray(p, px, origin, dir);
     clip_to_box(origin, dir, half_extent, t_near, r.t_far);
     r.dir = dir;
-    r.step = p.up.w;
-    const float jitter = (p.image.w & FLAG_JITTER) != 0u ? hash01(px.x + p.image.x * px.y, seed) : 0.0;
+    r.step = p.step;
+    const float jitter = (p.flags & FLAG_JITTER) != 0u ? hash01(px.x + p.image.x * px.y, seed) : 0.0;
     precise float t_start = t_near + jitter * r.step;
     precise vec3 o_v = (origin + half_extent) * p.inv_spacing.xyz - 0.5;
     r.t_start = t_start;

@@ -12,22 +12,46 @@ const uint FLAG_LABELS_MODULATE = 32u;  // TF colour/opacity times the per-label
 const uint FLAG_MULTIPLIER = 64u;       // opacity times the per-voxel multiplier
 const uint FLAG_X_PAIRS = 128u;         // the volume images are x-paired (raycast_pairs.glsl)
 
+// Every scalar has a name; it packs after a vec3 (std140 and std430 agree here). The
+// offsets are fixed: engine/render/render_params.hpp asserts them, and a unit test compares
+// them with glslang's reflection of this struct (build/shaders/render_params.reflect.txt).
 struct RenderParams {
-    vec4 eye;            // xyz: eye (mm); w: 1 for orthographic
-    vec4 forward;        // xyz; w: tan(fov/2) or orthographic half height (mm)
-    vec4 right;          // xyz; w: image aspect (width / height)
-    vec4 up;             // xyz; w: step length (mm)
-    vec4 extent;         // xyz: volume extent (mm); w: opacity-correction exponent (step / reference length)
-    vec4 spacing;        // xyz: voxel size (mm); w: early ray termination opacity
-    uvec4 dims;          // xyz: voxels; w: block size (voxels) of the occupancy grid
-    uvec4 image;         // x: width, y: height, z: seed, w: flags (also the FLAGS specialization constant)
-    uvec4 tf_dims;       // x: intensity bins, y: gradient bins, z: labels in the table
-    uvec4 blocks;        // xyz: occupancy grid size
-    vec4 intensity_map;  // x, y: normalised intensity = x * level + y (raw level); z: shading gradient threshold; w: shininess
-    vec4 lighting;       // x: ambient, y: diffuse, z: specular
-    vec4 background;     // rgba, composited behind the volume
-    vec4 inv_spacing;    // xyz: 1 / spacing, computed on the host (GPU division may not be correctly rounded)
-    vec4 inv_dir;        // xyz: 1 / forward for orthographic views (host-computed, as above)
+    vec3 eye;                   // 0: eye (mm)
+    float orthographic;         // 12: 1 for an orthographic camera, else 0
+    vec3 forward;               // 16
+    float half_height;          // 28: tan(fov/2), or the orthographic half height (mm)
+    vec3 right;                 // 32
+    float aspect;               // 44: image width / height
+    vec3 up;                    // 48
+    float step;                 // 60: sample distance (mm)
+    vec3 extent;                // 64: volume extent (mm)
+    float opacity_exponent;     // 76: step / reference length (the TF table is corrected by it)
+    vec3 spacing;               // 80: voxel size (mm)
+    float termination_opacity;  // 92: early ray termination
+    uvec3 dims;                 // 96: voxels
+    uint block_size;            // 108: voxels per occupancy block edge
+    uvec2 image;                // 112: width, height
+    uint seed;                  // 120: jitter seed (visibility: of view 0)
+    uint flags;                 // 124: FLAG_* (also the FLAGS specialization constant)
+    uint intensity_bins;        // 128: TF bins
+    uint gradient_bins;         // 132
+    uint label_count;           // 136: entries in the label table
+    uint pad0;
+    uvec3 blocks;               // 144: occupancy grid size
+    uint pad1;
+    float level_scale;          // 160: normalised intensity = level_scale * raw level + level_offset
+    float level_offset;         // 164
+    float shade_threshold;      // 168: no shading below this normalised |g|
+    float shininess;            // 172
+    float ambient;              // 176
+    float diffuse;              // 180
+    float specular;             // 184
+    float pad2;
+    vec4 background;            // 192: rgba, composited behind the volume
+    vec3 inv_spacing;           // 208: 1 / spacing, on the host (GPU division may not be correctly rounded)
+    float pad3;
+    vec3 inv_dir;               // 224: 1 / forward for orthographic views (host-computed, as above)
+    float pad4;
 };
 
 // Samples must lie this fraction of a step inside the exit: on axis-aligned rays the last

@@ -8,7 +8,7 @@
 #define VisRay VoxelRay
 
 // False when the pixel's ray misses the volume. Each view jitters with its own seed.
-bool visibility_ray(uvec2 px, uint view, out VisRay r) { return voxel_ray(px, p.image.z + view, r); }
+bool visibility_ray(uvec2 px, uint view, out VisRay r) { return voxel_ray(px, p.seed + view, r); }
 
 // |g| / gradient_max interpolated from the R8 magnitude texels: the same arithmetic as
 // trilinear_gradient(v).w on the RGBA texels (interpolation is component-wise).
@@ -20,10 +20,10 @@ float trilinear_gradient_magnitude(vec3 v) {
 // The TF bin (intensity fastest) of the sample at distance t.
 uint sample_bin(VisRay r, float t) {
     precise vec3 v = r.o_v + r.d_v * t;
-    precise float mapped = trilinear_level(v) * p.intensity_map.x + p.intensity_map.y;
+    precise float mapped = trilinear_level(v) * p.level_scale + p.level_offset;
     const float intensity = clamp(mapped, 0.0, 1.0);
-    const uint bi = min(uint(intensity * float(p.tf_dims.x)), p.tf_dims.x - 1u);
+    const uint bi = min(uint(intensity * float(p.intensity_bins)), p.intensity_bins - 1u);
     uint bg = 0u;
-    if (p.tf_dims.y > 1u) bg = min(uint(trilinear_gradient_magnitude(v) * float(p.tf_dims.y)), p.tf_dims.y - 1u);
-    return bi + p.tf_dims.x * bg;
+    if (p.gradient_bins > 1u) bg = min(uint(trilinear_gradient_magnitude(v) * float(p.gradient_bins)), p.gradient_bins - 1u);
+    return bi + p.intensity_bins * bg;
 }
