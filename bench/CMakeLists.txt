@@ -13,3 +13,8 @@ add_executable(visibility_bench visibility_bench.cpp)
 target_link_libraries(visibility_bench PRIVATE vistf_core)
 vistf_warnings(visibility_bench)
 set_target_properties(visibility_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+
+add_executable(legibility_bench legibility_bench.cpp)
+target_link_libraries(legibility_bench PRIVATE vistf_core)
+vistf_warnings(legibility_bench)
+set_target_properties(legibility_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)

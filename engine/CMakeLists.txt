@@ -20,6 +20,7 @@ target_sources(vistf_engine PRIVATE
   render/gpu_volume.cpp
   render/device_volume.cpp
   render/image_io.cpp
+  render/exposure.cpp
   render/plot.cpp
 )
 # vulkan_raii.hpp is large: precompile it once for every engine source (compute/CMakeLists.txt

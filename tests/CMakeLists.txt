@@ -34,6 +34,7 @@ add_custom_target(render_params_reflection DEPENDS ${render_params_reflect})
 
 vistf_test(unit_tests
   unit/test_render_params_layout.cpp
+  unit/test_exposure.cpp
   unit/test_text.cpp
   unit/test_map_io.cpp
   unit/test_readers_corpus.cpp

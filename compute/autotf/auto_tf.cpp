@@ -5,6 +5,7 @@
 
 #include "compute/visibility/visibility.hpp"
 #include "engine/render/camera.hpp"
+#include "engine/render/exposure.hpp"
 #include "engine/render/gpu_renderer.hpp"
 #include "engine/render/image_io.hpp"
 #include "engine/util/errors.hpp"
@@ -151,12 +152,14 @@ AutoTfResult run_auto_tf(const DeviceVolume& volume, const AutoTfParams& params,
     return r;
 }
 
-AutoTfComparison run_auto_tf_comparison(const DeviceVolume& volume, const AutoTfParams& params, std::uint32_t tile_size, const Progress& progress) {
+AutoTfComparison run_auto_tf_comparison(const DeviceVolume& volume, const AutoTfParams& params, std::uint32_t tile_size, const Progress& progress,
+                                        double exposure) {
     const VolumeRenderData& vol = volume.data();
     AutoTfParams checked = params;
     checked.target = "int";
     validate(checked);
     if (tile_size < 16 || tile_size > 4096) throw InvalidParameter("tile-size", tile_size, "16..4096");
+    if (!(exposure >= 0 && exposure <= 64)) throw InvalidParameter("exposure", exposure, "auto or (0, 64]");
     AutoTfComparison c;
     auto t = Clock::now();
     progress.report("histogram", 0);
@@ -170,8 +173,9 @@ AutoTfComparison run_auto_tf_comparison(const DeviceVolume& volume, const AutoTf
 
     t = Clock::now();
     const auto gv = make_visibility(volume, params, progress, c.timings_s.visibility_setup);
-    RenderSettings s;
-    s.width = s.height = tile_size;
+    RenderSettings shown;
+    shown.width = shown.height = tile_size;
+    const RenderSettings s = for_exposure(shown);
     GpuRenderer renderer(volume);
     TargetParams int_target = params.target_params;
     int_target.strategy = TargetStrategy::int_;
@@ -197,6 +201,9 @@ AutoTfComparison run_auto_tf_comparison(const DeviceVolume& volume, const AutoTf
         progress.report(stage, 1);
     }
     c.visibility_runs = gv->recorded_runs();
+    // One gain for every variant, so that their brightness compares.
+    c.exposure_gain = expose(tiles, exposure, shown.background).gain;
+    for (std::size_t i = 0; i < tiles.size(); ++i) c.variants[i].image = tiles[i];
     c.sheet = contact_sheet(tiles, 3);
     c.timings_s.optimization_and_render = since(t);
     return c;
@@ -208,17 +215,23 @@ TfRenderings render_default_and_axis_views(const DeviceVolume& volume, const Tra
     const TfRenderData tfd = prepare_tf(tf, vol, settings.step);
     GpuRenderer renderer(volume);
     renderer.set_transfer_function(tfd);
-    TfRenderings r;
-    r.view = renderer.render(make_render_params(make_camera(CameraSpec{}, vol.extent), settings, vol, tfd));
-    RenderSettings small = settings;
+    const RenderSettings s = for_exposure(settings);
+    std::vector<RgbaImage> view{renderer.render(make_render_params(make_camera(CameraSpec{}, vol.extent), s, vol, tfd))};
+    RenderSettings small = s;
     small.width = small.height = sheet_tile;
-    std::vector<RenderParams> views;
+    std::vector<RenderParams> params;
     for (const auto& name : axis_view_names()) {
         CameraSpec c;
         c.axis_view = name;
-        views.push_back(make_render_params(make_camera(c, vol.extent), small, vol, tfd));
+        params.push_back(make_render_params(make_camera(c, vol.extent), small, vol, tfd));
     }
-    r.sheet = contact_sheet(renderer.render_batch(views), 3);
+    std::vector<RgbaImage> views = renderer.render_batch(params);
+    // The default view meters the exposure; the six views take the same gain.
+    TfRenderings r;
+    r.exposure_gain = expose(view, settings.exposure, settings.background).gain;
+    expose(views, r.exposure_gain, settings.background);
+    r.view = std::move(view[0]);
+    r.sheet = contact_sheet(views, 3);
     return r;
 }
 

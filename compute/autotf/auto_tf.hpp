@@ -85,21 +85,24 @@ struct AutoTfComparison {
     std::vector<AutoTfVariant> variants;
     ColorTf colors;  ///< shared by every variant
     std::uint64_t visibility_runs = 0;
-    RgbaImage sheet;  ///< 3 columns, the variants in order
+    RgbaImage sheet;  ///< 3 columns, the variants in order, shown with one exposure gain
+    double exposure_gain = 1;
     struct Timings {
         double histogram = 0, visibility_setup = 0, color = 0, optimization_and_render = 0;
     } timings_s;
 };
 
 /// `params.target` is ignored; each variant is rendered from the default camera at
-/// `tile_size` pixels. Reports "histogram", "colour", "visibility", then one stage per variant.
+/// `tile_size` pixels; `exposure` as RenderSettings::exposure (0: automatic over all tiles). Reports "histogram", "colour", "visibility", then one stage per variant.
 AutoTfComparison run_auto_tf_comparison(const DeviceVolume& volume, const AutoTfParams& params, std::uint32_t tile_size = 384,
-                                        const Progress& progress = Progress::none());
+                                        const Progress& progress = Progress::none(), double exposure = 0);
 
 /// What `--render` shows: the default view at `settings` and a 3-column sheet of the six axis
 /// views at `sheet_tile` pixels each, with the same sample step (so the same TF table).
+/// Both are shown with one exposure gain (settings.exposure, or automatic from the view).
 struct TfRenderings {
     RgbaImage view, sheet;
+    double exposure_gain = 1;
 };
 TfRenderings render_default_and_axis_views(const DeviceVolume& volume, const TransferFunction& tf, const RenderSettings& settings,
                                            std::uint32_t sheet_tile = 256);

@@ -28,6 +28,9 @@ struct RenderSettings {
     bool skipping = true;            ///< empty-space skipping (never changes the image)
     double early_termination = 0.99; ///< stop a ray once its opacity reaches this
     std::array<float, 4> background{0, 0, 0, 1};
+    /// Display gain on the rendered colour (exposure.hpp): 0 = automatic, 1 = as rendered.
+    /// Applied by the front ends' `expose` step, never by the ray caster.
+    double exposure = 0;
 };
 
 /// Label hook (two-level clustering): a u16 id per voxel (nearest voxel), an RGBA per id.

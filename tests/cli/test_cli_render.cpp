@@ -63,6 +63,24 @@ TEST(CliRender, SeveralViewsGiveOneImageEachAndASheet) {
     EXPECT_EQ(h, 2 * 32u + 3 * 4);
 }
 
+TEST(CliRender, ExposureBrightensADimTfAndLeavesGainOneAsRendered) {
+    // A faint TF (opacity 0.02): automatic exposure raises the gain and the foreground's
+    // brightness; --exposure 1 shows it as rendered. The report says which gain was used.
+    const auto dir = test::scratch_dir();
+    nlohmann::json rgba = nlohmann::json::array();
+    for (int i = 0; i < 4; ++i) rgba.push_back({1.0, 1.0, 1.0, 0.03});
+    const auto faint = write_tf(dir, "faint.json", {{"resolution", {4, 1}}, {"rgba", rgba}});
+    const std::string base = "render " + q(volume()) + " --tf " + q(faint) + " --size 48x48 --reference ";
+    const auto a = run_vistf(base + "-o " + q(dir / "auto.png") + " --report " + q(dir / "auto.json"));
+    ASSERT_EQ(a.code, 0) << a.err;
+    const auto g1 = run_vistf(base + "--exposure 1 -o " + q(dir / "one.png") + " --report " + q(dir / "one.json"));
+    ASSERT_EQ(g1.code, 0) << g1.err;
+    const auto ja = nlohmann::json::parse(test::slurp(dir / "auto.json")), j1 = nlohmann::json::parse(test::slurp(dir / "one.json"));
+    EXPECT_EQ(j1["exposure_gain"], 1.0);
+    EXPECT_GT(ja["exposure_gain"].get<double>(), 1.0);
+    EXPECT_GT(ja["foreground_luma"].get<double>(), j1["foreground_luma"].get<double>() + 10);
+}
+
 TEST(CliRender, ReferenceRendererNeedsNoDevice) {
     const auto dir = test::scratch_dir();
     const auto r = run_vistf("--device no-such-gpu render " + q(volume()) + " --tf ct-bone --size 16x16 --reference -o " + q(dir / "o.png"));
@@ -88,6 +106,9 @@ TEST(CliRender, BadInputExits2AndWritesNothing) {
         {"--tf ct-bone --size 8000x8000", "maxStorageBufferRange"},
         {"--tf ct-bone --step 0", "--step"},
         {"--tf ct-bone --shading maybe", "--shading"},
+        {"--tf ct-bone --exposure 0", "--exposure"},
+        {"--tf ct-bone --exposure bright", "--exposure"},
+        {"--tf ct-bone --exposure 65", "--exposure"},
         {"", "--tf"},
     };
     for (const auto& [args, fragment] : cases) {

@@ -4,6 +4,7 @@
 
 #include "engine/io/volume_reader.hpp"
 #include "engine/render/device_volume.hpp"
+#include "engine/render/exposure.hpp"
 #include "engine/render/gpu_renderer.hpp"
 #include "engine/render/reference_renderer.hpp"
 #include "engine/tf/presets.hpp"
@@ -46,7 +47,7 @@ void expect_gpu_equals_reference(const gpu::Context& ctx, const std::string& nam
     r.set_transfer_function(tfd);
     const RgbaImage gpu = r.render(p);
     const RgbaImage cpu = render_reference(vol, tfd, p);
-    EXPECT_TRUE(test::images_match(name, gpu.width, gpu.height, gpu.to_rgba8(), cpu.to_rgba8()));
+    EXPECT_TRUE(test::images_match(name, gpu.width, gpu.height, gpu.to_rgba8(), cpu.to_rgba8(), test::reference_image_tolerance(ctx)));
     // Not a blank image: something was rendered.
     double alpha = 0;
     for (std::size_t i = 3; i < cpu.rgba.size(); i += 4) alpha += cpu.rgba[i];
@@ -159,6 +160,22 @@ TEST_F(GpuTest, PairedImagesGiveWayUnderTheAllocationLimit) {
     for (const auto& m : capped.validation_messages()) ADD_FAILURE() << "validation message: " << m;
 }
 
+TEST_F(GpuTest, ExposureAtGainOneComposesAsTheRayCaster) {
+    // The front ends render over transparency and let expose() lay the background: at gain 1
+    // that must be the picture the ray caster composites over the background itself.
+    const VolumeRenderData vol = prepare_volume(test::shells_phantom());
+    const TfRenderData tfd = prepare_tf(*find_preset("ct-soft-tissue"), vol, RenderSettings{}.step);
+    RenderSettings s = small_settings();
+    s.background = {0.2f, 0.3f, 0.4f, 1.0f};
+    GpuRenderer r(ctx(), vol);
+    r.set_transfer_function(tfd);
+    const Camera cam = make_camera(CameraSpec{}, vol.extent);
+    const RgbaImage direct = r.render(make_render_params(cam, s, vol, tfd));
+    std::vector<RgbaImage> exposed{r.render(make_render_params(cam, for_exposure(s), vol, tfd))};
+    expose(exposed, 1.0, s.background);
+    EXPECT_TRUE(test::images_match("exposure_gain_one", direct.width, direct.height, exposed[0].to_rgba8(), direct.to_rgba8(), reference_tolerance()));
+}
+
 TEST_F(GpuTest, LabelHookHidesAndRecoloursLabels) {
     const Volume v = test::sphere_phantom();
     VolumeRenderData vol = prepare_volume(v);
@@ -179,7 +196,7 @@ TEST_F(GpuTest, LabelHookHidesAndRecoloursLabels) {
     r.set_transfer_function(tfd);
     const RgbaImage gpu = r.render(p);
     const RgbaImage cpu = render_reference(vol, tfd, p);
-    EXPECT_TRUE(test::images_match("raycast_labels", gpu.width, gpu.height, gpu.to_rgba8(), cpu.to_rgba8()));
+    EXPECT_TRUE(test::images_match("raycast_labels", gpu.width, gpu.height, gpu.to_rgba8(), cpu.to_rgba8(), reference_tolerance()));
     double left = 0, right = 0, blue = 0;
     for (std::uint32_t y = 0; y < gpu.height; ++y)
         for (std::uint32_t x = 0; x < gpu.width; ++x) {
@@ -209,7 +226,7 @@ TEST_F(GpuTest, OpacityMultiplierHookScalesOpacity) {
     r.set_transfer_function(tfd);
     const RgbaImage gpu = r.render(p);
     const RgbaImage cpu = render_reference(vol, tfd, p);
-    EXPECT_TRUE(test::images_match("raycast_multiplier", gpu.width, gpu.height, gpu.to_rgba8(), cpu.to_rgba8()));
+    EXPECT_TRUE(test::images_match("raycast_multiplier", gpu.width, gpu.height, gpu.to_rgba8(), cpu.to_rgba8(), reference_tolerance()));
 }
 
 TEST_F(GpuTest, NewTfAndImageSizesKeepThePipelines) {
@@ -232,7 +249,7 @@ TEST_F(GpuTest, NewTfAndImageSizesKeepThePipelines) {
                 const RenderParams p = make_render_params(make_camera(CameraSpec{}, vol.extent), s, vol, tfd);
                 r.set_transfer_function(tfd);
                 const RgbaImage gpu = r.render(p);
-                EXPECT_TRUE(test::images_match("resized", gpu.width, gpu.height, gpu.to_rgba8(), render_reference(vol, tfd, p).to_rgba8()));
+                EXPECT_TRUE(test::images_match("resized", gpu.width, gpu.height, gpu.to_rgba8(), render_reference(vol, tfd, p).to_rgba8(), reference_tolerance()));
                 if (built < 0) built = r.pipelines_built();
                 EXPECT_EQ(r.pipelines_built(), built) << "a pipeline was compiled again";
             }

@@ -25,26 +25,27 @@ std::vector<float> random_opacity(std::size_t bins, std::uint32_t seed) {
 }
 
 // The distributions the optimisation uses: totals, and the L1 distance between p and p_ref.
-void expect_distributions_match(const VisibilityBins& gpu, const VisibilityBins& cpu, const std::string& what) {
+// `exact`: lavapipe, where the fixed-point sums equal the reference's bit for bit.
+void expect_distributions_match(const VisibilityBins& gpu, const VisibilityBins& cpu, const std::string& what, bool exact) {
     double ge = 0, ce = 0;
     for (std::size_t b = 0; b < cpu.e.size(); ++b) { ge += gpu.e[b]; ce += cpu.e[b]; }
-    EXPECT_NEAR(ge, ce, 1e-5 * ce) << what << ": the GPU took other samples than the reference";
-    EXPECT_NEAR(gpu.total_vis(), cpu.total_vis(), 1e-4 * cpu.total_vis()) << what;
+    EXPECT_NEAR(ge, ce, exact ? 0.0 : 1e-5 * ce) << what << ": the GPU took other samples than the reference";
+    EXPECT_NEAR(gpu.total_vis(), cpu.total_vis(), exact ? 0.0 : 1e-4 * cpu.total_vis()) << what;
     const auto pg = gpu.distribution(), pc = cpu.distribution();
     double l1 = 0;
     for (std::size_t b = 0; b < pc.size(); ++b) l1 += std::fabs(pg[b] - pc[b]);
     EXPECT_LT(l1, 1e-3) << what << ": L1 distance between the visibility distributions";
 }
 
-void expect_bins_match(const VisibilityBins& gpu, const VisibilityBins& cpu, const std::string& what) {
+void expect_bins_match(const VisibilityBins& gpu, const VisibilityBins& cpu, const std::string& what, bool exact) {
     ASSERT_EQ(gpu.vis.size(), cpu.vis.size());
     std::size_t bad = 0, worst = 0;
     double worst_rel = 0;
     for (std::size_t b = 0; b < cpu.vis.size(); ++b)
         for (const auto* pair : {&gpu.vis, &gpu.e}) {
             const double g = (*pair)[b], c = (pair == &gpu.vis ? cpu.vis : cpu.e)[b];
-            // Relative 1e-4, with a floor of one fixed-point unit per thousand samples.
-            const double tol = 1e-4 * std::fabs(c) + 1e-4;
+            // Exact on lavapipe; else relative 1e-4, with a floor of one fixed-point unit per thousand samples.
+            const double tol = exact ? 0.0 : 1e-4 * std::fabs(c) + 1e-4;
             if (std::fabs(g - c) > tol) ++bad;
             const double rel = std::fabs(g - c) / std::max(std::fabs(c), 1e-9);
             if (rel > worst_rel && std::fabs(g - c) > 1e-4) { worst_rel = rel; worst = b; }
@@ -67,8 +68,8 @@ TEST_F(GpuTest, VisibilityMatchesReferenceOnPhantoms) {
             GpuVisibility gv(ctx(), vol, vp);
             const auto alpha = corrected_opacity(random_opacity(256 * 16, 3), vp.step);
             const VisibilityBins g = gv.compute(alpha), c = visibility_reference(vol, alpha, gv.views());
-            expect_distributions_match(g, c, std::to_string(views) + " views");
-            expect_bins_match(g, c, std::to_string(views) + " views");
+            expect_distributions_match(g, c, std::to_string(views) + " views", exact_driver());
+            expect_bins_match(g, c, std::to_string(views) + " views", exact_driver());
         }
     }
 }
@@ -82,14 +83,14 @@ TEST_F(GpuTest, VisibilityMatchesReferenceOnRealData) {
     GpuVisibility gv(ctx(), vol, vp);
     const auto alpha = corrected_opacity(random_opacity(256 * 16, 9), vp.step);
     const VisibilityBins g = gv.compute(alpha), c = visibility_reference(vol, alpha, gv.views());
-    expect_distributions_match(g, c, "engine");
-    expect_bins_match(g, c, "engine, 6 views");
+    expect_distributions_match(g, c, "engine", exact_driver());
+    expect_bins_match(g, c, "engine, 6 views", exact_driver());
     vp.views = 7;  // oblique views, jittered
     vp.jitter = true;
     vp.image = 64;
     GpuVisibility oblique(ctx(), vol, vp);
     const VisibilityBins go = oblique.compute(alpha), co = visibility_reference(vol, alpha, oblique.views());
-    expect_bins_match(go, co, "engine, 7 oblique views");
+    expect_bins_match(go, co, "engine, 7 oblique views", exact_driver());
 }
 
 TEST_F(GpuTest, VisibilityIsDeterministicBitForBit) {
@@ -163,7 +164,7 @@ TEST_F(GpuTest, VisibilityThroughASlabSumsAnalytically) {
     ASSERT_LT(bin, bins.vis.size());
     EXPECT_GT(bins.e[bin], 0.0);
     const VisibilityBins ref = visibility_reference(vol, alpha, gv.views());
-    EXPECT_NEAR(bins.vis[bin], ref.vis[bin], 1e-4 * ref.vis[bin]);
+    EXPECT_NEAR(bins.vis[bin], ref.vis[bin], reference_tolerance(1e-4) * ref.vis[bin]);
 }
 
 TEST_F(GpuTest, VisibilityOfACubeFollowsTheGeometricSeries) {

@@ -11,6 +11,7 @@
 
 #include "engine/gpu/context.hpp"
 #include "engine/util/errors.hpp"
+#include "tests/support/image_compare.hpp"
 
 namespace vistf::test {
 
@@ -33,6 +34,12 @@ inline GpuState& gpu_state() {
     }();
     return state;
 }
+
+/// lavapipe computes exactly what the C++ references compute (both are LLVM code without
+/// fused multiply-adds where the shaders say `precise`), so tests assert equality there;
+/// other drivers keep the documented tolerance.
+inline bool is_exact_driver(const gpu::Context& ctx) { return ctx.device_name().find("llvmpipe") != std::string::npos; }
+inline ImageTolerance reference_image_tolerance(const gpu::Context& ctx) { return is_exact_driver(ctx) ? ImageTolerance::exact() : ImageTolerance{}; }
 
 inline bool in_ci() {
     const char* ci = std::getenv("CI");
@@ -57,6 +64,11 @@ protected:
     }
     const gpu::Context& ctx() const { return *ctx_; }
     gpu::Context& mutable_ctx() { return *ctx_; }
+    bool exact_driver() const { return ctx_ && is_exact_driver(*ctx_); }
+    /// Relative tolerance of a quantity the references compute: 0 on lavapipe, else `loose`.
+    double reference_tolerance(double loose) const { return exact_driver() ? 0.0 : loose; }
+    /// Image tolerance against the reference renderer: exact on lavapipe.
+    ImageTolerance reference_tolerance() const { return reference_image_tolerance(*ctx_); }
 
 private:
     gpu::Context* ctx_ = nullptr;

@@ -15,6 +15,8 @@ namespace vistf::test {
 struct ImageTolerance {
     int max_diff = 2;                 ///< per channel, in 1/255
     double allowed_fraction = 0.001;  ///< of pixels that may exceed it
+    /// Bit-for-bit (8-bit channels): what lavapipe gives against the C++ reference.
+    static ImageTolerance exact() { return {0, 0.0}; }
 };
 
 inline std::filesystem::path test_output_dir() {

@@ -9,9 +9,17 @@
 
 namespace vistf::test {
 
-inline std::filesystem::path source_dir() { return VISTF_SOURCE_DIR; }
+// VISTF_SOURCE_DIR and VISTF_SHARED in the environment move them, for test binaries run on
+// another machine than the one that built them (bench/device_check.sh).
+inline std::filesystem::path source_dir() {
+    const char* moved = std::getenv("VISTF_SOURCE_DIR");
+    return moved && *moved ? moved : VISTF_SOURCE_DIR;
+}
 inline std::filesystem::path corpus(const std::string& rel) { return source_dir() / "tests" / "corpus" / rel; }
-inline std::filesystem::path shared_root() { return source_dir().parent_path() / "shared"; }
+inline std::filesystem::path shared_root() {
+    const char* moved = std::getenv("VISTF_SHARED");
+    return moved && *moved ? std::filesystem::path(moved) : source_dir().parent_path() / "shared";
+}
 inline std::filesystem::path shared_data(const std::string& rel) { return shared_root() / "data" / rel; }
 
 /// A fresh, empty folder for this test's outputs.

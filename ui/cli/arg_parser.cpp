@@ -1,5 +1,7 @@
 #include "ui/cli/arg_parser.hpp"
 
+#include <cstdlib>
+
 #include <cstdio>
 #include <filesystem>
 
@@ -130,6 +132,16 @@ std::vector<std::int64_t> parse_extent(const std::string& text, std::size_t coun
     if (parts.size() != count || out.size() != count)
         throw UsageError(option + " must be " + form + " with each in " + std::to_string(lo) + ".." + std::to_string(hi) + ", got \"" + text + "\"");
     return out;
+}
+
+double exposure_option(ArgParser& args) {
+    const auto v = args.value("--exposure");
+    if (!v || *v == "auto") return 0;
+    char* end = nullptr;
+    const double g = std::strtod(v->c_str(), &end);
+    if (end == v->c_str() || *end != '\0' || !(g > 0 && g <= 64))
+        throw UsageError("--exposure must be auto or a gain in (0, 64], got \"" + *v + "\"");
+    return g;
 }
 
 }  // namespace vistf::cli

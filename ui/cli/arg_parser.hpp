@@ -50,6 +50,8 @@ void refuse_overwrite(const std::string& output, const std::vector<std::string>&
 /// Before any work: each given output (option name, path) must have an existing folder and
 /// must not be one of the inputs.
 void check_outputs(std::initializer_list<std::pair<const char*, std::optional<std::string>>> outputs, const std::vector<std::string>& inputs);
+/// `--exposure auto|G` (render, auto-tf): 0 for auto (the default), else the gain G in (0, 64].
+double exposure_option(ArgParser& args);
 /// `count` integers in lo..hi joined by 'x' ("512x384"); `form` names them in the message ("WxH").
 std::vector<std::int64_t> parse_extent(const std::string& text, std::size_t count, const std::string& option, std::int64_t lo, std::int64_t hi,
                                        const char* form);

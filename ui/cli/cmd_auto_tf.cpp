@@ -42,6 +42,9 @@ const char* const kHelp =
     "  --render OUT.png    render the TF: OUT.png (default view) and OUT_views.png (six views)\n"
     "  --compare           instead, render the six variants of Fig. 3.4 side by side into -o (PNG):\n"
     "                      int, gmag, occ-int / occ-gmag, prop-int, prop-gmag (same colours)\n"
+    "  --exposure auto|G   display gain of --render and --compare images (as vistf render): auto\n"
+    "                      (default) meters the foreground to a mean luma of 115/255; the TF and\n"
+    "                      its D_JS are unchanged, only the picture is brighter\n"
     "Beside TF.json it writes TF_histogram.png (the log IGM histogram, gradient upwards, with the\n"
     "colour segments' boundaries and centroids), TF_visibility.png (intensity marginals of the\n"
     "target in black, the visibility before in blue and after in red) and TF_convergence.png\n"
@@ -76,9 +79,9 @@ AutoTfParams parse_params(ArgParser& args, const GlobalOptions& global) {
     return p;
 }
 
-int compare(const std::string& input, const DeviceVolume& volume, const AutoTfParams& params, const std::string& out, Report& report,
-            const GlobalOptions& global) {
-    const AutoTfComparison c = run_auto_tf_comparison(volume, params, 384, *global.progress);
+int compare(const std::string& input, const DeviceVolume& volume, const AutoTfParams& params, double exposure, const std::string& out,
+            Report& report, const GlobalOptions& global) {
+    const AutoTfComparison c = run_auto_tf_comparison(volume, params, 384, *global.progress, exposure);
     report.stages({{"histogram", c.timings_s.histogram},
                    {"color", c.timings_s.color},
                    {"visibility_setup", c.timings_s.visibility_setup},
@@ -93,6 +96,7 @@ int compare(const std::string& input, const DeviceVolume& volume, const AutoTfPa
     j["input"] = input;
     j["compare"] = variants;
     j["layout"] = "3 columns: int, gmag, occ-int / occ-gmag, prop-int, prop-gmag";
+    j["exposure_gain"] = c.exposure_gain;
     j["output"] = out;
     report.write();
     return 0;
@@ -113,6 +117,7 @@ int cmd_auto_tf(std::vector<std::string> argv, const GlobalOptions& global) {
     validate(params);  // before any work
     const auto out = args.value("-o");
     const auto render_out = args.value("--render");
+    const double exposure = exposure_option(args);
     const io::ReadOptions ro = parse_volume_options(args, global);
     const auto files = args.positionals();
     args.finish();
@@ -129,7 +134,7 @@ int cmd_auto_tf(std::vector<std::string> argv, const GlobalOptions& global) {
     gpu::Context ctx(gpu::with_environment(co));
     const DeviceVolume device_volume(ctx, vol);  // uploaded once per layout, shared by every kernel
     report.stage("prepare");
-    if (compare_variants) return compare(files[0], device_volume, params, *out, report, global);
+    if (compare_variants) return compare(files[0], device_volume, params, exposure, *out, report, global);
 
     if (!is_baseline_target(params.target) && !global.quiet)
         std::fprintf(stderr, "auto-tf: %d Newton iterations over %d views\n", params.newton.iterations, params.visibility.views);
@@ -156,7 +161,10 @@ int cmd_auto_tf(std::vector<std::string> argv, const GlobalOptions& global) {
     }
 
     if (render_out) {
-        const TfRenderings rendered = render_default_and_axis_views(device_volume, r.tf, RenderSettings{});
+        RenderSettings settings;
+        settings.exposure = exposure;
+        const TfRenderings rendered = render_default_and_axis_views(device_volume, r.tf, settings);
+        report.json()["exposure_gain"] = rendered.exposure_gain;
         write_png(*render_out, rendered.view);
         const std::filesystem::path rp(*render_out);
         const auto sheet = rp.parent_path() / (rp.stem().string() + "_views" + rp.extension().string());

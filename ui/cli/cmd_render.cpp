@@ -5,6 +5,7 @@
 #include "engine/gpu/context.hpp"
 #include "engine/io/payload.hpp"
 #include "engine/io/volume_reader.hpp"
+#include "engine/render/exposure.hpp"
 #include "engine/render/gpu_renderer.hpp"
 #include "engine/render/image_io.hpp"
 #include "engine/render/reference_renderer.hpp"
@@ -36,6 +37,9 @@ const char* const kHelp =
     "  --step S                sample distance in voxels, default 0.5\n"
     "  --shading on|off        Blinn-Phong shading from the gradient, default on\n"
     "  --background R,G,B[,A]  background colour in [0, 1], default 0,0,0,1\n"
+    "  --exposure auto|G       display gain on the rendered colour before the background: auto\n"
+    "                          (default) meters the foreground to a mean luma of 115/255, gain 1..16,\n"
+    "                          never darkening; G fixes it (1 = as rendered). The TF is unchanged\n"
     "  --seed N                seed of the jittered ray starts, default 1; --no-jitter turns jitter off\n"
     "  --no-skipping           turn empty-space skipping off (the image is the same)\n"
     "  --reference             render with the C++ reference renderer instead of the GPU\n"
@@ -102,6 +106,7 @@ int cmd_render(std::vector<std::string> argv, const GlobalOptions& global) {
     if (const auto seed = args.integer("--seed", 0, 0xffffffffll)) s.seed = static_cast<std::uint32_t>(*seed);
     if (args.flag("--no-jitter")) s.jitter = false;
     if (args.flag("--no-skipping")) s.skipping = false;
+    s.exposure = exposure_option(args);
     const bool reference = args.flag("--reference");
     const auto save_tf = args.value("--save-tf");
     const io::ReadOptions read_options = parse_volume_options(args, global);
@@ -130,7 +135,8 @@ int cmd_render(std::vector<std::string> argv, const GlobalOptions& global) {
         cams.push_back(c);
     }
     std::vector<RenderParams> params;
-    for (const auto& c : cams) params.push_back(make_render_params(make_camera(c, vol.extent), s, vol, tfd));
+    // Rendered over a transparent background; expose() applies the gain and composites it.
+    for (const auto& c : cams) params.push_back(make_render_params(make_camera(c, vol.extent), for_exposure(s), vol, tfd));
 
     std::vector<RgbaImage> images;
     std::string device = "cpu reference";
@@ -153,6 +159,8 @@ int cmd_render(std::vector<std::string> argv, const GlobalOptions& global) {
         images = renderer.render_batch(params);
         report.stage("render");
     }
+
+    const ExposureStats exposure = expose(images, s.exposure, s.background);  // one gain for all views
 
     std::vector<std::string> written;
     if (images.size() == 1) {
@@ -184,6 +192,8 @@ int cmd_render(std::vector<std::string> argv, const GlobalOptions& global) {
     j["size"] = {s.width, s.height};
     j["step_voxels"] = s.step;
     j["shading"] = s.shading;
+    j["exposure_gain"] = exposure.gain;
+    j["foreground_luma"] = exposure.foreground_luma;
     j["orthographic"] = cam.orthographic;
     j["seed"] = s.seed;
     j["jitter"] = s.jitter;
