@@ -81,7 +81,7 @@ run() {
     "$bin/render_bench" "$data/ct/engine.nii.gz" "$out" >"$out/render_bench.log" 2>&1 || status=1
     "$bin/visibility_bench" "$data/ct/engine.nii.gz" "$out" >"$out/visibility_bench.log" 2>&1 || status=1
     for v in "$data/ct/engine.nii.gz" "$data/ct/tooth.nrrd" "$data/dicom/vs-seg-001-part"; do
-      local name; name=$(basename "${v%%.*}")
+      local name; name=$(basename "$v"); name=${name%%.*}
       "$bin/vistf" --quiet auto-tf "$v" -o "$out/autotf_$name.json" --report "$out/autotf_${name}_report.json" || status=1
     done
     # The case a 128 MiB storage-buffer limit used to refuse: 130 views of a 512 x 512 series

@@ -3,7 +3,7 @@
 // over a transparent background, then shown by each rule; prints the mean foreground luma
 // (BT.601, pixels with grey > 8 of 255) and writes OUT_DIR/<volume>_rules.png, the rules left
 // to right in the order of the table. The TF (and its D_JS) is the same for every rule.
-//   legibility_bench OUT_DIR VOLUME...
+//   legibility_bench [--tile N] OUT_DIR VOLUME...     (N: pixels per rule, default 384)
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -72,21 +72,27 @@ RgbaImage with_gain(const RgbaImage& img, double gain) {
 }  // namespace
 
 int main(int argc, char** argv) {
-    if (argc < 3) {
-        std::fprintf(stderr, "usage: legibility_bench OUT_DIR VOLUME...\n");
+    std::uint32_t tile = 384;
+    int first = 1;
+    if (argc > 2 && std::string(argv[1]) == "--tile") {
+        tile = static_cast<std::uint32_t>(std::stoul(argv[2]));
+        first = 3;
+    }
+    if (argc < first + 2) {
+        std::fprintf(stderr, "usage: legibility_bench [--tile N] OUT_DIR VOLUME...\n");
         return 2;
     }
-    const std::filesystem::path out = argv[1];
+    const std::filesystem::path out = argv[first];
     std::filesystem::create_directories(out);
     gpu::Context ctx(gpu::with_environment({}));
     std::printf("| volume | D_JS | none | auto: metered to 115 (default) | mean -> 0.5 | tone (median -> 0.5) | depth, median a -> 0.5 | depth, median a -> 0.7 | auto gain |\n|---|---|---|---|---|---|---|---|---|\n");
-    for (int i = 2; i < argc; ++i) {
+    for (int i = first + 1; i < argc; ++i) {
         const std::string path = argv[i];
         const VolumeRenderData vol = prepare_volume(io::read_volume(path));
         const DeviceVolume device(ctx, vol);
         const AutoTfResult r = run_auto_tf(device, AutoTfParams{});
         RenderSettings s;
-        s.width = s.height = 384;
+        s.width = s.height = tile;
         s.background = {0, 0, 0, 0};
         const TfRenderData tfd = prepare_tf(r.tf, vol, s.step);
         GpuRenderer renderer(device);

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Set-up in one command on Debian 12: install what vistf needs (only what is missing),
 # configure and build into build/, then run the main job on the embedded default volume
-# (the Colin27 T1 MRI head from Debian's mricron-data): a rendering of its six views.
+# (the Colin27 T1 MRI head from Debian's mricron-data): vistf auto-tf designs its transfer
+# function automatically and renders it (build/main-job/).
 #
 #   scripts/setup.sh            install, build, run the main job
 #   scripts/setup.sh --no-run   install and build only
@@ -44,10 +45,25 @@ cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=$build_type -DVISTF_SANITIZE=$sa
 cmake --build build
 
 if [ $run = 1 ]; then
+  # The main job: vistf's reason to exist, an importance-driven TF designed automatically
+  # (Newton on D_JS over visibility from six views, colours by normalized cut), rendered.
   default=/usr/share/mricron/templates/ch2.nii.gz
+  out=build/main-job
+  mkdir -p "$out"
   echo
-  echo "setup: main job: render the embedded default ($default) with the mr-brain preset"
-  build/vistf info "$default"
-  build/vistf render "$default" --tf mr-brain --views all6 -o build/ch2.png --report build/ch2-render.json
-  echo "setup: look at build/ch2.png (contact sheet of the six views) and build/ch2-render.json"
+  echo "setup: main job: vistf auto-tf on the embedded default ($default)"
+  start=$(date +%s.%N)
+  build/vistf --quiet auto-tf "$default" -o "$out/ch2_tf.json" --render "$out/ch2.png" --report "$out/ch2_report.json" >/dev/null
+  end=$(date +%s.%N)
+  python3 - "$out" "$start" "$end" <<'EOF'
+import json, sys
+out, start, end = sys.argv[1], float(sys.argv[2]), float(sys.argv[3])
+r = json.load(open(f"{out}/ch2_report.json"))
+js = r["js_divergence"]
+print(f"setup: D_JS {js[0]:.3f} -> {js[-1]:.3f} in {len(js) - 1} Newton iterations; {end - start:.1f} s in all")
+print(f"setup: rendering        {out}/ch2.png (exposure gain {r.get('exposure_gain', 1):.2f}; the TF is unchanged)")
+print(f"setup: six views        {out}/ch2_views.png")
+print("setup: diagnostics      " + "  ".join(r["images"]))
+print(f"setup: TF and report    {out}/ch2_tf.json  {out}/ch2_report.json")
+EOF
 fi

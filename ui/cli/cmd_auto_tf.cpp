@@ -42,6 +42,7 @@ const char* const kHelp =
     "  --render OUT.png    render the TF: OUT.png (default view) and OUT_views.png (six views)\n"
     "  --compare           instead, render the six variants of Fig. 3.4 side by side into -o (PNG):\n"
     "                      int, gmag, occ-int / occ-gmag, prop-int, prop-gmag (same colours)\n"
+    "  --tile N            --compare's tile size in pixels (default 384)\n"
     "  --exposure auto|G   display gain of --render and --compare images (as vistf render): auto\n"
     "                      (default) meters the foreground to a mean luma of 115/255; the TF and\n"
     "                      its D_JS are unchanged, only the picture is brighter\n"
@@ -79,9 +80,9 @@ AutoTfParams parse_params(ArgParser& args, const GlobalOptions& global) {
     return p;
 }
 
-int compare(const std::string& input, const DeviceVolume& volume, const AutoTfParams& params, double exposure, const std::string& out,
-            Report& report, const GlobalOptions& global) {
-    const AutoTfComparison c = run_auto_tf_comparison(volume, params, 384, *global.progress, exposure);
+int compare(const std::string& input, const DeviceVolume& volume, const AutoTfParams& params, double exposure, std::uint32_t tile,
+            const std::string& out, Report& report, const GlobalOptions& global) {
+    const AutoTfComparison c = run_auto_tf_comparison(volume, params, tile, *global.progress, exposure);
     report.stages({{"histogram", c.timings_s.histogram},
                    {"color", c.timings_s.color},
                    {"visibility_setup", c.timings_s.visibility_setup},
@@ -118,12 +119,14 @@ int cmd_auto_tf(std::vector<std::string> argv, const GlobalOptions& global) {
     const auto out = args.value("-o");
     const auto render_out = args.value("--render");
     const double exposure = exposure_option(args);
+    const auto tile = args.integer("--tile", 16, 4096);
     const io::ReadOptions ro = parse_volume_options(args, global);
     const auto files = args.positionals();
     args.finish();
     if (files.size() != 1) throw UsageError("auto-tf takes exactly one FILE (see vistf auto-tf --help)");
     if (!out) throw UsageError("auto-tf needs -o TF.json");
     if (compare_variants && render_out) throw UsageError("--compare writes its sheet to -o; --render does not apply");
+    if (tile && !compare_variants) throw UsageError("--tile applies to --compare only");
     check_outputs({{"-o", out}, {"--render", render_out}}, {files[0]});
 
     const Volume volume = io::read_volume(files[0], ro);
@@ -134,7 +137,7 @@ int cmd_auto_tf(std::vector<std::string> argv, const GlobalOptions& global) {
     gpu::Context ctx(gpu::with_environment(co));
     const DeviceVolume device_volume(ctx, vol);  // uploaded once per layout, shared by every kernel
     report.stage("prepare");
-    if (compare_variants) return compare(files[0], device_volume, params, exposure, *out, report, global);
+    if (compare_variants) return compare(files[0], device_volume, params, exposure, tile ? static_cast<std::uint32_t>(*tile) : 384u, *out, report, global);
 
     if (!is_baseline_target(params.target) && !global.quiet)
         std::fprintf(stderr, "auto-tf: %d Newton iterations over %d views\n", params.newton.iterations, params.visibility.views);
