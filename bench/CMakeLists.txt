@@ -18,3 +18,8 @@ add_executable(legibility_bench legibility_bench.cpp)
 target_link_libraries(legibility_bench PRIVATE vistf_core)
 vistf_warnings(legibility_bench)
 set_target_properties(legibility_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+
+add_executable(ray_budget_bench ray_budget_bench.cpp)
+target_link_libraries(ray_budget_bench PRIVATE vistf_core)
+vistf_warnings(ray_budget_bench)
+set_target_properties(ray_budget_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)

@@ -7,8 +7,10 @@
 #                                       binaries, the shared libraries they need that the
 #                                       device image lacks (Vulkan loader, validation layer,
 #                                       GDCM, stb), and the ../shared volumes the run reads
-#   bench/device_check.sh run [OUT]     there (or here): run everything, logs into OUT
-#                                       (default $OUT, else build/device-check)
+#   bench/device_check.sh run [DIR]     there (or here): run everything, logs into DIR
+#                                       (default build/device-check); with the device tool's
+#                                       $OUT set, also summary.txt and results.tar.gz there
+#                                       (it returns at most 8 files)
 #
 # The device machine has no network and no Debian packages, so everything travels in the
 # kit (one 22 MiB archive; the tool carries up to 64 MiB). With the device tool:
@@ -47,7 +49,7 @@ pack() {
 }
 
 run() {
-  local out=${1:-${OUT:-build/device-check}}
+  local out=${1:-build/device-check}
   mkdir -p "$out"
   [ -f "$archive" ] || { echo "device_check: no $archive (run 'bench/device_check.sh pack' here first)" >&2; exit 2; }
   local kit; kit=$(mktemp -d /tmp/vistf-kit.XXXXXX)
@@ -90,7 +92,7 @@ run() {
       "$bin/vistf" --quiet auto-tf "$data/dicom/vs-seg-001-part" --views 130 --iterations 2 -o "$out/autotf_130.json" \
         --report "$out/autotf_130_report.json" || status=1
     fi
-    python3 - "$out" <<'EOF' || true
+    python3 - "$out" <<'EOF' | tee "$out/summary.txt" || true
 import json, sys, glob, os
 for f in sorted(glob.glob(os.path.join(sys.argv[1], "autotf_*_report.json"))):
     r = json.load(open(f))
@@ -100,6 +102,12 @@ for f in sorted(glob.glob(os.path.join(sys.argv[1], "autotf_*_report.json"))):
           f"D_JS {js[0]:.4f} -> {js[-1]:.4f}, visibility runs {r.get('visibility_runs')}")
 EOF
     tail -n 20 "$out/render_bench.log" "$out/visibility_bench.log"
+  fi
+  cat "$out/machine.txt" "$out/devices.txt" >>"$out/summary.txt"
+  tail -n 3 "$out/gpu_tests.log" "$out/gpu_tests_discrete.log" >>"$out/summary.txt"
+  if [ -n "${OUT:-}" ]; then  # the device tool's return folder: a few files only
+    cp "$out/summary.txt" "$OUT/"
+    tar -C "$out" -czf "$OUT/results.tar.gz" $(cd "$out" && ls *.txt *.log *.json *.png 2>/dev/null)
   fi
   echo "device_check: done (status $status); logs in $out"
   return $status

@@ -60,7 +60,7 @@ std::vector<RenderParams> visibility_params(const VolumeRenderData& vol, const V
     validate(vp);
     RenderSettings s;
     const std::uint32_t largest = std::max({vol.dims[0], vol.dims[1], vol.dims[2]});
-    s.width = s.height = vp.image ? vp.image : std::min<std::uint32_t>(512, largest);
+    s.width = s.height = vp.image ? vp.image : std::min<std::uint32_t>(kDefaultRaysPerSide, largest);
     s.step = vp.step;
     s.shading = false;
     s.jitter = vp.jitter;

@@ -19,9 +19,16 @@
 
 namespace vistf {
 
+/// The ray budget: a distribution over a few thousand bins needs far fewer rays than a 512²
+/// grid. On the 512 x 512 x 40 DICOM series, 256 rays per side cut the optimisation from
+/// 35.4 s to 9.9 s; the D_JS of the designed TF, measured on the full 512² grid, went from
+/// 0.0584 to 0.0593 (BENCHMARKS.md, bench/ray_budget_bench.cpp).
+inline constexpr std::uint32_t kDefaultRaysPerSide = 256;
+
 struct VisibilityParams {
     int views = 6;                 ///< 6: the axis views; otherwise evenly spread on a sphere
-    std::uint32_t image = 0;       ///< rays per view side; 0: the volume's largest dimension (<= 512)
+    /// Rays per view side; 0: the volume's largest dimension, at most kDefaultRaysPerSide.
+    std::uint32_t image = 0;
     double step = 0.5;             ///< sample distance in voxels, as the renderer's
     std::uint32_t intensity_bins = 256, gradient_bins = 16;
     bool jitter = false;

@@ -8,6 +8,7 @@
 
 #include "compute/autotf/optimize.hpp"
 #include "compute/autotf/target.hpp"
+#include "compute/visibility/visibility.hpp"
 
 using namespace vistf;
 
@@ -106,4 +107,21 @@ TEST(NewtonStep, ConvergesOnTheIndependentModel) {
             EXPECT_EQ(r.final_visibility.vis[i], 0.0) << "bin " << i << " has no target but is visible";
         }
     }
+}
+
+TEST(VisibilityRays, TheBudgetCapsRaysPerSideAt256UnlessAsked) {
+    // One ray per voxel column up to the budget; an explicit count wins.
+    auto rays = [](std::size_t nx, std::uint32_t asked) {
+        Volume v;
+        v.dims = {nx, 4, 4};
+        v.type = ScalarType::u8;
+        v.data.assign(nx * 16, std::byte{7});
+        VisibilityParams vp;
+        vp.image = asked;
+        return visibility_params(prepare_volume(v), vp).front().image[0];
+    };
+    EXPECT_EQ(rays(100, 0), 100u);
+    EXPECT_EQ(rays(300, 0), kDefaultRaysPerSide);
+    EXPECT_EQ(kDefaultRaysPerSide, 256u);
+    EXPECT_EQ(rays(300, 400), 400u);
 }

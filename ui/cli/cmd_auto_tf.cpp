@@ -33,6 +33,7 @@ const char* const kHelp =
     "  --prior-int I       prior-knowledge intensity 0..255 (Gaussian weight on the target)\n"
     "  --prior-sigma S     its width in intensity bins (default 20)\n"
     "  --views N           viewpoints (default 6: the axis views)\n"
+    "  --rays N            rays per view side (default: the volume's largest dimension, at most 256)\n"
     "  --iterations N      Newton iterations (default 10); --tolerance D stops earlier\n"
     "  --newton-step S     Newton step s (default 0.05; --step is the old name of this option)\n"
     "  --step-rule R       limit (default): the full diagonal Newton step, each opacity moving by\n"
@@ -64,6 +65,7 @@ AutoTfParams parse_params(ArgParser& args, const GlobalOptions& global) {
     if (const auto x = args.number("--prior-int", 0, 255)) p.target_params.prior_intensity = *x;
     if (const auto x = args.number("--prior-sigma", 0.1, 1000)) p.target_params.prior_sigma = *x;
     if (const auto x = args.integer("--views", 1, 1000)) p.visibility.views = static_cast<int>(*x);
+    if (const auto x = args.integer("--rays", 16, 2048)) p.visibility.image = static_cast<std::uint32_t>(*x);
     if (!global.quiet)  // each evaluation as it lands (the first also records the rays)
         p.newton.on_evaluation = [](int k, double js) { std::fprintf(stderr, "auto-tf: iteration %d: D_JS %.4f\n", k, js); };
     if (const auto x = args.integer("--iterations", 0, 1000)) p.newton.iterations = static_cast<int>(*x);
@@ -185,6 +187,7 @@ int cmd_auto_tf(std::vector<std::string> argv, const GlobalOptions& global) {
     j["segment_rgb"] = r.colors.rgb;
     j["ncut_value"] = r.colors.segmentation.ncut_value;
     j["views"] = params.visibility.views;
+    j["rays_per_view"] = visibility_params(vol, params.visibility).front().image[0];
     j["volume_uploads"] = device_volume.uploads();
     j["output"] = *out;
     j["images"] = images;
