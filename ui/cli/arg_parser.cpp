@@ -1,5 +1,9 @@
 #include "ui/cli/arg_parser.hpp"
 
+#include <unistd.h>
+
+#include <algorithm>
+
 #include <cstdlib>
 
 #include <cstdio>
@@ -112,12 +116,29 @@ void refuse_overwrite(const std::string& output, const std::vector<std::string>&
             throw UsageError(option + " " + output + " would overwrite the input " + in);
 }
 
-void check_outputs(std::initializer_list<std::pair<const char*, std::optional<std::string>>> outputs, const std::vector<std::string>& inputs) {
-    for (const auto& [option, path] : outputs)
-        if (path) {
-            require_output_folder(*path, option);
-            refuse_overwrite(*path, inputs, option);
+void check_output(const OutputSpec& o, const std::vector<std::string>& inputs) {
+    if (!o.path) return;
+    const std::string option = o.option;
+    const std::filesystem::path p(*o.path);
+    std::error_code ec;
+    if (p.filename().empty() || std::filesystem::is_directory(p, ec))
+        throw UsageError(option + " must name a file, but " + *o.path + " is a folder");
+    if (!o.extensions.empty()) {
+        const std::string ext = text::lower(p.extension().string());
+        if (std::find(o.extensions.begin(), o.extensions.end(), ext) == o.extensions.end()) {
+            std::string known;
+            for (const auto& e : o.extensions) known += (known.empty() ? "" : " or ") + e;
+            throw UsageError(option + " " + *o.path + " must end in " + known + " (the format written there)");
         }
+    }
+    require_output_folder(*o.path, option);
+    const std::filesystem::path folder = p.has_parent_path() ? p.parent_path() : std::filesystem::path(".");
+    if (::access(folder.c_str(), W_OK) != 0) throw UsageError(option + ": folder " + folder.string() + " is not writable");
+    refuse_overwrite(*o.path, inputs, option);
+}
+
+void check_outputs(std::initializer_list<OutputSpec> outputs, const std::vector<std::string>& inputs) {
+    for (const auto& o : outputs) check_output(o, inputs);
 }
 
 std::vector<std::int64_t> parse_extent(const std::string& text, std::size_t count, const std::string& option, std::int64_t lo, std::int64_t hi,

@@ -47,9 +47,18 @@ private:
 void require_output_folder(const std::string& path, const std::string& option);
 /// Throws UsageError when writing `output` would replace one of `inputs`.
 void refuse_overwrite(const std::string& output, const std::vector<std::string>& inputs, const std::string& option);
-/// Before any work: each given output (option name, path) must have an existing folder and
-/// must not be one of the inputs.
-void check_outputs(std::initializer_list<std::pair<const char*, std::optional<std::string>>> outputs, const std::vector<std::string>& inputs);
+/// An output a command will write: its option, its path if given, and the extensions it may
+/// have (lower case, with the dot; empty: any).
+struct OutputSpec {
+    const char* option;
+    std::optional<std::string> path;
+    std::vector<std::string> extensions = {};
+};
+/// Before any work: each given output must name a file (not a folder) with one of its
+/// extensions, in an existing, writable folder, and must not be one of the inputs.
+void check_outputs(std::initializer_list<OutputSpec> outputs, const std::vector<std::string>& inputs);
+/// The UsageError of check_outputs for one path.
+void check_output(const OutputSpec& output, const std::vector<std::string>& inputs = {});
 /// `--exposure auto|G` (render, auto-tf): 0 for auto (the default), else the gain G in (0, 64].
 double exposure_option(ArgParser& args);
 /// `count` integers in lo..hi joined by 'x' ("512x384"); `form` names them in the message ("WxH").

@@ -85,7 +85,7 @@ int fixmap(ArgParser& args, Report& report) {
     if (!image || !out) throw UsageError("fixmap needs --image STIM.png and -o MAP.png (see --help)");
     std::vector<std::string> inputs = in.files;
     inputs.push_back(*image);
-    check_outputs({{"-o", out}, {"--overlay", overlay}, {"--binary", binary}}, inputs);
+    check_outputs({{"-o", out, {".png"}}, {"--overlay", overlay, {".png"}}, {"--binary", binary, {".png"}}}, inputs);
     const auto stim = attention::read_rgb_image(*image);
     in.load();
     const std::string stimulus = in.selection.stimulus.empty() ? file_name(*image) : in.selection.stimulus;
@@ -186,7 +186,7 @@ int rank(ArgParser& args, Report& report, const Progress& progress) {
     std::vector<std::string> inputs = in.files;
     inputs.insert(inputs.end(), images.begin(), images.end());
     inputs.push_back(*aoi_path);
-    check_outputs({{"--csv", csv}, {"--markdown", md}}, inputs);
+    check_outputs({{"--csv", csv, {".csv"}}, {"--markdown", md, {".md"}}}, inputs);
     std::error_code ec;
     if (overlays && !std::filesystem::is_directory(*overlays, ec)) throw UsageError("--overlays: folder " + *overlays + " does not exist");
     const auto aois = attention::read_aois(*aoi_path);
@@ -267,7 +267,7 @@ int saliency(ArgParser& args, Report& report) {
     args.finish();
     if (model != "itti") throw UsageError("--model: only \"itti\" (Itti-Koch-Niebur) is available, got \"" + model + "\"");
     if (!image || !out) throw UsageError("saliency needs --image STIM.png and -o SAL.png (see --help)");
-    check_outputs({{"-o", out}, {"--overlay", overlay}}, {*image});
+    check_outputs({{"-o", out, {".png"}}, {"--overlay", overlay, {".png"}}}, {*image});
     const auto stim = attention::read_rgb_image(*image);
     report.stage("read");
     const auto maps = attention::itti_koch(stim, p);

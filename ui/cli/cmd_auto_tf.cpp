@@ -129,7 +129,7 @@ int cmd_auto_tf(std::vector<std::string> argv, const GlobalOptions& global) {
     if (!out) throw UsageError("auto-tf needs -o TF.json");
     if (compare_variants && render_out) throw UsageError("--compare writes its sheet to -o; --render does not apply");
     if (tile && !compare_variants) throw UsageError("--tile applies to --compare only");
-    check_outputs({{"-o", out}, {"--render", render_out}}, {files[0]});
+    check_outputs({{"-o", out, {compare_variants ? ".png" : ".json"}}, {"--render", render_out, {".png"}}}, {files[0]});
 
     const Volume volume = io::read_volume(files[0], ro);
     report.stage("read");

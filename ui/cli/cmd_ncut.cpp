@@ -104,7 +104,7 @@ int cmd_ncut(std::vector<std::string> argv, const GlobalOptions&) {
     args.finish();
     if (files.size() != 1) throw UsageError("ncut takes exactly one MAP (see vistf ncut --help)");
     if (!out) throw UsageError("ncut needs -o LABELS.png");
-    require_output_folder(*out, "-o");
+    check_outputs({{"-o", out, {".png"}}}, {files[0]});
     const std::filesystem::path out_png(*out);
     std::error_code ec;
 
@@ -180,6 +180,7 @@ int cmd_igm_histogram(std::vector<std::string> argv, const GlobalOptions& global
     const auto files = args.positionals();
     args.finish();
     if (files.size() != 1 || !out) throw UsageError("usage: vistf igm-histogram FILE -o HIST.npy (see --help)");
+    check_outputs({{"-o", out, {".npy"}}, {"--png", png, {".png"}}}, {files[0]});
     const Volume v = io::read_volume(files[0], ro);
     report.stage("read");
     const IgmHistogram h = igm_histogram(v, bi, bg);

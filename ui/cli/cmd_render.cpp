@@ -117,7 +117,7 @@ int cmd_render(std::vector<std::string> argv, const GlobalOptions& global) {
     if (!out_arg) throw UsageError("render needs -o OUT.png");
     for (const auto& v : views)
         if (!is_axis_view(v)) throw UsageError("unknown view \"" + v + "\" (use +x -x +y -y +z -z, or --views all6)");
-    check_outputs({{"-o", out_arg}, {"--save-tf", save_tf}}, {files[0]});
+    check_outputs({{"-o", out_arg, {".png"}}, {"--save-tf", save_tf, {".json"}}}, {files[0]});
     const std::filesystem::path out(*out_arg);
     const TransferFunction tf = load_tf_or_preset(*tf_arg);
 

@@ -4,19 +4,13 @@
 
 #include "engine/util/atomic_file.hpp"
 #include "engine/util/errors.hpp"
+#include "ui/cli/arg_parser.hpp"
 
 namespace vistf::cli {
 
 Report::Report(std::string command, std::optional<std::string> path)
     : command_(std::move(command)), path_(std::move(path)), start_(Clock::now()), last_(start_) {
-    if (path_) {
-        const std::filesystem::path p(*path_);
-        std::error_code ec;
-        if (p.filename().empty() || std::filesystem::is_directory(p, ec))
-            throw UsageError("--report must name a file, got \"" + *path_ + "\"");
-        if (p.has_parent_path() && !std::filesystem::is_directory(p.parent_path(), ec))
-            throw UsageError("--report: folder " + p.parent_path().string() + " does not exist");
-    }
+    check_output({"--report", path_, {".json"}});
     json_["command"] = command_;
     json_["timings_s"] = nlohmann::json::object();
 }
