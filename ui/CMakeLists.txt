@@ -3,6 +3,7 @@ add_executable(vistf
   cli/main.cpp
   cli/arg_parser.cpp
   cli/report.cpp
+  cli/tell.cpp
   cli/stderr_progress.cpp
   cli/volume_options.cpp
   cli/cmd_devices.cpp

@@ -33,3 +33,16 @@ TEST(CliOutputs, BadOutputNamesAreUsageErrorsBeforeTheInputIsRead) {
     }
     EXPECT_TRUE(std::filesystem::is_empty(dir)) << "a refused command wrote something";
 }
+
+TEST(CliOutputs, QuietSilencesTheWroteLines) {
+    const auto dir = vistf::test::scratch_dir();
+    const std::string base = "render '" + vistf::test::corpus("good/le.nii").string() + "' --tf ct-bone --size 16x16 --reference -o '";
+    const auto loud = run_vistf(base + (dir / "a.png").string() + "'");
+    ASSERT_EQ(loud.code, 0) << loud.err;
+    EXPECT_NE(loud.out.find("wrote "), std::string::npos) << loud.out;
+    const auto quiet = run_vistf("--quiet " + base + (dir / "b.png").string() + "'");
+    ASSERT_EQ(quiet.code, 0) << quiet.err;
+    EXPECT_EQ(quiet.out, "");
+    EXPECT_EQ(quiet.err, "");
+    EXPECT_TRUE(std::filesystem::exists(dir / "b.png"));
+}

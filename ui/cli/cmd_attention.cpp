@@ -67,7 +67,7 @@ void no_fixation_fields(nlohmann::json& j) {
 
 std::string help_of(const char* usage) { return std::string(usage) + "\n" + kFixationOptionsHelp; }
 
-int fixmap(ArgParser& args, Report& report) {
+int fixmap(ArgParser& args, Report& report, const GlobalOptions& global) {
     if (args.flag("--help")) {
         std::fputs(help_of("usage: vistf attention fixmap --fixations F... --image STIM.png -o MAP.png [--overlay OVER.png]\n"
                            "  [--binary BIN.png] [--report FILE.json]\n"
@@ -98,7 +98,7 @@ int fixmap(ArgParser& args, Report& report) {
     attention::write_grey16_png(*out, m);
     if (overlay) attention::write_rgb_png(*overlay, attention::heat_overlay(stim, m));
     if (binary) attention::write_grey16_png(*binary, attention::binary_fixation_map(sel));
-    std::printf("wrote %s (%d x %d, %zu fixations of %zu participants)\n", out->c_str(), m.width, m.height, sel.total.used, sel.participants.size());
+    tell(global, "wrote %s (%d x %d, %zu fixations of %zu participants)\n", out->c_str(), m.width, m.height, sel.total.used, sel.participants.size());
     auto& j = report.json();
     j["image"] = *image;
     j["stimulus"] = stimulus;
@@ -234,7 +234,7 @@ int rank(ArgParser& args, Report& report, const Progress& progress) {
     return 0;
 }
 
-int saliency(ArgParser& args, Report& report) {
+int saliency(ArgParser& args, Report& report, const GlobalOptions& global) {
     if (args.flag("--help")) {
         std::fputs("usage: vistf attention saliency --image STIM.png [--model itti] -o SAL.png [--overlay OVER.png]\n"
                    "  [--conspicuity] [--map-level L] [--border F] [--blur F] [--report FILE.json]\n"
@@ -287,7 +287,7 @@ int saliency(ArgParser& args, Report& report) {
             j["outputs"].push_back(path.string());
         }
     }
-    std::printf("wrote %s (%d x %d, Itti-Koch, maps at level %d)\n", out->c_str(), stim.width, stim.height, p.map_level);
+    tell(global, "wrote %s (%d x %d, Itti-Koch, maps at level %d)\n", out->c_str(), stim.width, stim.height, p.map_level);
     no_fixation_fields(j);
     j["image"] = *image;
     j["model"] = "itti";
@@ -403,10 +403,10 @@ int cmd_attention(std::vector<std::string> argv, const GlobalOptions& global) {
     argv.erase(argv.begin());
     ArgParser args(sub, std::move(argv));
     Report report("attention " + sub, args.value("--report"));
-    if (sub == "fixmap") return fixmap(args, report);
+    if (sub == "fixmap") return fixmap(args, report, global);
     if (sub == "aoi") return aoi(args, report);
     if (sub == "rank") return rank(args, report, *global.progress);
-    if (sub == "saliency") return saliency(args, report);
+    if (sub == "saliency") return saliency(args, report, global);
     if (sub == "score") return score(args, report);
     throw UsageError("unknown attention subcommand \"" + sub + "\" (fixmap, aoi, rank, saliency, score)");
 }

@@ -90,7 +90,7 @@ int compare(const std::string& input, const DeviceVolume& volume, const AutoTfPa
                    {"visibility_setup", c.timings_s.visibility_setup},
                    {"optimization_and_render", c.timings_s.optimization_and_render}});
     write_png(out, c.sheet);
-    std::printf("wrote %s: int, gmag, occ-int / occ-gmag, prop-int, prop-gmag\n", out.c_str());
+    tell(global, "wrote %s: int, gmag, occ-int / occ-gmag, prop-int, prop-gmag\n", out.c_str());
     nlohmann::json variants = nlohmann::json::array();
     for (const auto& v : c.variants)
         variants.push_back({{"target", v.target}, {"js_divergence", v.js_divergence}, {"js_divergence_to_int_target", v.js_divergence_to_int_target}});
@@ -152,7 +152,7 @@ int cmd_auto_tf(std::vector<std::string> argv, const GlobalOptions& global) {
     r.tf.provenance["input"] = files[0];
     const std::vector<double>& js = r.js_divergence();
     save_transfer_function(*out, r.tf);
-    std::printf("wrote %s%s\n", out->c_str(), js.empty() ? "" : (" (D_JS " + std::to_string(js.front()) + " -> " + std::to_string(js.back()) + ")").c_str());
+    tell(global, "wrote %s%s\n", out->c_str(), js.empty() ? "" : (" (D_JS " + std::to_string(js.front()) + " -> " + std::to_string(js.back()) + ")").c_str());
 
     const AutoTfDiagnostics d = auto_tf_diagnostics(r);
     std::vector<std::string> images;
@@ -162,7 +162,7 @@ int cmd_auto_tf(std::vector<std::string> argv, const GlobalOptions& global) {
         const auto path = beside(*out, suffix);
         write_png(path, *image);
         images.push_back(path.string());
-        std::printf("wrote %s\n", path.c_str());
+        tell(global, "wrote %s\n", path.c_str());
     }
 
     if (render_out) {
@@ -174,7 +174,7 @@ int cmd_auto_tf(std::vector<std::string> argv, const GlobalOptions& global) {
         const std::filesystem::path rp(*render_out);
         const auto sheet = rp.parent_path() / (rp.stem().string() + "_views" + rp.extension().string());
         write_png(sheet, rendered.sheet);
-        std::printf("wrote %s and %s\n", render_out->c_str(), sheet.c_str());
+        tell(global, "wrote %s and %s\n", render_out->c_str(), sheet.c_str());
         report.stage("render");
     }
     auto& j = report.json();

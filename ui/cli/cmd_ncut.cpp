@@ -80,7 +80,7 @@ void write_label_png(const std::filesystem::path& path, int w, int h, const std:
 
 }  // namespace
 
-int cmd_ncut(std::vector<std::string> argv, const GlobalOptions&) {
+int cmd_ncut(std::vector<std::string> argv, const GlobalOptions& global) {
     ArgParser args("ncut", std::move(argv));
     if (args.flag("--help")) {
         std::fputs(kNcutHelp, stdout);
@@ -129,7 +129,7 @@ int cmd_ncut(std::vector<std::string> argv, const GlobalOptions&) {
     report.stage("segment");
     write_label_png(out_png, map.width, map.height, res.labels);
     io::write_label_csv(csv, map.width, map.height, res.labels);
-    std::printf("wrote %s and %s: %zu segments, Ncut %.6g (eigen %.3f s, discretize %.3f s)\n", out_png.c_str(), csv.c_str(),
+    tell(global, "wrote %s and %s: %zu segments, Ncut %.6g (eigen %.3f s, discretize %.3f s)\n", out_png.c_str(), csv.c_str(),
                 res.segment_sizes.size(), res.ncut_value, res.timings_s.eigen, res.timings_s.discretize);
 
     auto& j = report.json();
@@ -200,7 +200,7 @@ int cmd_igm_histogram(std::vector<std::string> argv, const GlobalOptions& global
             }
         write_png(*png, static_cast<std::uint32_t>(m.width), static_cast<std::uint32_t>(m.height), rgba);
     }
-    std::printf("wrote %s (%d x %d, log scale)\n", out->c_str(), bi, bg);
+    tell(global, "wrote %s (%d x %d, log scale)\n", out->c_str(), bi, bg);
     auto& j = report.json();
     j["input"] = files[0];
     j["bins"] = {bi, bg};

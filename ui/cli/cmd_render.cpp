@@ -181,7 +181,7 @@ int cmd_render(std::vector<std::string> argv, const GlobalOptions& global) {
         written.push_back(*save_tf);
     }
     report.stage("write");
-    for (const auto& w : written) std::printf("wrote %s\n", w.c_str());
+    for (const auto& w : written) tell(global, "wrote %s\n", w.c_str());
 
     auto& j = report.json();
     j["input"] = files[0];

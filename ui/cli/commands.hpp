@@ -10,10 +10,13 @@ namespace vistf::cli {
 
 struct GlobalOptions {
     std::string device;  ///< --device NAME
-    bool quiet = false;  ///< --quiet: no progress on stderr
+    bool quiet = false;  ///< --quiet: no progress on stderr, no "wrote ..." lines on stdout
     /// Where long work reports (stderr lines, Ctrl-C cancels): set by main.
     const Progress* progress = &Progress::none();
 };
+
+/// A line for the user on stdout ("wrote ..."), printf-style; nothing under --quiet.
+void tell(const GlobalOptions& global, const char* format, ...) __attribute__((format(printf, 2, 3)));
 
 int cmd_devices(std::vector<std::string> args, const GlobalOptions& global);
 int cmd_info(std::vector<std::string> args, const GlobalOptions& global);

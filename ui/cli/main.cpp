@@ -27,6 +27,7 @@ const char* const kUsage =
     "  igm-histogram  the log intensity x gradient-magnitude histogram of a volume (.npy)\n"
     "  attention fixation maps, AOI attention and ranking, Itti-Koch saliency, benchmark metrics\n"
     "\n"
+    "--quiet silences progress (stderr) and the \"wrote ...\" lines (stdout).\n"
     "Every command takes --help and --report FILE.json. Exit codes: 0 ok, 2 usage error,\n"
     "3 bad input, 4 device error. VISTF_DEVICE picks a device, VISTF_VALIDATION=1 turns on\n"
     "the Vulkan validation layers.\n";
