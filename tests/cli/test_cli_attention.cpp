@@ -192,3 +192,17 @@ TEST(CliAttention, BadInputFailsClearlyAndOverwritesNothing) {
     r = run_vistf("attention tally");
     EXPECT_EQ(r.code, 2);
 }
+
+TEST(CliAttention, AMisspeltOptionIsNamedAndHintsNameTheWholeCommand) {
+    const auto dir = test::scratch_dir();
+    // --fixation (singular): the typo is what is reported, not the missing --fixations.
+    const auto typo = run_vistf("attention fixmap --fixation a.csv --image b.png -o " + q(dir / "m.png"));
+    EXPECT_EQ(typo.code, 2);
+    EXPECT_NE(typo.err.find("unknown option or extra argument \"--fixation\""), std::string::npos) << typo.err;
+    EXPECT_NE(typo.err.find("see vistf attention fixmap --help"), std::string::npos) << typo.err;
+    const auto missing = run_vistf("attention fixmap --image b.png -o " + q(dir / "m.png"));
+    EXPECT_EQ(missing.code, 2);
+    EXPECT_NE(missing.err.find("--fixations F... is required (see vistf attention fixmap --help)"), std::string::npos) << missing.err;
+    const auto score = run_vistf("attention score --fixations a.csv");
+    EXPECT_NE(score.err.find("see vistf attention score --help"), std::string::npos) << score.err;
+}

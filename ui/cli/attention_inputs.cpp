@@ -37,9 +37,12 @@ std::string file_name(const std::string& s) { return std::filesystem::path(s).fi
 
 }  // namespace
 
-void FixationInputs::parse_options(ArgParser& args, bool required) {
+void FixationInputs::require_files(const ArgParser& args) const {
+    if (files.empty()) throw UsageError("--fixations F... is required (see vistf " + args.command() + " --help)");
+}
+
+void FixationInputs::parse_options(ArgParser& args) {
     files = args.list("--fixations");
-    if (required && files.empty()) throw UsageError("--fixations F... is required (see vistf attention " + args.command() + " --help)");
     if (const auto m = args.value("--stimulus-msg")) stimulus_msg = *m;
     if (const auto s = args.value("--stimulus")) selection.stimulus = *s;
     if (const auto e = args.value("--eye")) selection.eye = attention::parse_eye_choice(*e);

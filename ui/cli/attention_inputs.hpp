@@ -26,8 +26,10 @@ struct FixationInputs {
     double cutoff = 8.0;
     std::vector<io::GazeRecording> recordings;
 
-    /// Reads the options (before ArgParser::finish); `required`: --fixations must be given.
-    void parse_options(ArgParser& args, bool required);
+    /// Reads the options (before ArgParser::finish).
+    void parse_options(ArgParser& args);
+    /// After ArgParser::finish (so that a misspelt option is reported as such first).
+    void require_files(const ArgParser& args) const;
     /// Reads the files; prints their warnings (counted) to stderr.
     void load();
     /// The fixations on `stimulus` (a file name; empty: all) placed on a width x height grid.

@@ -76,13 +76,14 @@ int fixmap(ArgParser& args, Report& report, const GlobalOptions& global) {
         return 0;
     }
     FixationInputs in;
-    in.parse_options(args, true);
+    in.parse_options(args);
     const auto image = args.value("--image");
     const auto out = args.value("-o");
     const auto overlay = args.value("--overlay");
     const auto binary = args.value("--binary");
     args.finish();
-    if (!image || !out) throw UsageError("fixmap needs --image STIM.png and -o MAP.png (see --help)");
+    in.require_files(args);
+    if (!image || !out) throw UsageError("fixmap needs --image STIM.png and -o MAP.png (see vistf attention fixmap --help)");
     std::vector<std::string> inputs = in.files;
     inputs.push_back(*image);
     check_outputs({{"-o", out, {".png"}}, {"--overlay", overlay, {".png"}}, {"--binary", binary, {".png"}}}, inputs);
@@ -127,12 +128,12 @@ int aoi(ArgParser& args, Report& report) {
         return 0;
     }
     FixationInputs in;
-    in.parse_options(args, false);
+    in.parse_options(args);
     const auto map_path = args.value("--map");
     const auto image = args.value("--image");
     const auto aoi_path = args.value("--aoi");
     args.finish();
-    if (!aoi_path) throw UsageError("aoi needs --aoi AOI.json (see --help)");
+    if (!aoi_path) throw UsageError("aoi needs --aoi AOI.json (see vistf attention aoi --help)");
     if (static_cast<bool>(map_path) == !in.files.empty()) throw UsageError("aoi takes either --map MAP.png or --fixations F... with --image STIM.png");
     const auto aois = attention::read_aois(*aoi_path);
     Map m;
@@ -174,14 +175,15 @@ int rank(ArgParser& args, Report& report, const Progress& progress) {
         return 0;
     }
     FixationInputs in;
-    in.parse_options(args, true);
+    in.parse_options(args);
     const auto images = args.list("--images");
     const auto aoi_path = args.value("--aoi");
     const auto csv = args.value("--csv");
     const auto md = args.value("--markdown");
     const auto overlays = args.value("--overlays");
     args.finish();
-    if (images.size() < 1 || !aoi_path) throw UsageError("rank needs --images A.png B.png ... and --aoi AOI.json (see --help)");
+    in.require_files(args);
+    if (images.size() < 1 || !aoi_path) throw UsageError("rank needs --images A.png B.png ... and --aoi AOI.json (see vistf attention rank --help)");
     if (!in.selection.stimulus.empty()) throw UsageError("rank takes each image's own fixations; --stimulus does not apply");
     std::vector<std::string> inputs = in.files;
     inputs.insert(inputs.end(), images.begin(), images.end());
@@ -266,7 +268,7 @@ int saliency(ArgParser& args, Report& report, const GlobalOptions& global) {
     }
     args.finish();
     if (model != "itti") throw UsageError("--model: only \"itti\" (Itti-Koch-Niebur) is available, got \"" + model + "\"");
-    if (!image || !out) throw UsageError("saliency needs --image STIM.png and -o SAL.png (see --help)");
+    if (!image || !out) throw UsageError("saliency needs --image STIM.png and -o SAL.png (see vistf attention saliency --help)");
     check_outputs({{"-o", out, {".png"}}, {"--overlay", overlay, {".png"}}}, {*image});
     const auto stim = attention::read_rgb_image(*image);
     report.stage("read");
@@ -312,7 +314,7 @@ int score(ArgParser& args, Report& report) {
         return 0;
     }
     FixationInputs in;
-    in.parse_options(args, true);
+    in.parse_options(args);
     const auto sal_path = args.value("--saliency");
     const auto image = args.value("--image");
     const auto fc_path = args.value("--fixation-map");
@@ -323,7 +325,8 @@ int score(ArgParser& args, Report& report) {
     int splits = 100;
     if (const auto s = args.integer("--splits", 1, 100000)) splits = static_cast<int>(*s);
     args.finish();
-    if (!sal_path) throw UsageError("score needs --saliency SAL.png (see --help)");
+    in.require_files(args);
+    if (!sal_path) throw UsageError("score needs --saliency SAL.png (see vistf attention score --help)");
     std::vector<std::string> wanted;
     if (metrics_arg == "all") wanted.assign(std::begin(kMetricNames), std::end(kMetricNames));
     else
@@ -401,7 +404,7 @@ int cmd_attention(std::vector<std::string> argv, const GlobalOptions& global) {
     }
     const std::string sub = argv[0];
     argv.erase(argv.begin());
-    ArgParser args(sub, std::move(argv));
+    ArgParser args("attention " + sub, std::move(argv));  // its hints name the whole command
     Report report("attention " + sub, args.value("--report"));
     if (sub == "fixmap") return fixmap(args, report, global);
     if (sub == "aoi") return aoi(args, report);
