@@ -9,6 +9,7 @@
 #include "compute/attention/fixation_selection.hpp"
 #include "engine/io/eyelink_asc.hpp"
 #include "engine/io/fixation_csv.hpp"
+#include "engine/io/gaze_file.hpp"
 #include "engine/util/errors.hpp"
 #include "tests/support/paths.hpp"
 
@@ -165,14 +166,15 @@ TEST(GazeFiles, MalformedFilesFailWithFileAndLine) {
         {"csv_negative_duration.csv", "line 2: negative fixation duration"},
         {"csv_empty.csv", "empty fixation list"},
         {"csv_duplicate_column.csv", "line 1: header names column \"subject\" twice"},
+        {"csv_unknown_header.csv", "header has no \"image\" column (expected image,subject,x,y"},
     };
     int checked = 0;
     for (const auto& entry : std::filesystem::directory_iterator(test::corpus("gaze/bad"))) {
         const std::string file = entry.path().filename().string();
         ASSERT_TRUE(expected.count(file)) << file << " has no expected message here";
         try {
-            if (entry.path().extension() == ".csv") io::read_fixation_csv(entry.path());
-            else io::read_eyelink_asc(entry.path());
+            // As the commands read them: by name and content (read_gaze_file).
+            io::read_gaze_file(entry.path(), {}, false);
             ADD_FAILURE() << file << ": parsed without error";
         } catch (const InputError& e) {
             const std::string what = e.what();
