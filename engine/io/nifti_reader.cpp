@@ -1,5 +1,8 @@
-// NIfTI-1 (.nii, .nii.gz, and .hdr/.img pairs). Layout per nifti1.h (348-byte header).
+// NIfTI-1 and NIfTI-2 (.nii, .nii.gz, and .hdr/.img pairs), both byte orders. Layouts per
+// nifti1.h (348-byte header) and nifti2.h (540 bytes: int64 dims, doubles); the same rules
+// for spacing (sform column norms, else pixdim), scaling and 4-D files apply to both.
 #include <cmath>
+#include <array>
 #include <cstdint>
 #include <string>
 
@@ -11,7 +14,7 @@ namespace vistf::io {
 
 namespace {
 
-constexpr std::size_t kHeaderSize = 348;
+constexpr std::size_t kHeaderSize = 348, kHeader2Size = 540;
 
 class HeaderView {
 public:
@@ -54,6 +57,63 @@ std::string nifti_type_name(std::int16_t code) {
     }
 }
 
+// The header fields vistf uses, from either version.
+struct NiftiFields {
+    std::size_t header_size = 348;
+    bool swapped = false, single_file = true;
+    std::int64_t ndim = 0;
+    std::array<std::int64_t, 7> dim{};
+    std::int16_t datatype = 0, bitpix = 0;
+    std::array<double, 3> pixdim{};
+    double vox_offset = 0, slope = 0, inter = 0;
+    int sform_code = 0;
+    std::array<double, 12> srow{};
+};
+
+NiftiFields nifti1_fields(ByteView bytes, bool swapped, const std::string& name) {
+    const HeaderView h(bytes, swapped);
+    NiftiFields f;
+    f.swapped = swapped;
+    const std::string_view magic = h.chars(344, 4);
+    f.single_file = magic == std::string_view("n+1\0", 4);
+    if (!f.single_file && magic != std::string_view("ni1\0", 4)) throw InputError(name + ": wrong NIfTI magic (expected \"n+1\" or \"ni1\")");
+    f.ndim = h.get<std::int16_t>(40);
+    for (int i = 0; i < 7; ++i) f.dim[i] = h.get<std::int16_t>(42 + 2 * i);
+    f.datatype = h.get<std::int16_t>(70);
+    f.bitpix = h.get<std::int16_t>(72);
+    for (int j = 0; j < 3; ++j) f.pixdim[j] = h.get<float>(80 + 4 * j);
+    f.vox_offset = h.get<float>(108);
+    f.slope = h.get<float>(112);
+    f.inter = h.get<float>(116);
+    f.sform_code = h.get<std::int16_t>(254);
+    for (int k = 0; k < 12; ++k) f.srow[k] = h.get<float>(280 + 4 * k);
+    return f;
+}
+
+// NIfTI-2 (nifti2.h): 540 bytes, int64 dims and offset, double pixdim, scaling and srow.
+NiftiFields nifti2_fields(ByteView bytes, bool swapped, const std::string& name) {
+    const HeaderView h(bytes, swapped);
+    NiftiFields f;
+    f.header_size = 540;
+    f.swapped = swapped;
+    const std::string_view magic = h.chars(4, 8);
+    f.single_file = magic == std::string_view("n+2\0\r\n\032\n", 8);
+    if (!f.single_file && magic != std::string_view("ni2\0\r\n\032\n", 8))
+        throw InputError(name + ": wrong NIfTI-2 magic (expected \"n+2\" or \"ni2\" followed by \\r\\n\\032\\n)");
+    f.datatype = h.get<std::int16_t>(12);
+    f.bitpix = h.get<std::int16_t>(14);
+    f.ndim = h.get<std::int64_t>(16);
+    for (int i = 0; i < 7; ++i) f.dim[i] = h.get<std::int64_t>(24 + 8 * i);
+    for (int j = 0; j < 3; ++j) f.pixdim[j] = h.get<double>(112 + 8 * j);
+    const std::int64_t offset = h.get<std::int64_t>(168);
+    f.vox_offset = static_cast<double>(offset);
+    f.slope = h.get<double>(176);
+    f.inter = h.get<double>(184);
+    f.sform_code = h.get<std::int32_t>(348);
+    for (int k = 0; k < 12; ++k) f.srow[k] = h.get<double>(400 + 8 * k);
+    return f;
+}
+
 }  // namespace
 
 Volume read_nifti(ByteView file, const std::string& name, const DataFileLoader& load, const Progress& progress) {
@@ -61,75 +121,68 @@ Volume read_nifti(ByteView file, const std::string& name, const DataFileLoader& 
     const bool gz = is_gzip(file);
     ByteView bytes = file;
     if (gz) {
-        inflated = inflate(file, kHeaderSize, name, /*allow_short=*/true, progress);
+        inflated = inflate(file, kHeader2Size, name, /*allow_short=*/true, progress);
         bytes = inflated;
     }
     if (bytes.size() < kHeaderSize)
         throw InputError(name + ": too short for a NIfTI-1 header (" + std::to_string(bytes.size()) + " of 348 bytes)");
 
-    const std::int32_t sizeof_hdr = load_le<std::int32_t>(bytes.data());
-    bool swapped = false;
-    if (sizeof_hdr != 348) {
-        if (load_swapped<std::int32_t>(bytes.data()) == 348) swapped = true;
-        else if (sizeof_hdr == 540 || load_swapped<std::int32_t>(bytes.data()) == 540)
-            throw InputError(name + ": NIfTI-2 files are not supported (convert to NIfTI-1)");
-        else
-            throw InputError(name + ": not a NIfTI-1 file (header size field is " + std::to_string(sizeof_hdr) + ", expected 348)");
+    const std::int32_t sizeof_hdr = load_le<std::int32_t>(bytes.data()), swapped_size = load_swapped<std::int32_t>(bytes.data());
+    NiftiFields f;
+    if (sizeof_hdr == 348 || swapped_size == 348) {
+        f = nifti1_fields(bytes, sizeof_hdr != 348, name);
+    } else if (sizeof_hdr == 540 || swapped_size == 540) {
+        if (bytes.size() < kHeader2Size)
+            throw InputError(name + ": too short for a NIfTI-2 header (" + std::to_string(bytes.size()) + " of 540 bytes)");
+        f = nifti2_fields(bytes, sizeof_hdr != 540, name);
+    } else {
+        throw InputError(name + ": not a NIfTI file (header size field is " + std::to_string(sizeof_hdr) + ", expected 348 or 540)");
     }
-    const HeaderView h(bytes, swapped);
-    const std::string_view magic = h.chars(344, 4);
-    const bool single_file = magic == std::string_view("n+1\0", 4);
-    const bool pair = magic == std::string_view("ni1\0", 4);
-    if (!single_file && !pair) throw InputError(name + ": wrong NIfTI magic (expected \"n+1\" or \"ni1\")");
 
     VolumeHeader vh;
-    vh.format = "nifti";
-    vh.big_endian = swapped;
-    const std::int16_t ndim = h.get<std::int16_t>(40);
+    vh.format = f.header_size == 540 ? "nifti2" : "nifti";
+    vh.big_endian = f.swapped;
+    const std::int64_t ndim = f.ndim;
     if (ndim < 1 || ndim > 7) throw InputError(name + ": invalid dim[0] = " + std::to_string(ndim) + " (must be 1..7)");
     std::int64_t frames = 1;
     for (int i = 1; i <= 7; ++i) {
-        const std::int64_t d = i <= ndim ? h.get<std::int16_t>(40 + 2 * i) : 1;
+        const std::int64_t d = i <= ndim ? f.dim[static_cast<std::size_t>(i - 1)] : 1;
         if (d < 1) throw InputError(name + ": invalid dim[" + std::to_string(i) + "] = " + std::to_string(d));
-        if (i <= 3) vh.dims[i - 1] = d;
-        else frames *= d;
+        if (i <= 3) vh.dims[static_cast<std::size_t>(i - 1)] = d;
+        else if (frames <= (std::int64_t{1} << 40) / d) frames *= d;
     }
     if (frames > 1)
         vh.warnings.push_back(name + ": has " + std::to_string(frames) + " volumes (4-D); using the first");
 
-    const std::int16_t datatype = h.get<std::int16_t>(70);
+    const std::int16_t datatype = f.datatype;
     const auto type = nifti_type(datatype);
     if (!type)
         throw InputError(name + ": unsupported NIfTI datatype " + std::to_string(datatype) + " (" + nifti_type_name(datatype) + ")");
     vh.type = *type;
-    const std::int16_t bitpix = h.get<std::int16_t>(72);
+    const std::int16_t bitpix = f.bitpix;
     if (bitpix != 0 && static_cast<std::size_t>(bitpix) != 8 * scalar_size(vh.type))
         vh.warnings.push_back(name + ": bitpix " + std::to_string(bitpix) + " disagrees with datatype; using the datatype");
 
     // Spacing: the sform's column norms when present (as nibabel prefers), else pixdim.
-    const std::int16_t sform_code = h.get<std::int16_t>(254);
-    if (sform_code > 0) {
+    if (f.sform_code > 0) {
         for (int j = 0; j < 3; ++j) {
             double s2 = 0;
-            for (int row = 0; row < 3; ++row) {
-                const double m = h.get<float>(280 + 16 * row + 4 * j);
-                s2 += m * m;
-            }
-            vh.spacing[j] = std::sqrt(s2);
+            for (int row = 0; row < 3; ++row) s2 += f.srow[static_cast<std::size_t>(4 * row + j)] * f.srow[static_cast<std::size_t>(4 * row + j)];
+            vh.spacing[static_cast<std::size_t>(j)] = std::sqrt(s2);
         }
     } else {
-        for (int j = 0; j < 3; ++j) vh.spacing[j] = std::fabs(h.get<float>(80 + 4 * j));
+        for (int j = 0; j < 3; ++j) vh.spacing[static_cast<std::size_t>(j)] = std::fabs(f.pixdim[static_cast<std::size_t>(j)]);
     }
-    for (int j = ndim; j < 3; ++j) vh.spacing[j] = 1;  // axes the file does not have
+    for (std::int64_t j = ndim; j < 3; ++j) vh.spacing[static_cast<std::size_t>(j)] = 1;  // axes the file does not have
 
-    const float slope = h.get<float>(112), inter = h.get<float>(116);
-    if (std::isfinite(slope) && slope != 0) {
-        vh.slope = slope;
-        vh.intercept = std::isfinite(inter) ? inter : 0.0;
+    if (std::isfinite(f.slope) && f.slope != 0) {
+        vh.slope = f.slope;
+        vh.intercept = std::isfinite(f.inter) ? f.inter : 0.0;
     }
+    const bool pair = !f.single_file;
 
-    const float vox_offset_f = h.get<float>(108);
-    if (!std::isfinite(vox_offset_f) || vox_offset_f < 0 || vox_offset_f > 1e12f)
+    const double vox_offset_f = f.vox_offset;
+    if (!std::isfinite(vox_offset_f) || vox_offset_f < 0 || vox_offset_f > 1e12)
         throw InputError(name + ": invalid vox_offset " + std::to_string(vox_offset_f));
     const std::size_t payload_bytes = checked_payload_bytes(vh, name);
 
@@ -146,7 +199,7 @@ Volume read_nifti(ByteView file, const std::string& name, const DataFileLoader& 
         return make_volume(std::move(vh), Bytes(data.begin() + static_cast<std::ptrdiff_t>(off), data.end()), img);
     }
     const std::size_t offset = static_cast<std::size_t>(vox_offset_f);
-    if (offset < kHeaderSize) throw InputError(name + ": vox_offset " + std::to_string(offset) + " lies inside the header");
+    if (offset < f.header_size) throw InputError(name + ": vox_offset " + std::to_string(offset) + " lies inside the header");
     if (gz) {
         inflated = inflate(file, offset + payload_bytes, name, /*allow_short=*/true, progress);
         bytes = inflated;

@@ -32,6 +32,8 @@ Volume read_nrrd(ByteView file, const std::string& name, const DataFileLoader& l
 Volume read_metaimage(ByteView file, const std::string& name, const DataFileLoader& load, const Progress& progress = Progress::none());
 Volume read_vti(ByteView file, const std::string& name);
 Volume read_slc(ByteView file, const std::string& name);
+/// FreeSurfer .mgh, or .mgz (gzip'd); the first frame of a multi-frame file.
+Volume read_mgh(ByteView file, const std::string& name, const Progress& progress = Progress::none());
 Volume read_raw(ByteView file, const std::string& name, const RawLayout& layout);
 /// A DICOM series: every file of `folder` (or one file) via GDCM, one series only, slices
 /// sorted by image position along the slice normal, rescale slope/intercept applied.

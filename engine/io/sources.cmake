@@ -13,6 +13,7 @@ set(VISTF_IO_SOURCES
   engine/io/metaimage_reader.cpp
   engine/io/vti_reader.cpp
   engine/io/slc_reader.cpp
+  engine/io/mgh_reader.cpp
   engine/io/dicom_reader.cpp
   engine/io/volume_reader.cpp
   engine/io/map_io.cpp

@@ -12,13 +12,34 @@ bool ends_with(const std::string& s, const char* suffix) {
     return s.size() >= suf.size() && text::lower(s.substr(s.size() - suf.size())) == suf;
 }
 
-std::string format_from_magic(ByteView b) {
+// The format a file's first bytes announce ("" when they announce none). A gzip'd file is
+// looked into: NIfTI (.nii.gz) and FreeSurfer MGZ are the whole-file gzip formats read here;
+// "gzip" when its start does not tell which.
+std::string format_from_magic(ByteView b, const std::string& name) {
+    if (is_gzip(b)) {
+        Bytes head;
+        try {
+            head = inflate(b, 544, name, /*allow_short=*/true);
+        } catch (const InputError&) {
+            return "gzip";  // the reader the name picks reports the broken stream
+        }
+        const std::string inner = format_from_magic(head, name);
+        return inner == "mgh" || inner == "nifti" ? inner : "gzip";
+    }
     const std::string_view t = as_text(b.subspan(0, std::min<std::size_t>(b.size(), 512)));
     if (t.substr(0, 7) == "NRRD000") return "nrrd";
     if (t.find("<VTKFile") != std::string_view::npos) return "vti";
     if (t.substr(0, 5) == "11111") return "slc";
-    if (b.size() >= 348 && (t.substr(344, 3) == "n+1" || t.substr(344, 3) == "ni1")) return "nifti";
-    if (is_gzip(b)) return "nifti";  // the one gzip'd whole-file format we read
+    if (b.size() >= 4) {
+        const std::int32_t le = load_le<std::int32_t>(b.data()), be = load_swapped<std::int32_t>(b.data());
+        if (b.size() >= 348 && (le == 348 || be == 348) && (t.substr(344, 3) == "n+1" || t.substr(344, 3) == "ni1")) return "nifti";
+        if (b.size() >= 12 && (le == 540 || be == 540) && (t.substr(4, 3) == "n+2" || t.substr(4, 3) == "ni2")) return "nifti";
+        // MGH: version 1 big-endian, then three positive dimensions (checked on a prefix
+        // too, so that a cut .mgz is still recognised and reported as such).
+        if (b.size() >= 16 && be == 1 && load_swapped<std::int32_t>(b.data() + 4) > 0 && load_swapped<std::int32_t>(b.data() + 8) > 0 &&
+            load_swapped<std::int32_t>(b.data() + 12) > 0)
+            return "mgh";
+    }
     if (b.size() >= 132 && t.substr(128, 4) == "DICM") return "dicom";
     if (text::starts_with_nocase(t, "ObjectType") || text::starts_with_nocase(t, "NDims")) return "metaimage";
     return "";
@@ -39,12 +60,10 @@ DataFileLoader loader_beside(const std::filesystem::path& header) {
 
 }  // namespace
 
-std::string detect_format(const std::filesystem::path& path, const ReadOptions& options) {
-    if (options.raw) return "raw";
-    std::error_code ec;
-    if (std::filesystem::is_directory(path, ec)) return "dicom";
+std::string format_from_extension(const std::filesystem::path& path) {
     const std::string s = path.filename().string();
     if (ends_with(s, ".nii") || ends_with(s, ".nii.gz") || ends_with(s, ".hdr")) return "nifti";
+    if (ends_with(s, ".mgh") || ends_with(s, ".mgz")) return "mgh";
     if (ends_with(s, ".nrrd") || ends_with(s, ".nhdr")) return "nrrd";
     if (ends_with(s, ".mha") || ends_with(s, ".mhd")) return "metaimage";
     if (ends_with(s, ".vti")) return "vti";
@@ -57,20 +76,25 @@ Volume read_volume(const std::filesystem::path& path, const ReadOptions& options
     const std::string name = path.string();
     std::error_code ec;
     if (!std::filesystem::exists(path, ec)) throw InputError(name + ": no such file or folder");
-    std::string format = detect_format(path, options);
     const Progress& progress = options.progress ? *options.progress : Progress::none();
-    if (format == "dicom") return read_dicom(path, progress);
+    if (std::filesystem::is_directory(path, ec)) return read_dicom(path, progress);
     const Bytes bytes = read_file(path);
-    if (format.empty()) format = format_from_magic(bytes);
+    if (options.raw) return read_raw(bytes, name, *options.raw);
+    // What the bytes say first; the name only where they say nothing (headers without magic).
+    std::string format = format_from_magic(bytes, name);
+    if (format.empty() || format == "gzip") {
+        const std::string by_name = format_from_extension(path);
+        format = !by_name.empty() ? by_name : format == "gzip" ? "nifti" : "";  // .nii.gz is the usual gzip'd volume
+    }
     if (format == "dicom") return read_dicom(path, progress);
-    if (format == "raw") return read_raw(bytes, name, *options.raw);
     if (format == "nifti") return read_nifti(bytes, name, loader_beside(path), progress);
+    if (format == "mgh") return read_mgh(bytes, name, progress);
     if (format == "nrrd") return read_nrrd(bytes, name, loader_beside(path), progress);
     if (format == "metaimage") return read_metaimage(bytes, name, loader_beside(path), progress);
     if (format == "vti") return read_vti(bytes, name);
     if (format == "slc") return read_slc(bytes, name);
-    throw InputError(name + ": unknown volume format (supported: .nii .nii.gz .hdr/.img .nrrd .nhdr .mha .mhd .vti .slc, "
-                     "a DICOM folder, or raw with --dims and --type)");
+    throw InputError("unknown volume format '" + name + "' (known: .nii .nii.gz .hdr/.img .mgz .mgh .nrrd .nhdr .mha .mhd .vti .slc, "
+                     "DICOM files or folders, raw with --dims and --type)");
 }
 
 }  // namespace vistf::io

@@ -1,6 +1,7 @@
 #pragma once
-// Reads a volume from any supported format, chosen by extension (or, failing that, by the
-// file's magic bytes). A folder is read as a DICOM series.
+// Reads a volume from any supported format, chosen by the file's first bytes (magic numbers,
+// header sizes; inside gzip too), or by its extension where they announce none. A folder is
+// read as a DICOM series.
 #include <filesystem>
 #include <optional>
 
@@ -20,8 +21,9 @@ struct ReadOptions {
 /// Throws InputError naming the path on any problem; never returns a partial volume.
 Volume read_volume(const std::filesystem::path& path, const ReadOptions& options = {});
 
-/// The format read_volume would use for `path` ("nifti", "nrrd", "metaimage", "vti", "slc",
-/// "dicom", "raw"), or an empty string when unknown.
-std::string detect_format(const std::filesystem::path& path, const ReadOptions& options = {});
+/// The format its name suggests ("nifti", "mgh", "nrrd", "metaimage", "vti", "slc", "dicom"),
+/// or "". read_volume goes by the file's first bytes first and by the name only where
+/// they announce no format.
+std::string format_from_extension(const std::filesystem::path& path);
 
 }  // namespace vistf::io

@@ -46,6 +46,31 @@ def nifti_header(dims=DIMS, datatype=4, bitpix=16, spacing=SPACING, endian="<", 
     return bytes(h) + b"\0\0\0\0"
 
 
+def nifti2_header(dims=DIMS, datatype=4, bitpix=16, spacing=SPACING, endian="<", magic=b"n+2\0\r\n\032\n", vox_offset=544):
+    h = bytearray(540)
+    struct.pack_into(endian + "i", h, 0, 540)
+    h[4:12] = magic
+    struct.pack_into(endian + "hh", h, 12, datatype, bitpix)
+    dim = [len(dims)] + list(dims) + [1] * (7 - len(dims))
+    struct.pack_into(endian + "8q", h, 16, *dim)
+    struct.pack_into(endian + "8d", h, 104, 1.0, *spacing, 1, 1, 1, 1)
+    struct.pack_into(endian + "q", h, 168, vox_offset)
+    return bytes(h) + b"\0\0\0\0"
+
+
+MGH_TYPES = {"uchar": (0, "B"), "int": (1, "i"), "float": (3, "f"), "short": (4, "h")}
+
+
+def mgh(kind="short", dims=DIMS, frames=1, version=1, good_ras=1, spacing=SPACING):
+    code, fmt = MGH_TYPES[kind]
+    h = bytearray(284)
+    struct.pack_into(">7i", h, 0, version, *dims, frames, code, 0)
+    struct.pack_into(">h", h, 28, good_ras)
+    struct.pack_into(">3f", h, 30, *spacing)
+    struct.pack_into(">9f", h, 42, -1, 0, 0, 0, 0, -1, 0, 1, 0)  # LIA, as FreeSurfer's conformed volumes
+    return bytes(h) + pack(fmt, VALUES * frames, ">")
+
+
 def vti(array_xml, appended=b"", header_type="UInt32", compressor=True, byte_order="LittleEndian"):
     comp = ' compressor="vtkZLibDataCompressor"' if compressor else ""
     ext = "0 3 0 2 0 1"
@@ -96,6 +121,17 @@ def good():
     write(GOOD, "pair.hdr", nifti_header(magic=b"ni1\0", vox_offset=0.0)[:348])
     write(GOOD, "pair.img", i16)
     write(GOOD, "u8_f32.nii", nifti_header(datatype=16, bitpix=32) + pack("f", VALUES))
+    # NIfTI-2: both byte orders, gzip, a .hdr/.img pair
+    write(GOOD, "n2_le.nii", nifti2_header() + i16)
+    write(GOOD, "n2_be.nii", nifti2_header(endian=">") + pack("h", VALUES, ">"))
+    write(GOOD, "n2_gz.nii.gz", gz(nifti2_header() + i16))
+    write(GOOD, "n2_pair.hdr", nifti2_header(magic=b"ni2\0\r\n\032\n", vox_offset=0)[:540])
+    write(GOOD, "n2_pair.img", i16)
+    # FreeSurfer MGH in each datatype, MGZ, and a two-frame file (the first frame is read)
+    for kind in MGH_TYPES:
+        write(GOOD, f"mgh_{kind}.mgh", mgh(kind))
+    write(GOOD, "mgz_short.mgz", gz(mgh("short")))
+    write(GOOD, "mgh_frames.mgh", mgh("float", frames=2))
     nrrd_head = "NRRD0004\n# test\ntype: short\ndimension: 3\nsizes: 4 3 2\nspacings: 0.5 0.75 2\nendian: {e}\nencoding: {enc}\n"
     write(GOOD, "raw.nrrd", nrrd_head.format(e="little", enc="raw").encode() + b"\n" + i16)
     write(GOOD, "big.nrrd", nrrd_head.format(e="big", enc="raw").encode() + b"\n" + pack("h", VALUES, ">"))
@@ -210,7 +246,7 @@ def bads():
     bad("nifti_truncated.nii", full[:-10], "truncated")
     bad("nifti_short_header.nii", full[:100], "too short for a NIfTI-1 header")
     bad("nifti_bad_magic.nii", full[:344] + b"xyz\0" + full[348:], "wrong NIfTI magic")
-    bad("nifti_bad_header_size.nii", b"\x10\x00\x00\x00" + full[4:], "not a NIfTI-1 file")
+    bad("nifti_bad_header_size.nii", b"\x10\x00\x00\x00" + full[4:], "not a NIfTI file")
     bad("nifti_huge.nii", nifti_header(dims=(32767, 32767, 32767), datatype=64, bitpix=64) + i16, "of memory available")
     bad("nifti_zero_dim.nii", nifti_header(dims=(4, 0, 2)) + i16, "invalid dim[2]")
     bad("nifti_rgb.nii", nifti_header(datatype=128, bitpix=24) + i16, "unsupported NIfTI datatype 128 (rgb24)")
@@ -267,6 +303,7 @@ def bads():
     icon_end = good_slc.index(b"X") + 1 + 12  # header, 'X', a 2 x 2 RGB icon
     bad("slc_rle_overflow.slc", good_slc[:icon_end] + b"20 X" + bytes([0x7f, 1]) * 10, "overflows the slice")
     bad("unknown_format.xyz", b"hello, this is not a volume\n", "unknown volume format")
+    bad("unknown_extension.abc", b"\0" * 600, "(known: .nii .nii.gz .hdr/.img .mgz .mgh")
     # A libFuzzer find: Debian's GDCM asserts (aborts) on this; vistf must report it instead.
     os.makedirs(os.path.join(BAD, "dicom_gdcm_abort"), exist_ok=True)
     write(os.path.join(BAD, "dicom_gdcm_abort"), "slice", bytes([2, 0, 1] + [0x7f] * 25 + [0xfc, 0, 0x5b, 0, 0, 0, 0, 0, 0xfc, 0, 0x10, 0]))
@@ -275,6 +312,20 @@ def bads():
     # all of it for this 266-byte file; the decoder's memory is now bounded.
     bad("dicom_lying_length.dcm", b"\0" * 128 + bytes.fromhex("4449434d02000000554c040076000000020001004f420000020002ffffff0200020055491a00312e322e3834302e31303030382e352e312e342e312e312e32000200030055492200312e322e3832362e302e312e333638303034332e322e313132352e37372e332e3200020032202000000064006500660067006e00706f0000710088ff83007a007b00"), "DICOM")
     bad("empty.nii", b"", "too short for a NIfTI-1 header")
+    n2 = nifti2_header() + i16
+    bad("nifti2_truncated.nii", n2[:-10], "truncated")
+    bad("nifti2_short_header.nii", n2[:400], "too short for a NIfTI-2 header")
+    bad("nifti2_bad_magic.nii", n2[:4] + b"n+2\0\0\0\0\0" + n2[12:], "wrong NIfTI-2 magic")
+    bad("nifti2_huge.nii", nifti2_header(dims=(1 << 40, 1 << 40, 4), datatype=64, bitpix=64) + i16, "of memory available")
+    bad("nifti2_vox_offset.nii", nifti2_header(vox_offset=100) + i16, "lies inside the header")
+    m = mgh("short")
+    bad("mgh_truncated.mgh", m[:-7], "truncated")
+    bad("mgh_short_header.mgh", m[:200], "too short for an MGH header")
+    bad("mgh_version.mgh", b"\0\0\0\2" + m[4:], "not an MGH file")
+    bad("mgh_bad_type.mgh", m[:20] + struct.pack(">i", 2) + m[24:], "unsupported MGH type 2")
+    bad("mgh_zero_dim.mgh", m[:8] + struct.pack(">i", 0) + m[12:], "invalid dimension 1")
+    bad("mgh_huge.mgh", mgh("float", dims=(2000000000, 2000000000, 4))[:284] + i16, "of memory available")
+    bad("mgz_cut.mgz", gz(m)[: len(gz(m)) // 2], "MGH header")
     with open(os.path.join(BAD, "EXPECTED.txt"), "w") as f:
         f.write("# file<TAB>fragment the error message must contain (written by make_corpus.py)\n")
         for k in sorted(EXPECTED):

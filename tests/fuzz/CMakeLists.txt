@@ -27,7 +27,7 @@ find_package(nlohmann_json REQUIRED)
 add_library(vistf_aoi_fuzz STATIC ${VISTF_ROOT}/compute/attention/aoi.cpp ${VISTF_ROOT}/compute/attention/map.cpp)
 target_link_libraries(vistf_aoi_fuzz PUBLIC vistf_io_fuzz nlohmann_json::nlohmann_json)
 
-foreach(format nifti nrrd metaimage vti slc dicom map gaze aoi)
+foreach(format nifti mgh nrrd metaimage vti slc dicom map gaze aoi)
   add_executable(fuzz_${format} fuzz_${format}.cpp)
   target_link_libraries(fuzz_${format} PRIVATE vistf_io_fuzz vistf_aoi_fuzz)
   target_link_options(fuzz_${format} PRIVATE -fsanitize=fuzzer)

@@ -37,7 +37,9 @@ TEST_P(GoodFixture, DecodesToTheKnownVolume) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Formats, GoodFixture,
-                         ::testing::Values("le.nii", "be.nii", "gz.nii.gz", "sform.nii", "pair.hdr", "u8_f32.nii", "raw.nrrd",
+                         ::testing::Values("le.nii", "be.nii", "gz.nii.gz", "sform.nii", "pair.hdr", "u8_f32.nii", "n2_le.nii", "n2_be.nii",
+                                           "n2_gz.nii.gz", "n2_pair.hdr", "mgh_uchar.mgh", "mgh_int.mgh", "mgh_float.mgh", "mgh_short.mgh",
+                                           "mgz_short.mgz", "raw.nrrd",
                                            "big.nrrd", "gzip.nrrd", "ascii.nrrd", "directions.nrrd", "list.nhdr", "pattern.nhdr",
                                            "skip.nhdr", "raw.mha", "msb.mha", "zlib.mha", "detached.mhd", "appended_zlib.vti",
                                            "base64.vti", "base64_zlib.vti", "appended_raw.vti", "ascii.vti", "big_endian.vti",
@@ -47,6 +49,30 @@ INSTANTIATE_TEST_SUITE_P(Formats, GoodFixture,
                              for (char& c : n) if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
                              return n;
                          });
+
+TEST(Readers, MghTypesFramesAndFormats) {
+    EXPECT_EQ(io::read_volume(test::corpus("good/mgh_uchar.mgh")).type, ScalarType::u8);
+    EXPECT_EQ(io::read_volume(test::corpus("good/mgh_int.mgh")).type, ScalarType::i32);
+    EXPECT_EQ(io::read_volume(test::corpus("good/mgh_float.mgh")).type, ScalarType::f32);
+    EXPECT_EQ(io::read_volume(test::corpus("good/mgh_short.mgh")).format, "mgh");
+    EXPECT_EQ(io::read_volume(test::corpus("good/mgz_short.mgz")).format, "mgz");
+    EXPECT_EQ(io::read_volume(test::corpus("good/n2_le.nii")).format, "nifti2");
+    const Volume two = io::read_volume(test::corpus("good/mgh_frames.mgh"));
+    expect_fixture_volume(two);
+    ASSERT_EQ(two.warnings.size(), 1u);
+    EXPECT_NE(two.warnings[0].find("2 frames; using the first"), std::string::npos) << two.warnings[0];
+}
+
+TEST(Readers, ContentDecidesBeforeTheName) {
+    // An MGZ named .nii.gz, an MGH named .nii and a NIfTI-2 named .mgh read by what they are.
+    const auto dir = test::scratch_dir();
+    const std::pair<const char*, const char*> renamed[] = {
+        {"mgz_short.mgz", "x.nii.gz"}, {"mgh_short.mgh", "y.nii"}, {"n2_le.nii", "z.mgh"}, {"le.nii", "w.nrrd"}};
+    for (const auto& [from, to] : renamed) {
+        std::filesystem::copy_file(test::corpus(std::string("good/") + from), dir / to);
+        expect_fixture_volume(io::read_volume(dir / to));
+    }
+}
 
 TEST(Readers, KeepTheStoredType) {
     EXPECT_EQ(io::read_volume(test::corpus("good/le.nii")).type, ScalarType::i16);
