@@ -1,4 +1,6 @@
-// NIfTI-1 and NIfTI-2 (.nii, .nii.gz, and .hdr/.img pairs), both byte orders. Layouts per
+// NIfTI-1 and NIfTI-2 (.nii, .nii.gz, and .hdr/.img pairs), both byte orders, and Analyze 7.5
+// (a .hdr/.img pair whose 348-byte header has no NIfTI magic: the same fields; SPM's scale
+// factor sits where NIfTI keeps scl_slope). Layouts per
 // nifti1.h (348-byte header) and nifti2.h (540 bytes: int64 dims, doubles); the same rules
 // for spacing (sform column norms, else pixdim), scaling and 4-D files apply to both.
 #include <cmath>
@@ -61,6 +63,8 @@ std::string nifti_type_name(std::int16_t code) {
 struct NiftiFields {
     std::size_t header_size = 348;
     bool swapped = false, single_file = true;
+    bool analyze = false;  ///< Analyze 7.5: a .hdr without NIfTI magic
+    int orient = 0;        ///< Analyze's hist.orient
     std::int64_t ndim = 0;
     std::array<std::int64_t, 7> dim{};
     std::int16_t datatype = 0, bitpix = 0;
@@ -76,7 +80,13 @@ NiftiFields nifti1_fields(ByteView bytes, bool swapped, const std::string& name)
     f.swapped = swapped;
     const std::string_view magic = h.chars(344, 4);
     f.single_file = magic == std::string_view("n+1\0", 4);
-    if (!f.single_file && magic != std::string_view("ni1\0", 4)) throw InputError(name + ": wrong NIfTI magic (expected \"n+1\" or \"ni1\")");
+    if (!f.single_file && magic != std::string_view("ni1\0", 4)) {
+        // NIfTI-1's ancestor: the same 348 bytes without magic, always a .hdr/.img pair.
+        const bool hdr_name = name.size() >= 4 && (name.compare(name.size() - 4, 4, ".hdr") == 0 || name.compare(name.size() - 4, 4, ".HDR") == 0);
+        if (!hdr_name) throw InputError(name + ": wrong NIfTI magic (expected \"n+1\" or \"ni1\")");
+        f.analyze = true;
+        f.orient = static_cast<unsigned char>(bytes[252]);
+    }
     f.ndim = h.get<std::int16_t>(40);
     for (int i = 0; i < 7; ++i) f.dim[i] = h.get<std::int16_t>(42 + 2 * i);
     f.datatype = h.get<std::int16_t>(70);
@@ -140,7 +150,10 @@ Volume read_nifti(ByteView file, const std::string& name, const DataFileLoader& 
     }
 
     VolumeHeader vh;
-    vh.format = f.header_size == 540 ? "nifti2" : "nifti";
+    vh.format = f.analyze ? "analyze" : f.header_size == 540 ? "nifti2" : "nifti";
+    if (f.analyze)
+        vh.warnings.push_back(name + ": Analyze 7.5 (no NIfTI magic): its orientation is ambiguous (orient = " + std::to_string(f.orient) +
+                              "); voxels are kept as stored, where nibabel and SPM assume radiological (LAS) order");
     vh.big_endian = f.swapped;
     const std::int64_t ndim = f.ndim;
     if (ndim < 1 || ndim > 7) throw InputError(name + ": invalid dim[0] = " + std::to_string(ndim) + " (must be 1..7)");

@@ -121,6 +121,10 @@ def good():
     write(GOOD, "pair.hdr", nifti_header(magic=b"ni1\0", vox_offset=0.0)[:348])
     write(GOOD, "pair.img", i16)
     write(GOOD, "u8_f32.nii", nifti_header(datatype=16, bitpix=32) + pack("f", VALUES))
+    # Analyze 7.5: a NIfTI-1 header without magic, as pairs in both byte orders
+    for endian, tag, data in (("<", "le", i16), (">", "be", pack("h", VALUES, ">"))):
+        write(GOOD, f"analyze_{tag}.hdr", nifti_header(endian=endian, magic=b"\0\0\0\0", vox_offset=0.0)[:348])
+        write(GOOD, f"analyze_{tag}.img", data)
     # NIfTI-2: both byte orders, gzip, a .hdr/.img pair
     write(GOOD, "n2_le.nii", nifti2_header() + i16)
     write(GOOD, "n2_be.nii", nifti2_header(endian=">") + pack("h", VALUES, ">"))
@@ -312,6 +316,7 @@ def bads():
     # all of it for this 266-byte file; the decoder's memory is now bounded.
     bad("dicom_lying_length.dcm", b"\0" * 128 + bytes.fromhex("4449434d02000000554c040076000000020001004f420000020002ffffff0200020055491a00312e322e3834302e31303030382e352e312e342e312e312e32000200030055492200312e322e3832362e302e312e333638303034332e322e313132352e37372e332e3200020032202000000064006500660067006e00706f0000710088ff83007a007b00"), "DICOM")
     bad("empty.nii", b"", "too short for a NIfTI-1 header")
+    bad("analyze_complex.hdr", nifti_header(datatype=32, bitpix=64, magic=b"\0\0\0\0")[:348], "unsupported NIfTI datatype 32")
     n2 = nifti2_header() + i16
     bad("nifti2_truncated.nii", n2[:-10], "truncated")
     bad("nifti2_short_header.nii", n2[:400], "too short for a NIfTI-2 header")

@@ -63,6 +63,16 @@ TEST(Readers, MghTypesFramesAndFormats) {
     EXPECT_NE(two.warnings[0].find("2 frames; using the first"), std::string::npos) << two.warnings[0];
 }
 
+TEST(Readers, AnalyzePairsReadWithAnOrientationWarning) {
+    for (const char* f : {"good/analyze_le.hdr", "good/analyze_be.hdr"}) {
+        const Volume v = io::read_volume(test::corpus(f));
+        expect_fixture_volume(v);
+        EXPECT_EQ(v.format, "analyze");
+        ASSERT_EQ(v.warnings.size(), 1u) << f;
+        EXPECT_NE(v.warnings[0].find("orientation is ambiguous"), std::string::npos) << v.warnings[0];
+    }
+}
+
 TEST(Readers, ContentDecidesBeforeTheName) {
     // An MGZ named .nii.gz, an MGH named .nii and a NIfTI-2 named .mgh read by what they are.
     const auto dir = test::scratch_dir();
