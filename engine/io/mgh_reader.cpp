@@ -35,7 +35,7 @@ T load_be(ByteView b, std::size_t offset) {
 
 }  // namespace
 
-Volume read_mgh(ByteView file, const std::string& name, const Progress& progress) {
+Volume read_mgh(ByteView file, const std::string& name, const Progress& progress, std::int64_t frame) {
     Bytes inflated;
     const bool gz = is_gzip(file);
     ByteView bytes = file;
@@ -58,7 +58,8 @@ Volume read_mgh(ByteView file, const std::string& name, const Progress& progress
     }
     const std::int32_t frames = load_be<std::int32_t>(bytes, 16);
     if (frames < 1) throw InputError(name + ": invalid frame count " + std::to_string(frames));
-    if (frames > 1) vh.warnings.push_back(name + ": has " + std::to_string(frames) + " frames; using the first");
+    if (frame < 0 || frame >= frames) throw InvalidParameter("frame", frame, frames == 1 ? "0 (" + name + " holds one volume)" : "0.." + std::to_string(frames - 1) + " (" + name + " holds " + std::to_string(frames) + ")");
+    if (frames > 1 && frame == 0) vh.warnings.push_back(name + ": has " + std::to_string(frames) + " frames; using the first (--frame picks another)");
     const std::int32_t type_code = load_be<std::int32_t>(bytes, 20);
     const auto type = mgh_type(type_code);
     if (!type) throw InputError(name + ": unsupported MGH type " + std::to_string(type_code) + " (uchar 0, int 1, float 3, short 4)");
@@ -68,16 +69,21 @@ Volume read_mgh(ByteView file, const std::string& name, const Progress& progress
         for (int a = 0; a < 3; ++a) vh.spacing[static_cast<std::size_t>(a)] = load_be<float>(bytes, 30 + 4 * static_cast<std::size_t>(a));
         sanitize_spacing(vh, name);
     }
-    const std::size_t payload_bytes = checked_payload_bytes(vh, name);  // the first frame
+    const std::size_t payload_bytes = checked_payload_bytes(vh, name);  // one frame
+    if (static_cast<double>(payload_bytes) * static_cast<double>(frame + 1) > 1e15) throw InputError(name + ": frame offset overflows");
+    const std::size_t start = kMghHeader + payload_bytes * static_cast<std::size_t>(frame);
     if (gz) {
-        inflated = inflate(file, kMghHeader + payload_bytes, name, /*allow_short=*/true, progress);
+        inflated = inflate(file, start + payload_bytes, name, /*allow_short=*/true, progress);
         bytes = inflated;
     }
-    if (bytes.size() < kMghHeader + payload_bytes)
-        throw InputError(name + ": voxel data is truncated: " + std::to_string(bytes.size() - kMghHeader) + " bytes, expected " +
-                         std::to_string(payload_bytes));
-    Bytes payload(bytes.begin() + static_cast<std::ptrdiff_t>(kMghHeader), bytes.begin() + static_cast<std::ptrdiff_t>(kMghHeader + payload_bytes));
-    return make_volume(std::move(vh), std::move(payload), name);
+    if (bytes.size() < start + payload_bytes)
+        throw InputError(name + ": voxel data is truncated: " + std::to_string(bytes.size() > start ? bytes.size() - start : 0) + " bytes, expected " +
+                         std::to_string(payload_bytes) + (frame ? " for frame " + std::to_string(frame) : ""));
+    Bytes payload(bytes.begin() + static_cast<std::ptrdiff_t>(start), bytes.begin() + static_cast<std::ptrdiff_t>(start + payload_bytes));
+    Volume v = make_volume(std::move(vh), std::move(payload), name);
+    v.frame = frame;
+    v.frames = frames;
+    return v;
 }
 
 }  // namespace vistf::io

@@ -126,7 +126,7 @@ NiftiFields nifti2_fields(ByteView bytes, bool swapped, const std::string& name)
 
 }  // namespace
 
-Volume read_nifti(ByteView file, const std::string& name, const DataFileLoader& load, const Progress& progress) {
+Volume read_nifti(ByteView file, const std::string& name, const DataFileLoader& load, const Progress& progress, std::int64_t frame) {
     Bytes inflated;
     const bool gz = is_gzip(file);
     ByteView bytes = file;
@@ -164,8 +164,9 @@ Volume read_nifti(ByteView file, const std::string& name, const DataFileLoader& 
         if (i <= 3) vh.dims[static_cast<std::size_t>(i - 1)] = d;
         else if (frames <= (std::int64_t{1} << 40) / d) frames *= d;
     }
-    if (frames > 1)
-        vh.warnings.push_back(name + ": has " + std::to_string(frames) + " volumes (4-D); using the first");
+    if (frame < 0 || frame >= frames) throw InvalidParameter("frame", frame, frames == 1 ? "0 (" + name + " holds one volume)" : "0.." + std::to_string(frames - 1) + " (" + name + " holds " + std::to_string(frames) + ")");
+    if (frames > 1 && frame == 0)
+        vh.warnings.push_back(name + ": has " + std::to_string(frames) + " volumes (4-D); using the first (--frame picks another)");
 
     const std::int16_t datatype = f.datatype;
     const auto type = nifti_type(datatype);
@@ -198,6 +199,14 @@ Volume read_nifti(ByteView file, const std::string& name, const DataFileLoader& 
     if (!std::isfinite(vox_offset_f) || vox_offset_f < 0 || vox_offset_f > 1e12)
         throw InputError(name + ": invalid vox_offset " + std::to_string(vox_offset_f));
     const std::size_t payload_bytes = checked_payload_bytes(vh, name);
+    // The frame's voxels: frames follow each other, each payload_bytes long.
+    if (static_cast<double>(payload_bytes) * static_cast<double>(frame + 1) > 1e15) throw InputError(name + ": frame offset overflows");
+    const std::size_t skip = payload_bytes * static_cast<std::size_t>(frame);
+    auto framed = [&](Volume v) {
+        v.frame = frame;
+        v.frames = frames;
+        return v;
+    };
 
     if (pair) {
         // .hdr/.img: voxels live in the .img next to the header, at vox_offset.
@@ -206,23 +215,23 @@ Volume read_nifti(ByteView file, const std::string& name, const DataFileLoader& 
         img = dot != std::string::npos ? img.substr(0, dot) + ".img" : img + ".img";
         const std::string img_name = img.substr(img.find_last_of('/') + 1);
         Bytes data = load(img_name);
-        if (is_gzip(data)) data = inflate(data, static_cast<std::size_t>(vox_offset_f) + payload_bytes, img, true, progress);
-        const std::size_t off = static_cast<std::size_t>(vox_offset_f);
-        if (data.size() < off) throw InputError(img + ": shorter than vox_offset");
-        return make_volume(std::move(vh), Bytes(data.begin() + static_cast<std::ptrdiff_t>(off), data.end()), img);
+        const std::size_t off = static_cast<std::size_t>(vox_offset_f) + skip;
+        if (is_gzip(data)) data = inflate(data, off + payload_bytes, img, true, progress);
+        if (data.size() < off) throw InputError(img + ": shorter than vox_offset" + (frame ? " plus the frames before --frame" : ""));
+        return framed(make_volume(std::move(vh), Bytes(data.begin() + static_cast<std::ptrdiff_t>(off), data.end()), img));
     }
     const std::size_t offset = static_cast<std::size_t>(vox_offset_f);
     if (offset < f.header_size) throw InputError(name + ": vox_offset " + std::to_string(offset) + " lies inside the header");
+    const std::size_t start = offset + skip;
     if (gz) {
-        inflated = inflate(file, offset + payload_bytes, name, /*allow_short=*/true, progress);
+        inflated = inflate(file, start + payload_bytes, name, /*allow_short=*/true, progress);
         bytes = inflated;
     }
-    if (bytes.size() < offset + payload_bytes)
-        throw InputError(name + ": voxel data is truncated: " + std::to_string(bytes.size() > offset ? bytes.size() - offset : 0) +
-                         " bytes, expected " + std::to_string(payload_bytes));
-    Bytes payload(bytes.begin() + static_cast<std::ptrdiff_t>(offset),
-                  bytes.begin() + static_cast<std::ptrdiff_t>(offset + payload_bytes));
-    return make_volume(std::move(vh), std::move(payload), name);
+    if (bytes.size() < start + payload_bytes)
+        throw InputError(name + ": voxel data is truncated: " + std::to_string(bytes.size() > start ? bytes.size() - start : 0) +
+                         " bytes, expected " + std::to_string(payload_bytes) + (frame ? " for frame " + std::to_string(frame) : ""));
+    Bytes payload(bytes.begin() + static_cast<std::ptrdiff_t>(start), bytes.begin() + static_cast<std::ptrdiff_t>(start + payload_bytes));
+    return framed(make_volume(std::move(vh), std::move(payload), name));
 }
 
 }  // namespace vistf::io

@@ -27,13 +27,15 @@ struct RawLayout {
     std::size_t header_bytes = 0;  ///< bytes to skip before the voxels
 };
 
-Volume read_nifti(ByteView file, const std::string& name, const DataFileLoader& load, const Progress& progress = Progress::none());
+/// `frame`: of a 4-D file, the volume to read (InvalidParameter "frame" when out of range).
+Volume read_nifti(ByteView file, const std::string& name, const DataFileLoader& load, const Progress& progress = Progress::none(),
+                  std::int64_t frame = 0);
 Volume read_nrrd(ByteView file, const std::string& name, const DataFileLoader& load, const Progress& progress = Progress::none());
 Volume read_metaimage(ByteView file, const std::string& name, const DataFileLoader& load, const Progress& progress = Progress::none());
 Volume read_vti(ByteView file, const std::string& name);
 Volume read_slc(ByteView file, const std::string& name);
 /// FreeSurfer .mgh, or .mgz (gzip'd); the first frame of a multi-frame file.
-Volume read_mgh(ByteView file, const std::string& name, const Progress& progress = Progress::none());
+Volume read_mgh(ByteView file, const std::string& name, const Progress& progress = Progress::none(), std::int64_t frame = 0);
 Volume read_raw(ByteView file, const std::string& name, const RawLayout& layout);
 /// A DICOM series: every file of `folder` (or one file) via GDCM, one series only, slices
 /// sorted by image position along the slice normal, rescale slope/intercept applied.

@@ -77,6 +77,8 @@ Volume read_volume(const std::filesystem::path& path, const ReadOptions& options
     std::error_code ec;
     if (!std::filesystem::exists(path, ec)) throw InputError(name + ": no such file or folder");
     const Progress& progress = options.progress ? *options.progress : Progress::none();
+    if (options.frame != 0 && (std::filesystem::is_directory(path, ec) || options.raw))
+        throw InvalidParameter("frame", options.frame, "0 (" + name + " holds one volume)");
     if (std::filesystem::is_directory(path, ec)) return read_dicom(path, progress);
     const Bytes bytes = read_file(path);
     if (options.raw) return read_raw(bytes, name, *options.raw);
@@ -87,8 +89,10 @@ Volume read_volume(const std::filesystem::path& path, const ReadOptions& options
         format = !by_name.empty() ? by_name : format == "gzip" ? "nifti" : "";  // .nii.gz is the usual gzip'd volume
     }
     if (format == "dicom") return read_dicom(path, progress);
-    if (format == "nifti") return read_nifti(bytes, name, loader_beside(path), progress);
-    if (format == "mgh") return read_mgh(bytes, name, progress);
+    if (format == "nifti") return read_nifti(bytes, name, loader_beside(path), progress, options.frame);
+    if (format == "mgh") return read_mgh(bytes, name, progress, options.frame);
+    if (options.frame != 0 && !format.empty())
+        throw InvalidParameter("frame", options.frame, "0 (" + name + " holds one volume)");
     if (format == "nrrd") return read_nrrd(bytes, name, loader_beside(path), progress);
     if (format == "metaimage") return read_metaimage(bytes, name, loader_beside(path), progress);
     if (format == "vti") return read_vti(bytes, name);

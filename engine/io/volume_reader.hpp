@@ -16,6 +16,8 @@ struct ReadOptions {
     std::optional<RawLayout> raw;
     /// Where decompression and DICOM decoding report; polled for cancellation.
     const Progress* progress = nullptr;
+    /// Of a 4-D file (NIfTI, MGH), the volume to read (`--frame`); other formats hold one.
+    std::int64_t frame = 0;
 };
 
 /// Throws InputError naming the path on any problem; never returns a partial volume.

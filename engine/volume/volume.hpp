@@ -22,6 +22,7 @@ struct Volume {
     std::string source;           ///< file or folder it came from
     std::string format;           ///< reader that produced it ("nifti", "nrrd", ...)
     std::vector<std::string> warnings;  ///< things the reader repaired or ignored
+    std::int64_t frame = 0, frames = 1;  ///< of a 4-D file: the volume read, and how many there are
 
     std::size_t voxel_count() const { return dims[0] * dims[1] * dims[2]; }
     std::size_t byte_count() const { return voxel_count() * scalar_size(type); }

@@ -103,3 +103,20 @@ TEST(Cli, ValidationRunIsClean) {
     EXPECT_EQ(r.code, 0) << r.err;
     EXPECT_EQ(r.err.find("validation"), std::string::npos) << r.err;
 }
+
+TEST(Cli, FrameOptionPicksTheVolumeAndTheReportSaysWhich) {
+    const auto dir = test::scratch_dir();
+    const auto r = run_vistf("info " + q(test::corpus("good/frames2.nii")) + " --frame 1 --report " + q(dir / "r.json"));
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("frame     1 of 2"), std::string::npos) << r.out;
+    const auto j = nlohmann::json::parse(test::slurp(dir / "r.json"));
+    EXPECT_EQ(j["frame"], 1);
+    EXPECT_EQ(j["frames"], 2);
+    EXPECT_EQ(j["range"][0], 1000.0);
+    const auto out_of_range = run_vistf("info " + q(test::corpus("good/frames2.nii")) + " --frame 2");
+    EXPECT_EQ(out_of_range.code, 2);
+    EXPECT_NE(out_of_range.err.find("--frame must be in 0..1"), std::string::npos) << out_of_range.err;
+    const auto mgz = run_vistf("info " + q(test::corpus("good/mgz_short.mgz")) + " --report " + q(dir / "m.json"));
+    ASSERT_EQ(mgz.code, 0) << mgz.err;
+    EXPECT_EQ(nlohmann::json::parse(test::slurp(dir / "m.json"))["frames"], 1);
+}

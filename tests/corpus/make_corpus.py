@@ -62,13 +62,14 @@ MGH_TYPES = {"uchar": (0, "B"), "int": (1, "i"), "float": (3, "f"), "short": (4,
 
 
 def mgh(kind="short", dims=DIMS, frames=1, version=1, good_ras=1, spacing=SPACING):
+    """Frame f holds VALUES + 1000 f."""
     code, fmt = MGH_TYPES[kind]
     h = bytearray(284)
     struct.pack_into(">7i", h, 0, version, *dims, frames, code, 0)
     struct.pack_into(">h", h, 28, good_ras)
     struct.pack_into(">3f", h, 30, *spacing)
     struct.pack_into(">9f", h, 42, -1, 0, 0, 0, 0, -1, 0, 1, 0)  # LIA, as FreeSurfer's conformed volumes
-    return bytes(h) + pack(fmt, VALUES * frames, ">")
+    return bytes(h) + b"".join(pack(fmt, [v + 1000 * f for v in VALUES], ">") for f in range(frames))
 
 
 def vti(array_xml, appended=b"", header_type="UInt32", compressor=True, byte_order="LittleEndian"):
@@ -121,6 +122,8 @@ def good():
     write(GOOD, "pair.hdr", nifti_header(magic=b"ni1\0", vox_offset=0.0)[:348])
     write(GOOD, "pair.img", i16)
     write(GOOD, "u8_f32.nii", nifti_header(datatype=16, bitpix=32) + pack("f", VALUES))
+    # 4-D: two volumes, the second VALUES + 1000 (--frame 1)
+    write(GOOD, "frames2.nii", nifti_header(dims=DIMS + (2,)) + i16 + pack("h", [v + 1000 for v in VALUES]))
     # Analyze 7.5: a NIfTI-1 header without magic, as pairs in both byte orders
     for endian, tag, data in (("<", "le", i16), (">", "be", pack("h", VALUES, ">"))):
         write(GOOD, f"analyze_{tag}.hdr", nifti_header(endian=endian, magic=b"\0\0\0\0", vox_offset=0.0)[:348])

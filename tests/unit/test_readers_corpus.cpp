@@ -73,6 +73,28 @@ TEST(Readers, AnalyzePairsReadWithAnOrientationWarning) {
     }
 }
 
+TEST(Readers, FrameChoosesTheVolumeOfA4DFile) {
+    // frames2.nii and mgh_frames.mgh: frame f holds the fixture's values + 1000 f.
+    for (const char* f : {"good/frames2.nii", "good/mgh_frames.mgh"}) {
+        const Volume first = io::read_volume(test::corpus(f));
+        expect_fixture_volume(first);
+        EXPECT_EQ(first.frame, 0);
+        EXPECT_EQ(first.frames, 2);
+        const Volume second = io::read_volume(test::corpus(f), {.frame = 1});
+        EXPECT_EQ(second.frame, 1);
+        EXPECT_TRUE(second.warnings.empty()) << f;
+        for (std::size_t i = 0; i < second.voxel_count(); ++i) ASSERT_EQ(second.value(i), first.value(i) + 1000) << f << " voxel " << i;
+        EXPECT_THROW(io::read_volume(test::corpus(f), {.frame = 2}), InvalidParameter) << f;
+    }
+    EXPECT_EQ(io::read_volume(test::corpus("good/le.nii")).frames, 1);
+    try {
+        io::read_volume(test::corpus("good/raw.nrrd"), {.frame = 1});
+        FAIL() << "--frame 1 of a one-volume NRRD was accepted";
+    } catch (const InvalidParameter& e) {
+        EXPECT_NE(std::string(e.what()).find("holds one volume"), std::string::npos) << e.what();
+    }
+}
+
 TEST(Readers, ContentDecidesBeforeTheName) {
     // An MGZ named .nii.gz, an MGH named .nii and a NIfTI-2 named .mgh read by what they are.
     const auto dir = test::scratch_dir();

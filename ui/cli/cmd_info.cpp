@@ -78,6 +78,8 @@ int cmd_info(std::vector<std::string> argv, const GlobalOptions& global) {
     if (files.size() != 1) throw UsageError("info takes exactly one FILE (see vistf info --help)");
 
     const Volume v = io::read_volume(files[0], read_options);
+    report.json()["frame"] = v.frame;  // of a 4-D file; frames: how many it holds
+    report.json()["frames"] = v.frames;
     report.stage("read");
     const VolumeStats s = compute_stats(v);
     const TextureEncoding enc = choose_texture_encoding(v, s.range);
@@ -89,6 +91,7 @@ int cmd_info(std::vector<std::string> argv, const GlobalOptions& global) {
     const std::uint64_t render_bytes = volume_image_bytes(v.dims, enc.texel, VolumeImageLayout::x_pairs);
     const std::uint64_t autotf_bytes = volume_image_bytes(v.dims, enc.texel, VolumeImageLayout::magnitude_only);
     std::printf("file      %s (%s)\n", v.source.c_str(), v.format.c_str());
+    if (v.frames > 1) std::printf("frame     %lld of %lld (0-based; --frame N picks another)\n", static_cast<long long>(v.frame), static_cast<long long>(v.frames));
     std::printf("dims      %zu x %zu x %zu  (%zu voxels)\n", v.dims[0], v.dims[1], v.dims[2], v.voxel_count());
     std::printf("spacing   %g x %g x %g mm  (extent %.1f x %.1f x %.1f mm)\n", v.spacing[0], v.spacing[1], v.spacing[2],
                 v.spacing[0] * v.dims[0], v.spacing[1] * v.dims[1], v.spacing[2] * v.dims[2]);

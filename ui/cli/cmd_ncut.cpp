@@ -182,6 +182,8 @@ int cmd_igm_histogram(std::vector<std::string> argv, const GlobalOptions& global
     if (files.size() != 1 || !out) throw UsageError("usage: vistf igm-histogram FILE -o HIST.npy (see --help)");
     check_outputs({{"-o", out, {".npy"}}, {"--png", png, {".png"}}}, {files[0]});
     const Volume v = io::read_volume(files[0], ro);
+    report.json()["frame"] = v.frame;  // of a 4-D file; frames: how many it holds
+    report.json()["frames"] = v.frames;
     report.stage("read");
     const IgmHistogram h = igm_histogram(v, bi, bg);
     const io::Map2D m = log_map(h);

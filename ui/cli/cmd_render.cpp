@@ -122,6 +122,8 @@ int cmd_render(std::vector<std::string> argv, const GlobalOptions& global) {
     const TransferFunction tf = load_tf_or_preset(*tf_arg);
 
     const Volume volume = io::read_volume(files[0], read_options);
+    report.json()["frame"] = volume.frame;  // of a 4-D file; frames: how many it holds
+    report.json()["frames"] = volume.frames;
     report.stage("read");
     const VolumeRenderData vol = prepare_volume(volume, tf.gradient_max);
     const TfRenderData tfd = prepare_tf(tf, vol, s.step);

@@ -6,6 +6,7 @@
 namespace vistf::cli {
 
 const char* const kVolumeOptionsHelp =
+    "  --frame N             of a 4-D file (NIfTI, MGH), the volume to read (default 0)\n"
     "Raw volumes (no header) need their layout:\n"
     "  --dims XxYxZ          voxels along x, y, z (e.g. 256x256x128)\n"
     "  --type T              u8 i8 u16 i16 u32 i32 f32 f64\n"
@@ -16,6 +17,7 @@ const char* const kVolumeOptionsHelp =
 io::ReadOptions parse_volume_options(ArgParser& args, const GlobalOptions& global) {
     io::ReadOptions o;
     o.progress = global.progress;
+    if (const auto f = args.integer("--frame", 0, 1ll << 40)) o.frame = *f;
     const auto dims = args.value("--dims");
     const auto type = args.value("--type");
     const auto spacing = args.value("--spacing");
