@@ -1,25 +1,11 @@
-# Benchmarks (not tests): run bench/run_render_bench.sh; results go in BENCHMARKS.md.
-add_executable(render_bench render_bench.cpp)
-target_link_libraries(render_bench PRIVATE vistf_core)
-vistf_warnings(render_bench)
-set_target_properties(render_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+# Benchmarks (not tests): each has a bench/run_*.sh or a usage line; results go in BENCHMARKS.md.
+function(vistf_bench name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE vistf_core)
+  vistf_warnings(${name})
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+endfunction()
 
-add_executable(attention_bench attention_bench.cpp)
-target_link_libraries(attention_bench PRIVATE vistf_core)
-vistf_warnings(attention_bench)
-set_target_properties(attention_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
-
-add_executable(visibility_bench visibility_bench.cpp)
-target_link_libraries(visibility_bench PRIVATE vistf_core)
-vistf_warnings(visibility_bench)
-set_target_properties(visibility_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
-
-add_executable(legibility_bench legibility_bench.cpp)
-target_link_libraries(legibility_bench PRIVATE vistf_core)
-vistf_warnings(legibility_bench)
-set_target_properties(legibility_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
-
-add_executable(ray_budget_bench ray_budget_bench.cpp)
-target_link_libraries(ray_budget_bench PRIVATE vistf_core)
-vistf_warnings(ray_budget_bench)
-set_target_properties(ray_budget_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+foreach(bench render_bench attention_bench visibility_bench legibility_bench ray_budget_bench)
+  vistf_bench(${bench})
+endforeach()
