@@ -66,7 +66,7 @@ target_precompile_headers(gpu_tests PRIVATE <vulkan/vulkan_raii.hpp>)
 # The GPU suite again with the discrete-GPU memory paths (staging for all device data), so a
 # missing barrier there fails under synchronization validation on lavapipe too.
 gtest_discover_tests(gpu_tests TEST_PREFIX "discrete_memory." PROPERTIES ENVIRONMENT "${VISTF_TEST_ENV};VISTF_MEMORY=discrete" DISCOVERY_TIMEOUT 60)
-vistf_test(cli_tests cli/test_cli.cpp cli/test_cli_readme.cpp cli/test_cli_outputs.cpp cli/test_cli_render.cpp cli/test_cli_ncut.cpp cli/test_cli_attention.cpp)
+vistf_test(cli_tests cli/test_stderr_progress.cpp ${CMAKE_SOURCE_DIR}/ui/cli/stderr_progress.cpp cli/test_cli.cpp cli/test_cli_readme.cpp cli/test_cli_outputs.cpp cli/test_cli_render.cpp cli/test_cli_ncut.cpp cli/test_cli_attention.cpp)
 add_dependencies(cli_tests vistf)
 
 # libFuzzer targets need clang; build them as a sub-project and run each for a short time.

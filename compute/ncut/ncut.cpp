@@ -140,7 +140,7 @@ NcutEigen leading_eigenvectors(const Eigen::SparseMatrix<double>& w, int k, std:
     return out;
 }
 
-NcutResult normalized_cut(const NcutInput& in, const NcutParams& p) {
+NcutResult normalized_cut(const NcutInput& in, const NcutParams& p, const Progress& progress) {
     const auto t0 = Clock::now();
     if (in.width < 1 || in.height < 1 || in.values.size() != static_cast<std::size_t>(in.width) * in.height)
         throw InvalidParameter("the map", std::to_string(in.width) + "x" + std::to_string(in.height) + " with " + std::to_string(in.values.size()) + " values",
@@ -153,25 +153,33 @@ NcutResult normalized_cut(const NcutInput& in, const NcutParams& p) {
     if (p.sigma_x < 0 || !std::isfinite(p.sigma_x)) throw InvalidParameter("sigma-x", p.sigma_x, "[0, inf) (0: automatic)");
     NcutResult res;
     std::vector<int> node_of_pixel;
+    progress.report("ncut affinity", 0);
     const Eigen::SparseMatrix<double> w = ncut_affinity(in, p, node_of_pixel, res.sigma_i, res.sigma_x);
     const int n = static_cast<int>(w.rows());
     res.invalid_pixels = in.values.size() - static_cast<std::size_t>(n);
     if (n == 0) throw InvalidParameter("the map", "no valid pixels", "at least one valid (finite, unmasked) pixel");
     if (p.k > n) throw InvalidParameter("k", p.k, "1.." + std::to_string(n) + " (the valid pixels)");
     res.timings_s.affinity = since(t0);
+    progress.report("ncut affinity", 1);
+    progress.throw_if_cancelled("ncut");
 
     std::vector<int> node_labels(static_cast<std::size_t>(n), 0);
     if (p.k > 1) {
         if (p.method == NcutParams::Method::multiclass) {
             const auto te = Clock::now();
+            progress.report("ncut eigenvectors", 0);
             const NcutEigen eig = leading_eigenvectors(w, p.k, p.seed, p.tolerance);
             res.timings_s.eigen = since(te);
+            progress.report("ncut eigenvectors", 1);
+            progress.throw_if_cancelled("ncut");
+            progress.report("ncut discretisation", 0);
             res.eigenvalues.assign(eig.values.data(), eig.values.data() + eig.values.size());
             res.eigen_iterations = eig.iterations;
             const auto td = Clock::now();
             node_labels = discretize_multiclass(eig, p.seed);
             res.timings_s.discretize = since(td);
         } else {
+            progress.report("ncut recursive cuts", 0);
             RecursiveTimings rt;
             node_labels = recursive_two_way(w, p.k, p.seed, p.tolerance, rt);
             res.timings_s.eigen = rt.eigen;

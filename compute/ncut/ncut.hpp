@@ -13,6 +13,8 @@
 
 #include <Eigen/SparseCore>
 
+#include "engine/util/progress.hpp"
+
 namespace vistf {
 
 struct NcutParams {
@@ -45,7 +47,9 @@ struct NcutResult {
 };
 
 /// Throws InvalidParameter for k < 1, k above the number of valid pixels, r <= 0 or bad sigmas.
-NcutResult normalized_cut(const NcutInput& input, const NcutParams& params);
+/// Reports the stages "ncut affinity", "ncut eigenvectors" and "ncut discretisation" and
+/// checks for cancellation between them.
+NcutResult normalized_cut(const NcutInput& input, const NcutParams& params, const Progress& progress = Progress::none());
 
 /// The affinity graph over valid pixels; `node_of_pixel[p]` is -1 or p's node index.
 Eigen::SparseMatrix<double> ncut_affinity(const NcutInput& input, const NcutParams& params, std::vector<int>& node_of_pixel,

@@ -124,8 +124,8 @@ int cmd_ncut(std::vector<std::string> argv, const GlobalOptions& global) {
         for (std::size_t i = 0; i < mask.values.size(); ++i) in.valid[i] = mask.values[i] > 0;
     }
     report.stage("read");
-    std::fprintf(stderr, "ncut: %d x %d map, k = %d\n", map.width, map.height, p.k);
-    const NcutResult res = normalized_cut(in, p);
+    if (!global.quiet) std::fprintf(stderr, "ncut: %d x %d map, k = %d\n", map.width, map.height, p.k);
+    const NcutResult res = normalized_cut(in, p, *global.progress);
     report.stage("segment");
     write_label_png(out_png, map.width, map.height, res.labels);
     io::write_label_csv(csv, map.width, map.height, res.labels);
@@ -185,7 +185,9 @@ int cmd_igm_histogram(std::vector<std::string> argv, const GlobalOptions& global
     report.json()["frame"] = v.frame;  // of a 4-D file; frames: how many it holds
     report.json()["frames"] = v.frames;
     report.stage("read");
+    global.progress->report("igm histogram", 0);
     const IgmHistogram h = igm_histogram(v, bi, bg);
+    global.progress->report("igm histogram", 1);
     const io::Map2D m = log_map(h);
     report.stage("histogram");
     io::write_npy(*out, m);

@@ -125,7 +125,9 @@ int cmd_render(std::vector<std::string> argv, const GlobalOptions& global) {
     report.json()["frame"] = volume.frame;  // of a 4-D file; frames: how many it holds
     report.json()["frames"] = volume.frames;
     report.stage("read");
+    global.progress->report("gradients", 0);
     const VolumeRenderData vol = prepare_volume(volume, tf.gradient_max);
+    global.progress->report("gradients", 1);
     const TfRenderData tfd = prepare_tf(tf, vol, s.step);
     report.stage("prepare");
 
@@ -158,7 +160,9 @@ int cmd_render(std::vector<std::string> argv, const GlobalOptions& global) {
         GpuRenderer renderer(ctx, vol);
         renderer.set_transfer_function(tfd);
         report.stage("upload");
+        global.progress->report("render", 0);
         images = renderer.render_batch(params);
+        global.progress->report("render", 1);
         report.stage("render");
     }
 

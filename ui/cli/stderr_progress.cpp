@@ -26,8 +26,10 @@ StderrProgress::~StderrProgress() {
 }
 
 void StderrProgress::finish_stage() const {
-    if (printed_ && !quiet_ && !cancelled())
-        std::fprintf(stderr, "%s: done in %.1f s\n", stage_.c_str(), std::chrono::duration<double>(Clock::now() - start_).count());
+    // A line for every stage that took a second or more, even one that reported no fraction
+    // in between (a single long GPU submission, an eigensolve).
+    const double took = std::chrono::duration<double>(Clock::now() - start_).count();
+    if (!stage_.empty() && (printed_ || took >= 1.0) && !quiet_ && !cancelled()) std::fprintf(stderr, "%s: done in %.1f s\n", stage_.c_str(), took);
     printed_ = false;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // The command line's Progress: a line on stderr per stage that takes longer than a second
-// (its percentage at most every 0.5 s, then "done in X s"), silent under --quiet; Ctrl-C asks
+// (its percentage at most every 0.5 s while it reports, and "done in X s" when it ends, also
+// for a stage that reported nothing in between), silent under --quiet; Ctrl-C asks
 // the work to stop (a second Ctrl-C kills the process as usual).
 #include <chrono>
 #include <mutex>
