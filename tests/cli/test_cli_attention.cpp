@@ -206,3 +206,22 @@ TEST(CliAttention, AMisspeltOptionIsNamedAndHintsNameTheWholeCommand) {
     const auto score = run_vistf("attention score --fixations a.csv");
     EXPECT_NE(score.err.find("see vistf attention score --help"), std::string::npos) << score.err;
 }
+
+TEST(CliAttention, ScoreOnSeveralStimuliNeedsOneNamedOrAllImages) {
+    // The OSIE list holds 11 stimuli: without --image or --stimulus, score refuses to pool them
+    // silently (exit 2, naming the options); --all-images pools them on purpose.
+    VISTF_REQUIRE_SHARED(osie("1001.jpg"));
+    const auto dir = test::scratch_dir();
+    const auto fixations = q(osie("osie_fixations_1001-1011.csv"));
+    const auto map = run_vistf("attention fixmap --fixations " + fixations + " --image " + q(osie("1001.jpg")) + " -o " + q(dir / "map.png"));
+    ASSERT_EQ(map.code, 0) << map.err;
+    const std::string base = "attention score --saliency " + q(dir / "map.png") + " --fixations " + fixations + " --metrics nss";
+    const auto refused = run_vistf(base);
+    EXPECT_EQ(refused.code, 2) << refused.err;
+    EXPECT_NE(refused.err.find("hold 11 stimuli"), std::string::npos) << refused.err;
+    EXPECT_NE(refused.err.find("--all-images"), std::string::npos) << refused.err;
+    const auto pooled = run_vistf(base + " --all-images");
+    EXPECT_EQ(pooled.code, 0) << pooled.err;
+    const auto named = run_vistf(base + " --stimulus 1001.jpg");
+    EXPECT_EQ(named.code, 0) << named.err;
+}

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <set>
 
 #include "compute/attention/aoi.hpp"
 #include "compute/attention/ranking.hpp"
@@ -302,7 +303,7 @@ int saliency(ArgParser& args, Report& report, const GlobalOptions& global) {
 
 int score(ArgParser& args, Report& report) {
     if (args.flag("--help")) {
-        std::fputs(help_of("usage: vistf attention score --saliency SAL.png --fixations F... [--image STIM.png] [--stimulus NAME]\n"
+        std::fputs(help_of("usage: vistf attention score --saliency SAL.png --fixations F... [--image STIM.png] [--stimulus NAME] [--all-images]\n"
                            "  [--metrics all|LIST] [--fixation-map FC.png] [--baseline B.png] [--seed N] [--splits N]\n"
                            "  [--report FILE.json]\n"
                            "MIT saliency-benchmark metrics: auc_judd (no jitter), auc_judd_jitter, auc_borji, auc_shuffled,\n"
@@ -310,7 +311,8 @@ int score(ArgParser& args, Report& report) {
                            "continuous map (cc, sim, kl) is built from them as in fixmap unless --fixation-map is given.\n"
                            "Shuffled AUC draws negatives from the fixations on the other stimuli of the same files;\n"
                            "ig needs --baseline, else the fixation map of those other stimuli is the baseline.\n"
-                           "The grid is the --image's size, else the saliency map's.\n").c_str(), stdout);
+                           "The grid is the --image's size, else the saliency map's. Fixation files that hold several\n"
+                           "stimuli need --image or --stimulus, or --all-images to pool them.\n").c_str(), stdout);
         return 0;
     }
     FixationInputs in;
@@ -324,6 +326,7 @@ int score(ArgParser& args, Report& report) {
     if (const auto s = args.integer("--seed", 0, 0x7fffffffffffffffll)) seed = static_cast<std::uint64_t>(*s);
     int splits = 100;
     if (const auto s = args.integer("--splits", 1, 100000)) splits = static_cast<int>(*s);
+    const bool all_images = args.flag("--all-images");
     args.finish();
     in.require_files(args);
     if (!sal_path) throw UsageError("score needs --saliency SAL.png (see vistf attention score --help)");
@@ -346,6 +349,16 @@ int score(ArgParser& args, Report& report) {
         if (stimulus.empty()) stimulus = file_name(*image);
     }
     in.load();
+    if (stimulus.empty() && !all_images) {
+        // Pooling the fixations of several stimuli against one saliency map is rarely meant.
+        std::set<std::string> names;
+        for (const auto& rec : in.recordings)
+            for (const auto& t : rec.trials)
+                if (!t.stimulus.empty()) names.insert(file_name(t.stimulus));
+        if (names.size() > 1)
+            throw UsageError("score: the fixation files hold " + std::to_string(names.size()) + " stimuli (" + *names.begin() + ", ...); name one with "
+                             "--image STIM or --stimulus NAME, or pool them all with --all-images");
+    }
     const auto sel = in.select(stimulus, w, h);
     print_fixation_summary(sel, stimulus);
     attention::require_fixations(sel, stimulus);
