@@ -110,7 +110,7 @@ int main(int argc, char** argv) {
         std::string name = std::filesystem::path(path).filename().string();
         name = name.substr(0, name.find('.'));
         std::printf("| %s | %.4f |", name.c_str(), r.js_divergence().back());
-        for (const auto& img : shown) std::printf(" %.0f |", foreground_luma(img));
+        for (const auto& img : shown) std::printf(" %.0f |", foreground_luma({img}));
         std::printf(" %.2f |\n", auto_gain);
         std::fflush(stdout);
         write_png(out / (name + "_rules.png"), contact_sheet(shown, 3));

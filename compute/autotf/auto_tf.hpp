@@ -58,6 +58,7 @@ struct AutoTfResult {
     ColorTf colors;
     AutoTfHistograms histograms;
     std::uint64_t visibility_runs = 0;  ///< runs recorded for replay (0: marched every time)
+    std::uint32_t rays_per_view = 0;    ///< rays per view side the visibility was cast with
     struct Timings {
         double histogram = 0, visibility_setup = 0, optimization = 0, color = 0, ncut = 0;
     } timings_s;

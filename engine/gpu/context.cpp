@@ -76,10 +76,17 @@ bool has_extension(const vk::raii::PhysicalDevice& pd, const char* name) {
     return std::any_of(exts.begin(), exts.end(), [&](const vk::ExtensionProperties& e) { return std::string(e.extensionName.data()) == name; });
 }
 
+vk::DeviceSize largest_local_heap(const vk::PhysicalDeviceMemoryProperties& heaps) {
+    vk::DeviceSize best = 0;
+    for (std::uint32_t i = 0; i < heaps.memoryHeapCount; ++i)
+        if (heaps.memoryHeaps[i].flags & vk::MemoryHeapFlagBits::eDeviceLocal) best = std::max(best, heaps.memoryHeaps[i].size);
+    return best;
+}
+
 // The largest device-local heap, and what is left of its budget where the driver reports one.
 vk::DeviceSize device_memory(const vk::raii::PhysicalDevice& pd, bool budget_ext) {
-    vk::DeviceSize best = 0;
     if (budget_ext) {
+        vk::DeviceSize best = 0;
         const auto chain = pd.getMemoryProperties2<vk::PhysicalDeviceMemoryProperties2, vk::PhysicalDeviceMemoryBudgetPropertiesEXT>();
         const auto& heaps = chain.get<vk::PhysicalDeviceMemoryProperties2>().memoryProperties;
         const auto& budget = chain.get<vk::PhysicalDeviceMemoryBudgetPropertiesEXT>();
@@ -88,10 +95,7 @@ vk::DeviceSize device_memory(const vk::raii::PhysicalDevice& pd, bool budget_ext
                 best = std::max(best, budget.heapBudget[i] > budget.heapUsage[i] ? budget.heapBudget[i] - budget.heapUsage[i] : 0);
         return best;
     }
-    const auto heaps = pd.getMemoryProperties();
-    for (std::uint32_t i = 0; i < heaps.memoryHeapCount; ++i)
-        if (heaps.memoryHeaps[i].flags & vk::MemoryHeapFlagBits::eDeviceLocal) best = std::max(best, heaps.memoryHeaps[i].size);
-    return best;
+    return largest_local_heap(pd.getMemoryProperties());
 }
 
 // Empty string when usable, else the reason.
@@ -109,8 +113,8 @@ std::string rejection(const vk::raii::PhysicalDevice& pd) {
     for (const auto& [f, name] : formats)
         if ((pd.getFormatProperties(f).optimalTilingFeatures & sampled) != sampled) return std::string("cannot sample ") + name + " 3-D images";
     if (props.limits.maxComputeWorkGroupInvocations < 256) return "fewer than 256 compute invocations per workgroup";
-    if (max_allocation_size(pd) < kMinAllocation)
-        return "allocations are limited to " + io::format_bytes(static_cast<double>(max_allocation_size(pd))) + " (maxMemoryAllocationSize; 128 MiB needed)";
+    if (const vk::DeviceSize largest = max_allocation_size(pd); largest < kMinAllocation)
+        return "allocations are limited to " + io::format_bytes(static_cast<double>(largest)) + " (maxMemoryAllocationSize; 128 MiB needed)";
     const vk::DeviceSize memory = device_memory(pd, has_extension(pd, VK_EXT_MEMORY_BUDGET_EXTENSION_NAME));
     if (memory < kMinDeviceMemory) return "only " + io::format_bytes(static_cast<double>(memory)) + " of device memory available (512 MiB needed)";
     return "";
@@ -293,12 +297,7 @@ std::uint32_t Context::memory_type(std::uint32_t type_bits, vk::MemoryPropertyFl
     throw DeviceError(device_name_ + ": no memory type with the required properties " + vk::to_string(required));
 }
 
-vk::DeviceSize Context::largest_device_heap() const {
-    vk::DeviceSize heap = 0;
-    for (std::uint32_t i = 0; i < memory_.memoryHeapCount; ++i)
-        if (memory_.memoryHeaps[i].flags & vk::MemoryHeapFlagBits::eDeviceLocal) heap = std::max(heap, memory_.memoryHeaps[i].size);
-    return heap;
-}
+vk::DeviceSize Context::largest_device_heap() const { return largest_local_heap(memory_); }
 
 vk::DeviceSize Context::device_memory_budget() const { return device_memory(physical_, memory_budget_ext_); }
 

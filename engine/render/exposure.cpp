@@ -61,8 +61,7 @@ ExposureStats expose(std::vector<RgbaImage>& images, double gain, const std::arr
     ExposureStats s;
     s.gain = gain > 0 ? gain : automatic_gain(images);
     const float g = static_cast<float>(s.gain);
-    std::size_t pixels = 0, foreground = 0, shown = 0;
-    double luma_sum = 0;
+    std::size_t pixels = 0, foreground = 0;
     for (auto& img : images) {
         for (std::size_t p = 0; p < img.rgba.size(); p += 4) {
             float* px = &img.rgba[p];
@@ -71,28 +70,23 @@ ExposureStats expose(std::vector<RgbaImage>& images, double gain, const std::arr
             const auto rgb = displayed(px, g);
             for (int c = 0; c < 3; ++c) px[c] = rgb[c] + (1.0f - a) * background[c];
             px[3] = a + (1.0f - a) * background[3];
-            if (const double y = 255.0 * std::clamp(luma(px), 0.0f, 1.0f); y > 8) {
-                luma_sum += y;
-                ++shown;
-            }
         }
         pixels += img.rgba.size() / 4;
     }
     s.foreground_fraction = pixels ? static_cast<double>(foreground) / static_cast<double>(pixels) : 0.0;
-    s.foreground_luma = shown ? luma_sum / static_cast<double>(shown) : 0.0;
+    s.foreground_luma = foreground_luma(images);
     return s;
 }
 
-double foreground_luma(const RgbaImage& displayed) {
+double foreground_luma(const std::vector<RgbaImage>& displayed) {
     double sum = 0;
     std::size_t n = 0;
-    for (std::size_t p = 0; p < displayed.rgba.size(); p += 4) {
-        const double y = 255.0 * std::clamp(luma(&displayed.rgba[p]), 0.0f, 1.0f);
-        if (y > 8) {
-            sum += y;
-            ++n;
-        }
-    }
+    for (const auto& img : displayed)
+        for (std::size_t p = 0; p < img.rgba.size(); p += 4)
+            if (const double y = 255.0 * std::clamp(luma(&img.rgba[p]), 0.0f, 1.0f); y > 8) {
+                sum += y;
+                ++n;
+            }
     return n ? sum / static_cast<double>(n) : 0.0;
 }
 

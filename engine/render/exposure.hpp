@@ -43,6 +43,6 @@ inline RenderSettings for_exposure(RenderSettings s) {
 }
 
 /// Mean BT.601 luma (0..255) of the pixels whose 8-bit grey exceeds 8: the legibility measure.
-double foreground_luma(const RgbaImage& displayed);
+double foreground_luma(const std::vector<RgbaImage>& displayed);
 
 }  // namespace vistf

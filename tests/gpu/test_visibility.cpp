@@ -55,6 +55,18 @@ void expect_bins_match(const VisibilityBins& gpu, const VisibilityBins& cpu, con
     EXPECT_GT(cpu.total_vis(), 0.0) << what;
 }
 
+// A volume of one value (so one bin) and visibility over 4 x 1 bins at `image` rays per side.
+Volume uniform_phantom(std::array<std::size_t, 3> dims) {
+    return test::make_phantom(dims, ScalarType::u8, [](double, double, double) { return 77; });
+}
+VisibilityParams one_bin_params(std::uint32_t image) {
+    VisibilityParams vp;
+    vp.image = image;
+    vp.intensity_bins = 4;
+    vp.gradient_bins = 1;
+    return vp;
+}
+
 }  // namespace
 
 TEST_F(GpuTest, VisibilityMatchesReferenceOnPhantoms) {
@@ -149,14 +161,8 @@ TEST_F(GpuTest, ReplayOfRecordedRunsEqualsMarchingBitForBit) {
 TEST_F(GpuTest, VisibilityThroughASlabSumsAnalytically) {
     // One bin, constant opacity: along a ray of n samples, vis = 1 - (1 - a)^n and
     // e = sum_k (1 - a)^k = vis / a.
-    const Volume v = test::make_phantom({8, 8, 40}, ScalarType::u8, [](double, double, double) { return 77; });
-    const VolumeRenderData vol = prepare_volume(v);
-    VisibilityParams vp;
-    vp.views = 6;
-    vp.image = 16;
-    vp.intensity_bins = 4;
-    vp.gradient_bins = 1;
-    GpuVisibility gv(ctx(), vol, vp);
+    const VolumeRenderData vol = prepare_volume(uniform_phantom({8, 8, 40}));
+    GpuVisibility gv(ctx(), vol, one_bin_params(16));
     const float a = 0.05f;
     const std::vector<float> alpha(4, a);  // already step-corrected
     const VisibilityBins bins = gv.compute(alpha);
@@ -171,13 +177,8 @@ TEST_F(GpuTest, VisibilityOfACubeFollowsTheGeometricSeries) {
     // A 16 mm cube seen along the axes: every ray that hits it takes the same n samples, so
     // e = R (1 - (1 - a)^n) / a for R rays. The ratio of e at two opacities does not depend
     // on R: it must equal the formula's for one n near 16 mm / 0.5 voxel.
-    const Volume v = test::make_phantom({16, 16, 16}, ScalarType::u8, [](double, double, double) { return 77; });
-    const VolumeRenderData vol = prepare_volume(v);
-    VisibilityParams vp;
-    vp.image = 20;
-    vp.intensity_bins = 4;
-    vp.gradient_bins = 1;
-    GpuVisibility gv(ctx(), vol, vp);
+    const VolumeRenderData vol = prepare_volume(uniform_phantom({16, 16, 16}));
+    GpuVisibility gv(ctx(), vol, one_bin_params(20));
     auto total_e = [&](float a) {
         const VisibilityBins b = gv.compute(std::vector<float>(4, a));
         double e = 0;

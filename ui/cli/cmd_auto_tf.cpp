@@ -189,7 +189,7 @@ int cmd_auto_tf(std::vector<std::string> argv, const GlobalOptions& global) {
     j["segment_rgb"] = r.colors.rgb;
     j["ncut_value"] = r.colors.segmentation.ncut_value;
     j["views"] = params.visibility.views;
-    j["rays_per_view"] = visibility_params(vol, params.visibility).front().image[0];
+    j["rays_per_view"] = r.rays_per_view;
     j["volume_uploads"] = device_volume.uploads();
     j["output"] = *out;
     j["images"] = images;
