@@ -19,6 +19,9 @@ target_sources(vistf_compute PRIVATE
   autotf/auto_tf.cpp
   autotf/diagnostics.cpp
   ncut/ncut_discretize.cpp
+  ncut/ncut_eigen.cpp
+  ncut/ncut_graph.cpp
+  ncut/ncut_refine.cpp
 )
 # The GPU sources reuse the engine's precompiled vulkan_raii.hpp; the host-only numerics
 # must not see Vulkan, not even by a forced include (tests: layering).
@@ -26,6 +29,6 @@ target_precompile_headers(vistf_compute REUSE_FROM vistf_engine)
 set_source_files_properties(
   attention/map.cpp attention/image_files.cpp attention/fixation_selection.cpp attention/fixation_map.cpp
   attention/saliency_metrics.cpp attention/itti_koch.cpp attention/aoi.cpp attention/aoi_file.cpp attention/ranking.cpp
-  ncut/ncut.cpp ncut/ncut_discretize.cpp autotf/target.cpp autotf/optimize.cpp autotf/color_tf.cpp
+  ncut/ncut.cpp ncut/ncut_discretize.cpp ncut/ncut_eigen.cpp ncut/ncut_graph.cpp ncut/ncut_refine.cpp autotf/target.cpp autotf/optimize.cpp autotf/color_tf.cpp
   visibility/visibility_bins.cpp
   PROPERTIES SKIP_PRECOMPILE_HEADERS ON)

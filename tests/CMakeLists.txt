@@ -42,6 +42,7 @@ vistf_test(unit_tests
   unit/test_dicom.cpp
   unit/test_volume_math.cpp
   unit/test_ncut.cpp
+  unit/test_ncut_solvers.cpp
   unit/test_autotf_core.cpp
   unit/test_color_tf.cpp
   unit/test_attention_metrics.cpp

@@ -2,17 +2,22 @@
 // Normalized-cut segmentation of a 2-D scalar map (Shi & Malik 2000), host code on Eigen.
 //
 // Graph: valid pixels are nodes; pixels i, j at distance 0 < |X_i - X_j| <= r are joined by
-//   w_ij = exp(-(F_i - F_j)^2 / sigma_I^2) * exp(-|X_i - X_j|^2 / sigma_X^2).
-// Relaxation: the k leading eigenvectors of D^-1/2 W D^-1/2 (Lanczos, Spectra), i.e. of
-// (D - W) y = lambda D y with y = D^-1/2 z. Discretisation: Yu & Shi's multiclass method
-// (default) or recursive two-way cuts at the Ncut-minimising threshold.
-// Deterministic for a given seed.
+//   w_ij = exp(-(F_i - F_j)^2 / sigma_I^2) * exp(-|X_i - X_j|^2 / sigma_X^2),
+// with no self-loops (w_ii = 0). (SciPy-style stencils often take |X_i - X_j| < r and keep
+// the diagonal: a different graph, so compare Ncut values on one W.) Weights are stored as
+// floats in a stencil (ncut_graph.hpp).
+// Relaxation: the k leading eigenvectors of D^-1/2 W D^-1/2, i.e. of (D - W) y = lambda D y
+// with y = D^-1/2 z, by the solver that suits the graph (ncut_eigen.hpp). Discretisation:
+// Yu & Shi's multiclass method from a few seeded starts, keeping the lowest Ncut (default), or
+// recursive two-way cuts at the Ncut-minimising threshold; then a greedy refinement of the
+// labels on the graph (ncut_refine.hpp). Deterministic for a given seed.
 #include <cstdint>
 #include <string>
 #include <vector>
 
 #include <Eigen/SparseCore>
 
+#include "compute/ncut/ncut_eigen.hpp"
 #include "engine/util/progress.hpp"
 
 namespace vistf {
@@ -24,7 +29,10 @@ struct NcutParams {
     double sigma_x = 0;        ///< distance scale in pixels; 0: radius
     enum class Method { multiclass, recursive } method = Method::multiclass;
     std::uint32_t seed = 0;
-    double tolerance = 1e-3;   ///< Lanczos convergence (segmentation, not machine precision)
+    double tolerance = 1e-3;   ///< eigenvector residual |Mv - lambda v| (segmentation, not machine precision)
+    EigenMethod eigen_method = EigenMethod::automatic;
+    int restarts = 0;          ///< seeded starts of the multiclass discretisation; 0: automatic
+    bool refine = true;        ///< greedy refinement of the labels on the graph
 };
 
 /// A W x H map (row-major, row 0 first). Pixels are invalid where `valid` is 0 or the value
@@ -41,8 +49,22 @@ struct NcutResult {
     double ncut_value = 0;                  ///< sum over segments of cut(A, V-A) / assoc(A, V)
     std::vector<double> eigenvalues;        ///< of D^-1/2 W D^-1/2, leading first
     int eigen_iterations = 0;
+    EigenMethod eigen_method = EigenMethod::dense;  ///< as chosen
+    long eigen_matvecs = 0;                 ///< products W x
+    int filter_degree = 0;                  ///< of the Chebyshev filter (lanczos)
+    double eigen_residual = 0;              ///< max |Mv - lambda v| of the returned vectors
+    std::size_t predicted_factor_nonzeros = 0;  ///< LDL^T factor size, where analysed
+    std::string eigen_note;                 ///< e.g. not fully converged
+    int separated_parts = 0;                ///< disconnected parts whose indicators were known eigenvectors
+    std::size_t edges = 0;                  ///< non-zeros of W
+    std::size_t graph_bytes = 0;            ///< W as stored
+    std::size_t peak_memory_bytes = 0;      ///< graph + the largest stage's working memory
+    int restarts = 0;                       ///< discretisation starts tried
+    double ncut_before_refine = 0;
+    std::size_t refine_moves = 0;
+    int refine_passes = 0;
     std::size_t invalid_pixels = 0;         ///< masked or non-finite
-    struct { double affinity = 0, eigen = 0, discretize = 0, total = 0; } timings_s;
+    struct { double affinity = 0, eigen = 0, discretize = 0, refine = 0, total = 0; } timings_s;
     double sigma_i = 0, sigma_x = 0;        ///< as used
 };
 
@@ -51,7 +73,8 @@ struct NcutResult {
 /// checks for cancellation between them.
 NcutResult normalized_cut(const NcutInput& input, const NcutParams& params, const Progress& progress = Progress::none());
 
-/// The affinity graph over valid pixels; `node_of_pixel[p]` is -1 or p's node index.
+/// The affinity graph over valid pixels as a sparse matrix (tests, peers); `node_of_pixel[p]`
+/// is -1 or p's node index.
 Eigen::SparseMatrix<double> ncut_affinity(const NcutInput& input, const NcutParams& params, std::vector<int>& node_of_pixel,
                                           double& sigma_i, double& sigma_x);
 

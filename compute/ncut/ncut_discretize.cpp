@@ -112,7 +112,7 @@ std::vector<int> recursive_two_way(const Eigen::SparseMatrix<double>& w, int k, 
         Eigen::SparseMatrix<double> sub(m, m);
         sub.setFromTriplets(t.begin(), t.end());
         const auto te = Clock::now();
-        const NcutEigen eig = leading_eigenvectors(sub, 2, seed + static_cast<std::uint32_t>(segments), tolerance);
+        const NcutEigen eig = leading_eigenvectors(sub, EigenRequest{2, seed + static_cast<std::uint32_t>(segments), tolerance, EigenMethod::automatic});
         timings.eigen += since(te);
         const auto td = Clock::now();
         // y = D^-1/2 z for the second eigenvector; try thresholds evenly spaced over its range.

@@ -7,18 +7,9 @@
 #include <Eigen/Dense>
 #include <Eigen/SparseCore>
 
+#include "compute/ncut/ncut_eigen.hpp"
+
 namespace vistf {
-
-/// Leading eigenvectors z of D^-1/2 W D^-1/2 (columns, leading first) and D^-1/2.
-struct NcutEigen {
-    Eigen::VectorXd values;
-    Eigen::MatrixXd vectors;
-    Eigen::VectorXd inv_sqrt_degree;
-    int iterations = 0;
-    std::string note;
-};
-
-NcutEigen leading_eigenvectors(const Eigen::SparseMatrix<double>& w, int k, std::uint32_t seed, double tolerance);
 
 /// Yu & Shi (2003): rotate the (D^-1/2-scaled, row-normalised) eigenvectors towards the
 /// nearest discrete partition, alternating argmax assignment and an SVD (Procrustes) step,

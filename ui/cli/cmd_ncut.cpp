@@ -32,11 +32,21 @@ const char* const kNcutHelp =
     "  --sigma-i S            value scale of the affinity (default 0.1 x value range)\n"
     "  --sigma-x S            distance scale in pixels (default R)\n"
     "  --method multiclass|recursive   Yu-Shi discretisation (default) or recursive 2-way cuts\n"
+    "  --eigen-method auto|shift-invert|lanczos|dense   eigensolver (default auto: shift-invert\n"
+    "                         where the sparse factor stays small, i.e. R < 2; otherwise\n"
+    "                         Chebyshev-filtered Lanczos on products W x; dense for tiny maps)\n"
+    "  --tolerance T          eigenvector residual |Mv - lambda v| (default 1e-3)\n"
+    "  --restarts N           seeded starts of the multiclass discretisation; the lowest Ncut is\n"
+    "                         kept (default: 4 at k <= 10, fewer as k grows, 1 from k = 21)\n"
+    "  --no-refine            skip the greedy refinement of the labels on the graph\n"
     "  --mask FILE            a map of the same size; pixels <= 0 there are left out\n"
     "  --seed N               seed of the random choices (default 0)\n"
+    "Graph: pixels at 0 < distance <= R are joined (no self-loops) by\n"
+    "  w = exp(-(F_i - F_j)^2 / sigma_i^2) * exp(-d^2 / sigma_x^2).\n"
     "Writes LABELS.png (segments in colour, boundaries dark, left-out pixels black) and\n"
     "LABELS.csv (one label per pixel, -1 for left out). The report has ncut_value,\n"
-    "segment_sizes and timings_s (affinity, eigen, discretize, total).\n";
+    "segment_sizes, eigen_method, eigen_residual, edges, peak_memory_bytes and timings_s\n"
+    "(affinity, eigen, discretize, refine, total).\n";
 
 const char* const kIgmHelp =
     "usage: vistf igm-histogram FILE -o HIST.npy [--bins IxG] [--png HIST.png] [--report FILE.json]\n"
@@ -98,6 +108,16 @@ int cmd_ncut(std::vector<std::string> argv, const GlobalOptions& global) {
         else if (*m == "recursive") p.method = NcutParams::Method::recursive;
         else throw UsageError("--method must be multiclass or recursive, got \"" + *m + "\"");
     }
+    if (const auto m = args.value("--eigen-method")) {
+        if (*m == "auto") p.eigen_method = EigenMethod::automatic;
+        else if (*m == "shift-invert") p.eigen_method = EigenMethod::shift_invert;
+        else if (*m == "lanczos") p.eigen_method = EigenMethod::lanczos;
+        else if (*m == "dense") p.eigen_method = EigenMethod::dense;
+        else throw UsageError("--eigen-method must be auto, shift-invert, lanczos or dense, got \"" + *m + "\"");
+    }
+    if (const auto t = args.number("--tolerance", 1e-12, 0.1)) p.tolerance = *t;
+    if (const auto r = args.integer("--restarts", 1, 1000)) p.restarts = static_cast<int>(*r);
+    if (args.flag("--no-refine")) p.refine = false;
     const auto mask_path = args.value("--mask");
     const auto out = args.value("-o");
     const auto files = args.positionals();
@@ -129,8 +149,9 @@ int cmd_ncut(std::vector<std::string> argv, const GlobalOptions& global) {
     report.stage("segment");
     write_label_png(out_png, map.width, map.height, res.labels);
     io::write_label_csv(csv, map.width, map.height, res.labels);
-    tell(global, "wrote %s and %s: %zu segments, Ncut %.6g (eigen %.3f s, discretize %.3f s)\n", out_png.c_str(), csv.c_str(),
-                res.segment_sizes.size(), res.ncut_value, res.timings_s.eigen, res.timings_s.discretize);
+    tell(global, "wrote %s and %s: %zu segments, Ncut %.6g (eigen %.3f s by %s, discretize %.3f s, refine %.3f s)\n", out_png.c_str(),
+         csv.c_str(), res.segment_sizes.size(), res.ncut_value, res.timings_s.eigen, eigen_method_name(res.eigen_method),
+         res.timings_s.discretize, res.timings_s.refine);
 
     auto& j = report.json();
     j["input"] = files[0];
@@ -145,12 +166,28 @@ int cmd_ncut(std::vector<std::string> argv, const GlobalOptions& global) {
     j["segment_sizes"] = res.segment_sizes;
     j["eigenvalues"] = res.eigenvalues;
     j["eigen_iterations"] = res.eigen_iterations;
+    j["eigen_method"] = p.k > 1 && p.method == NcutParams::Method::multiclass ? eigen_method_name(res.eigen_method) : "none";
+    if (p.method == NcutParams::Method::recursive) j["eigen_method"] = "per split (automatic)";
+    j["eigen_matvecs"] = res.eigen_matvecs;
+    j["eigen_residual"] = res.eigen_residual;
+    j["eigen_tolerance"] = p.tolerance;
+    j["filter_degree"] = res.filter_degree;
+    j["predicted_factor_nonzeros"] = res.predicted_factor_nonzeros;
+    if (!res.eigen_note.empty()) j["eigen_note"] = res.eigen_note;
+    j["separated_parts"] = res.separated_parts;
+    j["edges"] = res.edges;
+    j["graph_bytes"] = res.graph_bytes;
+    j["peak_memory_bytes"] = res.peak_memory_bytes;
+    j["restarts"] = res.restarts;
+    j["ncut_before_refine"] = res.ncut_before_refine;
+    j["refine_moves"] = res.refine_moves;
+    j["refine_passes"] = res.refine_passes;
     j["invalid_pixels"] = res.invalid_pixels;
     j["outputs"] = {out_png.string(), csv.string()};
     report.write();
     // The algorithm's own stage times (the report's stage clock measured read + segment).
     nlohmann::json t = {{"affinity", res.timings_s.affinity}, {"eigen", res.timings_s.eigen},
-                        {"discretize", res.timings_s.discretize}, {"total", res.timings_s.total}};
+                        {"discretize", res.timings_s.discretize}, {"refine", res.timings_s.refine}, {"total", res.timings_s.total}};
     if (j.contains("timings_s")) {
         t["read"] = j["timings_s"]["read"];
         t["command_total"] = j["timings_s"]["total"];
