@@ -363,6 +363,9 @@ NcutEigen leading_eigenvectors(const WeightOperator& w, const Eigen::VectorXd& d
         NormalizedOp deflated{w, s, {}, 0, n_known > 0 ? &known : nullptr};
         EigenRequest rest = rq;
         rest.k = rq.k - n_known;
+        // The known vectors' residuals (<= tol / 10) and the solver's add up in the final
+        // Rayleigh-Ritz: leave room for both.
+        if (n_known > 0) rest.tolerance = 0.5 * rq.tolerance;
         switch (method) {
             case EigenMethod::dense: out = dense_solve(m, rq.k); break;
             case EigenMethod::shift_invert: out = shift_invert(deflated, ldlt, l, rest); break;

@@ -65,7 +65,11 @@ std::size_t StencilGraph::bytes() const {
 void StencilGraph::multiply(const double* x, double* y) const {
     const std::size_t n_pix = node_of_pixel_.size();
     const int n = nodes();
-    for (int i = 0; i < n; ++i) x_pixels_[static_cast<std::size_t>(pixel_of_node_[static_cast<std::size_t>(i)])] = x[i];
+    // Without masked pixels, nodes are pixels: no scatter into the grid.
+    const bool dense = static_cast<std::size_t>(n) == n_pix;
+    if (!dense)
+        for (int i = 0; i < n; ++i) x_pixels_[static_cast<std::size_t>(pixel_of_node_[static_cast<std::size_t>(i)])] = x[i];
+    const double* xp = dense ? x : x_pixels_.data();
     const int threads = static_cast<int>(y_threads_.size());
     // Each weight is read once: the edge (q, q + o) adds to both ends. Threads take bands of
     // source rows and write into their own output vector (an edge's far end may lie in the
@@ -76,7 +80,6 @@ void StencilGraph::multiply(const double* x, double* y) const {
 #pragma omp parallel for schedule(static) num_threads(threads)
     for (int t = 0; t < threads; ++t) {
         double* yp = y_threads_[static_cast<std::size_t>(t)].data();
-        const double* xp = x_pixels_.data();
         std::fill(yp, yp + n_pix, 0.0);
         const int row0 = height_ * t / threads, row1 = height_ * (t + 1) / threads;
         for (int row = row0; row < row1; ++row)
@@ -92,8 +95,9 @@ void StencilGraph::multiply(const double* x, double* y) const {
                 add_weighted_row(w, xp + here, yp + there, c0, c1);
             }
     }
+#pragma omp parallel for schedule(static)
     for (int i = 0; i < n; ++i) {
-        const std::size_t p = static_cast<std::size_t>(pixel_of_node_[static_cast<std::size_t>(i)]);
+        const std::size_t p = dense ? static_cast<std::size_t>(i) : static_cast<std::size_t>(pixel_of_node_[static_cast<std::size_t>(i)]);
         double sum = 0;
         for (const auto& yt : y_threads_) sum += yt[p];
         y[i] = sum;

@@ -1,0 +1,181 @@
+#!/usr/bin/python3
+"""Normalized cut at scale (issue 17): vistf ncut on wide affinity radii and many segments,
+beside SciPy's eigsh and scikit-learn's discretisation on the identical graph, in one run.
+
+  bench/ncut_scale.py [--maps engine engine-masked tooth tooth-masked ridges]
+                      [--radii 1 5 10] [--k 10 35 55] [--json OUT.json] [--sklearn-check]
+
+Maps: the 256x256 log IGM histograms of ../shared/data/ct/engine.nii.gz and ct/tooth.nrrd
+(made with build/vistf igm-histogram), each also with its empty bins masked out, and a smooth
+synthetic 256x256 map with ridges (a stand-in for a SOM U-matrix until the clustering issue
+lands). Per map and radius R, W is built here with vistf's definition (pixels at
+0 < distance <= R, no self-loops, w = exp(-df^2 / sigma_i^2) exp(-d^2 / sigma_x^2), sigma_i =
+0.1 x value range, sigma_x = R).
+
+Per case:
+  vistf      eigen + discretisation (+ its refinement) from the report, eigen_method, peak memory
+  eigsh      eigsh(D^-1/2 W D^-1/2, k, which="LA", tol=1e-3): vistf's tolerance
+  sklearn    scikit-learn's discretize() (what SpectralClustering(affinity="precomputed",
+             assign_labels="discretize", random_state=0) runs after its embedding) on the
+             eigsh vectors scaled as sklearn's spectral_embedding scales them. Its own
+             embedding (arpack shift-invert at machine precision) takes minutes per case;
+             --sklearn-check runs the full SpectralClustering once (engine, R = 5, k = 10)
+             and prints the agreement with the proxy.
+  Ncut       of vistf's and of sklearn's labels, both on the W built here.
+vistf runs first for every k of a (map, R): OpenBLAS threads keep spinning after SciPy calls.
+Needs Debian's python3-scipy and python3-sklearn (bench/need_packages.sh).
+"""
+import argparse, json, os, subprocess, sys, tempfile, time
+import numpy as np
+import scipy.sparse as sp
+from scipy.sparse.linalg import eigsh
+from sklearn.cluster._spectral import discretize
+from sklearn.metrics import adjusted_rand_score
+
+ap = argparse.ArgumentParser()
+ap.add_argument("--maps", nargs="+", default=["engine", "engine-masked", "tooth", "tooth-masked", "ridges"])
+ap.add_argument("--radii", type=float, nargs="+", default=[1, 5, 10])
+ap.add_argument("--k", type=int, nargs="+", default=[10, 35, 55])
+ap.add_argument("--vistf", default="build/vistf")
+ap.add_argument("--shared", default="../shared/data")
+ap.add_argument("--json")
+ap.add_argument("--sklearn-check", action="store_true")
+args = ap.parse_args()
+tmp = tempfile.mkdtemp()
+
+
+def ridge_map(seed=0, n=256):
+    """Smooth bumps plus ridges along the Voronoi edges of 40 random sites, with noise: the
+    look of a SOM U-matrix (low inside clusters, high between them)."""
+    rng = np.random.default_rng(seed)
+    y, x = np.mgrid[0:n, 0:n].astype(float)
+    sites = rng.uniform(0, n, size=(40, 2))
+    d = np.sort(np.hypot(x[..., None] - sites[:, 0], y[..., None] - sites[:, 1]), axis=-1)
+    ridges = np.exp(-((d[..., 1] - d[..., 0]) / 3.0) ** 2)
+    bumps = 0.3 * np.sin(x / 23.0) * np.cos(y / 31.0)
+    return (ridges + bumps + 0.05 * rng.standard_normal((n, n))).astype(np.float32)
+
+
+def make_map(name):
+    """(map.npy path, mask.npy path or None)"""
+    base = name.replace("-masked", "")
+    path = os.path.join(tmp, base + ".npy")
+    if not os.path.exists(path):
+        if base == "ridges":
+            np.save(path, ridge_map())
+        else:
+            src = {"engine": "ct/engine.nii.gz", "tooth": "ct/tooth.nrrd"}[base]
+            subprocess.run([args.vistf, "--quiet", "igm-histogram", os.path.join(args.shared, src), "-o", path], check=True)
+    if not name.endswith("-masked"):
+        return path, None
+    mask = os.path.join(tmp, base + "_mask.npy")
+    np.save(mask, (np.load(path) > 0).astype(np.float32))  # log(1 + count) > 0: populated bins
+    return path, mask
+
+
+def affinity(f, valid, r):
+    h, w = f.shape
+    node = -np.ones(h * w, dtype=np.int64)
+    node[valid.ravel()] = np.arange(valid.sum())
+    node = node.reshape(h, w)
+    vals_valid = f[valid]
+    sigma_i = 0.1 * (vals_valid.max() - vals_valid.min())
+    sigma_x = r
+    rows, cols, vals = [], [], []
+    ri = int(np.floor(r))
+    for dy in range(-ri, ri + 1):
+        for dx in range(-ri, ri + 1):
+            d2 = dx * dx + dy * dy
+            if d2 == 0 or d2 > r * r:
+                continue
+            y0, y1 = max(0, -dy), min(h, h - dy)
+            x0, x1 = max(0, -dx), min(w, w - dx)
+            a = node[y0:y1, x0:x1].ravel()
+            b = node[y0 + dy:y1 + dy, x0 + dx:x1 + dx].ravel()
+            keep = (a >= 0) & (b >= 0)
+            df = (f[y0:y1, x0:x1].ravel() - f[y0 + dy:y1 + dy, x0 + dx:x1 + dx].ravel())[keep]
+            rows.append(a[keep].astype(np.int32)); cols.append(b[keep].astype(np.int32))
+            vals.append(np.exp(-df * df / sigma_i ** 2) * np.exp(-d2 / sigma_x ** 2))
+    n = int(valid.sum())
+    W = sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(n, n))
+    W.eliminate_zeros()
+    return W
+
+
+def ncut_value(W, labels):
+    coo = W.tocoo()
+    k = labels.max() + 1
+    assoc = np.bincount(labels[coo.row], weights=coo.data, minlength=k)
+    same = labels[coo.row] == labels[coo.col]
+    within = np.bincount(labels[coo.row][same], weights=coo.data[same], minlength=k)
+    ok = assoc > 0
+    return float(np.sum((assoc[ok] - within[ok]) / assoc[ok]))
+
+
+def sklearn_labels(vecs, d):
+    """scikit-learn's SpectralClustering after its embedding: spectral_embedding scales the
+    eigenvectors of the normalised Laplacian by D^-1/2 and fixes their signs, then discretize."""
+    emb = vecs / np.sqrt(np.maximum(d, 1e-12))[:, None]
+    signs = np.sign(emb[np.abs(emb).argmax(axis=0), range(emb.shape[1])])
+    return discretize(emb * signs, random_state=0)
+
+
+rows_out = []
+for name in args.maps:
+    map_path, mask_path = make_map(name)
+    f = np.load(map_path).astype(np.float64)
+    valid = np.isfinite(f) & ((np.load(mask_path) > 0) if mask_path else True)
+    for r in args.radii:
+        W = affinity(f, valid, r)
+        d = np.asarray(W.sum(axis=1)).ravel()
+        Dm = sp.diags(1 / np.sqrt(np.maximum(d, 1e-12)))
+        M = (Dm @ W @ Dm).tocsr()
+        print(f"{name}, R = {r:g}: {W.shape[0]} nodes, {W.nnz} edges", flush=True)
+        reports = {}
+        for k in args.k:
+            out = os.path.join(tmp, f"l_{name}_{r:g}_{k}.png")
+            cmd = [args.vistf, "--quiet", "ncut", map_path, "--k", str(k), "--radius", str(r), "-o", out, "--report", out + ".json"]
+            if mask_path:
+                cmd += ["--mask", mask_path]
+            subprocess.run(cmd, check=True)
+            labels = np.loadtxt(out.replace(".png", ".csv"), delimiter=",", dtype=int).ravel()
+            reports[k] = (json.load(open(out + ".json")), labels[valid.ravel()])
+        for k in args.k:
+            rep, ours = reports[k]
+            t = rep["timings_s"]
+            ours_t = t["eigen"] + t["discretize"] + t.get("refine", 0)
+            t0 = time.perf_counter()
+            _, vecs = eigsh(M, k=k, which="LA", tol=1e-3, v0=np.ones(M.shape[0]))
+            eigsh_t = time.perf_counter() - t0
+            theirs = sklearn_labels(vecs, d)
+            row = dict(map=name, radius=r, k=k, nodes=W.shape[0], edges=int(W.nnz), eigen_method=rep["eigen_method"],
+                       vistf_eigen_s=t["eigen"], vistf_discretize_s=t["discretize"], vistf_refine_s=t.get("refine", 0),
+                       vistf_s=ours_t, vistf_peak_mb=rep["peak_memory_bytes"] / 2**20, eigen_residual=rep["eigen_residual"],
+                       eigsh_s=eigsh_t, speedup=eigsh_t / ours_t, ncut_vistf=ncut_value(W, ours), ncut_sklearn=ncut_value(W, theirs),
+                       ari=adjusted_rand_score(theirs, ours))
+            row["ncut_ratio"] = row["ncut_vistf"] / row["ncut_sklearn"] if row["ncut_sklearn"] > 0 else float("nan")
+            rows_out.append(row)
+            print(f"  k={k:3d} {row['eigen_method']:>12}: vistf {ours_t:6.2f} s (eigen {t['eigen']:.2f}, discretize "
+                  f"{t['discretize']:.2f}, refine {t.get('refine', 0):.2f}; {row['vistf_peak_mb']:.0f} MB) | eigsh {eigsh_t:6.2f} s "
+                  f"({row['speedup']:5.1f}x) | Ncut vistf {row['ncut_vistf']:.4f} sklearn {row['ncut_sklearn']:.4f} "
+                  f"({100 * (row['ncut_ratio'] - 1):+.1f}%) ARI {row['ari']:.2f}", flush=True)
+        del W, M
+
+if args.sklearn_check:
+    from sklearn.cluster import SpectralClustering
+    map_path, _ = make_map("engine")
+    f = np.load(map_path).astype(np.float64)
+    W = affinity(f, np.isfinite(f), 5)
+    d = np.asarray(W.sum(axis=1)).ravel()
+    Dm = sp.diags(1 / np.sqrt(d))
+    t0 = time.perf_counter()
+    full = SpectralClustering(n_clusters=10, affinity="precomputed", assign_labels="discretize", random_state=0,
+                              eigen_solver="arpack", eigen_tol=1e-3).fit_predict(W)
+    full_t = time.perf_counter() - t0
+    _, vecs = eigsh((Dm @ W @ Dm).tocsr(), k=10, which="LA", tol=1e-3, v0=np.ones(W.shape[0]))
+    proxy = sklearn_labels(vecs, d)
+    print(f"sklearn check (engine, R = 5, k = 10): SpectralClustering {full_t:.1f} s, Ncut {ncut_value(W, full):.4f}; "
+          f"proxy Ncut {ncut_value(W, proxy):.4f}; ARI(full, proxy) {adjusted_rand_score(full, proxy):.3f}")
+
+if args.json:
+    json.dump(rows_out, open(args.json, "w"), indent=1)
