@@ -21,7 +21,9 @@ Per case:
              embedding (arpack shift-invert at machine precision) takes minutes per case;
              --sklearn-check runs the full SpectralClustering once (engine, R = 5, k = 10)
              and prints the agreement with the proxy.
-  Ncut       of vistf's and of sklearn's labels, both on the W built here.
+  Ncut       of vistf's and of sklearn's labels, both on the W built here, and how many of
+             the k segments hold any volume (empty segments, or ones of isolated nodes only,
+             add nothing to Ncut: such a labeling solved an easier, smaller cut).
 vistf runs first for every k of a (map, R): OpenBLAS threads keep spinning after SciPy calls.
 Needs Debian's python3-scipy and python3-sklearn (bench/need_packages.sh).
 """
@@ -112,6 +114,13 @@ def ncut_value(W, labels):
     return float(np.sum((assoc[ok] - within[ok]) / assoc[ok]))
 
 
+def segments_with_volume(W, labels):
+    """Segments that hold graph volume: an empty one, or one of only isolated (degree-0)
+    nodes, adds nothing to Ncut, so a labeling with fewer of them than k is an easier cut."""
+    deg = np.asarray(W.sum(axis=1)).ravel()
+    return int(np.count_nonzero(np.bincount(labels, weights=deg) > 0))
+
+
 def sklearn_labels(vecs, d):
     """scikit-learn's SpectralClustering after its embedding: spectral_embedding scales the
     eigenvectors of the normalised Laplacian by D^-1/2 and fixes their signs, then discretize."""
@@ -152,13 +161,15 @@ for name in args.maps:
                        vistf_eigen_s=t["eigen"], vistf_discretize_s=t["discretize"], vistf_refine_s=t.get("refine", 0),
                        vistf_s=ours_t, vistf_peak_mb=rep["peak_memory_bytes"] / 2**20, eigen_residual=rep["eigen_residual"],
                        eigsh_s=eigsh_t, speedup=eigsh_t / ours_t, ncut_vistf=ncut_value(W, ours), ncut_sklearn=ncut_value(W, theirs),
-                       ari=adjusted_rand_score(theirs, ours))
+                       ari=adjusted_rand_score(theirs, ours), segments_vistf=segments_with_volume(W, ours),
+                       segments_sklearn=segments_with_volume(W, theirs))
             row["ncut_ratio"] = row["ncut_vistf"] / row["ncut_sklearn"] if row["ncut_sklearn"] > 0 else float("nan")
             rows_out.append(row)
             print(f"  k={k:3d} {row['eigen_method']:>12}: vistf {ours_t:6.2f} s (eigen {t['eigen']:.2f}, discretize "
                   f"{t['discretize']:.2f}, refine {t.get('refine', 0):.2f}; {row['vistf_peak_mb']:.0f} MB) | eigsh {eigsh_t:6.2f} s "
                   f"({row['speedup']:5.1f}x) | Ncut vistf {row['ncut_vistf']:.4f} sklearn {row['ncut_sklearn']:.4f} "
-                  f"({100 * (row['ncut_ratio'] - 1):+.1f}%) ARI {row['ari']:.2f}", flush=True)
+                  f"({100 * (row['ncut_ratio'] - 1):+.1f}%) ARI {row['ari']:.2f} | segments with volume {row['segments_vistf']}, "
+                  f"{row['segments_sklearn']}", flush=True)
         del W, M
 
 if args.sklearn_check:

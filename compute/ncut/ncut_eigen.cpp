@@ -244,6 +244,9 @@ private:
     mutable Eigen::VectorXd y0_, y1_, my_;
 };
 
+// On p(M) the residual shrinks with p's slope: ask p(M)'s Ritz pairs for a tenth of the
+// tolerance so that M's hold (0.3 and 1 were no faster on engine's histogram at r = 5, 10).
+constexpr double kFilteredTolerance = 0.1;
 // Lanczos on p(M) for the polynomial of [a, c], then Rayleigh-Ritz on M.
 void filtered_run(const NormalizedOp& m, const EigenRequest& rq, double a, double c, int degree, int ncv, NcutEigen& out) {
     const Eigen::Index n = m.s.size();
@@ -254,8 +257,7 @@ void filtered_run(const NormalizedOp& m, const EigenRequest& rq, double a, doubl
     Eigen::VectorXd start = seeded_start(n, rq.seed + 1);
     if (m.known) start -= *m.known * (m.known->transpose() * start);
     eigs.init(start.data());
-    // On p(M) the residual shrinks by p's slope; ask for more so that M's residual holds.
-    eigs.compute(Spectra::SortRule::LargestAlge, 1000, rq.tolerance * 0.1, Spectra::SortRule::LargestAlge);
+    eigs.compute(Spectra::SortRule::LargestAlge, 1000, rq.tolerance * kFilteredTolerance, Spectra::SortRule::LargestAlge);
     out.iterations += static_cast<int>(eigs.num_iterations());
     if (eigs.info() != Spectra::CompInfo::Successful) out.note = "Lanczos did not fully converge in 1000 restarts; using the current vectors";
     Eigen::MatrixXd q = eigs.eigenvectors();

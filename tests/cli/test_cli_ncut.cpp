@@ -30,8 +30,12 @@ TEST(CliNcut, SegmentsACsvMapAndReports) {
     const auto j = nlohmann::json::parse(test::slurp(dir / "r.json"));
     EXPECT_EQ(j["segment_sizes"].size(), 2u);
     EXPECT_EQ(j["segment_sizes"][0].get<int>() + j["segment_sizes"][1].get<int>(), 600);
-    for (const char* t : {"affinity", "eigen", "discretize", "total"}) EXPECT_TRUE(j["timings_s"].contains(t)) << t;
+    for (const char* t : {"affinity", "eigen", "discretize", "refine", "total"}) EXPECT_TRUE(j["timings_s"].contains(t)) << t;
     EXPECT_TRUE(j["ncut_value"].is_number());
+    EXPECT_EQ(j["eigen_method"], "shift-invert");  // R = 1: the sparse factor stays small
+    for (const char* f : {"eigen_residual", "edges", "peak_memory_bytes", "restarts", "ncut_before_refine", "separated_parts"})
+        EXPECT_TRUE(j.contains(f)) << f;
+    EXPECT_LE(j["ncut_value"].get<double>(), j["ncut_before_refine"].get<double>() + 1e-12);
     const io::Map2D labels = io::read_map(dir / "labels.csv");
     EXPECT_EQ(labels.width, 30);
     EXPECT_EQ(labels.height, 20);
@@ -49,6 +53,12 @@ TEST(CliNcut, NpyRoundTripAndBadInput) {
     EXPECT_EQ(run_vistf("ncut " + q(dir / "m.npy") + " --k 500 -o " + q(dir / "l2.png")).code, 2);
     EXPECT_FALSE(std::filesystem::exists(dir / "l2.png"));
     EXPECT_EQ(run_vistf("ncut " + q(dir / "m.npy") + " --k 2 --method spectral -o " + q(dir / "l3.png")).code, 2);
+    const auto bad_solver = run_vistf("ncut " + q(dir / "m.npy") + " --k 2 --eigen-method arpack -o " + q(dir / "l3.png"));
+    EXPECT_EQ(bad_solver.code, 2);
+    EXPECT_NE(bad_solver.err.find("--eigen-method"), std::string::npos) << bad_solver.err;
+    EXPECT_EQ(run_vistf("ncut " + q(dir / "m.npy") + " --k 2 --restarts 0 -o " + q(dir / "l3.png")).code, 2);
+    EXPECT_EQ(run_vistf("ncut " + q(dir / "m.npy") + " --k 2 --tolerance 2 -o " + q(dir / "l3.png")).code, 2);
+    EXPECT_FALSE(std::filesystem::exists(dir / "l3.png"));
     std::ofstream(dir / "bad.csv") << "1,2,3\n4,5\n";
     const auto r = run_vistf("ncut " + q(dir / "bad.csv") + " --k 2 -o " + q(dir / "l4.png"));
     EXPECT_EQ(r.code, 3);
@@ -129,4 +139,24 @@ TEST(CliAutoTf, ParameterOutOfRangeNamesTheOption) {
     EXPECT_EQ(r.code, 2);
     EXPECT_NE(r.err.find("--views"), std::string::npos) << r.err;
     EXPECT_TRUE(std::filesystem::is_empty(dir));
+}
+
+TEST(CliNcut, WideRadiusOnARealHistogram) {
+    // The case: engine's 256 x 256 log IGM histogram at R = 5, where the sparse factor
+    // fills in: matrix-free Lanczos, residuals within the tolerance, refinement never worse.
+    const auto path = test::shared_data("ct/engine.nii.gz");
+    VISTF_REQUIRE_SHARED(path);
+    const auto dir = test::scratch_dir();
+    ASSERT_EQ(run_vistf("--quiet igm-histogram " + q(path) + " -o " + q(dir / "h.npy")).code, 0);
+    const auto r = run_vistf("--quiet ncut " + q(dir / "h.npy") + " --k 10 --radius 5 -o " + q(dir / "l.png") + " --report " + q(dir / "r.json"));
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(test::slurp(dir / "r.json"));
+    EXPECT_EQ(j["eigen_method"], "lanczos");
+    EXPECT_LE(j["eigen_residual"].get<double>(), 1e-3);
+    EXPECT_EQ(j["edges"].get<long>(), 5154128);  // pixels at 0 < d <= 5 on a full 256 x 256 grid
+    EXPECT_EQ(j["segment_sizes"].size(), 10u);
+    EXPECT_LE(j["ncut_value"].get<double>(), j["ncut_before_refine"].get<double>());
+    // Yu-Shi's rounding alone gave 0.317 here; with restarts and refinement it is lower.
+    EXPECT_LT(j["ncut_value"].get<double>(), 0.316);
+    EXPECT_GT(j["peak_memory_bytes"].get<double>(), 20e6);
 }
