@@ -8,9 +8,12 @@ and scikit-learn's labels, both Ncut values, and timings.
 Without MAP, makes the 256x256 log IGM histogram of ../shared/data/ct/engine.nii.gz with
 build/vistf igm-histogram. Needs Debian's python3-scipy and python3-sklearn.
 """
-import argparse, json, os, subprocess, tempfile, time
+import argparse, json, os, subprocess, sys, tempfile, time
 import numpy as np
 import scipy.sparse as sp
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from ncut_graph import affinity, ncut_value  # noqa: E402
 from scipy.sparse.linalg import eigsh
 from sklearn.cluster import SpectralClustering
 from sklearn.metrics import adjusted_rand_score
@@ -29,40 +32,8 @@ f = np.load(args.map).astype(np.float64)
 h, w = f.shape
 
 
-def affinity(f, r, sigma_i, sigma_x):
-    """The same graph as vistf: pixels at 0 < distance <= r, Gaussian in value and distance."""
-    idx = np.arange(h * w).reshape(h, w)
-    rows, cols, vals = [], [], []
-    ri = int(np.floor(r))
-    for dy in range(-ri, ri + 1):
-        for dx in range(-ri, ri + 1):
-            d2 = dx * dx + dy * dy
-            if d2 == 0 or d2 > r * r:
-                continue
-            y0, y1 = max(0, -dy), min(h, h - dy)
-            x0, x1 = max(0, -dx), min(w, w - dx)
-            a = idx[y0:y1, x0:x1].ravel()
-            b = idx[y0 + dy:y1 + dy, x0 + dx:x1 + dx].ravel()
-            df = f[y0:y1, x0:x1].ravel() - f[y0 + dy:y1 + dy, x0 + dx:x1 + dx].ravel()
-            rows.append(a); cols.append(b)
-            vals.append(np.exp(-df * df / sigma_i ** 2) * np.exp(-d2 / sigma_x ** 2))
-    return sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(h * w, h * w))
-
-
-def ncut_value(W, labels):
-    labels = np.asarray(labels).ravel()
-    total = 0.0
-    deg = np.asarray(W.sum(axis=1)).ravel()
-    for s in np.unique(labels):
-        m = labels == s
-        assoc = deg[m].sum()
-        within = W[m][:, m].sum()
-        total += (assoc - within) / assoc if assoc > 0 else 0
-    return total
-
-
 sigma_i = 0.1 * (f.max() - f.min())
-W = affinity(f, args.radius, sigma_i, args.radius)
+W = affinity(f, args.radius, sigma_i=sigma_i)
 d = np.asarray(W.sum(axis=1)).ravel()
 Dm = sp.diags(1 / np.sqrt(np.maximum(d, 1e-12)))
 M = Dm @ W @ Dm

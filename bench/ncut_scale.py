@@ -34,6 +34,9 @@ from scipy.sparse.linalg import eigsh
 from sklearn.cluster._spectral import discretize
 from sklearn.metrics import adjusted_rand_score
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from ncut_graph import affinity, ncut_value  # noqa: E402
+
 ap = argparse.ArgumentParser()
 ap.add_argument("--maps", nargs="+", default=["engine", "engine-masked", "tooth", "tooth-masked", "ridges"])
 ap.add_argument("--radii", type=float, nargs="+", default=[1, 5, 10])
@@ -75,45 +78,6 @@ def make_map(name):
     return path, mask
 
 
-def affinity(f, valid, r):
-    h, w = f.shape
-    node = -np.ones(h * w, dtype=np.int64)
-    node[valid.ravel()] = np.arange(valid.sum())
-    node = node.reshape(h, w)
-    vals_valid = f[valid]
-    sigma_i = 0.1 * (vals_valid.max() - vals_valid.min())
-    sigma_x = r
-    rows, cols, vals = [], [], []
-    ri = int(np.floor(r))
-    for dy in range(-ri, ri + 1):
-        for dx in range(-ri, ri + 1):
-            d2 = dx * dx + dy * dy
-            if d2 == 0 or d2 > r * r:
-                continue
-            y0, y1 = max(0, -dy), min(h, h - dy)
-            x0, x1 = max(0, -dx), min(w, w - dx)
-            a = node[y0:y1, x0:x1].ravel()
-            b = node[y0 + dy:y1 + dy, x0 + dx:x1 + dx].ravel()
-            keep = (a >= 0) & (b >= 0)
-            df = (f[y0:y1, x0:x1].ravel() - f[y0 + dy:y1 + dy, x0 + dx:x1 + dx].ravel())[keep]
-            rows.append(a[keep].astype(np.int32)); cols.append(b[keep].astype(np.int32))
-            vals.append(np.exp(-df * df / sigma_i ** 2) * np.exp(-d2 / sigma_x ** 2))
-    n = int(valid.sum())
-    W = sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(n, n))
-    W.eliminate_zeros()
-    return W
-
-
-def ncut_value(W, labels):
-    coo = W.tocoo()
-    k = labels.max() + 1
-    assoc = np.bincount(labels[coo.row], weights=coo.data, minlength=k)
-    same = labels[coo.row] == labels[coo.col]
-    within = np.bincount(labels[coo.row][same], weights=coo.data[same], minlength=k)
-    ok = assoc > 0
-    return float(np.sum((assoc[ok] - within[ok]) / assoc[ok]))
-
-
 def segments_with_volume(W, labels):
     """Segments that hold graph volume: an empty one, or one of only isolated (degree-0)
     nodes, adds nothing to Ncut, so a labeling with fewer of them than k is an easier cut."""
@@ -135,7 +99,7 @@ for name in args.maps:
     f = np.load(map_path).astype(np.float64)
     valid = np.isfinite(f) & ((np.load(mask_path) > 0) if mask_path else True)
     for r in args.radii:
-        W = affinity(f, valid, r)
+        W = affinity(f, r, valid)
         d = np.asarray(W.sum(axis=1)).ravel()
         Dm = sp.diags(1 / np.sqrt(np.maximum(d, 1e-12)))
         M = (Dm @ W @ Dm).tocsr()
@@ -176,7 +140,7 @@ if args.sklearn_check:
     from sklearn.cluster import SpectralClustering
     map_path, _ = make_map("engine")
     f = np.load(map_path).astype(np.float64)
-    W = affinity(f, np.isfinite(f), 5)
+    W = affinity(f, 5)
     d = np.asarray(W.sum(axis=1)).ravel()
     Dm = sp.diags(1 / np.sqrt(d))
     t0 = time.perf_counter()

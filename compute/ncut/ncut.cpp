@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 
 #include "compute/ncut/ncut_discretize.hpp"
@@ -20,6 +21,51 @@ double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::
 // Starts of the Yu-Shi discretisation: each costs ~20 products of the n x k embedding with a
 // k x k rotation, so fewer as k grows; the refinement does the rest.
 int automatic_restarts(int k) { return std::clamp(40 / std::max(1, k), 1, 4); }
+
+template <class Graph>
+auto edges_of(const Graph& g) {
+    return [&g](auto&& f) {
+        for (int i = 0; i < g.nodes(); ++i) g.for_each_neighbour(i, [&](int j, double w) { f(i, j, w); });
+    };
+}
+
+// Parts of the graph below this share of its volume (lone bins, the islands of a masked
+// histogram) do not get a segment of their own: cutting them off costs nothing, so the
+// relaxation would spend segments on them (engine's masked histogram at r = 1, k = 10: nine
+// islands of 12-23 bins and one segment of 42,723).
+constexpr double kMinorVolume = 0.01;
+
+// Per node of g: 1 where its part is minor.
+std::vector<char> minor_nodes(const StencilGraph& g, const Eigen::VectorXd& degree) {
+    const std::vector<int> part = linked_parts(g.nodes(), degree, edges_of(g));
+    std::vector<double> volume(static_cast<std::size_t>(g.nodes()), 0.0);
+    double total = 0;
+    for (int i = 0; i < g.nodes(); ++i) {
+        volume[static_cast<std::size_t>(part[static_cast<std::size_t>(i)])] += degree[i];
+        total += degree[i];
+    }
+    std::vector<char> minor(static_cast<std::size_t>(g.nodes()));
+    for (int i = 0; i < g.nodes(); ++i) minor[static_cast<std::size_t>(i)] = volume[static_cast<std::size_t>(part[static_cast<std::size_t>(i)])] < kMinorVolume * total;
+    return minor;
+}
+
+// Pixels with label -1 take the label of the nearest labelled pixel (4-neighbour steps over
+// the whole grid, masked pixels included; ties to the first reached, in pixel order).
+void fill_from_nearest(int width, int height, std::vector<int>& grid_labels) {
+    std::vector<int> queue;
+    queue.reserve(grid_labels.size());
+    for (std::size_t i = 0; i < grid_labels.size(); ++i)
+        if (grid_labels[i] >= 0) queue.push_back(static_cast<int>(i));
+    for (std::size_t head = 0; head < queue.size(); ++head) {
+        const int p = queue[head], x = p % width, y = p / width;
+        const int next[4] = {x > 0 ? p - 1 : -1, x + 1 < width ? p + 1 : -1, y > 0 ? p - width : -1, y + 1 < height ? p + width : -1};
+        for (int q : next)
+            if (q >= 0 && grid_labels[static_cast<std::size_t>(q)] < 0) {
+                grid_labels[static_cast<std::size_t>(q)] = grid_labels[static_cast<std::size_t>(p)];
+                queue.push_back(q);
+            }
+    }
+}
 
 }  // namespace
 
@@ -60,16 +106,39 @@ NcutResult normalized_cut(const NcutInput& in, const NcutParams& p, const Progre
     if (p.restarts < 0 || p.restarts > 1000) throw InvalidParameter("restarts", p.restarts, "0 (automatic) to 1000");
     NcutResult res;
     progress.report("ncut affinity", 0);
-    const StencilGraph graph(in, p);
+    const StencilGraph full(in, p);
+    const int n_full = full.nodes();
+    res.sigma_i = full.sigma_i();
+    res.sigma_x = full.sigma_x();
+    res.edges = full.edges();
+    res.graph_bytes = full.bytes();
+    res.invalid_pixels = in.values.size() - static_cast<std::size_t>(n_full);
+    if (n_full == 0) throw InvalidParameter("the map", "no valid pixels", "at least one valid (finite, unmasked) pixel");
+    if (p.k > n_full) throw InvalidParameter("k", p.k, "1.." + std::to_string(n_full) + " (the valid pixels)");
+    // The segments are cut on the graph without its minor parts, which then join the
+    // nearest segment. (The same sigmas: the automatic sigma_i is the full map's.)
+    std::optional<StencilGraph> major;
+    if (p.k > 1) {
+        const std::vector<char> minor = minor_nodes(full, full.degrees());
+        const std::size_t detached = static_cast<std::size_t>(std::count(minor.begin(), minor.end(), 1));
+        if (detached > 0 && static_cast<int>(static_cast<std::size_t>(n_full) - detached) >= p.k) {
+            NcutInput kept = in;
+            kept.valid.assign(in.values.size(), 0);
+            for (std::size_t px = 0; px < in.values.size(); ++px) {
+                const int node = full.node_of_pixel()[px];
+                kept.valid[px] = node >= 0 && !minor[static_cast<std::size_t>(node)];
+            }
+            NcutParams kept_params = p;
+            kept_params.sigma_i = full.sigma_i();
+            kept_params.sigma_x = full.sigma_x();
+            major.emplace(kept, kept_params);
+            res.detached_pixels = detached;
+            res.graph_bytes += major->bytes();
+        }
+    }
+    const StencilGraph& graph = major ? *major : full;
     const int n = graph.nodes();
-    res.sigma_i = graph.sigma_i();
-    res.sigma_x = graph.sigma_x();
-    res.edges = graph.edges();
-    res.graph_bytes = graph.bytes();
     res.peak_memory_bytes = res.graph_bytes;
-    res.invalid_pixels = in.values.size() - static_cast<std::size_t>(n);
-    if (n == 0) throw InvalidParameter("the map", "no valid pixels", "at least one valid (finite, unmasked) pixel");
-    if (p.k > n) throw InvalidParameter("k", p.k, "1.." + std::to_string(n) + " (the valid pixels)");
     res.timings_s.affinity = since(t0);
     progress.report("ncut affinity", 1);
     progress.throw_if_cancelled("ncut");
@@ -85,9 +154,7 @@ NcutResult normalized_cut(const NcutInput& in, const NcutParams& p, const Progre
             op.multiply = [&graph](const double* x, double* y) { graph.multiply(x, y); };
             op.sparse = [&graph] { return graph.sparse(); };
             const Eigen::VectorXd degrees = graph.degrees();
-            op.parts = separated_parts(n, degrees, p.tolerance, [&graph](auto&& f) {
-                for (int i = 0; i < graph.nodes(); ++i) graph.for_each_neighbour(i, [&](int j, double w) { f(i, j, w); });
-            });
+            op.parts = separated_parts(n, degrees, p.tolerance, edges_of(graph));
             const NcutEigen eig = leading_eigenvectors(op, degrees, EigenRequest{p.k, p.seed, p.tolerance, p.eigen_method});
             res.separated_parts = eig.separated_parts;
             res.timings_s.eigen = since(te);
@@ -127,11 +194,20 @@ NcutResult normalized_cut(const NcutInput& in, const NcutParams& p, const Progre
             res.timings_s.eigen = rt.eigen;
             res.timings_s.discretize = rt.discretize;
         }
-        res.ncut_before_refine = ncut_value(graph, node_labels, p.k);
+        if (major) {  // back to the full graph's nodes, the detached ones from their nearest segment
+            std::vector<int> grid(in.values.size(), -1);
+            for (std::size_t px = 0; px < grid.size(); ++px)
+                if (const int node = graph.node_of_pixel()[px]; node >= 0) grid[px] = node_labels[static_cast<std::size_t>(node)];
+            fill_from_nearest(in.width, in.height, grid);
+            node_labels.assign(static_cast<std::size_t>(n_full), 0);
+            for (std::size_t px = 0; px < grid.size(); ++px)
+                if (const int node = full.node_of_pixel()[px]; node >= 0) node_labels[static_cast<std::size_t>(node)] = grid[px];
+        }
+        res.ncut_before_refine = ncut_value(full, node_labels, p.k);
         if (p.refine) {
             progress.report("ncut refinement", 0);
             const auto tr = Clock::now();
-            const RefineStats rs = refine_ncut(graph, node_labels, p.k);
+            const RefineStats rs = refine_ncut(full, node_labels, p.k);
             res.refine_moves = rs.moves;
             res.refine_passes = rs.passes;
             res.timings_s.refine = since(tr);
@@ -142,7 +218,7 @@ NcutResult normalized_cut(const NcutInput& in, const NcutParams& p, const Progre
     int next = 0;
     res.labels.assign(in.values.size(), -1);
     for (std::size_t i = 0; i < in.values.size(); ++i) {
-        const int node = graph.node_of_pixel()[i];
+        const int node = full.node_of_pixel()[i];
         if (node < 0) continue;
         int& m = remap[static_cast<std::size_t>(node_labels[static_cast<std::size_t>(node)])];
         if (m < 0) m = next++;
@@ -153,7 +229,7 @@ NcutResult normalized_cut(const NcutInput& in, const NcutParams& p, const Progre
     res.segment_sizes.assign(static_cast<std::size_t>(next), 0);
     for (int l : res.labels)
         if (l >= 0) ++res.segment_sizes[static_cast<std::size_t>(l)];
-    res.ncut_value = ncut_value(graph, relabelled, next);
+    res.ncut_value = ncut_value(full, relabelled, next);
     res.timings_s.total = since(t0);
     return res;
 }

@@ -10,7 +10,9 @@
 // with y = D^-1/2 z, by the solver that suits the graph (ncut_eigen.hpp). Discretisation:
 // Yu & Shi's multiclass method from a few seeded starts, keeping the lowest Ncut (default), or
 // recursive two-way cuts at the Ncut-minimising threshold; then a greedy refinement of the
-// labels on the graph (ncut_refine.hpp). Deterministic for a given seed.
+// labels on the graph (ncut_refine.hpp). Parts of the graph holding under 1% of its volume
+// (lone pixels, islands of a masked map) are left out of the cut and join the nearest
+// segment. Deterministic for a given seed.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -56,6 +58,7 @@ struct NcutResult {
     std::size_t predicted_factor_nonzeros = 0;  ///< LDL^T factor size, where analysed
     std::string eigen_note;                 ///< e.g. not fully converged
     int separated_parts = 0;                ///< disconnected parts whose indicators were known eigenvectors
+    std::size_t detached_pixels = 0;        ///< in parts under 1% of the graph's volume: given the nearest segment
     std::size_t edges = 0;                  ///< non-zeros of W
     std::size_t graph_bytes = 0;            ///< W as stored
     std::size_t peak_memory_bytes = 0;      ///< graph + the largest stage's working memory

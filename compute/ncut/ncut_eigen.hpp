@@ -35,14 +35,10 @@ struct WeightOperator {
     std::vector<int> parts;
 };
 
-/// Parts of the graph joined to the rest only by negligible links (M_ij < 1e-6), such as the
-/// islands of a masked histogram. Each one's indicator D^1/2 1_C is an eigenvector of M with
-/// eigenvalue 1 (up to a residual bounded here, <= tolerance / 10 to be kept): Lanczos from
-/// one start vector finds only one vector of a multiple eigenvalue, so the solvers take these
-/// as known and solve for the rest. for_each_edge(f) calls f(i, j, w_ij) for every directed
-/// edge. Parts of one node and graphs of one part give none (all -1).
+/// The parts of the graph when negligible links (M_ij < 1e-6) are cut: a part id per node,
+/// numbered in node order; for_each_edge(f) calls f(i, j, w_ij) for every directed edge.
 template <class ForEachEdge>
-std::vector<int> separated_parts(int n, const Eigen::VectorXd& degree, double tolerance, ForEachEdge&& for_each_edge) {
+std::vector<int> linked_parts(int n, const Eigen::VectorXd& degree, ForEachEdge&& for_each_edge) {
     std::vector<int> root(static_cast<std::size_t>(n));
     std::iota(root.begin(), root.end(), 0);
     auto find = [&](int i) {
@@ -50,18 +46,35 @@ std::vector<int> separated_parts(int n, const Eigen::VectorXd& degree, double to
         return i;
     };
     constexpr double kNegligible = 1e-6;
-    auto negligible = [&](int i, int j, double w) { return w < kNegligible * std::sqrt(degree[i] * degree[j]); };
     for_each_edge([&](int i, int j, double w) {
-        if (!negligible(i, j, w)) root[static_cast<std::size_t>(find(i))] = find(j);
+        if (w >= kNegligible * std::sqrt(degree[i] * degree[j])) root[static_cast<std::size_t>(find(i))] = find(j);
     });
-    std::vector<int> part(static_cast<std::size_t>(n), -1), size_of_root(static_cast<std::size_t>(n), 0);
-    for (int i = 0; i < n; ++i) ++size_of_root[static_cast<std::size_t>(find(i))];
+    std::vector<int> id_of_root(static_cast<std::size_t>(n), -1), part(static_cast<std::size_t>(n));
     int parts = 0;
-    std::vector<int> id_of_root(static_cast<std::size_t>(n), -1);
     for (int i = 0; i < n; ++i) {
-        const int r = find(i);
-        if (size_of_root[static_cast<std::size_t>(r)] < 2 || degree[i] <= 0) continue;
-        int& id = id_of_root[static_cast<std::size_t>(r)];
+        int& id = id_of_root[static_cast<std::size_t>(find(i))];
+        if (id < 0) id = parts++;
+        part[static_cast<std::size_t>(i)] = id;
+    }
+    return part;
+}
+
+/// Parts of the graph joined to the rest only by negligible links, such as the islands of a
+/// masked histogram. Each one's indicator D^1/2 1_C is an eigenvector of M with eigenvalue 1
+/// (up to a residual bounded here, <= tolerance / 10 to be kept): Lanczos from one start
+/// vector finds only one vector of a multiple eigenvalue, so the solvers take these as known
+/// and solve for the rest. Parts of one node and graphs of one part give none (all -1).
+template <class ForEachEdge>
+std::vector<int> separated_parts(int n, const Eigen::VectorXd& degree, double tolerance, ForEachEdge&& for_each_edge) {
+    const std::vector<int> linked = linked_parts(n, degree, for_each_edge);
+    std::vector<int> part(static_cast<std::size_t>(n), -1), size(static_cast<std::size_t>(n), 0);
+    for (int l : linked) ++size[static_cast<std::size_t>(l)];
+    int parts = 0;
+    std::vector<int> id_of_linked(static_cast<std::size_t>(n), -1);
+    for (int i = 0; i < n; ++i) {
+        const int l = linked[static_cast<std::size_t>(i)];
+        if (size[static_cast<std::size_t>(l)] < 2 || degree[i] <= 0) continue;
+        int& id = id_of_linked[static_cast<std::size_t>(l)];
         if (id < 0) id = parts++;
         part[static_cast<std::size_t>(i)] = id;
     }

@@ -199,3 +199,30 @@ TEST(Ncut, WideRadiusIsDeterministicAndNeverWorseThanUnrefined) {
     EXPECT_NEAR(c.ncut_value, a.ncut_before_refine, 1e-12);
     EXPECT_EQ(c.refine_moves, 0u);
 }
+
+TEST(Ncut, SmallIslandsJoinTheNearestSegmentInsteadOfTakingOne) {
+    // A masked map: one large region of three value bands, and five 2 x 2 islands far from
+    // it (cut off by masked pixels). Cutting off an island costs nothing, so without care the
+    // relaxation spends segments on islands and leaves the large region whole.
+    std::vector<int> truth;
+    NcutInput in = planted_blocks(60, 40, 1, 3, truth);
+    in.valid.assign(in.values.size(), 0);
+    for (int y = 0; y < 30; ++y)
+        for (int x = 0; x < 60; ++x) in.valid[static_cast<std::size_t>(y * 60 + x)] = 1;
+    for (int island = 0; island < 5; ++island)
+        for (int y = 35; y < 37; ++y)
+            for (int x = 5 + 12 * island; x < 7 + 12 * island; ++x) in.valid[static_cast<std::size_t>(y * 60 + x)] = 1;
+    NcutParams p;
+    p.k = 3;
+    p.sigma_i = 0.25;
+    const NcutResult r = normalized_cut(in, p);
+    EXPECT_EQ(r.detached_pixels, 20u);
+    ASSERT_EQ(r.segment_sizes.size(), 3u);
+    for (std::size_t s : r.segment_sizes) EXPECT_GT(s, 500u);  // the three bands, not islands
+    std::vector<int> region_truth(truth.size(), -1);
+    for (std::size_t i = 0; i < 30 * 60; ++i) region_truth[i] = truth[i];
+    EXPECT_DOUBLE_EQ(test::adjusted_rand_index(region_truth, r.labels), 1.0);
+    // Each island takes the segment of the region pixel nearest to it (straight above).
+    for (int island = 0; island < 5; ++island)
+        EXPECT_EQ(r.labels[static_cast<std::size_t>(35 * 60 + 5 + 12 * island)], r.labels[static_cast<std::size_t>(29 * 60 + 5 + 12 * island)]);
+}

@@ -175,6 +175,7 @@ int cmd_ncut(std::vector<std::string> argv, const GlobalOptions& global) {
     j["predicted_factor_nonzeros"] = res.predicted_factor_nonzeros;
     if (!res.eigen_note.empty()) j["eigen_note"] = res.eigen_note;
     j["separated_parts"] = res.separated_parts;
+    j["detached_pixels"] = res.detached_pixels;
     j["edges"] = res.edges;
     j["graph_bytes"] = res.graph_bytes;
     j["peak_memory_bytes"] = res.peak_memory_bytes;
