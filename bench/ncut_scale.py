@@ -123,14 +123,15 @@ for name in args.maps:
             theirs = sklearn_labels(vecs, d)
             row = dict(map=name, radius=r, k=k, nodes=W.shape[0], edges=int(W.nnz), eigen_method=rep["eigen_method"],
                        vistf_eigen_s=t["eigen"], vistf_discretize_s=t["discretize"], vistf_refine_s=t.get("refine", 0),
-                       vistf_s=ours_t, vistf_peak_mb=rep["peak_memory_bytes"] / 2**20, eigen_residual=rep["eigen_residual"],
+                       vistf_s=ours_t, vistf_peak_mb=rep["peak_memory_bytes"] / 2**20,
+                       vistf_rss_mb=rep.get("process_peak_rss_bytes", 0) / 2**20, eigen_residual=rep["eigen_residual"],
                        eigsh_s=eigsh_t, speedup=eigsh_t / ours_t, ncut_vistf=ncut_value(W, ours), ncut_sklearn=ncut_value(W, theirs),
                        ari=adjusted_rand_score(theirs, ours), segments_vistf=segments_with_volume(W, ours),
                        segments_sklearn=segments_with_volume(W, theirs))
             row["ncut_ratio"] = row["ncut_vistf"] / row["ncut_sklearn"] if row["ncut_sklearn"] > 0 else float("nan")
             rows_out.append(row)
             print(f"  k={k:3d} {row['eigen_method']:>12}: vistf {ours_t:6.2f} s (eigen {t['eigen']:.2f}, discretize "
-                  f"{t['discretize']:.2f}, refine {t.get('refine', 0):.2f}; {row['vistf_peak_mb']:.0f} MB) | eigsh {eigsh_t:6.2f} s "
+                  f"{t['discretize']:.2f}, refine {t.get('refine', 0):.2f}; {row['vistf_peak_mb']:.0f} MB, RSS {row['vistf_rss_mb']:.0f} MB) | eigsh {eigsh_t:6.2f} s "
                   f"({row['speedup']:5.1f}x) | Ncut vistf {row['ncut_vistf']:.4f} sklearn {row['ncut_sklearn']:.4f} "
                   f"({100 * (row['ncut_ratio'] - 1):+.1f}%) ARI {row['ari']:.2f} | segments with volume {row['segments_vistf']}, "
                   f"{row['segments_sklearn']}", flush=True)

@@ -33,7 +33,8 @@ TEST(CliNcut, SegmentsACsvMapAndReports) {
     for (const char* t : {"affinity", "eigen", "discretize", "refine", "total"}) EXPECT_TRUE(j["timings_s"].contains(t)) << t;
     EXPECT_TRUE(j["ncut_value"].is_number());
     EXPECT_EQ(j["eigen_method"], "shift-invert");  // R = 1: the sparse factor stays small
-    for (const char* f : {"eigen_residual", "edges", "peak_memory_bytes", "restarts", "ncut_before_refine", "separated_parts"})
+    for (const char* f : {"eigen_residual", "edges", "peak_memory_bytes", "process_peak_rss_bytes", "restarts", "ncut_before_refine",
+                          "separated_parts", "detached_pixels"})
         EXPECT_TRUE(j.contains(f)) << f;
     EXPECT_LE(j["ncut_value"].get<double>(), j["ncut_before_refine"].get<double>() + 1e-12);
     const io::Map2D labels = io::read_map(dir / "labels.csv");

@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <filesystem>
 
+#include <sys/resource.h>
+
 #include "compute/histogram/igm_histogram.hpp"
 #include "compute/ncut/ncut.hpp"
 #include "engine/io/map_io.hpp"
@@ -43,6 +45,8 @@ const char* const kNcutHelp =
     "  --seed N               seed of the random choices (default 0)\n"
     "Graph: pixels at 0 < distance <= R are joined (no self-loops) by\n"
     "  w = exp(-(F_i - F_j)^2 / sigma_i^2) * exp(-d^2 / sigma_x^2).\n"
+    "Parts of the graph under 1% of its volume (lone pixels, islands of a masked map) do not\n"
+    "get a segment of their own: they join the nearest segment.\n"
     "Writes LABELS.png (segments in colour, boundaries dark, left-out pixels black) and\n"
     "LABELS.csv (one label per pixel, -1 for left out). The report has ncut_value,\n"
     "segment_sizes, eigen_method, eigen_residual, edges, peak_memory_bytes and timings_s\n"
@@ -53,6 +57,12 @@ const char* const kIgmHelp =
     "\n"
     "The IGM histogram of a volume: log(1 + voxel count) over intensity (columns, quantised over\n"
     "the volume's range) x gradient magnitude (rows, over [0, robust maximum]). Default 256x256.\n";
+
+std::size_t process_peak_rss_bytes() {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return static_cast<std::size_t>(u.ru_maxrss) * 1024;  // Linux: kilobytes
+}
 
 std::array<float, 3> label_colour(int label) {
     // Golden-angle hues: neighbouring labels get clearly different colours.
@@ -178,7 +188,8 @@ int cmd_ncut(std::vector<std::string> argv, const GlobalOptions& global) {
     j["detached_pixels"] = res.detached_pixels;
     j["edges"] = res.edges;
     j["graph_bytes"] = res.graph_bytes;
-    j["peak_memory_bytes"] = res.peak_memory_bytes;
+    j["peak_memory_bytes"] = res.peak_memory_bytes;  // the graph and the solver's working memory
+    j["process_peak_rss_bytes"] = process_peak_rss_bytes();  // the whole command, as the OS saw it
     j["restarts"] = res.restarts;
     j["ncut_before_refine"] = res.ncut_before_refine;
     j["refine_moves"] = res.refine_moves;
