@@ -4,8 +4,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-
-#include <sys/resource.h>
+#include <fstream>
+#include <string>
 
 #include "compute/histogram/igm_histogram.hpp"
 #include "compute/ncut/ncut.hpp"
@@ -58,10 +58,13 @@ const char* const kIgmHelp =
     "The IGM histogram of a volume: log(1 + voxel count) over intensity (columns, quantised over\n"
     "the volume's range) x gradient magnitude (rows, over [0, robust maximum]). Default 256x256.\n";
 
+// VmHWM of /proc/self/status: getrusage's ru_maxrss keeps the high-water mark of the process
+// image before exec, i.e. of a large parent (a Python bench) that launched vistf.
 std::size_t process_peak_rss_bytes() {
-    rusage u{};
-    getrusage(RUSAGE_SELF, &u);
-    return static_cast<std::size_t>(u.ru_maxrss) * 1024;  // Linux: kilobytes
+    std::ifstream status("/proc/self/status");
+    for (std::string line; std::getline(status, line);)
+        if (line.rfind("VmHWM:", 0) == 0) return static_cast<std::size_t>(std::stoull(line.substr(6))) * 1024;  // kB
+    return 0;
 }
 
 std::array<float, 3> label_colour(int label) {
