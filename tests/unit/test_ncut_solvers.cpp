@@ -79,7 +79,8 @@ TEST(NcutGraph, MatchesItsDefinitionAndItsProduct) {
 }
 
 TEST(NcutSolvers, ResidualsBelowToleranceAndAgreeWithDense) {
-    // 30 x 30 planted blocks (clear gap after the 6th eigenvalue), r = 3: every method.
+    // 30 x 30 planted blocks joined by weights near exp(-16): six eigenvalues within 1e-7 of
+    // 1, then a clear gap. r = 3, every method.
     std::vector<int> truth;
     const NcutInput in = planted_blocks(30, 30, 2, 3, truth);
     NcutParams p;
