@@ -74,7 +74,7 @@ private:
     std::vector<Offset> offsets_;
     /// [row][offset][column]: weight of the edge (p, p + offset), 0 if none. Row-major over
     /// offsets so that a product streams the weights in one sequence (one stream per offset
-    /// defeated the prefetchers: 2x slower).
+    /// was 1.4x slower at r = 10 on two cores).
     std::vector<StencilWeight> weights_;
     std::size_t weight_row(int row, std::size_t offset) const {
         return (static_cast<std::size_t>(row) * offsets_.size() + offset) * static_cast<std::size_t>(width_);
