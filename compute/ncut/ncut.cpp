@@ -22,13 +22,6 @@ double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::
 // k x k rotation, so fewer as k grows; the refinement does the rest.
 int automatic_restarts(int k) { return std::clamp(40 / std::max(1, k), 1, 4); }
 
-template <class Graph>
-auto edges_of(const Graph& g) {
-    return [&g](auto&& f) {
-        for (int i = 0; i < g.nodes(); ++i) g.for_each_neighbour(i, [&](int j, double w) { f(i, j, w); });
-    };
-}
-
 // Parts of the graph below this share of its volume (lone bins, the islands of a masked
 // histogram) do not get a segment of their own: cutting them off costs nothing, so the
 // relaxation would spend segments on them (engine's masked histogram at r = 1, k = 10: nine
@@ -37,7 +30,7 @@ constexpr double kMinorVolume = 0.01;
 
 // Per node of g: 1 where its part is minor.
 std::vector<char> minor_nodes(const StencilGraph& g, const Eigen::VectorXd& degree) {
-    const std::vector<int> part = linked_parts(g.nodes(), degree, edges_of(g));
+    const std::vector<int> part = linked_parts(g, degree);
     std::vector<double> volume(static_cast<std::size_t>(g.nodes()), 0.0);
     double total = 0;
     for (int i = 0; i < g.nodes(); ++i) {
@@ -47,6 +40,28 @@ std::vector<char> minor_nodes(const StencilGraph& g, const Eigen::VectorXd& degr
     std::vector<char> minor(static_cast<std::size_t>(g.nodes()));
     for (int i = 0; i < g.nodes(); ++i) minor[static_cast<std::size_t>(i)] = volume[static_cast<std::size_t>(part[static_cast<std::size_t>(i)])] < kMinorVolume * total;
     return minor;
+}
+
+// The graph of `full` without its minor parts, if it has any and k segments still fit; the
+// same sigmas (the automatic sigma_i is the full map's).
+std::optional<StencilGraph> graph_without_minor_parts(const NcutInput& in, const NcutParams& p, const StencilGraph& full,
+                                                      const Eigen::VectorXd& degree, std::size_t& detached) {
+    const std::vector<char> minor = minor_nodes(full, degree);
+    detached = static_cast<std::size_t>(std::count(minor.begin(), minor.end(), 1));
+    if (detached == 0 || static_cast<int>(static_cast<std::size_t>(full.nodes()) - detached) < p.k) {
+        detached = 0;
+        return std::nullopt;
+    }
+    NcutInput kept = in;
+    kept.valid.assign(in.values.size(), 0);
+    for (std::size_t px = 0; px < in.values.size(); ++px) {
+        const int node = full.node_of_pixel()[px];
+        kept.valid[px] = node >= 0 && !minor[static_cast<std::size_t>(node)];
+    }
+    NcutParams kept_params = p;
+    kept_params.sigma_i = full.sigma_i();
+    kept_params.sigma_x = full.sigma_x();
+    return std::optional<StencilGraph>(std::in_place, kept, kept_params);
 }
 
 // Pixels with label -1 take the label of the nearest labelled pixel (4-neighbour steps over
@@ -65,6 +80,20 @@ void fill_from_nearest(int width, int height, std::vector<int>& grid_labels) {
                 queue.push_back(q);
             }
     }
+}
+
+// Labels of `part`'s nodes as labels of `full`'s nodes; the nodes missing from `part` take
+// the nearest segment.
+std::vector<int> labels_on_full_graph(const NcutInput& in, const StencilGraph& part, const std::vector<int>& part_labels,
+                                      const StencilGraph& full) {
+    std::vector<int> grid(in.values.size(), -1);
+    for (std::size_t px = 0; px < grid.size(); ++px)
+        if (const int node = part.node_of_pixel()[px]; node >= 0) grid[px] = part_labels[static_cast<std::size_t>(node)];
+    fill_from_nearest(in.width, in.height, grid);
+    std::vector<int> labels(static_cast<std::size_t>(full.nodes()), 0);
+    for (std::size_t px = 0; px < grid.size(); ++px)
+        if (const int node = full.node_of_pixel()[px]; node >= 0) labels[static_cast<std::size_t>(node)] = grid[px];
+    return labels;
 }
 
 }  // namespace
@@ -116,26 +145,11 @@ NcutResult normalized_cut(const NcutInput& in, const NcutParams& p, const Progre
     if (n_full == 0) throw InvalidParameter("the map", "no valid pixels", "at least one valid (finite, unmasked) pixel");
     if (p.k > n_full) throw InvalidParameter("k", p.k, "1.." + std::to_string(n_full) + " (the valid pixels)");
     // The segments are cut on the graph without its minor parts, which then join the
-    // nearest segment. (The same sigmas: the automatic sigma_i is the full map's.)
+    // nearest segment.
+    const Eigen::VectorXd full_degrees = full.degrees();
     std::optional<StencilGraph> major;
-    if (p.k > 1) {
-        const std::vector<char> minor = minor_nodes(full, full.degrees());
-        const std::size_t detached = static_cast<std::size_t>(std::count(minor.begin(), minor.end(), 1));
-        if (detached > 0 && static_cast<int>(static_cast<std::size_t>(n_full) - detached) >= p.k) {
-            NcutInput kept = in;
-            kept.valid.assign(in.values.size(), 0);
-            for (std::size_t px = 0; px < in.values.size(); ++px) {
-                const int node = full.node_of_pixel()[px];
-                kept.valid[px] = node >= 0 && !minor[static_cast<std::size_t>(node)];
-            }
-            NcutParams kept_params = p;
-            kept_params.sigma_i = full.sigma_i();
-            kept_params.sigma_x = full.sigma_x();
-            major.emplace(kept, kept_params);
-            res.detached_pixels = detached;
-            res.graph_bytes += major->bytes();
-        }
-    }
+    if (p.k > 1) major = graph_without_minor_parts(in, p, full, full_degrees, res.detached_pixels);
+    if (major) res.graph_bytes += major->bytes();
     const StencilGraph& graph = major ? *major : full;
     const int n = graph.nodes();
     res.peak_memory_bytes = res.graph_bytes;
@@ -153,8 +167,8 @@ NcutResult normalized_cut(const NcutInput& in, const NcutParams& p, const Progre
             op.edges = graph.edges();
             op.multiply = [&graph](const double* x, double* y) { graph.multiply(x, y); };
             op.sparse = [&graph] { return graph.sparse(); };
-            const Eigen::VectorXd degrees = graph.degrees();
-            op.parts = separated_parts(n, degrees, p.tolerance, edges_of(graph));
+            const Eigen::VectorXd degrees = major ? major->degrees() : full_degrees;
+            op.parts = separated_parts(graph, degrees, p.tolerance);
             const NcutEigen eig = leading_eigenvectors(op, degrees, EigenRequest{p.k, p.seed, p.tolerance, p.eigen_method});
             res.separated_parts = eig.separated_parts;
             res.timings_s.eigen = since(te);
@@ -194,15 +208,7 @@ NcutResult normalized_cut(const NcutInput& in, const NcutParams& p, const Progre
             res.timings_s.eigen = rt.eigen;
             res.timings_s.discretize = rt.discretize;
         }
-        if (major) {  // back to the full graph's nodes, the detached ones from their nearest segment
-            std::vector<int> grid(in.values.size(), -1);
-            for (std::size_t px = 0; px < grid.size(); ++px)
-                if (const int node = graph.node_of_pixel()[px]; node >= 0) grid[px] = node_labels[static_cast<std::size_t>(node)];
-            fill_from_nearest(in.width, in.height, grid);
-            node_labels.assign(static_cast<std::size_t>(n_full), 0);
-            for (std::size_t px = 0; px < grid.size(); ++px)
-                if (const int node = full.node_of_pixel()[px]; node >= 0) node_labels[static_cast<std::size_t>(node)] = grid[px];
-        }
+        if (major) node_labels = labels_on_full_graph(in, *major, node_labels, full);
         res.ncut_before_refine = ncut_value(full, node_labels, p.k);
         if (p.refine) {
             progress.report("ncut refinement", 0);

@@ -24,6 +24,14 @@ const char* eigen_method_name(EigenMethod m) {
 
 namespace {
 
+// v -= known known^T v: v's part in the span of the known (orthonormal) vectors removed.
+template <class Vector>
+void project_out(const Eigen::MatrixXd* known, Vector&& v) {
+    if (known) v -= *known * (known->transpose() * v);
+}
+
+double max_column_norm(const Eigen::MatrixXd& r) { return r.cols() ? r.colwise().norm().maxCoeff() : 0.0; }
+
 // y = M x = D^-1/2 W D^-1/2 x, counting products; with `known` (orthonormal columns), the
 // deflated P M P, P = I - known known^T, whose eigenvalue 0 on the known vectors keeps a
 // solver from finding them again.
@@ -34,13 +42,13 @@ struct NormalizedOp {
     mutable long matvecs = 0;
     const Eigen::MatrixXd* known = nullptr;
     void apply(const double* x, double* y) const {
-        const Eigen::Map<const Eigen::VectorXd> xv(x, s.size());
         Eigen::Map<Eigen::VectorXd> yv(y, s.size());
-        if (known) t = s.cwiseProduct(xv - *known * (known->transpose() * xv));
-        else t = s.cwiseProduct(xv);
+        t = Eigen::Map<const Eigen::VectorXd>(x, s.size());
+        project_out(known, t);
+        t.array() *= s.array();
         w.multiply(t.data(), y);
         yv.array() *= s.array();
-        if (known) yv -= *known * (known->transpose() * yv);
+        project_out(known, yv);
         ++matvecs;
     }
     Eigen::MatrixXd apply(const Eigen::MatrixXd& x) const {
@@ -58,18 +66,22 @@ Eigen::VectorXd seeded_start(Eigen::Index n, std::uint32_t seed) {
     return v;
 }
 
+// A seeded start vector outside the span of the known vectors.
+Eigen::VectorXd seeded_start(Eigen::Index n, std::uint32_t seed, const Eigen::MatrixXd* known) {
+    Eigen::VectorXd v = seeded_start(n, seed);
+    project_out(known, v);
+    return v;
+}
+
 // Rayleigh-Ritz of M on the span of the columns of q (orthonormal): the Ritz pairs, leading
 // first, and the largest residual |M v - theta v|.
 void rayleigh_ritz(const NormalizedOp& m, const Eigen::MatrixXd& q, NcutEigen& out) {
     const Eigen::MatrixXd mq = m.apply(q);
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(q.transpose() * mq);
-    const Eigen::Index k = q.cols();
     out.values = es.eigenvalues().reverse();
     const Eigen::MatrixXd s = es.eigenvectors().rowwise().reverse();
     out.vectors = q * s;
-    const Eigen::MatrixXd r = mq * s - out.vectors * out.values.asDiagonal();
-    out.max_residual = 0;
-    for (Eigen::Index c = 0; c < k; ++c) out.max_residual = std::max(out.max_residual, r.col(c).norm());
+    out.max_residual = max_column_norm(mq * s - out.vectors * out.values.asDiagonal());
 }
 
 NcutEigen dense_solve(const NormalizedOp& m, int k) {
@@ -79,8 +91,7 @@ NcutEigen dense_solve(const NormalizedOp& m, int k) {
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (full + full.transpose()));
     out.values = es.eigenvalues().reverse().head(k);
     out.vectors = es.eigenvectors().rowwise().reverse().leftCols(k);
-    const Eigen::MatrixXd r = m.apply(out.vectors) - out.vectors * out.values.asDiagonal();
-    for (Eigen::Index c = 0; c < k; ++c) out.max_residual = std::max(out.max_residual, r.col(c).norm());
+    out.max_residual = max_column_norm(m.apply(out.vectors) - out.vectors * out.values.asDiagonal());
     out.bytes = static_cast<std::size_t>(2 * n * n) * sizeof(double);
     return out;
 }
@@ -114,11 +125,11 @@ public:
     Eigen::Index rows() const { return f_.rows(); }
     Eigen::Index cols() const { return f_.cols(); }
     void perform_op(const double* x, double* y) const {
-        const Eigen::Map<const Eigen::VectorXd> xv(x, rows());
+        Eigen::VectorXd xv = Eigen::Map<const Eigen::VectorXd>(x, rows());
+        project_out(known_, xv);
         Eigen::Map<Eigen::VectorXd> yv(y, rows());
-        if (known_) yv = f_.solve(xv - *known_ * (known_->transpose() * xv));
-        else yv = f_.solve(xv);
-        if (known_) yv -= *known_ * (known_->transpose() * yv);
+        yv = f_.solve(xv);
+        project_out(known_, yv);
     }
 
 private:
@@ -136,14 +147,12 @@ NcutEigen shift_invert(const NormalizedOp& m, AnalysedLdlt& ldlt, const Eigen::S
     // orthogonalisation cost grows with its square.
     const int ncv = static_cast<int>(std::min<Eigen::Index>(n, rq.k + std::max(16, rq.k / 2)));
     Spectra::SymEigsSolver<InverseOp> eigs(op, rq.k, ncv);
-    Eigen::VectorXd start = seeded_start(n, rq.seed);
-    if (m.known) start -= *m.known * (m.known->transpose() * start);
+    const Eigen::VectorXd start = seeded_start(n, rq.seed, m.known);
     eigs.init(start.data());
     eigs.compute(Spectra::SortRule::LargestAlge, 1000, rq.tolerance, Spectra::SortRule::LargestAlge);
     out.iterations = static_cast<int>(eigs.num_iterations());
     if (eigs.info() != Spectra::CompInfo::Successful) out.note = "Lanczos did not fully converge in 1000 restarts; using the current vectors";
-    // mu = 1 / (lambda_L + eps) (the caller's Rayleigh-Ritz on M gives the final values)  ->  eigenvalue of M = 1 - lambda_L
-    out.values = (1.0 - (1.0 / eigs.eigenvalues().array() - kShift));
+    // The vectors only: the caller's Rayleigh-Ritz on M gives the values and residuals.
     out.vectors = eigs.eigenvectors();
     out.predicted_factor_nonzeros = ldlt.factor_nonzeros();
     out.bytes = ldlt.factor_nonzeros() * (sizeof(double) + sizeof(int)) + static_cast<std::size_t>(l.nonZeros()) * 12 +
@@ -177,9 +186,7 @@ Probe lanczos_probe(const NormalizedOp& m, int steps, std::uint32_t seed) {
     const Eigen::Index n = m.s.size();
     Eigen::MatrixXd v(n, steps + 1);
     Eigen::VectorXd alpha(steps), beta(steps);
-    Eigen::VectorXd start = seeded_start(n, seed);
-    if (m.known) start -= *m.known * (m.known->transpose() * start);
-    v.col(0) = start.normalized();
+    v.col(0) = seeded_start(n, seed, m.known).normalized();
     Eigen::VectorXd w(n);
     int j = 0;
     for (; j < steps; ++j) {
@@ -254,8 +261,7 @@ void filtered_run(const NormalizedOp& m, const EigenRequest& rq, double a, doubl
     ChebyshevOp op(m, a, c, degree);
     op.resize();
     Spectra::SymEigsSolver<ChebyshevOp> eigs(op, k, ncv);
-    Eigen::VectorXd start = seeded_start(n, rq.seed + 1);
-    if (m.known) start -= *m.known * (m.known->transpose() * start);
+    const Eigen::VectorXd start = seeded_start(n, rq.seed + 1, m.known);
     eigs.init(start.data());
     eigs.compute(Spectra::SortRule::LargestAlge, 1000, rq.tolerance * kFilteredTolerance, Spectra::SortRule::LargestAlge);
     out.iterations += static_cast<int>(eigs.num_iterations());
@@ -318,8 +324,7 @@ NcutEigen leading_eigenvectors(const WeightOperator& w, const Eigen::VectorXd& d
     Eigen::SparseMatrix<double> l;
     // Dense below a few hundred nodes, or where Lanczos would need nearly all of them.
     constexpr Eigen::Index kDenseNodes = 400;
-    if (method == EigenMethod::automatic && (n <= kDenseNodes || 2 * rq.k + 12 >= n)) method = EigenMethod::dense;
-    if (method != EigenMethod::dense && 2 * rq.k + 12 >= n) method = EigenMethod::dense;  // no room for a Krylov space
+    if (2 * rq.k + 12 >= n || (method == EigenMethod::automatic && n <= kDenseNodes)) method = EigenMethod::dense;
     // Shift-invert: its price is the factor, known from the symbolic analysis. The analysis
     // (ordering + column counts) is itself cheap only on sparse stencils, so wide ones go
     // straight to Lanczos: at 12+ neighbours the factor always outgrew the products here.
@@ -392,6 +397,19 @@ NcutEigen leading_eigenvectors(const WeightOperator& w, const Eigen::VectorXd& d
     return out;
 }
 
+namespace {
+// A sparse matrix's edges, in the form separated_parts reads a graph.
+struct SparseEdges {
+    const Eigen::SparseMatrix<double>& w;
+    int nodes() const { return static_cast<int>(w.rows()); }
+    template <class F>
+    void for_each_edge(F&& f) const {
+        for (int col = 0; col < w.outerSize(); ++col)
+            for (Eigen::SparseMatrix<double>::InnerIterator it(w, col); it; ++it) f(static_cast<int>(it.row()), col, it.value());
+    }
+};
+}  // namespace
+
 NcutEigen leading_eigenvectors(const Eigen::SparseMatrix<double>& w, const EigenRequest& rq) {
     WeightOperator op;
     op.n = w.rows();
@@ -400,13 +418,10 @@ NcutEigen leading_eigenvectors(const Eigen::SparseMatrix<double>& w, const Eigen
         Eigen::Map<Eigen::VectorXd>(y, w.rows()) = w * Eigen::Map<const Eigen::VectorXd>(x, w.cols());
     };
     op.sparse = [&w] { return w; };
+    const SparseEdges edges{w};
     Eigen::VectorXd d = Eigen::VectorXd::Zero(w.rows());
-    auto for_each_edge = [&w](auto&& f) {
-        for (int col = 0; col < w.outerSize(); ++col)
-            for (Eigen::SparseMatrix<double>::InnerIterator it(w, col); it; ++it) f(static_cast<int>(it.row()), col, it.value());
-    };
-    for_each_edge([&d](int i, int, double v) { d[i] += v; });
-    op.parts = separated_parts(static_cast<int>(w.rows()), d, rq.tolerance, for_each_edge);
+    edges.for_each_edge([&d](int i, int, double v) { d[i] += v; });
+    op.parts = separated_parts(edges, d, rq.tolerance);
     return leading_eigenvectors(op, d, rq);
 }
 

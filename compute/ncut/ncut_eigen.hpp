@@ -35,10 +35,12 @@ struct WeightOperator {
     std::vector<int> parts;
 };
 
-/// The parts of the graph when negligible links (M_ij < 1e-6) are cut: a part id per node,
-/// numbered in node order; for_each_edge(f) calls f(i, j, w_ij) for every directed edge.
-template <class ForEachEdge>
-std::vector<int> linked_parts(int n, const Eigen::VectorXd& degree, ForEachEdge&& for_each_edge) {
+/// The parts of a graph when negligible links (M_ij < 1e-6) are cut: a part id per node,
+/// numbered in node order. Graph: nodes() and for_each_edge(f), f(i, j, w_ij) for every
+/// directed edge (StencilGraph, or a sparse matrix's edges).
+template <class Graph>
+std::vector<int> linked_parts(const Graph& graph, const Eigen::VectorXd& degree) {
+    const int n = graph.nodes();
     std::vector<int> root(static_cast<std::size_t>(n));
     std::iota(root.begin(), root.end(), 0);
     auto find = [&](int i) {
@@ -46,7 +48,7 @@ std::vector<int> linked_parts(int n, const Eigen::VectorXd& degree, ForEachEdge&
         return i;
     };
     constexpr double kNegligible = 1e-6;
-    for_each_edge([&](int i, int j, double w) {
+    graph.for_each_edge([&](int i, int j, double w) {
         if (w >= kNegligible * std::sqrt(degree[i] * degree[j])) root[static_cast<std::size_t>(find(i))] = find(j);
     });
     std::vector<int> id_of_root(static_cast<std::size_t>(n), -1), part(static_cast<std::size_t>(n));
@@ -64,9 +66,10 @@ std::vector<int> linked_parts(int n, const Eigen::VectorXd& degree, ForEachEdge&
 /// (up to a residual bounded here, <= tolerance / 10 to be kept): Lanczos from one start
 /// vector finds only one vector of a multiple eigenvalue, so the solvers take these as known
 /// and solve for the rest. Parts of one node and graphs of one part give none (all -1).
-template <class ForEachEdge>
-std::vector<int> separated_parts(int n, const Eigen::VectorXd& degree, double tolerance, ForEachEdge&& for_each_edge) {
-    const std::vector<int> linked = linked_parts(n, degree, for_each_edge);
+template <class Graph>
+std::vector<int> separated_parts(const Graph& graph, const Eigen::VectorXd& degree, double tolerance) {
+    const int n = graph.nodes();
+    const std::vector<int> linked = linked_parts(graph, degree);
     std::vector<int> part(static_cast<std::size_t>(n), -1), size(static_cast<std::size_t>(n), 0);
     for (int l : linked) ++size[static_cast<std::size_t>(l)];
     int parts = 0;
@@ -82,7 +85,7 @@ std::vector<int> separated_parts(int n, const Eigen::VectorXd& degree, double to
     // |M q_C - q_C|^2 <= (sum_{i in C} cut_i^2 / d_i + sum_{i not in C} w_iC cut_i / d_i) / vol(C),
     // cut_i the weight of i's negligible links.
     std::vector<double> cut(static_cast<std::size_t>(n), 0.0), bound(static_cast<std::size_t>(parts), 0.0), volume(static_cast<std::size_t>(parts), 0.0);
-    for_each_edge([&](int i, int j, double w) {
+    graph.for_each_edge([&](int i, int j, double w) {
         if (part[static_cast<std::size_t>(i)] != part[static_cast<std::size_t>(j)] || part[static_cast<std::size_t>(i)] < 0) cut[static_cast<std::size_t>(i)] += w;
     });
     for (int i = 0; i < n; ++i)
@@ -90,7 +93,7 @@ std::vector<int> separated_parts(int n, const Eigen::VectorXd& degree, double to
             volume[static_cast<std::size_t>(part[static_cast<std::size_t>(i)])] += degree[i];
             bound[static_cast<std::size_t>(part[static_cast<std::size_t>(i)])] += cut[static_cast<std::size_t>(i)] * cut[static_cast<std::size_t>(i)] / degree[i];
         }
-    for_each_edge([&](int i, int j, double w) {
+    graph.for_each_edge([&](int i, int j, double w) {
         const int pj = part[static_cast<std::size_t>(j)];
         if (pj >= 0 && part[static_cast<std::size_t>(i)] != pj && degree[i] > 0) bound[static_cast<std::size_t>(pj)] += w * cut[static_cast<std::size_t>(i)] / degree[i];
     });

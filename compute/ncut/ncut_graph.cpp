@@ -113,7 +113,7 @@ Eigen::VectorXd StencilGraph::degrees() const {
 Eigen::SparseMatrix<double> StencilGraph::sparse() const {
     std::vector<Eigen::Triplet<double>> t;
     t.reserve(edges_);
-    for (int a = 0; a < nodes(); ++a) for_each_neighbour(a, [&](int b, double w) { t.emplace_back(a, b, w); });
+    for_each_edge([&](int a, int b, double w) { t.emplace_back(a, b, w); });
     Eigen::SparseMatrix<double> m(nodes(), nodes());
     m.setFromTriplets(t.begin(), t.end());
     return m;

@@ -28,8 +28,6 @@ public:
     StencilGraph(const NcutInput& input, const NcutParams& params);
 
     int nodes() const { return static_cast<int>(pixel_of_node_.size()); }
-    int width() const { return width_; }
-    int height() const { return height_; }
     double sigma_i() const { return sigma_i_; }
     double sigma_x() const { return sigma_x_; }
     const std::vector<int>& node_of_pixel() const { return node_of_pixel_; }
@@ -62,6 +60,11 @@ public:
                 if (w != 0.0) f(node_of_pixel_[static_cast<std::size_t>(p - dy * width_ - dx)], w);
             }
         }
+    }
+    /// f(node, neighbour node, weight) for every directed edge, nodes in order.
+    template <class F>
+    void for_each_edge(F&& f) const {
+        for (int i = 0; i < nodes(); ++i) for_each_neighbour(i, [&](int j, double w) { f(i, j, w); });
     }
 
 private:

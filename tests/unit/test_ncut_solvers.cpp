@@ -112,9 +112,7 @@ TEST(NcutSolvers, ResidualsBelowToleranceAndAgreeWithDense) {
     }
     // The same through the stencil's own product (the path normalized_cut takes).
     WeightOperator op{g.nodes(), g.edges(), [&g](const double* x, double* y) { g.multiply(x, y); }, [&g] { return g.sparse(); }, {}};
-    op.parts = separated_parts(g.nodes(), g.degrees(), 1e-4, [&g](auto&& f) {
-        for (int i = 0; i < g.nodes(); ++i) g.for_each_neighbour(i, [&](int j, double v) { f(i, j, v); });
-    });
+    op.parts = separated_parts(g, g.degrees(), 1e-4);
     // The six blocks hang together by weights near exp(-16): parts whose indicators are
     // eigenvectors with eigenvalue 1 to within the tolerance, which Lanczos from one start
     // vector would not find all of.

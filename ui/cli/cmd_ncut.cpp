@@ -179,8 +179,9 @@ int cmd_ncut(std::vector<std::string> argv, const GlobalOptions& global) {
     j["segment_sizes"] = res.segment_sizes;
     j["eigenvalues"] = res.eigenvalues;
     j["eigen_iterations"] = res.eigen_iterations;
-    j["eigen_method"] = p.k > 1 && p.method == NcutParams::Method::multiclass ? eigen_method_name(res.eigen_method) : "none";
-    if (p.method == NcutParams::Method::recursive) j["eigen_method"] = "per split (automatic)";
+    j["eigen_method"] = p.method == NcutParams::Method::recursive ? "per split (automatic)"
+                        : p.k > 1                                  ? eigen_method_name(res.eigen_method)
+                                                                   : "none";
     j["eigen_matvecs"] = res.eigen_matvecs;
     j["eigen_residual"] = res.eigen_residual;
     j["eigen_tolerance"] = p.tolerance;
