@@ -7,4 +7,7 @@ vistf_add_shaders(TARGET vistf_engine SOURCES
   ${CMAKE_SOURCE_DIR}/shaders/visibility_runs.comp
   ${CMAKE_SOURCE_DIR}/shaders/visibility_replay.comp
   ${CMAKE_SOURCE_DIR}/shaders/igm_histogram.comp
+  ${CMAKE_SOURCE_DIR}/shaders/voxel_features.comp
+  ${CMAKE_SOURCE_DIR}/shaders/som_bmu.comp
+  ${CMAKE_SOURCE_DIR}/shaders/cluster_assign.comp
 )

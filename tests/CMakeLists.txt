@@ -62,6 +62,7 @@ vistf_test(gpu_tests
   gpu/test_visibility.cpp
   gpu/test_autotf_real.cpp
   gpu/test_autotf_pipeline.cpp
+  gpu/test_cluster_kernels.cpp
 )
 target_precompile_headers(gpu_tests PRIVATE <vulkan/vulkan_raii.hpp>)
 # The GPU suite again with the discrete-GPU memory paths (staging for all device data), so a

@@ -25,5 +25,7 @@ int cmd_ncut(std::vector<std::string> args, const GlobalOptions& global);
 int cmd_auto_tf(std::vector<std::string> args, const GlobalOptions& global);
 int cmd_igm_histogram(std::vector<std::string> args, const GlobalOptions& global);
 int cmd_attention(std::vector<std::string> args, const GlobalOptions& global);
+int cmd_cluster(std::vector<std::string> args, const GlobalOptions& global);
+int cmd_structures(std::vector<std::string> args, const GlobalOptions& global);
 
 }  // namespace vistf::cli

@@ -25,6 +25,8 @@ const char* const kUsage =
     "  auto-tf   visibility-driven 2-D transfer function (JS divergence, Newton, CIELAB colours)\n"
     "  ncut      normalized-cut segmentation of a 2-D map (PNG, CSV, .npy)\n"
     "  igm-histogram  the log intensity x gradient-magnitude histogram of a volume (.npy)\n"
+    "  cluster   multidimensional TF by two-level clustering (features, SOM, U-matrix cut)\n"
+    "  structures  show, edit, save and fuse the clusters of a `vistf cluster` session\n"
     "  attention fixation maps, AOI attention and ranking, Itti-Koch saliency, benchmark metrics\n"
     "\n"
     "--quiet silences progress (stderr) and the \"wrote ...\" lines (stdout).\n"
@@ -79,6 +81,8 @@ int run(int argc, char** argv) {
     if (command == "auto-tf") return cmd_auto_tf(args, global);
     if (command == "igm-histogram") return cmd_igm_histogram(args, global);
     if (command == "attention") return cmd_attention(args, global);
+    if (command == "cluster") return cmd_cluster(args, global);
+    if (command == "structures") return cmd_structures(args, global);
     if (command == "help") {
         std::fputs(kUsage, stdout);
         return 0;

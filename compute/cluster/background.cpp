@@ -1,0 +1,97 @@
+#include "compute/cluster/background.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "engine/util/errors.hpp"
+
+namespace vistf {
+
+double otsu_threshold(const std::vector<float>& values, double lo, double hi, int bins) {
+    if (!(hi > lo)) return hi;
+    std::vector<double> count(static_cast<std::size_t>(bins), 0.0);
+    const double scale = bins / (hi - lo);
+    for (const float v : values) count[static_cast<std::size_t>(std::clamp(static_cast<int>((v - lo) * scale), 0, bins - 1))] += 1;
+    double total = 0, sum = 0;
+    for (int b = 0; b < bins; ++b) {
+        total += count[b];
+        sum += b * count[b];
+    }
+    double w0 = 0, sum0 = 0, best = -1;
+    int best_bin = 0;
+    for (int b = 0; b + 1 < bins; ++b) {
+        w0 += count[b];
+        sum0 += b * count[b];
+        const double w1 = total - w0;
+        if (w0 == 0 || w1 == 0) continue;
+        const double m0 = sum0 / w0, m1 = (sum - sum0) / w1;
+        const double between = w0 * w1 * (m0 - m1) * (m0 - m1);
+        if (between > best) {
+            best = between;
+            best_bin = b;
+        }
+    }
+    return lo + (best_bin + 1) / scale;
+}
+
+std::vector<float> voxel_values(const Volume& v) {
+    return visit_voxels(v, [](const auto* p, std::size_t n) {
+        std::vector<float> out(n);
+        for (std::size_t i = 0; i < n; ++i) out[i] = static_cast<float>(p[i]);
+        return out;
+    });
+}
+
+Background remove_background(const Volume& v, const std::vector<float>& values, const BackgroundParams& params) {
+    Background bg;
+    const std::size_t n = v.voxel_count();
+    bg.mask.assign(n, 0);
+    if (!params.enabled) {
+        bg.rule = "none";
+        bg.threshold = -std::numeric_limits<double>::infinity();
+        bg.foreground_voxels = n;
+        return bg;
+    }
+    if (params.threshold) {
+        if (!std::isfinite(*params.threshold)) throw InvalidParameter("background-threshold", *params.threshold, "finite numbers");
+        bg.threshold = *params.threshold;
+        bg.rule = "given";
+    } else {
+        const auto [lo, hi] = std::minmax_element(values.begin(), values.end());
+        bg.threshold = otsu_threshold(values, *lo, *hi);
+        bg.rule = "otsu";
+    }
+    const auto t = static_cast<float>(bg.threshold);
+    const std::size_t nx = v.dims[0], ny = v.dims[1], nz = v.dims[2];
+    std::vector<std::size_t> queue;
+    auto visit = [&](std::size_t i) {
+        if (!bg.mask[i] && values[i] < t) {
+            bg.mask[i] = 1;
+            queue.push_back(i);
+        }
+    };
+    for (std::size_t z = 0; z < nz; ++z)
+        for (std::size_t y = 0; y < ny; ++y)
+            for (std::size_t x = 0; x < nx; ++x)
+                if (x == 0 || y == 0 || z == 0 || x + 1 == nx || y + 1 == ny || z + 1 == nz) visit(v.index(x, y, z));
+    // Breadth-first over the 6 neighbours; the queue is consumed from the front by an index.
+    for (std::size_t head = 0; head < queue.size(); ++head) {
+        const std::size_t i = queue[head];
+        const std::size_t x = i % nx, y = (i / nx) % ny, z = i / (nx * ny);
+        if (x > 0) visit(i - 1);
+        if (x + 1 < nx) visit(i + 1);
+        if (y > 0) visit(i - nx);
+        if (y + 1 < ny) visit(i + nx);
+        if (z > 0) visit(i - nx * ny);
+        if (z + 1 < nz) visit(i + nx * ny);
+    }
+    bg.background_voxels = queue.size();
+    bg.foreground_voxels = n - queue.size();
+    if (bg.foreground_voxels == 0)
+        throw InputError(v.source + ": every voxel is background (below " + std::to_string(bg.threshold) +
+                         " and connected to the border); give a lower --background-threshold or --no-background-removal");
+    return bg;
+}
+
+}  // namespace vistf

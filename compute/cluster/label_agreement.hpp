@@ -1,0 +1,20 @@
+#pragma once
+// How well a clustering agrees with a reference labelling, over the voxels where both say
+// something (cluster id > 0: not background; label > 0: labelled):
+//   purity  sum over clusters of its most frequent label's count, over the voxels scored;
+//   adjusted Rand index (Hubert & Arabie 1985).
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace vistf {
+
+struct LabelAgreement {
+    double purity = 0, adjusted_rand = 0;
+    std::size_t scored_voxels = 0;
+};
+
+/// `clusters` and `labels` per voxel, of one length; throws std::invalid_argument otherwise.
+LabelAgreement label_agreement(const std::vector<std::uint16_t>& clusters, const std::vector<std::int64_t>& labels);
+
+}  // namespace vistf

@@ -1,0 +1,45 @@
+#pragma once
+// The automatic overview of the two-level clustering (Wang, Chapter 4) and the rendering of
+// clusters and structures through the renderer's label hook.
+//   colour: classical MDS of the cluster centres to one dimension, positions mapped onto a
+//     rainbow (hue red -> violet, lightness rising), so similar clusters get similar colours;
+//   opacity (eq. 4.11): o(i) = alpha N(int(i) gmag(i)) + beta, int and gmag the cluster's
+//     mean intensity and gradient magnitude, N normalising over the clusters to [0, 1].
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "compute/cluster/cluster_assign.hpp"
+#include "engine/gpu/context.hpp"
+#include "engine/render/render_inputs.hpp"
+
+namespace vistf {
+
+struct ClusterStyle {
+    std::array<float, 3> rgb{1, 1, 1};
+    float opacity = 0;  ///< per voxel length (the renderer corrects it for the step)
+};
+
+struct OverviewParams {
+    double alpha = 0.5;   ///< [0, 0.5]
+    double beta = 0.01;   ///< [0, 0.1]
+};
+void validate(const OverviewParams& p);
+
+/// Classical (Torgerson) MDS of the centres to 1-D, scaled to [0, 1]; sign fixed so that the
+/// cluster of lowest mean intensity sits nearest 0. All 0.5 for fewer than two clusters.
+std::vector<double> mds_positions(const ClusterCentres& centres, const std::vector<double>& mean_intensity);
+/// The rainbow colour at position t in [0, 1].
+std::array<float, 3> rainbow(double t);
+std::vector<ClusterStyle> overview_styles(const ClusterCentres& centres, const std::vector<double>& mean_intensity,
+                                          const std::vector<double>& mean_gradient, const OverviewParams& params);
+
+/// The label hook for `ids` (0 = background, cluster i at id i + 1) with `styles` per cluster;
+/// a style of opacity 0 hides its cluster. Opacities are corrected for `step` voxels.
+LabelHook cluster_label_hook(std::vector<std::uint16_t> ids, const std::vector<ClusterStyle>& styles, double step);
+
+/// The default view (as `vistf render` without a camera) of `vol` with its label hook set,
+/// shown with settings.exposure (0: automatic).
+RgbaImage render_clusters(const gpu::Context& ctx, const VolumeRenderData& vol, const RenderSettings& settings);
+
+}  // namespace vistf

@@ -1,0 +1,86 @@
+#pragma once
+// The first level of the two-level clustering: a self-organizing map (Kohonen) over the
+// normalised voxel features of a training sample, m x m neurons on a square grid.
+//
+// Online SOM (the thesis's, eq. 4.1-4.4), one sample at a time in a seeded order:
+//   BMU = argmin_i |x - w_i(t)| over all neurons, ties to the lowest index;
+//   w_i(t+1) = w_i(t) + eta(t) h_{i,BMU}(t) (x - w_i(t)),  eta(t) = eta0 exp(-t / T);
+//   h = exp(-d^2 / (2 sigma(t)^2)) with d the grid distance, sigma(t) = sigma0 exp(-t / tau),
+//   tau = T / log(sigma0), sigma0 = sqrt(2) m; t in epochs, continuous within an epoch, T the
+//   number of epochs, so sigma ends near 1. Neurons where h < 1e-6 are not touched.
+// Batch SOM (Kohonen's batch map, the default): per epoch e = 1..T every sample's BMU, then
+//   w_i = sum_j h_{i,BMU_j} x_j / sum_j h_{i,BMU_j} at sigma(e) (neurons with no sample within
+//   reach keep their weights).
+// The BMU search runs on the GPU (shaders/som_bmu.comp; som_bmu_reference is its twin); the
+// host does the updates.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "engine/gpu/context.hpp"
+#include "engine/util/progress.hpp"
+
+namespace vistf {
+
+struct Som {
+    int size = 0;      ///< m: the map is m x m, neuron i at column i % m, row i / m
+    int dims = 0;      ///< feature columns
+    std::vector<float> weights;  ///< m*m x dims
+    const float* neuron(std::size_t i) const { return weights.data() + i * static_cast<std::size_t>(dims); }
+};
+
+struct SomParams {
+    int size = 256;
+    int epochs = 10;
+    enum class Mode { batch, online } mode = Mode::batch;
+    enum class Init { pca, random } init = Init::pca;
+    double eta0 = 0.1;
+    std::uint32_t seed = 0;
+};
+void validate(const SomParams& params);
+
+/// Per sample: its best and second-best neurons and the squared distance to the best.
+struct BmuResult {
+    std::vector<std::uint32_t> first, second;
+    std::vector<float> distance2;
+};
+BmuResult som_bmu_reference(const Som& som, const std::vector<float>& samples, std::size_t count);
+
+/// The BMU kernel with its buffers, reused over the epochs.
+class GpuBmuSearch {
+public:
+    GpuBmuSearch(const gpu::Context& ctx, int neurons, int dims, std::size_t max_samples);
+    ~GpuBmuSearch();
+    GpuBmuSearch(const GpuBmuSearch&) = delete;
+    GpuBmuSearch& operator=(const GpuBmuSearch&) = delete;
+    void set_samples(const std::vector<float>& samples, std::size_t count);
+    BmuResult run(const Som& som);
+
+private:
+    struct State;
+    std::unique_ptr<State> s_;
+};
+
+struct SomTraining {
+    Som som;
+    std::vector<std::uint32_t> hits;             ///< per neuron: training samples it is the BMU of
+    double quantization_error = 0;               ///< mean |x - w_BMU| over the sample
+    double topographic_error = 0;                ///< fraction whose two best neurons are not 8-neighbours
+    std::vector<double> quantization_per_epoch;  ///< before each epoch's update (batch), after (online)
+    std::vector<double> sigma_per_epoch;
+    std::size_t samples = 0;
+};
+
+/// `samples`: count x dims normalised features. `ctx` null: BMUs by the C++ reference.
+/// Reports "som" per epoch; checks cancellation between epochs.
+SomTraining train_som(const gpu::Context* ctx, const std::vector<float>& samples, std::size_t count, int dims, const SomParams& params,
+                      const Progress& progress = Progress::none());
+
+/// The initial map: the sample's first two principal axes spanned over +-2 standard deviations,
+/// or (Init::random) seeded random samples.
+Som initial_som(const std::vector<float>& samples, std::size_t count, int dims, const SomParams& params);
+
+/// Mean distance of each neuron's weights to those of its 8 grid neighbours (fewer at the edge).
+std::vector<float> u_matrix(const Som& som);
+
+}  // namespace vistf

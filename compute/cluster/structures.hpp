@@ -1,0 +1,46 @@
+#pragma once
+// Exploring a clustering session: choose clusters to show, edit a cluster's weight
+// (Algorithm 1, on the features of the voxels involved only), save the shown clusters as a
+// named structure, fuse saved structures into one rendering. What `vistf structures` and the
+// viewer call.
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "compute/cluster/session.hpp"
+#include "engine/gpu/context.hpp"
+#include "engine/util/progress.hpp"
+#include "engine/volume/volume.hpp"
+
+namespace vistf {
+
+struct WeightEdit {
+    int cluster = 0;          ///< 0-based
+    float weight = 1;
+    std::vector<int> with;    ///< the selected clusters it competes with (0-based)
+};
+
+struct StructureRequest {
+    std::vector<int> show;                    ///< clusters to show (0-based)
+    std::optional<std::array<float, 3>> rgb;  ///< one colour for the shown clusters (default: their overview colours)
+    std::optional<float> opacity;             ///< one opacity for them (default: their overview opacities)
+    std::optional<WeightEdit> weight;
+    std::vector<std::string> fuse;            ///< saved structures shown as well, each in its colour
+    std::optional<std::string> save_as;       ///< save the shown clusters as this structure
+};
+
+struct StructureOutcome {
+    std::vector<ClusterStyle> styles;  ///< per cluster; opacity 0 hides it
+    std::size_t moved_voxels = 0;      ///< by the weight edit
+    bool session_changed = false;      ///< weights, ids or structures: the session should be saved
+};
+
+/// Throws InvalidParameter for cluster ids out of range or unknown structure names (naming
+/// the option: "show", "weight", "with", "fuse", "save-structure"). With neither `show` nor
+/// `fuse`, every cluster is shown in its overview style.
+/// `volume` is the session's volume (read again by the caller); it is used only by a weight edit.
+StructureOutcome apply_structures(const gpu::Context& ctx, const Volume& volume, ClusterSession& session, const StructureRequest& request,
+                                  const Progress& progress = Progress::none());
+
+}  // namespace vistf

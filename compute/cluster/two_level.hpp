@@ -1,0 +1,79 @@
+#pragma once
+// The multidimensional TF by two-level clustering (Wang, Chapter 4) as one call for every
+// front end:
+//   background  region growing from the border (background.hpp)
+//   features    per non-background voxel, on the GPU (voxel_features.hpp), normalised
+//   som         a seeded 1% sample (at least 20k voxels) trains the map (som.hpp)
+//   ncut        the U-matrix is cut into k clusters of neurons (ncut.hpp)
+//   assignment  centres from the neurons' weights and hits; each voxel to its nearest centre,
+//               on the GPU (cluster_assign.hpp)
+// The result holds what a session keeps and what the overview and the reports show.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "compute/cluster/background.hpp"
+#include "compute/cluster/cluster_assign.hpp"
+#include "compute/cluster/som.hpp"
+#include "compute/cluster/voxel_features.hpp"
+#include "compute/ncut/ncut.hpp"
+#include "engine/gpu/context.hpp"
+#include "engine/util/progress.hpp"
+#include "engine/volume/volume.hpp"
+
+namespace vistf {
+
+struct ClusterParams {
+    BackgroundParams background;
+    FeatureParams features;
+    std::string normalization = "zscore";
+    double sample_fraction = 0.01;       ///< of the non-background voxels, (0, 1]
+    std::size_t sample_floor = 20000;    ///< at least this many (or all of them)
+    SomParams som;
+    int clusters = 35;
+    std::uint32_t seed = 0;              ///< the sample, the SOM (random init, online order), the cut
+};
+void validate(const ClusterParams& params);
+
+struct ClusterSummary {
+    std::size_t voxels = 0;
+    double mean_intensity = 0, mean_gradient = 0;
+};
+
+struct ClusterResult {
+    Background background;
+    std::vector<std::uint32_t> voxels;   ///< non-background voxels, ascending
+    FeatureNormalization normalization;
+    FeatureTable features;               ///< normalised, one row per voxels[r]
+    SomTraining training;
+    std::vector<float> u_matrix;         ///< m x m
+    std::vector<int> neuron_cluster;     ///< per neuron, 0..k-1
+    NcutResult ncut;                     ///< of the U-matrix
+    ClusterCentres centres;
+    std::vector<std::uint32_t> assignment;  ///< per row of `features`: 0..k-1
+    std::vector<std::uint16_t> ids;      ///< per voxel: 0 background, else cluster + 1
+    std::vector<ClusterSummary> clusters;
+    struct {
+        double region_growing = 0, features = 0, som = 0, ncut = 0, assignment = 0, total = 0;
+    } timings_s;
+};
+
+/// Reports "background", "features", "som" (per epoch), the ncut stages and "assignment";
+/// cancellation is checked between them.
+ClusterResult run_clustering(const gpu::Context& ctx, const Volume& volume, const ClusterParams& params,
+                             const Progress& progress = Progress::none());
+
+/// The training sample: `count` distinct rows of 0..rows-1 chosen by a seeded shuffle, ascending.
+std::vector<std::size_t> sample_rows(std::size_t rows, std::size_t count, std::uint32_t seed);
+/// How many rows the sample takes: fraction x rows, at least min(floor, rows).
+std::size_t sample_size(std::size_t rows, double fraction, std::size_t floor);
+
+/// Per cluster: voxel count and mean raw intensity and gradient magnitude, from `ids`.
+std::vector<ClusterSummary> summarize_clusters(const gpu::Context& ctx, const Volume& volume, const std::vector<float>& values,
+                                               const std::vector<std::uint32_t>& voxels, const std::vector<std::uint16_t>& ids, int k);
+
+/// The cluster-id volume (0 background, cluster + 1) from an assignment of `voxels`.
+std::vector<std::uint16_t> cluster_ids(std::size_t voxel_count, const std::vector<std::uint32_t>& voxels,
+                                       const std::vector<std::uint32_t>& assignment);
+
+}  // namespace vistf

@@ -1,0 +1,347 @@
+// `vistf cluster FILE -o SESSION.json`: the multidimensional TF by two-level clustering
+// (features, SOM, U-matrix cut, assignment, overview), and `vistf structures SESSION.json`:
+// showing, editing, saving and fusing its clusters. Both call compute/cluster.
+#include <cstdio>
+#include <filesystem>
+
+#include "compute/cluster/cluster_images.hpp"
+#include "compute/cluster/label_agreement.hpp"
+#include "compute/cluster/overview.hpp"
+#include "compute/cluster/session.hpp"
+#include "compute/cluster/structures.hpp"
+#include "compute/cluster/two_level.hpp"
+#include "engine/io/volume_reader.hpp"
+#include "engine/render/image_io.hpp"
+#include "engine/render/plot.hpp"
+#include "engine/util/errors.hpp"
+#include "engine/util/text.hpp"
+#include "ui/cli/arg_parser.hpp"
+#include "ui/cli/commands.hpp"
+#include "ui/cli/report.hpp"
+#include "ui/cli/volume_options.hpp"
+
+namespace vistf::cli {
+
+namespace {
+
+const char* const kClusterHelp =
+    "usage: vistf cluster FILE -o SESSION.json [options] [--report FILE.json]\n"
+    "\n"
+    "Multidimensional TF by two-level clustering (Wang, Chapter 4): background removal, voxel\n"
+    "features, a self-organizing map over a sample of the voxels, a normalized cut of its\n"
+    "U-matrix into clusters, each voxel assigned to the nearest cluster centre, and an automatic\n"
+    "overview rendering. SESSION.json (with SESSION.som.bin and SESSION.ids.bin) is what\n"
+    "`vistf structures` reopens without retraining.\n"
+    "  --features LIST        of int,gmag,d2,mean,std,entropy,skew,kurt (default all eight):\n"
+    "                         intensity, gradient magnitude, second derivative along the gradient,\n"
+    "                         and the neighbourhood histogram's mean, standard deviation, entropy,\n"
+    "                         skewness and kurtosis\n"
+    "  --neighbourhood N      side of the neighbourhood cube, odd 3..15 (default 5)\n"
+    "  --entropy-bins B       histogram bins for the entropy, 2..64 (default 32)\n"
+    "  --normalization zscore|minmax   feature scaling before the SOM (default zscore)\n"
+    "  --background-threshold T   voxels below T connected to the border are background\n"
+    "                         (default: Otsu's threshold); --no-background-removal keeps all\n"
+    "  --som M                map of M x M neurons, 2..1024 (default 256)\n"
+    "  --epochs E             training epochs (default 10)\n"
+    "  --sample F             fraction of the non-background voxels that trains the map\n"
+    "                         (default 0.01, at least 20000 voxels or all of them)\n"
+    "  --mode batch|online    Kohonen's batch map (default; BMUs on the GPU) or the online SOM\n"
+    "                         of the thesis, one sample at a time (on the host, slow)\n"
+    "  --init pca|random      initial map: the sample's two principal axes (default) or seeded samples\n"
+    "  --clusters K           clusters cut from the U-matrix, 1..256 (default 35)\n"
+    "  --alpha A              overview opacity alpha x N(int x gmag) + beta: A in [0, 0.5] (default 0.5)\n"
+    "  --beta B               B in [0, 0.1] (default 0.01)\n"
+    "  --labels FILE          a label volume on the same grid: purity and adjusted Rand index of\n"
+    "                         the clusters over its labelled (non-zero), non-background voxels\n"
+    "  --overview OUT.png     the overview rendering (every cluster in its overview style)\n"
+    "  --size WxH             of the overview, default 512x512\n"
+    "  --seed N               seed of the sample, the initial map and the cut (default 0)\n"
+    "Writes SESSION_umatrix.png (U-matrix, ridges hot, cluster boundaries dark), SESSION_som.png\n"
+    "(the map in its clusters' colours) and SESSION_som_convergence.png (quantisation error per\n"
+    "epoch). The report has nonbackground_voxels, quantization_error, topographic_error,\n"
+    "clusters (size, mean intensity and gradient), purity and adjusted_rand with --labels, and\n"
+    "timings_s (region_growing, features, som, ncut, assignment, total).\n";
+
+const char* const kStructuresHelp =
+    "usage: vistf structures SESSION.json -o OUT.png [options] [--report FILE.json]\n"
+    "\n"
+    "Renders clusters of a session made by `vistf cluster`; edits, saves and fuses structures.\n"
+    "Without --show or --fuse every cluster is shown in its overview colour and opacity.\n"
+    "  --show 3,4,7           clusters to show (ids as in the session, 1..K)\n"
+    "  --color R,G,B          one colour in [0, 1] for the shown clusters (default: their own)\n"
+    "  --opacity O            one opacity in [0, 1] for them (default: their own)\n"
+    "  --weight C=VALUE       set cluster C's weight (> 0, default 1) against the clusters of\n"
+    "  --with 3,4             (required with --weight): raising it draws their voxels to C,\n"
+    "                         lowering it sends C's voxels to the nearest of them (Algorithm 1)\n"
+    "  --save-structure NAME  save the shown clusters with that colour and opacity as NAME\n"
+    "  --fuse A,B             also show the saved structures A and B, each in its own style\n"
+    "  --list                 print the clusters and structures of the session\n"
+    "  --size WxH             image size, default 512x512\n"
+    "A weight edit or a saved structure is written back to SESSION.json (atomically). The volume\n"
+    "is read again from the path the session names.\n";
+
+std::vector<int> cluster_ids_option(const std::string& text, const char* option) {
+    std::vector<int> out;
+    for (const auto& part : text::split(text, ",")) {
+        const auto v = text::parse_int(std::string(part));
+        if (!v || *v < 1 || *v > kMaxClusters) throw UsageError(std::string(option) + " takes cluster ids 1.." + std::to_string(kMaxClusters) + " separated by commas, got \"" + text + "\"");
+        out.push_back(static_cast<int>(*v) - 1);
+    }
+    return out;
+}
+
+std::array<std::uint32_t, 2> size_option(ArgParser& args) {
+    std::array<std::uint32_t, 2> wh{512, 512};
+    if (const auto s = args.value("--size")) {
+        const auto v = parse_extent(*s, 2, "--size", 16, 8192, "WxH");
+        wh = {static_cast<std::uint32_t>(v[0]), static_cast<std::uint32_t>(v[1])};
+    }
+    return wh;
+}
+
+std::filesystem::path beside(const std::filesystem::path& p, const std::string& suffix) { return p.parent_path() / (p.stem().string() + suffix); }
+
+RgbaImage render_styles(const gpu::Context& ctx, const Volume& volume, const std::vector<std::uint16_t>& ids, const std::vector<ClusterStyle>& styles,
+                        std::array<std::uint32_t, 2> size) {
+    RenderSettings s;
+    s.width = size[0];
+    s.height = size[1];
+    VolumeRenderData vol = prepare_volume(volume);
+    vol.labels = cluster_label_hook(ids, styles, s.step);
+    return render_clusters(ctx, vol, s);
+}
+
+gpu::Context make_context(const GlobalOptions& global) {
+    gpu::ContextOptions co;
+    co.device_name = global.device;
+    return gpu::Context(gpu::with_environment(co));
+}
+
+nlohmann::json cluster_table(const ClusterSession& s) {
+    auto list = nlohmann::json::array();
+    for (int i = 0; i < s.centres.k; ++i)
+        list.push_back({{"id", i + 1}, {"size", s.clusters[i].voxels}, {"mean_intensity", s.clusters[i].mean_intensity},
+                        {"mean_gradient", s.clusters[i].mean_gradient}, {"weight", s.centres.weights[i]}});
+    return list;
+}
+
+}  // namespace
+
+int cmd_cluster(std::vector<std::string> argv, const GlobalOptions& global) {
+    ArgParser args("cluster", std::move(argv));
+    if (args.flag("--help")) {
+        std::fputs(kClusterHelp, stdout);
+        std::fputs(kVolumeOptionsHelp, stdout);
+        return 0;
+    }
+    Report report("cluster", args.value("--report"));
+    ClusterParams p;
+    if (const auto f = args.value("--features")) p.features.features = parse_features(*f);
+    if (const auto n = args.integer("--neighbourhood", 3, 15)) p.features.neighbourhood = static_cast<int>(*n);
+    if (const auto b = args.integer("--entropy-bins", 2, 64)) p.features.entropy_bins = static_cast<int>(*b);
+    if (const auto n = args.value("--normalization")) p.normalization = *n;
+    if (const auto t = args.number("--background-threshold", -1e30, 1e30)) p.background.threshold = *t;
+    if (args.flag("--no-background-removal")) p.background.enabled = false;
+    if (const auto m = args.integer("--som", 2, 1024)) p.som.size = static_cast<int>(*m);
+    if (const auto e = args.integer("--epochs", 1, 1000)) p.som.epochs = static_cast<int>(*e);
+    if (const auto f = args.number("--sample", 1e-6, 1)) p.sample_fraction = *f;
+    if (const auto m = args.value("--mode")) {
+        if (*m != "batch" && *m != "online") throw UsageError("--mode must be batch or online, got \"" + *m + "\"");
+        p.som.mode = *m == "batch" ? SomParams::Mode::batch : SomParams::Mode::online;
+    }
+    if (const auto i = args.value("--init")) {
+        if (*i != "pca" && *i != "random") throw UsageError("--init must be pca or random, got \"" + *i + "\"");
+        p.som.init = *i == "pca" ? SomParams::Init::pca : SomParams::Init::random;
+    }
+    if (const auto k = args.integer("--clusters", 1, kMaxClusters)) p.clusters = static_cast<int>(*k);
+    if (const auto s = args.integer("--seed", 0, 0xffffffffll)) p.seed = static_cast<std::uint32_t>(*s);
+    OverviewParams ov;
+    if (const auto a = args.number("--alpha", 0, 0.5)) ov.alpha = *a;
+    if (const auto b = args.number("--beta", 0, 0.1)) ov.beta = *b;
+    const auto labels_file = args.value("--labels");
+    const auto out = args.value("-o");
+    const auto overview_out = args.value("--overview");
+    const auto size = size_option(args);
+    const io::ReadOptions ro = parse_volume_options(args, global);
+    const auto files = args.positionals();
+    args.finish();
+    if (files.size() != 1) throw UsageError("cluster takes exactly one FILE (see vistf cluster --help)");
+    if (!out) throw UsageError("cluster needs -o SESSION.json");
+    if (p.background.threshold && !p.background.enabled) throw UsageError("give --background-threshold or --no-background-removal, not both");
+    validate(p);
+    std::vector<std::string> inputs{files[0]};
+    if (labels_file) inputs.push_back(*labels_file);
+    check_outputs({{"-o", out, {".json"}}, {"--overview", overview_out, {".png"}}}, inputs);
+
+    const Volume volume = io::read_volume(files[0], ro);
+    std::optional<Volume> labels;
+    if (labels_file) {
+        labels = io::read_volume(*labels_file, ro);
+        if (labels->dims != volume.dims)
+            throw InputError(*labels_file + ": its grid " + std::to_string(labels->dims[0]) + "x" + std::to_string(labels->dims[1]) + "x" +
+                             std::to_string(labels->dims[2]) + " differs from " + files[0] + "'s");
+    }
+    report.stage("read");
+    gpu::Context ctx = make_context(global);
+    const ClusterResult r = run_clustering(ctx, volume, p, *global.progress);
+    report.stages({{"region_growing", r.timings_s.region_growing},
+                   {"features", r.timings_s.features},
+                   {"som", r.timings_s.som},
+                   {"ncut", r.timings_s.ncut},
+                   {"assignment", r.timings_s.assignment}});
+
+    std::vector<double> mean_int, mean_grad;
+    for (const auto& c : r.clusters) {
+        mean_int.push_back(c.mean_intensity);
+        mean_grad.push_back(c.mean_gradient);
+    }
+    const std::vector<ClusterStyle> styles = overview_styles(r.centres, mean_int, mean_grad, ov);
+    const ClusterSession session = make_session(r, p, files[0], volume.dims, styles);
+    const std::filesystem::path session_path(*out);
+    std::vector<std::string> written;
+    save_session(session_path, session);
+    written.insert(written.end(), {session_path.string(), session_som_path(session_path).string(), session_ids_path(session_path).string()});
+    const int m = p.som.size, scale = std::max(1, 512 / m);
+    for (const auto& [suffix, image] :
+         {std::pair{std::string("_umatrix.png"), u_matrix_image(r.u_matrix, r.neuron_cluster, m, scale)},
+          std::pair{std::string("_som.png"), som_cluster_image(r.neuron_cluster, styles, m, scale)},
+          std::pair{std::string("_som_convergence.png"), line_plot({{r.training.quantization_per_epoch, {0.1f, 0.3f, 0.8f}}}, 480, 240)}}) {
+        const auto path = beside(session_path, suffix);
+        write_png(path, image);
+        written.push_back(path.string());
+    }
+    if (overview_out) {
+        write_png(*overview_out, render_styles(ctx, volume, r.ids, styles, size));
+        written.push_back(*overview_out);
+        report.stage("overview");
+    }
+    for (const auto& w : written) tell(global, "wrote %s\n", w.c_str());
+
+    auto& j = report.json();
+    j["input"] = files[0];
+    j["device"] = ctx.device_name();
+    j["outputs"] = written;
+    j["background_rule"] = r.background.rule;
+    j["background_threshold"] = r.background.rule == "none" ? nlohmann::json(nullptr) : nlohmann::json(r.background.threshold);
+    j["nonbackground_voxels"] = r.background.foreground_voxels;
+    std::vector<std::string> names;
+    for (const auto f : p.features.features) names.push_back(feature_name(f));
+    j["features"] = names;
+    j["som_size"] = p.som.size;
+    j["som_mode"] = p.som.mode == SomParams::Mode::batch ? "batch" : "online";
+    j["epochs"] = p.som.epochs;
+    j["samples"] = r.training.samples;
+    j["quantization_error"] = r.training.quantization_error;
+    j["topographic_error"] = r.training.topographic_error;
+    j["quantization_per_epoch"] = r.training.quantization_per_epoch;
+    j["hits"] = r.training.hits;
+    j["ncut_value"] = r.ncut.ncut_value;
+    j["clusters"] = cluster_table(session);
+    j["seed"] = p.seed;
+    if (labels) {
+        std::vector<std::int64_t> l(labels->voxel_count());
+        for (std::size_t i = 0; i < l.size(); ++i) l[i] = static_cast<std::int64_t>(labels->value(i));
+        const LabelAgreement a = label_agreement(r.ids, l);
+        if (a.scored_voxels == 0) throw InputError(*labels_file + ": no labelled voxel lies outside the background; nothing to score");
+        j["purity"] = a.purity;
+        j["adjusted_rand"] = a.adjusted_rand;
+        j["scored_voxels"] = a.scored_voxels;
+        tell(global, "purity %.4f, adjusted Rand %.4f over %zu labelled voxels\n", a.purity, a.adjusted_rand, a.scored_voxels);
+    }
+    report.write();
+    return 0;
+}
+
+int cmd_structures(std::vector<std::string> argv, const GlobalOptions& global) {
+    ArgParser args("structures", std::move(argv));
+    if (args.flag("--help")) {
+        std::fputs(kStructuresHelp, stdout);
+        return 0;
+    }
+    Report report("structures", args.value("--report"));
+    StructureRequest req;
+    if (const auto s = args.value("--show")) req.show = cluster_ids_option(*s, "--show");
+    if (const auto c = args.value("--color")) {
+        const auto parts = text::split(*c, ",");
+        std::array<float, 3> rgb{};
+        if (parts.size() != 3) throw UsageError("--color must be R,G,B in [0, 1], got \"" + *c + "\"");
+        for (int k = 0; k < 3; ++k) {
+            const auto v = text::parse_double(parts[k]);
+            if (!v || *v < 0 || *v > 1) throw UsageError("--color must be R,G,B in [0, 1], got \"" + *c + "\"");
+            rgb[k] = static_cast<float>(*v);
+        }
+        req.rgb = rgb;
+    }
+    if (const auto o = args.number("--opacity", 0, 1)) req.opacity = static_cast<float>(*o);
+    const auto weight = args.value("--weight");
+    const auto with = args.value("--with");
+    if (weight) {
+        const auto eq = weight->find('=');
+        const auto c = eq == std::string::npos ? std::nullopt : text::parse_int(weight->substr(0, eq));
+        const auto v = eq == std::string::npos ? std::nullopt : text::parse_double(weight->substr(eq + 1));
+        if (!c || !v || *c < 1 || *c > kMaxClusters || !(*v > 0) || *v > 1e6)
+            throw UsageError("--weight takes C=VALUE, a cluster id and a weight in (0, 1e6], got \"" + *weight + "\"");
+        if (!with) throw UsageError("--weight needs --with naming the clusters it competes with");
+        req.weight = WeightEdit{static_cast<int>(*c) - 1, static_cast<float>(*v), cluster_ids_option(*with, "--with")};
+    } else if (with) {
+        throw UsageError("--with applies to --weight only");
+    }
+    if (const auto f = args.value("--fuse"))
+        for (const auto& name : text::split(*f, ",")) req.fuse.emplace_back(name);
+    req.save_as = args.value("--save-structure");
+    const bool list = args.flag("--list");
+    const auto out = args.value("-o");
+    const auto size = size_option(args);
+    const io::ReadOptions ro = parse_volume_options(args, global);
+    const auto files = args.positionals();
+    args.finish();
+    if (files.size() != 1) throw UsageError("structures takes exactly one SESSION.json (see vistf structures --help)");
+    if (!out && !list) throw UsageError("structures needs -o OUT.png (or --list)");
+    check_outputs({{"-o", out, {".png"}}}, {files[0]});
+
+    ClusterSession session = load_session(files[0]);
+    report.stage("load");
+    if (list) {
+        std::printf("%d clusters over %zu non-background voxels\n", session.centres.k, session.nonbackground_voxels);
+        for (int i = 0; i < session.centres.k; ++i)
+            std::printf("  %3d  %9zu voxels  intensity %10.2f  gradient %9.3f  weight %.3g\n", i + 1, session.clusters[i].voxels,
+                        session.clusters[i].mean_intensity, session.clusters[i].mean_gradient, session.centres.weights[i]);
+        for (const auto& st : session.structures) {
+            std::string ids;
+            for (const int c : st.clusters) ids += (ids.empty() ? "" : ",") + std::to_string(c + 1);
+            std::printf("  structure \"%s\": clusters %s, colour %.2f,%.2f,%.2f, opacity %.3f\n", st.name.c_str(), ids.c_str(), st.rgb[0], st.rgb[1],
+                        st.rgb[2], st.opacity);
+        }
+        if (!out) return 0;
+    }
+    const Volume volume = io::read_volume(session.input, ro);
+    if (volume.dims != session.dims) throw InputError(session.input + ": its grid differs from the one " + files[0] + " was made on");
+    report.stage("read");
+    gpu::Context ctx = make_context(global);
+    const StructureOutcome outcome = apply_structures(ctx, volume, session, req, *global.progress);
+    report.stage("edit");
+    if (outcome.session_changed) {
+        save_session(files[0], session);
+        tell(global, "updated %s\n", files[0].c_str());
+    }
+    write_png(*out, render_styles(ctx, volume, session.ids, outcome.styles, size));
+    tell(global, "wrote %s\n", out->c_str());
+    report.stage("render");
+    auto& j = report.json();
+    j["session"] = files[0];
+    j["input"] = session.input;
+    j["device"] = ctx.device_name();
+    j["moved_voxels"] = outcome.moved_voxels;
+    std::vector<int> shown;
+    for (std::size_t i = 0; i < outcome.styles.size(); ++i)
+        if (outcome.styles[i].opacity > 0) shown.push_back(static_cast<int>(i) + 1);
+    j["shown_clusters"] = shown;
+    j["clusters"] = cluster_table(session);
+    j["structures"] = nlohmann::json::array();
+    for (const auto& st : session.structures) j["structures"].push_back(st.name);
+    j["output"] = *out;
+    report.write();
+    return 0;
+}
+
+}  // namespace vistf::cli
