@@ -49,6 +49,7 @@ vistf_test(unit_tests
   unit/test_gaze_files.cpp
   unit/test_itti_koch.cpp
   unit/test_aoi.cpp
+  unit/test_cluster.cpp
 )
 add_dependencies(unit_tests render_params_reflection)
 target_compile_definitions(unit_tests PRIVATE VISTF_RENDER_PARAMS_REFLECTION="${render_params_reflect}")
@@ -68,7 +69,7 @@ target_precompile_headers(gpu_tests PRIVATE <vulkan/vulkan_raii.hpp>)
 # The GPU suite again with the discrete-GPU memory paths (staging for all device data), so a
 # missing barrier there fails under synchronization validation on lavapipe too.
 gtest_discover_tests(gpu_tests TEST_PREFIX "discrete_memory." PROPERTIES ENVIRONMENT "${VISTF_TEST_ENV};VISTF_MEMORY=discrete" DISCOVERY_TIMEOUT 60)
-vistf_test(cli_tests cli/test_stderr_progress.cpp ${CMAKE_SOURCE_DIR}/ui/cli/stderr_progress.cpp cli/test_cli.cpp cli/test_cli_readme.cpp cli/test_cli_outputs.cpp cli/test_cli_render.cpp cli/test_cli_ncut.cpp cli/test_cli_attention.cpp)
+vistf_test(cli_tests cli/test_stderr_progress.cpp ${CMAKE_SOURCE_DIR}/ui/cli/stderr_progress.cpp cli/test_cli.cpp cli/test_cli_readme.cpp cli/test_cli_outputs.cpp cli/test_cli_render.cpp cli/test_cli_ncut.cpp cli/test_cli_attention.cpp cli/test_cli_cluster.cpp)
 add_dependencies(cli_tests vistf)
 
 # libFuzzer targets need clang; build them as a sub-project and run each for a short time.

@@ -1,6 +1,7 @@
 #include "compute/cluster/cluster_assign.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <shaders/spirv.hpp>
@@ -47,6 +48,43 @@ float assignment_score(const float* f, const ClusterCentres& c, int i) {
         d2 += e * e;
     }
     return d2 / (c.weights[i] * c.weights[i]);
+}
+
+int refine_centres(const Som& som, const std::vector<std::uint32_t>& hits, std::vector<int>& neuron_cluster, ClusterCentres& c, int iterations) {
+    const std::size_t neurons = hits.size();
+    int done = 0;
+    for (; done < iterations; ++done) {
+        std::atomic<bool> changed{false};
+        parallel_ranges(neurons, [&](std::size_t b, std::size_t e) {
+            bool any = false;
+            for (std::size_t j = b; j < e; ++j) {
+                float best = std::numeric_limits<float>::infinity();
+                int label = 0;
+                for (int i = 0; i < c.k; ++i) {
+                    const float s = assignment_score(som.neuron(j), c, i);
+                    if (s < best) {
+                        best = s;
+                        label = i;
+                    }
+                }
+                any |= neuron_cluster[j] != label;
+                neuron_cluster[j] = label;
+            }
+            if (any) changed = true;
+        });
+        if (!changed) break;
+        std::vector<double> sum(c.values.size(), 0.0), weight(static_cast<std::size_t>(c.k), 0.0);
+        for (std::size_t j = 0; j < neurons; ++j) {
+            if (hits[j] == 0) continue;
+            const int i = neuron_cluster[j];
+            for (int d = 0; d < c.dims; ++d) sum[static_cast<std::size_t>(i) * c.dims + d] += static_cast<double>(hits[j]) * som.neuron(j)[d];
+            weight[i] += hits[j];
+        }
+        for (int i = 0; i < c.k; ++i)
+            if (weight[i] > 0)  // a centre that lost all its neurons stays where it was
+                for (int d = 0; d < c.dims; ++d) c.values[static_cast<std::size_t>(i) * c.dims + d] = static_cast<float>(sum[static_cast<std::size_t>(i) * c.dims + d] / weight[i]);
+    }
+    return done;
 }
 
 std::vector<std::uint32_t> assign_reference(const FeatureTable& features, const ClusterCentres& c) {

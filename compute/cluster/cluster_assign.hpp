@@ -27,6 +27,11 @@ struct ClusterCentres {
 /// `neuron_cluster[j]` in 0..k-1 per neuron.
 ClusterCentres cluster_centres(const Som& som, const std::vector<std::uint32_t>& hits, const std::vector<int>& neuron_cluster, int k);
 
+/// Lloyd iterations over the neurons with hits: each to its nearest centre (eq. 4.10's
+/// score), each centre to the hit-weighted mean of its neurons. Updates `neuron_cluster`
+/// (neurons without hits follow their nearest centre too). Returns the iterations run.
+int refine_centres(const Som& som, const std::vector<std::uint32_t>& hits, std::vector<int>& neuron_cluster, ClusterCentres& centres, int iterations);
+
 /// Cluster index 0..k-1 per feature row.
 std::vector<std::uint32_t> assign_reference(const FeatureTable& features, const ClusterCentres& c);
 std::vector<std::uint32_t> assign_gpu(const gpu::Context& ctx, const FeatureTable& features, const ClusterCentres& c);

@@ -34,6 +34,7 @@ void validate(const ClusterParams& p) {
     if (p.normalization != "zscore" && p.normalization != "minmax") throw InvalidParameter("normalization", "\"" + p.normalization + "\"", "zscore or minmax");
     if (!(p.sample_fraction > 0 && p.sample_fraction <= 1)) throw InvalidParameter("sample", p.sample_fraction, "(0, 1]");
     if (p.clusters < 1 || p.clusters > kMaxClusters) throw InvalidParameter("clusters", p.clusters, "1.." + std::to_string(kMaxClusters));
+    if (p.centre_refinement < 0 || p.centre_refinement > 10000) throw InvalidParameter("refine-centres", p.centre_refinement, "0..10000");
     if (p.clusters > p.som.size * p.som.size) throw InvalidParameter("clusters", p.clusters, "1..the SOM's neurons (" + std::to_string(p.som.size * p.som.size) + ")");
 }
 
@@ -118,18 +119,25 @@ ClusterResult run_clustering(const gpu::Context& ctx, const Volume& volume, cons
     progress.throw_if_cancelled("clustering");
 
     t = Clock::now();
+    using Level = ClusterParams::SecondLevel;
     NcutInput map{som.size, som.size, r.u_matrix, {}};
+    if (p.second_level == Level::umatrix_hits) {
+        map.valid.resize(r.training.hits.size());
+        for (std::size_t j = 0; j < map.valid.size(); ++j) map.valid[j] = r.training.hits[j] > 0;
+    }
     NcutParams cut;
-    cut.k = p.clusters;
+    cut.k = std::min<int>(p.clusters, static_cast<int>(map.valid.empty() ? map.values.size() : std::count(map.valid.begin(), map.valid.end(), 1)));
     cut.seed = p.seed;
     r.ncut = normalized_cut(map, cut, progress);
     r.neuron_cluster = r.ncut.labels;
+    fill_from_nearest(som.size, som.size, r.neuron_cluster);
     r.timings_s.ncut = seconds_since(t);
     progress.throw_if_cancelled("clustering");
 
     t = Clock::now();
     progress.report("assignment", 0);
     r.centres = cluster_centres(r.training.som, r.training.hits, r.neuron_cluster, p.clusters);
+    if (p.centre_refinement > 0) r.refinement_iterations = refine_centres(r.training.som, r.training.hits, r.neuron_cluster, r.centres, p.centre_refinement);
     r.assignment = assign_gpu(ctx, r.features, r.centres);
     r.ids = cluster_ids(values.size(), r.voxels, r.assignment);
     r.clusters = summarize_clusters(ctx, volume, values, r.voxels, r.ids, p.clusters);

@@ -5,8 +5,9 @@
 //   features    per non-background voxel, on the GPU (voxel_features.hpp), normalised
 //   som         a seeded 1% sample (at least 20k voxels) trains the map (som.hpp)
 //   ncut        the U-matrix is cut into k clusters of neurons (ncut.hpp)
-//   assignment  centres from the neurons' weights and hits; each voxel to its nearest centre,
-//               on the GPU (cluster_assign.hpp)
+//   assignment  centres from the neurons' weights and hits (eq. 4.9), refined by Lloyd steps
+//               on the hit-weighted neurons; each voxel to its nearest centre, on the GPU
+//               (cluster_assign.hpp)
 // The result holds what a session keeps and what the overview and the reports show.
 #include <cstdint>
 #include <string>
@@ -31,6 +32,13 @@ struct ClusterParams {
     std::size_t sample_floor = 20000;    ///< at least this many (or all of them)
     SomParams som;
     int clusters = 35;
+    /// umatrix: the thesis's cut of the U-matrix over all neurons; umatrix-hits: the neurons
+    /// no training sample chose are left out of the cut and join the nearest cluster.
+    enum class SecondLevel { umatrix, umatrix_hits } second_level = SecondLevel::umatrix;
+    /// At most this many Lloyd iterations on the neurons, weighted by their hits, move eq. 4.9's
+    /// centres to the means of the neurons nearest them (0: the thesis's centres as they are).
+    /// Measured on the labelled CT: ARI 0.16 -> 0.24 at equal purity (BENCHMARKS.md).
+    int centre_refinement = 200;
     std::uint32_t seed = 0;              ///< the sample, the SOM (random init, online order), the cut
 };
 void validate(const ClusterParams& params);
@@ -50,6 +58,7 @@ struct ClusterResult {
     std::vector<int> neuron_cluster;     ///< per neuron, 0..k-1
     NcutResult ncut;                     ///< of the U-matrix
     ClusterCentres centres;
+    int refinement_iterations = 0;       ///< Lloyd iterations the centres took (ClusterParams::centre_refinement)
     std::vector<std::uint32_t> assignment;  ///< per row of `features`: 0..k-1
     std::vector<std::uint16_t> ids;      ///< per voxel: 0 background, else cluster + 1
     std::vector<ClusterSummary> clusters;

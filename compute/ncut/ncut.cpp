@@ -64,8 +64,22 @@ std::optional<StencilGraph> graph_without_minor_parts(const NcutInput& in, const
     return std::optional<StencilGraph>(std::in_place, kept, kept_params);
 }
 
-// Pixels with label -1 take the label of the nearest labelled pixel (4-neighbour steps over
-// the whole grid, masked pixels included; ties to the first reached, in pixel order).
+// Labels of `part`'s nodes as labels of `full`'s nodes; the nodes missing from `part` take
+// the nearest segment.
+std::vector<int> labels_on_full_graph(const NcutInput& in, const StencilGraph& part, const std::vector<int>& part_labels,
+                                      const StencilGraph& full) {
+    std::vector<int> grid(in.values.size(), -1);
+    for (std::size_t px = 0; px < grid.size(); ++px)
+        if (const int node = part.node_of_pixel()[px]; node >= 0) grid[px] = part_labels[static_cast<std::size_t>(node)];
+    fill_from_nearest(in.width, in.height, grid);
+    std::vector<int> labels(static_cast<std::size_t>(full.nodes()), 0);
+    for (std::size_t px = 0; px < grid.size(); ++px)
+        if (const int node = full.node_of_pixel()[px]; node >= 0) labels[static_cast<std::size_t>(node)] = grid[px];
+    return labels;
+}
+
+}  // namespace
+
 void fill_from_nearest(int width, int height, std::vector<int>& grid_labels) {
     std::vector<int> queue;
     queue.reserve(grid_labels.size());
@@ -82,21 +96,6 @@ void fill_from_nearest(int width, int height, std::vector<int>& grid_labels) {
     }
 }
 
-// Labels of `part`'s nodes as labels of `full`'s nodes; the nodes missing from `part` take
-// the nearest segment.
-std::vector<int> labels_on_full_graph(const NcutInput& in, const StencilGraph& part, const std::vector<int>& part_labels,
-                                      const StencilGraph& full) {
-    std::vector<int> grid(in.values.size(), -1);
-    for (std::size_t px = 0; px < grid.size(); ++px)
-        if (const int node = part.node_of_pixel()[px]; node >= 0) grid[px] = part_labels[static_cast<std::size_t>(node)];
-    fill_from_nearest(in.width, in.height, grid);
-    std::vector<int> labels(static_cast<std::size_t>(full.nodes()), 0);
-    for (std::size_t px = 0; px < grid.size(); ++px)
-        if (const int node = full.node_of_pixel()[px]; node >= 0) labels[static_cast<std::size_t>(node)] = grid[px];
-    return labels;
-}
-
-}  // namespace
 
 Eigen::SparseMatrix<double> ncut_affinity(const NcutInput& in, const NcutParams& p, std::vector<int>& node_of_pixel, double& sigma_i,
                                           double& sigma_x) {

@@ -81,6 +81,10 @@ NcutResult normalized_cut(const NcutInput& input, const NcutParams& params, cons
 Eigen::SparseMatrix<double> ncut_affinity(const NcutInput& input, const NcutParams& params, std::vector<int>& node_of_pixel,
                                           double& sigma_i, double& sigma_x);
 
+/// Pixels with label -1 take the label of the nearest labelled pixel (4-neighbour steps over
+/// the whole grid; ties to the first reached, in pixel order).
+void fill_from_nearest(int width, int height, std::vector<int>& grid_labels);
+
 /// Sum over segments A of cut(A, V - A) / assoc(A, V) for node labels 0..k-1.
 double ncut_value(const Eigen::SparseMatrix<double>& w, const std::vector<int>& node_labels, int k);
 

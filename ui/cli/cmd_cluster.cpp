@@ -49,10 +49,16 @@ const char* const kClusterHelp =
     "                         of the thesis, one sample at a time (on the host, slow)\n"
     "  --init pca|random      initial map: the sample's two principal axes (default) or seeded samples\n"
     "  --clusters K           clusters cut from the U-matrix, 1..256 (default 35)\n"
+    "  --second-level umatrix|umatrix-hits   cut the whole U-matrix (the thesis, default) or\n"
+    "                         only the neurons some training voxel chose (the rest join the nearest)\n"
+    "  --refine-centres N     at most N Lloyd steps on the hit-weighted neurons move the clusters'\n"
+    "                         centres (eq. 4.9) to the means of the neurons nearest them (default\n"
+    "                         200; 0: the thesis's centres as they are)\n"
     "  --alpha A              overview opacity alpha x N(int x gmag) + beta: A in [0, 0.5] (default 0.5)\n"
     "  --beta B               B in [0, 0.1] (default 0.01)\n"
-    "  --labels FILE          a label volume on the same grid: purity and adjusted Rand index of\n"
-    "                         the clusters over its labelled (non-zero), non-background voxels\n"
+    "  --labels FILE          a label volume on the same grid (any format with a header): purity\n"
+    "                         and adjusted Rand index of the clusters over its labelled (non-zero),\n"
+    "                         non-background voxels\n"
     "  --overview OUT.png     the overview rendering (every cluster in its overview style)\n"
     "  --size WxH             of the overview, default 512x512\n"
     "  --seed N               seed of the sample, the initial map and the cut (default 0)\n"
@@ -154,6 +160,11 @@ int cmd_cluster(std::vector<std::string> argv, const GlobalOptions& global) {
         p.som.init = *i == "pca" ? SomParams::Init::pca : SomParams::Init::random;
     }
     if (const auto k = args.integer("--clusters", 1, kMaxClusters)) p.clusters = static_cast<int>(*k);
+    if (const auto n = args.integer("--refine-centres", 0, 10000)) p.centre_refinement = static_cast<int>(*n);
+    if (const auto l = args.value("--second-level")) {
+        if (*l != "umatrix" && *l != "umatrix-hits") throw UsageError("--second-level must be umatrix or umatrix-hits, got \"" + *l + "\"");
+        p.second_level = *l == "umatrix" ? ClusterParams::SecondLevel::umatrix : ClusterParams::SecondLevel::umatrix_hits;
+    }
     if (const auto s = args.integer("--seed", 0, 0xffffffffll)) p.seed = static_cast<std::uint32_t>(*s);
     OverviewParams ov;
     if (const auto a = args.number("--alpha", 0, 0.5)) ov.alpha = *a;
@@ -176,7 +187,9 @@ int cmd_cluster(std::vector<std::string> argv, const GlobalOptions& global) {
     const Volume volume = io::read_volume(files[0], ro);
     std::optional<Volume> labels;
     if (labels_file) {
-        labels = io::read_volume(*labels_file, ro);
+        io::ReadOptions lo;  // a label file has its own header; the raw layout options are the volume's
+        lo.progress = ro.progress;
+        labels = io::read_volume(*labels_file, lo);
         if (labels->dims != volume.dims)
             throw InputError(*labels_file + ": its grid " + std::to_string(labels->dims[0]) + "x" + std::to_string(labels->dims[1]) + "x" +
                              std::to_string(labels->dims[2]) + " differs from " + files[0] + "'s");
@@ -236,6 +249,8 @@ int cmd_cluster(std::vector<std::string> argv, const GlobalOptions& global) {
     j["quantization_per_epoch"] = r.training.quantization_per_epoch;
     j["hits"] = r.training.hits;
     j["ncut_value"] = r.ncut.ncut_value;
+    j["second_level"] = p.second_level == ClusterParams::SecondLevel::umatrix ? "umatrix" : "umatrix-hits";
+    j["centre_refinement_iterations"] = r.refinement_iterations;
     j["clusters"] = cluster_table(session);
     j["seed"] = p.seed;
     if (labels) {

@@ -1,0 +1,145 @@
+// `vistf cluster` and `vistf structures` from the command line: a phantom end to end (report,
+// images, session, determinism, structures saved, fused and re-weighted), bad input, and the
+// labelled CT of ../shared/data.
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <random>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "engine/io/bytes.hpp"
+#include "tests/support/paths.hpp"
+#include "tests/support/run_cli.hpp"
+
+using namespace vistf;
+using test::run_vistf;
+
+namespace {
+
+std::string q(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+
+// Three nested regions with noise (f32 raw, 28^3) and their labels (u8 raw): air 0 outside.
+const char* const kRaw = " --dims 28x28x28 --type f32";
+void write_phantom(const std::filesystem::path& volume, const std::filesystem::path& labels) {
+    std::ofstream v(volume, std::ios::binary), l(labels, std::ios::binary);
+    std::mt19937 rng(1);
+    std::normal_distribution<float> noise(0, 15);
+    for (int z = 0; z < 28; ++z)
+        for (int y = 0; y < 28; ++y)
+            for (int x = 0; x < 28; ++x) {
+                const double r = std::hypot(x - 13.5, y - 13.5, z - 13.5);
+                const int label = r < 5 ? 3 : r < 9 ? 2 : r < 12 ? 1 : 0;
+                const float value = static_cast<float>(label == 0 ? 0 : 300 * label) + (label ? noise(rng) : 0.0f);
+                v.write(reinterpret_cast<const char*>(&value), 4);
+                const auto b = static_cast<std::uint8_t>(label);
+                l.write(reinterpret_cast<const char*>(&b), 1);
+            }
+}
+
+}  // namespace
+
+TEST(CliCluster, PhantomEndToEnd) {
+    const auto dir = test::scratch_dir();
+    write_phantom(dir / "p.raw", dir / "l.raw");
+    const std::string common = " --som 16 --clusters 3 --features int,mean --sample 1" + std::string(kRaw);
+    // The labels have a header of their own (the raw options are the volume's).
+    std::ofstream(dir / "l.nhdr") << "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 28 28 28\nencoding: raw\ndata file: l.raw\n";
+    const auto ok = run_vistf("cluster " + q(dir / "p.raw") + common + " -o " + q(dir / "s.json") + " --overview " + q(dir / "ov.png") +
+                              " --report " + q(dir / "r.json") + " --labels " + q(dir / "l.nhdr"));
+    ASSERT_EQ(ok.code, 0) << ok.err;
+    const auto j = nlohmann::json::parse(test::slurp(dir / "r.json"));
+    EXPECT_GT(j["purity"].get<double>(), 0.95);
+    EXPECT_GT(j["adjusted_rand"].get<double>(), 0.85);
+    for (const char* f : {"nonbackground_voxels", "quantization_error", "topographic_error", "clusters", "hits"}) EXPECT_TRUE(j.contains(f)) << f;
+    for (const char* t : {"region_growing", "features", "som", "ncut", "assignment", "total"}) EXPECT_TRUE(j["timings_s"].contains(t)) << t;
+    std::size_t inside = 0;
+    for (int z = 0; z < 28; ++z)
+        for (int y = 0; y < 28; ++y)
+            for (int x = 0; x < 28; ++x) inside += std::hypot(x - 13.5, y - 13.5, z - 13.5) < 12;
+    EXPECT_EQ(j["nonbackground_voxels"].get<std::size_t>(), inside) << "air around the phantom is background, nothing else";
+    ASSERT_EQ(j["clusters"].size(), 3u);
+    std::vector<double> means;
+    for (const auto& c : j["clusters"]) means.push_back(c["mean_intensity"].get<double>());
+    std::sort(means.begin(), means.end());
+    EXPECT_NEAR(means[0], 300, 60);
+    EXPECT_NEAR(means[2], 900, 60);
+    for (const char* f : {"s.json", "s.som.bin", "s.ids.bin", "s_umatrix.png", "s_som.png", "s_som_convergence.png", "ov.png"})
+        EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+
+    // The same seed gives the same clusters.
+    ASSERT_EQ(run_vistf("cluster " + q(dir / "p.raw") + common + " -o " + q(dir / "t.json")).code, 0);
+    EXPECT_EQ(io::read_file(dir / "s.ids.bin"), io::read_file(dir / "t.ids.bin"));
+
+    // Structures: save one, fuse it, list it, edit a weight.
+    const auto s1 = run_vistf("structures " + q(dir / "s.json") + " --show 1,2 --color 1,0,0 --opacity 0.5 --save-structure shell -o " +
+                              q(dir / "a.png") + kRaw);
+    ASSERT_EQ(s1.code, 0) << s1.err;
+    const auto s2 = run_vistf("structures " + q(dir / "s.json") + " --fuse shell --show 3 -o " + q(dir / "b.png") + " --report " + q(dir / "rb.json") + kRaw);
+    ASSERT_EQ(s2.code, 0) << s2.err;
+    const auto jb = nlohmann::json::parse(test::slurp(dir / "rb.json"));
+    EXPECT_EQ(jb["shown_clusters"], nlohmann::json({1, 2, 3}));
+    const auto list = run_vistf("structures " + q(dir / "s.json") + " --list");
+    ASSERT_EQ(list.code, 0) << list.err;
+    EXPECT_NE(list.out.find("structure \"shell\": clusters 1,2"), std::string::npos) << list.out;
+    const auto before = io::read_file(dir / "s.ids.bin");
+    const auto w = run_vistf("structures " + q(dir / "s.json") + " --weight 2=4 --with 1,3 -o " + q(dir / "c.png") + " --report " + q(dir / "rc.json") + kRaw);
+    ASSERT_EQ(w.code, 0) << w.err;
+    const auto jc = nlohmann::json::parse(test::slurp(dir / "rc.json"));
+    EXPECT_GT(jc["moved_voxels"].get<std::size_t>(), 0u);
+    EXPECT_NE(io::read_file(dir / "s.ids.bin"), before) << "the edit is saved";
+    EXPECT_DOUBLE_EQ(jc["clusters"][1]["weight"].get<double>(), 4.0);
+}
+
+TEST(CliCluster, RefusesBadInputWithoutWriting) {
+    const auto dir = test::scratch_dir();
+    write_phantom(dir / "p.raw", dir / "l.raw");
+    const std::string in = "cluster " + q(dir / "p.raw") + kRaw + " -o " + q(dir / "s.json");
+    for (const auto& [args, message] : std::vector<std::pair<std::string, std::string>>{
+             {" --clusters 0", "--clusters"},
+             {" --features int,colour", "--features"},
+             {" --neighbourhood 4", "--neighbourhood"},
+             {" --mode fast", "--mode"},
+             {" --som 8 --clusters 65", "--clusters"},
+             {" --background-threshold 1e9", "background"},
+             {" --alpha 0.9", "--alpha"}}) {
+        const auto r = run_vistf(in + args);
+        EXPECT_NE(r.code, 0) << args;
+        EXPECT_NE(r.err.find(message), std::string::npos) << args << ": " << r.err;
+        EXPECT_FALSE(std::filesystem::exists(dir / "s.json")) << args;
+    }
+    ASSERT_EQ(run_vistf(in + " --som 8 --clusters 3 --features int,gmag").code, 0);
+    for (const auto& [args, message] : std::vector<std::pair<std::string, std::string>>{
+             {" --show 9 -o x.png", "--show"},
+             {" --fuse nothing -o x.png", "--fuse"},
+             {" --weight 1=2 -o x.png", "--with"},
+             {" --weight 1=-2 --with 2 -o x.png", "--weight"},
+             {" --save-structure a -o x.png", "--save-structure"}}) {
+        const auto r = run_vistf("structures " + q(dir / "s.json") + args + kRaw);
+        EXPECT_NE(r.code, 0) << args;
+        EXPECT_NE(r.err.find(message), std::string::npos) << args << ": " << r.err;
+    }
+    // A damaged session: exit 3, naming the file.
+    const auto ids = io::read_file(dir / "s.ids.bin");
+    std::ofstream(dir / "s.ids.bin", std::ios::binary).write(reinterpret_cast<const char*>(ids.data()), static_cast<std::streamsize>(ids.size() / 2));
+    const auto r = run_vistf("structures " + q(dir / "s.json") + " -o " + q(dir / "x.png") + kRaw);
+    EXPECT_EQ(r.code, 3) << r.err;
+    EXPECT_NE(r.err.find("s.json"), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "x.png"));
+}
+
+TEST(CliCluster, LabelledCtPurityAndAdjustedRand) {
+    const auto ct = test::shared_data("ct/totalseg/example_ct_sm.nii.gz"), seg = test::shared_data("ct/totalseg/example_seg.nii.gz");
+    VISTF_REQUIRE_SHARED(ct);
+    const auto dir = test::scratch_dir();
+    const auto r = run_vistf("--quiet cluster " + q(ct) + " --labels " + q(seg) + " --som 64 -o " + q(dir / "s.json") + " --report " + q(dir / "r.json"));
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(test::slurp(dir / "r.json"));
+    EXPECT_EQ(j["clusters"].size(), 35u);
+    // The 42 organ labels cover 100k of the 237k body voxels; measured with this map: purity
+    // 0.467, ARI 0.247 (k-means on the same features: 0.460, 0.221; BENCHMARKS.md).
+    EXPECT_GT(j["purity"].get<double>(), 0.44);
+    EXPECT_GT(j["adjusted_rand"].get<double>(), 0.21);
+    EXPECT_GT(j["nonbackground_voxels"].get<std::size_t>(), 200000u);
+}
