@@ -1,6 +1,7 @@
 #include "compute/cluster/som.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -163,49 +164,59 @@ struct GpuBmuSearch::State {
     std::vector<float> samples_host;          // as given
     std::vector<std::uint32_t> order;         // sample uploaded at place j: order[j]
     gpu::ComputePipeline pipeline;
-    gpu::Buffer samples, weights, patches, result;
+    std::vector<std::uint32_t> previous;      // each sample's last BMU (empty before the first search)
+    gpu::Buffer samples, weights, patches, result, groups, hints;
     vk::DescriptorSet set;
-    static constexpr std::uint32_t group = 64, block = 8;
+    static constexpr std::uint32_t group = 64, block = 8, patch_group = 4;
     State(const gpu::Context& c, int n, int d, std::size_t max_samples)
         : ctx(c), neurons(n), dims(d), side(static_cast<int>(std::lround(std::sqrt(static_cast<double>(n))))),
           patches_per_side(static_cast<int>(gpu::groups_for(static_cast<std::uint64_t>(side), block))),
           pipeline(c, {.spirv = spirv::som_bmu,
-                       .bindings = {vk::DescriptorType::eStorageBuffer, vk::DescriptorType::eStorageBuffer, vk::DescriptorType::eStorageBuffer,
-                                    vk::DescriptorType::eStorageBuffer},
+                       .bindings = std::vector<vk::DescriptorType>(6, vk::DescriptorType::eStorageBuffer),
                        .push_constant_bytes = 12,
-                       .specialization = {group, 1, 1, static_cast<std::uint32_t>(d), block},
+                       .specialization = {group, 1, 1, static_cast<std::uint32_t>(d), block, patch_group},
                        .max_sets = 1}),
           samples(c, std::max<std::size_t>(4, max_samples * d * 4), vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::device),
           weights(c, static_cast<std::size_t>(n) * d * 4, vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::device),
           patches(c, static_cast<std::size_t>(patches_per_side) * patches_per_side * (d + 1) * 4, vk::BufferUsageFlagBits::eStorageBuffer,
                   gpu::MemoryUse::device),
-          result(c, std::max<std::size_t>(16, max_samples * 16), vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::device) {
+          result(c, std::max<std::size_t>(16, max_samples * 16), vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::device),
+          groups(c, gpu::groups_for(static_cast<std::uint64_t>(side), block * patch_group) * gpu::groups_for(static_cast<std::uint64_t>(side), block * patch_group) * (d + 1) * 4,
+                 vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::device),
+          hints(c, std::max<std::size_t>(4, max_samples * 4), vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::device) {
         const gpu::Resource res[] = {gpu::Resource::storage_buffer(samples), gpu::Resource::storage_buffer(weights), gpu::Resource::storage_buffer(patches),
-                                     gpu::Resource::storage_buffer(result)};
+                                     gpu::Resource::storage_buffer(result),  gpu::Resource::storage_buffer(groups),  gpu::Resource::storage_buffer(hints)};
         set = pipeline.make_set(res);
     }
     void upload_samples() {
         std::vector<float> ordered(count * dims);
-        for (std::size_t j = 0; j < count; ++j) std::copy_n(samples_host.data() + order[j] * dims, dims, ordered.data() + j * dims);
+        std::vector<std::uint32_t> hint(count, ~0u);
+        for (std::size_t j = 0; j < count; ++j) {
+            std::copy_n(samples_host.data() + order[j] * dims, dims, ordered.data() + j * dims);
+            if (!previous.empty()) hint[j] = previous[order[j]];
+        }
         samples.upload(std::as_bytes(std::span(ordered)));
+        hints.upload(std::as_bytes(std::span(hint)));
     }
-    // Per patch of block x block neurons: the centroid and the radius, widened so that
-    // rounding in the shader's distances can never prune a neuron that is nearer.
-    std::vector<float> patch_table(const Som& som) const {
+    // Per square region of `size` x `size` neurons, row by row: the centroid and the radius,
+    // widened so that rounding in the shader's distances can never prune a nearer neuron.
+    std::vector<float> region_table(const Som& som, int size) const {
         std::vector<float> t;
-        for (int pr = 0; pr < patches_per_side; ++pr)
-            for (int pc = 0; pc < patches_per_side; ++pc) {
+        const int per_side = static_cast<int>(gpu::groups_for(static_cast<std::uint64_t>(side), static_cast<std::uint32_t>(size)));
+        for (int pr = 0; pr < per_side; ++pr)
+            for (int pc = 0; pc < per_side; ++pc) {
+                const int r0 = pr * size, r1 = std::min(side, r0 + size), c0 = pc * size, c1 = std::min(side, c0 + size);
+                auto w = [&](int r, int q) { return som.neuron(static_cast<std::size_t>(r) * side + q); };
                 std::vector<double> c(dims, 0.0);
-                int n = 0;
-                for (int r = pr * static_cast<int>(block); r < std::min(side, (pr + 1) * static_cast<int>(block)); ++r)
-                    for (int q = pc * static_cast<int>(block); q < std::min(side, (pc + 1) * static_cast<int>(block)); ++q, ++n)
-                        for (int k = 0; k < dims; ++k) c[k] += som.neuron(static_cast<std::size_t>(r) * side + q)[k];
-                for (auto& v : c) v /= n;
+                for (int r = r0; r < r1; ++r)
+                    for (int q = c0; q < c1; ++q)
+                        for (int k = 0; k < dims; ++k) c[k] += w(r, q)[k];
+                for (auto& v : c) v /= static_cast<double>((r1 - r0) * (c1 - c0));
                 double radius = 0;
-                for (int r = pr * static_cast<int>(block); r < std::min(side, (pr + 1) * static_cast<int>(block)); ++r)
-                    for (int q = pc * static_cast<int>(block); q < std::min(side, (pc + 1) * static_cast<int>(block)); ++q) {
+                for (int r = r0; r < r1; ++r)
+                    for (int q = c0; q < c1; ++q) {
                         double d = 0;
-                        for (int k = 0; k < dims; ++k) d += (som.neuron(static_cast<std::size_t>(r) * side + q)[k] - c[k]) * (som.neuron(static_cast<std::size_t>(r) * side + q)[k] - c[k]);
+                        for (int k = 0; k < dims; ++k) d += (w(r, q)[k] - c[k]) * (w(r, q)[k] - c[k]);
                         radius = std::max(radius, std::sqrt(d));
                     }
                 for (const double v : c) t.push_back(static_cast<float>(v));
@@ -231,6 +242,7 @@ void GpuBmuSearch::set_samples(const std::vector<float>& samples, std::size_t co
     s_->samples_host.assign(samples.begin(), samples.begin() + static_cast<std::ptrdiff_t>(count * s_->dims));
     s_->order.resize(count);
     for (std::size_t j = 0; j < count; ++j) s_->order[j] = static_cast<std::uint32_t>(j);
+    s_->previous.clear();
     if (count) s_->upload_samples();
 }
 
@@ -240,8 +252,9 @@ BmuResult GpuBmuSearch::run(const Som& som) {
     BmuResult r;
     if (s_->count == 0) return r;
     s_->weights.upload(std::as_bytes(std::span(som.weights)));
-    const std::vector<float> patches = s_->patch_table(som);
+    const std::vector<float> patches = s_->region_table(som, State::block), groups = s_->region_table(som, State::block * State::patch_group);
     s_->patches.upload(std::as_bytes(std::span(patches)));
+    s_->groups.upload(std::as_bytes(std::span(groups)));
     const std::uint32_t push[3] = {static_cast<std::uint32_t>(s_->count), static_cast<std::uint32_t>(s_->side), static_cast<std::uint32_t>(s_->patches_per_side)};
     s_->ctx.submit_and_wait([&](vk::CommandBuffer cmd) {
         s_->pipeline.dispatch(cmd, s_->set, {gpu::groups_for(s_->count, State::group), 1, 1}, push);
@@ -256,9 +269,11 @@ BmuResult GpuBmuSearch::run(const Som& som) {
         r.first[i] = raw[4 * j];
         r.second[i] = raw[4 * j + 1];
         std::memcpy(&r.distance2[i], &raw[4 * j + 2], 4);
+        r.patches_searched += raw[4 * j + 3];
     }
     // Next time, samples that share a BMU sit side by side (stable, so deterministic).
     std::stable_sort(s_->order.begin(), s_->order.end(), [&](std::uint32_t a, std::uint32_t b) { return r.first[a] < r.first[b]; });
+    s_->previous = r.first;
     s_->upload_samples();
     return r;
 }
@@ -322,7 +337,15 @@ SomTraining train_som(const gpu::Context* ctx, const std::vector<float>& samples
         gpu = std::make_unique<GpuBmuSearch>(*ctx, neurons, dims, count);
         gpu->set_samples(samples, count);
     }
-    auto search = [&] { return gpu ? gpu->run(t.som) : som_bmu_reference(t.som, samples, count); };
+    using Clock = std::chrono::steady_clock;
+    auto search = [&] {
+        const auto a = Clock::now();
+        BmuResult b = gpu ? gpu->run(t.som) : som_bmu_reference(t.som, samples, count);
+        t.bmu_seconds_per_search.push_back(std::chrono::duration<double>(Clock::now() - a).count());
+        t.bmu_seconds += t.bmu_seconds_per_search.back();
+        if (gpu) t.patches_searched_per_epoch.push_back(static_cast<double>(b.patches_searched) / static_cast<double>(count));
+        return b;
+    };
     auto mean_distance = [&](const BmuResult& b) {
         double q = 0;
         for (const float d : b.distance2) q += std::sqrt(static_cast<double>(d));
@@ -336,7 +359,9 @@ SomTraining train_som(const gpu::Context* ctx, const std::vector<float>& samples
             t.quantization_per_epoch.push_back(mean_distance(b));
             const double sigma = sigma_at(e, p.size, p.epochs);
             t.sigma_per_epoch.push_back(sigma);
+            const auto a = Clock::now();
             batch_update(t.som, samples, count, b.first, sigma);
+            t.update_seconds += std::chrono::duration<double>(Clock::now() - a).count();
         }
     } else {
         // A seeded order per epoch; t runs continuously over the epochs.

@@ -43,6 +43,7 @@ void validate(const SomParams& params);
 struct BmuResult {
     std::vector<std::uint32_t> first, second;
     std::vector<float> distance2;
+    std::uint64_t patches_searched = 0;  ///< GPU: over all samples, of the map's patches of 8 x 8 neurons
 };
 BmuResult som_bmu_reference(const Som& som, const std::vector<float>& samples, std::size_t count);
 
@@ -69,6 +70,9 @@ struct SomTraining {
     std::vector<double> quantization_per_epoch;  ///< before each epoch's update (batch), after (online)
     std::vector<double> sigma_per_epoch;
     std::size_t samples = 0;
+    double bmu_seconds = 0, update_seconds = 0;  ///< where the training time went
+    std::vector<double> bmu_seconds_per_search;
+    std::vector<double> patches_searched_per_epoch;  ///< GPU: mean patches searched per sample, of patches()
 };
 
 /// `samples`: count x dims normalised features. `ctx` null: BMUs by the C++ reference.

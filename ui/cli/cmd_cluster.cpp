@@ -248,6 +248,9 @@ int cmd_cluster(std::vector<std::string> argv, const GlobalOptions& global) {
     j["topographic_error"] = r.training.topographic_error;
     j["quantization_per_epoch"] = r.training.quantization_per_epoch;
     j["hits"] = r.training.hits;
+    j["som_bmu_seconds"] = r.training.bmu_seconds_per_search;
+    j["som_update_seconds"] = r.training.update_seconds;
+    j["som_patches_searched"] = r.training.patches_searched_per_epoch;
     j["ncut_value"] = r.ncut.ncut_value;
     j["second_level"] = p.second_level == ClusterParams::SecondLevel::umatrix ? "umatrix" : "umatrix-hits";
     j["centre_refinement_iterations"] = r.refinement_iterations;
