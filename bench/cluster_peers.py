@@ -23,19 +23,20 @@ def batch_som(x, m=256, epochs=10):
     w = (mean + u[None, :, None] * a1 + u[:, None, None] * a2).reshape(m * m, d)
     s0 = np.sqrt(2) * m
     grid = np.arange(m)
+    x32 = x.astype(np.float32)
     for e in range(1, epochs + 1):
         sigma = s0 * np.exp(-e * np.log(s0) / epochs)
-        ww = (w * w).sum(1)
+        w32 = w.astype(np.float32)
+        ww = (w32 * w32).sum(1)
         bmu = np.empty(n, dtype=np.int64)
-        for b in range(0, n, 2048):  # chunks keep the distance matrix small
-            xb = x[b:b + 2048]
-            bmu[b:b + 2048] = np.argmin(ww[None, :] - 2 * xb @ w.T, axis=1)
+        for b in range(0, n, 32):  # float32 chunks of 32 x m^2: the fastest of 32..4096 measured here
+            bmu[b:b + 32] = np.argmin(ww[None, :] - 2 * (x32[b:b + 32] @ w32.T), axis=1)
         acc = np.zeros((m * m, d + 1))
         np.add.at(acc, bmu, np.hstack([x, np.ones((n, 1))]))
         g = np.exp(-0.5 * (grid[:, None] - grid[None, :]) ** 2 / sigma ** 2)
-        acc = acc.reshape(m, m, d + 1)
-        acc = np.einsum('ij,jkc->ikc', g, acc)
-        acc = np.einsum('kj,ijc->ikc', g, acc).reshape(m * m, d + 1)
+        acc = (g @ acc.reshape(m, m * (d + 1))).reshape(m, m, d + 1)          # along rows
+        acc = np.matmul(g, acc.transpose(1, 0, 2).reshape(m, m * (d + 1)))   # along columns
+        acc = acc.reshape(m, m, d + 1).transpose(1, 0, 2).reshape(m * m, d + 1)
         ok = acc[:, d] > 1e-12
         w[ok] = acc[ok, :d] / acc[ok, d:]
     return w

@@ -56,29 +56,30 @@ void main() {
         const int bins = int(pc.entropy.y);
         uint hist[64];
         for (int b = 0; b < bins; ++b) hist[b] = 0u;
-        precise float sum = 0.0;
+        // One pass: moments of d = v - c about the centre value (small numbers, so float keeps
+        // them), the central moments from them, and the histogram in the same loop.
+        const float c = f[0];
+        precise float s1 = 0.0, s2 = 0.0, s3 = 0.0, s4 = 0.0;
         for (uint k = z0; k <= z1; ++k)
             for (uint j = y0; j <= y1; ++j)
                 for (uint l = x0; l <= x1; ++l) {
                     const float s = at(l, j, k);
-                    sum += s;
+                    precise const float d = s - c;
+                    precise const float d2 = d * d;
+                    s1 += d;
+                    s2 += d2;
+                    s3 += d2 * d;
+                    s4 += d2 * d2;
                     precise const float scaled = (s - pc.spacing.w) * pc.entropy.x;
                     hist[max(min(bins - 1, int(scaled)), 0)] += 1u;
                 }
         const float count = float((x1 - x0 + 1u) * (y1 - y0 + 1u) * (z1 - z0 + 1u));
-        precise const float mean = sum / count;
-        precise float m2 = 0.0, m3 = 0.0, m4 = 0.0;
-        for (uint k = z0; k <= z1; ++k)
-            for (uint j = y0; j <= y1; ++j)
-                for (uint l = x0; l <= x1; ++l) {
-                    precise const float d = at(l, j, k) - mean;
-                    precise const float d2 = d * d;
-                    m2 += d2;
-                    m3 += d2 * d;
-                    m4 += d2 * d2;
-                }
-        precise const float var = m2 / count;
+        precise const float mu = s1 / count, e2 = s2 / count, e3 = s3 / count, e4 = s4 / count;
+        precise const float mean = c + mu;
+        precise const float var = max(e2 - mu * mu, 0.0);
         const float sd = sqrt(var);
+        precise const float m3 = e3 - 3.0 * mu * e2 + 2.0 * mu * mu * mu;
+        precise const float m4 = e4 - 4.0 * mu * e3 + 6.0 * mu * mu * e2 - 3.0 * mu * mu * mu * mu;
         f[3] = mean;
         f[4] = sd;
         precise float plogp = 0.0;
@@ -89,8 +90,8 @@ void main() {
             }
         f[5] = log2(count) - plogp / count;
         if (sd > 0.0) {
-            f[6] = (m3 / count) / (var * sd);
-            f[7] = (m4 / count) / (var * var);
+            f[6] = m3 / (var * sd);
+            f[7] = m4 / (var * var);
         }
     }
     const uint columns = pc.run.z;

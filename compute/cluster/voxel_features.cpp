@@ -62,29 +62,28 @@ std::array<float, kVoxelFeatureCount> features_at(const Grid& g, std::size_t x, 
     const std::size_t x0 = x >= r ? x - r : 0, x1 = std::min(g.nx - 1, x + r);
     const std::size_t y0 = y >= r ? y - r : 0, y1 = std::min(g.ny - 1, y + r);
     const std::size_t z0 = z >= r ? z - r : 0, z1 = std::min(g.nz - 1, z + r);
-    float sum = 0;
+    // One pass: moments of d = v - c about the centre value c (small numbers, so float keeps
+    // them), then the central moments from them, and the histogram in the same loop.
+    float s1 = 0, s2 = 0, s3 = 0, s4 = 0;
     std::uint32_t hist[64] = {};
     for (std::size_t k = z0; k <= z1; ++k)
         for (std::size_t j = y0; j <= y1; ++j)
             for (std::size_t i = x0; i <= x1; ++i) {
                 const float s = g.at(i, j, k);
-                sum += s;
+                const float d = s - c, d2 = d * d;
+                s1 += d;
+                s2 += d2;
+                s3 += d2 * d;
+                s4 += d2 * d2;
                 const int b = std::min(bins - 1, static_cast<int>((s - value_min) * entropy_scale));
                 hist[std::max(b, 0)] += 1;
             }
     const auto count = static_cast<float>((x1 - x0 + 1) * (y1 - y0 + 1) * (z1 - z0 + 1));
-    const float mean = sum / count;
-    float m2 = 0, m3 = 0, m4 = 0;
-    for (std::size_t k = z0; k <= z1; ++k)
-        for (std::size_t j = y0; j <= y1; ++j)
-            for (std::size_t i = x0; i <= x1; ++i) {
-                const float d = g.at(i, j, k) - mean;
-                const float d2 = d * d;
-                m2 += d2;
-                m3 += d2 * d;
-                m4 += d2 * d2;
-            }
-    const float var = m2 / count, sd = std::sqrt(var);
+    const float mu = s1 / count, e2 = s2 / count, e3 = s3 / count, e4 = s4 / count;
+    const float mean = c + mu;
+    const float var = std::max(e2 - mu * mu, 0.0f), sd = std::sqrt(var);
+    const float m3 = e3 - 3.0f * mu * e2 + 2.0f * mu * mu * mu;
+    const float m4 = e4 - 4.0f * mu * e3 + 6.0f * mu * mu * e2 - 3.0f * mu * mu * mu * mu;
     f[3] = mean;
     f[4] = sd;
     float plogp = 0;
@@ -95,8 +94,8 @@ std::array<float, kVoxelFeatureCount> features_at(const Grid& g, std::size_t x, 
         }
     f[5] = std::log2(count) - plogp / count;
     if (sd > 0) {
-        f[6] = (m3 / count) / (var * sd);
-        f[7] = (m4 / count) / (var * var);
+        f[6] = m3 / (var * sd);
+        f[7] = m4 / (var * var);
     }
     return f;
 }
