@@ -24,6 +24,7 @@ target_sources(vistf_compute PRIVATE
   ncut/ncut_refine.cpp
   cluster/background.cpp
   cluster/voxel_features.cpp
+  cluster/feature_params.cpp
   cluster/som.cpp
   cluster/cluster_assign.cpp
   cluster/label_agreement.cpp
@@ -39,6 +40,6 @@ target_precompile_headers(vistf_compute REUSE_FROM vistf_engine)
 set_source_files_properties(
   attention/map.cpp attention/image_files.cpp attention/fixation_selection.cpp attention/fixation_map.cpp
   attention/saliency_metrics.cpp attention/itti_koch.cpp attention/aoi.cpp attention/aoi_file.cpp attention/ranking.cpp
-  ncut/ncut.cpp ncut/ncut_discretize.cpp ncut/ncut_eigen.cpp ncut/ncut_graph.cpp ncut/ncut_refine.cpp cluster/background.cpp cluster/label_agreement.cpp cluster/session.cpp autotf/target.cpp autotf/optimize.cpp autotf/color_tf.cpp
+  ncut/ncut.cpp ncut/ncut_discretize.cpp ncut/ncut_eigen.cpp ncut/ncut_graph.cpp ncut/ncut_refine.cpp cluster/background.cpp cluster/label_agreement.cpp cluster/session.cpp cluster/feature_params.cpp autotf/target.cpp autotf/optimize.cpp autotf/color_tf.cpp
   visibility/visibility_bins.cpp
   PROPERTIES SKIP_PRECOMPILE_HEADERS ON)

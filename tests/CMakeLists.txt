@@ -96,7 +96,8 @@ if(VISTF_BUILD_FUZZERS)
     set(exts_map .npy .csv)
     set(exts_gaze .asc .csv)
     set(exts_aoi .json)
-    foreach(format nifti mgh nrrd metaimage vti slc dicom map gaze aoi)
+    set(exts_session .session)
+    foreach(format nifti mgh nrrd metaimage vti slc dicom map gaze aoi session)
       add_test(NAME fuzz_${format}
                COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzzer.sh ${CMAKE_BINARY_DIR}/fuzz/fuzz_${format}
                        ${VISTF_FUZZ_SECONDS} ${seeds} ${exts_${format}})

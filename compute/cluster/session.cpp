@@ -273,6 +273,9 @@ ClusterSession parse_session(const std::string& text, const std::vector<std::byt
         throw InputError(som_name + ": its map is " + std::to_string(shape[0]) + "x" + std::to_string(shape[0]) + "x" + std::to_string(shape[1]) +
                          ", the session's " + std::to_string(s.som.size) + "x" + std::to_string(s.som.size) + "x" + std::to_string(s.som.dims));
     const std::size_t neurons = static_cast<std::size_t>(s.som.size) * s.som.size;
+    // Sizes are checked against the bytes there before anything is allocated for them.
+    if (som_bytes.size() < 16 + neurons * (s.som.dims + 2) * 4) throw InputError(som_name + ": truncated (" + std::to_string(som_bytes.size()) + " bytes for a " +
+                                                                                   std::to_string(s.som.size) + "x" + std::to_string(s.som.size) + " map)");
     s.som.weights.resize(neurons * s.som.dims);
     rs.get(s.som.weights.data(), s.som.weights.size(), "weights");
     for (const float w : s.som.weights)
@@ -291,7 +294,9 @@ ClusterSession parse_session(const std::string& text, const std::vector<std::byt
     std::uint64_t d[3];
     ri.get(d, 3, "dims");
     if (d[0] != s.dims[0] || d[1] != s.dims[1] || d[2] != s.dims[2]) throw InputError(ids_name + ": its grid differs from the session's dims");
-    s.ids.resize(s.dims[0] * s.dims[1] * s.dims[2]);
+    const std::size_t voxels = s.dims[0] * s.dims[1] * s.dims[2];
+    if ((ids_bytes.size() - ri.at) / 2 < voxels) throw InputError(ids_name + ": truncated (" + std::to_string(ids_bytes.size()) + " bytes for " + std::to_string(voxels) + " voxels)");
+    s.ids.resize(voxels);
     ri.get(s.ids.data(), s.ids.size(), "cluster ids");
     for (const std::uint16_t id : s.ids)
         if (id > k) throw InputError(ids_name + ": a voxel's cluster id exceeds " + std::to_string(k));

@@ -16,8 +16,6 @@ namespace vistf {
 
 namespace {
 
-const char* const kNames[kVoxelFeatureCount] = {"int", "gmag", "d2", "mean", "std", "entropy", "skew", "kurt"};
-
 bool needs_local_statistics(const std::vector<VoxelFeature>& f) {
     return std::any_of(f.begin(), f.end(), [](VoxelFeature x) { return x >= VoxelFeature::mean; });
 }
@@ -111,28 +109,6 @@ void check_input(const FeatureInput& in) {
 }
 
 }  // namespace
-
-const char* feature_name(VoxelFeature f) { return kNames[static_cast<int>(f)]; }
-
-std::vector<VoxelFeature> parse_features(const std::string& list) {
-    std::vector<VoxelFeature> out;
-    for (const auto& part : text::split(list, ",")) {
-        const std::string name(part);
-        const auto it = std::find(std::begin(kNames), std::end(kNames), name);
-        if (it == std::end(kNames)) throw InvalidParameter("features", "\"" + name + "\"", "int,gmag,d2,mean,std,entropy,skew,kurt");
-        const auto f = static_cast<VoxelFeature>(it - std::begin(kNames));
-        if (std::find(out.begin(), out.end(), f) != out.end()) throw InvalidParameter("features", "\"" + list + "\"", "names given once each");
-        out.push_back(f);
-    }
-    if (out.empty()) throw InvalidParameter("features", "\"\"", "one or more of int,gmag,d2,mean,std,entropy,skew,kurt");
-    return out;
-}
-
-void validate(const FeatureParams& p) {
-    if (p.features.empty() || p.features.size() > kVoxelFeatureCount) throw InvalidParameter("features", p.features.size(), "1..8 features");
-    if (p.neighbourhood < 3 || p.neighbourhood > 15 || p.neighbourhood % 2 == 0) throw InvalidParameter("neighbourhood", p.neighbourhood, "odd numbers 3..15");
-    if (p.entropy_bins < 2 || p.entropy_bins > 64) throw InvalidParameter("entropy-bins", p.entropy_bins, "2..64");
-}
 
 FeatureTable voxel_features_reference(const FeatureInput& in, const FeatureParams& p) {
     validate(p);

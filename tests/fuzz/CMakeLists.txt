@@ -27,8 +27,14 @@ find_package(nlohmann_json REQUIRED)
 add_library(vistf_aoi_fuzz STATIC ${VISTF_ROOT}/compute/attention/aoi.cpp ${VISTF_ROOT}/compute/attention/map.cpp)
 target_link_libraries(vistf_aoi_fuzz PUBLIC vistf_io_fuzz nlohmann_json::nlohmann_json)
 
-foreach(format nifti mgh nrrd metaimage vti slc dicom map gaze aoi)
+# The clustering session parser (host code of compute/cluster; its headers name Vulkan and
+# Eigen types, which it does not call).
+find_package(Eigen3 REQUIRED)
+add_library(vistf_session_fuzz STATIC ${VISTF_ROOT}/compute/cluster/session.cpp ${VISTF_ROOT}/compute/cluster/feature_params.cpp)
+target_link_libraries(vistf_session_fuzz PUBLIC vistf_io_fuzz nlohmann_json::nlohmann_json Eigen3::Eigen)
+
+foreach(format nifti mgh nrrd metaimage vti slc dicom map gaze aoi session)
   add_executable(fuzz_${format} fuzz_${format}.cpp)
-  target_link_libraries(fuzz_${format} PRIVATE vistf_io_fuzz vistf_aoi_fuzz)
+  target_link_libraries(fuzz_${format} PRIVATE vistf_io_fuzz vistf_aoi_fuzz vistf_session_fuzz)
   target_link_options(fuzz_${format} PRIVATE -fsanitize=fuzzer)
 endforeach()

@@ -328,3 +328,16 @@ TEST(ClusterSession, RoundTripsAndRejectsDamagedFiles) {
     expect_input_error(bad_structure, som, ids, "structure with an unknown cluster");
     std::filesystem::remove_all(dir);
 }
+
+TEST(ClusterSession, TheFuzzSeedIsAValidSession) {
+    // tests/corpus/session/tiny.session: what fuzz_session starts from must parse.
+    const io::Bytes all = io::read_file(std::filesystem::path(VISTF_SOURCE_DIR) / "tests/corpus/session/tiny.session");
+    const std::string text(io::as_text(all)), cut("\n--8<--\n");
+    const std::size_t a = text.find(cut), b = text.find(cut, a + cut.size());
+    ASSERT_NE(b, std::string::npos);
+    auto bytes = [&](std::size_t from, std::size_t to) { return io::Bytes(all.begin() + static_cast<std::ptrdiff_t>(from), all.begin() + static_cast<std::ptrdiff_t>(to)); };
+    const ClusterSession s = parse_session(text.substr(0, a), bytes(a + cut.size(), b), bytes(b + cut.size(), all.size()), "tiny.session");
+    EXPECT_EQ(s.centres.k, 2);
+    EXPECT_EQ(s.structures.size(), 1u);
+    EXPECT_EQ(s.ids.size(), 1000u);
+}
