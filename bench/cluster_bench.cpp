@@ -144,10 +144,10 @@ int main(int argc, char** argv) {
         }
         if (labels.empty()) continue;
         ours.push_back(score(r.voxels, r.assignment, labels));
-        const auto kml = kmeans(r.features, p.clusters, p.seed);
+        const auto kml = kmeans(r.features, r.centres.k, p.seed);
         km.push_back(score(r.voxels, kml, labels));
         auto sizes = [&](const std::vector<std::uint32_t>& a) {
-            std::vector<std::size_t> n(static_cast<std::size_t>(p.clusters), 0);
+            std::vector<std::size_t> n(static_cast<std::size_t>(r.centres.k), 0);
             for (const auto l : a) n[l] += 1;
             std::sort(n.rbegin(), n.rend());
             return n;
@@ -159,7 +159,7 @@ int main(int argc, char** argv) {
         const auto it = std::find(p.features.features.begin(), p.features.features.end(), VoxelFeature::intensity);
         const std::size_t col = it == p.features.features.end() ? 0 : static_cast<std::size_t>(it - p.features.features.begin());
         for (std::size_t row = 0; row < r.features.rows; ++row) intensity.values.push_back(r.features.row(row)[col]);
-        km_int.push_back(score(r.voxels, kmeans(intensity, p.clusters, p.seed), labels));
+        km_int.push_back(score(r.voxels, kmeans(intensity, r.centres.k, p.seed), labels));
         out["nonbackground_voxels"] = r.background.foreground_voxels;
     }
     out["timings_s"] = timings;

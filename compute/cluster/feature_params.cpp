@@ -35,4 +35,18 @@ void validate(const FeatureParams& p) {
     if (p.entropy_bins < 2 || p.entropy_bins > 64) throw InvalidParameter("entropy-bins", p.entropy_bins, "2..64");
 }
 
+FeatureInput feature_input(const Volume& v, const std::vector<float>& values, std::vector<std::uint32_t> voxels) {
+    FeatureInput in;
+    in.dims = v.dims;
+    in.spacing = v.spacing;
+    in.values = &values;
+    if (!values.empty()) {
+        const auto [lo, hi] = std::minmax_element(values.begin(), values.end());
+        in.value_min = *lo;
+        in.value_max = *hi;
+    }
+    in.voxels = std::move(voxels);
+    return in;
+}
+
 }  // namespace vistf

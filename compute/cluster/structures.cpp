@@ -14,18 +14,6 @@ void check_ids(const std::vector<int>& ids, int k, const char* option) {
         if (c < 0 || c >= k) throw InvalidParameter(option, c + 1, "cluster ids 1.." + std::to_string(k));
 }
 
-FeatureInput input_for(const Volume& v, const std::vector<float>& values, std::vector<std::uint32_t> voxels) {
-    FeatureInput in;
-    in.dims = v.dims;
-    in.spacing = v.spacing;
-    in.values = &values;
-    const auto [lo, hi] = std::minmax_element(values.begin(), values.end());
-    in.value_min = *lo;
-    in.value_max = *hi;
-    in.voxels = std::move(voxels);
-    return in;
-}
-
 // Algorithm 1 on the voxels of {cluster} u with: their features again, normalised as in the
 // session, reassigned, written back into the id volume.
 std::size_t edit_weight(const gpu::Context& ctx, const Volume& volume, ClusterSession& s, const WeightEdit& e, const Progress& progress) {
@@ -37,7 +25,7 @@ std::size_t edit_weight(const gpu::Context& ctx, const Volume& volume, ClusterSe
     for (std::size_t i = 0; i < s.ids.size(); ++i)
         if (s.ids[i] > 0 && involved[s.ids[i] - 1]) voxels.push_back(static_cast<std::uint32_t>(i));
     const std::vector<float> values = voxel_values(volume);
-    FeatureTable features = voxel_features_gpu(ctx, input_for(volume, values, voxels), s.features, progress);
+    FeatureTable features = voxel_features_gpu(ctx, feature_input(volume, values, voxels), s.features, progress);
     normalize(features, s.normalization);
     std::vector<std::uint32_t> labels(voxels.size());
     for (std::size_t r = 0; r < voxels.size(); ++r) labels[r] = s.ids[voxels[r]] - 1u;

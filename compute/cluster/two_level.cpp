@@ -14,16 +14,14 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-FeatureInput feature_input(const Volume& v, const std::vector<float>& values, std::vector<std::uint32_t> voxels) {
-    FeatureInput in;
-    in.dims = v.dims;
-    in.spacing = v.spacing;
-    in.values = &values;
-    const auto [lo, hi] = std::minmax_element(values.begin(), values.end());
-    in.value_min = *lo;
-    in.value_max = *hi;
-    in.voxels = std::move(voxels);
-    return in;
+// Renumbers labels 0..n-1 keeping their order (the smallest becomes 0).
+// Returns how many distinct labels there are.
+int compact_labels(std::vector<int>& labels) {
+    std::vector<int> present(labels);
+    std::sort(present.begin(), present.end());
+    present.erase(std::unique(present.begin(), present.end()), present.end());
+    for (int& l : labels) l = static_cast<int>(std::lower_bound(present.begin(), present.end(), l) - present.begin());
+    return static_cast<int>(present.size());
 }
 
 }  // namespace
@@ -131,16 +129,19 @@ ClusterResult run_clustering(const gpu::Context& ctx, const Volume& volume, cons
     r.ncut = normalized_cut(map, cut, progress);
     r.neuron_cluster = r.ncut.labels;
     fill_from_nearest(som.size, som.size, r.neuron_cluster);
+    // Clusters are numbered by the segments the cut returned, without gaps: a segment with no
+    // neuron would have no centre (fewer neurons with hits than clusters, under umatrix-hits).
+    const int k = compact_labels(r.neuron_cluster);
     r.timings_s.ncut = seconds_since(t);
     progress.throw_if_cancelled("clustering");
 
     t = Clock::now();
     progress.report("assignment", 0);
-    r.centres = cluster_centres(r.training.som, r.training.hits, r.neuron_cluster, p.clusters);
+    r.centres = cluster_centres(r.training.som, r.training.hits, r.neuron_cluster, k);
     if (p.centre_refinement > 0) r.refinement_iterations = refine_centres(r.training.som, r.training.hits, r.neuron_cluster, r.centres, p.centre_refinement);
     r.assignment = assign_gpu(ctx, r.features, r.centres);
     r.ids = cluster_ids(values.size(), r.voxels, r.assignment);
-    r.clusters = summarize_clusters(ctx, volume, values, r.voxels, r.ids, p.clusters);
+    r.clusters = summarize_clusters(ctx, volume, values, r.voxels, r.ids, k);
     progress.report("assignment", 1);
     r.timings_s.assignment = seconds_since(t);
     r.timings_s.total = seconds_since(start);

@@ -55,7 +55,7 @@ struct ClusterResult {
     FeatureTable features;               ///< normalised, one row per voxels[r]
     SomTraining training;
     std::vector<float> u_matrix;         ///< m x m
-    std::vector<int> neuron_cluster;     ///< per neuron, 0..k-1
+    std::vector<int> neuron_cluster;     ///< per neuron, 0..k-1; k = centres.k, at most ClusterParams::clusters
     NcutResult ncut;                     ///< of the U-matrix
     ClusterCentres centres;
     int refinement_iterations = 0;       ///< Lloyd iterations the centres took (ClusterParams::centre_refinement)

@@ -103,20 +103,22 @@ float entropy_scale(const FeatureInput& in, const FeatureParams& p) {
     return range > 0 ? static_cast<float>(p.entropy_bins) / range : 0.0f;
 }
 
-void check_input(const FeatureInput& in) {
+// Checks the parameters and the input; the table sized for the result.
+FeatureTable empty_table(const FeatureInput& in, const FeatureParams& p) {
+    validate(p);
     if (!in.values || in.values->size() != in.dims[0] * in.dims[1] * in.dims[2]) throw std::invalid_argument("voxel features: values do not match dims");
     if (in.values->size() > 0xffffffffull) throw InputError("voxel features: volumes over 2^32 voxels are not supported");
+    FeatureTable t;
+    t.rows = in.voxels.size();
+    t.columns = static_cast<int>(p.features.size());
+    t.values.resize(t.rows * p.features.size());
+    return t;
 }
 
 }  // namespace
 
 FeatureTable voxel_features_reference(const FeatureInput& in, const FeatureParams& p) {
-    validate(p);
-    check_input(in);
-    FeatureTable t;
-    t.rows = in.voxels.size();
-    t.columns = static_cast<int>(p.features.size());
-    t.values.resize(t.rows * p.features.size());
+    FeatureTable t = empty_table(in, p);
     const Grid g{in.dims[0], in.dims[1], in.dims[2], static_cast<float>(in.spacing[0]), static_cast<float>(in.spacing[1]),
                  static_cast<float>(in.spacing[2]), in.values->data()};
     const bool local = needs_local_statistics(p.features);
@@ -147,12 +149,7 @@ constexpr std::uint32_t kGroup = 64;
 }  // namespace
 
 FeatureTable voxel_features_gpu(const gpu::Context& ctx, const FeatureInput& in, const FeatureParams& p, const Progress& progress) {
-    validate(p);
-    check_input(in);
-    FeatureTable t;
-    t.rows = in.voxels.size();
-    t.columns = static_cast<int>(p.features.size());
-    t.values.resize(t.rows * p.features.size());
+    FeatureTable t = empty_table(in, p);
     if (t.rows == 0) return t;
     const std::size_t nx = in.dims[0], ny = in.dims[1], nz = in.dims[2], slice = nx * ny;
     const std::uint32_t radius = static_cast<std::uint32_t>(p.neighbourhood / 2);

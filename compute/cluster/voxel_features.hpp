@@ -51,6 +51,10 @@ struct FeatureInput {
     std::vector<std::uint32_t> voxels;           ///< linear indices, ascending
 };
 
+/// The input for `voxels` of `v` (whose values as floats are `values`, kept alive by the caller):
+/// its grid, and the entropy histogram over the values' range.
+FeatureInput feature_input(const Volume& v, const std::vector<float>& values, std::vector<std::uint32_t> voxels);
+
 /// Row r holds voxel voxels[r]'s features in params.features order.
 struct FeatureTable {
     std::size_t rows = 0;

@@ -37,15 +37,9 @@ Volume noisy_ball(std::array<std::size_t, 3> dims, std::uint32_t seed) {
 }
 
 FeatureInput all_voxels(const Volume& v, const std::vector<float>& values) {
-    FeatureInput in;
-    in.dims = v.dims;
-    in.spacing = v.spacing;
-    in.values = &values;
-    const auto [lo, hi] = std::minmax_element(values.begin(), values.end());
-    in.value_min = *lo;
-    in.value_max = *hi;
-    for (std::size_t i = 0; i < values.size(); i += 1) in.voxels.push_back(static_cast<std::uint32_t>(i));
-    return in;
+    std::vector<std::uint32_t> voxels(values.size());
+    for (std::size_t i = 0; i < values.size(); ++i) voxels[i] = static_cast<std::uint32_t>(i);
+    return feature_input(v, values, std::move(voxels));
 }
 
 // Largest difference per column relative to the column's largest magnitude.
@@ -146,7 +140,9 @@ TEST_F(GpuTest, SomBestMatchingUnitsMatchTheFullScan) {
             }
             EXPECT_EQ(first, 0u) << m << "x" << m << " map, " << dims << " features, pass " << pass;
             EXPECT_EQ(second, 0u) << m << "x" << m << " map, " << dims << " features, pass " << pass;
-            if (test::is_exact_driver(ctx())) EXPECT_EQ(distance, 0u);
+            if (test::is_exact_driver(ctx())) {
+                EXPECT_EQ(distance, 0u);
+            }
         }
     }
 }
