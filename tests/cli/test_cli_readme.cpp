@@ -19,10 +19,10 @@ std::string replace_all(std::string s, const std::string& from, const std::strin
     return s;
 }
 
-// The ```sh block between <!-- walkthrough:begin --> and <!-- walkthrough:end -->.
-std::string walkthrough_script() {
+// The ```sh block between <!-- NAME:begin --> and <!-- NAME:end -->.
+std::string walkthrough_script(const std::string& name = "walkthrough") {
     const std::string readme = test::slurp(test::source_dir() / "README.md");
-    const auto begin = readme.find("<!-- walkthrough:begin -->"), end = readme.find("<!-- walkthrough:end -->");
+    const auto begin = readme.find("<!-- " + name + ":begin -->"), end = readme.find("<!-- " + name + ":end -->");
     if (begin == std::string::npos || end == std::string::npos || end < begin) return "";
     const std::string block = readme.substr(begin, end - begin);
     const auto open = block.find("```sh\n"), close = block.rfind("```");
@@ -55,4 +55,22 @@ TEST(CliReadme, WalkThroughRunsAsWritten) {
     std::size_t changed = 0;
     for (std::size_t i = 0; i < before.size(); ++i) changed += before[i] != after[i];
     EXPECT_GT(changed, before.size() / 100) << "the edited TF renders the same picture";
+}
+
+TEST(CliReadme, ClusterWalkThroughRunsAsWritten) {
+    VISTF_REQUIRE_SHARED(test::shared_data("ct/engine.nii.gz"));
+    const std::string script = walkthrough_script("cluster-walkthrough");
+    ASSERT_NE(script.find("build/vistf cluster"), std::string::npos) << "README.md has no cluster walkthrough block";
+    const auto dir = test::scratch_dir();
+    const std::string runnable = replace_all(replace_all(script, "build/vistf", "'" + std::string(VISTF_CLI) + "' --quiet"), "out/cluster", (dir / "c").string());
+    std::ofstream(dir / "cluster.sh") << "set -euo pipefail\n" << runnable;
+    const std::string cmd = "cd '" + test::source_dir().string() + "' && bash '" + (dir / "cluster.sh").string() + "' >'" + (dir / "log").string() + "' 2>&1";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << test::slurp(dir / "log");
+    const auto c = dir / "c";
+    for (const char* f : {"engine.json", "engine.som.bin", "engine.ids.bin", "engine.png", "engine_umatrix.png", "engine_som.png", "engine_report.json",
+                          "block.png", "wider.png", "fused.png"})
+        EXPECT_TRUE(std::filesystem::exists(c / f)) << f << " was not written";
+    const std::string log = test::slurp(dir / "log");
+    EXPECT_NE(log.find("35 clusters over"), std::string::npos) << log;
+    EXPECT_NE(test::slurp(c / "engine.json").find("\"block\""), std::string::npos) << "the structure was not saved";
 }
