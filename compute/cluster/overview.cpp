@@ -91,7 +91,7 @@ LabelHook cluster_label_hook(std::vector<std::uint16_t> ids, const std::vector<C
     return hook;
 }
 
-RgbaImage render_clusters(const gpu::Context& ctx, const VolumeRenderData& vol, const RenderSettings& settings) {
+RgbaImage render_clusters(const gpu::Context& ctx, const VolumeRenderData& vol, const RenderSettings& settings, const CameraSpec& camera) {
     if (!vol.labels) throw std::invalid_argument("render_clusters: the volume has no label hook");
     TransferFunction none;  // the label table replaces the TF; a 1-bin transparent one
     none.intensity_bins = 1;
@@ -99,7 +99,7 @@ RgbaImage render_clusters(const gpu::Context& ctx, const VolumeRenderData& vol, 
     const TfRenderData tfd = prepare_tf(none, vol, settings.step);
     GpuRenderer renderer(ctx, vol);
     renderer.set_transfer_function(tfd);
-    std::vector<RgbaImage> image{renderer.render(make_render_params(make_camera(CameraSpec{}, vol.extent), for_exposure(settings), vol, tfd))};
+    std::vector<RgbaImage> image{renderer.render(make_render_params(make_camera(camera, vol.extent), for_exposure(settings), vol, tfd))};
     expose(image, settings.exposure, settings.background);
     return std::move(image[0]);
 }

@@ -38,8 +38,8 @@ std::vector<ClusterStyle> overview_styles(const ClusterCentres& centres, const s
 /// a style of opacity 0 hides its cluster. Opacities are corrected for `step` voxels.
 LabelHook cluster_label_hook(std::vector<std::uint16_t> ids, const std::vector<ClusterStyle>& styles, double step);
 
-/// The default view (as `vistf render` without a camera) of `vol` with its label hook set,
-/// shown with settings.exposure (0: automatic).
-RgbaImage render_clusters(const gpu::Context& ctx, const VolumeRenderData& vol, const RenderSettings& settings);
+/// The view `camera` (default: as `vistf render` without a camera) of `vol` with its label hook
+/// set, shown with settings.exposure (0: automatic).
+RgbaImage render_clusters(const gpu::Context& ctx, const VolumeRenderData& vol, const RenderSettings& settings, const CameraSpec& camera = {});
 
 }  // namespace vistf

@@ -80,6 +80,8 @@ TEST(CliCluster, PhantomEndToEnd) {
     ASSERT_EQ(s2.code, 0) << s2.err;
     const auto jb = nlohmann::json::parse(test::slurp(dir / "rb.json"));
     EXPECT_EQ(jb["shown_clusters"], nlohmann::json({1, 2, 3}));
+    ASSERT_EQ(run_vistf("structures " + q(dir / "s.json") + " --view +z --size 96x64 -o " + q(dir / "top.png") + kRaw).code, 0);
+    EXPECT_TRUE(std::filesystem::exists(dir / "top.png"));
     const auto list = run_vistf("structures " + q(dir / "s.json") + " --list");
     ASSERT_EQ(list.code, 0) << list.err;
     EXPECT_NE(list.out.find("structure \"shell\": clusters 1,2"), std::string::npos) << list.out;
@@ -115,7 +117,9 @@ TEST(CliCluster, RefusesBadInputWithoutWriting) {
              {" --fuse nothing -o x.png", "--fuse"},
              {" --weight 1=2 -o x.png", "--with"},
              {" --weight 1=-2 --with 2 -o x.png", "--weight"},
-             {" --save-structure a -o x.png", "--save-structure"}}) {
+             {" --save-structure a -o x.png", "--save-structure"},
+             {" --view up -o x.png", "view"},
+             {" --view +x --azimuth 10 -o x.png", "--view"}}) {
         const auto r = run_vistf("structures " + q(dir / "s.json") + args + kRaw);
         EXPECT_NE(r.code, 0) << args;
         EXPECT_NE(r.err.find(message), std::string::npos) << args << ": " << r.err;

@@ -61,6 +61,7 @@ const char* const kClusterHelp =
     "                         non-background voxels\n"
     "  --overview OUT.png     the overview rendering (every cluster in its overview style)\n"
     "  --size WxH             of the overview, default 512x512\n"
+    "  --view V | --azimuth A --elevation E   its camera, as in `vistf render` (default 30, 20)\n"
     "  --seed N               seed of the sample, the initial map and the cut (default 0)\n"
     "Writes SESSION_umatrix.png (U-matrix, ridges hot, cluster boundaries dark), SESSION_som.png\n"
     "(the map in its clusters' colours) and SESSION_som_convergence.png (quantisation error per\n"
@@ -83,6 +84,7 @@ const char* const kStructuresHelp =
     "  --fuse A,B             also show the saved structures A and B, each in its own style\n"
     "  --list                 print the clusters and structures of the session\n"
     "  --size WxH             image size, default 512x512\n"
+    "  --view V | --azimuth A --elevation E   the camera, as in `vistf render` (default 30, 20)\n"
     "A weight edit or a saved structure is written back to SESSION.json (atomically). The volume\n"
     "is read again from the path the session names.\n";
 
@@ -94,6 +96,21 @@ std::vector<int> cluster_ids_option(const std::string& text, const char* option)
         out.push_back(static_cast<int>(*v) - 1);
     }
     return out;
+}
+
+// --view V or --azimuth A --elevation E, as `vistf render` takes them (one view).
+CameraSpec camera_options(ArgParser& args) {
+    CameraSpec cam;
+    const auto view = args.value("--view");
+    const auto az = args.number("--azimuth", -360, 360), el = args.number("--elevation", -90, 90);
+    if (view && (az || el)) throw UsageError("give either --view or --azimuth/--elevation, not both");
+    if (view) {
+        if (!is_axis_view(*view)) throw UsageError("unknown view \"" + *view + "\" (use +x -x +y -y +z -z)");
+        cam.axis_view = *view;
+    }
+    if (az) cam.azimuth_deg = *az;
+    if (el) cam.elevation_deg = *el;
+    return cam;
 }
 
 std::array<std::uint32_t, 2> size_option(ArgParser& args) {
@@ -108,13 +125,13 @@ std::array<std::uint32_t, 2> size_option(ArgParser& args) {
 std::filesystem::path beside(const std::filesystem::path& p, const std::string& suffix) { return p.parent_path() / (p.stem().string() + suffix); }
 
 RgbaImage render_styles(const gpu::Context& ctx, const Volume& volume, const std::vector<std::uint16_t>& ids, const std::vector<ClusterStyle>& styles,
-                        std::array<std::uint32_t, 2> size) {
+                        std::array<std::uint32_t, 2> size, const CameraSpec& camera) {
     RenderSettings s;
     s.width = size[0];
     s.height = size[1];
     VolumeRenderData vol = prepare_volume(volume);
     vol.labels = cluster_label_hook(ids, styles, s.step);
-    return render_clusters(ctx, vol, s);
+    return render_clusters(ctx, vol, s, camera);
 }
 
 gpu::Context make_context(const GlobalOptions& global) {
@@ -173,6 +190,7 @@ int cmd_cluster(std::vector<std::string> argv, const GlobalOptions& global) {
     const auto out = args.value("-o");
     const auto overview_out = args.value("--overview");
     const auto size = size_option(args);
+    const CameraSpec camera = camera_options(args);
     const io::ReadOptions ro = parse_volume_options(args, global);
     const auto files = args.positionals();
     args.finish();
@@ -224,7 +242,7 @@ int cmd_cluster(std::vector<std::string> argv, const GlobalOptions& global) {
         written.push_back(path.string());
     }
     if (overview_out) {
-        write_png(*overview_out, render_styles(ctx, volume, r.ids, styles, size));
+        write_png(*overview_out, render_styles(ctx, volume, r.ids, styles, size, camera));
         written.push_back(*overview_out);
         report.stage("overview");
     }
@@ -310,6 +328,7 @@ int cmd_structures(std::vector<std::string> argv, const GlobalOptions& global) {
     const bool list = args.flag("--list");
     const auto out = args.value("-o");
     const auto size = size_option(args);
+    const CameraSpec camera = camera_options(args);
     const io::ReadOptions ro = parse_volume_options(args, global);
     const auto files = args.positionals();
     args.finish();
@@ -342,7 +361,7 @@ int cmd_structures(std::vector<std::string> argv, const GlobalOptions& global) {
         save_session(files[0], session);
         tell(global, "updated %s\n", files[0].c_str());
     }
-    write_png(*out, render_styles(ctx, volume, session.ids, outcome.styles, size));
+    write_png(*out, render_styles(ctx, volume, session.ids, outcome.styles, size, camera));
     tell(global, "wrote %s\n", out->c_str());
     report.stage("render");
     auto& j = report.json();
