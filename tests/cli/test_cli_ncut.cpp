@@ -127,7 +127,11 @@ TEST(CliAutoTf, InterruptStopsAndWritesNothing) {
     VISTF_REQUIRE_SHARED(path);
     const auto r = run_vistf("auto-tf " + q(path) + " --iterations 1000 -o " + q(dir / "tf.json") + " --report " + q(dir / "r.json") + " --render " +
                                  q(dir / "view.png"),
-                             "timeout -s INT --preserve-status 4");
+                             // --foreground: timeout signals vistf alone. Without it, it also signals its
+                             // process group, and a second SIGINT that arrives after the first was
+                             // handled ends vistf at once (as a second Ctrl-C should): a flaky run
+                             // under load, exit 130 without the "cancelled" message.
+                             "timeout --foreground -s INT --preserve-status 4");
     if (r.code == 4 && !std::getenv("CI")) GTEST_SKIP() << "skipped: no usable Vulkan device: " << r.err;
     EXPECT_EQ(r.code, 130) << r.err;
     EXPECT_NE(r.err.find("cancelled"), std::string::npos) << r.err;
