@@ -32,6 +32,7 @@ void validate(const ClusterParams& p) {
     if (p.normalization != "zscore" && p.normalization != "minmax") throw InvalidParameter("normalization", "\"" + p.normalization + "\"", "zscore or minmax");
     if (!(p.sample_fraction > 0 && p.sample_fraction <= 1)) throw InvalidParameter("sample", p.sample_fraction, "(0, 1]");
     if (p.clusters < 1 || p.clusters > kMaxClusters) throw InvalidParameter("clusters", p.clusters, "1.." + std::to_string(kMaxClusters));
+    validate(p.overview);
     if (p.centre_refinement < 0 || p.centre_refinement > 10000) throw InvalidParameter("refine-centres", p.centre_refinement, "0..10000");
     if (p.clusters > p.som.size * p.som.size) throw InvalidParameter("clusters", p.clusters, "1..the SOM's neurons (" + std::to_string(p.som.size * p.som.size) + ")");
 }
@@ -142,6 +143,12 @@ ClusterResult run_clustering(const gpu::Context& ctx, const Volume& volume, cons
     r.assignment = assign_gpu(ctx, r.features, r.centres);
     r.ids = cluster_ids(values.size(), r.voxels, r.assignment);
     r.clusters = summarize_clusters(ctx, volume, values, r.voxels, r.ids, k);
+    std::vector<double> mean_intensity, mean_gradient;
+    for (const auto& c : r.clusters) {
+        mean_intensity.push_back(c.mean_intensity);
+        mean_gradient.push_back(c.mean_gradient);
+    }
+    r.overview = overview_styles(r.centres, mean_intensity, mean_gradient, p.overview);
     progress.report("assignment", 1);
     r.timings_s.assignment = seconds_since(t);
     r.timings_s.total = seconds_since(start);

@@ -15,6 +15,7 @@
 
 #include "compute/cluster/background.hpp"
 #include "compute/cluster/cluster_assign.hpp"
+#include "compute/cluster/overview.hpp"
 #include "compute/cluster/som.hpp"
 #include "compute/cluster/voxel_features.hpp"
 #include "compute/ncut/ncut.hpp"
@@ -40,6 +41,7 @@ struct ClusterParams {
     /// Measured on the labelled CT: ARI 0.16 -> 0.24 at equal purity (BENCHMARKS.md).
     int centre_refinement = 200;
     std::uint32_t seed = 0;              ///< the sample, the SOM (random init, online order), the cut
+    OverviewParams overview;
 };
 void validate(const ClusterParams& params);
 
@@ -62,6 +64,7 @@ struct ClusterResult {
     std::vector<std::uint32_t> assignment;  ///< per row of `features`: 0..k-1
     std::vector<std::uint16_t> ids;      ///< per voxel: 0 background, else cluster + 1
     std::vector<ClusterSummary> clusters;
+    std::vector<ClusterStyle> overview;  ///< per cluster: the automatic overview's colour and opacity
     struct {
         double region_growing = 0, features = 0, som = 0, ncut = 0, assignment = 0, total = 0;
     } timings_s;

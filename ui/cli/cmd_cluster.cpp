@@ -183,9 +183,8 @@ int cmd_cluster(std::vector<std::string> argv, const GlobalOptions& global) {
         p.second_level = *l == "umatrix" ? ClusterParams::SecondLevel::umatrix : ClusterParams::SecondLevel::umatrix_hits;
     }
     if (const auto s = args.integer("--seed", 0, 0xffffffffll)) p.seed = static_cast<std::uint32_t>(*s);
-    OverviewParams ov;
-    if (const auto a = args.number("--alpha", 0, 0.5)) ov.alpha = *a;
-    if (const auto b = args.number("--beta", 0, 0.1)) ov.beta = *b;
+    if (const auto a = args.number("--alpha", 0, 0.5)) p.overview.alpha = *a;
+    if (const auto b = args.number("--beta", 0, 0.1)) p.overview.beta = *b;
     const auto labels_file = args.value("--labels");
     const auto out = args.value("-o");
     const auto overview_out = args.value("--overview");
@@ -221,12 +220,7 @@ int cmd_cluster(std::vector<std::string> argv, const GlobalOptions& global) {
                    {"ncut", r.timings_s.ncut},
                    {"assignment", r.timings_s.assignment}});
 
-    std::vector<double> mean_int, mean_grad;
-    for (const auto& c : r.clusters) {
-        mean_int.push_back(c.mean_intensity);
-        mean_grad.push_back(c.mean_gradient);
-    }
-    const std::vector<ClusterStyle> styles = overview_styles(r.centres, mean_int, mean_grad, ov);
+    const std::vector<ClusterStyle>& styles = r.overview;
     const ClusterSession session = make_session(r, p, files[0], volume.dims, styles);
     const std::filesystem::path session_path(*out);
     std::vector<std::string> written;
