@@ -16,6 +16,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <gdcmDataSet.h>
 #include <gdcmImageReader.h>
 #include <gdcmScanner.h>
 #include <gdcmTag.h>
@@ -32,6 +33,67 @@ namespace vistf::io {
 namespace {
 
 const gdcm::Tag kSeriesUid(0x0020, 0x000e);
+
+// GDCM reads a file whose uncompressed Pixel Data ends early ("Incomplete Pixel Data") and
+// fills the rest with zeros. The (7FE0,0010) element whose length field holds `length` (the
+// last such header in the file; pixel values that happen to look like the tag will not carry
+// that length) must fit in the file: explicit VR (OB/OW) puts the value 12 bytes after the
+// tag, implicit VR 8. Throws InputError; a header it cannot find is left to GDCM.
+void require_complete_pixel_data(const std::string& file, std::uint32_t length) {
+    std::FILE* f = std::fopen(file.c_str(), "rb");
+    if (!f) throw InputError(file + ": cannot open");
+    std::vector<unsigned char> bytes;
+    unsigned char buf[65536];
+    for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, f)) > 0;) bytes.insert(bytes.end(), buf, buf + n);
+    std::fclose(f);
+    static constexpr unsigned char kTag[4] = {0xE0, 0x7F, 0x10, 0x00};
+    for (std::size_t at = bytes.size() >= 4 ? bytes.size() - 4 : 0; at-- > 0;) {
+        if (std::memcmp(bytes.data() + at, kTag, 4) != 0) continue;
+        const bool explicit_vr = at + 12 <= bytes.size() && bytes[at + 4] == 'O' && (bytes[at + 5] == 'B' || bytes[at + 5] == 'W');
+        const std::size_t start = at + (explicit_vr ? 12 : 8);
+        if (start > bytes.size()) continue;
+        std::uint32_t stored = 0;
+        std::memcpy(&stored, bytes.data() + start - 4, 4);
+        if (stored != length) continue;
+        if (start + length > bytes.size())
+            throw InputError(file + ": pixel data is truncated (" + std::to_string(bytes.size() > start ? bytes.size() - start : 0) + " of " +
+                             std::to_string(length) + " bytes)");
+        return;
+    }
+}
+
+// Colour pixels (3 samples) to one luminance sample per pixel, so that the scalar pipeline
+// works on secondary captures and colour ultrasound/endoscopy volumes:
+//   RGB                        0.299 R + 0.587 G + 0.114 B (ITU-R BT.601 luma), rounded;
+//   YBR_FULL, YBR_FULL_422,    their Y sample as stored (the same BT.601 luma, full range;
+//   YBR_PARTIAL_422/420        partial range keeps 16..235).
+// GDCM decodes JPEG-compressed YBR_FULL_422 to full-resolution interleaved samples; an
+// uncompressed YBR_FULL_422 buffer holds Y0 Y1 Cb Cr per pixel pair. Planar configuration 1
+// stores the samples as three planes. Returns nullopt for other interpretations.
+template <class T>
+std::optional<Bytes> to_luminance(const Bytes& raw, std::size_t pixels, gdcm::PhotometricInterpretation::PIType pi, int planar) {
+    using PI = gdcm::PhotometricInterpretation;
+    const T* in = reinterpret_cast<const T*>(raw.data());
+    const std::size_t samples = raw.size() / sizeof(T);
+    Bytes out(pixels * sizeof(T));
+    T* o = reinterpret_cast<T*>(out.data());
+    auto sample = [&](std::size_t i, int c) { return static_cast<double>(planar ? in[c * pixels + i] : in[3 * i + c]); };
+    if (pi == PI::RGB) {
+        if (samples != 3 * pixels) return std::nullopt;
+        for (std::size_t i = 0; i < pixels; ++i)
+            o[i] = static_cast<T>(std::lround(0.299 * sample(i, 0) + 0.587 * sample(i, 1) + 0.114 * sample(i, 2)));
+        return out;
+    }
+    if (pi != PI::YBR_FULL && pi != PI::YBR_FULL_422 && pi != PI::YBR_PARTIAL_422 && pi != PI::YBR_PARTIAL_420) return std::nullopt;
+    if (samples == 3 * pixels) {
+        for (std::size_t i = 0; i < pixels; ++i) o[i] = static_cast<T>(sample(i, 0));
+    } else if (samples == 2 * pixels && pi != PI::YBR_FULL && pixels % 2 == 0) {
+        for (std::size_t i = 0; i < pixels; ++i) o[i] = in[4 * (i / 2) + i % 2];
+    } else {
+        return std::nullopt;
+    }
+    return out;
+}
 
 std::optional<ScalarType> gdcm_type(const gdcm::PixelFormat& pf) {
     switch (pf.GetScalarType()) {
@@ -257,6 +319,7 @@ Volume read_dicom_in_process(const std::filesystem::path& folder_or_file, const 
     std::array<double, 3> normal{0, 0, 1};
     std::int64_t frames_per_file = 1;
     std::size_t slice_bytes = 0;
+    std::string colour_note;  // the conversion of a colour series, as a warning
     const std::string stage = "reading DICOM " + name;
     for (std::size_t i = 0; i < dicom.size(); ++i) {
         const std::string& file = dicom[i];
@@ -264,10 +327,16 @@ Volume read_dicom_in_process(const std::filesystem::path& folder_or_file, const 
         reader.SetFileName(file.c_str());
         if (!reader.Read()) throw InputError(file + ": GDCM cannot read this file as an image");
         const gdcm::Image& img = reader.GetImage();
+        const gdcm::DataElement& pixel_data = reader.GetFile().GetDataSet().GetDataElement(gdcm::Tag(0x7fe0, 0x0010));
+        if (const gdcm::ByteValue* bv = pixel_data.GetByteValue(); bv && !pixel_data.GetSequenceOfFragments()) require_complete_pixel_data(file, bv->GetLength());
         const auto type = gdcm_type(img.GetPixelFormat());
         if (!type) throw InputError(file + ": unsupported pixel format " + std::string(img.GetPixelFormat().GetScalarTypeAsString()));
-        if (img.GetPixelFormat().GetSamplesPerPixel() != 1)
-            throw InputError(file + ": " + std::to_string(img.GetPixelFormat().GetSamplesPerPixel()) + " samples per pixel; only greyscale is supported");
+        const int samples = img.GetPixelFormat().GetSamplesPerPixel();
+        const auto pi = img.GetPhotometricInterpretation().GetType();
+        if (samples != 1 && samples != 3)
+            throw InputError(file + ": " + std::to_string(samples) + " samples per pixel; greyscale and 3-sample colour are supported");
+        if (samples == 3 && *type != ScalarType::u8 && *type != ScalarType::u16)
+            throw InputError(file + ": colour with " + std::string(scalar_name(*type)) + " samples; 8- and 16-bit colour are supported");
         const std::int64_t cols = img.GetDimension(0), rows = img.GetDimension(1);
         const std::int64_t frames = img.GetNumberOfDimensions() > 2 ? img.GetDimension(2) : 1;
         if (i == 0) {
@@ -284,9 +353,26 @@ Volume read_dicom_in_process(const std::filesystem::path& folder_or_file, const 
                              " differs from the first slice (" + std::to_string(vh.dims[0]) + " x " + std::to_string(vh.dims[1]) + " " +
                              std::string(scalar_name(vh.type)) + ")");
         }
-        if (img.GetBufferLength() != slice_bytes) throw InputError(file + ": pixel data length does not match its dimensions");
         Decoded d{file, 0, Bytes(slice_bytes), img.GetSlope(), img.GetIntercept()};
-        if (!img.GetBuffer(reinterpret_cast<char*>(d.pixels.data()))) throw InputError(file + ": cannot decode pixel data");
+        if (samples == 1) {
+            if (img.GetBufferLength() != slice_bytes) throw InputError(file + ": pixel data length does not match its dimensions");
+            if (!img.GetBuffer(reinterpret_cast<char*>(d.pixels.data()))) throw InputError(file + ": cannot decode pixel data");
+        } else {
+            if (img.GetBufferLength() > 3 * slice_bytes) throw InputError(file + ": pixel data length does not match its dimensions");
+            Bytes colour(img.GetBufferLength());
+            if (!img.GetBuffer(reinterpret_cast<char*>(colour.data()))) throw InputError(file + ": cannot decode pixel data");
+            const std::size_t pixels = slice_bytes / scalar_size(*type);
+            const int planar = static_cast<int>(img.GetPlanarConfiguration());
+            auto luma = *type == ScalarType::u8 ? to_luminance<std::uint8_t>(colour, pixels, pi, planar) : to_luminance<std::uint16_t>(colour, pixels, pi, planar);
+            const char* pi_name = gdcm::PhotometricInterpretation::GetPIString(pi);
+            if (!luma)
+                throw InputError(file + ": colour DICOM with photometric interpretation " + std::string(pi_name ? pi_name : "unknown") + " and " +
+                                 std::to_string(colour.size()) + " bytes of pixels is not supported (RGB and YBR_FULL/_422/PARTIAL are)");
+            d.pixels = std::move(*luma);
+            if (i == 0)
+                colour_note = name + ": colour DICOM (" + std::string(text::trim(pi_name ? pi_name : "")) + ") read as luminance: " +
+                              (pi == gdcm::PhotometricInterpretation::RGB ? "0.299 R + 0.587 G + 0.114 B (ITU-R BT.601)" : "its Y samples");
+        }
         const double* p = img.GetOrigin();
         d.position = p[0] * normal[0] + p[1] * normal[1] + p[2] * normal[2];
         slices.push_back(std::move(d));
@@ -298,6 +384,7 @@ Volume read_dicom_in_process(const std::filesystem::path& folder_or_file, const 
         if (std::fabs(slices[i].position - slices[i - 1].position) < 1e-6)
             throw InputError(name + ": two slices at the same position (" + slices[i - 1].file + ", " + slices[i].file + ")");
     std::vector<std::string> warnings;
+    if (!colour_note.empty()) warnings.push_back(colour_note);
     Bytes payload;
     payload.reserve(slice_bytes * slices.size());
     std::vector<std::pair<double, double>> rescale;  // per slice (slope, intercept)

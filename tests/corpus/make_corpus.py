@@ -6,12 +6,16 @@ good/: one tiny volume, value(x, y, z) = x + 10*y + 100*z on a 4 x 3 x 2 grid wi
        each decodes to exactly that; the fuzzers use them as seeds.
 bad/:  broken files, one problem each; tests check the error message and exit code 3.
        EXPECTED maps each file to a fragment its error message must contain.
-Only the standard library: struct, zlib, gzip, base64.
+colour/: colour DICOM slices (RGB interleaved and planar, YBR_FULL, JPEG baseline YBR_FULL_422,
+       JPEG lossless RGB) of COLOUR_DIMS pixels, value (r, g, b) = colour_pixel(x, y); tests check
+       the luminance vistf reads. Written by GDCM's gdcmimg/gdcmconv (libgdcm-tools) and, for
+       the JPEG baseline one, Pillow (python3-pil); skipped with a message when they are missing.
+Otherwise only the standard library: struct, zlib, gzip, base64.
 """
-import base64, gzip, os, struct, zlib
+import base64, gzip, os, shutil, struct, subprocess, tempfile, zlib
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-GOOD, BAD = os.path.join(HERE, "good"), os.path.join(HERE, "bad")
+GOOD, BAD, COLOUR = os.path.join(HERE, "good"), os.path.join(HERE, "bad"), os.path.join(HERE, "colour")
 DIMS, SPACING = (4, 3, 2), (0.5, 0.75, 2.0)
 VALUES = [x + 10 * y + 100 * z for z in range(DIMS[2]) for y in range(DIMS[1]) for x in range(DIMS[0])]
 
@@ -334,13 +338,64 @@ def bads():
     bad("mgh_zero_dim.mgh", m[:8] + struct.pack(">i", 0) + m[12:], "invalid dimension 1")
     bad("mgh_huge.mgh", mgh("float", dims=(2000000000, 2000000000, 4))[:284] + i16, "of memory available")
     bad("mgz_cut.mgz", gz(m)[: len(gz(m)) // 2], "MGH header")
+    # DICOM whose pixel data ends early (GDCM alone would fill the rest with zeros).
+    bad("dicom_truncated_pixels.dcm", dicom_slice(0, VALUES[:12])[:-8], "pixel data is truncated")
+    rgb = os.path.join(COLOUR, "rgb.dcm")
+    if os.path.exists(rgb):
+        bad("dicom_rgb_truncated.dcm", open(rgb, "rb").read()[:-100], "pixel data is truncated")
     with open(os.path.join(BAD, "EXPECTED.txt"), "w") as f:
         f.write("# file<TAB>fragment the error message must contain (written by make_corpus.py)\n")
         for k in sorted(EXPECTED):
             f.write(f"{k}\t{EXPECTED[k]}\n")
 
 
+COLOUR_DIMS = (16, 8)
+
+
+def colour_pixel(x, y):
+    return ((x * 15) % 256, (y * 30) % 256, (x * y * 5) % 256)
+
+
+def colour():
+    if not shutil.which("gdcmimg") or not shutil.which("gdcmconv"):
+        print("colour/: skipped (gdcmimg and gdcmconv from libgdcm-tools are needed)")
+        return
+    os.makedirs(COLOUR, exist_ok=True)
+    w, h = COLOUR_DIMS
+    px = [colour_pixel(x, y) for y in range(h) for x in range(w)]
+
+    def ybr(r, g, b):  # DICOM PS3.3 C.7.6.3.1.2, full range
+        clamp = lambda v: max(0, min(255, int(round(v))))
+        return (clamp(0.299 * r + 0.587 * g + 0.114 * b), clamp(-0.168736 * r - 0.331264 * g + 0.5 * b + 128),
+                clamp(0.5 * r - 0.418688 * g - 0.081312 * b + 128))
+
+    with tempfile.TemporaryDirectory() as tmp:
+        raw = lambda name, data: (open(os.path.join(tmp, name), "wb").write(data), os.path.join(tmp, name))[1]
+        interleaved = raw("rgb.raw", bytes(c for p in px for c in p))
+        planar = raw("planar.raw", bytes([p[0] for p in px] + [p[1] for p in px] + [p[2] for p in px]))
+        ybr_full = raw("ybr.raw", bytes(c for p in px for c in ybr(*p)))
+        size = f"{w},{h}"
+        run = lambda *a: subprocess.run(a, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        run("gdcmimg", "-i", interleaved, "--size", size, "--spp", "3", "--pi", "RGB", "-o", os.path.join(COLOUR, "rgb.dcm"))
+        run("gdcmimg", "-i", planar, "--size", size, "--spp", "3", "--pi", "RGB", "--pc", "1", "-o", os.path.join(COLOUR, "rgb_planar.dcm"))
+        run("gdcmimg", "-i", ybr_full, "--size", size, "--spp", "3", "--pi", "YBR_FULL", "-o", os.path.join(COLOUR, "ybr_full.dcm"))
+        run("gdcmconv", "--jpeg", os.path.join(COLOUR, "rgb.dcm"), os.path.join(COLOUR, "jpeg_lossless_rgb.dcm"))
+        try:
+            from PIL import Image
+        except ImportError:
+            print("colour/jpeg_ybr422.dcm: skipped (python3-pil is needed)")
+            return
+        im = Image.new("RGB", (w, h))
+        for y in range(h):
+            for x in range(w):
+                im.putpixel((x, y), colour_pixel(x, y))
+        jpg = os.path.join(tmp, "c.jpg")
+        im.save(jpg, quality=98, subsampling=1)  # 4:2:2, as scanners write YBR_FULL_422
+        run("gdcmimg", "-i", jpg, "-o", os.path.join(COLOUR, "jpeg_ybr422.dcm"))
+
+
 if __name__ == "__main__":
+    colour()
     good()
     maps()
     bads()

@@ -97,3 +97,27 @@ TEST(Dicom, LyingLengthFieldIsReportedWithoutTheMemoryItClaims) {
     ASSERT_EQ(::getrusage(RUSAGE_CHILDREN, &usage), 0);
     EXPECT_LT(usage.ru_maxrss, 512L * 1024) << "the DICOM child peaked at " << usage.ru_maxrss / 1024 << " MiB";
 }
+
+// tests/corpus/colour (make_corpus.py): colour slices read as one luminance sample per pixel,
+// (r, g, b) = (15 x, 30 y, 5 x y) mod 256 on 16 x 8 pixels.
+TEST(Dicom, ColourIsReadAsLuminance) {
+    struct Case {
+        const char* file;
+        int tolerance;  // 0: exact; YBR's Y was rounded by the generator; JPEG baseline is lossy
+    };
+    for (const Case c : {Case{"rgb.dcm", 0}, Case{"rgb_planar.dcm", 0}, Case{"jpeg_lossless_rgb.dcm", 0}, Case{"ybr_full.dcm", 1}, Case{"jpeg_ybr422.dcm", 4}}) {
+        const Volume v = io::read_volume(test::corpus(std::string("colour/") + c.file));
+        ASSERT_EQ(v.dims, (std::array<std::size_t, 3>{16, 8, 1})) << c.file;
+        EXPECT_EQ(v.type, ScalarType::u8) << c.file;
+        ASSERT_FALSE(v.warnings.empty()) << c.file;
+        EXPECT_NE(v.warnings[0].find("read as luminance"), std::string::npos) << v.warnings[0];
+        int worst = 0;
+        for (int y = 0; y < 8; ++y)
+            for (int x = 0; x < 16; ++x) {
+                const int r = (x * 15) % 256, g = (y * 30) % 256, b = (x * y * 5) % 256;
+                const long luma = std::lround(0.299 * r + 0.587 * g + 0.114 * b);
+                worst = std::max(worst, static_cast<int>(std::abs(static_cast<long>(v.value(v.index(x, y, 0))) - luma)));
+            }
+        EXPECT_LE(worst, c.tolerance) << c.file;
+    }
+}
