@@ -1,6 +1,7 @@
 # The layering rule, checked as a test (tests/CMakeLists.txt: `layering`):
 #   engine/ includes nothing from compute/ or ui/; compute/ nothing from ui/;
-#   the host-only numerics (Newton, JS, targets, colours, normalized cut, attention) reach no
+#   the host-only numerics (Newton, JS, targets, colours, normalized cut, attention, the rule GA
+#   and refinement) reach no
 #   Vulkan header, even through other headers (the compiler's own dependency list is read).
 # cmake -DROOT=<repo> -DCXX=<compiler> "-DINCLUDES=<dirs>" -P CheckLayers.cmake
 set(failures "")
@@ -19,7 +20,9 @@ endforeach()
 
 file(GLOB host_only
   ${ROOT}/compute/autotf/optimize.cpp ${ROOT}/compute/autotf/target.cpp ${ROOT}/compute/autotf/color_tf.cpp
-  ${ROOT}/compute/visibility/visibility_bins.cpp ${ROOT}/compute/ncut/*.cpp ${ROOT}/compute/attention/*.cpp)
+  ${ROOT}/compute/visibility/visibility_bins.cpp ${ROOT}/compute/ncut/*.cpp ${ROOT}/compute/attention/*.cpp
+  ${ROOT}/compute/rules/rule_params.cpp ${ROOT}/compute/rules/rules.cpp ${ROOT}/compute/rules/rule_ga.cpp ${ROOT}/compute/rules/refinement.cpp
+  ${ROOT}/compute/rules/interval_baseline.cpp ${ROOT}/compute/rules/rule_template.cpp ${ROOT}/compute/rules/slice_labels.cpp)
 set(flags -std=c++20 -M)  # -M, not -MM: Vulkan's headers are system headers
 foreach(dir IN LISTS INCLUDES)
   list(APPEND flags -I${dir})

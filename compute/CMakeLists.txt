@@ -26,6 +26,7 @@ target_sources(vistf_compute PRIVATE
   cluster/voxel_features.cpp
   cluster/feature_params.cpp
   cluster/som.cpp
+  cluster/som_online.cpp
   cluster/cluster_assign.cpp
   cluster/label_agreement.cpp
   cluster/overview.cpp
@@ -33,6 +34,18 @@ target_sources(vistf_compute PRIVATE
   cluster/session.cpp
   cluster/structures.cpp
   cluster/cluster_images.cpp
+  rules/attributes.cpp
+  rules/rule_params.cpp
+  rules/local_frequency.cpp
+  rules/rules.cpp
+  rules/rule_ga.cpp
+  rules/slice_labels.cpp
+  rules/refinement.cpp
+  rules/interval_baseline.cpp
+  rules/rule_template.cpp
+  rules/rule_tf.cpp
+  rules/rule_images.cpp
+  rules/rule_render.cpp
 )
 # The GPU sources reuse the engine's precompiled vulkan_raii.hpp; the host-only numerics
 # must not see Vulkan, not even by a forced include (tests: layering).
@@ -41,5 +54,6 @@ set_source_files_properties(
   attention/map.cpp attention/image_files.cpp attention/fixation_selection.cpp attention/fixation_map.cpp
   attention/saliency_metrics.cpp attention/itti_koch.cpp attention/aoi.cpp attention/aoi_file.cpp attention/ranking.cpp
   ncut/ncut.cpp ncut/ncut_discretize.cpp ncut/ncut_eigen.cpp ncut/ncut_graph.cpp ncut/ncut_refine.cpp cluster/background.cpp cluster/label_agreement.cpp cluster/session.cpp cluster/feature_params.cpp autotf/target.cpp autotf/optimize.cpp autotf/color_tf.cpp
+  rules/rule_params.cpp rules/rules.cpp rules/rule_ga.cpp rules/refinement.cpp rules/interval_baseline.cpp rules/rule_template.cpp rules/slice_labels.cpp rules/rule_images.cpp
   visibility/visibility_bins.cpp
   PROPERTIES SKIP_PRECOMPILE_HEADERS ON)

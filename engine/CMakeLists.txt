@@ -12,6 +12,7 @@ target_sources(vistf_engine PRIVATE
   gpu/gpu_timer.cpp
   gpu/barriers.cpp
   gpu/sequence.cpp
+  gpu/slabs.cpp
   tf/transfer_function.cpp
   render/camera.cpp
   render/render_inputs.cpp

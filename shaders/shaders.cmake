@@ -9,5 +9,8 @@ vistf_add_shaders(TARGET vistf_engine SOURCES
   ${CMAKE_SOURCE_DIR}/shaders/igm_histogram.comp
   ${CMAKE_SOURCE_DIR}/shaders/voxel_features.comp
   ${CMAKE_SOURCE_DIR}/shaders/som_bmu.comp
+  ${CMAKE_SOURCE_DIR}/shaders/som_online.comp
   ${CMAKE_SOURCE_DIR}/shaders/cluster_assign.comp
+  ${CMAKE_SOURCE_DIR}/shaders/rule_attributes.comp
+  ${CMAKE_SOURCE_DIR}/shaders/local_frequency.comp
 )

@@ -50,6 +50,7 @@ vistf_test(unit_tests
   unit/test_itti_koch.cpp
   unit/test_aoi.cpp
   unit/test_cluster.cpp
+  unit/test_rules.cpp
 )
 add_dependencies(unit_tests render_params_reflection)
 target_compile_definitions(unit_tests PRIVATE VISTF_RENDER_PARAMS_REFLECTION="${render_params_reflect}")
@@ -64,12 +65,16 @@ vistf_test(gpu_tests
   gpu/test_autotf_real.cpp
   gpu/test_autotf_pipeline.cpp
   gpu/test_cluster_kernels.cpp
+  gpu/test_rule_kernels.cpp
 )
 target_precompile_headers(gpu_tests PRIVATE <vulkan/vulkan_raii.hpp>)
 # The GPU suite again with the discrete-GPU memory paths (staging for all device data), so a
 # missing barrier there fails under synchronization validation on lavapipe too.
-gtest_discover_tests(gpu_tests TEST_PREFIX "discrete_memory." PROPERTIES ENVIRONMENT "${VISTF_TEST_ENV};VISTF_MEMORY=discrete" DISCOVERY_TIMEOUT 60)
-vistf_test(cli_tests cli/test_stderr_progress.cpp ${CMAKE_SOURCE_DIR}/ui/cli/stderr_progress.cpp cli/test_cli.cpp cli/test_cli_readme.cpp cli/test_cli_outputs.cpp cli/test_cli_render.cpp cli/test_cli_ncut.cpp cli/test_cli_attention.cpp cli/test_cli_cluster.cpp)
+# The two longest auto-TF runs (convergence on every real volume, the prior's effect) stay out
+# of this second pass: they take the same memory paths as the shorter pipeline tests in it.
+gtest_discover_tests(gpu_tests TEST_PREFIX "discrete_memory." TEST_FILTER "-*AutoTfConvergesOnEveryRealVolume:*AutoTfPriorMovesVisibilityTowardsItsIntensity"
+                     PROPERTIES ENVIRONMENT "${VISTF_TEST_ENV};VISTF_MEMORY=discrete" DISCOVERY_TIMEOUT 60)
+vistf_test(cli_tests cli/test_stderr_progress.cpp ${CMAKE_SOURCE_DIR}/ui/cli/stderr_progress.cpp cli/test_cli.cpp cli/test_cli_readme.cpp cli/test_cli_outputs.cpp cli/test_cli_render.cpp cli/test_cli_ncut.cpp cli/test_cli_attention.cpp cli/test_cli_cluster.cpp cli/test_cli_rules.cpp)
 add_dependencies(cli_tests vistf)
 
 # libFuzzer targets need clang; build them as a sub-project and run each for a short time.
@@ -84,7 +89,8 @@ if(VISTF_BUILD_FUZZERS)
                  -DCMAKE_CXX_FLAGS=-Wno-unused-command-line-argument
       INSTALL_COMMAND ""
       BUILD_ALWAYS ON)
-    set(VISTF_FUZZ_SECONDS 10 CACHE STRING "seconds each fuzzer runs in the test suite")
+    # 6 s each keeps CI within its 30 minutes; RELIABILITY.md records longer campaigns.
+    set(VISTF_FUZZ_SECONDS 6 CACHE STRING "seconds each fuzzer runs in the test suite")
     set(seeds ${CMAKE_CURRENT_SOURCE_DIR}/corpus)
     set(exts_nifti .nii .nii.gz .hdr)
     set(exts_mgh .mgh .mgz)
@@ -97,7 +103,8 @@ if(VISTF_BUILD_FUZZERS)
     set(exts_gaze .asc .csv)
     set(exts_aoi .json)
     set(exts_session .session)
-    foreach(format nifti mgh nrrd metaimage vti slc dicom map gaze aoi session)
+    set(exts_rules .rules)
+    foreach(format nifti mgh nrrd metaimage vti slc dicom map gaze aoi session rules)
       add_test(NAME fuzz_${format}
                COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzzer.sh ${CMAKE_BINARY_DIR}/fuzz/fuzz_${format}
                        ${VISTF_FUZZ_SECONDS} ${seeds} ${exts_${format}})

@@ -11,6 +11,8 @@ add_executable(vistf
   cli/cmd_render.cpp
   cli/cmd_ncut.cpp
   cli/cmd_cluster.cpp
+  cli/cmd_rules.cpp
+  cli/view_options.cpp
   cli/cmd_auto_tf.cpp
   cli/cmd_attention.cpp
   cli/attention_inputs.cpp

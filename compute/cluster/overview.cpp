@@ -6,7 +6,6 @@
 #include <Eigen/Dense>
 
 #include "engine/render/camera.hpp"
-#include "engine/render/exposure.hpp"
 #include "engine/render/gpu_renderer.hpp"
 #include "engine/util/errors.hpp"
 
@@ -96,12 +95,7 @@ RgbaImage render_clusters(const gpu::Context& ctx, const VolumeRenderData& vol, 
     TransferFunction none;  // the label table replaces the TF; a 1-bin transparent one
     none.intensity_bins = 1;
     none.rgba.assign(1, {0, 0, 0, 0});
-    const TfRenderData tfd = prepare_tf(none, vol, settings.step);
-    GpuRenderer renderer(ctx, vol);
-    renderer.set_transfer_function(tfd);
-    std::vector<RgbaImage> image{renderer.render(make_render_params(make_camera(camera, vol.extent), for_exposure(settings), vol, tfd))};
-    expose(image, settings.exposure, settings.background);
-    return std::move(image[0]);
+    return render_view(ctx, vol, none, settings, camera);
 }
 
 }  // namespace vistf

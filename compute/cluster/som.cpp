@@ -10,6 +10,7 @@
 
 #include <Eigen/Dense>
 
+#include "compute/cluster/som_online.hpp"
 #include "engine/gpu/barriers.hpp"
 #include "engine/gpu/buffer.hpp"
 #include "engine/gpu/compute_pipeline.hpp"
@@ -37,20 +38,6 @@ float squared_distance(const float* x, const float* w, int dims) {
         d += e * e;
     }
     return d;
-}
-
-std::uint32_t bmu_of(const Som& som, const float* x) {
-    float best = std::numeric_limits<float>::infinity();
-    std::uint32_t first = 0;
-    const std::size_t n = static_cast<std::size_t>(som.size) * som.size;
-    for (std::size_t i = 0; i < n; ++i) {
-        const float d = squared_distance(x, som.neuron(i), som.dims);
-        if (d < best) {
-            best = d;
-            first = static_cast<std::uint32_t>(i);
-        }
-    }
-    return first;
 }
 
 // Gaussian weights exp(-d^2 / (2 sigma^2)) for d = 0..reach, reach where they fall below kNegligible.
@@ -96,21 +83,6 @@ void batch_update(Som& som, const std::vector<float>& samples, std::size_t count
         if (den < 1e-12) continue;  // no sample within reach: keep the weights
         for (int c = 0; c < dims; ++c) som.weights[i * dims + c] = static_cast<float>(acc[i * ch + c] / den);
     }
-}
-
-void online_step(Som& som, const float* x, std::uint32_t bmu, double eta, double sigma) {
-    const int m = som.size, dims = som.dims;
-    const int br = static_cast<int>(bmu / m), bc = static_cast<int>(bmu % m);
-    const int reach = static_cast<int>(std::ceil(sigma * std::sqrt(-2.0 * std::log(kNegligible))));
-    for (int r = std::max(0, br - reach); r <= std::min(m - 1, br + reach); ++r)
-        for (int c = std::max(0, bc - reach); c <= std::min(m - 1, bc + reach); ++c) {
-            const double d2 = static_cast<double>((r - br) * (r - br) + (c - bc) * (c - bc));
-            const double h = std::exp(-d2 / (2 * sigma * sigma));
-            if (h < kNegligible) continue;
-            float* w = &som.weights[(static_cast<std::size_t>(r) * m + c) * dims];
-            const auto g = static_cast<float>(eta * h);
-            for (int k = 0; k < dims; ++k) w[k] += g * (x[k] - w[k]);
-        }
 }
 
 bool grid_neighbours(std::uint32_t a, std::uint32_t b, int m) {
@@ -364,19 +336,36 @@ SomTraining train_som(const gpu::Context* ctx, const std::vector<float>& samples
             t.update_seconds += std::chrono::duration<double>(Clock::now() - a).count();
         }
     } else {
-        // A seeded order per epoch; t runs continuously over the epochs.
+        // A seeded order per epoch; t runs continuously over the epochs. With a device the
+        // steps run on it (som_online.hpp), an epoch per submission; else on the host.
         std::mt19937_64 rng(p.seed ^ 0x9e3779b97f4a7c15ull);
-        std::vector<std::size_t> order(count);
+        std::unique_ptr<GpuOnlineSom> online;
+        const bool on_device = ctx && (p.online_device == SomParams::OnlineDevice::device ||
+                                       (p.online_device == SomParams::OnlineDevice::automatic && !ctx->is_cpu_device()));
+        if (on_device) online = std::make_unique<GpuOnlineSom>(*ctx, t.som, samples, count);
+        t.online_on_device = on_device;
+        OnlineSteps steps;
+        steps.sample.resize(count);
+        steps.eta.resize(count);
+        steps.sigma.resize(count);
         for (int e = 0; e < p.epochs; ++e) {
             progress.throw_if_cancelled("som");
-            for (std::size_t j = 0; j < count; ++j) order[j] = j;
-            for (std::size_t j = count; j > 1; --j) std::swap(order[j - 1], order[rng() % j]);
+            progress.report("som", static_cast<double>(e) / p.epochs);
+            for (std::size_t j = 0; j < count; ++j) steps.sample[j] = static_cast<std::uint32_t>(j);
+            for (std::size_t j = count; j > 1; --j) std::swap(steps.sample[j - 1], steps.sample[rng() % j]);
             for (std::size_t j = 0; j < count; ++j) {
                 const double time = e + static_cast<double>(j) / static_cast<double>(count);
-                const float* x = samples.data() + order[j] * dims;
-                online_step(t.som, x, bmu_of(t.som, x), p.eta0 * std::exp(-time / p.epochs), sigma_at(time, p.size, p.epochs));
-                if (j % 1024 == 0) progress.report("som", (e + static_cast<double>(j) / static_cast<double>(count)) / p.epochs);
+                steps.eta[j] = static_cast<float>(p.eta0 * std::exp(-time / p.epochs));
+                steps.sigma[j] = static_cast<float>(sigma_at(time, p.size, p.epochs));
             }
+            const auto a = Clock::now();
+            if (online) {
+                online->run(steps);
+                online->download(t.som);
+            } else {
+                som_online_reference(t.som, samples, steps);
+            }
+            t.update_seconds += std::chrono::duration<double>(Clock::now() - a).count();
             t.sigma_per_epoch.push_back(sigma_at(e + 1, p.size, p.epochs));
             t.quantization_per_epoch.push_back(mean_distance(search()));
         }

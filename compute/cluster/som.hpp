@@ -36,6 +36,10 @@ struct SomParams {
     enum class Init { pca, random } init = Init::pca;
     double eta0 = 0.1;
     std::uint32_t seed = 0;
+    /// Online mode: its steps on the device (shaders/som_online.comp) or on the host (the same
+    /// arithmetic, som_online_reference). auto: the device unless it is a CPU implementation,
+    /// where one workgroup stepping through 200k dependent steps is ~6x slower than the host.
+    enum class OnlineDevice { automatic, device, host } online_device = OnlineDevice::automatic;
 };
 void validate(const SomParams& params);
 
@@ -73,6 +77,7 @@ struct SomTraining {
     double bmu_seconds = 0, update_seconds = 0;  ///< where the training time went
     std::vector<double> bmu_seconds_per_search;
     std::vector<double> patches_searched_per_epoch;  ///< GPU: mean patches searched per sample, of patches()
+    bool online_on_device = false;               ///< online mode: whether the steps ran on the device
 };
 
 /// `samples`: count x dims normalised features. `ctx` null: BMUs by the C++ reference.

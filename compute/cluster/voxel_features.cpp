@@ -187,7 +187,6 @@ FeatureTable voxel_features_gpu(const gpu::Context& ctx, const FeatureInput& in,
     push.entropy[2] = needs_local_statistics(p.features) ? 1.0f : 0.0f;
     for (std::size_t c = 0; c < p.features.size(); ++c) push.order[c] = static_cast<std::uint32_t>(p.features[c]);
 
-    const std::uint32_t max_groups = ctx.limits().maxComputeWorkGroupCount[0];
     std::size_t row = 0;
     for (std::size_t z = 0; z < nz; z += max_slices) {
         progress.throw_if_cancelled("voxel features");
@@ -205,11 +204,7 @@ FeatureTable voxel_features_gpu(const gpu::Context& ctx, const FeatureInput& in,
         push.dims[3] = static_cast<std::uint32_t>(lo);
         push.run[0] = static_cast<std::uint32_t>(count);
         ctx.submit_and_wait([&](vk::CommandBuffer cmd) {
-            for (std::size_t b = 0; b < count; b += std::size_t{max_groups} * kGroup) {
-                Push part = push;
-                part.run[1] = static_cast<std::uint32_t>(b);
-                pipeline.dispatch(cmd, set, {gpu::groups_for(std::min(count - b, std::size_t{max_groups} * kGroup), kGroup), 1, 1}, part);
-            }
+            pipeline.dispatch_rows(cmd, set, count, kGroup, push, [](Push& q, std::uint32_t at) { q.run[1] = at; });
             gpu::barrier::compute_to_host(cmd);
         });
         out.download(std::as_writable_bytes(std::span(t.values.data() + row * p.features.size(), count * p.features.size())));

@@ -127,4 +127,6 @@ void ComputePipeline::dispatch(vk::CommandBuffer cmd, vk::DescriptorSet set, std
     cmd.dispatch(groups[0], groups[1], groups[2]);
 }
 
+std::uint32_t ComputePipeline::max_groups_x() const { return ctx_->limits().maxComputeWorkGroupCount[0]; }
+
 }  // namespace vistf::gpu

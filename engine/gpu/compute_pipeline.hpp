@@ -2,6 +2,7 @@
 // A compute shader plus its bindings, push constants and specialization constants — what
 // Kompute calls an algorithm. Workgroup sizes are specialization constants 0, 1, 2 by
 // convention (`layout(local_size_x_id = 0, ...)`); per-dispatch values are push constants.
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <span>
@@ -54,7 +55,20 @@ public:
         dispatch(cmd, set, groups, std::as_bytes(std::span(&push, 1)));
     }
 
+    /// Records `count` invocations along x in groups of `group`, in runs within the device's
+    /// workgroup-count limit; `set_first(push, first)` stores each run's first invocation in
+    /// the push constants (the shader adds it to gl_GlobalInvocationID.x).
+    template <class Push, class SetFirst>
+    void dispatch_rows(vk::CommandBuffer cmd, vk::DescriptorSet set, std::size_t count, std::uint32_t group, Push push, SetFirst&& set_first) const {
+        const std::size_t max_run = std::size_t{max_groups_x()} * group;
+        for (std::size_t b = 0; b < count; b += max_run) {
+            set_first(push, static_cast<std::uint32_t>(b));
+            dispatch(cmd, set, {static_cast<std::uint32_t>((std::min(count - b, max_run) + group - 1) / group), 1, 1}, push);
+        }
+    }
+
 private:
+    std::uint32_t max_groups_x() const;
     const Context* ctx_;
     std::vector<vk::DescriptorType> bindings_;
     std::uint32_t push_bytes_;

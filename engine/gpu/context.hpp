@@ -73,6 +73,9 @@ public:
     /// False under VISTF_MEMORY=discrete: device-local data is then never mapped, even where
     /// its memory type is host-visible (lavapipe's only one is).
     bool maps_device_memory() const { return !emulate_discrete_; }
+    /// A CPU implementation (lavapipe): work that is one long chain of dependent steps runs
+    /// faster on the host there.
+    bool is_cpu_device() const { return physical_.getProperties().deviceType == vk::PhysicalDeviceType::eCpu; }
 
     /// Validation messages (warnings and errors) received so far.
     std::vector<std::string> validation_messages() const;

@@ -9,6 +9,7 @@ set(VISTF_IO_SOURCES
   engine/io/bytes.cpp
   engine/io/payload.cpp
   engine/io/nifti_reader.cpp
+  engine/io/nifti_writer.cpp
   engine/io/nrrd_reader.cpp
   engine/io/metaimage_reader.cpp
   engine/io/vti_reader.cpp

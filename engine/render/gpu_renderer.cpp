@@ -2,6 +2,7 @@
 
 #include "engine/gpu/barriers.hpp"
 #include "engine/render/device_volume.hpp"
+#include "engine/render/exposure.hpp"
 #include "engine/render/gpu_volume.hpp"
 
 #include <cstring>
@@ -156,6 +157,16 @@ std::vector<RgbaImage> GpuRenderer::render_batch(const std::vector<RenderParams>
         }
     }
     return out;
+}
+
+RgbaImage render_view(const gpu::Context& ctx, const VolumeRenderData& vol, const TransferFunction& tf, const RenderSettings& settings,
+                      const CameraSpec& camera) {
+    const TfRenderData tfd = prepare_tf(tf, vol, settings.step);
+    GpuRenderer renderer(ctx, vol);
+    renderer.set_transfer_function(tfd);
+    std::vector<RgbaImage> image{renderer.render(make_render_params(make_camera(camera, vol.extent), for_exposure(settings), vol, tfd))};
+    expose(image, settings.exposure, settings.background);
+    return std::move(image[0]);
 }
 
 }  // namespace vistf

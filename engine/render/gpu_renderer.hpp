@@ -9,6 +9,7 @@
 #include "engine/gpu/compute_pipeline.hpp"
 #include "engine/gpu/image3d.hpp"
 #include "engine/render/device_volume.hpp"
+#include "engine/render/camera.hpp"
 #include "engine/render/render_inputs.hpp"
 
 namespace vistf {
@@ -58,5 +59,10 @@ private:
     std::vector<Target> targets_;
     std::uint32_t target_w_ = 0, target_h_ = 0;
 };
+
+/// One view of `vol` under `tf` as the front ends show it: the TF prepared for settings.step,
+/// rendered on the GPU, and exposed (exposure.hpp) over settings.background.
+RgbaImage render_view(const gpu::Context& ctx, const VolumeRenderData& vol, const TransferFunction& tf, const RenderSettings& settings,
+                      const CameraSpec& camera);
 
 }  // namespace vistf

@@ -6,6 +6,8 @@
 #include <fstream>
 #include <regex>
 
+#include <nlohmann/json.hpp>
+
 #include "engine/render/image_io.hpp"
 #include "tests/support/paths.hpp"
 #include "tests/support/run_cli.hpp"
@@ -73,4 +75,27 @@ TEST(CliReadme, ClusterWalkThroughRunsAsWritten) {
     const std::string log = test::slurp(dir / "log");
     EXPECT_NE(log.find("35 clusters over"), std::string::npos) << log;
     EXPECT_NE(test::slurp(c / "engine.json").find("\"block\""), std::string::npos) << "the structure was not saved";
+}
+
+// The rule-enhanced TF's walk-through on the ch2 brain: learned from three slices, Dice over
+// all slices >= 0.90 (issue goal) and above the interval baseline (0.77).
+TEST(CliReadme, RulesWalkThroughRunsAsWritten) {
+    if (!std::filesystem::exists("/usr/share/mricron/templates/ch2bet.nii.gz")) {
+        if (test::shared_data_required()) FAIL() << "CI installs mricron-data (scripts/setup.sh)";
+        GTEST_SKIP() << "skipped: mricron-data is not installed (apt-get install mricron-data)";
+    }
+    const std::string script = walkthrough_script("rules-walkthrough");
+    ASSERT_NE(script.find("build/vistf rules learn"), std::string::npos) << "README.md has no rules walkthrough block";
+    const auto dir = test::scratch_dir();
+    const std::string runnable = replace_all(replace_all(script, "build/vistf", "'" + std::string(VISTF_CLI) + "' --quiet"), "out/rules", (dir / "r").string());
+    std::ofstream(dir / "rules.sh") << "set -euo pipefail\n" << runnable;
+    const std::string cmd = "cd '" + test::source_dir().string() + "' && bash '" + (dir / "rules.sh").string() + "' >'" + (dir / "log").string() + "' 2>&1";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << test::slurp(dir / "log");
+    const auto r = dir / "r";
+    for (const char* f : {"brain.json", "brain_slices.png", "brain_fitness.png", "brain.nii.gz", "brain_refinement.png", "brain.png", "learn.json", "apply.json"})
+        EXPECT_TRUE(std::filesystem::exists(r / f)) << f << " was not written";
+    const auto j = nlohmann::json::parse(test::slurp(r / "apply.json"));
+    EXPECT_GE(j["dice"].get<double>(), 0.90) << "learned refinement on the ch2 brain";
+    EXPECT_GT(j["dice"].get<double>(), j["baseline"]["dice"].get<double>()) << "beats the interval baseline";
+    EXPECT_NEAR(j["baseline"]["dice"].get<double>(), 0.77, 0.03);
 }

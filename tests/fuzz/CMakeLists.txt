@@ -33,8 +33,12 @@ find_package(Eigen3 REQUIRED)
 add_library(vistf_session_fuzz STATIC ${VISTF_ROOT}/compute/cluster/session.cpp ${VISTF_ROOT}/compute/cluster/feature_params.cpp)
 target_link_libraries(vistf_session_fuzz PUBLIC vistf_io_fuzz nlohmann_json::nlohmann_json Eigen3::Eigen)
 
-foreach(format nifti mgh nrrd metaimage vti slc dicom map gaze aoi session)
+# The rule-template parser (host code of compute/rules).
+add_library(vistf_rules_fuzz STATIC ${VISTF_ROOT}/compute/rules/rule_template.cpp ${VISTF_ROOT}/compute/rules/rule_params.cpp ${VISTF_ROOT}/compute/rules/rules.cpp)
+target_link_libraries(vistf_rules_fuzz PUBLIC vistf_io_fuzz nlohmann_json::nlohmann_json)
+
+foreach(format nifti mgh nrrd metaimage vti slc dicom map gaze aoi session rules)
   add_executable(fuzz_${format} fuzz_${format}.cpp)
-  target_link_libraries(fuzz_${format} PRIVATE vistf_io_fuzz vistf_aoi_fuzz vistf_session_fuzz)
+  target_link_libraries(fuzz_${format} PRIVATE vistf_io_fuzz vistf_aoi_fuzz vistf_session_fuzz vistf_rules_fuzz)
   target_link_options(fuzz_${format} PRIVATE -fsanitize=fuzzer)
 endforeach()

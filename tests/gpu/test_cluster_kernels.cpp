@@ -7,6 +7,7 @@
 #include "compute/cluster/background.hpp"
 #include "compute/cluster/cluster_assign.hpp"
 #include "compute/cluster/som.hpp"
+#include "compute/cluster/som_online.hpp"
 #include "compute/cluster/voxel_features.hpp"
 #include "engine/io/volume_reader.hpp"
 #include "tests/support/gpu_env.hpp"
@@ -161,4 +162,96 @@ TEST_F(GpuTest, ClusterAssignmentMatchesReference) {
     for (int i = 0; i < c.k; ++i) c.weights.push_back(0.5f + 0.05f * static_cast<float>(i % 20));
     std::copy_n(c.values.begin(), 5, t.values.begin());  // a row on a centre
     EXPECT_EQ(assign_gpu(ctx(), t, c), assign_reference(t, c));
+}
+
+TEST_F(GpuTest, OnlineSomMatchesReference) {
+    // A 20 x 20 map of 5 features, 300 samples, 900 steps as the schedule runs them (sigma from
+    // 28 down to 1), in dispatches of 128 steps and submissions of one "epoch" of 300.
+    std::mt19937 rng(11);
+    std::normal_distribution<float> noise(0, 1);
+    const int dims = 5;
+    std::vector<float> samples(300 * dims);
+    for (auto& v : samples) v = noise(rng);
+    Som som{20, dims, std::vector<float>(400 * dims)};
+    for (auto& v : som.weights) v = 0.1f * noise(rng);
+    OnlineSteps steps;
+    for (int s = 0; s < 900; ++s) {
+        steps.sample.push_back(static_cast<std::uint32_t>(rng() % 300));
+        const double t = s / 300.0;
+        steps.eta.push_back(static_cast<float>(0.1 * std::exp(-t / 3)));
+        steps.sigma.push_back(static_cast<float>(28.28 * std::exp(-t * std::log(28.28) / 3)));
+    }
+    Som cpu = som;
+    std::vector<std::uint32_t> cpu_bmus, gpu_bmus;
+    som_online_reference(cpu, samples, steps, &cpu_bmus);
+    GpuOnlineSom gpu(ctx(), som, samples, 300);
+    gpu.run(steps, &gpu_bmus, 128);
+    Som back;
+    gpu.download(back);
+    ASSERT_EQ(gpu_bmus.size(), cpu_bmus.size());
+    std::size_t same = 0;
+    for (std::size_t s = 0; s < cpu_bmus.size(); ++s) same += cpu_bmus[s] == gpu_bmus[s];
+    double worst = 0;
+    for (std::size_t i = 0; i < cpu.weights.size(); ++i) worst = std::max(worst, std::fabs(static_cast<double>(cpu.weights[i]) - back.weights[i]));
+    if (exact_driver()) {
+        EXPECT_EQ(same, cpu_bmus.size()) << "every step's BMU";
+        EXPECT_EQ(worst, 0.0) << "weights bit for bit";
+    } else {
+        EXPECT_GE(same, cpu_bmus.size() * 99 / 100);
+        EXPECT_LT(worst, 1e-3);
+    }
+    // The kernel's exp: within 1e-6 relative of std::exp over the range the kernel uses.
+    for (float v = 0; v > -14; v -= 0.37f) EXPECT_NEAR(kernel_exp(v), std::exp(v), 1e-6 * std::exp(v)) << v;
+}
+
+TEST_F(GpuTest, OnlineTrainingOnTheDeviceEqualsTheHost) {
+    std::mt19937 rng(5);
+    std::normal_distribution<float> noise(0, 1);
+    std::vector<float> samples(500 * 7);
+    for (auto& v : samples) v = noise(rng);
+    SomParams p;
+    p.size = 12;
+    p.epochs = 3;
+    p.mode = SomParams::Mode::online;
+    p.online_device = SomParams::OnlineDevice::device;
+    const SomTraining host = train_som(nullptr, samples, 500, 7, p);
+    const SomTraining device = train_som(&ctx(), samples, 500, 7, p);
+    EXPECT_FALSE(host.online_on_device);
+    EXPECT_TRUE(device.online_on_device);
+    if (exact_driver()) {
+        EXPECT_EQ(device.som.weights, host.som.weights);
+        EXPECT_EQ(device.hits, host.hits);
+    } else {
+        EXPECT_NEAR(device.quantization_error, host.quantization_error, 1e-3 * host.quantization_error);
+    }
+    p.online_device = SomParams::OnlineDevice::automatic;
+    EXPECT_EQ(train_som(&ctx(), samples, 500, 7, p).online_on_device, !ctx().is_cpu_device()) << "a CPU device trains online on the host";
+}
+
+TEST_F(GpuTest, OnlineSomMatchesReferenceOnALargerMap) {
+    // 100 x 100 neurons, 1000 steps at the default steps per dispatch: the size at which long
+    // dispatches went wrong on lavapipe (som_online.hpp).
+    std::mt19937 rng(11);
+    std::normal_distribution<float> noise(0, 1);
+    const int dims = 7, m = 100, count = 1000;
+    std::vector<float> samples(count * dims);
+    for (auto& v : samples) v = noise(rng);
+    Som som{m, dims, std::vector<float>(m * m * dims)};
+    for (auto& v : som.weights) v = 0.1f * noise(rng);
+    OnlineSteps steps;
+    for (int s = 0; s < count; ++s) {
+        steps.sample.push_back(static_cast<std::uint32_t>(rng() % count));
+        const double t = 2.0 * s / count;
+        steps.eta.push_back(static_cast<float>(0.1 * std::exp(-t / 2)));
+        steps.sigma.push_back(static_cast<float>(141.4 * std::exp(-t * std::log(141.4) / 2)));
+    }
+    Som cpu = som;
+    std::vector<std::uint32_t> cpu_bmus, gpu_bmus;
+    som_online_reference(cpu, samples, steps, &cpu_bmus);
+    GpuOnlineSom gpu(ctx(), som, samples, count);
+    gpu.run(steps, &gpu_bmus);
+    std::size_t same = 0;
+    for (std::size_t s = 0; s < cpu_bmus.size(); ++s) same += cpu_bmus[s] == gpu_bmus[s];
+    if (exact_driver()) EXPECT_EQ(same, cpu_bmus.size());
+    else EXPECT_GE(same, cpu_bmus.size() * 99 / 100);
 }

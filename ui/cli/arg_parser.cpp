@@ -124,8 +124,9 @@ void check_output(const OutputSpec& o, const std::vector<std::string>& inputs) {
     if (p.filename().empty() || std::filesystem::is_directory(p, ec))
         throw UsageError(option + " must name a file, but " + *o.path + " is a folder");
     if (!o.extensions.empty()) {
-        const std::string ext = text::lower(p.extension().string());
-        if (std::find(o.extensions.begin(), o.extensions.end(), ext) == o.extensions.end()) {
+        // Multi-part extensions (".nii.gz") match the name's end.
+        const std::string name = text::lower(p.filename().string());
+        if (std::none_of(o.extensions.begin(), o.extensions.end(), [&](const std::string& e) { return name.size() > e.size() && name.ends_with(e); })) {
             std::string known;
             for (const auto& e : o.extensions) known += (known.empty() ? "" : " or ") + e;
             throw UsageError(option + " " + *o.path + " must end in " + known + " (the format written there)");

@@ -18,6 +18,7 @@
 #include "ui/cli/arg_parser.hpp"
 #include "ui/cli/commands.hpp"
 #include "ui/cli/report.hpp"
+#include "ui/cli/view_options.hpp"
 #include "ui/cli/volume_options.hpp"
 
 namespace vistf::cli {
@@ -46,7 +47,8 @@ const char* const kClusterHelp =
     "  --sample F             fraction of the non-background voxels that trains the map\n"
     "                         (default 0.01, at least 20000 voxels or all of them)\n"
     "  --mode batch|online    Kohonen's batch map (default; BMUs on the GPU) or the online SOM\n"
-    "                         of the thesis, one sample at a time (on the host, slow)\n"
+    "                         of the thesis, one sample at a time (slow: on a GPU in one\n"
+    "                         workgroup, on a CPU device such as lavapipe on the host)\n"
     "  --init pca|random      initial map: the sample's two principal axes (default) or seeded samples\n"
     "  --clusters K           clusters cut from the U-matrix, 1..256 (default 35)\n"
     "  --second-level umatrix|umatrix-hits   cut the whole U-matrix (the thesis, default) or\n"
@@ -98,32 +100,6 @@ std::vector<int> cluster_ids_option(const std::string& text, const char* option)
     return out;
 }
 
-// --view V or --azimuth A --elevation E, as `vistf render` takes them (one view).
-CameraSpec camera_options(ArgParser& args) {
-    CameraSpec cam;
-    const auto view = args.value("--view");
-    const auto az = args.number("--azimuth", -360, 360), el = args.number("--elevation", -90, 90);
-    if (view && (az || el)) throw UsageError("give either --view or --azimuth/--elevation, not both");
-    if (view) {
-        if (!is_axis_view(*view)) throw UsageError("unknown view \"" + *view + "\" (use +x -x +y -y +z -z)");
-        cam.axis_view = *view;
-    }
-    if (az) cam.azimuth_deg = *az;
-    if (el) cam.elevation_deg = *el;
-    return cam;
-}
-
-std::array<std::uint32_t, 2> size_option(ArgParser& args) {
-    std::array<std::uint32_t, 2> wh{512, 512};
-    if (const auto s = args.value("--size")) {
-        const auto v = parse_extent(*s, 2, "--size", 16, 8192, "WxH");
-        wh = {static_cast<std::uint32_t>(v[0]), static_cast<std::uint32_t>(v[1])};
-    }
-    return wh;
-}
-
-std::filesystem::path beside(const std::filesystem::path& p, const std::string& suffix) { return p.parent_path() / (p.stem().string() + suffix); }
-
 RgbaImage render_styles(const gpu::Context& ctx, const Volume& volume, const std::vector<std::uint16_t>& ids, const std::vector<ClusterStyle>& styles,
                         std::array<std::uint32_t, 2> size, const CameraSpec& camera) {
     RenderSettings s;
@@ -132,12 +108,6 @@ RgbaImage render_styles(const gpu::Context& ctx, const Volume& volume, const std
     VolumeRenderData vol = prepare_volume(volume);
     vol.labels = cluster_label_hook(ids, styles, s.step);
     return render_clusters(ctx, vol, s, camera);
-}
-
-gpu::Context make_context(const GlobalOptions& global) {
-    gpu::ContextOptions co;
-    co.device_name = global.device;
-    return gpu::Context(gpu::with_environment(co));
 }
 
 nlohmann::json cluster_table(const ClusterSession& s) {
@@ -254,6 +224,7 @@ int cmd_cluster(std::vector<std::string> argv, const GlobalOptions& global) {
     j["features"] = names;
     j["som_size"] = p.som.size;
     j["som_mode"] = p.som.mode == SomParams::Mode::batch ? "batch" : "online";
+    if (p.som.mode == SomParams::Mode::online) j["som_online_on_device"] = r.training.online_on_device;
     j["epochs"] = p.som.epochs;
     j["samples"] = r.training.samples;
     j["quantization_error"] = r.training.quantization_error;

@@ -27,6 +27,7 @@ const char* const kUsage =
     "  igm-histogram  the log intensity x gradient-magnitude histogram of a volume (.npy)\n"
     "  cluster   multidimensional TF by two-level clustering (features, SOM, U-matrix cut)\n"
     "  structures  show, edit, save and fuse the clusters of a `vistf cluster` session\n"
+    "  rules     rule-enhanced TF: learn rules from labelled slices by a GA, apply them (opacity boost)\n"
     "  attention fixation maps, AOI attention and ranking, Itti-Koch saliency, benchmark metrics\n"
     "\n"
     "--quiet silences progress (stderr) and the \"wrote ...\" lines (stdout).\n"
@@ -83,6 +84,7 @@ int run(int argc, char** argv) {
     if (command == "attention") return cmd_attention(args, global);
     if (command == "cluster") return cmd_cluster(args, global);
     if (command == "structures") return cmd_structures(args, global);
+    if (command == "rules") return cmd_rules(args, global);
     if (command == "help") {
         std::fputs(kUsage, stdout);
         return 0;

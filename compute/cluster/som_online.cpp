@@ -1,0 +1,205 @@
+#include "compute/cluster/som_online.hpp"
+
+#include <algorithm>
+#include <barrier>
+#include <cmath>
+#include <limits>
+#include <thread>
+#include <shaders/spirv.hpp>
+
+#include "engine/gpu/barriers.hpp"
+#include "engine/gpu/buffer.hpp"
+#include "engine/gpu/compute_pipeline.hpp"
+#include "engine/util/errors.hpp"
+#include "engine/util/parallel.hpp"
+
+namespace vistf {
+
+namespace {
+
+constexpr float kNegligible = 1e-6f;
+constexpr std::uint32_t kGroup = 256;   // the shader's local size
+constexpr int kMaxSide = 1024;          // its kernel table
+constexpr int kMaxDims = 8;             // its sample registers
+
+// How far the kernel reaches before it falls below kNegligible: ceil(sigma x this).
+float reach_factor() { return static_cast<float>(std::sqrt(-2.0 * std::log(static_cast<double>(kNegligible)))); }
+
+void check(const Som& som, const OnlineSteps& steps) {
+    if (som.size < 1 || som.size > kMaxSide || som.dims < 1 || som.dims > kMaxDims) throw std::invalid_argument("online SOM: map side 1..1024, 1..8 features");
+    if (steps.eta.size() != steps.sample.size() || steps.sigma.size() != steps.sample.size()) throw std::invalid_argument("online SOM: one eta and sigma per step");
+}
+
+struct Push {
+    std::uint32_t m, dims, first, count;
+    float negligible, reach_factor;
+};
+static_assert(sizeof(Push) == 24);
+
+}  // namespace
+
+float kernel_exp(float x) {
+    // Mirrors shaders/som_online.comp's kernel_exp operation for operation.
+    const float t = std::max(x * 1.44269504f, -126.0f);
+    const float n = std::floor(t);
+    const float f = t - n;
+    float p = 1.53527e-05f;
+    p = p * f + 0.000154035304f;
+    p = p * f + 0.00133335581f;
+    p = p * f + 0.00961812911f;
+    p = p * f + 0.0555041087f;
+    p = p * f + 0.240226507f;
+    p = p * f + 0.693147181f;
+    p = p * f + 1.0f;
+    return std::ldexp(p, static_cast<int>(n));
+}
+
+namespace {
+
+// The steps of som_online_reference on `workers` threads: each searches a contiguous range of
+// neurons and updates a share of the box's rows, two barriers per step. The BMU is combined
+// in worker order with the serial rule (strictly smaller wins), so the result is the serial
+// one to the bit.
+void online_steps(Som& som, const std::vector<float>& samples, const OnlineSteps& steps, std::vector<std::uint32_t>* bmus, unsigned workers) {
+    const int m = som.size, dims = som.dims;
+    const std::size_t n = static_cast<std::size_t>(m) * m;
+    const float rf = reach_factor();
+    std::vector<float> best_d(workers);
+    std::vector<std::uint32_t> best_i(workers);
+    std::barrier sync(static_cast<std::ptrdiff_t>(workers));
+    auto work = [&](unsigned w) {
+        std::vector<float> kernel(static_cast<std::size_t>(m));
+        const std::size_t lo = n * w / workers, hi = n * (w + 1) / workers;
+        for (std::size_t s = 0; s < steps.sample.size(); ++s) {
+            const float* x = samples.data() + static_cast<std::size_t>(steps.sample[s]) * dims;
+            float best = std::numeric_limits<float>::max();
+            std::uint32_t bmu = 0xffffffffu;
+            for (std::size_t i = lo; i < hi; ++i) {
+                float d = 0;
+                for (int k = 0; k < dims; ++k) {
+                    const float e = x[k] - som.weights[i * dims + k];
+                    d += e * e;
+                }
+                if (d < best) {
+                    best = d;
+                    bmu = static_cast<std::uint32_t>(i);
+                }
+            }
+            best_d[w] = best;
+            best_i[w] = bmu;
+            sync.arrive_and_wait();
+            best = std::numeric_limits<float>::max();
+            for (unsigned v = 0; v < workers; ++v)
+                if (best_d[v] < best) {
+                    best = best_d[v];
+                    bmu = best_i[v];
+                }
+            const float eta = steps.eta[s], sigma = steps.sigma[s];
+            const int reach = std::min(m - 1, static_cast<int>(std::ceil(sigma * rf)));
+            const float two_s2 = 2.0f * sigma * sigma;
+            for (int d = 0; d <= reach; ++d) kernel[d] = kernel_exp(-static_cast<float>(d * d) / two_s2);
+            const int br = static_cast<int>(bmu / m), bc = static_cast<int>(bmu % m);
+            const int r0 = std::max(0, br - reach), rows = std::min(m - 1, br + reach) - r0 + 1;
+            for (int r = r0 + rows * static_cast<int>(w) / static_cast<int>(workers); r < r0 + rows * static_cast<int>(w + 1) / static_cast<int>(workers); ++r)
+                for (int c = std::max(0, bc - reach); c <= std::min(m - 1, bc + reach); ++c) {
+                    const float h = kernel[std::abs(r - br)] * kernel[std::abs(c - bc)];
+                    if (h < kNegligible) continue;
+                    const float g = eta * h;
+                    float* wt = som.weights.data() + (static_cast<std::size_t>(r) * m + c) * dims;
+                    for (int k = 0; k < dims; ++k) wt[k] = wt[k] + g * (x[k] - wt[k]);
+                }
+            if (w == 0 && bmus) (*bmus)[s] = bmu;
+            sync.arrive_and_wait();  // the next search reads every row
+        }
+    };
+    std::vector<std::thread> threads;
+    for (unsigned w = 1; w < workers; ++w) threads.emplace_back(work, w);
+    work(0);
+    for (auto& t : threads) t.join();
+}
+
+}  // namespace
+
+void som_online_reference(Som& som, const std::vector<float>& samples, const OnlineSteps& steps, std::vector<std::uint32_t>* bmus) {
+    check(som, steps);
+    if (bmus) bmus->assign(steps.sample.size(), 0);
+    // Threads pay off from a few thousand neurons (two barriers per step).
+    const std::size_t n = static_cast<std::size_t>(som.size) * som.size;
+    const unsigned workers = n >= 4096 ? std::max(1u, std::min(worker_count(0), 8u)) : 1u;
+    online_steps(som, samples, steps, bmus, workers);
+}
+
+struct GpuOnlineSom::State {
+    const gpu::Context& ctx;
+    int m, dims;
+    std::size_t max_steps;  // per submission: one epoch
+    gpu::ComputePipeline pipeline;
+    gpu::Buffer weights, samples, order, rates, bmus;
+    vk::DescriptorSet set;
+    State(const gpu::Context& c, const Som& som, const std::vector<float>& x, std::size_t count)
+        : ctx(c), m(som.size), dims(som.dims), max_steps(std::max<std::size_t>(count, 1)),
+          pipeline(c, {.spirv = spirv::som_online,
+                       .bindings = std::vector<vk::DescriptorType>(5, vk::DescriptorType::eStorageBuffer),
+                       .push_constant_bytes = sizeof(Push),
+                       .specialization = {kGroup, 1, 1},
+                       .max_sets = 1}),
+          weights(c, som.weights.size() * 4, vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::device),
+          samples(c, std::max<std::size_t>(4, count * som.dims * 4), vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::device),
+          order(c, max_steps * 4, vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::device),
+          rates(c, max_steps * 8, vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::device),
+          bmus(c, max_steps * 4, vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::device) {
+        weights.upload_span(std::span(som.weights));
+        if (count) samples.upload(std::as_bytes(std::span(x.data(), count * som.dims)));
+        const gpu::Resource res[] = {gpu::Resource::storage_buffer(weights), gpu::Resource::storage_buffer(samples), gpu::Resource::storage_buffer(order),
+                                     gpu::Resource::storage_buffer(rates), gpu::Resource::storage_buffer(bmus)};
+        set = pipeline.make_set(res);
+    }
+};
+
+GpuOnlineSom::GpuOnlineSom(const gpu::Context& ctx, const Som& initial, const std::vector<float>& samples, std::size_t count) {
+    check(initial, {});
+    if (samples.size() < count * static_cast<std::size_t>(initial.dims)) throw std::invalid_argument("online SOM: fewer samples than count");
+    s_ = std::make_unique<State>(ctx, initial, samples, count);
+}
+
+GpuOnlineSom::~GpuOnlineSom() = default;
+
+void GpuOnlineSom::run(const OnlineSteps& steps, std::vector<std::uint32_t>* bmus, std::uint32_t per_dispatch) {
+    Som shape{s_->m, s_->dims, {}};
+    check(shape, steps);
+    if (per_dispatch == 0) throw std::invalid_argument("online SOM: at least one step per dispatch");
+    const std::size_t total = steps.sample.size();
+    if (bmus) bmus->clear();
+    for (std::size_t begin = 0; begin < total; begin += s_->max_steps) {
+        const std::size_t count = std::min(s_->max_steps, total - begin);
+        std::vector<float> rates(2 * count);
+        for (std::size_t s = 0; s < count; ++s) {
+            rates[2 * s] = steps.eta[begin + s];
+            rates[2 * s + 1] = steps.sigma[begin + s];
+        }
+        s_->order.upload(std::as_bytes(std::span(steps.sample.data() + begin, count)));
+        s_->rates.upload_span(std::span<const float>(rates));
+        Push push{static_cast<std::uint32_t>(s_->m), static_cast<std::uint32_t>(s_->dims), 0, 0, kNegligible, reach_factor()};
+        s_->ctx.submit_and_wait([&](vk::CommandBuffer cmd) {
+            for (std::size_t first = 0; first < count; first += per_dispatch) {
+                push.first = static_cast<std::uint32_t>(first);
+                push.count = static_cast<std::uint32_t>(std::min<std::size_t>(per_dispatch, count - first));
+                s_->pipeline.dispatch(cmd, s_->set, {1, 1, 1}, push);
+                gpu::barrier::compute_to_compute(cmd);  // the next steps read the weights these wrote
+            }
+            gpu::barrier::compute_to_host(cmd);
+        });
+        if (bmus) {
+            const auto part = s_->bmus.download_vector<std::uint32_t>(count);
+            bmus->insert(bmus->end(), part.begin(), part.end());
+        }
+    }
+}
+
+void GpuOnlineSom::download(Som& som) const {
+    som.size = s_->m;
+    som.dims = s_->dims;
+    som.weights = s_->weights.download_vector<float>(static_cast<std::size_t>(s_->m) * s_->m * s_->dims);
+}
+
+}  // namespace vistf

@@ -1,0 +1,28 @@
+#include "compute/rules/rule_render.hpp"
+
+#include "engine/render/gpu_renderer.hpp"
+
+namespace vistf {
+
+TransferFunction intensity_gradient_tf() {
+    TransferFunction tf;
+    tf.intensity_bins = 64;
+    tf.gradient_bins = 32;
+    tf.rgba.resize(tf.bin_count());
+    for (std::uint32_t g = 0; g < tf.gradient_bins; ++g)
+        for (std::uint32_t i = 0; i < tf.intensity_bins; ++i) {
+            const float x = static_cast<float>(i) / static_cast<float>(tf.intensity_bins - 1), y = static_cast<float>(g) / static_cast<float>(tf.gradient_bins - 1);
+            tf.rgba[i + tf.intensity_bins * g] = {0.95f, 0.85f, 0.75f, 0.25f * x * y};
+        }
+    tf.provenance = {{"method", "rule-enhanced default: opacity 0.25 x int x gmag"}};
+    return tf;
+}
+
+RgbaImage render_with_multiplier(const gpu::Context& ctx, const Volume& volume, const TransferFunction& tf, const std::vector<float>* multiplier,
+                                 const RenderSettings& settings, const CameraSpec& camera) {
+    VolumeRenderData vol = prepare_volume(volume);
+    if (multiplier) vol.opacity_multiplier = *multiplier;
+    return render_view(ctx, vol, tf, settings, camera);
+}
+
+}  // namespace vistf

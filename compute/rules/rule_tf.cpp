@@ -1,0 +1,157 @@
+#include "compute/rules/rule_tf.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "engine/util/errors.hpp"
+
+namespace vistf {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+}  // namespace
+
+RuleVolume rule_volume(const gpu::Context& ctx, const Volume& volume, const BackgroundParams& bg, const AttributeParams& attributes, int value_bins,
+                       const Progress& progress, double* attribute_seconds, const std::vector<std::uint8_t>* region) {
+    RuleVolume r;
+    r.values = voxel_values(volume);
+    progress.report("background", 0);
+    r.background = remove_background(volume, r.values, bg);
+    progress.throw_if_cancelled("rule attributes");
+    const auto t = Clock::now();
+    std::vector<std::uint8_t> size_where(volume.voxel_count());
+    for (std::size_t i = 0; i < size_where.size(); ++i) size_where[i] = !r.background.mask[i] && (!region || (*region)[i]);
+    const AttributeVolume raw = rule_attributes_gpu(ctx, volume, r.values, attributes, progress, &size_where);
+    r.scales = fit_attribute_scales(volume, raw, attributes, r.background.mask);
+    r.bins = attribute_bins(raw, r.scales, value_bins);
+    if (attribute_seconds) *attribute_seconds = since(t);
+    return r;
+}
+
+LearnResult learn_rules(const gpu::Context& ctx, const Volume& volume, const SliceLabels& labels, const RuleLearnParams& p_in, const Progress& progress) {
+    const auto start = Clock::now();
+    RuleLearnParams p = p_in;
+    p.frequency.axis = labels.axis;
+    validate(p.attributes);
+    validate(p.frequency);
+    validate(p.ga);
+    if (labels.target.size() != volume.voxel_count()) throw std::invalid_argument("learn_rules: labels do not match the volume");
+    if (p.attributes.attributes.size() * static_cast<std::size_t>(p.frequency.value_bins) > 64)
+        throw InvalidParameter("value-bins", p.frequency.value_bins, "at most 64 / (number of attributes)");
+    LearnResult r;
+    auto t = Clock::now();
+    double attribute_seconds = 0;
+    // The windows of the labelled slices: the slices and depth / 2 either side.
+    std::vector<std::uint8_t> region(volume.voxel_count(), 0);
+    const int reach = p.frequency.depth / 2;
+    for (const auto k : labels.slices) {
+        const std::size_t lo = k >= static_cast<std::size_t>(reach) ? k - static_cast<std::size_t>(reach) : 0;
+        const std::size_t hi = std::min(volume.dims[labels.axis] - 1, k + static_cast<std::size_t>(reach));
+        std::vector<std::size_t> near;
+        for (std::size_t q = lo; q <= hi; ++q) near.push_back(q);
+        for (const auto i : slice_voxels(volume.dims, labels.axis, near)) region[i] = 1;
+    }
+    const RuleVolume rv = rule_volume(ctx, volume, p.background, p.attributes, p.frequency.value_bins, progress, &attribute_seconds, &region);
+    r.timings_s.attributes = attribute_seconds;
+    r.timings_s.background = since(t) - attribute_seconds;
+    r.background = rv.background;
+
+    // Samples: the labelled slices' voxels, background left out (a target voxel never is).
+    std::vector<std::uint32_t> samples;
+    std::vector<std::uint8_t> target;
+    for (const auto i : slice_voxels(volume.dims, labels.axis, labels.slices))
+        if (labels.target[i] || !rv.background.mask[i]) {
+            samples.push_back(i);
+            target.push_back(labels.target[i]);
+        }
+    t = Clock::now();
+    const BinnedVolume binned{volume.dims, static_cast<int>(p.attributes.attributes.size()), &rv.bins};
+    const Signatures signatures = local_signatures_gpu(ctx, binned, samples, p.frequency, progress);
+    r.timings_s.distributions = since(t);
+
+    t = Clock::now();
+    const RuleSpace space{p.attributes.attributes, p.frequency.value_bins, p.frequency.frequency_bins};
+    const RuleFitness fitness(space, signatures, target);
+    r.target_samples = fitness.targets();
+    r.other_samples = fitness.others();
+    r.candidates = fitness.candidates().size();
+    r.ga = run_ga(fitness, p.ga, progress);
+    r.timings_s.ga = since(t);
+    r.confusion = fitness.confusion(r.ga.best);
+    const double tp = static_cast<double>(r.confusion.tp);
+    r.learning_dice = 2 * tp / (2 * tp + static_cast<double>(r.confusion.fp + r.confusion.fn));
+
+    RuleTemplate& tm = r.rules;
+    tm.attributes = p.attributes;
+    tm.frequency = p.frequency;
+    tm.rules = fitness.rules(r.ga.best);
+    tm.fitness = r.ga.best_fitness;
+    tm.background_removal = p.background.enabled;
+    tm.background_threshold = p.background.threshold;
+    // The thesis's threshold: round(mean n_s over the target samples).
+    double sum = 0;
+    for (std::size_t s = 0; s < samples.size(); ++s)
+        if (target[s]) sum += satisfied_rules(space, signatures.row(s), tm.rules);
+    tm.mean_target = static_cast<int>(std::lround(sum / static_cast<double>(r.target_samples)));
+    tm.provenance = {{"source", volume.source},
+                     {"slices", labels.slices},
+                     {"seed", p.ga.seed},
+                     {"candidates", r.candidates},
+                     {"generations", r.ga.generations},
+                     {"target_samples", r.target_samples},
+                     {"other_samples", r.other_samples}};
+    if (tm.rules.empty()) throw InputError("the GA selected no rule (fitness " + std::to_string(r.ga.best_fitness) + "); label more of the target");
+    r.timings_s.total = since(start);
+    return r;
+}
+
+ApplyResult apply_rules(const gpu::Context& ctx, const Volume& volume, const RuleTemplate& rules, const SliceLabels* labels,
+                        const std::vector<std::uint8_t>* truth, const RuleApplyParams& p, const Progress& progress) {
+    const auto start = Clock::now();
+    if (labels && labels->target.size() != volume.voxel_count()) throw std::invalid_argument("apply_rules: labels do not match the volume");
+    if (truth && truth->size() != volume.voxel_count()) throw std::invalid_argument("apply_rules: truth does not match the volume");
+    ApplyResult r;
+    BackgroundParams bg;
+    bg.enabled = rules.background_removal;
+    bg.threshold = rules.background_threshold;
+    const RuleVolume rv = rule_volume(ctx, volume, bg, rules.attributes, rules.frequency.value_bins, progress, &r.timings_s.attributes);
+    r.background = rv.background;
+    auto t = Clock::now();
+    FrequencyParams fp = rules.frequency;
+    if (labels) fp.axis = labels->axis;
+    const BinnedVolume binned{volume.dims, static_cast<int>(rules.attributes.attributes.size()), &rv.bins};
+    std::vector<std::uint8_t> foreground(volume.voxel_count());
+    for (std::size_t i = 0; i < foreground.size(); ++i) foreground[i] = !rv.background.mask[i];
+    r.counts = rule_counts_gpu(ctx, binned, rule_masks(rules.space(), rules.rules), fp, progress, &foreground);
+    r.timings_s.evaluation = since(t);
+    progress.throw_if_cancelled("refinement");
+    t = Clock::now();
+    progress.report("refinement", 0);
+    RefineParams rp = p.refine;
+    rp.axis = fp.axis;
+    if (!labels) rp.threshold = rules.mean_target;
+    r.refinement = refine_counts(r.counts, volume.dims, labels, rv.background.mask, rp);
+    progress.report("refinement", 1);
+    r.timings_s.refinement = since(t);
+    if (truth) r.agreement = agreement(r.refinement.refined, *truth);
+    if (labels && p.baseline) {
+        t = Clock::now();
+        r.baseline = interval_baseline(rv.values, volume.dims, *labels, rv.background.mask);
+        if (truth) r.baseline_agreement = agreement(r.baseline->target, *truth);
+        r.timings_s.baseline = since(t);
+    }
+    r.timings_s.total = since(start);
+    return r;
+}
+
+std::vector<float> enhancement_multiplier(const std::vector<std::uint8_t>& counts, double k, double context) {
+    std::vector<float> m(counts.size());
+    for (std::size_t i = 0; i < counts.size(); ++i) m[i] = static_cast<float>(counts[i] ? 1.0 + k * std::log(counts[i] + 1.0) : context);
+    return m;
+}
+
+}  // namespace vistf

@@ -1,0 +1,14 @@
+#pragma once
+// A NIfTI-1 single file (.nii, or gzip'd .nii.gz) of a volume vistf made (rule counts, labels):
+// the grid, the spacing in mm (pixdim), a scaling qform (no rotation: vistf's Volume keeps
+// no orientation), the data in native little-endian order.
+#include <filesystem>
+
+#include "engine/volume/volume.hpp"
+
+namespace vistf::io {
+
+/// Writes atomically; throws vistf::Error naming the path on failure.
+void write_nifti(const std::filesystem::path& path, const Volume& v);
+
+}  // namespace vistf::io

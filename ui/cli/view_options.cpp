@@ -1,0 +1,46 @@
+#include "ui/cli/view_options.hpp"
+
+#include "engine/util/errors.hpp"
+
+namespace vistf::cli {
+
+CameraSpec camera_options(ArgParser& args) {
+    CameraSpec cam;
+    const auto view = args.value("--view");
+    const auto az = args.number("--azimuth", -360, 360), el = args.number("--elevation", -90, 90);
+    if (view && (az || el)) throw UsageError("give either --view or --azimuth/--elevation, not both");
+    if (view) {
+        if (!is_axis_view(*view)) throw UsageError("unknown view \"" + *view + "\" (use +x -x +y -y +z -z)");
+        cam.axis_view = *view;
+    }
+    if (az) cam.azimuth_deg = *az;
+    if (el) cam.elevation_deg = *el;
+    return cam;
+}
+
+std::array<std::uint32_t, 2> size_option(ArgParser& args) {
+    std::array<std::uint32_t, 2> wh{512, 512};
+    if (const auto s = args.value("--size")) {
+        const auto v = parse_extent(*s, 2, "--size", 16, 8192, "WxH");
+        wh = {static_cast<std::uint32_t>(v[0]), static_cast<std::uint32_t>(v[1])};
+    }
+    return wh;
+}
+
+gpu::Context make_context(const GlobalOptions& global) {
+    gpu::ContextOptions co;
+    co.device_name = global.device;
+    return gpu::Context(gpu::with_environment(co));
+}
+
+std::filesystem::path beside(const std::filesystem::path& p, const std::string& suffix) {
+    std::string stem = p.filename().string();
+    for (const char* ext : {".nii.gz", ".json", ".nii", ".png"})
+        if (stem.size() > std::string(ext).size() && stem.ends_with(ext)) {
+            stem.resize(stem.size() - std::string(ext).size());
+            return p.parent_path() / (stem + suffix);
+        }
+    return p.parent_path() / (p.stem().string() + suffix);
+}
+
+}  // namespace vistf::cli

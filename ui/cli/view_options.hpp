@@ -1,0 +1,25 @@
+#pragma once
+// Options of the commands that render one view of their result (cluster, structures, rules):
+// --view V | --azimuth A --elevation E and --size WxH, and the GPU context of --device.
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+#include "engine/gpu/context.hpp"
+#include "engine/render/camera.hpp"
+#include "ui/cli/arg_parser.hpp"
+#include "ui/cli/commands.hpp"
+
+namespace vistf::cli {
+
+/// --view V or --azimuth A --elevation E, as `vistf render` takes them (one view).
+CameraSpec camera_options(ArgParser& args);
+/// --size WxH, default 512x512.
+std::array<std::uint32_t, 2> size_option(ArgParser& args);
+gpu::Context make_context(const GlobalOptions& global);
+/// A file beside `p` named after it: "out/x.json" + "_umatrix.png" -> "out/x_umatrix.png"
+/// (".nii.gz" counts as one extension).
+std::filesystem::path beside(const std::filesystem::path& p, const std::string& suffix);
+
+}  // namespace vistf::cli
