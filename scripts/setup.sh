@@ -6,17 +6,19 @@
 #
 #   scripts/setup.sh            install, build, run the main job
 #   scripts/setup.sh --no-run   install and build only
-#   scripts/setup.sh --sanitize  build with AddressSanitizer + UBSan (RelWithDebInfo), as CI does
+#   scripts/setup.sh --sanitize  build with AddressSanitizer + UBSan (-O1 -g1), as CI does
 #                                (combine with --no-run)
+#   scripts/setup.sh --no-bench  leave the benchmarks (bench/) out of the build, as CI does
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-run=1 sanitize=OFF build_type=Release
+run=1 sanitize=OFF build_type=Release bench=ON
 for arg in "$@"; do
   case "$arg" in
     --no-run) run=0 ;;
     --sanitize) sanitize=ON build_type=RelWithDebInfo ;;
-    *) echo "setup: unknown option $arg (known: --no-run, --sanitize)" >&2; exit 2 ;;
+    --no-bench) bench=OFF ;;
+    *) echo "setup: unknown option $arg (known: --no-run, --sanitize, --no-bench)" >&2; exit 2 ;;
   esac
 done
 
@@ -26,6 +28,7 @@ packages=(
   libglfw3-dev libglm-dev libeigen3-dev libimgui-dev libgtest-dev
   zlib1g-dev nlohmann-json3-dev libstb-dev libgdcm-dev libgdcm-tools libspectra-dev
   clang libclang-rt-14-dev
+  xvfb xauth
   mricron-data
 )
 missing=()
@@ -41,7 +44,7 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 
-cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=$build_type -DVISTF_SANITIZE=$sanitize
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=$build_type -DVISTF_SANITIZE=$sanitize -DVISTF_BUILD_BENCH=$bench
 cmake --build build
 
 if [ $run = 1 ]; then
