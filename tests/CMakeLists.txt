@@ -77,6 +77,12 @@ gtest_discover_tests(gpu_tests TEST_PREFIX "discrete_memory." TEST_FILTER "-*Aut
 vistf_test(cli_tests cli/test_stderr_progress.cpp ${CMAKE_SOURCE_DIR}/ui/cli/stderr_progress.cpp cli/test_cli.cpp cli/test_cli_readme.cpp cli/test_cli_outputs.cpp cli/test_cli_render.cpp cli/test_cli_ncut.cpp cli/test_cli_attention.cpp cli/test_cli_cluster.cpp cli/test_cli_rules.cpp)
 add_dependencies(cli_tests vistf)
 
+# The viewer: its window-free logic, and scripts run under Xvfb (tests/viewer/test_viewer_scripts.cpp).
+vistf_test(viewer_tests viewer/test_viewer_logic.cpp viewer/test_viewer_scripts.cpp)
+target_link_libraries(viewer_tests PRIVATE vistf_viewer_logic)
+target_compile_definitions(viewer_tests PRIVATE VISTF_VIEWER="$<TARGET_FILE:vistf-viewer>")
+add_dependencies(viewer_tests vistf-viewer)
+
 # libFuzzer targets need clang; build them as a sub-project and run each for a short time.
 if(VISTF_BUILD_FUZZERS)
   find_program(CLANGXX clang++)

@@ -21,3 +21,31 @@ target_link_libraries(vistf PRIVATE vistf_core)
 vistf_warnings(vistf)
 # Other tools call build/vistf: keep it at the top of the build tree.
 set_target_properties(vistf PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# The desktop viewer: GLFW + Vulkan swapchain + Dear ImGui (Debian's libimgui-dev ships the
+# library and, as sources, the GLFW and Vulkan backends, compiled here).
+find_package(glfw3 3.3 REQUIRED)
+find_path(IMGUI_INCLUDE_DIR imgui.h PATH_SUFFIXES imgui REQUIRED)
+find_library(IMGUI_LIBRARY imgui REQUIRED)
+set(IMGUI_BACKENDS /usr/share/doc/libimgui-dev/examples/backends CACHE PATH "Dear ImGui's backend sources")
+add_library(vistf_imgui_backends STATIC ${IMGUI_BACKENDS}/imgui_impl_glfw.cpp ${IMGUI_BACKENDS}/imgui_impl_vulkan.cpp)
+target_include_directories(vistf_imgui_backends SYSTEM PUBLIC ${IMGUI_INCLUDE_DIR} ${IMGUI_INCLUDE_DIR}/backends)
+target_link_libraries(vistf_imgui_backends PUBLIC ${IMGUI_LIBRARY} ${STB_LIBRARY} glfw Vulkan::Vulkan)
+
+# What the viewer does without a window (scripts, camera gestures) is a library the unit
+# tests link too.
+add_library(vistf_viewer_logic STATIC viewer/script.cpp viewer/camera_control.cpp)
+target_link_libraries(vistf_viewer_logic PUBLIC vistf_core)
+vistf_warnings(vistf_viewer_logic)
+
+add_executable(vistf-viewer
+  viewer/main.cpp
+  viewer/app.cpp
+  viewer/presenter.cpp
+  viewer/scene.cpp
+  viewer/panels.cpp
+  viewer/auto_tf_job.cpp
+)
+target_link_libraries(vistf-viewer PRIVATE vistf_viewer_logic vistf_imgui_backends)
+vistf_warnings(vistf-viewer)
+set_target_properties(vistf-viewer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -52,7 +52,8 @@ Camera make_camera(const CameraSpec& spec, const Vec3& extent_mm) {
     c.forward = {-dir[0], -dir[1], -dir[2]};
     c.right = normalized(cross(c.forward, world_up));
     c.up = cross(c.right, c.forward);
-    c.half_extent = spec.orthographic ? radius * 1.02 : std::tan(half_fov);
+    c.half_extent = (spec.orthographic ? radius * 1.02 : std::tan(half_fov)) / std::max(spec.zoom, 1e-6);
+    for (int k = 0; k < 3; ++k) c.eye[k] += (c.right[k] * spec.pan[0] + c.up[k] * spec.pan[1]) * radius;
     return c;
 }
 

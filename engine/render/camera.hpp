@@ -21,6 +21,10 @@ struct CameraSpec {
     double fov_deg = 30;  ///< vertical field of view (perspective)
     bool orthographic = false;
     std::optional<std::string> axis_view;  ///< "+x" ... "-z" overrides azimuth/elevation
+    /// Magnification of the image (1: the volume just fits): the field narrows by this factor.
+    double zoom = 1;
+    /// Shift of the point looked at, in bounding-sphere radii along the image's right and up.
+    std::array<double, 2> pan{0, 0};
 };
 
 struct Camera {

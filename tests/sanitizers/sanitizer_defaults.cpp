@@ -9,7 +9,11 @@
 extern "C" const char* __lsan_default_suppressions() {
     return "leak:libvulkan_lvp.so\n"
            "leak:libLLVM-15.so\n"
-           "leak:libVkLayer_khronos_validation.so\n";
+           "leak:libVkLayer_khronos_validation.so\n"
+           // The viewer's window system: GLFW, Xlib and XCB keep per-display state to exit.
+           "leak:libglfw.so\n"
+           "leak:libX11.so\n"
+           "leak:libxcb.so\n";
 }
 
 extern "C" const char* __asan_default_options() {

@@ -1,0 +1,178 @@
+// build/vistf-viewer run by scripts under Xvfb on lavapipe, with Vulkan validation on: the
+// screenshots must show the panel, the 3-D view and the slices, change as the camera moves,
+// and survive resizing, bad files and closing during work. A validation message or a failed
+// script expectation makes the viewer exit 1, which fails the test.
+#include <cstdlib>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "engine/render/image_io.hpp"
+#include "engine/tf/transfer_function.hpp"
+#include "tests/support/paths.hpp"
+#include "tests/support/run_cli.hpp"
+
+namespace vistf::test {
+namespace {
+
+constexpr int kPanel = 380;  // ui/viewer/panels.hpp kPanelWidth
+
+struct Shot {
+    std::uint32_t width = 0, height = 0;
+    std::vector<std::uint8_t> rgba;
+    /// Fraction of pixels in [x0, x1) x [y0, y1) brighter than `grey` (any channel).
+    double lit(std::uint32_t x0, std::uint32_t y0, std::uint32_t x1, std::uint32_t y1, int grey = 40) const {
+        std::size_t n = 0, on = 0;
+        for (std::uint32_t y = y0; y < y1 && y < height; ++y)
+            for (std::uint32_t x = x0; x < x1 && x < width; ++x, ++n) {
+                const std::uint8_t* p = rgba.data() + (std::size_t{y} * width + x) * 4;
+                on += std::max({p[0], p[1], p[2]}) > grey;
+            }
+        return n ? double(on) / n : 0;
+    }
+    /// Mean absolute difference per channel against `o` over a region.
+    double diff(const Shot& o, std::uint32_t x0, std::uint32_t y0, std::uint32_t x1, std::uint32_t y1) const {
+        double s = 0;
+        std::size_t n = 0;
+        for (std::uint32_t y = y0; y < y1; ++y)
+            for (std::uint32_t x = x0; x < x1; ++x)
+                for (int c = 0; c < 3; ++c, ++n) s += std::abs(int(rgba[(std::size_t{y} * width + x) * 4 + c]) - int(o.rgba[(std::size_t{y} * width + x) * 4 + c]));
+        return n ? s / n : 0;
+    }
+};
+
+Shot read_shot(const std::filesystem::path& p) {
+    Shot s;
+    s.rgba = read_png_rgba(p, s.width, s.height);
+    return s;
+}
+
+bool have_xvfb() { return std::system("command -v xvfb-run >/dev/null 2>&1") == 0; }
+
+#define VISTF_REQUIRE_XVFB()                                                                                        \
+    do {                                                                                                            \
+        if (!have_xvfb()) {                                                                                         \
+            if (vistf::test::shared_data_required()) FAIL() << "xvfb-run is missing (scripts/setup.sh installs xvfb)"; \
+            GTEST_SKIP() << "skipped: xvfb-run is not installed (apt-get install xvfb xauth)";                       \
+        }                                                                                                           \
+    } while (0)
+
+CliResult run_command(const std::filesystem::path& dir, const std::string& command) {
+    const std::string cmd = command + " >'" + (dir / "out.txt").string() + "' 2>'" + (dir / "err.txt").string() + "'";
+    const int status = std::system(cmd.c_str());
+    CliResult r;
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = slurp(dir / "out.txt");
+    r.err = slurp(dir / "err.txt");
+    return r;
+}
+
+/// Writes `script` beside the test's outputs and runs the viewer on it under Xvfb.
+CliResult run_viewer(const std::filesystem::path& dir, const std::string& script, const std::string& extra = "--size 1000x700") {
+    const auto path = dir / "script.json";
+    std::ofstream(path) << script;
+    return run_command(dir, "VISTF_VALIDATION=1 xvfb-run -a -s '-screen 0 1600x1000x24' '" + std::string(VISTF_VIEWER) + "' --script '" + path.string() + "' " + extra);
+}
+
+std::string q(const std::filesystem::path& p) { return "\"" + p.string() + "\""; }
+
+TEST(Viewer, OpensAVolumeAndShowsPanelViewAndSlices) {
+    VISTF_REQUIRE_XVFB();
+    const auto vol = shared_data("sim/neghip.slc");
+    VISTF_REQUIRE_SHARED(vol);
+    const auto dir = scratch_dir();
+    const auto shot = dir / "shot.png";
+    const auto r = run_viewer(dir, "[{\"open\": " + q(vol) + "}, {\"expect\": {\"error\": false}}, {\"screenshot\": " + q(shot) + "}]");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const Shot s = read_shot(shot);
+    ASSERT_EQ(s.width, 1000u);
+    ASSERT_EQ(s.height, 700u);
+    const std::uint32_t strip = std::min((1000u - kPanel) / 3, 700u / 3), view_h = 700 - strip;
+    EXPECT_GT(s.lit(0, 0, kPanel, 700, 90), 0.02) << "the panel (text, widgets) is missing";
+    EXPECT_GT(s.lit(kPanel, 0, 1000, view_h), 0.05) << "the 3-D view shows no volume";
+    for (int i = 0; i < 3; ++i) {
+        const std::uint32_t x0 = kPanel + i * ((1000 - kPanel) / 3);
+        EXPECT_GT(s.lit(x0, view_h, x0 + (1000 - kPanel) / 3, 700), 0.05) << "slice " << i << " is blank";
+    }
+}
+
+TEST(Viewer, TheViewChangesWhenTheCameraMovesAndThePanelDoesNot) {
+    VISTF_REQUIRE_XVFB();
+    const auto vol = shared_data("sim/neghip.slc");
+    VISTF_REQUIRE_SHARED(vol);
+    const auto dir = scratch_dir();
+    const auto a = dir / "a.png", b = dir / "b.png", c = dir / "c.png";
+    const auto r = run_viewer(dir, "[{\"open\": " + q(vol) + "}, {\"screenshot\": " + q(a) + "}, {\"drag\": {\"dx\": 150, \"dy\": 40}}, {\"screenshot\": " +
+                                       q(b) + "}, {\"camera\": {\"view\": \"+x\"}}, {\"scroll\": 3}, {\"screenshot\": " + q(c) + "}]");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const Shot sa = read_shot(a), sb = read_shot(b), sc = read_shot(c);
+    const std::uint32_t view_h = 700 - std::min((1000u - kPanel) / 3, 700u / 3);
+    EXPECT_GT(sa.diff(sb, kPanel, 0, 1000, view_h), 2.0) << "orbiting did not change the 3-D view";
+    EXPECT_GT(sb.diff(sc, kPanel, 0, 1000, view_h), 2.0) << "an axis view and zoom did not change it";
+    EXPECT_LT(sa.diff(sb, kPanel, view_h, 1000, 700), 0.01) << "the slices moved with the camera";
+    // Only the slider values of the view section change in the panel.
+    EXPECT_LT(sa.diff(sb, 0, 0, kPanel, 700), 3.0);
+}
+
+TEST(Viewer, RunsAutoTfFromItsPanelWithProgressAndShowsTheSegmentedHistogram) {
+    VISTF_REQUIRE_XVFB();
+    const auto vol = shared_data("sim/neghip.slc");
+    VISTF_REQUIRE_SHARED(vol);
+    const auto dir = scratch_dir();
+    const auto before = dir / "before.png", after = dir / "after.png", tf = dir / "tf.json";
+    const auto r = run_viewer(dir, "[{\"open\": " + q(vol) + "}, {\"panel\": \"auto-tf\"}, {\"set\": {\"name\": \"iterations\", \"value\": 3}}, {\"screenshot\": " +
+                                       q(before) + "}, {\"run\": \"auto-tf\"}, {\"wait\": \"auto-tf\"}, {\"expect\": {\"status\": \"auto TF done: D_JS\"}}, "
+                                       "{\"save-tf\": " + q(tf) + "}, {\"screenshot\": " + q(after) + "}]");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const Shot sb = read_shot(before), sa = read_shot(after);
+    const std::uint32_t view_h = 700 - std::min((1000u - kPanel) / 3, 700u / 3);
+    EXPECT_GT(sa.diff(sb, kPanel, 0, 1000, view_h), 2.0) << "the auto TF did not change the rendering";
+    EXPECT_GT(sa.diff(sb, 0, 0, kPanel, 700), 5.0) << "the panel shows neither the D_JS curve nor the histogram";
+    const TransferFunction saved = load_transfer_function(tf);
+    EXPECT_TRUE(saved.is_2d());
+    EXPECT_EQ(saved.provenance.value("input", ""), vol.string());
+}
+
+TEST(Viewer, ABadFileIsReportedInTheWindowAndTheViewerCarriesOn) {
+    VISTF_REQUIRE_XVFB();
+    const auto dir = scratch_dir();
+    const auto shot = dir / "shot.png";
+    const auto bad = corpus("bad/empty.nii");
+    const auto r = run_viewer(dir, "[{\"open\": " + q(bad) + "}, {\"expect\": {\"error\": true}}, {\"expect\": {\"status\": \"empty.nii\"}}, "
+                                   "{\"open\": " + q(dir / "missing.nii") + "}, {\"expect\": {\"status\": \"missing.nii\"}}, {\"tf\": \"no-such-preset\"}, "
+                                   "{\"expect\": {\"error\": true}}, {\"screenshot\": " + q(shot) + "}]");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.err.find("empty.nii"), std::string::npos) << r.err;
+    EXPECT_TRUE(std::filesystem::exists(shot));
+}
+
+TEST(Viewer, ResizingRecreatesTheSwapchainAndClosingCancelsWork) {
+    VISTF_REQUIRE_XVFB();
+    const auto vol = shared_data("sim/neghip.slc");
+    VISTF_REQUIRE_SHARED(vol);
+    const auto dir = scratch_dir();
+    const auto small = dir / "small.png", big = dir / "big.png";
+    const auto r = run_viewer(dir, "[{\"open\": " + q(vol) + "}, {\"resize\": [800, 600]}, {\"screenshot\": " + q(small) + "}, {\"resize\": [1200, 800]}, "
+                                   "{\"screenshot\": " + q(big) + "}, {\"set\": {\"name\": \"iterations\", \"value\": 50}}, {\"run\": \"auto-tf\"}, "
+                                   "{\"frames\": 2}, {\"close\": true}]");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const Shot s = read_shot(small), b = read_shot(big);
+    EXPECT_EQ(s.width, 800u);
+    EXPECT_EQ(s.height, 600u);
+    EXPECT_EQ(b.width, 1200u);
+    EXPECT_EQ(b.height, 800u);
+    EXPECT_GT(b.lit(kPanel, 0, 1200, 500), 0.05);
+}
+
+TEST(Viewer, AScriptWithATypoFailsBeforeAnyWindowOpens) {
+    const auto dir = scratch_dir();
+    const auto path = dir / "s.json";
+    std::ofstream(path) << R"([{"open": "x.nii"}, {"screenshoot": "a.png"}])";
+    // No Xvfb: the script is checked before the window is opened.
+    const auto r = run_command(dir, "DISPLAY= '" + std::string(VISTF_VIEWER) + "' --script '" + path.string() + "'");
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find("action 2: unknown action \"screenshoot\""), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace vistf::test

@@ -1,0 +1,567 @@
+#include "ui/viewer/app.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <deque>
+#include <filesystem>
+#include <memory>
+
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+#include <imgui_impl_glfw.h>
+
+#include "compute/autotf/diagnostics.hpp"
+#include "engine/gpu/context.hpp"
+#include "engine/render/image_io.hpp"
+#include "engine/tf/presets.hpp"
+#include "engine/util/errors.hpp"
+#include "ui/viewer/auto_tf_job.hpp"
+#include "ui/viewer/camera_control.hpp"
+#include "ui/viewer/panels.hpp"
+#include "ui/viewer/presenter.hpp"
+#include "ui/viewer/scene.hpp"
+#include "ui/viewer/script.hpp"
+
+namespace vistf::viewer {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+/// The camera stops "moving" this long after its last change: then the full frame is drawn.
+constexpr double kSettleSeconds = 0.2;
+
+struct Glfw {
+    Glfw() {
+        glfwSetErrorCallback([](int code, const char* what) { std::fprintf(stderr, "vistf-viewer: GLFW error %d: %s\n", code, what); });
+        if (!glfwInit()) throw DeviceError("cannot start GLFW: is there a display? (DISPLAY, or run under xvfb-run)");
+    }
+    ~Glfw() { glfwTerminate(); }
+};
+
+struct ImGuiContextGuard {
+    ImGuiContextGuard() {
+        IMGUI_CHECKVERSION();
+        ImGui::CreateContext();
+        ImGui::GetIO().IniFilename = nullptr;  // the layout is fixed; write nothing beside the user's files
+        ImGui::StyleColorsDark();
+    }
+    ~ImGuiContextGuard() { ImGui::DestroyContext(); }
+};
+
+struct GlfwBackendGuard {
+    explicit GlfwBackendGuard(GLFWwindow* w) {
+        if (!ImGui_ImplGlfw_InitForVulkan(w, true)) throw DeviceError("Dear ImGui's GLFW backend failed to start");
+    }
+    ~GlfwBackendGuard() { ImGui_ImplGlfw_Shutdown(); }
+};
+
+/// The view rectangles for a window of `w` x `h`.
+struct Layout {
+    Rect view;
+    std::array<Rect, 3> slices;  // axial, coronal, sagittal, left to right
+    bool show_slices = false;
+};
+
+Layout layout_for(int w, int h, bool slices) {
+    Layout l;
+    const int x0 = kPanelWidth, width = std::max(w - x0, 0);
+    const int strip = slices ? std::min(width / 3, h / 3) : 0;
+    l.view = {x0, 0, width, std::max(h - strip, 0)};
+    l.show_slices = slices && strip > 0;
+    for (int i = 0; i < 3; ++i) l.slices[i] = {x0 + i * (width / 3), h - strip, width / 3, strip};
+    return l;
+}
+
+Pixels crop(const Pixels& p, int x, int y, const Rect& clip, int& out_x, int& out_y) {
+    const int x0 = std::max(x, clip.x), y0 = std::max(y, clip.y);
+    const int x1 = std::min(x + static_cast<int>(p.width), clip.x + clip.width), y1 = std::min(y + static_cast<int>(p.height), clip.y + clip.height);
+    Pixels out;
+    out_x = x0;
+    out_y = y0;
+    if (x1 <= x0 || y1 <= y0) return out;
+    out.width = static_cast<std::uint32_t>(x1 - x0);
+    out.height = static_cast<std::uint32_t>(y1 - y0);
+    out.rgba.resize(std::size_t{out.width} * out.height * 4);
+    for (std::uint32_t r = 0; r < out.height; ++r)
+        std::copy_n(p.rgba.data() + ((std::size_t(r) + (y0 - y)) * p.width + (x0 - x)) * 4, out.width * 4, out.rgba.data() + std::size_t(r) * out.width * 4);
+    return out;
+}
+
+class App {
+public:
+    explicit App(const ViewerOptions& o);
+    int run();
+
+private:
+    void frame();
+    void step_script();
+    void run_action(const Action& a);
+    void handle(const Requests& r);
+    void handle_mouse(const Layout& l);
+    void apply_drag(const std::string& button, double dx, double dy, double view_height);
+    void open(const std::string& path);
+    void set_tf(const TransferFunction& tf, const std::string& what);
+    void set_status(const std::string& s, bool error) {
+        state_.status = s;
+        state_.status_is_error = error;
+        if (error) std::fprintf(stderr, "vistf-viewer: %s\n", s.c_str());
+    }
+    void camera_changed() {
+        view_dirty_ = true;
+        last_motion_ = Clock::now();
+    }
+    void collect_job();
+    void reset_slices();
+    bool up_to_date() const { return !view_dirty_ && !coarse_shown_ && !slices_dirty_; }
+    bool job_running() const { return job_ && !job_->finished(); }
+
+    ViewerOptions options_;
+    std::vector<Action> script_;  // loaded before any window: a typo fails at once
+    Glfw glfw_;
+    GLFWwindow* window_ = nullptr;
+    std::unique_ptr<gpu::Context> ctx_;
+    ImGuiContextGuard imgui_;
+    std::unique_ptr<GlfwBackendGuard> glfw_backend_;
+    std::unique_ptr<Presenter> presenter_;
+    std::unique_ptr<Scene> scene_;
+    ViewerState state_;
+    std::unique_ptr<AutoTfJob> job_;
+    std::vector<double> last_js_;
+    std::optional<Pixels> histogram_;
+    std::deque<std::string> dropped_;
+    // Script.
+    std::size_t next_action_ = 0;
+    std::optional<std::string> waiting_for_;
+    std::optional<std::string> pending_screenshot_;
+    int frames_left_ = 0;
+    int failures_ = 0;
+    // What is on screen.
+    Pixels view_pixels_;
+    std::array<Pixels, 3> slice_pixels_;
+    Layout shown_layout_;
+    bool view_dirty_ = true, slices_dirty_ = true, coarse_shown_ = false;
+    Clock::time_point last_motion_ = Clock::now() - std::chrono::seconds(1);
+    int coarse_divisor_ = 4;
+    double frame_ms_ = 0, render_ms_ = 0;
+};
+
+App::App(const ViewerOptions& o) : options_(o), script_(o.script ? load_script(*o.script) : std::vector<Action>{}) {
+    glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);
+    window_ = glfwCreateWindow(static_cast<int>(o.width), static_cast<int>(o.height), "vistf", nullptr, nullptr);
+    if (!window_) throw DeviceError("cannot open a window (is there a display? run under xvfb-run for headless use)");
+    if (!glfwVulkanSupported()) throw DeviceError("GLFW finds no Vulkan loader");
+    glfwSetWindowUserPointer(window_, this);
+    glfwSetDropCallback(window_, [](GLFWwindow* w, int n, const char** paths) {
+        auto* app = static_cast<App*>(glfwGetWindowUserPointer(w));
+        for (int i = 0; i < n; ++i) app->dropped_.emplace_back(paths[i]);
+    });
+    gpu::ContextOptions co;
+    co.device_name = o.device;
+    ctx_ = std::make_unique<gpu::Context>(gpu::with_environment(co));
+    glfw_backend_ = std::make_unique<GlfwBackendGuard>(window_);
+    presenter_ = std::make_unique<Presenter>(window_, ctx_->validation_enabled(), ctx_->device_name());
+    scene_ = std::make_unique<Scene>(*ctx_);
+    if (const auto tf = find_preset("mr-brain")) {
+        scene_->set_tf(*tf);
+        state_.tf_label = "mr-brain";
+    }
+    if (o.open) dropped_.push_back(*o.open);  // opened like a dropped file, errors shown the same way
+}
+
+void App::open(const std::string& path) {
+    try {
+        if (path.ends_with(".json")) {  // a TF; the volume it was made for comes along
+            TransferFunction tf = load_transfer_function(path);
+            if (tf.provenance.contains("input") && tf.provenance["input"].is_string()) {
+                const std::string input = tf.provenance["input"].get<std::string>();
+                if (!scene_->has_volume() || scene_->path() != input) open(input);
+            }
+            set_tf(tf, path);
+            state_.tf_path = path;
+            return;
+        }
+        scene_->open(path);
+        const auto& dims = scene_->volume().dims;
+        for (int a = 0; a < 3; ++a) state_.slice[a] = static_cast<int>(dims[a] / 2);
+        reset_slices();
+        state_.open_path = path;
+        view_dirty_ = true;
+        histogram_.reset();
+        last_js_.clear();
+        set_status("opened " + path, false);
+    } catch (const std::exception& e) {
+        set_status(e.what(), true);
+    }
+}
+
+void App::reset_slices() {
+    const auto w = scene_->default_window();
+    state_.window = w[0];
+    state_.level = w[1];
+    slices_dirty_ = true;
+}
+
+void App::set_tf(const TransferFunction& tf, const std::string& what) {
+    scene_->set_tf(tf);
+    state_.tf_label = std::filesystem::path(what).filename().string();
+    view_dirty_ = true;
+    set_status("transfer function: " + what, false);
+}
+
+void App::collect_job() {
+    if (!job_ || !job_->finished()) return;
+    if (auto r = job_->take_result()) {
+        last_js_ = r->js_divergence();
+        r->tf.provenance["input"] = scene_->path();
+        const AutoTfDiagnostics d = auto_tf_diagnostics(*r);
+        histogram_ = Pixels{d.histogram.width, d.histogram.height, d.histogram.to_rgba8()};
+        char msg[160];
+        if (last_js_.empty()) std::snprintf(msg, sizeof msg, "auto TF done");
+        else std::snprintf(msg, sizeof msg, "auto TF done: D_JS %.4f -> %.4f", last_js_.front(), last_js_.back());
+        set_tf(r->tf, "auto TF");
+        set_status(msg, false);
+    } else {
+        set_status("auto TF: " + job_->error(), job_->error() != "cancelled");
+    }
+    job_.reset();
+}
+
+void App::handle(const Requests& r) {
+    if (r.open) open(*r.open);
+    if (r.preset) {
+        if (const auto tf = find_preset(*r.preset)) set_tf(*tf, *r.preset);
+    }
+    if (r.load_tf) {
+        try {
+            set_tf(load_transfer_function(*r.load_tf), *r.load_tf);
+        } catch (const std::exception& e) {
+            set_status(e.what(), true);
+        }
+    }
+    if (r.save_tf) {
+        try {
+            if (!scene_->has_volume()) throw UsageError("open a volume before saving its TF");
+            save_transfer_function(*r.save_tf, pin_domains(scene_->tf(), scene_->render_data()));
+            set_status("wrote " + *r.save_tf, false);
+        } catch (const std::exception& e) {
+            set_status(e.what(), true);
+        }
+    }
+    if (r.reset_camera) {
+        state_.camera = CameraSpec{};
+        camera_changed();
+    }
+    if (r.view_changed) camera_changed();
+    if (r.slices_changed) slices_dirty_ = true;
+    if (r.reset_window && scene_->has_volume()) reset_slices();
+    if (r.cancel_auto_tf && job_) job_->cancel();
+    if (r.run_auto_tf && !job_running()) {
+        if (!scene_->has_volume()) {
+            set_status("open a volume before running auto TF", true);
+        } else {
+            AutoTfParams p;
+            const AutoTfSettings& s = state_.auto_tf;
+            p.target = kAutoTfTargets[std::clamp(s.target, 0, 3)];
+            p.target_params.threshold = s.threshold;
+            if (s.use_prior) {
+                p.target_params.prior_intensity = s.prior_intensity;
+                p.target_params.prior_sigma = s.prior_sigma;
+            }
+            p.newton.iterations = s.iterations;
+            p.color.ncut.seed = 0;
+            try {
+                validate(p);
+                job_ = std::make_unique<AutoTfJob>(*ctx_, scene_->render_data(), p);
+                set_status("auto TF running", false);
+            } catch (const std::exception& e) {
+                set_status(e.what(), true);
+            }
+        }
+    }
+}
+
+void App::apply_drag(const std::string& button, double dx, double dy, double view_height) {
+    if (button == "left") orbit(state_.camera, dx, dy);
+    else if (button == "right") zoom(state_.camera, -dy / 40.0);
+    else pan(state_.camera, dx, dy, view_height);
+    camera_changed();
+}
+
+void App::handle_mouse(const Layout& l) {
+    ImGuiIO& io = ImGui::GetIO();
+    if (io.WantCaptureMouse || !l.view.contains(io.MousePos.x, io.MousePos.y)) return;
+    const double dx = io.MouseDelta.x, dy = io.MouseDelta.y;
+    if (io.MouseWheel != 0) {
+        zoom(state_.camera, io.MouseWheel);
+        camera_changed();
+    }
+    if (dx == 0 && dy == 0) return;
+    if (io.MouseDown[0] && io.KeyShift) apply_drag("middle", dx, dy, l.view.height);
+    else if (io.MouseDown[0]) apply_drag("left", dx, dy, l.view.height);
+    else if (io.MouseDown[1]) apply_drag("right", dx, dy, l.view.height);
+    else if (io.MouseDown[2]) apply_drag("middle", dx, dy, l.view.height);
+}
+
+void App::run_action(const Action& a) {
+    const auto& v = a.arg;
+    if (a.kind == "open") open(v.get<std::string>());
+    else if (a.kind == "tf") {
+        try {
+            set_tf(load_tf_or_preset(v.get<std::string>()), v.get<std::string>());
+        } catch (const std::exception& e) {
+            set_status(e.what(), true);
+        }
+    } else if (a.kind == "save-tf") {
+        Requests r;
+        r.save_tf = v.get<std::string>();
+        handle(r);
+    } else if (a.kind == "camera") {
+        CameraSpec& c = state_.camera;
+        if (v.contains("view")) {
+            if (!is_axis_view(v["view"].get<std::string>())) throw UsageError(a.where + ": unknown view " + v["view"].dump());
+            c.axis_view = v["view"].get<std::string>();
+        }
+        if (v.contains("azimuth") || v.contains("elevation")) c = orbit_equivalent(c);
+        if (v.contains("azimuth")) c.azimuth_deg = v["azimuth"].get<double>();
+        if (v.contains("elevation")) c.elevation_deg = std::clamp(v["elevation"].get<double>(), -87.0, 87.0);
+        if (v.contains("zoom")) c.zoom = std::clamp(v["zoom"].get<double>(), 0.1, 50.0);
+        if (v.contains("ortho")) c.orthographic = v["ortho"].get<bool>();
+        camera_changed();
+    } else if (a.kind == "drag") {
+        apply_drag(v.value("button", std::string("left")), v["dx"].get<double>(), v["dy"].get<double>(), shown_layout_.view.height);
+    } else if (a.kind == "scroll") {
+        zoom(state_.camera, v.get<double>());
+        camera_changed();
+    } else if (a.kind == "panel") {
+        state_.force_open_panel = v.get<std::string>();
+    } else if (a.kind == "set") {
+        const std::string name = v["name"].get<std::string>();
+        const auto& x = v["value"];
+        const auto num = [&] {
+            if (!x.is_number()) throw UsageError(a.where + ": \"" + name + "\" takes a number");
+            return x.get<double>();
+        };
+        const auto flag = [&] {
+            if (!x.is_boolean()) throw UsageError(a.where + ": \"" + name + "\" takes true or false");
+            return x.get<bool>();
+        };
+        AutoTfSettings& s = state_.auto_tf;
+        if (name == "window") state_.window = std::max(num(), 1e-9), slices_dirty_ = true;
+        else if (name == "level") state_.level = num(), slices_dirty_ = true;
+        else if (name.starts_with("slice-")) state_.slice[name[6] - 'x'] = std::max(0, static_cast<int>(num())), slices_dirty_ = true;
+        else if (name == "show-slices") state_.show_slices = flag(), view_dirty_ = slices_dirty_ = true;
+        else if (name == "shading") state_.shading = flag(), view_dirty_ = true;
+        else if (name == "step") state_.step = std::clamp(num(), 0.1, 2.0), view_dirty_ = true;
+        else if (name == "exposure") state_.auto_exposure = false, state_.exposure = std::clamp(num(), 1.0, 16.0), view_dirty_ = true;
+        else if (name == "threshold") s.threshold = std::clamp(num(), 1e-8, 1e-2);
+        else if (name == "use-prior") s.use_prior = flag();
+        else if (name == "prior-intensity") s.prior_intensity = std::clamp(num(), 0.0, 255.0);
+        else if (name == "prior-sigma") s.prior_sigma = std::clamp(num(), 1.0, 100.0);
+        else if (name == "iterations") s.iterations = std::clamp(static_cast<int>(num()), 0, 50);
+        else if (name == "target") {
+            if (!x.is_string()) throw UsageError(a.where + ": \"target\" takes int, gmag, occ-int or occ-gmag");
+            const auto it = std::find(std::begin(kAutoTfTargets), std::end(kAutoTfTargets), x.get<std::string>());
+            if (it == std::end(kAutoTfTargets)) throw UsageError(a.where + ": \"target\" takes int, gmag, occ-int or occ-gmag");
+            s.target = static_cast<int>(it - std::begin(kAutoTfTargets));
+        }
+    } else if (a.kind == "run") {
+        Requests r;
+        r.run_auto_tf = true;
+        handle(r);
+    } else if (a.kind == "cancel") {
+        if (job_) job_->cancel();
+    } else if (a.kind == "wait") {
+        waiting_for_ = v.get<std::string>();
+    } else if (a.kind == "frames") {
+        frames_left_ = v.get<int>();
+    } else if (a.kind == "resize") {
+        const int w = v[0].get<int>(), h = v[1].get<int>();
+        if (w == 0 || h == 0) glfwIconifyWindow(window_);
+        else {
+            glfwRestoreWindow(window_);
+            glfwSetWindowSize(window_, w, h);
+        }
+        frames_left_ = 3;  // let the window system answer
+    } else if (a.kind == "screenshot") {
+        pending_screenshot_ = v.get<std::string>();
+        waiting_for_ = "render";
+    } else if (a.kind == "expect") {
+        bool ok = true;
+        std::string what;
+        if (v.contains("status")) {
+            ok = state_.status.find(v["status"].get<std::string>()) != std::string::npos;
+            what = "status containing \"" + v["status"].get<std::string>() + "\"";
+        } else {
+            ok = state_.status_is_error == v["error"].get<bool>();
+            what = v["error"].get<bool>() ? "an error" : "no error";
+        }
+        if (!ok) {
+            ++failures_;
+            std::fprintf(stderr, "vistf-viewer: %s: expected %s; the status is \"%s\"\n", a.where.c_str(), what.c_str(), state_.status.c_str());
+        }
+    } else if (a.kind == "close") {
+        glfwSetWindowShouldClose(window_, GLFW_TRUE);
+    }
+}
+
+void App::step_script() {
+    if (frames_left_ > 0) {
+        --frames_left_;
+        return;
+    }
+    if (waiting_for_) {
+        if (*waiting_for_ == "auto-tf" && (job_running() || job_)) return;
+        if (*waiting_for_ == "render" && !up_to_date()) return;
+        waiting_for_.reset();
+        if (pending_screenshot_) return;  // taken by this frame
+    }
+    if (next_action_ < script_.size()) {
+        const Action& a = script_[next_action_++];
+        try {
+            run_action(a);
+        } catch (const std::exception& e) {
+            ++failures_;
+            std::fprintf(stderr, "vistf-viewer: %s: %s\n", a.where.c_str(), e.what());
+        }
+    } else if (options_.screenshot && !pending_screenshot_) {
+        pending_screenshot_ = *options_.screenshot;
+        options_.screenshot.reset();
+        waiting_for_ = "render";
+    } else if (!pending_screenshot_) {
+        glfwSetWindowShouldClose(window_, GLFW_TRUE);
+    }
+}
+
+void App::frame() {
+    const auto start = Clock::now();
+    while (!dropped_.empty()) {
+        const std::string p = dropped_.front();
+        dropped_.pop_front();
+        open(p);
+    }
+    collect_job();
+    ImGui_ImplGlfw_NewFrame();
+    ImGui::NewFrame();
+    int w = 0, h = 0;
+    glfwGetFramebufferSize(window_, &w, &h);
+    const Layout l = layout_for(w, h, state_.show_slices && scene_->has_volume());
+    if (l.view.width != shown_layout_.view.width || l.view.height != shown_layout_.view.height) view_dirty_ = true;
+    if (l.show_slices != shown_layout_.show_slices || l.slices[0].width != shown_layout_.slices[0].width) slices_dirty_ = true;
+    shown_layout_ = l;
+    handle_mouse(l);
+    Requests req;
+    PanelFacts facts{scene_.get(), job_.get(), last_js_, histogram_.has_value(), histogram_ ? static_cast<int>(histogram_->width) : 0,
+                     histogram_ ? static_cast<int>(histogram_->height) : 0, ctx_->device_name(), frame_ms_, render_ms_};
+    draw_panels(state_, req, facts, h);
+    ImGui::Render();
+    handle(req);
+
+    // The 3-D view: coarse while the camera moves, full once it has settled.
+    if (scene_->has_volume() && l.view.width > 0 && l.view.height > 0) {
+        scene_->settings.shading = state_.shading;
+        scene_->settings.step = state_.step;
+        scene_->settings.exposure = state_.auto_exposure ? 0 : state_.exposure;
+        const bool moving = seconds_since(last_motion_) < kSettleSeconds && !options_.script;
+        if (view_dirty_ || (coarse_shown_ && !moving)) {
+            const auto t = Clock::now();
+            const int divisor = moving ? coarse_divisor_ : 1;
+            try {
+                view_pixels_ = scene_->render(state_.camera, static_cast<std::uint32_t>(l.view.width), static_cast<std::uint32_t>(l.view.height), divisor);
+            } catch (const std::exception& e) {
+                set_status(std::string("render: ") + e.what(), true);
+                view_pixels_ = {};
+            }
+            const double ms = 1000 * seconds_since(t);
+            if (moving) {  // keep coarse frames near 30 per second
+                if (ms > 33 && coarse_divisor_ < 8) ++coarse_divisor_;
+                else if (ms < 10 && coarse_divisor_ > 2) --coarse_divisor_;
+            } else {
+                render_ms_ = ms;
+            }
+            coarse_shown_ = moving;
+            view_dirty_ = false;
+        }
+    } else {
+        view_pixels_ = {};
+        view_dirty_ = coarse_shown_ = false;
+    }
+    if (slices_dirty_ && l.show_slices) {
+        const SliceAxis axes[] = {SliceAxis::axial, SliceAxis::coronal, SliceAxis::sagittal};
+        for (int i = 0; i < 3; ++i) {
+            const int axis = static_cast<int>(axes[i]);
+            slice_pixels_[i] = scene_->slice(axes[i], static_cast<std::size_t>(std::max(state_.slice[axis], 0)), state_.window, state_.level,
+                                             static_cast<std::uint32_t>(std::max(l.slices[i].width - 2, 1)),
+                                             static_cast<std::uint32_t>(std::max(l.slices[i].height - 2, 1)));
+        }
+    }
+    slices_dirty_ = false;
+
+    if (presenter_->begin_frame()) {
+        presenter_->blit(view_pixels_, l.view.x, l.view.y, Layer::under);
+        if (l.show_slices)
+            for (int i = 0; i < 3; ++i) presenter_->blit(slice_pixels_[i], l.slices[i].x + 1, l.slices[i].y + 1, Layer::under);
+        if (histogram_ && state_.histogram_image.width > 0) {
+            const Rect& r = state_.histogram_image;
+            const Pixels scaled = resize_nearest(*histogram_, static_cast<std::uint32_t>(r.width), static_cast<std::uint32_t>(r.height));
+            int x = 0, y = 0;
+            const Pixels visible = crop(scaled, r.x, r.y, state_.panel_clip, x, y);
+            presenter_->blit(visible, x, y, Layer::over);
+        }
+        const bool shoot = pending_screenshot_ && !waiting_for_;
+        Pixels shot;
+        presenter_->end_frame(ImGui::GetDrawData(), shoot ? &shot : nullptr);
+        if (shoot) {
+            try {
+                write_png(*pending_screenshot_, shot.width, shot.height, shot.rgba);
+                std::fprintf(stderr, "vistf-viewer: wrote %s (%ux%u)\n", pending_screenshot_->c_str(), shot.width, shot.height);
+            } catch (const std::exception& e) {
+                ++failures_;
+                std::fprintf(stderr, "vistf-viewer: %s\n", e.what());
+            }
+            pending_screenshot_.reset();
+        }
+    } else if (pending_screenshot_ && !waiting_for_) {
+        ++failures_;
+        std::fprintf(stderr, "vistf-viewer: cannot take a screenshot of a minimised window\n");
+        pending_screenshot_.reset();
+    }
+    frame_ms_ = 1000 * seconds_since(start);
+}
+
+int App::run() {
+    while (!glfwWindowShouldClose(window_)) {
+        // Idle without a script: sleep until input, but wake for work in progress.
+        const bool busy = view_dirty_ || coarse_shown_ || slices_dirty_ || job_ || !dropped_.empty();
+        if (options_.script || options_.screenshot) glfwPollEvents();
+        else if (busy) glfwWaitEventsTimeout(0.05);
+        else glfwWaitEventsTimeout(0.5);
+        if (options_.script || options_.screenshot) step_script();
+        frame();
+    }
+    job_.reset();  // cancels and waits
+    auto messages = presenter_->validation_messages();
+    for (const auto& m : ctx_->validation_messages()) messages.push_back(m);
+    if (!messages.empty()) {
+        std::fprintf(stderr, "vistf-viewer: %zu Vulkan validation message(s)\n", messages.size());
+        return 1;
+    }
+    if (failures_) {
+        std::fprintf(stderr, "vistf-viewer: %d script action(s) failed\n", failures_);
+        return 1;
+    }
+    return 0;
+}
+
+}  // namespace
+
+int run_viewer(const ViewerOptions& options) {
+    App app(options);
+    return app.run();
+}
+
+}  // namespace vistf::viewer

@@ -1,0 +1,265 @@
+#include "ui/viewer/panels.hpp"
+
+#include <algorithm>
+#include <cfloat>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include <imgui.h>
+
+#include "engine/io/payload.hpp"
+#include "engine/render/camera.hpp"
+#include "engine/tf/presets.hpp"
+#include "ui/viewer/auto_tf_job.hpp"
+#include "ui/viewer/scene.hpp"
+
+namespace vistf::viewer {
+
+namespace {
+
+// Text input into a std::string (the Debian package ships imgui_stdlib's header only).
+bool input_text(const char* label, std::string& value) {
+    char buffer[1024];
+    const std::size_t n = std::min(value.size(), sizeof buffer - 1);
+    std::copy_n(value.data(), n, buffer);
+    buffer[n] = 0;
+    if (!ImGui::InputText(label, buffer, sizeof buffer)) return false;
+    value = buffer;
+    return true;
+}
+
+// One tab of the panel; scripts select one by name (ViewerState::force_open_panel).
+bool tab(const char* name, ViewerState& state) {
+    const bool forced = state.force_open_panel && *state.force_open_panel == name;
+    if (forced) state.force_open_panel.reset();
+    return ImGui::BeginTabItem(name, nullptr, forced ? ImGuiTabItemFlags_SetSelected : 0);
+}
+
+bool looks_like_volume(const std::filesystem::path& p) {
+    static const char* const exts[] = {".nii", ".gz", ".hdr", ".img", ".mgz", ".mgh", ".nrrd", ".nhdr", ".mha", ".mhd", ".vti", ".slc", ".dcm", ".raw"};
+    const std::string e = p.extension().string();
+    return std::any_of(std::begin(exts), std::end(exts), [&](const char* x) { return e == x; });
+}
+
+void file_section(ViewerState& state, Requests& req, const PanelFacts& facts) {
+    input_text("path", state.open_path);
+    if (ImGui::Button("Open") && !state.open_path.empty()) req.open = state.open_path;
+    ImGui::SameLine();
+    ImGui::TextDisabled("or drop a file on the window");
+    if (ImGui::TreeNode("browse")) {
+        namespace fs = std::filesystem;
+        std::error_code ec;
+        fs::path dir = fs::absolute(state.browse_dir, ec);
+        ImGui::TextWrapped("%s", dir.string().c_str());
+        if (ImGui::Selectable("..")) state.browse_dir = dir.parent_path().string();
+        std::vector<fs::directory_entry> entries;
+        for (fs::directory_iterator it(dir, fs::directory_options::skip_permission_denied, ec), end; !ec && it != end; it.increment(ec))
+            entries.push_back(*it);
+        std::sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) {
+            return a.is_directory() != b.is_directory() ? a.is_directory() : a.path().filename() < b.path().filename();
+        });
+        ImGui::BeginChild("entries", ImVec2(0, 160), true);
+        for (const auto& e : entries) {
+            const std::string name = e.path().filename().string();
+            if (e.is_directory()) {
+                // A DICOM series is a folder: open it, or step into it.
+                if (ImGui::Selectable((name + "/").c_str())) state.browse_dir = e.path().string();
+                ImGui::SameLine(ImGui::GetWindowWidth() - 60);
+                ImGui::PushID(name.c_str());
+                if (ImGui::SmallButton("open")) req.open = state.open_path = e.path().string();
+                ImGui::PopID();
+            } else if (looks_like_volume(e.path()) && ImGui::Selectable(name.c_str())) {
+                req.open = state.open_path = e.path().string();
+            }
+        }
+        ImGui::EndChild();
+        ImGui::TreePop();
+    }
+    if (facts.scene && facts.scene->has_volume()) {
+        const Volume& v = facts.scene->volume();
+        ImGui::Text("%zu x %zu x %zu %s (%s)", v.dims[0], v.dims[1], v.dims[2], std::string(scalar_name(v.type)).c_str(), v.format.c_str());
+        ImGui::Text("spacing %.3g x %.3g x %.3g mm", v.spacing[0], v.spacing[1], v.spacing[2]);
+        const auto& r = facts.scene->render_data().range;
+        ImGui::Text("values %.6g .. %.6g", r.min, r.max);
+    } else {
+        ImGui::TextDisabled("no volume open");
+    }
+}
+
+void view_section(ViewerState& state, Requests& req) {
+    for (const char* v : {"+x", "-x", "+y", "-y", "+z", "-z"}) {
+        if (ImGui::Button(v)) {
+            state.camera.axis_view = v;
+            req.view_changed = true;
+        }
+        ImGui::SameLine();
+    }
+    if (ImGui::Button("reset")) req.reset_camera = true;
+    float az = static_cast<float>(state.camera.azimuth_deg), el = static_cast<float>(state.camera.elevation_deg);
+    if (ImGui::SliderFloat("azimuth", &az, -180, 180, "%.0f deg")) {
+        state.camera.axis_view.reset();
+        state.camera.azimuth_deg = az;
+        req.view_changed = true;
+    }
+    if (ImGui::SliderFloat("elevation", &el, -87, 87, "%.0f deg")) {
+        state.camera.axis_view.reset();
+        state.camera.elevation_deg = el;
+        req.view_changed = true;
+    }
+    float zoom = static_cast<float>(state.camera.zoom);
+    if (ImGui::SliderFloat("zoom", &zoom, 0.1f, 50.0f, "%.2fx", ImGuiSliderFlags_Logarithmic)) {
+        state.camera.zoom = zoom;
+        req.view_changed = true;
+    }
+    req.view_changed |= ImGui::Checkbox("orthographic", &state.camera.orthographic);
+    ImGui::SameLine();
+    req.view_changed |= ImGui::Checkbox("shading", &state.shading);
+    float step = static_cast<float>(state.step);
+    if (ImGui::SliderFloat("step (voxels)", &step, 0.1f, 2.0f, "%.2f")) {
+        state.step = step;
+        req.view_changed = true;
+    }
+    req.view_changed |= ImGui::Checkbox("auto exposure", &state.auto_exposure);
+    if (!state.auto_exposure) {
+        float g = static_cast<float>(state.exposure);
+        if (ImGui::SliderFloat("gain", &g, 1, 16, "%.2f", ImGuiSliderFlags_Logarithmic)) {
+            state.exposure = g;
+            req.view_changed = true;
+        }
+    }
+    ImGui::TextDisabled("drag: left orbit, right zoom, middle/shift pan; wheel zoom");
+}
+
+void tf_section(ViewerState& state, Requests& req, const PanelFacts& facts) {
+    static const std::vector<std::string> names = preset_names();
+    if (!names.empty()) {
+        // Shows what is in use: a preset's name, "auto TF", or the file it came from.
+        if (ImGui::BeginCombo("preset", state.tf_label.c_str())) {
+            for (const auto& n : names)
+                if (ImGui::Selectable(n.c_str(), n == state.tf_label)) req.preset = n;
+            ImGui::EndCombo();
+        }
+    }
+    input_text("TF file", state.tf_path);
+    if (ImGui::Button("Load") && !state.tf_path.empty()) req.load_tf = state.tf_path;
+    ImGui::SameLine();
+    if (ImGui::Button("Save") && !state.tf_path.empty()) req.save_tf = state.tf_path;
+    if (!facts.scene) return;
+    const TransferFunction& tf = facts.scene->tf();
+    if (tf.rgba.empty()) return;
+    ImGui::Text("%s TF, %u x %u bins", tf.is_2d() ? "2-D" : "1-D", tf.intensity_bins, tf.gradient_bins);
+    if (tf.provenance.contains("method") && tf.provenance["method"].is_string())
+        ImGui::Text("made by %s", tf.provenance["method"].get<std::string>().c_str());
+    // Opacity over intensity (the largest over gradient bins): what the TF keeps visible.
+    std::vector<float> alpha(tf.intensity_bins, 0.0f);
+    for (std::uint32_t g = 0; g < tf.gradient_bins; ++g)
+        for (std::uint32_t i = 0; i < tf.intensity_bins; ++i) alpha[i] = std::max(alpha[i], tf.at(i, g)[3]);
+    ImGui::PlotLines("opacity", alpha.data(), static_cast<int>(alpha.size()), 0, "max over gradient", 0.0f, 1.0f, ImVec2(0, 60));
+}
+
+void slices_section(ViewerState& state, Requests& req, const PanelFacts& facts) {
+    req.slices_changed |= ImGui::Checkbox("show slices", &state.show_slices);
+    if (!facts.scene || !facts.scene->has_volume()) return;
+    const auto& dims = facts.scene->volume().dims;
+    const char* labels[] = {"sagittal (x)", "coronal (y)", "axial (z)"};
+    for (int a = 0; a < 3; ++a) req.slices_changed |= ImGui::SliderInt(labels[a], &state.slice[a], 0, static_cast<int>(dims[a]) - 1);
+    const auto& r = facts.scene->render_data().range;
+    const float span = static_cast<float>(std::max(r.max - r.min, 1e-9));
+    float window = static_cast<float>(state.window), level = static_cast<float>(state.level);
+    if (ImGui::SliderFloat("window", &window, span * 1e-3f, span, "%.4g", ImGuiSliderFlags_Logarithmic)) {
+        state.window = window;
+        req.slices_changed = true;
+    }
+    if (ImGui::SliderFloat("level", &level, static_cast<float>(r.min), static_cast<float>(r.max), "%.4g")) {
+        state.level = level;
+        req.slices_changed = true;
+    }
+    if (ImGui::Button("reset window")) req.reset_window = true;
+}
+
+void auto_tf_section(ViewerState& state, Requests& req, const PanelFacts& facts) {
+    AutoTfSettings& s = state.auto_tf;
+    ImGui::Combo("target", &s.target, kAutoTfTargets, IM_ARRAYSIZE(kAutoTfTargets));
+    // The thesis's interface (section 3.4): two sliders in the user's terms.
+    float scale = static_cast<float>(std::log10(s.threshold));
+    if (ImGui::SliderFloat("scale of visible structures", &scale, -8, -2, "1e%.1f"))
+        s.threshold = std::pow(10.0, scale);
+    ImGui::Checkbox("tissue type", &s.use_prior);
+    if (s.use_prior) {
+        float pi = static_cast<float>(s.prior_intensity), ps = static_cast<float>(s.prior_sigma);
+        if (ImGui::SliderFloat("intensity", &pi, 0, 255, "%.0f")) s.prior_intensity = pi;
+        if (ImGui::SliderFloat("width", &ps, 1, 100, "%.0f")) s.prior_sigma = ps;
+    }
+    ImGui::SliderInt("iterations", &s.iterations, 0, 50);
+    const bool running = facts.job && !facts.job->finished();
+    if (!running) {
+        if (ImGui::Button("Run auto TF")) req.run_auto_tf = true;
+    } else {
+        const auto [stage, fraction] = facts.job->progress();
+        ImGui::ProgressBar(static_cast<float>(fraction), ImVec2(-80, 0), stage.c_str());
+        ImGui::SameLine();
+        if (ImGui::Button("Cancel")) req.cancel_auto_tf = true;
+    }
+    const std::vector<double> js = running ? facts.job->js() : facts.last_js;
+    if (!js.empty()) {
+        std::vector<float> f(js.begin(), js.end());
+        char overlay[64];
+        std::snprintf(overlay, sizeof overlay, "D_JS %.4f -> %.4f", js.front(), js.back());
+        ImGui::PlotLines("D_JS", f.data(), static_cast<int>(f.size()), 0, overlay, 0.0f, FLT_MAX, ImVec2(0, 70));
+    }
+    if (facts.has_histogram_image) {
+        ImGui::TextUnformatted("segmented IGM histogram (gradient upwards)");
+        const float w = std::min(ImGui::GetContentRegionAvail().x, static_cast<float>(facts.histogram_width));
+        const float h = w * facts.histogram_height / std::max(facts.histogram_width, 1);
+        const ImVec2 at = ImGui::GetCursorScreenPos();
+        ImGui::Dummy(ImVec2(w, h));
+        state.histogram_image = {static_cast<int>(at.x), static_cast<int>(at.y), static_cast<int>(w), static_cast<int>(h)};
+    }
+}
+
+}  // namespace
+
+void draw_panels(ViewerState& state, Requests& req, const PanelFacts& facts, int height) {
+    ImGui::SetNextWindowPos(ImVec2(0, 0));
+    ImGui::SetNextWindowSize(ImVec2(static_cast<float>(kPanelWidth), static_cast<float>(height)));
+    ImGui::Begin("vistf", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+    ImGui::PushItemWidth(190);  // room for the labels on the right
+    if (!state.status.empty()) {
+        if (state.status_is_error) ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.45f, 0.4f, 1.0f));
+        ImGui::TextWrapped("%s", state.status.c_str());
+        if (state.status_is_error) ImGui::PopStyleColor();
+    }
+    ImGui::TextDisabled("%s | frame %.1f ms, render %.0f ms", facts.device.c_str(), facts.frame_ms, facts.render_ms);
+    ImGui::Separator();
+    state.histogram_image = {};
+    if (ImGui::BeginTabBar("sections")) {
+        if (tab("file", state)) {
+            file_section(state, req, facts);
+            ImGui::EndTabItem();
+        }
+        if (tab("view", state)) {
+            view_section(state, req);
+            ImGui::EndTabItem();
+        }
+        if (tab("tf", state)) {
+            tf_section(state, req, facts);
+            ImGui::EndTabItem();
+        }
+        if (tab("slices", state)) {
+            slices_section(state, req, facts);
+            ImGui::EndTabItem();
+        }
+        if (tab("auto-tf", state)) {
+            auto_tf_section(state, req, facts);
+            ImGui::EndTabItem();
+        }
+        ImGui::EndTabBar();
+    }
+    ImGui::PopItemWidth();
+    const ImVec2 pos = ImGui::GetWindowPos(), size = ImGui::GetWindowSize();
+    state.panel_clip = {static_cast<int>(pos.x), static_cast<int>(pos.y), static_cast<int>(size.x), static_cast<int>(size.y)};
+    ImGui::End();
+}
+
+}  // namespace vistf::viewer

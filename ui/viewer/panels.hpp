@@ -1,0 +1,32 @@
+#pragma once
+// The viewer's side panel: one Dear ImGui window with a tab per task (file, view, transfer
+// function, slices, auto TF). Panel code only reads the scene and edits ViewerState; whatever
+// needs the engine becomes a Request for the app. No Vulkan here.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ui/viewer/viewer_state.hpp"
+
+namespace vistf::viewer {
+
+class Scene;
+class AutoTfJob;
+
+/// What the panels show about work in progress and its results.
+struct PanelFacts {
+    const Scene* scene = nullptr;
+    const AutoTfJob* job = nullptr;             ///< running, or finished and not yet collected
+    std::vector<double> last_js;                ///< D_JS per evaluation of the last finished run
+    bool has_histogram_image = false;           ///< a segmented IGM histogram to show
+    int histogram_width = 0, histogram_height = 0;
+    std::string device;                         ///< where the engine renders
+    double frame_ms = 0, render_ms = 0;         ///< last frame, last 3-D render
+};
+
+inline constexpr int kPanelWidth = 380;
+
+/// Draws the panel at the window's left edge, `height` pixels high.
+void draw_panels(ViewerState& state, Requests& requests, const PanelFacts& facts, int height);
+
+}  // namespace vistf::viewer

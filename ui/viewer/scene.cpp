@@ -1,0 +1,113 @@
+#include "ui/viewer/scene.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "engine/render/exposure.hpp"
+#include "engine/volume/volume_stats.hpp"
+
+namespace vistf::viewer {
+
+void Scene::open(const std::string& path, const io::ReadOptions& options) {
+    // Everything is built aside and swapped in only when it all worked.
+    auto volume = std::make_unique<Volume>(io::read_volume(path, options));
+    auto data = std::make_unique<VolumeRenderData>(prepare_volume(*volume, tf_.gradient_max));
+    auto device_volume = std::make_unique<DeviceVolume>(ctx_, *data);
+    auto renderer = std::make_unique<GpuRenderer>(*device_volume);
+    const VolumeStats stats = compute_stats(*volume);
+    renderer_.reset();
+    device_volume_ = std::move(device_volume);
+    renderer_ = std::move(renderer);
+    render_data_ = std::move(data);
+    volume_ = std::move(volume);
+    prepared_gradient_max_ = tf_.gradient_max;
+    path_ = path;
+    const double lo = stats.percentiles[0], hi = stats.percentiles[4];
+    default_window_ = {std::max(hi - lo, 1e-9), 0.5 * (lo + hi)};
+    tf_data_.reset();
+}
+
+void Scene::set_tf(const TransferFunction& tf) {
+    tf_ = tf;
+    tf_data_.reset();
+}
+
+void Scene::prepare_for_tf() {
+    if (tf_.gradient_max != prepared_gradient_max_) {  // the gradients are normalised by it
+        auto data = std::make_unique<VolumeRenderData>(prepare_volume(*volume_, tf_.gradient_max));
+        auto device_volume = std::make_unique<DeviceVolume>(ctx_, *data);
+        auto renderer = std::make_unique<GpuRenderer>(*device_volume);
+        renderer_.reset();
+        device_volume_ = std::move(device_volume);
+        renderer_ = std::move(renderer);
+        render_data_ = std::move(data);
+        prepared_gradient_max_ = tf_.gradient_max;
+        tf_data_.reset();
+    }
+    if (!tf_data_ || tf_data_->step != settings.step) {
+        tf_data_ = prepare_tf(tf_, *render_data_, settings.step);
+        renderer_->set_transfer_function(*tf_data_);
+    }
+}
+
+Pixels Scene::render(const CameraSpec& camera, std::uint32_t width, std::uint32_t height, int divisor) {
+    if (!volume_ || width == 0 || height == 0) return {};
+    prepare_for_tf();
+    divisor = std::max(divisor, 1);
+    RenderSettings s = for_exposure(settings);
+    s.width = std::max<std::uint32_t>(width / divisor, 1);
+    s.height = std::max<std::uint32_t>(height / divisor, 1);
+    std::vector<RgbaImage> images{renderer_->render(make_render_params(make_camera(camera, render_data_->extent), s, *render_data_, *tf_data_))};
+    const bool full = divisor == 1;
+    const ExposureStats e = expose(images, full ? settings.exposure : gain_, settings.background);
+    if (full) gain_ = e.gain;
+    Pixels p{images[0].width, images[0].height, images[0].to_rgba8()};
+    return full ? p : resize_nearest(p, width, height);
+}
+
+Pixels Scene::slice(SliceAxis axis, std::size_t index, double window, double level, std::uint32_t width, std::uint32_t height) const {
+    Pixels out{width, height, std::vector<std::uint8_t>(std::size_t{width} * height * 4, 0)};
+    for (std::size_t i = 3; i < out.rgba.size(); i += 4) out.rgba[i] = 255;
+    if (!volume_ || width == 0 || height == 0) return out;
+    const Volume& v = *volume_;
+    const int fixed = static_cast<int>(axis);
+    const int u = fixed == 0 ? 1 : 0;  // to the right
+    const int w = fixed == 2 ? 1 : 2;  // upwards
+    index = std::min(index, v.dims[fixed] - 1);
+    const double mm_u = v.dims[u] * v.spacing[u], mm_w = v.dims[w] * v.spacing[w];
+    const double scale = std::min(width / mm_u, height / mm_w);  // pixels per mm
+    const auto pw = static_cast<std::uint32_t>(std::clamp(mm_u * scale, 1.0, double(width)));
+    const auto ph = static_cast<std::uint32_t>(std::clamp(mm_w * scale, 1.0, double(height)));
+    const std::uint32_t x0 = (width - pw) / 2, y0 = (height - ph) / 2;
+    const double lo = level - 0.5 * window, inv = 1.0 / std::max(window, 1e-12);
+    for (std::uint32_t py = 0; py < ph; ++py) {
+        const auto j = std::min<std::size_t>(static_cast<std::size_t>((ph - 1 - py + 0.5) * v.dims[w] / ph), v.dims[w] - 1);  // row 0 at the top
+        for (std::uint32_t px = 0; px < pw; ++px) {
+            const auto i = std::min<std::size_t>(static_cast<std::size_t>((px + 0.5) * v.dims[u] / pw), v.dims[u] - 1);
+            std::array<std::size_t, 3> c{};
+            c[fixed] = index;
+            c[u] = i;
+            c[w] = j;
+            const double g = std::clamp((v.value(v.index(c[0], c[1], c[2])) - lo) * inv, 0.0, 1.0);
+            const auto grey = static_cast<std::uint8_t>(std::lround(g * 255));
+            std::uint8_t* d = out.rgba.data() + (std::size_t(y0 + py) * width + x0 + px) * 4;
+            d[0] = d[1] = d[2] = grey;
+        }
+    }
+    return out;
+}
+
+Pixels resize_nearest(const Pixels& image, std::uint32_t width, std::uint32_t height) {
+    Pixels out{width, height, std::vector<std::uint8_t>(std::size_t{width} * height * 4)};
+    if (image.width == 0 || image.height == 0) return out;
+    for (std::uint32_t y = 0; y < height; ++y) {
+        const std::size_t sy = std::min<std::size_t>(std::size_t{y} * image.height / height, image.height - 1);
+        for (std::uint32_t x = 0; x < width; ++x) {
+            const std::size_t sx = std::min<std::size_t>(std::size_t{x} * image.width / width, image.width - 1);
+            std::copy_n(image.rgba.data() + (sy * image.width + sx) * 4, 4, out.rgba.data() + (std::size_t{y} * width + x) * 4);
+        }
+    }
+    return out;
+}
+
+}  // namespace vistf::viewer

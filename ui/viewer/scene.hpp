@@ -1,0 +1,69 @@
+#pragma once
+// What the viewer shows, on the engine: the open volume (host, prepared, uploaded once), the
+// current TF, and the pictures of it — the 3-D view by the GPU ray caster and axis-aligned
+// slices with window/level. No window-system or Vulkan code here: pictures are RGBA8 pixels.
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "engine/gpu/context.hpp"
+#include "engine/io/volume_reader.hpp"
+#include "engine/render/camera.hpp"
+#include "engine/render/device_volume.hpp"
+#include "engine/render/gpu_renderer.hpp"
+#include "engine/tf/transfer_function.hpp"
+#include "ui/viewer/presenter.hpp"
+
+namespace vistf::viewer {
+
+/// Slice orientations, each drawn with the named axes to the right and up.
+enum class SliceAxis { axial = 2, coronal = 1, sagittal = 0 };  // the axis held fixed
+
+class Scene {
+public:
+    explicit Scene(const gpu::Context& ctx) : ctx_(ctx) {}
+
+    /// Reads and uploads `path`. On any error it throws and keeps what was open before.
+    void open(const std::string& path, const io::ReadOptions& options = {});
+    bool has_volume() const { return volume_ != nullptr; }
+    const Volume& volume() const { return *volume_; }
+    const VolumeRenderData& render_data() const { return *render_data_; }
+    const std::string& path() const { return path_; }
+
+    /// The TF drawn from now on; a TF with its own gradient maximum re-prepares the gradients.
+    void set_tf(const TransferFunction& tf);
+    const TransferFunction& tf() const { return tf_; }
+    /// Lighting, step, background and exposure of the 3-D view.
+    RenderSettings settings;
+
+    /// The 3-D view at `width` x `height`, rendered at 1/`divisor` of that resolution and
+    /// enlarged (the coarse frames while the camera moves). Exposure: automatic on full
+    /// frames; coarse frames reuse the last full frame's gain so the picture does not flicker.
+    Pixels render(const CameraSpec& camera, std::uint32_t width, std::uint32_t height, int divisor);
+    double last_gain() const { return gain_; }
+
+    /// Slice `index` across `axis`, grey by window/level, fitted into width x height with the
+    /// voxel spacing's aspect (letterboxed in black).
+    Pixels slice(SliceAxis axis, std::size_t index, double window, double level, std::uint32_t width, std::uint32_t height) const;
+    /// Window and level showing the 1st..99th percentile of the voxels.
+    std::array<double, 2> default_window() const { return default_window_; }
+
+private:
+    void prepare_for_tf();
+    const gpu::Context& ctx_;
+    std::string path_;
+    std::unique_ptr<Volume> volume_;
+    std::unique_ptr<VolumeRenderData> render_data_;
+    std::unique_ptr<DeviceVolume> device_volume_;
+    std::unique_ptr<GpuRenderer> renderer_;
+    TransferFunction tf_;
+    std::optional<double> prepared_gradient_max_;  // what render_data_ was prepared with
+    std::optional<TfRenderData> tf_data_;
+    double gain_ = 1;
+    std::array<double, 2> default_window_{1, 0.5};
+};
+
+/// `image` enlarged or reduced to width x height by nearest neighbour.
+Pixels resize_nearest(const Pixels& image, std::uint32_t width, std::uint32_t height);
+
+}  // namespace vistf::viewer

@@ -1,0 +1,119 @@
+#include "ui/viewer/script.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "engine/util/errors.hpp"
+#include "ui/viewer/viewer_state.hpp"
+
+namespace vistf::viewer {
+
+namespace {
+
+const std::vector<std::string> kKinds{"open", "tf", "save-tf", "camera", "drag", "scroll", "panel", "set", "run",
+                                      "cancel", "wait", "frames", "resize", "screenshot", "expect", "close"};
+
+std::string joined(const std::vector<std::string>& names) {
+    std::string s;
+    for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
+    return s;
+}
+
+void need(bool ok, const std::string& where, const std::string& what) {
+    if (!ok) throw UsageError(where + ": " + what);
+}
+
+bool finite_number(const nlohmann::json& v) { return v.is_number() && std::isfinite(v.get<double>()); }
+
+void check(const Action& a) {
+    const auto& v = a.arg;
+    const std::string& w = a.where;
+    if (a.kind == "open" || a.kind == "tf" || a.kind == "save-tf" || a.kind == "screenshot") {
+        need(v.is_string() && !v.get<std::string>().empty(), w, "\"" + a.kind + "\" takes a path");
+        if (a.kind == "screenshot") need(v.get<std::string>().ends_with(".png"), w, "\"screenshot\" writes a .png");
+    } else if (a.kind == "camera") {
+        need(v.is_object(), w, "\"camera\" takes an object");
+        for (const auto& [key, x] : v.items()) {
+            if (key == "view") need(x.is_string(), w, "camera \"view\" is +x -x +y -y +z -z");
+            else if (key == "ortho") need(x.is_boolean(), w, "camera \"ortho\" is true or false");
+            else if (key == "azimuth" || key == "elevation" || key == "zoom") need(finite_number(x), w, "camera \"" + key + "\" must be a number");
+            else need(false, w, "unknown camera field \"" + key + "\" (known: azimuth, elevation, zoom, view, ortho)");
+        }
+    } else if (a.kind == "drag") {
+        need(v.is_object() && v.contains("dx") && v.contains("dy") && finite_number(v["dx"]) && finite_number(v["dy"]), w,
+             "\"drag\" takes {\"dx\": pixels, \"dy\": pixels, \"button\": left|right|middle}");
+        if (v.contains("button")) {
+            const auto& b = v["button"];
+            need(b.is_string() && (b == "left" || b == "right" || b == "middle"), w, "drag \"button\" is left, right or middle");
+        }
+    } else if (a.kind == "scroll") {
+        need(finite_number(v), w, "\"scroll\" takes a number of wheel steps");
+    } else if (a.kind == "panel") {
+        const auto& names = panel_names();
+        need(v.is_string() && std::find(names.begin(), names.end(), v.get<std::string>()) != names.end(), w,
+             "\"panel\" is one of " + joined(names));
+    } else if (a.kind == "set") {
+        const auto& names = setting_names();
+        need(v.is_object() && v.contains("name") && v["name"].is_string() && v.contains("value"), w, "\"set\" takes {\"name\": ..., \"value\": ...}");
+        need(std::find(names.begin(), names.end(), v["name"].get<std::string>()) != names.end(), w,
+             "unknown setting \"" + v["name"].get<std::string>() + "\" (known: " + joined(names) + ")");
+        need(finite_number(v["value"]) || v["value"].is_boolean() || v["value"].is_string(), w, "\"set\" value must be a number, boolean or string");
+    } else if (a.kind == "run" || a.kind == "cancel") {
+        need(v == "auto-tf", w, "\"" + a.kind + "\" takes \"auto-tf\"");
+    } else if (a.kind == "wait") {
+        need(v == "auto-tf" || v == "render", w, "\"wait\" takes \"auto-tf\" or \"render\"");
+    } else if (a.kind == "frames") {
+        need(v.is_number_integer() && v.get<long long>() >= 1 && v.get<long long>() <= 100000, w, "\"frames\" takes an integer in 1..100000");
+    } else if (a.kind == "resize") {
+        need(v.is_array() && v.size() == 2 && v[0].is_number_integer() && v[1].is_number_integer() && v[0].get<long long>() >= 0 &&
+                 v[1].get<long long>() >= 0 && v[0].get<long long>() <= 8192 && v[1].get<long long>() <= 8192,
+             w, "\"resize\" takes [width, height] in 0..8192 (0 minimises)");
+    } else if (a.kind == "expect") {
+        need(v.is_object() && v.size() == 1 && ((v.contains("status") && v["status"].is_string()) || (v.contains("error") && v["error"].is_boolean())), w,
+             "\"expect\" takes {\"status\": \"substring\"} or {\"error\": true|false}");
+    } else if (a.kind == "close") {
+        need(v == true, w, "\"close\" takes true");
+    }
+}
+
+}  // namespace
+
+const std::vector<std::string>& setting_names() {
+    static const std::vector<std::string> names{"window", "level", "slice-x", "slice-y", "slice-z", "show-slices", "shading", "step",
+                                                "exposure", "target", "threshold", "use-prior", "prior-intensity", "prior-sigma", "iterations"};
+    return names;
+}
+
+std::vector<Action> parse_script(const std::string& text, const std::string& name) {
+    nlohmann::json j;
+    try {
+        j = nlohmann::json::parse(text);
+    } catch (const nlohmann::json::parse_error& e) {
+        throw UsageError(name + ": not valid JSON (" + e.what() + ")");
+    }
+    if (!j.is_array()) throw UsageError(name + ": a script is a JSON array of actions");
+    std::vector<Action> actions;
+    for (std::size_t i = 0; i < j.size(); ++i) {
+        const std::string where = name + ": action " + std::to_string(i + 1);
+        const auto& a = j[i];
+        need(a.is_object() && a.size() == 1, where, "each action is an object with one key");
+        Action action{a.begin().key(), a.begin().value(), where};
+        need(std::find(kKinds.begin(), kKinds.end(), action.kind) != kKinds.end(), where,
+             "unknown action \"" + action.kind + "\" (known: " + joined(kKinds) + ")");
+        check(action);
+        actions.push_back(std::move(action));
+    }
+    return actions;
+}
+
+std::vector<Action> load_script(const std::filesystem::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw UsageError(path.string() + ": cannot read the script");
+    std::ostringstream s;
+    s << in.rdbuf();
+    return parse_script(s.str(), path.string());
+}
+
+}  // namespace vistf::viewer

@@ -1,0 +1,36 @@
+#pragma once
+// Scripted sessions (`vistf-viewer --script ACTIONS.json`): a JSON array of one-key objects,
+// run one per frame, for tests under Xvfb and for reproducible figures. The whole file is
+// checked before the window opens, so a typo fails at once with the action's number.
+//
+//   {"open": "head.nii.gz"}            {"tf": "ct-bone" | "tf.json"}   {"save-tf": "out.json"}
+//   {"camera": {"azimuth": 30, "elevation": 20, "zoom": 1.5, "view": "+x", "ortho": false}}
+//   {"drag": {"dx": 120, "dy": 0, "button": "left" | "right" | "middle"}}   {"scroll": 2}
+//   {"panel": "auto-tf"}               opens that panel section
+//   {"set": {"name": "window", "value": 400}}   (names: setting_names())
+//   {"run": "auto-tf"}  {"cancel": "auto-tf"}  {"wait": "auto-tf" | "render"}
+//   {"frames": 5}  {"resize": [800, 600]}  {"screenshot": "shot.png"}
+//   {"expect": {"status": "substring"}}  {"expect": {"error": true}}
+//   {"close": true}                    closes the window (cancelling work in progress)
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace vistf::viewer {
+
+struct Action {
+    std::string kind;     ///< the object's key
+    nlohmann::json arg;   ///< its value, checked against the kind
+    std::string where;    ///< "ACTIONS.json: action 3" for messages
+};
+
+/// Names `{"set": ...}` accepts.
+const std::vector<std::string>& setting_names();
+
+/// Parses and checks a script; throws UsageError naming the file and the action.
+std::vector<Action> parse_script(const std::string& text, const std::string& name);
+std::vector<Action> load_script(const std::filesystem::path& path);
+
+}  // namespace vistf::viewer

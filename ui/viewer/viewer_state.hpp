@@ -1,0 +1,67 @@
+#pragma once
+// What the viewer's panels edit, and what they ask the app to do. Panels read and write a
+// ViewerState and fill Requests; the app carries the requests out on the engine. Scripts
+// (script.hpp) change the same state, so a script moves exactly the slider a person would.
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/render/camera.hpp"
+
+namespace vistf::viewer {
+
+/// Names of the panel's sections, as scripts open them.
+inline const std::vector<std::string>& panel_names() {
+    static const std::vector<std::string> names{"file", "view", "tf", "slices", "auto-tf"};
+    return names;
+}
+
+inline const char* const kAutoTfTargets[] = {"int", "gmag", "occ-int", "occ-gmag"};
+
+struct AutoTfSettings {
+    int target = 0;              ///< index into kAutoTfTargets
+    /// "Scale of visible structures": bins rarer than this fraction of the voxels get no
+    /// target visibility (AutoTfParams' threshold), on a log slider.
+    double threshold = 1e-5;
+    /// "Tissue type": the prior-knowledge intensity (0..255 bins) and its width.
+    bool use_prior = false;
+    double prior_intensity = 128, prior_sigma = 20;
+    int iterations = 10;
+};
+
+struct Rect {
+    int x = 0, y = 0, width = 0, height = 0;
+    bool contains(double px, double py) const { return px >= x && py >= y && px < x + width && py < y + height; }
+};
+
+struct ViewerState {
+    CameraSpec camera;
+    bool show_slices = true;
+    std::array<int, 3> slice{0, 0, 0};  ///< index across x (sagittal), y (coronal), z (axial)
+    double window = 1, level = 0.5;
+    bool shading = true;
+    double step = 0.5;
+    bool auto_exposure = true;
+    double exposure = 1;
+    std::string open_path, tf_path, browse_dir = ".";
+    std::string tf_label;  ///< the TF in use: a preset's name, "auto TF", or its file
+    std::string status;  ///< the last thing that happened, or went wrong
+    bool status_is_error = false;
+    AutoTfSettings auto_tf;
+    std::optional<std::string> force_open_panel;  ///< scripts open a panel by name
+    // Filled by the panels each frame, for the app:
+    Rect panel_clip;          ///< the panel window's visible area
+    Rect histogram_image;     ///< where the segmented IGM histogram goes (empty: not shown)
+};
+
+struct Requests {
+    std::optional<std::string> open, load_tf, save_tf, preset;
+    bool run_auto_tf = false, cancel_auto_tf = false;
+    bool view_changed = false;    ///< camera or lighting: render the 3-D view again
+    bool slices_changed = false;  ///< slice index or window/level
+    bool reset_window = false;
+    bool reset_camera = false;
+};
+
+}  // namespace vistf::viewer
