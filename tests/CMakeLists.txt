@@ -70,9 +70,10 @@ vistf_test(gpu_tests
 target_precompile_headers(gpu_tests PRIVATE <vulkan/vulkan_raii.hpp>)
 # The GPU suite again with the discrete-GPU memory paths (staging for all device data), so a
 # missing barrier there fails under synchronization validation on lavapipe too.
-# The two longest auto-TF runs (convergence on every real volume, the prior's effect) stay out
-# of this second pass: they take the same memory paths as the shorter pipeline tests in it.
-gtest_discover_tests(gpu_tests TEST_PREFIX "discrete_memory." TEST_FILTER "-*AutoTfConvergesOnEveryRealVolume:*AutoTfPriorMovesVisibilityTowardsItsIntensity"
+# The runs on real volumes (auto-TF convergence, the prior's effect, the kernels and goldens on
+# ../shared data) stay out of this second pass: they take the same memory paths as the phantom
+# and pipeline tests in it, only on more data.
+gtest_discover_tests(gpu_tests TEST_PREFIX "discrete_memory." TEST_FILTER "-*AutoTfConvergesOnEveryRealVolume:*AutoTfPriorMovesVisibilityTowardsItsIntensity:*OnRealData:*GoldenImagesOfRealData"
                      PROPERTIES ENVIRONMENT "${VISTF_TEST_ENV};VISTF_MEMORY=discrete" DISCOVERY_TIMEOUT 60)
 vistf_test(cli_tests cli/test_stderr_progress.cpp ${CMAKE_SOURCE_DIR}/ui/cli/stderr_progress.cpp cli/test_cli.cpp cli/test_cli_readme.cpp cli/test_cli_outputs.cpp cli/test_cli_render.cpp cli/test_cli_ncut.cpp cli/test_cli_attention.cpp cli/test_cli_cluster.cpp cli/test_cli_rules.cpp)
 add_dependencies(cli_tests vistf)
@@ -82,6 +83,14 @@ vistf_test(viewer_tests viewer/test_viewer_logic.cpp viewer/test_viewer_scripts.
 target_link_libraries(viewer_tests PRIVATE vistf_viewer_logic)
 target_compile_definitions(viewer_tests PRIVATE VISTF_VIEWER="$<TARGET_FILE:vistf-viewer>")
 add_dependencies(viewer_tests vistf-viewer)
+
+if(VISTF_SANITIZE)
+  # These suites run build/vistf and build/vistf-viewer and read what they wrote; their own
+  # code does no heavy work, so in the sanitizer build they compile at -O0 (a fifth less time).
+  foreach(t cli_tests viewer_tests)
+    target_compile_options(${t} PRIVATE -O0)
+  endforeach()
+endif()
 
 # libFuzzer targets need clang; build them as a sub-project and run each for a short time.
 if(VISTF_BUILD_FUZZERS)
@@ -95,8 +104,8 @@ if(VISTF_BUILD_FUZZERS)
                  -DCMAKE_CXX_FLAGS=-Wno-unused-command-line-argument
       INSTALL_COMMAND ""
       BUILD_ALWAYS ON)
-    # 6 s each keeps CI within its 30 minutes; RELIABILITY.md records longer campaigns.
-    set(VISTF_FUZZ_SECONDS 6 CACHE STRING "seconds each fuzzer runs in the test suite")
+    # 4 s each keeps CI within its 30 minutes; RELIABILITY.md records longer campaigns.
+    set(VISTF_FUZZ_SECONDS 4 CACHE STRING "seconds each fuzzer runs in the test suite")
     set(seeds ${CMAKE_CURRENT_SOURCE_DIR}/corpus)
     set(exts_nifti .nii .nii.gz .hdr)
     set(exts_mgh .mgh .mgz)

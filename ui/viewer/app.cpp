@@ -15,6 +15,7 @@
 #include "compute/autotf/diagnostics.hpp"
 #include "engine/gpu/context.hpp"
 #include "engine/render/image_io.hpp"
+#include "engine/util/atomic_file.hpp"
 #include "engine/tf/presets.hpp"
 #include "engine/util/errors.hpp"
 #include "ui/viewer/auto_tf_job.hpp"
@@ -147,10 +148,16 @@ private:
     bool view_dirty_ = true, slices_dirty_ = true, coarse_shown_ = false;
     Clock::time_point last_motion_ = Clock::now() - std::chrono::seconds(1);
     int coarse_divisor_ = 4;
-    double frame_ms_ = 0, render_ms_ = 0;
+    double frame_ms_ = 0, render_ms_ = 0, render_ms_last_ = 0;
+    // Coarse frames while the camera moves: always interactively; in scripts when they ask
+    // (so that screenshots are deterministic by default).
+    bool progressive_ = false;
+    Clock::time_point started_ = Clock::now();
+    nlohmann::json frame_log_ = nlohmann::json::array();
 };
 
 App::App(const ViewerOptions& o) : options_(o), script_(o.script ? load_script(*o.script) : std::vector<Action>{}) {
+    progressive_ = !o.script;
     glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);
     window_ = glfwCreateWindow(static_cast<int>(o.width), static_cast<int>(o.height), "vistf", nullptr, nullptr);
     if (!window_) throw DeviceError("cannot open a window (is there a display? run under xvfb-run for headless use)");
@@ -363,6 +370,7 @@ void App::run_action(const Action& a) {
         else if (name == "prior-intensity") s.prior_intensity = std::clamp(num(), 0.0, 255.0);
         else if (name == "prior-sigma") s.prior_sigma = std::clamp(num(), 1.0, 100.0);
         else if (name == "iterations") s.iterations = std::clamp(static_cast<int>(num()), 0, 50);
+        else if (name == "progressive") progressive_ = flag();
         else if (name == "target") {
             if (!x.is_string()) throw UsageError(a.where + ": \"target\" takes int, gmag, occ-int or occ-gmag");
             const auto it = std::find(std::begin(kAutoTfTargets), std::end(kAutoTfTargets), x.get<std::string>());
@@ -462,11 +470,13 @@ void App::frame() {
     handle(req);
 
     // The 3-D view: coarse while the camera moves, full once it has settled.
+    const char* drawn = "ui";  // what this frame rendered, for the frame log
+    int divisor_used = 0;
     if (scene_->has_volume() && l.view.width > 0 && l.view.height > 0) {
         scene_->settings.shading = state_.shading;
         scene_->settings.step = state_.step;
         scene_->settings.exposure = state_.auto_exposure ? 0 : state_.exposure;
-        const bool moving = seconds_since(last_motion_) < kSettleSeconds && !options_.script;
+        const bool moving = progressive_ && seconds_since(last_motion_) < kSettleSeconds;
         if (view_dirty_ || (coarse_shown_ && !moving)) {
             const auto t = Clock::now();
             const int divisor = moving ? coarse_divisor_ : 1;
@@ -477,6 +487,7 @@ void App::frame() {
                 view_pixels_ = {};
             }
             const double ms = 1000 * seconds_since(t);
+            render_ms_last_ = ms;
             if (moving) {  // keep coarse frames near 30 per second
                 if (ms > 33 && coarse_divisor_ < 8) ++coarse_divisor_;
                 else if (ms < 10 && coarse_divisor_ > 2) --coarse_divisor_;
@@ -485,6 +496,8 @@ void App::frame() {
             }
             coarse_shown_ = moving;
             view_dirty_ = false;
+            drawn = moving ? "coarse" : "full";
+            divisor_used = divisor;
         }
     } else {
         view_pixels_ = {};
@@ -531,6 +544,9 @@ void App::frame() {
         pending_screenshot_.reset();
     }
     frame_ms_ = 1000 * seconds_since(start);
+    if (options_.frame_log)
+        frame_log_.push_back({{"t_s", std::chrono::duration<double>(start - started_).count()}, {"ms", frame_ms_}, {"kind", drawn},
+                              {"divisor", divisor_used}, {"render_ms", drawn == std::string("ui") ? 0.0 : render_ms_last_}});
 }
 
 int App::run() {
@@ -544,6 +560,14 @@ int App::run() {
         frame();
     }
     job_.reset();  // cancels and waits
+    if (options_.frame_log) {
+        try {
+            write_file_atomically(*options_.frame_log, nlohmann::json{{"device", ctx_->device_name()}, {"frames", frame_log_}}.dump(1));
+        } catch (const std::exception& e) {
+            std::fprintf(stderr, "vistf-viewer: %s\n", e.what());
+            ++failures_;
+        }
+    }
     auto messages = presenter_->validation_messages();
     for (const auto& m : ctx_->validation_messages()) messages.push_back(m);
     if (!messages.empty()) {

@@ -12,6 +12,7 @@ struct ViewerOptions {
     std::optional<std::string> open;        ///< a volume, or a TF JSON (its "input" is opened too)
     std::optional<std::string> script;      ///< ACTIONS.json
     std::optional<std::string> screenshot;  ///< written once the script (or the first full frame) is done
+    std::optional<std::string> frame_log;   ///< JSON of every frame's time and kind, written at exit
     std::uint32_t width = 1280, height = 800;
     std::string device;                     ///< --device, as the CLI's
 };

@@ -21,6 +21,7 @@ const char* const kHelp =
     "  --screenshot P.png  write the whole window once it is drawn at full quality, then exit\n"
     "                      (after the script, with --script)\n"
     "  --size WxH          window size, default 1280x800\n"
+    "  --frame-log F.json  write each frame's duration and kind (coarse, full, ui) at exit\n"
     "  --device NAME       the Vulkan device to render on (substring of its name; VISTF_DEVICE)\n"
     "Headless: xvfb-run -a -s \"-screen 0 1600x1000x24\" vistf-viewer ... (Debian's xvfb).\n"
     "Exit status: 0, 1 when a script action or Vulkan validation (VISTF_VALIDATION=1) failed,\n"
@@ -56,6 +57,10 @@ int main(int argc, char** argv) {
                 o.width = static_cast<std::uint32_t>(*w);
                 o.height = static_cast<std::uint32_t>(*h);
             } else if (a == "--device") o.device = value();
+            else if (a == "--frame-log") {
+                o.frame_log = value();
+                if (!o.frame_log->ends_with(".json")) throw UsageError("--frame-log writes a .json, got \"" + *o.frame_log + "\"");
+            }
             else if (a.starts_with("-")) throw UsageError("unknown option " + a + " (see vistf-viewer --help)");
             else if (o.open) throw UsageError("vistf-viewer opens one FILE, got \"" + *o.open + "\" and \"" + a + "\"");
             else o.open = a;

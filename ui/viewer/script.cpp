@@ -82,7 +82,8 @@ void check(const Action& a) {
 
 const std::vector<std::string>& setting_names() {
     static const std::vector<std::string> names{"window", "level", "slice-x", "slice-y", "slice-z", "show-slices", "shading", "step",
-                                                "exposure", "target", "threshold", "use-prior", "prior-intensity", "prior-sigma", "iterations"};
+                                                "exposure", "target", "threshold", "use-prior", "prior-intensity", "prior-sigma", "iterations",
+                                                "progressive"};
     return names;
 }
 

@@ -7,7 +7,8 @@
 //   {"camera": {"azimuth": 30, "elevation": 20, "zoom": 1.5, "view": "+x", "ortho": false}}
 //   {"drag": {"dx": 120, "dy": 0, "button": "left" | "right" | "middle"}}   {"scroll": 2}
 //   {"panel": "auto-tf"}               opens that panel section
-//   {"set": {"name": "window", "value": 400}}   (names: setting_names())
+//   {"set": {"name": "window", "value": 400}}   (names: setting_names(); "progressive": true
+//                                      makes a script's camera moves draw coarse frames as the mouse's do)
 //   {"run": "auto-tf"}  {"cancel": "auto-tf"}  {"wait": "auto-tf" | "render"}
 //   {"frames": 5}  {"resize": [800, 600]}  {"screenshot": "shot.png"}
 //   {"expect": {"status": "substring"}}  {"expect": {"error": true}}
