@@ -134,6 +134,7 @@ private:
     std::unique_ptr<AutoTfJob> job_;
     std::vector<double> last_js_;
     std::optional<Pixels> histogram_;
+    Pixels histogram_scaled_;  // histogram_ at the size the panel shows it
     std::deque<std::string> dropped_;
     // Script.
     std::size_t next_action_ = 0;
@@ -227,6 +228,7 @@ void App::collect_job() {
         r->tf.provenance["input"] = scene_->path();
         const AutoTfDiagnostics d = auto_tf_diagnostics(*r);
         histogram_ = Pixels{d.histogram.width, d.histogram.height, d.histogram.to_rgba8()};
+        histogram_scaled_ = {};
         char msg[160];
         if (last_js_.empty()) std::snprintf(msg, sizeof msg, "auto TF done");
         else std::snprintf(msg, sizeof msg, "auto TF done: D_JS %.4f -> %.4f", last_js_.front(), last_js_.back());
@@ -520,9 +522,11 @@ void App::frame() {
             for (int i = 0; i < 3; ++i) presenter_->blit(slice_pixels_[i], l.slices[i].x + 1, l.slices[i].y + 1, Layer::under);
         if (histogram_ && state_.histogram_image.width > 0) {
             const Rect& r = state_.histogram_image;
-            const Pixels scaled = resize_nearest(*histogram_, static_cast<std::uint32_t>(r.width), static_cast<std::uint32_t>(r.height));
+            // Scaled once per size, not every frame.
+            if (histogram_scaled_.width != static_cast<std::uint32_t>(r.width) || histogram_scaled_.height != static_cast<std::uint32_t>(r.height))
+                histogram_scaled_ = resize_nearest(*histogram_, static_cast<std::uint32_t>(r.width), static_cast<std::uint32_t>(r.height));
             int x = 0, y = 0;
-            const Pixels visible = crop(scaled, r.x, r.y, state_.panel_clip, x, y);
+            const Pixels visible = crop(histogram_scaled_, r.x, r.y, state_.panel_clip, x, y);
             presenter_->blit(visible, x, y, Layer::over);
         }
         const bool shoot = pending_screenshot_ && !waiting_for_;

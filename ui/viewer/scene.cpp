@@ -11,19 +11,26 @@ namespace vistf::viewer {
 void Scene::open(const std::string& path, const io::ReadOptions& options) {
     // Everything is built aside and swapped in only when it all worked.
     auto volume = std::make_unique<Volume>(io::read_volume(path, options));
-    auto data = std::make_unique<VolumeRenderData>(prepare_volume(*volume, tf_.gradient_max));
+    const VolumeStats stats = compute_stats(*volume);
+    upload(*volume);
+    volume_ = std::move(volume);
+    path_ = path;
+    const double lo = stats.percentiles[0], hi = stats.percentiles[4];
+    default_window_ = {std::max(hi - lo, 1e-9), 0.5 * (lo + hi)};
+    tf_data_.reset();
+}
+
+void Scene::upload(const Volume& volume) {
+    // Built aside and swapped in only when it all worked; the old renderer goes first, as it
+    // reads the old device volume.
+    auto data = std::make_unique<VolumeRenderData>(prepare_volume(volume, tf_.gradient_max));
     auto device_volume = std::make_unique<DeviceVolume>(ctx_, *data);
     auto renderer = std::make_unique<GpuRenderer>(*device_volume);
-    const VolumeStats stats = compute_stats(*volume);
     renderer_.reset();
     device_volume_ = std::move(device_volume);
     renderer_ = std::move(renderer);
     render_data_ = std::move(data);
-    volume_ = std::move(volume);
     prepared_gradient_max_ = tf_.gradient_max;
-    path_ = path;
-    const double lo = stats.percentiles[0], hi = stats.percentiles[4];
-    default_window_ = {std::max(hi - lo, 1e-9), 0.5 * (lo + hi)};
     tf_data_.reset();
 }
 
@@ -33,17 +40,7 @@ void Scene::set_tf(const TransferFunction& tf) {
 }
 
 void Scene::prepare_for_tf() {
-    if (tf_.gradient_max != prepared_gradient_max_) {  // the gradients are normalised by it
-        auto data = std::make_unique<VolumeRenderData>(prepare_volume(*volume_, tf_.gradient_max));
-        auto device_volume = std::make_unique<DeviceVolume>(ctx_, *data);
-        auto renderer = std::make_unique<GpuRenderer>(*device_volume);
-        renderer_.reset();
-        device_volume_ = std::move(device_volume);
-        renderer_ = std::move(renderer);
-        render_data_ = std::move(data);
-        prepared_gradient_max_ = tf_.gradient_max;
-        tf_data_.reset();
-    }
+    if (tf_.gradient_max != prepared_gradient_max_) upload(*volume_);  // the gradients are normalised by it
     if (!tf_data_ || tf_data_->step != settings.step) {
         tf_data_ = prepare_tf(tf_, *render_data_, settings.step);
         renderer_->set_transfer_function(*tf_data_);

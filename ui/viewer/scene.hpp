@@ -50,6 +50,8 @@ public:
 
 private:
     void prepare_for_tf();
+    /// Prepares and uploads `volume` for the current TF's gradient maximum.
+    void upload(const Volume& volume);
     const gpu::Context& ctx_;
     std::string path_;
     std::unique_ptr<Volume> volume_;
