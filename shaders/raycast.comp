@@ -28,6 +28,7 @@ layout(std430, binding = 5) readonly buffer Labels { vec4 label_rgba[]; };
 layout(binding = 6) uniform sampler3D multiplier_tex;  // R32_SFLOAT opacity multiplier
 layout(binding = 7) uniform usampler3D occupancy_tex;  // R8_UINT per block, 0 = transparent
 layout(std430, binding = 8) writeonly buffer Out { vec4 pixels[]; };
+layout(binding = 9) uniform usampler3D no_data_tex;    // R8_UINT, 1 = no data (FLAG_NO_DATA)
 
 #include "raycast_common.glsl"
 #include "raycast_pairs.glsl"
@@ -67,6 +68,10 @@ void main() {
                     continue;
                 }
                 current_block = b;
+            }
+            if ((flags & FLAG_NO_DATA) != 0u && texelFetch(no_data_tex, clamp_voxel(ivec3(floor(v + 0.5))), 0).r != 0u) {
+                k += 1u;  // no data: transparent
+                continue;
             }
             const bool pairs = (flags & FLAG_X_PAIRS) != 0u;
             precise float mapped = (pairs ? trilinear_level_pairs(v) : trilinear_level(v)) * p.level_scale + p.level_offset;

@@ -26,6 +26,7 @@ layout(binding = 2) uniform usampler3D gradient_tex;
 layout(std430, binding = 3) readonly buffer Opacity { float opacity[]; };  // per bin, step-corrected
 layout(std430, binding = 4) buffer Sums { uvec2 sums[]; };              // per bin: e lo, hi
 
+layout(binding = 5) uniform usampler3D no_data_tex;  // R8_UINT, 1 = no data (NO_DATA)
 RenderParams p;  // the current view; raycast_common.glsl reads it
 #include "raycast_common.glsl"
 #include "visibility_ray.glsl"

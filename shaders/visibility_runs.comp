@@ -41,6 +41,7 @@ layout(push_constant) uniform Push { uint view_base; };
 const uint NONE = 0xffffffffu;
 const uint RUNS_PER_BLOCK = 15u;  // + 1 link word: 16-word blocks
 
+layout(binding = 8) uniform usampler3D no_data_tex;  // R8_UINT, 1 = no data (NO_DATA)
 RenderParams p;
 #include "raycast_common.glsl"
 #include "visibility_ray.glsl"

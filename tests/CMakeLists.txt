@@ -38,6 +38,7 @@ vistf_test(unit_tests
   unit/test_text.cpp
   unit/test_map_io.cpp
   unit/test_readers_corpus.cpp
+  unit/test_no_data.cpp
   unit/test_shared_data.cpp
   unit/test_dicom.cpp
   unit/test_volume_math.cpp
@@ -62,6 +63,7 @@ vistf_test(gpu_tests
   gpu/test_raycast_analytic.cpp
   gpu/test_golden.cpp
   gpu/test_visibility.cpp
+  gpu/test_no_data_kernels.cpp
   gpu/test_autotf_real.cpp
   gpu/test_autotf_pipeline.cpp
   gpu/test_cluster_kernels.cpp
@@ -75,7 +77,7 @@ target_precompile_headers(gpu_tests PRIVATE <vulkan/vulkan_raii.hpp>)
 # and pipeline tests in it, only on more data.
 gtest_discover_tests(gpu_tests TEST_PREFIX "discrete_memory." TEST_FILTER "-*AutoTfConvergesOnEveryRealVolume:*AutoTfPriorMovesVisibilityTowardsItsIntensity:*OnRealData:*GoldenImagesOfRealData"
                      PROPERTIES ENVIRONMENT "${VISTF_TEST_ENV};VISTF_MEMORY=discrete" DISCOVERY_TIMEOUT 60)
-vistf_test(cli_tests cli/test_stderr_progress.cpp ${CMAKE_SOURCE_DIR}/ui/cli/stderr_progress.cpp cli/test_cli.cpp cli/test_cli_readme.cpp cli/test_cli_outputs.cpp cli/test_cli_render.cpp cli/test_cli_ncut.cpp cli/test_cli_attention.cpp cli/test_cli_cluster.cpp cli/test_cli_rules.cpp)
+vistf_test(cli_tests cli/test_stderr_progress.cpp ${CMAKE_SOURCE_DIR}/ui/cli/stderr_progress.cpp cli/test_cli.cpp cli/test_cli_readme.cpp cli/test_cli_outputs.cpp cli/test_cli_render.cpp cli/test_cli_ncut.cpp cli/test_cli_attention.cpp cli/test_cli_cluster.cpp cli/test_cli_rules.cpp cli/test_cli_no_data.cpp)
 add_dependencies(cli_tests vistf)
 
 # The viewer: its window-free logic, and scripts run under Xvfb (tests/viewer/test_viewer_scripts.cpp).

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "engine/util/errors.hpp"
+#include "engine/volume/no_data.hpp"
 
 namespace vistf {
 
@@ -35,22 +36,24 @@ double otsu_threshold(const std::vector<float>& values, double lo, double hi, in
     return lo + (best_bin + 1) / scale;
 }
 
-std::vector<float> voxel_values(const Volume& v) {
-    return visit_voxels(v, [](const auto* p, std::size_t n) {
-        std::vector<float> out(n);
-        for (std::size_t i = 0; i < n; ++i) out[i] = static_cast<float>(p[i]);
-        return out;
-    });
-}
+std::vector<float> voxel_values(const Volume& v) { return filled_values(v, no_data_mask(v)); }
 
 Background remove_background(const Volume& v, const std::vector<float>& values, const BackgroundParams& params) {
     Background bg;
     const std::size_t n = v.voxel_count();
-    bg.mask.assign(n, 0);
+    // Voxels without data are background whatever the rule, and seed the region growing as
+    // the border does: a NaN field around a brain is outside it.
+    bg.mask = no_data_mask(v);
+    if (bg.mask.empty()) bg.mask.assign(n, 0);
+    std::vector<std::size_t> queue;
+    for (std::size_t i = 0; i < n; ++i)
+        if (bg.mask[i]) queue.push_back(i);
+    if (queue.size() == n) throw InputError(v.source + ": no voxel holds data (all NaN or infinite)");
     if (!params.enabled) {
         bg.rule = "none";
         bg.threshold = -std::numeric_limits<double>::infinity();
-        bg.foreground_voxels = n;
+        bg.background_voxels = queue.size();
+        bg.foreground_voxels = n - queue.size();
         return bg;
     }
     if (params.threshold) {
@@ -58,13 +61,17 @@ Background remove_background(const Volume& v, const std::vector<float>& values, 
         bg.threshold = *params.threshold;
         bg.rule = "given";
     } else {
-        const auto [lo, hi] = std::minmax_element(values.begin(), values.end());
-        bg.threshold = otsu_threshold(values, *lo, *hi);
+        std::vector<float> with_data;
+        if (queue.empty()) with_data = values;
+        else
+            for (std::size_t i = 0; i < n; ++i)
+                if (!bg.mask[i]) with_data.push_back(values[i]);
+        const auto [lo, hi] = std::minmax_element(with_data.begin(), with_data.end());
+        bg.threshold = otsu_threshold(with_data, *lo, *hi);
         bg.rule = "otsu";
     }
     const auto t = static_cast<float>(bg.threshold);
     const std::size_t nx = v.dims[0], ny = v.dims[1], nz = v.dims[2];
-    std::vector<std::size_t> queue;
     auto visit = [&](std::size_t i) {
         if (!bg.mask[i] && values[i] < t) {
             bg.mask[i] = 1;

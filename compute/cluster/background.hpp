@@ -4,6 +4,7 @@
 // and the dark field around an MR are reached; dark structures enclosed by tissue (lungs,
 // ventricles) are not, so they stay to be clustered.
 // Automatic threshold: Otsu's on a 256-bin histogram of the values over the volume's range.
+// Voxels without data (NaN, infinite) are always background and seed the growth.
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -31,7 +32,8 @@ struct Background {
 /// the between-class variance (the upper edge of the lower class).
 double otsu_threshold(const std::vector<float>& values, double lo, double hi, int bins = 256);
 
-/// The voxel values as floats (the features and the region growing read these).
+/// The voxel values as floats (the features and the region growing read these), voxels
+/// without data filled as on the device (no_data.hpp: filled_values).
 std::vector<float> voxel_values(const Volume& v);
 
 /// Throws InvalidParameter ("background-threshold") for a non-finite threshold and

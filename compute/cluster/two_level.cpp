@@ -88,8 +88,6 @@ ClusterResult run_clustering(const gpu::Context& ctx, const Volume& volume, cons
     auto t = Clock::now();
     progress.report("background", 0);
     const std::vector<float> values = voxel_values(volume);
-    for (const float v : values)
-        if (!std::isfinite(v)) throw InputError(volume.source + ": the volume holds NaN or infinite values; clustering needs finite ones");
     r.background = remove_background(volume, values, p.background);
     r.voxels.reserve(r.background.foreground_voxels);
     for (std::size_t i = 0; i < values.size(); ++i)

@@ -45,20 +45,24 @@ struct Push {
 };
 static_assert(sizeof(Push) == 48);
 
+// The bin of voxel i, as igm_histogram.comp computes it.
+std::size_t bin_of_voxel(const VolumeRenderData& vol, std::array<float, 2> map, std::size_t i, int ni, int ng) {
+    const std::uint32_t q = level_at(vol.levels, vol.encoding.texel, i);
+    const float intensity = std::clamp(static_cast<float>(q) * map[0] + map[1], 0.0f, 1.0f);
+    const int bi = std::min(ni - 1, static_cast<int>(static_cast<std::uint32_t>(intensity * static_cast<float>(ni))));
+    const float g = static_cast<float>(vol.gradient[4 * i + 3]) * (1.0f / 255.0f);
+    const int bg = std::min(ng - 1, static_cast<int>(static_cast<std::uint32_t>(g * static_cast<float>(ng))));
+    return static_cast<std::size_t>(bi + ni * bg);
+}
+
 }  // namespace
 
 IgmHistogram igm_histogram_reference(const VolumeRenderData& vol, int ni, int ng) {
     IgmHistogram h = empty_histogram(vol, ni, ng);
     const auto map = intensity_map(vol);
     const std::size_t n = std::size_t{vol.dims[0]} * vol.dims[1] * vol.dims[2];
-    for (std::size_t i = 0; i < n; ++i) {
-        const std::uint32_t q = level_at(vol.levels, vol.encoding.texel, i);
-        const float intensity = std::clamp(static_cast<float>(q) * map[0] + map[1], 0.0f, 1.0f);
-        const int bi = std::min(ni - 1, static_cast<int>(static_cast<std::uint32_t>(intensity * static_cast<float>(ni))));
-        const float g = static_cast<float>(vol.gradient[4 * i + 3]) * (1.0f / 255.0f);
-        const int bg = std::min(ng - 1, static_cast<int>(static_cast<std::uint32_t>(g * static_cast<float>(ng))));
-        h.counts[static_cast<std::size_t>(bi + ni * bg)] += 1;
-    }
+    for (std::size_t i = 0; i < n; ++i)
+        if (vol.no_data.empty() || !vol.no_data[i]) h.counts[bin_of_voxel(vol, map, i, ni, ng)] += 1;
     return h;
 }
 
@@ -94,6 +98,10 @@ IgmHistogram igm_histogram_gpu(const DeviceVolume& device_volume, int ni, int ng
     });
     const auto c = counts.download_vector<std::uint32_t>(h.counts.size());
     for (std::size_t i = 0; i < c.size(); ++i) h.counts[i] = c[i];
+    // The kernel counts every voxel; voxels without data (their filled texels) are taken out here.
+    if (!vol.no_data.empty())
+        for (std::size_t i = 0; i < vol.no_data.size(); ++i)
+            if (vol.no_data[i]) h.counts[bin_of_voxel(vol, map, i, ni, ng)] -= 1;
     return h;
 }
 

@@ -3,6 +3,7 @@
 // transfer functions. Intensity is quantised over the volume's range, gradient magnitude
 // over [0, gradient_max] (the robust maximum unless given), clamped into the top bin.
 // Binned exactly as the renderer and the visibility pass bin a sample at a voxel centre.
+// Voxels without data (no_data.hpp) are not counted.
 // GPU kernel: shaders/igm_histogram.comp; igm_histogram_reference is its C++ twin.
 #include <optional>
 #include <vector>

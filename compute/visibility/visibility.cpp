@@ -76,7 +76,7 @@ std::vector<RenderParams> visibility_params(const VolumeRenderData& vol, const V
     std::vector<RenderParams> out;
     for (const auto& cam : visibility_cameras(vp.views)) {
         RenderParams p = make_render_params(make_camera(cam, vol.extent), s, vol, bins);
-        p.flags = vp.jitter ? static_cast<std::uint32_t>(flag_jitter) : 0u;
+        p.flags = (vp.jitter ? static_cast<std::uint32_t>(flag_jitter) : 0u) | (vol.no_data.empty() ? 0u : static_cast<std::uint32_t>(flag_no_data));
         out.push_back(p);
     }
     return out;
@@ -104,6 +104,8 @@ VisibilityBins visibility_reference(const VolumeRenderData& vol, const std::vect
                             const float tt = t_start + static_cast<float>(k) * step;
                             if (tt > t_far - kExitMargin * step) break;
                             const V3 v = o_v + d_v * tt;
+                            // No data: opacity 0 and the extra bin the kernels drop, so acc is unchanged.
+                            if ((p.flags & flag_no_data) && sampler.no_data(v)) continue;
                             const float intensity = std::clamp(sampler.trilinear_level(v) * p.level_scale + p.level_offset, 0.0f, 1.0f);
                             const std::uint32_t bi = std::min(static_cast<std::uint32_t>(intensity * static_cast<float>(ni)), ni - 1);
                             std::uint32_t bg = 0;
@@ -148,21 +150,27 @@ GpuVisibility::GpuVisibility(const DeviceVolume& device_volume, const Visibility
     const GpuVolumeImages& images = device_volume.images(VolumeImageLayout::magnitude_only);
     volume_ = images.levels.get();
     gradient_ = images.gradient.get();
+    no_data_ = images.no_data.get();
+    no_data_flag_ = vol.no_data.empty() ? 0u : 1u;
     sampler_ = gpu::make_nearest_sampler(ctx);
-    const std::size_t bins = std::size_t{params.intensity_bins} * params.gradient_bins;
+    // One more bin than the TF's: samples without data fall there, with opacity 0 (dropped).
+    const std::size_t bins = std::size_t{params.intensity_bins} * params.gradient_bins + 1;
     views_buf_ = std::make_unique<gpu::Buffer>(ctx, views_.size() * sizeof(RenderParams), vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::device);
     views_buf_->upload(std::as_bytes(std::span(views_)));
     opacity_ = std::make_unique<gpu::Buffer>(ctx, bins * sizeof(float), vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::upload);
+    const std::vector<float> zeros(bins, 0.0f);
+    opacity_->upload(std::as_bytes(std::span(zeros)));  // compute() rewrites all but the no-data bin
     sums_ = std::make_unique<gpu::Buffer>(ctx, bins * 8, vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::device);  // atomics stay on the device; read back once
     using DT = vk::DescriptorType;
     pipeline_ = std::make_unique<gpu::ComputePipeline>(
         ctx, gpu::PipelineDesc{.spirv = spirv::visibility,
-                               .bindings = {DT::eStorageBuffer, DT::eCombinedImageSampler, DT::eCombinedImageSampler, DT::eStorageBuffer, DT::eStorageBuffer},
-                               .specialization = {kGroup, kGroup},
+                               .bindings = {DT::eStorageBuffer, DT::eCombinedImageSampler, DT::eCombinedImageSampler, DT::eStorageBuffer, DT::eStorageBuffer,
+                                            DT::eCombinedImageSampler},
+                               .specialization = {kGroup, kGroup, 0, no_data_flag_},
                                .max_sets = 1});
     const gpu::Resource res[] = {gpu::Resource::storage_buffer(*views_buf_), gpu::Resource::sampled_image(*volume_, *sampler_),
                                  gpu::Resource::sampled_image(*gradient_, *sampler_), gpu::Resource::storage_buffer(*opacity_),
-                                 gpu::Resource::storage_buffer(*sums_)};
+                                 gpu::Resource::storage_buffer(*sums_), gpu::Resource::sampled_image(*no_data_, *sampler_)};
     set_ = pipeline_->make_set(res);
 }
 
@@ -178,6 +186,8 @@ bool GpuVisibility::record_runs() {
     const vk::DeviceSize limit = params_.run_buffer_bytes ? std::min<vk::DeviceSize>(params_.run_buffer_bytes, device_limit) : device_limit;
     const std::uint64_t max_dispatch_rays = std::uint64_t{ctx_.limits().maxComputeWorkGroupCount[0]} * kReplayGroup;
     if (per_view * 4 > device_limit || per_view > max_dispatch_rays) return false;
+    // A run stores its bin in 16 bits (visibility_runs.comp), the no-data bin included.
+    if (std::size_t{params_.intensity_bins} * params_.gradient_bins + 1 > 65536) return false;
     // A group's block pool: at most one buffer, and no more than every sample as its own run.
     const std::uint64_t samples_per_ray = max_samples_per_ray_;
     auto pool_blocks = [&](std::uint32_t views) {
@@ -193,9 +203,10 @@ bool GpuVisibility::record_runs() {
     auto recorder = [&](std::uint32_t accumulate) {
         return gpu::ComputePipeline(ctx_, gpu::PipelineDesc{.spirv = spirv::visibility_runs,
                                                             .bindings = {DT::eStorageBuffer, DT::eCombinedImageSampler, DT::eCombinedImageSampler, DT::eStorageBuffer,
-                                                                         DT::eStorageBuffer, DT::eStorageBuffer, DT::eStorageBuffer, DT::eStorageBuffer},
+                                                                         DT::eStorageBuffer, DT::eStorageBuffer, DT::eStorageBuffer, DT::eStorageBuffer,
+                                                                         DT::eCombinedImageSampler},
                                                             .push_constant_bytes = 4,
-                                                            .specialization = {kGroup, kGroup, accumulate},
+                                                            .specialization = {kGroup, kGroup, accumulate, no_data_flag_},
                                                             .max_sets = accumulate ? groups : view_count});
     };
     gpu::ComputePipeline first_recorder = recorder(1);
@@ -215,7 +226,8 @@ bool GpuVisibility::record_runs() {
         const gpu::Resource res[] = {gpu::Resource::storage_buffer(*views_buf_), gpu::Resource::sampled_image(*volume_, *sampler_),
                                      gpu::Resource::sampled_image(*gradient_, *sampler_), gpu::Resource::storage_buffer(*chunk.heads),
                                      gpu::Resource::storage_buffer(*chunk.runs), gpu::Resource::storage_buffer(pool),
-                                     gpu::Resource::storage_buffer(*opacity_), gpu::Resource::storage_buffer(*sums_)};
+                                     gpu::Resource::storage_buffer(*opacity_), gpu::Resource::storage_buffer(*sums_),
+                                     gpu::Resource::sampled_image(*no_data_, *sampler_)};
         const vk::DescriptorSet set = pipe.make_set(res);
         ctx_.submit_and_wait([&](vk::CommandBuffer cmd) {
             if (clear_sums) gpu::barrier::clear_for_accumulation(cmd, sums_->handle());
@@ -275,7 +287,7 @@ bool GpuVisibility::record_runs() {
 VisibilityBins GpuVisibility::compute(const std::vector<float>& corrected) {
     const std::size_t bins = std::size_t{params_.intensity_bins} * params_.gradient_bins;
     if (corrected.size() != bins) throw std::invalid_argument("GpuVisibility: opacity table size");
-    opacity_->upload(std::as_bytes(std::span(corrected)));
+    opacity_->upload(std::as_bytes(std::span(corrected)));  // the no-data bin after them stays 0
     const std::uint32_t w = views_[0].image[0], h = views_[0].image[1];
     bool accumulated = false;  // the first call records the runs, with this table's sums on the way
     if (params_.replay && !recording_tried_) {

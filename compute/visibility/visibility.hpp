@@ -83,6 +83,8 @@ private:
     std::unique_ptr<DeviceVolume> owned_;  // only with the uploading constructor
     const gpu::Image3D* volume_ = nullptr;
     const gpu::Image3D* gradient_ = nullptr;
+    const gpu::Image3D* no_data_ = nullptr;
+    std::uint32_t no_data_flag_ = 0;  // the kernels' NO_DATA specialization constant
     vk::raii::Sampler sampler_{nullptr};
     std::unique_ptr<gpu::Buffer> views_buf_, opacity_, sums_;
     std::unique_ptr<gpu::ComputePipeline> pipeline_;

@@ -3,6 +3,8 @@
 // slice's Modality LUT (rescale slope/intercept) applied. Slices without a position all
 // sit at the origin and are reported as duplicates rather than silently misordered.
 #include <algorithm>
+#include <array>
+#include <tuple>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -33,6 +35,8 @@ namespace vistf::io {
 namespace {
 
 const gdcm::Tag kSeriesUid(0x0020, 0x000e);
+// The order of the slices that share a position (a 4-D series: time points, phases).
+const gdcm::Tag kTemporalPosition(0x0020, 0x0100), kAcquisitionNumber(0x0020, 0x0012), kInstanceNumber(0x0020, 0x0013);
 
 // GDCM reads a file whose uncompressed Pixel Data ends early ("Incomplete Pixel Data") and
 // fills the rest with zeros. The (7FE0,0010) element whose length field holds `length` (the
@@ -112,7 +116,7 @@ std::optional<ScalarType> gdcm_type(const gdcm::PixelFormat& pf) {
 }  // namespace
 
 // Everything GDCM does happens here; read_dicom runs it in a child process.
-static Volume read_dicom_in_process(const std::filesystem::path& folder_or_file, const Progress& progress);
+static Volume read_dicom_in_process(const std::filesystem::path& folder_or_file, const Progress& progress, std::int64_t frame);
 
 namespace {
 
@@ -146,6 +150,7 @@ struct WireHeader {
     std::uint32_t type;
     std::uint32_t warnings;
     std::uint64_t bytes;
+    std::int64_t frames;  // volumes in the series; no voxels when --frame is beyond them
 };
 
 // The memory a series may take while it is decoded: room for the slices and the assembled
@@ -180,7 +185,7 @@ void limit_memory(std::uint64_t budget) {
     ::setrlimit(RLIMIT_DATA, &lim);
 }
 
-[[noreturn]] void child_main(const std::filesystem::path& path, int data_fd, int error_fd, const Progress& progress, std::uint64_t budget) {
+[[noreturn]] void child_main(const std::filesystem::path& path, std::int64_t frame, int data_fd, int error_fd, const Progress& progress, std::uint64_t budget) {
     // Die by the signal if GDCM aborts or faults: handlers inherited from the host (a crash
     // reporter, a sanitizer, libFuzzer) must not treat the child's crash as their own.
     for (int sig : {SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL}) std::signal(sig, SIG_DFL);
@@ -190,9 +195,9 @@ void limit_memory(std::uint64_t budget) {
     int code = 1;
     std::string message;
     try {
-        const Volume v = read_dicom_in_process(path, progress);
+        const Volume v = read_dicom_in_process(path, progress, frame);
         const WireHeader h{{v.dims[0], v.dims[1], v.dims[2]}, {v.spacing[0], v.spacing[1], v.spacing[2]},
-                           static_cast<std::uint32_t>(v.type), static_cast<std::uint32_t>(v.warnings.size()), v.data.size()};
+                           static_cast<std::uint32_t>(v.type), static_cast<std::uint32_t>(v.warnings.size()), v.data.size(), v.frames};
         write_all(data_fd, &h, sizeof h);
         for (const auto& w : v.warnings) {
             const std::uint32_t n = static_cast<std::uint32_t>(w.size());
@@ -217,7 +222,7 @@ void limit_memory(std::uint64_t budget) {
 
 }  // namespace
 
-Volume read_dicom(const std::filesystem::path& folder_or_file, const Progress& progress) {
+Volume read_dicom(const std::filesystem::path& folder_or_file, const Progress& progress, std::int64_t frame) {
     // Debian's GDCM asserts (and so aborts the process) on some malformed files. Reading in
     // a child process turns such a crash into an InputError that names the folder.
     const std::string name = folder_or_file.string();
@@ -230,7 +235,7 @@ Volume read_dicom(const std::filesystem::path& folder_or_file, const Progress& p
     if (pid < 0) throw InputError(name + ": cannot fork (" + std::strerror(errno) + ")");
     if (pid == 0) {
         ::close(error_pipe[0]);
-        child_main(folder_or_file, data_fd, error_pipe[1], progress, budget);  // reports through its copy of progress
+        child_main(folder_or_file, frame, data_fd, error_pipe[1], progress, budget);  // reports through its copy of progress
     }
     ::close(error_pipe[1]);
     std::string message;
@@ -255,7 +260,11 @@ Volume read_dicom(const std::filesystem::path& folder_or_file, const Progress& p
     WireHeader h{};
     ::lseek(data_fd, 0, SEEK_SET);
     if (!read_all(data_fd, &h, sizeof h)) throw InputError(name + ": reading the DICOM series failed (no result)");
+    std::vector<std::string> unused;
+    check_frame(frame, h.frames, name, unused);  // the child read nothing when it is out of range
     Volume v;
+    v.frame = frame;
+    v.frames = h.frames;
     for (int a = 0; a < 3; ++a) {
         v.dims[a] = h.dims[a];
         v.spacing[a] = h.spacing[a];
@@ -276,7 +285,7 @@ Volume read_dicom(const std::filesystem::path& folder_or_file, const Progress& p
     return v;
 }
 
-Volume read_dicom_in_process(const std::filesystem::path& folder_or_file, const Progress& progress) {
+Volume read_dicom_in_process(const std::filesystem::path& folder_or_file, const Progress& progress, std::int64_t frame) {
     const std::string name = folder_or_file.string();
     std::vector<std::string> files;
     std::error_code ec;
@@ -291,6 +300,7 @@ Volume read_dicom_in_process(const std::filesystem::path& folder_or_file, const 
 
     gdcm::Scanner scanner;
     scanner.AddTag(kSeriesUid);
+    for (const gdcm::Tag& t : {kTemporalPosition, kAcquisitionNumber, kInstanceNumber}) scanner.AddTag(t);
     if (!scanner.Scan(files)) throw InputError(name + ": GDCM could not scan the folder");
     std::vector<std::string> dicom;
     for (const auto& f : files)
@@ -312,6 +322,11 @@ Volume read_dicom_in_process(const std::filesystem::path& folder_or_file, const 
         double position = 0;
         Bytes pixels;
         double slope = 1, intercept = 0;
+        std::array<long long, 3> order{};  // temporal position, acquisition, instance number
+    };
+    auto number = [&](const std::string& file, const gdcm::Tag& tag) {
+        const char* v = scanner.GetValue(file.c_str(), tag);
+        return v ? std::atoll(v) : 0ll;
     };
     std::vector<Decoded> slices;
     VolumeHeader vh;
@@ -353,7 +368,8 @@ Volume read_dicom_in_process(const std::filesystem::path& folder_or_file, const 
                              " differs from the first slice (" + std::to_string(vh.dims[0]) + " x " + std::to_string(vh.dims[1]) + " " +
                              std::string(scalar_name(vh.type)) + ")");
         }
-        Decoded d{file, 0, Bytes(slice_bytes), img.GetSlope(), img.GetIntercept()};
+        Decoded d{file, 0, Bytes(slice_bytes), img.GetSlope(), img.GetIntercept(),
+                  {number(file, kTemporalPosition), number(file, kAcquisitionNumber), number(file, kInstanceNumber)}};
         if (samples == 1) {
             if (img.GetBufferLength() != slice_bytes) throw InputError(file + ": pixel data length does not match its dimensions");
             if (!img.GetBuffer(reinterpret_cast<char*>(d.pixels.data()))) throw InputError(file + ": cannot decode pixel data");
@@ -380,10 +396,40 @@ Volume read_dicom_in_process(const std::filesystem::path& folder_or_file, const 
         progress.throw_if_cancelled(stage);
     }
     std::stable_sort(slices.begin(), slices.end(), [](const Decoded& a, const Decoded& b) { return a.position < b.position; });
+    // Slices that share a position: a 4-D series (time points, cardiac phases) when every
+    // position holds as many, in the order of their temporal position, acquisition and
+    // instance numbers; --frame picks the volume.
+    std::vector<std::size_t> starts{0};  // of each position's run of slices
     for (std::size_t i = 1; i < slices.size(); ++i)
-        if (std::fabs(slices[i].position - slices[i - 1].position) < 1e-6)
-            throw InputError(name + ": two slices at the same position (" + slices[i - 1].file + ", " + slices[i].file + ")");
+        if (std::fabs(slices[i].position - slices[i - 1].position) >= 1e-6) starts.push_back(i);
+    starts.push_back(slices.size());
+    const std::size_t frames = starts[1] - starts[0];
+    for (std::size_t k = 1; k + 1 < starts.size(); ++k)
+        if (starts[k + 1] - starts[k] != frames) {
+            const std::size_t a = starts[k] - 1, b = starts[k];
+            throw InputError(name + ": positions hold different numbers of slices (" + std::to_string(frames) + " at " + slices[0].file + ", " +
+                             std::to_string(starts[k + 1] - starts[k]) + " at " + slices[b].file + "; " + slices[a].file +
+                             " is the last of the one before): not one volume, nor one 4-D series");
+        }
+    if (frames > 1 && frames_per_file > 1)
+        throw InputError(name + ": multi-frame files that repeat each position (" + slices[0].file + ") are not supported; give one file per slice");
     std::vector<std::string> warnings;
+    if (frame < 0 || frame >= static_cast<std::int64_t>(frames)) {  // read_dicom reports it
+        Volume none;
+        none.frames = static_cast<std::int64_t>(frames);
+        return none;
+    }
+    check_frame(frame, static_cast<std::int64_t>(frames), name, warnings);
+    if (frames > 1) {
+        std::vector<Decoded> chosen;
+        for (std::size_t k = 0; k + 1 < starts.size(); ++k) {
+            auto first = slices.begin() + static_cast<std::ptrdiff_t>(starts[k]), last = slices.begin() + static_cast<std::ptrdiff_t>(starts[k + 1]);
+            std::sort(first, last, [](const Decoded& a, const Decoded& b) { return std::tie(a.order, a.file) < std::tie(b.order, b.file); });
+            chosen.push_back(std::move(*(first + frame)));
+        }
+        slices = std::move(chosen);
+        vh.dims[2] = static_cast<std::int64_t>(slices.size()) * frames_per_file;
+    }
     if (!colour_note.empty()) warnings.push_back(colour_note);
     Bytes payload;
     payload.reserve(slice_bytes * slices.size());
@@ -413,7 +459,9 @@ Volume read_dicom_in_process(const std::filesystem::path& folder_or_file, const 
     if (uniform) {
         vh.slope = rescale[0].first;
         vh.intercept = rescale[0].second;
-        return make_volume(std::move(vh), std::move(payload), name);
+        Volume v = make_volume(std::move(vh), std::move(payload), name);
+        v.frames = static_cast<std::int64_t>(frames);
+        return v;
     }
     // Per-slice rescale (common in PET): convert each slice to f32 with its own LUT.
     Volume raw = make_volume(vh, std::move(payload), name);
@@ -426,6 +474,7 @@ Volume read_dicom_in_process(const std::filesystem::path& folder_or_file, const 
     }
     raw.type = ScalarType::f32;
     raw.data = std::move(out);
+    raw.frames = static_cast<std::int64_t>(frames);
     return raw;
 }
 

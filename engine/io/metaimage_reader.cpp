@@ -29,7 +29,7 @@ bool is_true(const std::string& v) { return text::lower(v) == "true" || v == "1"
 
 }  // namespace
 
-Volume read_metaimage(ByteView file, const std::string& name, const DataFileLoader& load, const Progress& progress) {
+Volume read_metaimage(ByteView file, const std::string& name, const DataFileLoader& load, const Progress& progress, std::int64_t frame) {
     // The header ends with the ElementDataFile line.
     const HeaderLines lines = read_header_lines(file, /*stop_at_blank=*/false, [](std::string_view l) {
         return text::starts_with_nocase(text::trim(l), "ElementDataFile");
@@ -61,16 +61,20 @@ Volume read_metaimage(ByteView file, const std::string& name, const DataFileLoad
     VolumeHeader vh;
     vh.format = "metaimage";
     const auto ndims = text::parse_int(need("NDims"));
-    if (!ndims || *ndims < 1 || *ndims > 3) throw InputError(name + ": unsupported NDims = " + need("NDims") + " (1 to 3)");
+    if (!ndims || *ndims < 1 || *ndims > 4) throw InputError(name + ": unsupported NDims = " + need("NDims") + " (1 to 4)");
     const auto dims = text::parse_ints(need("DimSize"), static_cast<std::size_t>(*ndims));
     if (!dims) throw InputError(name + ": DimSize must list " + std::to_string(*ndims) + " integers");
     for (int a = 0; a < 3; ++a) vh.dims[a] = a < *ndims ? (*dims)[a] : 1;
+    // NDims = 4: the fourth axis holds the volumes (a time series), --frame picks one.
+    const std::int64_t frames = *ndims == 4 ? (*dims)[3] : 1;
+    if (frames < 1) throw InputError(name + ": invalid DimSize " + need("DimSize"));
     const auto spacing_text = get("ElementSpacing") ? get("ElementSpacing") : get("ElementSize");
     if (spacing_text) {
         const auto sp = text::parse_doubles(*spacing_text, static_cast<std::size_t>(*ndims));
         if (!sp) throw InputError(name + ": ElementSpacing must list " + std::to_string(*ndims) + " numbers");
-        for (int a = 0; a < *ndims; ++a) vh.spacing[a] = (*sp)[a];
+        for (int a = 0; a < std::min<int>(3, static_cast<int>(*ndims)); ++a) vh.spacing[a] = (*sp)[a];
     }
+    check_frame(frame, frames, name, vh.warnings);
     const auto type = met_type(need("ElementType"));
     if (!type) throw InputError(name + ": unsupported ElementType \"" + need("ElementType") + "\"");
     vh.type = *type;
@@ -87,7 +91,11 @@ Volume read_metaimage(ByteView file, const std::string& name, const DataFileLoad
         if (!v || *v < -1) throw InputError(name + ": invalid HeaderSize \"" + *hs + "\"");
         header_size = *v;
     }
-    const std::size_t total = checked_payload_bytes(vh, name);
+    const std::size_t one = checked_payload_bytes(vh, name);
+    // The volumes follow each other: read up to the end of the one asked for (all of them
+    // with HeaderSize = -1, which counts back from the end of the file).
+    const std::size_t total = checked_frames_bytes(vh, header_size == -1 ? frames : frame + 1, name);
+    const std::size_t end = one * static_cast<std::size_t>(frame + 1);
 
     // Data: LOCAL (after the header), one file, LIST of files, or "pattern min max step".
     const std::string data_file = need("ElementDataFile");
@@ -122,7 +130,16 @@ Volume read_metaimage(ByteView file, const std::string& name, const DataFileLoad
         else throw InputError(name + ": HeaderSize " + std::to_string(header_size) + " is larger than the data file");
         payload.insert(payload.end(), b.begin(), b.begin() + static_cast<std::ptrdiff_t>(std::min(want, b.size())));
     }
-    return make_volume(std::move(vh), std::move(payload), name);
+    if (frame > 0) {
+        if (payload.size() < end)
+            throw InputError(name + ": voxel data is truncated: " + std::to_string(payload.size()) + " bytes, expected " + std::to_string(end) +
+                             " up to the end of frame " + std::to_string(frame));
+        payload = Bytes(payload.begin() + static_cast<std::ptrdiff_t>(end - one), payload.begin() + static_cast<std::ptrdiff_t>(end));
+    }
+    Volume v = make_volume(std::move(vh), std::move(payload), name);
+    v.frame = frame;
+    v.frames = frames;
+    return v;
 }
 
 }  // namespace vistf::io

@@ -58,8 +58,7 @@ Volume read_mgh(ByteView file, const std::string& name, const Progress& progress
     }
     const std::int32_t frames = load_be<std::int32_t>(bytes, 16);
     if (frames < 1) throw InputError(name + ": invalid frame count " + std::to_string(frames));
-    if (frame < 0 || frame >= frames) throw InvalidParameter("frame", frame, frames == 1 ? "0 (" + name + " holds one volume)" : "0.." + std::to_string(frames - 1) + " (" + name + " holds " + std::to_string(frames) + ")");
-    if (frames > 1 && frame == 0) vh.warnings.push_back(name + ": has " + std::to_string(frames) + " frames; using the first (--frame picks another)");
+    check_frame(frame, frames, name, vh.warnings);
     const std::int32_t type_code = load_be<std::int32_t>(bytes, 20);
     const auto type = mgh_type(type_code);
     if (!type) throw InputError(name + ": unsupported MGH type " + std::to_string(type_code) + " (uchar 0, int 1, float 3, short 4)");

@@ -164,9 +164,7 @@ Volume read_nifti(ByteView file, const std::string& name, const DataFileLoader& 
         if (i <= 3) vh.dims[static_cast<std::size_t>(i - 1)] = d;
         else if (frames <= (std::int64_t{1} << 40) / d) frames *= d;
     }
-    if (frame < 0 || frame >= frames) throw InvalidParameter("frame", frame, frames == 1 ? "0 (" + name + " holds one volume)" : "0.." + std::to_string(frames - 1) + " (" + name + " holds " + std::to_string(frames) + ")");
-    if (frames > 1 && frame == 0)
-        vh.warnings.push_back(name + ": has " + std::to_string(frames) + " volumes (4-D); using the first (--frame picks another)");
+    check_frame(frame, frames, name, vh.warnings);
 
     const std::int16_t datatype = f.datatype;
     const auto type = nifti_type(datatype);

@@ -27,7 +27,55 @@ struct NrrdHeader {
     std::vector<std::string> data_files;  ///< empty: attached data
     std::int64_t line_skip = 0;
     std::int64_t byte_skip = 0;
+    // A 4-D NRRD: its sizes, and the one axis that is not spatial (its volumes, --frame).
+    std::array<std::int64_t, 4> sizes4{1, 1, 1, 1};
+    int frame_axis = -1;  ///< -1: 3-D or less
 };
+
+bool spatial_kind(std::string_view kind) {
+    const std::string k = text::lower(kind);
+    return k == "domain" || k == "space";
+}
+
+// The axis of a 4-D NRRD that holds its volumes: the one whose "kinds" entry is not spatial,
+// else the one whose "space directions" entry is "none", else a leading axis of size 1 (a
+// scalar "kinds" axis some writers add), else the last (x y z t, as ITK writes a time series).
+int frame_axis_of(const std::map<std::string, std::string>& fields, const std::vector<std::int64_t>& s, const std::string& name) {
+    auto single = [](const std::vector<bool>& flags) {
+        int found = -1;
+        for (int a = 0; a < static_cast<int>(flags.size()); ++a)
+            if (flags[static_cast<std::size_t>(a)]) {
+                if (found >= 0) return -2;
+                found = a;
+            }
+        return found;
+    };
+    if (const auto it = fields.find("kinds"); it != fields.end()) {
+        const auto kinds = text::split(it->second);
+        if (kinds.size() != 4) throw InputError(name + ": \"kinds\" must have 4 entries");
+        std::vector<bool> other;
+        for (const auto k : kinds) other.push_back(!spatial_kind(k));
+        const int a = single(other);
+        if (a >= 0) return a;
+        if (a == -2) throw InputError(name + ": 4-D NRRD with more than one non-spatial axis (\"kinds: " + it->second + "\")");
+    }
+    if (const auto it = fields.find("space directions"); it != fields.end()) {
+        std::vector<bool> none;
+        std::string_view rest = it->second;
+        for (std::size_t at; (at = rest.find_first_of("n(")) != std::string_view::npos;) {
+            rest.remove_prefix(at);
+            none.push_back(rest.front() == 'n');
+            const std::size_t end = rest.front() == 'n' ? 4 : rest.find(')');
+            if (end == std::string_view::npos) break;  // malformed: parse_header says so
+            rest.remove_prefix(std::min<std::size_t>(end + (rest.front() == 'n' ? 0 : 1), rest.size()));
+        }
+        if (none.size() == 4) {
+            const int a = single(none);
+            if (a >= 0) return a;
+        }
+    }
+    return s[0] == 1 ? 0 : 3;
+}
 
 double norm_of_vector(std::string_view v, const std::string& name) {
     // "(a,b,c)" -> length
@@ -160,13 +208,18 @@ NrrdHeader parse_header(const HeaderLines& lines, const std::string& name) {
     const auto sizes = text::parse_ints(need("sizes"), static_cast<std::size_t>(*dim));
     if (!sizes) throw InputError(name + ": \"sizes\" must list " + std::to_string(*dim) + " integers");
     std::vector<std::int64_t> s = *sizes;
-    int first_axis = 0;
+    std::vector<int> spatial;  // the file's axes that are x, y, z
     if (*dim == 4) {
-        // A leading axis of size 1 (e.g. a scalar "kinds" axis) can be dropped.
-        if (s[0] != 1) throw InputError(name + ": 4-D NRRD with " + std::to_string(s[0]) + " components per voxel is not supported");
-        first_axis = 1;
+        h.frame_axis = frame_axis_of(fields, s, name);
+        for (int a = 0; a < 4; ++a) {
+            if (s[static_cast<std::size_t>(a)] < 1) throw InputError(name + ": invalid size " + std::to_string(s[static_cast<std::size_t>(a)]) + " of axis " + std::to_string(a));
+            h.sizes4[static_cast<std::size_t>(a)] = s[static_cast<std::size_t>(a)];
+            if (a != h.frame_axis) spatial.push_back(a);
+        }
+    } else {
+        for (int a = 0; a < *dim; ++a) spatial.push_back(a);
     }
-    for (int a = 0; a < 3; ++a) h.vh.dims[a] = first_axis + a < *dim ? s[first_axis + a] : 1;
+    for (int a = 0; a < 3; ++a) h.vh.dims[a] = a < static_cast<int>(spatial.size()) ? s[static_cast<std::size_t>(spatial[static_cast<std::size_t>(a)])] : 1;
 
     const auto type = parse_scalar_type(need("type"));
     if (!type) throw InputError(name + ": unsupported NRRD type \"" + need("type") + "\"");
@@ -196,14 +249,15 @@ NrrdHeader parse_header(const HeaderLines& lines, const std::string& name) {
             rest.remove_prefix(close + 1);
         }
         if (static_cast<std::int64_t>(vecs.size()) != *dim) throw InputError(name + ": \"space directions\" must have " + std::to_string(*dim) + " entries");
-        for (int a = 0; a + first_axis < *dim && a < 3; ++a)
-            if (vecs[a + first_axis] != "none") h.vh.spacing[a] = norm_of_vector(vecs[a + first_axis], name);
+        for (int a = 0; a < static_cast<int>(spatial.size()); ++a)
+            if (const auto v = vecs[static_cast<std::size_t>(spatial[static_cast<std::size_t>(a)])]; v != "none") h.vh.spacing[a] = norm_of_vector(v, name);
     } else if (const auto sp = fields.find("spacings"); sp != fields.end()) {
         const auto parts = text::split(sp->second);
         if (static_cast<std::int64_t>(parts.size()) != *dim) throw InputError(name + ": \"spacings\" must list " + std::to_string(*dim) + " values");
-        for (int a = 0; a + first_axis < *dim && a < 3; ++a) {
-            const auto v = text::lower(parts[a + first_axis]) == "nan" ? std::optional<double>(1.0) : text::parse_double(parts[a + first_axis]);
-            if (!v) throw InputError(name + ": malformed \"spacings\" value \"" + std::string(parts[a + first_axis]) + "\"");
+        for (int a = 0; a < static_cast<int>(spatial.size()); ++a) {
+            const auto part = parts[static_cast<std::size_t>(spatial[static_cast<std::size_t>(a)])];
+            const auto v = text::lower(part) == "nan" ? std::optional<double>(1.0) : text::parse_double(part);
+            if (!v) throw InputError(name + ": malformed \"spacings\" value \"" + std::string(part) + "\"");
             h.vh.spacing[a] = *v;
         }
     }
@@ -247,13 +301,15 @@ std::string expand_file_pattern(const std::string& pattern, long long i, const s
     return pattern.substr(0, pct) + buf + pattern.substr(j + 1);
 }
 
-Volume read_nrrd(ByteView file, const std::string& name, const DataFileLoader& load, const Progress& progress) {
+Volume read_nrrd(ByteView file, const std::string& name, const DataFileLoader& load, const Progress& progress, std::int64_t frame) {
     const std::string_view head = as_text(file.subspan(0, std::min<std::size_t>(file.size(), 8)));
     if (head.size() < 8 || head.substr(0, 7) != "NRRD000" || head[7] < '1' || head[7] > '9')
         throw InputError(name + ": not a NRRD file (missing \"NRRD000x\" magic)");
     const HeaderLines lines = read_header_lines(file, /*stop_at_blank=*/true, [](std::string_view) { return false; });
     NrrdHeader h = parse_header(lines, name);
-    const std::size_t total = checked_payload_bytes(h.vh, name);
+    const std::int64_t frames = h.frame_axis >= 0 ? h.sizes4[static_cast<std::size_t>(h.frame_axis)] : 1;
+    check_frame(frame, frames, name, h.vh.warnings);
+    const std::size_t total = checked_frames_bytes(h.vh, frames, name);
 
     Bytes payload;
     if (h.data_files.empty()) {
@@ -271,7 +327,11 @@ Volume read_nrrd(ByteView file, const std::string& name, const DataFileLoader& l
             payload.insert(payload.end(), piece.begin(), piece.end());
         }
     }
-    return make_volume(std::move(h.vh), std::move(payload), name);
+    if (h.frame_axis >= 0) payload = take_frame(payload, h.sizes4, h.frame_axis, frame, scalar_size(h.vh.type), name);
+    Volume v = make_volume(std::move(h.vh), std::move(payload), name);
+    v.frame = frame;
+    v.frames = frames;
+    return v;
 }
 
 }  // namespace vistf::io

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include "engine/util/errors.hpp"
+#include "engine/volume/no_data.hpp"
 
 namespace vistf::io {
 
@@ -18,13 +19,6 @@ std::size_t physical_memory() {
 }
 
 std::size_t g_max_bytes = 0;  // 0: physical memory
-
-template <class T>
-std::size_t count_non_finite(const T* p, std::size_t n) {
-    std::size_t bad = 0;
-    for (std::size_t i = 0; i < n; ++i) bad += !std::isfinite(p[i]);
-    return bad;
-}
 
 // Picks the narrowest integer type that holds [lo, hi], or f32 when none does.
 ScalarType integral_type_for(double lo, double hi) {
@@ -111,6 +105,46 @@ std::size_t checked_payload_bytes(const VolumeHeader& h, const std::string& name
     return static_cast<std::size_t>(bytes);
 }
 
+void check_frame(std::int64_t frame, std::int64_t frames, const std::string& name, std::vector<std::string>& warnings) {
+    if (frame < 0 || frame >= frames)
+        throw InvalidParameter("frame", frame, frames == 1 ? "0 (" + name + " holds one volume)" : "0.." + std::to_string(frames - 1) + " (" + name + " holds " + std::to_string(frames) + ")");
+    if (frames > 1 && frame == 0) warnings.push_back(name + ": has " + std::to_string(frames) + " volumes (4-D); using the first (--frame picks another)");
+}
+
+std::size_t checked_frames_bytes(const VolumeHeader& h, std::int64_t frames, const std::string& name) {
+    const std::size_t one = checked_payload_bytes(h, name);
+    if (static_cast<long double>(one) * static_cast<long double>(frames) > static_cast<long double>(max_volume_bytes()))
+        throw InputError(name + ": its " + std::to_string(frames) + " volumes need " + format_bytes(static_cast<double>(one) * static_cast<double>(frames)) +
+                         ", more than the " + format_bytes(static_cast<double>(max_volume_bytes())) + " of memory available");
+    return one * static_cast<std::size_t>(frames);
+}
+
+Bytes take_frame(const Bytes& all, const std::array<std::int64_t, 4>& s, int axis, std::int64_t frame, std::size_t elem, const std::string& name) {
+    const std::size_t n = static_cast<std::size_t>(s[0] * s[1] * s[2] * s[3]);
+    if (all.size() < n * elem)
+        throw InputError(name + ": voxel data is truncated: " + std::to_string(all.size()) + " bytes, expected " + std::to_string(n * elem) + " for its " +
+                         std::to_string(s[static_cast<std::size_t>(axis)]) + " volumes");
+    std::array<std::size_t, 4> stride{};
+    std::size_t acc = 1;
+    for (int a = 0; a < 4; ++a) {
+        stride[static_cast<std::size_t>(a)] = acc;
+        acc *= static_cast<std::size_t>(s[static_cast<std::size_t>(a)]);
+    }
+    std::array<int, 3> keep{};
+    for (int a = 0, k = 0; a < 4; ++a)
+        if (a != axis) keep[static_cast<std::size_t>(k++)] = a;
+    const std::size_t base = static_cast<std::size_t>(frame) * stride[static_cast<std::size_t>(axis)];
+    const auto size = [&](int k) { return static_cast<std::size_t>(s[static_cast<std::size_t>(keep[static_cast<std::size_t>(k)])]); };
+    const auto step = [&](int k) { return stride[static_cast<std::size_t>(keep[static_cast<std::size_t>(k)])]; };
+    Bytes out(size(0) * size(1) * size(2) * elem);
+    std::size_t o = 0;
+    for (std::size_t k = 0; k < size(2); ++k)
+        for (std::size_t j = 0; j < size(1); ++j)
+            for (std::size_t i = 0; i < size(0); ++i, o += elem)
+                std::memcpy(&out[o], &all[(base + i * step(0) + j * step(1) + k * step(2)) * elem], elem);
+    return out;
+}
+
 void sanitize_spacing(VolumeHeader& h, const std::string& name) {
     for (int i = 0; i < 3; ++i) {
         if (!(std::isfinite(h.spacing[i]) && h.spacing[i] > 0)) {
@@ -139,18 +173,14 @@ Volume make_volume(VolumeHeader h, Bytes payload, const std::string& name) {
     v.format = h.format;
     v.warnings = std::move(h.warnings);
 
-    if (is_float(v.type)) {
-        const std::size_t bad = visit_voxels(v, [](const auto* p, std::size_t n) {
-            if constexpr (std::is_floating_point_v<std::remove_cv_t<std::remove_pointer_t<decltype(p)>>>)
-                return count_non_finite(p, n);
-            else
-                return std::size_t{0};
-        });
-        if (bad) throw InputError(name + ": " + std::to_string(bad) + " voxels are NaN or infinite");
-    }
     if (!std::isfinite(h.slope) || !std::isfinite(h.intercept))
         throw InputError(name + ": rescale slope/intercept is not finite");
     if (h.slope != 0 && (h.slope != 1 || h.intercept != 0)) v = apply_rescale(std::move(v), h.slope, h.intercept);
+    // NaN and infinite voxels are "no data" (no_data.hpp), unless nothing else is left.
+    if (const std::size_t bad = count_no_data(v)) {
+        if (bad == v.voxel_count()) throw InputError(name + ": every voxel is NaN or infinite: there is no data to show");
+        v.warnings.push_back(name + ": " + std::to_string(bad) + " voxels are NaN or infinite: treated as no data (transparent, left out of statistics, histograms and features)");
+    }
     return v;
 }
 

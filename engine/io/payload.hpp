@@ -39,6 +39,18 @@ Volume make_volume(VolumeHeader h, Bytes payload, const std::string& name);
 
 std::string format_bytes(double bytes);
 
+/// Checks `frame` (--frame) against the `frames` volumes a file holds (InvalidParameter
+/// "frame"), and warns when a file of several is read at its first, the default.
+void check_frame(std::int64_t frame, std::int64_t frames, const std::string& name, std::vector<std::string>& warnings);
+
+/// The payload bytes of all `frames` volumes of `h`'s grid: checked as checked_payload_bytes.
+std::size_t checked_frames_bytes(const VolumeHeader& h, std::int64_t frames, const std::string& name);
+
+/// Of a 4-D payload of sizes `s` (axis 0 fastest), the 3-D volume at index `frame` along
+/// `axis`, the other three axes kept in their order; `elem` bytes per value. Throws
+/// InputError (truncated) when `all` is shorter than the whole array.
+Bytes take_frame(const Bytes& all, const std::array<std::int64_t, 4>& s, int axis, std::int64_t frame, std::size_t elem, const std::string& name);
+
 /// Stores `v` as one value of type `t` at `out` (integers truncate toward zero, as a cast).
 /// Returns false, writing nothing, when `v` is not representable (NaN, or out of range
 /// for an integer type): callers report that as bad input instead of invoking UB.

@@ -30,8 +30,10 @@ struct RawLayout {
 /// `frame`: of a 4-D file, the volume to read (InvalidParameter "frame" when out of range).
 Volume read_nifti(ByteView file, const std::string& name, const DataFileLoader& load, const Progress& progress = Progress::none(),
                   std::int64_t frame = 0);
-Volume read_nrrd(ByteView file, const std::string& name, const DataFileLoader& load, const Progress& progress = Progress::none());
-Volume read_metaimage(ByteView file, const std::string& name, const DataFileLoader& load, const Progress& progress = Progress::none());
+/// `frame`: of a 4-D file, the volume to read (frame_axis_of in nrrd_reader.cpp says which axis).
+Volume read_nrrd(ByteView file, const std::string& name, const DataFileLoader& load, const Progress& progress = Progress::none(), std::int64_t frame = 0);
+/// `frame`: of an NDims = 4 file, the volume to read (the last axis).
+Volume read_metaimage(ByteView file, const std::string& name, const DataFileLoader& load, const Progress& progress = Progress::none(), std::int64_t frame = 0);
 Volume read_vti(ByteView file, const std::string& name);
 Volume read_slc(ByteView file, const std::string& name);
 /// FreeSurfer .mgh, or .mgz (gzip'd); the first frame of a multi-frame file.
@@ -39,7 +41,8 @@ Volume read_mgh(ByteView file, const std::string& name, const Progress& progress
 Volume read_raw(ByteView file, const std::string& name, const RawLayout& layout);
 /// A DICOM series: every file of `folder` (or one file) via GDCM, one series only, slices
 /// sorted by image position along the slice normal, rescale slope/intercept applied.
-Volume read_dicom(const std::filesystem::path& folder_or_file, const Progress& progress = Progress::none());
+/// `frame`: of a series whose positions each hold several slices (a 4-D series), the volume.
+Volume read_dicom(const std::filesystem::path& folder_or_file, const Progress& progress = Progress::none(), std::int64_t frame = 0);
 
 /// Expands a detached-file pattern like "slice.%03d" for index i (NRRD / MetaImage).
 std::string expand_file_pattern(const std::string& pattern, long long i, const std::string& name);

@@ -20,10 +20,11 @@ constexpr std::uint32_t kMaxBatch = 8;  // images per submission
 
 using DT = vk::DescriptorType;
 // raycast.comp's bindings: params, levels, gradients, TF table, labels, label colours,
-// opacity multiplier, occupancy, pixels.
+// opacity multiplier, occupancy, pixels, no-data mask.
 const std::vector<DT> kBindings = {DT::eUniformBuffer,        DT::eCombinedImageSampler, DT::eCombinedImageSampler,
                                    DT::eStorageBuffer,        DT::eCombinedImageSampler, DT::eStorageBuffer,
-                                   DT::eCombinedImageSampler, DT::eCombinedImageSampler, DT::eStorageBuffer};
+                                   DT::eCombinedImageSampler, DT::eCombinedImageSampler, DT::eStorageBuffer,
+                                   DT::eCombinedImageSampler};
 
 template <class T>
 std::span<const std::byte> bytes_of(const std::vector<T>& v) { return std::as_bytes(std::span(v)); }
@@ -45,6 +46,7 @@ GpuRenderer::GpuRenderer(const DeviceVolume& device_volume, bool x_pairs)
     const GpuVolumeImages& images = device_volume.images(pairs ? VolumeImageLayout::x_pairs : VolumeImageLayout::plain);
     volume_ = images.levels.get();
     gradient_ = images.gradient.get();
+    no_data_ = images.no_data.get();
     // Hooks: real volumes when given, else 1-voxel placeholders (the shader's flags skip them).
     if (vol.labels) {
         labels_ = std::make_unique<gpu::Image3D>(ctx, vol.dims, vk::Format::eR16Uint);
@@ -124,6 +126,7 @@ vk::DescriptorSet GpuRenderer::set_for(std::size_t target, std::uint32_t flags) 
         gpu::Resource::sampled_image(*multiplier_, *sampler_),
         gpu::Resource::sampled_image(*occupancy_, *sampler_),
         gpu::Resource::storage_buffer(*t.pixels),
+        gpu::Resource::sampled_image(*no_data_, *sampler_),
     };
     return t.sets[flags] = sets_.allocate(pipeline_for(flags).set_layout(), res);
 }

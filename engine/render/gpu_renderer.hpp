@@ -45,6 +45,7 @@ private:
     std::unique_ptr<DeviceVolume> owned_;  // only with the uploading constructor
     const gpu::Image3D* volume_ = nullptr;
     const gpu::Image3D* gradient_ = nullptr;
+    const gpu::Image3D* no_data_ = nullptr;  // R8 mask or a 1-voxel placeholder
     std::unique_ptr<gpu::Image3D> labels_, multiplier_, occupancy_;
     std::uint32_t pair_flag_ = 0;  ///< flag_x_pairs when the volume images are x-paired
     std::unique_ptr<gpu::Buffer> tf_, label_table_;

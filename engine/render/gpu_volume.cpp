@@ -45,13 +45,20 @@ std::uint64_t volume_image_bytes(const std::array<std::size_t, 3>& dims, Texture
 
 GpuVolumeImages upload_volume_images(const gpu::Context& ctx, const VolumeRenderData& vol, VolumeImageLayout layout) {
     const bool pairs = layout == VolumeImageLayout::x_pairs, magnitude_only = layout == VolumeImageLayout::magnitude_only;
-    const double bytes = static_cast<double>(volume_image_bytes({vol.dims[0], vol.dims[1], vol.dims[2]}, vol.encoding.texel, layout));
+    const double bytes = static_cast<double>(volume_image_bytes({vol.dims[0], vol.dims[1], vol.dims[2]}, vol.encoding.texel, layout) + vol.no_data.size());
     const vk::DeviceSize budget = ctx.device_memory_budget();
     if (bytes > static_cast<double>(budget))
         throw DeviceError(ctx.device_name() + ": the volume and its gradients need " + io::format_bytes(bytes) +
                           ", more than the device memory available (" + io::format_bytes(static_cast<double>(budget)) + ")");
     const bool u8 = vol.encoding.texel == TextureEncoding::Texel::u8;
     GpuVolumeImages g;
+    if (vol.no_data.empty()) {
+        g.no_data = std::make_unique<gpu::Image3D>(ctx, std::array<std::uint32_t, 3>{1, 1, 1}, vk::Format::eR8Uint);
+        g.no_data->upload(std::as_bytes(std::span<const std::uint8_t>(std::array<std::uint8_t, 1>{0})));
+    } else {
+        g.no_data = std::make_unique<gpu::Image3D>(ctx, vol.dims, vk::Format::eR8Uint);
+        g.no_data->upload(std::as_bytes(std::span(vol.no_data)));
+    }
     if (pairs) {
         const std::array<std::uint32_t, 3> paired{vol.dims[0] + 1, vol.dims[1], vol.dims[2]};
         g.levels = std::make_unique<gpu::Image3D>(ctx, paired, u8 ? vk::Format::eR8G8Uint : vk::Format::eR16G16Uint);

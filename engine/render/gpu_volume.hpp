@@ -11,6 +11,9 @@ namespace vistf {
 
 struct GpuVolumeImages {
     std::unique_ptr<gpu::Image3D> levels, gradient;
+    /// R8_UINT, 1 per voxel without data, in every layout (read at the nearest voxel); a
+    /// 1-voxel placeholder when the volume has none (FLAG_NO_DATA is off then).
+    std::unique_ptr<gpu::Image3D> no_data;
 };
 
 enum class VolumeImageLayout {

@@ -28,6 +28,7 @@ std::array<float, 4> render_pixel(const Sampler& s, const VolumeRenderData& vol,
             const float t = t_start + static_cast<float>(k) * step;
             if (t > t_far - kExitMargin * step) break;
             const V3 v = o_v + d_v * t;
+            if ((flags & flag_no_data) && s.no_data(v)) continue;  // no data: transparent
             const float level = s.trilinear_level(v);
             const float intensity = std::clamp(level * p.level_scale + p.level_offset, 0.0f, 1.0f);
             const std::uint32_t bi = std::min(static_cast<std::uint32_t>(intensity * static_cast<float>(p.intensity_bins)), p.intensity_bins - 1);

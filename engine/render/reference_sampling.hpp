@@ -74,6 +74,8 @@ public:
     std::size_t nearest(V3 v) const {
         return index(static_cast<int>(std::floor(v.x + 0.5f)), static_cast<int>(std::floor(v.y + 0.5f)), static_cast<int>(std::floor(v.z + 0.5f)));
     }
+    /// Whether the nearest voxel has no data (FLAG_NO_DATA's test in the shaders).
+    bool no_data(V3 v) const { return !v_.no_data.empty() && v_.no_data[nearest(v)] != 0; }
 
 private:
     const VolumeRenderData& v_;

@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "engine/util/errors.hpp"
+#include "engine/volume/no_data.hpp"
 
 namespace vistf {
 
@@ -15,40 +16,46 @@ namespace {
 // Slabs of z, one per hardware thread; at most 8, since this is memory-bound beyond.
 constexpr unsigned kMaxSlabThreads = 8;
 
-std::vector<float> values_as_float(const Volume& v) {
-    std::vector<float> out(v.voxel_count());
-    visit_voxels(v, [&](const auto* p, std::size_t n) {
-        for (std::size_t i = 0; i < n; ++i) out[i] = static_cast<float>(p[i]);
-    });
-    return out;
-}
-
-// Central differences in data units per mm; one-sided at the border.
-std::array<float, 3> gradient_at(const std::vector<float>& f, const std::array<std::size_t, 3>& d, const Vec3& sp,
+// Central differences in data units per mm; one-sided at the border and next to voxels
+// without data (mask, may be null), whose own gradient is zero (no_data.hpp).
+std::array<float, 3> gradient_at(const std::vector<float>& f, const std::uint8_t* mask, const std::array<std::size_t, 3>& d, const Vec3& sp,
                                  std::size_t x, std::size_t y, std::size_t z) {
     const std::size_t c[3] = {x, y, z};
     const std::size_t stride[3] = {1, d[0], d[0] * d[1]};
     const std::size_t i = x + d[0] * (y + d[1] * z);
     std::array<float, 3> g{};
+    if (mask && mask[i]) return g;
     for (int a = 0; a < 3; ++a) {
         if (d[a] < 2) continue;
-        const std::size_t lo = c[a] > 0 ? i - stride[a] : i, hi = c[a] + 1 < d[a] ? i + stride[a] : i;
-        const double dist = (static_cast<double>((c[a] + 1 < d[a] ? 1 : 0) + (c[a] > 0 ? 1 : 0))) * sp[a];
+        const bool has_lo = c[a] > 0 && !(mask && mask[i - stride[a]]), has_hi = c[a] + 1 < d[a] && !(mask && mask[i + stride[a]]);
+        if (!has_lo && !has_hi) continue;
+        const std::size_t lo = has_lo ? i - stride[a] : i, hi = has_hi ? i + stride[a] : i;
+        const double dist = (static_cast<double>((has_hi ? 1 : 0) + (has_lo ? 1 : 0))) * sp[a];
         g[a] = static_cast<float>((f[hi] - f[lo]) / dist);
     }
     return g;
 }
 
-std::vector<float> gradient_magnitudes(const Volume& v, const std::vector<float>& f) {
+std::vector<float> gradient_magnitudes(const Volume& v, const std::vector<float>& f, const std::uint8_t* mask) {
     std::vector<float> m(v.voxel_count());
     parallel_ranges(v.dims[2], [&](std::size_t z0, std::size_t z1) {
         for (std::size_t z = z0; z < z1; ++z)
             for (std::size_t y = 0; y < v.dims[1]; ++y)
                 for (std::size_t x = 0; x < v.dims[0]; ++x) {
-                    const auto g = gradient_at(f, v.dims, v.spacing, x, y, z);
+                    const auto g = gradient_at(f, mask, v.dims, v.spacing, x, y, z);
                     m[v.index(x, y, z)] = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
                 }
     }, kMaxSlabThreads);
+    return m;
+}
+
+// The magnitudes of the voxels with data, for their percentile.
+std::vector<float> with_data(std::vector<float> m, const std::vector<std::uint8_t>& mask) {
+    if (mask.empty()) return m;
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < m.size(); ++i)
+        if (!mask[i]) m[k++] = m[i];
+    m.resize(k);
     return m;
 }
 
@@ -94,7 +101,10 @@ void build_blocks(VolumeRenderData& r) {
 
 }  // namespace
 
-double robust_gradient_max(const Volume& v) { return percentile_999(gradient_magnitudes(v, values_as_float(v))); }
+double robust_gradient_max(const Volume& v) {
+    const std::vector<std::uint8_t> mask = no_data_mask(v);
+    return percentile_999(with_data(gradient_magnitudes(v, filled_values(v, mask), mask.empty() ? nullptr : mask.data()), mask));
+}
 
 VolumeRenderData prepare_volume(const Volume& v, std::optional<double> gradient_max) {
     for (int a = 0; a < 3; ++a)
@@ -107,10 +117,22 @@ VolumeRenderData prepare_volume(const Volume& v, std::optional<double> gradient_
     }
     r.range = value_range(v);
     r.encoding = choose_texture_encoding(v, r.range);
-    r.levels = encode_texels(v, r.encoding);
-    const std::vector<float> f = values_as_float(v);
-    const std::vector<float> mags = gradient_magnitudes(v, f);
-    r.gradient_max = gradient_max ? *gradient_max : percentile_999(mags);
+    r.no_data = no_data_mask(v);
+    const std::uint8_t* mask = r.no_data.empty() ? nullptr : r.no_data.data();
+    const std::vector<float> f = filled_values(v, r.no_data);
+    if (mask) {  // the texels of the filled values (no_data.hpp); only float volumes have holes
+        r.no_data_voxels = static_cast<std::size_t>(std::count(r.no_data.begin(), r.no_data.end(), std::uint8_t{1}));
+        Volume filled;
+        filled.dims = v.dims;
+        filled.type = ScalarType::f32;
+        filled.data.resize(f.size() * sizeof(float));
+        std::memcpy(filled.data.data(), f.data(), filled.data.size());
+        r.levels = encode_texels(filled, r.encoding);
+    } else {
+        r.levels = encode_texels(v, r.encoding);
+    }
+    const std::vector<float> mags = gradient_magnitudes(v, f, mask);
+    r.gradient_max = gradient_max ? *gradient_max : percentile_999(with_data(mags, r.no_data));
     if (!(r.gradient_max > 0)) r.gradient_max = 1;
     r.gradient.resize(4 * v.voxel_count());
     const float inv_max = static_cast<float>(1.0 / r.gradient_max);
@@ -119,7 +141,7 @@ VolumeRenderData prepare_volume(const Volume& v, std::optional<double> gradient_
             for (std::size_t y = 0; y < v.dims[1]; ++y)
                 for (std::size_t x = 0; x < v.dims[0]; ++x) {
                     const std::size_t i = v.index(x, y, z);
-                    const auto g = gradient_at(f, v.dims, v.spacing, x, y, z);
+                    const auto g = gradient_at(f, mask, v.dims, v.spacing, x, y, z);
                     const float m = mags[i];
                     std::uint8_t* out = &r.gradient[4 * i];
                     for (int a = 0; a < 3; ++a) {
@@ -209,6 +231,7 @@ RenderParams make_render_params(const Camera& cam, const RenderSettings& s, cons
     if (tf.gradient_bins > 1) flags |= flag_gradient;
     if (vol.labels) flags |= vol.labels->replace ? flag_labels_replace : flag_labels_modulate;
     if (vol.opacity_multiplier) flags |= flag_multiplier;
+    if (!vol.no_data.empty()) flags |= flag_no_data;
     // Label replacement ignores the TF, so TF-based occupancy would be wrong: no skipping then.
     if (s.skipping && !(flags & flag_labels_replace)) flags |= flag_skipping;
     p.image[0] = s.width;

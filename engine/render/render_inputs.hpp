@@ -56,6 +56,10 @@ struct VolumeRenderData {
     std::vector<std::uint8_t> block_gradient_max;     ///< over the same footprint
     std::optional<LabelHook> labels;
     std::optional<std::vector<float>> opacity_multiplier;  ///< per voxel (nearest), rule-enhanced TF
+    /// 1 per voxel without data (no_data.hpp), empty when there is none: samples whose nearest
+    /// voxel has no data are transparent and fall in no visibility bin.
+    std::vector<std::uint8_t> no_data;
+    std::size_t no_data_voxels = 0;
 
     double min_spacing() const { return std::min({spacing[0], spacing[1], spacing[2]}); }
 };
@@ -64,7 +68,8 @@ struct VolumeRenderData {
 double robust_gradient_max(const Volume& v);
 
 /// Builds texels, gradients (central differences on the physical grid, one-sided at the
-/// border) and the block grid. `gradient_max` nullopt: robust_gradient_max.
+/// border and next to voxels without data), the no-data mask and the block grid.
+/// `gradient_max` nullopt: robust_gradient_max (of the voxels with data).
 VolumeRenderData prepare_volume(const Volume& v, std::optional<double> gradient_max = std::nullopt);
 
 struct TfRenderData {

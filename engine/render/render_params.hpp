@@ -15,6 +15,7 @@ enum RenderFlags : std::uint32_t {
     flag_labels_modulate = 32,
     flag_multiplier = 64,
     flag_x_pairs = 128,  ///< set by GpuRenderer when its volume images are x-paired
+    flag_no_data = 256,  ///< the volume has voxels without data (VolumeRenderData::no_data)
 };
 
 // Field by field as the GLSL struct, at the offsets it states; tests compare these with

@@ -54,7 +54,7 @@ struct ValueRange {
     double max = 0;
 };
 
-/// Minimum and maximum voxel value. Requires a non-empty volume without NaNs.
+/// Minimum and maximum of the finite voxel values (no_data.hpp); {0, 0} when there are none.
 ValueRange value_range(const Volume& v);
 
 }  // namespace vistf

@@ -13,16 +13,19 @@ VolumeStats compute_stats(const Volume& v, std::size_t bins) {
     const double span = s.range.max - s.range.min;
     const double scale = span > 0 ? fine_bins / span : 0;
     double sum = 0, sum2 = 0;
+    std::size_t finite = 0;
     visit_voxels(v, [&](const auto* p, std::size_t n) {
         for (std::size_t i = 0; i < n; ++i) {
             const double x = static_cast<double>(p[i]);
+            if (!std::isfinite(x)) continue;  // no data (no_data.hpp)
+            ++finite;
             sum += x;
             sum2 += x * x;
             fine[std::min(fine_bins - 1, static_cast<std::size_t>((x - s.range.min) * scale))]++;
             s.at_minimum += x == s.range.min;
         }
     });
-    const double n = static_cast<double>(v.voxel_count());
+    const double n = static_cast<double>(finite);
     if (n == 0) return s;
     s.mean = sum / n;
     s.stddev = std::sqrt(std::max(0.0, sum2 / n - s.mean * s.mean));

@@ -1,7 +1,8 @@
 #pragma once
 // Summary statistics for `vistf info`: range, mean, standard deviation, percentiles and a
 // coarse histogram. Percentiles come from a 4096-bin histogram over the value range, so
-// they are exact to 1/4096 of the range (exact for u8 data).
+// they are exact to 1/4096 of the range (exact for u8 data). Only finite voxels count
+// (no_data.hpp).
 #include <array>
 #include <cstdint>
 #include <vector>

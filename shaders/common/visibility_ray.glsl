@@ -2,10 +2,15 @@
 // accumulates) and visibility_runs.comp (which records each ray's bin sequence once, so that
 // visibility_replay.comp can re-accumulate it for new opacities without sampling again).
 // The includer declares `p` (the view's RenderParams) and includes raycast_common.glsl;
-// its `gradient_tex` is the R8_UINT gradient-magnitude image (the renderer's RGBA texels' w).
+// its `gradient_tex` is the R8_UINT gradient-magnitude image (the renderer's RGBA texels' w),
+// and `no_data_tex` the R8_UINT no-data mask, read when the NO_DATA specialization constant
+// is 1: a sample whose nearest voxel has no data falls in the extra bin after the TF's
+// (opacity 0), which the host drops.
 // Reference: compute/visibility/visibility.cpp (visibility_reference).
 
 #define VisRay VoxelRay
+
+layout(constant_id = 3) const uint NO_DATA = 0u;
 
 // False when the pixel's ray misses the volume. Each view jitters with its own seed.
 bool visibility_ray(uvec2 px, uint view, out VisRay r) { return voxel_ray(px, p.seed + view, r); }
@@ -20,6 +25,7 @@ float trilinear_gradient_magnitude(vec3 v) {
 // The TF bin (intensity fastest) of the sample at distance t.
 uint sample_bin(VisRay r, float t) {
     precise vec3 v = r.o_v + r.d_v * t;
+    if (NO_DATA != 0u && texelFetch(no_data_tex, clamp_voxel(ivec3(floor(v + 0.5))), 0).r != 0u) return p.intensity_bins * p.gradient_bins;
     precise float mapped = trilinear_level(v) * p.level_scale + p.level_offset;
     const float intensity = clamp(mapped, 0.0, 1.0);
     const uint bi = min(uint(intensity * float(p.intensity_bins)), p.intensity_bins - 1u);

@@ -6,6 +6,8 @@ good/: one tiny volume, value(x, y, z) = x + 10*y + 100*z on a 4 x 3 x 2 grid wi
        each decodes to exactly that; the fuzzers use them as seeds.
 bad/:  broken files, one problem each; tests check the error message and exit code 3.
        EXPECTED maps each file to a fragment its error message must contain.
+nodata/: the good volume as float with voxels that hold no data: NaN at NODATA_NAN, +inf and
+       -inf at NODATA_INF; every other voxel as in good/.
 colour/: colour DICOM slices (RGB interleaved and planar, YBR_FULL, JPEG baseline YBR_FULL_422,
        JPEG lossless RGB) of COLOUR_DIMS pixels, value (r, g, b) = colour_pixel(x, y); tests check
        the luminance vistf reads. Written by GDCM's gdcmimg/gdcmconv (libgdcm-tools) and, for
@@ -16,6 +18,8 @@ import base64, gzip, os, shutil, struct, subprocess, tempfile, zlib
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 GOOD, BAD, COLOUR = os.path.join(HERE, "good"), os.path.join(HERE, "bad"), os.path.join(HERE, "colour")
+NODATA = os.path.join(HERE, "nodata")
+NODATA_NAN, NODATA_INF = (0, 13), (5, 23)  # voxel indices
 DIMS, SPACING = (4, 3, 2), (0.5, 0.75, 2.0)
 VALUES = [x + 10 * y + 100 * z for z in range(DIMS[2]) for y in range(DIMS[1]) for x in range(DIMS[0])]
 
@@ -204,19 +208,23 @@ def dicom_element(group, elem, vr, value):
     return head + struct.pack("<H", len(value)) + value
 
 
-def dicom_slice(z, values):
-    """One explicit-VR little-endian CT slice of the fixture (4 x 3 pixels, i16), written by hand."""
+def dicom_slice(z, values, t=None):
+    """One explicit-VR little-endian CT slice of the fixture (4 x 3 pixels, i16), written by hand;
+    with `t`, of time point t (TemporalPositionIdentifier t + 1) of a 4-D series."""
     uid = "1.2.826.0.1.3680043.2.1125.77"
     sop_class = "1.2.840.10008.5.1.4.1.1.2"
-    sop = f"{uid}.3.{z + 1}"
+    sop = f"{uid}.3.{z + 1}" if t is None else f"{uid}.4.{t + 1}.{z + 1}"
+    temporal = b"" if t is None else dicom_element(0x20, 0x100, "IS", str(t + 1))
     meta = (dicom_element(2, 1, "OB", b"\0\1") + dicom_element(2, 2, "UI", sop_class) + dicom_element(2, 3, "UI", sop) +
             dicom_element(2, 0x10, "UI", "1.2.840.10008.1.2.1"))
     us = lambda v: struct.pack("<H", v)
+    # Instance numbers run against the time points: the temporal position must decide.
+    instance = z + 1 if t is None else z + 1 + 10 * (1 - t)
     data = b"".join([
         dicom_element(8, 0x16, "UI", sop_class), dicom_element(8, 0x18, "UI", sop), dicom_element(8, 0x60, "CS", "CT"),
         dicom_element(0x18, 0x50, "DS", "2"), dicom_element(0x20, 0xD, "UI", uid + ".1"), dicom_element(0x20, 0xE, "UI", uid + ".2"),
-        dicom_element(0x20, 0x13, "IS", str(z + 1)), dicom_element(0x20, 0x32, "DS", f"0\\0\\{2 * z}"),
-        dicom_element(0x20, 0x37, "DS", "1\\0\\0\\0\\1\\0"), dicom_element(0x28, 2, "US", us(1)),
+        dicom_element(0x20, 0x13, "IS", str(instance)), dicom_element(0x20, 0x32, "DS", f"0\\0\\{2 * z}"),
+        dicom_element(0x20, 0x37, "DS", "1\\0\\0\\0\\1\\0"), temporal, dicom_element(0x28, 2, "US", us(1)),
         dicom_element(0x28, 4, "CS", "MONOCHROME2"), dicom_element(0x28, 0x10, "US", us(DIMS[1])),
         dicom_element(0x28, 0x11, "US", us(DIMS[0])), dicom_element(0x28, 0x30, "DS", "0.75\\0.5"),
         dicom_element(0x28, 0x100, "US", us(16)), dicom_element(0x28, 0x101, "US", us(16)), dicom_element(0x28, 0x102, "US", us(15)),
@@ -243,6 +251,26 @@ def maps():
     for z in range(DIMS[2]):
         plane = VALUES[z * DIMS[0] * DIMS[1]:(z + 1) * DIMS[0] * DIMS[1]]
         write(os.path.join(GOOD, "dicom_series"), f"slice{z + 1}.dcm", dicom_slice(z, plane))
+    frames4d()
+
+
+def frames4d():
+    """4-D files of two volumes: frame f holds VALUES + 1000 f."""
+    frames = [[v + 1000 * f for v in VALUES] for f in range(2)]
+    head = "NRRD0004\ntype: short\ndimension: 4\nsizes: {sizes}\nspacings: {sp}\nkinds: {kinds}\nendian: little\nencoding: raw\n\n"
+    write(GOOD, "frames_last.nrrd", head.format(sizes="4 3 2 2", sp="0.5 0.75 2 nan", kinds="domain domain domain list").encode() +
+          pack("h", frames[0] + frames[1]))
+    interleaved = [frames[f][i] for i in range(len(VALUES)) for f in range(2)]
+    write(GOOD, "frames_first.nrrd", head.format(sizes="2 4 3 2", sp="nan 0.5 0.75 2", kinds="list domain domain domain").encode() +
+          pack("h", interleaved))
+    write(GOOD, "frames.mha", "ObjectType = Image\nNDims = 4\nDimSize = 4 3 2 2\nElementSpacing = 0.5 0.75 2 1\n"
+          "ElementType = MET_SHORT\nElementDataFile = LOCAL\n".encode() + pack("h", frames[0] + frames[1]))
+    folder = os.path.join(GOOD, "dicom_4d")
+    os.makedirs(folder, exist_ok=True)
+    for t in range(2):
+        for z in range(DIMS[2]):
+            n = DIMS[0] * DIMS[1]
+            write(folder, f"img{(1 - t) * 10 + z + 1:02d}.dcm", dicom_slice(z, frames[t][z * n:(z + 1) * n], t))
 
 
 def bad(name, data, fragment):
@@ -261,7 +289,11 @@ def bads():
     bad("nifti_huge.nii", nifti_header(dims=(32767, 32767, 32767), datatype=64, bitpix=64) + i16, "of memory available")
     bad("nifti_zero_dim.nii", nifti_header(dims=(4, 0, 2)) + i16, "invalid dim[2]")
     bad("nifti_rgb.nii", nifti_header(datatype=128, bitpix=24) + i16, "unsupported NIfTI datatype 128 (rgb24)")
-    bad("nifti_nan.nii", nifti_header(datatype=16, bitpix=32) + pack("f", [float("nan")] + VALUES[1:]), "NaN or infinite")
+    bad("nrrd_4d_truncated.nrrd", b"NRRD0004\ntype: short\ndimension: 4\nsizes: 4 3 2 2\nendian: little\nencoding: raw\n\n" + i16,
+        "truncated")
+    bad("nrrd_4d_two_lists.nrrd", b"NRRD0004\ntype: short\ndimension: 4\nsizes: 2 2 3 2\nkinds: list list domain domain\nendian: little\n"
+        b"encoding: raw\n\n" + i16, "more than one non-spatial axis")
+    bad("nifti_all_nan.nii", nifti_header(datatype=16, bitpix=32) + pack("f", [float("nan")] * len(VALUES)), "every voxel is NaN or infinite")
     z = gz(full)
     corrupt = bytearray(z)
     for i in range(20, 40):
@@ -352,6 +384,17 @@ def bads():
 COLOUR_DIMS = (16, 8)
 
 
+def nodata():
+    os.makedirs(NODATA, exist_ok=True)
+    vals = [float(v) for v in VALUES]
+    for i in NODATA_NAN:
+        vals[i] = float("nan")
+    vals[NODATA_INF[0]], vals[NODATA_INF[1]] = float("inf"), float("-inf")
+    write(NODATA, "nan_inf.nii", nifti_header(datatype=16, bitpix=32) + pack("f", vals))
+    head = "NRRD0004\ntype: double\ndimension: 3\nsizes: 4 3 2\nspacings: 0.5 0.75 2\nendian: big\nencoding: raw\n\n"
+    write(NODATA, "nan_inf_be.nrrd", head.encode() + pack("d", vals, ">"))
+
+
 def colour_pixel(x, y):
     return ((x * 15) % 256, (y * 30) % 256, (x * y * 5) % 256)
 
@@ -399,3 +442,4 @@ if __name__ == "__main__":
     good()
     maps()
     bads()
+    nodata()

@@ -60,7 +60,7 @@ TEST(Readers, MghTypesFramesAndFormats) {
     const Volume two = io::read_volume(test::corpus("good/mgh_frames.mgh"));
     expect_fixture_volume(two);
     ASSERT_EQ(two.warnings.size(), 1u);
-    EXPECT_NE(two.warnings[0].find("2 frames; using the first"), std::string::npos) << two.warnings[0];
+    EXPECT_NE(two.warnings[0].find("2 volumes (4-D); using the first"), std::string::npos) << two.warnings[0];
 }
 
 TEST(Readers, AnalyzePairsReadWithAnOrientationWarning) {
@@ -74,8 +74,11 @@ TEST(Readers, AnalyzePairsReadWithAnOrientationWarning) {
 }
 
 TEST(Readers, FrameChoosesTheVolumeOfA4DFile) {
-    // frames2.nii and mgh_frames.mgh: frame f holds the fixture's values + 1000 f.
-    for (const char* f : {"good/frames2.nii", "good/mgh_frames.mgh"}) {
+    // Every 4-D fixture: frame f holds the fixture's values + 1000 f. The NRRDs hold their
+    // volumes on the last and on the first (interleaved) axis; the DICOM series repeats each
+    // position, with instance numbers that run against the temporal positions.
+    for (const char* f : {"good/frames2.nii", "good/mgh_frames.mgh", "good/frames_last.nrrd", "good/frames_first.nrrd", "good/frames.mha",
+                          "good/dicom_4d"}) {
         const Volume first = io::read_volume(test::corpus(f));
         expect_fixture_volume(first);
         EXPECT_EQ(first.frame, 0);

@@ -172,6 +172,8 @@ int cmd_cluster(std::vector<std::string> argv, const GlobalOptions& global) {
     check_outputs({{"-o", out, {".json"}}, {"--overview", overview_out, {".png"}}}, inputs);
 
     const Volume volume = io::read_volume(files[0], ro);
+    report.json()["frame"] = volume.frame;  // of a 4-D file; frames: how many it holds
+    report.json()["frames"] = volume.frames;
     std::optional<Volume> labels;
     if (labels_file) {
         io::ReadOptions lo;  // a label file has its own header; the raw layout options are the volume's
@@ -317,6 +319,8 @@ int cmd_structures(std::vector<std::string> argv, const GlobalOptions& global) {
         if (!out) return 0;
     }
     const Volume volume = io::read_volume(session.input, ro);
+    report.json()["frame"] = volume.frame;  // of a 4-D file; frames: how many it holds
+    report.json()["frames"] = volume.frames;
     if (volume.dims != session.dims) throw InputError(session.input + ": its grid differs from the one " + files[0] + " was made on");
     report.stage("read");
     gpu::Context ctx = make_context(global);

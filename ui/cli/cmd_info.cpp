@@ -10,6 +10,7 @@
 #include "engine/util/errors.hpp"
 #include "engine/io/payload.hpp"
 #include "engine/io/volume_reader.hpp"
+#include "engine/volume/no_data.hpp"
 #include "engine/volume/texture_encoding.hpp"
 #include "engine/volume/volume_stats.hpp"
 #include "ui/cli/arg_parser.hpp"
@@ -82,6 +83,7 @@ int cmd_info(std::vector<std::string> argv, const GlobalOptions& global) {
     report.json()["frames"] = v.frames;
     report.stage("read");
     const VolumeStats s = compute_stats(v);
+    const std::size_t no_data = count_no_data(v);
     const TextureEncoding enc = choose_texture_encoding(v, s.range);
     report.stage("stats");
 
@@ -99,6 +101,9 @@ int cmd_info(std::vector<std::string> argv, const GlobalOptions& global) {
     std::printf("range     %g ... %g   mean %g   std %g\n", s.range.min, s.range.max, s.mean, s.stddev);
     std::printf("pctiles   1%%: %g  5%%: %g  50%%: %g  95%%: %g  99%%: %g\n", s.percentiles[0], s.percentiles[1], s.percentiles[2],
                 s.percentiles[3], s.percentiles[4]);
+    if (no_data)
+        std::printf("no data   %zu voxels NaN or infinite (%.2f%%): transparent, left out of the range, statistics and histograms\n", no_data,
+                    100.0 * static_cast<double>(no_data) / static_cast<double>(v.voxel_count()));
     std::printf("at min    %.1f%% of voxels\n", 100.0 * static_cast<double>(s.at_minimum) / static_cast<double>(v.voxel_count()));
     std::printf("histogram |%s|  (%zu bins, log scale)\n", sparkline(s.histogram).c_str(), s.histogram.size());
     std::printf("device    %s levels%s; with gradients %s to render (x-paired), %s for auto-tf's visibility\n", std::string(enc.texel_name()).c_str(),
@@ -114,6 +119,7 @@ int cmd_info(std::vector<std::string> argv, const GlobalOptions& global) {
     j["type"] = scalar_name(v.type);
     j["range"] = {s.range.min, s.range.max};
     j["voxels"] = v.voxel_count();
+    j["nonfinite_voxels"] = no_data;  // NaN or infinite: no data (engine/volume/no_data.hpp)
     j["bytes"] = v.byte_count();
     j["mean"] = s.mean;
     j["std"] = s.stddev;

@@ -196,6 +196,8 @@ int rules_learn(std::vector<std::string> argv, const GlobalOptions& global) {
     check_outputs({{"-o", out, {".json"}}}, inputs_of(files[0], lo));
 
     const Volume volume = io::read_volume(files[0], ro);
+    report.json()["frame"] = volume.frame;  // of a 4-D file; frames: how many it holds
+    report.json()["frames"] = volume.frames;
     const auto labels = read_labels(lo, volume, files[0], ro);
     report.stage("read");
     gpu::Context ctx = make_context(global);
@@ -288,6 +290,8 @@ int rules_apply(std::vector<std::string> argv, const GlobalOptions& global) {
     const TransferFunction tf = tf_arg ? load_tf_or_preset(*tf_arg) : intensity_gradient_tf();
 
     const Volume volume = io::read_volume(files[0], ro);
+    report.json()["frame"] = volume.frame;  // of a 4-D file; frames: how many it holds
+    report.json()["frames"] = volume.frames;
     const auto labels = read_labels(lo, volume, files[0], ro);
     report.stage("read");
     gpu::Context ctx = make_context(global);

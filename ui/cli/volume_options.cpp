@@ -6,7 +6,8 @@
 namespace vistf::cli {
 
 const char* const kVolumeOptionsHelp =
-    "  --frame N             of a 4-D file (NIfTI, MGH), the volume to read (default 0)\n"
+    "  --frame N             of a 4-D file (NIfTI, MGH, NRRD, MetaImage, a DICOM series\n"
+    "                        whose positions repeat), the volume to read (default 0)\n"
     "Raw volumes (no header) need their layout:\n"
     "  --dims XxYxZ          voxels along x, y, z (e.g. 256x256x128)\n"
     "  --type T              u8 i8 u16 i16 u32 i32 f32 f64\n"

@@ -85,7 +85,8 @@ Pixels Scene::slice(SliceAxis axis, std::size_t index, double window, double lev
             c[fixed] = index;
             c[u] = i;
             c[w] = j;
-            const double g = std::clamp((v.value(v.index(c[0], c[1], c[2])) - lo) * inv, 0.0, 1.0);
+            const double value = v.value(v.index(c[0], c[1], c[2]));
+            const double g = std::isfinite(value) ? std::clamp((value - lo) * inv, 0.0, 1.0) : 0.0;  // no data: black
             const auto grey = static_cast<std::uint8_t>(std::lround(g * 255));
             std::uint8_t* d = out.rgba.data() + (std::size_t(y0 + py) * width + x0 + px) * 4;
             d[0] = d[1] = d[2] = grey;
