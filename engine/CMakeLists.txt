@@ -14,6 +14,7 @@ target_sources(vistf_engine PRIVATE
   gpu/sequence.cpp
   gpu/slabs.cpp
   tf/transfer_function.cpp
+  tf/tf_widgets.cpp
   render/camera.cpp
   render/render_inputs.cpp
   render/reference_renderer.cpp

@@ -39,6 +39,7 @@ vistf_test(unit_tests
   unit/test_map_io.cpp
   unit/test_readers_corpus.cpp
   unit/test_no_data.cpp
+  unit/test_tf_widgets.cpp
   unit/test_shared_data.cpp
   unit/test_dicom.cpp
   unit/test_volume_math.cpp

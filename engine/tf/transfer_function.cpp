@@ -4,14 +4,13 @@
 #include <cmath>
 #include <fstream>
 
+#include "engine/tf/tf_widgets.hpp"
 #include "engine/util/atomic_file.hpp"
 #include "engine/util/errors.hpp"
 
 namespace vistf {
 
-namespace {
-
-std::array<float, 4> parse_rgba(const nlohmann::json& v, const std::string& where) {
+std::array<float, 4> parse_tf_rgba(const nlohmann::json& v, const std::string& where) {
     if (!v.is_array() || v.size() != 4) throw UsageError(where + ": an RGBA entry must be an array of 4 numbers");
     std::array<float, 4> c{};
     for (int k = 0; k < 4; ++k) {
@@ -23,6 +22,8 @@ std::array<float, 4> parse_rgba(const nlohmann::json& v, const std::string& wher
     return c;
 }
 
+namespace {
+
 std::vector<ControlPoint> parse_points(const nlohmann::json& j, const std::string& name) {
     if (!j.is_array() || j.size() < 1) throw UsageError(name + ": \"control_points\" must be a non-empty array");
     std::vector<ControlPoint> pts;
@@ -32,7 +33,7 @@ std::vector<ControlPoint> parse_points(const nlohmann::json& j, const std::strin
             throw UsageError(where + " needs \"x\" (0..1) and \"rgba\"");
         const double x = j[i]["x"].get<double>();
         if (!(x >= 0 && x <= 1)) throw UsageError(where + ": x = " + std::to_string(x) + " is outside [0, 1]");
-        pts.push_back({x, parse_rgba(j[i]["rgba"], where)});
+        pts.push_back({x, parse_tf_rgba(j[i]["rgba"], where)});
     }
     return pts;
 }
@@ -83,15 +84,18 @@ TransferFunction parse_transfer_function(const nlohmann::json& j, const std::str
             throw UsageError(name + ": \"rgba\" has " + std::to_string(a.is_array() ? a.size() : 0) + " entries; resolution " +
                              std::to_string(ni) + " x " + std::to_string(ng) + " needs " + std::to_string(std::size_t{ni} * ng));
         tf.rgba.reserve(a.size());
-        for (std::size_t i = 0; i < a.size(); ++i) tf.rgba.push_back(parse_rgba(a[i], name + ": rgba[" + std::to_string(i) + "]"));
+        for (std::size_t i = 0; i < a.size(); ++i) tf.rgba.push_back(parse_tf_rgba(a[i], name + ": rgba[" + std::to_string(i) + "]"));
         tf.intensity_bins = ni;
         tf.gradient_bins = ng;
         if (j.contains("control_points")) tf.control_points = j["control_points"];
+        if (j.contains("widgets")) tf.widgets = widgets_to_json(parse_widgets(j["widgets"], name));
+    } else if (j.contains("widgets")) {
+        tf = from_widgets(parse_widgets(j["widgets"], name), ni, j.contains("resolution") ? ng : 64);
     } else if (j.contains("control_points")) {
         if (ng != 1) throw UsageError(name + ": control points define a 1-D TF; give \"rgba\" for a 2-D one");
         tf = from_control_points(parse_points(j["control_points"], name), ni);
     } else {
-        throw UsageError(name + ": a transfer function needs \"rgba\" or \"control_points\"");
+        throw UsageError(name + ": a transfer function needs \"rgba\", \"control_points\" or \"widgets\"");
     }
     if (j.contains("domain")) {
         const auto& d = j["domain"];
@@ -136,6 +140,7 @@ nlohmann::json to_json(const TransferFunction& tf) {
     j["resolution"] = {tf.intensity_bins, tf.gradient_bins};
     j["rgba"] = tf.rgba;
     if (!tf.control_points.is_null()) j["control_points"] = tf.control_points;
+    if (!tf.widgets.is_null()) j["widgets"] = tf.widgets;
     j["provenance"] = tf.provenance;
     return j;
 }

@@ -27,6 +27,7 @@ struct TransferFunction {
     std::optional<std::array<double, 2>> intensity_domain;  ///< nullopt: "auto"
     std::optional<double> gradient_max;                     ///< nullopt: "auto"
     nlohmann::json control_points = nullptr;                ///< as given (kept for editing)
+    nlohmann::json widgets = nullptr;                       ///< 2-D widgets it was drawn with (tf_widgets.hpp)
     nlohmann::json provenance = nlohmann::json::object();   ///< which method and parameters made it
 
     bool is_2d() const { return gradient_bins > 1; }
@@ -41,6 +42,9 @@ TransferFunction parse_transfer_function(const nlohmann::json& j, const std::str
 nlohmann::json to_json(const TransferFunction& tf);
 /// Writes atomically.
 void save_transfer_function(const std::filesystem::path& path, const TransferFunction& tf);
+
+/// An [r, g, b, a] array, each in [0, 1]; throws UsageError naming `where`.
+std::array<float, 4> parse_tf_rgba(const nlohmann::json& v, const std::string& where);
 
 /// A 1-D TF from control points at normalised intensities x in [0, 1] (piecewise linear
 /// between points, constant outside), sampled at bin centres.

@@ -1,4 +1,4 @@
-// The viewer's logic without a window: script checking and camera gestures.
+// The viewer's logic without a window: script checking, camera gestures and the TF editor.
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -7,6 +7,7 @@
 #include "engine/util/errors.hpp"
 #include "ui/viewer/camera_control.hpp"
 #include "ui/viewer/script.hpp"
+#include "ui/viewer/tf_editor.hpp"
 
 namespace vistf::viewer {
 namespace {
@@ -38,6 +39,10 @@ TEST(ViewerScript, NamesTheActionThatIsWrong) {
     EXPECT_NE(script_error(R"([{"frames": 0}])").find("1..100000"), std::string::npos);
     EXPECT_NE(script_error(R"([{"screenshot": "a.jpg"}])").find(".png"), std::string::npos);
     EXPECT_NE(script_error(R"([{"camera": {"azimut": 3}}])").find("unknown camera field \"azimut\""), std::string::npos);
+    EXPECT_NE(script_error(R"([{"tf-drag": {"from": [0.5, 0.5], "to": [1.5, 0.5]}}])").find("each in [0, 1]"), std::string::npos);
+    EXPECT_NE(script_error(R"([{"tf-widget": {"shape": "blob", "centre": [0.5, 0.5], "half_size": [0.1, 0.1], "rgba": [1, 1, 1, 1]}}])")
+                  .find("action 1: widget 0: \"shape\""),
+              std::string::npos);
     EXPECT_NE(script_error(R"([{"open": "a", "tf": "b"}])").find("one key"), std::string::npos);
     EXPECT_NE(script_error(R"({"open": "a"})").find("JSON array"), std::string::npos);
     EXPECT_NE(script_error(R"([{"open": )").find("not valid JSON"), std::string::npos);
@@ -92,6 +97,104 @@ TEST(ViewerCamera, ZoomNarrowsTheImageAndPanMovesTheEyeSideways) {
     for (int k = 0; k < 3; ++k) along_right += (moved.eye[k] - before.eye[k]) * before.right[k];
     EXPECT_LT(along_right, 0);
     EXPECT_NEAR(moved.forward[0], before.forward[0], 1e-12);  // the direction of view is kept
+}
+
+}  // namespace
+}  // namespace vistf::viewer
+
+namespace vistf::viewer {
+namespace {
+
+TfWidget gauss(double x, double y) { return {TfWidget::Shape::gaussian, {x, y}, {0.05, 0.1}, {1.0f, 0.5f, 0.2f, 0.8f}}; }
+
+TEST(ViewerTfEditor, DragsMoveWidgetsAndTheirCornerResizesThem) {
+    TfEditor e;
+    start_widgets(e);
+    add_widget(e, gauss(0.3, 0.4));
+    add_widget(e, {TfWidget::Shape::rectangle, {0.7, 0.5}, {0.1, 0.2}, {0.2f, 0.4f, 1.0f, 0.5f}});
+    EXPECT_EQ(pick(e, 0.3, 0.45), 0);
+    EXPECT_EQ(pick(e, 0.75, 0.6), 1);
+    EXPECT_EQ(pick(e, 0.5, 0.95), -1);
+    ASSERT_TRUE(drag(e, 0.3, 0.4, 0.35, 0.5));  // picks the Gaussian and moves it
+    EXPECT_EQ(e.selected, 0);
+    EXPECT_NEAR(e.widgets[0].centre[0], 0.35, 1e-12);
+    EXPECT_NEAR(e.widgets[0].centre[1], 0.5, 1e-12);
+    // Its upper-right corner (two sigma out) resizes it.
+    ASSERT_TRUE(drag(e, 0.45, 0.7, 0.55, 0.9));
+    EXPECT_NEAR(e.widgets[0].half_size[0], 0.1, 1e-12);
+    EXPECT_NEAR(e.widgets[0].half_size[1], 0.2, 1e-12);
+    EXPECT_FALSE(drag(e, 0.02, 0.98, 0.1, 0.9)) << "a drag on empty canvas changes nothing";
+    EXPECT_TRUE(drag(e, 0.7, 0.5, 1.5, -2.0));
+    EXPECT_EQ(e.widgets[1].centre, (std::array<double, 2>{1.0, 0.0})) << "centres stay on the canvas";
+    click(e, 0.02, 0.98);
+    EXPECT_EQ(e.selected, -1);
+    click(e, 0.35, 0.5);
+    remove_selected(e);
+    ASSERT_EQ(e.widgets.size(), 1u);
+    EXPECT_EQ(e.widgets[0].shape, TfWidget::Shape::rectangle);
+}
+
+TEST(ViewerTfEditor, TheEditedTfKeepsTheDomainsAndReopensAsWidgets) {
+    TfEditor e;
+    add_widget(e, gauss(0.5, 0.5));
+    TransferFunction current;
+    current.intensity_domain = std::array<double, 2>{-1000, 3000};
+    current.gradient_max = 250;
+    const TransferFunction tf = edited_tf(e, current);
+    EXPECT_TRUE(tf.is_2d());
+    EXPECT_EQ(tf.intensity_domain, current.intensity_domain);
+    EXPECT_EQ(tf.gradient_max, current.gradient_max);
+    EXPECT_GT(tf.at(128, 32)[3], 0.7f);
+    EXPECT_EQ(tf.at(0, 0)[3], 0.0f);
+    TfEditor again;
+    begin_editing(again, parse_transfer_function(to_json(tf), "saved"));
+    ASSERT_EQ(again.mode, TfEditor::Mode::widgets);
+    ASSERT_EQ(again.widgets.size(), 1u);
+    EXPECT_EQ(again.widgets[0].centre, e.widgets[0].centre);
+    TfEditor bins_only;
+    TransferFunction plain = tf;
+    plain.widgets = nullptr;
+    begin_editing(bins_only, plain);
+    EXPECT_EQ(bins_only.mode, TfEditor::Mode::none);
+    EXPECT_EQ(edited_tf(bins_only, plain).rgba, plain.rgba);
+}
+
+TEST(ViewerTfEditor, TheCurveTakesNewPointsAndKeepsItsEnds) {
+    TfEditor e;
+    start_curve(e);
+    const std::size_t n = e.curve.size();
+    click(e, 0.25, 0.6);  // beside the curve: a new point
+    ASSERT_EQ(e.curve.size(), n + 1);
+    EXPECT_EQ(e.curve[static_cast<std::size_t>(e.selected)].x, 0.25);
+    EXPECT_FLOAT_EQ(e.curve[static_cast<std::size_t>(e.selected)].rgba[3], 0.6f);
+    ASSERT_TRUE(drag(e, 0.25, 0.6, 0.9, 0.7));  // inner points stay between their neighbours
+    EXPECT_LE(e.curve[static_cast<std::size_t>(e.selected)].x, 0.5);
+    click(e, 1.0, e.curve.back().rgba[3]);
+    ASSERT_TRUE(drag(e, 1.0, e.curve.back().rgba[3], 0.5, 0.1));
+    EXPECT_EQ(e.curve.back().x, 1.0) << "the last point stays at the end";
+    EXPECT_NEAR(e.curve.back().rgba[3], 0.1, 1e-6);
+    const TransferFunction tf = edited_tf(e, {});
+    EXPECT_FALSE(tf.is_2d());
+    TfEditor again;
+    begin_editing(again, tf);
+    EXPECT_EQ(again.mode, TfEditor::Mode::curve);
+    EXPECT_EQ(again.curve.size(), e.curve.size());
+}
+
+TEST(ViewerTfEditor, TheCanvasShowsTheHistogramTheTfAndTheOutlines) {
+    TfEditor e;
+    add_widget(e, {TfWidget::Shape::rectangle, {0.5, 0.5}, {0.2, 0.2}, {1.0f, 0.0f, 0.0f, 1.0f}});
+    const TransferFunction tf = edited_tf(e, {});
+    CanvasHistogram h{std::vector<float>(16 * 8, 1.0f), 16, 8};
+    const Pixels p = canvas_image(e, tf, h, 100, 50);
+    ASSERT_EQ(p.rgba.size(), 100u * 50 * 4);
+    auto at = [&](int x, int y) { return &p.rgba[(static_cast<std::size_t>(y) * 100 + static_cast<std::size_t>(x)) * 4]; };
+    EXPECT_GT(at(50, 25)[0], 200);  // inside: the TF's red
+    EXPECT_LT(at(50, 25)[1], 30);
+    EXPECT_EQ(at(5, 5)[0], at(5, 5)[1]) << "outside: the histogram in grey";
+    EXPECT_GT(at(5, 5)[0], 100);
+    EXPECT_EQ(at(69, 25)[0], 255) << "the selected widget's outline is white";
+    EXPECT_EQ(at(69, 25)[1], 255);
 }
 
 }  // namespace

@@ -133,6 +133,35 @@ TEST(Viewer, RunsAutoTfFromItsPanelWithProgressAndShowsTheSegmentedHistogram) {
     EXPECT_EQ(saved.provenance.value("input", ""), vol.string());
 }
 
+TEST(Viewer, TheTfEditorDrawsWidgetsAndCurvesOverTheHistogramAndSavesThem) {
+    VISTF_REQUIRE_XVFB();
+    const auto vol = shared_data("sim/neghip.slc");
+    VISTF_REQUIRE_SHARED(vol);
+    const auto dir = scratch_dir();
+    const auto a = dir / "a.png", b = dir / "b.png", c = dir / "c.png", d = dir / "d.png", widgets = dir / "widgets.json", curve = dir / "curve.json";
+    const auto r = run_viewer(dir, "[{\"open\": " + q(vol) + "}, {\"panel\": \"tf\"}, {\"screenshot\": " + q(a) + "}, "
+                                   "{\"tf-widget\": {\"shape\": \"gaussian\", \"centre\": [0.5, 0.3], \"half_size\": [0.12, 0.25], \"rgba\": [1, 0.6, 0.3, 0.6]}}, "
+                                   "{\"screenshot\": " + q(b) + "}, {\"tf-drag\": {\"from\": [0.5, 0.3], \"to\": [0.3, 0.3]}}, {\"save-tf\": " + q(widgets) + "}, "
+                                   "{\"screenshot\": " + q(c) + "}, {\"tf-curve\": true}, {\"tf-click\": [0.4, 0.5]}, {\"save-tf\": " + q(curve) + "}, "
+                                   "{\"screenshot\": " + q(d) + "}]");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const Shot sa = read_shot(a), sb = read_shot(b), sc = read_shot(c), sd = read_shot(d);
+    const std::uint32_t view_h = 700 - std::min((1000u - kPanel) / 3, 700u / 3);
+    EXPECT_GT(sb.diff(sa, kPanel, 0, 1000, view_h), 2.0) << "a widget did not change the rendering";
+    EXPECT_GT(sc.diff(sb, kPanel, 0, 1000, view_h), 2.0) << "dragging the widget did not change the rendering";
+    EXPECT_GT(sd.diff(sc, kPanel, 0, 1000, view_h), 2.0) << "the curve did not change the rendering";
+    EXPECT_GT(sb.diff(sa, 0, 0, kPanel, 700), 2.0) << "no canvas appeared in the panel";
+    EXPECT_GT(sb.lit(0, 200, kPanel, 450, 60), 0.2) << "the canvas (histogram, TF, outline) is dark";
+    const TransferFunction w = load_transfer_function(widgets);
+    ASSERT_TRUE(w.is_2d());
+    ASSERT_TRUE(w.widgets.is_array() && w.widgets.size() == 1) << w.widgets.dump();
+    EXPECT_NEAR(w.widgets[0]["centre"][0].get<double>(), 0.3, 1e-9);
+    EXPECT_NEAR(w.widgets[0]["centre"][1].get<double>(), 0.3, 1e-9);
+    const TransferFunction cv = load_transfer_function(curve);
+    EXPECT_FALSE(cv.is_2d());
+    EXPECT_EQ(cv.control_points.size(), 4u) << "the click added a point to the 3 of a new curve";
+}
+
 TEST(Viewer, ABadFileIsReportedInTheWindowAndTheViewerCarriesOn) {
     VISTF_REQUIRE_XVFB();
     const auto dir = scratch_dir();

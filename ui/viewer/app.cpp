@@ -106,7 +106,11 @@ private:
     void handle_mouse(const Layout& l);
     void apply_drag(const std::string& button, double dx, double dy, double view_height);
     void open(const std::string& path);
-    void set_tf(const TransferFunction& tf, const std::string& what);
+    /// `from_editor`: the TF tab's editor made it (it keeps its widgets); otherwise the
+    /// editor starts over from what `tf` was made of.
+    void set_tf(const TransferFunction& tf, const std::string& what, bool from_editor = false);
+    /// The editor's canvas picture at the size the panel asked for.
+    Pixels tf_canvas();
     void set_status(const std::string& s, bool error) {
         state_.status = s;
         state_.status_is_error = error;
@@ -214,11 +218,29 @@ void App::reset_slices() {
     slices_dirty_ = true;
 }
 
-void App::set_tf(const TransferFunction& tf, const std::string& what) {
+void App::set_tf(const TransferFunction& tf, const std::string& what, bool from_editor) {
     scene_->set_tf(tf);
+    if (!from_editor) begin_editing(state_.editor, tf);
     state_.tf_label = std::filesystem::path(what).filename().string();
     view_dirty_ = true;
     set_status("transfer function: " + what, false);
+}
+
+Pixels App::tf_canvas() {
+    const Rect& r = state_.tf_canvas;
+    CanvasHistogram h;
+    if (scene_->has_volume()) {
+        h.log_counts = scene_->log_igm();
+        h.ni = Scene::kIgmBins[0];
+        h.ng = Scene::kIgmBins[1];
+        // Canvas x is the TF's intensity domain; the histogram spans the volume's range.
+        const ValueRange range = scene_->render_data().range;
+        if (const auto& d = scene_->tf().intensity_domain; d && range.max > range.min) {
+            h.scale = ((*d)[1] - (*d)[0]) / (range.max - range.min);
+            h.offset = ((*d)[0] - range.min) / (range.max - range.min);
+        }
+    }
+    return canvas_image(state_.editor, scene_->tf(), h, static_cast<std::uint32_t>(r.width), static_cast<std::uint32_t>(r.height));
 }
 
 void App::collect_job() {
@@ -245,6 +267,7 @@ void App::handle(const Requests& r) {
     if (r.preset) {
         if (const auto tf = find_preset(*r.preset)) set_tf(*tf, *r.preset);
     }
+    if (r.tf_edited) set_tf(edited_tf(state_.editor, scene_->tf()), "edited", true);
     if (r.load_tf) {
         try {
             set_tf(load_transfer_function(*r.load_tf), *r.load_tf);
@@ -343,6 +366,15 @@ void App::run_action(const Action& a) {
         camera_changed();
     } else if (a.kind == "drag") {
         apply_drag(v.value("button", std::string("left")), v["dx"].get<double>(), v["dy"].get<double>(), shown_layout_.view.height);
+    } else if (a.kind == "tf-widget" || a.kind == "tf-curve" || a.kind == "tf-click" || a.kind == "tf-drag") {
+        TfEditor& ed = state_.editor;
+        if (a.kind == "tf-widget") add_widget(ed, parse_widgets(nlohmann::json::array({v}), a.where).front());
+        else if (a.kind == "tf-curve") start_curve(ed);
+        else if (a.kind == "tf-click") click(ed, v[0].get<double>(), v[1].get<double>());
+        else drag(ed, v["from"][0].get<double>(), v["from"][1].get<double>(), v["to"][0].get<double>(), v["to"][1].get<double>());
+        Requests r;
+        r.tf_edited = true;
+        handle(r);
     } else if (a.kind == "scroll") {
         zoom(state_.camera, v.get<double>());
         camera_changed();
@@ -527,6 +559,11 @@ void App::frame() {
                 histogram_scaled_ = resize_nearest(*histogram_, static_cast<std::uint32_t>(r.width), static_cast<std::uint32_t>(r.height));
             int x = 0, y = 0;
             const Pixels visible = crop(histogram_scaled_, r.x, r.y, state_.panel_clip, x, y);
+            presenter_->blit(visible, x, y, Layer::over);
+        }
+        if (state_.tf_canvas.width > 0 && state_.tf_canvas.height > 0) {
+            int x = 0, y = 0;
+            const Pixels visible = crop(tf_canvas(), state_.tf_canvas.x, state_.tf_canvas.y, state_.panel_clip, x, y);
             presenter_->blit(visible, x, y, Layer::over);
         }
         const bool shoot = pending_screenshot_ && !waiting_for_;

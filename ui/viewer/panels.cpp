@@ -131,6 +131,82 @@ void view_section(ViewerState& state, Requests& req) {
     ImGui::TextDisabled("drag: left orbit, right zoom, middle/shift pan; wheel zoom");
 }
 
+// The editor: new 2-D widgets or a 1-D curve, the canvas (drawn by the app: the log IGM
+// histogram with the TF and the widgets over it) taking clicks and drags, and the selected
+// widget's or point's numbers.
+void tf_editor_section(ViewerState& state, Requests& req, const PanelFacts& facts) {
+    TfEditor& ed = state.editor;
+    ImGui::Separator();
+    if (ImGui::Button("new 2-D")) {
+        start_widgets(ed);
+        add_widget(ed, {TfWidget::Shape::gaussian, {0.6, 0.4}, {0.06, 0.15}, {1.0f, 0.8f, 0.6f, 0.6f}});
+        req.tf_edited = true;
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("new 1-D curve")) {
+        start_curve(ed);
+        req.tf_edited = true;
+    }
+    if (ed.mode == TfEditor::Mode::none) {
+        ImGui::TextWrapped("This TF is bins only (no widgets or curve): start a new one to edit it by hand.");
+        return;
+    }
+    if (ed.mode == TfEditor::Mode::widgets) {
+        ImGui::SameLine();
+        if (ImGui::Button("+ box")) {
+            add_widget(ed, {TfWidget::Shape::rectangle, {0.5, 0.5}, {0.05, 0.3}, {0.9f, 0.9f, 1.0f, 0.4f}});
+            req.tf_edited = true;
+        }
+        ImGui::SameLine();
+        if (ImGui::Button("+ gauss")) {
+            add_widget(ed, {TfWidget::Shape::gaussian, {0.5, 0.5}, {0.05, 0.15}, {1.0f, 0.7f, 0.5f, 0.6f}});
+            req.tf_edited = true;
+        }
+    }
+    ImGui::TextDisabled(ed.mode == TfEditor::Mode::widgets ? "intensity ->, gradient magnitude up; drag to move, corner to resize"
+                                                           : "intensity ->, opacity up; drag points, click to add");
+    const float w = ImGui::GetContentRegionAvail().x, h = 200;
+    const ImVec2 at = ImGui::GetCursorScreenPos();
+    ImGui::InvisibleButton("canvas", ImVec2(w, h));
+    state.tf_canvas = {static_cast<int>(at.x), static_cast<int>(at.y), static_cast<int>(w), static_cast<int>(h)};
+    const ImGuiIO& io = ImGui::GetIO();
+    auto normalised = [&](ImVec2 m) { return std::array<double, 2>{(m.x - at.x) / w, 1.0 - (m.y - at.y) / h}; };
+    if (ImGui::IsItemClicked(ImGuiMouseButton_Left)) {
+        const auto n = normalised(io.MousePos);
+        const std::size_t points = ed.curve.size();
+        click(ed, n[0], n[1]);
+        req.tf_edited |= ed.curve.size() != points;
+    }
+    if (ImGui::IsItemActive() && (io.MouseDelta.x != 0 || io.MouseDelta.y != 0)) {
+        const auto from = normalised(ImVec2(io.MousePos.x - io.MouseDelta.x, io.MousePos.y - io.MouseDelta.y)), to = normalised(io.MousePos);
+        req.tf_edited |= drag(ed, from[0], from[1], to[0], to[1]);
+    }
+    if (ed.selected < 0) {
+        if (facts.scene && facts.scene->has_volume()) ImGui::TextDisabled("click a widget or point to edit its colour and size");
+        return;
+    }
+    if (ed.mode == TfEditor::Mode::widgets && ed.selected < static_cast<int>(ed.widgets.size())) {
+        TfWidget& wd = ed.widgets[static_cast<std::size_t>(ed.selected)];
+        float c[2] = {static_cast<float>(wd.centre[0]), static_cast<float>(wd.centre[1])};
+        float sz[2] = {static_cast<float>(wd.half_size[0]), static_cast<float>(wd.half_size[1])};
+        if (ImGui::ColorEdit4("colour", wd.rgba.data(), ImGuiColorEditFlags_Float)) req.tf_edited = true;
+        if (ImGui::SliderFloat2("centre", c, 0, 1)) {
+            wd.centre = {c[0], c[1]};
+            req.tf_edited = true;
+        }
+        if (ImGui::SliderFloat2(wd.shape == TfWidget::Shape::gaussian ? "sigma" : "half size", sz, 0.005f, 1)) {
+            wd.half_size = {sz[0], sz[1]};
+            req.tf_edited = true;
+        }
+    } else if (ed.mode == TfEditor::Mode::curve && ed.selected < static_cast<int>(ed.curve.size())) {
+        if (ImGui::ColorEdit4("colour", ed.curve[static_cast<std::size_t>(ed.selected)].rgba.data(), ImGuiColorEditFlags_Float)) req.tf_edited = true;
+    }
+    if (ImGui::Button("delete")) {
+        remove_selected(ed);
+        req.tf_edited = true;
+    }
+}
+
 void tf_section(ViewerState& state, Requests& req, const PanelFacts& facts) {
     static const std::vector<std::string> names = preset_names();
     if (!names.empty()) {
@@ -151,11 +227,7 @@ void tf_section(ViewerState& state, Requests& req, const PanelFacts& facts) {
     ImGui::Text("%s TF, %u x %u bins", tf.is_2d() ? "2-D" : "1-D", tf.intensity_bins, tf.gradient_bins);
     if (tf.provenance.contains("method") && tf.provenance["method"].is_string())
         ImGui::Text("made by %s", tf.provenance["method"].get<std::string>().c_str());
-    // Opacity over intensity (the largest over gradient bins): what the TF keeps visible.
-    std::vector<float> alpha(tf.intensity_bins, 0.0f);
-    for (std::uint32_t g = 0; g < tf.gradient_bins; ++g)
-        for (std::uint32_t i = 0; i < tf.intensity_bins; ++i) alpha[i] = std::max(alpha[i], tf.at(i, g)[3]);
-    ImGui::PlotLines("opacity", alpha.data(), static_cast<int>(alpha.size()), 0, "max over gradient", 0.0f, 1.0f, ImVec2(0, 60));
+    tf_editor_section(state, req, facts);
 }
 
 void slices_section(ViewerState& state, Requests& req, const PanelFacts& facts) {
@@ -233,6 +305,7 @@ void draw_panels(ViewerState& state, Requests& req, const PanelFacts& facts, int
     ImGui::TextDisabled("%s | frame %.1f ms, render %.0f ms", facts.device.c_str(), facts.frame_ms, facts.render_ms);
     ImGui::Separator();
     state.histogram_image = {};
+    state.tf_canvas = {};
     if (ImGui::BeginTabBar("sections")) {
         if (tab("file", state)) {
             file_section(state, req, facts);

@@ -11,17 +11,14 @@
 #include <string>
 #include <vector>
 
+#include "ui/viewer/pixels.hpp"
+
 struct GLFWwindow;
 struct ImDrawData;
 
 namespace vistf::viewer {
 
-/// Tightly packed RGBA8 pixels, row 0 at the top.
-struct Pixels {
-    std::uint32_t width = 0, height = 0;
-    std::vector<std::uint8_t> rgba;
-};
-
+/// Where a blit goes: under the UI (the views) or over it (pictures inside panels).
 enum class Layer { under, over };
 
 class Presenter {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "compute/histogram/igm_histogram.hpp"
 #include "engine/render/exposure.hpp"
 #include "engine/volume/volume_stats.hpp"
 
@@ -32,6 +33,15 @@ void Scene::upload(const Volume& volume) {
     render_data_ = std::move(data);
     prepared_gradient_max_ = tf_.gradient_max;
     tf_data_.reset();
+    log_igm_.clear();
+}
+
+const std::vector<float>& Scene::log_igm() {
+    if (log_igm_.empty() && device_volume_) {
+        if (tf_.gradient_max != prepared_gradient_max_) upload(*volume_);  // the gradients the TF's y axis means
+        log_igm_ = log_map(igm_histogram_gpu(*device_volume_, static_cast<int>(kIgmBins[0]), static_cast<int>(kIgmBins[1]))).values;
+    }
+    return log_igm_;
 }
 
 void Scene::set_tf(const TransferFunction& tf) {

@@ -45,6 +45,10 @@ public:
     /// Slice `index` across `axis`, grey by window/level, fitted into width x height with the
     /// voxel spacing's aspect (letterboxed in black).
     Pixels slice(SliceAxis axis, std::size_t index, double window, double level, std::uint32_t width, std::uint32_t height) const;
+    /// The log IGM histogram (256 x 64 bins over the range and the gradient maximum the
+    /// renderer uses), computed on the device on first use after each upload.
+    const std::vector<float>& log_igm();
+    static constexpr std::uint32_t kIgmBins[2] = {256, 64};
     /// Window and level showing the 1st..99th percentile of the voxels.
     std::array<double, 2> default_window() const { return default_window_; }
 
@@ -61,6 +65,7 @@ private:
     TransferFunction tf_;
     std::optional<double> prepared_gradient_max_;  // what render_data_ was prepared with
     std::optional<TfRenderData> tf_data_;
+    std::vector<float> log_igm_;
     double gain_ = 1;
     std::array<double, 2> default_window_{1, 0.5};
 };

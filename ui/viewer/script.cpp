@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "engine/tf/tf_widgets.hpp"
 #include "engine/util/errors.hpp"
 #include "ui/viewer/viewer_state.hpp"
 
@@ -13,7 +14,13 @@ namespace vistf::viewer {
 namespace {
 
 const std::vector<std::string> kKinds{"open", "tf", "save-tf", "camera", "drag", "scroll", "panel", "set", "run",
-                                      "cancel", "wait", "frames", "resize", "screenshot", "expect", "close"};
+                                      "cancel", "wait", "frames", "resize", "screenshot", "expect", "close",
+                                      "tf-widget", "tf-curve", "tf-click", "tf-drag"};
+
+bool canvas_point(const nlohmann::json& p) {
+    return p.is_array() && p.size() == 2 && p[0].is_number() && p[1].is_number() && p[0].get<double>() >= 0 && p[0].get<double>() <= 1 &&
+           p[1].get<double>() >= 0 && p[1].get<double>() <= 1;
+}
 
 std::string joined(const std::vector<std::string>& names) {
     std::string s;
@@ -75,6 +82,15 @@ void check(const Action& a) {
              "\"expect\" takes {\"status\": \"substring\"} or {\"error\": true|false}");
     } else if (a.kind == "close") {
         need(v == true, w, "\"close\" takes true");
+    } else if (a.kind == "tf-widget") {
+        parse_widgets(nlohmann::json::array({v}), w);  // the TF file's widget format, checked now
+    } else if (a.kind == "tf-curve") {
+        need(v == true, w, "\"tf-curve\" takes true (a new 1-D curve)");
+    } else if (a.kind == "tf-click") {
+        need(canvas_point(v), w, "\"tf-click\" takes [x, y] on the editor's canvas, each in [0, 1]");
+    } else if (a.kind == "tf-drag") {
+        need(v.is_object() && v.contains("from") && v.contains("to") && canvas_point(v["from"]) && canvas_point(v["to"]), w,
+             "\"tf-drag\" takes {\"from\": [x, y], \"to\": [x, y]} on the editor's canvas, each in [0, 1]");
     }
 }
 
