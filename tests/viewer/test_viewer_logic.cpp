@@ -6,6 +6,7 @@
 #include "engine/render/camera.hpp"
 #include "engine/util/errors.hpp"
 #include "ui/viewer/camera_control.hpp"
+#include "ui/viewer/cluster_view.hpp"
 #include "ui/viewer/script.hpp"
 #include "ui/viewer/tf_editor.hpp"
 
@@ -195,6 +196,51 @@ TEST(ViewerTfEditor, TheCanvasShowsTheHistogramTheTfAndTheOutlines) {
     EXPECT_GT(at(5, 5)[0], 100);
     EXPECT_EQ(at(69, 25)[0], 255) << "the selected widget's outline is white";
     EXPECT_EQ(at(69, 25)[1], 255);
+}
+
+}  // namespace
+}  // namespace vistf::viewer
+
+namespace vistf::viewer {
+namespace {
+
+// A 4 x 4 SOM whose quadrants belong to clusters 0, 1 (upper right), 1 (lower left), 2
+// (row-major, row 0 at the top).
+ClusterSession tiny_session() {
+    ClusterSession s;
+    s.som.size = 4;
+    s.neuron_cluster = {0, 0, 1, 1, 0, 0, 1, 1, 1, 1, 2, 2, 1, 1, 2, 2};
+    s.centres.k = 3;
+    s.overview = {{{1, 0, 0}, 0.1f}, {{0, 1, 0}, 0.2f}, {{0, 0, 1}, 0.3f}};
+    s.clusters.resize(3);
+    s.structures.push_back({"vessels", {2}, {1, 1, 0}, 0.5f});
+    return s;
+}
+
+TEST(ViewerClusters, ClicksOnTheSomToggleClustersAndStructuresShowTheirOwn) {
+    ClusterView v;
+    begin_clusters(v, tiny_session(), "s.json");
+    EXPECT_TRUE(v.active);
+    EXPECT_EQ(cluster_at(v, 0.25, 0.25), 0);
+    EXPECT_EQ(cluster_at(v, 0.75, 0.25), 1);
+    EXPECT_EQ(cluster_at(v, 0.25, 0.75), 1);
+    EXPECT_EQ(cluster_at(v, 0.75, 0.75), 2);
+    EXPECT_EQ(cluster_at(v, 1.2, 0.5), -1);
+    toggle(v, cluster_at(v, 0.75, 0.25));
+    auto styles = shown_styles(v);
+    EXPECT_EQ(styles[1].opacity, 0.0f) << "a hidden cluster is drawn at opacity 0";
+    EXPECT_EQ(styles[0].opacity, 0.1f);
+    const Pixels som = som_picture(v, 4);  // neurons on a cluster's boundary are drawn dark
+    ASSERT_EQ(som.width, 16u);
+    EXPECT_EQ(som.rgba[0], 255) << "cluster 0 in its red";
+    EXPECT_GT(som.rgba[(0 * 16 + 14) * 4 + 1], 20) << "hidden cluster 1 still drawn";
+    EXPECT_LT(som.rgba[(0 * 16 + 14) * 4 + 1], 100) << "hidden cluster 1 dimmed";
+    ASSERT_TRUE(show_structure(v, "vessels"));
+    styles = shown_styles(v);
+    EXPECT_EQ(styles[0].opacity, 0.0f);
+    EXPECT_EQ(styles[2].rgb, (std::array<float, 3>{1, 1, 0}));
+    EXPECT_EQ(styles[2].opacity, 0.5f);
+    EXPECT_FALSE(show_structure(v, "nope"));
 }
 
 }  // namespace

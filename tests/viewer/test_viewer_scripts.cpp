@@ -162,6 +162,27 @@ TEST(Viewer, TheTfEditorDrawsWidgetsAndCurvesOverTheHistogramAndSavesThem) {
     EXPECT_EQ(cv.control_points.size(), 4u) << "the click added a point to the 3 of a new curve";
 }
 
+TEST(Viewer, OpensAClusteringSessionAndShowsOrHidesItsClusters) {
+    VISTF_REQUIRE_XVFB();
+    const auto vol = shared_data("sim/neghip.slc");
+    VISTF_REQUIRE_SHARED(vol);
+    const auto dir = scratch_dir();
+    const auto session = dir / "s.json";
+    const auto made = run_vistf("--quiet cluster '" + vol.string() + "' -o '" + session.string() + "' --som 16 --clusters 5 --sample 0.2");
+    ASSERT_EQ(made.code, 0) << made.err;
+    const auto all = dir / "all.png", some = dir / "some.png", tf = dir / "tf.png";
+    const auto r = run_viewer(dir, "[{\"open\": " + q(session) + "}, {\"expect\": {\"status\": \"5 clusters\"}}, {\"screenshot\": " + q(all) + "}, "
+                                   "{\"cluster-toggle\": 1}, {\"cluster-toggle\": 2}, {\"cluster-toggle\": 3}, {\"set\": {\"name\": \"overview-alpha\", \"value\": 0.3}}, "
+                                   "{\"screenshot\": " + q(some) + "}, {\"set\": {\"name\": \"show-clusters\", \"value\": false}}, {\"screenshot\": " + q(tf) + "}]");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const Shot sa = read_shot(all), ss = read_shot(some), st = read_shot(tf);
+    const std::uint32_t view_h = 700 - std::min((1000u - kPanel) / 3, 700u / 3);
+    EXPECT_GT(sa.lit(kPanel, 0, 1000, view_h, 20), 0.05) << "the clusters' overview is blank";
+    EXPECT_GT(ss.diff(sa, kPanel, 0, 1000, view_h), 1.0) << "hiding clusters did not change the view";
+    EXPECT_GT(st.diff(ss, kPanel, 0, 1000, view_h), 1.0) << "going back to the TF did not change the view";
+    EXPECT_GT(ss.diff(sa, 0, 0, kPanel, 700), 0.5) << "the SOM did not dim the hidden clusters";
+}
+
 TEST(Viewer, ABadFileIsReportedInTheWindowAndTheViewerCarriesOn) {
     VISTF_REQUIRE_XVFB();
     const auto dir = scratch_dir();

@@ -16,6 +16,7 @@
 #include "engine/gpu/context.hpp"
 #include "engine/render/image_io.hpp"
 #include "engine/util/atomic_file.hpp"
+#include "compute/cluster/overview.hpp"
 #include "engine/tf/presets.hpp"
 #include "engine/util/errors.hpp"
 #include "ui/viewer/auto_tf_job.hpp"
@@ -111,6 +112,10 @@ private:
     void set_tf(const TransferFunction& tf, const std::string& what, bool from_editor = false);
     /// The editor's canvas picture at the size the panel asked for.
     Pixels tf_canvas();
+    /// Opens a clustering session and the volume it was made on.
+    void open_session(const std::string& path);
+    /// The 3-D view shows the shown clusters (or the TF, when they are off).
+    void apply_clusters();
     void set_status(const std::string& s, bool error) {
         state_.status = s;
         state_.status_is_error = error;
@@ -185,8 +190,32 @@ App::App(const ViewerOptions& o) : options_(o), script_(o.script ? load_script(*
     if (o.open) dropped_.push_back(*o.open);  // opened like a dropped file, errors shown the same way
 }
 
+void App::open_session(const std::string& path) {
+    ClusterSession session = load_session(path);
+    if (!scene_->has_volume() || scene_->path() != session.input) {
+        open(session.input);
+        if (!scene_->has_volume() || scene_->path() != session.input) return;  // its error is in the status
+    }
+    if (scene_->volume().dims != session.dims) throw InputError(session.input + ": its grid differs from the one " + path + " was made on");
+    begin_clusters(state_.clusters, std::move(session), path);
+    apply_clusters();
+    state_.force_open_panel = "clusters";
+    set_status("opened " + path + ": " + std::to_string(state_.clusters.session->centres.k) + " clusters", false);
+}
+
+void App::apply_clusters() {
+    const ClusterView& cv = state_.clusters;
+    if (cv.session && cv.active) scene_->set_labels(cluster_label_hook(cv.session->ids, shown_styles(cv), scene_->settings.step));
+    else if (scene_->has_labels()) scene_->set_labels(std::nullopt);
+    view_dirty_ = true;
+}
+
 void App::open(const std::string& path) {
     try {
+        if (path.ends_with(".json") && is_cluster_session(path)) {
+            open_session(path);
+            return;
+        }
         if (path.ends_with(".json")) {  // a TF; the volume it was made for comes along
             TransferFunction tf = load_transfer_function(path);
             if (tf.provenance.contains("input") && tf.provenance["input"].is_string()) {
@@ -198,6 +227,7 @@ void App::open(const std::string& path) {
             return;
         }
         scene_->open(path);
+        if (state_.clusters.session && state_.clusters.session->input != path) state_.clusters = ClusterView{};  // made on another volume
         const auto& dims = scene_->volume().dims;
         for (int a = 0; a < 3; ++a) state_.slice[a] = static_cast<int>(dims[a] / 2);
         reset_slices();
@@ -268,6 +298,7 @@ void App::handle(const Requests& r) {
         if (const auto tf = find_preset(*r.preset)) set_tf(*tf, *r.preset);
     }
     if (r.tf_edited) set_tf(edited_tf(state_.editor, scene_->tf()), "edited", true);
+    if (r.clusters_changed) apply_clusters();
     if (r.load_tf) {
         try {
             set_tf(load_transfer_function(*r.load_tf), *r.load_tf);
@@ -375,6 +406,19 @@ void App::run_action(const Action& a) {
         Requests r;
         r.tf_edited = true;
         handle(r);
+    } else if (a.kind == "cluster-toggle" || a.kind == "cluster-structure") {
+        ClusterView& cv = state_.clusters;
+        if (!cv.session) throw UsageError(a.where + ": \"" + a.kind + "\" needs an open clustering session");
+        if (a.kind == "cluster-toggle") {
+            const int id = v.get<int>();
+            if (id < 1 || id > cv.session->centres.k)
+                throw UsageError(a.where + ": cluster " + std::to_string(id) + " is not in 1.." + std::to_string(cv.session->centres.k));
+            toggle(cv, id - 1);
+        } else if (!show_structure(cv, v.get<std::string>())) {
+            throw UsageError(a.where + ": the session has no structure \"" + v.get<std::string>() + "\"");
+        }
+        cv.active = true;
+        apply_clusters();
     } else if (a.kind == "scroll") {
         zoom(state_.camera, v.get<double>());
         camera_changed();
@@ -405,6 +449,12 @@ void App::run_action(const Action& a) {
         else if (name == "prior-sigma") s.prior_sigma = std::clamp(num(), 1.0, 100.0);
         else if (name == "iterations") s.iterations = std::clamp(static_cast<int>(num()), 0, 50);
         else if (name == "progressive") progressive_ = flag();
+        else if (name == "show-clusters") state_.clusters.active = flag(), apply_clusters();
+        else if (name == "overview-alpha" || name == "overview-beta") {
+            ClusterView& cv = state_.clusters;
+            set_overview(cv, name == "overview-alpha" ? std::clamp(num(), 0.0, 0.5) : cv.alpha, name == "overview-beta" ? std::clamp(num(), 0.0, 0.1) : cv.beta);
+            apply_clusters();
+        }
         else if (name == "target") {
             if (!x.is_string()) throw UsageError(a.where + ": \"target\" takes int, gmag, occ-int or occ-gmag");
             const auto it = std::find(std::begin(kAutoTfTargets), std::end(kAutoTfTargets), x.get<std::string>());
@@ -559,6 +609,13 @@ void App::frame() {
                 histogram_scaled_ = resize_nearest(*histogram_, static_cast<std::uint32_t>(r.width), static_cast<std::uint32_t>(r.height));
             int x = 0, y = 0;
             const Pixels visible = crop(histogram_scaled_, r.x, r.y, state_.panel_clip, x, y);
+            presenter_->blit(visible, x, y, Layer::over);
+        }
+        if (state_.som_image.width > 0 && state_.clusters.session) {
+            const Rect& r = state_.som_image;
+            int x = 0, y = 0;
+            const Pixels som = resize_nearest(som_picture(state_.clusters, 1), static_cast<std::uint32_t>(r.width), static_cast<std::uint32_t>(r.height));
+            const Pixels visible = crop(som, r.x, r.y, state_.panel_clip, x, y);  // sets x, y: before the blit reads them
             presenter_->blit(visible, x, y, Layer::over);
         }
         if (state_.tf_canvas.width > 0 && state_.tf_canvas.height > 0) {

@@ -290,6 +290,67 @@ void auto_tf_section(ViewerState& state, Requests& req, const PanelFacts& facts)
     }
 }
 
+// A clustering session: the SOM in its clusters' colours (click a neuron to show or hide
+// its cluster), the overview's alpha and beta, saved structures, and the cluster list.
+void clusters_section(ViewerState& state, Requests& req) {
+    ClusterView& cv = state.clusters;
+    if (!cv.session) {
+        ImGui::TextWrapped("Open a SESSION.json written by `vistf cluster` (file tab, or drop it on the window) to explore its clusters here.");
+        return;
+    }
+    const ClusterSession& s = *cv.session;
+    ImGui::TextWrapped("%s: %d clusters over %zu voxels", std::filesystem::path(cv.path).filename().string().c_str(), s.centres.k, s.nonbackground_voxels);
+    if (ImGui::Checkbox("show the clusters (else the TF)", &cv.active)) req.clusters_changed = true;
+    ImGui::TextDisabled("the SOM: click a neuron to show or hide its cluster");
+    const float side = std::min(ImGui::GetContentRegionAvail().x, 256.0f);
+    const ImVec2 at = ImGui::GetCursorScreenPos();
+    ImGui::InvisibleButton("som", ImVec2(side, side));
+    state.som_image = {static_cast<int>(at.x), static_cast<int>(at.y), static_cast<int>(side), static_cast<int>(side)};
+    if (ImGui::IsItemClicked(ImGuiMouseButton_Left)) {
+        const ImVec2 m = ImGui::GetIO().MousePos;
+        toggle(cv, cluster_at(cv, (m.x - at.x) / side, (m.y - at.y) / side));
+        cv.active = true;
+        req.clusters_changed = true;
+    }
+    float alpha = static_cast<float>(cv.alpha), beta = static_cast<float>(cv.beta);
+    const bool a = ImGui::SliderFloat("alpha", &alpha, 0.0f, 0.5f, "%.3f"), b = ImGui::SliderFloat("beta", &beta, 0.0f, 0.1f, "%.4f");
+    if (a || b) {
+        set_overview(cv, alpha, beta);
+        req.clusters_changed = true;
+    }
+    if (ImGui::Button("show all")) {
+        std::fill(cv.shown.begin(), cv.shown.end(), 1);
+        req.clusters_changed = true;
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("hide all")) {
+        std::fill(cv.shown.begin(), cv.shown.end(), 0);
+        req.clusters_changed = true;
+    }
+    if (!s.structures.empty()) {
+        ImGui::TextUnformatted("saved structures:");
+        for (const Structure& st : s.structures) {
+            ImGui::SameLine();
+            if (ImGui::SmallButton(st.name.c_str())) req.clusters_changed |= show_structure(cv, st.name);
+        }
+    }
+    for (int i = 0; i < s.centres.k && i < static_cast<int>(cv.shown.size()); ++i) {
+        ImGui::PushID(i);
+        bool on = cv.shown[static_cast<std::size_t>(i)] != 0;
+        if (ImGui::Checkbox("##shown", &on)) {
+            cv.shown[static_cast<std::size_t>(i)] = on;
+            req.clusters_changed = true;
+        }
+        ImGui::SameLine();
+        const auto& c = cv.styles[static_cast<std::size_t>(i)].rgb;
+        ImGui::ColorButton("##colour", ImVec4(c[0], c[1], c[2], 1.0f), ImGuiColorEditFlags_NoTooltip, ImVec2(14, 14));
+        ImGui::SameLine();
+        ImGui::Text("%2d  %8zu voxels  int %.4g  gmag %.3g", i + 1, s.clusters[static_cast<std::size_t>(i)].voxels,
+                    s.clusters[static_cast<std::size_t>(i)].mean_intensity, s.clusters[static_cast<std::size_t>(i)].mean_gradient);
+        ImGui::PopID();
+    }
+}
+
 }  // namespace
 
 void draw_panels(ViewerState& state, Requests& req, const PanelFacts& facts, int height) {
@@ -306,6 +367,7 @@ void draw_panels(ViewerState& state, Requests& req, const PanelFacts& facts, int
     ImGui::Separator();
     state.histogram_image = {};
     state.tf_canvas = {};
+    state.som_image = {};
     if (ImGui::BeginTabBar("sections")) {
         if (tab("file", state)) {
             file_section(state, req, facts);
@@ -325,6 +387,10 @@ void draw_panels(ViewerState& state, Requests& req, const PanelFacts& facts, int
         }
         if (tab("auto-tf", state)) {
             auto_tf_section(state, req, facts);
+            ImGui::EndTabItem();
+        }
+        if (tab("clusters", state)) {
+            clusters_section(state, req);
             ImGui::EndTabItem();
         }
         ImGui::EndTabBar();

@@ -13,7 +13,14 @@ void Scene::open(const std::string& path, const io::ReadOptions& options) {
     // Everything is built aside and swapped in only when it all worked.
     auto volume = std::make_unique<Volume>(io::read_volume(path, options));
     const VolumeStats stats = compute_stats(*volume);
-    upload(*volume);
+    std::optional<LabelHook> labels = std::move(labels_);
+    labels_.reset();  // they belong to the volume open before
+    try {
+        upload(*volume);
+    } catch (...) {
+        labels_ = std::move(labels);
+        throw;
+    }
     volume_ = std::move(volume);
     path_ = path;
     const double lo = stats.percentiles[0], hi = stats.percentiles[4];
@@ -25,6 +32,7 @@ void Scene::upload(const Volume& volume) {
     // Built aside and swapped in only when it all worked; the old renderer goes first, as it
     // reads the old device volume.
     auto data = std::make_unique<VolumeRenderData>(prepare_volume(volume, tf_.gradient_max));
+    data->labels = labels_;
     auto device_volume = std::make_unique<DeviceVolume>(ctx_, *data);
     auto renderer = std::make_unique<GpuRenderer>(*device_volume);
     renderer_.reset();
@@ -34,6 +42,15 @@ void Scene::upload(const Volume& volume) {
     prepared_gradient_max_ = tf_.gradient_max;
     tf_data_.reset();
     log_igm_.clear();
+}
+
+void Scene::set_labels(std::optional<LabelHook> labels) {
+    if (!render_data_) return;
+    labels_ = std::move(labels);
+    render_data_->labels = labels_;
+    renderer_.reset();  // it uploaded the old labels
+    renderer_ = std::make_unique<GpuRenderer>(*device_volume_);
+    tf_data_.reset();   // the new renderer needs the TF too
 }
 
 const std::vector<float>& Scene::log_igm() {

@@ -45,6 +45,10 @@ public:
     /// Slice `index` across `axis`, grey by window/level, fitted into width x height with the
     /// voxel spacing's aspect (letterboxed in black).
     Pixels slice(SliceAxis axis, std::size_t index, double window, double level, std::uint32_t width, std::uint32_t height) const;
+    /// While set, the 3-D view shows this label hook (the clusters tab) instead of the TF;
+    /// nullopt: the TF again. Opening another volume clears it.
+    void set_labels(std::optional<LabelHook> labels);
+    bool has_labels() const { return labels_.has_value(); }
     /// The log IGM histogram (256 x 64 bins over the range and the gradient maximum the
     /// renderer uses), computed on the device on first use after each upload.
     const std::vector<float>& log_igm();
@@ -66,6 +70,7 @@ private:
     std::optional<double> prepared_gradient_max_;  // what render_data_ was prepared with
     std::optional<TfRenderData> tf_data_;
     std::vector<float> log_igm_;
+    std::optional<LabelHook> labels_;
     double gain_ = 1;
     std::array<double, 2> default_window_{1, 0.5};
 };

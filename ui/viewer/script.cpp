@@ -15,7 +15,7 @@ namespace {
 
 const std::vector<std::string> kKinds{"open", "tf", "save-tf", "camera", "drag", "scroll", "panel", "set", "run",
                                       "cancel", "wait", "frames", "resize", "screenshot", "expect", "close",
-                                      "tf-widget", "tf-curve", "tf-click", "tf-drag"};
+                                      "tf-widget", "tf-curve", "tf-click", "tf-drag", "cluster-toggle", "cluster-structure"};
 
 bool canvas_point(const nlohmann::json& p) {
     return p.is_array() && p.size() == 2 && p[0].is_number() && p[1].is_number() && p[0].get<double>() >= 0 && p[0].get<double>() <= 1 &&
@@ -84,6 +84,10 @@ void check(const Action& a) {
         need(v == true, w, "\"close\" takes true");
     } else if (a.kind == "tf-widget") {
         parse_widgets(nlohmann::json::array({v}), w);  // the TF file's widget format, checked now
+    } else if (a.kind == "cluster-toggle") {
+        need(v.is_number_integer() && v.get<long long>() >= 1 && v.get<long long>() <= 65535, w, "\"cluster-toggle\" takes a cluster id (1-based)");
+    } else if (a.kind == "cluster-structure") {
+        need(v.is_string() && !v.get<std::string>().empty(), w, "\"cluster-structure\" takes a saved structure's name");
     } else if (a.kind == "tf-curve") {
         need(v == true, w, "\"tf-curve\" takes true (a new 1-D curve)");
     } else if (a.kind == "tf-click") {
@@ -99,7 +103,7 @@ void check(const Action& a) {
 const std::vector<std::string>& setting_names() {
     static const std::vector<std::string> names{"window", "level", "slice-x", "slice-y", "slice-z", "show-slices", "shading", "step",
                                                 "exposure", "target", "threshold", "use-prior", "prior-intensity", "prior-sigma", "iterations",
-                                                "progressive"};
+                                                "progressive", "show-clusters", "overview-alpha", "overview-beta"};
     return names;
 }
 

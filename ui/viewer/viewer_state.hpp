@@ -8,13 +8,14 @@
 #include <vector>
 
 #include "engine/render/camera.hpp"
+#include "ui/viewer/cluster_view.hpp"
 #include "ui/viewer/tf_editor.hpp"
 
 namespace vistf::viewer {
 
 /// Names of the panel's sections, as scripts open them.
 inline const std::vector<std::string>& panel_names() {
-    static const std::vector<std::string> names{"file", "view", "tf", "slices", "auto-tf"};
+    static const std::vector<std::string> names{"file", "view", "tf", "slices", "auto-tf", "clusters"};
     return names;
 }
 
@@ -51,17 +52,20 @@ struct ViewerState {
     bool status_is_error = false;
     AutoTfSettings auto_tf;
     TfEditor editor;  ///< the TF tab's widgets or curve
+    ClusterView clusters;  ///< the clusters tab's session
     std::optional<std::string> force_open_panel;  ///< scripts open a panel by name
     // Filled by the panels each frame, for the app:
     Rect panel_clip;          ///< the panel window's visible area
     Rect histogram_image;     ///< where the segmented IGM histogram goes (empty: not shown)
     Rect tf_canvas;           ///< where the TF editor's canvas goes (empty: not shown)
+    Rect som_image;           ///< where the clusters tab's SOM goes (empty: not shown)
 };
 
 struct Requests {
     std::optional<std::string> open, load_tf, save_tf, preset;
     bool run_auto_tf = false, cancel_auto_tf = false;
     bool tf_edited = false;       ///< the editor changed: draw its TF
+    bool clusters_changed = false;  ///< shown clusters, their styles, or clusters vs TF
     bool view_changed = false;    ///< camera or lighting: render the 3-D view again
     bool slices_changed = false;  ///< slice index or window/level
     bool reset_window = false;

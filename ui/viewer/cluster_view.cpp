@@ -1,0 +1,85 @@
+#include "ui/viewer/cluster_view.hpp"
+
+#include <algorithm>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "compute/cluster/cluster_images.hpp"
+
+namespace vistf::viewer {
+
+void begin_clusters(ClusterView& v, ClusterSession session, const std::string& path) {
+    v = ClusterView{};
+    v.styles = session.overview;
+    v.shown.assign(v.styles.size(), 1);
+    v.session = std::move(session);
+    v.path = path;
+    v.active = true;
+}
+
+std::vector<ClusterStyle> shown_styles(const ClusterView& v) {
+    std::vector<ClusterStyle> s = v.styles;
+    for (std::size_t i = 0; i < s.size() && i < v.shown.size(); ++i)
+        if (!v.shown[i]) s[i].opacity = 0;
+    return s;
+}
+
+void set_overview(ClusterView& v, double alpha, double beta) {
+    if (!v.session) return;
+    v.alpha = alpha;
+    v.beta = beta;
+    std::vector<double> mean_i, mean_g;
+    for (const auto& c : v.session->clusters) {
+        mean_i.push_back(c.mean_intensity);
+        mean_g.push_back(c.mean_gradient);
+    }
+    v.styles = overview_styles(v.session->centres, mean_i, mean_g, {alpha, beta});
+}
+
+bool show_structure(ClusterView& v, const std::string& name) {
+    if (!v.session) return false;
+    const auto it = std::find_if(v.session->structures.begin(), v.session->structures.end(), [&](const Structure& s) { return s.name == name; });
+    if (it == v.session->structures.end()) return false;
+    std::fill(v.shown.begin(), v.shown.end(), 0);
+    for (const int c : it->clusters)
+        if (c >= 0 && c < static_cast<int>(v.shown.size())) {
+            v.shown[static_cast<std::size_t>(c)] = 1;
+            v.styles[static_cast<std::size_t>(c)] = {it->rgb, it->opacity};
+        }
+    return true;
+}
+
+int cluster_at(const ClusterView& v, double x, double y) {
+    if (!v.session || x < 0 || y < 0 || x >= 1 || y >= 1) return -1;
+    const int m = v.session->som.size;
+    const std::size_t neuron = static_cast<std::size_t>(static_cast<int>(y * m) * m + static_cast<int>(x * m));
+    return neuron < v.session->neuron_cluster.size() ? v.session->neuron_cluster[neuron] : -1;
+}
+
+void toggle(ClusterView& v, int cluster) {
+    if (cluster >= 0 && cluster < static_cast<int>(v.shown.size())) v.shown[static_cast<std::size_t>(cluster)] ^= 1;
+}
+
+Pixels som_picture(const ClusterView& v, int scale) {
+    if (!v.session) return {};
+    std::vector<ClusterStyle> s = v.styles;
+    for (std::size_t i = 0; i < s.size(); ++i)
+        if (i < v.shown.size() && !v.shown[i])
+            for (float& c : s[i].rgb) c *= 0.2f;
+    const RgbaImage img = som_cluster_image(v.session->neuron_cluster, s, v.session->som.size, scale);
+    return {img.width, img.height, img.to_rgba8()};
+}
+
+bool is_cluster_session(const std::string& path) {
+    std::ifstream in(path);
+    if (!in) return false;
+    try {
+        const nlohmann::json j = nlohmann::json::parse(in);
+        return j.is_object() && j.value("format", std::string()) == "vistf-cluster-session";
+    } catch (const nlohmann::json::exception&) {
+        return false;
+    }
+}
+
+}  // namespace vistf::viewer

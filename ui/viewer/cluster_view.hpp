@@ -1,0 +1,43 @@
+#pragma once
+// The clusters tab's state, without a window: a clustering session (`vistf cluster`'s
+// SESSION.json) opened in the viewer, which of its clusters are shown, the overview's alpha
+// and beta (eq. 4.11), and the SOM picture the panel shows and takes clicks on.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "compute/cluster/session.hpp"
+#include "ui/viewer/pixels.hpp"
+
+namespace vistf::viewer {
+
+struct ClusterView {
+    std::optional<ClusterSession> session;
+    std::string path;
+    std::vector<ClusterStyle> styles;  ///< per cluster: the overview's colour and opacity
+    std::vector<char> shown;           ///< per cluster
+    double alpha = 0.5, beta = 0.01;   ///< of the overview (OverviewParams)
+    bool active = false;               ///< the 3-D view shows the clusters (else the TF)
+};
+
+/// Starts showing `session` (its saved overview, every cluster shown).
+void begin_clusters(ClusterView& v, ClusterSession session, const std::string& path);
+/// The styles the renderer gets: hidden clusters at opacity 0.
+std::vector<ClusterStyle> shown_styles(const ClusterView& v);
+/// Recomputes the overview's opacities and colours for new alpha and beta.
+void set_overview(ClusterView& v, double alpha, double beta);
+/// Shows the clusters of the saved structure `name` only, in its colour and opacity; false if
+/// there is none of that name.
+bool show_structure(ClusterView& v, const std::string& name);
+/// The cluster (0-based) of the neuron at normalised (x, y) of the SOM picture (y downwards,
+/// row 0 at the top, as som_cluster_image draws it); -1 outside.
+int cluster_at(const ClusterView& v, double x, double y);
+void toggle(ClusterView& v, int cluster);
+
+/// The SOM painted in its clusters' colours, hidden ones dimmed, `scale` pixels per neuron.
+Pixels som_picture(const ClusterView& v, int scale);
+
+/// Whether `path` holds a cluster session (its JSON's "format"), without reading the rest.
+bool is_cluster_session(const std::string& path);
+
+}  // namespace vistf::viewer
