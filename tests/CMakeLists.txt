@@ -13,6 +13,9 @@ function(vistf_test name)
   target_link_libraries(${name} PRIVATE vistf_core GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE VISTF_SOURCE_DIR="${CMAKE_SOURCE_DIR}" VISTF_BINARY_DIR="${CMAKE_BINARY_DIR}" VISTF_CLI="$<TARGET_FILE:vistf>")
   vistf_warnings(${name})
+  # GoogleTest and nlohmann/json are in nearly every test file: parsed once per executable
+  # (a fifth of a test file's compile time under the sanitizers, and CI has 30 minutes).
+  target_precompile_headers(${name} PRIVATE <gtest/gtest.h> <nlohmann/json.hpp> <filesystem> <string> <vector>)
   gtest_discover_tests(${name} PROPERTIES ENVIRONMENT "${VISTF_TEST_ENV}" DISCOVERY_TIMEOUT 60)
 endfunction()
 

@@ -127,7 +127,9 @@ TEST(NoData, VoxelsWithoutDataAreBackground) {
     const Background otsu = remove_background(v, values, {});
     const std::vector<std::uint8_t> mask = no_data_mask(v);
     for (std::size_t i = 0; i < mask.size(); ++i)
-        if (mask[i]) ASSERT_EQ(otsu.mask[i], 1) << i;
+        if (mask[i]) {
+            ASSERT_EQ(otsu.mask[i], 1) << i;
+        }
     EXPECT_GE(otsu.background_voxels, holes);
     EXPECT_GT(otsu.foreground_voxels, 0u);
 }
