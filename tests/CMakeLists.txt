@@ -13,9 +13,6 @@ function(vistf_test name)
   target_link_libraries(${name} PRIVATE vistf_core GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE VISTF_SOURCE_DIR="${CMAKE_SOURCE_DIR}" VISTF_BINARY_DIR="${CMAKE_BINARY_DIR}" VISTF_CLI="$<TARGET_FILE:vistf>")
   vistf_warnings(${name})
-  # GoogleTest and nlohmann/json are in nearly every test file: parsed once per executable
-  # (a fifth of a test file's compile time under the sanitizers, and CI has 30 minutes).
-  target_precompile_headers(${name} PRIVATE <gtest/gtest.h> <nlohmann/json.hpp> <filesystem> <string> <vector>)
   gtest_discover_tests(${name} PROPERTIES ENVIRONMENT "${VISTF_TEST_ENV}" DISCOVERY_TIMEOUT 60)
 endfunction()
 
@@ -91,9 +88,10 @@ target_compile_definitions(viewer_tests PRIVATE VISTF_VIEWER="$<TARGET_FILE:vist
 add_dependencies(viewer_tests vistf-viewer)
 
 if(VISTF_SANITIZE)
-  # These suites run build/vistf and build/vistf-viewer and read what they wrote; their own
-  # code does no heavy work, so in the sanitizer build they compile at -O0 (a fifth less time).
-  foreach(t cli_tests viewer_tests)
+  # Test code does no heavy work of its own (the library it calls stays at -O1, and the CLI
+  # and viewer suites run the binaries), so in the sanitizer build it compiles at -O0: a fifth
+  # less time, where CI has 30 minutes. (Precompiled gtest/json headers made CI's build slower.)
+  foreach(t unit_tests gpu_tests cli_tests viewer_tests)
     target_compile_options(${t} PRIVATE -O0)
   endforeach()
 endif()

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "compute/cluster/session.hpp"
 #include "engine/render/image_io.hpp"
 #include "engine/tf/transfer_function.hpp"
 #include "tests/support/paths.hpp"
@@ -94,6 +95,20 @@ TEST(Viewer, OpensAVolumeAndShowsPanelViewAndSlices) {
         const std::uint32_t x0 = kPanel + i * ((1000 - kPanel) / 3);
         EXPECT_GT(s.lit(x0, view_h, x0 + (1000 - kPanel) / 3, 700), 0.05) << "slice " << i << " is blank";
     }
+    // A loose comparison of the views with the golden screenshot (lavapipe draws the same
+    // pixels each run). The panel is left out: its status line holds the data's path, whose
+    // length moves what follows. VISTF_UPDATE_GOLDEN=1 rewrites it: look at it before committing.
+    const auto golden = source_dir() / "assets" / "golden" / "viewer" / "neghip_open.png";
+    if (const char* u = std::getenv("VISTF_UPDATE_GOLDEN"); u && std::string(u) == "1") {
+        std::filesystem::create_directories(golden.parent_path());
+        std::filesystem::copy_file(shot, golden, std::filesystem::copy_options::overwrite_existing);
+        return;
+    }
+    ASSERT_TRUE(std::filesystem::exists(golden)) << golden;
+    const Shot g = read_shot(golden);
+    ASSERT_EQ(g.width, s.width);
+    ASSERT_EQ(g.height, s.height);
+    EXPECT_LT(s.diff(g, kPanel, 0, 1000, 700), 1.0) << "the views differ from " << golden;
 }
 
 TEST(Viewer, TheViewChangesWhenTheCameraMovesAndThePanelDoesNot) {
@@ -173,7 +188,9 @@ TEST(Viewer, OpensAClusteringSessionAndShowsOrHidesItsClusters) {
     const auto all = dir / "all.png", some = dir / "some.png", tf = dir / "tf.png";
     const auto r = run_viewer(dir, "[{\"open\": " + q(session) + "}, {\"expect\": {\"status\": \"5 clusters\"}}, {\"screenshot\": " + q(all) + "}, "
                                    "{\"cluster-toggle\": 1}, {\"cluster-toggle\": 2}, {\"cluster-toggle\": 3}, {\"set\": {\"name\": \"overview-alpha\", \"value\": 0.3}}, "
-                                   "{\"screenshot\": " + q(some) + "}, {\"set\": {\"name\": \"show-clusters\", \"value\": false}}, {\"screenshot\": " + q(tf) + "}]");
+                                   "{\"screenshot\": " + q(some) + "}, {\"cluster-weight\": {\"cluster\": 4, \"weight\": 3}}, {\"expect\": {\"status\": \"moved\"}}, "
+                                   "{\"cluster-save\": \"bright\"}, {\"expect\": {\"status\": \"saved structure\"}}, "
+                                   "{\"set\": {\"name\": \"show-clusters\", \"value\": false}}, {\"screenshot\": " + q(tf) + "}]");
     ASSERT_EQ(r.code, 0) << r.err;
     const Shot sa = read_shot(all), ss = read_shot(some), st = read_shot(tf);
     const std::uint32_t view_h = 700 - std::min((1000u - kPanel) / 3, 700u / 3);
@@ -181,6 +198,29 @@ TEST(Viewer, OpensAClusteringSessionAndShowsOrHidesItsClusters) {
     EXPECT_GT(ss.diff(sa, kPanel, 0, 1000, view_h), 1.0) << "hiding clusters did not change the view";
     EXPECT_GT(st.diff(ss, kPanel, 0, 1000, view_h), 1.0) << "going back to the TF did not change the view";
     EXPECT_GT(ss.diff(sa, 0, 0, kPanel, 700), 0.5) << "the SOM did not dim the hidden clusters";
+    // The weight edit and the saved structure were written back into the session.
+    const ClusterSession saved = load_session(session);
+    EXPECT_FLOAT_EQ(saved.centres.weights[3], 3.0f);
+    ASSERT_EQ(saved.structures.size(), 1u);
+    EXPECT_EQ(saved.structures[0].name, "bright");
+    EXPECT_EQ(saved.structures[0].clusters, (std::vector<int>{3, 4}));
+}
+
+TEST(Viewer, ComparesTheSixVariantsAndShowsTheOneChosen) {
+    VISTF_REQUIRE_XVFB();
+    const auto dir = scratch_dir();
+    const auto vol = corpus("good/sform.nii");
+    const auto before = dir / "before.png", after = dir / "after.png", tf = dir / "gmag.json";
+    const auto r = run_viewer(dir, "[{\"open\": " + q(vol) + "}, {\"panel\": \"auto-tf\"}, {\"set\": {\"name\": \"iterations\", \"value\": 2}}, "
+                                   "{\"screenshot\": " + q(before) + "}, {\"run\": \"compare\"}, {\"wait\": \"auto-tf\"}, "
+                                   "{\"expect\": {\"status\": \"compared the six variants\"}}, {\"use-variant\": \"gmag\"}, "
+                                   "{\"expect\": {\"status\": \"auto TF (gmag)\"}}, {\"save-tf\": " + q(tf) + "}, {\"screenshot\": " + q(after) + "}]");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const Shot sb = read_shot(before), sa = read_shot(after);
+    EXPECT_GT(sa.diff(sb, 0, 0, kPanel, 700), 3.0) << "the panel shows neither the variants nor their sheet";
+    const TransferFunction saved = load_transfer_function(tf);
+    EXPECT_TRUE(saved.is_2d());
+    EXPECT_EQ(saved.provenance.value("input", ""), vol.string());
 }
 
 TEST(Viewer, ABadFileIsReportedInTheWindowAndTheViewerCarriesOn) {

@@ -17,6 +17,7 @@
 #include "engine/render/image_io.hpp"
 #include "engine/util/atomic_file.hpp"
 #include "compute/cluster/overview.hpp"
+#include "compute/cluster/structures.hpp"
 #include "engine/tf/presets.hpp"
 #include "engine/util/errors.hpp"
 #include "ui/viewer/auto_tf_job.hpp"
@@ -116,6 +117,8 @@ private:
     void open_session(const std::string& path);
     /// The 3-D view shows the shown clusters (or the TF, when they are off).
     void apply_clusters();
+    /// A weight edit or a structure saved: the session changes and is written back.
+    void edit_clusters(const std::optional<Requests::ClusterWeight>& weight, const std::optional<std::string>& save_as);
     void set_status(const std::string& s, bool error) {
         state_.status = s;
         state_.status_is_error = error;
@@ -144,6 +147,8 @@ private:
     std::vector<double> last_js_;
     std::optional<Pixels> histogram_;
     Pixels histogram_scaled_;  // histogram_ at the size the panel shows it
+    std::optional<AutoTfComparison> comparison_;  // the last six-variant comparison
+    Pixels comparison_sheet_;
     std::deque<std::string> dropped_;
     // Script.
     std::size_t next_action_ = 0;
@@ -210,6 +215,37 @@ void App::apply_clusters() {
     view_dirty_ = true;
 }
 
+void App::edit_clusters(const std::optional<Requests::ClusterWeight>& weight, const std::optional<std::string>& save_as) {
+    ClusterView& cv = state_.clusters;
+    try {
+        if (!cv.session) throw UsageError("open a clustering session first");
+        StructureRequest r;
+        const std::vector<int> shown = shown_clusters(cv);
+        std::string what;
+        if (weight) {
+            std::vector<int> with;
+            for (const int c : shown)
+                if (c != weight->cluster) with.push_back(c);
+            if (with.empty()) throw UsageError("show the clusters that cluster " + std::to_string(weight->cluster + 1) + "'s weight competes with");
+            r.weight = WeightEdit{weight->cluster, weight->weight, with};
+        }
+        if (save_as) {
+            if (shown.empty()) throw UsageError("show the clusters to save as \"" + *save_as + "\"");
+            r.show = shown;
+            r.save_as = *save_as;
+        }
+        const StructureOutcome out = apply_structures(*ctx_, scene_->volume(), *cv.session, r);
+        if (out.session_changed) save_session(cv.path, *cv.session);
+        if (weight) what = "cluster " + std::to_string(weight->cluster + 1) + " at weight " + std::to_string(weight->weight).substr(0, 4) + ": moved " +
+                           std::to_string(out.moved_voxels) + " voxels; ";
+        if (save_as) what += "saved structure \"" + *save_as + "\"; ";
+        apply_clusters();
+        set_status(what + "wrote " + cv.path, false);
+    } catch (const std::exception& e) {
+        set_status(e.what(), true);
+    }
+}
+
 void App::open(const std::string& path) {
     try {
         if (path.ends_with(".json") && is_cluster_session(path)) {
@@ -234,6 +270,7 @@ void App::open(const std::string& path) {
         state_.open_path = path;
         view_dirty_ = true;
         histogram_.reset();
+        comparison_.reset();
         last_js_.clear();
         set_status("opened " + path, false);
     } catch (const std::exception& e) {
@@ -275,7 +312,12 @@ Pixels App::tf_canvas() {
 
 void App::collect_job() {
     if (!job_ || !job_->finished()) return;
-    if (auto r = job_->take_result()) {
+    if (auto c = job_->take_comparison()) {
+        comparison_ = std::move(*c);
+        comparison_sheet_ = Pixels{comparison_->sheet.width, comparison_->sheet.height, comparison_->sheet.to_rgba8()};
+        for (auto& v : comparison_->variants) v.tf.provenance["input"] = scene_->path();
+        set_status("compared the six variants (int, gmag, occ-int / occ-gmag, prop-int, prop-gmag)", false);
+    } else if (auto r = job_->take_result()) {
         last_js_ = r->js_divergence();
         r->tf.provenance["input"] = scene_->path();
         const AutoTfDiagnostics d = auto_tf_diagnostics(*r);
@@ -299,6 +341,7 @@ void App::handle(const Requests& r) {
     }
     if (r.tf_edited) set_tf(edited_tf(state_.editor, scene_->tf()), "edited", true);
     if (r.clusters_changed) apply_clusters();
+    if (r.cluster_weight || r.save_structure) edit_clusters(r.cluster_weight, r.save_structure);
     if (r.load_tf) {
         try {
             set_tf(load_transfer_function(*r.load_tf), *r.load_tf);
@@ -323,7 +366,11 @@ void App::handle(const Requests& r) {
     if (r.slices_changed) slices_dirty_ = true;
     if (r.reset_window && scene_->has_volume()) reset_slices();
     if (r.cancel_auto_tf && job_) job_->cancel();
-    if (r.run_auto_tf && !job_running()) {
+    if (r.use_variant && comparison_) {
+        for (const auto& v : comparison_->variants)
+            if (v.target == *r.use_variant) set_tf(v.tf, "auto TF (" + v.target + ")");
+    }
+    if ((r.run_auto_tf || r.run_comparison) && !job_running()) {
         if (!scene_->has_volume()) {
             set_status("open a volume before running auto TF", true);
         } else {
@@ -339,8 +386,8 @@ void App::handle(const Requests& r) {
             p.color.ncut.seed = 0;
             try {
                 validate(p);
-                job_ = std::make_unique<AutoTfJob>(*ctx_, scene_->render_data(), p);
-                set_status("auto TF running", false);
+                job_ = std::make_unique<AutoTfJob>(*ctx_, scene_->render_data(), p, r.run_comparison);
+                set_status(r.run_comparison ? "comparing the six variants" : "auto TF running", false);
             } catch (const std::exception& e) {
                 set_status(e.what(), true);
             }
@@ -406,6 +453,10 @@ void App::run_action(const Action& a) {
         Requests r;
         r.tf_edited = true;
         handle(r);
+    } else if (a.kind == "cluster-weight") {
+        edit_clusters(Requests::ClusterWeight{v["cluster"].get<int>() - 1, v["weight"].get<float>()}, std::nullopt);
+    } else if (a.kind == "cluster-save") {
+        edit_clusters(std::nullopt, v.get<std::string>());
     } else if (a.kind == "cluster-toggle" || a.kind == "cluster-structure") {
         ClusterView& cv = state_.clusters;
         if (!cv.session) throw UsageError(a.where + ": \"" + a.kind + "\" needs an open clustering session");
@@ -463,7 +514,12 @@ void App::run_action(const Action& a) {
         }
     } else if (a.kind == "run") {
         Requests r;
-        r.run_auto_tf = true;
+        (v == "compare" ? r.run_comparison : r.run_auto_tf) = true;
+        handle(r);
+    } else if (a.kind == "use-variant") {
+        if (!comparison_) throw UsageError(a.where + ": \"use-variant\" needs a finished comparison (run \"compare\", wait \"auto-tf\")");
+        Requests r;
+        r.use_variant = v.get<std::string>();
         handle(r);
     } else if (a.kind == "cancel") {
         if (job_) job_->cancel();
@@ -547,8 +603,21 @@ void App::frame() {
     shown_layout_ = l;
     handle_mouse(l);
     Requests req;
-    PanelFacts facts{scene_.get(), job_.get(), last_js_, histogram_.has_value(), histogram_ ? static_cast<int>(histogram_->width) : 0,
-                     histogram_ ? static_cast<int>(histogram_->height) : 0, ctx_->device_name(), frame_ms_, render_ms_};
+    PanelFacts facts;
+    facts.scene = scene_.get();
+    facts.job = job_.get();
+    facts.last_js = last_js_;
+    facts.has_histogram_image = histogram_.has_value();
+    facts.histogram_width = histogram_ ? static_cast<int>(histogram_->width) : 0;
+    facts.histogram_height = histogram_ ? static_cast<int>(histogram_->height) : 0;
+    if (comparison_) {
+        for (const auto& v : comparison_->variants) facts.variants.emplace_back(v.target, v.js_divergence_to_int_target);
+        facts.comparison_width = static_cast<int>(comparison_sheet_.width);
+        facts.comparison_height = static_cast<int>(comparison_sheet_.height);
+    }
+    facts.device = ctx_->device_name();
+    facts.frame_ms = frame_ms_;
+    facts.render_ms = render_ms_;
     draw_panels(state_, req, facts, h);
     ImGui::Render();
     handle(req);
@@ -609,6 +678,13 @@ void App::frame() {
                 histogram_scaled_ = resize_nearest(*histogram_, static_cast<std::uint32_t>(r.width), static_cast<std::uint32_t>(r.height));
             int x = 0, y = 0;
             const Pixels visible = crop(histogram_scaled_, r.x, r.y, state_.panel_clip, x, y);
+            presenter_->blit(visible, x, y, Layer::over);
+        }
+        if (state_.comparison_image.width > 0 && comparison_) {
+            const Rect& r = state_.comparison_image;
+            int x = 0, y = 0;
+            const Pixels sheet = resize_nearest(comparison_sheet_, static_cast<std::uint32_t>(r.width), static_cast<std::uint32_t>(r.height));
+            const Pixels visible = crop(sheet, r.x, r.y, state_.panel_clip, x, y);
             presenter_->blit(visible, x, y, Layer::over);
         }
         if (state_.som_image.width > 0 && state_.clusters.session) {

@@ -16,15 +16,15 @@ struct AutoTfJob::Watch : Progress {
     bool cancelled() const override { return job.cancel_; }
 };
 
-AutoTfJob::AutoTfJob(const gpu::Context& ctx, const VolumeRenderData& volume, AutoTfParams params)
-    : thread_([this, &ctx, &volume, p = std::move(params)]() mutable { run(ctx, volume, std::move(p)); }) {}
+AutoTfJob::AutoTfJob(const gpu::Context& ctx, const VolumeRenderData& volume, AutoTfParams params, bool compare, std::uint32_t tile)
+    : thread_([this, &ctx, &volume, p = std::move(params), compare, tile]() mutable { run(ctx, volume, std::move(p), compare, tile); }) {}
 
 AutoTfJob::~AutoTfJob() {
     cancel_ = true;
     if (thread_.joinable()) thread_.join();
 }
 
-void AutoTfJob::run(const gpu::Context& ctx, const VolumeRenderData& volume, AutoTfParams params) {
+void AutoTfJob::run(const gpu::Context& ctx, const VolumeRenderData& volume, AutoTfParams params, bool compare, std::uint32_t tile) {
     params.newton.on_evaluation = [this](int, double js) {
         std::lock_guard lock(mutex_);
         js_.push_back(js);
@@ -32,9 +32,15 @@ void AutoTfJob::run(const gpu::Context& ctx, const VolumeRenderData& volume, Aut
     try {
         const Watch watch(*this);
         const DeviceVolume device_volume(ctx, volume);
-        AutoTfResult r = run_auto_tf(device_volume, params, watch);
-        std::lock_guard lock(mutex_);
-        result_ = std::move(r);
+        if (compare) {
+            AutoTfComparison c = run_auto_tf_comparison(device_volume, params, tile, watch);
+            std::lock_guard lock(mutex_);
+            comparison_ = std::move(c);
+        } else {
+            AutoTfResult r = run_auto_tf(device_volume, params, watch);
+            std::lock_guard lock(mutex_);
+            result_ = std::move(r);
+        }
     } catch (const Cancelled&) {
         std::lock_guard lock(mutex_);
         error_ = "cancelled";
@@ -58,6 +64,11 @@ std::vector<double> AutoTfJob::js() const {
 std::optional<AutoTfResult> AutoTfJob::take_result() {
     std::lock_guard lock(mutex_);
     return std::exchange(result_, std::nullopt);
+}
+
+std::optional<AutoTfComparison> AutoTfJob::take_comparison() {
+    std::lock_guard lock(mutex_);
+    return std::exchange(comparison_, std::nullopt);
 }
 
 std::string AutoTfJob::error() const {

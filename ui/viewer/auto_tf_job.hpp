@@ -18,8 +18,9 @@ namespace vistf::viewer {
 
 class AutoTfJob {
 public:
-    /// Starts at once; `ctx` and `volume` must outlive the job.
-    AutoTfJob(const gpu::Context& ctx, const VolumeRenderData& volume, AutoTfParams params);
+    /// Starts at once; `ctx` and `volume` must outlive the job. `compare`: Fig. 3.4's six
+    /// variants (run_auto_tf_comparison, tiles of `tile` pixels) instead of one TF.
+    AutoTfJob(const gpu::Context& ctx, const VolumeRenderData& volume, AutoTfParams params, bool compare = false, std::uint32_t tile = 192);
     /// Cancels and waits.
     ~AutoTfJob();
     AutoTfJob(const AutoTfJob&) = delete;
@@ -33,16 +34,18 @@ public:
     std::vector<double> js() const;
     /// Once finished: the result, or the error that stopped it ("cancelled" after cancel()).
     std::optional<AutoTfResult> take_result();
+    std::optional<AutoTfComparison> take_comparison();
     std::string error() const;
 
 private:
     struct Watch;
-    void run(const gpu::Context& ctx, const VolumeRenderData& volume, AutoTfParams params);
+    void run(const gpu::Context& ctx, const VolumeRenderData& volume, AutoTfParams params, bool compare, std::uint32_t tile);
     mutable std::mutex mutex_;
     std::string stage_ = "starting", error_;
     double fraction_ = 0;
     std::vector<double> js_;
     std::optional<AutoTfResult> result_;
+    std::optional<AutoTfComparison> comparison_;
     std::atomic<bool> cancel_{false}, finished_{false};
     std::thread thread_;  // last: started once the rest exists
 };

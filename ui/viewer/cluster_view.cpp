@@ -25,6 +25,13 @@ std::vector<ClusterStyle> shown_styles(const ClusterView& v) {
     return s;
 }
 
+std::vector<int> shown_clusters(const ClusterView& v) {
+    std::vector<int> out;
+    for (std::size_t i = 0; i < v.shown.size(); ++i)
+        if (v.shown[i]) out.push_back(static_cast<int>(i));
+    return out;
+}
+
 void set_overview(ClusterView& v, double alpha, double beta) {
     if (!v.session) return;
     v.alpha = alpha;

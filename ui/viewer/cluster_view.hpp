@@ -18,7 +18,13 @@ struct ClusterView {
     std::vector<char> shown;           ///< per cluster
     double alpha = 0.5, beta = 0.01;   ///< of the overview (OverviewParams)
     bool active = false;               ///< the 3-D view shows the clusters (else the TF)
+    int weight_cluster = 1;            ///< the panel's weight edit: cluster id (1-based)
+    float weight = 1;                  ///< and its weight
+    std::string structure_name;        ///< the name to save the shown clusters under
 };
+
+/// The shown clusters (0-based), ascending.
+std::vector<int> shown_clusters(const ClusterView& v);
 
 /// Starts showing `session` (its saved overview, every cluster shown).
 void begin_clusters(ClusterView& v, ClusterSession session, const std::string& path);

@@ -267,6 +267,8 @@ void auto_tf_section(ViewerState& state, Requests& req, const PanelFacts& facts)
     const bool running = facts.job && !facts.job->finished();
     if (!running) {
         if (ImGui::Button("Run auto TF")) req.run_auto_tf = true;
+        ImGui::SameLine();
+        if (ImGui::Button("Compare the six targets")) req.run_comparison = true;
     } else {
         const auto [stage, fraction] = facts.job->progress();
         ImGui::ProgressBar(static_cast<float>(fraction), ImVec2(-80, 0), stage.c_str());
@@ -279,6 +281,21 @@ void auto_tf_section(ViewerState& state, Requests& req, const PanelFacts& facts)
         char overlay[64];
         std::snprintf(overlay, sizeof overlay, "D_JS %.4f -> %.4f", js.front(), js.back());
         ImGui::PlotLines("D_JS", f.data(), static_cast<int>(f.size()), 0, overlay, 0.0f, FLT_MAX, ImVec2(0, 70));
+    }
+    if (!facts.variants.empty()) {
+        ImGui::TextUnformatted("Fig. 3.4's variants (D_JS of what each shows, to the int target):");
+        for (const auto& [target, js] : facts.variants) {
+            ImGui::PushID(target.c_str());
+            if (ImGui::SmallButton("use")) req.use_variant = target;
+            ImGui::SameLine();
+            ImGui::Text("%-9s %.4f", target.c_str(), js);
+            ImGui::PopID();
+        }
+        const float w = std::min(ImGui::GetContentRegionAvail().x, static_cast<float>(facts.comparison_width));
+        const float h = w * facts.comparison_height / std::max(facts.comparison_width, 1);
+        const ImVec2 at = ImGui::GetCursorScreenPos();
+        ImGui::Dummy(ImVec2(w, h));
+        state.comparison_image = {static_cast<int>(at.x), static_cast<int>(at.y), static_cast<int>(w), static_cast<int>(h)};
     }
     if (facts.has_histogram_image) {
         ImGui::TextUnformatted("segmented IGM histogram (gradient upwards)");
@@ -327,6 +344,15 @@ void clusters_section(ViewerState& state, Requests& req) {
         std::fill(cv.shown.begin(), cv.shown.end(), 0);
         req.clusters_changed = true;
     }
+    // Algorithm 1: a cluster's weight against the shown clusters moves voxels between them;
+    // the session file is written back, as `vistf structures` does.
+    ImGui::InputInt("cluster", &cv.weight_cluster);
+    cv.weight_cluster = std::clamp(cv.weight_cluster, 1, std::max(s.centres.k, 1));
+    ImGui::SliderFloat("weight", &cv.weight, 0.1f, 10.0f, "%.2f", ImGuiSliderFlags_Logarithmic);
+    if (ImGui::Button("apply weight against the shown")) req.cluster_weight = Requests::ClusterWeight{cv.weight_cluster - 1, cv.weight};
+    input_text("name", cv.structure_name);
+    ImGui::SameLine();
+    if (ImGui::Button("save shown") && !cv.structure_name.empty()) req.save_structure = cv.structure_name;
     if (!s.structures.empty()) {
         ImGui::TextUnformatted("saved structures:");
         for (const Structure& st : s.structures) {
@@ -368,6 +394,7 @@ void draw_panels(ViewerState& state, Requests& req, const PanelFacts& facts, int
     state.histogram_image = {};
     state.tf_canvas = {};
     state.som_image = {};
+    state.comparison_image = {};
     if (ImGui::BeginTabBar("sections")) {
         if (tab("file", state)) {
             file_section(state, req, facts);

@@ -20,6 +20,9 @@ struct PanelFacts {
     std::vector<double> last_js;                ///< D_JS per evaluation of the last finished run
     bool has_histogram_image = false;           ///< a segmented IGM histogram to show
     int histogram_width = 0, histogram_height = 0;
+    /// The last comparison: each variant's target and D_JS of what it shows to the int target.
+    std::vector<std::pair<std::string, double>> variants;
+    int comparison_width = 0, comparison_height = 0;  ///< of its sheet (0: none)
     std::string device;                         ///< where the engine renders
     double frame_ms = 0, render_ms = 0;         ///< last frame, last 3-D render
 };

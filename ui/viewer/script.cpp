@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "compute/autotf/auto_tf.hpp"
 #include "engine/tf/tf_widgets.hpp"
 #include "engine/util/errors.hpp"
 #include "ui/viewer/viewer_state.hpp"
@@ -15,7 +16,8 @@ namespace {
 
 const std::vector<std::string> kKinds{"open", "tf", "save-tf", "camera", "drag", "scroll", "panel", "set", "run",
                                       "cancel", "wait", "frames", "resize", "screenshot", "expect", "close",
-                                      "tf-widget", "tf-curve", "tf-click", "tf-drag", "cluster-toggle", "cluster-structure"};
+                                      "tf-widget", "tf-curve", "tf-click", "tf-drag", "cluster-toggle", "cluster-structure",
+                                      "cluster-weight", "cluster-save", "use-variant"};
 
 bool canvas_point(const nlohmann::json& p) {
     return p.is_array() && p.size() == 2 && p[0].is_number() && p[1].is_number() && p[0].get<double>() >= 0 && p[0].get<double>() <= 1 &&
@@ -67,8 +69,14 @@ void check(const Action& a) {
         need(std::find(names.begin(), names.end(), v["name"].get<std::string>()) != names.end(), w,
              "unknown setting \"" + v["name"].get<std::string>() + "\" (known: " + joined(names) + ")");
         need(finite_number(v["value"]) || v["value"].is_boolean() || v["value"].is_string(), w, "\"set\" value must be a number, boolean or string");
-    } else if (a.kind == "run" || a.kind == "cancel") {
-        need(v == "auto-tf", w, "\"" + a.kind + "\" takes \"auto-tf\"");
+    } else if (a.kind == "run") {
+        need(v == "auto-tf" || v == "compare", w, "\"run\" takes \"auto-tf\" or \"compare\" (the six variants)");
+    } else if (a.kind == "cancel") {
+        need(v == "auto-tf", w, "\"cancel\" takes \"auto-tf\"");
+    } else if (a.kind == "use-variant") {
+        need(v.is_string() && std::find(std::begin(kAutoTfComparisonTargets), std::end(kAutoTfComparisonTargets), v.get<std::string>()) !=
+                                  std::end(kAutoTfComparisonTargets),
+             w, "\"use-variant\" takes int, gmag, occ-int, occ-gmag, prop-int or prop-gmag");
     } else if (a.kind == "wait") {
         need(v == "auto-tf" || v == "render", w, "\"wait\" takes \"auto-tf\" or \"render\"");
     } else if (a.kind == "frames") {
@@ -86,6 +94,12 @@ void check(const Action& a) {
         parse_widgets(nlohmann::json::array({v}), w);  // the TF file's widget format, checked now
     } else if (a.kind == "cluster-toggle") {
         need(v.is_number_integer() && v.get<long long>() >= 1 && v.get<long long>() <= 65535, w, "\"cluster-toggle\" takes a cluster id (1-based)");
+    } else if (a.kind == "cluster-weight") {
+        need(v.is_object() && v.contains("cluster") && v["cluster"].is_number_integer() && v["cluster"].get<long long>() >= 1 && v.contains("weight") &&
+                 finite_number(v["weight"]) && v["weight"].get<double>() > 0,
+             w, "\"cluster-weight\" takes {\"cluster\": id (1-based), \"weight\": a positive number}");
+    } else if (a.kind == "cluster-save") {
+        need(v.is_string() && !v.get<std::string>().empty(), w, "\"cluster-save\" takes a name for the shown clusters");
     } else if (a.kind == "cluster-structure") {
         need(v.is_string() && !v.get<std::string>().empty(), w, "\"cluster-structure\" takes a saved structure's name");
     } else if (a.kind == "tf-curve") {

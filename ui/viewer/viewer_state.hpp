@@ -59,13 +59,22 @@ struct ViewerState {
     Rect histogram_image;     ///< where the segmented IGM histogram goes (empty: not shown)
     Rect tf_canvas;           ///< where the TF editor's canvas goes (empty: not shown)
     Rect som_image;           ///< where the clusters tab's SOM goes (empty: not shown)
+    Rect comparison_image;    ///< where the six variants' sheet goes (empty: not shown)
 };
 
 struct Requests {
     std::optional<std::string> open, load_tf, save_tf, preset;
     bool run_auto_tf = false, cancel_auto_tf = false;
+    bool run_comparison = false;  ///< the six variants of Fig. 3.4
+    std::optional<std::string> use_variant;  ///< show the compared variant of this target
     bool tf_edited = false;       ///< the editor changed: draw its TF
     bool clusters_changed = false;  ///< shown clusters, their styles, or clusters vs TF
+    struct ClusterWeight {
+        int cluster = 0;  ///< 0-based
+        float weight = 1;
+    };
+    std::optional<ClusterWeight> cluster_weight;  ///< Algorithm 1 against the shown clusters
+    std::optional<std::string> save_structure;    ///< the shown clusters, under this name
     bool view_changed = false;    ///< camera or lighting: render the 3-D view again
     bool slices_changed = false;  ///< slice index or window/level
     bool reset_window = false;
