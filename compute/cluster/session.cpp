@@ -17,7 +17,6 @@ namespace {
 
 constexpr char kSomMagic[8] = {'V', 'S', 'O', 'M', '1', 0, 0, 0};
 constexpr char kIdsMagic[8] = {'V', 'I', 'D', 'S', '1', 0, 0, 0};
-constexpr const char* kFormat = "vistf-cluster-session";
 
 template <class T>
 void put(std::vector<std::byte>& out, const T* p, std::size_t n) {
@@ -115,7 +114,7 @@ void save_session(const std::filesystem::path& path, const ClusterSession& s) {
     put(ids, s.ids.data(), s.ids.size());
 
     nlohmann::json j;
-    j["format"] = kFormat;
+    j["format"] = kClusterSessionFormat;
     j["version"] = 1;
     j["input"] = s.input;
     j["dims"] = {s.dims[0], s.dims[1], s.dims[2]};
@@ -160,8 +159,8 @@ ClusterSession parse_session(const std::string& text, const std::vector<std::byt
         throw InputError(name + ": not valid JSON (" + e.what() + ")");
     }
     const Fields f{j, name};
-    if (!j.is_object() || !j.contains("format") || !j["format"].is_string() || j["format"] != kFormat)
-        throw InputError(name + ": not a vistf cluster session (no \"format\": \"" + kFormat + "\")");
+    if (!j.is_object() || !j.contains("format") || !j["format"].is_string() || j["format"] != kClusterSessionFormat)
+        throw InputError(name + ": not a vistf cluster session (no \"format\": \"" + kClusterSessionFormat + "\")");
     if (f.count("version", 1000) != 1) throw InputError(name + ": session version " + j["version"].dump() + " is not supported (1 is)");
     ClusterSession s;
     s.input = f.text("input");

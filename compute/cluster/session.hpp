@@ -16,6 +16,9 @@
 
 namespace vistf {
 
+/// SESSION.json's "format" field.
+inline constexpr const char* kClusterSessionFormat = "vistf-cluster-session";
+
 /// A named set of clusters (0-based) shown in one colour and opacity.
 struct Structure {
     std::string name;

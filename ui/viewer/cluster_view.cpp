@@ -83,7 +83,7 @@ bool is_cluster_session(const std::string& path) {
     if (!in) return false;
     try {
         const nlohmann::json j = nlohmann::json::parse(in);
-        return j.is_object() && j.value("format", std::string()) == "vistf-cluster-session";
+        return j.is_object() && j.value("format", std::string()) == kClusterSessionFormat;
     } catch (const nlohmann::json::exception&) {
         return false;
     }

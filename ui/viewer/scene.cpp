@@ -55,7 +55,7 @@ void Scene::set_labels(std::optional<LabelHook> labels) {
 
 const std::vector<float>& Scene::log_igm() {
     if (log_igm_.empty() && device_volume_) {
-        if (tf_.gradient_max != prepared_gradient_max_) upload(*volume_);  // the gradients the TF's y axis means
+        prepare_gradients();  // the gradients the TF's y axis means
         log_igm_ = log_map(igm_histogram_gpu(*device_volume_, static_cast<int>(kIgmBins[0]), static_cast<int>(kIgmBins[1]))).values;
     }
     return log_igm_;
@@ -66,8 +66,12 @@ void Scene::set_tf(const TransferFunction& tf) {
     tf_data_.reset();
 }
 
-void Scene::prepare_for_tf() {
+void Scene::prepare_gradients() {
     if (tf_.gradient_max != prepared_gradient_max_) upload(*volume_);  // the gradients are normalised by it
+}
+
+void Scene::prepare_for_tf() {
+    prepare_gradients();
     if (!tf_data_ || tf_data_->step != settings.step) {
         tf_data_ = prepare_tf(tf_, *render_data_, settings.step);
         renderer_->set_transfer_function(*tf_data_);

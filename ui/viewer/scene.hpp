@@ -58,6 +58,8 @@ public:
 
 private:
     void prepare_for_tf();
+    /// Uploads the volume again when the TF's gradient maximum differs from the prepared one.
+    void prepare_gradients();
     /// Prepares and uploads `volume` for the current TF's gradient maximum.
     void upload(const Volume& volume);
     const gpu::Context& ctx_;
