@@ -2,7 +2,7 @@
 
 namespace vistf::gpu {
 
-GpuTimer::GpuTimer(const Context& ctx, std::uint32_t marks) : ctx_(&ctx), marks_(marks) {
+GpuTimer::GpuTimer(const Context& ctx, std::uint32_t marks) : marks_(marks) {
     const auto families = ctx.physical().getQueueFamilyProperties();
     const std::uint32_t bits = families[ctx.queue_family()].timestampValidBits;
     supported_ = bits > 0 && ctx.limits().timestampPeriod > 0;

@@ -19,7 +19,6 @@ public:
     std::optional<double> seconds(std::uint32_t a, std::uint32_t b) const;
 
 private:
-    const Context* ctx_;
     std::uint32_t marks_;
     bool supported_ = false;
     double period_ns_ = 1;

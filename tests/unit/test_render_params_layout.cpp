@@ -43,7 +43,9 @@ void expect_same_layout(const std::map<std::string, std::size_t>& glsl, const ch
         ++named;
     }
     // Every shader field is either named in C++ or padding.
-    for (const auto& [name, offset] : glsl) {
+    for (const auto& field : glsl) {
+        const std::string& name = field.first;  // a plain reference: clang 14 cannot capture a structured binding
+        const auto offset = field.second;
         if (name.rfind("pad", 0) == 0) continue;
         EXPECT_TRUE(std::any_of(std::begin(kRenderParamsFields), std::end(kRenderParamsFields), [&](const auto& f) { return name == f.name; }))
             << where << ": shader field " << name << " (offset " << offset << ") is missing from kRenderParamsFields";
