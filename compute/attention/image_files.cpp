@@ -25,7 +25,27 @@ void check_size(int w, int h, const std::string& name) {
 
 }  // namespace
 
+namespace {
+
+// More than 1% of the pixels with unequal red, green and blue.
+template <class T>
+bool channels_differ(const T* px, std::size_t pixels, int n) {
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < pixels; ++i) {
+        const T* p = px + i * static_cast<std::size_t>(n);
+        differ += p[0] != p[1] || p[1] != p[2];
+    }
+    return differ * 100 > pixels;
+}
+
+}  // namespace
+
 Map read_grey_map(const std::filesystem::path& path) {
+    bool colour = false;
+    return read_grey_map_noting_colour(path, colour);
+}
+
+Map read_grey_map_noting_colour(const std::filesystem::path& path, bool& colour_out) {
     const std::string name = path.string();
     const io::Bytes b = io::read_file(path);
     const auto* data = reinterpret_cast<const stbi_uc*>(b.data());
@@ -44,6 +64,7 @@ Map read_grey_map(const std::filesystem::path& path) {
             for (int c = 0; c < colour; ++c) s += px[i * static_cast<std::size_t>(n) + static_cast<std::size_t>(c)];
             m.v[i] = s / (65535.0 * colour);
         }
+        colour_out = colour == 3 && channels_differ(px, m.size(), n);
         stbi_image_free(px);
     } else {
         stbi_uc* px = stbi_load_from_memory(data, len, &w, &h, &n, 0);
@@ -54,6 +75,7 @@ Map read_grey_map(const std::filesystem::path& path) {
             for (int c = 0; c < colour; ++c) s += px[i * static_cast<std::size_t>(n) + static_cast<std::size_t>(c)];
             m.v[i] = s / (255.0 * colour);
         }
+        colour_out = colour == 3 && channels_differ(px, m.size(), n);
         stbi_image_free(px);
     }
     return m;

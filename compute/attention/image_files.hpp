@@ -16,6 +16,9 @@ struct RgbImage {
 };
 
 Map read_grey_map(const std::filesystem::path& path);
+/// The same, and `colour` says whether the channels differ at more than 1% of the pixels: a
+/// colour picture rather than a grey map (e.g. a photograph given as a saliency map).
+Map read_grey_map_noting_colour(const std::filesystem::path& path, bool& colour);
 RgbImage read_rgb_image(const std::filesystem::path& path);
 /// Values are clamped to [0, 1] and quantised to 16 bits.
 void write_grey16_png(const std::filesystem::path& path, const Map& map);

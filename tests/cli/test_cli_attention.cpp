@@ -224,4 +224,22 @@ TEST(CliAttention, ScoreOnSeveralStimuliNeedsOneNamedOrAllImages) {
     EXPECT_EQ(pooled.code, 0) << pooled.err;
     const auto named = run_vistf(base + " --stimulus 1001.jpg");
     EXPECT_EQ(named.code, 0) << named.err;
+    EXPECT_EQ(named.err.find("colour picture"), std::string::npos) << named.err;
+    // The photograph given as the saliency map by mistake: a warning says so.
+    const auto photo = run_vistf("attention score --saliency " + q(osie("1001.jpg")) + " --fixations " + fixations + " --stimulus 1001.jpg --metrics nss");
+    EXPECT_EQ(photo.code, 0) << photo.err;
+    EXPECT_NE(photo.err.find("is a colour picture"), std::string::npos) << photo.err;
+}
+
+TEST(CliAttention, RankWithAStimulusMessageThatNamesNoTrialIsAnError) {
+    // Without a trial named by the message every image would get every fixation: identical
+    // rows tied at rank 1. That is refused (exit 3), naming the pattern.
+    const auto dir = test::scratch_dir();
+    write_fixture_stimuli(dir);
+    std::ofstream(dir / "aoi.json") << R"({"aois": [{"name": "centre", "circle": [200, 150, 20]}]})";
+    const auto r = run_vistf("attention rank --fixations " + q(test::corpus("gaze/good/tiny.asc")) + " --stimulus-msg 'NO_SUCH %s' --images " + q(dir / "a.png") +
+                             " " + q(dir / "b.png") + " --aoi " + q(dir / "aoi.json") + " --csv " + q(dir / "rank.csv"));
+    EXPECT_EQ(r.code, 3) << r.err;
+    EXPECT_NE(r.err.find("NO_SUCH %s"), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "rank.csv"));
 }

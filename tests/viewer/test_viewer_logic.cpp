@@ -5,6 +5,7 @@
 
 #include "engine/render/camera.hpp"
 #include "engine/util/errors.hpp"
+#include "ui/viewer/attention_view.hpp"
 #include "ui/viewer/camera_control.hpp"
 #include "ui/viewer/cluster_view.hpp"
 #include "ui/viewer/script.hpp"
@@ -244,4 +245,26 @@ TEST(ViewerClusters, ClicksOnTheSomToggleClustersAndStructuresShowTheirOwn) {
 }
 
 }  // namespace
+
+TEST(ViewerAttention, ThePictureOutlinesEachAoiAndFitsTheViewKeepingItsAspect) {
+    attention::RgbImage grey{20, 10, std::vector<float>(20 * 10 * 3, 0.5f)};
+    attention::Map map(20, 10);
+    map.at(5, 5) = 1;  // hot: red-brown over grey
+    attention::Aoi box;
+    box.shape = attention::Aoi::Shape::polygon;
+    box.polygon = {{10, 2}, {16, 2}, {16, 8}, {10, 8}};
+    const Pixels p = attention_picture(grey, map, {box});
+    ASSERT_EQ(p.width, 20u);
+    const auto px = [&](std::uint32_t x, std::uint32_t y) { return p.rgba.data() + 4 * (std::size_t{y} * p.width + x); };
+    EXPECT_EQ(px(10, 2)[0], 255);  // the box's corner pixel is outline
+    EXPECT_EQ(px(13, 5)[0], 128);  // its inside is the untouched stimulus
+    EXPECT_EQ(px(3, 3)[0], 128);   // outside too
+    EXPECT_GT(px(5, 5)[0], px(5, 5)[2]);  // the fixated pixel is warm
+    // 20 x 10 into 40 x 40: scaled by 2, centred vertically on black.
+    const Pixels f = fit_into(p, 40, 40);
+    ASSERT_EQ(f.width, 40u);
+    EXPECT_EQ(f.rgba[4 * (5 * 40 + 5)], 0);                   // the black band above
+    EXPECT_EQ(f.rgba[4 * ((10 + 2 * 2) * 40 + 2 * 10)], 255);  // the corner at (10, 2), scaled
+}
+
 }  // namespace vistf::viewer

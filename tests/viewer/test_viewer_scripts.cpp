@@ -223,6 +223,36 @@ TEST(Viewer, ComparesTheSixVariantsAndShowsTheOneChosen) {
     EXPECT_EQ(saved.provenance.value("input", ""), vol.string());
 }
 
+TEST(Viewer, ShowsFixationsOverTheStimulusWithTheAoisAndQ) {
+    VISTF_REQUIRE_XVFB();
+    const auto osie = shared_attention("osie");
+    VISTF_REQUIRE_SHARED(osie / "1001.jpg");
+    const auto dir = scratch_dir();
+    const auto aoi = dir / "aoi.json";
+    std::ofstream(aoi) << R"({"aois": [{"name": "centre", "importance": 1, "circle": [400, 300, 120]}]})";
+    const auto shot = dir / "shot.png";
+    const std::string fix = q(osie / "osie_fixations_1001-1011.csv");
+    // First without an image or a volume (an error in the window), then on 1001.jpg.
+    const auto r = run_viewer(dir, "[{\"panel\": \"attention\"}, {\"attention\": {\"fixations\": [" + fix + "]}}, {\"expect\": {\"error\": true}}, "
+                                   "{\"attention\": {\"fixations\": [" + fix + "], \"image\": " + q(osie / "1001.jpg") + ", \"aoi\": " + q(aoi) + "}}, "
+                                   "{\"expect\": {\"error\": false}}, {\"expect\": {\"status\": \"centre\"}}, {\"expect\": {\"status\": \"141 fixations, 15 participants\"}}, "
+                                   "{\"screenshot\": " + q(shot) + "}]");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const Shot s = read_shot(shot);
+    // The 3-D view's place shows the photograph with the map over it: hot (red) where people
+    // looked, and the AOI's white outline.
+    std::size_t hot = 0, white = 0;
+    for (std::uint32_t y = 0; y < s.height; ++y)
+        for (std::uint32_t x = kPanel; x < s.width; ++x) {
+            const std::uint8_t* p = s.rgba.data() + (std::size_t{y} * s.width + x) * 4;
+            hot += p[0] > 180 && p[2] < 90 && p[1] < 120;
+            white += p[0] == 255 && p[1] == 255 && p[2] == 255;
+        }
+    EXPECT_GT(s.lit(kPanel, 0, 1000, 700), 0.5) << "the stimulus is not shown";
+    EXPECT_GT(hot, 200u) << "no fixation hot spot";
+    EXPECT_GT(white, 300u) << "no AOI outline";
+}
+
 TEST(Viewer, ABadFileIsReportedInTheWindowAndTheViewerCarriesOn) {
     VISTF_REQUIRE_XVFB();
     const auto dir = scratch_dir();

@@ -63,13 +63,20 @@ void FixationInputs::parse_options(ArgParser& args) {
 }
 
 void FixationInputs::load() {
-    io::AscOptions opt;
-    opt.stimulus_msg = stimulus_msg;
-    for (const auto& f : files) {
-        recordings.push_back(io::read_gaze_file(f, opt, zero_based));
-        const auto& rec = recordings.back();
-        for (const auto& w : rec.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
-    }
+    recordings = attention::read_fixation_files(files, stimulus_msg, zero_based);
+    print_warnings(recordings);
+}
+
+attention::AttentionParams FixationInputs::params(const std::string& stimulus) const {
+    attention::AttentionParams p;
+    p.fixation_files = files;
+    p.stimulus_msg = stimulus_msg;
+    p.zero_based = zero_based;
+    p.selection = selection;
+    p.selection.stimulus = stimulus;
+    p.weighting = weighting;
+    p.cutoff_cycles = cutoff;
+    return p;
 }
 
 attention::SelectedFixations FixationInputs::select(const std::string& stimulus, int width, int height) const {
@@ -120,12 +127,13 @@ nlohmann::json fixation_report(const attention::SelectedFixations& sel, const st
 }
 
 void print_fixation_summary(const attention::SelectedFixations& sel, const std::string& stimulus) {
-    std::string why;
-    for (const auto& [reason, n] : sel.dropped_by_reason) why += (why.empty() ? " (" : ", ") + std::to_string(n) + " " + reason;
-    if (!why.empty()) why += ")";
-    std::fprintf(stderr, "fixations%s%s: %zu read, %zu used, %zu dropped%s; %zu participants\n", stimulus.empty() ? "" : " on ", stimulus.c_str(), sel.total.read,
-                 sel.total.used, sel.total.dropped, why.c_str(), sel.participants.size());
+    std::fprintf(stderr, "%s\n", attention::fixation_summary(sel, stimulus).c_str());
     for (const auto& n : sel.notes) std::fprintf(stderr, "  %s\n", n.c_str());
+}
+
+void print_warnings(const std::vector<io::GazeRecording>& recordings) {
+    for (const auto& rec : recordings)
+        for (const auto& w : rec.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
 }
 
 }  // namespace vistf::cli

@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "compute/attention/attention_analysis.hpp"
 #include "compute/attention/fixation_map.hpp"
 #include "compute/attention/fixation_selection.hpp"
 #include "engine/io/gaze_recording.hpp"
@@ -32,6 +33,8 @@ struct FixationInputs {
     void require_files(const ArgParser& args) const;
     /// Reads the files; prints their warnings (counted) to stderr.
     void load();
+    /// The options as the attention pipeline's parameters, for `stimulus` (a file name).
+    attention::AttentionParams params(const std::string& stimulus) const;
     /// The fixations on `stimulus` (a file name; empty: all) placed on a width x height grid.
     attention::SelectedFixations select(const std::string& stimulus, int width, int height) const;
     /// The binary map of fixations on every stimulus other than `stimulus` (for shuffled AUC
@@ -44,6 +47,8 @@ struct FixationInputs {
 nlohmann::json fixation_report(const attention::SelectedFixations& sel, const std::vector<io::GazeRecording>& recordings);
 /// One line on stderr: read, used, dropped and why.
 void print_fixation_summary(const attention::SelectedFixations& sel, const std::string& stimulus);
+/// The readers' warnings, one line each on stderr.
+void print_warnings(const std::vector<io::GazeRecording>& recordings);
 
 
 }  // namespace vistf::cli

@@ -66,6 +66,16 @@ void no_fixation_fields(nlohmann::json& j) {
     j["fixations_dropped"] = 0;
 }
 
+// The attention pipeline on one stimulus, with the readers' warnings and a summary line.
+attention::AttentionResult analyse(const FixationInputs& in, const std::string& stimulus, int width, int height, const std::string& aoi_file) {
+    attention::AttentionParams p = in.params(stimulus);
+    p.aoi_file = aoi_file;
+    attention::AttentionResult r = attention::analyse_attention(width, height, p);
+    print_warnings(r.recordings);
+    print_fixation_summary(r.fixations, stimulus);
+    return r;
+}
+
 std::string help_of(const char* usage) { return std::string(usage) + "\n" + kFixationOptionsHelp; }
 
 int fixmap(ArgParser& args, Report& report, const GlobalOptions& global) {
@@ -89,13 +99,10 @@ int fixmap(ArgParser& args, Report& report, const GlobalOptions& global) {
     inputs.push_back(*image);
     check_outputs({{"-o", out, {".png"}}, {"--overlay", overlay, {".png"}}, {"--binary", binary, {".png"}}}, inputs);
     const auto stim = attention::read_rgb_image(*image);
-    in.load();
     const std::string stimulus = in.selection.stimulus.empty() ? file_name(*image) : in.selection.stimulus;
-    const auto sel = in.select(stimulus, stim.width, stim.height);
-    report.stage("read");
-    print_fixation_summary(sel, stimulus);
-    attention::require_fixations(sel, stimulus);
-    const Map m = attention::fixation_map(sel, in.weighting, in.cutoff);
+    const auto r = analyse(in, stimulus, stim.width, stim.height, "");
+    const auto& sel = r.fixations;
+    const Map& m = r.map;
     report.stage("fixation_map");
     attention::write_grey16_png(*out, m);
     if (overlay) attention::write_rgb_png(*overlay, attention::heat_overlay(stim, m));
@@ -106,7 +113,7 @@ int fixmap(ArgParser& args, Report& report, const GlobalOptions& global) {
     j["stimulus"] = stimulus;
     j["weighting"] = in.weighting == attention::FixationWeighting::duration ? "duration" : "participants";
     j["cutoff_cycles"] = in.cutoff;
-    add_fixation_fields(j, sel, in.recordings);
+    add_fixation_fields(j, sel, r.recordings);
     j["fixated_pixels"] = attention::sum(attention::binary_fixation_map(sel));
     j["outputs"] = {*out};
     if (overlay) j["outputs"].push_back(*overlay);
@@ -136,27 +143,24 @@ int aoi(ArgParser& args, Report& report) {
     args.finish();
     if (!aoi_path) throw UsageError("aoi needs --aoi AOI.json (see vistf attention aoi --help)");
     if (static_cast<bool>(map_path) == !in.files.empty()) throw UsageError("aoi takes either --map MAP.png or --fixations F... with --image STIM.png");
-    const auto aois = attention::read_aois(*aoi_path);
-    Map m;
+    attention::AttentionQuality q;
     auto& j = report.json();
     if (map_path) {
-        m = attention::read_grey_map(*map_path);
+        const auto aois = attention::read_aois(*aoi_path);
+        const Map m = attention::read_grey_map(*map_path);
         no_fixation_fields(j);
         j["map"] = *map_path;
+        report.stage("read");
+        q = attention::attention_quality(m, aois);
     } else {
         if (!image) throw UsageError("aoi with --fixations needs --image STIM.png");
         const auto stim = attention::read_rgb_image(*image);
-        in.load();
         const std::string stimulus = in.selection.stimulus.empty() ? file_name(*image) : in.selection.stimulus;
-        const auto sel = in.select(stimulus, stim.width, stim.height);
-        print_fixation_summary(sel, stimulus);
-        attention::require_fixations(sel, stimulus);
-        m = attention::fixation_map(sel, in.weighting, in.cutoff);
-        add_fixation_fields(j, sel, in.recordings);
+        const auto r = analyse(in, stimulus, stim.width, stim.height, *aoi_path);
+        add_fixation_fields(j, r.fixations, r.recordings);
         j["image"] = *image;
+        q = *r.quality;
     }
-    report.stage("read");
-    const auto q = attention::attention_quality(m, aois);
     report.stage("attention");
     for (const auto& a : q.aois) std::printf("%-20s importance %6.3f  ap %7.3f%%  (%zu px)\n", a.name.c_str(), a.importance, a.ap, a.pixels);
     std::printf("%-20s                   ap %7.3f%%\nQ = %.6f\n", "(outside all AOIs)", q.ap_outside, q.quality);
@@ -194,6 +198,13 @@ int rank(ArgParser& args, Report& report, const Progress& progress) {
     if (overlays && !std::filesystem::is_directory(*overlays, ec)) throw UsageError("--overlays: folder " + *overlays + " does not exist");
     const auto aois = attention::read_aois(*aoi_path);
     in.load();
+    if (!in.stimulus_msg.empty()) {
+        // Without a trial named by it, every image would get every fixation: identical rows.
+        const bool named = std::any_of(in.recordings.begin(), in.recordings.end(), [](const auto& rec) {
+            return std::any_of(rec.trials.begin(), rec.trials.end(), [](const auto& t) { return !t.stimulus.empty(); });
+        });
+        if (!named) throw InputError("rank: --stimulus-msg \"" + in.stimulus_msg + "\" matches no MSG line of the fixation files, so no trial names its image");
+    }
     report.stage("read");
     attention::RankingParams rp{in.selection, in.weighting, in.cutoff};
     const attention::Ranking ranked = attention::rank_visualizations(in.recordings, images, aois, rp, progress);
@@ -339,7 +350,11 @@ int score(ArgParser& args, Report& report) {
                 throw UsageError("--metrics: unknown metric \"" + name + "\" (auc_judd, auc_judd_jitter, auc_borji, auc_shuffled, nss, cc, sim, kl, ig, or all)");
             wanted.push_back(name);
         }
-    const Map sal = attention::read_grey_map(*sal_path);
+    bool colour = false;
+    const Map sal = attention::read_grey_map_noting_colour(*sal_path, colour);
+    if (colour)
+        std::fprintf(stderr, "warning: --saliency %s is a colour picture (its red, green and blue differ); a saliency map is grey, so it is read as the "
+                     "mean of its channels. Is it the stimulus itself?\n", sal_path->c_str());
     int w = sal.width, h = sal.height;
     std::string stimulus = in.selection.stimulus;
     if (image) {

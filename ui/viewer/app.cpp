@@ -12,6 +12,7 @@
 #include <imgui.h>
 #include <imgui_impl_glfw.h>
 
+#include "compute/attention/image_files.hpp"
 #include "compute/autotf/diagnostics.hpp"
 #include "engine/gpu/context.hpp"
 #include "engine/render/image_io.hpp"
@@ -119,6 +120,8 @@ private:
     void apply_clusters();
     /// A weight edit or a structure saved: the session changes and is written back.
     void edit_clusters(const std::optional<Requests::ClusterWeight>& weight, const std::optional<std::string>& save_as);
+    /// The attention tab's analysis on its image, or on the 3-D view as it is now.
+    void run_attention();
     void set_status(const std::string& s, bool error) {
         state_.status = s;
         state_.status_is_error = error;
@@ -149,6 +152,7 @@ private:
     Pixels histogram_scaled_;  // histogram_ at the size the panel shows it
     std::optional<AutoTfComparison> comparison_;  // the last six-variant comparison
     Pixels comparison_sheet_;
+    Pixels attention_fitted_;  // the attention overlay at the 3-D view's size
     std::deque<std::string> dropped_;
     // Script.
     std::size_t next_action_ = 0;
@@ -243,6 +247,27 @@ void App::edit_clusters(const std::optional<Requests::ClusterWeight>& weight, co
         set_status(what + "wrote " + cv.path, false);
     } catch (const std::exception& e) {
         set_status(e.what(), true);
+    }
+}
+
+void App::run_attention() {
+    AttentionView& av = state_.attention;
+    try {
+        if (av.fixation_files.empty()) throw UsageError("attention: add the fixation files first");
+        attention::RgbImage stimulus;
+        std::string name = av.stimulus;
+        if (!av.image_path.empty()) {
+            stimulus = attention::read_rgb_image(av.image_path);
+            if (name.empty()) name = std::filesystem::path(av.image_path).filename().string();
+        } else {
+            if (view_pixels_.width == 0) throw UsageError("attention: no image given and no 3-D view to take as the stimulus");
+            stimulus = rgb_of(view_pixels_);
+        }
+        analyse(av, stimulus, name);
+        attention_fitted_ = {};
+        set_status("attention: " + attention_summary(av), false);
+    } catch (const std::exception& e) {
+        set_status(std::string("attention: ") + e.what(), true);
     }
 }
 
@@ -341,6 +366,7 @@ void App::handle(const Requests& r) {
     }
     if (r.tf_edited) set_tf(edited_tf(state_.editor, scene_->tf()), "edited", true);
     if (r.clusters_changed) apply_clusters();
+    if (r.run_attention) run_attention();
     if (r.cluster_weight || r.save_structure) edit_clusters(r.cluster_weight, r.save_structure);
     if (r.load_tf) {
         try {
@@ -453,6 +479,21 @@ void App::run_action(const Action& a) {
         Requests r;
         r.tf_edited = true;
         handle(r);
+    } else if (a.kind == "attention") {
+        AttentionView& av = state_.attention;
+        if (v.contains("fixations")) av.fixation_files = v["fixations"].get<std::vector<std::string>>();
+        av.image_path = v.value("image", std::string());
+        av.aoi_path = v.value("aoi", std::string());
+        av.stimulus = v.value("stimulus", std::string());
+        av.stimulus_msg = v.value("stimulus-msg", std::string());
+        if (v.contains("eye")) {
+            const auto it = std::find(std::begin(kEyeChoices), std::end(kEyeChoices), v["eye"].get<std::string>());
+            if (it == std::end(kEyeChoices)) throw UsageError(a.where + ": \"eye\" takes dominant, left, right or both");
+            av.eye = static_cast<int>(it - std::begin(kEyeChoices));
+        }
+        if (v.contains("cutoff")) av.cutoff = std::clamp(v["cutoff"].get<double>(), 0.01, 10000.0);
+        av.show = true;
+        run_attention();
     } else if (a.kind == "cluster-weight") {
         edit_clusters(Requests::ClusterWeight{v["cluster"].get<int>() - 1, v["weight"].get<float>()}, std::nullopt);
     } else if (a.kind == "cluster-save") {
@@ -501,6 +542,7 @@ void App::run_action(const Action& a) {
         else if (name == "iterations") s.iterations = std::clamp(static_cast<int>(num()), 0, 50);
         else if (name == "progressive") progressive_ = flag();
         else if (name == "show-clusters") state_.clusters.active = flag(), apply_clusters();
+        else if (name == "show-attention") state_.attention.show = flag();
         else if (name == "overview-alpha" || name == "overview-beta") {
             ClusterView& cv = state_.clusters;
             set_overview(cv, name == "overview-alpha" ? std::clamp(num(), 0.0, 0.5) : cv.alpha, name == "overview-beta" ? std::clamp(num(), 0.0, 0.1) : cv.beta);
@@ -668,7 +710,14 @@ void App::frame() {
     slices_dirty_ = false;
 
     if (presenter_->begin_frame()) {
-        presenter_->blit(view_pixels_, l.view.x, l.view.y, Layer::under);
+        const AttentionView& av = state_.attention;
+        if (av.show && av.result && av.overlay.width > 0 && l.view.width > 0 && l.view.height > 0) {
+            if (attention_fitted_.width != static_cast<std::uint32_t>(l.view.width) || attention_fitted_.height != static_cast<std::uint32_t>(l.view.height))
+                attention_fitted_ = fit_into(av.overlay, static_cast<std::uint32_t>(l.view.width), static_cast<std::uint32_t>(l.view.height));
+            presenter_->blit(attention_fitted_, l.view.x, l.view.y, Layer::under);
+        } else {
+            presenter_->blit(view_pixels_, l.view.x, l.view.y, Layer::under);
+        }
         if (l.show_slices)
             for (int i = 0; i < 3; ++i) presenter_->blit(slice_pixels_[i], l.slices[i].x + 1, l.slices[i].y + 1, Layer::under);
         if (histogram_ && state_.histogram_image.width > 0) {

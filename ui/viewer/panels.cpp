@@ -284,11 +284,11 @@ void auto_tf_section(ViewerState& state, Requests& req, const PanelFacts& facts)
     }
     if (!facts.variants.empty()) {
         ImGui::TextUnformatted("Fig. 3.4's variants (D_JS of what each shows, to the int target):");
-        for (const auto& [target, js] : facts.variants) {
+        for (const auto& [target, variant_js] : facts.variants) {
             ImGui::PushID(target.c_str());
             if (ImGui::SmallButton("use")) req.use_variant = target;
             ImGui::SameLine();
-            ImGui::Text("%-9s %.4f", target.c_str(), js);
+            ImGui::Text("%-9s %.4f", target.c_str(), variant_js);
             ImGui::PopID();
         }
         const float w = std::min(ImGui::GetContentRegionAvail().x, static_cast<float>(facts.comparison_width));
@@ -377,6 +377,65 @@ void clusters_section(ViewerState& state, Requests& req) {
     }
 }
 
+// Fixation recordings on a stimulus: the image that was shown (a screenshot of a rendering)
+// or the 3-D view as it is; the fixation map over it, the AOIs, ap per AOI and Q.
+void attention_section(ViewerState& state, Requests& req) {
+    AttentionView& av = state.attention;
+    ImGui::TextWrapped("Where people looked: eye-tracking fixations (EyeLink ASC or CSV) on a stimulus, the fixation map, "
+                       "the attention percentage per area of interest (eq. 6.1) and Q (eq. 6.2).");
+    ImGui::TextUnformatted("fixation files:");
+    for (std::size_t i = 0; i < av.fixation_files.size(); ++i) {
+        ImGui::PushID(static_cast<int>(i));
+        if (ImGui::SmallButton("x")) {
+            av.fixation_files.erase(av.fixation_files.begin() + static_cast<std::ptrdiff_t>(i));
+            ImGui::PopID();
+            break;
+        }
+        ImGui::SameLine();
+        ImGui::TextUnformatted(std::filesystem::path(av.fixation_files[i]).filename().string().c_str());
+        ImGui::PopID();
+    }
+    input_text("file", av.new_file);
+    ImGui::SameLine();
+    if (ImGui::Button("add") && !av.new_file.empty()) {
+        av.fixation_files.push_back(av.new_file);
+        av.new_file.clear();
+    }
+    input_text("image shown", av.image_path);
+    ImGui::TextDisabled("empty: the 3-D view as it is now");
+    input_text("AOI file", av.aoi_path);
+    input_text("stimulus name", av.stimulus);
+    input_text("stimulus message", av.stimulus_msg);
+    ImGui::Combo("eye", &av.eye, kEyeChoices, IM_ARRAYSIZE(kEyeChoices));
+    float cutoff = static_cast<float>(av.cutoff);
+    if (ImGui::SliderFloat("cut-off (cycles)", &cutoff, 1, 64, "%.1f", ImGuiSliderFlags_Logarithmic)) av.cutoff = cutoff;
+    ImGui::Checkbox("weight by duration", &av.duration_weighting);
+    if (ImGui::Button("Analyse")) req.run_attention = true;
+    if (!av.result) return;
+    if (ImGui::Checkbox("show over the 3-D view", &av.show)) req.attention_shown = true;
+    // The overlay's colour scale: the normalised fixation map, 0 (blue) to 1 (red).
+    const ImVec2 at = ImGui::GetCursorScreenPos();
+    const float w = 190, h = 12;
+    ImDrawList* dl = ImGui::GetWindowDrawList();
+    for (int i = 0; i < 64; ++i) {
+        const auto c = attention::jet((i + 0.5) / 64);
+        dl->AddRectFilled(ImVec2(at.x + w * i / 64, at.y), ImVec2(at.x + w * (i + 1) / 64 + 1, at.y + h),
+                          ImGui::ColorConvertFloat4ToU32(ImVec4(c[0], c[1], c[2], 1)));
+    }
+    ImGui::Dummy(ImVec2(w, h));
+    ImGui::SameLine();
+    ImGui::TextUnformatted("fixation map 0 .. 1");
+    const auto& r = *av.result;
+    ImGui::Text("%zu of %zu fixations used, %zu participants", r.fixations.total.used, r.fixations.total.read, r.fixations.participants.size());
+    if (!r.quality) {
+        ImGui::TextDisabled("add an AOI file for the attention per area and Q");
+        return;
+    }
+    for (const auto& a : r.quality->aois) ImGui::Text("%-16s importance %5.2f  ap %6.2f %%", a.name.c_str(), a.importance, a.ap);
+    ImGui::Text("%-16s                   %6.2f %%", "(outside)", r.quality->ap_outside);
+    ImGui::Text("Q = %.4f", r.quality->quality);
+}
+
 }  // namespace
 
 void draw_panels(ViewerState& state, Requests& req, const PanelFacts& facts, int height) {
@@ -418,6 +477,10 @@ void draw_panels(ViewerState& state, Requests& req, const PanelFacts& facts, int
         }
         if (tab("clusters", state)) {
             clusters_section(state, req);
+            ImGui::EndTabItem();
+        }
+        if (tab("attention", state)) {
+            attention_section(state, req);
             ImGui::EndTabItem();
         }
         ImGui::EndTabBar();

@@ -17,7 +17,7 @@ namespace {
 const std::vector<std::string> kKinds{"open", "tf", "save-tf", "camera", "drag", "scroll", "panel", "set", "run",
                                       "cancel", "wait", "frames", "resize", "screenshot", "expect", "close",
                                       "tf-widget", "tf-curve", "tf-click", "tf-drag", "cluster-toggle", "cluster-structure",
-                                      "cluster-weight", "cluster-save", "use-variant"};
+                                      "cluster-weight", "cluster-save", "use-variant", "attention"};
 
 bool canvas_point(const nlohmann::json& p) {
     return p.is_array() && p.size() == 2 && p[0].is_number() && p[1].is_number() && p[0].get<double>() >= 0 && p[0].get<double>() <= 1 &&
@@ -102,6 +102,20 @@ void check(const Action& a) {
         need(v.is_string() && !v.get<std::string>().empty(), w, "\"cluster-save\" takes a name for the shown clusters");
     } else if (a.kind == "cluster-structure") {
         need(v.is_string() && !v.get<std::string>().empty(), w, "\"cluster-structure\" takes a saved structure's name");
+    } else if (a.kind == "attention") {
+        need(v.is_object(), w, "\"attention\" takes {\"fixations\": [files], \"image\": ..., \"aoi\": ..., \"stimulus\": ..., \"eye\": ..., \"cutoff\": ...}");
+        for (const auto& [key, x] : v.items()) {
+            if (key == "fixations") {
+                need(x.is_array() && !x.empty() && std::all_of(x.begin(), x.end(), [](const auto& f) { return f.is_string(); }), w,
+                     "attention \"fixations\" is a list of files");
+            } else if (key == "cutoff") {
+                need(finite_number(x) && x.get<double>() > 0, w, "attention \"cutoff\" is a positive number of cycles per image");
+            } else {
+                need(key == "image" || key == "aoi" || key == "stimulus" || key == "stimulus-msg" || key == "eye", w,
+                     "unknown attention field \"" + key + "\" (known: fixations, image, aoi, stimulus, stimulus-msg, eye, cutoff)");
+                need(x.is_string(), w, "attention \"" + key + "\" is a string");
+            }
+        }
     } else if (a.kind == "tf-curve") {
         need(v == true, w, "\"tf-curve\" takes true (a new 1-D curve)");
     } else if (a.kind == "tf-click") {
@@ -117,7 +131,7 @@ void check(const Action& a) {
 const std::vector<std::string>& setting_names() {
     static const std::vector<std::string> names{"window", "level", "slice-x", "slice-y", "slice-z", "show-slices", "shading", "step",
                                                 "exposure", "target", "threshold", "use-prior", "prior-intensity", "prior-sigma", "iterations",
-                                                "progressive", "show-clusters", "overview-alpha", "overview-beta"};
+                                                "progressive", "show-clusters", "overview-alpha", "overview-beta", "show-attention"};
     return names;
 }
 

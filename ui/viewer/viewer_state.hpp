@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "engine/render/camera.hpp"
+#include "ui/viewer/attention_view.hpp"
 #include "ui/viewer/cluster_view.hpp"
 #include "ui/viewer/tf_editor.hpp"
 
@@ -15,7 +16,7 @@ namespace vistf::viewer {
 
 /// Names of the panel's sections, as scripts open them.
 inline const std::vector<std::string>& panel_names() {
-    static const std::vector<std::string> names{"file", "view", "tf", "slices", "auto-tf", "clusters"};
+    static const std::vector<std::string> names{"file", "view", "tf", "slices", "auto-tf", "clusters", "attention"};
     return names;
 }
 
@@ -53,6 +54,7 @@ struct ViewerState {
     AutoTfSettings auto_tf;
     TfEditor editor;  ///< the TF tab's widgets or curve
     ClusterView clusters;  ///< the clusters tab's session
+    AttentionView attention;  ///< the attention tab's recordings and result
     std::optional<std::string> force_open_panel;  ///< scripts open a panel by name
     // Filled by the panels each frame, for the app:
     Rect panel_clip;          ///< the panel window's visible area
@@ -75,6 +77,8 @@ struct Requests {
     };
     std::optional<ClusterWeight> cluster_weight;  ///< Algorithm 1 against the shown clusters
     std::optional<std::string> save_structure;    ///< the shown clusters, under this name
+    bool run_attention = false;   ///< the attention tab's analysis
+    bool attention_shown = false; ///< its overlay was switched on or off
     bool view_changed = false;    ///< camera or lighting: render the 3-D view again
     bool slices_changed = false;  ///< slice index or window/level
     bool reset_window = false;
