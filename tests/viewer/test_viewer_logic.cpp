@@ -8,7 +8,9 @@
 #include "ui/viewer/attention_view.hpp"
 #include "ui/viewer/camera_control.hpp"
 #include "ui/viewer/cluster_view.hpp"
+#include "ui/viewer/rules_view.hpp"
 #include "ui/viewer/script.hpp"
+#include "ui/viewer/slice_fit.hpp"
 #include "ui/viewer/tf_editor.hpp"
 
 namespace vistf::viewer {
@@ -265,6 +267,49 @@ TEST(ViewerAttention, ThePictureOutlinesEachAoiAndFitsTheViewKeepingItsAspect) {
     ASSERT_EQ(f.width, 40u);
     EXPECT_EQ(f.rgba[4 * (5 * 40 + 5)], 0);                   // the black band above
     EXPECT_EQ(f.rgba[4 * ((10 + 2 * 2) * 40 + 2 * 10)], 255);  // the corner at (10, 2), scaled
+}
+
+TEST(ViewerRules, TheBrushPaintsADiscOnItsSliceAndThePointerLandsOnTheVoxelDrawnThere) {
+    RulesView v;
+    begin_rules(v, {20, 10, 8});
+    v.brush = 2;
+    paint(v, 3, 5.0, 4.0);
+    const auto at = [&](std::size_t x, std::size_t y, std::size_t z) { return v.target[x + 20 * (y + 10 * z)]; };
+    EXPECT_EQ(at(5, 4, 3), 1);
+    EXPECT_EQ(at(7, 4, 3), 1);  // on the rim
+    EXPECT_EQ(at(7, 6, 3), 0);  // beyond it (2.83 voxels away)
+    EXPECT_EQ(at(5, 4, 2), 0);  // another slice
+    EXPECT_EQ(v.slices, (std::vector<std::size_t>{3}));
+    v.erase = true;
+    paint(v, 3, 5.0, 4.0);
+    EXPECT_EQ(at(5, 4, 3), 0);
+    EXPECT_THROW(painted_labels(v), UsageError);  // slice 3 is labelled but holds no target now
+    v.erase = false;
+    paint(v, 3, -40.0, 4.0);  // off the slice: nothing
+    EXPECT_THROW(painted_labels(v), UsageError);
+    paint(v, 5, 19.0, 9.0);   // the corner
+    const SliceLabels l = painted_labels(v);
+    EXPECT_EQ(l.axis, 2);
+    EXPECT_EQ(l.slices, (std::vector<std::size_t>{3, 5}));
+    EXPECT_EQ(l.target[19 + 20 * (9 + 10 * 5)], 1);
+    set_axis(v, 0);
+    EXPECT_TRUE(v.slices.empty());
+
+    // An axial slice of 20 x 10 voxels of 1 mm in a 100 x 100 view: 100 x 50 pixels, centred.
+    const SliceFit f = slice_fit({20, 10, 8}, {1, 1, 1}, 2, 100, 100);
+    EXPECT_EQ(f.pw, 100u);
+    EXPECT_EQ(f.ph, 50u);
+    EXPECT_EQ(f.y0, 25u);
+    EXPECT_FALSE(voxel_at(f, 50, 10));  // the black band
+    for (std::uint32_t py : {0u, 17u, 49u})
+        for (std::uint32_t px : {0u, 33u, 99u}) {
+            const auto drawn = voxel_of_pixel(f, px, py);
+            const auto under = voxel_at(f, f.x0 + px + 0.5, f.y0 + py + 0.5);
+            ASSERT_TRUE(under);
+            EXPECT_EQ(std::lround((*under)[0]), static_cast<long>(drawn[0]));
+            EXPECT_EQ(std::lround((*under)[1]), static_cast<long>(drawn[1]));
+        }
+    EXPECT_EQ(voxel_of_pixel(f, 0, 0)[1], 9u);  // row 0 of the picture is the top: y up
 }
 
 }  // namespace vistf::viewer

@@ -10,7 +10,9 @@
 #include "compute/cluster/session.hpp"
 #include "engine/render/image_io.hpp"
 #include "engine/tf/transfer_function.hpp"
+#include "compute/rules/rule_template.hpp"
 #include "tests/support/paths.hpp"
+#include "tests/support/rules_phantom.hpp"
 #include "tests/support/run_cli.hpp"
 
 namespace vistf::test {
@@ -185,11 +187,16 @@ TEST(Viewer, OpensAClusteringSessionAndShowsOrHidesItsClusters) {
     const auto session = dir / "s.json";
     const auto made = run_vistf("--quiet cluster '" + vol.string() + "' -o '" + session.string() + "' --som 16 --clusters 5 --sample 0.2");
     ASSERT_EQ(made.code, 0) << made.err;
-    const auto all = dir / "all.png", some = dir / "some.png", tf = dir / "tf.png";
+    const auto all = dir / "all.png", some = dir / "some.png", tf = dir / "tf.png", fused = dir / "fused.png";
     const auto r = run_viewer(dir, "[{\"open\": " + q(session) + "}, {\"expect\": {\"status\": \"5 clusters\"}}, {\"screenshot\": " + q(all) + "}, "
                                    "{\"cluster-toggle\": 1}, {\"cluster-toggle\": 2}, {\"cluster-toggle\": 3}, {\"set\": {\"name\": \"overview-alpha\", \"value\": 0.3}}, "
-                                   "{\"screenshot\": " + q(some) + "}, {\"cluster-weight\": {\"cluster\": 4, \"weight\": 3}}, {\"expect\": {\"status\": \"moved\"}}, "
-                                   "{\"cluster-save\": \"bright\"}, {\"expect\": {\"status\": \"saved structure\"}}, "
+                                   "{\"screenshot\": " + q(some) + "}, {\"cluster-weight\": {\"cluster\": 4, \"weight\": 3}}, {\"expect\": {\"status\": \"weighting cluster 4\"}}, "
+                                   "{\"wait\": \"clusters\"}, {\"expect\": {\"status\": \"moved\"}}, "
+                                   "{\"cluster-save\": \"bright\"}, {\"wait\": \"clusters\"}, {\"expect\": {\"status\": \"saved structure\"}}, "
+                                   "{\"cluster-toggle\": 4}, {\"cluster-save\": \"one\"}, {\"wait\": \"clusters\"}, "
+                                   "{\"cluster-recolour\": {\"name\": \"one\", \"rgb\": [0, 1, 0], \"opacity\": 0.5}}, "
+                                   "{\"cluster-rename\": {\"from\": \"bright\", \"to\": \"shell\"}}, {\"expect\": {\"error\": false}}, "
+                                   "{\"cluster-fuse\": [\"shell\", \"one\"]}, {\"screenshot\": " + q(fused) + "}, "
                                    "{\"set\": {\"name\": \"show-clusters\", \"value\": false}}, {\"screenshot\": " + q(tf) + "}]");
     ASSERT_EQ(r.code, 0) << r.err;
     const Shot sa = read_shot(all), ss = read_shot(some), st = read_shot(tf);
@@ -201,9 +208,22 @@ TEST(Viewer, OpensAClusteringSessionAndShowsOrHidesItsClusters) {
     // The weight edit and the saved structure were written back into the session.
     const ClusterSession saved = load_session(session);
     EXPECT_FLOAT_EQ(saved.centres.weights[3], 3.0f);
-    ASSERT_EQ(saved.structures.size(), 1u);
-    EXPECT_EQ(saved.structures[0].name, "bright");
+    ASSERT_EQ(saved.structures.size(), 2u);
+    EXPECT_EQ(saved.structures[0].name, "shell");  // renamed from "bright"
     EXPECT_EQ(saved.structures[0].clusters, (std::vector<int>{3, 4}));
+    EXPECT_EQ(saved.structures[1].name, "one");
+    EXPECT_EQ(saved.structures[1].clusters, (std::vector<int>{4}));
+    EXPECT_EQ(saved.structures[1].rgb, (std::array<float, 3>{0, 1, 0}));  // recoloured
+    EXPECT_FLOAT_EQ(saved.structures[1].opacity, 0.5f);
+    // Fused: cluster 5 in structure one's green over shell's colours.
+    const Shot sf = read_shot(fused);
+    std::size_t green = 0;
+    for (std::uint32_t y = 0; y < view_h; ++y)
+        for (std::uint32_t x = kPanel; x < 1000; ++x) {
+            const std::uint8_t* p = sf.rgba.data() + (std::size_t{y} * 1000 + x) * 4;
+            green += p[1] > 60 && p[1] > p[0] + 30 && p[1] > p[2] + 30;
+        }
+    EXPECT_GT(green, 100u) << "the fused view does not show structure one in green";
 }
 
 TEST(Viewer, ComparesTheSixVariantsAndShowsTheOneChosen) {
@@ -221,6 +241,40 @@ TEST(Viewer, ComparesTheSixVariantsAndShowsTheOneChosen) {
     const TransferFunction saved = load_transfer_function(tf);
     EXPECT_TRUE(saved.is_2d());
     EXPECT_EQ(saved.provenance.value("input", ""), vol.string());
+}
+
+TEST(Viewer, LearnsRulesFromPaintedSlicesAndEnhancesWhatTheyFind) {
+    VISTF_REQUIRE_XVFB();
+    const auto dir = scratch_dir();
+    write_rules_phantom(dir);
+    const auto plain = dir / "plain.png", painted = dir / "painted.png", enhanced = dir / "enhanced.png", rules = dir / "rules.json";
+    // Layout at 1000 x 700: the axial slice view is the first of the strip under the 3-D view.
+    const std::uint32_t strip = std::min((1000u - kPanel) / 3, 700u / 3), view_h = 700 - strip;
+    const std::uint32_t cx = kPanel + (1000 - kPanel) / 6, cy = view_h + strip / 2;  // its centre: the ball's
+    const auto r = run_viewer(dir, "[{\"open\": " + q(dir / "p.nhdr") + "}, {\"panel\": \"rules\"}, {\"set\": {\"name\": \"rules-learn-unknown\", \"value\": 1}}]");
+    EXPECT_NE(r.code, 0);  // an unknown setting fails before any window
+    const auto run = run_viewer(dir, "[{\"open\": " + q(dir / "p.nhdr") + "}, {\"panel\": \"rules\"}, {\"rules-learn\": true}, {\"expect\": {\"error\": true}}, "
+                                     "{\"screenshot\": " + q(plain) + "}, "
+                                     "{\"rules-paint\": {\"slice\": 12, \"at\": [15.5, 15.5], \"radius\": 5.5}}, "
+                                     "{\"rules-paint\": {\"slice\": 19, \"at\": [15.5, 15.5], \"radius\": 5.5}}, "
+                                     "{\"set\": {\"name\": \"slice-z\", \"value\": 16}}, {\"rules-click\": [" + std::to_string(cx) + ", " + std::to_string(cy) + "]}, "
+                                     "{\"screenshot\": " + q(painted) + "}, {\"rules-learn\": true}, {\"wait\": \"rules\"}, {\"expect\": {\"status\": \"find\"}}, "
+                                     "{\"set\": {\"name\": \"rules-k\", \"value\": 4}}, {\"rules-save\": " + q(rules) + "}, {\"expect\": {\"error\": false}}, "
+                                     "{\"screenshot\": " + q(enhanced) + "}, {\"rules-load\": " + q(rules) + "}, {\"wait\": \"rules\"}, {\"expect\": {\"status\": \"find\"}}]");
+    ASSERT_EQ(run.code, 0) << run.err;
+    const Shot sp = read_shot(plain), sq = read_shot(painted), se = read_shot(enhanced);
+    // The brush tints the axial slice red where it painted: the click at its centre, on slice 16.
+    std::size_t red = 0;
+    for (std::uint32_t y = view_h; y < 700; ++y)
+        for (std::uint32_t x = kPanel; x < kPanel + (1000 - kPanel) / 3; ++x) {
+            const std::uint8_t* p = sq.rgba.data() + (std::size_t{y} * 1000 + x) * 4;
+            red += p[0] > p[1] + 60 && p[0] > p[2] + 60;
+        }
+    EXPECT_GT(red, 50u) << "no painted target on the axial slice";
+    EXPECT_GT(se.diff(sp, kPanel, 0, 1000, view_h), 1.0) << "the enhancement did not change the 3-D view";
+    const RuleTemplate saved = load_rule_template(rules);
+    EXPECT_FALSE(saved.rules.empty());
+    EXPECT_GT(saved.fitness, 1.5);
 }
 
 TEST(Viewer, ShowsFixationsOverTheStimulusWithTheAoisAndQ) {

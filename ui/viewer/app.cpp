@@ -19,6 +19,7 @@
 #include "engine/util/atomic_file.hpp"
 #include "compute/cluster/overview.hpp"
 #include "compute/cluster/structures.hpp"
+#include "compute/rules/rule_tf.hpp"
 #include "engine/tf/presets.hpp"
 #include "engine/util/errors.hpp"
 #include "ui/viewer/auto_tf_job.hpp"
@@ -27,6 +28,8 @@
 #include "ui/viewer/presenter.hpp"
 #include "ui/viewer/scene.hpp"
 #include "ui/viewer/script.hpp"
+#include "ui/viewer/slice_fit.hpp"
+#include "ui/viewer/worker_job.hpp"
 
 namespace vistf::viewer {
 
@@ -120,8 +123,25 @@ private:
     void apply_clusters();
     /// A weight edit or a structure saved: the session changes and is written back.
     void edit_clusters(const std::optional<Requests::ClusterWeight>& weight, const std::optional<std::string>& save_as);
+    void collect_cluster_edit();
+    /// Renamed or recoloured structures: the session is written back.
+    void save_structures();
     /// The attention tab's analysis on its image, or on the 3-D view as it is now.
     void run_attention();
+    /// Learns rules from the painted slices (or, with a template, loads them) and applies
+    /// them to the volume, on a worker thread.
+    void start_rules(const std::optional<std::string>& template_path);
+    void collect_rules();
+    /// The 3-D view's opacity enhanced by what the rules found (or plain again).
+    void apply_rules_view();
+    /// The brush at window point (x, y): paints on the rules axis's slice view if it is there.
+    bool paint_at(double x, double y);
+    /// Stops work that reads the open volume (before another replaces it).
+    void stop_jobs() {
+        job_.reset();
+        rules_job_.reset();
+        cluster_job_.reset();
+    }
     void set_status(const std::string& s, bool error) {
         state_.status = s;
         state_.status_is_error = error;
@@ -147,6 +167,21 @@ private:
     std::unique_ptr<Scene> scene_;
     ViewerState state_;
     std::unique_ptr<AutoTfJob> job_;
+    // What a rules job leaves: the rules learned (or loaded) and what they find.
+    struct RulesOutcome {
+        std::optional<LearnResult> learned;
+        std::optional<RuleTemplate> loaded;
+        std::optional<ApplyResult> applied;
+    };
+    std::unique_ptr<WorkerJob> rules_job_;
+    struct ClusterEdit {
+        ClusterSession session;  // the copy the worker edits
+        StructureOutcome outcome;
+        std::string what;
+    };
+    std::unique_ptr<WorkerJob> cluster_job_;
+    std::shared_ptr<ClusterEdit> cluster_edit_;
+    std::shared_ptr<RulesOutcome> rules_outcome_;
     std::vector<double> last_js_;
     std::optional<Pixels> histogram_;
     Pixels histogram_scaled_;  // histogram_ at the size the panel shows it
@@ -223,9 +258,9 @@ void App::edit_clusters(const std::optional<Requests::ClusterWeight>& weight, co
     ClusterView& cv = state_.clusters;
     try {
         if (!cv.session) throw UsageError("open a clustering session first");
+        if (cluster_job_) throw UsageError("a weight edit is still running");
         StructureRequest r;
         const std::vector<int> shown = shown_clusters(cv);
-        std::string what;
         if (weight) {
             std::vector<int> with;
             for (const int c : shown)
@@ -238,13 +273,54 @@ void App::edit_clusters(const std::optional<Requests::ClusterWeight>& weight, co
             r.show = shown;
             r.save_as = *save_as;
         }
-        const StructureOutcome out = apply_structures(*ctx_, scene_->volume(), *cv.session, r);
-        if (out.session_changed) save_session(cv.path, *cv.session);
-        if (weight) what = "cluster " + std::to_string(weight->cluster + 1) + " at weight " + std::to_string(weight->weight).substr(0, 4) + ": moved " +
-                           std::to_string(out.moved_voxels) + " voxels; ";
-        if (save_as) what += "saved structure \"" + *save_as + "\"; ";
+        std::string what;
+        if (weight) what = "cluster " + std::to_string(weight->cluster + 1) + " at weight " + std::to_string(weight->weight).substr(0, 4) + ": moved ";
+        if (save_as) what = "saved structure \"" + *save_as + "\"; " + what;
+        // On a copy of the session, on a worker thread (Algorithm 1 recomputes the involved
+        // voxels' features on the GPU): the window keeps drawing the session as it was.
+        auto edit = std::make_shared<ClusterEdit>();
+        edit->session = *cv.session;
+        edit->what = what;
+        const gpu::Context* ctx = ctx_.get();
+        const Volume* volume = &scene_->volume();
+        cluster_job_ = std::make_unique<WorkerJob>([ctx, volume, edit, r](const Progress& progress) {
+            edit->outcome = apply_structures(*ctx, *volume, edit->session, r, progress);
+        });
+        cluster_edit_ = edit;
+        set_status(weight ? "weighting cluster " + std::to_string(weight->cluster + 1) : "saving structure \"" + *save_as + "\"", false);
+    } catch (const std::exception& e) {
+        set_status(e.what(), true);
+    }
+}
+
+void App::collect_cluster_edit() {
+    if (!cluster_job_ || !cluster_job_->finished()) return;
+    const std::string error = cluster_job_->error();
+    cluster_job_.reset();
+    const std::shared_ptr<ClusterEdit> edit = std::move(cluster_edit_);
+    ClusterView& cv = state_.clusters;
+    if (!error.empty() || !edit || !cv.session) {
+        set_status(error.empty() ? "the clustering session was closed" : error, error != "cancelled");
+        return;
+    }
+    try {
+        cv.session = std::move(edit->session);
+        if (edit->outcome.session_changed) save_session(cv.path, *cv.session);
+        std::string what = edit->what;
+        if (what.ends_with("moved ")) what += std::to_string(edit->outcome.moved_voxels) + " voxels; ";
         apply_clusters();
         set_status(what + "wrote " + cv.path, false);
+    } catch (const std::exception& e) {
+        set_status(e.what(), true);
+    }
+}
+
+void App::save_structures() {
+    ClusterView& cv = state_.clusters;
+    try {
+        if (!cv.session) throw UsageError("open a clustering session first");
+        save_session(cv.path, *cv.session);
+        set_status("wrote " + cv.path, false);
     } catch (const std::exception& e) {
         set_status(e.what(), true);
     }
@@ -271,6 +347,88 @@ void App::run_attention() {
     }
 }
 
+void App::start_rules(const std::optional<std::string>& template_path) {
+    RulesView& rv = state_.rules;
+    try {
+        if (!scene_->has_volume()) throw UsageError("rules: open a volume first");
+        if (rules_job_ && !rules_job_->finished()) return;
+        auto out = std::make_shared<RulesOutcome>();
+        const Volume* volume = &scene_->volume();
+        const gpu::Context* ctx = ctx_.get();
+        if (template_path) {
+            out->loaded = load_rule_template(*template_path);
+            std::optional<SliceLabels> labels;
+            if (!rv.slices.empty()) labels = painted_labels(rv);  // the thesis's threshold reads them
+            rules_job_ = std::make_unique<WorkerJob>([ctx, volume, labels, out](const Progress& progress) {
+                out->applied = apply_rules(*ctx, *volume, *out->loaded, labels ? &*labels : nullptr, nullptr, RuleApplyParams{}, progress);
+            });
+            set_status("rules: applying " + *template_path, false);
+        } else {
+            const SliceLabels labels = painted_labels(rv);
+            RuleLearnParams p;
+            p.ga.seed = static_cast<std::uint64_t>(rv.seed);
+            validate(p.ga);
+            rules_job_ = std::make_unique<WorkerJob>([ctx, volume, labels, p, out](const Progress& progress) {
+                out->learned = learn_rules(*ctx, *volume, labels, p, progress);
+                out->applied = apply_rules(*ctx, *volume, out->learned->rules, &labels, nullptr, RuleApplyParams{}, progress);
+            });
+            set_status("rules: learning from " + std::to_string(labels.slices.size()) + " slices", false);
+        }
+        rules_outcome_ = out;
+    } catch (const std::exception& e) {
+        set_status(e.what(), true);
+    }
+}
+
+void App::collect_rules() {
+    if (!rules_job_ || !rules_job_->finished()) return;
+    const std::string error = rules_job_->error();
+    rules_job_.reset();
+    const std::shared_ptr<RulesOutcome> out = std::move(rules_outcome_);
+    if (!error.empty() || !out || !out->applied) {
+        set_status("rules: " + (error.empty() ? std::string("nothing came back") : error), error != "cancelled");
+        return;
+    }
+    RulesView& rv = state_.rules;
+    if (out->learned) {
+        rv.rules = out->learned->rules;
+        rv.rules->provenance["source"] = scene_->path();
+        rv.fitness_curve = out->learned->ga.fitness_curve;
+        rv.learning_dice = out->learned->learning_dice;
+    } else {
+        rv.rules = out->loaded;
+        rv.fitness_curve.clear();
+    }
+    set_found(rv, std::move(out->applied->refinement.refined));
+    rv.active = true;
+    apply_rules_view();
+    char msg[200];
+    std::snprintf(msg, sizeof msg, "rules: %zu rules (fitness %.3f) find %zu voxels; k %.2f", rv.rules->rules.size(), rv.rules->fitness, rv.found_voxels, rv.k);
+    set_status(msg, false);
+}
+
+void App::apply_rules_view() {
+    const RulesView& rv = state_.rules;
+    if (rv.active && !rv.found.empty() && rv.found.size() == scene_->volume().voxel_count()) scene_->set_opacity_multiplier(enhancement(rv));
+    else if (scene_->has_opacity_multiplier()) scene_->set_opacity_multiplier(std::nullopt);
+    view_dirty_ = true;
+}
+
+bool App::paint_at(double x, double y) {
+    RulesView& rv = state_.rules;
+    const Layout& l = shown_layout_;
+    if (!scene_->has_volume() || !l.show_slices) return false;
+    const Rect& r = l.slices[static_cast<std::size_t>(2 - rv.axis)];  // axial, coronal, sagittal from the left
+    if (!r.contains(x, y)) return false;
+    const Volume& v = scene_->volume();
+    const SliceFit f = slice_fit(v.dims, v.spacing, rv.axis, static_cast<std::uint32_t>(std::max(r.width - 2, 1)), static_cast<std::uint32_t>(std::max(r.height - 2, 1)));
+    const auto at = voxel_at(f, x - (r.x + 1), y - (r.y + 1));
+    if (!at) return false;
+    paint(rv, static_cast<std::size_t>(std::max(state_.slice[rv.axis], 0)), (*at)[0], (*at)[1]);
+    slices_dirty_ = true;
+    return true;
+}
+
 void App::open(const std::string& path) {
     try {
         if (path.ends_with(".json") && is_cluster_session(path)) {
@@ -287,7 +445,9 @@ void App::open(const std::string& path) {
             state_.tf_path = path;
             return;
         }
+        stop_jobs();  // they read the volume open now
         scene_->open(path);
+        begin_rules(state_.rules, scene_->volume().dims);
         if (state_.clusters.session && state_.clusters.session->input != path) state_.clusters = ClusterView{};  // made on another volume
         const auto& dims = scene_->volume().dims;
         for (int a = 0; a < 3; ++a) state_.slice[a] = static_cast<int>(dims[a] / 2);
@@ -367,7 +527,22 @@ void App::handle(const Requests& r) {
     if (r.tf_edited) set_tf(edited_tf(state_.editor, scene_->tf()), "edited", true);
     if (r.clusters_changed) apply_clusters();
     if (r.run_attention) run_attention();
+    if (r.learn_rules) start_rules(std::nullopt);
+    if (r.load_rules) start_rules(*r.load_rules);
+    if (r.cancel_rules && rules_job_) rules_job_->cancel();
+    if (r.rules_changed) apply_rules_view();
+    if (r.rules_painted) slices_dirty_ = true;
+    if (r.save_rules) {
+        try {
+            if (!state_.rules.rules) throw UsageError("rules: learn or load rules before saving them");
+            save_rule_template(*r.save_rules, *state_.rules.rules);
+            set_status("wrote " + *r.save_rules, false);
+        } catch (const std::exception& e) {
+            set_status(e.what(), true);
+        }
+    }
     if (r.cluster_weight || r.save_structure) edit_clusters(r.cluster_weight, r.save_structure);
+    if (r.structures_edited) save_structures();
     if (r.load_tf) {
         try {
             set_tf(load_transfer_function(*r.load_tf), *r.load_tf);
@@ -430,7 +605,15 @@ void App::apply_drag(const std::string& button, double dx, double dy, double vie
 
 void App::handle_mouse(const Layout& l) {
     ImGuiIO& io = ImGui::GetIO();
-    if (io.WantCaptureMouse || !l.view.contains(io.MousePos.x, io.MousePos.y)) return;
+    if (io.WantCaptureMouse) return;
+    if (state_.rules_tab_open && io.MouseDown[0]) {
+        RulesView& rv = state_.rules;
+        const bool erase = rv.erase;
+        rv.erase = erase || io.KeyShift;
+        paint_at(io.MousePos.x, io.MousePos.y);
+        rv.erase = erase;
+    }
+    if (!l.view.contains(io.MousePos.x, io.MousePos.y)) return;
     const double dx = io.MouseDelta.x, dy = io.MouseDelta.y;
     if (io.MouseWheel != 0) {
         zoom(state_.camera, io.MouseWheel);
@@ -494,10 +677,45 @@ void App::run_action(const Action& a) {
         if (v.contains("cutoff")) av.cutoff = std::clamp(v["cutoff"].get<double>(), 0.01, 10000.0);
         av.show = true;
         run_attention();
+    } else if (a.kind == "rules-paint") {
+        RulesView& rv = state_.rules;
+        if (!scene_->has_volume()) throw UsageError(a.where + ": \"rules-paint\" needs an open volume");
+        const bool erase = rv.erase;
+        const double brush = rv.brush;
+        rv.erase = v.value("erase", false);
+        rv.brush = v.value("radius", rv.brush);
+        paint(rv, v["slice"].get<std::size_t>(), v["at"][0].get<double>(), v["at"][1].get<double>());
+        rv.erase = erase;
+        rv.brush = brush;
+        state_.slice[rv.axis] = v["slice"].get<int>();
+        slices_dirty_ = true;
+    } else if (a.kind == "rules-click") {
+        if (!paint_at(v[0].get<double>(), v[1].get<double>())) throw UsageError(a.where + ": (" + v[0].dump() + ", " + v[1].dump() + ") is not on the labelled slice's view");
+    } else if (a.kind == "rules-learn") {
+        start_rules(std::nullopt);
+    } else if (a.kind == "rules-load") {
+        start_rules(v.get<std::string>());
+    } else if (a.kind == "rules-save") {
+        Requests r;
+        r.save_rules = v.get<std::string>();
+        handle(r);
     } else if (a.kind == "cluster-weight") {
         edit_clusters(Requests::ClusterWeight{v["cluster"].get<int>() - 1, v["weight"].get<float>()}, std::nullopt);
     } else if (a.kind == "cluster-save") {
         edit_clusters(std::nullopt, v.get<std::string>());
+    } else if (a.kind == "cluster-fuse" || a.kind == "cluster-rename" || a.kind == "cluster-recolour") {
+        ClusterView& cv = state_.clusters;
+        if (!cv.session) throw UsageError(a.where + ": \"" + a.kind + "\" needs an open clustering session");
+        if (a.kind == "cluster-fuse") {
+            if (!show_fused(cv, v.get<std::vector<std::string>>())) throw UsageError(a.where + ": a structure named there is not saved in the session");
+            cv.active = true;
+            apply_clusters();
+        } else {
+            if (a.kind == "cluster-rename") rename_structure(cv, v["from"].get<std::string>(), v["to"].get<std::string>());
+            else restyle_structure(cv, v["name"].get<std::string>(), v["rgb"].get<std::array<float, 3>>(), v["opacity"].get<float>());
+            save_structures();
+            apply_clusters();
+        }
     } else if (a.kind == "cluster-toggle" || a.kind == "cluster-structure") {
         ClusterView& cv = state_.clusters;
         if (!cv.session) throw UsageError(a.where + ": \"" + a.kind + "\" needs an open clustering session");
@@ -543,6 +761,11 @@ void App::run_action(const Action& a) {
         else if (name == "progressive") progressive_ = flag();
         else if (name == "show-clusters") state_.clusters.active = flag(), apply_clusters();
         else if (name == "show-attention") state_.attention.show = flag();
+        else if (name == "rules-axis") set_axis(state_.rules, std::clamp(static_cast<int>(num()), 0, 2)), slices_dirty_ = true;
+        else if (name == "rules-k") state_.rules.k = std::clamp(num(), 0.0, 100.0), state_.rules.active = true, apply_rules_view();
+        else if (name == "rules-context") state_.rules.context = std::clamp(num(), 0.0, 1.0), apply_rules_view();
+        else if (name == "rules-seed") state_.rules.seed = std::clamp(static_cast<int>(num()), 0, 1 << 30);
+        else if (name == "show-rules") state_.rules.active = flag(), apply_rules_view();
         else if (name == "overview-alpha" || name == "overview-beta") {
             ClusterView& cv = state_.clusters;
             set_overview(cv, name == "overview-alpha" ? std::clamp(num(), 0.0, 0.5) : cv.alpha, name == "overview-beta" ? std::clamp(num(), 0.0, 0.1) : cv.beta);
@@ -606,6 +829,8 @@ void App::step_script() {
     }
     if (waiting_for_) {
         if (*waiting_for_ == "auto-tf" && (job_running() || job_)) return;
+        if (*waiting_for_ == "rules" && rules_job_) return;
+        if (*waiting_for_ == "clusters" && cluster_job_) return;
         if (*waiting_for_ == "render" && !up_to_date()) return;
         waiting_for_.reset();
         if (pending_screenshot_) return;  // taken by this frame
@@ -635,6 +860,8 @@ void App::frame() {
         open(p);
     }
     collect_job();
+    collect_rules();
+    collect_cluster_edit();
     ImGui_ImplGlfw_NewFrame();
     ImGui::NewFrame();
     int w = 0, h = 0;
@@ -648,6 +875,8 @@ void App::frame() {
     PanelFacts facts;
     facts.scene = scene_.get();
     facts.job = job_.get();
+    facts.rules_job = rules_job_.get();
+    facts.cluster_job = cluster_job_.get();
     facts.last_js = last_js_;
     facts.has_histogram_image = histogram_.has_value();
     facts.histogram_width = histogram_ ? static_cast<int>(histogram_->width) : 0;
@@ -702,9 +931,11 @@ void App::frame() {
         const SliceAxis axes[] = {SliceAxis::axial, SliceAxis::coronal, SliceAxis::sagittal};
         for (int i = 0; i < 3; ++i) {
             const int axis = static_cast<int>(axes[i]);
-            slice_pixels_[i] = scene_->slice(axes[i], static_cast<std::size_t>(std::max(state_.slice[axis], 0)), state_.window, state_.level,
-                                             static_cast<std::uint32_t>(std::max(l.slices[i].width - 2, 1)),
-                                             static_cast<std::uint32_t>(std::max(l.slices[i].height - 2, 1)));
+            const auto k = static_cast<std::size_t>(std::max(state_.slice[axis], 0));
+            const auto sw = static_cast<std::uint32_t>(std::max(l.slices[i].width - 2, 1)), sh = static_cast<std::uint32_t>(std::max(l.slices[i].height - 2, 1));
+            slice_pixels_[i] = scene_->slice(axes[i], k, state_.window, state_.level, sw, sh);
+            if (axis == state_.rules.axis && !state_.rules.slices.empty())
+                tint_painted(slice_pixels_[i], slice_fit(scene_->volume().dims, scene_->volume().spacing, axis, sw, sh), state_.rules, k);
         }
     }
     slices_dirty_ = false;
@@ -775,14 +1006,14 @@ void App::frame() {
 int App::run() {
     while (!glfwWindowShouldClose(window_)) {
         // Idle without a script: sleep until input, but wake for work in progress.
-        const bool busy = view_dirty_ || coarse_shown_ || slices_dirty_ || job_ || !dropped_.empty();
+        const bool busy = view_dirty_ || coarse_shown_ || slices_dirty_ || job_ || rules_job_ || cluster_job_ || !dropped_.empty();
         if (options_.script || options_.screenshot) glfwPollEvents();
         else if (busy) glfwWaitEventsTimeout(0.05);
         else glfwWaitEventsTimeout(0.5);
         if (options_.script || options_.screenshot) step_script();
         frame();
     }
-    job_.reset();  // cancels and waits
+    stop_jobs();  // cancels and waits
     if (options_.frame_log) {
         try {
             write_file_atomically(*options_.frame_log, nlohmann::json{{"device", ctx_->device_name()}, {"frames", frame_log_}}.dump(1));

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "compute/cluster/cluster_images.hpp"
+#include "engine/util/errors.hpp"
 
 namespace vistf::viewer {
 
@@ -55,6 +56,61 @@ bool show_structure(ClusterView& v, const std::string& name) {
             v.styles[static_cast<std::size_t>(c)] = {it->rgb, it->opacity};
         }
     return true;
+}
+
+namespace {
+
+Structure* find_structure(ClusterView& v, const std::string& name) {
+    if (!v.session) return nullptr;
+    auto& all = v.session->structures;
+    const auto it = std::find_if(all.begin(), all.end(), [&](const Structure& s) { return s.name == name; });
+    return it == all.end() ? nullptr : &*it;
+}
+
+}  // namespace
+
+bool show_fused(ClusterView& v, const std::vector<std::string>& names) {
+    std::vector<const Structure*> found;
+    for (const auto& n : names) {
+        const Structure* st = find_structure(v, n);
+        if (!st) return false;
+        found.push_back(st);
+    }
+    std::fill(v.shown.begin(), v.shown.end(), 0);
+    for (const Structure* st : found)
+        for (const int c : st->clusters)
+            if (c >= 0 && c < static_cast<int>(v.shown.size())) {
+                v.shown[static_cast<std::size_t>(c)] = 1;
+                v.styles[static_cast<std::size_t>(c)] = {st->rgb, st->opacity};
+            }
+    return true;
+}
+
+void rename_structure(ClusterView& v, const std::string& from, const std::string& to) {
+    Structure* st = find_structure(v, from);
+    if (!st) throw UsageError("no saved structure \"" + from + "\"");
+    if (to.empty()) throw UsageError("a structure needs a name");
+    if (to != from && find_structure(v, to)) throw UsageError("a structure \"" + to + "\" exists already");
+    st->name = to;
+}
+
+void restyle_structure(ClusterView& v, const std::string& name, const std::array<float, 3>& rgb, float opacity) {
+    Structure* st = find_structure(v, name);
+    if (!st) throw UsageError("no saved structure \"" + name + "\"");
+    const auto in01 = [](float x) { return x >= 0 && x <= 1; };
+    if (!std::all_of(rgb.begin(), rgb.end(), in01) || !in01(opacity)) throw UsageError("a structure's colour and opacity are in [0, 1]");
+    st->rgb = rgb;
+    st->opacity = opacity;
+    for (const int c : st->clusters)
+        if (c >= 0 && c < static_cast<int>(v.shown.size()) && v.shown[static_cast<std::size_t>(c)]) v.styles[static_cast<std::size_t>(c)] = {rgb, opacity};
+}
+
+std::vector<std::string> fuse_selection(const ClusterView& v) {
+    std::vector<std::string> out;
+    if (!v.session) return out;
+    for (std::size_t i = 0; i < v.session->structures.size() && i < v.fuse.size(); ++i)
+        if (v.fuse[i]) out.push_back(v.session->structures[i].name);
+    return out;
 }
 
 int cluster_at(const ClusterView& v, double x, double y) {

@@ -21,6 +21,8 @@ struct ClusterView {
     int weight_cluster = 1;            ///< the panel's weight edit: cluster id (1-based)
     float weight = 1;                  ///< and its weight
     std::string structure_name;        ///< the name to save the shown clusters under
+    std::vector<char> fuse;            ///< per saved structure: ticked for "show fused"
+    std::string rename_to;             ///< the panel's new name for a structure
 };
 
 /// The shown clusters (0-based), ascending.
@@ -37,6 +39,16 @@ void set_overview(ClusterView& v, double alpha, double beta);
 bool show_structure(ClusterView& v, const std::string& name);
 /// The cluster (0-based) of the neuron at normalised (x, y) of the SOM picture (y downwards,
 /// row 0 at the top, as som_cluster_image draws it); -1 outside.
+/// Shows the clusters of every named structure, each in its own colour and opacity (later
+/// names over earlier ones), and hides the rest; false if a name is unknown (nothing changes).
+bool show_fused(ClusterView& v, const std::vector<std::string>& names);
+/// Renames a saved structure; throws UsageError when `from` is unknown or `to` is empty or taken.
+void rename_structure(ClusterView& v, const std::string& from, const std::string& to);
+/// A saved structure's colour and opacity; its clusters take them at once if shown. Throws
+/// UsageError for an unknown name or values outside [0, 1].
+void restyle_structure(ClusterView& v, const std::string& name, const std::array<float, 3>& rgb, float opacity);
+/// The names of the structures ticked for fusing, in the session's order.
+std::vector<std::string> fuse_selection(const ClusterView& v);
 int cluster_at(const ClusterView& v, double x, double y);
 void toggle(ClusterView& v, int cluster);
 

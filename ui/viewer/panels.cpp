@@ -13,6 +13,7 @@
 #include "engine/tf/presets.hpp"
 #include "ui/viewer/auto_tf_job.hpp"
 #include "ui/viewer/scene.hpp"
+#include "ui/viewer/worker_job.hpp"
 
 namespace vistf::viewer {
 
@@ -307,9 +308,53 @@ void auto_tf_section(ViewerState& state, Requests& req, const PanelFacts& facts)
     }
 }
 
+// Saved structures: show one, tick several and show them fused (each in its colour), and
+// rename or recolour them; edits are written back into the session.
+void structures_list(ViewerState& state, Requests& req) {
+    ClusterView& cv = state.clusters;
+    auto& all = cv.session->structures;
+    cv.fuse.resize(all.size(), 0);
+    ImGui::TextUnformatted("saved structures (tick to fuse):");
+    for (std::size_t i = 0; i < all.size(); ++i) {
+        Structure& st = all[i];
+        ImGui::PushID(static_cast<int>(i));
+        bool fuse = cv.fuse[i] != 0;
+        if (ImGui::Checkbox("##fuse", &fuse)) cv.fuse[i] = fuse;
+        ImGui::SameLine();
+        if (ImGui::SmallButton(st.name.c_str())) req.clusters_changed |= show_structure(cv, st.name);
+        ImGui::SameLine();
+        std::array<float, 3> rgb = st.rgb;
+        float opacity = st.opacity;
+        bool restyled = ImGui::ColorEdit3("##colour", rgb.data(), ImGuiColorEditFlags_NoInputs);
+        ImGui::SameLine();
+        ImGui::SetNextItemWidth(70);
+        restyled |= ImGui::SliderFloat("##opacity", &opacity, 0, 1, "%.2f");
+        if (restyled) {
+            restyle_structure(cv, st.name, rgb, opacity);
+            req.structures_edited = req.clusters_changed = true;
+        }
+        ImGui::SameLine();
+        if (ImGui::SmallButton("rename")) {
+            try {
+                rename_structure(cv, st.name, cv.rename_to);
+                req.structures_edited = true;
+            } catch (const std::exception& e) {
+                state.status = e.what();
+                state.status_is_error = true;
+            }
+        }
+        ImGui::PopID();
+    }
+    input_text("new name", cv.rename_to);
+    if (ImGui::Button("show the ticked fused")) {
+        const auto names = fuse_selection(cv);
+        if (!names.empty()) req.clusters_changed |= show_fused(cv, names);
+    }
+}
+
 // A clustering session: the SOM in its clusters' colours (click a neuron to show or hide
 // its cluster), the overview's alpha and beta, saved structures, and the cluster list.
-void clusters_section(ViewerState& state, Requests& req) {
+void clusters_section(ViewerState& state, Requests& req, const PanelFacts& facts) {
     ClusterView& cv = state.clusters;
     if (!cv.session) {
         ImGui::TextWrapped("Open a SESSION.json written by `vistf cluster` (file tab, or drop it on the window) to explore its clusters here.");
@@ -349,17 +394,16 @@ void clusters_section(ViewerState& state, Requests& req) {
     ImGui::InputInt("cluster", &cv.weight_cluster);
     cv.weight_cluster = std::clamp(cv.weight_cluster, 1, std::max(s.centres.k, 1));
     ImGui::SliderFloat("weight", &cv.weight, 0.1f, 10.0f, "%.2f", ImGuiSliderFlags_Logarithmic);
-    if (ImGui::Button("apply weight against the shown")) req.cluster_weight = Requests::ClusterWeight{cv.weight_cluster - 1, cv.weight};
+    if (facts.cluster_job && !facts.cluster_job->finished()) {
+        const auto [stage, fraction] = facts.cluster_job->progress();
+        ImGui::ProgressBar(static_cast<float>(fraction), ImVec2(-1, 0), stage.c_str());
+    } else if (ImGui::Button("apply weight against the shown")) {
+        req.cluster_weight = Requests::ClusterWeight{cv.weight_cluster - 1, cv.weight};
+    }
     input_text("name", cv.structure_name);
     ImGui::SameLine();
     if (ImGui::Button("save shown") && !cv.structure_name.empty()) req.save_structure = cv.structure_name;
-    if (!s.structures.empty()) {
-        ImGui::TextUnformatted("saved structures:");
-        for (const Structure& st : s.structures) {
-            ImGui::SameLine();
-            if (ImGui::SmallButton(st.name.c_str())) req.clusters_changed |= show_structure(cv, st.name);
-        }
-    }
+    if (!s.structures.empty()) structures_list(state, req);
     for (int i = 0; i < s.centres.k && i < static_cast<int>(cv.shown.size()); ++i) {
         ImGui::PushID(i);
         bool on = cv.shown[static_cast<std::size_t>(i)] != 0;
@@ -375,6 +419,77 @@ void clusters_section(ViewerState& state, Requests& req) {
                     s.clusters[static_cast<std::size_t>(i)].mean_intensity, s.clusters[static_cast<std::size_t>(i)].mean_gradient);
         ImGui::PopID();
     }
+}
+
+// The rule-enhanced TF (Chapter 5): paint the target on a few slices, learn rules from them
+// (the GA, with its fitness curve), and enhance the opacity of what they find by k (eq. 5.3);
+// rule sets saved and loaded as templates.
+void rules_section(ViewerState& state, Requests& req, const PanelFacts& facts) {
+    RulesView& rv = state.rules;
+    if (!facts.scene || !facts.scene->has_volume()) {
+        ImGui::TextWrapped("Open a volume, then paint the structure you want on a slice or two: rules learned from them find it in the whole volume.");
+        return;
+    }
+    state.rules_tab_open = true;
+    static const char* const axes[] = {"x (sagittal)", "y (coronal)", "z (axial)"};
+    int axis = rv.axis;
+    if (ImGui::Combo("slices across", &axis, axes, 3) && axis != rv.axis) {
+        set_axis(rv, axis);
+        req.rules_painted = true;
+    }
+    ImGui::TextWrapped("Paint the target with the left button on the %s slice view below (shift: erase).", axes[rv.axis]);
+    const auto& dims = facts.scene->volume().dims;
+    if (ImGui::SliderInt("slice", &state.slice[rv.axis], 0, static_cast<int>(dims[static_cast<std::size_t>(rv.axis)]) - 1)) req.slices_changed = true;
+    float brush = static_cast<float>(rv.brush);
+    if (ImGui::SliderFloat("brush (voxels)", &brush, 0.5f, 30.0f, "%.1f")) rv.brush = brush;
+    ImGui::Checkbox("erase", &rv.erase);
+    ImGui::SameLine();
+    if (ImGui::Button("clear")) {
+        set_axis(rv, rv.axis);
+        req.rules_painted = true;
+    }
+    std::string painted;
+    for (const auto k : rv.slices) painted += (painted.empty() ? "" : ", ") + std::to_string(k);
+    ImGui::TextWrapped("labelled slices: %s", painted.empty() ? "none yet" : painted.c_str());
+    ImGui::InputInt("GA seed", &rv.seed);
+    rv.seed = std::max(rv.seed, 0);
+    const bool running = facts.rules_job && !facts.rules_job->finished();
+    if (!running) {
+        if (ImGui::Button("Learn rules")) req.learn_rules = true;
+    } else {
+        const auto [stage, fraction] = facts.rules_job->progress();
+        ImGui::ProgressBar(static_cast<float>(fraction), ImVec2(-80, 0), stage.c_str());
+        ImGui::SameLine();
+        if (ImGui::Button("Cancel")) req.cancel_rules = true;
+    }
+    if (!rv.fitness_curve.empty()) {
+        std::vector<float> f(rv.fitness_curve.begin(), rv.fitness_curve.end());
+        char overlay[64];
+        std::snprintf(overlay, sizeof overlay, "best fitness %.3f", rv.fitness_curve.back());
+        ImGui::PlotLines("fitness", f.data(), static_cast<int>(f.size()), 0, overlay, FLT_MAX, FLT_MAX, ImVec2(0, 60));
+    }
+    if (rv.rules) {
+        ImGui::Text("%zu rules (fitness %.3f)%s", rv.rules->rules.size(), rv.rules->fitness, rv.fitness_curve.empty() ? ", from a template" : "");
+        if (!rv.fitness_curve.empty()) ImGui::Text("Dice on the labelled slices %.3f", rv.learning_dice);
+        const RuleSpace space = rv.rules->space();
+        for (std::size_t i = 0; i < rv.rules->rules.size() && i < 4; ++i) ImGui::TextDisabled("%s", rule_text(space, rv.rules->rules[i]).c_str());
+        if (rv.rules->rules.size() > 4) ImGui::TextDisabled("... and %zu more", rv.rules->rules.size() - 4);
+        ImGui::Text("they find %zu voxels", rv.found_voxels);
+        req.rules_changed |= ImGui::Checkbox("enhance the 3-D view", &rv.active);
+        float k = static_cast<float>(rv.k), context = static_cast<float>(rv.context);
+        if (ImGui::SliderFloat("k", &k, 0, 10, "%.2f")) {
+            rv.k = k;
+            req.rules_changed = rv.active = true;
+        }
+        if (ImGui::SliderFloat("surroundings", &context, 0, 1, "%.2f")) {
+            rv.context = context;
+            req.rules_changed = rv.active = true;
+        }
+    }
+    input_text("template", rv.template_path);
+    if (ImGui::Button("Save rules") && !rv.template_path.empty()) req.save_rules = rv.template_path;
+    ImGui::SameLine();
+    if (ImGui::Button("Load and apply") && !rv.template_path.empty() && !running) req.load_rules = rv.template_path;
 }
 
 // Fixation recordings on a stimulus: the image that was shown (a screenshot of a rendering)
@@ -454,6 +569,7 @@ void draw_panels(ViewerState& state, Requests& req, const PanelFacts& facts, int
     state.tf_canvas = {};
     state.som_image = {};
     state.comparison_image = {};
+    state.rules_tab_open = false;
     if (ImGui::BeginTabBar("sections")) {
         if (tab("file", state)) {
             file_section(state, req, facts);
@@ -476,7 +592,11 @@ void draw_panels(ViewerState& state, Requests& req, const PanelFacts& facts, int
             ImGui::EndTabItem();
         }
         if (tab("clusters", state)) {
-            clusters_section(state, req);
+            clusters_section(state, req, facts);
+            ImGui::EndTabItem();
+        }
+        if (tab("rules", state)) {
+            rules_section(state, req, facts);
             ImGui::EndTabItem();
         }
         if (tab("attention", state)) {

@@ -12,11 +12,14 @@ namespace vistf::viewer {
 
 class Scene;
 class AutoTfJob;
+class WorkerJob;
 
 /// What the panels show about work in progress and its results.
 struct PanelFacts {
     const Scene* scene = nullptr;
     const AutoTfJob* job = nullptr;             ///< running, or finished and not yet collected
+    const WorkerJob* rules_job = nullptr;       ///< learning or applying rules, likewise
+    const WorkerJob* cluster_job = nullptr;     ///< a weight edit, likewise
     std::vector<double> last_js;                ///< D_JS per evaluation of the last finished run
     bool has_histogram_image = false;           ///< a segmented IGM histogram to show
     int histogram_width = 0, histogram_height = 0;

@@ -6,6 +6,7 @@
 #include "compute/histogram/igm_histogram.hpp"
 #include "engine/render/exposure.hpp"
 #include "engine/volume/volume_stats.hpp"
+#include "ui/viewer/slice_fit.hpp"
 
 namespace vistf::viewer {
 
@@ -14,11 +15,14 @@ void Scene::open(const std::string& path, const io::ReadOptions& options) {
     auto volume = std::make_unique<Volume>(io::read_volume(path, options));
     const VolumeStats stats = compute_stats(*volume);
     std::optional<LabelHook> labels = std::move(labels_);
+    std::optional<std::vector<float>> multiplier = std::move(multiplier_);
     labels_.reset();  // they belong to the volume open before
+    multiplier_.reset();
     try {
         upload(*volume);
     } catch (...) {
         labels_ = std::move(labels);
+        multiplier_ = std::move(multiplier);
         throw;
     }
     volume_ = std::move(volume);
@@ -33,6 +37,7 @@ void Scene::upload(const Volume& volume) {
     // reads the old device volume.
     auto data = std::make_unique<VolumeRenderData>(prepare_volume(volume, tf_.gradient_max));
     data->labels = labels_;
+    data->opacity_multiplier = multiplier_;
     auto device_volume = std::make_unique<DeviceVolume>(ctx_, *data);
     auto renderer = std::make_unique<GpuRenderer>(*device_volume);
     renderer_.reset();
@@ -51,6 +56,15 @@ void Scene::set_labels(std::optional<LabelHook> labels) {
     renderer_.reset();  // it uploaded the old labels
     renderer_ = std::make_unique<GpuRenderer>(*device_volume_);
     tf_data_.reset();   // the new renderer needs the TF too
+}
+
+void Scene::set_opacity_multiplier(std::optional<std::vector<float>> multiplier) {
+    if (!render_data_) return;
+    multiplier_ = std::move(multiplier);
+    render_data_->opacity_multiplier = multiplier_;
+    renderer_.reset();  // it uploaded the old factors
+    renderer_ = std::make_unique<GpuRenderer>(*device_volume_);
+    tf_data_.reset();
 }
 
 const std::vector<float>& Scene::log_igm() {
@@ -99,27 +113,20 @@ Pixels Scene::slice(SliceAxis axis, std::size_t index, double window, double lev
     if (!volume_ || width == 0 || height == 0) return out;
     const Volume& v = *volume_;
     const int fixed = static_cast<int>(axis);
-    const int u = fixed == 0 ? 1 : 0;  // to the right
-    const int w = fixed == 2 ? 1 : 2;  // upwards
     index = std::min(index, v.dims[fixed] - 1);
-    const double mm_u = v.dims[u] * v.spacing[u], mm_w = v.dims[w] * v.spacing[w];
-    const double scale = std::min(width / mm_u, height / mm_w);  // pixels per mm
-    const auto pw = static_cast<std::uint32_t>(std::clamp(mm_u * scale, 1.0, double(width)));
-    const auto ph = static_cast<std::uint32_t>(std::clamp(mm_w * scale, 1.0, double(height)));
-    const std::uint32_t x0 = (width - pw) / 2, y0 = (height - ph) / 2;
+    const SliceFit f = slice_fit(v.dims, v.spacing, fixed, width, height);
     const double lo = level - 0.5 * window, inv = 1.0 / std::max(window, 1e-12);
-    for (std::uint32_t py = 0; py < ph; ++py) {
-        const auto j = std::min<std::size_t>(static_cast<std::size_t>((ph - 1 - py + 0.5) * v.dims[w] / ph), v.dims[w] - 1);  // row 0 at the top
-        for (std::uint32_t px = 0; px < pw; ++px) {
-            const auto i = std::min<std::size_t>(static_cast<std::size_t>((px + 0.5) * v.dims[u] / pw), v.dims[u] - 1);
+    for (std::uint32_t py = 0; py < f.ph; ++py) {
+        for (std::uint32_t px = 0; px < f.pw; ++px) {
+            const auto [i, j] = voxel_of_pixel(f, px, py);
             std::array<std::size_t, 3> c{};
-            c[fixed] = index;
-            c[u] = i;
-            c[w] = j;
+            c[static_cast<std::size_t>(fixed)] = index;
+            c[static_cast<std::size_t>(f.u)] = i;
+            c[static_cast<std::size_t>(f.w)] = j;
             const double value = v.value(v.index(c[0], c[1], c[2]));
             const double g = std::isfinite(value) ? std::clamp((value - lo) * inv, 0.0, 1.0) : 0.0;  // no data: black
             const auto grey = static_cast<std::uint8_t>(std::lround(g * 255));
-            std::uint8_t* d = out.rgba.data() + (std::size_t(y0 + py) * width + x0 + px) * 4;
+            std::uint8_t* d = out.rgba.data() + (std::size_t(f.y0 + py) * width + f.x0 + px) * 4;
             d[0] = d[1] = d[2] = grey;
         }
     }

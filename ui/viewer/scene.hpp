@@ -49,6 +49,10 @@ public:
     /// nullopt: the TF again. Opening another volume clears it.
     void set_labels(std::optional<LabelHook> labels);
     bool has_labels() const { return labels_.has_value(); }
+    /// While set, the TF's opacity is scaled per voxel (nearest) by this factor (the rules
+    /// tab's enhancement, eq. 5.3); nullopt: plain again. Opening another volume clears it.
+    void set_opacity_multiplier(std::optional<std::vector<float>> multiplier);
+    bool has_opacity_multiplier() const { return multiplier_.has_value(); }
     /// The log IGM histogram (256 x 64 bins over the range and the gradient maximum the
     /// renderer uses), computed on the device on first use after each upload.
     const std::vector<float>& log_igm();
@@ -73,6 +77,7 @@ private:
     std::optional<TfRenderData> tf_data_;
     std::vector<float> log_igm_;
     std::optional<LabelHook> labels_;
+    std::optional<std::vector<float>> multiplier_;
     double gain_ = 1;
     std::array<double, 2> default_window_{1, 0.5};
 };

@@ -17,7 +17,8 @@ namespace {
 const std::vector<std::string> kKinds{"open", "tf", "save-tf", "camera", "drag", "scroll", "panel", "set", "run",
                                       "cancel", "wait", "frames", "resize", "screenshot", "expect", "close",
                                       "tf-widget", "tf-curve", "tf-click", "tf-drag", "cluster-toggle", "cluster-structure",
-                                      "cluster-weight", "cluster-save", "use-variant", "attention"};
+                                      "cluster-weight", "cluster-save", "use-variant", "attention", "rules-paint", "rules-click",
+                                      "rules-learn", "rules-load", "rules-save", "cluster-fuse", "cluster-rename", "cluster-recolour"};
 
 bool canvas_point(const nlohmann::json& p) {
     return p.is_array() && p.size() == 2 && p[0].is_number() && p[1].is_number() && p[0].get<double>() >= 0 && p[0].get<double>() <= 1 &&
@@ -78,7 +79,7 @@ void check(const Action& a) {
                                   std::end(kAutoTfComparisonTargets),
              w, "\"use-variant\" takes int, gmag, occ-int, occ-gmag, prop-int or prop-gmag");
     } else if (a.kind == "wait") {
-        need(v == "auto-tf" || v == "render", w, "\"wait\" takes \"auto-tf\" or \"render\"");
+        need(v == "auto-tf" || v == "render" || v == "rules" || v == "clusters", w, "\"wait\" takes \"auto-tf\", \"rules\", \"clusters\" (a weight edit) or \"render\"");
     } else if (a.kind == "frames") {
         need(v.is_number_integer() && v.get<long long>() >= 1 && v.get<long long>() <= 100000, w, "\"frames\" takes an integer in 1..100000");
     } else if (a.kind == "resize") {
@@ -116,6 +117,30 @@ void check(const Action& a) {
                 need(x.is_string(), w, "attention \"" + key + "\" is a string");
             }
         }
+    } else if (a.kind == "cluster-fuse") {
+        need(v.is_array() && !v.empty() && std::all_of(v.begin(), v.end(), [](const auto& n) { return n.is_string(); }), w,
+             "\"cluster-fuse\" takes a list of saved structures' names");
+    } else if (a.kind == "cluster-rename") {
+        need(v.is_object() && v.contains("from") && v["from"].is_string() && v.contains("to") && v["to"].is_string(), w,
+             "\"cluster-rename\" takes {\"from\": name, \"to\": name}");
+    } else if (a.kind == "cluster-recolour") {
+        const auto unit = [](const nlohmann::json& x) { return x.is_number() && x.get<double>() >= 0 && x.get<double>() <= 1; };
+        need(v.is_object() && v.contains("name") && v["name"].is_string() && v.contains("rgb") && v["rgb"].is_array() && v["rgb"].size() == 3 &&
+                 std::all_of(v["rgb"].begin(), v["rgb"].end(), unit) && v.contains("opacity") && unit(v["opacity"]),
+             w, "\"cluster-recolour\" takes {\"name\": structure, \"rgb\": [r, g, b], \"opacity\": a}, each in [0, 1]");
+    } else if (a.kind == "rules-paint") {
+        need(v.is_object() && v.contains("slice") && v["slice"].is_number_integer() && v["slice"].get<long long>() >= 0 &&
+                 v["slice"].get<long long>() <= 65535 && v.contains("at") && v["at"].is_array() && v["at"].size() == 2 && finite_number(v["at"][0]) &&
+                 finite_number(v["at"][1]) && std::abs(v["at"][0].get<double>()) <= 1e6 && std::abs(v["at"][1].get<double>()) <= 1e6,
+             w, "\"rules-paint\" takes {\"slice\": k, \"at\": [column, row], \"radius\": voxels, \"erase\": false}");
+        if (v.contains("radius")) need(finite_number(v["radius"]) && v["radius"].get<double>() > 0 && v["radius"].get<double>() <= 1000, w, "rules-paint \"radius\" is in (0, 1000] voxels");
+        if (v.contains("erase")) need(v["erase"].is_boolean(), w, "rules-paint \"erase\" is true or false");
+    } else if (a.kind == "rules-click") {
+        need(v.is_array() && v.size() == 2 && finite_number(v[0]) && finite_number(v[1]), w, "\"rules-click\" takes [x, y] in window pixels");
+    } else if (a.kind == "rules-learn") {
+        need(v == true, w, "\"rules-learn\" takes true");
+    } else if (a.kind == "rules-load" || a.kind == "rules-save") {
+        need(v.is_string() && v.get<std::string>().ends_with(".json"), w, "\"" + a.kind + "\" takes a RULES.json path");
     } else if (a.kind == "tf-curve") {
         need(v == true, w, "\"tf-curve\" takes true (a new 1-D curve)");
     } else if (a.kind == "tf-click") {
@@ -131,7 +156,8 @@ void check(const Action& a) {
 const std::vector<std::string>& setting_names() {
     static const std::vector<std::string> names{"window", "level", "slice-x", "slice-y", "slice-z", "show-slices", "shading", "step",
                                                 "exposure", "target", "threshold", "use-prior", "prior-intensity", "prior-sigma", "iterations",
-                                                "progressive", "show-clusters", "overview-alpha", "overview-beta", "show-attention"};
+                                                "progressive", "show-clusters", "overview-alpha", "overview-beta", "show-attention", "rules-axis", "rules-k",
+                                                "rules-context", "rules-seed", "show-rules"};
     return names;
 }
 

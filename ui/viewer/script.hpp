@@ -16,6 +16,10 @@
 //   {"attention": {"fixations": ["a.asc"], "image": "shot.png", "aoi": "aoi.json", "stimulus": "shot.png",
 //                  "stimulus-msg": "IMAGE %s", "eye": "dominant", "cutoff": 8}}   the attention tab's
 //                                      analysis (without "image": on the 3-D view as it is now)
+//   {"rules-paint": {"slice": 12, "at": [column, row], "radius": 4, "erase": false}}   the brush on a
+//                                      slice across the rules axis, in voxels; {"rules-click": [x, y]}
+//                                      the brush at a window point, as the mouse; {"rules-learn": true},
+//                                      {"rules-load": "r.json"}, then {"wait": "rules"}; {"rules-save": "r.json"}
 #include <filesystem>
 #include <string>
 #include <vector>

@@ -10,13 +10,14 @@
 #include "engine/render/camera.hpp"
 #include "ui/viewer/attention_view.hpp"
 #include "ui/viewer/cluster_view.hpp"
+#include "ui/viewer/rules_view.hpp"
 #include "ui/viewer/tf_editor.hpp"
 
 namespace vistf::viewer {
 
 /// Names of the panel's sections, as scripts open them.
 inline const std::vector<std::string>& panel_names() {
-    static const std::vector<std::string> names{"file", "view", "tf", "slices", "auto-tf", "clusters", "attention"};
+    static const std::vector<std::string> names{"file", "view", "tf", "slices", "auto-tf", "clusters", "rules", "attention"};
     return names;
 }
 
@@ -55,6 +56,8 @@ struct ViewerState {
     TfEditor editor;  ///< the TF tab's widgets or curve
     ClusterView clusters;  ///< the clusters tab's session
     AttentionView attention;  ///< the attention tab's recordings and result
+    RulesView rules;          ///< the rules tab's painting and rules
+    bool rules_tab_open = false;  ///< set by the panels each frame: the slice views take the brush
     std::optional<std::string> force_open_panel;  ///< scripts open a panel by name
     // Filled by the panels each frame, for the app:
     Rect panel_clip;          ///< the panel window's visible area
@@ -77,6 +80,11 @@ struct Requests {
     };
     std::optional<ClusterWeight> cluster_weight;  ///< Algorithm 1 against the shown clusters
     std::optional<std::string> save_structure;    ///< the shown clusters, under this name
+    bool structures_edited = false;  ///< renamed or recoloured: write the session back
+    bool learn_rules = false, cancel_rules = false;
+    bool rules_changed = false;   ///< k, context, or the enhancement switched on or off
+    bool rules_painted = false;   ///< the painting changed: draw the slices again
+    std::optional<std::string> save_rules, load_rules;  ///< a rule template (RULES.json)
     bool run_attention = false;   ///< the attention tab's analysis
     bool attention_shown = false; ///< its overlay was switched on or off
     bool view_changed = false;    ///< camera or lighting: render the 3-D view again

@@ -1,0 +1,40 @@
+#pragma once
+// Library work on a worker thread, so the window stays live: the panel reads the stage and
+// fraction the work reports, can cancel it, and the app collects what the work stored once it
+// has finished. The work must not touch what the window thread changes meanwhile: give it
+// copies, or stop the job (destroy it) before changing what it reads.
+#include <atomic>
+#include <functional>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include "engine/util/progress.hpp"
+
+namespace vistf::viewer {
+
+class WorkerJob {
+public:
+    /// Starts `work` at once; it reports to, and polls cancellation from, the Progress given.
+    explicit WorkerJob(std::function<void(const Progress&)> work);
+    /// Cancels and waits.
+    ~WorkerJob();
+    WorkerJob(const WorkerJob&) = delete;
+    WorkerJob& operator=(const WorkerJob&) = delete;
+
+    void cancel() { cancel_ = true; }
+    bool finished() const { return finished_; }
+    std::pair<std::string, double> progress() const;
+    /// Once finished: empty when the work returned, "cancelled" after cancel(), else what it threw.
+    std::string error() const;
+
+private:
+    struct Watch;
+    mutable std::mutex mutex_;
+    std::string stage_ = "starting", error_;
+    double fraction_ = 0;
+    std::atomic<bool> cancel_{false}, finished_{false};
+    std::thread thread_;  // last: started once the rest exists
+};
+
+}  // namespace vistf::viewer
