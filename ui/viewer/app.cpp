@@ -587,7 +587,7 @@ void App::handle(const Requests& r) {
             p.color.ncut.seed = 0;
             try {
                 validate(p);
-                job_ = std::make_unique<AutoTfJob>(*ctx_, scene_->render_data(), p, r.run_comparison);
+                job_ = std::make_unique<AutoTfJob>(*ctx_, scene_->shared_render_data(), p, r.run_comparison);
                 set_status(r.run_comparison ? "comparing the six variants" : "auto TF running", false);
             } catch (const std::exception& e) {
                 set_status(e.what(), true);

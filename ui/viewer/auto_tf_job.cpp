@@ -16,8 +16,8 @@ struct AutoTfJob::Watch : Progress {
     bool cancelled() const override { return job.cancel_; }
 };
 
-AutoTfJob::AutoTfJob(const gpu::Context& ctx, const VolumeRenderData& volume, AutoTfParams params, bool compare, std::uint32_t tile)
-    : thread_([this, &ctx, &volume, p = std::move(params), compare, tile]() mutable { run(ctx, volume, std::move(p), compare, tile); }) {}
+AutoTfJob::AutoTfJob(const gpu::Context& ctx, std::shared_ptr<const VolumeRenderData> volume, AutoTfParams params, bool compare, std::uint32_t tile)
+    : volume_(std::move(volume)), thread_([this, &ctx, p = std::move(params), compare, tile]() mutable { run(ctx, *volume_, std::move(p), compare, tile); }) {}
 
 AutoTfJob::~AutoTfJob() {
     cancel_ = true;

@@ -18,9 +18,9 @@ namespace vistf::viewer {
 
 class AutoTfJob {
 public:
-    /// Starts at once; `ctx` and `volume` must outlive the job. `compare`: Fig. 3.4's six
-    /// variants (run_auto_tf_comparison, tiles of `tile` pixels) instead of one TF.
-    AutoTfJob(const gpu::Context& ctx, const VolumeRenderData& volume, AutoTfParams params, bool compare = false, std::uint32_t tile = 192);
+    /// Starts at once; `ctx` must outlive the job, which keeps `volume` alive. `compare`: Fig.
+    /// 3.4's six variants (run_auto_tf_comparison, tiles of `tile` pixels) instead of one TF.
+    AutoTfJob(const gpu::Context& ctx, std::shared_ptr<const VolumeRenderData> volume, AutoTfParams params, bool compare = false, std::uint32_t tile = 192);
     /// Cancels and waits.
     ~AutoTfJob();
     AutoTfJob(const AutoTfJob&) = delete;
@@ -40,6 +40,7 @@ public:
 private:
     struct Watch;
     void run(const gpu::Context& ctx, const VolumeRenderData& volume, AutoTfParams params, bool compare, std::uint32_t tile);
+    std::shared_ptr<const VolumeRenderData> volume_;
     mutable std::mutex mutex_;
     std::string stage_ = "starting", error_;
     double fraction_ = 0;

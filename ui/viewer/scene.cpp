@@ -35,7 +35,7 @@ void Scene::open(const std::string& path, const io::ReadOptions& options) {
 void Scene::upload(const Volume& volume) {
     // Built aside and swapped in only when it all worked; the old renderer goes first, as it
     // reads the old device volume.
-    auto data = std::make_unique<VolumeRenderData>(prepare_volume(volume, tf_.gradient_max));
+    auto data = std::make_shared<VolumeRenderData>(prepare_volume(volume, tf_.gradient_max));
     data->labels = labels_;
     data->opacity_multiplier = multiplier_;
     auto device_volume = std::make_unique<DeviceVolume>(ctx_, *data);

@@ -28,6 +28,9 @@ public:
     bool has_volume() const { return volume_ != nullptr; }
     const Volume& volume() const { return *volume_; }
     const VolumeRenderData& render_data() const { return *render_data_; }
+    /// The same, kept alive for work on another thread while the scene moves on to another
+    /// preparation (a new gradient maximum) or volume.
+    std::shared_ptr<const VolumeRenderData> shared_render_data() const { return render_data_; }
     const std::string& path() const { return path_; }
 
     /// The TF drawn from now on; a TF with its own gradient maximum re-prepares the gradients.
@@ -69,7 +72,7 @@ private:
     const gpu::Context& ctx_;
     std::string path_;
     std::unique_ptr<Volume> volume_;
-    std::unique_ptr<VolumeRenderData> render_data_;
+    std::shared_ptr<VolumeRenderData> render_data_;
     std::unique_ptr<DeviceVolume> device_volume_;
     std::unique_ptr<GpuRenderer> renderer_;
     TransferFunction tf_;
