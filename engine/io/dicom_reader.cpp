@@ -222,19 +222,26 @@ void limit_memory(std::uint64_t budget) {
 
 }  // namespace
 
-Volume read_dicom(const std::filesystem::path& folder_or_file, const Progress& progress, std::int64_t frame) {
+Volume read_dicom(const std::filesystem::path& folder_or_file, const Progress& progress, std::int64_t frame,
+                  const std::function<void(std::string_view)>& decoder_log) {
     // Debian's GDCM asserts (and so aborts the process) on some malformed files. Reading in
     // a child process turns such a crash into an InputError that names the folder.
     const std::string name = folder_or_file.string();
     const int data_fd = ::memfd_create("vistf-dicom", MFD_CLOEXEC);
+    const int log_fd = ::memfd_create("vistf-dicom-stderr", MFD_CLOEXEC);  // the child's stderr
     int error_pipe[2];
-    if (data_fd < 0 || ::pipe(error_pipe) != 0) throw InputError(name + ": cannot create a pipe (" + std::strerror(errno) + ")");
+    if (data_fd < 0 || log_fd < 0 || ::pipe(error_pipe) != 0) throw InputError(name + ": cannot create a pipe (" + std::strerror(errno) + ")");
+    struct FdCloser {
+        int fd;
+        ~FdCloser() { ::close(fd); }
+    } close_data{data_fd}, close_log{log_fd};
     const std::uint64_t budget = decode_budget(folder_or_file);
     std::fflush(nullptr);
     const pid_t pid = ::fork();
     if (pid < 0) throw InputError(name + ": cannot fork (" + std::strerror(errno) + ")");
     if (pid == 0) {
         ::close(error_pipe[0]);
+        ::dup2(log_fd, STDERR_FILENO);  // GDCM's own text: shown by the caller's choice, not on the terminal
         child_main(folder_or_file, frame, data_fd, error_pipe[1], progress, budget);  // reports through its copy of progress
     }
     ::close(error_pipe[1]);
@@ -248,7 +255,12 @@ Volume read_dicom(const std::filesystem::path& folder_or_file, const Progress& p
     ::close(error_pipe[0]);
     int status = 0;
     while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {}
-    struct FdCloser { int fd; ~FdCloser() { ::close(fd); } } closer{data_fd};
+    if (decoder_log) {
+        std::string text;
+        ::lseek(log_fd, 0, SEEK_SET);
+        for (ssize_t r; (r = ::read(log_fd, buf, sizeof buf)) > 0;) text.append(buf, static_cast<std::size_t>(r));
+        if (!text.empty()) decoder_log(text);
+    }
     progress.throw_if_cancelled("reading DICOM " + name);  // an interrupt reaches the child too
     if (WIFSIGNALED(status))
         throw InputError(name + ": the DICOM decoder (GDCM) crashed with signal " + std::to_string(WTERMSIG(status)) +

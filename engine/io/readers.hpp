@@ -5,6 +5,7 @@
 // InputError naming the file and the problem: never a partial volume.
 #include <filesystem>
 #include <functional>
+#include <string_view>
 #include <optional>
 #include <string>
 
@@ -42,7 +43,10 @@ Volume read_raw(ByteView file, const std::string& name, const RawLayout& layout)
 /// A DICOM series: every file of `folder` (or one file) via GDCM, one series only, slices
 /// sorted by image position along the slice normal, rescale slope/intercept applied.
 /// `frame`: of a series whose positions each hold several slices (a 4-D series), the volume.
-Volume read_dicom(const std::filesystem::path& folder_or_file, const Progress& progress = Progress::none(), std::int64_t frame = 0);
+/// GDCM decodes in a child process; what it writes to stderr (its errors, assertions) is
+/// captured and handed to `decoder_log` when given, else dropped.
+Volume read_dicom(const std::filesystem::path& folder_or_file, const Progress& progress = Progress::none(), std::int64_t frame = 0,
+                  const std::function<void(std::string_view)>& decoder_log = {});
 
 /// Expands a detached-file pattern like "slice.%03d" for index i (NRRD / MetaImage).
 std::string expand_file_pattern(const std::string& pattern, long long i, const std::string& name);

@@ -78,7 +78,7 @@ Volume read_volume(const std::filesystem::path& path, const ReadOptions& options
     if (!std::filesystem::exists(path, ec)) throw InputError(name + ": no such file or folder");
     const Progress& progress = options.progress ? *options.progress : Progress::none();
     if (options.frame != 0 && options.raw) throw InvalidParameter("frame", options.frame, "0 (" + name + " holds one volume)");
-    if (std::filesystem::is_directory(path, ec)) return read_dicom(path, progress, options.frame);
+    if (std::filesystem::is_directory(path, ec)) return read_dicom(path, progress, options.frame, options.decoder_log);
     const Bytes bytes = read_file(path);
     if (options.raw) return read_raw(bytes, name, *options.raw);
     // What the bytes say first; the name only where they say nothing (headers without magic).
@@ -87,7 +87,7 @@ Volume read_volume(const std::filesystem::path& path, const ReadOptions& options
         const std::string by_name = format_from_extension(path);
         format = !by_name.empty() ? by_name : format == "gzip" ? "nifti" : "";  // .nii.gz is the usual gzip'd volume
     }
-    if (format == "dicom") return read_dicom(path, progress, options.frame);
+    if (format == "dicom") return read_dicom(path, progress, options.frame, options.decoder_log);
     if (format == "nifti") return read_nifti(bytes, name, loader_beside(path), progress, options.frame);
     if (format == "mgh") return read_mgh(bytes, name, progress, options.frame);
     if (format == "nrrd") return read_nrrd(bytes, name, loader_beside(path), progress, options.frame);

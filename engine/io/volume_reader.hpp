@@ -3,7 +3,9 @@
 // header sizes; inside gzip too), or by its extension where they announce none. A folder is
 // read as a DICOM series.
 #include <filesystem>
+#include <functional>
 #include <optional>
+#include <string_view>
 
 #include "engine/io/readers.hpp"
 #include "engine/volume/volume.hpp"
@@ -18,6 +20,8 @@ struct ReadOptions {
     const Progress* progress = nullptr;
     /// Of a 4-D file (NIfTI, MGH), the volume to read (`--frame`); other formats hold one.
     std::int64_t frame = 0;
+    /// Receives what the DICOM decoder (GDCM) wrote to stderr; unset: it is dropped.
+    std::function<void(std::string_view)> decoder_log;
 };
 
 /// Throws InputError naming the path on any problem; never returns a partial volume.

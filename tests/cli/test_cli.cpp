@@ -120,3 +120,17 @@ TEST(Cli, FrameOptionPicksTheVolumeAndTheReportSaysWhich) {
     ASSERT_EQ(mgz.code, 0) << mgz.err;
     EXPECT_EQ(nlohmann::json::parse(test::slurp(dir / "m.json"))["frames"], 1);
 }
+
+TEST(Cli, TheDicomDecodersOwnTextShowsOnlyUnderVerbose) {
+    // This file makes GDCM fail inside its decoder (an assertion, or under ASan an allocation
+    // report): the user sees one line naming the file; --verbose adds what GDCM printed.
+    const std::string file = "'" + test::corpus("bad/dicom_gdcm_abort").string() + "'";
+    const auto plain = run_vistf("info " + file);
+    EXPECT_EQ(plain.code, 3) << plain.err;
+    EXPECT_NE(plain.err.find("dicom_gdcm_abort"), std::string::npos) << plain.err;
+    EXPECT_EQ(std::count(plain.err.begin(), plain.err.end(), '\n'), 1) << plain.err;
+    const auto verbose = run_vistf("--verbose info " + file);
+    EXPECT_EQ(verbose.code, 3) << verbose.err;
+    EXPECT_NE(verbose.err.find("the DICOM decoder (GDCM) printed:"), std::string::npos) << verbose.err;
+    EXPECT_GT(verbose.err.size(), plain.err.size() + 40) << verbose.err;
+}

@@ -11,6 +11,7 @@ namespace vistf::cli {
 struct GlobalOptions {
     std::string device;  ///< --device NAME
     bool quiet = false;  ///< --quiet: no progress on stderr, no "wrote ..." lines on stdout
+    bool verbose = false;  ///< --verbose: the DICOM decoder's own messages on stderr too
     /// Where long work reports (stderr lines, Ctrl-C cancels): set by main.
     const Progress* progress = &Progress::none();
 };

@@ -16,7 +16,7 @@
 namespace {
 
 const char* const kUsage =
-    "usage: vistf [--device NAME] [--quiet] COMMAND [options]\n"
+    "usage: vistf [--device NAME] [--quiet] [--verbose] COMMAND [options]\n"
     "\n"
     "commands:\n"
     "  devices   list Vulkan devices and which one is used\n"
@@ -30,7 +30,8 @@ const char* const kUsage =
     "  rules     rule-enhanced TF: learn rules from labelled slices by a GA, apply them (opacity boost)\n"
     "  attention fixation maps, AOI attention and ranking, Itti-Koch saliency, benchmark metrics\n"
     "\n"
-    "--quiet silences progress (stderr) and the \"wrote ...\" lines (stdout).\n"
+    "--quiet silences progress (stderr) and the \"wrote ...\" lines (stdout). --verbose also shows\n"
+    "what the DICOM decoder (GDCM) itself printed, which is hidden otherwise.\n"
     "Every command takes --help and --report FILE.json. Exit codes: 0 ok, 2 usage error,\n"
     "3 bad input, 4 device error. VISTF_DEVICE picks a device, VISTF_VALIDATION=1 turns on\n"
     "the Vulkan validation layers.\n";
@@ -49,6 +50,8 @@ int run(int argc, char** argv) {
             return 0;
         } else if (a == "--quiet") {
             global.quiet = true;
+        } else if (a == "--verbose") {
+            global.verbose = true;
         } else if (a == "--device" && i + 1 < argc) {
             global.device = argv[++i];
         } else {
@@ -61,14 +64,14 @@ int run(int argc, char** argv) {
     }
     const std::string command = argv[i];
     std::vector<std::string> args(argv + i + 1, argv + argc);
-    // --device and --quiet are also accepted after the command.
+    // --device, --quiet and --verbose are also accepted after the command.
     for (std::size_t k = 0; k < args.size(); ++k) {
         if (args[k] == "--device" && k + 1 < args.size()) {
             global.device = args[k + 1];
             args.erase(args.begin() + static_cast<std::ptrdiff_t>(k), args.begin() + static_cast<std::ptrdiff_t>(k + 2));
             --k;
-        } else if (args[k] == "--quiet") {
-            global.quiet = true;
+        } else if (args[k] == "--quiet" || args[k] == "--verbose") {
+            (args[k] == "--quiet" ? global.quiet : global.verbose) = true;
             args.erase(args.begin() + static_cast<std::ptrdiff_t>(k));
             --k;
         }

@@ -1,5 +1,7 @@
 #include "ui/cli/volume_options.hpp"
 
+#include <cstdio>
+
 #include "engine/util/errors.hpp"
 #include "engine/util/text.hpp"
 
@@ -18,6 +20,10 @@ const char* const kVolumeOptionsHelp =
 io::ReadOptions parse_volume_options(ArgParser& args, const GlobalOptions& global) {
     io::ReadOptions o;
     o.progress = global.progress;
+    if (global.verbose)
+        o.decoder_log = [](std::string_view text) {
+            std::fprintf(stderr, "the DICOM decoder (GDCM) printed:\n%.*s%s", static_cast<int>(text.size()), text.data(), text.ends_with('\n') ? "" : "\n");
+        };
     if (const auto f = args.integer("--frame", 0, 1ll << 40)) o.frame = *f;
     const auto dims = args.value("--dims");
     const auto type = args.value("--type");
