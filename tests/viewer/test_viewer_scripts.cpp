@@ -79,6 +79,23 @@ CliResult run_viewer(const std::filesystem::path& dir, const std::string& script
 
 std::string q(const std::filesystem::path& p) { return "\"" + p.string() + "\""; }
 
+/// A loose comparison of a screenshot's views (right of the panel) with a golden one under
+/// assets/golden/viewer (lavapipe draws the same pixels each run). VISTF_UPDATE_GOLDEN=1
+/// rewrites it: look at it before committing.
+void expect_like_golden(const std::filesystem::path& shot, const std::string& name) {
+    const auto golden = source_dir() / "assets" / "golden" / "viewer" / name;
+    if (const char* u = std::getenv("VISTF_UPDATE_GOLDEN"); u && std::string(u) == "1") {
+        std::filesystem::create_directories(golden.parent_path());
+        std::filesystem::copy_file(shot, golden, std::filesystem::copy_options::overwrite_existing);
+        return;
+    }
+    ASSERT_TRUE(std::filesystem::exists(golden)) << golden;
+    const Shot s = read_shot(shot), g = read_shot(golden);
+    ASSERT_EQ(g.width, s.width);
+    ASSERT_EQ(g.height, s.height);
+    EXPECT_LT(s.diff(g, kPanel, 0, s.width, s.height), 1.0) << "the views differ from " << golden;
+}
+
 TEST(Viewer, OpensAVolumeAndShowsPanelViewAndSlices) {
     VISTF_REQUIRE_XVFB();
     const auto vol = shared_data("sim/neghip.slc");
@@ -97,20 +114,9 @@ TEST(Viewer, OpensAVolumeAndShowsPanelViewAndSlices) {
         const std::uint32_t x0 = kPanel + i * ((1000 - kPanel) / 3);
         EXPECT_GT(s.lit(x0, view_h, x0 + (1000 - kPanel) / 3, 700), 0.05) << "slice " << i << " is blank";
     }
-    // A loose comparison of the views with the golden screenshot (lavapipe draws the same
-    // pixels each run). The panel is left out: its status line holds the data's path, whose
-    // length moves what follows. VISTF_UPDATE_GOLDEN=1 rewrites it: look at it before committing.
-    const auto golden = source_dir() / "assets" / "golden" / "viewer" / "neghip_open.png";
-    if (const char* u = std::getenv("VISTF_UPDATE_GOLDEN"); u && std::string(u) == "1") {
-        std::filesystem::create_directories(golden.parent_path());
-        std::filesystem::copy_file(shot, golden, std::filesystem::copy_options::overwrite_existing);
-        return;
-    }
-    ASSERT_TRUE(std::filesystem::exists(golden)) << golden;
-    const Shot g = read_shot(golden);
-    ASSERT_EQ(g.width, s.width);
-    ASSERT_EQ(g.height, s.height);
-    EXPECT_LT(s.diff(g, kPanel, 0, 1000, 700), 1.0) << "the views differ from " << golden;
+    // The panel is left out: its status line holds the data's path, whose length moves what
+    // follows.
+    expect_like_golden(shot, "neghip_open.png");
 }
 
 TEST(Viewer, TheViewChangesWhenTheCameraMovesAndThePanelDoesNot) {
@@ -224,6 +230,7 @@ TEST(Viewer, OpensAClusteringSessionAndShowsOrHidesItsClusters) {
             green += p[1] > 60 && p[1] > p[0] + 30 && p[1] > p[2] + 30;
         }
     EXPECT_GT(green, 100u) << "the fused view does not show structure one in green";
+    expect_like_golden(fused, "neghip_clusters_fused.png");
 }
 
 TEST(Viewer, ComparesTheSixVariantsAndShowsTheOneChosen) {
@@ -257,7 +264,7 @@ TEST(Viewer, LearnsRulesFromPaintedSlicesAndEnhancesWhatTheyFind) {
                                      "{\"screenshot\": " + q(plain) + "}, "
                                      "{\"rules-paint\": {\"slice\": 12, \"at\": [15.5, 15.5], \"radius\": 5.5}}, "
                                      "{\"rules-paint\": {\"slice\": 19, \"at\": [15.5, 15.5], \"radius\": 5.5}}, "
-                                     "{\"set\": {\"name\": \"slice-z\", \"value\": 16}}, {\"rules-click\": [" + std::to_string(cx) + ", " + std::to_string(cy) + "]}, "
+                                     "{\"set\": {\"name\": \"slice-z\", \"value\": 16}}, {\"set\": {\"name\": \"rules-brush\", \"value\": 6.5}}, {\"rules-click\": [" + std::to_string(cx) + ", " + std::to_string(cy) + "]}, "
                                      "{\"screenshot\": " + q(painted) + "}, {\"rules-learn\": true}, {\"wait\": \"rules\"}, {\"expect\": {\"status\": \"find\"}}, "
                                      "{\"set\": {\"name\": \"rules-k\", \"value\": 4}}, {\"rules-save\": " + q(rules) + "}, {\"expect\": {\"error\": false}}, "
                                      "{\"screenshot\": " + q(enhanced) + "}, {\"rules-load\": " + q(rules) + "}, {\"wait\": \"rules\"}, {\"expect\": {\"status\": \"find\"}}]");
@@ -275,6 +282,7 @@ TEST(Viewer, LearnsRulesFromPaintedSlicesAndEnhancesWhatTheyFind) {
     const RuleTemplate saved = load_rule_template(rules);
     EXPECT_FALSE(saved.rules.empty());
     EXPECT_GT(saved.fitness, 1.5);
+    expect_like_golden(enhanced, "phantom_rules_enhanced.png");
 }
 
 TEST(Viewer, ShowsFixationsOverTheStimulusWithTheAoisAndQ) {

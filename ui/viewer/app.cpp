@@ -764,6 +764,7 @@ void App::run_action(const Action& a) {
         else if (name == "rules-axis") set_axis(state_.rules, std::clamp(static_cast<int>(num()), 0, 2)), slices_dirty_ = true;
         else if (name == "rules-k") state_.rules.k = std::clamp(num(), 0.0, 100.0), state_.rules.active = true, apply_rules_view();
         else if (name == "rules-context") state_.rules.context = std::clamp(num(), 0.0, 1.0), apply_rules_view();
+        else if (name == "rules-brush") state_.rules.brush = std::clamp(num(), 0.5, 1000.0);
         else if (name == "rules-seed") state_.rules.seed = std::clamp(static_cast<int>(num()), 0, 1 << 30);
         else if (name == "show-rules") state_.rules.active = flag(), apply_rules_view();
         else if (name == "overview-alpha" || name == "overview-beta") {
