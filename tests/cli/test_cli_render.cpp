@@ -61,6 +61,20 @@ TEST(CliRender, SeveralViewsGiveOneImageEachAndASheet) {
     read_png_rgba(dir / "v.png", w, h);
     EXPECT_EQ(w, 3 * 32u + 4 * 4);
     EXPECT_EQ(h, 2 * 32u + 3 * 4);
+    // --views N as auto-tf takes it: 6 is all6; another count spreads N viewpoints on a sphere.
+    const auto six = run_vistf("render " + q(volume()) + " --tf ct-bone --size 32x32 --views 6 -o " + q(dir / "s.png"));
+    ASSERT_EQ(six.code, 0) << six.err;
+    EXPECT_TRUE(std::filesystem::exists(dir / "s_mz.png"));
+    const auto three = run_vistf("render " + q(volume()) + " --tf ct-bone --size 32x32 --views 3 -o " + q(dir / "t.png") + " --report " + q(dir / "t.json"));
+    ASSERT_EQ(three.code, 0) << three.err;
+    for (const char* s : {"v1", "v2", "v3"}) EXPECT_TRUE(std::filesystem::exists(dir / ("t_" + std::string(s) + ".png"))) << s;
+    EXPECT_FALSE(std::filesystem::exists(dir / "t_v4.png"));
+    for (const char* bad : {"0", "all7", "--view +x --views 3"}) {
+        const std::string opt = std::string(bad).starts_with("--") ? bad : std::string("--views ") + bad;
+        const auto r2 = run_vistf("render " + q(volume()) + " --tf ct-bone " + opt + " -o " + q(dir / "bad.png"));
+        EXPECT_EQ(r2.code, 2) << bad << ": " << r2.err;
+        EXPECT_NE(r2.err.find("--view"), std::string::npos) << r2.err;
+    }
 }
 
 TEST(CliRender, ExposureBrightensADimTfAndLeavesGainOneAsRendered) {

@@ -13,6 +13,7 @@
 #include "ui/cli/arg_parser.hpp"
 #include "ui/cli/commands.hpp"
 #include "ui/cli/report.hpp"
+#include "ui/cli/view_options.hpp"
 #include "ui/cli/volume_options.hpp"
 
 namespace vistf::cli {
@@ -32,7 +33,8 @@ const char* const kHelp =
     "  --threshold X       bins with occurrence < X x voxels get zero target (default 1e-5)\n"
     "  --prior-int I       prior-knowledge intensity 0..255 (Gaussian weight on the target)\n"
     "  --prior-sigma S     its width in intensity bins (default 20)\n"
-    "  --views N           viewpoints (default 6: the axis views)\n"
+    "  --views all6|N      viewpoints: all6 (the default) or 6 are the axis views, another N\n"
+    "                      spreads N on a sphere (as render --views takes it)\n"
     "  --rays N            rays per view side (default: the volume's largest dimension, at most 256)\n"
     "  --iterations N      Newton iterations (default 10); --tolerance D stops earlier\n"
     "  --newton-step S     Newton step s (default 0.05; --step is the old name of this option)\n"
@@ -64,7 +66,7 @@ AutoTfParams parse_params(ArgParser& args, const GlobalOptions& global) {
     if (const auto x = args.number("--threshold", 0, 1)) p.target_params.threshold = *x;
     if (const auto x = args.number("--prior-int", 0, 255)) p.target_params.prior_intensity = *x;
     if (const auto x = args.number("--prior-sigma", 0.1, 1000)) p.target_params.prior_sigma = *x;
-    if (const auto x = args.integer("--views", 1, 1000)) p.visibility.views = static_cast<int>(*x);
+    if (const auto x = args.value("--views")) p.visibility.views = parse_views(*x);
     if (const auto x = args.integer("--rays", 16, 2048)) p.visibility.image = static_cast<std::uint32_t>(*x);
     if (!global.quiet)  // each evaluation as it lands (the first also records the rays)
         p.newton.on_evaluation = [](int k, double js) { std::fprintf(stderr, "auto-tf: iteration %d: D_JS %.4f\n", k, js); };

@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "compute/visibility/visibility.hpp"
 #include "engine/gpu/context.hpp"
 #include "engine/io/payload.hpp"
 #include "engine/io/volume_reader.hpp"
@@ -15,6 +16,7 @@
 #include "ui/cli/arg_parser.hpp"
 #include "ui/cli/commands.hpp"
 #include "ui/cli/report.hpp"
+#include "ui/cli/view_options.hpp"
 #include "ui/cli/volume_options.hpp"
 
 namespace vistf::cli {
@@ -27,7 +29,8 @@ const char* const kHelp =
     "Direct volume rendering by GPU ray casting, written to PNG.\n"
     "  --tf TF                 transfer-function file, or a preset: ct-bone ct-soft-tissue mr-brain\n"
     "  --view V                +x -x +y -y +z -z (camera on that side); repeat for several\n"
-    "  --views all6            the six axis views\n"
+    "  --views all6|N          the six axis views (all6 or 6), or N viewpoints spread on a sphere\n"
+    "                          (auto-tf's --views N); each written beside OUT.png, and a sheet\n"
     "  --azimuth A             orbit camera: degrees about +z (0 = on +x), default 30\n"
     "  --elevation E           degrees above the xy plane, default 20\n"
     "  --distance D            eye distance in bounding-sphere radii (default: just fits)\n"
@@ -52,7 +55,8 @@ std::array<std::uint32_t, 2> parse_size(const std::string& s) {
     return {static_cast<std::uint32_t>(wh[0]), static_cast<std::uint32_t>(wh[1])};
 }
 
-std::string view_suffix(const std::string& v) { return std::string(v[0] == '+' ? "p" : "m") + v[1]; }
+// "+x" -> "px", "-z" -> "mz"; the spread viewpoints keep their names ("v7").
+std::string view_suffix(const std::string& v) { return v[0] == '+' || v[0] == '-' ? std::string(v[0] == '+' ? "p" : "m") + v[1] : v; }
 
 std::filesystem::path with_suffix(const std::filesystem::path& out, const std::string& suffix) {
     return out.parent_path() / (out.stem().string() + "_" + suffix + out.extension().string());
@@ -71,9 +75,16 @@ int cmd_render(std::vector<std::string> argv, const GlobalOptions& global) {
     const auto tf_arg = args.value("--tf");
     const auto out_arg = args.value("-o");
     std::vector<std::string> views = args.values("--view");
+    std::vector<CameraSpec> spread;  // --views N (not 6): viewpoints on a sphere, as auto-tf's
     if (const auto all = args.value("--views")) {
-        if (*all != "all6") throw UsageError("--views takes \"all6\", got \"" + *all + "\"");
-        views = axis_view_names();
+        if (!views.empty()) throw UsageError("give either --view or --views, not both");
+        const int n = parse_views(*all);
+        if (n == 6) {
+            views = axis_view_names();
+        } else {
+            spread = visibility_cameras(n);
+            for (int i = 0; i < n; ++i) views.push_back("v" + std::to_string(i + 1));
+        }
     }
     CameraSpec cam;
     const auto az = args.number("--azimuth", -360, 360), el = args.number("--elevation", -90, 90);
@@ -115,8 +126,9 @@ int cmd_render(std::vector<std::string> argv, const GlobalOptions& global) {
     if (files.size() != 1) throw UsageError("render takes exactly one FILE (see vistf render --help)");
     if (!tf_arg) throw UsageError("render needs --tf (a file or a preset)");
     if (!out_arg) throw UsageError("render needs -o OUT.png");
-    for (const auto& v : views)
-        if (!is_axis_view(v)) throw UsageError("unknown view \"" + v + "\" (use +x -x +y -y +z -z, or --views all6)");
+    if (spread.empty())
+        for (const auto& v : views)
+            if (!is_axis_view(v)) throw UsageError("unknown view \"" + v + "\" (use +x -x +y -y +z -z, or --views all6)");
     check_outputs({{"-o", out_arg, {".png"}}, {"--save-tf", save_tf, {".json"}}}, {files[0]});
     const std::filesystem::path out(*out_arg);
     const TransferFunction tf = load_tf_or_preset(*tf_arg);
@@ -133,9 +145,15 @@ int cmd_render(std::vector<std::string> argv, const GlobalOptions& global) {
 
     std::vector<CameraSpec> cams;
     if (views.empty()) cams.push_back(cam);
-    for (const auto& v : views) {
+    for (std::size_t i = 0; i < views.size(); ++i) {
         CameraSpec c = cam;
-        c.axis_view = v;
+        if (spread.empty()) {
+            c.axis_view = views[i];
+        } else {
+            c.azimuth_deg = spread[i].azimuth_deg;
+            c.elevation_deg = spread[i].elevation_deg;
+            c.axis_view = spread[i].axis_view;
+        }
         cams.push_back(c);
     }
     std::vector<RenderParams> params;

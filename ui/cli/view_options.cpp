@@ -1,5 +1,7 @@
 #include "ui/cli/view_options.hpp"
 
+#include "engine/util/text.hpp"
+
 #include "engine/util/errors.hpp"
 
 namespace vistf::cli {
@@ -16,6 +18,13 @@ CameraSpec camera_options(ArgParser& args) {
     if (az) cam.azimuth_deg = *az;
     if (el) cam.elevation_deg = *el;
     return cam;
+}
+
+int parse_views(const std::string& text) {
+    if (text == "all6") return 6;
+    const auto n = text::parse_int(text);
+    if (!n || *n < 1 || *n > 1000) throw UsageError("--views takes all6 or a number of viewpoints in 1..1000, got \"" + text + "\"");
+    return static_cast<int>(*n);
 }
 
 std::array<std::uint32_t, 2> size_option(ArgParser& args) {

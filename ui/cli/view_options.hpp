@@ -15,6 +15,10 @@ namespace vistf::cli {
 
 /// --view V or --azimuth A --elevation E, as `vistf render` takes them (one view).
 CameraSpec camera_options(ArgParser& args);
+/// --views as render and auto-tf both take it: "all6" (the six axis views) or a count N in
+/// 1..1000 (6: the axis views; otherwise N viewpoints evenly spread on a sphere). Throws a
+/// UsageError naming --views.
+int parse_views(const std::string& text);
 /// --size WxH, default 512x512.
 std::array<std::uint32_t, 2> size_option(ArgParser& args);
 gpu::Context make_context(const GlobalOptions& global);
