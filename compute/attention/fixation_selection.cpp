@@ -85,7 +85,7 @@ SelectedFixations select_fixations(const std::vector<io::GazeRecording>& recordi
             }
             const bool used = reason.empty();
             sel.total.add(used);
-            sel.per_eye[std::string(1, f.eye)].add(used);
+            if (rec.eyes_recorded) sel.per_eye[std::string(1, f.eye)].add(used);
             sel.per_trial[first_trial + static_cast<std::size_t>(f.trial)].counts.add(used);
             if (!used) {
                 ++sel.dropped_by_reason[reason];

@@ -51,7 +51,7 @@ struct SelectedFixations {
     std::vector<FixationPoint> points;
     std::vector<std::string> participants;
     FixationCounts total;
-    std::map<std::string, FixationCounts> per_eye;  ///< "L", "R"
+    std::map<std::string, FixationCounts> per_eye;  ///< "L", "R"; empty when no file records eyes
     std::vector<TrialCounts> per_trial;
     std::map<std::string, std::size_t> dropped_by_reason;  ///< outside_stimulus, other_eye, other_stimulus
     std::vector<std::string> notes;                        ///< e.g. which eye was taken as dominant

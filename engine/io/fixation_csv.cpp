@@ -43,6 +43,7 @@ GazeRecording parse_fixation_csv(std::string_view t, const std::string& name, bo
                     throw InputError(where + ": header has no \"" + required + "\" column (expected image,subject,x,y[,duration_ms])");
             for (std::size_t i = 0; i < names.size(); ++i)
                 if (!column.emplace(names[i], static_cast<int>(i)).second) throw InputError(where + ": header names column \"" + names[i].substr(0, 24) + "\" twice");
+            rec.eyes_recorded = column.count("eye") > 0;
             return;
         }
         if (row.size() != column.size()) throw InputError(where + ": " + std::to_string(row.size()) + " fields, the header has " + std::to_string(column.size()));

@@ -26,6 +26,7 @@ struct GazeRecording {
     std::string source;                  ///< file name, for messages and reports
     int screen_width = 0, screen_height = 0;  ///< 0 when the file does not say
     int coordinate_base = 0;             ///< 1 for 1-based pixel positions (MATLAB/OSIE CSV)
+    bool eyes_recorded = true;           ///< false: a CSV list without an eye column (every eye 'R')
     std::vector<GazeTrial> trials;
     std::vector<GazeFixation> fixations;
     std::vector<std::string> warnings;   ///< lines skipped safely, one message each

@@ -52,6 +52,8 @@ TEST(CliAttention, FixmapOfOsie1001MatchesTheReferenceAndReportsCounts) {
     EXPECT_EQ(j["dropped_by_reason"]["other_stimulus"], 1383);
     EXPECT_EQ(j["participants"].size(), 15u);
     EXPECT_EQ(j["per_trial"].size(), 165u);  // 11 images x 15 subjects
+    EXPECT_FALSE(j.contains("per_eye"));  // the CSV has no eye column
+    EXPECT_EQ(j["weighting"], "participants");
     EXPECT_TRUE(std::filesystem::exists(dir / "over.png"));
 }
 
@@ -121,6 +123,7 @@ TEST(CliAttention, EyelinkFixtureAoiAndRank) {
     EXPECT_GT(aj["aois"][0]["ap"].get<double>(), 10.0);
     EXPECT_LT(aj["aois"][1]["ap"].get<double>(), 0.1);
     EXPECT_NEAR(aj["Q"].get<double>(), 2 * aj["aois"][0]["ap"].get<double>() / 100 + aj["aois"][1]["ap"].get<double>() / 100, 1e-12);
+    EXPECT_EQ(aj["q"], aj["Q"]);  // snake_case beside the old name
 
     // Drawn at twice the size from the screen's corner: screen (x, y) is stimulus (x, y) / 2.
     const auto k = run_vistf("attention rank " + fix + " --stimulus-offset 0,0 --stimulus-scale 2 --images " + q(dir / "a.png") + " " + q(dir / "b.png") + " --aoi " + q(dir / "aoi.json") +

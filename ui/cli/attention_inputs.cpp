@@ -106,8 +106,7 @@ nlohmann::json fixation_report(const attention::SelectedFixations& sel, const st
     j["fixations_used"] = sel.total.used;
     j["fixations_dropped"] = sel.total.dropped;
     j["dropped_by_reason"] = sel.dropped_by_reason;
-    j["per_eye"] = nlohmann::json::object();
-    for (const auto& [eye, c] : sel.per_eye) j["per_eye"][eye] = counts(c);
+    for (const auto& [eye, c] : sel.per_eye) j["per_eye"][eye] = counts(c);  // only when the input names eyes
     j["per_trial"] = nlohmann::json::array();
     for (const auto& t : sel.per_trial) {
         auto row = counts(t.counts);

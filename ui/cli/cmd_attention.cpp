@@ -42,7 +42,8 @@ const char* const kAttentionHelp =
     "            saliency-benchmark metrics against the fixations\n"
     "\n"
     "`vistf attention SUBCOMMAND --help` says more. Every --report has fixations_read,\n"
-    "fixations_used and fixations_dropped (with per_eye, per_trial and dropped_by_reason).\n";
+    "fixations_used and fixations_dropped (with per_trial, dropped_by_reason, and per_eye when the\n"
+    "files record eyes); aoi and rank give Q as \"q\" (and \"Q\", its old name).\n";
 
 const char* const kAoiFormatHelp =
     "AOI.json: {\"aois\": [{\"name\": \"tumour\", \"importance\": 2, \"circle\": [cx, cy, r]},\n"
@@ -125,7 +126,8 @@ int fixmap(ArgParser& args, Report& report, const GlobalOptions& global) {
 nlohmann::json quality_json(const attention::AttentionQuality& q) {
     nlohmann::json aois = nlohmann::json::array();
     for (const auto& a : q.aois) aois.push_back({{"name", a.name}, {"importance", a.importance}, {"ap", a.ap}, {"pixels", a.pixels}});
-    return {{"aois", aois}, {"ap_outside", q.ap_outside}, {"Q", q.quality}};
+    // "q" is the snake_case name every report uses; "Q" stays for scripts that read it.
+    return {{"aois", aois}, {"ap_outside", q.ap_outside}, {"q", q.quality}, {"Q", q.quality}};
 }
 
 int aoi(ArgParser& args, Report& report) {
