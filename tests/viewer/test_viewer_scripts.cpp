@@ -193,7 +193,7 @@ TEST(Viewer, OpensAClusteringSessionAndShowsOrHidesItsClusters) {
     const auto session = dir / "s.json";
     const auto made = run_vistf("--quiet cluster '" + vol.string() + "' -o '" + session.string() + "' --som 16 --clusters 5 --sample 0.2");
     ASSERT_EQ(made.code, 0) << made.err;
-    const auto all = dir / "all.png", some = dir / "some.png", tf = dir / "tf.png", fused = dir / "fused.png";
+    const auto all = dir / "all.png", some = dir / "some.png", tf = dir / "tf.png", fused = dir / "fused.png", umatrix = dir / "umatrix.png";
     const auto r = run_viewer(dir, "[{\"open\": " + q(session) + "}, {\"expect\": {\"status\": \"5 clusters\"}}, {\"screenshot\": " + q(all) + "}, "
                                    "{\"cluster-toggle\": 1}, {\"cluster-toggle\": 2}, {\"cluster-toggle\": 3}, {\"set\": {\"name\": \"overview-alpha\", \"value\": 0.3}}, "
                                    "{\"screenshot\": " + q(some) + "}, {\"cluster-weight\": {\"cluster\": 4, \"weight\": 3}}, {\"expect\": {\"status\": \"weighting cluster 4\"}}, "
@@ -203,7 +203,8 @@ TEST(Viewer, OpensAClusteringSessionAndShowsOrHidesItsClusters) {
                                    "{\"cluster-recolour\": {\"name\": \"one\", \"rgb\": [0, 1, 0], \"opacity\": 0.5}}, "
                                    "{\"cluster-rename\": {\"from\": \"bright\", \"to\": \"shell\"}}, {\"expect\": {\"error\": false}}, "
                                    "{\"cluster-fuse\": [\"shell\", \"one\"]}, {\"screenshot\": " + q(fused) + "}, "
-                                   "{\"set\": {\"name\": \"show-clusters\", \"value\": false}}, {\"screenshot\": " + q(tf) + "}]");
+                                   "{\"set\": {\"name\": \"show-clusters\", \"value\": false}}, {\"screenshot\": " + q(tf) + "}, "
+                                   "{\"set\": {\"name\": \"som-u-matrix\", \"value\": true}}, {\"screenshot\": " + q(umatrix) + "}]");
     ASSERT_EQ(r.code, 0) << r.err;
     const Shot sa = read_shot(all), ss = read_shot(some), st = read_shot(tf);
     const std::uint32_t view_h = 700 - std::min((1000u - kPanel) / 3, 700u / 3);
@@ -211,6 +212,7 @@ TEST(Viewer, OpensAClusteringSessionAndShowsOrHidesItsClusters) {
     EXPECT_GT(ss.diff(sa, kPanel, 0, 1000, view_h), 1.0) << "hiding clusters did not change the view";
     EXPECT_GT(st.diff(ss, kPanel, 0, 1000, view_h), 1.0) << "going back to the TF did not change the view";
     EXPECT_GT(ss.diff(sa, 0, 0, kPanel, 700), 0.5) << "the SOM did not dim the hidden clusters";
+    EXPECT_GT(read_shot(umatrix).diff(st, 0, 0, kPanel, 700), 0.5) << "the SOM is not drawn over its U-matrix";
     // The weight edit and the saved structure were written back into the session.
     const ClusterSession saved = load_session(session);
     EXPECT_FLOAT_EQ(saved.centres.weights[3], 3.0f);

@@ -761,6 +761,7 @@ void App::run_action(const Action& a) {
         else if (name == "progressive") progressive_ = flag();
         else if (name == "show-clusters") state_.clusters.active = flag(), apply_clusters();
         else if (name == "show-attention") state_.attention.show = flag();
+        else if (name == "som-u-matrix") state_.clusters.over_u_matrix = flag();
         else if (name == "rules-axis") set_axis(state_.rules, std::clamp(static_cast<int>(num()), 0, 2)), slices_dirty_ = true;
         else if (name == "rules-k") state_.rules.k = std::clamp(num(), 0.0, 100.0), state_.rules.active = true, apply_rules_view();
         else if (name == "rules-context") state_.rules.context = std::clamp(num(), 0.0, 1.0), apply_rules_view();

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "compute/cluster/cluster_images.hpp"
+#include "compute/cluster/som.hpp"
 #include "engine/util/errors.hpp"
 
 namespace vistf::viewer {
@@ -14,6 +15,7 @@ void begin_clusters(ClusterView& v, ClusterSession session, const std::string& p
     v = ClusterView{};
     v.styles = session.overview;
     v.shown.assign(v.styles.size(), 1);
+    v.u_matrix = u_matrix(session.som);
     v.session = std::move(session);
     v.path = path;
     v.active = true;
@@ -130,7 +132,16 @@ Pixels som_picture(const ClusterView& v, int scale) {
     for (std::size_t i = 0; i < s.size(); ++i)
         if (i < v.shown.size() && !v.shown[i])
             for (float& c : s[i].rgb) c *= 0.2f;
-    const RgbaImage img = som_cluster_image(v.session->neuron_cluster, s, v.session->som.size, scale);
+    const int m = v.session->som.size;
+    RgbaImage img = v.over_u_matrix && v.u_matrix.size() == v.session->neuron_cluster.size() ? u_matrix_image(v.u_matrix, v.session->neuron_cluster, m, scale)
+                                                                                         : som_cluster_image(v.session->neuron_cluster, s, m, scale);
+    if (v.over_u_matrix)  // hidden clusters dimmed here too
+        for (std::uint32_t y = 0; y < img.height; ++y)
+            for (std::uint32_t x = 0; x < img.width; ++x) {
+                const int c = v.session->neuron_cluster[static_cast<std::size_t>(y / static_cast<std::uint32_t>(scale)) * static_cast<std::size_t>(m) + x / static_cast<std::uint32_t>(scale)];
+                if (c >= 0 && static_cast<std::size_t>(c) < v.shown.size() && !v.shown[static_cast<std::size_t>(c)])
+                    for (int k = 0; k < 3; ++k) img.rgba[(std::size_t{y} * img.width + x) * 4 + static_cast<std::size_t>(k)] *= 0.25f;
+            }
     return {img.width, img.height, img.to_rgba8()};
 }
 

@@ -21,6 +21,8 @@ struct ClusterView {
     int weight_cluster = 1;            ///< the panel's weight edit: cluster id (1-based)
     float weight = 1;                  ///< and its weight
     std::string structure_name;        ///< the name to save the shown clusters under
+    bool over_u_matrix = false;        ///< the SOM picture: the U-matrix with the segments' boundaries
+    std::vector<float> u_matrix;       ///< of the session's SOM, m x m
     std::vector<char> fuse;            ///< per saved structure: ticked for "show fused"
     std::string rename_to;             ///< the panel's new name for a structure
 };
@@ -52,7 +54,9 @@ std::vector<std::string> fuse_selection(const ClusterView& v);
 int cluster_at(const ClusterView& v, double x, double y);
 void toggle(ClusterView& v, int cluster);
 
-/// The SOM painted in its clusters' colours, hidden ones dimmed, `scale` pixels per neuron.
+/// The SOM painted in its clusters' colours (or, with over_u_matrix, its U-matrix on a
+/// hot-to-cold scale with the clusters' boundaries dark), hidden ones dimmed, `scale` pixels
+/// per neuron.
 Pixels som_picture(const ClusterView& v, int scale);
 
 /// Whether `path` holds a cluster session (its JSON's "format"), without reading the rest.

@@ -363,7 +363,8 @@ void clusters_section(ViewerState& state, Requests& req, const PanelFacts& facts
     const ClusterSession& s = *cv.session;
     ImGui::TextWrapped("%s: %d clusters over %zu voxels", std::filesystem::path(cv.path).filename().string().c_str(), s.centres.k, s.nonbackground_voxels);
     if (ImGui::Checkbox("show the clusters (else the TF)", &cv.active)) req.clusters_changed = true;
-    ImGui::TextDisabled("the SOM: click a neuron to show or hide its cluster");
+    ImGui::Checkbox("the SOM over its U-matrix", &cv.over_u_matrix);
+    ImGui::TextDisabled("click a neuron to show or hide its cluster");
     const float side = std::min(ImGui::GetContentRegionAvail().x, 256.0f);
     const ImVec2 at = ImGui::GetCursorScreenPos();
     ImGui::InvisibleButton("som", ImVec2(side, side));

@@ -157,7 +157,7 @@ const std::vector<std::string>& setting_names() {
     static const std::vector<std::string> names{"window", "level", "slice-x", "slice-y", "slice-z", "show-slices", "shading", "step",
                                                 "exposure", "target", "threshold", "use-prior", "prior-intensity", "prior-sigma", "iterations",
                                                 "progressive", "show-clusters", "overview-alpha", "overview-beta", "show-attention", "rules-axis", "rules-k",
-                                                "rules-context", "rules-seed", "rules-brush", "show-rules"};
+                                                "rules-context", "rules-seed", "rules-brush", "show-rules", "som-u-matrix"};
     return names;
 }
 
