@@ -22,6 +22,7 @@ target_sources(vistf_engine PRIVATE
   render/gpu_volume.cpp
   render/device_volume.cpp
   render/image_io.cpp
+  render/text.cpp
   render/exposure.cpp
   render/plot.cpp
 )

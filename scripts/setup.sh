@@ -30,7 +30,7 @@ packages=(
   libglfw3-dev libglm-dev libeigen3-dev libimgui-dev libgtest-dev
   zlib1g-dev nlohmann-json3-dev libstb-dev libgdcm-dev libgdcm-tools libspectra-dev
   clang libclang-rt-14-dev libomp-dev
-  xvfb xauth
+  xvfb xauth fonts-dejavu-core
   mricron-data
 )
 missing=()

@@ -52,6 +52,7 @@ vistf_test(unit_tests
   unit/test_itti_koch.cpp
   unit/test_aoi.cpp
   unit/test_attention_analysis.cpp
+  unit/test_labels.cpp
   unit/test_cluster.cpp
   unit/test_rules.cpp
 )

@@ -1,6 +1,7 @@
 #include "compute/autotf/auto_tf.hpp"
 
 #include <chrono>
+#include <cstdio>
 #include <memory>
 
 #include "compute/visibility/visibility.hpp"
@@ -205,7 +206,13 @@ AutoTfComparison run_auto_tf_comparison(const DeviceVolume& volume, const AutoTf
     // One gain for every variant, so that their brightness compares.
     c.exposure_gain = expose(tiles, exposure, shown.background).gain;
     for (std::size_t i = 0; i < tiles.size(); ++i) c.variants[i].image = tiles[i];
-    c.sheet = contact_sheet(tiles, 3);
+    std::vector<std::string> labels;  // each tile: its target and D_JS of what it shows
+    for (const auto& v : c.variants) {
+        char js[32];
+        std::snprintf(js, sizeof js, "  D_JS %.4f", v.js_divergence_to_int_target);
+        labels.push_back(v.target + js);
+    }
+    c.sheet = labelled_sheet(tiles, 3, labels);
     c.timings_s.optimization_and_render = since(t);
     return c;
 }
@@ -232,7 +239,7 @@ TfRenderings render_default_and_axis_views(const DeviceVolume& volume, const Tra
     r.exposure_gain = expose(view, settings.exposure, settings.background).gain;
     expose(views, r.exposure_gain, settings.background);
     r.view = std::move(view[0]);
-    r.sheet = contact_sheet(views, 3);
+    r.sheet = labelled_sheet(views, 3, axis_view_names());
     return r;
 }
 

@@ -1,8 +1,11 @@
 #include "engine/render/image_io.hpp"
 
+#include <algorithm>
+
 #include <stb_image.h>
 #include <stb_image_write.h>
 
+#include "engine/render/text.hpp"
 #include "engine/util/atomic_file.hpp"
 #include "engine/util/errors.hpp"
 
@@ -22,7 +25,8 @@ void write_png(const std::filesystem::path& path, std::uint32_t width, std::uint
 
 void write_png(const std::filesystem::path& path, const RgbaImage& image) { write_png(path, image.width, image.height, image.to_rgba8()); }
 
-RgbaImage contact_sheet(const std::vector<RgbaImage>& images, std::uint32_t columns, std::uint32_t gap, std::array<float, 4> border) {
+RgbaImage contact_sheet(const std::vector<RgbaImage>& images, std::uint32_t columns, std::uint32_t gap, std::array<float, 4> border,
+                        const std::vector<std::string>& labels) {
     if (images.empty()) return {};
     const std::uint32_t w = images[0].width, h = images[0].height;
     const std::uint32_t cols = std::min<std::uint32_t>(columns, static_cast<std::uint32_t>(images.size()));
@@ -36,8 +40,23 @@ RgbaImage contact_sheet(const std::vector<RgbaImage>& images, std::uint32_t colu
         const std::uint32_t x0 = gap + static_cast<std::uint32_t>(k % cols) * (w + gap), y0 = gap + static_cast<std::uint32_t>(k / cols) * (h + gap);
         for (std::uint32_t y = 0; y < h; ++y)
             std::copy_n(images[k].rgba.begin() + 4 * std::size_t{w} * y, 4 * w, sheet.rgba.begin() + 4 * (x0 + std::size_t{sheet.width} * (y0 + y)));
+        if (k < labels.size()) {
+            // About a twelfth of the tile's height, 11 to 20 pixels, kept inside the tile.
+            const float px = std::clamp(h / 12.0f, 11.0f, 20.0f);
+            RgbaImage tile;
+            tile.width = w;
+            tile.height = h;
+            tile.rgba.assign(images[k].rgba.begin(), images[k].rgba.end());
+            draw_label(tile, 2, 2, labels[k], px);
+            for (std::uint32_t y = 0; y < h; ++y)
+                std::copy_n(tile.rgba.begin() + 4 * std::size_t{w} * y, 4 * w, sheet.rgba.begin() + 4 * (x0 + std::size_t{sheet.width} * (y0 + y)));
+        }
     }
     return sheet;
+}
+
+RgbaImage labelled_sheet(const std::vector<RgbaImage>& images, std::uint32_t columns, const std::vector<std::string>& labels) {
+    return contact_sheet(images, columns, 4, {0.15f, 0.15f, 0.15f, 1.0f}, labels);
 }
 
 std::vector<std::uint8_t> read_png_rgba(const std::filesystem::path& path, std::uint32_t& width, std::uint32_t& height) {

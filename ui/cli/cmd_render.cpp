@@ -196,7 +196,7 @@ int cmd_render(std::vector<std::string> argv, const GlobalOptions& global) {
             write_png(path, images[i]);
             written.push_back(path.string());
         }
-        write_png(out, contact_sheet(images, 3));
+        write_png(out, labelled_sheet(images, 3, views));  // each tile named by its view
         written.push_back(out.string());
     }
     if (save_tf) {

@@ -219,7 +219,9 @@ int rules_learn(std::vector<std::string> argv, const GlobalOptions& global) {
         tiles.push_back(slice_with_outline(values, volume.dims, labels->slices.axis, k, static_cast<float>(range.min), static_cast<float>(range.max),
                                            labels->slices.target, {1.0f, 0.2f, 0.1f}));
     const auto slices_png = beside(rules_path, "_slices.png");
-    write_png(slices_png, contact_sheet(tiles, static_cast<std::uint32_t>(tiles.size())));
+    std::vector<std::string> slice_names;
+    for (const auto k : labels->slices.slices) slice_names.push_back("slice " + std::to_string(k));
+    write_png(slices_png, labelled_sheet(tiles, static_cast<std::uint32_t>(tiles.size()), slice_names));
     const auto fitness_png = beside(rules_path, "_fitness.png");
     write_png(fitness_png, line_plot({{r.ga.fitness_curve, {0.8f, 0.2f, 0.1f}}, {r.ga.mean_curve, {0.2f, 0.4f, 0.8f}}}, 480, 240));
     written.insert(written.end(), {slices_png.string(), fitness_png.string()});
@@ -329,10 +331,10 @@ int rules_apply(std::vector<std::string> argv, const GlobalOptions& global) {
     int max_count = 1;
     for (const auto i : slice_voxels(volume.dims, axis, {slice})) max_count = std::max<int>(max_count, r.counts[i]);
     const auto steps_png = beside(out_path, "_refinement.png");
-    write_png(steps_png, contact_sheet({slice_counts(r.counts, volume.dims, axis, slice, max_count), slice_counts(r.refinement.thresholded, volume.dims, axis, slice, max_count),
-                                        slice_counts(r.refinement.selected2d, volume.dims, axis, slice, max_count),
-                                        slice_counts(r.refinement.refined, volume.dims, axis, slice, max_count)},
-                                       4));
+    write_png(steps_png, labelled_sheet({slice_counts(r.counts, volume.dims, axis, slice, max_count), slice_counts(r.refinement.thresholded, volume.dims, axis, slice, max_count),
+                                         slice_counts(r.refinement.selected2d, volume.dims, axis, slice, max_count),
+                                         slice_counts(r.refinement.refined, volume.dims, axis, slice, max_count)},
+                                        4, {"n_fs", "thresholded", "2-D selection", "refined"}));
     written.push_back(steps_png.string());
     report.stage("images");
     if (render_out) {
@@ -340,7 +342,8 @@ int rules_apply(std::vector<std::string> argv, const GlobalOptions& global) {
         s.width = size[0];
         s.height = size[1];
         const std::vector<float> m = enhancement_multiplier(r.refinement.refined, k, context);
-        write_png(*render_out, contact_sheet({render_with_multiplier(ctx, volume, tf, nullptr, s, camera), render_with_multiplier(ctx, volume, tf, &m, s, camera)}, 2));
+        write_png(*render_out, labelled_sheet({render_with_multiplier(ctx, volume, tf, nullptr, s, camera), render_with_multiplier(ctx, volume, tf, &m, s, camera)}, 2,
+                                              {"default opacity", "enhanced (eq. 5.3)"}));
         written.push_back(*render_out);
         report.stage("render");
     }

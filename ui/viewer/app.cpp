@@ -294,9 +294,9 @@ void App::edit_clusters(const std::optional<Requests::ClusterWeight>& weight, co
 }
 
 void App::collect_cluster_edit() {
-    if (!cluster_job_ || !cluster_job_->finished()) return;
-    const std::string error = cluster_job_->error();
-    cluster_job_.reset();
+    const std::optional<std::string> done = take_finished(cluster_job_);
+    if (!done) return;
+    const std::string& error = *done;
     const std::shared_ptr<ClusterEdit> edit = std::move(cluster_edit_);
     ClusterView& cv = state_.clusters;
     if (!error.empty() || !edit || !cv.session) {
@@ -381,9 +381,9 @@ void App::start_rules(const std::optional<std::string>& template_path) {
 }
 
 void App::collect_rules() {
-    if (!rules_job_ || !rules_job_->finished()) return;
-    const std::string error = rules_job_->error();
-    rules_job_.reset();
+    const std::optional<std::string> done = take_finished(rules_job_);
+    if (!done) return;
+    const std::string& error = *done;
     const std::shared_ptr<RulesOutcome> out = std::move(rules_outcome_);
     if (!error.empty() || !out || !out->applied) {
         set_status("rules: " + (error.empty() ? std::string("nothing came back") : error), error != "cancelled");

@@ -5,7 +5,9 @@
 // copies, or stop the job (destroy it) before changing what it reads.
 #include <atomic>
 #include <functional>
+#include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -36,5 +38,9 @@ private:
     std::atomic<bool> cancel_{false}, finished_{false};
     std::thread thread_;  // last: started once the rest exists
 };
+
+/// Once `job` has finished: destroys it and returns its error ("" when the work returned);
+/// nullopt while it runs or when there is none.
+std::optional<std::string> take_finished(std::unique_ptr<WorkerJob>& job);
 
 }  // namespace vistf::viewer
