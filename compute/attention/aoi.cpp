@@ -172,4 +172,16 @@ std::string ranking_markdown(const std::vector<RankedVisualization>& rows) {
     return s.str();
 }
 
+Map aoi_outlines(const std::vector<Aoi>& aois, int width, int height) {
+    Map out(width, height);
+    for (const auto& aoi : aois) {
+        const Map inside = rasterize(aoi, width, height);
+        const auto in = [&](int x, int y) { return x >= 0 && y >= 0 && x < width && y < height && inside.at(x, y) > 0; };
+        for (int y = 0; y < height; ++y)
+            for (int x = 0; x < width; ++x)
+                if (in(x, y) && !(in(x - 1, y) && in(x + 1, y) && in(x, y - 1) && in(x, y + 1))) out.at(x, y) = 1;
+    }
+    return out;
+}
+
 }  // namespace vistf::attention

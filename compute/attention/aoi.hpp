@@ -42,6 +42,10 @@ std::vector<Aoi> read_aois(const std::filesystem::path& path);
 /// another size or the AOI covers no pixel.
 Map rasterize(const Aoi& aoi, int width, int height);
 
+/// 1 on each AOI's outline (its pixels with a 4-neighbour outside it, or on the image's
+/// edge), 0 elsewhere: what overlays draw the AOIs with.
+Map aoi_outlines(const std::vector<Aoi>& aois, int width, int height);
+
 struct AoiAttention {
     std::string name;
     double importance = 1, ap = 0;

@@ -2,52 +2,78 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "engine/render/plot.hpp"
+#include "engine/render/text.hpp"
 
 namespace vistf {
 
 namespace {
 
+// The log IGM histogram, each bin tinted by its colour segment (pale where few voxels fall,
+// strong where many), the segments' boundaries closed and dark, a cross on each centroid, and
+// axes with the intensity and gradient-magnitude values.
 RgbaImage segmented_histogram(const IgmHistogram& h, const ColorTf& colors) {
     const int w = h.intensity_bins, ht = h.gradient_bins, scale = 2;
-    double top = 0;
-    for (double c : h.counts) top = std::max(top, std::log1p(c));
+    const bool text = has_font();
+    const int left = text ? 52 : 0, bottom = text ? 34 : 0, top = text ? 22 : 0, right = text ? 10 : 0;
+    double peak = 0;
+    for (double c : h.counts) peak = std::max(peak, std::log1p(c));
     RgbaImage img;
-    img.width = static_cast<std::uint32_t>(w * scale);
-    img.height = static_cast<std::uint32_t>(ht * scale);
+    img.width = static_cast<std::uint32_t>(w * scale + left + right);
+    img.height = static_cast<std::uint32_t>(ht * scale + top + bottom);
     img.rgba.assign(4 * std::size_t{img.width} * img.height, 1.0f);
     const auto& labels = colors.segmentation.labels;
+    const auto label = [&](int x, int y) { return x < 0 || y < 0 || x >= w || y >= ht ? -1 : labels[static_cast<std::size_t>(y) * w + x]; };
+    const auto set = [&](int x, int y, const std::array<float, 3>& c) {  // bin (x, y), gradient upwards
+        for (int dy = 0; dy < scale; ++dy)
+            for (int dx = 0; dx < scale; ++dx) {
+                float* px = &img.rgba[4 * ((static_cast<std::size_t>(top) + static_cast<std::size_t>(ht - 1 - y) * scale + dy) * img.width + static_cast<std::size_t>(left) +
+                                           static_cast<std::size_t>(x) * scale + dx)];
+                std::copy(c.begin(), c.end(), px);
+            }
+    };
     for (int y = 0; y < ht; ++y)
         for (int x = 0; x < w; ++x) {
             const std::size_t i = static_cast<std::size_t>(y) * w + x;
-            const float grey = top > 0 ? static_cast<float>(1.0 - std::log1p(h.counts[i]) / top) : 1.0f;
-            std::array<float, 3> c{grey, grey, grey};
+            const float density = peak > 0 ? static_cast<float>(std::log1p(h.counts[i]) / peak) : 0.0f;
             const int l = labels[i];
-            // A boundary between two segments (not the fringe against empty bins).
-            auto other = [&](std::size_t j) { return labels[j] >= 0 && labels[j] != l; };
-            const bool edge = l >= 0 && ((x + 1 < w && other(i + 1)) || (y + 1 < ht && other(i + static_cast<std::size_t>(w))));
-            if (edge)
-                for (int k = 0; k < 3; ++k) c[k] = static_cast<float>(colors.rgb[static_cast<std::size_t>(l)][k] * 0.8);
-            // Gradient magnitude upwards: image row 0 is the top gradient bin.
-            for (int dy = 0; dy < scale; ++dy)
-                for (int dx = 0; dx < scale; ++dx) {
-                    float* px = &img.rgba[4 * ((static_cast<std::size_t>(ht - 1 - y) * scale + dy) * img.width + static_cast<std::size_t>(x) * scale + dx)];
-                    px[0] = c[0];
-                    px[1] = c[1];
-                    px[2] = c[2];
-                }
+            std::array<float, 3> c{1 - density, 1 - density, 1 - density};
+            if (l >= 0 && h.counts[i] > 0) {
+                const float t = 0.25f + 0.65f * density;
+                for (int k = 0; k < 3; ++k) c[static_cast<std::size_t>(k)] = 1 - t + t * static_cast<float>(colors.rgb[static_cast<std::size_t>(l)][static_cast<std::size_t>(k)]);
+            }
+            // A boundary between two segments on any side (not the fringe against empty bins).
+            const auto other = [&](int lx, int ly) { const int o = label(lx, ly); return o >= 0 && o != l; };
+            if (l >= 0 && (other(x + 1, y) || other(x - 1, y) || other(x, y + 1) || other(x, y - 1))) c = {0.12f, 0.12f, 0.12f};
+            set(x, y, c);
         }
-    for (const auto& cen : colors.centroids)  // a dark cross on each centroid
+    for (const auto& cen : colors.centroids)  // a red cross on each centroid
         for (int d = -4; d <= 4; ++d)
             for (const auto& [dx, dy] : {std::pair{d, 0}, std::pair{0, d}}) {
-                const int x = static_cast<int>(cen[0] * scale) + dx, y = static_cast<int>((ht - cen[1]) * scale) + dy;
+                const int x = left + static_cast<int>(cen[0] * scale) + dx, y = top + static_cast<int>((ht - cen[1]) * scale) + dy;
                 if (x < 0 || y < 0 || x >= static_cast<int>(img.width) || y >= static_cast<int>(img.height)) continue;
                 float* px = &img.rgba[4 * (static_cast<std::size_t>(y) * img.width + static_cast<std::size_t>(x))];
                 px[0] = 0.8f;
                 px[1] = 0.0f;
                 px[2] = 0.0f;
             }
+    if (!text) return img;
+    const std::array<float, 3> ink{0.15f, 0.15f, 0.15f};
+    const float px = 11;
+    char buf[32];
+    for (int k = 0; k <= 4; ++k) {
+        const int x = left + w * scale * k / 4, y = top + ht * scale - ht * scale * k / 4;
+        std::snprintf(buf, sizeof buf, "%.4g", h.intensity_range.min + (h.intensity_range.max - h.intensity_range.min) * k / 4);
+        const int tw = text_width(buf, px);
+        draw_text(img, std::clamp(x - tw / 2, 0, static_cast<int>(img.width) - tw), top + ht * scale + 3, buf, px, ink);
+        std::snprintf(buf, sizeof buf, "%.3g", h.gradient_max * k / 4);
+        draw_text(img, left - 4 - text_width(buf, px), std::clamp(y - 7, 0, static_cast<int>(img.height) - 12), buf, px, ink);
+    }
+    const char* xl = "intensity";
+    draw_text(img, left + (w * scale - text_width(xl, px)) / 2, top + ht * scale + 18, xl, px, ink);
+    draw_text(img, left + 4, 3, "gradient magnitude (upwards)", px, ink);
     return img;
 }
 
@@ -63,14 +89,20 @@ AutoTfDiagnostics auto_tf_diagnostics(const AutoTfResult& r) {
     AutoTfDiagnostics d;
     d.histogram = segmented_histogram(r.histograms.colour, r.colors);
     if (!r.newton) return d;
-    // Target (black), observed before (blue) and after (red).
-    d.visibility = line_plot({{intensity_marginal(r.q), {0, 0, 0}},
-                              {intensity_marginal(r.newton->initial_visibility.distribution()), {0.2f, 0.35f, 0.9f}},
-                              {intensity_marginal(r.newton->final_visibility.distribution()), {0.85f, 0.15f, 0.1f}}},
-                             512, 256);
+    // Target (black), observed before (blue) and after (red). The scale is clipped above the
+    // target and the result, so that the "before" spike does not flatten them.
+    const std::vector<double> target = intensity_marginal(r.q), before = intensity_marginal(r.newton->initial_visibility.distribution()),
+                              after = intensity_marginal(r.newton->final_visibility.distribution());
+    double top = 0;
+    for (const auto* s : {&target, &after})
+        for (double v : *s) top = std::max(top, v);
+    PlotLabels vis{"visibility by intensity (clipped at 1.3 x target and after)", "intensity bin", "visibility", 0, static_cast<double>(target.size() - 1)};
+    d.visibility = line_plot({{target, {0, 0, 0}, "target"}, {before, {0.2f, 0.35f, 0.9f}, "before"}, {after, {0.85f, 0.15f, 0.1f}, "after"}}, 560, 300, 0.0,
+                             std::max(1.3 * top, 1e-9), vis);
     double jmax = 0;
     for (double v : r.newton->js_divergence) jmax = std::max(jmax, v);
-    d.convergence = line_plot({{r.newton->js_divergence, {0.85f, 0.15f, 0.1f}}}, 400, 200, 0.0, std::max(jmax, 1e-6));
+    PlotLabels conv{"convergence", "Newton evaluation", "D_JS"};
+    d.convergence = line_plot({{r.newton->js_divergence, {0.85f, 0.15f, 0.1f}, "D_JS"}}, 440, 240, 0.0, std::max(jmax, 1e-6), conv);
     return d;
 }
 

@@ -85,18 +85,14 @@ int text_width(std::string_view text, float pixels) {
     return static_cast<int>(std::ceil(w));
 }
 
-void draw_label(RgbaImage& image, int x, int y, std::string_view text, float pixels, std::array<float, 3> rgb) {
+void draw_text(RgbaImage& image, int x, int y, std::string_view text, float pixels, std::array<float, 3> rgb) {
     const Font& f = font();
     if (!f.ok || text.empty()) return;
     const float scale = stbtt_ScaleForPixelHeight(&f.info, pixels);
     int ascent = 0, descent = 0, gap = 0;
     stbtt_GetFontVMetrics(&f.info, &ascent, &descent, &gap);
-    const int pad = std::max(1, static_cast<int>(pixels / 6));
-    const int box_w = text_width(text, pixels) + 2 * pad, box_h = static_cast<int>(std::ceil((ascent - descent) * scale)) + 2 * pad;
-    for (int yy = 0; yy < box_h; ++yy)
-        for (int xx = 0; xx < box_w; ++xx) blend(image, x + xx, y + yy, {0, 0, 0}, 0.55f);
-    const int baseline = y + pad + static_cast<int>(std::lround(ascent * scale));
-    float pen = static_cast<float>(x + pad);
+    const int baseline = y + static_cast<int>(std::lround(ascent * scale));
+    float pen = static_cast<float>(x);
     const std::vector<int> cps = code_points(text);
     for (std::size_t i = 0; i < cps.size(); ++i) {
         int w = 0, h = 0, xoff = 0, yoff = 0;
@@ -110,6 +106,19 @@ void draw_label(RgbaImage& image, int x, int y, std::string_view text, float pix
         pen += advance * scale;
         if (i + 1 < cps.size()) pen += scale * static_cast<float>(stbtt_GetCodepointKernAdvance(&f.info, cps[i], cps[i + 1]));
     }
+}
+
+void draw_label(RgbaImage& image, int x, int y, std::string_view text, float pixels, std::array<float, 3> rgb) {
+    const Font& f = font();
+    if (!f.ok || text.empty()) return;
+    const float scale = stbtt_ScaleForPixelHeight(&f.info, pixels);
+    int ascent = 0, descent = 0, gap = 0;
+    stbtt_GetFontVMetrics(&f.info, &ascent, &descent, &gap);
+    const int pad = std::max(1, static_cast<int>(pixels / 6));
+    const int box_w = text_width(text, pixels) + 2 * pad, box_h = static_cast<int>(std::ceil((ascent - descent) * scale)) + 2 * pad;
+    for (int yy = 0; yy < box_h; ++yy)
+        for (int xx = 0; xx < box_w; ++xx) blend(image, x + xx, y + yy, {0, 0, 0}, 0.55f);
+    draw_text(image, x + pad, y + pad, text, pixels, rgb);
 }
 
 }  // namespace vistf

@@ -14,8 +14,10 @@ namespace vistf {
 bool has_font();
 /// Width in pixels of `text` (UTF-8) at `pixels` high; 0 without a font.
 int text_width(std::string_view text, float pixels);
-/// Draws `text` (UTF-8) with its box's top-left corner at (x, y), `pixels` high, in `rgb`,
-/// over a translucent dark box so that it reads on any picture; clipped to the image.
+/// Draws `text` (UTF-8) with its line's top-left corner at (x, y), `pixels` high, in `rgb`;
+/// clipped to the image.
+void draw_text(RgbaImage& image, int x, int y, std::string_view text, float pixels, std::array<float, 3> rgb);
+/// The same over a translucent dark box (its corner at x, y), so that it reads on any picture.
 void draw_label(RgbaImage& image, int x, int y, std::string_view text, float pixels, std::array<float, 3> rgb = {1, 1, 1});
 
 }  // namespace vistf

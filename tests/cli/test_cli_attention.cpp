@@ -127,8 +127,13 @@ TEST(CliAttention, EyelinkFixtureAoiAndRank) {
 
     // Drawn at twice the size from the screen's corner: screen (x, y) is stimulus (x, y) / 2.
     const auto k = run_vistf("attention rank " + fix + " --stimulus-offset 0,0 --stimulus-scale 2 --images " + q(dir / "a.png") + " " + q(dir / "b.png") + " --aoi " + q(dir / "aoi.json") +
-                             " --csv " + q(dir / "rank.csv") + " --markdown " + q(dir / "rank.md") + " --report " + q(dir / "k.json"));
+                             " --csv " + q(dir / "rank.csv") + " --markdown " + q(dir / "rank.md") + " --report " + q(dir / "k.json") + " --overlays " + q(dir));
     ASSERT_EQ(k.code, 0) << k.err;
+    // The overlays draw the AOIs scored: their outlines white over the grey stimulus.
+    const attention::RgbImage over = attention::read_rgb_image(dir / "b_attention.png");
+    std::size_t white = 0;
+    for (std::size_t i = 0; i < over.rgb.size(); i += 3) white += over.rgb[i] == 1.0f && over.rgb[i + 1] == 1.0f && over.rgb[i + 2] == 1.0f;
+    EXPECT_GT(white, 200u);  // a circle of radius 20 and a 40 x 40 square
     const auto kj = report(dir / "k.json");
     ASSERT_EQ(kj["ranking"].size(), 2u);
     EXPECT_NE(kj["ranking"][0]["image"].get<std::string>().find("a.png"), std::string::npos);  // a: fixation on the centre AOI

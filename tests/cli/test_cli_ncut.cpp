@@ -25,9 +25,17 @@ TEST(CliNcut, SegmentsACsvMapAndReports) {
         csv << "\n";
     }
     csv.close();
-    const auto r = run_vistf("ncut " + q(dir / "map.csv") + " --k 2 -o " + q(dir / "labels.png") + " --report " + q(dir / "r.json"));
+    const auto r = run_vistf("ncut " + q(dir / "map.csv") + " --k 2 -o " + q(dir / "labels.png") + " --overlay " + q(dir / "over.png") + " --report " + q(dir / "r.json"));
     ASSERT_EQ(r.code, 0) << r.err;
     const auto j = nlohmann::json::parse(test::slurp(dir / "r.json"));
+    // The overlay: the map in grey, the cut between the halves (x = 14 | 15) in red, closed.
+    std::uint32_t ow = 0, oh = 0;
+    const auto over = read_png_rgba(dir / "over.png", ow, oh);
+    ASSERT_EQ(ow, 30u);
+    for (std::uint32_t y = 0; y < 20; ++y)
+        for (std::uint32_t x : {14u, 15u}) EXPECT_EQ(over[4 * (y * 30 + x)], 230) << x << ", " << y;
+    EXPECT_EQ(over[4 * (5 * 30 + 3)], over[4 * (5 * 30 + 3) + 1]);  // grey away from the cut
+    EXPECT_EQ(j["outputs"].size(), 3u);
     EXPECT_EQ(j["segment_sizes"].size(), 2u);
     EXPECT_EQ(j["segment_sizes"][0].get<int>() + j["segment_sizes"][1].get<int>(), 600);
     for (const char* t : {"affinity", "eigen", "discretize", "refine", "total"}) EXPECT_TRUE(j["timings_s"].contains(t)) << t;

@@ -6,6 +6,7 @@
 
 #include "compute/autotf/auto_tf.hpp"
 #include "compute/autotf/diagnostics.hpp"
+#include "engine/render/text.hpp"
 #include "compute/visibility/visibility.hpp"
 #include "tests/support/gpu_env.hpp"
 #include "tests/support/phantoms.hpp"
@@ -56,7 +57,8 @@ TEST_F(GpuTest, AutoTfPipelineReportsItsStagesInOrder) {
     EXPECT_EQ(r.tf.provenance["parameters"]["target"], "int");
     const AutoTfDiagnostics d = auto_tf_diagnostics(r);
     EXPECT_TRUE(d.visibility && d.convergence);
-    EXPECT_EQ(d.histogram.width, 2 * kAutoTfIntensityBins);
+    // Two pixels per bin, and with a font the axes' margins (52 left, 10 right).
+    EXPECT_EQ(d.histogram.width, 2 * kAutoTfIntensityBins + (has_font() ? 62u : 0u));
 }
 
 TEST_F(GpuTest, AutoTfPipelineEqualsTheStepsByHand) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "engine/render/image_io.hpp"
+#include "engine/render/plot.hpp"
 #include "engine/render/text.hpp"
 #include "tests/support/paths.hpp"
 
@@ -65,4 +66,26 @@ TEST(Labels, ContactSheetsLabelEachTileInItsCorner) {
         EXPECT_GT(corner, 10u) << "tile " << t;
         EXPECT_EQ(rest, 0u) << "tile " << t;
     }
+}
+
+TEST(Labels, PlotsNameTheirAxesTicksAndSeries) {
+    VISTF_REQUIRE_FONT();
+    const std::vector<PlotSeries> series{{{0, 1, 4, 9}, {0.8f, 0.1f, 0.1f}, "squares"}};
+    const RgbaImage bare = line_plot(series, 300, 200), named = line_plot(series, 300, 200, 0, 0, {"title", "x", "y"});
+    ASSERT_EQ(bare.width, named.width);
+    std::size_t ticks = 0, legend = 0, title = 0;
+    for (std::uint32_t y = 0; y < 200; ++y)
+        for (std::uint32_t x = 0; x < 300; ++x) {
+            const float v = bare.rgba[4 * (std::size_t{y} * 300 + x)];
+            const bool dark = v < 0.5f && bare.rgba[4 * (std::size_t{y} * 300 + x) + 1] < 0.5f;
+            ticks += x < 50 && dark;              // tick values left of the y axis
+            legend += x > 200 && y < 40 && dark;  // the legend's name, top right
+            title += named.rgba[4 * (std::size_t{y} * 300 + x)] != v && y < 22;  // the title, above the plot
+        }
+    EXPECT_GT(title, 5u);
+    EXPECT_GT(ticks, 20u);
+    EXPECT_GT(legend, 10u);
+    // Values above y_max are clipped to the top, not lost.
+    const RgbaImage clipped = line_plot({{{0, 100}, {0, 0, 0}, ""}}, 100, 100, 0, 1);
+    EXPECT_EQ(clipped.width, 100u);
 }

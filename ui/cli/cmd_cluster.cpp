@@ -202,7 +202,8 @@ int cmd_cluster(std::vector<std::string> argv, const GlobalOptions& global) {
     for (const auto& [suffix, image] :
          {std::pair{std::string("_umatrix.png"), u_matrix_image(r.u_matrix, r.neuron_cluster, m, scale)},
           std::pair{std::string("_som.png"), som_cluster_image(r.neuron_cluster, styles, m, scale)},
-          std::pair{std::string("_som_convergence.png"), line_plot({{r.training.quantization_per_epoch, {0.1f, 0.3f, 0.8f}}}, 480, 240)}}) {
+          std::pair{std::string("_som_convergence.png"), line_plot({{r.training.quantization_per_epoch, {0.1f, 0.3f, 0.8f}, "quantisation error"}}, 520, 280, 0, 0,
+                                                                               {"SOM training", "epoch", "mean distance to the BMU"})}}) {
         const auto path = beside(session_path, suffix);
         write_png(path, image);
         written.push_back(path.string());

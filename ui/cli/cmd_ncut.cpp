@@ -1,6 +1,7 @@
 // `vistf ncut MAP --k K -o labels.png`: normalized-cut segmentation of a 2-D map, and
 // `vistf igm-histogram FILE -o hist.npy`: the log IGM histogram of a volume, the map the
 // colour TF segments.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -43,6 +44,7 @@ const char* const kNcutHelp =
     "  --no-refine            skip the greedy refinement of the labels on the graph\n"
     "  --mask FILE            a map of the same size; pixels <= 0 there are left out\n"
     "  --seed N               seed of the random choices (default 0)\n"
+    "  --overlay OUT.png      the input map in grey with the segments' boundaries in red\n"
     "Graph: pixels at 0 < distance <= R are joined (no self-loops) by\n"
     "  w = exp(-(F_i - F_j)^2 / sigma_i^2) * exp(-d^2 / sigma_x^2).\n"
     "Parts of the graph under 1% of its volume (lone pixels, islands of a masked map) do not\n"
@@ -101,6 +103,31 @@ void write_label_png(const std::filesystem::path& path, int w, int h, const std:
     write_png(path, static_cast<std::uint32_t>(w), static_cast<std::uint32_t>(h), rgba);
 }
 
+// The input map in grey (its range stretched to black..white) with every boundary between
+// two segments in red, closed on all four sides: where the cut fell on what was cut.
+void write_overlay_png(const std::filesystem::path& path, const io::Map2D& map, const std::vector<int>& labels) {
+    const int w = map.width, h = map.height;
+    double lo = 1e300, hi = -1e300;
+    for (double v : map.values)
+        if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
+    const double span = hi > lo ? hi - lo : 1.0;
+    const auto label = [&](int x, int y) { return x < 0 || y < 0 || x >= w || y >= h ? -1 : labels[static_cast<std::size_t>(y) * w + x]; };
+    std::vector<std::uint8_t> rgba(4 * static_cast<std::size_t>(w) * h, 255);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const std::size_t i = static_cast<std::size_t>(y) * w + x;
+            const int l = labels[i];
+            const auto other = [&](int ox, int oy) { const int o = label(ox, oy); return o >= 0 && o != l; };
+            const bool edge = l >= 0 && (other(x + 1, y) || other(x - 1, y) || other(x, y + 1) || other(x, y - 1));
+            const double v = std::isfinite(map.values[i]) ? (map.values[i] - lo) / span : 0.0;
+            const auto grey = static_cast<std::uint8_t>(std::lround(std::clamp(v, 0.0, 1.0) * 255));
+            rgba[4 * i] = edge ? 230 : grey;
+            rgba[4 * i + 1] = edge ? 30 : grey;
+            rgba[4 * i + 2] = edge ? 30 : grey;
+        }
+    write_png(path, static_cast<std::uint32_t>(w), static_cast<std::uint32_t>(h), rgba);
+}
+
 }  // namespace
 
 int cmd_ncut(std::vector<std::string> argv, const GlobalOptions& global) {
@@ -133,11 +160,12 @@ int cmd_ncut(std::vector<std::string> argv, const GlobalOptions& global) {
     if (args.flag("--no-refine")) p.refine = false;
     const auto mask_path = args.value("--mask");
     const auto out = args.value("-o");
+    const auto overlay = args.value("--overlay");
     const auto files = args.positionals();
     args.finish();
     if (files.size() != 1) throw UsageError("ncut takes exactly one MAP (see vistf ncut --help)");
     if (!out) throw UsageError("ncut needs -o LABELS.png");
-    check_outputs({{"-o", out, {".png"}}}, {files[0]});
+    check_outputs({{"-o", out, {".png"}}, {"--overlay", overlay, {".png"}}}, {files[0]});
     const std::filesystem::path out_png(*out);
     std::error_code ec;
 
@@ -162,6 +190,7 @@ int cmd_ncut(std::vector<std::string> argv, const GlobalOptions& global) {
     report.stage("segment");
     write_label_png(out_png, map.width, map.height, res.labels);
     io::write_label_csv(csv, map.width, map.height, res.labels);
+    if (overlay) write_overlay_png(*overlay, map, res.labels);
     tell(global, "wrote %s and %s: %zu segments, Ncut %.6g (eigen %.3f s by %s, discretize %.3f s, refine %.3f s)\n", out_png.c_str(),
          csv.c_str(), res.segment_sizes.size(), res.ncut_value, res.timings_s.eigen, eigen_method_name(res.eigen_method),
          res.timings_s.discretize, res.timings_s.refine);
@@ -200,6 +229,7 @@ int cmd_ncut(std::vector<std::string> argv, const GlobalOptions& global) {
     j["refine_passes"] = res.refine_passes;
     j["invalid_pixels"] = res.invalid_pixels;
     j["outputs"] = {out_png.string(), csv.string()};
+    if (overlay) j["outputs"].push_back(*overlay);
     report.write();
     // The algorithm's own stage times (the report's stage clock measured read + segment).
     nlohmann::json t = {{"affinity", res.timings_s.affinity}, {"eigen", res.timings_s.eigen},

@@ -223,7 +223,8 @@ int rules_learn(std::vector<std::string> argv, const GlobalOptions& global) {
     for (const auto k : labels->slices.slices) slice_names.push_back("slice " + std::to_string(k));
     write_png(slices_png, labelled_sheet(tiles, static_cast<std::uint32_t>(tiles.size()), slice_names));
     const auto fitness_png = beside(rules_path, "_fitness.png");
-    write_png(fitness_png, line_plot({{r.ga.fitness_curve, {0.8f, 0.2f, 0.1f}}, {r.ga.mean_curve, {0.2f, 0.4f, 0.8f}}}, 480, 240));
+    write_png(fitness_png, line_plot({{r.ga.fitness_curve, {0.8f, 0.2f, 0.1f}, "best"}, {r.ga.mean_curve, {0.2f, 0.4f, 0.8f}, "population mean"}}, 520, 280, 0, 0,
+                                     {"GA fitness (eq. 5.2)", "generation", "fitness"}));
     written.insert(written.end(), {slices_png.string(), fitness_png.string()});
     for (const auto& w : written) tell(global, "wrote %s\n", w.c_str());
     tell(global, "%zu rules of %zu candidates, fitness %.4f after %d generations\n", tm.rules.size(), r.candidates, r.ga.best_fitness, r.ga.generations);

@@ -40,15 +40,9 @@ Pixels attention_picture(const attention::RgbImage& stimulus, const attention::M
         for (std::size_t k = 0; k < 3; ++k) p.rgba[4 * i + k] = static_cast<std::uint8_t>(std::lround(std::clamp(heat.rgb[3 * i + k], 0.0f, 1.0f) * 255));
         p.rgba[4 * i + 3] = 255;
     }
-    // An AOI's outline: its pixels with a 4-neighbour outside it (or at the image's edge).
-    for (const auto& aoi : aois) {
-        const attention::Map inside = attention::rasterize(aoi, heat.width, heat.height);
-        const auto in = [&](int x, int y) { return x >= 0 && y >= 0 && x < heat.width && y < heat.height && inside.at(x, y) > 0; };
-        for (int y = 0; y < heat.height; ++y)
-            for (int x = 0; x < heat.width; ++x)
-                if (in(x, y) && !(in(x - 1, y) && in(x + 1, y) && in(x, y - 1) && in(x, y + 1)))
-                    std::fill_n(p.rgba.begin() + static_cast<std::ptrdiff_t>(4 * (std::size_t(y) * p.width + std::size_t(x))), 3, std::uint8_t{255});
-    }
+    const attention::Map outline = attention::aoi_outlines(aois, heat.width, heat.height);
+    for (std::size_t i = 0; i < outline.size(); ++i)
+        if (outline.v[i] > 0) std::fill_n(p.rgba.begin() + static_cast<std::ptrdiff_t>(4 * i), 3, std::uint8_t{255});
     return p;
 }
 
