@@ -9,13 +9,10 @@
 
 namespace vistf {
 
-namespace {
-
-// The log IGM histogram, each bin tinted by its colour segment (pale where few voxels fall,
-// strong where many), the segments' boundaries closed and dark, a cross on each centroid, and
-// axes with the intensity and gradient-magnitude values.
-RgbaImage segmented_histogram(const IgmHistogram& h, const ColorTf& colors) {
-    const int w = h.intensity_bins, ht = h.gradient_bins, scale = 2;
+// Each bin tinted by its colour segment: pale where few voxels fall, strong where many.
+RgbaImage histogram_picture(const IgmHistogram& h, const ColorTf* colors, int scale) {
+    const int w = h.intensity_bins, ht = h.gradient_bins;
+    scale = std::max(scale, 1);
     const bool text = has_font();
     const int left = text ? 52 : 0, bottom = text ? 34 : 0, top = text ? 22 : 0, right = text ? 10 : 0;
     double peak = 0;
@@ -24,8 +21,9 @@ RgbaImage segmented_histogram(const IgmHistogram& h, const ColorTf& colors) {
     img.width = static_cast<std::uint32_t>(w * scale + left + right);
     img.height = static_cast<std::uint32_t>(ht * scale + top + bottom);
     img.rgba.assign(4 * std::size_t{img.width} * img.height, 1.0f);
-    const auto& labels = colors.segmentation.labels;
-    const auto label = [&](int x, int y) { return x < 0 || y < 0 || x >= w || y >= ht ? -1 : labels[static_cast<std::size_t>(y) * w + x]; };
+    static const std::vector<int> none;
+    const std::vector<int>& labels = colors && colors->segmentation.labels.size() == h.counts.size() ? colors->segmentation.labels : none;
+    const auto label = [&](int x, int y) { return x < 0 || y < 0 || x >= w || y >= ht || labels.empty() ? -1 : labels[static_cast<std::size_t>(y) * w + x]; };
     const auto set = [&](int x, int y, const std::array<float, 3>& c) {  // bin (x, y), gradient upwards
         for (int dy = 0; dy < scale; ++dy)
             for (int dx = 0; dx < scale; ++dx) {
@@ -38,18 +36,18 @@ RgbaImage segmented_histogram(const IgmHistogram& h, const ColorTf& colors) {
         for (int x = 0; x < w; ++x) {
             const std::size_t i = static_cast<std::size_t>(y) * w + x;
             const float density = peak > 0 ? static_cast<float>(std::log1p(h.counts[i]) / peak) : 0.0f;
-            const int l = labels[i];
+            const int l = label(x, y);
             std::array<float, 3> c{1 - density, 1 - density, 1 - density};
             if (l >= 0 && h.counts[i] > 0) {
                 const float t = 0.25f + 0.65f * density;
-                for (int k = 0; k < 3; ++k) c[static_cast<std::size_t>(k)] = 1 - t + t * static_cast<float>(colors.rgb[static_cast<std::size_t>(l)][static_cast<std::size_t>(k)]);
+                for (int k = 0; k < 3; ++k) c[static_cast<std::size_t>(k)] = 1 - t + t * static_cast<float>(colors->rgb[static_cast<std::size_t>(l)][static_cast<std::size_t>(k)]);
             }
             // A boundary between two segments on any side (not the fringe against empty bins).
             const auto other = [&](int lx, int ly) { const int o = label(lx, ly); return o >= 0 && o != l; };
             if (l >= 0 && (other(x + 1, y) || other(x - 1, y) || other(x, y + 1) || other(x, y - 1))) c = {0.12f, 0.12f, 0.12f};
             set(x, y, c);
         }
-    for (const auto& cen : colors.centroids)  // a red cross on each centroid
+    for (const auto& cen : colors ? colors->centroids : std::vector<std::array<double, 2>>{})  // a red cross on each centroid
         for (int d = -4; d <= 4; ++d)
             for (const auto& [dx, dy] : {std::pair{d, 0}, std::pair{0, d}}) {
                 const int x = left + static_cast<int>(cen[0] * scale) + dx, y = top + static_cast<int>((ht - cen[1]) * scale) + dy;
@@ -77,8 +75,6 @@ RgbaImage segmented_histogram(const IgmHistogram& h, const ColorTf& colors) {
     return img;
 }
 
-}  // namespace
-
 std::vector<double> intensity_marginal(const std::vector<double>& p, std::size_t intensity_bins) {
     std::vector<double> m(intensity_bins, 0.0);
     for (std::size_t b = 0; b < p.size(); ++b) m[b % intensity_bins] += p[b];
@@ -87,7 +83,7 @@ std::vector<double> intensity_marginal(const std::vector<double>& p, std::size_t
 
 AutoTfDiagnostics auto_tf_diagnostics(const AutoTfResult& r) {
     AutoTfDiagnostics d;
-    d.histogram = segmented_histogram(r.histograms.colour, r.colors);
+    d.histogram = histogram_picture(r.histograms.colour, &r.colors);
     if (!r.newton) return d;
     // Target (black), observed before (blue) and after (red). The scale is clipped above the
     // target and the result, so that the "before" spike does not flatten them.

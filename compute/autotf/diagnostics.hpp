@@ -16,6 +16,13 @@ struct AutoTfDiagnostics {
 
 AutoTfDiagnostics auto_tf_diagnostics(const AutoTfResult& result);
 
+/// The log IGM histogram as a picture: density dark on white, gradient magnitude upwards,
+/// `scale` pixels per bin, axes with the intensity and gradient values when a font is found.
+/// With `colors` (of the same grid), each bin is tinted by its segment, the segments'
+/// boundaries are closed and dark, and a cross marks each centroid. `vistf igm-histogram
+/// --png` and auto-tf's `_histogram.png` are both this picture.
+RgbaImage histogram_picture(const IgmHistogram& h, const ColorTf* colors = nullptr, int scale = 2);
+
 /// Sum over gradient bins of a distribution over intensity x gradient bins (intensity fastest).
 std::vector<double> intensity_marginal(const std::vector<double>& p, std::size_t intensity_bins = kAutoTfIntensityBins);
 

@@ -86,6 +86,11 @@ TEST(CliNcut, IgmHistogramOfAVolume) {
     double voxels = 0;
     for (float v : h.values) voxels += std::expm1(v);
     EXPECT_NEAR(voxels, 24.0, 1e-3);  // every voxel of the 4 x 3 x 2 fixture counted once
+    std::uint32_t pw = 0, ph = 0;
+    const auto png = read_png_rgba(dir / "h.png", pw, ph);
+    EXPECT_GE(pw, 32u);  // two pixels per bin, and the axes' margins when there is a font
+    EXPECT_GE(ph, 16u);
+    EXPECT_EQ(png.size(), 4u * pw * ph);
 }
 
 TEST(CliAutoTf, WritesATfAndReportsTheDivergence) {
@@ -102,6 +107,9 @@ TEST(CliAutoTf, WritesATfAndReportsTheDivergence) {
     EXPECT_TRUE(tf["provenance"].contains("parameters"));
     for (const char* image : {"tf_histogram.png", "tf_visibility.png", "tf_convergence.png"})
         EXPECT_TRUE(std::filesystem::exists(dir / image)) << image;
+    // One outputs list, as every command's report has: the TF and the pictures.
+    ASSERT_EQ(j["outputs"].size(), 4u);
+    EXPECT_EQ(j["outputs"][0], (dir / "tf.json").string());
     EXPECT_EQ(run_vistf("auto-tf " + q(test::corpus("good/sform.nii")) + " --target nope -o " + q(dir / "x.json")).code, 2);
     EXPECT_EQ(run_vistf("auto-tf " + q(test::corpus("good/sform.nii")) + " --prior-int 300 -o " + q(dir / "x.json")).code, 2);
     EXPECT_FALSE(std::filesystem::exists(dir / "x.json"));
@@ -115,6 +123,7 @@ TEST(CliAutoTf, CompareRendersTheSixVariants) {
     ASSERT_EQ(r.code, 0) << r.err;
     const auto j = nlohmann::json::parse(test::slurp(dir / "r.json"));
     ASSERT_EQ(j["compare"].size(), 6u);
+    EXPECT_EQ(j["outputs"], nlohmann::json::array({(dir / "sheet.png").string()}));
     const char* expected[] = {"int", "gmag", "occ-int", "occ-gmag", "prop-int", "prop-gmag"};
     for (std::size_t i = 0; i < 6; ++i) {
         EXPECT_EQ(j["compare"][i]["target"], expected[i]);

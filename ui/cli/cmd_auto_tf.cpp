@@ -103,6 +103,7 @@ int compare(const std::string& input, const DeviceVolume& volume, const AutoTfPa
     j["layout"] = "3 columns: int, gmag, occ-int / occ-gmag, prop-int, prop-gmag";
     j["exposure_gain"] = c.exposure_gain;
     j["output"] = out;
+    j["outputs"] = {out};  // every file written, as every command's report lists them
     report.write();
     return 0;
 }
@@ -169,6 +170,7 @@ int cmd_auto_tf(std::vector<std::string> argv, const GlobalOptions& global) {
         tell(global, "wrote %s\n", path.c_str());
     }
 
+    std::vector<std::string> rendered_files;
     if (render_out) {
         RenderSettings settings;
         settings.exposure = exposure;
@@ -178,6 +180,7 @@ int cmd_auto_tf(std::vector<std::string> argv, const GlobalOptions& global) {
         const std::filesystem::path rp(*render_out);
         const auto sheet = rp.parent_path() / (rp.stem().string() + "_views" + rp.extension().string());
         write_png(sheet, rendered.sheet);
+        rendered_files = {*render_out, sheet.string()};
         tell(global, "wrote %s and %s\n", render_out->c_str(), sheet.c_str());
         report.stage("render");
     }
@@ -195,6 +198,9 @@ int cmd_auto_tf(std::vector<std::string> argv, const GlobalOptions& global) {
     j["volume_uploads"] = device_volume.uploads();
     j["output"] = *out;
     j["images"] = images;
+    j["outputs"] = {*out};  // every file written, as every command's report lists them
+    for (const auto& f : images) j["outputs"].push_back(f);
+    for (const auto& f : rendered_files) j["outputs"].push_back(f);
     report.write();
     return 0;
 }

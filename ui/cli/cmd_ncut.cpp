@@ -8,6 +8,7 @@
 #include <fstream>
 #include <string>
 
+#include "compute/autotf/diagnostics.hpp"
 #include "compute/histogram/igm_histogram.hpp"
 #include "compute/ncut/ncut.hpp"
 #include "engine/io/map_io.hpp"
@@ -58,7 +59,9 @@ const char* const kIgmHelp =
     "usage: vistf igm-histogram FILE -o HIST.npy [--bins IxG] [--png HIST.png] [--report FILE.json]\n"
     "\n"
     "The IGM histogram of a volume: log(1 + voxel count) over intensity (columns, quantised over\n"
-    "the volume's range) x gradient magnitude (rows, over [0, robust maximum]). Default 256x256.\n";
+    "the volume's range) x gradient magnitude (rows, over [0, robust maximum]). Default 256x256.\n"
+    "--png draws it as auto-tf's _histogram.png does (dark where many voxels fall, gradient\n"
+    "upwards, axes with values), without the colour segments.\n";
 
 // VmHWM of /proc/self/status: getrusage's ru_maxrss keeps the high-water mark of the process
 // image before exec, i.e. of a large parent (a Python bench) that launched vistf.
@@ -274,19 +277,7 @@ int cmd_igm_histogram(std::vector<std::string> argv, const GlobalOptions& global
     const io::Map2D m = log_map(h);
     report.stage("histogram");
     io::write_npy(*out, m);
-    if (png) {
-        float top = 0;
-        for (float x : m.values) top = std::max(top, x);
-        std::vector<std::uint8_t> rgba(4 * m.values.size(), 255);
-        // Gradient magnitude upwards: row 0 of the image is the top gradient bin.
-        for (int y = 0; y < m.height; ++y)
-            for (int x = 0; x < m.width; ++x) {
-                const float t = top > 0 ? m.values[static_cast<std::size_t>(m.height - 1 - y) * m.width + x] / top : 0;
-                const auto g = static_cast<std::uint8_t>(std::lround(255 * t));
-                for (int k = 0; k < 3; ++k) rgba[4 * (static_cast<std::size_t>(y) * m.width + x) + k] = g;
-            }
-        write_png(*png, static_cast<std::uint32_t>(m.width), static_cast<std::uint32_t>(m.height), rgba);
-    }
+    if (png) write_png(*png, histogram_picture(h, nullptr, bi <= 256 && bg <= 256 ? 2 : 1));  // auto-tf's _histogram.png, without segments
     tell(global, "wrote %s (%d x %d, log scale)\n", out->c_str(), bi, bg);
     auto& j = report.json();
     j["input"] = files[0];
