@@ -179,4 +179,10 @@ void write_rgb_png(const std::filesystem::path& path, const RgbImage& image) {
     write_png(path, static_cast<std::uint32_t>(image.width), static_cast<std::uint32_t>(image.height), rgba);
 }
 
+RgbImage with_outline(RgbImage image, const Map& outline) {
+    for (std::size_t i = 0; i < outline.size() && 3 * i + 2 < image.rgb.size(); ++i)
+        if (outline.v[i] > 0) std::fill_n(image.rgb.begin() + static_cast<std::ptrdiff_t>(3 * i), 3, 1.0f);
+    return image;
+}
+
 }  // namespace vistf::attention

@@ -26,6 +26,8 @@ void write_grey16_png(const std::filesystem::path& path, const Map& map);
 /// (1 - a) * stimulus + a * colour(m) with a = `opacity` * m, so unattended parts stay visible.
 RgbImage heat_overlay(const RgbImage& stimulus, const Map& map, double opacity = 0.7);
 void write_rgb_png(const std::filesystem::path& path, const RgbImage& image);
+/// `image` with every pixel of `outline` (a 0/1 map of its size, e.g. aoi_outlines) white.
+RgbImage with_outline(RgbImage image, const Map& outline);
 /// Jet colour of t in [0, 1]: blue, cyan, yellow, red.
 std::array<float, 3> jet(double t);
 

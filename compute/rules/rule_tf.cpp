@@ -148,6 +148,13 @@ ApplyResult apply_rules(const gpu::Context& ctx, const Volume& volume, const Rul
     return r;
 }
 
+LearnApplyResult learn_and_apply_rules(const gpu::Context& ctx, const Volume& volume, const SliceLabels& labels, const RuleLearnParams& learn,
+                                       const RuleApplyParams& apply, const Progress& progress) {
+    LearnApplyResult r{learn_rules(ctx, volume, labels, learn, progress), {}};
+    r.applied = apply_rules(ctx, volume, r.learned.rules, &labels, nullptr, apply, progress);
+    return r;
+}
+
 std::vector<float> enhancement_multiplier(const std::vector<std::uint8_t>& counts, double k, double context) {
     std::vector<float> m(counts.size());
     for (std::size_t i = 0; i < counts.size(); ++i) m[i] = static_cast<float>(counts[i] ? 1.0 + k * std::log(counts[i] + 1.0) : context);

@@ -85,6 +85,15 @@ struct ApplyResult {
 ApplyResult apply_rules(const gpu::Context& ctx, const Volume& volume, const RuleTemplate& rules, const SliceLabels* labels,
                         const std::vector<std::uint8_t>* truth, const RuleApplyParams& params, const Progress& progress = Progress::none());
 
+struct LearnApplyResult {
+    LearnResult learned;
+    ApplyResult applied;
+};
+/// learn_rules on the labelled slices, then apply_rules of what it learned to the whole
+/// volume with the same labels (the viewer's "learn" step: the rules and what they find).
+LearnApplyResult learn_and_apply_rules(const gpu::Context& ctx, const Volume& volume, const SliceLabels& labels, const RuleLearnParams& learn,
+                                       const RuleApplyParams& apply, const Progress& progress = Progress::none());
+
 /// Eq. 5.3's factor per voxel: 1 + k log(n_fs + 1) inside the target; `context` outside it
 /// (1: eq. 5.3 alone; below 1 the surroundings fade so the target is not hidden behind them).
 std::vector<float> enhancement_multiplier(const std::vector<std::uint8_t>& counts, double k, double context = 1.0);

@@ -66,6 +66,21 @@ void blend(RgbaImage& im, int x, int y, std::array<float, 3> rgb, float a) {
     for (int k = 0; k < 3; ++k) p[k] = p[k] * (1 - a) + rgb[static_cast<std::size_t>(k)] * a;
 }
 
+// How far the pen moves past code point i of `cps`: its advance and the kerning to the next.
+float advance(const Font& f, const std::vector<int>& cps, std::size_t i, float scale) {
+    int adv = 0, bearing = 0;
+    stbtt_GetCodepointHMetrics(&f.info, cps[i], &adv, &bearing);
+    const int kern = i + 1 < cps.size() ? stbtt_GetCodepointKernAdvance(&f.info, cps[i], cps[i + 1]) : 0;
+    return scale * static_cast<float>(adv + kern);
+}
+
+// The font's ascent and full line height at `scale`, in pixels.
+std::array<int, 2> line_metrics(const Font& f, float scale) {
+    int ascent = 0, descent = 0, gap = 0;
+    stbtt_GetFontVMetrics(&f.info, &ascent, &descent, &gap);
+    return {static_cast<int>(std::lround(ascent * scale)), static_cast<int>(std::ceil((ascent - descent) * scale))};
+}
+
 }  // namespace
 
 bool has_font() { return font().ok; }
@@ -76,12 +91,7 @@ int text_width(std::string_view text, float pixels) {
     const float scale = stbtt_ScaleForPixelHeight(&f.info, pixels);
     float w = 0;
     const std::vector<int> cps = code_points(text);
-    for (std::size_t i = 0; i < cps.size(); ++i) {
-        int advance = 0, bearing = 0;
-        stbtt_GetCodepointHMetrics(&f.info, cps[i], &advance, &bearing);
-        w += advance * scale;
-        if (i + 1 < cps.size()) w += scale * static_cast<float>(stbtt_GetCodepointKernAdvance(&f.info, cps[i], cps[i + 1]));
-    }
+    for (std::size_t i = 0; i < cps.size(); ++i) w += advance(f, cps, i, scale);
     return static_cast<int>(std::ceil(w));
 }
 
@@ -89,9 +99,7 @@ void draw_text(RgbaImage& image, int x, int y, std::string_view text, float pixe
     const Font& f = font();
     if (!f.ok || text.empty()) return;
     const float scale = stbtt_ScaleForPixelHeight(&f.info, pixels);
-    int ascent = 0, descent = 0, gap = 0;
-    stbtt_GetFontVMetrics(&f.info, &ascent, &descent, &gap);
-    const int baseline = y + static_cast<int>(std::lround(ascent * scale));
+    const int baseline = y + line_metrics(f, scale)[0];
     float pen = static_cast<float>(x);
     const std::vector<int> cps = code_points(text);
     for (std::size_t i = 0; i < cps.size(); ++i) {
@@ -101,21 +109,15 @@ void draw_text(RgbaImage& image, int x, int y, std::string_view text, float pixe
         for (int yy = 0; yy < h; ++yy)
             for (int xx = 0; xx < w; ++xx) blend(image, gx + xx, gy + yy, rgb, bitmap[yy * w + xx] / 255.0f);
         stbtt_FreeBitmap(bitmap, nullptr);
-        int advance = 0, bearing = 0;
-        stbtt_GetCodepointHMetrics(&f.info, cps[i], &advance, &bearing);
-        pen += advance * scale;
-        if (i + 1 < cps.size()) pen += scale * static_cast<float>(stbtt_GetCodepointKernAdvance(&f.info, cps[i], cps[i + 1]));
+        pen += advance(f, cps, i, scale);
     }
 }
 
 void draw_label(RgbaImage& image, int x, int y, std::string_view text, float pixels, std::array<float, 3> rgb) {
     const Font& f = font();
     if (!f.ok || text.empty()) return;
-    const float scale = stbtt_ScaleForPixelHeight(&f.info, pixels);
-    int ascent = 0, descent = 0, gap = 0;
-    stbtt_GetFontVMetrics(&f.info, &ascent, &descent, &gap);
     const int pad = std::max(1, static_cast<int>(pixels / 6));
-    const int box_w = text_width(text, pixels) + 2 * pad, box_h = static_cast<int>(std::ceil((ascent - descent) * scale)) + 2 * pad;
+    const int box_w = text_width(text, pixels) + 2 * pad, box_h = line_metrics(f, stbtt_ScaleForPixelHeight(&f.info, pixels))[1] + 2 * pad;
     for (int yy = 0; yy < box_h; ++yy)
         for (int xx = 0; xx < box_w; ++xx) blend(image, x + xx, y + yy, {0, 0, 0}, 0.55f);
     draw_text(image, x + pad, y + pad, text, pixels, rgb);

@@ -77,14 +77,6 @@ attention::AttentionResult analyse(const FixationInputs& in, const std::string& 
     return r;
 }
 
-// The AOIs drawn white over an overlay, so that a ranking's pictures show what was scored.
-attention::RgbImage with_outlines(attention::RgbImage image, const std::vector<attention::Aoi>& aois) {
-    const Map outline = attention::aoi_outlines(aois, image.width, image.height);
-    for (std::size_t i = 0; i < outline.size(); ++i)
-        if (outline.v[i] > 0) std::fill_n(image.rgb.begin() + static_cast<std::ptrdiff_t>(3 * i), 3, 1.0f);
-    return image;
-}
-
 std::string help_of(const char* usage) { return std::string(usage) + "\n" + kFixationOptionsHelp; }
 
 int fixmap(ArgParser& args, Report& report, const GlobalOptions& global) {
@@ -224,7 +216,9 @@ int rank(ArgParser& args, Report& report, const Progress& progress) {
         print_fixation_summary(im.fixations, file_name(im.path));
         if (overlays)
             attention::write_rgb_png(std::filesystem::path(*overlays) / (std::filesystem::path(im.path).stem().string() + "_attention.png"),
-                                     with_outlines(attention::heat_overlay(im.stimulus, im.fixation_map), aois));
+                                     // the AOIs drawn white, so that a ranking's pictures show what was scored
+                                     attention::with_outline(attention::heat_overlay(im.stimulus, im.fixation_map),
+                                                             attention::aoi_outlines(aois, im.stimulus.width, im.stimulus.height)));
         nlohmann::json r = fixation_report(im.fixations, in.recordings);
         r.erase("fixation_files");
         r["image"] = im.path;

@@ -369,8 +369,9 @@ void App::start_rules(const std::optional<std::string>& template_path) {
             p.ga.seed = static_cast<std::uint64_t>(rv.seed);
             validate(p.ga);
             rules_job_ = std::make_unique<WorkerJob>([ctx, volume, labels, p, out](const Progress& progress) {
-                out->learned = learn_rules(*ctx, *volume, labels, p, progress);
-                out->applied = apply_rules(*ctx, *volume, out->learned->rules, &labels, nullptr, RuleApplyParams{}, progress);
+                LearnApplyResult r = learn_and_apply_rules(*ctx, *volume, labels, p, RuleApplyParams{}, progress);
+                out->learned = std::move(r.learned);
+                out->applied = std::move(r.applied);
             });
             set_status("rules: learning from " + std::to_string(labels.slices.size()) + " slices", false);
         }

@@ -33,16 +33,13 @@ void clear_result(AttentionView& v) {
 }
 
 Pixels attention_picture(const attention::RgbImage& stimulus, const attention::Map& map, const std::vector<attention::Aoi>& aois) {
-    const attention::RgbImage heat = attention::heat_overlay(stimulus, map);
+    const attention::RgbImage heat = attention::with_outline(attention::heat_overlay(stimulus, map), attention::aoi_outlines(aois, stimulus.width, stimulus.height));
     Pixels p{static_cast<std::uint32_t>(heat.width), static_cast<std::uint32_t>(heat.height), {}};
     p.rgba.resize(std::size_t{p.width} * p.height * 4);
     for (std::size_t i = 0; i < std::size_t{p.width} * p.height; ++i) {
         for (std::size_t k = 0; k < 3; ++k) p.rgba[4 * i + k] = static_cast<std::uint8_t>(std::lround(std::clamp(heat.rgb[3 * i + k], 0.0f, 1.0f) * 255));
         p.rgba[4 * i + 3] = 255;
     }
-    const attention::Map outline = attention::aoi_outlines(aois, heat.width, heat.height);
-    for (std::size_t i = 0; i < outline.size(); ++i)
-        if (outline.v[i] > 0) std::fill_n(p.rgba.begin() + static_cast<std::ptrdiff_t>(4 * i), 3, std::uint8_t{255});
     return p;
 }
 

@@ -30,6 +30,17 @@ bool input_text(const char* label, std::string& value) {
     return true;
 }
 
+// A running job's stage and fraction, with a Cancel button when `cancellable`; true when it
+// was pressed.
+template <class Job>
+bool job_progress(const Job& job, bool cancellable) {
+    const auto [stage, fraction] = job.progress();
+    ImGui::ProgressBar(static_cast<float>(fraction), ImVec2(cancellable ? -80.0f : -1.0f, 0), stage.c_str());
+    if (!cancellable) return false;
+    ImGui::SameLine();
+    return ImGui::Button("Cancel");
+}
+
 // One tab of the panel; scripts select one by name (ViewerState::force_open_panel).
 bool tab(const char* name, ViewerState& state) {
     const bool forced = state.force_open_panel && *state.force_open_panel == name;
@@ -271,10 +282,7 @@ void auto_tf_section(ViewerState& state, Requests& req, const PanelFacts& facts)
         ImGui::SameLine();
         if (ImGui::Button("Compare the six targets")) req.run_comparison = true;
     } else {
-        const auto [stage, fraction] = facts.job->progress();
-        ImGui::ProgressBar(static_cast<float>(fraction), ImVec2(-80, 0), stage.c_str());
-        ImGui::SameLine();
-        if (ImGui::Button("Cancel")) req.cancel_auto_tf = true;
+        if (job_progress(*facts.job, true)) req.cancel_auto_tf = true;
     }
     const std::vector<double> js = running ? facts.job->js() : facts.last_js;
     if (!js.empty()) {
@@ -396,8 +404,7 @@ void clusters_section(ViewerState& state, Requests& req, const PanelFacts& facts
     cv.weight_cluster = std::clamp(cv.weight_cluster, 1, std::max(s.centres.k, 1));
     ImGui::SliderFloat("weight", &cv.weight, 0.1f, 10.0f, "%.2f", ImGuiSliderFlags_Logarithmic);
     if (facts.cluster_job && !facts.cluster_job->finished()) {
-        const auto [stage, fraction] = facts.cluster_job->progress();
-        ImGui::ProgressBar(static_cast<float>(fraction), ImVec2(-1, 0), stage.c_str());
+        job_progress(*facts.cluster_job, false);
     } else if (ImGui::Button("apply weight against the shown")) {
         req.cluster_weight = Requests::ClusterWeight{cv.weight_cluster - 1, cv.weight};
     }
@@ -458,10 +465,7 @@ void rules_section(ViewerState& state, Requests& req, const PanelFacts& facts) {
     if (!running) {
         if (ImGui::Button("Learn rules")) req.learn_rules = true;
     } else {
-        const auto [stage, fraction] = facts.rules_job->progress();
-        ImGui::ProgressBar(static_cast<float>(fraction), ImVec2(-80, 0), stage.c_str());
-        ImGui::SameLine();
-        if (ImGui::Button("Cancel")) req.cancel_rules = true;
+        if (job_progress(*facts.rules_job, true)) req.cancel_rules = true;
     }
     if (!rv.fitness_curve.empty()) {
         std::vector<float> f(rv.fitness_curve.begin(), rv.fitness_curve.end());
