@@ -16,6 +16,7 @@ target_sources(vistf_engine PRIVATE
   tf/transfer_function.cpp
   tf/tf_widgets.cpp
   render/camera.cpp
+  render/view_frame.cpp
   render/render_inputs.cpp
   render/reference_renderer.cpp
   render/gpu_renderer.cpp

@@ -55,6 +55,8 @@ vistf_test(unit_tests
   unit/test_labels.cpp
   unit/test_cluster.cpp
   unit/test_rules.cpp
+  unit/test_presets.cpp
+  unit/test_view_frame.cpp
 )
 add_dependencies(unit_tests render_params_reflection)
 target_compile_definitions(unit_tests PRIVATE VISTF_RENDER_PARAMS_REFLECTION="${render_params_reflect}")
@@ -65,6 +67,7 @@ vistf_test(gpu_tests
   gpu/test_raycast.cpp
   gpu/test_raycast_analytic.cpp
   gpu/test_golden.cpp
+  gpu/test_preset_anatomy.cpp
   gpu/test_visibility.cpp
   gpu/test_no_data_kernels.cpp
   gpu/test_autotf_real.cpp

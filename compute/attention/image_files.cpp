@@ -9,6 +9,7 @@
 
 #include "engine/io/bytes.hpp"
 #include "engine/render/image_io.hpp"
+#include "engine/render/text.hpp"
 #include "engine/util/atomic_file.hpp"
 #include "engine/util/errors.hpp"
 
@@ -157,13 +158,25 @@ std::array<float, 3> jet(double t) {
     return {ramp(4 * t - 3), ramp(4 * t - 2), ramp(4 * t - 1)};
 }
 
+namespace {
+
+double median_of(std::vector<double> v) {
+    if (v.empty()) return 0;
+    const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+    std::nth_element(v.begin(), mid, v.end());
+    return std::clamp(*mid, 0.0, 0.99);
+}
+
+}  // namespace
+
 RgbImage heat_overlay(const RgbImage& stimulus, const Map& map, double opacity) {
     if (stimulus.width != map.width || stimulus.height != map.height)
         throw InputError("overlay: the map is " + std::to_string(map.width) + " x " + std::to_string(map.height) + " but the stimulus is " +
                          std::to_string(stimulus.width) + " x " + std::to_string(stimulus.height));
     RgbImage out = stimulus;
+    const double floor = median_of(map.v);
     for (std::size_t i = 0; i < map.size(); ++i) {
-        const double m = std::clamp(map.v[i], 0.0, 1.0), a = opacity * m;
+        const double m = std::clamp(map.v[i], 0.0, 1.0), a = opacity * std::clamp((m - floor) / (1 - floor), 0.0, 1.0);
         const auto c = jet(m);
         for (int k = 0; k < 3; ++k) out.rgb[3 * i + static_cast<std::size_t>(k)] = static_cast<float>((1 - a) * stimulus.rgb[3 * i + static_cast<std::size_t>(k)] + a * c[static_cast<std::size_t>(k)]);
     }
@@ -177,6 +190,45 @@ void write_rgb_png(const std::filesystem::path& path, const RgbImage& image) {
         rgba[4 * i + 3] = 255;
     }
     write_png(path, static_cast<std::uint32_t>(image.width), static_cast<std::uint32_t>(image.height), rgba);
+}
+
+RgbImage with_colour_bar(const RgbImage& image, const Map& map, const std::string& title, double opacity) {
+    const double floor = median_of(map.v);
+    const std::string low = floor > 0.005 ? "median" : "0";
+    const int h = image.height, bar_w = std::max(12, h / 24), pad = std::max(6, h / 60);
+    const float font = static_cast<float>(std::clamp(h / 28, 10, 24));
+    const int label_w = std::max({text_width("max", font), text_width(low, font), 0});
+    const int panel = pad + bar_w + pad + label_w + pad;
+    RgbaImage out;
+    out.width = static_cast<std::uint32_t>(image.width + panel);
+    out.height = static_cast<std::uint32_t>(h);
+    out.rgba.assign(4 * std::size_t{out.width} * out.height, 1.0f);  // white panel
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < image.width; ++x)
+            for (int k = 0; k < 3; ++k)
+                out.rgba[4 * (static_cast<std::size_t>(y) * out.width + static_cast<std::size_t>(x)) + static_cast<std::size_t>(k)] =
+                    image.rgb[3 * (static_cast<std::size_t>(y) * static_cast<std::size_t>(image.width) + static_cast<std::size_t>(x)) + static_cast<std::size_t>(k)];
+    const int top = pad + static_cast<int>(font) + pad, bottom = h - pad;  // the title above the bar
+    for (int y = top; y < bottom; ++y) {
+        const double t = bottom - 1 > top ? static_cast<double>(bottom - 1 - y) / (bottom - 1 - top) : 1.0;  // 1 at the top
+        const double m = floor + (1 - floor) * t, a = opacity * t;
+        const auto c = jet(m);
+        for (int x = image.width + pad; x < image.width + pad + bar_w; ++x)
+            for (int k = 0; k < 3; ++k)
+                out.rgba[4 * (static_cast<std::size_t>(y) * out.width + static_cast<std::size_t>(x)) + static_cast<std::size_t>(k)] =
+                    static_cast<float>((1 - a) * 0.5 + a * c[static_cast<std::size_t>(k)]);
+    }
+    const std::array<float, 3> ink{0.1f, 0.1f, 0.1f};
+    const int lx = image.width + pad + bar_w + pad;
+    draw_text(out, lx, top, "max", font, ink);
+    draw_text(out, lx, bottom - static_cast<int>(font), low, font, ink);
+    draw_text(out, std::max(image.width + pad, image.width + panel - pad - text_width(title, font * 0.8f)), pad, title, font * 0.8f, ink);
+    RgbImage r;
+    r.width = static_cast<int>(out.width);
+    r.height = h;
+    r.rgb.reserve(3 * std::size_t{out.width} * out.height);
+    for (std::size_t i = 0; i < std::size_t{out.width} * out.height; ++i) r.rgb.insert(r.rgb.end(), out.rgba.begin() + static_cast<std::ptrdiff_t>(4 * i), out.rgba.begin() + static_cast<std::ptrdiff_t>(4 * i + 3));
+    return r;
 }
 
 RgbImage with_outline(RgbImage image, const Map& outline) {

@@ -5,6 +5,7 @@
 // Unreadable files throw an InputError naming them; writes are atomic.
 #include <array>
 #include <filesystem>
+#include <string>
 
 #include "compute/attention/map.hpp"
 
@@ -23,8 +24,16 @@ RgbImage read_rgb_image(const std::filesystem::path& path);
 /// Values are clamped to [0, 1] and quantised to 16 bits.
 void write_grey16_png(const std::filesystem::path& path, const Map& map);
 /// The map on a cold-to-hot (jet) colour scale blended over the stimulus: each pixel is
-/// (1 - a) * stimulus + a * colour(m) with a = `opacity` * m, so unattended parts stay visible.
+/// (1 - a) * stimulus + a * colour(m) with a = `opacity` * ramp(m), so unattended parts stay
+/// visible. ramp rises from 0 at the map's median to 1 at 1: a fixation map (mostly zero) is
+/// blended by its value, and a saliency map, whose median is its base level, is as
+/// transparent below that as a fixation map is where nobody looked.
 RgbImage heat_overlay(const RgbImage& stimulus, const Map& map, double opacity = 0.7);
+/// `image` (heat_overlay of `map`) with a colour bar beside it on the right: the overlay's
+/// scale from the map's median (bottom, transparent) to its maximum (top), blended over grey
+/// as heat_overlay blends it, with `title` and the ends labelled (when a font is found,
+/// engine/render/text.hpp).
+RgbImage with_colour_bar(const RgbImage& image, const Map& map, const std::string& title, double opacity = 0.7);
 void write_rgb_png(const std::filesystem::path& path, const RgbImage& image);
 /// `image` with every pixel of `outline` (a 0/1 map of its size, e.g. aoi_outlines) white.
 RgbImage with_outline(RgbImage image, const Map& outline);

@@ -155,7 +155,7 @@ AutoTfResult run_auto_tf(const DeviceVolume& volume, const AutoTfParams& params,
 }
 
 AutoTfComparison run_auto_tf_comparison(const DeviceVolume& volume, const AutoTfParams& params, std::uint32_t tile_size, const Progress& progress,
-                                        double exposure) {
+                                        double exposure, const ViewFrame& frame) {
     const VolumeRenderData& vol = volume.data();
     AutoTfParams checked = params;
     checked.target = "int";
@@ -194,7 +194,9 @@ AutoTfComparison run_auto_tf_comparison(const DeviceVolume& volume, const AutoTf
         v.tf.provenance = provenance(params, target, v.js_divergence);
         const TfRenderData tfd = prepare_tf(v.tf, vol, s.step);
         renderer.set_transfer_function(tfd);
-        v.image = renderer.render(make_render_params(make_camera(CameraSpec{}, vol.extent), s, vol, tfd));
+        CameraSpec cam;
+        cam.frame = frame;
+        v.image = renderer.render(make_render_params(make_camera(cam, vol.extent), s, vol, tfd));
         // The optimised variants already observed their final TF; the baselines are observed here.
         const VisibilityBins seen = d.newton ? d.newton->final_visibility : gv->compute(corrected_opacity(d.opacity, params.visibility.step));
         v.js_divergence_to_int_target = js_divergence(seen.distribution(), q_int);
@@ -218,18 +220,21 @@ AutoTfComparison run_auto_tf_comparison(const DeviceVolume& volume, const AutoTf
 }
 
 TfRenderings render_default_and_axis_views(const DeviceVolume& volume, const TransferFunction& tf, const RenderSettings& settings,
-                                           std::uint32_t sheet_tile) {
+                                           std::uint32_t sheet_tile, const ViewFrame& frame) {
     const VolumeRenderData& vol = volume.data();
     const TfRenderData tfd = prepare_tf(tf, vol, settings.step);
     GpuRenderer renderer(volume);
     renderer.set_transfer_function(tfd);
     const RenderSettings s = for_exposure(settings);
-    std::vector<RgbaImage> view{renderer.render(make_render_params(make_camera(CameraSpec{}, vol.extent), s, vol, tfd))};
+    CameraSpec main;
+    main.frame = frame;
+    std::vector<RgbaImage> view{renderer.render(make_render_params(make_camera(main, vol.extent), s, vol, tfd))};
     RenderSettings small = s;
     small.width = small.height = sheet_tile;
     std::vector<RenderParams> params;
     for (const auto& name : axis_view_names()) {
         CameraSpec c;
+        c.frame = frame;
         c.axis_view = name;
         params.push_back(make_render_params(make_camera(c, vol.extent), small, vol, tfd));
     }

@@ -19,6 +19,7 @@
 #include "compute/histogram/igm_histogram.hpp"
 #include "compute/visibility/visibility.hpp"
 #include "engine/render/device_volume.hpp"
+#include "engine/render/view_frame.hpp"
 #include "engine/render/render_inputs.hpp"
 #include "engine/tf/transfer_function.hpp"
 #include "engine/util/progress.hpp"
@@ -95,8 +96,9 @@ struct AutoTfComparison {
 
 /// `params.target` is ignored; each variant is rendered from the default camera at
 /// `tile_size` pixels; `exposure` as RenderSettings::exposure (0: automatic over all tiles). Reports "histogram", "colour", "visibility", then one stage per variant.
+/// `frame`: how the volume faces the default camera (view_frame.hpp).
 AutoTfComparison run_auto_tf_comparison(const DeviceVolume& volume, const AutoTfParams& params, std::uint32_t tile_size = 384,
-                                        const Progress& progress = Progress::none(), double exposure = 0);
+                                        const Progress& progress = Progress::none(), double exposure = 0, const ViewFrame& frame = {});
 
 /// What `--render` shows: the default view at `settings` and a 3-column sheet of the six axis
 /// views at `sheet_tile` pixels each, with the same sample step (so the same TF table).
@@ -105,7 +107,8 @@ struct TfRenderings {
     RgbaImage view, sheet;
     double exposure_gain = 1;
 };
+/// The views are named in `frame` (view_frame.hpp), as `vistf render` names them.
 TfRenderings render_default_and_axis_views(const DeviceVolume& volume, const TransferFunction& tf, const RenderSettings& settings,
-                                           std::uint32_t sheet_tile = 256);
+                                           std::uint32_t sheet_tile = 256, const ViewFrame& frame = {});
 
 }  // namespace vistf

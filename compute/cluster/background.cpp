@@ -6,6 +6,7 @@
 
 #include "engine/util/errors.hpp"
 #include "engine/volume/no_data.hpp"
+#include "engine/volume/volume_stats.hpp"
 
 namespace vistf {
 
@@ -14,26 +15,7 @@ double otsu_threshold(const std::vector<float>& values, double lo, double hi, in
     std::vector<double> count(static_cast<std::size_t>(bins), 0.0);
     const double scale = bins / (hi - lo);
     for (const float v : values) count[static_cast<std::size_t>(std::clamp(static_cast<int>((v - lo) * scale), 0, bins - 1))] += 1;
-    double total = 0, sum = 0;
-    for (int b = 0; b < bins; ++b) {
-        total += count[b];
-        sum += b * count[b];
-    }
-    double w0 = 0, sum0 = 0, best = -1;
-    int best_bin = 0;
-    for (int b = 0; b + 1 < bins; ++b) {
-        w0 += count[b];
-        sum0 += b * count[b];
-        const double w1 = total - w0;
-        if (w0 == 0 || w1 == 0) continue;
-        const double m0 = sum0 / w0, m1 = (sum - sum0) / w1;
-        const double between = w0 * w1 * (m0 - m1) * (m0 - m1);
-        if (between > best) {
-            best = between;
-            best_bin = b;
-        }
-    }
-    return lo + (best_bin + 1) / scale;
+    return lo + static_cast<double>(otsu_split(count) + 1) / scale;
 }
 
 std::vector<float> voxel_values(const Volume& v) { return filled_values(v, no_data_mask(v)); }

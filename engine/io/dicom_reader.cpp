@@ -12,6 +12,7 @@
 
 #include <cerrno>
 #include <csignal>
+#include <cstdio>
 #include <cstring>
 #include <sys/mman.h>
 #include <sys/resource.h>
@@ -29,12 +30,15 @@
 #include "engine/util/errors.hpp"
 #include "engine/util/progress.hpp"
 #include "engine/util/text.hpp"
+#include "engine/volume/patient_axes.hpp"
 
 namespace vistf::io {
 
 namespace {
 
 const gdcm::Tag kSeriesUid(0x0020, 0x000e);
+const gdcm::Tag kModality(0x0008, 0x0060);
+const gdcm::Tag kImageOrientation(0x0020, 0x0037);
 // The order of the slices that share a position (a 4-D series: time points, phases).
 const gdcm::Tag kTemporalPosition(0x0020, 0x0100), kAcquisitionNumber(0x0020, 0x0012), kInstanceNumber(0x0020, 0x0013);
 
@@ -151,6 +155,9 @@ struct WireHeader {
     std::uint32_t warnings;
     std::uint64_t bytes;
     std::int64_t frames;  // volumes in the series; no voxels when --frame is beyond them
+    double axes[9];       // patient_axes, when has_axes
+    std::uint32_t has_axes;
+    char modality[16];    // NUL-terminated
 };
 
 // The memory a series may take while it is decoded: room for the slices and the assembled
@@ -196,8 +203,13 @@ void limit_memory(std::uint64_t budget) {
     std::string message;
     try {
         const Volume v = read_dicom_in_process(path, progress, frame);
-        const WireHeader h{{v.dims[0], v.dims[1], v.dims[2]}, {v.spacing[0], v.spacing[1], v.spacing[2]},
-                           static_cast<std::uint32_t>(v.type), static_cast<std::uint32_t>(v.warnings.size()), v.data.size(), v.frames};
+        WireHeader h{{v.dims[0], v.dims[1], v.dims[2]}, {v.spacing[0], v.spacing[1], v.spacing[2]},
+                     static_cast<std::uint32_t>(v.type), static_cast<std::uint32_t>(v.warnings.size()), v.data.size(), v.frames, {}, 0, {}};
+        if (v.patient_axes) {
+            h.has_axes = 1;
+            for (int k = 0; k < 9; ++k) h.axes[k] = (*v.patient_axes)[static_cast<std::size_t>(k / 3)][static_cast<std::size_t>(k % 3)];
+        }
+        std::snprintf(h.modality, sizeof h.modality, "%s", v.modality.c_str());
         write_all(data_fd, &h, sizeof h);
         for (const auto& w : v.warnings) {
             const std::uint32_t n = static_cast<std::uint32_t>(w.size());
@@ -284,6 +296,13 @@ Volume read_dicom(const std::filesystem::path& folder_or_file, const Progress& p
     v.type = static_cast<ScalarType>(h.type);
     v.source = name;
     v.format = "dicom";
+    h.modality[sizeof h.modality - 1] = '\0';
+    v.modality = h.modality;
+    if (h.has_axes) {
+        PatientAxes axes{};
+        for (int k = 0; k < 9; ++k) axes[static_cast<std::size_t>(k / 3)][static_cast<std::size_t>(k % 3)] = h.axes[k];
+        v.patient_axes = axes;
+    }
     for (std::uint32_t i = 0; i < h.warnings; ++i) {
         std::uint32_t n = 0;
         std::string w;
@@ -312,6 +331,8 @@ Volume read_dicom_in_process(const std::filesystem::path& folder_or_file, const 
 
     gdcm::Scanner scanner;
     scanner.AddTag(kSeriesUid);
+    scanner.AddTag(kModality);
+    scanner.AddTag(kImageOrientation);
     for (const gdcm::Tag& t : {kTemporalPosition, kAcquisitionNumber, kInstanceNumber}) scanner.AddTag(t);
     if (!scanner.Scan(files)) throw InputError(name + ": GDCM could not scan the folder");
     std::vector<std::string> dicom;
@@ -341,6 +362,8 @@ Volume read_dicom_in_process(const std::filesystem::path& folder_or_file, const 
         return v ? std::atoll(v) : 0ll;
     };
     std::vector<Decoded> slices;
+    std::string modality;  // of the first slice: "CT" makes presets read HU
+    if (const char* m = scanner.GetValue(dicom.front().c_str(), kModality)) modality = std::string(text::trim(m));
     VolumeHeader vh;
     vh.format = "dicom";
     std::array<double, 3> normal{0, 0, 1};
@@ -369,6 +392,10 @@ Volume read_dicom_in_process(const std::filesystem::path& folder_or_file, const 
         if (i == 0) {
             const double* o = img.GetDirectionCosines();
             normal = {o[1] * o[5] - o[2] * o[4], o[2] * o[3] - o[0] * o[5], o[0] * o[4] - o[1] * o[3]};
+            // Rows run along o[0..2], columns along o[3..5], slices are sorted along the
+            // normal: the grid's axes in LPS. GDCM fills in a default when the tag is absent.
+            if (scanner.GetValue(file.c_str(), kImageOrientation) || frames > 1)
+                vh.patient_axes = normalized_axes(lps_to_ras({{{o[0], o[1], o[2]}, {o[3], o[4], o[5]}, normal}}));
             vh.type = *type;
             vh.dims = {cols, rows, frames * static_cast<std::int64_t>(dicom.size())};
             frames_per_file = frames;
@@ -473,6 +500,7 @@ Volume read_dicom_in_process(const std::filesystem::path& folder_or_file, const 
         vh.intercept = rescale[0].second;
         Volume v = make_volume(std::move(vh), std::move(payload), name);
         v.frames = static_cast<std::int64_t>(frames);
+        v.modality = modality;
         return v;
     }
     // Per-slice rescale (common in PET): convert each slice to f32 with its own LUT.
@@ -487,6 +515,7 @@ Volume read_dicom_in_process(const std::filesystem::path& folder_or_file, const 
     raw.type = ScalarType::f32;
     raw.data = std::move(out);
     raw.frames = static_cast<std::int64_t>(frames);
+    raw.modality = modality;
     return raw;
 }
 

@@ -3,13 +3,16 @@
 // factor sits where NIfTI keeps scl_slope). Layouts per
 // nifti1.h (348-byte header) and nifti2.h (540 bytes: int64 dims, doubles); the same rules
 // for spacing (sform column norms, else pixdim), scaling and 4-D files apply to both.
-#include <cmath>
+#include <algorithm>
 #include <array>
+#include <cmath>
+#include <optional>
 #include <cstdint>
 #include <string>
 
 #include "engine/io/payload.hpp"
 #include "engine/io/readers.hpp"
+#include "engine/volume/patient_axes.hpp"
 #include "engine/util/errors.hpp"
 
 namespace vistf::io {
@@ -70,8 +73,10 @@ struct NiftiFields {
     std::int16_t datatype = 0, bitpix = 0;
     std::array<double, 3> pixdim{};
     double vox_offset = 0, slope = 0, inter = 0;
-    int sform_code = 0;
+    int sform_code = 0, qform_code = 0;
     std::array<double, 12> srow{};
+    std::array<double, 3> quatern{};  ///< b, c, d
+    double qfac = 1;                  ///< pixdim[0]: -1 flips the third axis
 };
 
 NiftiFields nifti1_fields(ByteView bytes, bool swapped, const std::string& name) {
@@ -97,6 +102,11 @@ NiftiFields nifti1_fields(ByteView bytes, bool swapped, const std::string& name)
     f.inter = h.get<float>(116);
     f.sform_code = h.get<std::int16_t>(254);
     for (int k = 0; k < 12; ++k) f.srow[k] = h.get<float>(280 + 4 * k);
+    if (!f.analyze) {
+        f.qform_code = h.get<std::int16_t>(252);
+        for (int k = 0; k < 3; ++k) f.quatern[k] = h.get<float>(256 + 4 * k);
+        f.qfac = h.get<float>(76) < 0 ? -1 : 1;
+    }
     return f;
 }
 
@@ -121,7 +131,30 @@ NiftiFields nifti2_fields(ByteView bytes, bool swapped, const std::string& name)
     f.inter = h.get<double>(184);
     f.sform_code = h.get<std::int32_t>(348);
     for (int k = 0; k < 12; ++k) f.srow[k] = h.get<double>(400 + 8 * k);
+    f.qform_code = h.get<std::int32_t>(344);
+    for (int k = 0; k < 3; ++k) f.quatern[k] = h.get<double>(352 + 8 * k);
+    f.qfac = h.get<double>(104) < 0 ? -1 : 1;
     return f;
+}
+
+// The grid axes' RAS+ directions: the sform's columns when it is set (as nibabel prefers),
+// else the qform's rotation (quaternion b, c, d; qfac flips the third axis).
+std::optional<PatientAxes> nifti_patient_axes(const NiftiFields& f) {
+    PatientAxes c{};
+    if (f.sform_code > 0) {
+        for (std::size_t j = 0; j < 3; ++j)
+            for (std::size_t r = 0; r < 3; ++r) c[j][r] = f.srow[4 * r + j];
+        return normalized_axes(c);
+    }
+    if (f.qform_code <= 0) return std::nullopt;
+    const double b = f.quatern[0], q = f.quatern[1], d = f.quatern[2];
+    const double a = std::sqrt(std::max(0.0, 1 - b * b - q * q - d * d));
+    const double r[3][3] = {{a * a + b * b - q * q - d * d, 2 * (b * q - a * d), 2 * (b * d + a * q)},
+                            {2 * (b * q + a * d), a * a + q * q - b * b - d * d, 2 * (q * d - a * b)},
+                            {2 * (b * d - a * q), 2 * (q * d + a * b), a * a + d * d - q * q - b * b}};
+    for (std::size_t j = 0; j < 3; ++j)
+        for (std::size_t row = 0; row < 3; ++row) c[j][row] = r[row][j] * (j == 2 ? f.qfac : 1);
+    return normalized_axes(c);
 }
 
 }  // namespace
@@ -186,6 +219,7 @@ Volume read_nifti(ByteView file, const std::string& name, const DataFileLoader& 
         for (int j = 0; j < 3; ++j) vh.spacing[static_cast<std::size_t>(j)] = std::fabs(f.pixdim[static_cast<std::size_t>(j)]);
     }
     for (std::int64_t j = ndim; j < 3; ++j) vh.spacing[static_cast<std::size_t>(j)] = 1;  // axes the file does not have
+    if (ndim >= 3) vh.patient_axes = nifti_patient_axes(f);
 
     if (std::isfinite(f.slope) && f.slope != 0) {
         vh.slope = f.slope;

@@ -6,12 +6,14 @@
 #include <cstdio>
 #include <cstring>
 #include <cmath>
+#include <optional>
 #include <map>
 #include <string>
 
 #include "engine/io/header_lines.hpp"
 #include "engine/io/payload.hpp"
 #include "engine/io/readers.hpp"
+#include "engine/volume/patient_axes.hpp"
 #include "engine/util/errors.hpp"
 #include "engine/util/text.hpp"
 
@@ -77,18 +79,33 @@ int frame_axis_of(const std::map<std::string, std::string>& fields, const std::v
     return s[0] == 1 ? 0 : 3;
 }
 
-double norm_of_vector(std::string_view v, const std::string& name) {
-    // "(a,b,c)" -> length
+// "(a,b,c)" -> its components
+std::vector<double> vector_components(std::string_view v, const std::string& name) {
     v = text::trim(v);
     if (v.size() < 2 || v.front() != '(' || v.back() != ')') throw InputError(name + ": malformed space direction " + std::string(v));
-    const auto comps = text::split(v.substr(1, v.size() - 2), ", ");
-    double s2 = 0;
-    for (auto c : comps) {
+    std::vector<double> out;
+    for (auto c : text::split(v.substr(1, v.size() - 2), ", ")) {
         const auto d = text::parse_double(c);
         if (!d) throw InputError(name + ": malformed space direction " + std::string(v));
-        s2 += *d * *d;
+        out.push_back(*d);
     }
+    return out;
+}
+
+double norm_of_vector(std::string_view v, const std::string& name) {
+    double s2 = 0;
+    for (const double d : vector_components(v, name)) s2 += d * d;
     return std::sqrt(s2);
+}
+
+// The signs that turn a 3-D patient space's coordinates into RAS+; nullopt for spaces
+// without anatomical meaning ("3D-right-handed", "scanner-xyz").
+std::optional<std::array<double, 3>> ras_signs(std::string space) {
+    space = text::lower(space);
+    if (space == "right-anterior-superior" || space == "ras") return std::array<double, 3>{1, 1, 1};
+    if (space == "left-anterior-superior" || space == "las") return std::array<double, 3>{-1, 1, 1};
+    if (space == "left-posterior-superior" || space == "lps") return std::array<double, 3>{-1, -1, 1};
+    return std::nullopt;
 }
 
 Bytes decode_ascii(std::string_view t, const VolumeHeader& vh, std::size_t count, const std::string& name) {
@@ -251,6 +268,20 @@ NrrdHeader parse_header(const HeaderLines& lines, const std::string& name) {
         if (static_cast<std::int64_t>(vecs.size()) != *dim) throw InputError(name + ": \"space directions\" must have " + std::to_string(*dim) + " entries");
         for (int a = 0; a < static_cast<int>(spatial.size()); ++a)
             if (const auto v = vecs[static_cast<std::size_t>(spatial[static_cast<std::size_t>(a)])]; v != "none") h.vh.spacing[a] = norm_of_vector(v, name);
+        const auto space = fields.find("space");
+        const auto signs = space != fields.end() ? ras_signs(std::string(text::trim(space->second))) : std::nullopt;
+        if (signs && spatial.size() == 3) {
+            PatientAxes cols{};
+            bool complete = true;
+            for (std::size_t a = 0; a < 3; ++a) {
+                const auto v = vecs[static_cast<std::size_t>(spatial[a])];
+                const auto c = v == "none" ? std::vector<double>{} : vector_components(v, name);
+                if (c.size() != 3) complete = false;
+                else
+                    for (std::size_t k = 0; k < 3; ++k) cols[a][k] = c[k] * (*signs)[k];
+            }
+            if (complete) h.vh.patient_axes = normalized_axes(cols);
+        }
     } else if (const auto sp = fields.find("spacings"); sp != fields.end()) {
         const auto parts = text::split(sp->second);
         if (static_cast<std::int64_t>(parts.size()) != *dim) throw InputError(name + ": \"spacings\" must list " + std::to_string(*dim) + " values");

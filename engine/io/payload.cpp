@@ -171,6 +171,7 @@ Volume make_volume(VolumeHeader h, Bytes payload, const std::string& name) {
     v.data = std::move(payload);
     v.source = name;
     v.format = h.format;
+    v.patient_axes = h.patient_axes;
     v.warnings = std::move(h.warnings);
 
     if (!std::isfinite(h.slope) || !std::isfinite(h.intercept))

@@ -20,6 +20,7 @@ struct VolumeHeader {
     double intercept = 0;
     std::string format;
     std::vector<std::string> warnings;
+    std::optional<std::array<std::array<double, 3>, 3>> patient_axes;  ///< as Volume::patient_axes
 };
 
 /// Largest volume we will allocate, in bytes (default: this machine's physical memory).

@@ -6,6 +6,7 @@ set(VISTF_IO_SOURCES
   engine/util/atomic_file.cpp
   engine/volume/scalar_type.cpp
   engine/volume/volume.cpp
+  engine/volume/patient_axes.cpp
   engine/volume/no_data.cpp
   engine/io/bytes.cpp
   engine/io/payload.cpp

@@ -54,6 +54,12 @@ Camera make_camera(const CameraSpec& spec, const Vec3& extent_mm) {
     c.up = cross(c.right, c.forward);
     c.half_extent = (spec.orthographic ? radius * 1.02 : std::tan(half_fov)) / std::max(spec.zoom, 1e-6);
     for (int k = 0; k < 3; ++k) c.eye[k] += (c.right[k] * spec.pan[0] + c.up[k] * spec.pan[1]) * radius;
+    // Named in the display frame; the renderer works in the grid's. A mirrored frame maps
+    // right as well, so the image is mirrored with it.
+    c.eye = spec.frame.to_grid(c.eye);
+    c.forward = spec.frame.to_grid(c.forward);
+    c.right = spec.frame.to_grid(c.right);
+    c.up = spec.frame.to_grid(c.up);
     return c;
 }
 

@@ -1,13 +1,17 @@
 #pragma once
 // Cameras around a volume centred at the origin of its physical (mm) frame, whose box is
-// [-extent/2, extent/2]. World up is +z. An orbit camera sits at azimuth A (degrees, about
-// +z, 0 = on +x, 90 = on +y) and elevation E (degrees above the xy plane), looking at the
-// centre. The six axis views put the camera on that side of the volume, looking at the
-// centre: "+x" looks from +x towards -x. Views along z use +y as up.
+// [-extent/2, extent/2]. Directions are named in the display frame (view_frame.hpp: the
+// patient's axes when the file has them, else the grid's), whose up is +z. An orbit camera
+// sits at azimuth A (degrees, about +z, 0 = on +x, 90 = on +y) and elevation E (degrees
+// above the xy plane), looking at the centre. The six axis views put the camera on that
+// side of the volume, looking at the centre: "+x" looks from +x towards -x. Views along z
+// use +y as up.
 #include <array>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "engine/render/view_frame.hpp"
 
 namespace vistf {
 
@@ -25,6 +29,8 @@ struct CameraSpec {
     double zoom = 1;
     /// Shift of the point looked at, in bounding-sphere radii along the image's right and up.
     std::array<double, 2> pan{0, 0};
+    /// How the grid faces the viewer (default: the grid's own axes, +z up).
+    ViewFrame frame;
 };
 
 struct Camera {

@@ -5,6 +5,7 @@
 // x + dims.x * (y + dims.y * z). Spacing is the physical voxel size in millimetres, so
 // anisotropic voxels keep their proportions. Data is held in native byte order.
 #include <array>
+#include <optional>
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -22,6 +23,12 @@ struct Volume {
     std::string source;           ///< file or folder it came from
     std::string format;           ///< reader that produced it ("nifti", "nrrd", ...)
     std::vector<std::string> warnings;  ///< things the reader repaired or ignored
+    std::string modality;               ///< DICOM Modality ("CT", "MR", ...) when the file says; else empty
+    /// The patient direction of each grid axis (x, y, z) as a unit vector in RAS+ (towards the
+    /// patient's right, anterior, superior), from the file's orientation (NIfTI sform or
+    /// qform, NRRD space directions in a patient space, DICOM image orientation); nullopt
+    /// when the file gives none. Views follow it (engine/render/view_frame.hpp).
+    std::optional<std::array<std::array<double, 3>, 3>> patient_axes;
     std::int64_t frame = 0, frames = 1;  ///< of a 4-D file: the volume read, and how many there are
 
     std::size_t voxel_count() const { return dims[0] * dims[1] * dims[2]; }

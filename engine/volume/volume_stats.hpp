@@ -24,4 +24,19 @@ inline constexpr std::array<double, 5> percentile_levels{1, 5, 50, 95, 99};
 
 VolumeStats compute_stats(const Volume& v, std::size_t bins = 32);
 
+/// Otsu's split of a histogram: the bin index b that maximises the between-class variance
+/// of bins [0, b] against (b, end). 0 for fewer than two occupied bins.
+std::size_t otsu_split(const std::vector<double>& counts);
+
+/// The foreground of a scan: the finite voxels above Otsu's threshold over 256 bins of the
+/// value range (air around a CT, the dark field of an MR fall below it).
+struct Foreground {
+    double threshold = 0;
+    std::size_t voxels = 0;
+    /// The values at `levels` (percent, ascending) of the foreground voxels, exact to
+    /// 1/4096 of the range.
+    std::vector<double> percentiles;
+};
+Foreground foreground_percentiles(const Volume& v, const std::vector<double>& levels);
+
 }  // namespace vistf

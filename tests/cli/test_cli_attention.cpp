@@ -54,7 +54,19 @@ TEST(CliAttention, FixmapOfOsie1001MatchesTheReferenceAndReportsCounts) {
     EXPECT_EQ(j["per_trial"].size(), 165u);  // 11 images x 15 subjects
     EXPECT_FALSE(j.contains("per_eye"));  // the CSV has no eye column
     EXPECT_EQ(j["weighting"], "participants");
-    EXPECT_TRUE(std::filesystem::exists(dir / "over.png"));
+    // The overlay carries its colour bar on the right: hot at the top, grey at the bottom.
+    const attention::RgbImage over = attention::read_rgb_image(dir / "over.png"), stim = attention::read_rgb_image(osie("1001.jpg"));
+    ASSERT_GT(over.width, stim.width);
+    ASSERT_EQ(over.height, stim.height);
+    int bar_x = -1;  // the first column right of the stimulus that is not the white panel
+    for (int x = stim.width; x < over.width && bar_x < 0; ++x)
+        if (over.rgb[3 * (static_cast<std::size_t>(over.height / 2) * static_cast<std::size_t>(over.width) + static_cast<std::size_t>(x))] < 0.99f) bar_x = x;
+    ASSERT_GE(bar_x, 0);
+    auto pixel = [&](int x, int y) { return &over.rgb[3 * (static_cast<std::size_t>(y) * static_cast<std::size_t>(over.width) + static_cast<std::size_t>(x))]; };
+    const float* hot = pixel(bar_x + 2, over.height / 6);
+    const float* cold = pixel(bar_x + 2, over.height - over.height / 40 - 2);
+    EXPECT_GT(hot[0], hot[2] + 0.2f);  // red over blue near the top
+    EXPECT_NEAR(cold[0], cold[2], 0.1f);  // near grey at the bottom: transparent
 }
 
 TEST(CliAttention, ScoreReproducesTheBenchmarkValues) {
@@ -131,8 +143,14 @@ TEST(CliAttention, EyelinkFixtureAoiAndRank) {
     ASSERT_EQ(k.code, 0) << k.err;
     // The overlays draw the AOIs scored: their outlines white over the grey stimulus.
     const attention::RgbImage over = attention::read_rgb_image(dir / "b_attention.png");
+    const int stimulus_width = attention::read_rgb_image(dir / "b.png").width;
+    EXPECT_GT(over.width, stimulus_width);  // the colour bar beside it
     std::size_t white = 0;
-    for (std::size_t i = 0; i < over.rgb.size(); i += 3) white += over.rgb[i] == 1.0f && over.rgb[i + 1] == 1.0f && over.rgb[i + 2] == 1.0f;
+    for (int y = 0; y < over.height; ++y)
+        for (int x = 0; x < stimulus_width; ++x) {
+            const std::size_t i = 3 * (static_cast<std::size_t>(y) * static_cast<std::size_t>(over.width) + static_cast<std::size_t>(x));
+            white += over.rgb[i] == 1.0f && over.rgb[i + 1] == 1.0f && over.rgb[i + 2] == 1.0f;
+        }
     EXPECT_GT(white, 200u);  // a circle of radius 20 and a 40 x 40 square
     const auto kj = report(dir / "k.json");
     ASSERT_EQ(kj["ranking"].size(), 2u);

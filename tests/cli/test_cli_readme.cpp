@@ -3,6 +3,7 @@
 // build and a scratch folder, and each step's output is checked.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <regex>
 
@@ -32,6 +33,21 @@ std::string walkthrough_script(const std::string& name = "walkthrough") {
     return block.substr(open + 6, close - open - 6);
 }
 
+// Runs the README block `name` from the repository root, build/vistf being this build's (with
+// --quiet) and `folder` (e.g. "out/cluster") the scratch folder `out`. Returns the log.
+std::string run_block(const std::string& name, const std::string& needle, const std::string& folder, const std::filesystem::path& out) {
+    const std::string script = walkthrough_script(name);
+    EXPECT_NE(script.find(needle), std::string::npos) << "README.md has no " << name << " block";
+    const auto dir = out.parent_path();
+    const std::string runnable = replace_all(replace_all(script, "build/vistf", "'" + std::string(VISTF_CLI) + "' --quiet"), folder, out.string());
+    std::ofstream(dir / (name + ".sh")) << "set -euo pipefail\n" << runnable;
+    const std::string cmd = "cd '" + test::source_dir().string() + "' && bash '" + (dir / (name + ".sh")).string() + "' >'" + (dir / "log").string() + "' 2>&1";
+    const int status = std::system(cmd.c_str());
+    const std::string log = test::slurp(dir / "log");
+    EXPECT_EQ(status, 0) << log;
+    return log;
+}
+
 }  // namespace
 
 TEST(CliReadme, WalkThroughRunsAsWritten) {
@@ -47,9 +63,15 @@ TEST(CliReadme, WalkThroughRunsAsWritten) {
     const int status = std::system(cmd.c_str());
     ASSERT_EQ(status, 0) << test::slurp(dir / "log");
     const auto w = dir / "w";
-    for (const char* f : {"tooth_tf.json", "tooth.png", "tooth_views.png", "tooth_tf_histogram.png", "tooth_views_px.png", "tooth_above.png",
+    for (const char* f : {"tooth_tf.json", "tooth.png", "tooth_views.png", "tooth_tf_histogram.png", "tooth_sheet.png", "tooth_sheet_px.png", "tooth_above.png",
                           "tooth_edited.json", "tooth_edited.png", "tooth_report.json"})
         EXPECT_TRUE(std::filesystem::exists(w / f)) << f << " was not written";
+    // auto-tf --render's sheet and render --views all6's have one layout and size.
+    std::uint32_t sw1 = 0, sh1 = 0, sw2 = 0, sh2 = 0;
+    read_png_rgba(w / "tooth_views.png", sw1, sh1);
+    read_png_rgba(w / "tooth_sheet.png", sw2, sh2);
+    EXPECT_EQ(sw1, sw2);
+    EXPECT_EQ(sh1, sh2);
     // The edit shows: hiding a quarter of the intensities changes the picture.
     std::uint32_t w1 = 0, h1 = 0, w2 = 0, h2 = 0;
     const auto before = read_png_rgba(w / "tooth_above.png", w1, h1), after = read_png_rgba(w / "tooth_edited.png", w2, h2);
@@ -61,18 +83,12 @@ TEST(CliReadme, WalkThroughRunsAsWritten) {
 
 TEST(CliReadme, ClusterWalkThroughRunsAsWritten) {
     VISTF_REQUIRE_SHARED(test::shared_data("ct/engine.nii.gz"));
-    const std::string script = walkthrough_script("cluster-walkthrough");
-    ASSERT_NE(script.find("build/vistf cluster"), std::string::npos) << "README.md has no cluster walkthrough block";
-    const auto dir = test::scratch_dir();
-    const std::string runnable = replace_all(replace_all(script, "build/vistf", "'" + std::string(VISTF_CLI) + "' --quiet"), "out/cluster", (dir / "c").string());
-    std::ofstream(dir / "cluster.sh") << "set -euo pipefail\n" << runnable;
-    const std::string cmd = "cd '" + test::source_dir().string() + "' && bash '" + (dir / "cluster.sh").string() + "' >'" + (dir / "log").string() + "' 2>&1";
-    ASSERT_EQ(std::system(cmd.c_str()), 0) << test::slurp(dir / "log");
-    const auto c = dir / "c";
+    const auto c = test::scratch_dir() / "c";
+    const std::string log = run_block("cluster-walkthrough", "build/vistf cluster", "out/cluster", c);
+    ASSERT_FALSE(HasFailure());
     for (const char* f : {"engine.json", "engine.som.bin", "engine.ids.bin", "engine.png", "engine_umatrix.png", "engine_som.png", "engine_report.json",
                           "block.png", "wider.png", "fused.png"})
         EXPECT_TRUE(std::filesystem::exists(c / f)) << f << " was not written";
-    const std::string log = test::slurp(dir / "log");
     EXPECT_NE(log.find("35 clusters over"), std::string::npos) << log;
     EXPECT_NE(test::slurp(c / "engine.json").find("\"block\""), std::string::npos) << "the structure was not saved";
 }
@@ -84,18 +100,30 @@ TEST(CliReadme, RulesWalkThroughRunsAsWritten) {
         if (test::shared_data_required()) FAIL() << "CI installs mricron-data (scripts/setup.sh)";
         GTEST_SKIP() << "skipped: mricron-data is not installed (apt-get install mricron-data)";
     }
-    const std::string script = walkthrough_script("rules-walkthrough");
-    ASSERT_NE(script.find("build/vistf rules learn"), std::string::npos) << "README.md has no rules walkthrough block";
-    const auto dir = test::scratch_dir();
-    const std::string runnable = replace_all(replace_all(script, "build/vistf", "'" + std::string(VISTF_CLI) + "' --quiet"), "out/rules", (dir / "r").string());
-    std::ofstream(dir / "rules.sh") << "set -euo pipefail\n" << runnable;
-    const std::string cmd = "cd '" + test::source_dir().string() + "' && bash '" + (dir / "rules.sh").string() + "' >'" + (dir / "log").string() + "' 2>&1";
-    ASSERT_EQ(std::system(cmd.c_str()), 0) << test::slurp(dir / "log");
-    const auto r = dir / "r";
+    const auto r = test::scratch_dir() / "r";
+    run_block("rules-walkthrough", "build/vistf rules learn", "out/rules", r);
+    ASSERT_FALSE(HasFailure());
     for (const char* f : {"brain.json", "brain_slices.png", "brain_fitness.png", "brain.nii.gz", "brain_refinement.png", "brain.png", "learn.json", "apply.json"})
         EXPECT_TRUE(std::filesystem::exists(r / f)) << f << " was not written";
     const auto j = nlohmann::json::parse(test::slurp(r / "apply.json"));
     EXPECT_GE(j["dice"].get<double>(), 0.90) << "learned refinement on the ch2 brain";
     EXPECT_GT(j["dice"].get<double>(), j["baseline"]["dice"].get<double>()) << "beats the interval baseline";
     EXPECT_NEAR(j["baseline"]["dice"].get<double>(), 0.77, 0.03);
+}
+
+// The attention examples on the shared OSIE data, with the AOIs shipped in assets/attention.
+TEST(CliReadme, AttentionExamplesRunAsWritten) {
+    VISTF_REQUIRE_SHARED(test::shared_attention("osie/1001.jpg"));
+    const auto a = test::scratch_dir() / "a";
+    run_block("attention-walkthrough", "build/vistf attention rank", "out/attention", a);
+    ASSERT_FALSE(HasFailure());
+    for (const char* f : {"map.png", "over.png", "sal.png", "sal_over.png", "score.json", "aoi.json", "rank.csv", "1001_attention.png", "1009_attention.png"})
+        EXPECT_TRUE(std::filesystem::exists(a / f)) << f << " was not written";
+    const auto aoi = nlohmann::json::parse(test::slurp(a / "aoi.json"));
+    ASSERT_EQ(aoi["aois"].size(), 3u);
+    EXPECT_EQ(aoi["aois"][0]["name"], "plate");
+    EXPECT_GT(aoi["aois"][0]["ap"].get<double>(), 40);  // most of the looking went to the breakfast
+    const std::string csv = test::slurp(a / "rank.csv");
+    EXPECT_NE(csv.find("ap_centre"), std::string::npos) << csv;
+    EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 5) << csv;  // a header and four images
 }

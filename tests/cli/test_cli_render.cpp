@@ -2,6 +2,8 @@
 // without writing anything.
 #include <fstream>
 
+#include <regex>
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -49,6 +51,38 @@ TEST(CliRender, WritesThePngAndTheReport) {
     const auto j = nlohmann::json::parse(test::slurp(dir / "r.json"));
     for (const char* key : {"read", "prepare", "upload", "render", "write", "total"}) EXPECT_TRUE(j["timings_s"].contains(key)) << key;
     EXPECT_EQ(j["size"], nlohmann::json::array({64, 48}));
+    // Numbers as what they mean: counts as integers, no float noise (-100.00000000000007).
+    EXPECT_TRUE(j["dims"][0].is_number_integer());
+    EXPECT_TRUE(j["seed"].is_number_integer());
+    const std::string text = test::slurp(dir / "r.json");
+    EXPECT_FALSE(std::regex_search(text, std::regex("[0-9]\\.[0-9]{14,}"))) << text;
+    // How the preset was fitted and how the volume faces the camera.
+    EXPECT_TRUE(j["tf_fit"].contains("units"));
+    EXPECT_FALSE(j["view_frame"].get<std::string>().empty());
+}
+
+TEST(CliRender, PresetsReadHounsfieldUnitsAndViewsFollowTheFilesOrientation) {
+    const auto ct = test::shared_data("ct/totalseg/example_ct_sm.nii.gz");
+    VISTF_REQUIRE_SHARED(ct);
+    const auto dir = test::scratch_dir();
+    const auto r = run_vistf("render " + q(ct) + " --tf ct-bone --size 32x32 --view +y -o " + q(dir / "b.png") + " --report " + q(dir / "b.json"));
+    skip_without_device(r);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(test::slurp(dir / "b.json"));
+    EXPECT_EQ(j["tf_fit"]["units"], "hounsfield");
+    EXPECT_EQ(j["intensity_domain"], nlohmann::json::array({-1024, 3071}));
+    EXPECT_NE(j["view_frame"].get<std::string>().find("patient axes"), std::string::npos);
+    const auto forced = run_vistf("render " + q(ct) + " --tf ct-bone --tf-units range --up -z --flip x --size 32x32 -o " + q(dir / "r.png") + " --report " + q(dir / "r.json"));
+    ASSERT_EQ(forced.code, 0) << forced.err;
+    const auto jr = nlohmann::json::parse(test::slurp(dir / "r.json"));
+    EXPECT_EQ(jr["tf_fit"]["units"], "range");
+    EXPECT_EQ(jr["view_frame"], "grid axes, -z up (--up), x flipped (--flip)");
+    for (const auto& [opt, needle] : std::vector<std::pair<std::string, std::string>>{{"--tf-units kelvin", "--tf-units"}, {"--up z", "--up"}, {"--flip w", "--flip"}}) {
+        const auto bad = run_vistf("render " + q(ct) + " --tf ct-bone " + opt + " -o " + q(dir / "x.png"));
+        EXPECT_EQ(bad.code, 2) << opt;
+        EXPECT_NE(bad.err.find(needle), std::string::npos) << bad.err;
+        EXPECT_FALSE(std::filesystem::exists(dir / "x.png"));
+    }
 }
 
 TEST(CliRender, SeveralViewsGiveOneImageEachAndASheet) {

@@ -29,8 +29,9 @@ TEST_F(GpuTest, GoldenImagesOfRealData) {
             continue;
         }
         SCOPED_TRACE(name);
-        const TransferFunction tf = *find_preset(c["tf"].get<std::string>());
-        const VolumeRenderData vol = prepare_volume(io::read_volume(path), tf.gradient_max);
+        const Volume volume = io::read_volume(path);
+        const TransferFunction tf = *fit_preset(c["tf"].get<std::string>(), volume);  // as render fits it
+        const VolumeRenderData vol = prepare_volume(volume, tf.gradient_max);
         RenderSettings s;
         const TfRenderData tfd = prepare_tf(tf, vol, s.step);
         s.width = c["size"][0];

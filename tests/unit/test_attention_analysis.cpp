@@ -85,3 +85,30 @@ TEST(AttentionAnalysis, RefusesBadParametersAndStimuliWithoutFixations) {
     missing.fixation_files = {(test::scratch_dir() / "none.csv").string()};
     EXPECT_THROW(analyse_attention(800, 600, missing), InputError);
 }
+
+TEST(AttentionImages, OverlaysAreTransparentAtAndBelowTheirMapsMedian) {
+    RgbImage grey;
+    grey.width = 40;
+    grey.height = 30;
+    grey.rgb.assign(3 * 40 * 30, 0.5f);
+    // A saliency-like map: a base level of 0.3 everywhere, a peak of 1 in one corner.
+    Map saliency(40, 30, 0.3);
+    saliency.at(2, 2) = 1.0;
+    saliency.at(3, 2) = 0.65;
+    const RgbImage over = heat_overlay(grey, saliency);
+    EXPECT_EQ(over.rgb[3 * (15 * 40 + 20)], 0.5f);  // the base level: the stimulus as it is
+    EXPECT_GT(over.rgb[3 * (2 * 40 + 2)], over.rgb[3 * (2 * 40 + 2) + 2] + 0.2f);  // the peak: red over grey
+    const float half = over.rgb[3 * (2 * 40 + 3) + 1];  // halfway up the ramp: visibly tinted
+    EXPECT_GT(std::fabs(half - 0.5f), 0.05f);
+    // A fixation-like map (mostly zero) blends by its value, as before.
+    Map fixations(40, 30, 0.0);
+    fixations.at(5, 5) = 0.5;
+    const RgbImage f = heat_overlay(grey, fixations);
+    EXPECT_EQ(f.rgb[0], 0.5f);
+    EXPECT_NE(f.rgb[3 * (5 * 40 + 5) + 1], 0.5f);
+    // The colour bar: beside the picture, as tall as it.
+    const RgbImage bar = with_colour_bar(over, saliency, "saliency");
+    EXPECT_GT(bar.width, over.width);
+    EXPECT_EQ(bar.height, over.height);
+    EXPECT_EQ(bar.rgb[3 * (15 * static_cast<std::size_t>(bar.width) + 20)], 0.5f);  // the picture unchanged
+}

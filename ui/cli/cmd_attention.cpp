@@ -106,7 +106,7 @@ int fixmap(ArgParser& args, Report& report, const GlobalOptions& global) {
     const Map& m = r.map;
     report.stage("fixation_map");
     attention::write_grey16_png(*out, m);
-    if (overlay) attention::write_rgb_png(*overlay, attention::heat_overlay(stim, m));
+    if (overlay) attention::write_rgb_png(*overlay, attention::with_colour_bar(attention::heat_overlay(stim, m), m, "fixations"));
     if (binary) attention::write_grey16_png(*binary, attention::binary_fixation_map(sel));
     tell(global, "wrote %s (%d x %d, %zu fixations of %zu participants)\n", out->c_str(), m.width, m.height, sel.total.used, sel.participants.size());
     auto& j = report.json();
@@ -217,8 +217,9 @@ int rank(ArgParser& args, Report& report, const Progress& progress) {
         if (overlays)
             attention::write_rgb_png(std::filesystem::path(*overlays) / (std::filesystem::path(im.path).stem().string() + "_attention.png"),
                                      // the AOIs drawn white, so that a ranking's pictures show what was scored
-                                     attention::with_outline(attention::heat_overlay(im.stimulus, im.fixation_map),
-                                                             attention::aoi_outlines(aois, im.stimulus.width, im.stimulus.height)));
+                                     attention::with_colour_bar(attention::with_outline(attention::heat_overlay(im.stimulus, im.fixation_map),
+                                                                                        attention::aoi_outlines(aois, im.stimulus.width, im.stimulus.height)),
+                                                                im.fixation_map, "fixations"));
         nlohmann::json r = fixation_report(im.fixations, in.recordings);
         r.erase("fixation_files");
         r["image"] = im.path;
@@ -294,7 +295,7 @@ int saliency(ArgParser& args, Report& report, const GlobalOptions& global) {
     auto& j = report.json();
     j["outputs"] = {*out};
     if (overlay) {
-        attention::write_rgb_png(*overlay, attention::heat_overlay(stim, maps.saliency));
+        attention::write_rgb_png(*overlay, attention::with_colour_bar(attention::heat_overlay(stim, maps.saliency), maps.saliency, "saliency"));
         j["outputs"].push_back(*overlay);
     }
     if (conspicuity) {

@@ -85,8 +85,8 @@ AutoTfParams parse_params(ArgParser& args, const GlobalOptions& global) {
 }
 
 int compare(const std::string& input, const DeviceVolume& volume, const AutoTfParams& params, double exposure, std::uint32_t tile,
-            const std::string& out, Report& report, const GlobalOptions& global) {
-    const AutoTfComparison c = run_auto_tf_comparison(volume, params, tile, *global.progress, exposure);
+            const std::string& out, Report& report, const GlobalOptions& global, const ViewFrame& frame) {
+    const AutoTfComparison c = run_auto_tf_comparison(volume, params, tile, *global.progress, exposure, frame);
     report.stages({{"histogram", c.timings_s.histogram},
                    {"color", c.timings_s.color},
                    {"visibility_setup", c.timings_s.visibility_setup},
@@ -114,6 +114,7 @@ int cmd_auto_tf(std::vector<std::string> argv, const GlobalOptions& global) {
     ArgParser args("auto-tf", std::move(argv));
     if (args.flag("--help")) {
         std::fputs(kHelp, stdout);
+        std::fputs(kFrameOptionsHelp, stdout);
         std::fputs(kVolumeOptionsHelp, stdout);
         return 0;
     }
@@ -125,6 +126,7 @@ int cmd_auto_tf(std::vector<std::string> argv, const GlobalOptions& global) {
     const auto render_out = args.value("--render");
     const double exposure = exposure_option(args);
     const auto tile = args.integer("--tile", 16, 4096);
+    const ViewFrameOptions frame_opts = frame_options(args);
     const io::ReadOptions ro = parse_volume_options(args, global);
     const auto files = args.positionals();
     args.finish();
@@ -138,13 +140,15 @@ int cmd_auto_tf(std::vector<std::string> argv, const GlobalOptions& global) {
     report.json()["frame"] = volume.frame;  // of a 4-D file; frames: how many it holds
     report.json()["frames"] = volume.frames;
     report.stage("read");
+    const ViewFrame frame = view_frame(volume.patient_axes, frame_opts);
+    report.json()["view_frame"] = frame.convention;
     const VolumeRenderData vol = prepare_volume(volume);
     gpu::ContextOptions co;
     co.device_name = global.device;
     gpu::Context ctx(gpu::with_environment(co));
     const DeviceVolume device_volume(ctx, vol);  // uploaded once per layout, shared by every kernel
     report.stage("prepare");
-    if (compare_variants) return compare(files[0], device_volume, params, exposure, tile ? static_cast<std::uint32_t>(*tile) : 384u, *out, report, global);
+    if (compare_variants) return compare(files[0], device_volume, params, exposure, tile ? static_cast<std::uint32_t>(*tile) : 384u, *out, report, global, frame);
 
     if (!is_baseline_target(params.target) && !global.quiet)
         std::fprintf(stderr, "auto-tf: %d Newton iterations over %d views\n", params.newton.iterations, params.visibility.views);
@@ -174,7 +178,7 @@ int cmd_auto_tf(std::vector<std::string> argv, const GlobalOptions& global) {
     if (render_out) {
         RenderSettings settings;
         settings.exposure = exposure;
-        const TfRenderings rendered = render_default_and_axis_views(device_volume, r.tf, settings);
+        const TfRenderings rendered = render_default_and_axis_views(device_volume, r.tf, settings, 256, frame);
         report.json()["exposure_gain"] = rendered.exposure_gain;
         write_png(*render_out, rendered.view);
         const std::filesystem::path rp(*render_out);

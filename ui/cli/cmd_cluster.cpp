@@ -64,6 +64,7 @@ const char* const kClusterHelp =
     "  --overview OUT.png     the overview rendering (every cluster in its overview style)\n"
     "  --size WxH             of the overview, default 512x512\n"
     "  --view V | --azimuth A --elevation E   its camera, as in `vistf render` (default 30, 20)\n"
+    "  --up AXIS, --flip AXIS  how the grid faces the camera, as in `vistf render`\n"
     "  --seed N               seed of the sample, the initial map and the cut (default 0)\n"
     "Writes SESSION_umatrix.png (U-matrix, ridges hot, cluster boundaries dark), SESSION_som.png\n"
     "(the map in its clusters' colours) and SESSION_som_convergence.png (quantisation error per\n"
@@ -87,6 +88,7 @@ const char* const kStructuresHelp =
     "  --list                 print the clusters and structures of the session\n"
     "  --size WxH             image size, default 512x512\n"
     "  --view V | --azimuth A --elevation E   the camera, as in `vistf render` (default 30, 20)\n"
+    "  --up AXIS, --flip AXIS  how the grid faces the camera, as in `vistf render`\n"
     "A weight edit or a saved structure is written back to SESSION.json (atomically). The volume\n"
     "is read again from the path the session names.\n";
 
@@ -159,7 +161,8 @@ int cmd_cluster(std::vector<std::string> argv, const GlobalOptions& global) {
     const auto out = args.value("-o");
     const auto overview_out = args.value("--overview");
     const auto size = size_option(args);
-    const CameraSpec camera = camera_options(args);
+    CameraSpec camera = camera_options(args);
+    const ViewFrameOptions frame_opts = frame_options(args);
     const io::ReadOptions ro = parse_volume_options(args, global);
     const auto files = args.positionals();
     args.finish();
@@ -172,6 +175,7 @@ int cmd_cluster(std::vector<std::string> argv, const GlobalOptions& global) {
     check_outputs({{"-o", out, {".json"}}, {"--overview", overview_out, {".png"}}}, inputs);
 
     const Volume volume = io::read_volume(files[0], ro);
+    camera.frame = view_frame(volume.patient_axes, frame_opts);
     report.json()["frame"] = volume.frame;  // of a 4-D file; frames: how many it holds
     report.json()["frames"] = volume.frames;
     std::optional<Volume> labels;
@@ -296,7 +300,8 @@ int cmd_structures(std::vector<std::string> argv, const GlobalOptions& global) {
     const bool list = args.flag("--list");
     const auto out = args.value("-o");
     const auto size = size_option(args);
-    const CameraSpec camera = camera_options(args);
+    CameraSpec camera = camera_options(args);
+    const ViewFrameOptions frame_opts = frame_options(args);
     const io::ReadOptions ro = parse_volume_options(args, global);
     const auto files = args.positionals();
     args.finish();
@@ -320,6 +325,7 @@ int cmd_structures(std::vector<std::string> argv, const GlobalOptions& global) {
         if (!out) return 0;
     }
     const Volume volume = io::read_volume(session.input, ro);
+    camera.frame = view_frame(volume.patient_axes, frame_opts);
     report.json()["frame"] = volume.frame;  // of a 4-D file; frames: how many it holds
     report.json()["frames"] = volume.frames;
     if (volume.dims != session.dims) throw InputError(session.input + ": its grid differs from the one " + files[0] + " was made on");

@@ -23,11 +23,20 @@ namespace vistf::cli {
 
 namespace {
 
+constexpr std::uint32_t kSheetTile = 256;  // auto-tf --render uses the same
+
 const char* const kHelp =
     "usage: vistf render FILE --tf TF -o OUT.png [options] [--report FILE.json]\n"
     "\n"
     "Direct volume rendering by GPU ray casting, written to PNG.\n"
-    "  --tf TF                 transfer-function file, or a preset: ct-bone ct-soft-tissue mr-brain\n"
+    "  --tf TF                 transfer-function file, or a preset: ct-bone ct-soft-tissue ct-lung\n"
+    "                          ct-vessels mr-brain mr-head\n"
+    "  --tf-units auto|hu|range  how a preset fits the volume. auto (default): CT presets in\n"
+    "                          Hounsfield units when the data reads as HU (DICOM modality CT, or\n"
+    "                          air near -1000), else fractions of the value range; MR presets at\n"
+    "                          percentiles of the foreground (above Otsu's threshold). hu forces\n"
+    "                          HU, range fractions of the value range. The report's tf_fit says\n"
+    "                          which was used\n"
     "  --view V                +x -x +y -y +z -z (camera on that side); repeat for several\n"
     "  --views all6|N          the six axis views (all6 or 6), or N viewpoints spread on a sphere\n"
     "                          (auto-tf's --views N); each written beside OUT.png, and a sheet\n"
@@ -36,7 +45,8 @@ const char* const kHelp =
     "  --distance D            eye distance in bounding-sphere radii (default: just fits)\n"
     "  --fov F                 vertical field of view in degrees, default 30\n"
     "  --ortho                 orthographic projection\n"
-    "  --size WxH              image size, default 512x512\n"
+    "  --size WxH              image size, default 512x512 (256x256 per view with several views:\n"
+    "                          the sheet auto-tf --render writes)\n"
     "  --step S                sample distance in voxels, default 0.5\n"
     "  --shading on|off        Blinn-Phong shading from the gradient, default on\n"
     "  --background R,G,B[,A]  background colour in [0, 1], default 0,0,0,1\n"
@@ -68,11 +78,13 @@ int cmd_render(std::vector<std::string> argv, const GlobalOptions& global) {
     ArgParser args("render", std::move(argv));
     if (args.flag("--help")) {
         std::fputs(kHelp, stdout);
+        std::fputs(kFrameOptionsHelp, stdout);
         std::fputs(kVolumeOptionsHelp, stdout);
         return 0;
     }
     Report report("render", args.value("--report"));
     const auto tf_arg = args.value("--tf");
+    const TfUnits tf_units = parse_tf_units(args.value("--tf-units").value_or("auto"));
     const auto out_arg = args.value("-o");
     std::vector<std::string> views = args.values("--view");
     std::vector<CameraSpec> spread;  // --views N (not 6): viewpoints on a sphere, as auto-tf's
@@ -94,11 +106,14 @@ int cmd_render(std::vector<std::string> argv, const GlobalOptions& global) {
     if (const auto d = args.number("--distance", 1.01, 1000)) cam.distance = *d;
     if (const auto f = args.number("--fov", 1, 150)) cam.fov_deg = *f;
     cam.orthographic = args.flag("--ortho");
+    const ViewFrameOptions frame_opts = frame_options(args);
     RenderSettings s;
     if (const auto sz = args.value("--size")) {
         const auto wh = parse_size(*sz);
         s.width = wh[0];
         s.height = wh[1];
+    } else if (views.size() > 1) {
+        s.width = s.height = kSheetTile;  // the sheet auto-tf --render writes
     }
     if (const auto st = args.number("--step", 0.01, 16)) s.step = *st;
     if (const auto sh = args.value("--shading")) {
@@ -131,9 +146,11 @@ int cmd_render(std::vector<std::string> argv, const GlobalOptions& global) {
             if (!is_axis_view(v)) throw UsageError("unknown view \"" + v + "\" (use +x -x +y -y +z -z, or --views all6)");
     check_outputs({{"-o", out_arg, {".png"}}, {"--save-tf", save_tf, {".json"}}}, {files[0]});
     const std::filesystem::path out(*out_arg);
-    const TransferFunction tf = load_tf_or_preset(*tf_arg);
+    check_tf_or_preset(*tf_arg);
 
     const Volume volume = io::read_volume(files[0], read_options);
+    const TransferFunction tf = load_tf_for(*tf_arg, volume, tf_units);
+    cam.frame = view_frame(volume.patient_axes, frame_opts);
     report.json()["frame"] = volume.frame;  // of a 4-D file; frames: how many it holds
     report.json()["frames"] = volume.frames;
     report.stage("read");
@@ -210,6 +227,8 @@ int cmd_render(std::vector<std::string> argv, const GlobalOptions& global) {
     auto& j = report.json();
     j["input"] = files[0];
     j["tf"] = *tf_arg;
+    j["view_frame"] = cam.frame.convention;
+    if (tf.provenance.contains("fit")) j["tf_fit"] = tf.provenance["fit"];
     j["device"] = device;
     j["outputs"] = written;
     j["views"] = views.empty() ? nlohmann::json::array({{{"azimuth", cam.azimuth_deg}, {"elevation", cam.elevation_deg}}}) : nlohmann::json(views);

@@ -77,8 +77,9 @@ const char* const kRulesHelp =
     "                         (default 0.25, so what surrounds the target does not hide it; 1: eq.\n"
     "                         5.3 alone)\n"
     "  --tf TF                o_d: a TF file or preset (default: opacity 0.25 x int x gmag)\n"
+    "  --tf-units auto|hu|range  how a preset is fitted to the volume, as in `vistf render`\n"
     "  --render OUT.png       default and enhanced renderings side by side\n"
-    "  --size WxH, --view V | --azimuth A --elevation E   as in `vistf render`\n"
+    "  --size WxH, --view V | --azimuth A --elevation E, --up AXIS, --flip AXIS   as in `vistf render`\n"
     "  Writes TARGET.nii.gz (u8: n_fs inside the refined target, 0 elsewhere) and\n"
     "  TARGET_refinement.png (one slice: n_fs, thresholded, 2-D selection, 3-D target). With a\n"
     "  label volume the report has dice, precision and recall over all slices, and the same for\n"
@@ -275,10 +276,12 @@ int rules_apply(std::vector<std::string> argv, const GlobalOptions& global) {
     const double k = args.number("--k", 0, 100).value_or(1.0);
     const double context = args.number("--context", 0, 1).value_or(kDefaultContext);
     const auto tf_arg = args.value("--tf");
+    const TfUnits tf_units = parse_tf_units(args.value("--tf-units").value_or("auto"));
     const auto out = args.value("-o");
     const auto render_out = args.value("--render");
     const auto size = size_option(args);
-    const CameraSpec camera = camera_options(args);
+    CameraSpec camera = camera_options(args);
+    const ViewFrameOptions frame_opts = frame_options(args);
     const io::ReadOptions ro = parse_volume_options(args, global);
     const auto files = args.positionals();
     args.finish();
@@ -290,9 +293,11 @@ int rules_apply(std::vector<std::string> argv, const GlobalOptions& global) {
     inputs.push_back(*rules_file);
     check_outputs({{"-o", out, {".nii", ".nii.gz"}}, {"--render", render_out, {".png"}}}, inputs);
     const RuleTemplate tm = load_rule_template(*rules_file);
-    const TransferFunction tf = tf_arg ? load_tf_or_preset(*tf_arg) : intensity_gradient_tf();
+    if (tf_arg) check_tf_or_preset(*tf_arg);
 
     const Volume volume = io::read_volume(files[0], ro);
+    camera.frame = view_frame(volume.patient_axes, frame_opts);
+    const TransferFunction tf = tf_arg ? load_tf_for(*tf_arg, volume, tf_units) : intensity_gradient_tf();
     report.json()["frame"] = volume.frame;  // of a 4-D file; frames: how many it holds
     report.json()["frames"] = volume.frames;
     const auto labels = read_labels(lo, volume, files[0], ro);

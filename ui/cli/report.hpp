@@ -12,6 +12,10 @@
 
 namespace vistf::cli {
 
+/// `j` with its floats written as what they mean: 13 significant digits, whole numbers as
+/// integers, anything under "timings_s" to 0.1 ms. Every report is written through it.
+nlohmann::json tidy_numbers(nlohmann::json j);
+
 class Report {
 public:
     /// `path` empty: no report. Fails early (UsageError) if its folder does not exist.

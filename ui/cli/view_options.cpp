@@ -20,6 +20,17 @@ CameraSpec camera_options(ArgParser& args) {
     return cam;
 }
 
+ViewFrameOptions frame_options(ArgParser& args) { return parse_view_frame_options(args.value("--up"), args.values("--flip")); }
+
+const char* const kFrameOptionsHelp =
+    "  --up AXIS               the grid axis that points up (+x -x +y -y +z -z), for files without an\n"
+    "                          orientation or to override it. By default views follow the file's\n"
+    "                          patient axes (NIfTI sform/qform, NRRD space directions, DICOM\n"
+    "                          orientation): +x the patient's right, +y anterior (--view +y shows\n"
+    "                          the face, head up), +z superior; a file without one shows its grid\n"
+    "                          axes with +z up. The report's view_frame says which was used\n"
+    "  --flip AXIS             mirror a grid axis (x, y or z; repeatable), e.g. for left-handed data\n";
+
 int parse_views(const std::string& text) {
     if (text == "all6") return 6;
     const auto n = text::parse_int(text);

@@ -8,6 +8,7 @@
 
 #include "engine/gpu/context.hpp"
 #include "engine/render/camera.hpp"
+#include "engine/render/view_frame.hpp"
 #include "ui/cli/arg_parser.hpp"
 #include "ui/cli/commands.hpp"
 
@@ -15,6 +16,11 @@ namespace vistf::cli {
 
 /// --view V or --azimuth A --elevation E, as `vistf render` takes them (one view).
 CameraSpec camera_options(ArgParser& args);
+/// --up AXIS and --flip AXIS (repeatable): how the grid faces the viewer (view_frame.hpp);
+/// resolve with view_frame(volume.patient_axes, options) once the volume is read.
+ViewFrameOptions frame_options(ArgParser& args);
+/// The help lines of --up and --flip.
+extern const char* const kFrameOptionsHelp;
 /// --views as render and auto-tf both take it: "all6" (the six axis views) or a count N in
 /// 1..1000 (6: the axis views; otherwise N viewpoints evenly spread on a sphere). Throws a
 /// UsageError naming --views.

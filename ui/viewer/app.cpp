@@ -115,6 +115,8 @@ private:
     /// `from_editor`: the TF tab's editor made it (it keeps its widgets); otherwise the
     /// editor starts over from what `tf` was made of.
     void set_tf(const TransferFunction& tf, const std::string& what, bool from_editor = false);
+    /// The preset `name`, fitted to the open volume (HU, foreground percentiles) when there is one.
+    void apply_preset(const std::string& name);
     /// The editor's canvas picture at the size the panel asked for.
     Pixels tf_canvas();
     /// Opens a clustering session and the volume it was made on.
@@ -227,9 +229,9 @@ App::App(const ViewerOptions& o) : options_(o), script_(o.script ? load_script(*
     glfw_backend_ = std::make_unique<GlfwBackendGuard>(window_);
     presenter_ = std::make_unique<Presenter>(window_, ctx_->validation_enabled(), ctx_->device_name());
     scene_ = std::make_unique<Scene>(*ctx_);
-    if (const auto tf = find_preset("mr-brain")) {
+    if (const auto tf = find_preset("mr-head")) {
         scene_->set_tf(*tf);
-        state_.tf_label = "mr-brain";
+        state_.tf_label = "mr-head";
     }
     if (o.open) dropped_.push_back(*o.open);  // opened like a dropped file, errors shown the same way
 }
@@ -458,10 +460,18 @@ void App::open(const std::string& path) {
         histogram_.reset();
         comparison_.reset();
         last_js_.clear();
+        if (find_preset(state_.tf_label)) apply_preset(state_.tf_label);  // refitted to this volume (HU, percentiles)
         set_status("opened " + path, false);
     } catch (const std::exception& e) {
         set_status(e.what(), true);
     }
+}
+
+void App::apply_preset(const std::string& name) {
+    const auto tf = scene_->has_volume() ? fit_preset(name, scene_->volume()) : find_preset(name);
+    if (!tf) return;
+    set_tf(*tf, name);
+    if (tf->provenance.contains("fit")) set_status("transfer function: " + name + " (" + tf->provenance["fit"]["reason"].get<std::string>() + ")", false);
 }
 
 void App::reset_slices() {
@@ -523,7 +533,7 @@ void App::collect_job() {
 void App::handle(const Requests& r) {
     if (r.open) open(*r.open);
     if (r.preset) {
-        if (const auto tf = find_preset(*r.preset)) set_tf(*tf, *r.preset);
+        apply_preset(*r.preset);
     }
     if (r.tf_edited) set_tf(edited_tf(state_.editor, scene_->tf()), "edited", true);
     if (r.clusters_changed) apply_clusters();
@@ -588,7 +598,7 @@ void App::handle(const Requests& r) {
             p.color.ncut.seed = 0;
             try {
                 validate(p);
-                job_ = std::make_unique<AutoTfJob>(*ctx_, scene_->shared_render_data(), p, r.run_comparison);
+                job_ = std::make_unique<AutoTfJob>(*ctx_, scene_->shared_render_data(), p, r.run_comparison, 192, view_frame(scene_->volume().patient_axes));
                 set_status(r.run_comparison ? "comparing the six variants" : "auto TF running", false);
             } catch (const std::exception& e) {
                 set_status(e.what(), true);
@@ -632,7 +642,9 @@ void App::run_action(const Action& a) {
     if (a.kind == "open") open(v.get<std::string>());
     else if (a.kind == "tf") {
         try {
-            set_tf(load_tf_or_preset(v.get<std::string>()), v.get<std::string>());
+            const std::string name = v.get<std::string>();
+            if (scene_->has_volume()) set_tf(load_tf_for(name, scene_->volume()), name);
+            else set_tf(load_tf_or_preset(name), name);
         } catch (const std::exception& e) {
             set_status(e.what(), true);
         }

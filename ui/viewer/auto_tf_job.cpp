@@ -4,15 +4,16 @@
 
 namespace vistf::viewer {
 
-AutoTfJob::AutoTfJob(const gpu::Context& ctx, std::shared_ptr<const VolumeRenderData> volume, AutoTfParams params, bool compare, std::uint32_t tile)
-    : volume_(std::move(volume)), work_([this, &ctx, p = std::move(params), compare, tile](const Progress& progress) mutable {
+AutoTfJob::AutoTfJob(const gpu::Context& ctx, std::shared_ptr<const VolumeRenderData> volume, AutoTfParams params, bool compare, std::uint32_t tile,
+                     ViewFrame frame)
+    : volume_(std::move(volume)), work_([this, &ctx, p = std::move(params), compare, tile, frame](const Progress& progress) mutable {
           p.newton.on_evaluation = [this](int, double js) {
               std::lock_guard lock(mutex_);
               js_.push_back(js);
           };
           const DeviceVolume device_volume(ctx, *volume_);
           if (compare) {
-              AutoTfComparison c = run_auto_tf_comparison(device_volume, p, tile, progress);
+              AutoTfComparison c = run_auto_tf_comparison(device_volume, p, tile, progress, 0, frame);
               std::lock_guard lock(mutex_);
               comparison_ = std::move(c);
           } else {

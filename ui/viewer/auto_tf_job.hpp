@@ -19,7 +19,9 @@ class AutoTfJob {
 public:
     /// Starts at once; `ctx` must outlive the job, which keeps `volume` alive. `compare`: Fig.
     /// 3.4's six variants (run_auto_tf_comparison, tiles of `tile` pixels) instead of one TF.
-    AutoTfJob(const gpu::Context& ctx, std::shared_ptr<const VolumeRenderData> volume, AutoTfParams params, bool compare = false, std::uint32_t tile = 192);
+    /// `frame`: how the comparison's tiles face the camera (the open file's patient axes).
+    AutoTfJob(const gpu::Context& ctx, std::shared_ptr<const VolumeRenderData> volume, AutoTfParams params, bool compare = false, std::uint32_t tile = 192,
+              ViewFrame frame = {});
 
     void cancel() { work_.cancel(); }
     bool finished() const { return work_.finished(); }

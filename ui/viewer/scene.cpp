@@ -99,7 +99,9 @@ Pixels Scene::render(const CameraSpec& camera, std::uint32_t width, std::uint32_
     RenderSettings s = for_exposure(settings);
     s.width = std::max<std::uint32_t>(width / divisor, 1);
     s.height = std::max<std::uint32_t>(height / divisor, 1);
-    std::vector<RgbaImage> images{renderer_->render(make_render_params(make_camera(camera, render_data_->extent), s, *render_data_, *tf_data_))};
+    CameraSpec shown = camera;
+    shown.frame = view_frame(volume_->patient_axes);  // the file's patient axes, as `vistf render` shows them
+    std::vector<RgbaImage> images{renderer_->render(make_render_params(make_camera(shown, render_data_->extent), s, *render_data_, *tf_data_))};
     const bool full = divisor == 1;
     const ExposureStats e = expose(images, full ? settings.exposure : gain_, settings.background);
     if (full) gain_ = e.gain;
