@@ -54,6 +54,28 @@ TEST(Cli, InfoReportHasTheNamedFields) {
     EXPECT_EQ(j["device_footprint"]["layouts"]["magnitude_only"], 24 * (2 + 1));
 }
 
+// One vocabulary in every report: "outputs" (what the command wrote besides the report),
+// "timings_s"."total", the parameters it used.
+TEST(Cli, ReportsListTheirOutputsTimingsAndParameters) {
+    const auto dir = test::scratch_dir();
+    const auto volume = q(test::corpus("good/gz.nii.gz"));
+    struct Case {
+        std::string command, report, parameter;
+        std::size_t outputs;
+    };
+    for (const Case& c : {Case{"info " + volume, "info.json", "dims", 0},
+                          Case{"igm-histogram " + volume + " --bins 16x8 -o " + q(dir / "h.npy") + " --png " + q(dir / "h.png"), "igm.json", "bins", 2},
+                          Case{"ncut " + q(dir / "h.npy") + " --k 2 -o " + q(dir / "l.png"), "ncut.json", "radius", 2}}) {
+        const auto r = run_vistf(c.command + " --report " + q(dir / c.report));
+        ASSERT_EQ(r.code, 0) << c.command << "\n" << r.err;
+        const auto j = nlohmann::json::parse(test::slurp(dir / c.report));
+        ASSERT_TRUE(j.contains("outputs") && j["outputs"].is_array()) << c.report;
+        EXPECT_EQ(j["outputs"].size(), c.outputs) << c.report;
+        EXPECT_TRUE(j["timings_s"].contains("total")) << c.report;
+        EXPECT_TRUE(j.contains(c.parameter)) << c.report;
+    }
+}
+
 TEST(Cli, RawInputNeedsMatchingLayout) {
     const auto raw = q(test::corpus("good/volume.raw"));
     const auto ok = run_vistf("info " + raw + " --dims 4x3x2 --type i16 --spacing 0.5,0.75,2");

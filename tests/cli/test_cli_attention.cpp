@@ -54,6 +54,9 @@ TEST(CliAttention, FixmapOfOsie1001MatchesTheReferenceAndReportsCounts) {
     EXPECT_EQ(j["per_trial"].size(), 165u);  // 11 images x 15 subjects
     EXPECT_FALSE(j.contains("per_eye"));  // the CSV has no eye column
     EXPECT_EQ(j["weighting"], "participants");
+    EXPECT_EQ(j["fixation_parameters"]["eye"], "dominant");
+    EXPECT_EQ(j["fixation_parameters"]["cutoff_cycles"], 8);
+    EXPECT_EQ(j["outputs"].size(), 2u);
     // The overlay carries its colour bar on the right: hot at the top, grey at the bottom.
     const attention::RgbImage over = attention::read_rgb_image(dir / "over.png"), stim = attention::read_rgb_image(osie("1001.jpg"));
     ASSERT_GT(over.width, stim.width);
@@ -154,6 +157,8 @@ TEST(CliAttention, EyelinkFixtureAoiAndRank) {
     EXPECT_GT(white, 200u);  // a circle of radius 20 and a 40 x 40 square
     const auto kj = report(dir / "k.json");
     ASSERT_EQ(kj["ranking"].size(), 2u);
+    EXPECT_EQ(kj["outputs"].size(), 4u);  // two overlays, the CSV and the Markdown
+    EXPECT_EQ(kj["fixation_parameters"]["stimulus_scale"], 2);
     EXPECT_NE(kj["ranking"][0]["image"].get<std::string>().find("a.png"), std::string::npos);  // a: fixation on the centre AOI
     EXPECT_EQ(kj["ranking"][0]["rank"], 1);
     EXPECT_EQ(kj["fixations_read"], 4);

@@ -127,3 +127,25 @@ TEST(CliReadme, AttentionExamplesRunAsWritten) {
     EXPECT_NE(csv.find("ap_centre"), std::string::npos) << csv;
     EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 5) << csv;  // a header and four images
 }
+
+// The README's command table names every option that a command's --help lists (the volume
+// options all readers share are documented with the formats).
+TEST(CliReadme, CommandTableListsEveryHelpOption) {
+    const std::string readme = test::slurp(test::source_dir() / "README.md");
+    const auto begin = readme.find("## Commands"), end = readme.find("Conventions for every command");
+    ASSERT_TRUE(begin != std::string::npos && end != std::string::npos && end > begin);
+    const std::string table = readme.substr(begin, end - begin);
+    const std::regex option("(^|[ \\[|(])(--[a-z][a-z0-9-]*)");
+    for (const std::string command : {"info", "render", "auto-tf", "ncut", "igm-histogram", "cluster", "structures", "rules learn", "rules apply",
+                                      "attention fixmap", "attention aoi", "attention rank", "attention saliency", "attention score"}) {
+        const auto r = test::run_vistf(command + " --help");
+        ASSERT_EQ(r.code, 0) << command;
+        // The volume options (--frame, the raw layout) every reader takes are under "Formats".
+        const std::string own = r.out.substr(0, r.out.find("  --frame N"));
+        for (std::sregex_iterator it(own.begin(), own.end(), option), stop; it != stop; ++it) {
+            const std::string name = (*it)[2];
+            if (name == "--help" || name == "--report") continue;  // every command's, in the conventions below the table
+            EXPECT_TRUE(std::regex_search(table, std::regex(name + "([^a-z0-9-]|$)"))) << command << " --help lists " << name << ", the README's table does not";
+        }
+    }
+}

@@ -99,6 +99,19 @@ attention::Map FixationInputs::others_binary(const std::string& stimulus, int wi
     return other;
 }
 
+nlohmann::json fixation_parameters(const FixationInputs& in) {
+    static const char* const eyes[] = {"left", "right", "both", "dominant"};
+    const auto& place = in.selection.placement;
+    nlohmann::json j = {{"eye", eyes[static_cast<int>(in.selection.eye)]},
+                        {"weighting", in.weighting == attention::FixationWeighting::duration ? "duration" : "participants"},
+                        {"cutoff_cycles", in.cutoff},
+                        {"stimulus_scale", place.scale},
+                        {"zero_based", in.zero_based},
+                        {"stimulus_msg", in.stimulus_msg}};
+    j["stimulus_offset"] = place.offset_x && place.offset_y ? nlohmann::json({*place.offset_x, *place.offset_y}) : nlohmann::json("centred on the screen");
+    return j;
+}
+
 nlohmann::json fixation_report(const attention::SelectedFixations& sel, const std::vector<io::GazeRecording>& recordings) {
     auto counts = [](const attention::FixationCounts& c) { return nlohmann::json{{"read", c.read}, {"used", c.used}, {"dropped", c.dropped}}; };
     nlohmann::json j;

@@ -42,6 +42,10 @@ struct FixationInputs {
     attention::Map others_binary(const std::string& stimulus, int width, int height, std::size_t& stimuli) const;
 };
 
+/// The fixation options as used (eye, placement, weighting, cut-off, ASC message, CSV base),
+/// for a report's "fixation_parameters".
+nlohmann::json fixation_parameters(const FixationInputs& in);
+
 /// "fixations_read", "fixations_used", "fixations_dropped", with the breakdown per eye,
 /// per trial and by reason, the participants, warnings and notes.
 nlohmann::json fixation_report(const attention::SelectedFixations& sel, const std::vector<io::GazeRecording>& recordings);

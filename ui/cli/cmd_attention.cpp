@@ -114,6 +114,7 @@ int fixmap(ArgParser& args, Report& report, const GlobalOptions& global) {
     j["stimulus"] = stimulus;
     j["weighting"] = in.weighting == attention::FixationWeighting::duration ? "duration" : "participants";
     j["cutoff_cycles"] = in.cutoff;
+    j["fixation_parameters"] = fixation_parameters(in);
     add_fixation_fields(j, sel, r.recordings);
     j["fixated_pixels"] = attention::sum(attention::binary_fixation_map(sel));
     j["outputs"] = {*out};
@@ -160,6 +161,7 @@ int aoi(ArgParser& args, Report& report) {
         const std::string stimulus = in.selection.stimulus.empty() ? file_name(*image) : in.selection.stimulus;
         const auto r = analyse(in, stimulus, stim.width, stim.height, *aoi_path);
         add_fixation_fields(j, r.fixations, r.recordings);
+        j["fixation_parameters"] = fixation_parameters(in);
         j["image"] = *image;
         q = *r.quality;
     }
@@ -168,6 +170,7 @@ int aoi(ArgParser& args, Report& report) {
     std::printf("%-20s                   ap %7.3f%%\nQ = %.6f\n", "(outside all AOIs)", q.ap_outside, q.quality);
     j["aoi_file"] = *aoi_path;
     j.update(quality_json(q));
+    j["outputs"] = nlohmann::json::array();  // the report is all it writes
     report.write();
     return 0;
 }
@@ -212,14 +215,18 @@ int rank(ArgParser& args, Report& report, const Progress& progress) {
     const attention::Ranking ranked = attention::rank_visualizations(in.recordings, images, aois, rp, progress);
     nlohmann::json per_image = nlohmann::json::array();
     std::size_t read = 0, used = 0;  // every image's selection reads all fixations once
+    std::vector<std::string> written;
     for (const auto& im : ranked.images) {
         print_fixation_summary(im.fixations, file_name(im.path));
-        if (overlays)
-            attention::write_rgb_png(std::filesystem::path(*overlays) / (std::filesystem::path(im.path).stem().string() + "_attention.png"),
+        if (overlays) {
+            const auto path = std::filesystem::path(*overlays) / (std::filesystem::path(im.path).stem().string() + "_attention.png");
+            attention::write_rgb_png(path,
                                      // the AOIs drawn white, so that a ranking's pictures show what was scored
                                      attention::with_colour_bar(attention::with_outline(attention::heat_overlay(im.stimulus, im.fixation_map),
                                                                                         attention::aoi_outlines(aois, im.stimulus.width, im.stimulus.height)),
                                                                 im.fixation_map, "fixations"));
+            written.push_back(path.string());
+        }
         nlohmann::json r = fixation_report(im.fixations, in.recordings);
         r.erase("fixation_files");
         r["image"] = im.path;
@@ -239,6 +246,7 @@ int rank(ArgParser& args, Report& report, const Progress& progress) {
     j["fixations_dropped"] = read - used;  // on none of the ranked images, off the stimulus, or the other eye
     j["per_image"] = per_image;
     j["aoi_file"] = *aoi_path;
+    j["fixation_parameters"] = fixation_parameters(in);
     nlohmann::json ranking = nlohmann::json::array();
     for (const auto& r : rows) {
         auto q = quality_json(r.quality);
@@ -249,6 +257,9 @@ int rank(ArgParser& args, Report& report, const Progress& progress) {
         ranking.push_back(q);
     }
     j["ranking"] = ranking;
+    if (csv) written.push_back(*csv);
+    if (md) written.push_back(*md);
+    j["outputs"] = written;
     report.write();
     return 0;
 }
@@ -414,6 +425,7 @@ int score(ArgParser& args, Report& report) {
     for (const auto& [k, v] : metrics.items()) std::printf("%-16s %.6f\n", k.c_str(), v.get<double>());
     for (const auto& [k, v] : skipped.items()) std::printf("%-16s skipped: %s\n", k.c_str(), v.get<std::string>().c_str());
     add_fixation_fields(j, sel, in.recordings);
+    j["fixation_parameters"] = fixation_parameters(in);
     j["saliency"] = *sal_path;
     j["stimulus"] = stimulus;
     j["grid"] = {w, h};
@@ -424,6 +436,7 @@ int score(ArgParser& args, Report& report) {
     j["splits"] = splits;
     j["metrics"] = metrics;
     if (!skipped.empty()) j["skipped_metrics"] = skipped;
+    j["outputs"] = nlohmann::json::array();  // the report is all it writes
     report.write();
     return 0;
 }

@@ -353,6 +353,9 @@ int cmd_structures(std::vector<std::string> argv, const GlobalOptions& global) {
     j["structures"] = nlohmann::json::array();
     for (const auto& st : session.structures) j["structures"].push_back(st.name);
     j["output"] = *out;
+    j["outputs"] = {*out};
+    if (outcome.session_changed) j["outputs"].push_back(files[0]);
+    j["view_frame"] = camera.frame.convention;
     report.write();
     return 0;
 }

@@ -52,6 +52,7 @@ int cmd_devices(std::vector<std::string> argv, const GlobalOptions& global) {
         }
     }
     if (devices.empty()) std::printf("no Vulkan devices found (is mesa-vulkan-drivers installed?)\n");
+    report.json()["outputs"] = nlohmann::json::array();  // the report is all it writes
     report.write();
     return any ? 0 : 4;
 }

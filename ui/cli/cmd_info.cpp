@@ -147,6 +147,7 @@ int cmd_info(std::vector<std::string> argv, const GlobalOptions& global) {
         std::printf("fits      %s: %s\n", d["name"].get<std::string>().c_str(),
                     d["fits"].get<bool>() ? "yes" : d["problem"].get<std::string>().c_str());
     }
+    report.json()["outputs"] = nlohmann::json::array();  // the report is all it writes
     report.write();
     return 0;
 }

@@ -284,6 +284,8 @@ int cmd_igm_histogram(std::vector<std::string> argv, const GlobalOptions& global
     j["bins"] = {bi, bg};
     j["intensity_range"] = {h.intensity_range.min, h.intensity_range.max};
     j["gradient_max"] = h.gradient_max;
+    j["outputs"] = {*out};
+    if (png) j["outputs"].push_back(*png);
     report.write();
     return 0;
 }
