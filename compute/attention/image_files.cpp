@@ -231,6 +231,29 @@ RgbImage with_colour_bar(const RgbImage& image, const Map& map, const std::strin
     return r;
 }
 
+RgbImage shrunk_to_width(const RgbImage& image, int width) {
+    if (width >= image.width || width < 1) return image;
+    RgbImage out;
+    out.width = width;
+    out.height = std::max(1, static_cast<int>(std::lround(static_cast<double>(image.height) * width / image.width)));
+    out.rgb.assign(3 * static_cast<std::size_t>(out.width) * static_cast<std::size_t>(out.height), 0.0f);
+    const double sx = static_cast<double>(image.width) / out.width, sy = static_cast<double>(image.height) / out.height;
+    for (int y = 0; y < out.height; ++y)
+        for (int x = 0; x < out.width; ++x) {
+            // The source pixels whose centres fall in this pixel's footprint.
+            const int x0 = static_cast<int>(x * sx), x1 = std::max(x0 + 1, static_cast<int>((x + 1) * sx));
+            const int y0 = static_cast<int>(y * sy), y1 = std::max(y0 + 1, static_cast<int>((y + 1) * sy));
+            std::array<double, 3> sum{0, 0, 0};
+            for (int v = y0; v < std::min(y1, image.height); ++v)
+                for (int u = x0; u < std::min(x1, image.width); ++u)
+                    for (std::size_t k = 0; k < 3; ++k) sum[k] += image.rgb[3 * (static_cast<std::size_t>(v) * static_cast<std::size_t>(image.width) + static_cast<std::size_t>(u)) + k];
+            const double n = static_cast<double>((std::min(y1, image.height) - y0) * (std::min(x1, image.width) - x0));
+            for (std::size_t k = 0; k < 3; ++k)
+                out.rgb[3 * (static_cast<std::size_t>(y) * static_cast<std::size_t>(out.width) + static_cast<std::size_t>(x)) + k] = static_cast<float>(sum[k] / n);
+        }
+    return out;
+}
+
 RgbImage with_outline(RgbImage image, const Map& outline) {
     for (std::size_t i = 0; i < outline.size() && 3 * i + 2 < image.rgb.size(); ++i)
         if (outline.v[i] > 0) std::fill_n(image.rgb.begin() + static_cast<std::ptrdiff_t>(3 * i), 3, 1.0f);

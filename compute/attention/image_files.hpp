@@ -35,6 +35,9 @@ RgbImage heat_overlay(const RgbImage& stimulus, const Map& map, double opacity =
 /// engine/render/text.hpp).
 RgbImage with_colour_bar(const RgbImage& image, const Map& map, const std::string& title, double opacity = 0.7);
 void write_rgb_png(const std::filesystem::path& path, const RgbImage& image);
+/// `image` shrunk to `width` pixels wide (height in proportion, at least 1) by averaging the
+/// area each new pixel covers; `width` at or above the image's returns it unchanged.
+RgbImage shrunk_to_width(const RgbImage& image, int width);
 /// `image` with every pixel of `outline` (a 0/1 map of its size, e.g. aoi_outlines) white.
 RgbImage with_outline(RgbImage image, const Map& outline);
 /// Jet colour of t in [0, 1]: blue, cyan, yellow, red.

@@ -112,3 +112,19 @@ TEST(AttentionImages, OverlaysAreTransparentAtAndBelowTheirMapsMedian) {
     EXPECT_EQ(bar.height, over.height);
     EXPECT_EQ(bar.rgb[3 * (15 * static_cast<std::size_t>(bar.width) + 20)], 0.5f);  // the picture unchanged
 }
+
+TEST(AttentionImages, ShrinkingAveragesTheAreaEachPixelCovers) {
+    RgbImage im;
+    im.width = 8;
+    im.height = 4;
+    for (int y = 0; y < 4; ++y)
+        for (int x = 0; x < 8; ++x)
+            for (int k = 0; k < 3; ++k) im.rgb.push_back(x < 4 ? 0.0f : (x == 4 ? 0.5f : 1.0f));
+    const RgbImage s = shrunk_to_width(im, 2);
+    ASSERT_EQ(s.width, 2);
+    ASSERT_EQ(s.height, 1);
+    EXPECT_FLOAT_EQ(s.rgb[0], 0.0f);
+    EXPECT_FLOAT_EQ(s.rgb[3], (0.5f + 1 + 1 + 1) / 4);
+    EXPECT_EQ(shrunk_to_width(im, 8).rgb, im.rgb);  // not enlarged
+    EXPECT_EQ(shrunk_to_width(im, 20).width, 8);
+}

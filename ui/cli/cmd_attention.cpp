@@ -82,9 +82,10 @@ std::string help_of(const char* usage) { return std::string(usage) + "\n" + kFix
 int fixmap(ArgParser& args, Report& report, const GlobalOptions& global) {
     if (args.flag("--help")) {
         std::fputs(help_of("usage: vistf attention fixmap --fixations F... --image STIM.png -o MAP.png [--overlay OVER.png]\n"
-                           "  [--binary BIN.png] [--report FILE.json]\n"
+                           "  [--overlay-width W] [--binary BIN.png] [--report FILE.json]\n"
                            "Writes the normalised fixation map as a 16-bit grey PNG, optionally the map blended over the\n"
-                           "stimulus on a cold-to-hot scale, and the binary map of fixated pixels.\n").c_str(), stdout);
+                           "stimulus on a cold-to-hot scale with a colour bar (--overlay-width W shrinks it to W pixels\n"
+                           "wide, a thumbnail), and the binary map of fixated pixels.\n").c_str(), stdout);
         return 0;
     }
     FixationInputs in;
@@ -93,8 +94,10 @@ int fixmap(ArgParser& args, Report& report, const GlobalOptions& global) {
     const auto out = args.value("-o");
     const auto overlay = args.value("--overlay");
     const auto binary = args.value("--binary");
+    const auto overlay_width = args.integer("--overlay-width", 16, 100000);
     args.finish();
     in.require_files(args);
+    if (overlay_width && !overlay) throw UsageError("--overlay-width applies to --overlay");
     if (!image || !out) throw UsageError("fixmap needs --image STIM.png and -o MAP.png (see vistf attention fixmap --help)");
     std::vector<std::string> inputs = in.files;
     inputs.push_back(*image);
@@ -106,7 +109,10 @@ int fixmap(ArgParser& args, Report& report, const GlobalOptions& global) {
     const Map& m = r.map;
     report.stage("fixation_map");
     attention::write_grey16_png(*out, m);
-    if (overlay) attention::write_rgb_png(*overlay, attention::with_colour_bar(attention::heat_overlay(stim, m), m, "fixations"));
+    if (overlay) {
+        const auto heat = attention::heat_overlay(stim, m);  // shrunk before the bar, so that its labels stay legible
+        attention::write_rgb_png(*overlay, attention::with_colour_bar(overlay_width ? attention::shrunk_to_width(heat, static_cast<int>(*overlay_width)) : heat, m, "fixations"));
+    }
     if (binary) attention::write_grey16_png(*binary, attention::binary_fixation_map(sel));
     tell(global, "wrote %s (%d x %d, %zu fixations of %zu participants)\n", out->c_str(), m.width, m.height, sel.total.used, sel.participants.size());
     auto& j = report.json();
