@@ -115,6 +115,16 @@ private:
     /// `from_editor`: the TF tab's editor made it (it keeps its widgets); otherwise the
     /// editor starts over from what `tf` was made of.
     void set_tf(const TransferFunction& tf, const std::string& what, bool from_editor = false);
+    /// Runs f; what it throws goes to the status line (after `context`): how every action of
+    /// the window reports its errors.
+    template <class F>
+    void showing_errors(F&& f, const std::string& context = "") {
+        try {
+            f();
+        } catch (const std::exception& e) {
+            set_status(context + e.what(), true);
+        }
+    }
     /// The preset `name`, fitted to the open volume (HU, foreground percentiles) when there is one.
     void apply_preset(const std::string& name);
     /// The editor's canvas picture at the size the panel asked for.
@@ -258,7 +268,7 @@ void App::apply_clusters() {
 
 void App::edit_clusters(const std::optional<Requests::ClusterWeight>& weight, const std::optional<std::string>& save_as) {
     ClusterView& cv = state_.clusters;
-    try {
+    showing_errors([&] {
         if (!cv.session) throw UsageError("open a clustering session first");
         if (cluster_job_) throw UsageError("a weight edit is still running");
         StructureRequest r;
@@ -290,9 +300,7 @@ void App::edit_clusters(const std::optional<Requests::ClusterWeight>& weight, co
         });
         cluster_edit_ = edit;
         set_status(weight ? "weighting cluster " + std::to_string(weight->cluster + 1) : "saving structure \"" + *save_as + "\"", false);
-    } catch (const std::exception& e) {
-        set_status(e.what(), true);
-    }
+    });
 }
 
 void App::collect_cluster_edit() {
@@ -305,32 +313,28 @@ void App::collect_cluster_edit() {
         set_status(error.empty() ? "the clustering session was closed" : error, error != "cancelled");
         return;
     }
-    try {
+    showing_errors([&] {
         cv.session = std::move(edit->session);
         if (edit->outcome.session_changed) save_session(cv.path, *cv.session);
         std::string what = edit->what;
         if (what.ends_with("moved ")) what += std::to_string(edit->outcome.moved_voxels) + " voxels; ";
         apply_clusters();
         set_status(what + "wrote " + cv.path, false);
-    } catch (const std::exception& e) {
-        set_status(e.what(), true);
-    }
+    });
 }
 
 void App::save_structures() {
     ClusterView& cv = state_.clusters;
-    try {
+    showing_errors([&] {
         if (!cv.session) throw UsageError("open a clustering session first");
         save_session(cv.path, *cv.session);
         set_status("wrote " + cv.path, false);
-    } catch (const std::exception& e) {
-        set_status(e.what(), true);
-    }
+    });
 }
 
 void App::run_attention() {
     AttentionView& av = state_.attention;
-    try {
+    showing_errors([&] {
         if (av.fixation_files.empty()) throw UsageError("attention: add the fixation files first");
         attention::RgbImage stimulus;
         std::string name = av.stimulus;
@@ -344,14 +348,12 @@ void App::run_attention() {
         analyse(av, stimulus, name);
         attention_fitted_ = {};
         set_status("attention: " + attention_summary(av), false);
-    } catch (const std::exception& e) {
-        set_status(std::string("attention: ") + e.what(), true);
-    }
+    }, "attention: ");
 }
 
 void App::start_rules(const std::optional<std::string>& template_path) {
     RulesView& rv = state_.rules;
-    try {
+    showing_errors([&] {
         if (!scene_->has_volume()) throw UsageError("rules: open a volume first");
         if (rules_job_ && !rules_job_->finished()) return;
         auto out = std::make_shared<RulesOutcome>();
@@ -378,9 +380,7 @@ void App::start_rules(const std::optional<std::string>& template_path) {
             set_status("rules: learning from " + std::to_string(labels.slices.size()) + " slices", false);
         }
         rules_outcome_ = out;
-    } catch (const std::exception& e) {
-        set_status(e.what(), true);
-    }
+    });
 }
 
 void App::collect_rules() {
@@ -433,7 +433,7 @@ bool App::paint_at(double x, double y) {
 }
 
 void App::open(const std::string& path) {
-    try {
+    showing_errors([&] {
         if (path.ends_with(".json") && is_cluster_session(path)) {
             open_session(path);
             return;
@@ -462,9 +462,7 @@ void App::open(const std::string& path) {
         last_js_.clear();
         if (find_preset(state_.tf_label)) apply_preset(state_.tf_label);  // refitted to this volume (HU, percentiles)
         set_status("opened " + path, false);
-    } catch (const std::exception& e) {
-        set_status(e.what(), true);
-    }
+    });
 }
 
 void App::apply_preset(const std::string& name) {
@@ -544,31 +542,25 @@ void App::handle(const Requests& r) {
     if (r.rules_changed) apply_rules_view();
     if (r.rules_painted) slices_dirty_ = true;
     if (r.save_rules) {
-        try {
+        showing_errors([&] {
             if (!state_.rules.rules) throw UsageError("rules: learn or load rules before saving them");
             save_rule_template(*r.save_rules, *state_.rules.rules);
             set_status("wrote " + *r.save_rules, false);
-        } catch (const std::exception& e) {
-            set_status(e.what(), true);
-        }
+        });
     }
     if (r.cluster_weight || r.save_structure) edit_clusters(r.cluster_weight, r.save_structure);
     if (r.structures_edited) save_structures();
     if (r.load_tf) {
-        try {
+        showing_errors([&] {
             set_tf(load_transfer_function(*r.load_tf), *r.load_tf);
-        } catch (const std::exception& e) {
-            set_status(e.what(), true);
-        }
+        });
     }
     if (r.save_tf) {
-        try {
+        showing_errors([&] {
             if (!scene_->has_volume()) throw UsageError("open a volume before saving its TF");
             save_transfer_function(*r.save_tf, pin_domains(scene_->tf(), scene_->render_data()));
             set_status("wrote " + *r.save_tf, false);
-        } catch (const std::exception& e) {
-            set_status(e.what(), true);
-        }
+        });
     }
     if (r.reset_camera) {
         state_.camera = CameraSpec{};
@@ -596,13 +588,11 @@ void App::handle(const Requests& r) {
             }
             p.newton.iterations = s.iterations;
             p.color.ncut.seed = 0;
-            try {
+            showing_errors([&] {
                 validate(p);
                 job_ = std::make_unique<AutoTfJob>(*ctx_, scene_->shared_render_data(), p, r.run_comparison, 192, view_frame(scene_->volume().patient_axes));
                 set_status(r.run_comparison ? "comparing the six variants" : "auto TF running", false);
-            } catch (const std::exception& e) {
-                set_status(e.what(), true);
-            }
+            });
         }
     }
 }
@@ -641,13 +631,11 @@ void App::run_action(const Action& a) {
     const auto& v = a.arg;
     if (a.kind == "open") open(v.get<std::string>());
     else if (a.kind == "tf") {
-        try {
+        showing_errors([&] {
             const std::string name = v.get<std::string>();
             if (scene_->has_volume()) set_tf(load_tf_for(name, scene_->volume()), name);
             else set_tf(load_tf_or_preset(name), name);
-        } catch (const std::exception& e) {
-            set_status(e.what(), true);
-        }
+        });
     } else if (a.kind == "save-tf") {
         Requests r;
         r.save_tf = v.get<std::string>();
