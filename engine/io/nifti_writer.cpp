@@ -62,7 +62,14 @@ void write_nifti(const std::filesystem::path& path, const Volume& v) {
     put<float>(b, 108, 352.0f);  // vox_offset
     put<float>(b, 112, 1.0f);    // scl_slope
     b[123] = std::byte{2};       // xyzt_units: mm
-    put<std::int16_t>(b, 252, 1);  // qform_code: scanner
+    if (v.patient_axes) {
+        // The orientation it was read with, as an sform (code 1: scanner) in RAS+ mm; the
+        // qform stays unset. Without one, neither is set: no orientation is claimed.
+        put<std::int16_t>(b, 254, 1);
+        for (int row = 0; row < 3; ++row)
+            for (int j = 0; j < 3; ++j)
+                put<float>(b, 280 + 4 * (4 * row + j), static_cast<float>((*v.patient_axes)[static_cast<std::size_t>(j)][static_cast<std::size_t>(row)] * v.spacing[static_cast<std::size_t>(j)]));
+    }
     std::memcpy(b.data() + 344, "n+1\0", 4);
     if (v.dims[0] > 32767 || v.dims[1] > 32767 || v.dims[2] > 32767) throw InputError(path.string() + ": NIfTI-1 dims are at most 32767");
     b.insert(b.end(), v.data.begin(), v.data.end());

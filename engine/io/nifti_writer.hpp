@@ -1,7 +1,7 @@
 #pragma once
 // A NIfTI-1 single file (.nii, or gzip'd .nii.gz) of a volume vistf made (rule counts, labels):
-// the grid, the spacing in mm (pixdim), a scaling qform (no rotation: vistf's Volume keeps
-// no orientation), the data in native little-endian order.
+// the grid, the spacing in mm (pixdim), the orientation as an sform when the volume has one
+// (Volume::patient_axes), the data in native little-endian order.
 #include <filesystem>
 
 #include "engine/volume/volume.hpp"

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "engine/io/nifti_writer.hpp"
 #include "engine/io/readers.hpp"
 #include "engine/io/volume_reader.hpp"
 #include "engine/render/camera.hpp"
@@ -104,6 +105,19 @@ TEST(ViewFrame, NrrdPatientSpacesGiveRasAxes) {
     expect_axes(nrrd_with("space: RAS\nspace directions: (0,1,0) (1,0,0) (0,0,-1)\n").patient_axes, {{{0, 1, 0}, {1, 0, 0}, {0, 0, -1}}});
     EXPECT_FALSE(nrrd_with("space: 3D-right-handed\nspace directions: (1,0,0) (0,1,0) (0,0,1)\n").patient_axes);
     EXPECT_FALSE(nrrd_with("spacings: 1 1 1\n").patient_axes);
+}
+
+TEST(ViewFrame, NiftiWritesTheOrientationItWasReadWithAndClaimsNoneWithout) {
+    Volume v = nrrd_with("space: LPS\nspace directions: (0,2,0) (-1,0,0) (0,0,3)\n");
+    ASSERT_TRUE(v.patient_axes);
+    const auto dir = test::scratch_dir();
+    io::write_nifti(dir / "o.nii", v);
+    const Volume back = io::read_volume(dir / "o.nii");
+    expect_axes(back.patient_axes, *v.patient_axes);
+    EXPECT_NEAR(back.spacing[0], 2, 1e-6);
+    v.patient_axes.reset();
+    io::write_nifti(dir / "n.nii", v);
+    EXPECT_FALSE(io::read_volume(dir / "n.nii").patient_axes);
 }
 
 TEST(ViewFrame, SharedScansCarryTheirOrientation) {
