@@ -6,6 +6,6 @@ function(vistf_bench name)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 endfunction()
 
-foreach(bench render_bench attention_bench visibility_bench legibility_bench ray_budget_bench cluster_bench rules_bench)
+foreach(bench render_bench attention_bench visibility_bench legibility_bench ray_budget_bench cluster_bench rules_bench series_scaling_bench)
   vistf_bench(${bench})
 endforeach()
