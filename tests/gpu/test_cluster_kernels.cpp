@@ -12,6 +12,7 @@
 #include "engine/io/volume_reader.hpp"
 #include "tests/support/gpu_env.hpp"
 #include "tests/support/paths.hpp"
+#include "tests/support/phantoms.hpp"
 
 using namespace vistf;
 using vistf::test::GpuTest;
@@ -20,21 +21,9 @@ namespace {
 
 // A noisy ball on anisotropic voxels, sides no multiple of a workgroup.
 Volume noisy_ball(std::array<std::size_t, 3> dims, std::uint32_t seed) {
-    Volume v;
-    v.dims = dims;
-    v.spacing = {0.8, 1.0, 1.7};
-    v.type = ScalarType::f32;
-    v.data.resize(v.voxel_count() * 4);
-    std::mt19937 rng(seed);
-    std::normal_distribution<float> noise(0, 40);
-    for (std::size_t z = 0; z < dims[2]; ++z)
-        for (std::size_t y = 0; y < dims[1]; ++y)
-            for (std::size_t x = 0; x < dims[0]; ++x) {
-                const double r = std::hypot(x - dims[0] / 2.0, y - dims[1] / 2.0, z - dims[2] / 2.0);
-                const float value = (r < dims[0] / 3.0 ? 900.0f : -200.0f) + static_cast<float>(40 * std::sin(0.3 * x)) + noise(rng);
-                std::memcpy(v.data.data() + 4 * v.index(x, y, z), &value, 4);
-            }
-    return v;
+    return test::noisy_f32_phantom(dims, seed, 40, [dims](double x, double, double, double r) {
+        return (r < dims[0] / 3.0 ? 900.0f : -200.0f) + static_cast<float>(40 * std::sin(0.3 * x));
+    });
 }
 
 FeatureInput all_voxels(const Volume& v, const std::vector<float>& values) {

@@ -11,6 +11,7 @@
 #include "tests/support/gpu_env.hpp"
 #include "tests/support/image_compare.hpp"
 #include "tests/support/no_data_phantom.hpp"
+#include "tests/support/phantoms.hpp"
 
 using namespace vistf;
 using vistf::test::GpuTest;
@@ -23,14 +24,6 @@ TransferFunction opaque_tf() {
     tf.intensity_bins = 16;
     tf.rgba.assign(16, {1.0f, 1.0f, 1.0f, 0.9f});
     return tf;
-}
-
-std::vector<float> random_opacity(std::size_t bins, std::uint32_t seed) {
-    std::mt19937 rng(seed);
-    std::uniform_real_distribution<float> u(0.0f, 0.2f);
-    std::vector<float> a(bins);
-    for (auto& x : a) x = u(rng);
-    return a;
 }
 
 }  // namespace
@@ -70,7 +63,7 @@ TEST_F(GpuTest, VisibilityLeavesVoxelsWithoutDataOutOfEveryBin) {
     vp.image = 40;
     vp.intensity_bins = 64;
     vp.gradient_bins = 8;
-    const auto alpha = corrected_opacity(random_opacity(64 * 8, 4), vp.step);
+    const auto alpha = corrected_opacity(test::random_opacity(64 * 8, 4, false), vp.step);
     vp.replay = false;
     GpuVisibility march(ctx(), vol, vp);
     vp.replay = true;

@@ -16,14 +16,6 @@ using vistf::test::GpuTest;
 
 namespace {
 
-std::vector<float> random_opacity(std::size_t bins, std::uint32_t seed) {
-    std::mt19937 rng(seed);
-    std::uniform_real_distribution<float> u(0.0f, 0.2f);
-    std::vector<float> a(bins);
-    for (auto& x : a) x = u(rng) < 0.04f ? 0.0f : u(rng);  // some transparent bins
-    return a;
-}
-
 // The distributions the optimisation uses: totals, and the L1 distance between p and p_ref.
 // `exact`: lavapipe, where the fixed-point sums equal the reference's bit for bit.
 void expect_distributions_match(const VisibilityBins& gpu, const VisibilityBins& cpu, const std::string& what, bool exact) {
@@ -78,7 +70,7 @@ TEST_F(GpuTest, VisibilityMatchesReferenceOnPhantoms) {
             vp.views = views;
             vp.jitter = views == 5;
             GpuVisibility gv(ctx(), vol, vp);
-            const auto alpha = corrected_opacity(random_opacity(256 * 16, 3), vp.step);
+            const auto alpha = corrected_opacity(test::random_opacity(256 * 16, 3), vp.step);
             const VisibilityBins g = gv.compute(alpha), c = visibility_reference(vol, alpha, gv.views());
             expect_distributions_match(g, c, std::to_string(views) + " views", exact_driver());
             expect_bins_match(g, c, std::to_string(views) + " views", exact_driver());
@@ -93,7 +85,7 @@ TEST_F(GpuTest, VisibilityMatchesReferenceOnRealData) {
     VisibilityParams vp;
     vp.image = 96;
     GpuVisibility gv(ctx(), vol, vp);
-    const auto alpha = corrected_opacity(random_opacity(256 * 16, 9), vp.step);
+    const auto alpha = corrected_opacity(test::random_opacity(256 * 16, 9), vp.step);
     const VisibilityBins g = gv.compute(alpha), c = visibility_reference(vol, alpha, gv.views());
     expect_distributions_match(g, c, "engine", exact_driver());
     expect_bins_match(g, c, "engine, 6 views", exact_driver());
@@ -110,7 +102,7 @@ TEST_F(GpuTest, VisibilityIsDeterministicBitForBit) {
     VisibilityParams vp;
     vp.image = 64;
     GpuVisibility gv(ctx(), vol, vp);
-    const auto alpha = corrected_opacity(random_opacity(256 * 16, 5), vp.step);
+    const auto alpha = corrected_opacity(test::random_opacity(256 * 16, 5), vp.step);
     const VisibilityBins a = gv.compute(alpha), b = gv.compute(alpha);
     EXPECT_EQ(a.vis, b.vis);
     EXPECT_EQ(a.e, b.e);
@@ -133,7 +125,7 @@ TEST_F(GpuTest, ReplayOfRecordedRunsEqualsMarchingBitForBit) {
             GpuVisibility replay(ctx(), vol, vp);
             // The first call records the runs and accumulates on the way; later calls replay.
             for (std::uint32_t seed : {2u, 8u, 11u}) {
-                const auto alpha = corrected_opacity(random_opacity(256 * 16, seed), vp.step);
+                const auto alpha = corrected_opacity(test::random_opacity(256 * 16, seed), vp.step);
                 const VisibilityBins a = march.compute(alpha), b = replay.compute(alpha);
                 EXPECT_EQ(a.vis, b.vis) << views << " views, early termination " << et;
                 EXPECT_EQ(a.e, b.e) << views << " views, early termination " << et;
@@ -150,7 +142,7 @@ TEST_F(GpuTest, ReplayOfRecordedRunsEqualsMarchingBitForBit) {
     vp.run_buffer_bytes = 300 * 1024;  // about one view per buffer
     GpuVisibility chunked(ctx(), vol, vp);
     for (std::uint32_t seed : {4u, 5u}) {
-        const auto alpha = corrected_opacity(random_opacity(256 * 16, seed), vp.step);
+        const auto alpha = corrected_opacity(test::random_opacity(256 * 16, seed), vp.step);
         const VisibilityBins a = march.compute(alpha), b = chunked.compute(alpha);
         EXPECT_EQ(a.vis, b.vis);
         EXPECT_EQ(a.e, b.e);
@@ -245,7 +237,7 @@ TEST_F(GpuTest, ManyViewsRecordTheirRayHeadsInGroups) {
     vp.run_buffer_bytes = 24 * 24 * 4 * 64;
     GpuVisibility grouped(ctx(), vol, vp);
     for (std::uint32_t seed : {6u, 7u}) {  // the first call records, the second replays
-        const auto alpha = corrected_opacity(random_opacity(256 * 16, seed), vp.step);
+        const auto alpha = corrected_opacity(test::random_opacity(256 * 16, seed), vp.step);
         const VisibilityBins a = march.compute(alpha), b = grouped.compute(alpha);
         EXPECT_EQ(a.e, b.e) << "seed " << seed;
         EXPECT_EQ(a.vis, b.vis) << "seed " << seed;

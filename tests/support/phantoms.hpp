@@ -3,10 +3,43 @@
 #include <cmath>
 #include <cstring>
 #include <functional>
+#include <random>
+#include <vector>
 
 #include "engine/volume/volume.hpp"
 
 namespace vistf::test {
+
+/// An f32 volume on anisotropic voxels (0.8 x 1.0 x 1.7 mm), sides as given (no multiple of a
+/// workgroup, for the kernels' edges): f(x, y, z, r), r the distance from the centre in
+/// voxels, plus Gaussian noise of `sigma` drawn from `seed` in x-fastest order.
+inline Volume noisy_f32_phantom(std::array<std::size_t, 3> dims, std::uint32_t seed, float sigma,
+                                const std::function<float(double, double, double, double)>& f) {
+    Volume v;
+    v.dims = dims;
+    v.spacing = {0.8, 1.0, 1.7};
+    v.type = ScalarType::f32;
+    v.data.resize(v.voxel_count() * 4);
+    std::mt19937 rng(seed);
+    std::normal_distribution<float> noise(0, sigma);
+    for (std::size_t z = 0; z < dims[2]; ++z)
+        for (std::size_t y = 0; y < dims[1]; ++y)
+            for (std::size_t x = 0; x < dims[0]; ++x) {
+                const double r = std::hypot(x - dims[0] / 2.0, y - dims[1] / 2.0, z - dims[2] / 2.0);
+                const float value = f(static_cast<double>(x), static_cast<double>(y), static_cast<double>(z), r) + noise(rng);
+                std::memcpy(v.data.data() + 4 * v.index(x, y, z), &value, 4);
+            }
+    return v;
+}
+
+/// Opacities in [0, 0.2) per bin from `seed`; `some_transparent`: about a fifth of them 0.
+inline std::vector<float> random_opacity(std::size_t bins, std::uint32_t seed, bool some_transparent = true) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> u(0.0f, 0.2f);
+    std::vector<float> a(bins);
+    for (auto& x : a) x = some_transparent && u(rng) < 0.04f ? 0.0f : u(rng);
+    return a;
+}
 
 /// A u8 or i16 volume filled by f(x, y, z) -> value (clamped to the type).
 inline Volume make_phantom(std::array<std::size_t, 3> dims, ScalarType type, const std::function<double(double, double, double)>& f,
