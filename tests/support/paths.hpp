@@ -41,16 +41,20 @@ inline bool shared_data_required() {
 }
 }  // namespace vistf::test
 
+/// Skips the current test with `skip` when `present` is false; fails it with `missing` in CI,
+/// which provides everything (../shared, the packages the set-up installs).
+#define VISTF_REQUIRE_PRESENT(present, missing, skip)                                  \
+    do {                                                                               \
+        if (!(present)) {                                                              \
+            if (vistf::test::shared_data_required()) FAIL() << missing;                \
+            GTEST_SKIP() << skip;                                                      \
+        }                                                                              \
+    } while (0)
+
 /// Skips the current test (with the reason) when a shared-data path is missing; fails it in CI.
 #define VISTF_REQUIRE_SHARED(path)                                                                   \
-    do {                                                                                             \
-        if (!std::filesystem::exists(path)) {                                                        \
-            if (vistf::test::shared_data_required())                                                 \
-                FAIL() << (path).string() << " is missing, and CI provides ../shared";               \
-            GTEST_SKIP() << "skipped: " << (path).string() << " is not present (../shared/data is "   \
-                         << "provided in CI; see its README)";                                       \
-        }                                                                                            \
-    } while (0)
+    VISTF_REQUIRE_PRESENT(std::filesystem::exists(path), (path).string() << " is missing, and CI provides ../shared", \
+                          "skipped: " << (path).string() << " is not present (../shared/data is provided in CI; see its README)")
 
 namespace vistf::test {
 inline std::filesystem::path shared_attention(const std::string& rel) { return shared_root() / "attention" / rel; }

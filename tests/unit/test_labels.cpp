@@ -20,13 +20,8 @@ RgbaImage black(std::uint32_t w, std::uint32_t h) {
     return im;
 }
 
-#define VISTF_REQUIRE_FONT()                                                                                   \
-    do {                                                                                                       \
-        if (!has_font()) {                                                                                     \
-            if (vistf::test::shared_data_required()) FAIL() << "no font: scripts/setup.sh installs fonts-dejavu-core"; \
-            GTEST_SKIP() << "skipped: no font (apt-get install fonts-dejavu-core, or set VISTF_FONT)";       \
-        }                                                                                                      \
-    } while (0)
+#define VISTF_REQUIRE_FONT() \
+    VISTF_REQUIRE_PRESENT(has_font(), "no font: scripts/setup.sh installs fonts-dejavu-core", "skipped: no font (apt-get install fonts-dejavu-core, or set VISTF_FONT)")
 
 }  // namespace
 

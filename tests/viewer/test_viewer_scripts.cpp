@@ -52,13 +52,8 @@ Shot read_shot(const std::filesystem::path& p) {
 
 bool have_xvfb() { return std::system("command -v xvfb-run >/dev/null 2>&1") == 0; }
 
-#define VISTF_REQUIRE_XVFB()                                                                                        \
-    do {                                                                                                            \
-        if (!have_xvfb()) {                                                                                         \
-            if (vistf::test::shared_data_required()) FAIL() << "xvfb-run is missing (scripts/setup.sh installs xvfb)"; \
-            GTEST_SKIP() << "skipped: xvfb-run is not installed (apt-get install xvfb xauth)";                       \
-        }                                                                                                           \
-    } while (0)
+#define VISTF_REQUIRE_XVFB() \
+    VISTF_REQUIRE_PRESENT(have_xvfb(), "xvfb-run is missing (scripts/setup.sh installs xvfb)", "skipped: xvfb-run is not installed (apt-get install xvfb xauth)")
 
 CliResult run_command(const std::filesystem::path& dir, const std::string& command) {
     const std::string cmd = command + " >'" + (dir / "out.txt").string() + "' 2>'" + (dir / "err.txt").string() + "'";

@@ -460,7 +460,7 @@ void App::open(const std::string& path) {
         histogram_.reset();
         comparison_.reset();
         last_js_.clear();
-        if (find_preset(state_.tf_label)) apply_preset(state_.tf_label);  // refitted to this volume (HU, percentiles)
+        apply_preset(state_.tf_label);  // a preset is refitted to this volume (HU, percentiles); a file stays
         set_status("opened " + path, false);
     });
 }
@@ -590,7 +590,7 @@ void App::handle(const Requests& r) {
             p.color.ncut.seed = 0;
             showing_errors([&] {
                 validate(p);
-                job_ = std::make_unique<AutoTfJob>(*ctx_, scene_->shared_render_data(), p, r.run_comparison, 192, view_frame(scene_->volume().patient_axes));
+                job_ = std::make_unique<AutoTfJob>(*ctx_, scene_->shared_render_data(), p, r.run_comparison, 192, scene_->frame());
                 set_status(r.run_comparison ? "comparing the six variants" : "auto TF running", false);
             });
         }

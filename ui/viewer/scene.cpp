@@ -26,6 +26,7 @@ void Scene::open(const std::string& path, const io::ReadOptions& options) {
         throw;
     }
     volume_ = std::move(volume);
+    frame_ = view_frame(volume_->patient_axes);
     path_ = path;
     const double lo = stats.percentiles[0], hi = stats.percentiles[4];
     default_window_ = {std::max(hi - lo, 1e-9), 0.5 * (lo + hi)};
@@ -100,7 +101,7 @@ Pixels Scene::render(const CameraSpec& camera, std::uint32_t width, std::uint32_
     s.width = std::max<std::uint32_t>(width / divisor, 1);
     s.height = std::max<std::uint32_t>(height / divisor, 1);
     CameraSpec shown = camera;
-    shown.frame = view_frame(volume_->patient_axes);  // the file's patient axes, as `vistf render` shows them
+    shown.frame = frame_;
     std::vector<RgbaImage> images{renderer_->render(make_render_params(make_camera(shown, render_data_->extent), s, *render_data_, *tf_data_))};
     const bool full = divisor == 1;
     const ExposureStats e = expose(images, full ? settings.exposure : gain_, settings.background);

@@ -27,6 +27,8 @@ public:
     void open(const std::string& path, const io::ReadOptions& options = {});
     bool has_volume() const { return volume_ != nullptr; }
     const Volume& volume() const { return *volume_; }
+    /// How the open volume faces the camera: its file's patient axes, as `vistf render` shows them.
+    const ViewFrame& frame() const { return frame_; }
     const VolumeRenderData& render_data() const { return *render_data_; }
     /// The same, kept alive for work on another thread while the scene moves on to another
     /// preparation (a new gradient maximum) or volume.
@@ -72,6 +74,7 @@ private:
     const gpu::Context& ctx_;
     std::string path_;
     std::unique_ptr<Volume> volume_;
+    ViewFrame frame_;
     std::shared_ptr<VolumeRenderData> render_data_;
     std::unique_ptr<DeviceVolume> device_volume_;
     std::unique_ptr<GpuRenderer> renderer_;
