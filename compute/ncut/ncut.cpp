@@ -28,6 +28,10 @@ int automatic_restarts(int k) { return std::clamp(40 / std::max(1, k), 1, 4); }
 // islands of 12-23 bins and one segment of 42,723).
 constexpr double kMinorVolume = 0.01;
 
+// Graphs up to this many edges have every discretisation start refined (r <= 5 on a 256 x 256
+// map: 5.2 M edges, 0.05 s a refinement); wider ones only the start that rounds best.
+constexpr std::size_t kRefineEveryStartEdges = 8'000'000;
+
 // Per node of g: 1 where its part is minor.
 std::vector<char> minor_nodes(const StencilGraph& g, const Eigen::VectorXd& degree) {
     const std::vector<int> part = linked_parts(g, degree);
@@ -76,6 +80,29 @@ std::vector<int> labels_on_full_graph(const NcutInput& in, const StencilGraph& p
     for (std::size_t px = 0; px < grid.size(); ++px)
         if (const int node = full.node_of_pixel()[px]; node >= 0) labels[static_cast<std::size_t>(node)] = grid[px];
     return labels;
+}
+
+// Labels of a discretisation carried to the full graph and refined there.
+struct Candidate {
+    std::vector<int> labels;
+    double ncut_before_refine = 0, ncut = 0;
+    RefineStats refine;
+};
+
+Candidate finish_labels(const NcutInput& in, const StencilGraph* major, const StencilGraph& full, std::vector<int> labels, const NcutParams& p,
+                        double& refine_seconds) {
+    Candidate c;
+    c.labels = major ? labels_on_full_graph(in, *major, labels, full) : std::move(labels);
+    if (p.refine) {
+        const auto tr = Clock::now();
+        c.refine = refine_ncut(full, c.labels, p.k);
+        c.ncut_before_refine = c.refine.ncut_before;
+        c.ncut = c.refine.ncut_after;
+        refine_seconds += since(tr);
+    } else {
+        c.ncut_before_refine = c.ncut = ncut_value(full, c.labels, p.k);
+    }
+    return c;
 }
 
 }  // namespace
@@ -157,6 +184,13 @@ NcutResult normalized_cut(const NcutInput& in, const NcutParams& p, const Progre
     progress.throw_if_cancelled("ncut");
 
     std::vector<int> node_labels(static_cast<std::size_t>(n), 0);
+    const auto keep = [&](Candidate c) {
+        node_labels = std::move(c.labels);
+        res.ncut_before_refine = c.ncut_before_refine;
+        res.refine_moves = c.refine.moves;
+        res.refine_group_moves = c.refine.group_moves;
+        res.refine_passes = c.refine.passes;
+    };
     if (p.k > 1) {
         if (p.method == NcutParams::Method::multiclass) {
             const auto te = Clock::now();
@@ -182,40 +216,44 @@ NcutResult normalized_cut(const NcutInput& in, const NcutParams& p, const Progre
             res.predicted_factor_nonzeros = eig.predicted_factor_nonzeros;
             res.eigen_note = eig.note;
             res.peak_memory_bytes = std::max(res.peak_memory_bytes, res.graph_bytes + eig.bytes);
-            const auto td = Clock::now();
             res.restarts = p.restarts > 0 ? p.restarts : automatic_restarts(p.k);
-            double best = INFINITY;
+            // Each start is refined before they are compared where refining is cheap: the
+            // start that rounds best is not always the one that refines best (tooth, r = 5,
+            // k = 10: the best rounding refines to 0.28620, another start to 0.28606). On
+            // wider graphs a refinement costs more than the eigenvectors (engine, r = 10:
+            // 0.45 s each), so there the best rounding alone is refined.
+            const bool refine_each = full.edges() <= kRefineEveryStartEdges;
+            Candidate chosen;
+            chosen.ncut = INFINITY;
+            std::vector<int> best_rounding;
+            double best_rounded = INFINITY;
             for (int r = 0; r < res.restarts; ++r) {
                 progress.report("ncut discretisation", static_cast<double>(r) / res.restarts);
                 progress.throw_if_cancelled("ncut");
+                const auto td = Clock::now();
                 std::vector<int> labels = discretize_multiclass(eig, p.seed + static_cast<std::uint32_t>(r));
-                const double v = ncut_value(graph, labels, p.k);
-                if (v < best) {
-                    best = v;
-                    node_labels = std::move(labels);
+                res.timings_s.discretize += since(td);
+                if (refine_each) {
+                    Candidate c = finish_labels(in, major ? &*major : nullptr, full, std::move(labels), p, res.timings_s.refine);
+                    if (c.ncut < chosen.ncut) chosen = std::move(c);
+                } else if (const double v = ncut_value(graph, labels, p.k); v < best_rounded) {
+                    best_rounded = v;
+                    best_rounding = std::move(labels);
                 }
             }
+            if (!refine_each) chosen = finish_labels(in, major ? &*major : nullptr, full, std::move(best_rounding), p, res.timings_s.refine);
+            keep(std::move(chosen));
             res.peak_memory_bytes = std::max(res.peak_memory_bytes, res.graph_bytes + eig.bytes +
                                                                          static_cast<std::size_t>(n) * static_cast<std::size_t>(3 * p.k) * sizeof(double));
-            res.timings_s.discretize = since(td);
         } else {
             progress.report("ncut recursive cuts", 0);
             RecursiveTimings rt;
             const Eigen::SparseMatrix<double> w = graph.sparse();
             res.peak_memory_bytes += static_cast<std::size_t>(w.nonZeros()) * (sizeof(double) + sizeof(int));
-            node_labels = recursive_two_way(w, p.k, p.seed, p.tolerance, rt);
+            std::vector<int> labels = recursive_two_way(w, p.k, p.seed, p.tolerance, rt);
             res.timings_s.eigen = rt.eigen;
             res.timings_s.discretize = rt.discretize;
-        }
-        if (major) node_labels = labels_on_full_graph(in, *major, node_labels, full);
-        res.ncut_before_refine = ncut_value(full, node_labels, p.k);
-        if (p.refine) {
-            progress.report("ncut refinement", 0);
-            const auto tr = Clock::now();
-            const RefineStats rs = refine_ncut(full, node_labels, p.k);
-            res.refine_moves = rs.moves;
-            res.refine_passes = rs.passes;
-            res.timings_s.refine = since(tr);
+            keep(finish_labels(in, major ? &*major : nullptr, full, std::move(labels), p, res.timings_s.refine));
         }
     }
     // Relabel by first appearance in pixel order, so labels are stable and compact.

@@ -8,9 +8,9 @@
 // floats in a stencil (ncut_graph.hpp).
 // Relaxation: the k leading eigenvectors of D^-1/2 W D^-1/2, i.e. of (D - W) y = lambda D y
 // with y = D^-1/2 z, by the solver that suits the graph (ncut_eigen.hpp). Discretisation:
-// Yu & Shi's multiclass method from a few seeded starts, keeping the lowest Ncut (default), or
-// recursive two-way cuts at the Ncut-minimising threshold; then a greedy refinement of the
-// labels on the graph (ncut_refine.hpp). Parts of the graph holding under 1% of its volume
+// Yu & Shi's multiclass method from a few seeded starts (default), or recursive two-way cuts
+// at the Ncut-minimising threshold; then a greedy refinement of the labels on the graph
+// (ncut_refine.hpp), of every start where that is cheap, keeping the lowest Ncut. Parts of the graph holding under 1% of its volume
 // (lone pixels, islands of a masked map) are left out of the cut and join the nearest
 // segment. Deterministic for a given seed.
 #include <cstdint>
@@ -64,7 +64,8 @@ struct NcutResult {
     std::size_t peak_memory_bytes = 0;      ///< graph + the largest stage's working memory
     int restarts = 0;                       ///< discretisation starts tried
     double ncut_before_refine = 0;
-    std::size_t refine_moves = 0;
+    std::size_t refine_moves = 0;           ///< of single nodes and of groups
+    std::size_t refine_group_moves = 0;     ///< of a segment's nodes within one grid tile
     int refine_passes = 0;
     std::size_t invalid_pixels = 0;         ///< masked or non-finite
     struct { double affinity = 0, eigen = 0, discretize = 0, refine = 0, total = 0; } timings_s;

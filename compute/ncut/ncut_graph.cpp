@@ -31,6 +31,7 @@ StencilGraph::StencilGraph(const NcutInput& in, const NcutParams& p) : width_(in
     sigma_i_ = p.sigma_i > 0 ? p.sigma_i : (hi > lo ? 0.1 * (hi - lo) : 1.0);
     sigma_x_ = p.sigma_x > 0 ? p.sigma_x : p.radius;
     const int r = static_cast<int>(std::floor(p.radius));
+    reach_ = r;
     for (int dy = 0; dy <= r; ++dy)
         for (int dx = -r; dx <= r; ++dx)
             if ((dy > 0 || dx > 0) && dx * dx + dy * dy <= p.radius * p.radius) offsets_.push_back({dx, dy});

@@ -30,7 +30,12 @@ public:
     int nodes() const { return static_cast<int>(pixel_of_node_.size()); }
     double sigma_i() const { return sigma_i_; }
     double sigma_x() const { return sigma_x_; }
+    int width() const { return width_; }
+    int height() const { return height_; }
+    /// The longest offset along x or y: nodes farther apart than this in either are not joined.
+    int reach() const { return reach_; }
     const std::vector<int>& node_of_pixel() const { return node_of_pixel_; }
+    const std::vector<int>& pixel_of_node() const { return pixel_of_node_; }
     /// Non-zero weights counted both ways (the nnz of W).
     std::size_t edges() const { return edges_; }
     /// Bytes held by the weights and the product's scratch vectors.
@@ -71,7 +76,7 @@ private:
     struct Offset {
         int dx, dy;
     };
-    int width_ = 0, height_ = 0;
+    int width_ = 0, height_ = 0, reach_ = 0;
     double sigma_i_ = 0, sigma_x_ = 0;
     std::vector<int> node_of_pixel_, pixel_of_node_;
     std::vector<Offset> offsets_;

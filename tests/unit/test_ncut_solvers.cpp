@@ -183,6 +183,28 @@ TEST(NcutRefine, LowersNcutAndRestoresAPerturbedPartition) {
     EXPECT_EQ(refine_ncut(g, again, 4).moves, 0u);
 }
 
+TEST(NcutRefine, GroupMovesLowerNcutWhereSingleMovesStop) {
+    // Noisy smooth maps started from a poor partition (8 vertical strips): single moves stop
+    // in a local minimum, moving a segment's nodes within a tile at once goes much further
+    // (Ncut 0.88-1.06 against 0.52-0.75 here). The running sums stay exact.
+    for (std::uint32_t seed = 1; seed <= 6; ++seed) {
+        const NcutInput in = smooth_map(64, 48, seed, false);
+        NcutParams p;
+        p.radius = 3;
+        const StencilGraph g(in, p);
+        std::vector<int> start(static_cast<std::size_t>(g.nodes()));
+        for (int i = 0; i < g.nodes(); ++i) start[static_cast<std::size_t>(i)] = (g.pixel_of_node()[static_cast<std::size_t>(i)] % 64) / 8;
+        std::vector<int> single = start, grouped = start;
+        const RefineStats a = refine_ncut(g, single, 8, false);
+        const RefineStats b = refine_ncut(g, grouped, 8, true);
+        EXPECT_EQ(a.group_moves, 0u);
+        EXPECT_NEAR(a.ncut_after, ncut_value(g, single, 8), 1e-9);
+        EXPECT_NEAR(b.ncut_after, ncut_value(g, grouped, 8), 1e-9);
+        EXPECT_GT(b.group_moves, 0u);
+        EXPECT_LT(b.ncut_after, 0.9 * a.ncut_after) << "seed " << seed;
+    }
+}
+
 TEST(Ncut, WideRadiusIsDeterministicAndNeverWorseThanUnrefined) {
     const NcutInput in = smooth_map(50, 44, 4, true);
     NcutParams p;
@@ -195,7 +217,11 @@ TEST(Ncut, WideRadiusIsDeterministicAndNeverWorseThanUnrefined) {
     EXPECT_LE(a.ncut_value, a.ncut_before_refine + 1e-12);
     p.refine = false;
     const NcutResult c = normalized_cut(in, p);
-    EXPECT_NEAR(c.ncut_value, a.ncut_before_refine, 1e-12);
+    // Unrefined, the best rounding is kept; refined, the start that refines best, whose
+    // rounding may be worse.
+    EXPECT_LE(c.ncut_value, a.ncut_before_refine + 1e-12);
+    EXPECT_NEAR(c.ncut_value, c.ncut_before_refine, 1e-12);
+    EXPECT_LE(a.ncut_value, c.ncut_value + 1e-12);
     EXPECT_EQ(c.refine_moves, 0u);
 }
 

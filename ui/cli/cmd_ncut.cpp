@@ -41,8 +41,10 @@ const char* const kNcutHelp =
     "                         Chebyshev-filtered Lanczos on products W x; dense for tiny maps)\n"
     "  --tolerance T          eigenvector residual |Mv - lambda v| (default 1e-3)\n"
     "  --restarts N           seeded starts of the multiclass discretisation; the lowest Ncut is\n"
-    "                         kept (default: 4 at k <= 10, fewer as k grows, 1 from k = 21)\n"
-    "  --no-refine            skip the greedy refinement of the labels on the graph\n"
+    "                         kept, after refinement on graphs of up to 8 M edges (default: 4\n"
+    "                         at k <= 10, fewer as k grows, 1 from k = 21)\n"
+    "  --no-refine            skip the greedy refinement of the labels on the graph (single\n"
+    "                         pixels, then a segment's pixels within tiles of 8, 4, 2 together)\n"
     "  --mask FILE            a map of the same size; pixels <= 0 there are left out\n"
     "  --seed N               seed of the random choices (default 0)\n"
     "  --overlay OUT.png      the input map in grey with the segments' boundaries in red\n"
@@ -229,6 +231,7 @@ int cmd_ncut(std::vector<std::string> argv, const GlobalOptions& global) {
     j["restarts"] = res.restarts;
     j["ncut_before_refine"] = res.ncut_before_refine;
     j["refine_moves"] = res.refine_moves;
+    j["refine_group_moves"] = res.refine_group_moves;
     j["refine_passes"] = res.refine_passes;
     j["invalid_pixels"] = res.invalid_pixels;
     j["outputs"] = {out_png.string(), csv.string()};
