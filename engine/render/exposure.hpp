@@ -22,8 +22,13 @@ struct ExposureStats {
 
 /// Opacity at which a pixel counts as foreground for the automatic gain and the statistics.
 inline constexpr float kForegroundAlpha = 1.0f / 64.0f;
+/// Below this opacity a pixel is haze and shown as rendered (gain 1); between the two the gain
+/// fades in smoothly.
+inline constexpr float kHazeAlpha = 1.0f / 256.0f;
 /// The automatic gain never exceeds this (a nearly empty image stays dark, not noise).
 inline constexpr double kMaxAutoGain = 16.0;
+/// Pixels brighter than this grey (of 255, over black) are the ones the measure counts.
+inline constexpr double kVisibleGrey = 8.0;
 /// What the automatic gain aims for: the mean luma (of 255) of the displayed foreground.
 inline constexpr double kTargetLuma = 115.0;
 
@@ -42,7 +47,8 @@ inline RenderSettings for_exposure(RenderSettings s) {
     return s;
 }
 
-/// Mean BT.601 luma (0..255) of the pixels whose 8-bit grey exceeds 8: the legibility measure.
+/// Mean BT.601 luma (0..255) of the pixels brighter than kVisibleGrey: the legibility measure,
+/// and what the automatic gain meters.
 double foreground_luma(const std::vector<RgbaImage>& displayed);
 
 }  // namespace vistf

@@ -72,7 +72,7 @@ TEST(CliReadme, WalkThroughRunsAsWritten) {
     read_png_rgba(w / "tooth_sheet.png", sw2, sh2);
     EXPECT_EQ(sw1, sw2);
     EXPECT_EQ(sh1, sh2);
-    // The edit shows: hiding a quarter of the intensities changes the picture.
+    // The edit shows: hiding a third of the intensities changes the picture.
     std::uint32_t w1 = 0, h1 = 0, w2 = 0, h2 = 0;
     const auto before = read_png_rgba(w / "tooth_above.png", w1, h1), after = read_png_rgba(w / "tooth_edited.png", w2, h2);
     ASSERT_EQ(before.size(), after.size());

@@ -81,3 +81,20 @@ TEST(Exposure, OneGainForEveryImageTakenTogether) {
     EXPECT_DOUBLE_EQ(s.gain, g);
     EXPECT_NEAR(views[1].rgba[0] / views[0].rgba[0], 3.0f, 1e-4);  // relative brightness kept
 }
+
+TEST(Exposure, TheGainLiftsTheForegroundNotTheHaze) {
+    // Haze (opacity 1/512, as rendered) beside a dim foreground (opacity 0.1).
+    std::vector<RgbaImage> img{uniform(10, {0.5f, 0.5f, 0.5f}, 1.0f / 512), uniform(10, {0.5f, 0.5f, 0.5f}, 0.1f)};
+    const std::vector<RgbaImage> before = img;
+    const ExposureStats s = expose(img, 8.0, {0, 0, 0, 1});
+    EXPECT_FLOAT_EQ(img[0].rgba[0], before[0].rgba[0]);              // haze: gain 1
+    EXPECT_NEAR(img[1].rgba[0], 8.0f * before[1].rgba[0], 1e-5f);    // foreground: all of it
+    // In between, more than 1 and less than the whole gain.
+    std::vector<RgbaImage> mid{uniform(1, {0.5f, 0.5f, 0.5f}, 0.5f * (kHazeAlpha + kForegroundAlpha))};
+    const float m0 = mid[0].rgba[0];
+    expose(mid, 8.0, {0, 0, 0, 1});
+    EXPECT_GT(mid[0].rgba[0], m0);
+    EXPECT_LT(mid[0].rgba[0], 8.0f * m0);
+    // The measure counts the lifted foreground, not the haze, which stays below grey 8.
+    EXPECT_NEAR(s.foreground_luma, 255.0 * 8.0 * 0.05, 0.5);
+}
