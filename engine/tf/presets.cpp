@@ -101,7 +101,7 @@ std::optional<TransferFunction> fit_preset(const std::string& name, const Volume
     TransferFunction tf = parse_transfer_function(*j, "preset " + name);
     if (j->contains("foreground_percentiles") && units != TfUnits::range) {
         const auto levels = j->at("foreground_percentiles").get<std::vector<double>>();
-        const Foreground fg = foreground_percentiles(volume, levels);
+        const Foreground fg = foreground_percentiles(volume, levels, range);
         if (fg.voxels > 0 && fg.percentiles[1] > fg.percentiles[0]) {
             tf.intensity_domain = std::array<double, 2>{fg.percentiles[0], fg.percentiles[1]};
             tf.provenance["fit"] = {{"units", "foreground_percentiles"},
@@ -120,13 +120,23 @@ std::optional<TransferFunction> fit_preset(const std::string& name, const Volume
     return tf;
 }
 
-void check_tf_or_preset(const std::string& path_or_name) { (void)load_tf_or_preset(path_or_name); }
+TfChoice choose_tf(const std::string& path_or_name) {
+    TfChoice c;
+    std::error_code ec;
+    if (std::filesystem::exists(path_or_name, ec)) c.file = load_transfer_function(path_or_name);
+    else if (find_preset(path_or_name)) c.preset = path_or_name;
+    else (void)load_tf_or_preset(path_or_name);  // throws, naming the presets
+    return c;
+}
+
+TransferFunction TfChoice::for_volume(const Volume& volume, TfUnits units) const {
+    if (file) return *file;
+    if (auto tf = fit_preset(preset, volume, units)) return *tf;
+    return load_tf_or_preset(preset);  // not reached: choose_tf checked the name
+}
 
 TransferFunction load_tf_for(const std::string& path_or_name, const Volume& volume, TfUnits units) {
-    std::error_code ec;
-    if (std::filesystem::exists(path_or_name, ec)) return load_transfer_function(path_or_name);
-    if (auto tf = fit_preset(path_or_name, volume, units)) return *tf;
-    return load_tf_or_preset(path_or_name);  // throws, naming the presets
+    return choose_tf(path_or_name).for_volume(volume, units);
 }
 
 TransferFunction load_tf_or_preset(const std::string& path_or_name) {

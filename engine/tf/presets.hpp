@@ -37,9 +37,17 @@ std::optional<TransferFunction> fit_preset(const std::string& name, const Volume
 /// minimum at or below -900 (air) with a maximum at or above 300 (bone).
 bool looks_like_hounsfield(const Volume& volume, const ValueRange& range);
 
-/// Checks that `path_or_name` is a readable TF file or a preset, before any volume is read;
-/// throws UsageError naming both possibilities.
-void check_tf_or_preset(const std::string& path_or_name);
+/// A --tf argument resolved before any volume is read, so that a bad file or name fails
+/// first: a TF file, parsed once, or the name of a preset, fitted to the volume later.
+struct TfChoice {
+    std::optional<TransferFunction> file;
+    std::string preset;
+    /// The file's TF as it is, or the preset fitted to `volume` (fit_preset).
+    TransferFunction for_volume(const Volume& volume, TfUnits units = TfUnits::automatic) const;
+};
+/// Throws UsageError naming both possibilities when `path_or_name` is neither a TF file nor
+/// a preset.
+TfChoice choose_tf(const std::string& path_or_name);
 /// A TF file as it is, or a preset fitted to `volume` (fit_preset).
 TransferFunction load_tf_for(const std::string& path_or_name, const Volume& volume, TfUnits units = TfUnits::automatic);
 /// A file path, or a preset name in its range form; throws UsageError naming both.

@@ -68,9 +68,10 @@ std::size_t otsu_split(const std::vector<double>& counts) {
     return best_bin;
 }
 
-Foreground foreground_percentiles(const Volume& v, const std::vector<double>& levels) {
+Foreground foreground_percentiles(const Volume& v, const std::vector<double>& levels) { return foreground_percentiles(v, levels, value_range(v)); }
+
+Foreground foreground_percentiles(const Volume& v, const std::vector<double>& levels, const ValueRange& range) {
     Foreground f;
-    const ValueRange range = value_range(v);
     constexpr std::size_t fine_bins = 4096, coarse_bins = 256;
     const double span = range.max - range.min;
     const double scale = span > 0 ? fine_bins / span : 0;

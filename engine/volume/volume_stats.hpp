@@ -38,5 +38,7 @@ struct Foreground {
     std::vector<double> percentiles;
 };
 Foreground foreground_percentiles(const Volume& v, const std::vector<double>& levels);
+/// The same with the volume's value range already known (one pass over the voxels, not two).
+Foreground foreground_percentiles(const Volume& v, const std::vector<double>& levels, const ValueRange& range);
 
 }  // namespace vistf

@@ -146,10 +146,10 @@ int cmd_render(std::vector<std::string> argv, const GlobalOptions& global) {
             if (!is_axis_view(v)) throw UsageError("unknown view \"" + v + "\" (use +x -x +y -y +z -z, or --views all6)");
     check_outputs({{"-o", out_arg, {".png"}}, {"--save-tf", save_tf, {".json"}}}, {files[0]});
     const std::filesystem::path out(*out_arg);
-    check_tf_or_preset(*tf_arg);
+    const TfChoice tf_choice = choose_tf(*tf_arg);
 
     const Volume volume = io::read_volume(files[0], read_options);
-    const TransferFunction tf = load_tf_for(*tf_arg, volume, tf_units);
+    const TransferFunction tf = tf_choice.for_volume(volume, tf_units);
     cam.frame = view_frame(volume.patient_axes, frame_opts);
     report.json()["frame"] = volume.frame;  // of a 4-D file; frames: how many it holds
     report.json()["frames"] = volume.frames;

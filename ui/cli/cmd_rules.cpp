@@ -293,11 +293,11 @@ int rules_apply(std::vector<std::string> argv, const GlobalOptions& global) {
     inputs.push_back(*rules_file);
     check_outputs({{"-o", out, {".nii", ".nii.gz"}}, {"--render", render_out, {".png"}}}, inputs);
     const RuleTemplate tm = load_rule_template(*rules_file);
-    if (tf_arg) check_tf_or_preset(*tf_arg);
+    const std::optional<TfChoice> tf_choice = tf_arg ? std::optional<TfChoice>(choose_tf(*tf_arg)) : std::nullopt;
 
     const Volume volume = io::read_volume(files[0], ro);
     camera.frame = view_frame(volume.patient_axes, frame_opts);
-    const TransferFunction tf = tf_arg ? load_tf_for(*tf_arg, volume, tf_units) : intensity_gradient_tf();
+    const TransferFunction tf = tf_choice ? tf_choice->for_volume(volume, tf_units) : intensity_gradient_tf();
     report.json()["frame"] = volume.frame;  // of a 4-D file; frames: how many it holds
     report.json()["frames"] = volume.frames;
     const auto labels = read_labels(lo, volume, files[0], ro);
