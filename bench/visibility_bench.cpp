@@ -43,14 +43,15 @@ struct Stopwatch : Progress {
 }  // namespace
 
 int main(int argc, char** argv) {
-    if (argc < 3) {
-        std::fprintf(stderr, "usage: visibility_bench VOLUME OUT_DIR\n");
+    if (argc < 3 || (argc > 3 && std::string(argv[3]) != "device" && std::string(argv[3]) != "host")) {
+        std::fprintf(stderr, "usage: visibility_bench VOLUME OUT_DIR [device|host]   (where the replay runs; default: auto-tf's choice)\n");
         return 2;
     }
     const std::string out = argv[2];
     const VolumeRenderData vol = prepare_volume(io::read_volume(argv[1]));
     gpu::Context ctx(gpu::with_environment({}));
-    const AutoTfParams params;  // auto-tf's defaults
+    AutoTfParams params;  // auto-tf's defaults
+    if (argc > 3) params.visibility.replay_on = std::string(argv[3]) == "host" ? VisibilityParams::ReplayOn::host : VisibilityParams::ReplayOn::device;
     Stopwatch watch;
     const AutoTfResult r = run_auto_tf(DeviceVolume(ctx, vol), params, watch);
     const VisibilityParams& vp = params.visibility;

@@ -14,6 +14,7 @@ target_sources(vistf_compute PRIVATE
   ncut/ncut.cpp
   visibility/visibility.cpp
   visibility/visibility_bins.cpp
+  visibility/host_replay.cpp
   autotf/target.cpp
   autotf/optimize.cpp
   autotf/color_tf.cpp
@@ -56,5 +57,5 @@ set_source_files_properties(
   attention/saliency_metrics.cpp attention/itti_koch.cpp attention/aoi.cpp attention/aoi_file.cpp attention/ranking.cpp attention/attention_analysis.cpp
   ncut/ncut.cpp ncut/ncut_discretize.cpp ncut/ncut_eigen.cpp ncut/ncut_graph.cpp ncut/ncut_refine.cpp cluster/background.cpp cluster/label_agreement.cpp cluster/session.cpp cluster/feature_params.cpp autotf/target.cpp autotf/optimize.cpp autotf/color_tf.cpp
   rules/rule_params.cpp rules/rules.cpp rules/rule_ga.cpp rules/refinement.cpp rules/interval_baseline.cpp rules/rule_template.cpp rules/slice_labels.cpp rules/rule_images.cpp
-  visibility/visibility_bins.cpp
+  visibility/visibility_bins.cpp visibility/host_replay.cpp
   PROPERTIES SKIP_PRECOMPILE_HEADERS ON)

@@ -59,6 +59,9 @@ struct AutoTfResult {
     ColorTf colors;
     AutoTfHistograms histograms;
     std::uint64_t visibility_runs = 0;  ///< runs recorded for replay (0: marched every time)
+    /// Where the evaluations after the first ran: "host" (the runs replayed on the host's
+    /// threads), "device" (replayed by the shader) or "march" (no runs kept).
+    std::string visibility_replay;
     std::uint32_t rays_per_view = 0;    ///< rays per view side the visibility was cast with
     struct Timings {
         double histogram = 0, visibility_setup = 0, optimization = 0, color = 0, ncut = 0;

@@ -18,9 +18,6 @@ namespace {
 
 constexpr std::uint32_t kGroup = 8;
 constexpr std::uint32_t kReplayGroup = 64;
-constexpr double kFixedOne = 16777216.0;  // 2^24, as to_fixed in shaders/common/fixed_point.glsl
-
-std::uint64_t to_fixed(float value) { return static_cast<std::uint64_t>(static_cast<std::uint32_t>(value * 16777216.0f + 0.5f)); }
 
 }  // namespace
 
@@ -217,7 +214,7 @@ bool GpuVisibility::record_runs() {
     std::vector<std::uint32_t> view_runs(view_count, 0);
     auto record = [&](gpu::ComputePipeline& pipe, std::uint32_t first, std::uint32_t count, RunChunk& chunk, bool clear_sums) {
         const std::uint64_t blocks = pool_blocks(count);
-        chunk = {first, count, nullptr, nullptr, {}};
+        chunk = {first, count, nullptr, nullptr, 0, {}};
         chunk.heads = std::make_unique<gpu::Buffer>(ctx_, count * per_view * 4, vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::device);
         chunk.runs = std::make_unique<gpu::Buffer>(ctx_, blocks * kBlockBytes, vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::device);
         std::vector<std::uint32_t> header(4 + view_count, 0);
@@ -236,6 +233,7 @@ bool GpuVisibility::record_runs() {
         });
         const auto got = pool.download_vector<std::uint32_t>(4 + view_count);
         for (std::uint32_t v = first; v < first + count; ++v) view_runs[v] = got[4 + v];
+        chunk.used_blocks = std::min<std::uint64_t>(got[0], blocks);
         return got[2] == 0;
     };
     // Usually the first pass's groups hold every view's runs. Otherwise the run counts it
@@ -258,7 +256,7 @@ bool GpuVisibility::record_runs() {
             }
             if (chunks_.empty() || (chunks_.back().views + 1) * per_view > max_dispatch_rays ||
                 (chunks_.back().views + 1) * per_view * 4 > limit || chunk_need + need > pool_blocks(chunks_.back().views + 1)) {
-                chunks_.push_back({v, 0, nullptr, nullptr, {}});
+                chunks_.push_back({v, 0, nullptr, nullptr, 0, {}});
                 chunk_need = 0;
             }
             ++chunks_.back().views;
@@ -268,20 +266,37 @@ bool GpuVisibility::record_runs() {
         for (RunChunk& chunk : chunks_)
             if (!record(*re_recorder, chunk.first_view, chunk.views, chunk, false)) throw DeviceError("visibility: the ray-run pool overflowed after planning (internal error)");
     }
+    recorded_runs_ = 0;
+    for (std::uint32_t v = 0; v < view_count; ++v) recorded_runs_ += view_runs[v];
+    const bool on_host = params_.replay_on == VisibilityParams::ReplayOn::host ||
+                         (params_.replay_on == VisibilityParams::ReplayOn::automatic && ctx_.is_cpu_device());
+    if (on_host) {
+        move_runs_to_host();
+        return true;
+    }
     replay_ = std::make_unique<gpu::ComputePipeline>(
         ctx_, gpu::PipelineDesc{.spirv = spirv::visibility_replay,
                                 .bindings = {DT::eStorageBuffer, DT::eStorageBuffer, DT::eStorageBuffer, DT::eStorageBuffer, DT::eStorageBuffer},
                                 .push_constant_bytes = 12,
                                 .specialization = {kReplayGroup},
                                 .max_sets = static_cast<std::uint32_t>(chunks_.size())});
-    recorded_runs_ = 0;
-    for (std::uint32_t v = 0; v < view_count; ++v) recorded_runs_ += view_runs[v];
     for (RunChunk& chunk : chunks_) {
         const gpu::Resource res[] = {gpu::Resource::storage_buffer(*views_buf_), gpu::Resource::storage_buffer(*chunk.heads), gpu::Resource::storage_buffer(*chunk.runs),
                                      gpu::Resource::storage_buffer(*opacity_), gpu::Resource::storage_buffer(*sums_)};
         chunk.set = replay_->make_set(res);
     }
     return true;
+}
+
+void GpuVisibility::move_runs_to_host() {
+    const std::uint64_t per_view = std::uint64_t{views_[0].image[0]} * views_[0].image[1];
+    host_runs_.clear();
+    for (RunChunk& chunk : chunks_) {
+        host_runs_.push_back(flatten_runs(chunk.first_view, chunk.views, chunk.heads->download_vector<std::uint32_t>(chunk.views * per_view),
+                                          chunk.runs->download_vector<std::uint32_t>(chunk.used_blocks * 16)));
+        chunk.heads.reset();  // the device copies are not needed again
+        chunk.runs.reset();
+    }
 }
 
 VisibilityBins GpuVisibility::compute(const std::vector<float>& corrected) {
@@ -294,7 +309,12 @@ VisibilityBins GpuVisibility::compute(const std::vector<float>& corrected) {
         recording_tried_ = true;
         accumulated = record_runs();
     }
-    if (!accumulated && !evaluate_) {
+    std::vector<std::uint64_t> fixed;  // e per bin, 2^-24 fixed point
+    if (!accumulated && !host_runs_.empty()) {
+        std::vector<float> opacity = corrected;
+        opacity.push_back(0.0f);  // the no-data bin
+        fixed = replay_runs_on_host(host_runs_, views_, w * h, opacity);
+    } else if (!accumulated && !evaluate_) {
         // The same dispatches for every opacity table (only the table's contents change):
         // recorded once, submitted again for each evaluation of the Newton loop.
         evaluate_ = std::make_unique<gpu::Sequence>(ctx_);
@@ -311,15 +331,19 @@ VisibilityBins GpuVisibility::compute(const std::vector<float>& corrected) {
             gpu::barrier::compute_to_host(cmd);
         });
     }
-    if (!accumulated) evaluate_->run();
-    const auto raw = sums_->download_vector<std::uint32_t>(2 * bins);
+    if (fixed.empty()) {
+        if (!accumulated) evaluate_->run();
+        const auto raw = sums_->download_vector<std::uint32_t>(2 * bins);
+        fixed.resize(bins);
+        for (std::size_t b = 0; b < bins; ++b) fixed[b] = (std::uint64_t{raw[2 * b + 1]} << 32) | raw[2 * b];
+    }
     VisibilityBins out;
     out.intensity_bins = params_.intensity_bins;
     out.gradient_bins = params_.gradient_bins;
     out.vis.resize(bins);
     out.e.resize(bins);
     for (std::size_t b = 0; b < bins; ++b) {
-        out.e[b] = static_cast<double>((std::uint64_t{raw[2 * b + 1]} << 32) | raw[2 * b]) / kFixedOne;
+        out.e[b] = static_cast<double>(fixed[b]) / kFixedOne;
         out.vis[b] = corrected[b] * out.e[b];  // vis(b) = alpha(b) e(b): one opacity per bin
     }
     return out;

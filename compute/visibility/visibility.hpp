@@ -9,6 +9,7 @@
 #include <memory>
 #include <vector>
 
+#include "compute/visibility/host_replay.hpp"
 #include "compute/visibility/visibility_bins.hpp"
 #include "engine/gpu/buffer.hpp"
 #include "engine/gpu/compute_pipeline.hpp"
@@ -38,6 +39,10 @@ struct VisibilityParams {
     /// every new opacity table (visibility_replay.comp): the same sums bit for bit, without
     /// sampling the volume again. Falls back to marching when the runs would not fit.
     bool replay = true;
+    /// Where the replay runs. automatic: on the host's threads when the device is a CPU
+    /// driver (lavapipe), where the shader's one atomic per run costs 10-20x more than a
+    /// thread's own sums (host_replay.hpp); otherwise on the device. Same sums bit for bit.
+    enum class ReplayOn { automatic, device, host } replay_on = ReplayOn::automatic;
     std::uint64_t run_buffer_bytes = 0;  ///< largest run buffer (0: maxStorageBufferRange); tests force chunks
 };
 
@@ -69,6 +74,8 @@ public:
     std::uint64_t recorded_runs() const { return recorded_runs_; }
     /// Buffers (chunks of consecutive views) the runs are kept in.
     std::size_t run_chunks() const { return chunks_.size(); }
+    /// True when the runs were read back and are replayed on the host's threads.
+    bool replays_on_host() const { return !host_runs_.empty(); }
 
 private:
     GpuVisibility(std::unique_ptr<DeviceVolume> owned, const VisibilityParams& params);
@@ -94,13 +101,17 @@ private:
     struct RunChunk {
         std::uint32_t first_view = 0, views = 0;
         std::unique_ptr<gpu::Buffer> heads, runs;
+        std::uint64_t used_blocks = 0;
         vk::DescriptorSet set{};
     };
+    /// Reads every chunk's runs back for the host replay and frees their device buffers.
+    void move_runs_to_host();
     std::uint64_t max_samples_per_ray_ = 0;  // bounds the block pool of small volumes
     std::uint64_t recorded_runs_ = 0;
     std::vector<RunChunk> chunks_;
     std::unique_ptr<gpu::ComputePipeline> replay_;
     std::unique_ptr<gpu::Sequence> evaluate_;  // every evaluation after the first: recorded once
+    std::vector<HostRuns> host_runs_;            // the runs, when replayed on the host
 };
 
 }  // namespace vistf

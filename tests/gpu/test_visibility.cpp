@@ -109,45 +109,63 @@ TEST_F(GpuTest, VisibilityIsDeterministicBitForBit) {
 }
 
 TEST_F(GpuTest, ReplayOfRecordedRunsEqualsMarchingBitForBit) {
-    // visibility_runs.comp + visibility_replay.comp against visibility.comp: the same samples
-    // and fixed-point values, summed per run instead of per sample.
+    // visibility_runs.comp + visibility_replay.comp, and the host's replay of the same runs
+    // (host_replay.hpp), against visibility.comp: the same samples and fixed-point values,
+    // summed per run instead of per sample.
+    using On = VisibilityParams::ReplayOn;
     const VolumeRenderData vol = prepare_volume(test::shells_phantom());
-    for (int views : {6, 5})
-        for (double et : {1.0, 0.9}) {
-            VisibilityParams vp;
-            vp.image = 40;
-            vp.views = views;
-            vp.jitter = views == 5;
-            vp.early_termination = et;
-            vp.replay = false;
-            GpuVisibility march(ctx(), vol, vp);
-            vp.replay = true;
-            GpuVisibility replay(ctx(), vol, vp);
-            // The first call records the runs and accumulates on the way; later calls replay.
-            for (std::uint32_t seed : {2u, 8u, 11u}) {
-                const auto alpha = corrected_opacity(test::random_opacity(256 * 16, seed), vp.step);
-                const VisibilityBins a = march.compute(alpha), b = replay.compute(alpha);
-                EXPECT_EQ(a.vis, b.vis) << views << " views, early termination " << et;
-                EXPECT_EQ(a.e, b.e) << views << " views, early termination " << et;
+    for (const On on : {On::device, On::host}) {
+        const char* where = on == On::host ? "host" : "device";
+        for (int views : {6, 5})
+            for (double et : {1.0, 0.9}) {
+                VisibilityParams vp;
+                vp.image = 40;
+                vp.views = views;
+                vp.jitter = views == 5;
+                vp.early_termination = et;
+                vp.replay = false;
+                GpuVisibility march(ctx(), vol, vp);
+                vp.replay = true;
+                vp.replay_on = on;
+                GpuVisibility replay(ctx(), vol, vp);
+                // The first call records the runs and accumulates on the way; later calls replay.
+                for (std::uint32_t seed : {2u, 8u, 11u}) {
+                    const auto alpha = corrected_opacity(test::random_opacity(256 * 16, seed), vp.step);
+                    const VisibilityBins a = march.compute(alpha), b = replay.compute(alpha);
+                    EXPECT_EQ(a.vis, b.vis) << where << ", " << views << " views, early termination " << et;
+                    EXPECT_EQ(a.e, b.e) << where << ", " << views << " views, early termination " << et;
+                }
+                EXPECT_EQ(march.recorded_runs(), 0u);
+                EXPECT_GT(replay.recorded_runs(), 0u);
+                EXPECT_EQ(replay.replays_on_host(), on == On::host);
             }
-            EXPECT_EQ(march.recorded_runs(), 0u);
-            EXPECT_GT(replay.recorded_runs(), 0u);
+        // Runs split over several buffers (chunks of views), as large volumes need.
+        VisibilityParams vp;
+        vp.image = 40;
+        vp.replay = false;
+        GpuVisibility march(ctx(), vol, vp);
+        vp.replay = true;
+        vp.replay_on = on;
+        vp.run_buffer_bytes = 300 * 1024;  // about one view per buffer
+        GpuVisibility chunked(ctx(), vol, vp);
+        for (std::uint32_t seed : {4u, 5u}) {
+            const auto alpha = corrected_opacity(test::random_opacity(256 * 16, seed), vp.step);
+            const VisibilityBins a = march.compute(alpha), b = chunked.compute(alpha);
+            EXPECT_EQ(a.vis, b.vis) << where;
+            EXPECT_EQ(a.e, b.e) << where;
         }
-    // Runs split over several buffers (chunks of views), as large volumes need.
-    VisibilityParams vp;
-    vp.image = 40;
-    vp.replay = false;
-    GpuVisibility march(ctx(), vol, vp);
-    vp.replay = true;
-    vp.run_buffer_bytes = 300 * 1024;  // about one view per buffer
-    GpuVisibility chunked(ctx(), vol, vp);
-    for (std::uint32_t seed : {4u, 5u}) {
-        const auto alpha = corrected_opacity(test::random_opacity(256 * 16, seed), vp.step);
-        const VisibilityBins a = march.compute(alpha), b = chunked.compute(alpha);
-        EXPECT_EQ(a.vis, b.vis);
-        EXPECT_EQ(a.e, b.e);
+        EXPECT_GT(chunked.run_chunks(), 1u);
     }
-    EXPECT_GT(chunked.run_chunks(), 1u);
+}
+
+TEST_F(GpuTest, ReplayRunsOnTheHostWithACpuDriverOnly) {
+    // automatic: the host's threads where the device is a CPU driver, the shader elsewhere.
+    VisibilityParams vp;
+    vp.image = 16;
+    const VolumeRenderData vol = prepare_volume(test::shells_phantom());
+    GpuVisibility gv(ctx(), vol, vp);
+    gv.compute(corrected_opacity(test::random_opacity(256 * 16, 3), vp.step));
+    EXPECT_EQ(gv.replays_on_host(), ctx().is_cpu_device());
 }
 
 TEST_F(GpuTest, VisibilityThroughASlabSumsAnalytically) {
@@ -235,13 +253,16 @@ TEST_F(GpuTest, ManyViewsRecordTheirRayHeadsInGroups) {
     // Buffers of 144 KiB: the first pass's heads in groups of 64 views (3 groups), whose runs
     // then overflow and are recorded again in chunks of a few views each.
     vp.run_buffer_bytes = 24 * 24 * 4 * 64;
-    GpuVisibility grouped(ctx(), vol, vp);
-    for (std::uint32_t seed : {6u, 7u}) {  // the first call records, the second replays
-        const auto alpha = corrected_opacity(test::random_opacity(256 * 16, seed), vp.step);
-        const VisibilityBins a = march.compute(alpha), b = grouped.compute(alpha);
-        EXPECT_EQ(a.e, b.e) << "seed " << seed;
-        EXPECT_EQ(a.vis, b.vis) << "seed " << seed;
+    for (const auto on : {VisibilityParams::ReplayOn::device, VisibilityParams::ReplayOn::host}) {
+        vp.replay_on = on;
+        GpuVisibility grouped(ctx(), vol, vp);
+        for (std::uint32_t seed : {6u, 7u}) {  // the first call records, the second replays
+            const auto alpha = corrected_opacity(test::random_opacity(256 * 16, seed), vp.step);
+            const VisibilityBins a = march.compute(alpha), b = grouped.compute(alpha);
+            EXPECT_EQ(a.e, b.e) << "seed " << seed;
+            EXPECT_EQ(a.vis, b.vis) << "seed " << seed;
+        }
+        EXPECT_GT(grouped.run_chunks(), 3u);
+        EXPECT_GT(grouped.recorded_runs(), 0u);
     }
-    EXPECT_GT(grouped.run_chunks(), 3u);
-    EXPECT_GT(grouped.recorded_runs(), 0u);
 }

@@ -190,6 +190,7 @@ int cmd_auto_tf(std::vector<std::string> argv, const GlobalOptions& global) {
     }
     auto& j = report.json();
     j["visibility_runs"] = r.visibility_runs;
+    j["visibility_replay"] = r.visibility_replay;
     j["input"] = files[0];
     j["target"] = params.target;
     j["js_divergence"] = js;
