@@ -56,23 +56,12 @@ double ratio(double within, double assoc) { return assoc > 0 ? within / assoc : 
 // the cost.
 constexpr int kBlocks[] = {8, 4, 2};
 
-}  // namespace
-
-namespace {
 double ncut_of(const SegmentSums& s) {
     double v = 0;
     for (std::size_t a = 0; a < s.assoc.size(); ++a)
         if (s.assoc[a] > 0) v += 1.0 - ratio(s.within[a], s.assoc[a]);
     return v;
 }
-}  // namespace
-
-double ncut_value(const StencilGraph& w, const std::vector<int>& labels, int k) {
-    std::vector<double> degree;
-    return ncut_of(segment_sums(w, labels, k, degree));
-}
-
-namespace {
 
 // The partition being refined, with the sums that make a move's gain O(its edges).
 struct Partition {
@@ -204,8 +193,8 @@ std::size_t node_passes(const StencilGraph& w, Partition& part, std::vector<char
 
 // Moves of whole groups: the nodes of one segment inside one block x block tile of the grid.
 // A band of nodes along a misplaced boundary links to itself as strongly as to its segment,
-// so no single node of it gains by moving; the band as a whole can.
-// Marks the nodes that moved and their neighbours in `moved`.
+// so no single node of it gains by moving; the band as a whole can. Marks the nodes that
+// moved and their neighbours in `moved`.
 std::size_t block_pass(const StencilGraph& w, Partition& part, int block, std::vector<char>& moved) {
     const std::vector<char> near = near_boundary(w, part.labels);
     std::vector<char> in_set(static_cast<std::size_t>(w.nodes()), 0);
@@ -229,18 +218,15 @@ std::size_t block_pass(const StencilGraph& w, Partition& part, int block, std::v
                 if (std::none_of(set.begin(), set.end(), [&](int i) { return near[static_cast<std::size_t>(i)]; })) continue;
                 for (int i : set) in_set[static_cast<std::size_t>(i)] = 1;
                 double volume = 0, inside = 0;
-                bool boundary = false;
                 for (int i : set) {
                     volume += part.degree[static_cast<std::size_t>(i)];
                     w.for_each_neighbour(i, [&](int j, double wij) {
-                        const int b = part.labels[static_cast<std::size_t>(j)];
-                        part.add_link(b, wij);
+                        part.add_link(part.labels[static_cast<std::size_t>(j)], wij);
                         if (in_set[static_cast<std::size_t>(j)]) inside += wij;
-                        boundary |= b != a;
                     });
                 }
                 double within_b = 0;
-                const int b = boundary && volume > 0 ? part.best_move(a, volume, inside, within_b) : -1;
+                const int b = volume > 0 ? part.best_move(a, volume, inside, within_b) : -1;
                 if (b >= 0) {
                     part.move(set, a, b, volume, inside, within_b);
                     ++moves;
@@ -254,6 +240,11 @@ std::size_t block_pass(const StencilGraph& w, Partition& part, int block, std::v
 }
 
 }  // namespace
+
+double ncut_value(const StencilGraph& w, const std::vector<int>& labels, int k) {
+    std::vector<double> degree;
+    return ncut_of(segment_sums(w, labels, k, degree));
+}
 
 RefineStats refine_ncut(const StencilGraph& w, std::vector<int>& labels, int k, bool group_moves, int max_passes) {
     Partition part(w, labels, k);

@@ -1,8 +1,9 @@
 #pragma once
 // Greedy refinement of a discrete normalized cut on its graph: single nodes, then small
-// groups of them, move to the neighbouring segment that lowers Ncut most, until no move helps. The
-// spectral relaxation puts boundaries near the right place; this puts them on the graph's
-// own minimum nearby, so the discretisation never loses Ncut to the rounding of eigenvectors.
+// groups of them, move to the neighbouring segment that lowers Ncut most, until no move
+// helps. The spectral relaxation puts boundaries near the right place; this puts them on the
+// graph's own minimum nearby, so the discretisation never loses Ncut to the rounding of
+// eigenvectors.
 #include <cstddef>
 #include <vector>
 

@@ -302,40 +302,48 @@ void GpuVisibility::move_runs_to_host() {
 VisibilityBins GpuVisibility::compute(const std::vector<float>& corrected) {
     const std::size_t bins = std::size_t{params_.intensity_bins} * params_.gradient_bins;
     if (corrected.size() != bins) throw std::invalid_argument("GpuVisibility: opacity table size");
-    opacity_->upload(std::as_bytes(std::span(corrected)));  // the no-data bin after them stays 0
+    // The device's kernels read the table from its buffer (the no-data bin after it stays 0);
+    // the host's replay takes it as it is.
+    if (host_runs_.empty()) opacity_->upload(std::as_bytes(std::span(corrected)));
     const std::uint32_t w = views_[0].image[0], h = views_[0].image[1];
+    const auto device_sums = [&] {
+        const auto raw = sums_->download_vector<std::uint32_t>(2 * bins);
+        std::vector<std::uint64_t> s(bins);
+        for (std::size_t b = 0; b < bins; ++b) s[b] = (std::uint64_t{raw[2 * b + 1]} << 32) | raw[2 * b];
+        return s;
+    };
     bool accumulated = false;  // the first call records the runs, with this table's sums on the way
     if (params_.replay && !recording_tried_) {
         recording_tried_ = true;
         accumulated = record_runs();
     }
     std::vector<std::uint64_t> fixed;  // e per bin, 2^-24 fixed point
-    if (!accumulated && !host_runs_.empty()) {
+    if (accumulated) {
+        fixed = device_sums();
+    } else if (!host_runs_.empty()) {
         std::vector<float> opacity = corrected;
         opacity.push_back(0.0f);  // the no-data bin
         fixed = replay_runs_on_host(host_runs_, views_, w * h, opacity);
-    } else if (!accumulated && !evaluate_) {
-        // The same dispatches for every opacity table (only the table's contents change):
-        // recorded once, submitted again for each evaluation of the Newton loop.
-        evaluate_ = std::make_unique<gpu::Sequence>(ctx_);
-        evaluate_->record([&](vk::CommandBuffer cmd) {
-            gpu::barrier::clear_for_accumulation(cmd, sums_->handle());
-            if (replay_) {  // one invocation per ray, one dispatch per chunk of views (the atomics commute)
-                for (const RunChunk& chunk : chunks_) {
-                    const std::uint32_t push[3] = {chunk.views * w * h, w * h, chunk.first_view};
-                    replay_->dispatch(cmd, chunk.set, {gpu::groups_for(std::uint64_t{push[0]}, kReplayGroup), 1, 1}, push);
+    } else {
+        if (!evaluate_) {
+            // The same dispatches for every opacity table (only the table's contents change):
+            // recorded once, submitted again for each evaluation of the Newton loop.
+            evaluate_ = std::make_unique<gpu::Sequence>(ctx_);
+            evaluate_->record([&](vk::CommandBuffer cmd) {
+                gpu::barrier::clear_for_accumulation(cmd, sums_->handle());
+                if (replay_) {  // one invocation per ray, one dispatch per chunk of views (the atomics commute)
+                    for (const RunChunk& chunk : chunks_) {
+                        const std::uint32_t push[3] = {chunk.views * w * h, w * h, chunk.first_view};
+                        replay_->dispatch(cmd, chunk.set, {gpu::groups_for(std::uint64_t{push[0]}, kReplayGroup), 1, 1}, push);
+                    }
+                } else {  // all views in one dispatch: z is the view
+                    pipeline_->dispatch(cmd, set_, {gpu::groups_for(w, kGroup), gpu::groups_for(h, kGroup), static_cast<std::uint32_t>(views_.size())});
                 }
-            } else {  // all views in one dispatch: z is the view
-                pipeline_->dispatch(cmd, set_, {gpu::groups_for(w, kGroup), gpu::groups_for(h, kGroup), static_cast<std::uint32_t>(views_.size())});
-            }
-            gpu::barrier::compute_to_host(cmd);
-        });
-    }
-    if (fixed.empty()) {
-        if (!accumulated) evaluate_->run();
-        const auto raw = sums_->download_vector<std::uint32_t>(2 * bins);
-        fixed.resize(bins);
-        for (std::size_t b = 0; b < bins; ++b) fixed[b] = (std::uint64_t{raw[2 * b + 1]} << 32) | raw[2 * b];
+                gpu::barrier::compute_to_host(cmd);
+            });
+        }
+        evaluate_->run();
+        fixed = device_sums();
     }
     VisibilityBins out;
     out.intensity_bins = params_.intensity_bins;

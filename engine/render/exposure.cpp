@@ -33,25 +33,31 @@ float gain_for(float a, float g) {
 // `rgba` (premultiplied) times its gain, its luma rolled off and its hue and saturation kept:
 // all three channels scale by one factor, no more than brings the largest to 1.
 std::array<float, 3> displayed(const float* rgba, float g) {
-    const float* rgb = rgba;
     g = gain_for(rgba[3], g);
-    const float y = luma(rgb), top = std::max({rgb[0], rgb[1], rgb[2]});
+    const float y = luma(rgba), top = std::max({rgba[0], rgba[1], rgba[2]});
     if (y <= 0 || top <= 0) return {0, 0, 0};
     const float k = std::min(roll_off(g * y, g) / y, 1.0f / top);
-    return {rgb[0] * k, rgb[1] * k, rgb[2] * k};
+    return {rgba[0] * k, rgba[1] * k, rgba[2] * k};
 }
 
-// The legibility measure (foreground_luma) of the pixels in `colours` displayed at gain g:
-// the mean luma (0..255, over black) of those brighter than grey 8.
-double displayed_luma(const std::vector<std::array<float, 4>>& colours, float g) {
+// The legibility measure: the mean of the lumas (0..255, over black) above kVisibleGrey.
+struct VisibleMean {
     double sum = 0;
     std::size_t n = 0;
-    for (const auto& c : colours)
-        if (const double y = 255.0 * luma(displayed(c.data(), g).data()); y > kVisibleGrey) {
+    void add(double y) {
+        if (y > kVisibleGrey) {
             sum += y;
             ++n;
         }
-    return n ? sum / static_cast<double>(n) : 0.0;
+    }
+    double mean() const { return n ? sum / static_cast<double>(n) : 0.0; }
+};
+
+// The legibility measure of the pixels in `colours` displayed at gain g.
+double displayed_luma(const std::vector<std::array<float, 4>>& colours, float g) {
+    VisibleMean m;
+    for (const auto& c : colours) m.add(255.0 * luma(displayed(c.data(), g).data()));
+    return m.mean();
 }
 
 }  // namespace
@@ -112,15 +118,10 @@ ExposureStats expose(std::vector<RgbaImage>& images, double gain, const std::arr
 }
 
 double foreground_luma(const std::vector<RgbaImage>& displayed) {
-    double sum = 0;
-    std::size_t n = 0;
+    VisibleMean m;
     for (const auto& img : displayed)
-        for (std::size_t p = 0; p < img.rgba.size(); p += 4)
-            if (const double y = 255.0 * std::clamp(luma(&img.rgba[p]), 0.0f, 1.0f); y > kVisibleGrey) {
-                sum += y;
-                ++n;
-            }
-    return n ? sum / static_cast<double>(n) : 0.0;
+        for (std::size_t p = 0; p < img.rgba.size(); p += 4) m.add(255.0 * std::clamp(luma(&img.rgba[p]), 0.0f, 1.0f));
+    return m.mean();
 }
 
 }  // namespace vistf

@@ -120,19 +120,27 @@ std::optional<TransferFunction> fit_preset(const std::string& name, const Volume
     return tf;
 }
 
+namespace {
+[[noreturn]] void throw_neither_file_nor_preset(const std::string& path_or_name) {
+    std::string names;
+    for (const auto& n : preset_names()) names += " " + n;
+    throw UsageError("--tf \"" + path_or_name + "\" is neither a file nor a preset (presets:" + names + ")");
+}
+}  // namespace
+
 TfChoice choose_tf(const std::string& path_or_name) {
     TfChoice c;
     std::error_code ec;
     if (std::filesystem::exists(path_or_name, ec)) c.file = load_transfer_function(path_or_name);
-    else if (find_preset(path_or_name)) c.preset = path_or_name;
-    else (void)load_tf_or_preset(path_or_name);  // throws, naming the presets
+    else if (preset_json(path_or_name)) c.preset = path_or_name;
+    else throw_neither_file_nor_preset(path_or_name);
     return c;
 }
 
 TransferFunction TfChoice::for_volume(const Volume& volume, TfUnits units) const {
     if (file) return *file;
     if (auto tf = fit_preset(preset, volume, units)) return *tf;
-    return load_tf_or_preset(preset);  // not reached: choose_tf checked the name
+    throw_neither_file_nor_preset(preset);  // not reached: choose_tf checked the name
 }
 
 TransferFunction load_tf_for(const std::string& path_or_name, const Volume& volume, TfUnits units) {
@@ -143,9 +151,7 @@ TransferFunction load_tf_or_preset(const std::string& path_or_name) {
     std::error_code ec;
     if (std::filesystem::exists(path_or_name, ec)) return load_transfer_function(path_or_name);
     if (auto tf = find_preset(path_or_name)) return *tf;
-    std::string names;
-    for (const auto& n : preset_names()) names += " " + n;
-    throw UsageError("--tf \"" + path_or_name + "\" is neither a file nor a preset (presets:" + names + ")");
+    throw_neither_file_nor_preset(path_or_name);
 }
 
 }  // namespace vistf
