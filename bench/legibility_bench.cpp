@@ -1,6 +1,7 @@
 // How legible auto-tf's renderings are under each display rule (issue: "renderings a person
 // can read"). For every volume given: auto-tf at default settings, the default view rendered
-// over a transparent background, then shown by each rule; prints the mean foreground luma
+// over a transparent background, then shown by each rule; prints D_JS after Newton and of the
+// TF shown (after the opacity level, compute/autotf/opacity_level.hpp), the level, the mean foreground luma
 // (BT.601, pixels with grey > 8 of 255) and writes OUT_DIR/<volume>_rules.png, the rules left
 // to right in the order of the table. The TF (and its D_JS) is the same for every rule.
 //   legibility_bench [--tile N] OUT_DIR VOLUME...     (N: pixels per rule, default 384)
@@ -85,7 +86,7 @@ int main(int argc, char** argv) {
     const std::filesystem::path out = argv[first];
     std::filesystem::create_directories(out);
     gpu::Context ctx(gpu::with_environment({}));
-    std::printf("| volume | D_JS | none | auto: metered to 115 (default) | mean -> 0.5 | tone (median -> 0.5) | depth, median a -> 0.5 | depth, median a -> 0.7 | auto gain |\n|---|---|---|---|---|---|---|---|---|\n");
+    std::printf("| volume | D_JS, Newton | D_JS shown | opacity scale | none | auto: metered to 115 (default) | mean -> 0.5 | tone (median -> 0.5) | depth, median a -> 0.5 | depth, median a -> 0.7 | auto gain |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
     for (int i = first + 1; i < argc; ++i) {
         const std::string path = argv[i];
         const VolumeRenderData vol = prepare_volume(io::read_volume(path));
@@ -109,7 +110,7 @@ int main(int argc, char** argv) {
                                               with_gain(tone_mapped(raw), 1), with_gain(depth_scaled(raw, 0.5), 1), with_gain(depth_scaled(raw, 0.7), 1)};
         std::string name = std::filesystem::path(path).filename().string();
         name = name.substr(0, name.find('.'));
-        std::printf("| %s | %.4f |", name.c_str(), r.js_divergence().back());
+        std::printf("| %s | %.4f | %.4f | %.2f |", name.c_str(), r.js_divergence().back(), r.js_divergence_shown(), r.level->scale);
         for (const auto& img : shown) std::printf(" %.0f |", foreground_luma({img}));
         std::printf(" %.2f |\n", auto_gain);
         std::fflush(stdout);

@@ -16,8 +16,8 @@ mkdir -p "$out"
 : "${VK_DRIVER_FILES:=/usr/share/vulkan/icd.d/lvp_icd.x86_64.json}"
 export VK_DRIVER_FILES
 "$build"/bench/series_scaling_bench "$dicom" "$out" $sizes >/dev/null
-echo "| volume | voxels | total s | read | prepare | histogram | visibility setup | optimisation | colour | runs | D_JS first -> last | peak RSS |"
-echo "|---|---|---|---|---|---|---|---|---|---|---|---|"
+echo "| volume | voxels | total s | read | prepare | histogram | visibility setup | optimisation | colour | runs | D_JS first -> shown | opacity scale | replay | peak RSS |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
 for z in $sizes; do
   f="$out/series_512x512x$z.nii"
   /usr/bin/time -f "%M" -o "$out/rss_$z.txt" "$build"/vistf --quiet auto-tf "$f" -o "$out/tf_$z.json" --report "$out/r_$z.json" >/dev/null
@@ -26,6 +26,6 @@ import json, sys
 j = json.load(open(sys.argv[1])); t = j["timings_s"]; rss = int(open(sys.argv[2]).read().split()[-1]) / 1024
 z = int(sys.argv[3]); js = j["js_divergence"]
 g = lambda k: f"{t.get(k, 0):.2f}"
-print(f"| 512x512x{z} | {512*512*z/1e6:.1f} M | {t['total']:.2f} | {g('read')} | {g('prepare')} | {g('histogram')} | {g('visibility_setup')} | {g('optimization')} | {g('color')} | {j['visibility_runs']/1e6:.1f} M | {js[0]:.4f} -> {js[-1]:.4f} | {rss:.0f} MB |")
+print(f"| 512x512x{z} | {512*512*z/1e6:.1f} M | {t['total']:.2f} | {g('read')} | {g('prepare')} | {g('histogram')} | {g('visibility_setup')} | {g('optimization')} | {g('color')} | {j['visibility_runs']/1e6:.1f} M | {js[0]:.4f} -> {j.get('js_divergence_shown', js[-1]):.4f} | {j.get('opacity_scale', 1):.2f} | {j.get('visibility_replay', '?')} | {rss:.0f} MB |")
 PY
 done

@@ -17,6 +17,7 @@ target_sources(vistf_compute PRIVATE
   visibility/host_replay.cpp
   autotf/target.cpp
   autotf/optimize.cpp
+  autotf/opacity_level.cpp
   autotf/color_tf.cpp
   autotf/auto_tf.cpp
   autotf/diagnostics.cpp

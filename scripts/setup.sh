@@ -65,7 +65,7 @@ import json, sys
 out, start, end = sys.argv[1], float(sys.argv[2]), float(sys.argv[3])
 r = json.load(open(f"{out}/ch2_report.json"))
 js = r["js_divergence"]
-print(f"setup: D_JS {js[0]:.3f} -> {js[-1]:.3f} in {len(js) - 1} Newton iterations; {end - start:.1f} s in all")
+print(f"setup: D_JS {js[0]:.3f} -> {r['js_divergence_shown']:.3f} in {len(js) - 1} Newton iterations, opacity scale {r['opacity_scale']:.2f}; {end - start:.1f} s in all")
 print(f"setup: rendering        {out}/ch2.png (exposure gain {r.get('exposure_gain', 1):.2f}; the TF is unchanged)")
 print(f"setup: six views        {out}/ch2_views.png")
 print("setup: diagnostics      " + "  ".join(r["images"]))

@@ -46,6 +46,7 @@ vistf_test(unit_tests
   unit/test_ncut.cpp
   unit/test_ncut_solvers.cpp
   unit/test_autotf_core.cpp
+  unit/test_opacity_level.cpp
   unit/test_color_tf.cpp
   unit/test_attention_metrics.cpp
   unit/test_gaze_files.cpp

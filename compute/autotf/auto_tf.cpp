@@ -22,12 +22,14 @@ struct DesignedOpacity {
     std::vector<float> opacity;
     std::vector<double> q;               ///< empty for the baselines
     std::optional<NewtonResult> newton;  ///< empty for the baselines
+    std::optional<OpacityLevel> level;   ///< empty for the baselines
 };
 
 // Opacities for one target: proportional for the baselines, else Newton from the
-// int-proportional start. `stage` names the Newton iterations in progress reports.
+// int-proportional start, then the opacity level. `stage` names the Newton iterations in
+// progress reports, `level_stage` the level's (none when empty).
 DesignedOpacity design_opacity(const std::string& target, const AutoTfParams& params, const IgmHistogram& occurrence, GpuVisibility& gv,
-                               const Progress& progress, const std::string& stage) {
+                               const Progress& progress, const std::string& stage, const std::string& level_stage = {}) {
     DesignedOpacity d;
     if (is_baseline_target(target)) {
         d.opacity = proportional_opacity(occurrence.counts, kAutoTfIntensityBins, target == "prop-gmag");
@@ -48,7 +50,11 @@ DesignedOpacity design_opacity(const std::string& target, const AutoTfParams& pa
             return gv.compute(corrected);
         },
         proportional_opacity(occurrence.counts, kAutoTfIntensityBins, false), d.q, params.visibility.step, np);
-    d.opacity = d.newton->opacity;
+    if (!level_stage.empty()) progress.report(level_stage, 0);
+    d.level = choose_opacity_level([&](const std::vector<float>& corrected) { return gv.compute(corrected); }, *d.newton, d.q, params.visibility.step,
+                                   params.opacity_scale, [&] { progress.throw_if_cancelled(level_stage.empty() ? stage : level_stage); });
+    if (!level_stage.empty()) progress.report(level_stage, 1);
+    d.opacity = d.level->opacity;
     return d;
 }
 
@@ -60,7 +66,7 @@ TransferFunction assemble_tf(const std::vector<float>& opacity, const ColorTf& c
     return pin_domains(std::move(tf), vol);
 }
 
-nlohmann::json provenance(const AutoTfParams& p, const std::string& target, const std::vector<double>& js) {
+nlohmann::json provenance(const AutoTfParams& p, const std::string& target, const std::vector<double>& js, const std::optional<OpacityLevel>& level) {
     return {{"method", "visibility-driven 2-D TF (JS divergence, Newton; Wang ch. 3)"},
             {"parameters",
              {{"target", target},
@@ -71,8 +77,11 @@ nlohmann::json provenance(const AutoTfParams& p, const std::string& target, cons
               {"step_rule", p.newton.rule == NewtonParams::StepRule::limit ? "limit" : "scale"},
               {"segments", p.color.segments},
               {"prior_int", p.target_params.prior_intensity ? nlohmann::json(*p.target_params.prior_intensity) : nlohmann::json(nullptr)},
-              {"prior_sigma", p.target_params.prior_sigma}}},
-            {"js_divergence", js}};
+              {"prior_sigma", p.target_params.prior_sigma},
+              {"opacity_scale", p.opacity_scale == kAutoOpacityScale ? nlohmann::json("auto") : nlohmann::json(p.opacity_scale)}}},
+            {"js_divergence", js},
+            {"opacity_scale", level ? level->scale : 1.0},
+            {"js_divergence_shown", level ? nlohmann::json(level->js_divergence) : nlohmann::json(nullptr)}};
 }
 
 ColorTf colour_segments(const AutoTfParams& params, const AutoTfHistograms& h, const Progress& progress) {
@@ -109,6 +118,8 @@ void validate(const AutoTfParams& p) {
     if (p.newton.iterations < 0 || p.newton.iterations > 1000) throw InvalidParameter("iterations", p.newton.iterations, "0..1000");
     if (!(p.newton.step > 0 && p.newton.step <= 10)) throw InvalidParameter("newton-step", p.newton.step, "(0, 10]");
     if (!(p.newton.tolerance >= 0 && p.newton.tolerance <= 1)) throw InvalidParameter("tolerance", p.newton.tolerance, "[0, 1]");
+    if (!(p.opacity_scale == kAutoOpacityScale || (p.opacity_scale >= 1 && p.opacity_scale <= 64)))
+        throw InvalidParameter("opacity-scale", p.opacity_scale, "auto or [1, 64]");
     if (p.color.segments < 1 || p.color.segments > 1000) throw InvalidParameter("segments", p.color.segments, "1..1000");
     validate(p.visibility);
 }
@@ -135,10 +146,11 @@ AutoTfResult run_auto_tf(const DeviceVolume& volume, const AutoTfParams& params,
     t = Clock::now();
     {
         const auto gv = make_visibility(volume, params, progress, r.timings_s.visibility_setup);
-        DesignedOpacity d = design_opacity(params.target, params, r.histograms.occurrence, *gv, progress, "newton");
+        DesignedOpacity d = design_opacity(params.target, params, r.histograms.occurrence, *gv, progress, "newton", "opacity level");
         r.opacity = std::move(d.opacity);
         r.q = std::move(d.q);
         r.newton = std::move(d.newton);
+        r.level = std::move(d.level);
         r.visibility_runs = gv->recorded_runs();  // recorded by the first evaluation
         r.visibility_replay = gv->replays_on_host() ? "host" : gv->recorded_runs() > 0 ? "device" : "march";
         r.rays_per_view = gv->views().front().image[0];
@@ -151,7 +163,7 @@ AutoTfResult run_auto_tf(const DeviceVolume& volume, const AutoTfParams& params,
     r.timings_s.color = since(t);
 
     r.tf = assemble_tf(r.opacity, r.colors, vol);
-    r.tf.provenance = provenance(params, params.target, r.js_divergence());
+    r.tf.provenance = provenance(params, params.target, r.js_divergence(), r.level);
     return r;
 }
 
@@ -191,15 +203,16 @@ AutoTfComparison run_auto_tf_comparison(const DeviceVolume& volume, const AutoTf
         AutoTfVariant v;
         v.target = target;
         if (d.newton) v.js_divergence = d.newton->js_divergence;
+        if (d.level) v.opacity_scale = d.level->scale;
         v.tf = assemble_tf(d.opacity, c.colors, vol);
-        v.tf.provenance = provenance(params, target, v.js_divergence);
+        v.tf.provenance = provenance(params, target, v.js_divergence, d.level);
         const TfRenderData tfd = prepare_tf(v.tf, vol, s.step);
         renderer.set_transfer_function(tfd);
         CameraSpec cam;
         cam.frame = frame;
         v.image = renderer.render(make_render_params(make_camera(cam, vol.extent), s, vol, tfd));
-        // The optimised variants already observed their final TF; the baselines are observed here.
-        const VisibilityBins seen = d.newton ? d.newton->final_visibility : gv->compute(corrected_opacity(d.opacity, params.visibility.step));
+        // The optimised variants already observed the TF they show; the baselines are observed here.
+        const VisibilityBins seen = d.level ? d.level->visibility : gv->compute(corrected_opacity(d.opacity, params.visibility.step));
         v.js_divergence_to_int_target = js_divergence(seen.distribution(), q_int);
         tiles.push_back(v.image);
         c.variants.push_back(std::move(v));

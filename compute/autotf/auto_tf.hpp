@@ -7,6 +7,7 @@
 //   histogram  -> 256 x 16 occurrence (opacity bins) and 256 x 256 log IGM histogram (colours)
 //   target     -> q(b) from the strategy, threshold and prior (target.hpp)
 //   newton     -> opacities minimising D_JS(p, q), p observed by ray casting (optimize.hpp)
+//   level      -> the global opacity level, as opaque as D_JS allows (opacity_level.hpp)
 //   colour     -> normalized cut of the 256 x 256 histogram, segments into CIELAB (color_tf.hpp)
 #include <cstdint>
 #include <optional>
@@ -14,6 +15,7 @@
 #include <vector>
 
 #include "compute/autotf/color_tf.hpp"
+#include "compute/autotf/opacity_level.hpp"
 #include "compute/autotf/optimize.hpp"
 #include "compute/autotf/target.hpp"
 #include "compute/histogram/igm_histogram.hpp"
@@ -37,6 +39,9 @@ struct AutoTfParams {
     TargetParams target_params;  ///< its strategy is taken from `target`
     VisibilityParams visibility;
     NewtonParams newton;
+    /// After Newton: kAutoOpacityScale, or a fixed optical-depth factor in [1, 64] (1: the TF
+    /// exactly as Newton left it, the thesis's form).
+    double opacity_scale = kAutoOpacityScale;
     ColorTfParams color;
 };
 
@@ -56,6 +61,8 @@ struct AutoTfResult {
     std::vector<float> opacity;         ///< per bin, uncorrected
     std::vector<double> q;              ///< target visibility; empty for the baselines
     std::optional<NewtonResult> newton; ///< empty for the baselines
+    /// The level chosen after Newton; `opacity` and the TF are its. Empty for the baselines.
+    std::optional<OpacityLevel> level;
     ColorTf colors;
     AutoTfHistograms histograms;
     std::uint64_t visibility_runs = 0;  ///< runs recorded for replay (0: marched every time)
@@ -66,11 +73,14 @@ struct AutoTfResult {
     struct Timings {
         double histogram = 0, visibility_setup = 0, optimization = 0, color = 0, ncut = 0;
     } timings_s;
-    /// D_JS per evaluation (empty for the baselines).
+    /// D_JS per Newton evaluation (empty for the baselines).
     const std::vector<double>& js_divergence() const;
+    /// D_JS of the TF written and shown (after the level), 0 for the baselines.
+    double js_divergence_shown() const { return level ? level->js_divergence : 0.0; }
 };
 
-/// Reports the stages "histogram", "visibility", "newton" (per evaluation) and "colour";
+/// Reports the stages "histogram", "visibility", "newton" (per evaluation), "opacity level"
+/// (optimised targets only) and "colour";
 /// cancellation is checked between them and between Newton evaluations.
 /// `volume` is uploaded once (DeviceVolume) and shared by the histograms and the visibility.
 AutoTfResult run_auto_tf(const DeviceVolume& volume, const AutoTfParams& params, const Progress& progress = Progress::none());
@@ -81,7 +91,8 @@ inline const char* const kAutoTfComparisonTargets[] = {"int", "gmag", "occ-int",
 struct AutoTfVariant {
     std::string target;
     TransferFunction tf;
-    std::vector<double> js_divergence;       ///< per evaluation; empty for the baselines
+    std::vector<double> js_divergence;       ///< per Newton evaluation; empty for the baselines
+    double opacity_scale = 1;                ///< the level chosen after Newton
     double js_divergence_to_int_target = 0;  ///< of what it shows, so that baselines compare too
     RgbaImage image;
 };

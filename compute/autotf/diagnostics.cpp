@@ -85,10 +85,12 @@ AutoTfDiagnostics auto_tf_diagnostics(const AutoTfResult& r) {
     AutoTfDiagnostics d;
     d.histogram = histogram_picture(r.histograms.colour, &r.colors);
     if (!r.newton) return d;
-    // Target (black), observed before (blue) and after (red). The scale is clipped above the
-    // target and the result, so that the "before" spike does not flatten them.
+    // Target (black), observed before (blue) and after (red: the TF shown, after the level).
+    // The scale is clipped above the target and the result, so that the "before" spike does
+    // not flatten them.
+    const VisibilityBins& shown = r.level ? r.level->visibility : r.newton->final_visibility;
     const std::vector<double> target = intensity_marginal(r.q), before = intensity_marginal(r.newton->initial_visibility.distribution()),
-                              after = intensity_marginal(r.newton->final_visibility.distribution());
+                              after = intensity_marginal(shown.distribution());
     double top = 0;
     for (const auto* s : {&target, &after})
         for (double v : *s) top = std::max(top, v);

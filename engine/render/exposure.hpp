@@ -20,11 +20,12 @@ struct ExposureStats {
     double foreground_luma = 0;      ///< mean luma (0..255) of the displayed foreground pixels
 };
 
-/// Opacity at which a pixel counts as foreground for the automatic gain and the statistics.
-inline constexpr float kForegroundAlpha = 1.0f / 64.0f;
+/// Opacity from which a pixel gets the whole gain and counts as foreground in the statistics.
+inline constexpr float kForegroundAlpha = 1.0f / 16.0f;
 /// Below this opacity a pixel is haze and shown as rendered (gain 1); between the two the gain
-/// fades in smoothly.
-inline constexpr float kHazeAlpha = 1.0f / 256.0f;
+/// fades in smoothly. A ray this transparent is a veil (the air of a CT, an MR's noise floor,
+/// the thin slab faces of a series), not a structure: lifted, it hid what lies behind it.
+inline constexpr float kHazeAlpha = 1.0f / 64.0f;
 /// The automatic gain never exceeds this (a nearly empty image stays dark, not noise).
 inline constexpr double kMaxAutoGain = 16.0;
 /// Pixels brighter than this grey (of 255, over black) are the ones the measure counts.

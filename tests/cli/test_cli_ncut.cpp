@@ -100,6 +100,9 @@ TEST(CliAutoTf, WritesATfAndReportsTheDivergence) {
     ASSERT_EQ(r.code, 0) << r.err;
     const auto j = nlohmann::json::parse(test::slurp(dir / "r.json"));
     EXPECT_EQ(j["js_divergence"].size(), 4u);
+    // The TF written is the one after the opacity level, and its D_JS is no worse than Newton's.
+    EXPECT_GE(j["opacity_scale"].get<double>(), 1.0);
+    EXPECT_LE(j["js_divergence_shown"].get<double>(), j["js_divergence"].back().get<double>());
     for (const char* t : {"histogram", "optimization", "ncut", "color", "total"}) EXPECT_TRUE(j["timings_s"].contains(t)) << t;
     const auto tf = nlohmann::json::parse(test::slurp(dir / "tf.json"));
     EXPECT_EQ(tf["resolution"], nlohmann::json::array({256, 16}));
@@ -114,6 +117,18 @@ TEST(CliAutoTf, WritesATfAndReportsTheDivergence) {
     EXPECT_EQ(run_vistf("auto-tf " + q(test::corpus("good/sform.nii")) + " --prior-int 300 -o " + q(dir / "x.json")).code, 2);
     EXPECT_FALSE(std::filesystem::exists(dir / "x.json"));
     EXPECT_EQ(run_vistf("auto-tf " + q(test::corpus("good/sform.nii")) + " --step-rule sideways -o " + q(dir / "x.json")).code, 2);
+    const auto low = run_vistf("auto-tf " + q(test::corpus("good/sform.nii")) + " --opacity-scale 0.5 -o " + q(dir / "x.json"));
+    EXPECT_EQ(low.code, 2);
+    EXPECT_NE(low.err.find("--opacity-scale"), std::string::npos) << low.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "x.json"));
+    // --opacity-scale 1 keeps Newton's TF: what is shown is what Newton reached.
+    ASSERT_EQ(run_vistf("auto-tf " + q(test::corpus("good/sform.nii")) + " --iterations 3 --opacity-scale 1 -o " + q(dir / "one.json") + " --report " +
+                        q(dir / "one_r.json"))
+                  .code,
+              0);
+    const auto j1 = nlohmann::json::parse(test::slurp(dir / "one_r.json"));
+    EXPECT_EQ(j1["opacity_scale"], 1.0);
+    EXPECT_EQ(j1["js_divergence_shown"], j1["js_divergence"].back());
 }
 
 TEST(CliAutoTf, CompareRendersTheSixVariants) {

@@ -47,7 +47,7 @@ TEST_F(GpuTest, AutoTfPipelineReportsItsStagesInOrder) {
         EXPECT_LE(fraction, 1.0) << stage;
         if (order.empty() || order.back() != stage) order.push_back(stage);
     }
-    EXPECT_EQ(order, (std::vector<std::string>{"histogram", "visibility", "newton", "colour"}));
+    EXPECT_EQ(order, (std::vector<std::string>{"histogram", "visibility", "newton", "opacity level", "colour"}));
     int newton_reports = 0;
     for (const auto& rep : rec.reports) newton_reports += rep.first == "newton";
     EXPECT_EQ(newton_reports, 4);  // the initial evaluation and one per iteration
@@ -68,11 +68,22 @@ TEST_F(GpuTest, AutoTfPipelineEqualsTheStepsByHand) {
     const IgmHistogram occ = igm_histogram_gpu(ctx(), vol, kAutoTfIntensityBins, kAutoTfGradientBins);
     const std::vector<double> q = target_visibility(occ.counts, kAutoTfIntensityBins, p.target_params);
     GpuVisibility gv(ctx(), vol, p.visibility);
-    const NewtonResult n = optimize_opacity([&](const std::vector<float>& a) { return gv.compute(a); },
-                                            proportional_opacity(occ.counts, kAutoTfIntensityBins, false), q, p.visibility.step, p.newton);
+    const auto observe = [&](const std::vector<float>& a) { return gv.compute(a); };
+    const NewtonResult n = optimize_opacity(observe, proportional_opacity(occ.counts, kAutoTfIntensityBins, false), q, p.visibility.step, p.newton);
+    const OpacityLevel level = choose_opacity_level(observe, n, q, p.visibility.step, p.opacity_scale);
     EXPECT_EQ(r.q, q);
-    EXPECT_EQ(r.opacity, n.opacity);
     EXPECT_EQ(r.js_divergence(), n.js_divergence);
+    ASSERT_TRUE(r.level);
+    EXPECT_EQ(r.level->scale, level.scale);
+    EXPECT_EQ(r.opacity, level.opacity);
+    EXPECT_EQ(r.js_divergence_shown(), level.js_divergence);
+    EXPECT_LE(r.js_divergence_shown(), n.js_divergence.back());
+    // With the level fixed at 1 the TF is Newton's own.
+    AutoTfParams newton_only = p;
+    newton_only.opacity_scale = 1;
+    const AutoTfResult r1 = run_auto_tf(DeviceVolume(ctx(), vol), newton_only);
+    EXPECT_EQ(r1.opacity, n.opacity);
+    EXPECT_EQ(r1.js_divergence_shown(), n.js_divergence.back());
 }
 
 TEST_F(GpuTest, AutoTfPipelineStopsWhenCancelled) {
@@ -110,6 +121,15 @@ TEST_F(GpuTest, AutoTfPipelineRejectsParametersBeforeWork) {
     p = small_params();
     p.newton.step = -1;
     EXPECT_THROW(run_auto_tf_comparison(DeviceVolume(ctx(), vol), p, 64, rec), InvalidParameter);
+    p = small_params();
+    p.opacity_scale = 0.5;
+    try {
+        run_auto_tf(DeviceVolume(ctx(), vol), p, rec);
+        FAIL() << "opacity scale 0.5 was accepted";
+    } catch (const InvalidParameter& e) {
+        EXPECT_EQ(e.name(), "opacity-scale");
+    }
+    EXPECT_TRUE(rec.reports.empty());
 }
 
 TEST_F(GpuTest, AutoTfComparisonHasTheSixVariantsInOrder) {
@@ -123,8 +143,10 @@ TEST_F(GpuTest, AutoTfComparisonHasTheSixVariantsInOrder) {
         EXPECT_EQ(c.variants[i].js_divergence.empty(), i >= 4) << c.variants[i].target;
         EXPECT_EQ(c.variants[i].image.width, 64u);
     }
-    // The int variant's divergence to the int target is its own last D_JS.
-    EXPECT_NEAR(c.variants[0].js_divergence_to_int_target, c.variants[0].js_divergence.back(), 1e-12);
+    // The int variant's divergence to the int target is that of what it shows: its last D_JS,
+    // or lower where the opacity level was raised.
+    EXPECT_LE(c.variants[0].js_divergence_to_int_target, c.variants[0].js_divergence.back() + 1e-12);
+    if (c.variants[0].opacity_scale == 1) EXPECT_NEAR(c.variants[0].js_divergence_to_int_target, c.variants[0].js_divergence.back(), 1e-12);
     EXPECT_EQ(c.sheet.width, 3 * 64 + 4 * 4);
 }
 

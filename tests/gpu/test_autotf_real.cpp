@@ -1,11 +1,13 @@
 // The visibility-driven TF on every real CT/MR volume in ../shared/data, with the defaults
 // (6 views, 10 iterations, s = 0.05): D_JS decreases at every iteration and ends below 0.1
-// on most volumes; bins with q = 0 end with near-zero visibility; a prior at int_u moves the
-// visibility-weighted mean intensity towards int_u.
+// on most volumes; bins with q = 0 end with near-zero visibility; the opacity level keeps
+// D_JS no worse; the default rendering is legible (mean foreground luma >= 110 of 255); a
+// prior at int_u moves the visibility-weighted mean intensity towards int_u.
 #include <cmath>
 
 #include "compute/autotf/auto_tf.hpp"
 #include "engine/io/volume_reader.hpp"
+#include "engine/render/exposure.hpp"
 #include "tests/support/gpu_env.hpp"
 #include "tests/support/paths.hpp"
 
@@ -16,15 +18,24 @@ namespace {
 
 struct Outcome {
     NewtonResult newton;
+    OpacityLevel level;
     std::vector<double> q;
+    double foreground_luma = 0;  ///< of the default view as --render shows it (256 x 256 here)
 };
 
 // The command line's pipeline with its defaults (the int target unless tp says otherwise).
-Outcome optimise(const gpu::Context& ctx, const VolumeRenderData& vol, const TargetParams& tp) {
+Outcome optimise(const gpu::Context& ctx, const VolumeRenderData& vol, const TargetParams& tp, bool render = false) {
     AutoTfParams p;
     p.target_params = tp;
-    AutoTfResult r = run_auto_tf(DeviceVolume(ctx, vol), p);
-    return {std::move(*r.newton), std::move(r.q)};
+    const DeviceVolume device(ctx, vol);
+    AutoTfResult r = run_auto_tf(device, p);
+    Outcome o{std::move(*r.newton), std::move(*r.level), std::move(r.q)};
+    if (render) {
+        RenderSettings s;
+        s.width = s.height = 256;
+        o.foreground_luma = foreground_luma({render_default_and_axis_views(device, r.tf, s, 16).view});
+    }
+    return o;
 }
 
 double mean_intensity_bin(const std::vector<double>& p) {
@@ -44,7 +55,7 @@ TEST_F(GpuTest, AutoTfConvergesOnEveryRealVolume) {
         const auto path = test::shared_data(name);
         if (!std::filesystem::exists(path)) continue;
         ++present;
-        const Outcome o = optimise(ctx(), prepare_volume(io::read_volume(path)), TargetParams{});
+        const Outcome o = optimise(ctx(), prepare_volume(io::read_volume(path)), TargetParams{}, true);
         const auto& js = o.newton.js_divergence;
         ASSERT_EQ(js.size(), 11u) << name;
         for (std::size_t k = 1; k < js.size(); ++k) EXPECT_LE(js[k], js[k - 1] + 1e-9) << name << ": D_JS rose at iteration " << k;
@@ -55,7 +66,11 @@ TEST_F(GpuTest, AutoTfConvergesOnEveryRealVolume) {
         for (std::size_t b = 0; b < p.size(); ++b)
             if (o.q[b] == 0) off_target += p[b];
         EXPECT_LT(off_target, 1e-6) << name;
-        std::printf("%-40s D_JS %.3f -> %.3f\n", name, js.front(), js.back());
+        // What is shown: the level never makes D_JS worse, and the picture can be read.
+        EXPECT_LE(o.level.js_divergence, js.back()) << name;
+        EXPECT_GE(o.foreground_luma, 110) << name << ": the default rendering is too dim";
+        std::printf("%-40s D_JS %.3f -> %.3f, opacity scale %.2f -> %.3f, foreground luma %.0f\n", name, js.front(), js.back(), o.level.scale,
+                    o.level.js_divergence, o.foreground_luma);
     }
     if (test::shared_data_required()) {
         EXPECT_EQ(present, 9) << "CI provides every volume of ../shared/data";
@@ -75,4 +90,15 @@ TEST_F(GpuTest, AutoTfPriorMovesVisibilityTowardsItsIntensity) {
         const double mean_prior = mean_intensity_bin(optimise(ctx(), vol, tp).newton.final_visibility.distribution());
         EXPECT_LT(std::fabs(mean_prior - int_u), std::fabs(mean_plain - int_u)) << "prior at " << int_u << ": mean " << mean_prior << ", without " << mean_plain;
     }
+}
+
+TEST_F(GpuTest, AutoTfRenderingOfTheEmbeddedDefaultIsLegible) {
+    const std::filesystem::path ch2 = "/usr/share/mricron/templates/ch2.nii.gz";
+    if (!std::filesystem::exists(ch2)) {
+        if (test::shared_data_required()) FAIL() << "CI installs mricron-data (scripts/setup.sh)";
+        GTEST_SKIP() << "skipped: " << ch2 << " not installed (apt-get install mricron-data)";
+    }
+    const Outcome o = optimise(ctx(), prepare_volume(io::read_volume(ch2.string())), TargetParams{}, true);
+    EXPECT_LT(o.level.js_divergence, 0.1);
+    EXPECT_GE(o.foreground_luma, 110);
 }

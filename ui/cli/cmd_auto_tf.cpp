@@ -2,6 +2,7 @@
 // per IGM bin by Newton's method on the JS divergence between observed and target
 // visibility, colours from the normalized cut of the IGM histogram in CIELAB.
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 
 #include "compute/autotf/auto_tf.hpp"
@@ -41,6 +42,11 @@ const char* const kHelp =
     "  --step-rule R       limit (default): the full diagonal Newton step, each opacity moving by\n"
     "                      at most s per iteration; scale: s times the Newton step, the literal\n"
     "                      form of the thesis's eq. 3.13 (limit converges better on real data)\n"
+    "  --opacity-scale auto|K  after Newton, every bin's optical depth times K (alpha ->\n"
+    "                      1 - (1 - alpha)^K); auto (default): the largest K in sqrt(2), 2, ... 16\n"
+    "                      at which D_JS is no worse than Newton's, so the TF is as opaque as its\n"
+    "                      visibility allows; 1 keeps Newton's TF (the thesis's form). The TF\n"
+    "                      written, its rendering and the reported D_JS are all of the scaled TF\n"
     "  --segments K        colour segments (default 10)\n"
     "  --render OUT.png    render the TF: OUT.png (default view) and OUT_views.png (six views)\n"
     "  --compare           instead, render the six variants of Fig. 3.4 side by side into -o (PNG):\n"
@@ -79,6 +85,12 @@ AutoTfParams parse_params(ArgParser& args, const GlobalOptions& global) {
         else if (*r == "scale") p.newton.rule = NewtonParams::StepRule::scale;
         else throw UsageError("--step-rule must be limit or scale, got \"" + *r + "\"");
     }
+    if (const auto x = args.value("--opacity-scale"); x && *x != "auto") {
+        char* end = nullptr;
+        p.opacity_scale = std::strtod(x->c_str(), &end);
+        if (end == x->c_str() || *end != '\0' || !(p.opacity_scale >= 1 && p.opacity_scale <= 64))
+            throw UsageError("--opacity-scale must be auto or a factor in [1, 64], got \"" + *x + "\"");
+    }
     if (const auto x = args.integer("--segments", 1, 1000)) p.color.segments = static_cast<int>(*x);
     p.color.ncut.seed = 0;
     return p;
@@ -95,7 +107,10 @@ int compare(const std::string& input, const DeviceVolume& volume, const AutoTfPa
     tell(global, "wrote %s: int, gmag, occ-int / occ-gmag, prop-int, prop-gmag\n", out.c_str());
     nlohmann::json variants = nlohmann::json::array();
     for (const auto& v : c.variants)
-        variants.push_back({{"target", v.target}, {"js_divergence", v.js_divergence}, {"js_divergence_to_int_target", v.js_divergence_to_int_target}});
+        variants.push_back({{"target", v.target},
+                            {"js_divergence", v.js_divergence},
+                            {"opacity_scale", v.opacity_scale},
+                            {"js_divergence_to_int_target", v.js_divergence_to_int_target}});
     auto& j = report.json();
     j["visibility_runs"] = c.visibility_runs;
     j["input"] = input;
@@ -161,7 +176,10 @@ int cmd_auto_tf(std::vector<std::string> argv, const GlobalOptions& global) {
     r.tf.provenance["input"] = files[0];
     const std::vector<double>& js = r.js_divergence();
     save_transfer_function(*out, r.tf);
-    tell(global, "wrote %s%s\n", out->c_str(), js.empty() ? "" : (" (D_JS " + std::to_string(js.front()) + " -> " + std::to_string(js.back()) + ")").c_str());
+    const std::string summary = js.empty() ? ""
+                                           : " (D_JS " + std::to_string(js.front()) + " -> " + std::to_string(r.js_divergence_shown()) + ", opacity scale " +
+                                                 std::to_string(r.level->scale) + ")";
+    tell(global, "wrote %s%s\n", out->c_str(), summary.c_str());
 
     const AutoTfDiagnostics d = auto_tf_diagnostics(r);
     std::vector<std::string> images;
@@ -194,6 +212,9 @@ int cmd_auto_tf(std::vector<std::string> argv, const GlobalOptions& global) {
     j["input"] = files[0];
     j["target"] = params.target;
     j["js_divergence"] = js;
+    j["opacity_scale"] = r.level ? r.level->scale : 1.0;
+    // Of the TF written and rendered; the baselines have none.
+    j["js_divergence_shown"] = r.level ? nlohmann::json(r.level->js_divergence) : nlohmann::json(nullptr);
     j["segments"] = r.colors.segmentation.segment_sizes.size();
     j["segment_lab"] = r.colors.lab;
     j["segment_rgb"] = r.colors.rgb;

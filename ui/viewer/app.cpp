@@ -519,7 +519,9 @@ void App::collect_job() {
         histogram_scaled_ = {};
         char msg[160];
         if (last_js_.empty()) std::snprintf(msg, sizeof msg, "auto TF done");
-        else std::snprintf(msg, sizeof msg, "auto TF done: D_JS %.4f -> %.4f", last_js_.front(), last_js_.back());
+        else
+            std::snprintf(msg, sizeof msg, "auto TF done: D_JS %.4f -> %.4f (opacity scale %.2f)", last_js_.front(), r->js_divergence_shown(),
+                          r->level ? r->level->scale : 1.0);
         set_tf(r->tf, "auto TF");
         set_status(msg, false);
     } else {
