@@ -149,6 +149,23 @@ TEST(Viewer, RunsAutoTfFromItsPanelWithProgressAndShowsTheSegmentedHistogram) {
     const TransferFunction saved = load_transfer_function(tf);
     EXPECT_TRUE(saved.is_2d());
     EXPECT_EQ(saved.provenance.value("input", ""), vol.string());
+    EXPECT_EQ(saved.provenance["parameters"]["opacity_scale"], "auto");  // the level is raised by default
+}
+
+TEST(Viewer, AutoTfKeepsNewtonsTfWhenTheOpacityLevelIsNotRaised) {
+    VISTF_REQUIRE_XVFB();
+    const auto vol = shared_data("sim/neghip.slc");
+    VISTF_REQUIRE_SHARED(vol);
+    const auto dir = scratch_dir();
+    const auto tf = dir / "tf.json";
+    const auto r = run_viewer(dir, "[{\"open\": " + q(vol) + "}, {\"panel\": \"auto-tf\"}, {\"set\": {\"name\": \"iterations\", \"value\": 2}}, "
+                                   "{\"set\": {\"name\": \"raise-opacity\", \"value\": false}}, {\"run\": \"auto-tf\"}, {\"wait\": \"auto-tf\"}, "
+                                   "{\"expect\": {\"status\": \"opacity scale 1.00\"}}, {\"save-tf\": " + q(tf) + "}]");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const TransferFunction saved = load_transfer_function(tf);
+    EXPECT_EQ(saved.provenance["parameters"]["opacity_scale"], 1.0);
+    EXPECT_EQ(saved.provenance["opacity_scale"], 1.0);
+    EXPECT_EQ(saved.provenance["js_divergence_shown"], saved.provenance["js_divergence"].back());
 }
 
 TEST(Viewer, TheTfEditorDrawsWidgetsAndCurvesOverTheHistogramAndSavesThem) {

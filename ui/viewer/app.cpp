@@ -589,6 +589,7 @@ void App::handle(const Requests& r) {
                 p.target_params.prior_sigma = s.prior_sigma;
             }
             p.newton.iterations = s.iterations;
+            p.opacity_scale = s.raise_opacity ? kAutoOpacityScale : 1.0;
             p.color.ncut.seed = 0;
             showing_errors([&] {
                 validate(p);
@@ -761,6 +762,7 @@ void App::run_action(const Action& a) {
         else if (name == "prior-intensity") s.prior_intensity = std::clamp(num(), 0.0, 255.0);
         else if (name == "prior-sigma") s.prior_sigma = std::clamp(num(), 1.0, 100.0);
         else if (name == "iterations") s.iterations = std::clamp(static_cast<int>(num()), 0, 50);
+        else if (name == "raise-opacity") s.raise_opacity = flag();
         else if (name == "progressive") progressive_ = flag();
         else if (name == "show-clusters") state_.clusters.active = flag(), apply_clusters();
         else if (name == "show-attention") state_.attention.show = flag();

@@ -276,6 +276,7 @@ void auto_tf_section(ViewerState& state, Requests& req, const PanelFacts& facts)
         if (ImGui::SliderFloat("width", &ps, 1, 100, "%.0f")) s.prior_sigma = ps;
     }
     ImGui::SliderInt("iterations", &s.iterations, 0, 50);
+    ImGui::Checkbox("raise the opacity level as far as D_JS allows", &s.raise_opacity);
     const bool running = facts.job && !facts.job->finished();
     if (!running) {
         if (ImGui::Button("Run auto TF")) req.run_auto_tf = true;

@@ -155,7 +155,7 @@ void check(const Action& a) {
 
 const std::vector<std::string>& setting_names() {
     static const std::vector<std::string> names{"window", "level", "slice-x", "slice-y", "slice-z", "show-slices", "shading", "step",
-                                                "exposure", "target", "threshold", "use-prior", "prior-intensity", "prior-sigma", "iterations",
+                                                "exposure", "target", "threshold", "use-prior", "prior-intensity", "prior-sigma", "iterations", "raise-opacity",
                                                 "progressive", "show-clusters", "overview-alpha", "overview-beta", "show-attention", "rules-axis", "rules-k",
                                                 "rules-context", "rules-seed", "rules-brush", "show-rules", "som-u-matrix"};
     return names;

@@ -32,6 +32,9 @@ struct AutoTfSettings {
     bool use_prior = false;
     double prior_intensity = 128, prior_sigma = 20;
     int iterations = 10;
+    /// After Newton, raise the TF's opacity level as far as D_JS allows (AutoTfParams'
+    /// opacity_scale auto); off keeps Newton's TF, the thesis's form.
+    bool raise_opacity = true;
 };
 
 struct Rect {
