@@ -33,7 +33,7 @@ void replay_ray(const std::uint32_t* run, const std::uint32_t* end, float early_
 
 }  // namespace
 
-HostRuns flatten_runs(std::uint32_t first_view, std::uint32_t views, const std::vector<std::uint32_t>& heads, const std::vector<std::uint32_t>& blocks) {
+HostRuns flatten_runs(std::uint32_t first_view, std::uint32_t views, std::span<const std::uint32_t> heads, std::span<const std::uint32_t> blocks) {
     HostRuns h;
     h.first_view = first_view;
     h.views = views;

@@ -5,6 +5,7 @@
 // Same per-sample float arithmetic and 2^-24 fixed-point values, and integer sums commute, so
 // the result equals the shader's bit for bit.
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "engine/render/render_inputs.hpp"
@@ -25,7 +26,7 @@ struct HostRuns {
 /// then the next block), laid out as HostRuns. The GPU pool hands blocks out in the order
 /// invocations ask, so a ray's blocks are scattered; reading them in place costs a cache
 /// miss a run.
-HostRuns flatten_runs(std::uint32_t first_view, std::uint32_t views, const std::vector<std::uint32_t>& heads, const std::vector<std::uint32_t>& blocks);
+HostRuns flatten_runs(std::uint32_t first_view, std::uint32_t views, std::span<const std::uint32_t> heads, std::span<const std::uint32_t> blocks);
 
 /// e per bin (2^-24 fixed point) over every ray of `chunks`, for the step-corrected opacity
 /// of each bin (`opacity`, the no-data bin included); `views` gives each ray's early

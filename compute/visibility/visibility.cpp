@@ -288,12 +288,26 @@ bool GpuVisibility::record_runs() {
     return true;
 }
 
+namespace {
+
+// `count` words of `buffer`: read in place where the host maps it (a CPU driver's memory), so
+// that the runs, hundreds of MB on a large series, are not copied once more before they are
+// laid out; else downloaded into `copy`.
+std::span<const std::uint32_t> words_of(const gpu::Buffer& buffer, std::size_t count, std::vector<std::uint32_t>& copy) {
+    if (const auto in_place = buffer.read_in_place(); in_place.size() >= count * 4) return {reinterpret_cast<const std::uint32_t*>(in_place.data()), count};
+    copy = buffer.download_vector<std::uint32_t>(count);
+    return copy;
+}
+
+}  // namespace
+
 void GpuVisibility::move_runs_to_host() {
     const std::uint64_t per_view = std::uint64_t{views_[0].image[0]} * views_[0].image[1];
     host_runs_.clear();
     for (RunChunk& chunk : chunks_) {
-        host_runs_.push_back(flatten_runs(chunk.first_view, chunk.views, chunk.heads->download_vector<std::uint32_t>(chunk.views * per_view),
-                                          chunk.runs->download_vector<std::uint32_t>(chunk.used_blocks * 16)));
+        std::vector<std::uint32_t> heads, blocks;  // only where the buffers are not mapped
+        host_runs_.push_back(flatten_runs(chunk.first_view, chunk.views, words_of(*chunk.heads, chunk.views * per_view, heads),
+                                          words_of(*chunk.runs, chunk.used_blocks * 16, blocks)));
         chunk.heads.reset();  // the device copies are not needed again
         chunk.runs.reset();
     }

@@ -56,6 +56,12 @@ void Buffer::upload(std::span<const std::byte> bytes, vk::DeviceSize offset) {
     });
 }
 
+std::span<const std::byte> Buffer::read_in_place() const {
+    if (!mapped_) return {};
+    if (!coherent_) memory_.getDevice().invalidateMappedMemoryRanges(vk::MappedMemoryRange{.memory = *memory_, .offset = 0, .size = VK_WHOLE_SIZE});
+    return {mapped_, static_cast<std::size_t>(size_)};
+}
+
 void Buffer::download(std::span<std::byte> out, vk::DeviceSize offset) const {
     if (offset + out.size() > size_) throw std::out_of_range("Buffer::download past the end");
     if (out.empty()) return;

@@ -30,6 +30,10 @@ public:
     /// Copies from the buffer at `offset` into `out`, waiting for completion.
     void download(std::span<std::byte> out, vk::DeviceSize offset = 0) const;
 
+    /// The buffer's memory as the host sees it after the device's writes (invalidated where it
+    /// is not coherent), to read large results in place; empty where the host does not map it.
+    std::span<const std::byte> read_in_place() const;
+
     template <class T>
     void upload_span(std::span<const T> values) { upload(std::as_bytes(values)); }
     template <class T>

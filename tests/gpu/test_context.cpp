@@ -41,6 +41,15 @@ TEST_F(GpuTest, BuffersRoundTripThroughEveryMemoryUse) {
         gpu::Buffer b(ctx(), data.size() * 4, vk::BufferUsageFlagBits::eStorageBuffer, use);
         b.upload_span(std::span<const std::uint32_t>(data));
         EXPECT_EQ(b.download_vector<std::uint32_t>(data.size()), data);
+        // In place where the host maps it (every use on lavapipe; not device data under
+        // VISTF_MEMORY=discrete), the same words without a copy.
+        const auto in_place = b.read_in_place();
+        if (b.mapped()) {
+            ASSERT_EQ(in_place.size(), data.size() * 4);
+            EXPECT_EQ(std::memcmp(in_place.data(), data.data(), in_place.size()), 0);
+        } else {
+            EXPECT_TRUE(in_place.empty());
+        }
     }
 }
 
@@ -101,6 +110,7 @@ TEST_F(GpuTest, DiscreteMemoryEmulationTakesTheStagingPaths) {
     const gpu::Context discrete(o);
     EXPECT_FALSE(discrete.maps_device_memory());
     gpu::Buffer device(discrete, 64, vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::device);
+    EXPECT_TRUE(device.read_in_place().empty());  // read through staging, as on a discrete GPU
     EXPECT_EQ(device.mapped(), nullptr);
     std::vector<std::uint32_t> values(16);
     for (std::uint32_t i = 0; i < 16; ++i) values[i] = 3 * i + 1;
