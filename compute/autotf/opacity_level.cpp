@@ -1,22 +1,18 @@
 #include "compute/autotf/opacity_level.hpp"
 
-#include <algorithm>
 #include <cmath>
 
 namespace vistf {
 
-std::vector<float> scaled_optical_depth(const std::vector<float>& alpha, double k) {
-    std::vector<float> out(alpha.size());
-    for (std::size_t i = 0; i < alpha.size(); ++i)
-        out[i] = alpha[i] > 0 ? static_cast<float>(1.0 - std::pow(1.0 - std::min<double>(alpha[i], 0.999999), k)) : 0.0f;
-    return out;
-}
+// The step correction's map: a step k times as long is a medium k times as dense.
+std::vector<float> scaled_optical_depth(const std::vector<float>& alpha, double k) { return corrected_opacity(alpha, k); }
 
 OpacityLevel choose_opacity_level(const std::function<VisibilityBins(const std::vector<float>&)>& observe, const NewtonResult& optimised,
                                   const std::vector<double>& q, double step_voxels, double scale, const std::function<void()>& on_evaluation) {
+    const double newton_js = optimised.js_divergence.back();
     OpacityLevel best;
     best.opacity = optimised.opacity;
-    best.js_divergence = optimised.js_divergence.back();
+    best.js_divergence = newton_js;
     best.visibility = optimised.final_visibility;
     const auto level = [&](double k) {
         if (on_evaluation) on_evaluation();
@@ -38,7 +34,7 @@ OpacityLevel choose_opacity_level(const std::function<VisibilityBins(const std::
         for (int half_steps = 1; std::pow(2.0, 0.5 * half_steps) <= kMaxOpacityScale * (1 + 1e-9); ++half_steps) {
             OpacityLevel l = level(std::pow(2.0, 0.5 * half_steps));
             ++evaluations;
-            if (l.js_divergence > optimised.js_divergence.back()) break;
+            if (l.js_divergence > newton_js) break;
             best = std::move(l);
         }
     }

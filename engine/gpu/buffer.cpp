@@ -65,9 +65,8 @@ std::span<const std::byte> Buffer::read_in_place() const {
 void Buffer::download(std::span<std::byte> out, vk::DeviceSize offset) const {
     if (offset + out.size() > size_) throw std::out_of_range("Buffer::download past the end");
     if (out.empty()) return;
-    if (mapped_) {
-        if (!coherent_) memory_.getDevice().invalidateMappedMemoryRanges(vk::MappedMemoryRange{.memory = *memory_, .offset = 0, .size = VK_WHOLE_SIZE});
-        std::memcpy(out.data(), mapped_ + offset, out.size());
+    if (const auto in_place = read_in_place(); !in_place.empty()) {
+        std::memcpy(out.data(), in_place.data() + offset, out.size());
         return;
     }
     Buffer staging(*ctx_, out.size(), vk::BufferUsageFlagBits::eTransferDst, MemoryUse::readback);

@@ -156,14 +156,16 @@ std::vector<std::int64_t> parse_extent(const std::string& text, std::size_t coun
     return out;
 }
 
-double exposure_option(ArgParser& args) {
-    const auto v = args.value("--exposure");
-    if (!v || *v == "auto") return 0;
+std::optional<double> auto_or_number(ArgParser& args, std::string_view name, double lo, double hi, bool open_low, std::string_view what) {
+    const auto v = args.value(name);
+    if (!v || *v == "auto") return std::nullopt;
     char* end = nullptr;
-    const double g = std::strtod(v->c_str(), &end);
-    if (end == v->c_str() || *end != '\0' || !(g > 0 && g <= 64))
-        throw UsageError("--exposure must be auto or a gain in (0, 64], got \"" + *v + "\"");
-    return g;
+    const double x = std::strtod(v->c_str(), &end);
+    if (end == v->c_str() || *end != '\0' || !((open_low ? x > lo : x >= lo) && x <= hi))
+        throw UsageError(std::string(name) + " must be auto or " + std::string(what) + ", got \"" + *v + "\"");
+    return x;
 }
+
+double exposure_option(ArgParser& args) { return auto_or_number(args, "--exposure", 0, 64, true, "a gain in (0, 64]").value_or(0); }
 
 }  // namespace vistf::cli

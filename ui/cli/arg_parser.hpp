@@ -61,6 +61,9 @@ void check_outputs(std::initializer_list<OutputSpec> outputs, const std::vector<
 void check_output(const OutputSpec& output, const std::vector<std::string>& inputs = {});
 /// `--exposure auto|G` (render, auto-tf): 0 for auto (the default), else the gain G in (0, 64].
 double exposure_option(ArgParser& args);
+/// `--name auto|X`: nullopt when absent or auto, else X, which must be a number inside
+/// [lo, hi] (or (lo, hi] when `open_low`); the error reads "NAME must be auto or `what`".
+std::optional<double> auto_or_number(ArgParser& args, std::string_view name, double lo, double hi, bool open_low, std::string_view what);
 /// `count` integers in lo..hi joined by 'x' ("512x384"); `form` names them in the message ("WxH").
 std::vector<std::int64_t> parse_extent(const std::string& text, std::size_t count, const std::string& option, std::int64_t lo, std::int64_t hi,
                                        const char* form);

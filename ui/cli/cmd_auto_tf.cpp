@@ -2,7 +2,6 @@
 // per IGM bin by Newton's method on the JS divergence between observed and target
 // visibility, colours from the normalized cut of the IGM histogram in CIELAB.
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 
 #include "compute/autotf/auto_tf.hpp"
@@ -85,12 +84,7 @@ AutoTfParams parse_params(ArgParser& args, const GlobalOptions& global) {
         else if (*r == "scale") p.newton.rule = NewtonParams::StepRule::scale;
         else throw UsageError("--step-rule must be limit or scale, got \"" + *r + "\"");
     }
-    if (const auto x = args.value("--opacity-scale"); x && *x != "auto") {
-        char* end = nullptr;
-        p.opacity_scale = std::strtod(x->c_str(), &end);
-        if (end == x->c_str() || *end != '\0' || !(p.opacity_scale >= 1 && p.opacity_scale <= 64))
-            throw UsageError("--opacity-scale must be auto or a factor in [1, 64], got \"" + *x + "\"");
-    }
+    if (const auto k = auto_or_number(args, "--opacity-scale", 1, 64, false, "a factor in [1, 64]")) p.opacity_scale = *k;
     if (const auto x = args.integer("--segments", 1, 1000)) p.color.segments = static_cast<int>(*x);
     p.color.ncut.seed = 0;
     return p;
