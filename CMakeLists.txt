@@ -13,7 +13,9 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(VISTF_BUILD_TESTS "Build the GoogleTest suite" ON)
-option(VISTF_BUILD_FUZZERS "Build libFuzzer targets with clang (separate sub-build)" ON)
+# The fuzzers are CI's and a fuzzing campaign's (scripts/setup.sh --fuzz), not a user's set-up:
+# off, they leave a minute and a half of a 2-core build out.
+option(VISTF_BUILD_FUZZERS "Build libFuzzer targets with clang (separate sub-build) and run them as tests" OFF)
 # vistf is built from source on the machine that runs it; the host-side numerics (Lanczos,
 # Newton, SVDs) are 1.5-2x faster with the CPU's full vector width. Turn off for a
 # portable binary.
@@ -29,7 +31,9 @@ if(VISTF_SANITIZE)
   # CI (2 cores, 30 minutes) within its time.
   add_compile_options(-O1 -g1)
 endif()
-option(VISTF_BUILD_BENCH "Build the benchmarks (bench/)" ON)
+# The benchmarks are configured but built only when asked for (each bench/run_*.sh builds its
+# own target), so that a plain `cmake --build` leaves them out.
+option(VISTF_BUILD_BENCH "Configure the benchmarks (bench/), built on demand" ON)
 
 find_package(Vulkan REQUIRED)
 find_package(ZLIB REQUIRED)

@@ -1,6 +1,7 @@
 # Benchmarks (not tests): each has a bench/run_*.sh or a usage line; results go in BENCHMARKS.md.
+# Outside `all`: the run_*.sh scripts build the target they run (cmake --build build --target X).
 function(vistf_bench name)
-  add_executable(${name} ${name}.cpp)
+  add_executable(${name} EXCLUDE_FROM_ALL ${name}.cpp)
   target_link_libraries(${name} PRIVATE vistf_core)
   vistf_warnings(${name})
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)

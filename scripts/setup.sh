@@ -4,26 +4,30 @@
 # (the Colin27 T1 MRI head from Debian's mricron-data): vistf auto-tf designs its transfer
 # function automatically and renders it (build/main-job/).
 #
-#   scripts/setup.sh            install, build, run the main job
+#   scripts/setup.sh            install, build (Release, clang) into build/, run the main job
 #   scripts/setup.sh --no-run   install and build only
-#   scripts/setup.sh --sanitize  build with AddressSanitizer + UBSan (-O1 -g1) by clang, as CI
-#                                does (combine with --no-run)
-#   scripts/setup.sh --no-bench  leave the benchmarks (bench/) out of the build, as CI does
+#   scripts/setup.sh --sanitize  build with AddressSanitizer + UBSan (-O1 -g1) into build-sanitize/,
+#                                as CI does (combine with --no-run)
+#   scripts/setup.sh --fuzz      also build the libFuzzer targets, which the tests then run
+#                                for a few seconds each (CI's sanitizer build does)
+# The benchmarks are configured, not built: each bench/run_*.sh builds the one it runs.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-run=1 sanitize=OFF build_type=Release bench=ON compilers=()
+# clang compiles this code base (Eigen, Spectra, Vulkan-Hpp, GoogleTest) 1.8x faster than
+# GCC 12: 5.8 instead of 10.6 minutes on 2 cores, for the same results and run times (README,
+# Set-up). The sanitizer build uses it too.
+run=1 sanitize=OFF build_type=Release fuzz=OFF dir=build
+compilers=(-DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++)
 for arg in "$@"; do
   case "$arg" in
     --no-run) run=0 ;;
-    # clang compiles this code base (Eigen, Spectra, Vulkan-Hpp, GoogleTest) 1.5-1.8x faster
-    # than GCC 12 at the sanitizer flags: the whole CI build in about half the time.
-    --sanitize) sanitize=ON build_type=RelWithDebInfo compilers=(-DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++) ;;
-    --no-bench) bench=OFF ;;
-    *) echo "setup: unknown option $arg (known: --no-run, --sanitize, --no-bench)" >&2; exit 2 ;;
+    --sanitize) sanitize=ON build_type=RelWithDebInfo dir=build-sanitize ;;
+    --fuzz) fuzz=ON ;;
+    --no-bench) ;;  # accepted for older scripts: the benchmarks are never built by set-up now
+    *) echo "setup: unknown option $arg (known: --no-run, --sanitize, --fuzz)" >&2; exit 2 ;;
   esac
 done
-
 packages=(
   build-essential cmake ninja-build python3
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers vulkan-tools glslc glslang-tools
@@ -46,19 +50,25 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 
-cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=$build_type -DVISTF_SANITIZE=$sanitize -DVISTF_BUILD_BENCH=$bench "${compilers[@]}"
-cmake --build build
+# A build folder configured by another compiler (GCC, before set-up chose clang) is configured
+# afresh: CMake cannot switch the compiler of an existing cache.
+if [ -f "$dir/CMakeCache.txt" ] && ! grep -q '^CMAKE_CXX_COMPILER:[A-Z]*=.*clang++' "$dir/CMakeCache.txt"; then
+  echo "setup: $dir/ was configured with another compiler; configuring it again with clang"
+  rm -rf "$dir/CMakeCache.txt" "$dir/CMakeFiles"
+fi
+cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=$build_type -DVISTF_SANITIZE=$sanitize -DVISTF_BUILD_FUZZERS=$fuzz "${compilers[@]}"
+cmake --build "$dir"
 
 if [ $run = 1 ]; then
   # The main job: vistf's reason to exist, an importance-driven TF designed automatically
   # (Newton on D_JS over visibility from six views, colours by normalized cut), rendered.
   default=/usr/share/mricron/templates/ch2.nii.gz
-  out=build/main-job
+  out=$dir/main-job
   mkdir -p "$out"
   echo
   echo "setup: main job: vistf auto-tf on the embedded default ($default)"
   start=$(date +%s.%N)
-  build/vistf --quiet auto-tf "$default" -o "$out/ch2_tf.json" --render "$out/ch2.png" --report "$out/ch2_report.json" >/dev/null
+  "$dir"/vistf --quiet auto-tf "$default" -o "$out/ch2_tf.json" --render "$out/ch2.png" --report "$out/ch2_report.json" >/dev/null
   end=$(date +%s.%N)
   python3 - "$out" "$start" "$end" <<'EOF'
 import json, sys

@@ -8,12 +8,16 @@ set(VISTF_TEST_ENV "VK_DRIVER_FILES=${VISTF_LAVAPIPE_ICD}" "VK_ICD_FILENAMES=${V
 # Sanitizer builds take their options and leak suppressions from sanitizers/sanitizer_defaults.cpp,
 # compiled into each executable, so the CLI tests' child processes get them too.
 
+set(VISTF_TEST_UNITY_BATCH 4 CACHE STRING "test files compiled as one translation unit")
 function(vistf_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE vistf_core GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE VISTF_SOURCE_DIR="${CMAKE_SOURCE_DIR}" VISTF_BINARY_DIR="${CMAKE_BINARY_DIR}" VISTF_CLI="$<TARGET_FILE:vistf>")
   vistf_warnings(${name})
   gtest_discover_tests(${name} PROPERTIES ENVIRONMENT "${VISTF_TEST_ENV}" DISCOVERY_TIMEOUT 60)
+  # GoogleTest, nlohmann-json and the engine's headers parsed once per batch of test files,
+  # not once per file.
+  set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${VISTF_TEST_UNITY_BATCH})
 endfunction()
 
 # glslang's reflection of RenderParams as the shaders see it: in raycast.comp's uniform block

@@ -11,7 +11,7 @@ using namespace vistf;
 using test::run_vistf;
 
 namespace {
-std::string q(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+using test::q;
 }  // namespace
 
 TEST(Cli, HelpListsTheCommands) {
@@ -144,15 +144,17 @@ TEST(Cli, FrameOptionPicksTheVolumeAndTheReportSaysWhich) {
 }
 
 TEST(Cli, TheDicomDecodersOwnTextShowsOnlyUnderVerbose) {
-    // This file makes GDCM fail inside its decoder (an assertion, or under ASan an allocation
-    // report): the user sees one line naming the file; --verbose adds what GDCM printed.
-    const std::string file = "'" + test::corpus("bad/dicom_gdcm_abort").string() + "'";
+    // This slice's JPEG stream makes the JPEG library inside GDCM print its complaint and fail,
+    // whatever flags vistf was built with (Debian's library decides, not our build): the user
+    // sees one line naming the file; --verbose adds what GDCM printed.
+    const std::string file = "'" + test::corpus("bad/dicom_gdcm_prints").string() + "'";
     const auto plain = run_vistf("info " + file);
     EXPECT_EQ(plain.code, 3) << plain.err;
-    EXPECT_NE(plain.err.find("dicom_gdcm_abort"), std::string::npos) << plain.err;
+    EXPECT_NE(plain.err.find("dicom_gdcm_prints/slice1.dcm: cannot decode pixel data"), std::string::npos) << plain.err;
     EXPECT_EQ(std::count(plain.err.begin(), plain.err.end(), '\n'), 1) << plain.err;
     const auto verbose = run_vistf("--verbose info " + file);
     EXPECT_EQ(verbose.code, 3) << verbose.err;
     EXPECT_NE(verbose.err.find("the DICOM decoder (GDCM) printed:"), std::string::npos) << verbose.err;
+    EXPECT_NE(verbose.err.find("Unsupported marker type 0x5a"), std::string::npos) << verbose.err;
     EXPECT_GT(verbose.err.size(), plain.err.size() + 40) << verbose.err;
 }

@@ -16,7 +16,7 @@ using test::run_vistf;
 
 namespace {
 
-std::string q(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+using test::q;
 std::filesystem::path osie(const std::string& f) { return test::shared_attention("osie/" + f); }
 
 /// Two 400 x 300 stimuli named as the fixture's IMAGE messages (a.png, b.png).

@@ -18,7 +18,7 @@ using test::run_vistf;
 
 namespace {
 
-std::string q(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+using test::q;
 
 // Three nested regions with noise (f32 raw, 28^3) and their labels (u8 raw): air 0 outside.
 const char* const kRaw = " --dims 28x28x28 --type f32";

@@ -14,7 +14,7 @@ using namespace vistf;
 using test::run_vistf;
 
 namespace {
-std::string q(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+using test::q;
 }  // namespace
 
 TEST(CliNcut, SegmentsACsvMapAndReports) {

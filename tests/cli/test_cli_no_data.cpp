@@ -20,7 +20,7 @@ using test::run_vistf;
 
 namespace {
 
-std::string q(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+using test::q;
 
 }  // namespace
 

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <fstream>
 #include <regex>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -148,4 +149,21 @@ TEST(CliReadme, CommandTableListsEveryHelpOption) {
             EXPECT_TRUE(std::regex_search(table, std::regex(name + "([^a-z0-9-]|$)"))) << command << " --help lists " << name << ", the README's table does not";
         }
     }
+}
+
+// The README's set-up block is the two commands a user runs, and CI reads its commands out
+// of that block (so the two cannot drift apart): one set-up, one test command on its build.
+TEST(CliReadme, SetUpBlockIsWhatCiRuns) {
+    const std::string readme = test::slurp(test::source_dir() / "README.md");
+    const auto begin = readme.find("<!-- setup:begin -->"), end = readme.find("<!-- setup:end -->");
+    ASSERT_TRUE(begin != std::string::npos && end != std::string::npos && end > begin) << "README.md has no set-up block";
+    std::vector<std::string> commands;
+    std::istringstream lines(readme.substr(begin, end - begin));
+    for (std::string line; std::getline(lines, line);)
+        if (!line.empty() && !line.starts_with("<!--") && !line.starts_with("```")) commands.push_back(line);
+    ASSERT_EQ(commands.size(), 2u) << "two commands do all the set-up";
+    EXPECT_TRUE(commands[0].starts_with("scripts/setup.sh ")) << commands[0];
+    EXPECT_TRUE(commands[1].starts_with("ctest --test-dir build ")) << commands[1];
+    const std::string ci = test::slurp(test::source_dir() / ".ci/run");
+    EXPECT_NE(ci.find("/<!-- setup:begin -->/,/<!-- setup:end -->/p' README.md"), std::string::npos) << ".ci/run does not run the README's block";
 }

@@ -17,7 +17,7 @@ using test::run_vistf;
 
 namespace {
 
-std::string q(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+using test::q;
 
 std::filesystem::path write_tf(const std::filesystem::path& dir, const std::string& name, const nlohmann::json& j) {
     const auto p = dir / name;

@@ -20,7 +20,7 @@ using test::run_vistf;
 
 namespace {
 
-std::string q(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+using test::q;
 
 void write_phantom(const std::filesystem::path& dir) { test::write_rules_phantom(dir); }
 

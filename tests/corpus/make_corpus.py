@@ -208,15 +208,16 @@ def dicom_element(group, elem, vr, value):
     return head + struct.pack("<H", len(value)) + value
 
 
-def dicom_slice(z, values, t=None):
+def dicom_slice(z, values, t=None, jpeg_stream=None):
     """One explicit-VR little-endian CT slice of the fixture (4 x 3 pixels, i16), written by hand;
-    with `t`, of time point t (TemporalPositionIdentifier t + 1) of a 4-D series."""
+    with `t`, of time point t (TemporalPositionIdentifier t + 1) of a 4-D series. With
+    `jpeg_stream`, the pixel data is that one JPEG Lossless fragment instead (encapsulated)."""
     uid = "1.2.826.0.1.3680043.2.1125.77"
     sop_class = "1.2.840.10008.5.1.4.1.1.2"
     sop = f"{uid}.3.{z + 1}" if t is None else f"{uid}.4.{t + 1}.{z + 1}"
     temporal = b"" if t is None else dicom_element(0x20, 0x100, "IS", str(t + 1))
     meta = (dicom_element(2, 1, "OB", b"\0\1") + dicom_element(2, 2, "UI", sop_class) + dicom_element(2, 3, "UI", sop) +
-            dicom_element(2, 0x10, "UI", "1.2.840.10008.1.2.1"))
+            dicom_element(2, 0x10, "UI", "1.2.840.10008.1.2.1" if jpeg_stream is None else "1.2.840.10008.1.2.4.70"))
     us = lambda v: struct.pack("<H", v)
     # Instance numbers run against the time points: the temporal position must decide.
     instance = z + 1 if t is None else z + 1 + 10 * (1 - t)
@@ -228,8 +229,17 @@ def dicom_slice(z, values, t=None):
         dicom_element(0x28, 4, "CS", "MONOCHROME2"), dicom_element(0x28, 0x10, "US", us(DIMS[1])),
         dicom_element(0x28, 0x11, "US", us(DIMS[0])), dicom_element(0x28, 0x30, "DS", "0.75\\0.5"),
         dicom_element(0x28, 0x100, "US", us(16)), dicom_element(0x28, 0x101, "US", us(16)), dicom_element(0x28, 0x102, "US", us(15)),
-        dicom_element(0x28, 0x103, "US", us(1)), dicom_element(0x7FE0, 0x10, "OW", pack("h", values))])
+        dicom_element(0x28, 0x103, "US", us(1)),
+        dicom_element(0x7FE0, 0x10, "OW", pack("h", values)) if jpeg_stream is None else encapsulated_pixel_data(jpeg_stream)])
     return b"\0" * 128 + b"DICM" + dicom_element(2, 0, "UL", struct.pack("<I", len(meta))) + meta + data
+
+
+def encapsulated_pixel_data(fragment):
+    """(7FE0,0010) of undefined length: an empty offset table, one fragment, the delimiter."""
+    item = lambda data: struct.pack("<HHI", 0xFFFE, 0xE000, len(data)) + data
+    fragment += b"\0" * (len(fragment) % 2)
+    return (struct.pack("<HH", 0x7FE0, 0x10) + b"OB\0\0" + struct.pack("<I", 0xFFFFFFFF) + item(b"") + item(fragment) +
+            struct.pack("<HHI", 0xFFFE, 0xE0DD, 0))
 
 
 def npy(values, rows, cols, version=1, dtype="<f4", shape_text=None):
@@ -351,6 +361,12 @@ def bads():
     os.makedirs(os.path.join(BAD, "dicom_gdcm_abort"), exist_ok=True)
     write(os.path.join(BAD, "dicom_gdcm_abort"), "slice", bytes([2, 0, 1] + [0x7f] * 25 + [0xfc, 0, 0x5b, 0, 0, 0, 0, 0, 0xfc, 0, 0x10, 0]))
     EXPECTED["dicom_gdcm_abort"] = "DICOM"
+    # A JPEG Lossless slice whose stream has a marker no JPEG defines: the JPEG library inside
+    # GDCM prints its own complaint to stderr and the decode fails, in every build of vistf
+    # (the library's code, not ours, decides), so the test of --verbose has text to show.
+    os.makedirs(os.path.join(BAD, "dicom_gdcm_prints"), exist_ok=True)
+    write(os.path.join(BAD, "dicom_gdcm_prints"), "slice1.dcm", dicom_slice(0, VALUES[:12], jpeg_stream=b"\xff\xd8\xff\x5a" + b"\x5a" * 52))
+    EXPECTED["dicom_gdcm_prints"] = "cannot decode pixel data"
     # A libFuzzer find: the length of (0002,0001) says 4 GiB, and GDCM allocated (and touched)
     # all of it for this 266-byte file; the decoder's memory is now bounded.
     bad("dicom_lying_length.dcm", b"\0" * 128 + bytes.fromhex("4449434d02000000554c040076000000020001004f420000020002ffffff0200020055491a00312e322e3834302e31303030382e352e312e342e312e312e32000200030055492200312e322e3832362e302e312e333638303034332e322e313132352e37372e332e3200020032202000000064006500660067006e00706f0000710088ff83007a007b00"), "DICOM")

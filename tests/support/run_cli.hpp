@@ -22,6 +22,9 @@ inline std::string slurp(const std::filesystem::path& p) {
     return s.str();
 }
 
+/// `p` in single quotes, as one shell word.
+inline std::string q(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+
 /// `args` is appended to the vistf path as shell words (quote paths yourself if needed).
 inline CliResult run_vistf(const std::string& args, const std::string& env = "") {
     const auto dir = std::filesystem::temp_directory_path() / "vistf-tests";
