@@ -34,7 +34,10 @@ target_link_libraries(vistf_imgui_backends PUBLIC ${IMGUI_LIBRARY} ${STB_LIBRARY
 
 # What the viewer does without a window (scripts, camera gestures) is a library the unit
 # tests link too.
-add_library(vistf_viewer_logic STATIC viewer/script.cpp viewer/camera_control.cpp viewer/tf_editor.cpp viewer/cluster_view.cpp viewer/attention_view.cpp viewer/rules_view.cpp)
+# Everything of the viewer that needs no window (the scene and the jobs included), so that the
+# tests can drive it directly.
+add_library(vistf_viewer_logic STATIC viewer/script.cpp viewer/camera_control.cpp viewer/tf_editor.cpp viewer/cluster_view.cpp viewer/attention_view.cpp
+            viewer/rules_view.cpp viewer/scene.cpp viewer/auto_tf_job.cpp viewer/worker_job.cpp)
 target_link_libraries(vistf_viewer_logic PUBLIC vistf_core)
 vistf_warnings(vistf_viewer_logic)
 
@@ -42,10 +45,7 @@ add_executable(vistf-viewer
   viewer/main.cpp
   viewer/app.cpp
   viewer/presenter.cpp
-  viewer/scene.cpp
   viewer/panels.cpp
-  viewer/auto_tf_job.cpp
-  viewer/worker_job.cpp
 )
 target_link_libraries(vistf-viewer PRIVATE vistf_viewer_logic vistf_imgui_backends)
 vistf_warnings(vistf-viewer)

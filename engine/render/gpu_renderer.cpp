@@ -6,6 +6,7 @@
 #include "engine/render/gpu_volume.hpp"
 
 #include <cstring>
+#include <stdexcept>
 
 #include <shaders/spirv.hpp>
 
@@ -36,7 +37,9 @@ GpuRenderer::GpuRenderer(const gpu::Context& ctx, const VolumeRenderData& vol, b
 
 GpuRenderer::GpuRenderer(std::unique_ptr<DeviceVolume> owned, bool x_pairs) : GpuRenderer(*owned, x_pairs) { owned_ = std::move(owned); }
 
-GpuRenderer::GpuRenderer(const DeviceVolume& device_volume, bool x_pairs)
+GpuRenderer::GpuRenderer(const DeviceVolume& device_volume, bool x_pairs) : GpuRenderer(device_volume, hooks_of(device_volume.data()), x_pairs) {}
+
+GpuRenderer::GpuRenderer(const DeviceVolume& device_volume, const RenderHooks& hooks, bool x_pairs)
     : ctx_(device_volume.context()), dims_(device_volume.data().dims), sampler_(gpu::make_nearest_sampler(ctx_)), sets_(ctx_, kBindings, 4 * kMaxBatch) {
     const gpu::Context& ctx = ctx_;
     const VolumeRenderData& vol = device_volume.data();
@@ -48,20 +51,22 @@ GpuRenderer::GpuRenderer(const DeviceVolume& device_volume, bool x_pairs)
     gradient_ = images.gradient.get();
     no_data_ = images.no_data.get();
     // Hooks: real volumes when given, else 1-voxel placeholders (the shader's flags skip them).
-    if (vol.labels) {
+    if (const LabelHook* labels = hooks.labels) {
+        if (labels->ids.size() != std::size_t{vol.dims[0]} * vol.dims[1] * vol.dims[2]) throw std::invalid_argument("GpuRenderer: the label hook is not one id per voxel");
         labels_ = std::make_unique<gpu::Image3D>(ctx, vol.dims, vk::Format::eR16Uint);
-        labels_->upload(bytes_of(vol.labels->ids));
-        label_table_ = std::make_unique<gpu::Buffer>(ctx, std::max<std::size_t>(16, vol.labels->rgba.size() * 16),
+        labels_->upload(bytes_of(labels->ids));
+        label_table_ = std::make_unique<gpu::Buffer>(ctx, std::max<std::size_t>(16, labels->rgba.size() * 16),
                                                      vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::device);
-        if (!vol.labels->rgba.empty()) label_table_->upload(bytes_of(vol.labels->rgba));
+        if (!labels->rgba.empty()) label_table_->upload(bytes_of(labels->rgba));
     } else {
         labels_ = std::make_unique<gpu::Image3D>(ctx, std::array<std::uint32_t, 3>{1, 1, 1}, vk::Format::eR16Uint);
         labels_->upload(std::as_bytes(std::span<const std::uint16_t>(std::array<std::uint16_t, 1>{0})));
         label_table_ = std::make_unique<gpu::Buffer>(ctx, 16, vk::BufferUsageFlagBits::eStorageBuffer, gpu::MemoryUse::device);
     }
-    if (vol.opacity_multiplier) {
+    if (const std::vector<float>* multiplier = hooks.opacity_multiplier) {
+        if (multiplier->size() != std::size_t{vol.dims[0]} * vol.dims[1] * vol.dims[2]) throw std::invalid_argument("GpuRenderer: the opacity multiplier is not one factor per voxel");
         multiplier_ = std::make_unique<gpu::Image3D>(ctx, vol.dims, vk::Format::eR32Sfloat);
-        multiplier_->upload(bytes_of(*vol.opacity_multiplier));
+        multiplier_->upload(bytes_of(*multiplier));
     } else {
         multiplier_ = std::make_unique<gpu::Image3D>(ctx, std::array<std::uint32_t, 3>{1, 1, 1}, vk::Format::eR32Sfloat);
         multiplier_->upload(std::as_bytes(std::span<const float>(std::array<float, 1>{1.0f})));

@@ -20,6 +20,8 @@ public:
     /// they are used only when they fit comfortably.
     /// Reads `volume`'s images (uploaded there once); `volume` must outlive this renderer.
     explicit GpuRenderer(const DeviceVolume& volume, bool x_pairs = true);
+    /// The same with `hooks` (uploaded here) in place of those `volume`'s data carries.
+    GpuRenderer(const DeviceVolume& volume, const RenderHooks& hooks, bool x_pairs = true);
     /// Uploads `vol` for itself.
     GpuRenderer(const gpu::Context& ctx, const VolumeRenderData& vol, bool x_pairs = true);
     bool x_paired() const { return pair_flag_ != 0; }

@@ -204,7 +204,15 @@ TfRenderData prepare_tf(const TransferFunction& tf, const VolumeRenderData& vol,
     return t;
 }
 
+RenderHooks hooks_of(const VolumeRenderData& vol) {
+    return {vol.labels ? &*vol.labels : nullptr, vol.opacity_multiplier ? &*vol.opacity_multiplier : nullptr};
+}
+
 RenderParams make_render_params(const Camera& cam, const RenderSettings& s, const VolumeRenderData& vol, const TfRenderData& tf) {
+    return make_render_params(cam, s, vol, tf, hooks_of(vol));
+}
+
+RenderParams make_render_params(const Camera& cam, const RenderSettings& s, const VolumeRenderData& vol, const TfRenderData& tf, const RenderHooks& hooks) {
     if (tf.step != s.step) throw std::invalid_argument("make_render_params: the TF was prepared for another step");
     RenderParams p{};
     auto put = [](float* dst, const Vec3& v) {
@@ -229,8 +237,8 @@ RenderParams make_render_params(const Camera& cam, const RenderSettings& s, cons
     if (s.jitter) flags |= flag_jitter;
     if (s.shading) flags |= flag_shading | flag_gradient;
     if (tf.gradient_bins > 1) flags |= flag_gradient;
-    if (vol.labels) flags |= vol.labels->replace ? flag_labels_replace : flag_labels_modulate;
-    if (vol.opacity_multiplier) flags |= flag_multiplier;
+    if (hooks.labels) flags |= hooks.labels->replace ? flag_labels_replace : flag_labels_modulate;
+    if (hooks.opacity_multiplier) flags |= flag_multiplier;
     if (!vol.no_data.empty()) flags |= flag_no_data;
     // Label replacement ignores the TF, so TF-based occupancy would be wrong: no skipping then.
     if (s.skipping && !(flags & flag_labels_replace)) flags |= flag_skipping;
@@ -240,7 +248,7 @@ RenderParams make_render_params(const Camera& cam, const RenderSettings& s, cons
     p.flags = flags;
     p.intensity_bins = tf.intensity_bins;
     p.gradient_bins = tf.gradient_bins;
-    p.label_count = vol.labels ? static_cast<std::uint32_t>(vol.labels->rgba.size()) : 0;
+    p.label_count = hooks.labels ? static_cast<std::uint32_t>(hooks.labels->rgba.size()) : 0;
     for (int a = 0; a < 3; ++a) p.blocks[a] = vol.blocks[a];
     // The shaders map raw levels (texel x max level): fold the 1 / max level in here.
     p.level_scale = static_cast<float>(static_cast<double>(tf.map_scale) / vol.encoding.max_level);

@@ -91,9 +91,21 @@ TfRenderData prepare_tf(const TransferFunction& tf, const VolumeRenderData& vol,
 /// same when it is loaded again.
 TransferFunction pin_domains(TransferFunction tf, const VolumeRenderData& vol);
 
+/// The per-voxel hooks a render uses, apart from the volume they apply to: a viewer keeps its
+/// prepared volume immutable (shared with jobs on other threads) and changes these alone.
+/// Pointers, read only while a renderer is built or its parameters are made; null: none.
+struct RenderHooks {
+    const LabelHook* labels = nullptr;
+    const std::vector<float>* opacity_multiplier = nullptr;  ///< per voxel (nearest)
+};
+/// The hooks `vol` carries itself.
+RenderHooks hooks_of(const VolumeRenderData& vol);
+
 /// The parameter block for one image. Throws std::invalid_argument if `tf` was prepared for
 /// another step than `s.step`.
 RenderParams make_render_params(const Camera& cam, const RenderSettings& s, const VolumeRenderData& vol, const TfRenderData& tf);
+/// The same with `hooks` in place of those `vol` carries.
+RenderParams make_render_params(const Camera& cam, const RenderSettings& s, const VolumeRenderData& vol, const TfRenderData& tf, const RenderHooks& hooks);
 
 /// A rendered image: linear RGBA floats, row 0 at the top.
 struct RgbaImage {

@@ -1,5 +1,7 @@
 // The viewer's logic without a window: script checking, camera gestures and the TF editor.
 #include <cmath>
+#include <map>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -10,6 +12,7 @@
 #include "ui/viewer/cluster_view.hpp"
 #include "ui/viewer/rules_view.hpp"
 #include "ui/viewer/script.hpp"
+#include "ui/viewer/setting_ranges.hpp"
 #include "ui/viewer/slice_fit.hpp"
 #include "ui/viewer/tf_editor.hpp"
 
@@ -51,6 +54,37 @@ TEST(ViewerScript, NamesTheActionThatIsWrong) {
     EXPECT_NE(script_error(R"({"open": "a"})").find("JSON array"), std::string::npos);
     EXPECT_NE(script_error(R"([{"open": )").find("not valid JSON"), std::string::npos);
     EXPECT_NE(script_error(R"([{"drag": {"dx": 1}}])").find("\"drag\" takes"), std::string::npos);
+}
+
+// The script accepts exactly the values the panels' sliders offer (one table for both): the
+// ends of each range pass, just past them fails with the range in the message.
+TEST(ViewerScript, SettingsTakeTheRangesThePanelsOffer) {
+    const auto& names = setting_names();
+    const std::map<std::string, std::string> in_action{{"elevation", R"([{"camera": {"elevation": V}}])"},
+                                                       {"zoom", R"([{"camera": {"zoom": V}}])"},
+                                                       {"cluster-weight", R"([{"cluster-weight": {"cluster": 1, "weight": V}}])"},
+                                                       {"cutoff", R"([{"attention": {"fixations": ["f.csv"], "cutoff": V}}])"},
+                                                       {"rules-brush", R"([{"rules-paint": {"slice": 0, "at": [1, 1], "radius": V}}])"}};
+    for (const SettingRange& r : kSettingRanges) {
+        const std::string name(r.name);
+        std::vector<std::string> scripts;
+        if (std::find(names.begin(), names.end(), name) != names.end()) scripts.push_back(R"([{"set": {"name": ")" + name + R"(", "value": V}}])");
+        if (in_action.contains(name)) scripts.push_back(in_action.at(name));
+        ASSERT_FALSE(scripts.empty()) << name << " is neither a setting nor an action's field";
+        const auto with = [](std::string s, double v) {
+            std::ostringstream o;
+            o << v;
+            return s.replace(s.find('V'), 1, o.str());
+        };
+        for (const auto& script : scripts) {
+            EXPECT_EQ(script_error(with(script, r.min)), "") << script;
+            EXPECT_EQ(script_error(with(script, r.max)), "") << script;
+            const double past = r.max + std::max(1.0, std::abs(r.max));
+            EXPECT_NE(script_error(with(script, past)).find("takes a number in"), std::string::npos) << name << ": " << with(script, past);
+        }
+    }
+    EXPECT_NE(script_error(R"([{"set": {"name": "rules-k", "value": 50}}])").find("\"rules-k\" takes a number in 0..10"), std::string::npos);
+    EXPECT_NE(script_error(R"([{"set": {"name": "rules-brush", "value": 100}}])").find("0.5..30"), std::string::npos);
 }
 
 TEST(ViewerCamera, DraggingRightTurnsTheAzimuthAndElevationStopsShortOfThePoles) {

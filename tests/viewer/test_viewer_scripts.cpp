@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "compute/cluster/session.hpp"
 #include "engine/render/image_io.hpp"
@@ -352,12 +353,58 @@ TEST(Viewer, ResizingRecreatesTheSwapchainAndClosingCancelsWork) {
                                    "{\"screenshot\": " + q(big) + "}, {\"set\": {\"name\": \"iterations\", \"value\": 50}}, {\"run\": \"auto-tf\"}, "
                                    "{\"frames\": 2}, {\"close\": true}]");
     ASSERT_EQ(r.code, 0) << r.err;
+    // 50 Newton iterations take far longer than two frames: the close must have cut them off
+    // (were cancelling broken, the job would run to its end and the exit code still be 0).
+    EXPECT_NE(r.err.find("vistf-viewer: closing: auto TF cancelled"), std::string::npos) << r.err;
     const Shot s = read_shot(small), b = read_shot(big);
     EXPECT_EQ(s.width, 800u);
     EXPECT_EQ(s.height, 600u);
     EXPECT_EQ(b.width, 1200u);
     EXPECT_EQ(b.height, 800u);
     EXPECT_GT(b.lit(kPanel, 0, 1200, 500), 0.05);
+}
+
+// --screenshot alone (no --script) writes the window once drawn in full, then exits: with a
+// volume and with none. It used to wait for input forever once the shot was taken. The frame
+// log shows one present semaphore per swapchain image (the semaphore-reuse hazard).
+TEST(Viewer, ScreenshotWithoutAScriptWritesTheShotAndExits) {
+    VISTF_REQUIRE_XVFB();
+    const auto vol = shared_data("sim/neghip.slc");
+    VISTF_REQUIRE_SHARED(vol);
+    const auto dir = scratch_dir();
+    const std::string viewer = "timeout 120 xvfb-run -a -s '-screen 0 1600x1000x24' '" + std::string(VISTF_VIEWER) + "' --size 800x600 ";
+    const auto shot = dir / "shot.png", empty = dir / "empty.png", log = dir / "frames.json";
+    const auto r = run_command(dir, "VISTF_VALIDATION=1 " + viewer + "'" + vol.string() + "' --screenshot '" + shot.string() + "' --frame-log '" + log.string() + "'");
+    ASSERT_EQ(r.code, 0) << "124 is the timeout: " << r.err;
+    const Shot s = read_shot(shot);
+    EXPECT_EQ(s.width, 800u);
+    EXPECT_GT(s.lit(kPanel, 0, 800, 400), 0.05) << "the 3-D view shows no volume";
+    const auto frames = nlohmann::json::parse(slurp(log));
+    EXPECT_GE(frames["swapchain_images"].get<int>(), 2);
+    EXPECT_EQ(frames["present_semaphores"], frames["swapchain_images"]);
+    const auto none = run_command(dir, viewer + "--screenshot '" + empty.string() + "'");
+    ASSERT_EQ(none.code, 0) << "124 is the timeout: " << none.err;
+    EXPECT_TRUE(std::filesystem::exists(empty));
+}
+
+// A weight edit of session A still running when session B (on the same volume) is opened
+// must not end up in B's file: results carry the session they belong to.
+TEST(Viewer, AnEditOfOneSessionIsNeverSavedIntoAnother) {
+    VISTF_REQUIRE_XVFB();
+    const auto vol = shared_data("sim/neghip.slc");
+    VISTF_REQUIRE_SHARED(vol);
+    const auto dir = scratch_dir();
+    const auto a = dir / "a.json", b = dir / "b.json";
+    for (const auto& [session, k] : {std::pair{a, 5}, std::pair{b, 4}}) {
+        const auto made = run_vistf("--quiet cluster '" + vol.string() + "' -o '" + session.string() + "' --som 16 --clusters " + std::to_string(k) + " --sample 0.2");
+        ASSERT_EQ(made.code, 0) << made.err;
+    }
+    const std::string b_before = slurp(b);
+    const auto r = run_viewer(dir, "[{\"open\": " + q(a) + "}, {\"cluster-weight\": {\"cluster\": 1, \"weight\": 3}}, {\"open\": " + q(b) + "}, "
+                                   "{\"wait\": \"clusters\"}, {\"frames\": 3}, {\"expect\": {\"status\": \"4 clusters\"}}]");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(load_session(b).centres.k, 4) << "A's clusters were saved into B's file";
+    EXPECT_EQ(slurp(b), b_before) << "B's file was rewritten";
 }
 
 TEST(Viewer, AScriptWithATypoFailsBeforeAnyWindowOpens) {

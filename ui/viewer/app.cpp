@@ -154,6 +154,9 @@ private:
         rules_job_.reset();
         cluster_job_.reset();
     }
+    /// At close: stops the jobs and says, for each that was still running, whether the
+    /// cancel ended it ("cancelled") or it had finished first.
+    void stop_jobs_at_close();
     void set_status(const std::string& s, bool error) {
         state_.status = s;
         state_.status_is_error = error;
@@ -188,6 +191,7 @@ private:
     std::unique_ptr<WorkerJob> rules_job_;
     struct ClusterEdit {
         ClusterSession session;  // the copy the worker edits
+        std::string session_path;  // the file it belongs to: written back only while it is open
         StructureOutcome outcome;
         std::string what;
     };
@@ -218,12 +222,16 @@ private:
     // Coarse frames while the camera moves: always interactively; in scripts when they ask
     // (so that screenshots are deterministic by default).
     bool progressive_ = false;
+    // Driven by a script or --screenshot (which ends the run once the shot is written), not
+    // by the user: fixed once, as step_script() consumes options_.screenshot.
+    bool scripted_ = false;
     Clock::time_point started_ = Clock::now();
     nlohmann::json frame_log_ = nlohmann::json::array();
 };
 
 App::App(const ViewerOptions& o) : options_(o), script_(o.script ? load_script(*o.script) : std::vector<Action>{}) {
     progressive_ = !o.script;
+    scripted_ = o.script || o.screenshot;
     glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);
     window_ = glfwCreateWindow(static_cast<int>(o.width), static_cast<int>(o.height), "vistf", nullptr, nullptr);
     if (!window_) throw DeviceError("cannot open a window (is there a display? run under xvfb-run for headless use)");
@@ -253,6 +261,10 @@ void App::open_session(const std::string& path) {
         if (!scene_->has_volume() || scene_->path() != session.input) return;  // its error is in the status
     }
     if (scene_->volume().dims != session.dims) throw InputError(session.input + ": its grid differs from the one " + path + " was made on");
+    if (state_.clusters.path != path) {  // an edit of the session open before is of no use now
+        cluster_job_.reset();
+        cluster_edit_.reset();
+    }
     begin_clusters(state_.clusters, std::move(session), path);
     apply_clusters();
     state_.force_open_panel = "clusters";
@@ -292,6 +304,7 @@ void App::edit_clusters(const std::optional<Requests::ClusterWeight>& weight, co
         // voxels' features on the GPU): the window keeps drawing the session as it was.
         auto edit = std::make_shared<ClusterEdit>();
         edit->session = *cv.session;
+        edit->session_path = cv.path;
         edit->what = what;
         const gpu::Context* ctx = ctx_.get();
         const Volume* volume = &scene_->volume();
@@ -311,6 +324,10 @@ void App::collect_cluster_edit() {
     ClusterView& cv = state_.clusters;
     if (!error.empty() || !edit || !cv.session) {
         set_status(error.empty() ? "the clustering session was closed" : error, error != "cancelled");
+        return;
+    }
+    if (edit->session_path != cv.path) {  // another session opened meanwhile: never write this into its file
+        set_status("dropped an edit of " + edit->session_path + ": " + cv.path + " is open now", false);
         return;
     }
     showing_errors([&] {
@@ -651,8 +668,8 @@ void App::run_action(const Action& a) {
         }
         if (v.contains("azimuth") || v.contains("elevation")) c = orbit_equivalent(c);
         if (v.contains("azimuth")) c.azimuth_deg = v["azimuth"].get<double>();
-        if (v.contains("elevation")) c.elevation_deg = std::clamp(v["elevation"].get<double>(), -87.0, 87.0);
-        if (v.contains("zoom")) c.zoom = std::clamp(v["zoom"].get<double>(), 0.1, 50.0);
+        if (v.contains("elevation")) c.elevation_deg = v["elevation"].get<double>();  // the script's check keeps these in range
+        if (v.contains("zoom")) c.zoom = v["zoom"].get<double>();
         if (v.contains("ortho")) c.orthographic = v["ortho"].get<bool>();
         camera_changed();
     } else if (a.kind == "drag") {
@@ -678,7 +695,7 @@ void App::run_action(const Action& a) {
             if (it == std::end(kEyeChoices)) throw UsageError(a.where + ": \"eye\" takes dominant, left, right or both");
             av.eye = static_cast<int>(it - std::begin(kEyeChoices));
         }
-        if (v.contains("cutoff")) av.cutoff = std::clamp(v["cutoff"].get<double>(), 0.01, 10000.0);
+        if (v.contains("cutoff")) av.cutoff = v["cutoff"].get<double>();
         av.show = true;
         run_attention();
     } else if (a.kind == "rules-paint") {
@@ -755,27 +772,28 @@ void App::run_action(const Action& a) {
         else if (name.starts_with("slice-")) state_.slice[name[6] - 'x'] = std::max(0, static_cast<int>(num())), slices_dirty_ = true;
         else if (name == "show-slices") state_.show_slices = flag(), view_dirty_ = slices_dirty_ = true;
         else if (name == "shading") state_.shading = flag(), view_dirty_ = true;
-        else if (name == "step") state_.step = std::clamp(num(), 0.1, 2.0), view_dirty_ = true;
-        else if (name == "exposure") state_.auto_exposure = false, state_.exposure = std::clamp(num(), 1.0, 16.0), view_dirty_ = true;
-        else if (name == "threshold") s.threshold = std::clamp(num(), 1e-8, 1e-2);
+        // Numbers with a range were checked against setting_ranges.hpp when the script was read.
+        else if (name == "step") state_.step = num(), view_dirty_ = true;
+        else if (name == "exposure") state_.auto_exposure = false, state_.exposure = num(), view_dirty_ = true;
+        else if (name == "threshold") s.threshold = num();
         else if (name == "use-prior") s.use_prior = flag();
-        else if (name == "prior-intensity") s.prior_intensity = std::clamp(num(), 0.0, 255.0);
-        else if (name == "prior-sigma") s.prior_sigma = std::clamp(num(), 1.0, 100.0);
-        else if (name == "iterations") s.iterations = std::clamp(static_cast<int>(num()), 0, 50);
+        else if (name == "prior-intensity") s.prior_intensity = num();
+        else if (name == "prior-sigma") s.prior_sigma = num();
+        else if (name == "iterations") s.iterations = static_cast<int>(num());
         else if (name == "raise-opacity") s.raise_opacity = flag();
         else if (name == "progressive") progressive_ = flag();
         else if (name == "show-clusters") state_.clusters.active = flag(), apply_clusters();
         else if (name == "show-attention") state_.attention.show = flag();
         else if (name == "som-u-matrix") state_.clusters.over_u_matrix = flag();
         else if (name == "rules-axis") set_axis(state_.rules, std::clamp(static_cast<int>(num()), 0, 2)), slices_dirty_ = true;
-        else if (name == "rules-k") state_.rules.k = std::clamp(num(), 0.0, 100.0), state_.rules.active = true, apply_rules_view();
-        else if (name == "rules-context") state_.rules.context = std::clamp(num(), 0.0, 1.0), apply_rules_view();
-        else if (name == "rules-brush") state_.rules.brush = std::clamp(num(), 0.5, 1000.0);
-        else if (name == "rules-seed") state_.rules.seed = std::clamp(static_cast<int>(num()), 0, 1 << 30);
+        else if (name == "rules-k") state_.rules.k = num(), state_.rules.active = true, apply_rules_view();
+        else if (name == "rules-context") state_.rules.context = num(), apply_rules_view();
+        else if (name == "rules-brush") state_.rules.brush = num();
+        else if (name == "rules-seed") state_.rules.seed = static_cast<int>(num());
         else if (name == "show-rules") state_.rules.active = flag(), apply_rules_view();
         else if (name == "overview-alpha" || name == "overview-beta") {
             ClusterView& cv = state_.clusters;
-            set_overview(cv, name == "overview-alpha" ? std::clamp(num(), 0.0, 0.5) : cv.alpha, name == "overview-beta" ? std::clamp(num(), 0.0, 0.1) : cv.beta);
+            set_overview(cv, name == "overview-alpha" ? num() : cv.alpha, name == "overview-beta" ? num() : cv.beta);
             apply_clusters();
         }
         else if (name == "target") {
@@ -1010,20 +1028,40 @@ void App::frame() {
                               {"divisor", divisor_used}, {"render_ms", drawn == std::string("ui") ? 0.0 : render_ms_last_}});
 }
 
+void App::stop_jobs_at_close() {
+    const auto say = [](const char* what, const std::string& error) {
+        std::fprintf(stderr, "vistf-viewer: closing: %s %s\n", what, error == "cancelled" ? "cancelled" : error.empty() ? "had finished" : error.c_str());
+    };
+    if (job_ && !job_->finished()) {
+        job_->stop();
+        say("auto TF", job_->error());
+    }
+    for (const auto& [job, what] : {std::pair{&rules_job_, "rules"}, std::pair{&cluster_job_, "cluster edit"}}) {
+        if (*job && !(*job)->finished()) {
+            (*job)->stop();
+            say(what, (*job)->error());
+        }
+    }
+    stop_jobs();
+}
+
 int App::run() {
     while (!glfwWindowShouldClose(window_)) {
         // Idle without a script: sleep until input, but wake for work in progress.
         const bool busy = view_dirty_ || coarse_shown_ || slices_dirty_ || job_ || rules_job_ || cluster_job_ || !dropped_.empty();
-        if (options_.script || options_.screenshot) glfwPollEvents();
+        if (scripted_) glfwPollEvents();
         else if (busy) glfwWaitEventsTimeout(0.05);
         else glfwWaitEventsTimeout(0.5);
-        if (options_.script || options_.screenshot) step_script();
+        if (scripted_) step_script();
         frame();
     }
-    stop_jobs();  // cancels and waits
+    stop_jobs_at_close();
     if (options_.frame_log) {
         try {
-            write_file_atomically(*options_.frame_log, nlohmann::json{{"device", ctx_->device_name()}, {"frames", frame_log_}}.dump(1));
+            write_file_atomically(*options_.frame_log, nlohmann::json{{"device", ctx_->device_name()},
+                                                                      {"swapchain_images", presenter_->swapchain_images()},
+                                                                      {"present_semaphores", presenter_->present_semaphores()},
+                                                                      {"frames", frame_log_}}.dump(1));
         } catch (const std::exception& e) {
             std::fprintf(stderr, "vistf-viewer: %s\n", e.what());
             ++failures_;

@@ -24,6 +24,8 @@ public:
               ViewFrame frame = {});
 
     void cancel() { work_.cancel(); }
+    /// Cancels and waits; error() then tells how it ended.
+    void stop() { work_.stop(); }
     bool finished() const { return work_.finished(); }
     /// Stage and fraction of it, as run_auto_tf reports them.
     std::pair<std::string, double> progress() const { return work_.progress(); }

@@ -13,11 +13,19 @@
 #include "engine/tf/presets.hpp"
 #include "ui/viewer/auto_tf_job.hpp"
 #include "ui/viewer/scene.hpp"
+#include "ui/viewer/setting_ranges.hpp"
 #include "ui/viewer/worker_job.hpp"
 
 namespace vistf::viewer {
 
 namespace {
+
+// A slider over the range that setting_ranges.hpp gives `setting`: a script's "set" accepts
+// the same values.
+bool slider(const char* label, float* value, std::string_view setting, const char* format, ImGuiSliderFlags flags = 0) {
+    const SettingRange& r = setting_range(setting);
+    return ImGui::SliderFloat(label, value, static_cast<float>(r.min), static_cast<float>(r.max), format, flags);
+}
 
 // Text input into a std::string (the Debian package ships imgui_stdlib's header only).
 bool input_text(const char* label, std::string& value) {
@@ -114,13 +122,13 @@ void view_section(ViewerState& state, Requests& req) {
         state.camera.azimuth_deg = az;
         req.view_changed = true;
     }
-    if (ImGui::SliderFloat("elevation", &el, -87, 87, "%.0f deg")) {
+    if (slider("elevation", &el, "elevation", "%.0f deg")) {
         state.camera.axis_view.reset();
         state.camera.elevation_deg = el;
         req.view_changed = true;
     }
     float zoom = static_cast<float>(state.camera.zoom);
-    if (ImGui::SliderFloat("zoom", &zoom, 0.1f, 50.0f, "%.2fx", ImGuiSliderFlags_Logarithmic)) {
+    if (slider("zoom", &zoom, "zoom", "%.2fx", ImGuiSliderFlags_Logarithmic)) {
         state.camera.zoom = zoom;
         req.view_changed = true;
     }
@@ -128,14 +136,14 @@ void view_section(ViewerState& state, Requests& req) {
     ImGui::SameLine();
     req.view_changed |= ImGui::Checkbox("shading", &state.shading);
     float step = static_cast<float>(state.step);
-    if (ImGui::SliderFloat("step (voxels)", &step, 0.1f, 2.0f, "%.2f")) {
+    if (slider("step (voxels)", &step, "step", "%.2f")) {
         state.step = step;
         req.view_changed = true;
     }
     req.view_changed |= ImGui::Checkbox("auto exposure", &state.auto_exposure);
     if (!state.auto_exposure) {
         float g = static_cast<float>(state.exposure);
-        if (ImGui::SliderFloat("gain", &g, 1, 16, "%.2f", ImGuiSliderFlags_Logarithmic)) {
+        if (slider("gain", &g, "exposure", "%.2f", ImGuiSliderFlags_Logarithmic)) {
             state.exposure = g;
             req.view_changed = true;
         }
@@ -267,15 +275,16 @@ void auto_tf_section(ViewerState& state, Requests& req, const PanelFacts& facts)
     ImGui::Combo("target", &s.target, kAutoTfTargets, IM_ARRAYSIZE(kAutoTfTargets));
     // The thesis's interface (section 3.4): two sliders in the user's terms.
     float scale = static_cast<float>(std::log10(s.threshold));
-    if (ImGui::SliderFloat("scale of visible structures", &scale, -8, -2, "1e%.1f"))
+    if (ImGui::SliderFloat("scale of visible structures", &scale, static_cast<float>(std::log10(setting_range("threshold").min)),
+                           static_cast<float>(std::log10(setting_range("threshold").max)), "1e%.1f"))
         s.threshold = std::pow(10.0, scale);
     ImGui::Checkbox("tissue type", &s.use_prior);
     if (s.use_prior) {
         float pi = static_cast<float>(s.prior_intensity), ps = static_cast<float>(s.prior_sigma);
-        if (ImGui::SliderFloat("intensity", &pi, 0, 255, "%.0f")) s.prior_intensity = pi;
-        if (ImGui::SliderFloat("width", &ps, 1, 100, "%.0f")) s.prior_sigma = ps;
+        if (slider("intensity", &pi, "prior-intensity", "%.0f")) s.prior_intensity = pi;
+        if (slider("width", &ps, "prior-sigma", "%.0f")) s.prior_sigma = ps;
     }
-    ImGui::SliderInt("iterations", &s.iterations, 0, 50);
+    ImGui::SliderInt("iterations", &s.iterations, static_cast<int>(setting_range("iterations").min), static_cast<int>(setting_range("iterations").max));
     ImGui::Checkbox("raise the opacity level as far as D_JS allows", &s.raise_opacity);
     const bool running = facts.job && !facts.job->finished();
     if (!running) {
@@ -385,7 +394,7 @@ void clusters_section(ViewerState& state, Requests& req, const PanelFacts& facts
         req.clusters_changed = true;
     }
     float alpha = static_cast<float>(cv.alpha), beta = static_cast<float>(cv.beta);
-    const bool a = ImGui::SliderFloat("alpha", &alpha, 0.0f, 0.5f, "%.3f"), b = ImGui::SliderFloat("beta", &beta, 0.0f, 0.1f, "%.4f");
+    const bool a = slider("alpha", &alpha, "overview-alpha", "%.3f"), b = slider("beta", &beta, "overview-beta", "%.4f");
     if (a || b) {
         set_overview(cv, alpha, beta);
         req.clusters_changed = true;
@@ -403,7 +412,7 @@ void clusters_section(ViewerState& state, Requests& req, const PanelFacts& facts
     // the session file is written back, as `vistf structures` does.
     ImGui::InputInt("cluster", &cv.weight_cluster);
     cv.weight_cluster = std::clamp(cv.weight_cluster, 1, std::max(s.centres.k, 1));
-    ImGui::SliderFloat("weight", &cv.weight, 0.1f, 10.0f, "%.2f", ImGuiSliderFlags_Logarithmic);
+    slider("weight", &cv.weight, "cluster-weight", "%.2f", ImGuiSliderFlags_Logarithmic);
     if (facts.cluster_job && !facts.cluster_job->finished()) {
         job_progress(*facts.cluster_job, false);
     } else if (ImGui::Button("apply weight against the shown")) {
@@ -450,7 +459,7 @@ void rules_section(ViewerState& state, Requests& req, const PanelFacts& facts) {
     const auto& dims = facts.scene->volume().dims;
     if (ImGui::SliderInt("slice", &state.slice[rv.axis], 0, static_cast<int>(dims[static_cast<std::size_t>(rv.axis)]) - 1)) req.slices_changed = true;
     float brush = static_cast<float>(rv.brush);
-    if (ImGui::SliderFloat("brush (voxels)", &brush, 0.5f, 30.0f, "%.1f")) rv.brush = brush;
+    if (slider("brush (voxels)", &brush, "rules-brush", "%.1f")) rv.brush = brush;
     ImGui::Checkbox("erase", &rv.erase);
     ImGui::SameLine();
     if (ImGui::Button("clear")) {
@@ -461,7 +470,7 @@ void rules_section(ViewerState& state, Requests& req, const PanelFacts& facts) {
     for (const auto k : rv.slices) painted += (painted.empty() ? "" : ", ") + std::to_string(k);
     ImGui::TextWrapped("labelled slices: %s", painted.empty() ? "none yet" : painted.c_str());
     ImGui::InputInt("GA seed", &rv.seed);
-    rv.seed = std::max(rv.seed, 0);
+    rv.seed = std::clamp(rv.seed, static_cast<int>(setting_range("rules-seed").min), static_cast<int>(setting_range("rules-seed").max));
     const bool running = facts.rules_job && !facts.rules_job->finished();
     if (!running) {
         if (ImGui::Button("Learn rules")) req.learn_rules = true;
@@ -483,11 +492,11 @@ void rules_section(ViewerState& state, Requests& req, const PanelFacts& facts) {
         ImGui::Text("they find %zu voxels", rv.found_voxels);
         req.rules_changed |= ImGui::Checkbox("enhance the 3-D view", &rv.active);
         float k = static_cast<float>(rv.k), context = static_cast<float>(rv.context);
-        if (ImGui::SliderFloat("k", &k, 0, 10, "%.2f")) {
+        if (slider("k", &k, "rules-k", "%.2f")) {
             rv.k = k;
             req.rules_changed = rv.active = true;
         }
-        if (ImGui::SliderFloat("surroundings", &context, 0, 1, "%.2f")) {
+        if (slider("surroundings", &context, "rules-context", "%.2f")) {
             rv.context = context;
             req.rules_changed = rv.active = true;
         }
@@ -529,7 +538,7 @@ void attention_section(ViewerState& state, Requests& req) {
     input_text("stimulus message", av.stimulus_msg);
     ImGui::Combo("eye", &av.eye, kEyeChoices, IM_ARRAYSIZE(kEyeChoices));
     float cutoff = static_cast<float>(av.cutoff);
-    if (ImGui::SliderFloat("cut-off (cycles)", &cutoff, 1, 64, "%.1f", ImGuiSliderFlags_Logarithmic)) av.cutoff = cutoff;
+    if (slider("cut-off (cycles)", &cutoff, "cutoff", "%.1f", ImGuiSliderFlags_Logarithmic)) av.cutoff = cutoff;
     ImGui::Checkbox("weight by duration", &av.duration_weighting);
     if (ImGui::Button("Analyse")) req.run_attention = true;
     if (!av.result) return;

@@ -76,7 +76,11 @@ struct Presenter::Impl {
     vk::raii::CommandPool pool{nullptr};
     vk::raii::CommandBuffer cmd{nullptr};
     vk::raii::Fence frame_done{nullptr};
-    vk::raii::Semaphore image_ready{nullptr}, render_done{nullptr};
+    // One acquire semaphore for the one frame in flight (the fence orders its reuse); one
+    // present semaphore per swapchain image, since a present may still wait on image i's
+    // semaphore when the next frame is submitted (the swapchain semaphore-reuse hazard).
+    vk::raii::Semaphore image_ready{nullptr};
+    std::vector<vk::raii::Semaphore> render_done;
     // The swapchain and what depends on it.
     vk::raii::SwapchainKHR swapchain{nullptr};
     std::vector<vk::Image> images;
@@ -176,7 +180,6 @@ Presenter::Impl::Impl(GLFWwindow* w, bool validation, const std::string& preferr
                         .front());
     frame_done = vk::raii::Fence(device, vk::FenceCreateInfo{.flags = vk::FenceCreateFlagBits::eSignaled});
     image_ready = vk::raii::Semaphore(device, vk::SemaphoreCreateInfo{});
-    render_done = vk::raii::Semaphore(device, vk::SemaphoreCreateInfo{});
     create_swapchain();
 
     ImGui_ImplVulkan_InitInfo info{};
@@ -276,6 +279,8 @@ void Presenter::Impl::create_swapchain() {
         framebuffers.emplace_back(device, vk::FramebufferCreateInfo{.renderPass = *render_pass, .attachmentCount = 1, .pAttachments = &v,
                                                                     .width = extent.width, .height = extent.height, .layers = 1});
     }
+    // Grown, never replaced: a present of the old swapchain may still wait on one of them.
+    while (render_done.size() < images.size()) render_done.emplace_back(device, vk::SemaphoreCreateInfo{});
     if (imgui_ready) ImGui_ImplVulkan_SetMinImageCount(min_images);
     stale = false;
     ++generation;
@@ -435,7 +440,7 @@ void Presenter::end_frame(ImDrawData* draw_data, Pixels* screenshot) {
     m.device.resetFences(*m.frame_done);
     const vk::PipelineStageFlags wait_stage = vk::PipelineStageFlagBits::eTransfer;
     const vk::CommandBuffer c = *m.cmd;
-    const vk::Semaphore wait = *m.image_ready, signal = *m.render_done;
+    const vk::Semaphore wait = *m.image_ready, signal = *m.render_done[m.image_index];
     m.queue.submit(vk::SubmitInfo{.waitSemaphoreCount = 1, .pWaitSemaphores = &wait, .pWaitDstStageMask = &wait_stage, .commandBufferCount = 1,
                                   .pCommandBuffers = &c, .signalSemaphoreCount = 1, .pSignalSemaphores = &signal},
                    *m.frame_done);
@@ -466,6 +471,8 @@ std::uint32_t Presenter::width() const { return impl_->extent.width; }
 std::uint32_t Presenter::height() const { return impl_->extent.height; }
 const std::string& Presenter::device_name() const { return impl_->device_name; }
 int Presenter::swapchain_generation() const { return impl_->generation; }
+std::size_t Presenter::swapchain_images() const { return impl_->images.size(); }
+std::size_t Presenter::present_semaphores() const { return impl_->render_done.size(); }
 
 std::vector<std::string> Presenter::validation_messages() const {
     std::lock_guard lock(impl_->log.mutex);

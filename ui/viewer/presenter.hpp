@@ -48,6 +48,9 @@ public:
     std::vector<std::string> validation_messages() const;
     /// Times the swapchain was (re)created, for tests of resizing.
     int swapchain_generation() const;
+    /// Images of the swapchain now, and the present semaphores kept (at least one per image).
+    std::size_t swapchain_images() const;
+    std::size_t present_semaphores() const;
 
 private:
     struct Impl;

@@ -36,11 +36,9 @@ void Scene::open(const std::string& path, const io::ReadOptions& options) {
 void Scene::upload(const Volume& volume) {
     // Built aside and swapped in only when it all worked; the old renderer goes first, as it
     // reads the old device volume.
-    auto data = std::make_shared<VolumeRenderData>(prepare_volume(volume, tf_.gradient_max));
-    data->labels = labels_;
-    data->opacity_multiplier = multiplier_;
+    auto data = std::make_shared<const VolumeRenderData>(prepare_volume(volume, tf_.gradient_max));
     auto device_volume = std::make_unique<DeviceVolume>(ctx_, *data);
-    auto renderer = std::make_unique<GpuRenderer>(*device_volume);
+    auto renderer = std::make_unique<GpuRenderer>(*device_volume, hooks());
     renderer_.reset();
     device_volume_ = std::move(device_volume);
     renderer_ = std::move(renderer);
@@ -50,22 +48,25 @@ void Scene::upload(const Volume& volume) {
     log_igm_.clear();
 }
 
+RenderHooks Scene::hooks() const { return {labels_ ? &*labels_ : nullptr, multiplier_ ? &*multiplier_ : nullptr}; }
+
+void Scene::make_renderer() {
+    renderer_.reset();  // it uploaded the old hooks
+    renderer_ = std::make_unique<GpuRenderer>(*device_volume_, hooks());
+    tf_data_.reset();   // the new renderer needs the TF too
+}
+
+// The hooks change beside the prepared volume, never in it: a job may be reading that.
 void Scene::set_labels(std::optional<LabelHook> labels) {
     if (!render_data_) return;
     labels_ = std::move(labels);
-    render_data_->labels = labels_;
-    renderer_.reset();  // it uploaded the old labels
-    renderer_ = std::make_unique<GpuRenderer>(*device_volume_);
-    tf_data_.reset();   // the new renderer needs the TF too
+    make_renderer();
 }
 
 void Scene::set_opacity_multiplier(std::optional<std::vector<float>> multiplier) {
     if (!render_data_) return;
     multiplier_ = std::move(multiplier);
-    render_data_->opacity_multiplier = multiplier_;
-    renderer_.reset();  // it uploaded the old factors
-    renderer_ = std::make_unique<GpuRenderer>(*device_volume_);
-    tf_data_.reset();
+    make_renderer();
 }
 
 const std::vector<float>& Scene::log_igm() {
@@ -102,7 +103,7 @@ Pixels Scene::render(const CameraSpec& camera, std::uint32_t width, std::uint32_
     s.height = std::max<std::uint32_t>(height / divisor, 1);
     CameraSpec shown = camera;
     shown.frame = frame_;
-    std::vector<RgbaImage> images{renderer_->render(make_render_params(make_camera(shown, render_data_->extent), s, *render_data_, *tf_data_))};
+    std::vector<RgbaImage> images{renderer_->render(make_render_params(make_camera(shown, render_data_->extent), s, *render_data_, *tf_data_, hooks()))};
     const bool full = divisor == 1;
     const ExposureStats e = expose(images, full ? settings.exposure : gain_, settings.background);
     if (full) gain_ = e.gain;

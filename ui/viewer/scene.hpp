@@ -12,7 +12,7 @@
 #include "engine/render/device_volume.hpp"
 #include "engine/render/gpu_renderer.hpp"
 #include "engine/tf/transfer_function.hpp"
-#include "ui/viewer/presenter.hpp"
+#include "ui/viewer/pixels.hpp"
 
 namespace vistf::viewer {
 
@@ -30,8 +30,10 @@ public:
     /// How the open volume faces the camera: its file's patient axes, as `vistf render` shows them.
     const ViewFrame& frame() const { return frame_; }
     const VolumeRenderData& render_data() const { return *render_data_; }
-    /// The same, kept alive for work on another thread while the scene moves on to another
-    /// preparation (a new gradient maximum) or volume.
+    /// The same, for work on another thread: immutable, and kept alive while the scene moves
+    /// on to another preparation (a new gradient maximum) or volume. It never carries the
+    /// view's label or opacity hooks (set_labels, set_opacity_multiplier), which the scene
+    /// keeps beside it, so that editing them cannot touch what a job reads.
     std::shared_ptr<const VolumeRenderData> shared_render_data() const { return render_data_; }
     const std::string& path() const { return path_; }
 
@@ -66,6 +68,9 @@ public:
     std::array<double, 2> default_window() const { return default_window_; }
 
 private:
+    /// A renderer for the device volume with the view's hooks (labels, opacity multiplier).
+    void make_renderer();
+    RenderHooks hooks() const;
     void prepare_for_tf();
     /// Uploads the volume again when the TF's gradient maximum differs from the prepared one.
     void prepare_gradients();
@@ -75,7 +80,7 @@ private:
     std::string path_;
     std::unique_ptr<Volume> volume_;
     ViewFrame frame_;
-    std::shared_ptr<VolumeRenderData> render_data_;
+    std::shared_ptr<const VolumeRenderData> render_data_;  // never changed once made: jobs share it
     std::unique_ptr<DeviceVolume> device_volume_;
     std::unique_ptr<GpuRenderer> renderer_;
     TransferFunction tf_;

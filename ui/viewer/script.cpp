@@ -8,6 +8,7 @@
 #include "compute/autotf/auto_tf.hpp"
 #include "engine/tf/tf_widgets.hpp"
 #include "engine/util/errors.hpp"
+#include "ui/viewer/setting_ranges.hpp"
 #include "ui/viewer/viewer_state.hpp"
 
 namespace vistf::viewer {
@@ -37,6 +38,18 @@ void need(bool ok, const std::string& where, const std::string& what) {
 
 bool finite_number(const nlohmann::json& v) { return v.is_number() && std::isfinite(v.get<double>()); }
 
+std::string number_text(double x) {
+    std::ostringstream o;
+    o << x;
+    return o.str();
+}
+
+// `x` must lie in the range the panels' slider for `setting` has (setting_ranges.hpp).
+void need_in_range(const nlohmann::json& x, std::string_view setting, const std::string& where, const std::string& what) {
+    const SettingRange& r = setting_range(setting);
+    need(finite_number(x) && x.get<double>() >= r.min && x.get<double>() <= r.max, where, what + " takes a number in " + number_text(r.min) + ".." + number_text(r.max));
+}
+
 void check(const Action& a) {
     const auto& v = a.arg;
     const std::string& w = a.where;
@@ -48,7 +61,8 @@ void check(const Action& a) {
         for (const auto& [key, x] : v.items()) {
             if (key == "view") need(x.is_string(), w, "camera \"view\" is +x -x +y -y +z -z");
             else if (key == "ortho") need(x.is_boolean(), w, "camera \"ortho\" is true or false");
-            else if (key == "azimuth" || key == "elevation" || key == "zoom") need(finite_number(x), w, "camera \"" + key + "\" must be a number");
+            else if (key == "azimuth") need(finite_number(x), w, "camera \"azimuth\" must be a number");
+            else if (key == "elevation" || key == "zoom") need_in_range(x, key, w, "camera \"" + key + "\"");
             else need(false, w, "unknown camera field \"" + key + "\" (known: azimuth, elevation, zoom, view, ortho)");
         }
     } else if (a.kind == "drag") {
@@ -70,6 +84,8 @@ void check(const Action& a) {
         need(std::find(names.begin(), names.end(), v["name"].get<std::string>()) != names.end(), w,
              "unknown setting \"" + v["name"].get<std::string>() + "\" (known: " + joined(names) + ")");
         need(finite_number(v["value"]) || v["value"].is_boolean() || v["value"].is_string(), w, "\"set\" value must be a number, boolean or string");
+        const std::string name = v["name"].get<std::string>();
+        if (has_setting_range(name)) need_in_range(v["value"], name, w, "\"" + name + "\"");
     } else if (a.kind == "run") {
         need(v == "auto-tf" || v == "compare", w, "\"run\" takes \"auto-tf\" or \"compare\" (the six variants)");
     } else if (a.kind == "cancel") {
@@ -97,8 +113,9 @@ void check(const Action& a) {
         need(v.is_number_integer() && v.get<long long>() >= 1 && v.get<long long>() <= 65535, w, "\"cluster-toggle\" takes a cluster id (1-based)");
     } else if (a.kind == "cluster-weight") {
         need(v.is_object() && v.contains("cluster") && v["cluster"].is_number_integer() && v["cluster"].get<long long>() >= 1 && v.contains("weight") &&
-                 finite_number(v["weight"]) && v["weight"].get<double>() > 0,
-             w, "\"cluster-weight\" takes {\"cluster\": id (1-based), \"weight\": a positive number}");
+                 v.contains("weight"),
+             w, "\"cluster-weight\" takes {\"cluster\": id (1-based), \"weight\": a number}");
+        need_in_range(v["weight"], "cluster-weight", w, "cluster-weight \"weight\"");
     } else if (a.kind == "cluster-save") {
         need(v.is_string() && !v.get<std::string>().empty(), w, "\"cluster-save\" takes a name for the shown clusters");
     } else if (a.kind == "cluster-structure") {
@@ -110,7 +127,7 @@ void check(const Action& a) {
                 need(x.is_array() && !x.empty() && std::all_of(x.begin(), x.end(), [](const auto& f) { return f.is_string(); }), w,
                      "attention \"fixations\" is a list of files");
             } else if (key == "cutoff") {
-                need(finite_number(x) && x.get<double>() > 0, w, "attention \"cutoff\" is a positive number of cycles per image");
+                need_in_range(x, "cutoff", w, "attention \"cutoff\" (cycles per image)");
             } else {
                 need(key == "image" || key == "aoi" || key == "stimulus" || key == "stimulus-msg" || key == "eye", w,
                      "unknown attention field \"" + key + "\" (known: fixations, image, aoi, stimulus, stimulus-msg, eye, cutoff)");
@@ -133,7 +150,7 @@ void check(const Action& a) {
                  v["slice"].get<long long>() <= 65535 && v.contains("at") && v["at"].is_array() && v["at"].size() == 2 && finite_number(v["at"][0]) &&
                  finite_number(v["at"][1]) && std::abs(v["at"][0].get<double>()) <= 1e6 && std::abs(v["at"][1].get<double>()) <= 1e6,
              w, "\"rules-paint\" takes {\"slice\": k, \"at\": [column, row], \"radius\": voxels, \"erase\": false}");
-        if (v.contains("radius")) need(finite_number(v["radius"]) && v["radius"].get<double>() > 0 && v["radius"].get<double>() <= 1000, w, "rules-paint \"radius\" is in (0, 1000] voxels");
+        if (v.contains("radius")) need_in_range(v["radius"], "rules-brush", w, "rules-paint \"radius\" (voxels)");
         if (v.contains("erase")) need(v["erase"].is_boolean(), w, "rules-paint \"erase\" is true or false");
     } else if (a.kind == "rules-click") {
         need(v.is_array() && v.size() == 2 && finite_number(v[0]) && finite_number(v[1]), w, "\"rules-click\" takes [x, y] in window pixels");

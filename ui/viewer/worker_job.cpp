@@ -28,7 +28,9 @@ WorkerJob::WorkerJob(std::function<void(const Progress&)> work)
           finished_ = true;
       }) {}
 
-WorkerJob::~WorkerJob() {
+WorkerJob::~WorkerJob() { stop(); }
+
+void WorkerJob::stop() {
     cancel_ = true;
     if (thread_.joinable()) thread_.join();
 }

@@ -25,6 +25,8 @@ public:
     WorkerJob& operator=(const WorkerJob&) = delete;
 
     void cancel() { cancel_ = true; }
+    /// Cancels and waits for the work to end; error() then tells how it ended.
+    void stop();
     bool finished() const { return finished_; }
     std::pair<std::string, double> progress() const;
     /// Once finished: empty when the work returned, "cancelled" after cancel(), else what it threw.
