@@ -407,6 +407,25 @@ TEST(Viewer, AnEditOfOneSessionIsNeverSavedIntoAnother) {
     EXPECT_EQ(slurp(b), b_before) << "B's file was rewritten";
 }
 
+// The clusters' labels change under the 3-D view while auto TF runs on its worker: the job
+// reads its own immutable data (ASan in CI, and scripts/tsan_viewer.sh under ThreadSanitizer,
+// catch a job reading what the view frees), and its TF is the TF's, not the labels'.
+TEST(Viewer, TogglingClustersWhileAutoTfRunsLeavesTheJobAlone) {
+    VISTF_REQUIRE_XVFB();
+    const auto vol = shared_data("sim/neghip.slc");
+    VISTF_REQUIRE_SHARED(vol);
+    const auto dir = scratch_dir();
+    const auto session = dir / "s.json", tf = dir / "tf.json";
+    const auto made = run_vistf("--quiet cluster '" + vol.string() + "' -o '" + session.string() + "' --som 16 --clusters 5 --sample 0.2");
+    ASSERT_EQ(made.code, 0) << made.err;
+    std::string toggles;
+    for (int i = 0; i < 12; ++i) toggles += "{\"cluster-toggle\": " + std::to_string(1 + i % 5) + "}, {\"set\": {\"name\": \"show-clusters\", \"value\": " + (i % 3 ? "true" : "false") + "}}, ";
+    const auto r = run_viewer(dir, "[{\"open\": " + q(session) + "}, {\"set\": {\"name\": \"iterations\", \"value\": 4}}, {\"run\": \"auto-tf\"}, " + toggles +
+                                   "{\"wait\": \"auto-tf\"}, {\"expect\": {\"status\": \"auto TF done\"}}, {\"save-tf\": " + q(tf) + "}]");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_TRUE(load_transfer_function(tf).is_2d()) << "the job's TF";
+}
+
 TEST(Viewer, AScriptWithATypoFailsBeforeAnyWindowOpens) {
     const auto dir = scratch_dir();
     const auto path = dir / "s.json";
