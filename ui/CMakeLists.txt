@@ -44,8 +44,13 @@ vistf_warnings(vistf_viewer_logic)
 add_executable(vistf-viewer
   viewer/main.cpp
   viewer/app.cpp
+  viewer/controller.cpp
+  viewer/script_runner.cpp
+  viewer/views.cpp
   viewer/presenter.cpp
   viewer/panels.cpp
+  viewer/panels_tf.cpp
+  viewer/panels_tasks.cpp
 )
 target_link_libraries(vistf-viewer PRIVATE vistf_viewer_logic vistf_imgui_backends)
 vistf_warnings(vistf-viewer)

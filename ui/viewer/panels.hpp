@@ -11,15 +11,20 @@
 namespace vistf::viewer {
 
 class Scene;
-class AutoTfJob;
-class WorkerJob;
+
+/// A job as the panel shows it: a copy taken by the app each frame, so that panel code never
+/// holds a job the app may destroy.
+struct JobStatus {
+    bool running = false;
+    std::string stage;
+    double fraction = 0;
+};
 
 /// What the panels show about work in progress and its results.
 struct PanelFacts {
     const Scene* scene = nullptr;
-    const AutoTfJob* job = nullptr;             ///< running, or finished and not yet collected
-    const WorkerJob* rules_job = nullptr;       ///< learning or applying rules, likewise
-    const WorkerJob* cluster_job = nullptr;     ///< a weight edit, likewise
+    JobStatus auto_tf, rules, cluster_edit;
+    std::vector<double> running_js;             ///< D_JS per evaluation of the auto TF running now
     std::vector<double> last_js;                ///< D_JS per evaluation of the last finished run
     bool has_histogram_image = false;           ///< a segmented IGM histogram to show
     int histogram_width = 0, histogram_height = 0;

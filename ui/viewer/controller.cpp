@@ -1,0 +1,344 @@
+// What the viewer's requests do: open volumes, sessions and TFs, start and collect the jobs
+// (auto TF, rules, cluster edits), and attention. Panels and scripts both arrive here.
+#include "ui/viewer/viewer_app.hpp"
+
+#include <filesystem>
+
+#include "compute/attention/image_files.hpp"
+#include "compute/cluster/overview.hpp"
+#include "engine/tf/presets.hpp"
+
+namespace vistf::viewer {
+
+void App::open(const std::string& path) {
+    showing_errors([&] {
+        if (path.ends_with(".json") && is_cluster_session(path)) {
+            open_session(path);
+            return;
+        }
+        if (path.ends_with(".json")) {  // a TF; the volume it was made for comes along
+            TransferFunction tf = load_transfer_function(path);
+            if (tf.provenance.contains("input") && tf.provenance["input"].is_string()) {
+                const std::string input = tf.provenance["input"].get<std::string>();
+                if (!scene_->has_volume() || scene_->path() != input) open(input);
+            }
+            set_tf(tf, path);
+            state_.tf_path = path;
+            return;
+        }
+        stop_jobs();  // they read the volume open now
+        scene_->open(path);
+        begin_rules(state_.rules, scene_->volume().dims);
+        if (state_.clusters.session && state_.clusters.session->input != path) state_.clusters = ClusterView{};  // made on another volume
+        const auto& dims = scene_->volume().dims;
+        for (int a = 0; a < 3; ++a) state_.slice[a] = static_cast<int>(dims[a] / 2);
+        reset_slices();
+        state_.open_path = path;
+        view_dirty_ = true;
+        histogram_.reset();
+        comparison_.reset();
+        last_js_.clear();
+        apply_preset(state_.tf_label);  // a preset is refitted to this volume (HU, percentiles); a file stays
+        set_status("opened " + path, false);
+    });
+}
+
+void App::open_session(const std::string& path) {
+    ClusterSession session = load_session(path);
+    if (!scene_->has_volume() || scene_->path() != session.input) {
+        open(session.input);
+        if (!scene_->has_volume() || scene_->path() != session.input) return;  // its error is in the status
+    }
+    if (scene_->volume().dims != session.dims) throw InputError(session.input + ": its grid differs from the one " + path + " was made on");
+    if (state_.clusters.path != path) {  // an edit of the session open before is of no use now
+        cluster_job_.reset();
+        cluster_edit_.reset();
+    }
+    begin_clusters(state_.clusters, std::move(session), path);
+    apply_clusters();
+    state_.force_open_panel = "clusters";
+    set_status("opened " + path + ": " + std::to_string(state_.clusters.session->centres.k) + " clusters", false);
+}
+
+void App::apply_preset(const std::string& name) {
+    const auto tf = scene_->has_volume() ? fit_preset(name, scene_->volume()) : find_preset(name);
+    if (!tf) return;
+    set_tf(*tf, name);
+    if (tf->provenance.contains("fit")) set_status("transfer function: " + name + " (" + tf->provenance["fit"]["reason"].get<std::string>() + ")", false);
+}
+
+void App::reset_slices() {
+    const auto w = scene_->default_window();
+    state_.window = w[0];
+    state_.level = w[1];
+    slices_dirty_ = true;
+}
+
+void App::set_tf(const TransferFunction& tf, const std::string& what, bool from_editor) {
+    scene_->set_tf(tf);
+    if (!from_editor) begin_editing(state_.editor, tf);
+    state_.tf_label = std::filesystem::path(what).filename().string();
+    view_dirty_ = true;
+    set_status("transfer function: " + what, false);
+}
+
+void App::apply_clusters() {
+    const ClusterView& cv = state_.clusters;
+    if (cv.session && cv.active) scene_->set_labels(cluster_label_hook(cv.session->ids, shown_styles(cv), scene_->settings.step));
+    else if (scene_->has_labels()) scene_->set_labels(std::nullopt);
+    view_dirty_ = true;
+}
+
+void App::edit_clusters(const std::optional<Requests::ClusterWeight>& weight, const std::optional<std::string>& save_as) {
+    ClusterView& cv = state_.clusters;
+    showing_errors([&] {
+        if (!cv.session) throw UsageError("open a clustering session first");
+        if (cluster_job_) throw UsageError("a weight edit is still running");
+        StructureRequest r;
+        const std::vector<int> shown = shown_clusters(cv);
+        if (weight) {
+            std::vector<int> with;
+            for (const int c : shown)
+                if (c != weight->cluster) with.push_back(c);
+            if (with.empty()) throw UsageError("show the clusters that cluster " + std::to_string(weight->cluster + 1) + "'s weight competes with");
+            r.weight = WeightEdit{weight->cluster, weight->weight, with};
+        }
+        if (save_as) {
+            if (shown.empty()) throw UsageError("show the clusters to save as \"" + *save_as + "\"");
+            r.show = shown;
+            r.save_as = *save_as;
+        }
+        std::string what;
+        if (weight) what = "cluster " + std::to_string(weight->cluster + 1) + " at weight " + std::to_string(weight->weight).substr(0, 4) + ": moved ";
+        if (save_as) what = "saved structure \"" + *save_as + "\"; " + what;
+        // On a copy of the session, on a worker thread (Algorithm 1 recomputes the involved
+        // voxels' features on the GPU): the window keeps drawing the session as it was.
+        auto edit = std::make_shared<ClusterEdit>();
+        edit->session = *cv.session;
+        edit->session_path = cv.path;
+        edit->what = what;
+        const gpu::Context* ctx = ctx_.get();
+        const Volume* volume = &scene_->volume();
+        cluster_job_ = std::make_unique<WorkerJob>([ctx, volume, edit, r](const Progress& progress) {
+            edit->outcome = apply_structures(*ctx, *volume, edit->session, r, progress);
+        });
+        cluster_edit_ = edit;
+        set_status(weight ? "weighting cluster " + std::to_string(weight->cluster + 1) : "saving structure \"" + *save_as + "\"", false);
+    });
+}
+
+void App::collect_cluster_edit() {
+    const std::optional<std::string> done = take_finished(cluster_job_);
+    if (!done) return;
+    const std::string& error = *done;
+    const std::shared_ptr<ClusterEdit> edit = std::move(cluster_edit_);
+    ClusterView& cv = state_.clusters;
+    if (!error.empty() || !edit || !cv.session) {
+        set_status(error.empty() ? "the clustering session was closed" : error, error != "cancelled");
+        return;
+    }
+    if (edit->session_path != cv.path) {  // another session opened meanwhile: never write this into its file
+        set_status("dropped an edit of " + edit->session_path + ": " + cv.path + " is open now", false);
+        return;
+    }
+    showing_errors([&] {
+        cv.session = std::move(edit->session);
+        if (edit->outcome.session_changed) save_session(cv.path, *cv.session);
+        std::string what = edit->what;
+        if (what.ends_with("moved ")) what += std::to_string(edit->outcome.moved_voxels) + " voxels; ";
+        apply_clusters();
+        set_status(what + "wrote " + cv.path, false);
+    });
+}
+
+void App::save_structures() {
+    ClusterView& cv = state_.clusters;
+    showing_errors([&] {
+        if (!cv.session) throw UsageError("open a clustering session first");
+        save_session(cv.path, *cv.session);
+        set_status("wrote " + cv.path, false);
+    });
+}
+
+void App::run_attention() {
+    AttentionView& av = state_.attention;
+    showing_errors([&] {
+        if (av.fixation_files.empty()) throw UsageError("attention: add the fixation files first");
+        attention::RgbImage stimulus;
+        std::string name = av.stimulus;
+        if (!av.image_path.empty()) {
+            stimulus = attention::read_rgb_image(av.image_path);
+            if (name.empty()) name = std::filesystem::path(av.image_path).filename().string();
+        } else {
+            if (view_pixels_.width == 0) throw UsageError("attention: no image given and no 3-D view to take as the stimulus");
+            stimulus = rgb_of(view_pixels_);
+        }
+        analyse(av, stimulus, name);
+        attention_fitted_ = {};
+        set_status("attention: " + attention_summary(av), false);
+    }, "attention: ");
+}
+
+void App::start_rules(const std::optional<std::string>& template_path) {
+    RulesView& rv = state_.rules;
+    showing_errors([&] {
+        if (!scene_->has_volume()) throw UsageError("rules: open a volume first");
+        if (rules_job_ && !rules_job_->finished()) return;
+        auto out = std::make_shared<RulesOutcome>();
+        const Volume* volume = &scene_->volume();
+        const gpu::Context* ctx = ctx_.get();
+        if (template_path) {
+            out->loaded = load_rule_template(*template_path);
+            std::optional<SliceLabels> labels;
+            if (!rv.slices.empty()) labels = painted_labels(rv);  // the thesis's threshold reads them
+            rules_job_ = std::make_unique<WorkerJob>([ctx, volume, labels, out](const Progress& progress) {
+                out->applied = apply_rules(*ctx, *volume, *out->loaded, labels ? &*labels : nullptr, nullptr, RuleApplyParams{}, progress);
+            });
+            set_status("rules: applying " + *template_path, false);
+        } else {
+            const SliceLabels labels = painted_labels(rv);
+            RuleLearnParams p;
+            p.ga.seed = static_cast<std::uint64_t>(rv.seed);
+            validate(p.ga);
+            rules_job_ = std::make_unique<WorkerJob>([ctx, volume, labels, p, out](const Progress& progress) {
+                LearnApplyResult r = learn_and_apply_rules(*ctx, *volume, labels, p, RuleApplyParams{}, progress);
+                out->learned = std::move(r.learned);
+                out->applied = std::move(r.applied);
+            });
+            set_status("rules: learning from " + std::to_string(labels.slices.size()) + " slices", false);
+        }
+        rules_outcome_ = out;
+    });
+}
+
+void App::collect_rules() {
+    const std::optional<std::string> done = take_finished(rules_job_);
+    if (!done) return;
+    const std::string& error = *done;
+    const std::shared_ptr<RulesOutcome> out = std::move(rules_outcome_);
+    if (!error.empty() || !out || !out->applied) {
+        set_status("rules: " + (error.empty() ? std::string("nothing came back") : error), error != "cancelled");
+        return;
+    }
+    RulesView& rv = state_.rules;
+    if (out->learned) {
+        rv.rules = out->learned->rules;
+        rv.rules->provenance["source"] = scene_->path();
+        rv.fitness_curve = out->learned->ga.fitness_curve;
+        rv.learning_dice = out->learned->learning_dice;
+    } else {
+        rv.rules = out->loaded;
+        rv.fitness_curve.clear();
+    }
+    set_found(rv, std::move(out->applied->refinement.refined));
+    rv.active = true;
+    apply_rules_view();
+    char msg[200];
+    std::snprintf(msg, sizeof msg, "rules: %zu rules (fitness %.3f) find %zu voxels; k %.2f", rv.rules->rules.size(), rv.rules->fitness, rv.found_voxels, rv.k);
+    set_status(msg, false);
+}
+
+void App::apply_rules_view() {
+    const RulesView& rv = state_.rules;
+    if (rv.active && !rv.found.empty() && rv.found.size() == scene_->volume().voxel_count()) scene_->set_opacity_multiplier(enhancement(rv));
+    else if (scene_->has_opacity_multiplier()) scene_->set_opacity_multiplier(std::nullopt);
+    view_dirty_ = true;
+}
+
+void App::collect_job() {
+    if (!job_ || !job_->finished()) return;
+    if (auto c = job_->take_comparison()) {
+        comparison_ = std::move(*c);
+        comparison_sheet_ = Pixels{comparison_->sheet.width, comparison_->sheet.height, comparison_->sheet.to_rgba8()};
+        for (auto& v : comparison_->variants) v.tf.provenance["input"] = scene_->path();
+        set_status("compared the six variants (int, gmag, occ-int / occ-gmag, prop-int, prop-gmag)", false);
+    } else if (auto r = job_->take_result()) {
+        last_js_ = r->js_divergence();
+        r->tf.provenance["input"] = scene_->path();
+        const AutoTfDiagnostics d = auto_tf_diagnostics(*r);
+        histogram_ = Pixels{d.histogram.width, d.histogram.height, d.histogram.to_rgba8()};
+        histogram_scaled_ = {};
+        char msg[160];
+        if (last_js_.empty()) std::snprintf(msg, sizeof msg, "auto TF done");
+        else
+            std::snprintf(msg, sizeof msg, "auto TF done: D_JS %.4f -> %.4f (opacity scale %.2f)", last_js_.front(), r->js_divergence_shown(),
+                          r->level ? r->level->scale : 1.0);
+        set_tf(r->tf, "auto TF");
+        set_status(msg, false);
+    } else {
+        set_status("auto TF: " + job_->error(), job_->error() != "cancelled");
+    }
+    job_.reset();
+}
+
+void App::handle(const Requests& r) {
+    if (r.open) open(*r.open);
+    if (r.preset) {
+        apply_preset(*r.preset);
+    }
+    if (r.tf_edited) set_tf(edited_tf(state_.editor, scene_->tf()), "edited", true);
+    if (r.clusters_changed) apply_clusters();
+    if (r.run_attention) run_attention();
+    if (r.learn_rules) start_rules(std::nullopt);
+    if (r.load_rules) start_rules(*r.load_rules);
+    if (r.cancel_rules && rules_job_) rules_job_->cancel();
+    if (r.rules_changed) apply_rules_view();
+    if (r.rules_painted) slices_dirty_ = true;
+    if (r.save_rules) {
+        showing_errors([&] {
+            if (!state_.rules.rules) throw UsageError("rules: learn or load rules before saving them");
+            save_rule_template(*r.save_rules, *state_.rules.rules);
+            set_status("wrote " + *r.save_rules, false);
+        });
+    }
+    if (r.cluster_weight || r.save_structure) edit_clusters(r.cluster_weight, r.save_structure);
+    if (r.structures_edited) save_structures();
+    if (r.load_tf) {
+        showing_errors([&] {
+            set_tf(load_transfer_function(*r.load_tf), *r.load_tf);
+        });
+    }
+    if (r.save_tf) {
+        showing_errors([&] {
+            if (!scene_->has_volume()) throw UsageError("open a volume before saving its TF");
+            save_transfer_function(*r.save_tf, pin_domains(scene_->tf(), scene_->render_data()));
+            set_status("wrote " + *r.save_tf, false);
+        });
+    }
+    if (r.reset_camera) {
+        state_.camera = CameraSpec{};
+        camera_changed();
+    }
+    if (r.view_changed) camera_changed();
+    if (r.slices_changed) slices_dirty_ = true;
+    if (r.reset_window && scene_->has_volume()) reset_slices();
+    if (r.cancel_auto_tf && job_) job_->cancel();
+    if (r.use_variant && comparison_) {
+        for (const auto& v : comparison_->variants)
+            if (v.target == *r.use_variant) set_tf(v.tf, "auto TF (" + v.target + ")");
+    }
+    if ((r.run_auto_tf || r.run_comparison) && !job_running()) {
+        if (!scene_->has_volume()) {
+            set_status("open a volume before running auto TF", true);
+        } else {
+            AutoTfParams p;
+            const AutoTfSettings& s = state_.auto_tf;
+            p.target = kAutoTfTargets[std::clamp(s.target, 0, 3)];
+            p.target_params.threshold = s.threshold;
+            if (s.use_prior) {
+                p.target_params.prior_intensity = s.prior_intensity;
+                p.target_params.prior_sigma = s.prior_sigma;
+            }
+            p.newton.iterations = s.iterations;
+            p.opacity_scale = s.raise_opacity ? kAutoOpacityScale : 1.0;
+            p.color.ncut.seed = 0;
+            showing_errors([&] {
+                validate(p);
+                job_ = std::make_unique<AutoTfJob>(*ctx_, scene_->shared_render_data(), p, r.run_comparison, 192, scene_->frame());
+                set_status(r.run_comparison ? "comparing the six variants" : "auto TF running", false);
+            });
+        }
+    }
+}
+
+}  // namespace vistf::viewer

@@ -1,0 +1,217 @@
+#pragma once
+// The viewer application, declared once for the files that define it (see App). Internal to
+// vistf-viewer: nothing outside ui/viewer/ includes this.
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <deque>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+#include <imgui_impl_glfw.h>
+#include <nlohmann/json.hpp>
+
+#include "compute/autotf/diagnostics.hpp"
+#include "compute/cluster/structures.hpp"
+#include "compute/rules/rule_tf.hpp"
+#include "engine/gpu/context.hpp"
+#include "engine/util/errors.hpp"
+#include "ui/viewer/app.hpp"
+#include "ui/viewer/auto_tf_job.hpp"
+#include "ui/viewer/panels.hpp"
+#include "ui/viewer/presenter.hpp"
+#include "ui/viewer/scene.hpp"
+#include "ui/viewer/script.hpp"
+#include "ui/viewer/worker_job.hpp"
+
+namespace vistf::viewer {
+
+using Clock = std::chrono::steady_clock;
+
+inline double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+/// The camera stops "moving" this long after its last change: then the full frame is drawn.
+inline constexpr double kSettleSeconds = 0.2;
+
+struct Glfw {
+    Glfw() {
+        glfwSetErrorCallback([](int code, const char* what) { std::fprintf(stderr, "vistf-viewer: GLFW error %d: %s\n", code, what); });
+        if (!glfwInit()) throw DeviceError("cannot start GLFW: is there a display? (DISPLAY, or run under xvfb-run)");
+    }
+    ~Glfw() { glfwTerminate(); }
+};
+
+struct ImGuiContextGuard {
+    ImGuiContextGuard() {
+        IMGUI_CHECKVERSION();
+        ImGui::CreateContext();
+        ImGui::GetIO().IniFilename = nullptr;  // the layout is fixed; write nothing beside the user's files
+        ImGui::StyleColorsDark();
+    }
+    ~ImGuiContextGuard() { ImGui::DestroyContext(); }
+};
+
+struct GlfwBackendGuard {
+    explicit GlfwBackendGuard(GLFWwindow* w) {
+        if (!ImGui_ImplGlfw_InitForVulkan(w, true)) throw DeviceError("Dear ImGui's GLFW backend failed to start");
+    }
+    ~GlfwBackendGuard() { ImGui_ImplGlfw_Shutdown(); }
+};
+
+/// Where the 3-D view and the slices go in the window.
+struct Layout {
+    Rect view;
+    std::array<Rect, 3> slices;  // axial, coronal, sagittal, left to right
+    bool show_slices = false;
+};
+
+/// The layout for a window of `w` x `h` (views.cpp).
+Layout layout_for(int w, int h, bool slices);
+/// The part of `p`, placed at (x, y), inside `clip`; (out_x, out_y) where that part goes.
+Pixels crop(const Pixels& p, int x, int y, const Rect& clip, int& out_x, int& out_y);
+
+/// The viewer's window and what it shows. One class over four files by concern: app.cpp (the
+/// loop, start and exit), controller.cpp (what requests do: open, TFs, jobs, clusters,
+/// rules, attention), script_runner.cpp (script actions) and views.cpp (layout, the 3-D view,
+/// slices, pictures, the mouse).
+class App {
+public:
+    explicit App(const ViewerOptions& o);
+    int run();
+
+private:
+    /// One frame: collects finished jobs, runs the panels, carries out their requests, draws.
+    void frame();
+    /// Renders the 3-D view (coarse or full) and the slices when they are out of date.
+    void render_views(const Layout& l, const char*& drawn, int& divisor_used);
+    /// Puts the views and the panels' pictures into the window, and a pending screenshot.
+    void present(const Layout& l);
+    void step_script();
+    void run_action(const Action& a);
+    void handle(const Requests& r);
+    void handle_mouse(const Layout& l);
+    void apply_drag(const std::string& button, double dx, double dy, double view_height);
+    void open(const std::string& path);
+    /// `from_editor`: the TF tab's editor made it (it keeps its widgets); otherwise the
+    /// editor starts over from what `tf` was made of.
+    void set_tf(const TransferFunction& tf, const std::string& what, bool from_editor = false);
+    /// Runs f; what it throws goes to the status line (after `context`): how every action of
+    /// the window reports its errors.
+    template <class F>
+    void showing_errors(F&& f, const std::string& context = "") {
+        try {
+            f();
+        } catch (const std::exception& e) {
+            set_status(context + e.what(), true);
+        }
+    }
+    /// The preset `name`, fitted to the open volume (HU, foreground percentiles) when there is one.
+    void apply_preset(const std::string& name);
+    /// The editor's canvas picture at the size the panel asked for.
+    Pixels tf_canvas();
+    /// Opens a clustering session and the volume it was made on.
+    void open_session(const std::string& path);
+    /// The 3-D view shows the shown clusters (or the TF, when they are off).
+    void apply_clusters();
+    /// A weight edit or a structure saved: the session changes and is written back.
+    void edit_clusters(const std::optional<Requests::ClusterWeight>& weight, const std::optional<std::string>& save_as);
+    void collect_cluster_edit();
+    /// Renamed or recoloured structures: the session is written back.
+    void save_structures();
+    /// The attention tab's analysis on its image, or on the 3-D view as it is now.
+    void run_attention();
+    /// Learns rules from the painted slices (or, with a template, loads them) and applies
+    /// them to the volume, on a worker thread.
+    void start_rules(const std::optional<std::string>& template_path);
+    void collect_rules();
+    /// The 3-D view's opacity enhanced by what the rules found (or plain again).
+    void apply_rules_view();
+    /// The brush at window point (x, y): paints on the rules axis's slice view if it is there.
+    bool paint_at(double x, double y);
+    /// Stops work that reads the open volume (before another replaces it).
+    void stop_jobs() {
+        job_.reset();
+        rules_job_.reset();
+        cluster_job_.reset();
+    }
+    /// At close: stops the jobs and says, for each that was still running, whether the
+    /// cancel ended it ("cancelled") or it had finished first.
+    void stop_jobs_at_close();
+    void set_status(const std::string& s, bool error) {
+        state_.status = s;
+        state_.status_is_error = error;
+        if (error) std::fprintf(stderr, "vistf-viewer: %s\n", s.c_str());
+    }
+    void camera_changed() {
+        view_dirty_ = true;
+        last_motion_ = Clock::now();
+    }
+    void collect_job();
+    void reset_slices();
+    bool up_to_date() const { return !view_dirty_ && !coarse_shown_ && !slices_dirty_; }
+    bool job_running() const { return job_ && !job_->finished(); }
+
+    ViewerOptions options_;
+    std::vector<Action> script_;  // loaded before any window: a typo fails at once
+    Glfw glfw_;
+    GLFWwindow* window_ = nullptr;
+    std::unique_ptr<gpu::Context> ctx_;
+    ImGuiContextGuard imgui_;
+    std::unique_ptr<GlfwBackendGuard> glfw_backend_;
+    std::unique_ptr<Presenter> presenter_;
+    std::unique_ptr<Scene> scene_;
+    ViewerState state_;
+    std::unique_ptr<AutoTfJob> job_;
+    // What a rules job leaves: the rules learned (or loaded) and what they find.
+    struct RulesOutcome {
+        std::optional<LearnResult> learned;
+        std::optional<RuleTemplate> loaded;
+        std::optional<ApplyResult> applied;
+    };
+    std::unique_ptr<WorkerJob> rules_job_;
+    struct ClusterEdit {
+        ClusterSession session;  // the copy the worker edits
+        std::string session_path;  // the file it belongs to: written back only while it is open
+        StructureOutcome outcome;
+        std::string what;
+    };
+    std::unique_ptr<WorkerJob> cluster_job_;
+    std::shared_ptr<ClusterEdit> cluster_edit_;
+    std::shared_ptr<RulesOutcome> rules_outcome_;
+    std::vector<double> last_js_;
+    std::optional<Pixels> histogram_;
+    Pixels histogram_scaled_;  // histogram_ at the size the panel shows it
+    std::optional<AutoTfComparison> comparison_;  // the last six-variant comparison
+    Pixels comparison_sheet_;
+    Pixels attention_fitted_;  // the attention overlay at the 3-D view's size
+    std::deque<std::string> dropped_;
+    // Script.
+    std::size_t next_action_ = 0;
+    std::optional<std::string> waiting_for_;
+    std::optional<std::string> pending_screenshot_;
+    int frames_left_ = 0;
+    int failures_ = 0;
+    // What is on screen.
+    Pixels view_pixels_;
+    std::array<Pixels, 3> slice_pixels_;
+    Layout shown_layout_;
+    bool view_dirty_ = true, slices_dirty_ = true, coarse_shown_ = false;
+    Clock::time_point last_motion_ = Clock::now() - std::chrono::seconds(1);
+    int coarse_divisor_ = 4;
+    double frame_ms_ = 0, render_ms_ = 0, render_ms_last_ = 0;
+    // Coarse frames while the camera moves: always interactively; in scripts when they ask
+    // (so that screenshots are deterministic by default).
+    bool progressive_ = false;
+    // Driven by a script or --screenshot (which ends the run once the shot is written), not
+    // by the user: fixed once, as step_script() consumes options_.screenshot.
+    bool scripted_ = false;
+    Clock::time_point started_ = Clock::now();
+    nlohmann::json frame_log_ = nlohmann::json::array();
+};
+
+}  // namespace vistf::viewer
