@@ -48,6 +48,7 @@ add_executable(vistf-viewer
   viewer/script_runner.cpp
   viewer/views.cpp
   viewer/presenter.cpp
+  viewer/presenter_setup.cpp
   viewer/panels.cpp
   viewer/panels_tf.cpp
   viewer/panels_tasks.cpp
