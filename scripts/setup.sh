@@ -50,10 +50,12 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 
-# A build folder configured by another compiler (GCC, before set-up chose clang) is configured
-# afresh: CMake cannot switch the compiler of an existing cache.
-if [ -f "$dir/CMakeCache.txt" ] && ! grep -q '^CMAKE_CXX_COMPILER:[A-Z]*=.*clang++' "$dir/CMakeCache.txt"; then
-  echo "setup: $dir/ was configured with another compiler; configuring it again with clang"
+# A build folder configured with another compiler (GCC, before set-up chose clang) or another
+# generator is configured afresh: CMake cannot switch either in an existing cache.
+if [ -f "$dir/CMakeCache.txt" ] && ! { grep -q '^CMAKE_CXX_COMPILER:[A-Z]*=.*clang++$' "$dir/CMakeCache.txt" &&
+                                       grep -q '^CMAKE_C_COMPILER:[A-Z]*=.*clang$' "$dir/CMakeCache.txt" &&
+                                       grep -q '^CMAKE_GENERATOR:INTERNAL=Ninja$' "$dir/CMakeCache.txt"; }; then
+  echo "setup: $dir/ was configured with another compiler or generator; configuring it again (clang, Ninja)"
   rm -rf "$dir/CMakeCache.txt" "$dir/CMakeFiles"
 fi
 cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=$build_type -DVISTF_SANITIZE=$sanitize -DVISTF_BUILD_FUZZERS=$fuzz "${compilers[@]}"

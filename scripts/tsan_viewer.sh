@@ -1,15 +1,16 @@
 #!/usr/bin/env bash
 # The viewer under ThreadSanitizer: builds vistf and vistf-viewer with -fsanitize=thread into
-# build-tsan/ (clang, -O1 -g1), then runs a script that toggles clusters, moves the overview's
-# alpha and the rules' k while auto TF runs on its worker (issue 32). Any data race TSan sees in
-# vistf's code fails the run. Needs scripts/setup.sh's packages and ../shared/data.
+# build-tsan/ (clang, -O1 -g1), then runs a script that toggles clusters (the 3-D view's label
+# hook) and moves the overview's alpha while auto TF runs on its worker (issue 32). Any data race
+# TSan sees in vistf's code fails the run: on the scene of before the fix it reports the race of
+# the labels with the worker's upload. Needs scripts/setup.sh's packages and ../shared/data.
 #   scripts/tsan_viewer.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
 volume=../shared/data/sim/neghip.slc
 [ -e "$volume" ] || { echo "tsan: $volume is missing (see ../shared/data/README.md)" >&2; exit 1; }
 dir=build-tsan
-cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
+cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
       -DCMAKE_CXX_FLAGS="-fsanitize=thread -O1 -g1" -DCMAKE_EXE_LINKER_FLAGS=-fsanitize=thread \
       -DVISTF_BUILD_TESTS=OFF -DVISTF_BUILD_FUZZERS=OFF >/dev/null
 cmake --build "$dir" --target vistf vistf-viewer
@@ -34,7 +35,7 @@ export OMP_NUM_THREADS=1 VK_DRIVER_FILES=/usr/share/vulkan/icd.d/lvp_icd.x86_64.
 actions='{"open": "'"$out"'/s.json"}, {"set": {"name": "iterations", "value": 4}}, {"run": "auto-tf"}'
 for i in $(seq 0 23); do
   actions="$actions, {\"cluster-toggle\": $((1 + i % 5))}, {\"set\": {\"name\": \"overview-alpha\", \"value\": 0.$((i % 5))}}"
-  actions="$actions, {\"set\": {\"name\": \"rules-k\", \"value\": $((i % 10))}}, {\"set\": {\"name\": \"show-clusters\", \"value\": $([ $((i % 3)) = 0 ] && echo false || echo true)}}"
+  actions="$actions, {\"set\": {\"name\": \"show-clusters\", \"value\": $([ $((i % 3)) = 0 ] && echo false || echo true)}}"
 done
 echo "[$actions, {\"wait\": \"auto-tf\"}, {\"expect\": {\"status\": \"auto TF done\"}}]" > "$out/race.json"
 

@@ -150,7 +150,7 @@ TEST(Cli, TheDicomDecodersOwnTextShowsOnlyUnderVerbose) {
     const std::string file = "'" + test::corpus("bad/dicom_gdcm_prints").string() + "'";
     const auto plain = run_vistf("info " + file);
     EXPECT_EQ(plain.code, 3) << plain.err;
-    EXPECT_NE(plain.err.find("dicom_gdcm_prints/slice1.dcm: cannot decode pixel data"), std::string::npos) << plain.err;
+    EXPECT_NE(plain.err.find("dicom_gdcm_prints/jpeg_bad_marker.dcm: cannot decode pixel data"), std::string::npos) << plain.err;
     EXPECT_EQ(std::count(plain.err.begin(), plain.err.end(), '\n'), 1) << plain.err;
     const auto verbose = run_vistf("--verbose info " + file);
     EXPECT_EQ(verbose.code, 3) << verbose.err;

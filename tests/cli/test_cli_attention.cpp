@@ -17,7 +17,7 @@ using test::run_vistf;
 namespace {
 
 using test::q;
-std::filesystem::path osie(const std::string& f) { return test::shared_attention("osie/" + f); }
+using test::osie;
 
 /// Two 400 x 300 stimuli named as the fixture's IMAGE messages (a.png, b.png).
 void write_fixture_stimuli(const std::filesystem::path& dir) {
@@ -30,7 +30,7 @@ void write_fixture_stimuli(const std::filesystem::path& dir) {
     }
 }
 
-nlohmann::json report(const std::filesystem::path& p) { return nlohmann::json::parse(test::slurp(p)); }
+using test::read_json;
 
 }  // namespace
 
@@ -45,7 +45,7 @@ TEST(CliAttention, FixmapOfOsie1001MatchesTheReferenceAndReportsCounts) {
     double worst = 0;
     for (std::size_t i = 0; i < ref.size(); ++i) worst = std::max(worst, std::abs(ours.v[i] - ref.v[i]));
     EXPECT_LE(worst, 1e-3);
-    const auto j = report(dir / "r.json");
+    const auto j = read_json(dir / "r.json");
     EXPECT_EQ(j["fixations_read"], 1524);
     EXPECT_EQ(j["fixations_used"], 141);
     EXPECT_EQ(j["fixations_dropped"], 1383);
@@ -79,7 +79,7 @@ TEST(CliAttention, ScoreReproducesTheBenchmarkValues) {
                              q(osie("osie_fixations_1001-1011.csv")) + " --stimulus 1001.jpg --fixation-map " + q(osie("osie1001_fixmap_fc8.png")) +
                              " --seed 3 --report " + q(dir / "r.json"));
     ASSERT_EQ(r.code, 0) << r.err;
-    const auto m = report(dir / "r.json")["metrics"];
+    const auto m = read_json(dir / "r.json")["metrics"];
     EXPECT_NEAR(m["auc_judd"].get<double>(), 0.643022, 1e-5);
     EXPECT_NEAR(m["nss"].get<double>(), 0.361208, 1e-5);
     EXPECT_NEAR(m["cc"].get<double>(), 0.186307, 1e-5);
@@ -88,12 +88,12 @@ TEST(CliAttention, ScoreReproducesTheBenchmarkValues) {
     EXPECT_NEAR(m["auc_borji"].get<double>(), 0.586970, 0.01);
     EXPECT_NEAR(m["auc_shuffled"].get<double>(), 0.449801, 0.01);  // the other ten images' fixations
     EXPECT_TRUE(m.contains("ig"));
-    EXPECT_EQ(report(dir / "r.json")["other_stimuli"], 10);
+    EXPECT_EQ(read_json(dir / "r.json")["other_stimuli"], 10);
     // With the continuous map built from the fixations instead of the reference PNG.
     const auto r2 = run_vistf("attention score --saliency " + q(osie("osie1001_gbvs_ittikochmap_resized16.png")) + " --fixations " +
                               q(osie("osie_fixations_1001-1011.csv")) + " --image " + q(osie("1001.jpg")) + " --metrics cc,kl --report " + q(dir / "r2.json"));
     ASSERT_EQ(r2.code, 0) << r2.err;
-    const auto m2 = report(dir / "r2.json")["metrics"];
+    const auto m2 = read_json(dir / "r2.json")["metrics"];
     EXPECT_NEAR(m2["cc"].get<double>(), 0.186307, 1e-4);
     EXPECT_NEAR(m2["kl"].get<double>(), 1.187856, 1e-4);
     EXPECT_EQ(m2.size(), 2u);
@@ -105,11 +105,11 @@ TEST(CliAttention, SaliencyThenScoreOnOsie) {
     const auto r = run_vistf("attention saliency --image " + q(osie("1001.jpg")) + " -o " + q(dir / "sal.png") + " --conspicuity --report " + q(dir / "s.json"));
     ASSERT_EQ(r.code, 0) << r.err;
     for (const char* f : {"sal.png", "sal_intensity.png", "sal_color.png", "sal_orientation.png"}) EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
-    EXPECT_EQ(report(dir / "s.json")["fixations_read"], 0);
+    EXPECT_EQ(read_json(dir / "s.json")["fixations_read"], 0);
     const auto s = run_vistf("attention score --saliency " + q(dir / "sal.png") + " --fixations " + q(osie("osie_fixations_1001-1011.csv")) + " --image " +
                              q(osie("1001.jpg")) + " --metrics auc_judd,nss --report " + q(dir / "r.json"));
     ASSERT_EQ(s.code, 0) << s.err;
-    const auto m = report(dir / "r.json")["metrics"];
+    const auto m = read_json(dir / "r.json")["metrics"];
     EXPECT_GE(m["auc_judd"].get<double>(), 0.643022);  // no worse than GBVS's Itti-Koch map
     EXPECT_GE(m["nss"].get<double>(), 0.361208);
 }
@@ -123,7 +123,7 @@ TEST(CliAttention, EyelinkFixtureAoiAndRank) {
     const auto f = run_vistf("attention fixmap " + fix + " --image " + q(dir / "a.png") + " -o " + q(dir / "map.png") + " --report " + q(dir / "f.json"));
     ASSERT_EQ(f.code, 0) << f.err;
     EXPECT_NE(f.err.find("unknown event type \"FOO\""), std::string::npos) << f.err;  // warnings are shown
-    const auto fj = report(dir / "f.json");
+    const auto fj = read_json(dir / "f.json");
     EXPECT_EQ(fj["fixations_read"], 4);
     EXPECT_EQ(fj["fixations_used"], 1);
     EXPECT_EQ(fj["dropped_by_reason"]["outside_stimulus"], 1);
@@ -133,7 +133,7 @@ TEST(CliAttention, EyelinkFixtureAoiAndRank) {
 
     const auto a = run_vistf("attention aoi --map " + q(dir / "map.png") + " --aoi " + q(dir / "aoi.json") + " --report " + q(dir / "a.json"));
     ASSERT_EQ(a.code, 0) << a.err;
-    const auto aj = report(dir / "a.json");
+    const auto aj = read_json(dir / "a.json");
     // The one fixation sits at the stimulus centre: most attention there, little in the corner.
     EXPECT_GT(aj["aois"][0]["ap"].get<double>(), 10.0);
     EXPECT_LT(aj["aois"][1]["ap"].get<double>(), 0.1);
@@ -155,7 +155,7 @@ TEST(CliAttention, EyelinkFixtureAoiAndRank) {
             white += over.rgb[i] == 1.0f && over.rgb[i + 1] == 1.0f && over.rgb[i + 2] == 1.0f;
         }
     EXPECT_GT(white, 200u);  // a circle of radius 20 and a 40 x 40 square
-    const auto kj = report(dir / "k.json");
+    const auto kj = read_json(dir / "k.json");
     ASSERT_EQ(kj["ranking"].size(), 2u);
     EXPECT_EQ(kj["outputs"].size(), 4u);  // two overlays, the CSV and the Markdown
     EXPECT_EQ(kj["fixation_parameters"]["stimulus_scale"], 2);
@@ -179,7 +179,7 @@ TEST(CliAttention, RealEyelinkRecordingGivesAFixationMap) {
     const auto r = run_vistf("attention fixmap --fixations " + q(path) + " --image " + q(dir / "screen.png") + " --eye both -o " + q(dir / "map.png") +
                              " --weighting duration --report " + q(dir / "r.json"));
     ASSERT_EQ(r.code, 0) << r.err;
-    const auto j = report(dir / "r.json");
+    const auto j = read_json(dir / "r.json");
     EXPECT_EQ(j["fixations_read"], 18);
     EXPECT_EQ(j["per_eye"]["L"]["read"], 9);
     EXPECT_EQ(j["per_eye"]["R"]["read"], 9);

@@ -24,7 +24,7 @@ using test::q;
 
 void write_phantom(const std::filesystem::path& dir) { test::write_rules_phantom(dir); }
 
-nlohmann::json report(const std::filesystem::path& p) { return nlohmann::json::parse(test::slurp(p)); }
+using test::read_json;
 
 }  // namespace
 
@@ -35,7 +35,7 @@ TEST(CliRules, PhantomEndToEnd) {
     const auto learn = run_vistf("rules learn " + volume + " --labels " + labels + " --slices 12,19 --attributes int --window 3 -o " +
                                  q(dir / "r.json") + " --report " + q(dir / "lr.json"));
     ASSERT_EQ(learn.code, 0) << learn.err;
-    const auto lj = report(dir / "lr.json");
+    const auto lj = read_json(dir / "lr.json");
     for (const char* f : {"fitness_curve", "best_fitness", "selected_rules", "candidates", "target_samples", "other_samples", "learning_dice"})
         EXPECT_TRUE(lj.contains(f)) << f;
     for (const char* t : {"features", "ga", "total"}) EXPECT_TRUE(lj["timings_s"].contains(t)) << t;
@@ -49,7 +49,7 @@ TEST(CliRules, PhantomEndToEnd) {
     // The same seed learns the same rules.
     ASSERT_EQ(run_vistf("rules learn " + volume + " --labels " + labels + " --slices 12,19 --attributes int --window 3 -o " + q(dir / "r2.json") +
                         " --report " + q(dir / "lr2.json")).code, 0);
-    EXPECT_EQ(report(dir / "lr2.json")["selected_rules"], lj["selected_rules"]);
+    EXPECT_EQ(read_json(dir / "lr2.json")["selected_rules"], lj["selected_rules"]);
 
     // Applied with the labels: Dice over all slices, beside the interval baseline.
     for (const char* mode : {"thesis", "learned"}) {
@@ -57,7 +57,7 @@ TEST(CliRules, PhantomEndToEnd) {
         const auto apply = run_vistf("rules apply " + volume + " --rules " + q(dir / "r.json") + " --labels " + labels + " --slices 12,19 --refine " + mode +
                                      " -o " + q(out) + " --render " + q(dir / (std::string(mode) + ".png")) + " --size 64x64 --report " + q(dir / "ar.json"));
         ASSERT_EQ(apply.code, 0) << apply.err;
-        const auto aj = report(dir / "ar.json");
+        const auto aj = read_json(dir / "ar.json");
         // A small ball: the window's reach blurs its edge, which the learned refinement undoes.
         EXPECT_GT(aj["dice"].get<double>(), std::string(mode) == "thesis" ? 0.85 : 0.95) << mode;
         for (const char* f : {"precision", "recall", "threshold", "sel2d", "baseline"}) EXPECT_TRUE(aj.contains(f)) << f;
@@ -71,7 +71,7 @@ TEST(CliRules, PhantomEndToEnd) {
     // As a template on a volume without labels: the template's threshold, the largest component.
     const auto bare = run_vistf("rules apply " + volume + " --rules " + q(dir / "r.json") + " -o " + q(dir / "bare.nii") + " --report " + q(dir / "br.json"));
     ASSERT_EQ(bare.code, 0) << bare.err;
-    const auto bj = report(dir / "br.json");
+    const auto bj = read_json(dir / "br.json");
     EXPECT_FALSE(bj.contains("dice"));
     const Volume a = io::read_volume(dir / "bare.nii"), b = io::read_volume(dir / "thesis.nii.gz");
     std::size_t both = 0, either = 0;
@@ -131,5 +131,5 @@ TEST(CliRules, Brain1TumourFromTwoSlices) {
     const auto apply = run_vistf("--quiet rules apply " + q(image) + " --rules " + q(dir / "r.json") + " --labels " + q(label) + " --slices 15,16 -o " +
                                  q(dir / "t.nii.gz") + " --report " + q(dir / "a.json"));
     ASSERT_EQ(apply.code, 0) << apply.err;
-    EXPECT_GE(report(dir / "a.json")["dice"].get<double>(), 0.55);
+    EXPECT_GE(read_json(dir / "a.json")["dice"].get<double>(), 0.55);
 }

@@ -365,7 +365,7 @@ def bads():
     # GDCM prints its own complaint to stderr and the decode fails, in every build of vistf
     # (the library's code, not ours, decides), so the test of --verbose has text to show.
     os.makedirs(os.path.join(BAD, "dicom_gdcm_prints"), exist_ok=True)
-    write(os.path.join(BAD, "dicom_gdcm_prints"), "slice1.dcm", dicom_slice(0, VALUES[:12], jpeg_stream=b"\xff\xd8\xff\x5a" + b"\x5a" * 52))
+    write(os.path.join(BAD, "dicom_gdcm_prints"), "jpeg_bad_marker.dcm", dicom_slice(0, VALUES[:12], jpeg_stream=b"\xff\xd8\xff\x5a" + b"\x5a" * 52))
     EXPECTED["dicom_gdcm_prints"] = "cannot decode pixel data"
     # A libFuzzer find: the length of (0002,0001) says 4 GiB, and GDCM allocated (and touched)
     # all of it for this 266-byte file; the decoder's memory is now bounded.

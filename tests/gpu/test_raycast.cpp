@@ -229,6 +229,51 @@ TEST_F(GpuTest, OpacityMultiplierHookScalesOpacity) {
     EXPECT_TRUE(test::images_match("raycast_multiplier", gpu.width, gpu.height, gpu.to_rgba8(), cpu.to_rgba8(), reference_tolerance()));
 }
 
+// Hooks given beside the volume (RenderHooks, as the viewer does so that a job can share the
+// volume) render exactly what the same hooks inside VolumeRenderData render; a hook of the
+// wrong size is refused, naming it.
+TEST_F(GpuTest, HooksBesideTheVolumeRenderAsHooksInIt) {
+    const Volume v = test::sphere_phantom();
+    const VolumeRenderData plain = prepare_volume(v);
+    LabelHook labels;
+    labels.ids.resize(v.voxel_count());
+    std::vector<float> m(v.voxel_count());
+    for (std::size_t z = 0; z < v.dims[2]; ++z)
+        for (std::size_t y = 0; y < v.dims[1]; ++y)
+            for (std::size_t x = 0; x < v.dims[0]; ++x) {
+                labels.ids[v.index(x, y, z)] = x < v.dims[0] / 2 ? 1 : 2;
+                m[v.index(x, y, z)] = y < v.dims[1] / 2 ? 0.5f : 2.0f;
+            }
+    labels.rgba = {{0, 0, 0, 0}, {1, 0, 0, 0.3f}, {0, 1, 0, 0.6f}};
+    labels.replace = false;  // modulate: the TF and both hooks all show
+    VolumeRenderData with = plain;
+    with.labels = labels;
+    with.opacity_multiplier = m;
+    const TfRenderData tfd = prepare_tf(*find_preset("ct-bone"), plain, small_settings().step);
+    const RenderSettings s = small_settings();
+    const Camera cam = make_camera(CameraSpec{}, plain.extent);
+    GpuRenderer inside(ctx(), with);
+    inside.set_transfer_function(tfd);
+    const RgbaImage a = inside.render(make_render_params(cam, s, with, tfd));
+    const DeviceVolume device(ctx(), plain);
+    const RenderHooks hooks{&labels, &m};
+    GpuRenderer beside(device, hooks);
+    beside.set_transfer_function(tfd);
+    const RgbaImage b = beside.render(make_render_params(cam, s, plain, tfd, hooks));
+    EXPECT_EQ(make_render_params(cam, s, plain, tfd, hooks).flags, make_render_params(cam, s, with, tfd).flags);
+    EXPECT_EQ(a.rgba, b.rgba);
+    GpuRenderer none(device);
+    none.set_transfer_function(tfd);
+    EXPECT_NE(none.render(make_render_params(cam, s, plain, tfd)).rgba, b.rgba) << "the hooks change the picture";
+    std::vector<float> short_m(m.begin(), m.end() - 1);
+    try {
+        GpuRenderer bad(device, RenderHooks{nullptr, &short_m});
+        ADD_FAILURE() << "a multiplier of the wrong size was taken";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("opacity multiplier"), std::string::npos) << e.what();
+    }
+}
+
 TEST_F(GpuTest, NewTfAndImageSizesKeepThePipelines) {
     // A viewer changes the TF resolution and the window size all the time: descriptor sets are
     // made anew from an arena, the compiled pipelines stay, and the images stay right.

@@ -58,4 +58,6 @@ inline bool shared_data_required() {
 
 namespace vistf::test {
 inline std::filesystem::path shared_attention(const std::string& rel) { return shared_root() / "attention" / rel; }
+/// A file of the OSIE eye-tracking set in ../shared/attention/osie.
+inline std::filesystem::path osie(const std::string& file) { return shared_attention("osie/" + file); }
 }  // namespace vistf::test

@@ -8,6 +8,8 @@
 #include <string>
 #include <sys/wait.h>
 
+#include <nlohmann/json.hpp>
+
 namespace vistf::test {
 
 struct CliResult {
@@ -21,6 +23,9 @@ inline std::string slurp(const std::filesystem::path& p) {
     s << f.rdbuf();
     return s.str();
 }
+
+/// The JSON file `p` (a --report), parsed.
+inline nlohmann::json read_json(const std::filesystem::path& p) { return nlohmann::json::parse(slurp(p)); }
 
 /// `p` in single quotes, as one shell word.
 inline std::string q(const std::filesystem::path& p) { return "'" + p.string() + "'"; }

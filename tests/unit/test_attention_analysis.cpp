@@ -16,7 +16,7 @@ using namespace vistf::attention;
 
 namespace {
 
-std::filesystem::path osie(const std::string& f) { return test::shared_attention("osie/" + f); }
+using test::osie;
 
 AttentionParams osie_params(const std::string& stimulus) {
     AttentionParams p;

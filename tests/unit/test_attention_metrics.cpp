@@ -17,7 +17,7 @@ using namespace vistf::attention;
 
 namespace {
 
-std::filesystem::path osie(const std::string& f) { return test::shared_attention("osie/" + f); }
+using test::osie;
 
 SelectedFixations osie_fixations(const std::string& image) {
     const auto rec = io::read_fixation_csv(osie("osie_fixations_1001-1011.csv"));

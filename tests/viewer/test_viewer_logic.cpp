@@ -73,14 +73,15 @@ TEST(ViewerScript, SettingsTakeTheRangesThePanelsOffer) {
         ASSERT_FALSE(scripts.empty()) << name << " is neither a setting nor an action's field";
         const auto with = [](std::string s, double v) {
             std::ostringstream o;
+            o.precision(17);  // the ends exactly
             o << v;
             return s.replace(s.find('V'), 1, o.str());
         };
         for (const auto& script : scripts) {
-            EXPECT_EQ(script_error(with(script, r.min)), "") << script;
-            EXPECT_EQ(script_error(with(script, r.max)), "") << script;
-            const double past = r.max + std::max(1.0, std::abs(r.max));
-            EXPECT_NE(script_error(with(script, past)).find("takes a number in"), std::string::npos) << name << ": " << with(script, past);
+            EXPECT_EQ(script_error(with(script, r.min)), "") << with(script, r.min);
+            EXPECT_EQ(script_error(with(script, r.max)), "") << with(script, r.max);
+            for (const double past : {r.max + std::max(1.0, std::abs(r.max)), r.min - std::max(1.0, std::abs(r.min))})
+                EXPECT_NE(script_error(with(script, past)).find("takes a number in"), std::string::npos) << name << ": " << with(script, past);
         }
     }
     EXPECT_NE(script_error(R"([{"set": {"name": "rules-k", "value": 50}}])").find("\"rules-k\" takes a number in 0..10"), std::string::npos);

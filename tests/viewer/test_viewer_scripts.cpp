@@ -73,7 +73,8 @@ CliResult run_viewer(const std::filesystem::path& dir, const std::string& script
     return run_command(dir, "VISTF_VALIDATION=1 xvfb-run -a -s '-screen 0 1600x1000x24' '" + std::string(VISTF_VIEWER) + "' --script '" + path.string() + "' " + extra);
 }
 
-std::string q(const std::filesystem::path& p) { return "\"" + p.string() + "\""; }
+/// `p` as a JSON string in a script.
+std::string json_str(const std::filesystem::path& p) { return "\"" + p.string() + "\""; }
 
 /// A loose comparison of a screenshot's views (right of the panel) with a golden one under
 /// assets/golden/viewer (lavapipe draws the same pixels each run). VISTF_UPDATE_GOLDEN=1
@@ -98,7 +99,7 @@ TEST(Viewer, OpensAVolumeAndShowsPanelViewAndSlices) {
     VISTF_REQUIRE_SHARED(vol);
     const auto dir = scratch_dir();
     const auto shot = dir / "shot.png";
-    const auto r = run_viewer(dir, "[{\"open\": " + q(vol) + "}, {\"expect\": {\"error\": false}}, {\"screenshot\": " + q(shot) + "}]");
+    const auto r = run_viewer(dir, "[{\"open\": " + json_str(vol) + "}, {\"expect\": {\"error\": false}}, {\"screenshot\": " + json_str(shot) + "}]");
     ASSERT_EQ(r.code, 0) << r.err;
     const Shot s = read_shot(shot);
     ASSERT_EQ(s.width, 1000u);
@@ -121,8 +122,8 @@ TEST(Viewer, TheViewChangesWhenTheCameraMovesAndThePanelDoesNot) {
     VISTF_REQUIRE_SHARED(vol);
     const auto dir = scratch_dir();
     const auto a = dir / "a.png", b = dir / "b.png", c = dir / "c.png";
-    const auto r = run_viewer(dir, "[{\"open\": " + q(vol) + "}, {\"screenshot\": " + q(a) + "}, {\"drag\": {\"dx\": 150, \"dy\": 40}}, {\"screenshot\": " +
-                                       q(b) + "}, {\"camera\": {\"view\": \"+x\"}}, {\"scroll\": 3}, {\"screenshot\": " + q(c) + "}]");
+    const auto r = run_viewer(dir, "[{\"open\": " + json_str(vol) + "}, {\"screenshot\": " + json_str(a) + "}, {\"drag\": {\"dx\": 150, \"dy\": 40}}, {\"screenshot\": " +
+                                       json_str(b) + "}, {\"camera\": {\"view\": \"+x\"}}, {\"scroll\": 3}, {\"screenshot\": " + json_str(c) + "}]");
     ASSERT_EQ(r.code, 0) << r.err;
     const Shot sa = read_shot(a), sb = read_shot(b), sc = read_shot(c);
     const std::uint32_t view_h = 700 - std::min((1000u - kPanel) / 3, 700u / 3);
@@ -139,9 +140,9 @@ TEST(Viewer, RunsAutoTfFromItsPanelWithProgressAndShowsTheSegmentedHistogram) {
     VISTF_REQUIRE_SHARED(vol);
     const auto dir = scratch_dir();
     const auto before = dir / "before.png", after = dir / "after.png", tf = dir / "tf.json";
-    const auto r = run_viewer(dir, "[{\"open\": " + q(vol) + "}, {\"panel\": \"auto-tf\"}, {\"set\": {\"name\": \"iterations\", \"value\": 3}}, {\"screenshot\": " +
-                                       q(before) + "}, {\"run\": \"auto-tf\"}, {\"wait\": \"auto-tf\"}, {\"expect\": {\"status\": \"auto TF done: D_JS\"}}, "
-                                       "{\"save-tf\": " + q(tf) + "}, {\"screenshot\": " + q(after) + "}]");
+    const auto r = run_viewer(dir, "[{\"open\": " + json_str(vol) + "}, {\"panel\": \"auto-tf\"}, {\"set\": {\"name\": \"iterations\", \"value\": 3}}, {\"screenshot\": " +
+                                       json_str(before) + "}, {\"run\": \"auto-tf\"}, {\"wait\": \"auto-tf\"}, {\"expect\": {\"status\": \"auto TF done: D_JS\"}}, "
+                                       "{\"save-tf\": " + json_str(tf) + "}, {\"screenshot\": " + json_str(after) + "}]");
     ASSERT_EQ(r.code, 0) << r.err;
     const Shot sb = read_shot(before), sa = read_shot(after);
     const std::uint32_t view_h = 700 - std::min((1000u - kPanel) / 3, 700u / 3);
@@ -159,9 +160,9 @@ TEST(Viewer, AutoTfKeepsNewtonsTfWhenTheOpacityLevelIsNotRaised) {
     VISTF_REQUIRE_SHARED(vol);
     const auto dir = scratch_dir();
     const auto tf = dir / "tf.json";
-    const auto r = run_viewer(dir, "[{\"open\": " + q(vol) + "}, {\"panel\": \"auto-tf\"}, {\"set\": {\"name\": \"iterations\", \"value\": 2}}, "
+    const auto r = run_viewer(dir, "[{\"open\": " + json_str(vol) + "}, {\"panel\": \"auto-tf\"}, {\"set\": {\"name\": \"iterations\", \"value\": 2}}, "
                                    "{\"set\": {\"name\": \"raise-opacity\", \"value\": false}}, {\"run\": \"auto-tf\"}, {\"wait\": \"auto-tf\"}, "
-                                   "{\"expect\": {\"status\": \"opacity scale 1.00\"}}, {\"save-tf\": " + q(tf) + "}]");
+                                   "{\"expect\": {\"status\": \"opacity scale 1.00\"}}, {\"save-tf\": " + json_str(tf) + "}]");
     ASSERT_EQ(r.code, 0) << r.err;
     const TransferFunction saved = load_transfer_function(tf);
     EXPECT_EQ(saved.provenance["parameters"]["opacity_scale"], 1.0);
@@ -175,11 +176,11 @@ TEST(Viewer, TheTfEditorDrawsWidgetsAndCurvesOverTheHistogramAndSavesThem) {
     VISTF_REQUIRE_SHARED(vol);
     const auto dir = scratch_dir();
     const auto a = dir / "a.png", b = dir / "b.png", c = dir / "c.png", d = dir / "d.png", widgets = dir / "widgets.json", curve = dir / "curve.json";
-    const auto r = run_viewer(dir, "[{\"open\": " + q(vol) + "}, {\"panel\": \"tf\"}, {\"screenshot\": " + q(a) + "}, "
+    const auto r = run_viewer(dir, "[{\"open\": " + json_str(vol) + "}, {\"panel\": \"tf\"}, {\"screenshot\": " + json_str(a) + "}, "
                                    "{\"tf-widget\": {\"shape\": \"gaussian\", \"centre\": [0.5, 0.3], \"half_size\": [0.12, 0.25], \"rgba\": [1, 0.6, 0.3, 0.6]}}, "
-                                   "{\"screenshot\": " + q(b) + "}, {\"tf-drag\": {\"from\": [0.5, 0.3], \"to\": [0.3, 0.3]}}, {\"save-tf\": " + q(widgets) + "}, "
-                                   "{\"screenshot\": " + q(c) + "}, {\"tf-curve\": true}, {\"tf-click\": [0.4, 0.5]}, {\"save-tf\": " + q(curve) + "}, "
-                                   "{\"screenshot\": " + q(d) + "}]");
+                                   "{\"screenshot\": " + json_str(b) + "}, {\"tf-drag\": {\"from\": [0.5, 0.3], \"to\": [0.3, 0.3]}}, {\"save-tf\": " + json_str(widgets) + "}, "
+                                   "{\"screenshot\": " + json_str(c) + "}, {\"tf-curve\": true}, {\"tf-click\": [0.4, 0.5]}, {\"save-tf\": " + json_str(curve) + "}, "
+                                   "{\"screenshot\": " + json_str(d) + "}]");
     ASSERT_EQ(r.code, 0) << r.err;
     const Shot sa = read_shot(a), sb = read_shot(b), sc = read_shot(c), sd = read_shot(d);
     const std::uint32_t view_h = 700 - std::min((1000u - kPanel) / 3, 700u / 3);
@@ -207,17 +208,17 @@ TEST(Viewer, OpensAClusteringSessionAndShowsOrHidesItsClusters) {
     const auto made = run_vistf("--quiet cluster '" + vol.string() + "' -o '" + session.string() + "' --som 16 --clusters 5 --sample 0.2");
     ASSERT_EQ(made.code, 0) << made.err;
     const auto all = dir / "all.png", some = dir / "some.png", tf = dir / "tf.png", fused = dir / "fused.png", umatrix = dir / "umatrix.png";
-    const auto r = run_viewer(dir, "[{\"open\": " + q(session) + "}, {\"expect\": {\"status\": \"5 clusters\"}}, {\"screenshot\": " + q(all) + "}, "
+    const auto r = run_viewer(dir, "[{\"open\": " + json_str(session) + "}, {\"expect\": {\"status\": \"5 clusters\"}}, {\"screenshot\": " + json_str(all) + "}, "
                                    "{\"cluster-toggle\": 1}, {\"cluster-toggle\": 2}, {\"cluster-toggle\": 3}, {\"set\": {\"name\": \"overview-alpha\", \"value\": 0.3}}, "
-                                   "{\"screenshot\": " + q(some) + "}, {\"cluster-weight\": {\"cluster\": 4, \"weight\": 3}}, {\"expect\": {\"status\": \"weighting cluster 4\"}}, "
+                                   "{\"screenshot\": " + json_str(some) + "}, {\"cluster-weight\": {\"cluster\": 4, \"weight\": 3}}, {\"expect\": {\"status\": \"weighting cluster 4\"}}, "
                                    "{\"wait\": \"clusters\"}, {\"expect\": {\"status\": \"moved\"}}, "
                                    "{\"cluster-save\": \"bright\"}, {\"wait\": \"clusters\"}, {\"expect\": {\"status\": \"saved structure\"}}, "
                                    "{\"cluster-toggle\": 4}, {\"cluster-save\": \"one\"}, {\"wait\": \"clusters\"}, "
                                    "{\"cluster-recolour\": {\"name\": \"one\", \"rgb\": [0, 1, 0], \"opacity\": 0.5}}, "
                                    "{\"cluster-rename\": {\"from\": \"bright\", \"to\": \"shell\"}}, {\"expect\": {\"error\": false}}, "
-                                   "{\"cluster-fuse\": [\"shell\", \"one\"]}, {\"screenshot\": " + q(fused) + "}, "
-                                   "{\"set\": {\"name\": \"show-clusters\", \"value\": false}}, {\"screenshot\": " + q(tf) + "}, "
-                                   "{\"set\": {\"name\": \"som-u-matrix\", \"value\": true}}, {\"screenshot\": " + q(umatrix) + "}]");
+                                   "{\"cluster-fuse\": [\"shell\", \"one\"]}, {\"screenshot\": " + json_str(fused) + "}, "
+                                   "{\"set\": {\"name\": \"show-clusters\", \"value\": false}}, {\"screenshot\": " + json_str(tf) + "}, "
+                                   "{\"set\": {\"name\": \"som-u-matrix\", \"value\": true}}, {\"screenshot\": " + json_str(umatrix) + "}]");
     ASSERT_EQ(r.code, 0) << r.err;
     const Shot sa = read_shot(all), ss = read_shot(some), st = read_shot(tf);
     const std::uint32_t view_h = 700 - std::min((1000u - kPanel) / 3, 700u / 3);
@@ -253,10 +254,10 @@ TEST(Viewer, ComparesTheSixVariantsAndShowsTheOneChosen) {
     const auto dir = scratch_dir();
     const auto vol = corpus("good/sform.nii");
     const auto before = dir / "before.png", after = dir / "after.png", tf = dir / "gmag.json";
-    const auto r = run_viewer(dir, "[{\"open\": " + q(vol) + "}, {\"panel\": \"auto-tf\"}, {\"set\": {\"name\": \"iterations\", \"value\": 2}}, "
-                                   "{\"screenshot\": " + q(before) + "}, {\"run\": \"compare\"}, {\"wait\": \"auto-tf\"}, "
+    const auto r = run_viewer(dir, "[{\"open\": " + json_str(vol) + "}, {\"panel\": \"auto-tf\"}, {\"set\": {\"name\": \"iterations\", \"value\": 2}}, "
+                                   "{\"screenshot\": " + json_str(before) + "}, {\"run\": \"compare\"}, {\"wait\": \"auto-tf\"}, "
                                    "{\"expect\": {\"status\": \"compared the six variants\"}}, {\"use-variant\": \"gmag\"}, "
-                                   "{\"expect\": {\"status\": \"auto TF (gmag)\"}}, {\"save-tf\": " + q(tf) + "}, {\"screenshot\": " + q(after) + "}]");
+                                   "{\"expect\": {\"status\": \"auto TF (gmag)\"}}, {\"save-tf\": " + json_str(tf) + "}, {\"screenshot\": " + json_str(after) + "}]");
     ASSERT_EQ(r.code, 0) << r.err;
     const Shot sb = read_shot(before), sa = read_shot(after);
     EXPECT_GT(sa.diff(sb, 0, 0, kPanel, 700), 3.0) << "the panel shows neither the variants nor their sheet";
@@ -273,16 +274,16 @@ TEST(Viewer, LearnsRulesFromPaintedSlicesAndEnhancesWhatTheyFind) {
     // Layout at 1000 x 700: the axial slice view is the first of the strip under the 3-D view.
     const std::uint32_t strip = std::min((1000u - kPanel) / 3, 700u / 3), view_h = 700 - strip;
     const std::uint32_t cx = kPanel + (1000 - kPanel) / 6, cy = view_h + strip / 2;  // its centre: the ball's
-    const auto r = run_viewer(dir, "[{\"open\": " + q(dir / "p.nhdr") + "}, {\"panel\": \"rules\"}, {\"set\": {\"name\": \"rules-learn-unknown\", \"value\": 1}}]");
+    const auto r = run_viewer(dir, "[{\"open\": " + json_str(dir / "p.nhdr") + "}, {\"panel\": \"rules\"}, {\"set\": {\"name\": \"rules-learn-unknown\", \"value\": 1}}]");
     EXPECT_NE(r.code, 0);  // an unknown setting fails before any window
-    const auto run = run_viewer(dir, "[{\"open\": " + q(dir / "p.nhdr") + "}, {\"panel\": \"rules\"}, {\"rules-learn\": true}, {\"expect\": {\"error\": true}}, "
-                                     "{\"screenshot\": " + q(plain) + "}, "
+    const auto run = run_viewer(dir, "[{\"open\": " + json_str(dir / "p.nhdr") + "}, {\"panel\": \"rules\"}, {\"rules-learn\": true}, {\"expect\": {\"error\": true}}, "
+                                     "{\"screenshot\": " + json_str(plain) + "}, "
                                      "{\"rules-paint\": {\"slice\": 12, \"at\": [15.5, 15.5], \"radius\": 5.5}}, "
                                      "{\"rules-paint\": {\"slice\": 19, \"at\": [15.5, 15.5], \"radius\": 5.5}}, "
                                      "{\"set\": {\"name\": \"slice-z\", \"value\": 16}}, {\"set\": {\"name\": \"rules-brush\", \"value\": 6.5}}, {\"rules-click\": [" + std::to_string(cx) + ", " + std::to_string(cy) + "]}, "
-                                     "{\"screenshot\": " + q(painted) + "}, {\"rules-learn\": true}, {\"wait\": \"rules\"}, {\"expect\": {\"status\": \"find\"}}, "
-                                     "{\"set\": {\"name\": \"rules-k\", \"value\": 4}}, {\"rules-save\": " + q(rules) + "}, {\"expect\": {\"error\": false}}, "
-                                     "{\"screenshot\": " + q(enhanced) + "}, {\"rules-load\": " + q(rules) + "}, {\"wait\": \"rules\"}, {\"expect\": {\"status\": \"find\"}}]");
+                                     "{\"screenshot\": " + json_str(painted) + "}, {\"rules-learn\": true}, {\"wait\": \"rules\"}, {\"expect\": {\"status\": \"find\"}}, "
+                                     "{\"set\": {\"name\": \"rules-k\", \"value\": 4}}, {\"rules-save\": " + json_str(rules) + "}, {\"expect\": {\"error\": false}}, "
+                                     "{\"screenshot\": " + json_str(enhanced) + "}, {\"rules-load\": " + json_str(rules) + "}, {\"wait\": \"rules\"}, {\"expect\": {\"status\": \"find\"}}]");
     ASSERT_EQ(run.code, 0) << run.err;
     const Shot sp = read_shot(plain), sq = read_shot(painted), se = read_shot(enhanced);
     // The brush tints the axial slice red where it painted: the click at its centre, on slice 16.
@@ -308,12 +309,12 @@ TEST(Viewer, ShowsFixationsOverTheStimulusWithTheAoisAndQ) {
     const auto aoi = dir / "aoi.json";
     std::ofstream(aoi) << R"({"aois": [{"name": "centre", "importance": 1, "circle": [400, 300, 120]}]})";
     const auto shot = dir / "shot.png";
-    const std::string fix = q(osie / "osie_fixations_1001-1011.csv");
+    const std::string fix = json_str(osie / "osie_fixations_1001-1011.csv");
     // First without an image or a volume (an error in the window), then on 1001.jpg.
     const auto r = run_viewer(dir, "[{\"panel\": \"attention\"}, {\"attention\": {\"fixations\": [" + fix + "]}}, {\"expect\": {\"error\": true}}, "
-                                   "{\"attention\": {\"fixations\": [" + fix + "], \"image\": " + q(osie / "1001.jpg") + ", \"aoi\": " + q(aoi) + "}}, "
+                                   "{\"attention\": {\"fixations\": [" + fix + "], \"image\": " + json_str(osie / "1001.jpg") + ", \"aoi\": " + json_str(aoi) + "}}, "
                                    "{\"expect\": {\"error\": false}}, {\"expect\": {\"status\": \"centre\"}}, {\"expect\": {\"status\": \"141 fixations, 15 participants\"}}, "
-                                   "{\"screenshot\": " + q(shot) + "}]");
+                                   "{\"screenshot\": " + json_str(shot) + "}]");
     ASSERT_EQ(r.code, 0) << r.err;
     const Shot s = read_shot(shot);
     // The 3-D view's place shows the photograph with the map over it: hot (red) where people
@@ -335,9 +336,9 @@ TEST(Viewer, ABadFileIsReportedInTheWindowAndTheViewerCarriesOn) {
     const auto dir = scratch_dir();
     const auto shot = dir / "shot.png";
     const auto bad = corpus("bad/empty.nii");
-    const auto r = run_viewer(dir, "[{\"open\": " + q(bad) + "}, {\"expect\": {\"error\": true}}, {\"expect\": {\"status\": \"empty.nii\"}}, "
-                                   "{\"open\": " + q(dir / "missing.nii") + "}, {\"expect\": {\"status\": \"missing.nii\"}}, {\"tf\": \"no-such-preset\"}, "
-                                   "{\"expect\": {\"error\": true}}, {\"screenshot\": " + q(shot) + "}]");
+    const auto r = run_viewer(dir, "[{\"open\": " + json_str(bad) + "}, {\"expect\": {\"error\": true}}, {\"expect\": {\"status\": \"empty.nii\"}}, "
+                                   "{\"open\": " + json_str(dir / "missing.nii") + "}, {\"expect\": {\"status\": \"missing.nii\"}}, {\"tf\": \"no-such-preset\"}, "
+                                   "{\"expect\": {\"error\": true}}, {\"screenshot\": " + json_str(shot) + "}]");
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_NE(r.err.find("empty.nii"), std::string::npos) << r.err;
     EXPECT_TRUE(std::filesystem::exists(shot));
@@ -349,8 +350,8 @@ TEST(Viewer, ResizingRecreatesTheSwapchainAndClosingCancelsWork) {
     VISTF_REQUIRE_SHARED(vol);
     const auto dir = scratch_dir();
     const auto small = dir / "small.png", big = dir / "big.png";
-    const auto r = run_viewer(dir, "[{\"open\": " + q(vol) + "}, {\"resize\": [800, 600]}, {\"screenshot\": " + q(small) + "}, {\"resize\": [1200, 800]}, "
-                                   "{\"screenshot\": " + q(big) + "}, {\"set\": {\"name\": \"iterations\", \"value\": 50}}, {\"run\": \"auto-tf\"}, "
+    const auto r = run_viewer(dir, "[{\"open\": " + json_str(vol) + "}, {\"resize\": [800, 600]}, {\"screenshot\": " + json_str(small) + "}, {\"resize\": [1200, 800]}, "
+                                   "{\"screenshot\": " + json_str(big) + "}, {\"set\": {\"name\": \"iterations\", \"value\": 50}}, {\"run\": \"auto-tf\"}, "
                                    "{\"frames\": 2}, {\"close\": true}]");
     ASSERT_EQ(r.code, 0) << r.err;
     // 50 Newton iterations take far longer than two frames: the close must have cut them off
@@ -379,9 +380,11 @@ TEST(Viewer, ScreenshotWithoutAScriptWritesTheShotAndExits) {
     const Shot s = read_shot(shot);
     EXPECT_EQ(s.width, 800u);
     EXPECT_GT(s.lit(kPanel, 0, 800, 400), 0.05) << "the 3-D view shows no volume";
+    // A structural check (Debian 12's validation layers do not flag the reuse hazard): the
+    // presenter keeps a present semaphore for each swapchain image.
     const auto frames = nlohmann::json::parse(slurp(log));
-    EXPECT_GE(frames["swapchain_images"].get<int>(), 2);
-    EXPECT_EQ(frames["present_semaphores"], frames["swapchain_images"]);
+    EXPECT_GE(frames.at("swapchain_images").get<int>(), 2);
+    EXPECT_EQ(frames.at("present_semaphores"), frames.at("swapchain_images"));
     const auto none = run_command(dir, viewer + "--screenshot '" + empty.string() + "'");
     ASSERT_EQ(none.code, 0) << "124 is the timeout: " << none.err;
     EXPECT_TRUE(std::filesystem::exists(empty));
@@ -400,30 +403,48 @@ TEST(Viewer, AnEditOfOneSessionIsNeverSavedIntoAnother) {
         ASSERT_EQ(made.code, 0) << made.err;
     }
     const std::string b_before = slurp(b);
-    const auto r = run_viewer(dir, "[{\"open\": " + q(a) + "}, {\"cluster-weight\": {\"cluster\": 1, \"weight\": 3}}, {\"open\": " + q(b) + "}, "
+    const auto r = run_viewer(dir, "[{\"open\": " + json_str(a) + "}, {\"cluster-weight\": {\"cluster\": 1, \"weight\": 3}}, {\"open\": " + json_str(b) + "}, "
                                    "{\"wait\": \"clusters\"}, {\"frames\": 3}, {\"expect\": {\"status\": \"4 clusters\"}}]");
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_EQ(load_session(b).centres.k, 4) << "A's clusters were saved into B's file";
     EXPECT_EQ(slurp(b), b_before) << "B's file was rewritten";
+    // Opening A again reads it afresh: the edit of the earlier opening is stale too.
+    const std::string a_before = slurp(a);
+    const auto again = run_viewer(dir, "[{\"open\": " + json_str(a) + "}, {\"cluster-weight\": {\"cluster\": 1, \"weight\": 3}}, {\"open\": " + json_str(a) + "}, "
+                                       "{\"wait\": \"clusters\"}, {\"frames\": 3}, {\"expect\": {\"status\": \"5 clusters\"}}]");
+    ASSERT_EQ(again.code, 0) << again.err;
+    EXPECT_EQ(slurp(a), a_before) << "the stale edit was written back";
 }
 
-// The clusters' labels change under the 3-D view while auto TF runs on its worker: the job
-// reads its own immutable data (ASan in CI, and scripts/tsan_viewer.sh under ThreadSanitizer,
-// catch a job reading what the view frees), and its TF is the TF's, not the labels'.
+// The clusters' labels change under the 3-D view while auto TF runs on its worker: the job's
+// TF must be the one the same run designs on the volume alone (lavapipe computes the same each
+// run), whatever the view shows meanwhile. The old race was on memory (the view reassigned the
+// labels the worker was uploading) and did not change this TF: ASan here, in CI, and
+// scripts/tsan_viewer.sh under ThreadSanitizer (which reports it on the old code) catch that.
 TEST(Viewer, TogglingClustersWhileAutoTfRunsLeavesTheJobAlone) {
     VISTF_REQUIRE_XVFB();
     const auto vol = shared_data("sim/neghip.slc");
     VISTF_REQUIRE_SHARED(vol);
     const auto dir = scratch_dir();
-    const auto session = dir / "s.json", tf = dir / "tf.json";
+    const auto session = dir / "s.json", calm = dir / "calm.json", busy = dir / "busy.json";
     const auto made = run_vistf("--quiet cluster '" + vol.string() + "' -o '" + session.string() + "' --som 16 --clusters 5 --sample 0.2");
     ASSERT_EQ(made.code, 0) << made.err;
+    // The same auto TF on the volume alone, and on the session's volume with its clusters shown
+    // (all but cluster 2) and toggled while the job runs.
+    const auto script = [&](const std::string& before, const std::string& during, const std::filesystem::path& tf) {
+        return "[" + before + "{\"set\": {\"name\": \"iterations\", \"value\": 4}}, {\"run\": \"auto-tf\"}, " + during +
+               "{\"wait\": \"auto-tf\"}, {\"expect\": {\"status\": \"auto TF done\"}}, {\"save-tf\": " + json_str(tf) + "}]";
+    };
     std::string toggles;
-    for (int i = 0; i < 12; ++i) toggles += "{\"cluster-toggle\": " + std::to_string(1 + i % 5) + "}, {\"set\": {\"name\": \"show-clusters\", \"value\": " + (i % 3 ? "true" : "false") + "}}, ";
-    const auto r = run_viewer(dir, "[{\"open\": " + q(session) + "}, {\"set\": {\"name\": \"iterations\", \"value\": 4}}, {\"run\": \"auto-tf\"}, " + toggles +
-                                   "{\"wait\": \"auto-tf\"}, {\"expect\": {\"status\": \"auto TF done\"}}, {\"save-tf\": " + q(tf) + "}]");
+    for (int i = 0; i < 12; ++i)
+        toggles += "{\"cluster-toggle\": " + std::to_string(1 + i % 5) + "}, {\"set\": {\"name\": \"show-clusters\", \"value\": " + (i % 3 ? "true" : "false") + "}}, ";
+    const auto quiet = run_viewer(dir, script("{\"open\": " + json_str(vol) + "}, ", "", calm));
+    ASSERT_EQ(quiet.code, 0) << quiet.err;
+    const auto r = run_viewer(dir, script("{\"open\": " + json_str(session) + "}, {\"cluster-toggle\": 2}, ", toggles, busy));
     ASSERT_EQ(r.code, 0) << r.err;
-    EXPECT_TRUE(load_transfer_function(tf).is_2d()) << "the job's TF";
+    const TransferFunction a = load_transfer_function(calm), b = load_transfer_function(busy);
+    ASSERT_FALSE(a.rgba.empty());
+    EXPECT_EQ(a.rgba, b.rgba) << "the labels shown during the job changed the TF it designed";
 }
 
 TEST(Viewer, AScriptWithATypoFailsBeforeAnyWindowOpens) {

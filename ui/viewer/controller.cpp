@@ -50,10 +50,11 @@ void App::open_session(const std::string& path) {
         if (!scene_->has_volume() || scene_->path() != session.input) return;  // its error is in the status
     }
     if (scene_->volume().dims != session.dims) throw InputError(session.input + ": its grid differs from the one " + path + " was made on");
-    if (state_.clusters.path != path) {  // an edit of the session open before is of no use now
-        cluster_job_.reset();
-        cluster_edit_.reset();
-    }
+    // A running edit belongs to the session as it was opened before (another file, or this one
+    // before it was read again): stop it, and any result of it is stale.
+    cluster_job_.reset();
+    cluster_edit_.reset();
+    ++sessions_opened_;
     begin_clusters(state_.clusters, std::move(session), path);
     apply_clusters();
     state_.force_open_panel = "clusters";
@@ -115,7 +116,7 @@ void App::edit_clusters(const std::optional<Requests::ClusterWeight>& weight, co
         // voxels' features on the GPU): the window keeps drawing the session as it was.
         auto edit = std::make_shared<ClusterEdit>();
         edit->session = *cv.session;
-        edit->session_path = cv.path;
+        edit->session_opened = sessions_opened_;
         edit->what = what;
         const gpu::Context* ctx = ctx_.get();
         const Volume* volume = &scene_->volume();
@@ -137,8 +138,8 @@ void App::collect_cluster_edit() {
         set_status(error.empty() ? "the clustering session was closed" : error, error != "cancelled");
         return;
     }
-    if (edit->session_path != cv.path) {  // another session opened meanwhile: never write this into its file
-        set_status("dropped an edit of " + edit->session_path + ": " + cv.path + " is open now", false);
+    if (edit->session_opened != sessions_opened_) {  // a session opened meanwhile: never write this into its file
+        set_status("dropped an edit of a clustering session opened before " + cv.path, false);
         return;
     }
     showing_errors([&] {

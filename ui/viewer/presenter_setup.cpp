@@ -197,7 +197,8 @@ void Presenter::Impl::create_swapchain() {
         framebuffers.emplace_back(device, vk::FramebufferCreateInfo{.renderPass = *render_pass, .attachmentCount = 1, .pAttachments = &v,
                                                                     .width = extent.width, .height = extent.height, .layers = 1});
     }
-    // Grown, never replaced: a present of the old swapchain may still wait on one of them.
+    // One per image, grown as needed. Reusing them for the new swapchain's images is safe
+    // because of the device.waitIdle() above: no present still waits on any of them.
     while (render_done.size() < images.size()) render_done.emplace_back(device, vk::SemaphoreCreateInfo{});
     if (imgui_ready) ImGui_ImplVulkan_SetMinImageCount(min_images);
     stale = false;

@@ -51,22 +51,34 @@ void Scene::upload(const Volume& volume) {
 RenderHooks Scene::hooks() const { return {labels_ ? &*labels_ : nullptr, multiplier_ ? &*multiplier_ : nullptr}; }
 
 void Scene::make_renderer() {
-    renderer_.reset();  // it uploaded the old hooks
-    renderer_ = std::make_unique<GpuRenderer>(*device_volume_, hooks());
-    tf_data_.reset();   // the new renderer needs the TF too
+    // Built aside: if it throws (a hook of the wrong size, no device memory), the old one stays.
+    auto renderer = std::make_unique<GpuRenderer>(*device_volume_, hooks());
+    renderer_ = std::move(renderer);
+    tf_data_.reset();  // the new renderer needs the TF too
 }
 
-// The hooks change beside the prepared volume, never in it: a job may be reading that.
+// The hooks change beside the prepared volume, never in it: a job may be reading that. On an
+// error the scene keeps the hooks and the renderer it had.
 void Scene::set_labels(std::optional<LabelHook> labels) {
     if (!render_data_) return;
-    labels_ = std::move(labels);
-    make_renderer();
+    std::swap(labels_, labels);
+    try {
+        make_renderer();
+    } catch (...) {
+        std::swap(labels_, labels);
+        throw;
+    }
 }
 
 void Scene::set_opacity_multiplier(std::optional<std::vector<float>> multiplier) {
     if (!render_data_) return;
-    multiplier_ = std::move(multiplier);
-    make_renderer();
+    std::swap(multiplier_, multiplier);
+    try {
+        make_renderer();
+    } catch (...) {
+        std::swap(multiplier_, multiplier);
+        throw;
+    }
 }
 
 const std::vector<float>& Scene::log_igm() {
