@@ -32,16 +32,23 @@ RuleVolume rule_volume(const gpu::Context& ctx, const Volume& volume, const Back
     return r;
 }
 
+void validate(const RuleLearnParams& p) {
+    validate(p.attributes);
+    validate(p.frequency);
+    validate(p.ga);
+    const std::size_t attributes = p.attributes.attributes.size();
+    if (attributes * static_cast<std::size_t>(p.frequency.value_bins) > 64)
+        throw InvalidParameter("value-bins", p.frequency.value_bins,
+                               "2.." + std::to_string(64 / std::max<std::size_t>(attributes, 1)) + " with " + std::to_string(attributes) +
+                                   " attributes (the rules hold at most 64 groups)");
+}
+
 LearnResult learn_rules(const gpu::Context& ctx, const Volume& volume, const SliceLabels& labels, const RuleLearnParams& p_in, const Progress& progress) {
     const auto start = Clock::now();
     RuleLearnParams p = p_in;
     p.frequency.axis = labels.axis;
-    validate(p.attributes);
-    validate(p.frequency);
-    validate(p.ga);
+    validate(p);
     if (labels.target.size() != volume.voxel_count()) throw std::invalid_argument("learn_rules: labels do not match the volume");
-    if (p.attributes.attributes.size() * static_cast<std::size_t>(p.frequency.value_bins) > 64)
-        throw InvalidParameter("value-bins", p.frequency.value_bins, "at most 64 / (number of attributes)");
     LearnResult r;
     auto t = Clock::now();
     double attribute_seconds = 0;

@@ -33,6 +33,10 @@ struct RuleLearnParams {
     GaParams ga;
 };
 
+/// Checks every part of `params`, and that the attributes' value bins make at most 64 groups
+/// (the rules' bit sets); throws InvalidParameter naming the option.
+void validate(const RuleLearnParams& params);
+
 /// What learning and applying both compute first.
 struct RuleVolume {
     std::vector<float> values;

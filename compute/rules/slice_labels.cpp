@@ -89,7 +89,10 @@ SliceLabels labels_from_pngs(const std::array<std::size_t, 3>& dims, int axis, s
     return l;
 }
 
-std::vector<std::size_t> slices_through_target(const std::vector<std::uint8_t>& target, const std::array<std::size_t, 3>& dims, int axis, const std::string& name) {
+namespace {
+
+// The first and last slice normal to `axis` holding a target voxel; lo > hi when there is none.
+std::pair<std::size_t, std::size_t> target_extent(const std::vector<std::uint8_t>& target, const std::array<std::size_t, 3>& dims, int axis) {
     std::size_t lo = dims[axis], hi = 0;
     for (std::size_t i = 0; i < target.size(); ++i)
         if (target[i]) {
@@ -97,6 +100,24 @@ std::vector<std::size_t> slices_through_target(const std::vector<std::uint8_t>& 
             lo = std::min(lo, c[axis]);
             hi = std::max(hi, c[axis]);
         }
+    return {lo, hi};
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> target_of(const Volume& mask, std::optional<double> target_value) {
+    std::vector<std::uint8_t> t(mask.voxel_count());
+    for (std::size_t i = 0; i < t.size(); ++i) t[i] = target_value ? mask.value(i) == *target_value : mask.value(i) != 0;
+    return t;
+}
+
+std::size_t middle_slice_of(const std::vector<std::uint8_t>& target, const std::array<std::size_t, 3>& dims, int axis) {
+    const auto [lo, hi] = target_extent(target, dims, axis);
+    return lo <= hi ? (lo + hi) / 2 : dims[axis] / 2;
+}
+
+std::vector<std::size_t> slices_through_target(const std::vector<std::uint8_t>& target, const std::array<std::size_t, 3>& dims, int axis, const std::string& name) {
+    const auto [lo, hi] = target_extent(target, dims, axis);
     if (lo > hi) throw InputError(name + ": no target voxel");
     std::vector<std::size_t> s;
     for (const double f : {0.25, 0.5, 0.75}) {

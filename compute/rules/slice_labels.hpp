@@ -28,6 +28,13 @@ SliceLabels labels_from_volume(const Volume& mask, int axis, std::vector<std::si
 SliceLabels labels_from_pngs(const std::array<std::size_t, 3>& dims, int axis, std::vector<std::size_t> slices,
                              const std::vector<std::filesystem::path>& pngs);
 
+/// The target of a label volume, 1 per voxel: voxels of value `target_value`, or without it
+/// every non-zero voxel.
+std::vector<std::uint8_t> target_of(const Volume& mask, std::optional<double> target_value);
+/// The slice normal to `axis` through the middle of the target's extent along it (the grid's
+/// middle slice when there is no target voxel).
+std::size_t middle_slice_of(const std::vector<std::uint8_t>& target, const std::array<std::size_t, 3>& dims, int axis);
+
 /// The default labelled slices: three through the target (1 per voxel), at 25%, 50% and 75% of
 /// its extent along `axis`; throws InputError naming `name` when there is no target voxel.
 std::vector<std::size_t> slices_through_target(const std::vector<std::uint8_t>& target, const std::array<std::size_t, 3>& dims, int axis,

@@ -285,3 +285,21 @@ TEST(RuleTemplate, RefusesWhatTheFuzzerFound) {
     // tests/corpus/rules/huge_window.rules: a window side far beyond int (found by fuzz_rules).
     EXPECT_THROW(load_rule_template(std::filesystem::path(VISTF_SOURCE_DIR) / "tests/corpus/rules/huge_window.rules"), InputError);
 }
+
+// A label volume's target (one label, or every non-zero voxel) and the slice through its
+// middle along an axis, as `rules learn` and `rules apply` take them.
+TEST(SliceLabels, TargetOfALabelVolumeAndItsMiddleSlice) {
+    Volume mask;
+    mask.dims = {4, 3, 5};
+    mask.type = ScalarType::u8;
+    mask.data.assign(mask.voxel_count(), std::byte{0});
+    for (std::size_t z = 1; z <= 3; ++z) mask.data[mask.index(1, 1, z)] = std::byte{z == 2 ? std::uint8_t{7} : std::uint8_t{3}};
+    const auto any = target_of(mask, std::nullopt), seven = target_of(mask, 7.0);
+    EXPECT_EQ(std::count(any.begin(), any.end(), 1), 3);
+    EXPECT_EQ(std::count(seven.begin(), seven.end(), 1), 1);
+    EXPECT_EQ(seven[mask.index(1, 1, 2)], 1);
+    EXPECT_EQ(middle_slice_of(any, mask.dims, 2), 2u);   // z 1..3
+    EXPECT_EQ(middle_slice_of(any, mask.dims, 0), 1u);   // x 1 only
+    EXPECT_EQ(middle_slice_of(std::vector<std::uint8_t>(mask.voxel_count(), 0), mask.dims, 2), 2u) << "no target: the grid's middle";
+    EXPECT_EQ(slices_through_target(any, mask.dims, 2, "m"), (std::vector<std::size_t>{2, 3}));  // 25%, 50%, 75% of 1..3, rounded
+}

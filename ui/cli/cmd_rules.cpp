@@ -132,8 +132,7 @@ std::optional<Labels> read_labels(const LabelOptions& o, const Volume& volume, c
     if (mask.dims != volume.dims)
         throw InputError(*o.labels + ": its grid " + std::to_string(mask.dims[0]) + "x" + std::to_string(mask.dims[1]) + "x" + std::to_string(mask.dims[2]) +
                          " differs from " + file + "'s");
-    std::vector<std::uint8_t> truth(mask.voxel_count());
-    for (std::size_t i = 0; i < truth.size(); ++i) truth[i] = o.target_label ? mask.value(i) == *o.target_label : mask.value(i) != 0;
+    std::vector<std::uint8_t> truth = target_of(mask, o.target_label);
     const auto slices = o.slices ? parse_slices(*o.slices) : slices_through_target(truth, volume.dims, o.axis, *o.labels);
     l.slices = labels_from_volume(mask, o.axis, slices, o.target_label, *o.labels);
     l.truth = std::move(truth);
@@ -188,12 +187,7 @@ int rules_learn(std::vector<std::string> argv, const GlobalOptions& global) {
     if (!out) throw UsageError("rules learn needs -o RULES.json");
     if (!lo.labels) throw UsageError("rules learn needs --labels (a label volume or PNG masks of the slices)");
     if (p.background.threshold && !p.background.enabled) throw UsageError("give --background-threshold or --no-background-removal, not both");
-    validate(p.attributes);
-    validate(p.frequency);
-    validate(p.ga);
-    if (p.attributes.attributes.size() * static_cast<std::size_t>(p.frequency.value_bins) > 64)
-        throw UsageError("--value-bins " + std::to_string(p.frequency.value_bins) + " with " + std::to_string(p.attributes.attributes.size()) +
-                         " attributes makes more than 64 groups; use fewer bins or attributes");
+    validate(p);
     check_outputs({{"-o", out, {".json"}}}, inputs_of(files[0], lo));
 
     const Volume volume = io::read_volume(files[0], ro);
@@ -321,19 +315,7 @@ int rules_apply(std::vector<std::string> argv, const GlobalOptions& global) {
     std::vector<std::string> written{out_path.string()};
     // The refinement steps on the middle labelled slice (or the slice through the target's middle).
     const int axis = labels ? labels->slices.axis : tm.frequency.axis;
-    std::size_t slice = volume.dims[axis] / 2;
-    if (labels) {
-        slice = labels->slices.slices[labels->slices.slices.size() / 2];
-    } else {
-        std::size_t lo_k = volume.dims[axis], hi_k = 0;
-        for (std::size_t i = 0; i < r.refinement.refined.size(); ++i)
-            if (r.refinement.refined[i]) {
-                const std::size_t c[3] = {i % volume.dims[0], (i / volume.dims[0]) % volume.dims[1], i / (volume.dims[0] * volume.dims[1])};
-                lo_k = std::min(lo_k, c[axis]);
-                hi_k = std::max(hi_k, c[axis]);
-            }
-        if (lo_k <= hi_k) slice = (lo_k + hi_k) / 2;
-    }
+    const std::size_t slice = labels ? labels->slices.slices[labels->slices.slices.size() / 2] : middle_slice_of(r.refinement.refined, volume.dims, axis);
     int max_count = 1;
     for (const auto i : slice_voxels(volume.dims, axis, {slice})) max_count = std::max<int>(max_count, r.counts[i]);
     const auto steps_png = beside(out_path, "_refinement.png");

@@ -200,7 +200,7 @@ void App::start_rules(const std::optional<std::string>& template_path) {
             const SliceLabels labels = painted_labels(rv);
             RuleLearnParams p;
             p.ga.seed = static_cast<std::uint64_t>(rv.seed);
-            validate(p.ga);
+            validate(p);
             rules_job_ = std::make_unique<WorkerJob>([ctx, volume, labels, p, out](const Progress& progress) {
                 LearnApplyResult r = learn_and_apply_rules(*ctx, *volume, labels, p, RuleApplyParams{}, progress);
                 out->learned = std::move(r.learned);
