@@ -25,7 +25,7 @@ target_sources(vistf_compute PRIVATE
   ncut/ncut_eigen.cpp
   ncut/ncut_graph.cpp
   ncut/ncut_refine.cpp
-  cluster/background.cpp
+  preprocess/background.cpp
   cluster/voxel_features.cpp
   cluster/feature_params.cpp
   cluster/som.cpp
@@ -56,7 +56,7 @@ target_precompile_headers(vistf_compute REUSE_FROM vistf_engine)
 set_source_files_properties(
   attention/map.cpp attention/image_files.cpp attention/fixation_selection.cpp attention/fixation_map.cpp
   attention/saliency_metrics.cpp attention/itti_koch.cpp attention/aoi.cpp attention/aoi_file.cpp attention/ranking.cpp attention/attention_analysis.cpp
-  ncut/ncut.cpp ncut/ncut_discretize.cpp ncut/ncut_eigen.cpp ncut/ncut_graph.cpp ncut/ncut_refine.cpp cluster/background.cpp cluster/label_agreement.cpp cluster/session.cpp cluster/feature_params.cpp autotf/target.cpp autotf/optimize.cpp autotf/color_tf.cpp
+  ncut/ncut.cpp ncut/ncut_discretize.cpp ncut/ncut_eigen.cpp ncut/ncut_graph.cpp ncut/ncut_refine.cpp preprocess/background.cpp cluster/label_agreement.cpp cluster/session.cpp cluster/feature_params.cpp autotf/target.cpp autotf/optimize.cpp autotf/color_tf.cpp
   rules/rule_params.cpp rules/rules.cpp rules/rule_ga.cpp rules/refinement.cpp rules/interval_baseline.cpp rules/rule_template.cpp rules/slice_labels.cpp rules/rule_images.cpp
   visibility/visibility_bins.cpp visibility/host_replay.cpp
   PROPERTIES SKIP_PRECOMPILE_HEADERS ON)

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "compute/cluster/background.hpp"
+#include "compute/preprocess/background.hpp"
 #include "engine/util/errors.hpp"
 
 namespace vistf {

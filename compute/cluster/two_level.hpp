@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "compute/cluster/background.hpp"
+#include "compute/preprocess/background.hpp"
 #include "compute/cluster/cluster_assign.hpp"
 #include "compute/cluster/overview.hpp"
 #include "compute/cluster/som.hpp"

@@ -12,7 +12,7 @@
 #include <optional>
 #include <vector>
 
-#include "compute/cluster/background.hpp"
+#include "compute/preprocess/background.hpp"
 #include "compute/rules/attributes.hpp"
 #include "compute/rules/interval_baseline.hpp"
 #include "compute/rules/local_frequency.hpp"

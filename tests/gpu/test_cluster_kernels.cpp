@@ -4,7 +4,7 @@
 #include <cmath>
 #include <random>
 
-#include "compute/cluster/background.hpp"
+#include "compute/preprocess/background.hpp"
 #include "compute/cluster/cluster_assign.hpp"
 #include "compute/cluster/som.hpp"
 #include "compute/cluster/som_online.hpp"

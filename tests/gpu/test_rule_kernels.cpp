@@ -5,7 +5,7 @@
 #include <cstring>
 #include <random>
 
-#include "compute/cluster/background.hpp"
+#include "compute/preprocess/background.hpp"
 #include "compute/rules/attributes.hpp"
 #include "compute/rules/local_frequency.hpp"
 #include "compute/rules/rules.hpp"

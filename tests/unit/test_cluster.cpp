@@ -10,7 +10,7 @@
 
 #include <gtest/gtest.h>
 
-#include "compute/cluster/background.hpp"
+#include "compute/preprocess/background.hpp"
 #include "compute/cluster/cluster_assign.hpp"
 #include "compute/cluster/label_agreement.hpp"
 #include "compute/cluster/overview.hpp"

@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "compute/cluster/background.hpp"
+#include "compute/preprocess/background.hpp"
 #include "compute/histogram/igm_histogram.hpp"
 #include "engine/io/volume_reader.hpp"
 #include "engine/render/render_inputs.hpp"

@@ -1,4 +1,4 @@
-#include "compute/cluster/background.hpp"
+#include "compute/preprocess/background.hpp"
 
 #include <algorithm>
 #include <cmath>

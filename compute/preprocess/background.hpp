@@ -1,5 +1,7 @@
 #pragma once
-// Background removal for the two-level clustering (Wang, Chapter 4): region growing from the
+// The voxels as values and without their background, which the two-level clustering and the
+// rule-enhanced TF both start from (here, not under either method).
+// Background removal (Wang, Chapter 4): region growing from the
 // volume's six border faces, 6-connected, through voxels below a threshold. Air around a CT
 // and the dark field around an MR are reached; dark structures enclosed by tissue (lungs,
 // ventricles) are not, so they stay to be clustered.
