@@ -51,10 +51,10 @@ void App::open_session(const std::string& path) {
     }
     if (scene_->volume().dims != session.dims) throw InputError(session.input + ": its grid differs from the one " + path + " was made on");
     // A running edit belongs to the session as it was opened before (another file, or this one
-    // before it was read again): stop it, and any result of it is stale.
+    // before it was read again): it is stopped and its result dropped, so an edit that
+    // finishes always belongs to the session open now.
     cluster_job_.reset();
     cluster_edit_.reset();
-    ++sessions_opened_;
     begin_clusters(state_.clusters, std::move(session), path);
     apply_clusters();
     state_.force_open_panel = "clusters";
@@ -116,7 +116,6 @@ void App::edit_clusters(const std::optional<Requests::ClusterWeight>& weight, co
         // voxels' features on the GPU): the window keeps drawing the session as it was.
         auto edit = std::make_shared<ClusterEdit>();
         edit->session = *cv.session;
-        edit->session_opened = sessions_opened_;
         edit->what = what;
         const gpu::Context* ctx = ctx_.get();
         const Volume* volume = &scene_->volume();
@@ -136,10 +135,6 @@ void App::collect_cluster_edit() {
     ClusterView& cv = state_.clusters;
     if (!error.empty() || !edit || !cv.session) {
         set_status(error.empty() ? "the clustering session was closed" : error, error != "cancelled");
-        return;
-    }
-    if (edit->session_opened != sessions_opened_) {  // a session opened meanwhile: never write this into its file
-        set_status("dropped an edit of a clustering session opened before " + cv.path, false);
         return;
     }
     showing_errors([&] {

@@ -58,28 +58,22 @@ void Scene::make_renderer() {
 }
 
 // The hooks change beside the prepared volume, never in it: a job may be reading that. On an
-// error the scene keeps the hooks and the renderer it had.
-void Scene::set_labels(std::optional<LabelHook> labels) {
+// error the scene keeps the hook and the renderer it had.
+template <class Hook>
+void Scene::replace_hook(std::optional<Hook>& hook, std::optional<Hook> value) {
     if (!render_data_) return;
-    std::swap(labels_, labels);
+    std::swap(hook, value);
     try {
         make_renderer();
     } catch (...) {
-        std::swap(labels_, labels);
+        std::swap(hook, value);
         throw;
     }
 }
 
-void Scene::set_opacity_multiplier(std::optional<std::vector<float>> multiplier) {
-    if (!render_data_) return;
-    std::swap(multiplier_, multiplier);
-    try {
-        make_renderer();
-    } catch (...) {
-        std::swap(multiplier_, multiplier);
-        throw;
-    }
-}
+void Scene::set_labels(std::optional<LabelHook> labels) { replace_hook(labels_, std::move(labels)); }
+
+void Scene::set_opacity_multiplier(std::optional<std::vector<float>> multiplier) { replace_hook(multiplier_, std::move(multiplier)); }
 
 const std::vector<float>& Scene::log_igm() {
     if (log_igm_.empty() && device_volume_) {

@@ -70,6 +70,9 @@ public:
 private:
     /// A renderer for the device volume with the view's hooks (labels, opacity multiplier).
     void make_renderer();
+    /// Sets one hook (labels_ or multiplier_) and renders with it from now on.
+    template <class Hook>
+    void replace_hook(std::optional<Hook>& hook, std::optional<Hook> value);
     RenderHooks hooks() const;
     void prepare_for_tf();
     /// Uploads the volume again when the TF's gradient maximum differs from the prepared one.

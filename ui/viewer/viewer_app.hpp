@@ -176,13 +176,11 @@ private:
     std::unique_ptr<WorkerJob> rules_job_;
     struct ClusterEdit {
         ClusterSession session;  // the copy the worker edits
-        int session_opened = 0;  // which opening of a session it belongs to (App::sessions_opened_)
         StructureOutcome outcome;
         std::string what;
     };
     std::unique_ptr<WorkerJob> cluster_job_;
     std::shared_ptr<ClusterEdit> cluster_edit_;
-    int sessions_opened_ = 0;  // counts open_session: an edit of an earlier opening is stale
     std::shared_ptr<RulesOutcome> rules_outcome_;
     std::vector<double> last_js_;
     std::optional<Pixels> histogram_;
