@@ -49,6 +49,8 @@ target_sources(vistf_compute PRIVATE
   rules/rule_tf.cpp
   rules/rule_images.cpp
   rules/rule_render.cpp
+  interop/separable_fit.cpp
+  interop/tf_export.cpp
 )
 # The GPU sources reuse the engine's precompiled vulkan_raii.hpp; the host-only numerics
 # must not see Vulkan, not even by a forced include (tests: layering).
@@ -58,5 +60,5 @@ set_source_files_properties(
   attention/saliency_metrics.cpp attention/itti_koch.cpp attention/aoi.cpp attention/aoi_file.cpp attention/ranking.cpp attention/attention_analysis.cpp
   ncut/ncut.cpp ncut/ncut_discretize.cpp ncut/ncut_eigen.cpp ncut/ncut_graph.cpp ncut/ncut_refine.cpp preprocess/background.cpp cluster/label_agreement.cpp cluster/session.cpp cluster/feature_params.cpp autotf/target.cpp autotf/optimize.cpp autotf/color_tf.cpp
   rules/rule_params.cpp rules/rules.cpp rules/rule_ga.cpp rules/refinement.cpp rules/interval_baseline.cpp rules/rule_template.cpp rules/slice_labels.cpp rules/rule_images.cpp
-  visibility/visibility_bins.cpp visibility/host_replay.cpp
+  visibility/visibility_bins.cpp visibility/host_replay.cpp interop/separable_fit.cpp
   PROPERTIES SKIP_PRECOMPILE_HEADERS ON)

@@ -1,8 +1,13 @@
 # Vulkan and data, no algorithms.
 include(${CMAKE_CURRENT_SOURCE_DIR}/io/sources.cmake)
 list(TRANSFORM VISTF_IO_SOURCES PREPEND ${CMAKE_SOURCE_DIR}/)
+include(${CMAKE_CURRENT_SOURCE_DIR}/tf/interop/sources.cmake)
+list(TRANSFORM VISTF_TF_INTEROP_SOURCES PREPEND ${CMAKE_SOURCE_DIR}/)
 target_sources(vistf_engine PRIVATE
   ${VISTF_IO_SOURCES}
+  ${VISTF_TF_INTEROP_SOURCES}
+  tf/interop/foreign_tf.cpp
+  tf/interop/vtk_table.cpp
   volume/texture_encoding.cpp
   volume/volume_stats.cpp
   gpu/context.cpp

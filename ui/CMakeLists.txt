@@ -12,6 +12,7 @@ add_executable(vistf
   cli/cmd_ncut.cpp
   cli/cmd_cluster.cpp
   cli/cmd_rules.cpp
+  cli/cmd_tf.cpp
   cli/view_options.cpp
   cli/cmd_auto_tf.cpp
   cli/cmd_attention.cpp

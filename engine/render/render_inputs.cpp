@@ -168,10 +168,12 @@ TfRenderData prepare_tf(const TransferFunction& tf, const VolumeRenderData& vol,
     t.gradient_bins = tf.gradient_bins;
     t.step = step;
     t.table.reserve(4 * tf.rgba.size());
+    // The step is in reference lengths (the smallest spacing); an opacity given per another
+    // length (a TF from another tool: per mm) is corrected by the ratio.
+    const double exponent = tf.opacity_unit_mm ? step * vol.min_spacing() / *tf.opacity_unit_mm : step;
     for (const auto& c : tf.rgba) {
         t.table.insert(t.table.end(), c.begin(), c.begin() + 3);
-        // The reference length is the smallest spacing and the step is in those voxels.
-        t.table.push_back(c[3] > 0 ? static_cast<float>(1.0 - std::pow(1.0 - c[3], step)) : 0.0f);
+        t.table.push_back(c[3] > 0 ? static_cast<float>(1.0 - std::pow(1.0 - c[3], exponent)) : 0.0f);
     }
     t.intensity_domain = tf.intensity_domain ? *tf.intensity_domain : std::array<double, 2>{vol.range.min, vol.range.max};
     const double span = t.intensity_domain[1] - t.intensity_domain[0];

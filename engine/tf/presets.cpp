@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <map>
 
+#include "engine/tf/interop/foreign_tf.hpp"
 #include "engine/tf/tf_widgets.hpp"
 
 #include "engine/util/errors.hpp"
@@ -131,7 +132,8 @@ namespace {
 TfChoice choose_tf(const std::string& path_or_name) {
     TfChoice c;
     std::error_code ec;
-    if (std::filesystem::exists(path_or_name, ec)) c.file = load_transfer_function(path_or_name);
+    if (auto foreign = load_foreign_tf(path_or_name)) c.file = std::move(foreign);
+    else if (std::filesystem::exists(path_or_name, ec)) c.file = load_transfer_function(path_or_name);
     else if (preset_json(path_or_name)) c.preset = path_or_name;
     else throw_neither_file_nor_preset(path_or_name);
     return c;
@@ -149,6 +151,7 @@ TransferFunction load_tf_for(const std::string& path_or_name, const Volume& volu
 
 TransferFunction load_tf_or_preset(const std::string& path_or_name) {
     std::error_code ec;
+    if (auto foreign = load_foreign_tf(path_or_name)) return *foreign;
     if (std::filesystem::exists(path_or_name, ec)) return load_transfer_function(path_or_name);
     if (auto tf = find_preset(path_or_name)) return *tf;
     throw_neither_file_nor_preset(path_or_name);

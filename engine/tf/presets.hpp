@@ -38,7 +38,8 @@ std::optional<TransferFunction> fit_preset(const std::string& name, const Volume
 bool looks_like_hounsfield(const Volume& volume, const ValueRange& range);
 
 /// A --tf argument resolved before any volume is read, so that a bad file or name fails
-/// first: a TF file, parsed once, or the name of a preset, fitted to the volume later.
+/// first: a TF file, parsed once (vistf's own, or another tool's: foreign_tf.hpp), or the
+/// name of a preset, fitted to the volume later.
 struct TfChoice {
     std::optional<TransferFunction> file;
     std::string preset;

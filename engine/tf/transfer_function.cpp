@@ -97,6 +97,12 @@ TransferFunction parse_transfer_function(const nlohmann::json& j, const std::str
     } else {
         throw UsageError(name + ": a transfer function needs \"rgba\", \"control_points\" or \"widgets\"");
     }
+    if (j.contains("opacity_unit_mm")) {
+        const auto& u = j["opacity_unit_mm"];
+        if (!u.is_number() || !(u.get<double>() > 0) || !std::isfinite(u.get<double>()))
+            throw UsageError(name + ": \"opacity_unit_mm\" must be a length in mm above 0");
+        tf.opacity_unit_mm = u.get<double>();
+    }
     if (j.contains("domain")) {
         const auto& d = j["domain"];
         if (!d.is_object()) throw UsageError(name + ": \"domain\" must be an object");
@@ -138,6 +144,7 @@ nlohmann::json to_json(const TransferFunction& tf) {
                    {"gradient", tf.gradient_max ? nlohmann::json({0.0, *tf.gradient_max}) : nlohmann::json("auto")},
                    {"gradient_normalization", "99.9th percentile of gradient magnitude when auto"}};
     j["resolution"] = {tf.intensity_bins, tf.gradient_bins};
+    if (tf.opacity_unit_mm) j["opacity_unit_mm"] = *tf.opacity_unit_mm;
     j["rgba"] = tf.rgba;
     if (!tf.control_points.is_null()) j["control_points"] = tf.control_points;
     if (!tf.widgets.is_null()) j["widgets"] = tf.widgets;

@@ -26,6 +26,10 @@ struct TransferFunction {
     std::vector<std::array<float, 4>> rgba;
     std::optional<std::array<double, 2>> intensity_domain;  ///< nullopt: "auto"
     std::optional<double> gradient_max;                     ///< nullopt: "auto"
+    /// The length (mm) an opacity is given for; nullopt: the reference length (the smallest
+    /// voxel spacing), vistf's own. TFs read from 3D Slicer, ParaView or VTK give 1 mm, their
+    /// scalarOpacityUnitDistance (tf_files.hpp).
+    std::optional<double> opacity_unit_mm;
     nlohmann::json control_points = nullptr;                ///< as given (kept for editing)
     nlohmann::json widgets = nullptr;                       ///< 2-D widgets it was drawn with (tf_widgets.hpp)
     nlohmann::json provenance = nlohmann::json::object();   ///< which method and parameters made it

@@ -29,5 +29,6 @@ int cmd_attention(std::vector<std::string> args, const GlobalOptions& global);
 int cmd_cluster(std::vector<std::string> args, const GlobalOptions& global);
 int cmd_structures(std::vector<std::string> args, const GlobalOptions& global);
 int cmd_rules(std::vector<std::string> args, const GlobalOptions& global);
+int cmd_tf(std::vector<std::string> args, const GlobalOptions& global);
 
 }  // namespace vistf::cli

@@ -28,6 +28,7 @@ const char* const kUsage =
     "  cluster   multidimensional TF by two-level clustering (features, SOM, U-matrix cut)\n"
     "  structures  show, edit, save and fuse the clusters of a `vistf cluster` session\n"
     "  rules     rule-enhanced TF: learn rules from labelled slices by a GA, apply them (opacity boost)\n"
+    "  tf        export a TF to 3D Slicer, ParaView/VTK or niivue (with what it loses); import theirs\n"
     "  attention fixation maps, AOI attention and ranking, Itti-Koch saliency, benchmark metrics\n"
     "\n"
     "--quiet silences progress (stderr) and the \"wrote ...\" lines (stdout). --verbose also shows\n"
@@ -88,6 +89,7 @@ int run(int argc, char** argv) {
     if (command == "cluster") return cmd_cluster(args, global);
     if (command == "structures") return cmd_structures(args, global);
     if (command == "rules") return cmd_rules(args, global);
+    if (command == "tf") return cmd_tf(args, global);
     if (command == "help") {
         std::fputs(kUsage, stdout);
         return 0;

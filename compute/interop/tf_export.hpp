@@ -1,0 +1,85 @@
+#pragma once
+// A vistf TF written for another tool, with what the conversion loses, as one call for
+// every front end (CLI `vistf tf export`, the viewer's Export...).
+//
+//   slicer-vp, slicer-json  3D Slicer (.vp, .vp.json): separable s(x) t(|grad|), colour(x)
+//   paraview                ParaView colour-map/opacity preset: 1-D, colour and opacity(x)
+//   vtk                     the 2-D table as a float RGBA .vti for SetTransferFunction2D,
+//                           with a Python script beside it that applies it
+//   niivue                  colormap JSON of the 1-D form and the setGradientOpacity exponent
+//
+// The loss is measured on the volume the TF is for: the relative L2 error of the opacity
+// over the TF's bins that voxels fall in, and the D_JS of the visibility of the TF as the
+// tool renders it (vistf renders that form) to the target: the auto-TF's own target when
+// the TF is one, otherwise the visibility of the TF itself.
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "compute/visibility/visibility.hpp"
+#include "engine/render/device_volume.hpp"
+#include "engine/tf/interop/separable_tf.hpp"
+#include "engine/tf/transfer_function.hpp"
+#include "engine/util/progress.hpp"
+
+namespace vistf {
+
+enum class TfExportFormat { slicer_vp, slicer_json, paraview, vtk, niivue };
+inline constexpr TfExportFormat kTfExportFormats[] = {TfExportFormat::slicer_vp, TfExportFormat::slicer_json, TfExportFormat::paraview,
+                                                      TfExportFormat::vtk, TfExportFormat::niivue};
+/// "slicer-vp", "slicer-json", "paraview", "vtk", "niivue".
+const char* name_of(TfExportFormat f);
+std::optional<TfExportFormat> parse_tf_export_format(const std::string& name);
+/// The form the tool renders ("separable", "1-D", "2-D table", "1-D x gradient^gamma").
+const char* form_of(TfExportFormat f);
+
+struct TfExportParams {
+    TfExportFormat format = TfExportFormat::vtk;
+    std::string name = "vistf";  ///< the preset's name inside the file
+    VisibilityParams visibility;  ///< how the loss's visibility is observed
+    std::uint32_t vtk_width = 256, vtk_height = 256;  ///< the .vti table's texels
+    /// The main file's name (no folder), which the VTK script beside it opens.
+    std::string file_name = "vistf_tf.vti";
+};
+/// Throws InvalidParameter naming the first parameter out of range.
+void validate(const TfExportParams& params);
+
+struct TfExportLoss {
+    TfExportFormat format{};
+    double opacity_l2 = 0;     ///< relative L2 error of the opacity over the occupied bins
+    double js_divergence = 0;  ///< of the visibility of what the tool shows, to the target
+};
+
+struct ExportedFile {
+    std::string suffix;  ///< "" for the file named, else what replaces its extension ("_apply.py")
+    std::string text;
+};
+
+struct TfExportResult {
+    TfExportFormat format{};
+    std::vector<ExportedFile> files;
+    TfExportLoss loss;                   ///< of `format`
+    std::vector<TfExportLoss> formats;   ///< every format, in kTfExportFormats order
+    TfExportFormat keeps_most{};         ///< the format of lowest D_JS
+    double js_divergence_original = 0;   ///< the TF itself, to the target
+    std::string target;                  ///< what D_JS is measured against, in words
+    std::optional<double> niivue_gradient_exponent;  ///< for nv.setGradientOpacity
+    /// True when the TF is an unedited import whose own functions were written as they were.
+    bool exact_functions = false;
+    std::uint64_t occupied_bins = 0;     ///< of the TF's bins, those voxels fall in
+};
+
+/// `volume` is the volume the TF is for (its range, spacing and gradient magnitude give the
+/// axes and weights). Reports "histogram", "fit" and "visibility"; cancellation between them.
+TfExportResult export_tf(const DeviceVolume& volume, const TransferFunction& tf, const TfExportParams& params,
+                         const Progress& progress = Progress::none());
+
+/// Where a file of the result goes when the main one is `out` (its suffix replaces the
+/// extension: x.vti -> x_apply.py).
+std::filesystem::path exported_path(const std::filesystem::path& out, const ExportedFile& file);
+/// Writes every file atomically; none when one of the paths is a folder.
+void write_exported_files(const TfExportResult& result, const std::filesystem::path& out);
+
+}  // namespace vistf

@@ -1,0 +1,189 @@
+// `vistf tf export|import`: a vistf TF written for 3D Slicer, ParaView/VTK or niivue with
+// what the conversion loses, and their files read as vistf TFs.
+#include <cstdio>
+#include <filesystem>
+
+#include "compute/interop/tf_export.hpp"
+#include "engine/gpu/context.hpp"
+#include "engine/io/volume_reader.hpp"
+#include "engine/tf/interop/foreign_tf.hpp"
+#include "engine/tf/presets.hpp"
+#include "engine/util/errors.hpp"
+#include "ui/cli/arg_parser.hpp"
+#include "ui/cli/commands.hpp"
+#include "ui/cli/report.hpp"
+#include "ui/cli/volume_options.hpp"
+
+namespace vistf::cli {
+
+namespace {
+
+const char* const kHelp =
+    "usage: vistf tf export TF --to FORMAT -o OUT [--volume FILE] [options] [--report FILE.json]\n"
+    "       vistf tf import FILE[:NAME] -o TF.json\n"
+    "\n"
+    "export writes a TF (a vistf TF file, a preset or another tool's file, as --tf takes it) for\n"
+    "another tool, and measures what the conversion loses on the volume the TF is for:\n"
+    "  --to slicer-vp     3D Slicer .vp: scalar opacity(x) x gradient opacity(|grad|), colour(x);\n"
+    "                     the 2-D table's best separable fit, weighted by bin occurrence\n"
+    "  --to slicer-json   3D Slicer .vp.json (volume-property-schema-v1.0.0), the same fit\n"
+    "  --to paraview      ParaView colour-map/opacity preset .json: 1-D, opacity(x)\n"
+    "  --to vtk           the 2-D table as a float RGBA .vti for vtkVolumeProperty::\n"
+    "                     SetTransferFunction2D (ParaView >= 5.11, pyvista, VTK >= 8.1), and\n"
+    "                     OUT_apply.py beside it, which applies it (python3 OUT_apply.py VOLUME)\n"
+    "  --to niivue        niivue colormap .json of the 1-D form, and the exponent for\n"
+    "                     nv.setGradientOpacity that fits the gradient axis best\n"
+    "Which keeps the most: vtk, the 2-D table itself (D_JS equal to the original within\n"
+    "resampling); Slicer's separable form is close for bone-like TFs and worse for boundary\n"
+    "TFs; the 1-D forms lose the gradient axis. The report gives every format's loss:\n"
+    "  opacity_l2      relative L2 error of the opacity over the bins voxels fall in\n"
+    "  js_divergence   D_JS of the visibility of the TF as that tool renders it (vistf renders\n"
+    "                  the form) to the target: the auto-TF's own target when the TF is one,\n"
+    "                  otherwise the visibility of the TF itself\n"
+    "Units: x in the volume's units as the TF's domain gives them (HU for CT); |grad| in data\n"
+    "units per mm by central differences, as Slicer and VTK compute it; opacity per 1 mm (Slicer\n"
+    "and ParaView's unit distance), per the TF's own length in .vp.json and .vti.\n"
+    "  --volume FILE      the volume the TF is for (default: the one its provenance names)\n"
+    "  --name NAME        the preset's name inside the file (default: OUT's name)\n"
+    "  --tf-units auto|hu|range  how a preset TF fits the volume (as render's)\n"
+    "  --views N          viewpoints of the loss's visibility, default 6 (the axis views)\n"
+    "  --vtk-size WxH     texels of the vtk table, default 256x256\n"
+    "\n"
+    "import writes another tool's file as a vistf TF file (the same as --tf FILE anywhere):\n"
+    "Slicer .vp, .vp.json, a presets.xml preset (FILE.xml:CT-AAA), a ParaView preset\n"
+    "(FILE.json[:NAME]) or a niivue colormap (.json, with min and max), in the file's own units.\n"
+    "A malformed or foreign file is named with its line or field (exit 3).\n\n";
+
+const char* extension_of(TfExportFormat f) {
+    switch (f) {
+        case TfExportFormat::slicer_vp: return ".vp";
+        case TfExportFormat::vtk: return ".vti";
+        default: return ".json";
+    }
+}
+
+std::string formats_list() {
+    std::string s;
+    for (auto f : kTfExportFormats) s += std::string(s.empty() ? "" : ", ") + name_of(f);
+    return s;
+}
+
+nlohmann::json loss_json(const TfExportLoss& l) {
+    return {{"format", name_of(l.format)}, {"form", form_of(l.format)}, {"opacity_l2", l.opacity_l2}, {"js_divergence", l.js_divergence}};
+}
+
+int tf_import(ArgParser& args, const GlobalOptions& global) {
+    const auto out = args.value("-o");
+    const auto files = args.positionals();
+    args.finish();
+    if (files.size() != 1) throw UsageError("tf import takes exactly one FILE[:NAME] (see vistf tf --help)");
+    if (!out) throw UsageError("tf import needs -o TF.json");
+    check_outputs({{"-o", out, {".json"}}}, {files[0]});
+    const auto tf = load_foreign_tf(files[0]);
+    if (!tf) throw InputError(files[0] + ": not a Slicer .vp, .vp.json or presets.xml, a ParaView preset or a niivue colormap");
+    save_transfer_function(*out, *tf);
+    tell(global, "wrote %s\n", out->c_str());
+    return 0;
+}
+
+int tf_export(ArgParser& args, const GlobalOptions& global) {
+    Report report("tf export", args.value("--report"));
+    TfExportParams p;
+    const auto to = args.value("--to");
+    const auto out = args.value("-o");
+    auto volume_arg = args.value("--volume");
+    const auto name = args.value("--name");
+    const TfUnits units = parse_tf_units(args.value("--tf-units").value_or("auto"));
+    if (const auto v = args.integer("--views", 1, 1000)) p.visibility.views = static_cast<int>(*v);
+    if (const auto s = args.value("--vtk-size")) {
+        const auto wh = parse_extent(*s, 2, "--vtk-size", 2, 4096, "WxH");
+        p.vtk_width = static_cast<std::uint32_t>(wh[0]);
+        p.vtk_height = static_cast<std::uint32_t>(wh[1]);
+    }
+    const io::ReadOptions read_options = parse_volume_options(args, global);
+    const auto files = args.positionals();
+    args.finish();
+    if (files.size() != 1) throw UsageError("tf export takes exactly one TF (see vistf tf --help)");
+    if (!to) throw UsageError("tf export needs --to FORMAT (" + formats_list() + ")");
+    const auto format = parse_tf_export_format(*to);
+    if (!format) throw UsageError("--to must be one of " + formats_list() + ", got \"" + *to + "\"");
+    p.format = *format;
+    if (!out) throw UsageError("tf export needs -o OUT" + std::string(extension_of(p.format)));
+    const std::filesystem::path out_path(*out);
+    p.file_name = out_path.filename().string();
+    std::string stem = out_path.stem().string();
+    if (stem.size() > 3 && stem.ends_with(".vp")) stem.resize(stem.size() - 3);
+    p.name = name.value_or(stem);
+    const TfChoice choice = choose_tf(files[0]);
+    if (!volume_arg && choice.file && choice.file->provenance.contains("input") && choice.file->provenance["input"].is_string()) {
+        const std::string named = choice.file->provenance["input"].get<std::string>();
+        std::error_code ec;
+        if (std::filesystem::exists(named, ec)) volume_arg = named;
+    }
+    if (!volume_arg) throw UsageError("tf export needs --volume FILE: the volume the TF is for (its range, spacing and gradients give the axes and the loss)");
+    check_outputs({{"-o", out, {extension_of(p.format)}}}, {files[0], *volume_arg});
+    if (p.format == TfExportFormat::vtk) check_output({"-o (its _apply.py)", exported_path(out_path, {"_apply.py", ""}).string(), {".py"}}, {files[0], *volume_arg});
+
+    const Volume volume = io::read_volume(*volume_arg, read_options);
+    const TransferFunction tf = choice.for_volume(volume, units);
+    report.stage("read");
+    const VolumeRenderData vol = prepare_volume(volume, tf.gradient_max);
+    gpu::ContextOptions co;
+    co.device_name = global.device;
+    gpu::Context ctx(gpu::with_environment(co));
+    const DeviceVolume device_volume(ctx, vol);
+    report.stage("prepare");
+    const TfExportResult r = export_tf(device_volume, tf, p, *global.progress);
+    report.stage("export");
+    write_exported_files(r, out_path);
+    report.stage("write");
+
+    std::vector<std::string> written;
+    for (const auto& f : r.files) written.push_back(exported_path(out_path, f).string());
+    for (const auto& w : written) tell(global, "wrote %s\n", w.c_str());
+    tell(global, "%s (%s): opacity L2 %.3f, D_JS %.4f to %s (the TF itself: %.4f); %s keeps the most (D_JS %.4f)\n", name_of(r.format),
+         form_of(r.format), r.loss.opacity_l2, r.loss.js_divergence, r.target.c_str(), r.js_divergence_original, name_of(r.keeps_most),
+         std::find_if(r.formats.begin(), r.formats.end(), [&](const auto& l) { return l.format == r.keeps_most; })->js_divergence);
+    if (r.niivue_gradient_exponent) tell(global, "niivue: nv.setGradientOpacity(%.2f)\n", *r.niivue_gradient_exponent);
+
+    auto& j = report.json();
+    j["tf"] = files[0];
+    j["volume"] = *volume_arg;
+    j["device"] = ctx.device_name();
+    j["outputs"] = written;
+    j["format"] = name_of(r.format);
+    j["form"] = form_of(r.format);
+    j["opacity_l2"] = r.loss.opacity_l2;
+    j["js_divergence"] = r.loss.js_divergence;
+    j["js_divergence_original"] = r.js_divergence_original;
+    j["target"] = r.target;
+    j["keeps_most"] = name_of(r.keeps_most);
+    j["formats"] = nlohmann::json::array();
+    for (const auto& l : r.formats) j["formats"].push_back(loss_json(l));
+    j["occupied_bins"] = r.occupied_bins;
+    j["exact_functions"] = r.exact_functions;
+    if (r.niivue_gradient_exponent) j["niivue_gradient_exponent"] = *r.niivue_gradient_exponent;
+    report.write();
+    return 0;
+}
+
+}  // namespace
+
+int cmd_tf(std::vector<std::string> argv, const GlobalOptions& global) {
+    if (argv.empty() || argv[0] == "--help" || argv[0] == "-h") {
+        std::fputs(kHelp, stdout);
+        return argv.empty() ? 2 : 0;
+    }
+    const std::string sub = argv[0];
+    ArgParser args("tf " + sub, std::vector<std::string>(argv.begin() + 1, argv.end()));
+    if (args.flag("--help")) {
+        std::fputs(kHelp, stdout);
+        if (sub == "export") std::fputs(kVolumeOptionsHelp, stdout);
+        return 0;
+    }
+    if (sub == "export") return tf_export(args, global);
+    if (sub == "import") return tf_import(args, global);
+    throw UsageError("unknown tf command \"" + sub + "\" (export or import; see vistf tf --help)");
+}
+
+}  // namespace vistf::cli
