@@ -62,6 +62,7 @@ vistf_test(unit_tests
   unit/test_rules.cpp
   unit/test_presets.cpp
   unit/test_view_frame.cpp
+  unit/test_tf_interop.cpp
 )
 add_dependencies(unit_tests render_params_reflection)
 target_compile_definitions(unit_tests PRIVATE VISTF_RENDER_PARAMS_REFLECTION="${render_params_reflect}")
@@ -88,7 +89,7 @@ target_precompile_headers(gpu_tests PRIVATE <vulkan/vulkan_raii.hpp>)
 # and pipeline tests in it, only on more data.
 gtest_discover_tests(gpu_tests TEST_PREFIX "discrete_memory." TEST_FILTER "-*AutoTfConvergesOnEveryRealVolume:*AutoTfPriorMovesVisibilityTowardsItsIntensity:*OnRealData:*GoldenImagesOfRealData"
                      PROPERTIES ENVIRONMENT "${VISTF_TEST_ENV};VISTF_MEMORY=discrete" DISCOVERY_TIMEOUT 60)
-vistf_test(cli_tests cli/test_stderr_progress.cpp ${CMAKE_SOURCE_DIR}/ui/cli/stderr_progress.cpp cli/test_cli.cpp cli/test_cli_readme.cpp cli/test_cli_outputs.cpp cli/test_cli_render.cpp cli/test_cli_ncut.cpp cli/test_cli_attention.cpp cli/test_cli_cluster.cpp cli/test_cli_rules.cpp cli/test_cli_no_data.cpp)
+vistf_test(cli_tests cli/test_stderr_progress.cpp ${CMAKE_SOURCE_DIR}/ui/cli/stderr_progress.cpp cli/test_cli.cpp cli/test_cli_readme.cpp cli/test_cli_outputs.cpp cli/test_cli_render.cpp cli/test_cli_ncut.cpp cli/test_cli_attention.cpp cli/test_cli_cluster.cpp cli/test_cli_rules.cpp cli/test_cli_no_data.cpp cli/test_cli_tf.cpp)
 add_dependencies(cli_tests vistf)
 
 # The viewer: its window-free logic, and scripts run under Xvfb (tests/viewer/test_viewer_scripts.cpp).

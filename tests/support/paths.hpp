@@ -61,3 +61,8 @@ inline std::filesystem::path shared_attention(const std::string& rel) { return s
 /// A file of the OSIE eye-tracking set in ../shared/attention/osie.
 inline std::filesystem::path osie(const std::string& file) { return shared_attention("osie/" + file); }
 }  // namespace vistf::test
+
+namespace vistf::test {
+/// A real file of another tool (3D Slicer, niivue) in ../shared/interop.
+inline std::filesystem::path shared_interop(const std::string& file) { return shared_root() / "interop" / file; }
+}  // namespace vistf::test

@@ -1,0 +1,196 @@
+// `vistf tf export|import` as a user runs them, on a real CT: every format written in the
+// form its tool reads, the loss reported, numbers kept through export -> import -> export,
+// Slicer's schema met, other tools' files usable wherever --tf is, and bad files exit 3.
+#include <fstream>
+#include <regex>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "tests/support/gpu_env.hpp"
+#include "tests/support/paths.hpp"
+#include "tests/support/run_cli.hpp"
+
+using namespace vistf;
+using test::q;
+using test::run_vistf;
+
+namespace {
+
+std::filesystem::path ct() { return test::shared_data("ct/totalseg/example_ct_sm.nii.gz"); }
+
+// One auto-TF of the CT per test binary run (a second each).
+const std::filesystem::path& auto_tf() {
+    static const std::filesystem::path tf = [] {
+        const auto dir = std::filesystem::temp_directory_path() / "vistf-tests" / "tf-cli";
+        std::filesystem::create_directories(dir);
+        const auto path = dir / "ct_tf.json";
+        const auto r = run_vistf("--quiet auto-tf " + q(ct()) + " -o " + q(path));
+        if (r.code != 0) ADD_FAILURE() << r.err;
+        return path;
+    }();
+    return tf;
+}
+
+std::vector<double> numbers_in(const std::string& text) {
+    std::vector<double> v;
+    static const std::regex number(R"([-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?)");
+    for (auto it = std::sregex_iterator(text.begin(), text.end(), number); it != std::sregex_iterator(); ++it) v.push_back(std::stod(it->str()));
+    return v;
+}
+
+void expect_same_numbers(const std::string& a, const std::string& b, const std::string& what) {
+    const auto x = numbers_in(a), y = numbers_in(b);
+    ASSERT_EQ(x.size(), y.size()) << what;
+    for (std::size_t k = 0; k < x.size(); ++k) ASSERT_NEAR(x[k], y[k], 1e-6 * std::max(1.0, std::abs(x[k]))) << what << ", number " << k;
+}
+
+bool debian_python_has(const std::string& module) { return std::system(("/usr/bin/python3 -c 'import " + module + "' 2>/dev/null").c_str()) == 0; }
+
+}  // namespace
+
+TEST(CliTf, ExportsEveryFormatAsItsToolReadsItAndReportsWhatEachLoses) {
+    VISTF_REQUIRE_SHARED(ct());
+    const auto dir = test::scratch_dir();
+    const std::vector<std::pair<std::string, std::string>> formats = {
+        {"slicer-vp", "ct.vp"}, {"slicer-json", "ct.vp.json"}, {"paraview", "ct_pv.json"}, {"vtk", "ct.vti"}, {"niivue", "ct_nv.json"}};
+    std::map<std::string, nlohmann::json> reports;
+    for (const auto& [format, file] : formats) {
+        const auto r = run_vistf("--quiet tf export " + q(auto_tf()) + " --to " + format + " -o " + q(dir / file) + " --report " + q(dir / (format + ".json")));
+        ASSERT_EQ(r.code, 0) << format << ": " << r.err;
+        ASSERT_TRUE(std::filesystem::exists(dir / file)) << format;
+        reports[format] = test::read_json(dir / (format + ".json"));
+    }
+    // Slicer's .vp: nine lines; the three functions count their values.
+    std::ifstream vp(dir / "ct.vp");
+    std::vector<std::string> lines;
+    for (std::string l; std::getline(vp, l);) lines.push_back(l);
+    ASSERT_EQ(lines.size(), 9u);
+    for (int k : {6, 7, 8}) EXPECT_EQ(numbers_in(lines[k]).size(), numbers_in(lines[k])[0] + 1) << "line " << k + 1;
+    // ParaView: one preset, Points with midpoint 0.5 and sharpness 0.
+    const auto pv = test::read_json(dir / "ct_pv.json");
+    ASSERT_TRUE(pv.is_array());
+    const auto& points = pv[0]["Points"];
+    ASSERT_EQ(points.size() % 4, 0u);
+    for (std::size_t k = 0; k < points.size(); k += 4) {
+        EXPECT_EQ(points[k + 2], 0.5);
+        EXPECT_EQ(points[k + 3], 0.0);
+    }
+    // niivue: makeLut's rules, I ascending from 0 to 255 and every value an integer 0..255.
+    const auto nv = test::read_json(dir / "ct_nv.json");
+    ASSERT_EQ(nv["I"].front(), 0);
+    ASSERT_EQ(nv["I"].back(), 255);
+    for (std::size_t k = 1; k < nv["I"].size(); ++k) EXPECT_GT(nv["I"][k].get<int>(), nv["I"][k - 1].get<int>());
+    for (const char* c : {"R", "G", "B", "A"}) {
+        ASSERT_EQ(nv[c].size(), nv["I"].size());
+        for (const auto& v : nv[c]) EXPECT_TRUE(v.is_number_integer() && v.get<int>() >= 0 && v.get<int>() <= 255) << c;
+    }
+    EXPECT_LT(nv["min"].get<double>(), nv["max"].get<double>());
+    EXPECT_TRUE(reports["niivue"].contains("niivue_gradient_exponent"));
+    // VTK: the table and the script beside it.
+    EXPECT_TRUE(std::filesystem::exists(dir / "ct_apply.py"));
+    EXPECT_NE(test::slurp(dir / "ct_apply.py").find("\"ct.vti\""), std::string::npos);
+
+    // The loss: every format in every report; the 2-D table keeps the most, and it shows what
+    // the TF itself shows, within resampling; D_JS is measured against the auto-TF's target.
+    const auto& vtk = reports["vtk"];
+    ASSERT_EQ(vtk["formats"].size(), 5u);
+    EXPECT_EQ(vtk["keeps_most"], "vtk");
+    EXPECT_NE(vtk["target"].get<std::string>().find("auto-TF"), std::string::npos);
+    const double original = vtk["js_divergence_original"].get<double>();
+    EXPECT_NEAR(vtk["js_divergence"].get<double>(), original, 0.01);
+    EXPECT_LE(vtk["js_divergence"].get<double>(), reports["slicer-vp"]["js_divergence"].get<double>());
+    EXPECT_GT(reports["slicer-vp"]["opacity_l2"].get<double>(), vtk["opacity_l2"].get<double>());
+    // The original's D_JS is the one auto-tf reported for what it shows.
+    const auto tf = test::read_json(auto_tf());
+    EXPECT_NEAR(original, tf["provenance"]["js_divergence_shown"].get<double>(), 0.005);
+}
+
+TEST(CliTf, ABoneTfIsSeparableSoSlicerLosesNothingOfIt) {
+    VISTF_REQUIRE_SHARED(ct());
+    const auto dir = test::scratch_dir();
+    const auto r = run_vistf("--quiet tf export ct-bone --volume " + q(ct()) + " --to slicer-vp -o " + q(dir / "bone.vp") + " --report " + q(dir / "r.json"));
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = test::read_json(dir / "r.json");
+    EXPECT_LT(j["opacity_l2"].get<double>(), 0.01);
+    EXPECT_LT(j["js_divergence"].get<double>(), 0.005);
+}
+
+TEST(CliTf, ExportImportExportReproducesEveryNumber) {
+    VISTF_REQUIRE_SHARED(ct());
+    const auto dir = test::scratch_dir();
+    for (const std::string ext : {".vp", ".vp.json"}) {
+        const std::string format = ext == ".vp" ? "slicer-vp" : "slicer-json";
+        const auto first = dir / ("first" + ext), again = dir / ("again" + ext), imported = dir / ("imported" + ext + ".tf.json");
+        ASSERT_EQ(run_vistf("--quiet tf export " + q(auto_tf()) + " --to " + format + " -o " + q(first)).code, 0);
+        const auto imp = run_vistf("--quiet tf import " + q(first) + " -o " + q(imported));
+        ASSERT_EQ(imp.code, 0) << imp.err;
+        const auto r = run_vistf("--quiet tf export " + q(imported) + " --volume " + q(ct()) + " --to " + format + " -o " + q(again) + " --report " + q(dir / "r.json"));
+        ASSERT_EQ(r.code, 0) << r.err;
+        EXPECT_TRUE(test::read_json(dir / "r.json")["exact_functions"].get<bool>());
+        std::string a = test::slurp(first), b = test::slurp(again);
+        // The name inside the file follows the output's name (first / again).
+        a = std::regex_replace(a, std::regex("first"), "NAME");
+        b = std::regex_replace(b, std::regex("again"), "NAME");
+        expect_same_numbers(a, b, ext);
+    }
+}
+
+TEST(CliTf, TheSlicerJsonMeetsSlicersSchema) {
+    VISTF_REQUIRE_SHARED(ct());
+    const auto schema = test::shared_interop("slicer_volume-property-schema-v1.0.0.json");
+    VISTF_REQUIRE_SHARED(schema);
+    VISTF_REQUIRE_PRESENT(debian_python_has("jsonschema"), "python3-jsonschema is missing; the set-up installs it",
+                          "skipped: /usr/bin/python3 has no jsonschema (apt-get install python3-jsonschema)");
+    const auto dir = test::scratch_dir();
+    ASSERT_EQ(run_vistf("--quiet tf export " + q(auto_tf()) + " --to slicer-json -o " + q(dir / "t.vp.json")).code, 0);
+    const std::string check = "/usr/bin/python3 -c 'import json, sys, jsonschema; jsonschema.validate(json.load(open(sys.argv[1])), json.load(open(sys.argv[2])))' ";
+    EXPECT_EQ(std::system((check + q(dir / "t.vp.json") + " " + q(schema)).c_str()), 0);
+    // The check can fail: an opacity unit distance below 0 breaks the schema.
+    auto bad = test::read_json(dir / "t.vp.json");
+    bad["volumeProperties"][0]["components"][0]["scalarOpacityUnitDistance"] = -1;
+    std::ofstream(dir / "bad.vp.json") << bad.dump();
+    EXPECT_NE(std::system((check + q(dir / "bad.vp.json") + " " + q(schema) + " 2>/dev/null").c_str()), 0);
+}
+
+TEST(CliTf, OtherToolsFilesWorkWhereverTfDoes) {
+    VISTF_REQUIRE_SHARED(ct());
+    VISTF_REQUIRE_SHARED(test::shared_interop("slicer_presets.xml"));
+    const auto dir = test::scratch_dir();
+    for (const auto& tf : {test::shared_interop("slicer_presets.xml").string() + ":CT-Bone", test::shared_interop("niivue_ct_bones.json").string(),
+                           test::shared_interop("slicer_VolumeProperty.vp").string()}) {
+        const auto r = run_vistf("--quiet render " + q(ct()) + " --tf " + q(tf) + " --size 96x96 -o " + q(dir / "r.png") + " --report " + q(dir / "r.json"));
+        ASSERT_EQ(r.code, 0) << tf << ": " << r.err;
+        EXPECT_GT(test::read_json(dir / "r.json")["foreground_luma"].get<double>(), 1) << tf << " shows nothing";
+    }
+    const auto imp = run_vistf("--quiet tf import " + q(test::shared_interop("slicer_presets.xml").string() + ":CT-AAA") + " -o " + q(dir / "aaa.json"));
+    ASSERT_EQ(imp.code, 0) << imp.err;
+    const auto aaa = test::read_json(dir / "aaa.json");
+    EXPECT_EQ(aaa["domain"]["intensity"], nlohmann::json({-3024.0, 3071.0}));
+    EXPECT_EQ(aaa["opacity_unit_mm"], 1.0);
+}
+
+TEST(CliTf, BadOrForeignFilesExitThreeNamingTheLineOrPresetAndWriteNothing) {
+    VISTF_REQUIRE_SHARED(ct());
+    const auto dir = test::scratch_dir();
+    std::ofstream(dir / "bad.vp") << "1\n1\n0.4\n0.4\n0.4\n10\n6 0 0 100 1\n4 0 1 255 1\n8 0 0 0 0 100 1 1 1\n";
+    auto r = run_vistf("render " + q(ct()) + " --tf " + q(dir / "bad.vp") + " -o " + q(dir / "out.png"));
+    EXPECT_EQ(r.code, 3);
+    EXPECT_NE(r.err.find("bad.vp line 7"), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "out.png"));
+    const auto presets = test::shared_interop("slicer_presets.xml");
+    VISTF_REQUIRE_SHARED(presets);
+    r = run_vistf("tf export " + q(presets.string() + ":CT-Nothing") + " --volume " + q(ct()) + " --to vtk -o " + q(dir / "t.vti"));
+    EXPECT_EQ(r.code, 3);
+    EXPECT_NE(r.err.find("has no preset \"CT-Nothing\""), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("CT-AAA"), std::string::npos) << "the names it has are listed: " << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "t.vti"));
+    std::ofstream(dir / "nv.json") << R"({"R": [0, 255], "G": [0, 255], "B": [0, 255], "A": [0, 255], "I": [0, 255]})";
+    r = run_vistf("tf import " + q(dir / "nv.json") + " -o " + q(dir / "nv_tf.json"));
+    EXPECT_EQ(r.code, 3);
+    EXPECT_NE(r.err.find("min"), std::string::npos) << r.err;
+    // A TF that names no volume needs --volume (usage, exit 2).
+    r = run_vistf("tf export ct-bone --to vtk -o " + q(dir / "t.vti"));
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find("--volume"), std::string::npos) << r.err;
+}
