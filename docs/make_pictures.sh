@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Makes the README's pictures (docs/*.png) with vistf itself: the main job's TF on the
-# embedded default and its diagnostics, and the Fig. 3.4-style comparison on the Engine CT.
+# embedded default and its diagnostics, the Fig. 3.4-style comparison on the Engine CT, and
+# an auto-TF in vistf beside the same TF exported to VTK.
 # Run after scripts/setup.sh; the comparison and the attention overlay need ../shared. The
 # overlay is shrunk to 320 pixels wide: on the full photograph it is 1 MB as PNG.
 set -euo pipefail
@@ -15,4 +16,8 @@ build/vistf --quiet auto-tf --compare ../shared/data/ct/engine.nii.gz --tile 160
 osie=../shared/attention/osie
 build/vistf --quiet attention fixmap --fixations "$osie/osie_fixations_1001-1011.csv" --image "$osie/1001.jpg" -o "$work/osie1001_map.png" \
   --overlay docs/osie1001_attention.png --overlay-width 320 >/dev/null
+# One auto-TF on the totalseg CT by vistf beside the same TF in VTK 9.1 from the exported .vti
+# and .vp (tests/interop/vtk_agreement.py; Debian's python3-vtk9 under xvfb-run).
+xvfb-run -a /usr/bin/python3 tests/interop/vtk_agreement.py --vistf build/vistf --workdir "$work/vtk_compare" \
+  --picture docs/ct_vtk_compare.png >/dev/null
 ls -la docs/*.png

@@ -134,7 +134,10 @@ if(VISTF_BUILD_FUZZERS)
     set(exts_aoi .json)
     set(exts_session .session)
     set(exts_rules .rules)
-    foreach(format nifti mgh nrrd metaimage vti slc dicom map gaze aoi session rules)
+    set(exts_slicer_vp .vp)
+    set(exts_tf_xml .xml)
+    set(exts_tf_json .json)
+    foreach(format nifti mgh nrrd metaimage vti slc dicom map gaze aoi session rules slicer_vp tf_xml tf_json)
       add_test(NAME fuzz_${format}
                COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzzer.sh ${CMAKE_BINARY_DIR}/fuzz/fuzz_${format}
                        ${VISTF_FUZZ_SECONDS} ${seeds} ${exts_${format}})
@@ -151,3 +154,19 @@ endif()
 add_test(NAME layering
          COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_SOURCE_DIR} -DCXX=${CMAKE_CXX_COMPILER}
                  "-DINCLUDES=$<TARGET_PROPERTY:vistf_engine,INCLUDE_DIRECTORIES>" -P ${CMAKE_SOURCE_DIR}/cmake/CheckLayers.cmake)
+
+# vistf's exported TFs (tf export --to vtk, --to slicer-vp) rendered by the real VTK beside
+# vistf (tests/interop/vtk_agreement.py): Debian's python3-vtk9 under xvfb-run (Mesa
+# llvmpipe). Exit 77, a skip, without vtk or the shared CT; about 15 s on 2 cores.
+set(VISTF_VTK_PYTHON /usr/bin/python3 CACHE FILEPATH "a Python with vtk (python3-vtk9) and numpy, for the VTK interop test")
+find_program(XVFB_RUN xvfb-run)
+if(XVFB_RUN)
+  add_test(NAME interop_vtk_agreement
+           COMMAND ${XVFB_RUN} -a ${VISTF_VTK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/interop/vtk_agreement.py
+                   --vistf $<TARGET_FILE:vistf>
+                   --volume ${CMAKE_SOURCE_DIR}/../shared/data/ct/totalseg/example_ct_sm.nii.gz
+                   --workdir ${CMAKE_CURRENT_BINARY_DIR}/interop_vtk --json ${CMAKE_CURRENT_BINARY_DIR}/interop_vtk/figures.json --png)
+  set_tests_properties(interop_vtk_agreement PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT "${VISTF_TEST_ENV}" TIMEOUT 90 LABELS interop)
+else()
+  message(STATUS "xvfb-run not found: interop_vtk_agreement (VTK beside vistf) is not registered")
+endif()

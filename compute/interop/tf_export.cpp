@@ -81,26 +81,28 @@ struct Forms {
     bool exact = false;
 };
 
-std::vector<FunctionPoint> points_at(const Grid& grid, const std::vector<double>& values, bool gradient) {
+// Gradient positions go out per mean voxel spacing, VTK's unit (separable_tf.hpp).
+std::vector<FunctionPoint> points_at(const Grid& grid, const std::vector<double>& values, double gradient_scale) {
     std::vector<FunctionPoint> pts;
-    for (std::uint32_t k = 0; k < values.size(); ++k) pts.push_back({gradient ? grid.gm(k) : grid.x(k), values[k]});
+    for (std::uint32_t k = 0; k < values.size(); ++k) pts.push_back({gradient_scale > 0 ? grid.gm(k) * gradient_scale : grid.x(k), values[k]});
     return pts;
 }
 
 SeparableTf separable_of(const Grid& grid, const std::vector<double>& scalar, const std::vector<double>& gradient,
-                         const std::vector<std::array<double, 3>>& colour, double unit, const std::string& name) {
+                         const std::vector<std::array<double, 3>>& colour, double unit, double mean_spacing, const std::string& name) {
     SeparableTf s;
     s.name = name;
-    s.scalar_opacity = points_at(grid, scalar, false);
-    if (grid.ng > 1) s.gradient_opacity = points_at(grid, gradient, true);
+    s.scalar_opacity = points_at(grid, scalar, 0);
+    if (grid.ng > 1) s.gradient_opacity = points_at(grid, gradient, mean_spacing);
     for (std::uint32_t i = 0; i < grid.ni; ++i) s.color.push_back({grid.x(i), colour[i]});
     s.opacity_unit_mm = unit;
     return s;
 }
 
-Shown shown_separable(const SeparableTf& s, double reference) {
-    return [s, reference](double x, double gm) {
-        const double a = std::clamp(evaluate(s.scalar_opacity, x) * (s.gradient_opacity.empty() ? 1.0 : evaluate(s.gradient_opacity, gm)), 0.0, 1.0);
+Shown shown_separable(const SeparableTf& s, double reference, double mean_spacing) {
+    return [s, reference, mean_spacing](double x, double gm) {
+        const double t = s.gradient_opacity.empty() ? 1.0 : evaluate(s.gradient_opacity, gm * mean_spacing);
+        const double a = std::clamp(evaluate(s.scalar_opacity, x) * t, 0.0, 1.0);
         return opacity_for_length(a, s.opacity_unit_mm.value_or(reference), reference);
     };
 }
@@ -115,8 +117,9 @@ TfExportResult export_tf(const DeviceVolume& volume, const TransferFunction& tf_
     validate(params);
     const VolumeRenderData& vol = volume.data();
     if (tf_in.rgba.size() != tf_in.bin_count()) throw InvalidParameter("the transfer function", std::to_string(tf_in.rgba.size()) + " entries", std::to_string(tf_in.bin_count()));
-    const TransferFunction tf = pin_domains(tf_in, vol);
+    const TransferFunction tf = pin_domains(gradient_in_mm(tf_in, vol.spacing), vol);
     const double reference = vol.min_spacing();
+    const double mean_spacing = (vol.spacing[0] + vol.spacing[1] + vol.spacing[2]) / 3;
     const double unit = tf.opacity_unit_mm.value_or(reference);
     const Grid grid{tf.intensity_domain->at(0), tf.intensity_domain->at(1), tf.gradient_max.value_or(vol.gradient_max), tf.intensity_bins, tf.gradient_bins};
 
@@ -140,7 +143,7 @@ TfExportResult export_tf(const DeviceVolume& volume, const TransferFunction& tf_
     progress.throw_if_cancelled("fit");
     progress.report("fit", 0);
     const auto colour = opacity_weighted_colour(tf.rgba, tf.intensity_bins, tf.gradient_bins);
-    const auto imported = imported_functions(tf_in);  // before pinning, which changes the domains
+    const auto imported = imported_functions(tf_in, vol.spacing);  // before pinning, which changes the domains
     const std::string imported_format = imported ? tf.provenance["imported"]["format"].get<std::string>() : "";
     auto forms_of = [&](TfExportFormat f) {
         Forms out;
@@ -153,11 +156,11 @@ TfExportResult export_tf(const DeviceVolume& volume, const TransferFunction& tf_
                     out.exact = true;
                 } else {
                     const auto fit = fit_separable(table);
-                    s = separable_of(grid, fit.scalar, fit.gradient, colour, unit, params.name);
+                    s = separable_of(grid, fit.scalar, fit.gradient, colour, unit, mean_spacing, params.name);
                 }
                 s.name = params.name;
                 out.files = slicer_files(f, s);
-                out.shown = shown_separable(s, reference);
+                out.shown = shown_separable(s, reference, mean_spacing);
                 break;
             }
             case TfExportFormat::paraview: {
@@ -166,12 +169,12 @@ TfExportResult export_tf(const DeviceVolume& volume, const TransferFunction& tf_
                     s = *imported;
                     out.exact = true;
                 } else {
-                    s = with_opacity_unit(separable_of(grid, fit_one_d(table), {}, colour, unit, params.name), 1.0);
+                    s = with_opacity_unit(separable_of(grid, fit_one_d(table), {}, colour, unit, mean_spacing, params.name), 1.0);
                     s.gradient_opacity.clear();
                 }
                 s.name = params.name;
                 out.files = {{"", write_paraview_preset(s)}};
-                out.shown = shown_separable(s, reference);
+                out.shown = shown_separable(s, reference, mean_spacing);
                 break;
             }
             case TfExportFormat::vtk: {
@@ -180,20 +183,23 @@ TfExportResult export_tf(const DeviceVolume& volume, const TransferFunction& tf_
                 t.height = params.vtk_height;
                 t.data_min = vol.range.min;
                 t.data_max = vol.range.max;
-                t.opacity_unit_mm = unit;
+                t.sample_distance_mm = params.visibility.step * reference;  // vistf's own step
                 t.rgba.resize(std::size_t{t.width} * t.height * 4);
                 for (std::uint32_t v = 0; v < t.height; ++v)
                     for (std::uint32_t u = 0; u < t.width; ++u) {
-                        const double x = t.data_min + (u + 0.5) / t.width * (t.data_max - t.data_min), gm = (v + 0.5) / t.height * t.gradient_top();
+                        const double x = t.data_min + (u + 0.5) / t.width * (t.data_max - t.data_min);
+                        const double gm = (v + 0.5) / t.height * t.gradient_top() / mean_spacing;  // per mm
                         const auto& c = tf.rgba[grid.bin_x(x) + std::size_t{grid.ni} * grid.bin_g(gm)];
-                        std::copy(c.begin(), c.end(), t.rgba.begin() + 4 * (u + std::size_t{t.width} * v));
+                        float* texel = &t.rgba[4 * (u + std::size_t{t.width} * v)];
+                        std::copy(c.begin(), c.begin() + 3, texel);
+                        texel[3] = static_cast<float>(opacity_for_length(c[3], unit, t.sample_distance_mm));
                     }
                 out.files = {{"", write_vtk_table_vti(t)}, {"_apply.py", vtk_apply_script(params.file_name, t)}};
-                out.shown = [t, unit, reference](double x, double gm) {
+                out.shown = [t, reference, mean_spacing](double x, double gm) {
                     const double span_t = t.data_max - t.data_min;
                     const auto u = static_cast<std::size_t>(std::clamp(span_t > 0 ? (x - t.data_min) / span_t * t.width : 0.0, 0.0, t.width - 1.0));
-                    const auto v = static_cast<std::size_t>(std::clamp(gm / t.gradient_top() * t.height, 0.0, t.height - 1.0));
-                    return opacity_for_length(t.rgba[4 * (u + t.width * v) + 3], unit, reference);
+                    const auto v = static_cast<std::size_t>(std::clamp(gm * mean_spacing / t.gradient_top() * t.height, 0.0, t.height - 1.0));
+                    return opacity_for_length(t.rgba[4 * (u + t.width * v) + 3], t.sample_distance_mm, reference);
                 };
                 break;
             }
@@ -237,6 +243,15 @@ TfExportResult export_tf(const DeviceVolume& volume, const TransferFunction& tf_
     TfExportResult r;
     r.format = params.format;
     for (double w : table.weights) r.occupied_bins += w > 0;
+    double voxels = 0, clamped = 0;
+    const double vtk_top_mm = 0.25 * span / mean_spacing;
+    for (int g = 0; g < fine_g; ++g)
+        for (int i = 0; i < fine_i; ++i) {
+            const double n = fine.counts[i + std::size_t(fine_i) * g];
+            voxels += n;
+            if ((g + 0.5) / fine_g * vol.gradient_max > vtk_top_mm) clamped += n;
+        }
+    r.vtk_gradient_clamped = voxels > 0 ? clamped / voxels : 0;
     const VisibilityParams& vp = params.visibility;
     auto visibility_table = [&](const Shown& shown) {
         std::vector<float> a(std::size_t{vp.intensity_bins} * vp.gradient_bins);
@@ -283,11 +298,13 @@ TfExportResult export_tf(const DeviceVolume& volume, const TransferFunction& tf_
                 if (table.weights[i + std::size_t{grid.ni} * g] > 0)
                     err += std::pow(forms[k].shown(grid.x(i), grid.gm(g)) - original(grid.x(i), grid.gm(g)), 2);
         loss.opacity_l2 = norm > 0 ? std::sqrt(err / norm) : std::sqrt(err);
-        loss.js_divergence = js_divergence(gv.compute(corrected_opacity(visibility_table(forms[k].shown), vp.step)).distribution(), q);
+        const auto seen = gv.compute(corrected_opacity(visibility_table(forms[k].shown), vp.step)).distribution();
+        loss.js_divergence = js_divergence(seen, q);
+        loss.js_to_original = js_divergence(seen, original_vis);
         r.formats.push_back(loss);
         progress.report("visibility", double(k + 1) / forms.size());
     }
-    r.keeps_most = std::min_element(r.formats.begin(), r.formats.end(), [](const auto& a, const auto& b) { return a.js_divergence < b.js_divergence; })->format;
+    r.keeps_most = std::min_element(r.formats.begin(), r.formats.end(), [](const auto& a, const auto& b) { return a.js_to_original < b.js_to_original; })->format;
     const std::size_t chosen = static_cast<std::size_t>(std::find(std::begin(kTfExportFormats), std::end(kTfExportFormats), params.format) - std::begin(kTfExportFormats));
     r.loss = r.formats[chosen];
     r.files = forms[chosen].files;

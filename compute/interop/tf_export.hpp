@@ -50,6 +50,9 @@ struct TfExportLoss {
     TfExportFormat format{};
     double opacity_l2 = 0;     ///< relative L2 error of the opacity over the occupied bins
     double js_divergence = 0;  ///< of the visibility of what the tool shows, to the target
+    /// D_JS of the visibility of what the tool shows to that of the TF itself: 0 when the
+    /// form shows exactly what the TF shows (the fidelity keeps_most ranks by).
+    double js_to_original = 0;
 };
 
 struct ExportedFile {
@@ -62,13 +65,16 @@ struct TfExportResult {
     std::vector<ExportedFile> files;
     TfExportLoss loss;                   ///< of `format`
     std::vector<TfExportLoss> formats;   ///< every format, in kTfExportFormats order
-    TfExportFormat keeps_most{};         ///< the format of lowest D_JS
+    TfExportFormat keeps_most{};         ///< the format of lowest js_to_original
     double js_divergence_original = 0;   ///< the TF itself, to the target
     std::string target;                  ///< what D_JS is measured against, in words
     std::optional<double> niivue_gradient_exponent;  ///< for nv.setGradientOpacity
     /// True when the TF is an unedited import whose own functions were written as they were.
     bool exact_functions = false;
     std::uint64_t occupied_bins = 0;     ///< of the TF's bins, those voxels fall in
+    /// The fraction of voxels whose gradient is above the top of VTK's 2-D axis (0.25 x the
+    /// data range per mean voxel spacing), which VTK clamps into its top row.
+    double vtk_gradient_clamped = 0;
 };
 
 /// `volume` is the volume the TF is for (its range, spacing and gradient magnitude give the

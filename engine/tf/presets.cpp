@@ -140,7 +140,7 @@ TfChoice choose_tf(const std::string& path_or_name) {
 }
 
 TransferFunction TfChoice::for_volume(const Volume& volume, TfUnits units) const {
-    if (file) return *file;
+    if (file) return gradient_in_mm(*file, volume.spacing);
     if (auto tf = fit_preset(preset, volume, units)) return *tf;
     throw_neither_file_nor_preset(preset);  // not reached: choose_tf checked the name
 }

@@ -103,6 +103,11 @@ TransferFunction parse_transfer_function(const nlohmann::json& j, const std::str
             throw UsageError(name + ": \"opacity_unit_mm\" must be a length in mm above 0");
         tf.opacity_unit_mm = u.get<double>();
     }
+    if (j.contains("gradient_unit")) {
+        const auto& u = j["gradient_unit"];
+        if (u == "mean_voxel") tf.gradient_unit = TransferFunction::GradientUnit::mean_voxel;
+        else if (u != "mm") throw UsageError(name + ": \"gradient_unit\" must be \"mm\" or \"mean_voxel\"");
+    }
     if (j.contains("domain")) {
         const auto& d = j["domain"];
         if (!d.is_object()) throw UsageError(name + ": \"domain\" must be an object");
@@ -120,6 +125,13 @@ TransferFunction parse_transfer_function(const nlohmann::json& j, const std::str
         }
     }
     if (j.contains("provenance")) tf.provenance = j["provenance"];
+    return tf;
+}
+
+TransferFunction gradient_in_mm(TransferFunction tf, const std::array<double, 3>& spacing) {
+    if (tf.gradient_unit == TransferFunction::GradientUnit::mm) return tf;
+    if (tf.gradient_max) *tf.gradient_max /= (spacing[0] + spacing[1] + spacing[2]) / 3;
+    tf.gradient_unit = TransferFunction::GradientUnit::mm;
     return tf;
 }
 
@@ -145,6 +157,7 @@ nlohmann::json to_json(const TransferFunction& tf) {
                    {"gradient_normalization", "99.9th percentile of gradient magnitude when auto"}};
     j["resolution"] = {tf.intensity_bins, tf.gradient_bins};
     if (tf.opacity_unit_mm) j["opacity_unit_mm"] = *tf.opacity_unit_mm;
+    if (tf.gradient_unit == TransferFunction::GradientUnit::mean_voxel) j["gradient_unit"] = "mean_voxel";
     j["rgba"] = tf.rgba;
     if (!tf.control_points.is_null()) j["control_points"] = tf.control_points;
     if (!tf.widgets.is_null()) j["widgets"] = tf.widgets;

@@ -30,6 +30,10 @@ struct TransferFunction {
     /// voxel spacing), vistf's own. TFs read from 3D Slicer, ParaView or VTK give 1 mm, their
     /// scalarOpacityUnitDistance (tf_files.hpp).
     std::optional<double> opacity_unit_mm;
+    /// The unit of gradient_max: data units per mm (vistf's), or per the volume's mean voxel
+    /// spacing, as VTK 9.1's GPU ray caster (and so 3D Slicer) measures it; a TF read from
+    /// their files keeps theirs until it meets its volume (gradient_in_mm).
+    enum class GradientUnit { mm, mean_voxel } gradient_unit = GradientUnit::mm;
     nlohmann::json control_points = nullptr;                ///< as given (kept for editing)
     nlohmann::json widgets = nullptr;                       ///< 2-D widgets it was drawn with (tf_widgets.hpp)
     nlohmann::json provenance = nlohmann::json::object();   ///< which method and parameters made it
@@ -38,6 +42,10 @@ struct TransferFunction {
     std::size_t bin_count() const { return std::size_t{intensity_bins} * gradient_bins; }
     const std::array<float, 4>& at(std::uint32_t i, std::uint32_t g) const { return rgba[i + std::size_t{intensity_bins} * g]; }
 };
+
+/// `tf` with its gradient axis in data units per mm for a volume of `spacing` (mm): a
+/// gradient_max per mean voxel spacing is divided by that spacing. Unchanged when in mm.
+TransferFunction gradient_in_mm(TransferFunction tf, const std::array<double, 3>& spacing);
 
 /// Reads a TF file (format in README). Throws UsageError (exit 2) naming the file for a
 /// wrong shape, values outside [0, 1], or malformed JSON.

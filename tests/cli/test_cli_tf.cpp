@@ -98,12 +98,30 @@ TEST(CliTf, ExportsEveryFormatAsItsToolReadsItAndReportsWhatEachLoses) {
     EXPECT_EQ(vtk["keeps_most"], "vtk");
     EXPECT_NE(vtk["target"].get<std::string>().find("auto-TF"), std::string::npos);
     const double original = vtk["js_divergence_original"].get<double>();
-    EXPECT_NEAR(vtk["js_divergence"].get<double>(), original, 0.01);
     EXPECT_LE(vtk["js_divergence"].get<double>(), reports["slicer-vp"]["js_divergence"].get<double>());
+    // VTK's 2-D axis stops at 0.25 x the range per mean voxel spacing (192 HU/mm on this 3 mm
+    // CT), below the auto-TF's gradient domain: the voxels above it are reported.
+    EXPECT_GT(vtk["vtk_gradient_clamped"].get<double>(), 0.001);
     EXPECT_GT(reports["slicer-vp"]["opacity_l2"].get<double>(), vtk["opacity_l2"].get<double>());
     // The original's D_JS is the one auto-tf reported for what it shows.
     const auto tf = test::read_json(auto_tf());
     EXPECT_NEAR(original, tf["provenance"]["js_divergence_shown"].get<double>(), 0.005);
+}
+
+TEST(CliTf, WhereItsGradientsFitVtksAxisThe2dTableShowsWhatTheTfShows) {
+    VISTF_REQUIRE_SHARED(ct());
+    const auto dir = test::scratch_dir();
+    // The auto-TF on a gradient domain within VTK's axis (0 .. 150 HU/mm < 192).
+    auto tf = test::read_json(auto_tf());
+    tf["domain"]["gradient"] = {0, 150};
+    std::ofstream(dir / "tf.json") << tf.dump();
+    const auto r = run_vistf("--quiet tf export " + q(dir / "tf.json") + " --volume " + q(ct()) + " --to vtk -o " + q(dir / "t.vti") + " --report " + q(dir / "r.json"));
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = test::read_json(dir / "r.json");
+    EXPECT_EQ(j["keeps_most"], "vtk");
+    EXPECT_NEAR(j["js_divergence"].get<double>(), j["js_divergence_original"].get<double>(), 0.01);
+    EXPECT_LT(j["js_to_original"].get<double>(), 0.005);
+    EXPECT_EQ(j["vtk_gradient_clamped"].get<double>(), 0);
 }
 
 TEST(CliTf, ABoneTfIsSeparableSoSlicerLosesNothingOfIt) {
@@ -113,7 +131,7 @@ TEST(CliTf, ABoneTfIsSeparableSoSlicerLosesNothingOfIt) {
     ASSERT_EQ(r.code, 0) << r.err;
     const auto j = test::read_json(dir / "r.json");
     EXPECT_LT(j["opacity_l2"].get<double>(), 0.01);
-    EXPECT_LT(j["js_divergence"].get<double>(), 0.005);
+    EXPECT_LT(j["js_to_original"].get<double>(), 0.005);
 }
 
 TEST(CliTf, ExportImportExportReproducesEveryNumber) {

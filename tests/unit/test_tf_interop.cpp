@@ -135,8 +135,11 @@ TEST(TfInterop, BadFilesAreNamedWithTheLineOrField) {
     EXPECT_NE(error_of([] { parse_slicer_vp_json(R"({"volumeProperties": [{"components": [{}]}]})", "c.vp.json"); })
                   .find("components[0] has no \"scalarOpacity\""),
               std::string::npos);
-    EXPECT_NE(error_of([] { parse_paraview_presets(R"([{"Name": "Cool", "RGBPoints": [0, 0, 0, 1, 1, 1, 0, 0]}])", "pv.json"); }).find("(Cool) has no opacity \"Points\""),
-              std::string::npos);
+    // A ParaView file mixes colour maps and TFs: the colour map alone is refused when chosen.
+    const auto presets = test::corpus("tf/paraview_presets.json");
+    EXPECT_NO_THROW(load_foreign_tf(presets.string() + ":Test Bone"));
+    EXPECT_NE(error_of([&] { load_foreign_tf(presets.string() + ":Colours only"); }).find("\"Colours only\" has no opacity \"Points\""), std::string::npos);
+    EXPECT_NE(error_of([&] { load_foreign_tf(presets.string()); }).find("holds 2 presets; name one"), std::string::npos);
     EXPECT_NE(error_of([] { parse_niivue_colormap(R"({"R": [0, 255], "G": [0, 255], "B": [0, 255], "A": [0, 300], "I": [0, 255]})", "nv.json"); })
                   .find("\"A\"[1] must be an integer in 0..255"),
               std::string::npos);

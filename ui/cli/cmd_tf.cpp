@@ -40,6 +40,8 @@ const char* const kHelp =
     "  js_divergence   D_JS of the visibility of the TF as that tool renders it (vistf renders\n"
     "                  the form) to the target: the auto-TF's own target when the TF is one,\n"
     "                  otherwise the visibility of the TF itself\n"
+    "  js_to_original  D_JS of that visibility to the TF's own (0: shows the same); keeps_most\n"
+    "                  names the format where it is lowest\n"
     "Units: x in the volume's units as the TF's domain gives them (HU for CT); |grad| in data\n"
     "units per mm by central differences, as Slicer and VTK compute it; opacity per 1 mm (Slicer\n"
     "and ParaView's unit distance), per the TF's own length in .vp.json and .vti.\n"
@@ -69,7 +71,8 @@ std::string formats_list() {
 }
 
 nlohmann::json loss_json(const TfExportLoss& l) {
-    return {{"format", name_of(l.format)}, {"form", form_of(l.format)}, {"opacity_l2", l.opacity_l2}, {"js_divergence", l.js_divergence}};
+    return {{"format", name_of(l.format)}, {"form", form_of(l.format)}, {"opacity_l2", l.opacity_l2}, {"js_divergence", l.js_divergence},
+            {"js_to_original", l.js_to_original}};
 }
 
 int tf_import(ArgParser& args, const GlobalOptions& global) {
@@ -141,10 +144,13 @@ int tf_export(ArgParser& args, const GlobalOptions& global) {
     std::vector<std::string> written;
     for (const auto& f : r.files) written.push_back(exported_path(out_path, f).string());
     for (const auto& w : written) tell(global, "wrote %s\n", w.c_str());
-    tell(global, "%s (%s): opacity L2 %.3f, D_JS %.4f to %s (the TF itself: %.4f); %s keeps the most (D_JS %.4f)\n", name_of(r.format),
-         form_of(r.format), r.loss.opacity_l2, r.loss.js_divergence, r.target.c_str(), r.js_divergence_original, name_of(r.keeps_most),
-         std::find_if(r.formats.begin(), r.formats.end(), [&](const auto& l) { return l.format == r.keeps_most; })->js_divergence);
+    tell(global, "%s (%s): opacity L2 %.3f, D_JS %.4f to %s (the TF itself: %.4f), %.4f to what the TF itself shows; %s keeps the most\n",
+         name_of(r.format), form_of(r.format), r.loss.opacity_l2, r.loss.js_divergence, r.target.c_str(), r.js_divergence_original,
+         r.loss.js_to_original, name_of(r.keeps_most));
     if (r.niivue_gradient_exponent) tell(global, "niivue: nv.setGradientOpacity(%.2f)\n", *r.niivue_gradient_exponent);
+    if (r.format == TfExportFormat::vtk && r.vtk_gradient_clamped > 0.001)
+        tell(global, "vtk: %.1f%% of the voxels have a gradient above VTK's axis (0.25 x the range per mean voxel spacing) and fall in its top row\n",
+             100 * r.vtk_gradient_clamped);
 
     auto& j = report.json();
     j["tf"] = files[0];
@@ -155,6 +161,7 @@ int tf_export(ArgParser& args, const GlobalOptions& global) {
     j["form"] = form_of(r.format);
     j["opacity_l2"] = r.loss.opacity_l2;
     j["js_divergence"] = r.loss.js_divergence;
+    j["js_to_original"] = r.loss.js_to_original;
     j["js_divergence_original"] = r.js_divergence_original;
     j["target"] = r.target;
     j["keeps_most"] = name_of(r.keeps_most);
@@ -162,6 +169,7 @@ int tf_export(ArgParser& args, const GlobalOptions& global) {
     for (const auto& l : r.formats) j["formats"].push_back(loss_json(l));
     j["occupied_bins"] = r.occupied_bins;
     j["exact_functions"] = r.exact_functions;
+    j["vtk_gradient_clamped"] = r.vtk_gradient_clamped;
     if (r.niivue_gradient_exponent) j["niivue_gradient_exponent"] = *r.niivue_gradient_exponent;
     report.write();
     return 0;

@@ -59,12 +59,15 @@ std::optional<TransferFunction> load_file(const std::string& file, const std::st
         if (!name.empty()) throw InputError(file + ": a .vp file holds one volume property; drop \":" + name + "\"");
         return imported(parse_slicer_vp(text, file), "slicer-vp", file);
     }
-    if (ends_with(file, ".xml") || ends_with(file, ".mrml")) return imported(pick(parse_slicer_presets(text, file), name, file), "slicer-presets", file);
+    if (ends_with(file, ".xml") || ends_with(file, ".mrml")) {
+        const auto presets = parse_slicer_presets(text, file);
+        return imported(pick(presets, name, file), "slicer-presets", file);
+    }
     if (!ends_with(file, ".json")) return std::nullopt;
     nlohmann::json j;
     try {
         j = nlohmann::json::parse(text);
-    } catch (const nlohmann::json::parse_error&) {
+    } catch (const nlohmann::json::exception&) {
         return std::nullopt;  // load_transfer_function names the JSON error
     }
     const auto kind = json_kind(j);
@@ -73,7 +76,13 @@ std::optional<TransferFunction> load_file(const std::string& file, const std::st
         if (!name.empty()) throw InputError(file + ": a .vp.json is read as one volume property; drop \":" + name + "\"");
         return imported(parse_slicer_vp_json(text, file), *kind, file);
     }
-    if (*kind == "paraview") return imported(pick(parse_paraview_presets(text, file), name, file), *kind, file);
+    if (*kind == "paraview") {
+        const auto presets = parse_paraview_presets(text, file);
+        const SeparableTf& s = pick(presets, name, file);
+        if (s.scalar_opacity.empty())
+            throw InputError(file + ": preset \"" + s.name + "\" has no opacity \"Points\": a colour map alone is no transfer function (save it with its opacity in ParaView)");
+        return imported(s, *kind, file);
+    }
     if (!name.empty()) throw InputError(file + ": a niivue colormap holds one map; drop \":" + name + "\"");
     SeparableTf s = niivue_to_separable(parse_niivue_colormap(text, file), file);
     return imported(s, *kind, file);
@@ -95,12 +104,13 @@ std::optional<TransferFunction> load_foreign_tf(const std::string& argument) {
     return tf;
 }
 
-std::optional<SeparableTf> imported_functions(const TransferFunction& tf) {
+std::optional<SeparableTf> imported_functions(const TransferFunction& tf_in, const std::array<double, 3>& spacing) {
+    const TransferFunction tf = gradient_in_mm(tf_in, spacing);
     if (!tf.provenance.is_object() || !tf.provenance.contains("imported")) return std::nullopt;
     const auto& imp = tf.provenance["imported"];
     if (!imp.is_object() || !imp.contains("functions")) return std::nullopt;
     SeparableTf s = separable_from_json(imp["functions"], "the imported functions");
-    const TransferFunction again = sample_separable(s);
+    const TransferFunction again = gradient_in_mm(sample_separable(s), spacing);
     if (again.bin_count() != tf.bin_count() || again.intensity_domain != tf.intensity_domain || again.gradient_max != tf.gradient_max ||
         again.opacity_unit_mm != tf.opacity_unit_mm)
         return std::nullopt;

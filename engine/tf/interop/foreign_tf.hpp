@@ -20,7 +20,8 @@ namespace vistf {
 std::optional<TransferFunction> load_foreign_tf(const std::string& argument);
 
 /// The functions an imported TF was sampled from, while its table is still theirs (an edit
-/// in the viewer, or a resampling, makes it a vistf TF again).
-std::optional<SeparableTf> imported_functions(const TransferFunction& tf);
+/// in the viewer, or a resampling, makes it a vistf TF again); `spacing` is the volume's,
+/// for a TF whose gradient axis was converted to mm (gradient_in_mm).
+std::optional<SeparableTf> imported_functions(const TransferFunction& tf, const std::array<double, 3>& spacing = {1, 1, 1});
 
 }  // namespace vistf

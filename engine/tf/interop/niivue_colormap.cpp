@@ -12,7 +12,7 @@ NiivueColormap parse_niivue_colormap(std::string_view text, const std::string& f
     nlohmann::json j;
     try {
         j = nlohmann::json::parse(text);
-    } catch (const nlohmann::json::parse_error& e) {
+    } catch (const nlohmann::json::exception& e) {
         throw InputError(file + ": not JSON (" + e.what() + ")");
     }
     if (!j.is_object()) throw InputError(file + ": a niivue colormap is an object with R, G, B, A and I");

@@ -27,7 +27,7 @@ std::vector<SeparableTf> parse_paraview_presets(std::string_view text, const std
     nlohmann::json j;
     try {
         j = nlohmann::json::parse(text);
-    } catch (const nlohmann::json::parse_error& e) {
+    } catch (const nlohmann::json::exception& e) {
         throw InputError(file + ": not JSON (" + e.what() + ")");
     }
     if (j.is_object()) j = nlohmann::json::array({j});
@@ -42,12 +42,14 @@ std::vector<SeparableTf> parse_paraview_presets(std::string_view text, const std
         where += " (" + s.name + ")";
         const auto rgb = numbers(o, "RGBPoints", 4, where);
         for (std::size_t k = 0; k < rgb.size(); k += 4) s.color.push_back({rgb[k], {rgb[k + 1], rgb[k + 2], rgb[k + 3]}});
-        if (!o.contains("Points"))
-            throw InputError(where + " has no opacity \"Points\": a colour map alone is no transfer function (save it with its opacity in ParaView)");
-        const auto pts = numbers(o, "Points", 4, where);
-        for (std::size_t k = 0; k < pts.size(); k += 4) s.scalar_opacity.push_back({pts[k], pts[k + 1], pts[k + 2], pts[k + 3]});
+        // A colour map without opacity is kept (a file of presets mixes both), with no
+        // scalar opacity; choosing it as a TF is refused (foreign_tf.cpp).
+        if (o.contains("Points")) {
+            const auto pts = numbers(o, "Points", 4, where);
+            for (std::size_t k = 0; k < pts.size(); k += 4) s.scalar_opacity.push_back({pts[k], pts[k + 1], pts[k + 2], pts[k + 3]});
+        }
         s.opacity_unit_mm = 1.0;
-        validate(s, where);
+        validate(s, where, false);
         out.push_back(std::move(s));
     }
     return out;

@@ -11,8 +11,8 @@
 
 namespace vistf {
 
-/// Every preset in the file (an array, or one object), in file order. Throws InputError
-/// naming the file, the preset and the field.
+/// Every preset in the file (an array, or one object), in file order; a colour map without
+/// "Points" has no scalar opacity. Throws InputError naming the file, the preset and the field.
 std::vector<SeparableTf> parse_paraview_presets(std::string_view text, const std::string& file);
 /// One preset (an array of one object): colour and scalar opacity; the gradient opacity is
 /// left out (ParaView's presets cannot hold it).

@@ -57,7 +57,7 @@ std::uint32_t bins_for(double span, double gap, std::uint32_t least) {
 
 }  // namespace
 
-void validate(const SeparableTf& s, const std::string& where) {
+void validate(const SeparableTf& s, const std::string& where, bool need_opacity) {
     auto check = [&](const char* what, std::size_t n, auto x_of, auto values_ok) {
         for (std::size_t k = 0; k < n; ++k) {
             const std::string at = where + ": " + what + " point " + std::to_string(k + 1);
@@ -74,7 +74,7 @@ void validate(const SeparableTf& s, const std::string& where) {
     check("gradient opacity", s.gradient_opacity.size(), [&](std::size_t k) { return s.gradient_opacity[k].x; }, fn_ok(s.gradient_opacity));
     check("colour", s.color.size(), [&](std::size_t k) { return s.color[k].x; },
           [&](std::size_t k) { const auto& c = s.color[k]; return in01(c.rgb[0]) && in01(c.rgb[1]) && in01(c.rgb[2]) && in01(c.midpoint) && in01(c.sharpness); });
-    if (s.scalar_opacity.empty()) throw InputError(where + ": the scalar opacity has no point");
+    if (need_opacity && s.scalar_opacity.empty()) throw InputError(where + ": the scalar opacity has no point");
     if (s.color.empty()) throw InputError(where + ": the colour function has no point");
     if (s.opacity_unit_mm && !(*s.opacity_unit_mm > 0 && std::isfinite(*s.opacity_unit_mm)))
         throw InputError(where + ": the scalar opacity unit distance must be a length above 0");
@@ -126,7 +126,10 @@ TransferFunction sample_separable(const SeparableTf& s) {
     for (const auto& p : s.gradient_opacity) gx.push_back(p.x);
     tf.gradient_bins = two_d ? std::min<std::uint32_t>(bins_for(gradient_max, narrowest_segment(0, gradient_max, gx), 64), 1024) : 1;
     tf.intensity_domain = std::array<double, 2>{lo, hi};
-    if (two_d) tf.gradient_max = gradient_max;
+    if (two_d) {
+        tf.gradient_max = gradient_max;
+        tf.gradient_unit = TransferFunction::GradientUnit::mean_voxel;
+    }
     tf.opacity_unit_mm = s.opacity_unit_mm;
     const double constant = s.gradient_opacity.empty() ? 1.0 : std::clamp(s.gradient_opacity.front().y, 0.0, 1.0);
     tf.rgba.resize(tf.bin_count());

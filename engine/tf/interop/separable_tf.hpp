@@ -30,7 +30,9 @@ struct ColorPoint {
 struct SeparableTf {
     std::string name;
     std::vector<FunctionPoint> scalar_opacity;    ///< opacity over intensity
-    std::vector<FunctionPoint> gradient_opacity;  ///< over |grad| (data units per mm); empty: 1
+    /// Over |grad| in data units per mean voxel spacing: VTK 9.1's GPU ray caster divides its
+    /// central difference by 2 x spacing / mean spacing (measured: tests/interop). Empty: 1.
+    std::vector<FunctionPoint> gradient_opacity;
     std::vector<ColorPoint> color;
     /// VTK's scalarOpacityUnitDistance; nullopt: vistf's reference length (niivue's opacities,
     /// which are per sample of its own step, carry no length).
@@ -43,8 +45,9 @@ struct SeparableTf {
 };
 
 /// Throws InputError naming `where` and the function when a point is not finite, x goes
-/// down, an opacity or colour is outside [0, 1], a shading value is outside its range, or the scalar opacity or colour has no point.
-void validate(const SeparableTf& s, const std::string& where);
+/// down, an opacity or colour is outside [0, 1], a shading value is outside its range, or
+/// the colour (or, with `need_opacity`, the scalar opacity) has no point.
+void validate(const SeparableTf& s, const std::string& where, bool need_opacity = true);
 
 /// vtkPiecewiseFunction's value at x: constant outside the points, the segment's curve
 /// between them. Points must be sorted by x (the readers check).
@@ -58,7 +61,8 @@ SeparableTf with_opacity_unit(SeparableTf s, double mm);
 
 /// The TF vistf renders: scalar x gradient opacity and colour sampled at bin centres, over
 /// the points' own span (absolute units, never rescaled to a volume), opacity per
-/// `opacity_unit_mm`. 1-D when the gradient opacity is constant (then folded into the
+/// `opacity_unit_mm`, gradient per mean voxel spacing (gradient_in_mm converts it once the
+/// volume is known). 1-D when the gradient opacity is constant (then folded into the
 /// scalar one). Bins: at least 256, enough for 4 per narrowest segment, at most 4096.
 TransferFunction sample_separable(const SeparableTf& s);
 

@@ -120,7 +120,7 @@ SeparableTf parse_slicer_vp_json(std::string_view text, const std::string& file)
     nlohmann::json j;
     try {
         j = nlohmann::json::parse(text);
-    } catch (const nlohmann::json::parse_error& e) {
+    } catch (const nlohmann::json::exception& e) {
         throw InputError(file + ": not JSON (" + e.what() + ")");
     }
     auto field = [&](const nlohmann::json& o, const char* key, const std::string& where) -> const nlohmann::json& {

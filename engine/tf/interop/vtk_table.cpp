@@ -16,7 +16,7 @@ std::string write_vtk_table_vti(const VtkTable2D& t) {
     const std::string extent = "0 " + std::to_string(t.width - 1) + " 0 " + std::to_string(t.height - 1) + " 0 0";
     std::string s = "<?xml version=\"1.0\"?>\n<!-- vistf 2-D transfer function for vtkVolumeProperty::SetTransferFunction2D: x spans the data range " +
                     number(t.data_min) + " .. " + number(t.data_max) + ", y gradient magnitude 0 .. " + number(t.gradient_top()) +
-                    " (data units per mm); opacity per " + number(t.opacity_unit_mm) + " mm -->\n";
+                    " (data units per mean voxel spacing, VTK's); alpha per sample of " + number(t.sample_distance_mm) + " mm -->\n";
     s += "<VTKFile type=\"ImageData\" version=\"0.1\" byte_order=\"LittleEndian\">\n";
     s += "  <ImageData WholeExtent=\"" + extent + "\" Origin=\"0 0 0\" Spacing=\"1 1 1\">\n";
     s += "    <Piece Extent=\"" + extent + "\">\n      <PointData Scalars=\"rgba\">\n";
@@ -41,8 +41,9 @@ volume's scalar range and its y axis over gradient magnitude 0 .. 0.25 x that ra
 table was resampled for DATA_RANGE, so use it on the volume it was exported for.
 
   python3 SCRIPT VOLUME [--screenshot OUT.png]   render with VTK (plain VTK, or pvpython)
-  apply(volume_property)                          any vtkVolumeProperty: plain VTK,
-                                                  pyvista (actor.prop), ParaView's pvpython
+  apply(volume_property, mapper)                  any vtkVolumeProperty and its mapper: plain
+                                                  VTK, pyvista (actor.prop, actor.mapper),
+                                                  ParaView's pvpython
 """
 import os
 import sys
@@ -54,8 +55,10 @@ except ImportError:
 
 TABLE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "@VTI@")
 DATA_RANGE = (@MIN@, @MAX@)
-GRADIENT_TOP = @GTOP@
-OPACITY_UNIT_MM = @UNIT@
+GRADIENT_TOP = @GTOP@  # data units per mean voxel spacing, as VTK measures the gradient
+# VTK applies a 2-D table's alpha per sample (it ignores the unit distance), so the table was
+# corrected for this sample distance: the mapper must step by it.
+SAMPLE_DISTANCE_MM = @DIST@
 
 
 def load_table(path=TABLE):
@@ -65,13 +68,16 @@ def load_table(path=TABLE):
     return reader.GetOutput()
 
 
-def apply(volume_property, path=TABLE):
-    """Puts the 2-D transfer function on `volume_property` (shading as vistf's default: off)."""
+def apply(volume_property, mapper=None, path=TABLE):
+    """Puts the 2-D transfer function on `volume_property` (shading off) and, given its
+    mapper, the sample distance the table's opacities are for."""
     volume_property.SetTransferFunctionMode(vtk.vtkVolumeProperty.TF_2D)
     volume_property.SetTransferFunction2D(load_table(path))
-    volume_property.SetScalarOpacityUnitDistance(OPACITY_UNIT_MM)
     volume_property.SetInterpolationTypeToLinear()
     volume_property.ShadeOff()
+    if mapper is not None:
+        mapper.SetAutoAdjustSampleDistances(False)
+        mapper.SetSampleDistance(SAMPLE_DISTANCE_MM)
     return volume_property
 
 
@@ -101,7 +107,7 @@ def main(argv):
     mapper.SetInputData(image)
     volume = vtk.vtkVolume()
     volume.SetMapper(mapper)
-    volume.SetProperty(apply(vtk.vtkVolumeProperty()))
+    volume.SetProperty(apply(vtk.vtkVolumeProperty(), mapper))
     renderer = vtk.vtkRenderer()
     renderer.AddVolume(volume)
     renderer.ResetCamera()
@@ -136,7 +142,7 @@ if __name__ == "__main__":
     replace("@MIN@", number(t.data_min));
     replace("@MAX@", number(t.data_max));
     replace("@GTOP@", number(t.gradient_top()));
-    replace("@UNIT@", number(t.opacity_unit_mm));
+    replace("@DIST@", number(t.sample_distance_mm));
     return s;
 }
 

@@ -14,15 +14,19 @@ struct VtkTable2D {
     std::uint32_t width = 256, height = 256;
     std::vector<float> rgba;           ///< width x height x 4, x fastest
     double data_min = 0, data_max = 1;  ///< the x axis: the data's value range
-    double opacity_unit_mm = 1;         ///< for SetScalarOpacityUnitDistance
+    /// VTK 9.1 applies a 2-D table's alpha per sample, ignoring the unit distance: the table
+    /// is corrected for this sample distance, which the script sets on the mapper.
+    double sample_distance_mm = 1;
+    /// The y axis's top, in data units per mean voxel spacing (VTK's gradient unit).
     double gradient_top() const { return 0.25 * (data_max - data_min); }
 };
 
 /// The .vti text (ASCII float data, so that any VTK reads it).
 std::string write_vtk_table_vti(const VtkTable2D& t);
-/// A script that applies `vti_file_name` (found beside it) to a volume: `apply(property)`
-/// for any vtkVolumeProperty (plain VTK, pyvista's actor.prop, ParaView's pvpython), and
-/// `python3 SCRIPT VOLUME [--screenshot PNG]` renders with VTK's GPU ray caster.
+/// A script that applies `vti_file_name` (found beside it) to a volume: `apply(property,
+/// mapper)` for any vtkVolumeProperty and its mapper (plain VTK, pyvista's actor.prop and
+/// actor.mapper, ParaView's pvpython), and `python3 SCRIPT VOLUME [--screenshot PNG]`
+/// renders with VTK's GPU ray caster.
 std::string vtk_apply_script(const std::string& vti_file_name, const VtkTable2D& t);
 
 }  // namespace vistf
