@@ -36,6 +36,9 @@ packages=(
   clang libclang-rt-14-dev libomp-dev
   xvfb xauth fonts-dejavu-core
   mricron-data
+  # The TF-interop tests: the real VTK renders vistf's exports, and Slicer's JSON schema
+  # checks the .vp.json (tests/interop, tests/cli/test_cli_tf.cpp).
+  python3-vtk9 python3-numpy python3-jsonschema
 )
 missing=()
 for p in "${packages[@]}"; do
