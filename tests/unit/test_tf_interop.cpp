@@ -115,6 +115,29 @@ TEST(TfInterop, AGradientOpacityMakesA2dTf) {
     EXPECT_NEAR(tf.at(0, 0)[0], 1.0, 0.01);  // colour from x alone
 }
 
+TEST(TfInterop, ASlicerGradientOpacityIsPerMeanVoxelSpacingUntilItMeetsItsVolume) {
+    SeparableTf s;
+    s.name = "test";
+    s.scalar_opacity = {{0, 1}, {100, 1}};
+    s.gradient_opacity = {{0, 0}, {60, 1}};
+    s.color = {{0, {1, 1, 1}}, {100, {1, 1, 1}}};
+    const TransferFunction tf = sample_separable(s);
+    EXPECT_EQ(tf.gradient_unit, TransferFunction::GradientUnit::mean_voxel);
+    EXPECT_EQ(tf.gradient_max, 60.0);
+    // Kept through a vistf TF file.
+    const TransferFunction again = parse_transfer_function(to_json(tf), "again");
+    EXPECT_EQ(again.gradient_unit, TransferFunction::GradientUnit::mean_voxel);
+    // VTK's 60 per mean spacing is 60 / 2 per mm on a volume of 1 x 2 x 3 mm.
+    const TransferFunction mm = gradient_in_mm(again, {1, 2, 3});
+    EXPECT_EQ(mm.gradient_unit, TransferFunction::GradientUnit::mm);
+    EXPECT_DOUBLE_EQ(*mm.gradient_max, 30.0);
+    EXPECT_EQ(gradient_in_mm(mm, {1, 2, 3}).gradient_max, mm.gradient_max);  // once only
+    // An import is still "unedited" once converted for its volume.
+    TransferFunction imported_tf = tf;
+    imported_tf.provenance = {{"imported", {{"format", "slicer-vp"}, {"functions", to_json(s)}}}};
+    EXPECT_TRUE(imported_functions(gradient_in_mm(imported_tf, {1, 2, 3}), {1, 2, 3}));
+}
+
 TEST(TfInterop, BadFilesAreNamedWithTheLineOrField) {
     const std::string good = "1\n1\n0.4\n0.4\n0.4\n10\n4 0 0 100 1\n4 0 1 255 1\n8 0 0 0 0 100 1 1 1\n";
     EXPECT_NO_THROW(parse_slicer_vp(good, "ok.vp"));
