@@ -30,6 +30,17 @@ const char* name_of(TfExportFormat f) {
     return "?";
 }
 
+const char* file_extension_of(TfExportFormat f) {
+    switch (f) {
+        case TfExportFormat::slicer_vp: return ".vp";
+        case TfExportFormat::slicer_json: return ".vp.json";
+        case TfExportFormat::vtk: return ".vti";
+        case TfExportFormat::paraview:
+        case TfExportFormat::niivue: return ".json";
+    }
+    return "";
+}
+
 const char* form_of(TfExportFormat f) {
     switch (f) {
         case TfExportFormat::slicer_vp:

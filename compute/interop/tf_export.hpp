@@ -32,6 +32,8 @@ inline constexpr TfExportFormat kTfExportFormats[] = {TfExportFormat::slicer_vp,
 /// "slicer-vp", "slicer-json", "paraview", "vtk", "niivue".
 const char* name_of(TfExportFormat f);
 std::optional<TfExportFormat> parse_tf_export_format(const std::string& name);
+/// The extension its file takes: ".vp", ".vp.json", ".json" (ParaView, niivue), ".vti".
+const char* file_extension_of(TfExportFormat f);
 /// The form the tool renders ("separable", "1-D", "2-D table", "1-D x gradient^gamma").
 const char* form_of(TfExportFormat f);
 

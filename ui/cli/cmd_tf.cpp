@@ -33,9 +33,11 @@ const char* const kHelp =
     "                     OUT_apply.py beside it, which applies it (python3 OUT_apply.py VOLUME)\n"
     "  --to niivue        niivue colormap .json of the 1-D form, and the exponent for\n"
     "                     nv.setGradientOpacity that fits the gradient axis best\n"
-    "Which keeps the most: vtk, the 2-D table itself (D_JS equal to the original within\n"
-    "resampling); Slicer's separable form is close for bone-like TFs and worse for boundary\n"
-    "TFs; the 1-D forms lose the gradient axis. The report gives every format's loss:\n"
+    "Which keeps the most: vtk, the 2-D table itself. It shows what the TF shows, within\n"
+    "resampling, where the TF's gradients fit VTK's axis (0 .. 0.25 x the data range per mean\n"
+    "voxel spacing; the report's vtk_gradient_clamped gives the share of voxels above it).\n"
+    "Slicer's separable form is close for bone-like TFs and worse for boundary TFs; the 1-D\n"
+    "forms lose the gradient axis. The report gives every format's loss:\n"
     "  opacity_l2      relative L2 error of the opacity over the bins voxels fall in\n"
     "  js_divergence   D_JS of the visibility of the TF as that tool renders it (vistf renders\n"
     "                  the form) to the target: the auto-TF's own target when the TF is one,\n"
@@ -43,8 +45,10 @@ const char* const kHelp =
     "  js_to_original  D_JS of that visibility to the TF's own (0: shows the same); keeps_most\n"
     "                  names the format where it is lowest\n"
     "Units: x in the volume's units as the TF's domain gives them (HU for CT); |grad| in data\n"
-    "units per mm by central differences, as Slicer and VTK compute it; opacity per 1 mm (Slicer\n"
-    "and ParaView's unit distance), per the TF's own length in .vp.json and .vti.\n"
+    "units per mean voxel spacing by central differences, as VTK 9.1's GPU ray caster (and so\n"
+    "Slicer) measures it; opacity per 1 mm (Slicer's and ParaView's unit distance), per the\n"
+    "TF's own length in .vp.json, and per sample of vistf's step in the .vti (VTK applies a\n"
+    "2-D table per sample; OUT_apply.py sets that step on the mapper).\n"
     "  --volume FILE      the volume the TF is for (default: the one its provenance names)\n"
     "  --name NAME        the preset's name inside the file (default: OUT's name)\n"
     "  --tf-units auto|hu|range  how a preset TF fits the volume (as render's)\n"
@@ -55,14 +59,6 @@ const char* const kHelp =
     "Slicer .vp, .vp.json, a presets.xml preset (FILE.xml:CT-AAA), a ParaView preset\n"
     "(FILE.json[:NAME]) or a niivue colormap (.json, with min and max), in the file's own units.\n"
     "A malformed or foreign file is named with its line or field (exit 3).\n\n";
-
-const char* extension_of(TfExportFormat f) {
-    switch (f) {
-        case TfExportFormat::slicer_vp: return ".vp";
-        case TfExportFormat::vtk: return ".vti";
-        default: return ".json";
-    }
-}
 
 std::string formats_list() {
     std::string s;
@@ -111,7 +107,10 @@ int tf_export(ArgParser& args, const GlobalOptions& global) {
     const auto format = parse_tf_export_format(*to);
     if (!format) throw UsageError("--to must be one of " + formats_list() + ", got \"" + *to + "\"");
     p.format = *format;
-    if (!out) throw UsageError("tf export needs -o OUT" + std::string(extension_of(p.format)));
+    const std::string extension = file_extension_of(p.format);
+    if (!out) throw UsageError("tf export needs -o OUT" + extension);
+    if (!out->ends_with(extension) || out->size() == extension.size())
+        throw UsageError("-o: " + std::string(name_of(p.format)) + " writes a " + extension + " file, got \"" + *out + "\"");
     const std::filesystem::path out_path(*out);
     p.file_name = out_path.filename().string();
     std::string stem = out_path.stem().string();
@@ -124,7 +123,7 @@ int tf_export(ArgParser& args, const GlobalOptions& global) {
         if (std::filesystem::exists(named, ec)) volume_arg = named;
     }
     if (!volume_arg) throw UsageError("tf export needs --volume FILE: the volume the TF is for (its range, spacing and gradients give the axes and the loss)");
-    check_outputs({{"-o", out, {extension_of(p.format)}}}, {files[0], *volume_arg});
+    check_outputs({{"-o", out}}, {files[0], *volume_arg});
     if (p.format == TfExportFormat::vtk) check_output({"-o (its _apply.py)", exported_path(out_path, {"_apply.py", ""}).string(), {".py"}}, {files[0], *volume_arg});
 
     const Volume volume = io::read_volume(*volume_arg, read_options);

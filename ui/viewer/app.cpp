@@ -55,6 +55,7 @@ void App::frame() {
     collect_job();
     collect_rules();
     collect_cluster_edit();
+    collect_export();
     ImGui_ImplGlfw_NewFrame();
     ImGui::NewFrame();
     int w = 0, h = 0;
@@ -71,6 +72,8 @@ void App::frame() {
     if (facts.auto_tf.running) facts.running_js = job_->js();
     facts.rules = status_of(rules_job_.get());
     facts.cluster_edit = status_of(cluster_job_.get());
+    facts.tf_export = status_of(export_job_.get());
+    facts.last_export = last_export_ ? &*last_export_ : nullptr;
     facts.last_js = last_js_;
     facts.has_histogram_image = histogram_.has_value();
     facts.histogram_width = histogram_ ? static_cast<int>(histogram_->width) : 0;
@@ -112,13 +115,18 @@ void App::stop_jobs_at_close() {
             say(what, (*job)->error());
         }
     }
+    if (export_job_ && !export_job_->finished()) {
+        export_job_->stop();
+        say("export", export_job_->error());
+    }
+    if (export_job_) drop_export("the viewer was closed");  // one finished but not yet collected writes nothing either
     stop_jobs();
 }
 
 int App::run() {
     while (!glfwWindowShouldClose(window_)) {
         // Idle without a script: sleep until input, but wake for work in progress.
-        const bool busy = view_dirty_ || coarse_shown_ || slices_dirty_ || job_ || rules_job_ || cluster_job_ || !dropped_.empty();
+        const bool busy = view_dirty_ || coarse_shown_ || slices_dirty_ || job_ || rules_job_ || cluster_job_ || export_job_ || !dropped_.empty();
         if (scripted_) glfwPollEvents();
         else if (busy) glfwWaitEventsTimeout(0.05);
         else glfwWaitEventsTimeout(0.5);
@@ -131,7 +139,8 @@ int App::run() {
             write_file_atomically(*options_.frame_log, nlohmann::json{{"device", ctx_->device_name()},
                                                                       {"swapchain_images", presenter_->swapchain_images()},
                                                                       {"present_semaphores", presenter_->present_semaphores()},
-                                                                      {"frames", frame_log_}}.dump(1));
+                                                                      {"frames", frame_log_},
+                                                                      {"exports", export_log_}}.dump(1));
         } catch (const std::exception& e) {
             std::fprintf(stderr, "vistf-viewer: %s\n", e.what());
             ++failures_;

@@ -10,17 +10,25 @@
 
 namespace vistf::viewer {
 
+TransferFunction App::read_tf(const std::string& path_or_name) const {
+    return scene_->has_volume() ? load_tf_for(path_or_name, scene_->volume()) : load_tf_or_preset(path_or_name);
+}
+
 void App::open(const std::string& path) {
     showing_errors([&] {
         if (path.ends_with(".json") && is_cluster_session(path)) {
             open_session(path);
             return;
         }
-        if (path.ends_with(".json")) {  // a TF; the volume it was made for comes along
-            TransferFunction tf = load_transfer_function(path);
+        if (path.ends_with(".json") || path.ends_with(".vp") || path.find(".xml:") != std::string::npos) {
+            // A TF (vistf's or another tool's); the volume it was made for comes along.
+            TransferFunction tf = read_tf(path);
             if (tf.provenance.contains("input") && tf.provenance["input"].is_string()) {
                 const std::string input = tf.provenance["input"].get<std::string>();
-                if (!scene_->has_volume() || scene_->path() != input) open(input);
+                if (!scene_->has_volume() || scene_->path() != input) {
+                    open(input);
+                    tf = read_tf(path);  // again, for the volume now open (its spacing, its fit)
+                }
             }
             set_tf(tf, path);
             state_.tf_path = path;
@@ -291,7 +299,7 @@ void App::handle(const Requests& r) {
     if (r.structures_edited) save_structures();
     if (r.load_tf) {
         showing_errors([&] {
-            set_tf(load_transfer_function(*r.load_tf), *r.load_tf);
+            set_tf(read_tf(*r.load_tf), *r.load_tf);
         });
     }
     if (r.save_tf) {
@@ -313,6 +321,8 @@ void App::handle(const Requests& r) {
         for (const auto& v : comparison_->variants)
             if (v.target == *r.use_variant) set_tf(v.tf, "auto TF (" + v.target + ")");
     }
+    if (r.export_tf) start_export(*r.export_tf);  // after the TF edits above: it exports the TF they made
+    if (r.cancel_export && export_job_) export_job_->cancel();
     if ((r.run_auto_tf || r.run_comparison) && !job_running()) {
         if (!scene_->has_volume()) {
             set_status("open a volume before running auto TF", true);

@@ -1,9 +1,10 @@
-// The transfer-function tab (presets, files, the editor) and the auto-TF tab.
+// The transfer-function tab (presets, files, the editor, Export...) and the auto-TF tab.
 #include <algorithm>
 #include <cfloat>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <iterator>
 
 #include <imgui.h>
 
@@ -93,6 +94,59 @@ void tf_editor_section(ViewerState& state, Requests& req, const PanelFacts& fact
     }
 }
 
+// Export...: the TF in use written for another tool (the CLI's `vistf tf export`), with what
+// each tool's form of it loses on this volume. The export runs as a job; its table stays
+// until the next one lands.
+void tf_export_section(ViewerState& state, Requests& req, const PanelFacts& facts) {
+    ImGui::Separator();
+    if (facts.tf_export.running) ImGui::SetNextItemOpen(true);
+    if (!ImGui::CollapsingHeader("Export...")) return;
+    TfExportSettings& s = state.tf_export;
+    refresh_default_path(s, facts.scene ? facts.scene->path() : std::string());
+    if (ImGui::BeginCombo("format", name_of(format_of(s)))) {
+        for (int i = 0; i < static_cast<int>(std::size(kTfExportFormats)); ++i) {
+            const TfExportFormat f = kTfExportFormats[i];
+            if (ImGui::Selectable(name_of(f), i == s.format)) s.format = i;
+            ImGui::SameLine(110);
+            ImGui::TextDisabled("%s", form_of(f));
+        }
+        ImGui::EndCombo();
+    }
+    ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
+    ImGui::TextWrapped("the tool renders it as: %s", form_of(format_of(s)));
+    ImGui::PopStyleColor();
+    if (input_text("file", s.path)) s.path_edited = true;
+    ImGui::SameLine();
+    if (ImGui::SmallButton("default")) s.path_edited = false, s.path_made_for.clear();
+    if (facts.tf_export.running) {
+        if (job_progress(facts.tf_export, true)) req.cancel_export = true;
+    } else if (ImGui::Button("Export")) {
+        req.export_tf = Requests::ExportTf{format_of(s), s.path};
+    }
+    const ExportReport* r = facts.last_export;
+    if (!r) return;
+    if (ImGui::BeginTable("export loss", 3, ImGuiTableFlags_Borders | ImGuiTableFlags_SizingStretchProp)) {
+        ImGui::TableSetupColumn("format");
+        ImGui::TableSetupColumn("opacity L2");
+        ImGui::TableSetupColumn("D_JS");
+        ImGui::TableHeadersRow();
+        for (const TfExportLoss& l : r->formats) {
+            ImGui::TableNextRow();
+            if (l.format == r->format) ImGui::TableSetBgColor(ImGuiTableBgTarget_RowBg0, ImGui::GetColorU32(ImVec4(0.2f, 0.35f, 0.6f, 0.6f)));
+            ImGui::TableNextColumn();
+            ImGui::Text("%s%s", name_of(l.format), l.format == r->keeps_most ? " *" : "");
+            ImGui::TableNextColumn();
+            ImGui::Text("%.4g", l.opacity_l2);
+            ImGui::TableNextColumn();
+            ImGui::Text("%.4g", l.js_divergence);
+        }
+        ImGui::EndTable();
+    }
+    ImGui::TextWrapped("highlighted: exported; * keeps the most. D_JS to %s; the TF itself: %.4f", r->target.c_str(), r->js_divergence_original);
+    if (r->niivue_gradient_exponent) ImGui::Text("niivue: nv.setGradientOpacity(%.2f)", *r->niivue_gradient_exponent);
+    for (const auto& w : r->written) ImGui::TextWrapped("wrote %s", w.c_str());
+}
+
 }  // namespace
 
 void tf_section(ViewerState& state, Requests& req, const PanelFacts& facts) {
@@ -116,6 +170,7 @@ void tf_section(ViewerState& state, Requests& req, const PanelFacts& facts) {
     if (tf.provenance.contains("method") && tf.provenance["method"].is_string())
         ImGui::Text("made by %s", tf.provenance["method"].get<std::string>().c_str());
     tf_editor_section(state, req, facts);
+    tf_export_section(state, req, facts);
 }
 
 void auto_tf_section(ViewerState& state, Requests& req, const PanelFacts& facts) {

@@ -28,6 +28,7 @@ void Scene::open(const std::string& path, const io::ReadOptions& options) {
     volume_ = std::move(volume);
     frame_ = view_frame(volume_->patient_axes);
     path_ = path;
+    ++volume_generation_;
     const double lo = stats.percentiles[0], hi = stats.percentiles[4];
     default_window_ = {std::max(hi - lo, 1e-9), 0.5 * (lo + hi)};
     tf_data_.reset();
@@ -86,6 +87,7 @@ const std::vector<float>& Scene::log_igm() {
 void Scene::set_tf(const TransferFunction& tf) {
     tf_ = tf;
     tf_data_.reset();
+    ++tf_generation_;
 }
 
 void Scene::prepare_gradients() {

@@ -2,6 +2,7 @@
 // What the viewer shows, on the engine: the open volume (host, prepared, uploaded once), the
 // current TF, and the pictures of it — the 3-D view by the GPU ray caster and axis-aligned
 // slices with window/level. No window-system or Vulkan code here: pictures are RGBA8 pixels.
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -35,6 +36,16 @@ public:
     /// view's label or opacity hooks (set_labels, set_opacity_multiplier), which the scene
     /// keeps beside it, so that editing them cannot touch what a job reads.
     std::shared_ptr<const VolumeRenderData> shared_render_data() const { return render_data_; }
+    /// The same, prepared first for the current TF's gradient maximum (as the CLI prepares
+    /// the volume for a TF it exports): set_tf prepares lazily, at the next render.
+    std::shared_ptr<const VolumeRenderData> render_data_for_tf() {
+        if (volume_) prepare_gradients();
+        return render_data_;
+    }
+    /// Counts of the volumes opened and of the TFs set, so work started on one can tell
+    /// that it no longer belongs to what is open (reopening the same file counts too).
+    std::uint64_t volume_generation() const { return volume_generation_; }
+    std::uint64_t tf_generation() const { return tf_generation_; }
     const std::string& path() const { return path_; }
 
     /// The TF drawn from now on; a TF with its own gradient maximum re-prepares the gradients.
@@ -93,6 +104,7 @@ private:
     std::optional<LabelHook> labels_;
     std::optional<std::vector<float>> multiplier_;
     double gain_ = 1;
+    std::uint64_t volume_generation_ = 0, tf_generation_ = 0;
     std::array<double, 2> default_window_{1, 0.5};
 };
 

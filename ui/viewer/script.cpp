@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "compute/autotf/auto_tf.hpp"
+#include "compute/interop/tf_export.hpp"
 #include "engine/tf/tf_widgets.hpp"
 #include "engine/util/errors.hpp"
 #include "ui/viewer/setting_ranges.hpp"
@@ -19,7 +20,8 @@ const std::vector<std::string> kKinds{"open", "tf", "save-tf", "camera", "drag",
                                       "cancel", "wait", "frames", "resize", "screenshot", "expect", "close",
                                       "tf-widget", "tf-curve", "tf-click", "tf-drag", "cluster-toggle", "cluster-structure",
                                       "cluster-weight", "cluster-save", "use-variant", "attention", "rules-paint", "rules-click",
-                                      "rules-learn", "rules-load", "rules-save", "cluster-fuse", "cluster-rename", "cluster-recolour"};
+                                      "rules-learn", "rules-load", "rules-save", "cluster-fuse", "cluster-rename", "cluster-recolour",
+                                      "export-tf"};
 
 bool canvas_point(const nlohmann::json& p) {
     return p.is_array() && p.size() == 2 && p[0].is_number() && p[1].is_number() && p[0].get<double>() >= 0 && p[0].get<double>() <= 1 &&
@@ -89,13 +91,24 @@ void check(const Action& a) {
     } else if (a.kind == "run") {
         need(v == "auto-tf" || v == "compare", w, "\"run\" takes \"auto-tf\" or \"compare\" (the six variants)");
     } else if (a.kind == "cancel") {
-        need(v == "auto-tf", w, "\"cancel\" takes \"auto-tf\"");
+        need(v == "auto-tf" || v == "export", w, "\"cancel\" takes \"auto-tf\" or \"export\"");
+    } else if (a.kind == "export-tf") {
+        std::string formats;
+        for (const auto f : kTfExportFormats) formats += std::string(formats.empty() ? "" : ", ") + name_of(f);
+        const std::string usage = "\"export-tf\" takes {\"format\": " + formats + ", \"path\": file, \"wait\": true}";
+        need(v.is_object() && v.contains("format") && v["format"].is_string() && v.contains("path") && v["path"].is_string(), w, usage);
+        need(parse_tf_export_format(v["format"].get<std::string>()).has_value(), w, "export-tf \"format\" is one of " + formats);
+        for (const auto& [key, x] : v.items()) {
+            need(key == "format" || key == "path" || key == "wait", w, "unknown export-tf field \"" + key + "\" (known: format, path, wait)");
+            if (key == "wait") need(x.is_boolean(), w, "export-tf \"wait\" is true (the default: the next action waits for it) or false");
+        }
     } else if (a.kind == "use-variant") {
         need(v.is_string() && std::find(std::begin(kAutoTfComparisonTargets), std::end(kAutoTfComparisonTargets), v.get<std::string>()) !=
                                   std::end(kAutoTfComparisonTargets),
              w, "\"use-variant\" takes int, gmag, occ-int, occ-gmag, prop-int or prop-gmag");
     } else if (a.kind == "wait") {
-        need(v == "auto-tf" || v == "render" || v == "rules" || v == "clusters", w, "\"wait\" takes \"auto-tf\", \"rules\", \"clusters\" (a weight edit) or \"render\"");
+        need(v == "auto-tf" || v == "render" || v == "rules" || v == "clusters" || v == "export", w,
+             "\"wait\" takes \"auto-tf\", \"rules\", \"clusters\" (a weight edit), \"export\" or \"render\"");
     } else if (a.kind == "frames") {
         need(v.is_number_integer() && v.get<long long>() >= 1 && v.get<long long>() <= 100000, w, "\"frames\" takes an integer in 1..100000");
     } else if (a.kind == "resize") {

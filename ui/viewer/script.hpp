@@ -20,6 +20,10 @@
 //                                      slice across the rules axis, in voxels; {"rules-click": [x, y]}
 //                                      the brush at a window point, as the mouse; {"rules-learn": true},
 //                                      {"rules-load": "r.json"}, then {"wait": "rules"}; {"rules-save": "r.json"}
+//   {"export-tf": {"format": "vtk", "path": "out.vti", "wait": true}}   the TF tab's Export...: the TF in
+//                                      use for slicer-vp, slicer-json, paraview, vtk or niivue; the next action
+//                                      waits for it unless "wait" is false (then {"wait": "export"},
+//                                      {"cancel": "export"}); --frame-log records its loss under "exports"
 #include <filesystem>
 #include <string>
 #include <vector>

@@ -16,8 +16,7 @@ void App::run_action(const Action& a) {
     else if (a.kind == "tf") {
         showing_errors([&] {
             const std::string name = v.get<std::string>();
-            if (scene_->has_volume()) set_tf(load_tf_for(name, scene_->volume()), name);
-            else set_tf(load_tf_or_preset(name), name);
+            set_tf(read_tf(name), name);
         });
     } else if (a.kind == "save-tf") {
         Requests r;
@@ -174,8 +173,25 @@ void App::run_action(const Action& a) {
         Requests r;
         r.use_variant = v.get<std::string>();
         handle(r);
+    } else if (a.kind == "export-tf") {
+        // As the panel's button does: the section's format and file, then the same request.
+        TfExportSettings& e = state_.tf_export;
+        const auto format = parse_tf_export_format(v["format"].get<std::string>());  // checked when the script was read
+        e.format = static_cast<int>(std::find(std::begin(kTfExportFormats), std::end(kTfExportFormats), *format) - std::begin(kTfExportFormats));
+        e.path = v["path"].get<std::string>();
+        e.path_edited = true;
+        Requests r;
+        r.export_tf = Requests::ExportTf{format_of(e), e.path};
+        handle(r);
+        if (v.value("wait", true)) waiting_for_ = "export";
     } else if (a.kind == "cancel") {
-        if (job_) job_->cancel();
+        if (v == "export") {
+            Requests r;
+            r.cancel_export = true;
+            handle(r);
+        } else if (job_) {
+            job_->cancel();
+        }
     } else if (a.kind == "wait") {
         waiting_for_ = v.get<std::string>();
     } else if (a.kind == "frames") {
@@ -219,6 +235,7 @@ void App::step_script() {
         if (*waiting_for_ == "auto-tf" && (job_running() || job_)) return;
         if (*waiting_for_ == "rules" && rules_job_) return;
         if (*waiting_for_ == "clusters" && cluster_job_) return;
+        if (*waiting_for_ == "export" && export_job_) return;
         if (*waiting_for_ == "render" && !up_to_date()) return;
         waiting_for_.reset();
         if (pending_screenshot_) return;  // taken by this frame

@@ -27,6 +27,7 @@
 #include "ui/viewer/presenter.hpp"
 #include "ui/viewer/scene.hpp"
 #include "ui/viewer/script.hpp"
+#include "ui/viewer/tf_export_job.hpp"
 #include "ui/viewer/worker_job.hpp"
 
 namespace vistf::viewer {
@@ -100,6 +101,8 @@ private:
     /// `from_editor`: the TF tab's editor made it (it keeps its widgets); otherwise the
     /// editor starts over from what `tf` was made of.
     void set_tf(const TransferFunction& tf, const std::string& what, bool from_editor = false);
+    /// A TF file (vistf's, or another tool's: --tf's forms) or preset, for the open volume.
+    TransferFunction read_tf(const std::string& path_or_name) const;
     /// Runs f; what it throws goes to the status line (after `context`): how every action of
     /// the window reports its errors.
     template <class F>
@@ -133,11 +136,21 @@ private:
     void apply_rules_view();
     /// The brush at window point (x, y): paints on the rules axis's slice view if it is there.
     bool paint_at(double x, double y);
-    /// Stops work that reads the open volume (before another replaces it).
+    /// Exports the TF in use as the TF tab's Export... asks (controller_export.cpp), on a
+    /// worker thread; collect_export writes the files if the export still belongs to what is open.
+    void start_export(const Requests::ExportTf& request);
+    void collect_export();
+    /// Stops a running export and drops it, saying `why` (nothing is written).
+    void drop_export(const std::string& why);
+    /// The volume and TF open now, as an export's owner.
+    ExportOwner export_owner() const { return {scene_->volume_generation(), scene_->tf_generation()}; }
+    /// Stops work that reads the open volume (before another replaces it): an export stopped
+    /// here is dropped, its files never written.
     void stop_jobs() {
         job_.reset();
         rules_job_.reset();
         cluster_job_.reset();
+        if (export_job_) drop_export("another volume was opened while it ran");
     }
     /// At close: stops the jobs and says, for each that was still running, whether the
     /// cancel ended it ("cancelled") or it had finished first.
@@ -182,6 +195,9 @@ private:
     std::unique_ptr<WorkerJob> cluster_job_;
     std::shared_ptr<ClusterEdit> cluster_edit_;
     std::shared_ptr<RulesOutcome> rules_outcome_;
+    std::unique_ptr<TfExportJob> export_job_;
+    std::optional<ExportReport> last_export_;  // the last export written, for the panel's table
+    nlohmann::json export_log_ = nlohmann::json::array();  // every export's outcome, for the frame log
     std::vector<double> last_js_;
     std::optional<Pixels> histogram_;
     Pixels histogram_scaled_;  // histogram_ at the size the panel shows it

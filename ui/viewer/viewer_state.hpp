@@ -12,6 +12,7 @@
 #include "ui/viewer/cluster_view.hpp"
 #include "ui/viewer/rules_view.hpp"
 #include "ui/viewer/tf_editor.hpp"
+#include "ui/viewer/tf_export_view.hpp"
 
 namespace vistf::viewer {
 
@@ -57,6 +58,7 @@ struct ViewerState {
     bool status_is_error = false;
     AutoTfSettings auto_tf;
     TfEditor editor;  ///< the TF tab's widgets or curve
+    TfExportSettings tf_export;  ///< the TF tab's Export...: format and file
     ClusterView clusters;  ///< the clusters tab's session
     AttentionView attention;  ///< the attention tab's recordings and result
     RulesView rules;          ///< the rules tab's painting and rules
@@ -76,6 +78,12 @@ struct Requests {
     bool run_comparison = false;  ///< the six variants of Fig. 3.4
     std::optional<std::string> use_variant;  ///< show the compared variant of this target
     bool tf_edited = false;       ///< the editor changed: draw its TF
+    struct ExportTf {
+        TfExportFormat format{};
+        std::string path;         ///< the main file; a vtk export adds PATH_apply.py beside it
+    };
+    std::optional<ExportTf> export_tf;  ///< the TF in use, for another tool, with its loss
+    bool cancel_export = false;
     bool clusters_changed = false;  ///< shown clusters, their styles, or clusters vs TF
     struct ClusterWeight {
         int cluster = 0;  ///< 0-based

@@ -1,0 +1,111 @@
+#include "ui/viewer/tf_export_view.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <iterator>
+
+#include "engine/util/errors.hpp"
+
+namespace vistf::viewer {
+
+namespace fs = std::filesystem;
+
+std::string default_export_path(const std::string& volume_path, TfExportFormat f) {
+    const std::string tail = std::string("_") + name_of(f) + file_extension_of(f);
+    if (volume_path.empty()) return "vistf_tf" + tail;
+    fs::path volume(volume_path);
+    if (volume.filename().empty()) volume = volume.parent_path();  // a DICOM folder given as "dir/"
+    std::string stem = volume.filename().string();
+    if (stem.ends_with(".gz")) stem.resize(stem.size() - 3);  // ch2.nii.gz -> ch2
+    stem = fs::path(stem).stem().string();
+    const fs::path folder = volume.parent_path();
+    // Beside the volume when its folder takes files (../shared's data may be read-only).
+    const bool writable = ::access(folder.empty() ? "." : folder.c_str(), W_OK) == 0;
+    return ((writable ? folder : fs::path()) / (stem + tail)).string();
+}
+
+TfExportParams export_params_for(const fs::path& path, TfExportFormat f) {
+    TfExportParams p;
+    p.format = f;
+    p.file_name = path.filename().string();
+    std::string stem = path.stem().string();
+    if (stem.size() > 3 && stem.ends_with(".vp")) stem.resize(stem.size() - 3);
+    p.name = stem;
+    return p;
+}
+
+void check_export_path(const fs::path& path, TfExportFormat f, const std::vector<std::string>& inputs) {
+    const std::string ext = file_extension_of(f);
+    if (path.empty()) throw UsageError("give the file to export to (" + ext + ")");
+    const std::string name = path.filename().string();
+    if (!name.ends_with(ext) || name.size() == ext.size()) throw UsageError(path.string() + ": " + name_of(f) + " writes a " + ext + " file");
+    std::error_code ec;
+    const fs::path folder = path.parent_path().empty() ? fs::path(".") : path.parent_path();
+    if (!fs::is_directory(folder, ec)) throw UsageError(path.string() + ": the folder " + folder.string() + " does not exist");
+    if (fs::is_directory(path, ec)) throw UsageError(path.string() + " is a folder");
+    for (const auto& input : inputs)
+        if (!input.empty() && fs::equivalent(path, input, ec)) throw UsageError(path.string() + " is read by the viewer (the volume or the TF file): export elsewhere");
+    if (f == TfExportFormat::vtk && fs::is_directory(exported_path(path, {"_apply.py", ""}), ec))
+        throw UsageError(exported_path(path, {"_apply.py", ""}).string() + " is a folder");
+}
+
+TfExportFormat format_of(const TfExportSettings& s) {
+    constexpr int n = static_cast<int>(std::size(kTfExportFormats));
+    return kTfExportFormats[std::clamp(s.format, 0, n - 1)];
+}
+
+void refresh_default_path(TfExportSettings& s, const std::string& volume_path) {
+    if (s.path_edited) return;
+    const std::string made_for = volume_path + '\n' + name_of(format_of(s));
+    if (made_for == s.path_made_for) return;  // the folder's access is checked once, not every frame
+    s.path = default_export_path(volume_path, format_of(s));
+    s.path_made_for = made_for;
+}
+
+const TfExportLoss& ExportReport::loss() const {
+    const auto it = std::find_if(formats.begin(), formats.end(), [&](const TfExportLoss& l) { return l.format == format; });
+    if (it == formats.end()) throw std::logic_error("an export report without its own format's loss");
+    return *it;
+}
+
+ExportReport report_of(const TfExportResult& result, const fs::path& out) {
+    ExportReport r;
+    r.format = result.format;
+    r.formats = result.formats;
+    if (std::none_of(r.formats.begin(), r.formats.end(), [&](const TfExportLoss& l) { return l.format == r.format; })) r.formats.push_back(result.loss);
+    r.keeps_most = result.keeps_most;
+    r.js_divergence_original = result.js_divergence_original;
+    r.target = result.target;
+    r.niivue_gradient_exponent = result.niivue_gradient_exponent;
+    for (const auto& f : result.files) r.written.push_back(exported_path(out, f).string());
+    return r;
+}
+
+std::string summary(const ExportReport& r) {
+    char msg[256];
+    std::snprintf(msg, sizeof msg, "exported %s: opacity L2 %.3f, D_JS %.4f (the TF itself %.4f); %s keeps the most", name_of(r.format), r.loss().opacity_l2,
+                  r.loss().js_divergence, r.js_divergence_original, name_of(r.keeps_most));
+    std::string s = msg;
+    for (std::size_t i = 0; i < r.written.size(); ++i) s += (i ? ", " : "; wrote ") + r.written[i];
+    return s;
+}
+
+nlohmann::json to_json(const ExportReport& r) {
+    nlohmann::json j{{"format", name_of(r.format)},
+                     {"form", form_of(r.format)},
+                     {"opacity_l2", r.loss().opacity_l2},
+                     {"js_divergence", r.loss().js_divergence},
+                     {"js_divergence_original", r.js_divergence_original},
+                     {"keeps_most", name_of(r.keeps_most)},
+                     {"target", r.target},
+                     {"outputs", r.written},
+                     {"formats", nlohmann::json::array()}};
+    for (const auto& l : r.formats)
+        j["formats"].push_back({{"format", name_of(l.format)}, {"form", form_of(l.format)}, {"opacity_l2", l.opacity_l2}, {"js_divergence", l.js_divergence}});
+    if (r.niivue_gradient_exponent) j["niivue_gradient_exponent"] = *r.niivue_gradient_exponent;
+    return j;
+}
+
+}  // namespace vistf::viewer

@@ -1,0 +1,60 @@
+#pragma once
+// The TF tab's Export...: the output path (by default beside the volume), its checks, and
+// what a finished export reported, as the panel, the status line and the frame log show it.
+// No window here; the export itself runs as a TfExportJob (tf_export_job.hpp).
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "compute/interop/tf_export.hpp"
+
+namespace vistf::viewer {
+
+/// `<the volume's folder>/<its stem>_<format><extension>`; in the current folder when that
+/// folder cannot be written, and "vistf_tf_<format><extension>" there without a volume.
+std::string default_export_path(const std::string& volume_path, TfExportFormat f);
+
+/// The parameters `vistf tf export -o path` uses: file_name is the path's name, name its stem
+/// (without ".vp" for .vp.json).
+TfExportParams export_params_for(const std::filesystem::path& path, TfExportFormat f);
+
+/// Throws UsageError naming `path` when it cannot be written as `f`: empty, a folder, in a
+/// folder that does not exist, without the format's extension, or one of `inputs` (the
+/// volume open, the TF file loaded), as the CLI refuses to write over its inputs.
+void check_export_path(const std::filesystem::path& path, TfExportFormat f, const std::vector<std::string>& inputs = {});
+
+/// What the Export... section edits.
+struct TfExportSettings {
+    int format = 3;            ///< index into kTfExportFormats (vtk keeps the most)
+    std::string path;          ///< the main file
+    bool path_edited = false;  ///< typed by hand: a new format or volume leaves it alone
+    std::string path_made_for; ///< the volume and format the default path was made for
+};
+TfExportFormat format_of(const TfExportSettings& s);
+/// Puts the default path for `volume_path` and the chosen format in place, unless the path
+/// was typed by hand.
+void refresh_default_path(TfExportSettings& s, const std::string& volume_path);
+
+/// A finished export as shown: its losses and the files written (not their texts).
+struct ExportReport {
+    TfExportFormat format{};
+    std::vector<TfExportLoss> formats;  ///< every format, in kTfExportFormats order
+    TfExportFormat keeps_most{};
+    double js_divergence_original = 0;
+    std::string target;
+    std::optional<double> niivue_gradient_exponent;
+    std::vector<std::string> written;
+    const TfExportLoss& loss() const;   ///< of `format`
+};
+/// The report of `result` written with its main file at `out`.
+ExportReport report_of(const TfExportResult& result, const std::filesystem::path& out);
+/// The status line: the chosen format's loss, which keeps the most, the files.
+std::string summary(const ExportReport& r);
+/// For the frame log: format, opacity_l2, js_divergence, keeps_most, every format's loss,
+/// target, niivue_gradient_exponent (niivue only) and the files written.
+nlohmann::json to_json(const ExportReport& r);
+
+}  // namespace vistf::viewer
