@@ -49,25 +49,25 @@ nlohmann::json widgets_to_json(const std::vector<TfWidget>& widgets) {
 }
 
 std::vector<TfWidget> parse_widgets(const nlohmann::json& j, const std::string& name) {
-    if (!j.is_array()) throw UsageError(name + ": \"widgets\" must be an array");
+    if (!j.is_array()) throw InputError(name + ": \"widgets\" must be an array");
     std::vector<TfWidget> out;
     for (std::size_t k = 0; k < j.size(); ++k) {
         const std::string where = name + ": widget " + std::to_string(k);
         const auto& w = j[k];
         if (!w.is_object() || !w.contains("shape") || !w.contains("centre") || !w.contains("half_size") || !w.contains("rgba"))
-            throw UsageError(where + " needs \"shape\", \"centre\", \"half_size\" and \"rgba\"");
+            throw InputError(where + " needs \"shape\", \"centre\", \"half_size\" and \"rgba\"");
         TfWidget t;
         if (w["shape"] == "rectangle") t.shape = TfWidget::Shape::rectangle;
         else if (w["shape"] == "gaussian") t.shape = TfWidget::Shape::gaussian;
-        else throw UsageError(where + ": \"shape\" must be \"rectangle\" or \"gaussian\"");
+        else throw InputError(where + ": \"shape\" must be \"rectangle\" or \"gaussian\"");
         for (const char* key : {"centre", "half_size"}) {
             const auto& v = w[key];
-            if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number()) throw UsageError(where + ": \"" + key + "\" must be [x, y]");
+            if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number()) throw InputError(where + ": \"" + key + "\" must be [x, y]");
             for (int a = 0; a < 2; ++a) {
                 const double x = v[a].get<double>();
                 const bool centre = key == std::string("centre");
                 if (centre ? !(x >= 0 && x <= 1) : !(x > 0 && x <= 10))
-                    throw UsageError(where + ": \"" + key + "\" value " + std::to_string(x) + (centre ? " is outside [0, 1]" : " is not in (0, 10]"));
+                    throw InputError(where + ": \"" + key + "\" value " + std::to_string(x) + (centre ? " is outside [0, 1]" : " is not in (0, 10]"));
                 (centre ? t.centre : t.half_size)[a] = x;
             }
         }

@@ -11,12 +11,12 @@
 namespace vistf {
 
 std::array<float, 4> parse_tf_rgba(const nlohmann::json& v, const std::string& where) {
-    if (!v.is_array() || v.size() != 4) throw UsageError(where + ": an RGBA entry must be an array of 4 numbers");
+    if (!v.is_array() || v.size() != 4) throw InputError(where + ": an RGBA entry must be an array of 4 numbers");
     std::array<float, 4> c{};
     for (int k = 0; k < 4; ++k) {
-        if (!v[k].is_number()) throw UsageError(where + ": RGBA values must be numbers");
+        if (!v[k].is_number()) throw InputError(where + ": RGBA values must be numbers");
         const double x = v[k].get<double>();
-        if (!(x >= 0 && x <= 1)) throw UsageError(where + ": RGBA value " + std::to_string(x) + " is outside [0, 1]");
+        if (!(x >= 0 && x <= 1)) throw InputError(where + ": RGBA value " + std::to_string(x) + " is outside [0, 1]");
         c[k] = static_cast<float>(x);
     }
     return c;
@@ -25,14 +25,14 @@ std::array<float, 4> parse_tf_rgba(const nlohmann::json& v, const std::string& w
 namespace {
 
 std::vector<ControlPoint> parse_points(const nlohmann::json& j, const std::string& name) {
-    if (!j.is_array() || j.size() < 1) throw UsageError(name + ": \"control_points\" must be a non-empty array");
+    if (!j.is_array() || j.size() < 1) throw InputError(name + ": \"control_points\" must be a non-empty array");
     std::vector<ControlPoint> pts;
     for (std::size_t i = 0; i < j.size(); ++i) {
         const std::string where = name + ": control point " + std::to_string(i);
         if (!j[i].is_object() || !j[i].contains("x") || !j[i]["x"].is_number() || !j[i].contains("rgba"))
-            throw UsageError(where + " needs \"x\" (0..1) and \"rgba\"");
+            throw InputError(where + " needs \"x\" (0..1) and \"rgba\"");
         const double x = j[i]["x"].get<double>();
-        if (!(x >= 0 && x <= 1)) throw UsageError(where + ": x = " + std::to_string(x) + " is outside [0, 1]");
+        if (!(x >= 0 && x <= 1)) throw InputError(where + ": x = " + std::to_string(x) + " is outside [0, 1]");
         pts.push_back({x, parse_tf_rgba(j[i]["rgba"], where)});
     }
     return pts;
@@ -66,22 +66,22 @@ TransferFunction from_control_points(std::vector<ControlPoint> points, std::uint
 }
 
 TransferFunction parse_transfer_function(const nlohmann::json& j, const std::string& name) {
-    if (!j.is_object()) throw UsageError(name + ": a transfer function must be a JSON object");
+    if (!j.is_object()) throw InputError(name + ": a transfer function must be a JSON object");
     std::uint32_t ni = 256, ng = 1;
     if (j.contains("resolution")) {
         const auto& r = j["resolution"];
         if (!r.is_array() || r.size() != 2 || !r[0].is_number_unsigned() || !r[1].is_number_unsigned())
-            throw UsageError(name + ": \"resolution\" must be [intensity_bins, gradient_bins]");
+            throw InputError(name + ": \"resolution\" must be [intensity_bins, gradient_bins]");
         ni = r[0].get<std::uint32_t>();
         ng = r[1].get<std::uint32_t>();
         if (ni < 1 || ni > 4096 || ng < 1 || ng > 4096)
-            throw UsageError(name + ": \"resolution\" bins must be in 1..4096, got [" + std::to_string(ni) + ", " + std::to_string(ng) + "]");
+            throw InputError(name + ": \"resolution\" bins must be in 1..4096, got [" + std::to_string(ni) + ", " + std::to_string(ng) + "]");
     }
     TransferFunction tf;
     if (j.contains("rgba")) {
         const auto& a = j["rgba"];
         if (!a.is_array() || a.size() != std::size_t{ni} * ng)
-            throw UsageError(name + ": \"rgba\" has " + std::to_string(a.is_array() ? a.size() : 0) + " entries; resolution " +
+            throw InputError(name + ": \"rgba\" has " + std::to_string(a.is_array() ? a.size() : 0) + " entries; resolution " +
                              std::to_string(ni) + " x " + std::to_string(ng) + " needs " + std::to_string(std::size_t{ni} * ng));
         tf.rgba.reserve(a.size());
         for (std::size_t i = 0; i < a.size(); ++i) tf.rgba.push_back(parse_tf_rgba(a[i], name + ": rgba[" + std::to_string(i) + "]"));
@@ -92,35 +92,35 @@ TransferFunction parse_transfer_function(const nlohmann::json& j, const std::str
     } else if (j.contains("widgets")) {
         tf = from_widgets(parse_widgets(j["widgets"], name), ni, j.contains("resolution") ? ng : 64);
     } else if (j.contains("control_points")) {
-        if (ng != 1) throw UsageError(name + ": control points define a 1-D TF; give \"rgba\" for a 2-D one");
+        if (ng != 1) throw InputError(name + ": control points define a 1-D TF; give \"rgba\" for a 2-D one");
         tf = from_control_points(parse_points(j["control_points"], name), ni);
     } else {
-        throw UsageError(name + ": a transfer function needs \"rgba\", \"control_points\" or \"widgets\"");
+        throw InputError(name + ": a transfer function needs \"rgba\", \"control_points\" or \"widgets\"");
     }
     if (j.contains("opacity_unit_mm")) {
         const auto& u = j["opacity_unit_mm"];
         if (!u.is_number() || !(u.get<double>() > 0) || !std::isfinite(u.get<double>()))
-            throw UsageError(name + ": \"opacity_unit_mm\" must be a length in mm above 0");
+            throw InputError(name + ": \"opacity_unit_mm\" must be a length in mm above 0");
         tf.opacity_unit_mm = u.get<double>();
     }
     if (j.contains("gradient_unit")) {
         const auto& u = j["gradient_unit"];
         if (u == "mean_voxel") tf.gradient_unit = TransferFunction::GradientUnit::mean_voxel;
-        else if (u != "mm") throw UsageError(name + ": \"gradient_unit\" must be \"mm\" or \"mean_voxel\"");
+        else if (u != "mm") throw InputError(name + ": \"gradient_unit\" must be \"mm\" or \"mean_voxel\"");
     }
     if (j.contains("domain")) {
         const auto& d = j["domain"];
-        if (!d.is_object()) throw UsageError(name + ": \"domain\" must be an object");
+        if (!d.is_object()) throw InputError(name + ": \"domain\" must be an object");
         if (d.contains("intensity") && !(d["intensity"].is_string() && d["intensity"] == "auto")) {
             const auto& v = d["intensity"];
             if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number() || !(v[1].get<double>() > v[0].get<double>()))
-                throw UsageError(name + ": domain \"intensity\" must be \"auto\" or [min, max] with max > min");
+                throw InputError(name + ": domain \"intensity\" must be \"auto\" or [min, max] with max > min");
             tf.intensity_domain = std::array<double, 2>{v[0].get<double>(), v[1].get<double>()};
         }
         if (d.contains("gradient") && !(d["gradient"].is_string() && d["gradient"] == "auto")) {
             const auto& v = d["gradient"];
             if (!v.is_array() || v.size() != 2 || !v[1].is_number() || !(v[1].get<double>() > 0))
-                throw UsageError(name + ": domain \"gradient\" must be \"auto\" or [0, max] with max > 0");
+                throw InputError(name + ": domain \"gradient\" must be \"auto\" or [0, max] with max > 0");
             tf.gradient_max = v[1].get<double>();
         }
     }
@@ -137,12 +137,12 @@ TransferFunction gradient_in_mm(TransferFunction tf, const std::array<double, 3>
 
 TransferFunction load_transfer_function(const std::filesystem::path& path) {
     std::ifstream f(path);
-    if (!f) throw UsageError(path.string() + ": cannot open transfer function");
+    if (!f) throw InputError(path.string() + ": cannot open transfer function");
     nlohmann::json j;
     try {
         j = nlohmann::json::parse(f);
     } catch (const nlohmann::json::exception& e) {
-        throw UsageError(path.string() + ": not valid JSON (" + e.what() + ")");
+        throw InputError(path.string() + ": not valid JSON (" + e.what() + ")");
     }
     return parse_transfer_function(j, path.string());
 }

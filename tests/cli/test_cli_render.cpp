@@ -135,18 +135,28 @@ TEST(CliRender, ReferenceRendererNeedsNoDevice) {
     EXPECT_EQ(r.code, 0) << r.err;
 }
 
-TEST(CliRender, BadInputExits2AndWritesNothing) {
+TEST(CliRender, ABadTfFileExits3AsEveryBadInputFileDoesAndWritesNothing) {
     const auto dir = test::scratch_dir();
     const auto out = dir / "out.png";
     const auto wrong_shape = write_tf(dir, "shape.json", one_d_tf(3, 0.5));
     const auto out_of_range = write_tf(dir, "range.json", one_d_tf(4, 1.5));
     const auto not_json = dir / "broken.json";
     std::ofstream(not_json) << "{ \"rgba\": [";
+    for (const auto& [tf, fragment] : std::vector<std::pair<std::filesystem::path, std::string>>{
+             {wrong_shape, "entries"}, {out_of_range, "outside [0, 1]"}, {not_json, "not valid JSON"}}) {
+        const auto r = run_vistf("render " + q(volume()) + " -o " + q(out) + " --tf " + q(tf));
+        EXPECT_EQ(r.code, 3) << tf << ": " << r.err;
+        EXPECT_NE(r.err.find(tf.filename().string()), std::string::npos) << "names the file: " << r.err;
+        EXPECT_NE(r.err.find(fragment), std::string::npos) << r.err;
+        EXPECT_FALSE(std::filesystem::exists(out));
+    }
+}
+
+TEST(CliRender, BadInputExits2AndWritesNothing) {
+    const auto dir = test::scratch_dir();
+    const auto out = dir / "out.png";
     const std::string base = "render " + q(volume()) + " -o " + q(out) + " ";
     const std::pair<std::string, std::string> cases[] = {
-        {"--tf " + q(wrong_shape), "entries"},
-        {"--tf " + q(out_of_range), "outside [0, 1]"},
-        {"--tf " + q(not_json), "not valid JSON"},
         {"--tf no-such-preset", "neither a file nor a preset"},
         {"--tf ct-bone --view +w", "unknown view"},
         {"--tf ct-bone --size 0x64", "--size"},

@@ -61,11 +61,11 @@ TEST(TfWidgets, FileRoundTripKeepsTheWidgetsAndTheirBins) {
     EXPECT_EQ(drawn.rgba, from_widgets(w).rgba);
 }
 
-TEST(TfWidgets, BadWidgetsAreUsageErrorsNamingTheWidget) {
+TEST(TfWidgets, BadWidgetsAreInputErrorsNamingTheWidget) {
     auto message = [](const nlohmann::json& widgets) {
         try {
             parse_transfer_function({{"widgets", widgets}}, "tf.json");
-        } catch (const UsageError& e) {
+        } catch (const InputError& e) {
             return std::string(e.what());
         }
         return std::string("accepted");

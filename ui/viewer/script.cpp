@@ -121,7 +121,11 @@ void check(const Action& a) {
     } else if (a.kind == "close") {
         need(v == true, w, "\"close\" takes true");
     } else if (a.kind == "tf-widget") {
-        parse_widgets(nlohmann::json::array({v}), w);  // the TF file's widget format, checked now
+        try {
+            parse_widgets(nlohmann::json::array({v}), w);  // the TF file's widget format, checked now
+        } catch (const InputError& e) {
+            throw UsageError(e.what());  // in a script it is a usage error, as every other action's
+        }
     } else if (a.kind == "cluster-toggle") {
         need(v.is_number_integer() && v.get<long long>() >= 1 && v.get<long long>() <= 65535, w, "\"cluster-toggle\" takes a cluster id (1-based)");
     } else if (a.kind == "cluster-weight") {
