@@ -51,6 +51,7 @@ target_sources(vistf_compute PRIVATE
   rules/rule_render.cpp
   interop/separable_fit.cpp
   interop/tf_export.cpp
+  interop/export_forms.cpp
 )
 # The GPU sources reuse the engine's precompiled vulkan_raii.hpp; the host-only numerics
 # must not see Vulkan, not even by a forced include (tests: layering).

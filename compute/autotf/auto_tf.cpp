@@ -84,6 +84,27 @@ nlohmann::json provenance(const AutoTfParams& p, const std::string& target, cons
             {"js_divergence_shown", level ? nlohmann::json(level->js_divergence) : nlohmann::json(nullptr)}};
 }
 
+}  // namespace
+
+std::optional<AutoTfTargetOf> auto_tf_target_of(const nlohmann::json& provenance) {
+    if (!provenance.is_object() || !provenance.contains("parameters") || !provenance["parameters"].is_object()) return std::nullopt;
+    const auto& p = provenance["parameters"];
+    if (!p.contains("target") || !p["target"].is_string()) return std::nullopt;
+    const auto strategy = parse_target_strategy(p["target"].get<std::string>());
+    if (!strategy) return std::nullopt;
+    AutoTfTargetOf t;
+    t.target = p["target"].get<std::string>();
+    t.params.strategy = *strategy;
+    auto number = [&](const char* key) { return p.contains(key) && p[key].is_number() ? std::optional<double>(p[key].get<double>()) : std::nullopt; };
+    if (const auto v = number("threshold")) t.params.threshold = *v;
+    t.params.prior_intensity = number("prior_int");
+    if (const auto v = number("prior_sigma")) t.params.prior_sigma = *v;
+    if (const auto v = number("views"); v && *v >= 1 && *v <= 1000) t.views = static_cast<int>(*v);
+    return t;
+}
+
+namespace {
+
 ColorTf colour_segments(const AutoTfParams& params, const AutoTfHistograms& h, const Progress& progress) {
     progress.throw_if_cancelled("colour");
     progress.report("colour", 0);

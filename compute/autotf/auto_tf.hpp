@@ -45,6 +45,15 @@ struct AutoTfParams {
     ColorTfParams color;
 };
 
+/// The target an auto-TF was designed for, read back from the provenance run_auto_tf writes
+/// (target, threshold, prior, views); nullopt for any other TF and for the baselines.
+struct AutoTfTargetOf {
+    std::string target;
+    TargetParams params;
+    int views = 6;
+};
+std::optional<AutoTfTargetOf> auto_tf_target_of(const nlohmann::json& provenance);
+
 /// True for prop-int and prop-gmag.
 bool is_baseline_target(const std::string& target);
 /// Throws InvalidParameter naming the first parameter out of range.

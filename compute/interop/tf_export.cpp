@@ -2,19 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
 
+#include <fstream>
+
+#include "compute/autotf/auto_tf.hpp"
 #include "compute/autotf/optimize.hpp"
 #include "compute/autotf/target.hpp"
 #include "compute/histogram/igm_histogram.hpp"
-#include "compute/interop/separable_fit.hpp"
+#include "compute/interop/export_forms.hpp"
 #include "compute/visibility/visibility_bins.hpp"
-#include "engine/tf/interop/foreign_tf.hpp"
-#include "engine/tf/interop/niivue_colormap.hpp"
-#include "engine/tf/interop/paraview_preset.hpp"
-#include "engine/tf/interop/slicer_files.hpp"
-#include "engine/tf/interop/vtk_table.hpp"
-#include "engine/util/atomic_file.hpp"
 #include "engine/util/errors.hpp"
 
 namespace vistf {
@@ -39,6 +35,10 @@ const char* file_extension_of(TfExportFormat f) {
         case TfExportFormat::niivue: return ".json";
     }
     return "";
+}
+
+const char* script_suffix_of(TfExportFormat f) {
+    return f == TfExportFormat::vtk ? "_apply.py" : f == TfExportFormat::niivue ? "_apply.js" : nullptr;
 }
 
 const char* form_of(TfExportFormat f) {
@@ -68,260 +68,169 @@ void validate(const TfExportParams& p) {
 
 namespace {
 
-// A TF's bins in absolute units: intensity over its domain, gradient over [0, its maximum].
-struct Grid {
-    double x0 = 0, x1 = 1, gmax = 1;
-    std::uint32_t ni = 1, ng = 1;
-    double x(std::uint32_t i) const { return x0 + (i + 0.5) * (x1 - x0) / ni; }
-    double gm(std::uint32_t g) const { return (g + 0.5) * gmax / ng; }
-    std::uint32_t bin_x(double v) const {
-        const double t = (v - x0) / (x1 - x0) * ni;
-        return static_cast<std::uint32_t>(std::clamp(t, 0.0, double(ni - 1)));
-    }
-    std::uint32_t bin_g(double v) const { return static_cast<std::uint32_t>(std::clamp(v / gmax * ng, 0.0, double(ng - 1))); }
-};
-
-// Opacity per reference length (the smallest spacing) at intensity x and gradient magnitude
-// gm, as a tool shows a form.
-using Shown = std::function<double(double x, double gm)>;
-
-struct Forms {
-    std::vector<ExportedFile> files;
-    Shown shown;
-    std::optional<double> gamma;
-    bool exact = false;
-};
-
-// Gradient positions go out per mean voxel spacing, VTK's unit (separable_tf.hpp).
-std::vector<FunctionPoint> points_at(const Grid& grid, const std::vector<double>& values, double gradient_scale) {
-    std::vector<FunctionPoint> pts;
-    for (std::uint32_t k = 0; k < values.size(); ++k) pts.push_back({gradient_scale > 0 ? grid.gm(k) * gradient_scale : grid.x(k), values[k]});
-    return pts;
-}
-
-SeparableTf separable_of(const Grid& grid, const std::vector<double>& scalar, const std::vector<double>& gradient,
-                         const std::vector<std::array<double, 3>>& colour, double unit, double mean_spacing, const std::string& name) {
-    SeparableTf s;
-    s.name = name;
-    s.scalar_opacity = points_at(grid, scalar, 0);
-    if (grid.ng > 1) s.gradient_opacity = points_at(grid, gradient, mean_spacing);
-    for (std::uint32_t i = 0; i < grid.ni; ++i) s.color.push_back({grid.x(i), colour[i]});
-    s.opacity_unit_mm = unit;
-    return s;
-}
-
-Shown shown_separable(const SeparableTf& s, double reference, double mean_spacing) {
-    return [s, reference, mean_spacing](double x, double gm) {
-        const double t = s.gradient_opacity.empty() ? 1.0 : evaluate(s.gradient_opacity, gm * mean_spacing);
-        const double a = std::clamp(evaluate(s.scalar_opacity, x) * t, 0.0, 1.0);
-        return opacity_for_length(a, s.opacity_unit_mm.value_or(reference), reference);
-    };
-}
-
-std::vector<ExportedFile> slicer_files(TfExportFormat f, const SeparableTf& s) {
-    return {{"", f == TfExportFormat::slicer_vp ? write_slicer_vp(s) : write_slicer_vp_json(s)}};
-}
-
-}  // namespace
-
-TfExportResult export_tf(const DeviceVolume& volume, const TransferFunction& tf_in, const TfExportParams& params, const Progress& progress) {
-    validate(params);
+// Voxels per bin of the TF's own grid, from a histogram of the volume fine enough that each
+// of the TF's bins inside the volume's range gets at least two of its bins.
+std::vector<double> voxels_per_bin(const DeviceVolume& volume, const TfGrid& grid, std::vector<double>* gradient_voxels = nullptr) {
     const VolumeRenderData& vol = volume.data();
-    if (tf_in.rgba.size() != tf_in.bin_count()) throw InvalidParameter("the transfer function", std::to_string(tf_in.rgba.size()) + " entries", std::to_string(tf_in.bin_count()));
-    const TransferFunction tf = pin_domains(gradient_in_mm(tf_in, vol.spacing), vol);
-    const double reference = vol.min_spacing();
-    const double mean_spacing = (vol.spacing[0] + vol.spacing[1] + vol.spacing[2]) / 3;
-    const double unit = tf.opacity_unit_mm.value_or(reference);
-    const Grid grid{tf.intensity_domain->at(0), tf.intensity_domain->at(1), tf.gradient_max.value_or(vol.gradient_max), tf.intensity_bins, tf.gradient_bins};
-
-    // Occupancy of the TF's bins, from a fine histogram of the volume.
-    progress.throw_if_cancelled("histogram");
-    progress.report("histogram", 0);
-    const int fine_i = 1024, fine_g = 256;
-    const IgmHistogram fine = igm_histogram_gpu(volume, fine_i, fine_g);
-    OpacityTable table{tf.intensity_bins, tf.gradient_bins, {}, std::vector<double>(tf.bin_count(), 0.0)};
-    for (const auto& c : tf.rgba) table.alpha.push_back(c[3]);
     const double span = vol.range.max - vol.range.min;
+    const double inside = span > 0 ? std::min(1.0, span / (grid.x1 - grid.x0)) : 1.0;
+    const int fine_i = static_cast<int>(std::clamp(std::ceil(2.0 * grid.ni * inside), 1024.0, 4096.0));
+    const int fine_g = static_cast<int>(std::clamp(std::ceil(2.0 * grid.ng * std::min(1.0, vol.gradient_max / grid.gmax)), 256.0, 1024.0));
+    const IgmHistogram fine = igm_histogram_gpu(volume, fine_i, fine_g);
+    std::vector<double> weights(std::size_t{grid.ni} * grid.ng, 0.0);
+    if (gradient_voxels) gradient_voxels->assign(fine_g, 0.0);
     for (int g = 0; g < fine_g; ++g)
         for (int i = 0; i < fine_i; ++i) {
             const double n = fine.counts[i + std::size_t(fine_i) * g];
             if (n <= 0) continue;
-            const double x = vol.range.min + (i + 0.5) / fine_i * span, gm = (g + 0.5) / fine_g * vol.gradient_max;
-            table.weights[grid.bin_x(x) + std::size_t{grid.ni} * grid.bin_g(gm)] += n;
+            weights[grid.bin(vol.range.min + (i + 0.5) / fine_i * span, (g + 0.5) / fine_g * vol.gradient_max)] += n;
+            if (gradient_voxels) (*gradient_voxels)[g] += n;
         }
+    return weights;
+}
+
+// The share of voxels whose gradient the TF tells apart (below its gradient maximum) and
+// VTK's 2-D axis does not (above 0.25 x the range per mean voxel spacing).
+double vtk_clamped_share(const std::vector<double>& gradient_voxels, const VolumeRenderData& vol, const TfGrid& grid, double mean_spacing) {
+    if (grid.ng <= 1) return 0;  // a 1-D TF: gradients do not matter
+    const double top_mm = 0.25 * (vol.range.max - vol.range.min) / mean_spacing;
+    double all = 0, lost = 0;
+    for (std::size_t g = 0; g < gradient_voxels.size(); ++g) {
+        const double gm = (g + 0.5) / gradient_voxels.size() * vol.gradient_max;
+        all += gradient_voxels[g];
+        if (gm > top_mm && gm < grid.gmax) lost += gradient_voxels[g];
+    }
+    return all > 0 ? lost / all : 0;
+}
+
+// Per bin of the visibility grid (over the volume's range and gradient maximum), the opacity
+// a form shows, corrected for the sampling step as the visibility kernels take it.
+std::vector<float> visibility_table(const ShownOpacity& shown, const VolumeRenderData& vol, const VisibilityParams& vp) {
+    std::vector<float> a(std::size_t{vp.intensity_bins} * vp.gradient_bins);
+    const double span = vol.range.max - vol.range.min;
+    for (std::uint32_t g = 0; g < vp.gradient_bins; ++g)
+        for (std::uint32_t i = 0; i < vp.intensity_bins; ++i)
+            a[i + std::size_t{vp.intensity_bins} * g] =
+                static_cast<float>(shown(vol.range.min + (i + 0.5) / vp.intensity_bins * span, (g + 0.5) / vp.gradient_bins * vol.gradient_max));
+    return corrected_opacity(a, vp.step);
+}
+
+double relative_l2(const ShownOpacity& form, const ShownOpacity& original, const FormInputs& in) {
+    double err = 0, norm = 0;
+    for (std::uint32_t g = 0; g < in.grid.ng; ++g)
+        for (std::uint32_t i = 0; i < in.grid.ni; ++i) {
+            if (!(in.table.weights[i + std::size_t{in.grid.ni} * g] > 0)) continue;
+            const double o = original(in.grid.x(i), in.grid.gm(g));
+            err += std::pow(form(in.grid.x(i), in.grid.gm(g)) - o, 2);
+            norm += o * o;
+        }
+    return norm > 0 ? std::sqrt(err / norm) : std::sqrt(err);
+}
+
+}  // namespace
+
+TfExportParams export_params_for(const std::filesystem::path& out, TfExportFormat format) {
+    TfExportParams p;
+    p.format = format;
+    p.file_name = out.filename().string();
+    std::string stem = out.stem().string();
+    if (stem.size() > 3 && stem.ends_with(".vp")) stem.resize(stem.size() - 3);  // x.vp.json -> x
+    p.name = stem.empty() ? "vistf" : stem;
+    return p;
+}
+
+TfExportResult export_tf(const DeviceVolume& volume, const TransferFunction& tf_in, const TfExportParams& params_in, const Progress& progress) {
+    TfExportParams params = params_in;
+    validate(params);
+    const VolumeRenderData& vol = volume.data();
+    if (tf_in.rgba.size() != tf_in.bin_count())
+        throw InvalidParameter("the transfer function", std::to_string(tf_in.rgba.size()) + " entries", std::to_string(tf_in.bin_count()));
+    const TransferFunction tf = pin_domains(gradient_in_mm(tf_in, vol.spacing), vol);
+    const double reference = vol.min_spacing(), mean_spacing = (vol.spacing[0] + vol.spacing[1] + vol.spacing[2]) / 3;
+    const TfGrid grid{tf.intensity_domain->at(0), tf.intensity_domain->at(1), tf.gradient_max.value_or(vol.gradient_max), tf.intensity_bins, tf.gradient_bins};
+
+    progress.throw_if_cancelled("histogram");
+    progress.report("histogram", 0);
+    std::vector<double> gradient_voxels;
+    FormInputs in{tf,  grid, {tf.intensity_bins, tf.gradient_bins, {}, voxels_per_bin(volume, grid, &gradient_voxels)},
+                  opacity_weighted_colour(tf.rgba, tf.intensity_bins, tf.gradient_bins), vol.range, reference, mean_spacing,
+                  tf.opacity_unit_mm.value_or(reference), imported_functions(tf_in, vol.spacing), params};
+    for (const auto& c : tf.rgba) in.table.alpha.push_back(c[3]);
     progress.report("histogram", 1);
 
     progress.throw_if_cancelled("fit");
     progress.report("fit", 0);
-    const auto colour = opacity_weighted_colour(tf.rgba, tf.intensity_bins, tf.gradient_bins);
-    const auto imported = imported_functions(tf_in, vol.spacing);  // before pinning, which changes the domains
-    const std::string imported_format = imported ? tf.provenance["imported"]["format"].get<std::string>() : "";
-    auto forms_of = [&](TfExportFormat f) {
-        Forms out;
-        switch (f) {
-            case TfExportFormat::slicer_vp:
-            case TfExportFormat::slicer_json: {
-                SeparableTf s;
-                if (imported && imported_format.rfind("slicer", 0) == 0) {
-                    s = *imported;
-                    out.exact = true;
-                } else {
-                    const auto fit = fit_separable(table);
-                    s = separable_of(grid, fit.scalar, fit.gradient, colour, unit, mean_spacing, params.name);
-                }
-                s.name = params.name;
-                out.files = slicer_files(f, s);
-                out.shown = shown_separable(s, reference, mean_spacing);
-                break;
-            }
-            case TfExportFormat::paraview: {
-                SeparableTf s;
-                if (imported && imported_format == "paraview") {
-                    s = *imported;
-                    out.exact = true;
-                } else {
-                    s = with_opacity_unit(separable_of(grid, fit_one_d(table), {}, colour, unit, mean_spacing, params.name), 1.0);
-                    s.gradient_opacity.clear();
-                }
-                s.name = params.name;
-                out.files = {{"", write_paraview_preset(s)}};
-                out.shown = shown_separable(s, reference, mean_spacing);
-                break;
-            }
-            case TfExportFormat::vtk: {
-                VtkTable2D t;
-                t.width = params.vtk_width;
-                t.height = params.vtk_height;
-                t.data_min = vol.range.min;
-                t.data_max = vol.range.max;
-                t.sample_distance_mm = params.visibility.step * reference;  // vistf's own step
-                t.rgba.resize(std::size_t{t.width} * t.height * 4);
-                for (std::uint32_t v = 0; v < t.height; ++v)
-                    for (std::uint32_t u = 0; u < t.width; ++u) {
-                        const double x = t.data_min + (u + 0.5) / t.width * (t.data_max - t.data_min);
-                        const double gm = (v + 0.5) / t.height * t.gradient_top() / mean_spacing;  // per mm
-                        const auto& c = tf.rgba[grid.bin_x(x) + std::size_t{grid.ni} * grid.bin_g(gm)];
-                        float* texel = &t.rgba[4 * (u + std::size_t{t.width} * v)];
-                        std::copy(c.begin(), c.begin() + 3, texel);
-                        texel[3] = static_cast<float>(opacity_for_length(c[3], unit, t.sample_distance_mm));
-                    }
-                out.files = {{"", write_vtk_table_vti(t)}, {"_apply.py", vtk_apply_script(params.file_name, t)}};
-                out.shown = [t, reference, mean_spacing](double x, double gm) {
-                    const double span_t = t.data_max - t.data_min;
-                    const auto u = static_cast<std::size_t>(std::clamp(span_t > 0 ? (x - t.data_min) / span_t * t.width : 0.0, 0.0, t.width - 1.0));
-                    const auto v = static_cast<std::size_t>(std::clamp(gm * mean_spacing / t.gradient_top() * t.height, 0.0, t.height - 1.0));
-                    return opacity_for_length(t.rgba[4 * (u + t.width * v) + 3], t.sample_distance_mm, reference);
-                };
-                break;
-            }
-            case TfExportFormat::niivue: {
-                const auto fit = fit_gradient_power(table);
-                NiivueColormap c;
-                c.min = grid.x0;
-                c.max = grid.x1;
-                auto byte = [](double v) { return static_cast<int>(std::lround(std::clamp(v, 0.0, 1.0) * 255)); };
-                for (int k = 0; k < 256; ++k) {
-                    const double x = grid.x0 + k * (grid.x1 - grid.x0) / 255.0;
-                    const std::uint32_t i = grid.bin_x(x);
-                    c.index.push_back(k);
-                    c.r.push_back(byte(colour[i][0]));
-                    c.g.push_back(byte(colour[i][1]));
-                    c.b.push_back(byte(colour[i][2]));
-                    // niivue's opacities carry no length: they are written per vistf's reference length.
-                    c.a.push_back(byte(opacity_for_length(fit.scalar[i], unit, reference)));
-                }
-                out.files = {{"", write_niivue_colormap(c)}};
-                out.gamma = fit.exponent;
-                out.shown = [c, grid, gamma = fit.exponent](double x, double gm) {
-                    const int k = static_cast<int>(std::lround(std::clamp((x - grid.x0) / (grid.x1 - grid.x0), 0.0, 1.0) * 255));
-                    return std::clamp(c.a[k] / 255.0 * power_factor(gamma, gm / grid.gmax), 0.0, 1.0);
-                };
-                break;
-            }
-        }
-        return out;
-    };
-    std::vector<Forms> forms;
-    for (auto f : kTfExportFormats) forms.push_back(forms_of(f));
+    std::vector<ExportForm> forms;
+    for (auto f : kTfExportFormats) forms.push_back(export_form(f, in, f == params.format));
     progress.report("fit", 1);
 
-    // The loss: opacity over the occupied bins, and the visibility of each form.
     progress.throw_if_cancelled("visibility");
     progress.report("visibility", 0);
-    const Shown original = [&](double x, double gm) {
-        return opacity_for_length(tf.rgba[grid.bin_x(x) + std::size_t{grid.ni} * grid.bin_g(gm)][3], unit, reference);
-    };
     TfExportResult r;
     r.format = params.format;
-    for (double w : table.weights) r.occupied_bins += w > 0;
-    double voxels = 0, clamped = 0;
-    const double vtk_top_mm = 0.25 * span / mean_spacing;
-    for (int g = 0; g < fine_g; ++g)
-        for (int i = 0; i < fine_i; ++i) {
-            const double n = fine.counts[i + std::size_t(fine_i) * g];
-            voxels += n;
-            if ((g + 0.5) / fine_g * vol.gradient_max > vtk_top_mm) clamped += n;
-        }
-    r.vtk_gradient_clamped = voxels > 0 ? clamped / voxels : 0;
-    const VisibilityParams& vp = params.visibility;
-    auto visibility_table = [&](const Shown& shown) {
-        std::vector<float> a(std::size_t{vp.intensity_bins} * vp.gradient_bins);
-        for (std::uint32_t g = 0; g < vp.gradient_bins; ++g)
-            for (std::uint32_t i = 0; i < vp.intensity_bins; ++i)
-                a[i + std::size_t{vp.intensity_bins} * g] = static_cast<float>(
-                    shown(vol.range.min + (i + 0.5) / vp.intensity_bins * span, (g + 0.5) / vp.gradient_bins * vol.gradient_max));
-        return a;
-    };
+    for (double w : in.table.weights) r.occupied_bins += w > 0;
+    r.vtk_gradient_clamped = vtk_clamped_share(gradient_voxels, vol, grid, mean_spacing);
+    // An auto-TF is measured against its own target, seen from its own views.
+    const auto target = auto_tf_target_of(tf.provenance);
+    VisibilityParams vp = params.visibility;
+    if (target && !params.views_given) vp.views = target->views;
     GpuVisibility gv(volume, vp);
-    const auto original_vis = gv.compute(corrected_opacity(visibility_table(original), vp.step)).distribution();
+    const ShownOpacity original = shown_original(in);
+    const auto original_vis = gv.compute(visibility_table(original, vol, vp)).distribution();
     std::vector<double> q = original_vis;
     r.target = "the visibility of the TF itself";
-    const auto& prov = tf.provenance;
-    if (prov.is_object() && prov.contains("parameters") && prov["parameters"].is_object() && prov["parameters"].contains("target") &&
-        prov["parameters"]["target"].is_string()) {
-        const auto& p = prov["parameters"];
-        if (const auto strategy = parse_target_strategy(p["target"].get<std::string>())) {
-            TargetParams tp;
-            tp.strategy = *strategy;
-            if (p.contains("threshold") && p["threshold"].is_number()) tp.threshold = p["threshold"].get<double>();
-            if (p.contains("prior_int") && p["prior_int"].is_number()) tp.prior_intensity = p["prior_int"].get<double>();
-            if (p.contains("prior_sigma") && p["prior_sigma"].is_number()) tp.prior_sigma = p["prior_sigma"].get<double>();
-            const IgmHistogram occurrence = igm_histogram_gpu(volume, static_cast<int>(vp.intensity_bins), static_cast<int>(vp.gradient_bins));
-            auto target = target_visibility(occurrence.counts, vp.intensity_bins, tp);
-            if (std::any_of(target.begin(), target.end(), [](double v) { return v > 0; })) {
-                q = std::move(target);
-                r.target = "the auto-TF's target visibility (" + p["target"].get<std::string>() + ")";
-            }
+    if (target) {
+        const IgmHistogram occurrence = igm_histogram_gpu(volume, static_cast<int>(vp.intensity_bins), static_cast<int>(vp.gradient_bins));
+        auto qt = target_visibility(occurrence.counts, vp.intensity_bins, target->params);
+        if (std::any_of(qt.begin(), qt.end(), [](double v) { return v > 0; })) {
+            q = std::move(qt);
+            r.target = "the auto-TF's target visibility (target " + target->target + ", as it was designed)";
         }
     }
     r.js_divergence_original = js_divergence(original_vis, q);
-    double norm = 0;
-    for (std::uint32_t g = 0; g < grid.ng; ++g)
-        for (std::uint32_t i = 0; i < grid.ni; ++i)
-            if (table.weights[i + std::size_t{grid.ni} * g] > 0) norm += std::pow(original(grid.x(i), grid.gm(g)), 2);
     for (std::size_t k = 0; k < forms.size(); ++k) {
         progress.throw_if_cancelled("visibility");
         TfExportLoss loss;
         loss.format = kTfExportFormats[k];
-        double err = 0;
-        for (std::uint32_t g = 0; g < grid.ng; ++g)
-            for (std::uint32_t i = 0; i < grid.ni; ++i)
-                if (table.weights[i + std::size_t{grid.ni} * g] > 0)
-                    err += std::pow(forms[k].shown(grid.x(i), grid.gm(g)) - original(grid.x(i), grid.gm(g)), 2);
-        loss.opacity_l2 = norm > 0 ? std::sqrt(err / norm) : std::sqrt(err);
-        const auto seen = gv.compute(corrected_opacity(visibility_table(forms[k].shown), vp.step)).distribution();
+        loss.opacity_l2 = relative_l2(forms[k].shown, original, in);
+        const auto seen = gv.compute(visibility_table(forms[k].shown, vol, vp)).distribution();
         loss.js_divergence = js_divergence(seen, q);
         loss.js_to_original = js_divergence(seen, original_vis);
         r.formats.push_back(loss);
         progress.report("visibility", double(k + 1) / forms.size());
     }
     r.keeps_most = std::min_element(r.formats.begin(), r.formats.end(), [](const auto& a, const auto& b) { return a.js_to_original < b.js_to_original; })->format;
-    const std::size_t chosen = static_cast<std::size_t>(std::find(std::begin(kTfExportFormats), std::end(kTfExportFormats), params.format) - std::begin(kTfExportFormats));
+    const auto chosen = static_cast<std::size_t>(std::find(std::begin(kTfExportFormats), std::end(kTfExportFormats), params.format) - std::begin(kTfExportFormats));
     r.loss = r.formats[chosen];
-    r.files = forms[chosen].files;
-    r.niivue_gradient_exponent = forms[chosen].gamma;
+    r.files = std::move(forms[chosen].files);
+    r.niivue_gradient_exponent = forms[chosen].niivue_exponent;
+    if (r.niivue_gradient_exponent) r.niivue_gradient_max = grid.gmax;
     r.exact_functions = forms[chosen].exact;
     return r;
+}
+
+nlohmann::json to_json(const TfExportResult& r) {
+    nlohmann::json j;
+    j["format"] = name_of(r.format);
+    j["form"] = form_of(r.format);
+    j["opacity_l2"] = r.loss.opacity_l2;
+    j["js_divergence"] = r.loss.js_divergence;
+    j["js_to_original"] = r.loss.js_to_original;
+    j["js_divergence_original"] = r.js_divergence_original;
+    j["target"] = r.target;
+    j["keeps_most"] = name_of(r.keeps_most);
+    j["formats"] = nlohmann::json::array();
+    for (const auto& l : r.formats)
+        j["formats"].push_back({{"format", name_of(l.format)}, {"form", form_of(l.format)}, {"opacity_l2", l.opacity_l2},
+                                {"js_divergence", l.js_divergence}, {"js_to_original", l.js_to_original}});
+    j["occupied_bins"] = r.occupied_bins;
+    j["exact_functions"] = r.exact_functions;
+    j["vtk_gradient_clamped"] = r.vtk_gradient_clamped;
+    if (r.niivue_gradient_exponent) {
+        j["niivue_gradient_exponent"] = *r.niivue_gradient_exponent;
+        j["niivue_gradient_max"] = r.niivue_gradient_max;
+    }
+    return j;
 }
 
 std::filesystem::path exported_path(const std::filesystem::path& out, const ExportedFile& file) {
@@ -330,12 +239,37 @@ std::filesystem::path exported_path(const std::filesystem::path& out, const Expo
 }
 
 void write_exported_files(const TfExportResult& result, const std::filesystem::path& out) {
-    const auto& files = result.files;
-    for (const auto& f : files) {
+    namespace fs = std::filesystem;
+    std::vector<std::pair<fs::path, fs::path>> moves;  // temporary -> final
+    auto remove_temporaries = [&] {
         std::error_code ec;
-        if (std::filesystem::is_directory(exported_path(out, f), ec)) throw UsageError(exported_path(out, f).string() + " is a folder");
+        for (const auto& m : moves) fs::remove(m.first, ec);
+    };
+    // Every file is written aside first, so that a failure leaves every old file as it was.
+    for (const auto& f : result.files) {
+        const fs::path path = exported_path(out, f);
+        std::error_code ec;
+        if (fs::is_directory(path, ec)) {
+            remove_temporaries();
+            throw UsageError(path.string() + " is a folder");
+        }
+        const fs::path temporary = path.string() + ".vistf-partial";
+        moves.emplace_back(temporary, path);
+        std::ofstream o(temporary, std::ios::binary);
+        o << f.text;
+        if (!o.flush()) {
+            remove_temporaries();
+            throw Error(ExitCode::failure, "cannot write " + path.string());
+        }
     }
-    for (const auto& f : files) write_file_atomically(exported_path(out, f), f.text);
+    for (const auto& [temporary, path] : moves) {
+        std::error_code ec;
+        fs::rename(temporary, path, ec);
+        if (ec) {
+            remove_temporaries();
+            throw Error(ExitCode::failure, "cannot write " + path.string() + ": " + ec.message());
+        }
+    }
 }
 
 }  // namespace vistf

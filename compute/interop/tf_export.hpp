@@ -18,6 +18,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "compute/visibility/visibility.hpp"
 #include "engine/render/device_volume.hpp"
 #include "engine/tf/interop/separable_tf.hpp"
@@ -34,6 +36,9 @@ const char* name_of(TfExportFormat f);
 std::optional<TfExportFormat> parse_tf_export_format(const std::string& name);
 /// The extension its file takes: ".vp", ".vp.json", ".json" (ParaView, niivue), ".vti".
 const char* file_extension_of(TfExportFormat f);
+/// The suffix of the script written beside the file ("_apply.py" for vtk, "_apply.js" for
+/// niivue), or nullptr.
+const char* script_suffix_of(TfExportFormat f);
 /// The form the tool renders ("separable", "1-D", "2-D table", "1-D x gradient^gamma").
 const char* form_of(TfExportFormat f);
 
@@ -41,6 +46,8 @@ struct TfExportParams {
     TfExportFormat format = TfExportFormat::vtk;
     std::string name = "vistf";  ///< the preset's name inside the file
     VisibilityParams visibility;  ///< how the loss's visibility is observed
+    /// False: an auto-TF is observed from the views it was designed with (its provenance).
+    bool views_given = false;
     std::uint32_t vtk_width = 256, vtk_height = 256;  ///< the .vti table's texels
     /// The main file's name (no folder), which the VTK script beside it opens.
     std::string file_name = "vistf_tf.vti";
@@ -71,6 +78,7 @@ struct TfExportResult {
     double js_divergence_original = 0;   ///< the TF itself, to the target
     std::string target;                  ///< what D_JS is measured against, in words
     std::optional<double> niivue_gradient_exponent;  ///< for nv.setGradientOpacity
+    double niivue_gradient_max = 0;  ///< the |grad| (per mm) the exponent's ratio is taken to
     /// True when the TF is an unedited import whose own functions were written as they were.
     bool exact_functions = false;
     std::uint64_t occupied_bins = 0;     ///< of the TF's bins, those voxels fall in
@@ -84,10 +92,18 @@ struct TfExportResult {
 TfExportResult export_tf(const DeviceVolume& volume, const TransferFunction& tf, const TfExportParams& params,
                          const Progress& progress = Progress::none());
 
+/// The parameters for writing `out`: its file name (which the VTK script opens) and the
+/// preset's name inside the file (out's name without extensions).
+TfExportParams export_params_for(const std::filesystem::path& out, TfExportFormat format);
+
+/// The result as a report: the chosen format's loss, every format's, the target.
+nlohmann::json to_json(const TfExportResult& result);
+
 /// Where a file of the result goes when the main one is `out` (its suffix replaces the
 /// extension: x.vti -> x_apply.py).
 std::filesystem::path exported_path(const std::filesystem::path& out, const ExportedFile& file);
-/// Writes every file atomically; none when one of the paths is a folder.
+/// Writes every file, each aside first and then moved in place, so that a failure leaves the
+/// old files as they were.
 void write_exported_files(const TfExportResult& result, const std::filesystem::path& out);
 
 }  // namespace vistf

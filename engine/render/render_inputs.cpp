@@ -162,6 +162,8 @@ TransferFunction pin_domains(TransferFunction tf, const VolumeRenderData& vol) {
 }
 
 TfRenderData prepare_tf(const TransferFunction& tf, const VolumeRenderData& vol, double step) {
+    if (tf.gradient_unit != TransferFunction::GradientUnit::mm)
+        throw std::invalid_argument("prepare_tf: the TF's gradient axis is per mean voxel spacing; convert it with gradient_in_mm first");
     if (tf.rgba.size() != tf.bin_count()) throw UsageError("transfer function has " + std::to_string(tf.rgba.size()) + " entries for " + std::to_string(tf.bin_count()) + " bins");
     TfRenderData t;
     t.intensity_bins = tf.intensity_bins;

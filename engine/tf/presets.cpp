@@ -131,6 +131,7 @@ namespace {
 
 TfChoice choose_tf(const std::string& path_or_name) {
     TfChoice c;
+    c.argument = path_or_name;
     std::error_code ec;
     if (auto foreign = load_foreign_tf(path_or_name)) c.file = std::move(foreign);
     else if (std::filesystem::exists(path_or_name, ec)) c.file = load_transfer_function(path_or_name);
@@ -143,6 +144,44 @@ TransferFunction TfChoice::for_volume(const Volume& volume, TfUnits units) const
     if (file) return gradient_in_mm(*file, volume.spacing);
     if (auto tf = fit_preset(preset, volume, units)) return *tf;
     throw_neither_file_nor_preset(preset);  // not reached: choose_tf checked the name
+}
+
+std::vector<std::string> tf_fit_warnings(const TfChoice& choice, const TransferFunction& tf, const Volume& volume, const std::string& volume_name,
+                                         TfUnits units) {
+    std::vector<std::string> out;
+    const ValueRange range = value_range(volume);
+    const std::string values = volume_name + "'s values " + number(range.min) + " .. " + number(range.max);
+    auto presets_with = [](const char* key) {
+        std::string names;
+        for (const auto& n : preset_names())
+            if (preset_json(n)->contains(key)) names += (names.empty() ? "" : ", ") + n;
+        return names;
+    };
+    if (!choice.preset.empty() && units == TfUnits::automatic) {
+        const auto j = preset_json(choice.preset);
+        const bool hu = looks_like_hounsfield(volume, range);
+        if (j && j->contains("hounsfield") && !hu)
+            out.push_back("preset " + choice.preset + " is made for CT in Hounsfield units, but " + values +
+                          " do not read as HU, so it was fitted to fractions of the range and may show other tissue; presets made for "
+                          "such data: " + presets_with("foreground_percentiles") + " (--tf-units hu forces HU)");
+        if (j && j->contains("foreground_percentiles") && hu)
+            out.push_back("preset " + choice.preset + " is made for MR, but " + values + " read as CT in Hounsfield units; presets made for CT: " +
+                          presets_with("hounsfield"));
+    }
+    if (choice.file && units != TfUnits::automatic)
+        out.push_back("--tf-units applies to presets; the TF file " + choice.argument + " keeps its own units");
+    if (choice.file && tf.intensity_domain && range.max > range.min) {
+        const auto [lo, hi] = *tf.intensity_domain;
+        const double common = std::max(0.0, std::min(hi, range.max) - std::max(lo, range.min));
+        const double of_tf = common / (hi - lo), of_volume = common / (range.max - range.min);
+        if (of_tf < 0.25 || of_volume < 0.25) {
+            char share[96];
+            std::snprintf(share, sizeof share, "they share %.0f%% of the TF's span and %.0f%% of the volume's range", 100 * of_tf, 100 * of_volume);
+            out.push_back("the TF " + choice.argument + " spans " + number(lo) + " .. " + number(hi) + " (its own units, never stretched) and " + values +
+                          ": " + share + "; was it made for other data?");
+        }
+    }
+    return out;
 }
 
 TransferFunction load_tf_for(const std::string& path_or_name, const Volume& volume, TfUnits units) {

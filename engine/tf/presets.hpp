@@ -41,6 +41,7 @@ bool looks_like_hounsfield(const Volume& volume, const ValueRange& range);
 /// first: a TF file, parsed once (vistf's own, or another tool's: foreign_tf.hpp), or the
 /// name of a preset, fitted to the volume later.
 struct TfChoice {
+    std::string argument;  ///< as given to --tf
     std::optional<TransferFunction> file;
     std::string preset;
     /// The file's TF as it is, or the preset fitted to `volume` (fit_preset).
@@ -49,6 +50,16 @@ struct TfChoice {
 /// Throws UsageError naming both possibilities when `path_or_name` is neither a TF file nor
 /// a preset.
 TfChoice choose_tf(const std::string& path_or_name);
+/// What a user should hear about how the TF meets `volume` (`volume_name` names it), one
+/// sentence each; empty when all is well:
+/// - a CT preset fitted to fractions of the range because the data do not read as HU, or an
+///   MR preset on data that do, with the presets that suit the volume;
+/// - a TF file whose intensity span and the volume's values overlap little (under a quarter
+///   of either): a TF made for other data, which vistf never stretches;
+/// - --tf-units (`units` other than automatic) given with a TF file, which keeps its own units.
+std::vector<std::string> tf_fit_warnings(const TfChoice& choice, const TransferFunction& tf, const Volume& volume, const std::string& volume_name,
+                                         TfUnits units = TfUnits::automatic);
+
 /// A TF file as it is, or a preset fitted to `volume` (fit_preset).
 TransferFunction load_tf_for(const std::string& path_or_name, const Volume& volume, TfUnits units = TfUnits::automatic);
 /// A file path, or a preset name in its range form; throws UsageError naming both.

@@ -128,6 +128,11 @@ TransferFunction parse_transfer_function(const nlohmann::json& j, const std::str
     return tf;
 }
 
+std::optional<std::string> provenance_input(const TransferFunction& tf) {
+    if (!tf.provenance.is_object() || !tf.provenance.contains("input") || !tf.provenance["input"].is_string()) return std::nullopt;
+    return tf.provenance["input"].get<std::string>();
+}
+
 TransferFunction gradient_in_mm(TransferFunction tf, const std::array<double, 3>& spacing) {
     if (tf.gradient_unit == TransferFunction::GradientUnit::mm) return tf;
     if (tf.gradient_max) *tf.gradient_max /= (spacing[0] + spacing[1] + spacing[2]) / 3;

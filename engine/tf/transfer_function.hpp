@@ -22,13 +22,13 @@ struct TransferFunction {
     std::uint32_t intensity_bins = 256;
     std::uint32_t gradient_bins = 1;  ///< 1: a 1-D TF
     /// RGBA in [0, 1] per bin, intensity fastest: index = i + intensity_bins * g.
-    /// Opacity is per reference length (the smallest voxel spacing).
+    /// Opacity is per reference length (the smallest voxel spacing), or per opacity_unit_mm.
     std::vector<std::array<float, 4>> rgba;
     std::optional<std::array<double, 2>> intensity_domain;  ///< nullopt: "auto"
     std::optional<double> gradient_max;                     ///< nullopt: "auto"
     /// The length (mm) an opacity is given for; nullopt: the reference length (the smallest
     /// voxel spacing), vistf's own. TFs read from 3D Slicer, ParaView or VTK give 1 mm, their
-    /// scalarOpacityUnitDistance (tf_files.hpp).
+    /// scalarOpacityUnitDistance (engine/tf/interop/).
     std::optional<double> opacity_unit_mm;
     /// The unit of gradient_max: data units per mm (vistf's), or per the volume's mean voxel
     /// spacing, as VTK 9.1's GPU ray caster (and so 3D Slicer) measures it; a TF read from
@@ -46,6 +46,9 @@ struct TransferFunction {
 /// `tf` with its gradient axis in data units per mm for a volume of `spacing` (mm): a
 /// gradient_max per mean voxel spacing is divided by that spacing. Unchanged when in mm.
 TransferFunction gradient_in_mm(TransferFunction tf, const std::array<double, 3>& spacing);
+
+/// The volume the TF was made for, as its provenance names it ("input"), if it does.
+std::optional<std::string> provenance_input(const TransferFunction& tf);
 
 /// Reads a TF file (format in README). Throws UsageError (exit 2) naming the file for a
 /// wrong shape, values outside [0, 1], or malformed JSON.

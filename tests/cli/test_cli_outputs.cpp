@@ -43,6 +43,10 @@ TEST(CliOutputs, QuietSilencesTheWroteLines) {
     const auto quiet = run_vistf("--quiet " + base + (dir / "b.png").string() + "'");
     ASSERT_EQ(quiet.code, 0) << quiet.err;
     EXPECT_EQ(quiet.out, "");
-    EXPECT_EQ(quiet.err, "");
+    // Progress goes; a warning stays (ct-bone on this non-HU phantom earns one).
+    std::string err = quiet.err;
+    for (std::size_t p; (p = err.find("vistf: warning: ")) != std::string::npos;) err.erase(p, err.find('\n', p) + 1 - p);
+    EXPECT_EQ(err, "") << quiet.err;
+    EXPECT_NE(quiet.err.find("warning: preset ct-bone"), std::string::npos) << quiet.err;
     EXPECT_TRUE(std::filesystem::exists(dir / "b.png"));
 }

@@ -212,3 +212,79 @@ TEST(CliTf, BadOrForeignFilesExitThreeNamingTheLineOrPresetAndWriteNothing) {
     EXPECT_EQ(r.code, 2);
     EXPECT_NE(r.err.find("--volume"), std::string::npos) << r.err;
 }
+
+TEST(CliTf, NoOutputOrReportReplacesAnInputOrAnotherOutput) {
+    VISTF_REQUIRE_SHARED(ct());
+    const auto dir = test::scratch_dir();
+    const auto presets = dir / "pv.json";
+    std::filesystem::copy_file(test::corpus("tf/paraview_presets.json"), presets);
+    const std::string before = test::slurp(presets);
+    const std::string tf = q(presets.string() + ":Test Bone");
+    // -o onto the file a FILE:NAME preset is read from.
+    auto r = run_vistf("tf import " + tf + " -o " + q(presets));
+    EXPECT_EQ(r.code, 2) << r.err;
+    r = run_vistf("tf export " + tf + " --volume " + q(ct()) + " --to paraview -o " + q(presets));
+    EXPECT_EQ(r.code, 2) << r.err;
+    // --report onto an input or onto -o.
+    r = run_vistf("tf export " + tf + " --volume " + q(ct()) + " --to vtk -o " + q(dir / "t.vti") + " --report " + q(presets));
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find("--report"), std::string::npos) << r.err;
+    r = run_vistf("tf export " + tf + " --volume " + q(ct()) + " --to niivue -o " + q(dir / "n.json") + " --report " + q(dir / "n.json"));
+    EXPECT_EQ(r.code, 2) << r.err;
+    r = run_vistf("render " + q(ct()) + " --tf " + q(auto_tf()) + " -o " + q(dir / "r.png") + " --report " + q(auto_tf()));
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_EQ(test::slurp(presets), before);
+    EXPECT_FALSE(std::filesystem::exists(dir / "t.vti"));
+    EXPECT_FALSE(std::filesystem::exists(dir / "n.json"));
+    EXPECT_TRUE(test::read_json(auto_tf()).contains("rgba")) << "the TF is still a TF";
+}
+
+TEST(CliTf, ListsPresetsAndWarnsWhenATfMeetsDataItWasNotMadeFor) {
+    VISTF_REQUIRE_SHARED(ct());
+    const auto presets = test::shared_interop("slicer_presets.xml"), engine = test::shared_data("ct/engine.nii.gz");
+    VISTF_REQUIRE_SHARED(presets);
+    VISTF_REQUIRE_SHARED(engine);
+    const auto dir = test::scratch_dir();
+    auto r = run_vistf("tf list " + q(presets));
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 31) << r.out;
+    EXPECT_NE(r.out.find("CT-Bone\n"), std::string::npos);
+    // Slicer's HU preset on the 8-bit engine CT: said, not silent; and --tf-units does not apply.
+    r = run_vistf("render " + q(engine) + " --tf " + q(presets.string() + ":CT-Bone") + " --tf-units range --size 32x32 -o " + q(dir / "e.png") +
+                  " --report " + q(dir / "e.json"));
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.err.find("warning: the TF"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("was it made for other data?"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("--tf-units applies to presets"), std::string::npos) << r.err;
+    EXPECT_EQ(test::read_json(dir / "e.json")["warnings"].size(), 2u);
+    // A built-in CT preset on MR names the presets made for it.
+    const auto ch2 = std::filesystem::path("/usr/share/mricron/templates/ch2.nii.gz");
+    if (std::filesystem::exists(ch2)) {
+        r = run_vistf("render " + q(ch2) + " --tf ct-bone --size 32x32 -o " + q(dir / "m.png"));
+        ASSERT_EQ(r.code, 0) << r.err;
+        EXPECT_NE(r.err.find("preset ct-bone is made for CT"), std::string::npos) << r.err;
+        EXPECT_NE(r.err.find("mr-brain, mr-head"), std::string::npos) << r.err;
+    }
+    // The right data: no warning.
+    r = run_vistf("render " + q(ct()) + " --tf ct-bone --size 32x32 -o " + q(dir / "c.png"));
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
+}
+
+TEST(CliTf, TheTfFindsItsVolumeFromAnyFolderAndSaysWhenItIsGone) {
+    VISTF_REQUIRE_SHARED(ct());
+    const auto dir = test::scratch_dir();
+    // auto-tf records its volume's absolute path: export from another folder finds it.
+    const auto r = run_vistf("--quiet tf export " + q(auto_tf()) + " --to niivue -o " + q(dir / "n.json"), "cd / &&");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(test::slurp(dir / "n_apply.js").find("nv.setGradientOpacity("), std::string::npos) << "the exponent is in the script beside the colormap";
+    auto moved = test::read_json(auto_tf());
+    moved["provenance"]["input"] = (dir / "gone.nii.gz").string();
+    std::ofstream(dir / "moved.json") << moved.dump();
+    const auto gone = run_vistf("tf export " + q(dir / "moved.json") + " --to vtk -o " + q(dir / "t.vti"));
+    EXPECT_EQ(gone.code, 2);
+    EXPECT_NE(gone.err.find("gone.nii.gz, which is not there"), std::string::npos) << gone.err;
+    const auto size = run_vistf("tf export " + q(auto_tf()) + " --to slicer-vp --vtk-size 64x64 -o " + q(dir / "t.vp"));
+    EXPECT_EQ(size.code, 2);
+    EXPECT_NE(size.err.find("--vtk-size applies to --to vtk only"), std::string::npos) << size.err;
+}

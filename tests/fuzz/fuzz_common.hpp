@@ -4,6 +4,7 @@
 // for sanitizer findings. Volumes are capped at 64 MiB so a header cannot OOM the fuzzer.
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
 #include <span>
 
 #include "engine/io/payload.hpp"
@@ -24,6 +25,18 @@ inline vistf::io::Bytes fake_data_file(const std::string& name) {
     vistf::io::Bytes b(96);
     for (std::size_t i = 0; i < b.size(); ++i) b[i] = static_cast<std::byte>(i * 7);
     return b;
+}
+
+/// For what must not fail once the input parsed (reading back what was written from it):
+/// an InputError there is a bug, reported to libFuzzer as a crash.
+template <class F>
+void must_succeed(F&& f) {
+    try {
+        f();
+    } catch (const vistf::InputError& e) {
+        std::fprintf(stderr, "what was written from a parsed input does not parse: %s\n", e.what());
+        __builtin_trap();
+    }
 }
 
 template <class F>

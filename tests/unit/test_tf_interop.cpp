@@ -23,16 +23,25 @@ std::string text_of(const std::filesystem::path& p) {
     return std::string(io::as_text(b));
 }
 
-std::vector<double> numbers_of(const SeparableTf& s) {
-    std::vector<double> v{double(s.interpolation), double(s.shade), s.ambient, s.diffuse, s.specular, s.specular_power};
-    for (const auto& p : s.scalar_opacity) v.insert(v.end(), {p.x, p.y});
-    for (const auto& p : s.gradient_opacity) v.insert(v.end(), {p.x, p.y});
-    for (const auto& p : s.color) v.insert(v.end(), {p.x, p.rgb[0], p.rgb[1], p.rgb[2]});
+// Every number a file holds; `all` adds the midpoints, the sharpness and the effective
+// range, which a .vp has no place for.
+std::vector<double> numbers_of(const SeparableTf& s, bool all = false) {
+    std::vector<double> v{double(s.interpolation), double(s.shade), s.ambient, s.diffuse, s.specular, s.specular_power, s.opacity_unit_mm.value_or(-1)};
+    if (all) v.insert(v.end(), s.effective_range.begin(), s.effective_range.end());
+    for (const auto* fn : {&s.scalar_opacity, &s.gradient_opacity})
+        for (const auto& p : *fn) {
+            v.insert(v.end(), {p.x, p.y});
+            if (all) v.insert(v.end(), {p.midpoint, p.sharpness});
+        }
+    for (const auto& p : s.color) {
+        v.insert(v.end(), {p.x, p.rgb[0], p.rgb[1], p.rgb[2]});
+        if (all) v.insert(v.end(), {p.midpoint, p.sharpness});
+    }
     return v;
 }
 
-void expect_same_numbers(const SeparableTf& a, const SeparableTf& b, const std::string& what) {
-    const auto x = numbers_of(a), y = numbers_of(b);
+void expect_same_numbers(const SeparableTf& a, const SeparableTf& b, const std::string& what, bool all = false) {
+    const auto x = numbers_of(a, all), y = numbers_of(b, all);
     ASSERT_EQ(x.size(), y.size()) << what;
     for (std::size_t k = 0; k < x.size(); ++k) EXPECT_NEAR(x[k], y[k], 1e-6 * std::max(1.0, std::abs(x[k]))) << what << " number " << k;
 }
@@ -73,8 +82,11 @@ TEST(TfInterop, ReadsAll31SlicerPresetsAndKeepsEveryNumberThroughEachFormat) {
     EXPECT_EQ(presets.back().name, "uCT-Skull");
     for (const auto& p : presets) {
         expect_same_numbers(p, parse_slicer_vp(write_slicer_vp(p), "vp"), p.name + " through .vp");
-        expect_same_numbers(p, parse_slicer_vp_json(write_slicer_vp_json(p), "vp.json"), p.name + " through .vp.json");
-        expect_same_numbers(p, parse_slicer_presets("<MRML>" + write_slicer_preset_element(p) + "</MRML>", "xml").at(0), p.name + " through presets.xml");
+        expect_same_numbers(p, parse_slicer_vp_json(write_slicer_vp_json(p), "vp.json"), p.name + " through .vp.json", true);
+        const SeparableTf xml = parse_slicer_presets("<MRML>" + write_slicer_preset_element(p) + "</MRML>", "xml").at(0);
+        expect_same_numbers(p, xml, p.name + " through presets.xml");
+        EXPECT_EQ(xml.effective_range, p.effective_range) << p.name;
+        EXPECT_EQ(xml.name, p.name);
     }
 }
 
@@ -93,7 +105,8 @@ TEST(TfInterop, ASlicerPresetBecomesATfInItsOwnUnits) {
     // An unedited import gives back its own functions, so an export writes the same numbers.
     const auto kept = imported_functions(*tf);
     ASSERT_TRUE(kept);
-    EXPECT_EQ(kept->scalar_opacity.size(), 6u);
+    EXPECT_EQ(kept->format, "slicer-presets");
+    EXPECT_EQ(kept->functions.scalar_opacity.size(), 6u);
     TransferFunction edited = *tf;
     edited.rgba[10][3] = 0.5f;
     EXPECT_FALSE(imported_functions(edited));
@@ -136,6 +149,38 @@ TEST(TfInterop, ASlicerGradientOpacityIsPerMeanVoxelSpacingUntilItMeetsItsVolume
     TransferFunction imported_tf = tf;
     imported_tf.provenance = {{"imported", {{"format", "slicer-vp"}, {"functions", to_json(s)}}}};
     EXPECT_TRUE(imported_functions(gradient_in_mm(imported_tf, {1, 2, 3}), {1, 2, 3}));
+}
+
+TEST(TfInterop, HostileFilesAreRefusedOrBoundedNeverHuge) {
+    const std::string tail = "4 0 1 255 1\n8 0 0 0 0 100 1 1 1\n";
+    auto vp = [&](const std::string& opacity) { return "1\n1\n0.4\n0.4\n0.4\n10\n" + opacity + "\n" + tail; };
+    // Positions that overflow a span, and a niivue window that does.
+    EXPECT_NE(error_of([&] { parse_slicer_vp(vp("4 -1e308 0 1e308 1"), "huge.vp"); }).find("beyond +-1e12"), std::string::npos);
+    EXPECT_NE(error_of([] { niivue_to_separable(parse_niivue_colormap(R"({"min": -1e308, "max": 1e308, "R": [0, 2], "G": [0, 2], "B": [0, 2], "I": [0, 255]})", "w.json"), "w.json"); })
+                  .find("position"),
+              std::string::npos);
+    // A lone point far out still gets a span.
+    SeparableTf one;
+    one.scalar_opacity = {{1e11, 0.5}};
+    one.color = {{1e11, {1, 1, 1}}};
+    const auto tf = sample_separable(one);
+    EXPECT_GT(tf.intensity_domain->at(1), tf.intensity_domain->at(0));
+    // Close points on both axes: at most 2^20 bins (16 MiB), not 4096 x 1024.
+    SeparableTf fine;
+    fine.scalar_opacity = {{0, 0}, {1e-3, 1}, {1000, 1}};
+    fine.gradient_opacity = {{0, 0}, {1e-3, 1}, {1000, 0.5}};
+    fine.color = {{0, {1, 1, 1}}, {1000, {1, 1, 1}}};
+    EXPECT_LE(sample_separable(fine).bin_count(), std::size_t{1} << 20);
+    // Cubic interpolation (VTK's 2) is written and read back.
+    SeparableTf cubic = parse_slicer_vp(vp("4 0 0 100 1"), "c.vp");
+    cubic.interpolation = 2;
+    EXPECT_EQ(parse_slicer_vp(write_slicer_vp(cubic), "again.vp").interpolation, 2);
+    // Provenance edited by hand is no import: the table is what the TF is.
+    TransferFunction edited = sample_separable(cubic);
+    edited.provenance = {{"imported", {{"format", 7}, {"functions", "x"}}}};
+    EXPECT_FALSE(imported_functions(edited));
+    edited.provenance = {{"imported", {{"format", "slicer-vp"}, {"functions", {{"name", 1}}}}}};
+    EXPECT_FALSE(imported_functions(edited));
 }
 
 TEST(TfInterop, BadFilesAreNamedWithTheLineOrField) {
@@ -191,12 +236,24 @@ TEST(TfInterop, ReadsNiivuesColormapAsMakeLutFillsIt) {
 TEST(TfInterop, ParaviewPresetsReadAndWriteByName) {
     SeparableTf s;
     s.name = "mine";
-    s.scalar_opacity = {{-1000, 0, 0.5, 0}, {400, 0.8, 0.5, 0}};
+    s.scalar_opacity = {{-1000, 0, 0.3, 0.2}, {400, 0.8, 0.5, 0}};
     s.color = {{-1000, {0, 0, 0}}, {400, {1, 0.9, 0.8}}};
     const auto back = parse_paraview_presets(write_paraview_preset(s), "pv.json");
     ASSERT_EQ(back.size(), 1u);
     EXPECT_EQ(back[0].name, "mine");
-    expect_same_numbers(s, back[0], "ParaView preset");
+    const auto x = numbers_of(s, true), y = numbers_of(back[0], true);
+    EXPECT_EQ(x, y);
+    // Chosen by name from a file of several; the list says which can be a TF.
+    const auto file = test::corpus("tf/paraview_presets.json");
+    const auto presets = foreign_presets(file.string());
+    ASSERT_EQ(presets.size(), 2u);
+    EXPECT_TRUE(presets[0].usable);
+    EXPECT_FALSE(presets[1].usable);
+    const auto tf = load_foreign_tf(file.string() + ":Test Bone");
+    ASSERT_TRUE(tf);
+    EXPECT_EQ(tf->provenance["imported"]["name"], "Test Bone");
+    EXPECT_EQ(tf->intensity_domain, (std::array<double, 2>{-1000, 700}));
+    EXPECT_NE(error_of([&] { load_foreign_tf(file.string() + ":test bone"); }).find("Did you mean \"Test Bone\""), std::string::npos);
 }
 
 TEST(TfInterop, SeparableFitRecoversARankOneTableAndThePowerFitItsExponent) {

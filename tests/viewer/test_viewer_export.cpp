@@ -67,11 +67,11 @@ TEST(ViewerExport, TheDefaultPathIsBesideTheVolumeNamedAfterItAndTheFormat) {
 }
 
 TEST(ViewerExport, ParamsAreTheClisForTheSamePath) {
-    const TfExportParams vp = viewer::export_params_for("out/bone.vp.json", TfExportFormat::slicer_json);
+    const TfExportParams vp = export_params_for("out/bone.vp.json", TfExportFormat::slicer_json);
     EXPECT_EQ(vp.file_name, "bone.vp.json");
     EXPECT_EQ(vp.name, "bone");
     EXPECT_EQ(vp.format, TfExportFormat::slicer_json);
-    const TfExportParams vti = viewer::export_params_for("/tmp/x/head.vti", TfExportFormat::vtk);
+    const TfExportParams vti = export_params_for("/tmp/x/head.vti", TfExportFormat::vtk);
     EXPECT_EQ(vti.file_name, "head.vti");
     EXPECT_EQ(vti.name, "head");
 }
@@ -118,10 +118,10 @@ TEST_F(ViewerExportJob, MeasuresEveryFormatAndWritesNothing) {
     // The snapshot is prepared for the TF's gradient maximum now, not at the next render.
     EXPECT_DOUBLE_EQ(scene.render_data_for_tf()->gradient_max, 7.5);
     const auto out = scratch_dir() / "le.vti";
-    viewer::TfExportJob job(ctx(), scene.render_data_for_tf(), scene.tf(), viewer::export_params_for(out, TfExportFormat::vtk), out,
+    viewer::TfExportJob job(ctx(), scene.render_data_for_tf(), scene.tf(), export_params_for(out, TfExportFormat::vtk), out,
                             {scene.volume_generation(), scene.tf_generation()});
     job.stop();  // cancels: the job may or may not have finished first
-    viewer::TfExportJob done(ctx(), scene.render_data_for_tf(), scene.tf(), viewer::export_params_for(out, TfExportFormat::vtk), out, {1, 1});
+    viewer::TfExportJob done(ctx(), scene.render_data_for_tf(), scene.tf(), export_params_for(out, TfExportFormat::vtk), out, {1, 1});
     while (!done.finished()) std::this_thread::sleep_for(std::chrono::milliseconds(5));
     ASSERT_EQ(done.error(), "");
     const auto r = done.take_result();
@@ -267,6 +267,25 @@ TEST(Viewer, ASlicerPresetOpensAsATfAndExportsAsItWas) {
     for (std::string line; std::getline(in, line);) lines.push_back(line);
     ASSERT_EQ(lines.size(), 9u);
     EXPECT_EQ(lines[6], "8 -3024 0 -16.4458 0 641.385 0.715686 3071 0.705882") << "the preset's own scalar opacity, unedited";
+}
+
+TEST(Viewer, ASlicerTfReadBeforeItsVolumeMeetsItWithTheVolumesGradientUnit) {
+    VISTF_REQUIRE_XVFB();
+    const auto ct = shared_data("ct/totalseg/example_ct_sm.nii.gz");
+    VISTF_REQUIRE_SHARED(ct);
+    const auto dir = scratch_dir();
+    const auto vp = test::corpus("tf/bone.vp"), out = dir / "again.vp";  // its gradient opacity makes it 2-D
+    const auto r = run_viewer(dir, "[{\"tf\": " + json_str(vp) + "}, {\"open\": " + json_str(ct) + "}, {\"expect\": {\"error\": false}}, {\"panel\": \"tf\"}, "
+                                   "{\"export-tf\": {\"format\": \"slicer-vp\", \"path\": " + json_str(out) + "}}, {\"expect\": {\"error\": false}}]");
+    ASSERT_EQ(r.code, 0) << r.err;
+    std::ifstream a(vp), b(out);
+    std::vector<std::string> original, exported;
+    for (std::string line; std::getline(a, line);) original.push_back(line);
+    for (std::string line; std::getline(b, line);) exported.push_back(line);
+    ASSERT_EQ(exported.size(), 9u);
+    // Unedited and converted for this volume once: the file's own gradient opacity again.
+    EXPECT_EQ(exported[7], original[7]);
+    EXPECT_EQ(exported[6], original[6]);
 }
 
 }  // namespace

@@ -138,8 +138,29 @@ void check_output(const OutputSpec& o, const std::vector<std::string>& inputs) {
     refuse_overwrite(*o.path, inputs, option);
 }
 
+namespace {
+// The --report of the command running (one per process, set by Report), checked with the
+// command's outputs: a report must not replace an input or another output.
+std::optional<std::string>& report_path() {
+    static std::optional<std::string> path;
+    return path;
+}
+bool same_file(const std::filesystem::path& a, const std::filesystem::path& b) {
+    std::error_code ec1, ec2;
+    return std::filesystem::weakly_canonical(a, ec1) == std::filesystem::weakly_canonical(b, ec2) && !ec1 && !ec2;
+}
+}  // namespace
+
+void set_report_path(std::optional<std::string> path) { report_path() = std::move(path); }
+
 void check_outputs(std::initializer_list<OutputSpec> outputs, const std::vector<std::string>& inputs) {
     for (const auto& o : outputs) check_output(o, inputs);
+    if (const auto& report = report_path()) {
+        for (const auto& in : inputs)
+            if (!in.empty() && same_file(*report, in)) throw UsageError("--report " + *report + " would overwrite the input " + in);
+        for (const auto& o : outputs)
+            if (o.path && same_file(*report, *o.path)) throw UsageError("--report " + *report + " is also the " + o.option + " output");
+    }
 }
 
 std::vector<std::int64_t> parse_extent(const std::string& text, std::size_t count, const std::string& option, std::int64_t lo, std::int64_t hi,

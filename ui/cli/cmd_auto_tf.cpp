@@ -167,7 +167,8 @@ int cmd_auto_tf(std::vector<std::string> argv, const GlobalOptions& global) {
                    {"optimization", r.timings_s.optimization},
                    {"ncut", r.timings_s.ncut},
                    {"color", r.timings_s.color}});
-    r.tf.provenance["input"] = files[0];
+    // Absolute, so that the TF finds its volume from any folder (tf export, the viewer).
+    r.tf.provenance["input"] = std::filesystem::absolute(files[0]).lexically_normal().string();
     const std::vector<double>& js = r.js_divergence();
     save_transfer_function(*out, r.tf);
     const std::string summary = js.empty() ? ""

@@ -10,6 +10,7 @@
 #include "engine/render/gpu_renderer.hpp"
 #include "engine/render/image_io.hpp"
 #include "engine/render/reference_renderer.hpp"
+#include "engine/tf/interop/foreign_tf.hpp"
 #include "engine/tf/presets.hpp"
 #include "engine/util/errors.hpp"
 #include "engine/util/text.hpp"
@@ -144,12 +145,13 @@ int cmd_render(std::vector<std::string> argv, const GlobalOptions& global) {
     if (spread.empty())
         for (const auto& v : views)
             if (!is_axis_view(v)) throw UsageError("unknown view \"" + v + "\" (use +x -x +y -y +z -z, or --views all6)");
-    check_outputs({{"-o", out_arg, {".png"}}, {"--save-tf", save_tf, {".json"}}}, {files[0]});
+    check_outputs({{"-o", out_arg, {".png"}}, {"--save-tf", save_tf, {".json"}}}, {files[0], tf_argument_file(*tf_arg)});
     const std::filesystem::path out(*out_arg);
     const TfChoice tf_choice = choose_tf(*tf_arg);
 
     const Volume volume = io::read_volume(files[0], read_options);
     const TransferFunction tf = tf_choice.for_volume(volume, tf_units);
+    warn(tf_fit_warnings(tf_choice, tf, volume, files[0], tf_units), report.json());
     cam.frame = view_frame(volume.patient_axes, frame_opts);
     report.json()["frame"] = volume.frame;  // of a 4-D file; frames: how many it holds
     report.json()["frames"] = volume.frames;

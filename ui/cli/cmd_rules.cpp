@@ -14,6 +14,7 @@
 #include "engine/io/volume_reader.hpp"
 #include "engine/render/image_io.hpp"
 #include "engine/render/plot.hpp"
+#include "engine/tf/interop/foreign_tf.hpp"
 #include "engine/tf/presets.hpp"
 #include "engine/util/errors.hpp"
 #include "engine/util/text.hpp"
@@ -285,6 +286,7 @@ int rules_apply(std::vector<std::string> argv, const GlobalOptions& global) {
     if (p.refine.mode == RefineMode::learned && !lo.labels) throw UsageError("--refine learned needs --labels (and --slices) to learn from");
     std::vector<std::string> inputs = inputs_of(files[0], lo);
     inputs.push_back(*rules_file);
+    if (tf_arg) inputs.push_back(tf_argument_file(*tf_arg));
     check_outputs({{"-o", out, {".nii", ".nii.gz"}}, {"--render", render_out, {".png"}}}, inputs);
     const RuleTemplate tm = load_rule_template(*rules_file);
     const std::optional<TfChoice> tf_choice = tf_arg ? std::optional<TfChoice>(choose_tf(*tf_arg)) : std::nullopt;
@@ -292,6 +294,7 @@ int rules_apply(std::vector<std::string> argv, const GlobalOptions& global) {
     const Volume volume = io::read_volume(files[0], ro);
     camera.frame = view_frame(volume.patient_axes, frame_opts);
     const TransferFunction tf = tf_choice ? tf_choice->for_volume(volume, tf_units) : intensity_gradient_tf();
+    if (tf_choice) warn(tf_fit_warnings(*tf_choice, tf, volume, files[0], tf_units), report.json());
     report.json()["frame"] = volume.frame;  // of a 4-D file; frames: how many it holds
     report.json()["frames"] = volume.frames;
     const auto labels = read_labels(lo, volume, files[0], ro);

@@ -20,7 +20,8 @@ namespace {
 
 const char* const kHelp =
     "usage: vistf tf export TF --to FORMAT -o OUT [--volume FILE] [options] [--report FILE.json]\n"
-    "       vistf tf import FILE[:NAME] -o TF.json\n"
+    "       vistf tf import FILE[:NAME] -o TF.json [--report FILE.json]\n"
+    "       vistf tf list PRESETS.xml|PARAVIEW.json\n"
     "\n"
     "export writes a TF (a vistf TF file, a preset or another tool's file, as --tf takes it) for\n"
     "another tool, and measures what the conversion loses on the volume the TF is for:\n"
@@ -31,8 +32,8 @@ const char* const kHelp =
     "  --to vtk           the 2-D table as a float RGBA .vti for vtkVolumeProperty::\n"
     "                     SetTransferFunction2D (ParaView >= 5.11, pyvista, VTK >= 8.1), and\n"
     "                     OUT_apply.py beside it, which applies it (python3 OUT_apply.py VOLUME)\n"
-    "  --to niivue        niivue colormap .json of the 1-D form, and the exponent for\n"
-    "                     nv.setGradientOpacity that fits the gradient axis best\n"
+    "  --to niivue        niivue colormap .json of the 1-D form, and OUT_apply.js beside it with\n"
+    "                     the nv.setGradientOpacity exponent that fits the gradient axis best\n"
     "Which keeps the most: vtk, the 2-D table itself. It shows what the TF shows, within\n"
     "resampling, where the TF's gradients fit VTK's axis (0 .. 0.25 x the data range per mean\n"
     "voxel spacing; the report's vtk_gradient_clamped gives the share of voxels above it).\n"
@@ -50,7 +51,8 @@ const char* const kHelp =
     "TF's own length in .vp.json, and per sample of vistf's step in the .vti (VTK applies a\n"
     "2-D table per sample; OUT_apply.py sets that step on the mapper).\n"
     "  --volume FILE      the volume the TF is for (default: the one its provenance names)\n"
-    "  --name NAME        the preset's name inside the file (default: OUT's name)\n"
+    "  --name NAME        the name inside the file: a ParaView preset's Name, niivue's colormap\n"
+    "                     key (default: OUT's name; Slicer's .vp and .vp.json hold none)\n"
     "  --tf-units auto|hu|range  how a preset TF fits the volume (as render's)\n"
     "  --views N          viewpoints of the loss's visibility, default 6 (the axis views)\n"
     "  --vtk-size WxH     texels of the vtk table, default 256x256\n"
@@ -58,7 +60,8 @@ const char* const kHelp =
     "import writes another tool's file as a vistf TF file (the same as --tf FILE anywhere):\n"
     "Slicer .vp, .vp.json, a presets.xml preset (FILE.xml:CT-AAA), a ParaView preset\n"
     "(FILE.json[:NAME]) or a niivue colormap (.json, with min and max), in the file's own units.\n"
-    "A malformed or foreign file is named with its line or field (exit 3).\n\n";
+    "A malformed or foreign file is named with its line or field (exit 3).\n"
+    "list prints the presets a Slicer presets.xml or ParaView preset file holds.\n\n";
 
 std::string formats_list() {
     std::string s;
@@ -66,39 +69,57 @@ std::string formats_list() {
     return s;
 }
 
-nlohmann::json loss_json(const TfExportLoss& l) {
-    return {{"format", name_of(l.format)}, {"form", form_of(l.format)}, {"opacity_l2", l.opacity_l2}, {"js_divergence", l.js_divergence},
-            {"js_to_original", l.js_to_original}};
+int tf_list(ArgParser& args, const GlobalOptions& global) {
+    const auto files = args.positionals();
+    args.finish();
+    if (files.size() != 1) throw UsageError("tf list takes exactly one presets.xml or ParaView preset file (see vistf tf --help)");
+    for (const auto& p : foreign_presets(files[0])) tell(global, "%s%s\n", p.name.c_str(), p.usable ? "" : "  (a colour map without opacity: not a TF)");
+    return 0;
 }
 
 int tf_import(ArgParser& args, const GlobalOptions& global) {
+    Report report("tf import", args.value("--report"));
     const auto out = args.value("-o");
     const auto files = args.positionals();
     args.finish();
     if (files.size() != 1) throw UsageError("tf import takes exactly one FILE[:NAME] (see vistf tf --help)");
     if (!out) throw UsageError("tf import needs -o TF.json");
-    check_outputs({{"-o", out, {".json"}}}, {files[0]});
+    const std::string file = tf_argument_file(files[0]);
+    check_outputs({{"-o", out, {".json"}}}, {file});
+    std::error_code ec;
+    if (!std::filesystem::exists(file, ec)) throw InputError(file + ": no such file");
     const auto tf = load_foreign_tf(files[0]);
-    if (!tf) throw InputError(files[0] + ": not a Slicer .vp, .vp.json or presets.xml, a ParaView preset or a niivue colormap");
+    if (!tf) throw InputError(file + ": not a Slicer .vp, .vp.json or presets.xml, a ParaView preset or a niivue colormap");
     save_transfer_function(*out, *tf);
     tell(global, "wrote %s\n", out->c_str());
+    report.json()["input"] = files[0];
+    report.json()["outputs"] = {*out};
+    report.json()["imported"] = tf->provenance["imported"]["format"];
+    report.write();
     return 0;
+}
+
+// The volume the TF is for: --volume, else the one its provenance names, if it is there.
+std::string volume_for(const std::optional<std::string>& given, const TfChoice& choice) {
+    if (given) return *given;
+    const std::optional<std::string> named = choice.file ? provenance_input(*choice.file) : std::nullopt;
+    if (!named) throw UsageError("tf export needs --volume FILE: the volume the TF is for (its range, spacing and gradients give the axes and the loss)");
+    std::error_code ec;
+    if (!std::filesystem::exists(*named, ec))
+        throw UsageError("the TF's provenance names its volume " + *named + ", which is not there (from this folder); give --volume FILE");
+    return *named;
 }
 
 int tf_export(ArgParser& args, const GlobalOptions& global) {
     Report report("tf export", args.value("--report"));
-    TfExportParams p;
     const auto to = args.value("--to");
     const auto out = args.value("-o");
-    auto volume_arg = args.value("--volume");
+    const auto volume_arg = args.value("--volume");
     const auto name = args.value("--name");
-    const TfUnits units = parse_tf_units(args.value("--tf-units").value_or("auto"));
-    if (const auto v = args.integer("--views", 1, 1000)) p.visibility.views = static_cast<int>(*v);
-    if (const auto s = args.value("--vtk-size")) {
-        const auto wh = parse_extent(*s, 2, "--vtk-size", 2, 4096, "WxH");
-        p.vtk_width = static_cast<std::uint32_t>(wh[0]);
-        p.vtk_height = static_cast<std::uint32_t>(wh[1]);
-    }
+    const auto units_arg = args.value("--tf-units");
+    const TfUnits units = parse_tf_units(units_arg.value_or("auto"));
+    const auto views = args.integer("--views", 1, 1000);
+    const auto vtk_size = args.value("--vtk-size");
     const io::ReadOptions read_options = parse_volume_options(args, global);
     const auto files = args.positionals();
     args.finish();
@@ -106,28 +127,31 @@ int tf_export(ArgParser& args, const GlobalOptions& global) {
     if (!to) throw UsageError("tf export needs --to FORMAT (" + formats_list() + ")");
     const auto format = parse_tf_export_format(*to);
     if (!format) throw UsageError("--to must be one of " + formats_list() + ", got \"" + *to + "\"");
-    p.format = *format;
-    const std::string extension = file_extension_of(p.format);
+    const std::string extension = file_extension_of(*format);
     if (!out) throw UsageError("tf export needs -o OUT" + extension);
-    if (!out->ends_with(extension) || out->size() == extension.size())
-        throw UsageError("-o: " + std::string(name_of(p.format)) + " writes a " + extension + " file, got \"" + *out + "\"");
-    const std::filesystem::path out_path(*out);
-    p.file_name = out_path.filename().string();
-    std::string stem = out_path.stem().string();
-    if (stem.size() > 3 && stem.ends_with(".vp")) stem.resize(stem.size() - 3);
-    p.name = name.value_or(stem);
-    const TfChoice choice = choose_tf(files[0]);
-    if (!volume_arg && choice.file && choice.file->provenance.contains("input") && choice.file->provenance["input"].is_string()) {
-        const std::string named = choice.file->provenance["input"].get<std::string>();
-        std::error_code ec;
-        if (std::filesystem::exists(named, ec)) volume_arg = named;
+    if (vtk_size && *format != TfExportFormat::vtk) throw UsageError("--vtk-size applies to --to vtk only");
+    TfExportParams p = export_params_for(*out, *format);
+    if (name) p.name = *name;
+    if (views) {
+        p.visibility.views = static_cast<int>(*views);
+        p.views_given = true;
     }
-    if (!volume_arg) throw UsageError("tf export needs --volume FILE: the volume the TF is for (its range, spacing and gradients give the axes and the loss)");
-    check_outputs({{"-o", out}}, {files[0], *volume_arg});
-    if (p.format == TfExportFormat::vtk) check_output({"-o (its _apply.py)", exported_path(out_path, {"_apply.py", ""}).string(), {".py"}}, {files[0], *volume_arg});
+    if (vtk_size) {
+        const auto wh = parse_extent(*vtk_size, 2, "--vtk-size", 2, 4096, "WxH");
+        p.vtk_width = static_cast<std::uint32_t>(wh[0]);
+        p.vtk_height = static_cast<std::uint32_t>(wh[1]);
+    }
+    const TfChoice choice = choose_tf(files[0]);
+    const std::string volume_path = volume_for(volume_arg, choice);
+    const std::vector<std::string> inputs{tf_argument_file(files[0]), volume_path};
+    const std::filesystem::path out_path(*out);
+    check_outputs({{"-o", out, {extension}}}, inputs);
+    if (const char* script = script_suffix_of(*format))  // the script beside OUT, before any work
+        check_outputs({{"-o (the script beside it)", exported_path(out_path, {script, ""}).string()}}, inputs);
 
-    const Volume volume = io::read_volume(*volume_arg, read_options);
+    const Volume volume = io::read_volume(volume_path, read_options);
     const TransferFunction tf = choice.for_volume(volume, units);
+    warn(tf_fit_warnings(choice, tf, volume, volume_path, units), report.json());
     report.stage("read");
     const VolumeRenderData vol = prepare_volume(volume, tf.gradient_max);
     gpu::ContextOptions co;
@@ -143,33 +167,23 @@ int tf_export(ArgParser& args, const GlobalOptions& global) {
     std::vector<std::string> written;
     for (const auto& f : r.files) written.push_back(exported_path(out_path, f).string());
     for (const auto& w : written) tell(global, "wrote %s\n", w.c_str());
+    if (r.exact_functions) tell(global, "%s: the file's own functions, as they were read\n", name_of(r.format));
     tell(global, "%s (%s): opacity L2 %.3f, D_JS %.4f to %s (the TF itself: %.4f), %.4f to what the TF itself shows; %s keeps the most\n",
          name_of(r.format), form_of(r.format), r.loss.opacity_l2, r.loss.js_divergence, r.target.c_str(), r.js_divergence_original,
          r.loss.js_to_original, name_of(r.keeps_most));
-    if (r.niivue_gradient_exponent) tell(global, "niivue: nv.setGradientOpacity(%.2f)\n", *r.niivue_gradient_exponent);
+    if (r.niivue_gradient_exponent)
+        tell(global, "niivue: nv.setGradientOpacity(%.2f), for |grad| over 0 .. %.4g per mm (in %s)\n", *r.niivue_gradient_exponent, r.niivue_gradient_max,
+             exported_path(out_path, {"_apply.js", ""}).string().c_str());
     if (r.format == TfExportFormat::vtk && r.vtk_gradient_clamped > 0.001)
-        tell(global, "vtk: %.1f%% of the voxels have a gradient above VTK's axis (0.25 x the range per mean voxel spacing) and fall in its top row\n",
+        tell(global, "vtk: %.1f%% of the voxels have a gradient the TF tells apart above VTK's axis (0.25 x the range per mean voxel spacing); they fall in its top row\n",
              100 * r.vtk_gradient_clamped);
 
     auto& j = report.json();
+    j.update(to_json(r));
     j["tf"] = files[0];
-    j["volume"] = *volume_arg;
+    j["volume"] = volume_path;
     j["device"] = ctx.device_name();
     j["outputs"] = written;
-    j["format"] = name_of(r.format);
-    j["form"] = form_of(r.format);
-    j["opacity_l2"] = r.loss.opacity_l2;
-    j["js_divergence"] = r.loss.js_divergence;
-    j["js_to_original"] = r.loss.js_to_original;
-    j["js_divergence_original"] = r.js_divergence_original;
-    j["target"] = r.target;
-    j["keeps_most"] = name_of(r.keeps_most);
-    j["formats"] = nlohmann::json::array();
-    for (const auto& l : r.formats) j["formats"].push_back(loss_json(l));
-    j["occupied_bins"] = r.occupied_bins;
-    j["exact_functions"] = r.exact_functions;
-    j["vtk_gradient_clamped"] = r.vtk_gradient_clamped;
-    if (r.niivue_gradient_exponent) j["niivue_gradient_exponent"] = *r.niivue_gradient_exponent;
     report.write();
     return 0;
 }
@@ -190,7 +204,8 @@ int cmd_tf(std::vector<std::string> argv, const GlobalOptions& global) {
     }
     if (sub == "export") return tf_export(args, global);
     if (sub == "import") return tf_import(args, global);
-    throw UsageError("unknown tf command \"" + sub + "\" (export or import; see vistf tf --help)");
+    if (sub == "list") return tf_list(args, global);
+    throw UsageError("unknown tf command \"" + sub + "\" (export, import or list; see vistf tf --help)");
 }
 
 }  // namespace vistf::cli

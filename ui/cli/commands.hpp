@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "engine/util/progress.hpp"
 
 namespace vistf::cli {
@@ -18,6 +20,9 @@ struct GlobalOptions {
 
 /// A line for the user on stdout ("wrote ..."), printf-style; nothing under --quiet.
 void tell(const GlobalOptions& global, const char* format, ...) __attribute__((format(printf, 2, 3)));
+/// Each warning on stderr ("vistf: warning: ...", also under --quiet) and in the report's
+/// "warnings".
+void warn(const std::vector<std::string>& warnings, nlohmann::json& report);
 
 int cmd_devices(std::vector<std::string> args, const GlobalOptions& global);
 int cmd_info(std::vector<std::string> args, const GlobalOptions& global);

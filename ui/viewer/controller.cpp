@@ -23,8 +23,8 @@ void App::open(const std::string& path) {
         if (path.ends_with(".json") || path.ends_with(".vp") || path.find(".xml:") != std::string::npos) {
             // A TF (vistf's or another tool's); the volume it was made for comes along.
             TransferFunction tf = read_tf(path);
-            if (tf.provenance.contains("input") && tf.provenance["input"].is_string()) {
-                const std::string input = tf.provenance["input"].get<std::string>();
+            if (const auto named = provenance_input(tf)) {
+                const std::string input = *named;
                 if (!scene_->has_volume() || scene_->path() != input) {
                     open(input);
                     tf = read_tf(path);  // again, for the volume now open (its spacing, its fit)

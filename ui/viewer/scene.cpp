@@ -18,11 +18,14 @@ void Scene::open(const std::string& path, const io::ReadOptions& options) {
     std::optional<std::vector<float>> multiplier = std::move(multiplier_);
     labels_.reset();  // they belong to the volume open before
     multiplier_.reset();
+    const TransferFunction tf_before = tf_;
+    tf_ = gradient_in_mm(tf_, volume->spacing);  // a TF read before any volume (Slicer's gradient unit)
     try {
         upload(*volume);
     } catch (...) {
         labels_ = std::move(labels);
         multiplier_ = std::move(multiplier);
+        tf_ = tf_before;
         throw;
     }
     volume_ = std::move(volume);
@@ -85,7 +88,7 @@ const std::vector<float>& Scene::log_igm() {
 }
 
 void Scene::set_tf(const TransferFunction& tf) {
-    tf_ = tf;
+    tf_ = volume_ ? gradient_in_mm(tf, volume_->spacing) : tf;
     tf_data_.reset();
     ++tf_generation_;
 }

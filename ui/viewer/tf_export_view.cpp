@@ -26,16 +26,6 @@ std::string default_export_path(const std::string& volume_path, TfExportFormat f
     return ((writable ? folder : fs::path()) / (stem + tail)).string();
 }
 
-TfExportParams export_params_for(const fs::path& path, TfExportFormat f) {
-    TfExportParams p;
-    p.format = f;
-    p.file_name = path.filename().string();
-    std::string stem = path.stem().string();
-    if (stem.size() > 3 && stem.ends_with(".vp")) stem.resize(stem.size() - 3);
-    p.name = stem;
-    return p;
-}
-
 void check_export_path(const fs::path& path, TfExportFormat f, const std::vector<std::string>& inputs) {
     const std::string ext = file_extension_of(f);
     if (path.empty()) throw UsageError("give the file to export to (" + ext + ")");
@@ -47,8 +37,8 @@ void check_export_path(const fs::path& path, TfExportFormat f, const std::vector
     if (fs::is_directory(path, ec)) throw UsageError(path.string() + " is a folder");
     for (const auto& input : inputs)
         if (!input.empty() && fs::equivalent(path, input, ec)) throw UsageError(path.string() + " is read by the viewer (the volume or the TF file): export elsewhere");
-    if (f == TfExportFormat::vtk && fs::is_directory(exported_path(path, {"_apply.py", ""}), ec))
-        throw UsageError(exported_path(path, {"_apply.py", ""}).string() + " is a folder");
+    if (const char* script = script_suffix_of(f); script && fs::is_directory(exported_path(path, {script, ""}), ec))
+        throw UsageError(exported_path(path, {script, ""}).string() + " is a folder");
 }
 
 TfExportFormat format_of(const TfExportSettings& s) {
@@ -80,6 +70,7 @@ ExportReport report_of(const TfExportResult& result, const fs::path& out) {
     r.target = result.target;
     r.niivue_gradient_exponent = result.niivue_gradient_exponent;
     for (const auto& f : result.files) r.written.push_back(exported_path(out, f).string());
+    r.details = vistf::to_json(result);  // the report tf export writes, below ui/
     return r;
 }
 
@@ -93,18 +84,8 @@ std::string summary(const ExportReport& r) {
 }
 
 nlohmann::json to_json(const ExportReport& r) {
-    nlohmann::json j{{"format", name_of(r.format)},
-                     {"form", form_of(r.format)},
-                     {"opacity_l2", r.loss().opacity_l2},
-                     {"js_divergence", r.loss().js_divergence},
-                     {"js_divergence_original", r.js_divergence_original},
-                     {"keeps_most", name_of(r.keeps_most)},
-                     {"target", r.target},
-                     {"outputs", r.written},
-                     {"formats", nlohmann::json::array()}};
-    for (const auto& l : r.formats)
-        j["formats"].push_back({{"format", name_of(l.format)}, {"form", form_of(l.format)}, {"opacity_l2", l.opacity_l2}, {"js_divergence", l.js_divergence}});
-    if (r.niivue_gradient_exponent) j["niivue_gradient_exponent"] = *r.niivue_gradient_exponent;
+    nlohmann::json j = r.details;
+    j["outputs"] = r.written;
     return j;
 }
 

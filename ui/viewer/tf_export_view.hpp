@@ -17,10 +17,6 @@ namespace vistf::viewer {
 /// folder cannot be written, and "vistf_tf_<format><extension>" there without a volume.
 std::string default_export_path(const std::string& volume_path, TfExportFormat f);
 
-/// The parameters `vistf tf export -o path` uses: file_name is the path's name, name its stem
-/// (without ".vp" for .vp.json).
-TfExportParams export_params_for(const std::filesystem::path& path, TfExportFormat f);
-
 /// Throws UsageError naming `path` when it cannot be written as `f`: empty, a folder, in a
 /// folder that does not exist, without the format's extension, or one of `inputs` (the
 /// volume open, the TF file loaded), as the CLI refuses to write over its inputs.
@@ -47,14 +43,14 @@ struct ExportReport {
     std::string target;
     std::optional<double> niivue_gradient_exponent;
     std::vector<std::string> written;
+    nlohmann::json details;             ///< the report tf export writes (to_json(TfExportResult))
     const TfExportLoss& loss() const;   ///< of `format`
 };
 /// The report of `result` written with its main file at `out`.
 ExportReport report_of(const TfExportResult& result, const std::filesystem::path& out);
 /// The status line: the chosen format's loss, which keeps the most, the files.
 std::string summary(const ExportReport& r);
-/// For the frame log: format, opacity_l2, js_divergence, keeps_most, every format's loss,
-/// target, niivue_gradient_exponent (niivue only) and the files written.
+/// For the frame log: the report tf export writes, and the files written.
 nlohmann::json to_json(const ExportReport& r);
 
 }  // namespace vistf::viewer

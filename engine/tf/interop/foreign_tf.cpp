@@ -34,7 +34,10 @@ const SeparableTf& pick(const std::vector<SeparableTf>& all, const std::string& 
     if (name.empty()) throw InputError(file + " holds " + std::to_string(all.size()) + " presets; name one as " + file + ":NAME (" + names + ")");
     for (const auto& s : all)
         if (s.name == name) return s;
-    throw InputError(file + " has no preset \"" + name + "\" (it has " + names + ")");
+    std::string hint;
+    for (const auto& s : all)
+        if (lower(s.name) == lower(name)) hint = " Did you mean \"" + s.name + "\"? (names are case-sensitive)";
+    throw InputError(file + " has no preset \"" + name + "\"." + hint + " It has " + names + " (vistf tf list " + file + ")");
 }
 
 TransferFunction imported(const SeparableTf& s, const std::string& format, const std::string& file) {
@@ -67,8 +70,8 @@ std::optional<TransferFunction> load_file(const std::string& file, const std::st
     nlohmann::json j;
     try {
         j = nlohmann::json::parse(text);
-    } catch (const nlohmann::json::exception&) {
-        return std::nullopt;  // load_transfer_function names the JSON error
+    } catch (const nlohmann::json::exception& e) {
+        throw InputError(file + ": not valid JSON (" + e.what() + ")");
     }
     const auto kind = json_kind(j);
     if (!kind) return std::nullopt;
@@ -104,20 +107,56 @@ std::optional<TransferFunction> load_foreign_tf(const std::string& argument) {
     return tf;
 }
 
-std::optional<SeparableTf> imported_functions(const TransferFunction& tf_in, const std::array<double, 3>& spacing) {
-    const TransferFunction tf = gradient_in_mm(tf_in, spacing);
-    if (!tf.provenance.is_object() || !tf.provenance.contains("imported")) return std::nullopt;
-    const auto& imp = tf.provenance["imported"];
-    if (!imp.is_object() || !imp.contains("functions")) return std::nullopt;
-    SeparableTf s = separable_from_json(imp["functions"], "the imported functions");
-    const TransferFunction again = gradient_in_mm(sample_separable(s), spacing);
-    if (again.bin_count() != tf.bin_count() || again.intensity_domain != tf.intensity_domain || again.gradient_max != tf.gradient_max ||
-        again.opacity_unit_mm != tf.opacity_unit_mm)
-        return std::nullopt;
-    for (std::size_t b = 0; b < tf.rgba.size(); ++b)
-        for (int c = 0; c < 4; ++c)
-            if (std::abs(again.rgba[b][c] - tf.rgba[b][c]) > 1e-6f) return std::nullopt;
-    return s;
+std::optional<ImportedFunctions> imported_functions(const TransferFunction& tf_in, const std::array<double, 3>& spacing) {
+    const auto& prov = tf_in.provenance;
+    if (!prov.is_object() || !prov.contains("imported")) return std::nullopt;
+    const auto& imp = prov["imported"];
+    if (!imp.is_object() || !imp.contains("functions") || !imp.contains("format") || !imp["format"].is_string()) return std::nullopt;
+    ImportedFunctions out;
+    out.format = imp["format"].get<std::string>();
+    try {
+        out.functions = separable_from_json(imp["functions"], "the imported functions");
+        validate(out.functions, "the imported functions", out.format != "paraview");
+        const TransferFunction tf = gradient_in_mm(tf_in, spacing);
+        const TransferFunction again = gradient_in_mm(sample_separable(out.functions), spacing);
+        if (again.bin_count() != tf.bin_count() || again.intensity_domain != tf.intensity_domain || again.gradient_max != tf.gradient_max ||
+            again.opacity_unit_mm != tf.opacity_unit_mm)
+            return std::nullopt;
+        for (std::size_t b = 0; b < tf.rgba.size(); ++b)
+            for (int c = 0; c < 4; ++c)
+                if (std::abs(again.rgba[b][c] - tf.rgba[b][c]) > 1e-6f) return std::nullopt;
+    } catch (const InputError&) {
+        return std::nullopt;  // provenance edited by hand: the table is what the TF is
+    }
+    return out;
+}
+
+std::vector<ForeignPreset> foreign_presets(const std::string& file) {
+    const io::Bytes bytes = io::read_file(file);
+    const std::string_view text = io::as_text(bytes);
+    std::vector<SeparableTf> all;
+    if (ends_with(file, ".xml") || ends_with(file, ".mrml")) {
+        all = parse_slicer_presets(text, file);
+    } else {
+        nlohmann::json j;
+        try {
+            j = nlohmann::json::parse(text);
+        } catch (const nlohmann::json::exception& e) {
+            throw InputError(file + ": not valid JSON (" + e.what() + ")");
+        }
+        if (json_kind(j) != "paraview") throw InputError(file + ": neither a Slicer presets.xml nor a ParaView preset file");
+        all = parse_paraview_presets(text, file);
+    }
+    std::vector<ForeignPreset> out;
+    for (const auto& s : all) out.push_back({s.name, !s.scalar_opacity.empty()});
+    return out;
+}
+
+std::string tf_argument_file(const std::string& argument) {
+    if (is_file(argument)) return argument;
+    const auto colon = argument.rfind(':');
+    if (colon != std::string::npos && colon > 0 && is_file(argument.substr(0, colon))) return argument.substr(0, colon);
+    return argument;
 }
 
 }  // namespace vistf

@@ -7,6 +7,7 @@
 // import writes the same numbers again.
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "engine/tf/interop/separable_tf.hpp"
 #include "engine/tf/transfer_function.hpp"
@@ -19,9 +20,27 @@ namespace vistf {
 /// it does not hold (listing those it does).
 std::optional<TransferFunction> load_foreign_tf(const std::string& argument);
 
+struct ImportedFunctions {
+    std::string format;  ///< "slicer-vp", "slicer-json", "slicer-presets", "paraview", "niivue"
+    SeparableTf functions;
+};
 /// The functions an imported TF was sampled from, while its table is still theirs (an edit
-/// in the viewer, or a resampling, makes it a vistf TF again); `spacing` is the volume's,
-/// for a TF whose gradient axis was converted to mm (gradient_in_mm).
-std::optional<SeparableTf> imported_functions(const TransferFunction& tf, const std::array<double, 3>& spacing = {1, 1, 1});
+/// in the viewer, or a resampling, makes it a vistf TF again; so does provenance that does
+/// not read as an import). `spacing` is the volume's, for a TF whose gradient axis was
+/// converted to mm (gradient_in_mm).
+std::optional<ImportedFunctions> imported_functions(const TransferFunction& tf, const std::array<double, 3>& spacing = {1, 1, 1});
+
+/// The presets a Slicer presets.xml or a ParaView preset file holds, in file order, each with
+/// whether it can be a TF (a ParaView colour map without opacity cannot). Throws InputError
+/// naming the file when it is neither.
+struct ForeignPreset {
+    std::string name;
+    bool usable = true;
+};
+std::vector<ForeignPreset> foreign_presets(const std::string& file);
+
+/// The file a --tf argument reads: FILE for FILE:NAME, else the argument itself (so that
+/// an output is never written over the file a preset was read from).
+std::string tf_argument_file(const std::string& argument);
 
 }  // namespace vistf

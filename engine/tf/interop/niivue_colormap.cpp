@@ -1,6 +1,7 @@
 #include "engine/tf/interop/niivue_colormap.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 #include <nlohmann/json.hpp>
 
@@ -70,7 +71,24 @@ SeparableTf niivue_to_separable(const NiivueColormap& c, const std::string& name
         s.scalar_opacity.push_back({x, c.a[k] / 255.0});
         s.color.push_back({x, {c.r[k] / 255.0, c.g[k] / 255.0, c.b[k] / 255.0}});
     }
+    validate(s, name);
     return s;
+}
+
+std::string niivue_apply_script(const std::string& file_name, const std::string& name, double gradient_exponent) {
+    const std::string file = nlohmann::json(file_name).dump(), key = nlohmann::json(name).dump();
+    char gamma[32];
+    std::snprintf(gamma, sizeof gamma, "%.2f", gradient_exponent);
+    return "// A vistf TF exported for niivue (vistf tf export --to niivue). In a page with a Niivue\n"
+           "// instance `nv` and a volume loaded, serve " + file_name + " beside it and run:\n"
+           "const cmap = await (await fetch(" + file + ")).json();\n"
+           "nv.addColormap(" + key + ", cmap);\n"
+           "nv.volumes[0].cal_min = cmap.min;  // the window the colormap spans, in data units\n"
+           "nv.volumes[0].cal_max = cmap.max;\n"
+           "nv.setColormap(nv.volumes[0].id, " + key + ");\n"
+           "// The exponent that fits the TF's gradient axis best, under vistf's model of it:\n"
+           "// opacity x (|grad| / the TF's gradient maximum)^exponent.\n"
+           "nv.setGradientOpacity(" + gamma + ");\n";
 }
 
 }  // namespace vistf

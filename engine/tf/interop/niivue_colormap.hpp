@@ -28,4 +28,9 @@ std::string write_niivue_colormap(const NiivueColormap& c);
 /// would have to be stretched over the data, which vistf never does silently.
 SeparableTf niivue_to_separable(const NiivueColormap& c, const std::string& name);
 
+/// A JavaScript snippet for a page with a Niivue `nv`: loads `file_name` (served beside the
+/// page) as colormap `name` for the first volume, with its window, and sets the gradient
+/// exponent vistf fitted (vistf's model of setGradientOpacity).
+std::string niivue_apply_script(const std::string& file_name, const std::string& name, double gradient_exponent);
+
 }  // namespace vistf

@@ -59,7 +59,9 @@ std::string write_paraview_preset(const SeparableTf& s) {
     nlohmann::json rgb = nlohmann::json::array(), pts = nlohmann::json::array();
     for (const auto& p : s.color) rgb.insert(rgb.end(), {p.x, p.rgb[0], p.rgb[1], p.rgb[2]});
     for (const auto& p : s.scalar_opacity) pts.insert(pts.end(), {p.x, p.y, p.midpoint, p.sharpness});
-    return nlohmann::json::array({{{"Name", s.name}, {"ColorSpace", "RGB"}, {"Creator", "vistf"}, {"RGBPoints", rgb}, {"Points", pts}}}).dump(2) + "\n";
+    nlohmann::json preset = {{"Name", s.name}, {"ColorSpace", "RGB"}, {"Creator", "vistf"}, {"RGBPoints", rgb}};
+    if (!pts.empty()) preset["Points"] = pts;  // a colour map without opacity has none
+    return nlohmann::json::array({preset}).dump(2) + "\n";
 }
 
 }  // namespace vistf

@@ -9,6 +9,10 @@ namespace vistf {
 
 namespace {
 
+// No data value reaches this; beyond it spans and bin widths overflow.
+constexpr double kLargestPosition = 1e12;
+constexpr std::uint32_t kMostBins = 1u << 20;
+
 // vtkPiecewiseFunction's segment shape: t in [0, 1] between two points, moved by the
 // midpoint, then linear (sharpness 0), a step (1) or a Hermite curve between.
 double shaped(double t, double midpoint, double sharpness, double v0, double v1) {
@@ -52,6 +56,7 @@ double narrowest_segment(double lo, double hi, const std::vector<double>& xs) {
 std::uint32_t bins_for(double span, double gap, std::uint32_t least) {
     if (!(gap > 0) || !(span > 0)) return least;
     const double wanted = std::ceil(4 * span / gap);
+    if (!std::isfinite(wanted)) return 4096;
     return static_cast<std::uint32_t>(std::clamp(wanted, double(least), 4096.0));
 }
 
@@ -62,6 +67,7 @@ void validate(const SeparableTf& s, const std::string& where, bool need_opacity)
         for (std::size_t k = 0; k < n; ++k) {
             const std::string at = where + ": " + what + " point " + std::to_string(k + 1);
             if (!std::isfinite(x_of(k))) throw InputError(at + " has a position that is not a finite number");
+            if (std::abs(x_of(k)) > kLargestPosition) throw InputError(at + ": position " + std::to_string(x_of(k)) + " is beyond +-1e12, no data value");
             if (k > 0 && x_of(k) < x_of(k - 1)) throw InputError(at + ": positions must not go down (" + std::to_string(x_of(k)) + " after " + std::to_string(x_of(k - 1)) + ")");
             if (!values_ok(k)) throw InputError(at + " has a value outside [0, 1] or a midpoint or sharpness outside [0, 1]");
         }
@@ -81,6 +87,8 @@ void validate(const SeparableTf& s, const std::string& where, bool need_opacity)
     for (double v : {s.ambient, s.diffuse, s.specular})
         if (!in01(v)) throw InputError(where + ": ambient, diffuse and specular must be in [0, 1]");
     if (!(s.specular_power >= 0 && std::isfinite(s.specular_power))) throw InputError(where + ": the specular power must be 0 or more");
+    for (double v : s.effective_range)
+        if (!std::isfinite(v)) throw InputError(where + ": the effective range must be finite");
     if (s.interpolation < 0 || s.interpolation > 2) throw InputError(where + ": the interpolation must be 0 (nearest), 1 (linear) or 2 (cubic)");
 }
 
@@ -114,7 +122,7 @@ TransferFunction sample_separable(const SeparableTf& s) {
     std::sort(xs.begin(), xs.end());
     if (xs.empty()) throw InputError(s.name + ": no scalar-opacity or colour points");
     double lo = xs.front(), hi = xs.back();
-    if (!(hi > lo)) hi = lo + 1;  // one point: a constant function over a unit span
+    if (!(hi > lo)) hi = lo + std::max(1.0, 1e-6 * std::abs(lo));  // one point: a constant over a small span
     bool constant_gradient = true;
     for (const auto& p : s.gradient_opacity) constant_gradient &= p.y == s.gradient_opacity.front().y;
     const double gradient_max = s.gradient_opacity.empty() ? 0.0 : s.gradient_opacity.back().x;
@@ -124,7 +132,9 @@ TransferFunction sample_separable(const SeparableTf& s) {
     tf.intensity_bins = bins_for(hi - lo, narrowest_segment(lo, hi, xs), 256);
     std::vector<double> gx;
     for (const auto& p : s.gradient_opacity) gx.push_back(p.x);
-    tf.gradient_bins = two_d ? std::min<std::uint32_t>(bins_for(gradient_max, narrowest_segment(0, gradient_max, gx), 64), 1024) : 1;
+    // At most kMostBins in all (16 MiB of RGBA), whatever a small file asks for.
+    const std::uint32_t most_gradient_bins = std::max<std::uint32_t>(1, kMostBins / tf.intensity_bins);
+    tf.gradient_bins = two_d ? std::min(bins_for(gradient_max, narrowest_segment(0, gradient_max, gx), 64), most_gradient_bins) : 1;
     tf.intensity_domain = std::array<double, 2>{lo, hi};
     if (two_d) {
         tf.gradient_max = gradient_max;

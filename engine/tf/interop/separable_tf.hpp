@@ -2,7 +2,8 @@
 // The transfer function of 3D Slicer, ParaView and VTK's 1-D + gradient-opacity mapper:
 // colour(x) and scalar opacity(x) over intensity, times gradient opacity(|grad|), each a
 // piecewise function of points in the data's own units. The .vp, .vp.json, presets.xml,
-// ParaView and niivue readers (tf_files.hpp) all produce one, and the exporter writes one.
+// ParaView and niivue readers (slicer_files.hpp, paraview_preset.hpp, niivue_colormap.hpp)
+// all produce one, and the exporter (compute/interop/tf_export.hpp) writes one.
 #include <array>
 #include <cstdint>
 #include <optional>
@@ -44,8 +45,8 @@ struct SeparableTf {
     std::vector<double> effective_range;  ///< Slicer's [lo, hi] when the file has one
 };
 
-/// Throws InputError naming `where` and the function when a point is not finite, x goes
-/// down, an opacity or colour is outside [0, 1], a shading value is outside its range, or
+/// Throws InputError naming `where` and the function when a point is not finite or beyond
+/// +-1e12, x goes down, an opacity or colour is outside [0, 1], a shading value is outside its range, or
 /// the colour (or, with `need_opacity`, the scalar opacity) has no point.
 void validate(const SeparableTf& s, const std::string& where, bool need_opacity = true);
 
@@ -63,7 +64,8 @@ SeparableTf with_opacity_unit(SeparableTf s, double mm);
 /// the points' own span (absolute units, never rescaled to a volume), opacity per
 /// `opacity_unit_mm`, gradient per mean voxel spacing (gradient_in_mm converts it once the
 /// volume is known). 1-D when the gradient opacity is constant (then folded into the
-/// scalar one). Bins: at least 256, enough for 4 per narrowest segment, at most 4096.
+/// scalar one). Bins: at least 256, enough for 4 per narrowest segment, at most 4096 per
+/// axis and 2^20 in all.
 TransferFunction sample_separable(const SeparableTf& s);
 
 /// The functions as JSON (kept in an imported TF's provenance, so that exporting it again

@@ -95,7 +95,8 @@ SeparableTf parse_slicer_vp(std::string_view text, const std::string& file) {
     SeparableTf s;
     s.name = file;
     const double interpolation = scalar(0), shade = scalar(1);
-    if (interpolation != 0 && interpolation != 1) throw InputError(at(0) + ": the interpolation must be 0 (nearest) or 1 (linear)");
+    if (interpolation != 0 && interpolation != 1 && interpolation != 2)
+        throw InputError(at(0) + ": the interpolation must be 0 (nearest), 1 (linear) or 2 (cubic)");
     if (shade != 0 && shade != 1) throw InputError(at(1) + ": shade must be 0 or 1");
     s.interpolation = static_cast<int>(interpolation);
     s.shade = shade == 1;
@@ -110,6 +111,8 @@ SeparableTf parse_slicer_vp(std::string_view text, const std::string& file) {
     return s;
 }
 
+// A .vp holds (x, y) pairs only: midpoints and sharpness are not kept (Slicer's are the
+// defaults, 0.5 and 0); the .vp.json keeps them.
 std::string write_slicer_vp(const SeparableTf& s) {
     return std::to_string(s.interpolation) + "\n" + (s.shade ? "1" : "0") + "\n" + number(s.diffuse) + "\n" + number(s.ambient) + "\n" +
            number(s.specular) + "\n" + number(s.specular_power) + "\n" + counted(flat(opacity_per_mm(s))) + "\n" +
@@ -262,7 +265,8 @@ std::string decode_entities(std::string_view v, const std::string& where) {
 std::vector<XmlElement> elements_named(std::string_view xml, std::string_view tag, const std::string& file) {
     std::vector<XmlElement> out;
     const std::string open = "<" + std::string(tag);
-    std::size_t pos = 0;
+    std::size_t pos = 0, counted_to = 0;
+    int line = 1;  // counted as the search moves on, so a long file costs one pass
     while ((pos = xml.find(open, pos)) != std::string_view::npos) {
         const std::size_t after = pos + open.size();
         if (after < xml.size() && !std::isspace(static_cast<unsigned char>(xml[after])) && xml[after] != '/' && xml[after] != '>') {
@@ -270,7 +274,9 @@ std::vector<XmlElement> elements_named(std::string_view xml, std::string_view ta
             continue;
         }
         XmlElement e;
-        e.line = 1 + static_cast<int>(std::count(xml.begin(), xml.begin() + static_cast<std::ptrdiff_t>(pos), '\n'));
+        line += static_cast<int>(std::count(xml.begin() + static_cast<std::ptrdiff_t>(counted_to), xml.begin() + static_cast<std::ptrdiff_t>(pos), '\n'));
+        counted_to = pos;
+        e.line = line;
         const std::string where = file + " line " + std::to_string(e.line);
         std::size_t k = after;
         for (;;) {
@@ -333,7 +339,10 @@ std::vector<SeparableTf> parse_slicer_presets(std::string_view xml, const std::s
         s.scalar_opacity = function_points(parse_counted_values(attr("scalarOpacity"), 2, where + ": scalarOpacity"));
         if (e.find("gradientOpacity")) s.gradient_opacity = function_points(parse_counted_values(attr("gradientOpacity"), 2, where + ": gradientOpacity"));
         s.color = color_points(parse_counted_values(attr("colorTransfer"), 4, where + ": colorTransfer"));
-        s.interpolation = static_cast<int>(scalar("interpolation", 1));
+        const double interpolation = scalar("interpolation", 1);
+        if (interpolation != 0 && interpolation != 1 && interpolation != 2)
+            throw InputError(where + ": attribute \"interpolation\" must be 0 (nearest), 1 (linear) or 2 (cubic)");
+        s.interpolation = static_cast<int>(interpolation);
         s.shade = scalar("shade", 0) != 0;
         s.ambient = scalar("ambient", 0.1);
         s.diffuse = scalar("diffuse", 0.7);

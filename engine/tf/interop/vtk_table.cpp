@@ -10,6 +10,20 @@ std::string number(double v) {
     std::snprintf(b, sizeof b, "%.9g", v);
     return b;
 }
+// A Python string literal of `text`: quotes, backslashes and control bytes escaped.
+std::string python_string(const std::string& text) {
+    std::string out = "\"";
+    for (unsigned char c : text) {
+        if (c == '"' || c == '\\') out += std::string("\\") + char(c);
+        else if (c < 0x20 || c == 0x7f) {
+            char b[8];
+            std::snprintf(b, sizeof b, "\\x%02x", c);
+            out += b;
+        } else out += char(c);
+    }
+    return out + "\"";
+}
+
 }  // namespace
 
 std::string write_vtk_table_vti(const VtkTable2D& t) {
@@ -35,7 +49,7 @@ std::string vtk_apply_script(const std::string& vti_file_name, const VtkTable2D&
     std::string s = R"(#!/usr/bin/env python3
 """Applies a vistf 2-D transfer function (written by `vistf tf export --to vtk`) with VTK.
 
-The table is TABLE, beside this script: a float RGBA image for
+The table is the .vti named below (TABLE), beside this script: a float RGBA image for
 vtkVolumeProperty.SetTransferFunction2D. VTK's GPU ray-cast mapper reads its x axis over the
 volume's scalar range and its y axis over gradient magnitude 0 .. 0.25 x that range; the
 table was resampled for DATA_RANGE, so use it on the volume it was exported for.
@@ -53,7 +67,7 @@ try:
 except ImportError:
     import vtk
 
-TABLE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "@VTI@")
+TABLE = os.path.join(os.path.dirname(os.path.abspath(__file__)), @VTI@)
 DATA_RANGE = (@MIN@, @MAX@)
 GRADIENT_TOP = @GTOP@  # data units per mean voxel spacing, as VTK measures the gradient
 # VTK applies a 2-D table's alpha per sample (it ignores the unit distance), so the table was
@@ -95,14 +109,24 @@ def read_volume(path):
         sys.exit("unknown volume format: " + path)
     reader.SetFileName(path)
     reader.Update()
-    return reader.GetOutput()
+    image = reader.GetOutput()
+    if image is None or image.GetNumberOfPoints() == 0 or image.GetPointData().GetScalars() is None:
+        sys.exit("VTK could not read a volume from " + path)
+    return image
 
 
 def main(argv):
     if len(argv) < 2 or argv[1] in ("-h", "--help"):
         print(__doc__)
         return 0 if len(argv) >= 2 else 2
+    if "--screenshot" in argv and argv.index("--screenshot") + 1 >= len(argv):
+        sys.exit("--screenshot needs a PNG file name")
     image = read_volume(argv[1])
+    lo, hi = image.GetScalarRange()
+    span = DATA_RANGE[1] - DATA_RANGE[0]
+    if abs(lo - DATA_RANGE[0]) > 0.01 * span or abs(hi - DATA_RANGE[1]) > 0.01 * span:
+        # VTK stretches the table's x axis over this volume's range, not the one it was made for.
+        print("warning: %s spans %g .. %g; the table was made for %g .. %g" % (argv[1], lo, hi, DATA_RANGE[0], DATA_RANGE[1]), file=sys.stderr)
     mapper = vtk.vtkGPUVolumeRayCastMapper()
     mapper.SetInputData(image)
     volume = vtk.vtkVolume()
@@ -134,11 +158,11 @@ def main(argv):
 if __name__ == "__main__":
     sys.exit(main(sys.argv))
 )";
+    // Each key once, searching on after what was put in (a file name may hold a key).
     auto replace = [&](const std::string& key, const std::string& value) {
-        for (std::size_t p; (p = s.find(key)) != std::string::npos;) s.replace(p, key.size(), value);
+        for (std::size_t p = s.find(key); p != std::string::npos; p = s.find(key, p + value.size())) s.replace(p, key.size(), value);
     };
-    replace("@VTI@", vti_file_name);
-    replace("TABLE, beside", vti_file_name + ", beside");
+    replace("@VTI@", python_string(vti_file_name));
     replace("@MIN@", number(t.data_min));
     replace("@MAX@", number(t.data_max));
     replace("@GTOP@", number(t.gradient_top()));
