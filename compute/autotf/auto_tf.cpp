@@ -131,7 +131,7 @@ bool is_baseline_target(const std::string& target) { return target == "prop-int"
 
 void validate(const AutoTfParams& p) {
     if (!is_baseline_target(p.target) && !parse_target_strategy(p.target))
-        throw InvalidParameter("target", p.target, "int, gmag, occ-int, occ-gmag, prop-int, prop-gmag");
+        throw InvalidParameter("target", "\"" + p.target + "\"", "int, gmag, occ-int, occ-gmag, prop-int, prop-gmag");
     const auto& t = p.target_params;
     if (!(t.threshold >= 0 && t.threshold <= 1)) throw InvalidParameter("threshold", t.threshold, "[0, 1]");
     if (t.prior_intensity && !(*t.prior_intensity >= 0 && *t.prior_intensity <= 255)) throw InvalidParameter("prior-int", *t.prior_intensity, "[0, 255]");

@@ -274,6 +274,16 @@ ClusterSession parse_session(const std::string& text, const std::vector<std::byt
 ClusterSession load_session(const std::filesystem::path& path) {
     const io::Bytes json = io::read_file(path);
     const std::string text(io::as_text(json));
+    // Whether it is a session at all, before asking for its sidecars (a volume given by
+    // mistake has none).
+    nlohmann::json head;
+    try {
+        head = nlohmann::json::parse(text);
+    } catch (const nlohmann::json::exception&) {
+        throw InputError(path.string() + ": not a vistf cluster session (not JSON; `vistf cluster` writes sessions)");
+    }
+    if (!head.is_object() || !head.contains("format") || head["format"] != kClusterSessionFormat)
+        throw InputError(path.string() + ": not a vistf cluster session (no \"format\": \"" + kClusterSessionFormat + "\"; `vistf cluster` writes sessions)");
     const auto sidecar = [&](const std::filesystem::path& p) {
         if (!std::filesystem::exists(p)) throw InputError(path.string() + ": its sidecar " + p.string() + " is missing");
         return io::read_file(p);

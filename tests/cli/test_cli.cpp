@@ -1,5 +1,7 @@
 // The vistf command line: exit codes (0 ok, 2 usage, 3 bad input, 4 device), reports, and
 // that a failed command leaves no output behind and overwrites nothing.
+#include <fstream>
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -157,4 +159,27 @@ TEST(Cli, TheDicomDecodersOwnTextShowsOnlyUnderVerbose) {
     EXPECT_NE(verbose.err.find("the DICOM decoder (GDCM) printed:"), std::string::npos) << verbose.err;
     EXPECT_NE(verbose.err.find("Unsupported marker type 0x5a"), std::string::npos) << verbose.err;
     EXPECT_GT(verbose.err.size(), plain.err.size() + 40) << verbose.err;
+}
+
+TEST(Cli, MessagesSayWhatIsWrongInTheWordsOfEveryOther) {
+    const auto dir = test::scratch_dir();
+    const auto volume = test::corpus("good/le.nii");
+    // A volume given to structures is no session: said so, not "its sidecar ... is missing".
+    auto r = run_vistf("structures " + q(volume) + " --list");
+    EXPECT_EQ(r.code, 3);
+    EXPECT_NE(r.err.find("not a vistf cluster session"), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("sidecar"), std::string::npos) << r.err;
+    std::ofstream(dir / "notes.json") << "some notes";
+    r = run_vistf("structures " + q(dir / "notes.json") + " --list");
+    EXPECT_EQ(r.code, 3);
+    EXPECT_NE(r.err.find("not a vistf cluster session"), std::string::npos) << r.err;
+    // A value quoted as every other message quotes it.
+    r = run_vistf("auto-tf " + q(volume) + " --target brain -o " + q(dir / "t.json"));
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find("got \"brain\""), std::string::npos) << r.err;
+    // --frame: not a bound nobody has, but what a frame number is.
+    r = run_vistf("info " + q(volume) + " --frame x");
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find("--frame must be a frame number"), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("1099511627776"), std::string::npos) << r.err;
 }

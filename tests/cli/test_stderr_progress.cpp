@@ -36,3 +36,17 @@ TEST(StderrProgress, QuietPrintsNothing) {
     }
     EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
 }
+
+TEST(StderrProgress, AFinishedStageIsNotChargedWithTheWorkAfterIt) {
+    // structures read its volume ("decompressing", done) and then rendered for 2 s without a
+    // stage of its own: the render was printed as "decompressing ...: done in 2.1 s".
+    testing::internal::CaptureStderr();
+    {
+        const StderrProgress p(false);
+        p.report("decompressing", 0);
+        p.report("decompressing", 1);
+        std::this_thread::sleep_for(std::chrono::milliseconds(1100));  // work that reports nothing
+    }
+    const std::string err = testing::internal::GetCapturedStderr();
+    EXPECT_EQ(err.find("decompressing"), std::string::npos) << err;
+}

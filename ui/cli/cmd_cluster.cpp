@@ -337,7 +337,9 @@ int cmd_structures(std::vector<std::string> argv, const GlobalOptions& global) {
         save_session(files[0], session);
         tell(global, "updated %s\n", files[0].c_str());
     }
+    global.progress->report("render", 0);
     write_png(*out, render_styles(ctx, volume, session.ids, outcome.styles, size, camera));
+    global.progress->report("render", 1);
     tell(global, "wrote %s\n", out->c_str());
     report.stage("render");
     auto& j = report.json();

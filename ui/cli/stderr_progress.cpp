@@ -41,6 +41,11 @@ void StderrProgress::report(std::string_view stage, double fraction) const {
         stage_ = stage;
         start_ = last_print_ = now;
     }
+    if (fraction >= 1) {  // done now: what follows until the next stage is not its time
+        finish_stage();
+        stage_.clear();
+        return;
+    }
     if (quiet_ || now - start_ < std::chrono::seconds(1) || now - last_print_ < std::chrono::milliseconds(500)) return;
     last_print_ = now;
     printed_ = true;

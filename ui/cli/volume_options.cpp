@@ -24,7 +24,12 @@ io::ReadOptions parse_volume_options(ArgParser& args, const GlobalOptions& globa
         o.decoder_log = [](std::string_view text) {
             std::fprintf(stderr, "the DICOM decoder (GDCM) printed:\n%.*s%s", static_cast<int>(text.size()), text.data(), text.ends_with('\n') ? "" : "\n");
         };
-    if (const auto f = args.integer("--frame", 0, 1ll << 40)) o.frame = *f;
+    if (const auto f = args.value("--frame")) {
+        // Its upper bound is the file's frame count, which the reader checks once it has it.
+        const auto n = text::parse_int(*f);
+        if (!n || *n < 0) throw UsageError("--frame must be a frame number (0 is the first; the file says how many it holds), got \"" + *f + "\"");
+        o.frame = *n;
+    }
     const auto dims = args.value("--dims");
     const auto type = args.value("--type");
     const auto spacing = args.value("--spacing");
