@@ -5,6 +5,8 @@
 
 #include <fstream>
 
+#include <unistd.h>
+
 #include "compute/autotf/auto_tf.hpp"
 #include "compute/autotf/optimize.hpp"
 #include "compute/autotf/target.hpp"
@@ -245,7 +247,9 @@ void write_exported_files(const TfExportResult& result, const std::filesystem::p
         std::error_code ec;
         for (const auto& m : moves) fs::remove(m.first, ec);
     };
-    // Every file is written aside first, so that a failure leaves every old file as it was.
+    // Every file is written aside first, so that a failure to write leaves every old file as
+    // it was (a failure between two renames, which needs the folder to change under us,
+    // would leave the first renamed).
     for (const auto& f : result.files) {
         const fs::path path = exported_path(out, f);
         std::error_code ec;
@@ -253,7 +257,7 @@ void write_exported_files(const TfExportResult& result, const std::filesystem::p
             remove_temporaries();
             throw UsageError(path.string() + " is a folder");
         }
-        const fs::path temporary = path.string() + ".vistf-partial";
+        const fs::path temporary = path.string() + ".vistf-partial-" + std::to_string(::getpid());
         moves.emplace_back(temporary, path);
         std::ofstream o(temporary, std::ios::binary);
         o << f.text;

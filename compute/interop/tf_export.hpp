@@ -102,8 +102,8 @@ nlohmann::json to_json(const TfExportResult& result);
 /// Where a file of the result goes when the main one is `out` (its suffix replaces the
 /// extension: x.vti -> x_apply.py).
 std::filesystem::path exported_path(const std::filesystem::path& out, const ExportedFile& file);
-/// Writes every file, each aside first and then moved in place, so that a failure leaves the
-/// old files as they were.
+/// Writes every file, each aside first and then moved in place, so that a failure to write
+/// leaves the old files as they were.
 void write_exported_files(const TfExportResult& result, const std::filesystem::path& out);
 
 }  // namespace vistf

@@ -35,6 +35,18 @@ void line(RgbaImage& img, int x0, int y0, int x1, int y1, const std::array<float
 
 }  // namespace
 
+std::vector<double> x_ticks(double first, double last) {
+    std::vector<double> out;
+    const bool whole = first == std::round(first) && last == std::round(last) && std::abs(last) < 1e15 && std::abs(first) < 1e15;
+    if (whole && last > first) {
+        const double step = std::max(1.0, std::ceil((last - first) / 4));
+        for (double v = first; v <= last + 1e-9; v += step) out.push_back(v);
+        return out;
+    }
+    for (int k = 0; k <= 4; ++k) out.push_back(first + (last - first) * k / 4);
+    return out;
+}
+
 RgbaImage line_plot(const std::vector<PlotSeries>& series, std::uint32_t w, std::uint32_t h, double y_min, double y_max, const PlotLabels& labels) {
     RgbaImage img;
     img.width = w;
@@ -56,11 +68,13 @@ RgbaImage line_plot(const std::vector<PlotSeries>& series, std::uint32_t w, std:
     const int left = text ? 58 : 12, right = 12, top = text ? 24 : 12, bottom = text ? 36 : 12;
     const int pw = std::max(1, static_cast<int>(w) - left - right), ph = std::max(1, static_cast<int>(h) - top - bottom);
     const std::array<float, 3> grid{0.88f, 0.88f, 0.88f}, axis{0.4f, 0.4f, 0.4f}, ink{0.15f, 0.15f, 0.15f};
+    const std::vector<double> ticks = x_ticks(x_first, x_last);
+    auto tick_x = [&](double v) { return left + (x_last > x_first ? static_cast<int>(std::lround(pw * (v - x_first) / (x_last - x_first))) : 0); };
     for (int k = 0; k <= 4; ++k) {
-        const int y = top + ph * k / 4, x = left + pw * k / 4;
+        const int y = top + ph * k / 4;
         line(img, left, y, left + pw, y, grid);
-        line(img, x, top, x, top + ph, grid);
     }
+    for (double v : ticks) line(img, tick_x(v), top, tick_x(v), top + ph, grid);
     line(img, left, top + ph, left + pw, top + ph, axis);
     line(img, left, top, left, top + ph, axis);
     for (const auto& s : series) {
@@ -75,9 +89,11 @@ RgbaImage line_plot(const std::vector<PlotSeries>& series, std::uint32_t w, std:
     for (int k = 0; k <= 4; ++k) {
         std::snprintf(buf, sizeof buf, "%.3g", y_max - (y_max - y_min) * k / 4);
         draw_text(img, left - 4 - text_width(buf, px), top + ph * k / 4 - 7, buf, px, ink);
-        std::snprintf(buf, sizeof buf, "%.4g", x_first + (x_last - x_first) * k / 4);
+    }
+    for (double v : ticks) {
+        std::snprintf(buf, sizeof buf, "%.4g", v);
         const int tw = text_width(buf, px);
-        draw_text(img, std::clamp(left + pw * k / 4 - tw / 2, 0, static_cast<int>(w) - tw), top + ph + 3, buf, px, ink);
+        draw_text(img, std::clamp(tick_x(v) - tw / 2, 0, static_cast<int>(w) - tw), top + ph + 3, buf, px, ink);
     }
     if (!labels.x.empty()) draw_text(img, left + (pw - text_width(labels.x, px)) / 2, top + ph + 18, labels.x, px, ink);
     if (!labels.y.empty()) draw_text(img, 2, 4, labels.y, px, ink);

@@ -23,6 +23,10 @@ struct PlotLabels {
     double x_first = 0, x_last = 0;
 };
 
+/// Where the x axis gets its ticks: whole numbers when both ends are (epochs, generations,
+/// iterations: never 2.25), at most five; otherwise the ends and three between.
+std::vector<double> x_ticks(double first, double last);
+
 /// Line plot of all series on shared axes: x over each series' index range, y over
 /// [y_min, y_max] (auto from the data when y_min == y_max). Values beyond y_max are drawn
 /// at the top edge (a clipped scale).

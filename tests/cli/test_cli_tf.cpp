@@ -288,3 +288,17 @@ TEST(CliTf, TheTfFindsItsVolumeFromAnyFolderAndSaysWhenItIsGone) {
     EXPECT_EQ(size.code, 2);
     EXPECT_NE(size.err.find("--vtk-size applies to --to vtk only"), std::string::npos) << size.err;
 }
+
+TEST(CliTf, NoCommandsReportReplacesAFileItsCommandLineNames) {
+    const auto dir = test::scratch_dir();
+    const auto aoi = dir / "a.json";
+    std::ofstream(aoi) << R"({"aois": []})";
+    const std::string before = test::slurp(aoi);
+    // attention aoi checks no outputs of its own; its --report is still refused over its input.
+    const auto r = run_vistf("attention aoi --map " + q(dir / "m.png") + " --aoi " + q(aoi) + " --report " + q(aoi));
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find("--report"), std::string::npos) << r.err;
+    EXPECT_EQ(test::slurp(aoi), before);
+    const auto info = run_vistf("info " + q(test::corpus("good/le.nii")) + " --report=" + q(test::corpus("good/le.nii")));
+    EXPECT_EQ(info.code, 2) << info.err;
+}

@@ -288,5 +288,24 @@ TEST(Viewer, ASlicerTfReadBeforeItsVolumeMeetsItWithTheVolumesGradientUnit) {
     EXPECT_EQ(exported[6], original[6]);
 }
 
+TEST(Viewer, AnExportNeverWritesOverTheTfFileItWasRead) {
+    VISTF_REQUIRE_XVFB();
+    const auto ct = shared_data("ct/totalseg/example_ct_sm.nii.gz");
+    VISTF_REQUIRE_SHARED(ct);
+    const auto dir = scratch_dir();
+    const auto nv = dir / "nv.json", pv = dir / "pv.json";
+    std::filesystem::copy_file(test::corpus("tf/niivue_colormap.json"), nv);
+    std::filesystem::copy_file(test::corpus("tf/paraview_presets.json"), pv);
+    const std::string nv_before = slurp(nv), pv_before = slurp(pv);
+    // Read by the script's "tf", then exported onto itself; and a FILE:NAME preset onto its FILE.
+    const auto r = run_viewer(dir, "[{\"open\": " + json_str(ct) + "}, {\"tf\": " + json_str(nv) + "}, {\"panel\": \"tf\"}, "
+                                   "{\"export-tf\": {\"format\": \"niivue\", \"path\": " + json_str(nv) + "}}, {\"expect\": {\"status\": \"read by the viewer\"}}, "
+                                   "{\"tf\": " + json_str(pv.string() + ":Test Bone") + "}, "
+                                   "{\"export-tf\": {\"format\": \"paraview\", \"path\": " + json_str(pv) + "}}, {\"expect\": {\"status\": \"read by the viewer\"}}]");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(slurp(nv), nv_before);
+    EXPECT_EQ(slurp(pv), pv_before);
+}
+
 }  // namespace
 }  // namespace vistf::test

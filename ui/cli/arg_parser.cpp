@@ -138,28 +138,38 @@ void check_output(const OutputSpec& o, const std::vector<std::string>& inputs) {
     refuse_overwrite(*o.path, inputs, option);
 }
 
-namespace {
-// The --report of the command running (one per process, set by Report), checked with the
-// command's outputs: a report must not replace an input or another output.
-std::optional<std::string>& report_path() {
-    static std::optional<std::string> path;
-    return path;
+void check_outputs(std::initializer_list<OutputSpec> outputs, const std::vector<std::string>& inputs) {
+    for (const auto& o : outputs) check_output(o, inputs);
 }
+
+namespace {
 bool same_file(const std::filesystem::path& a, const std::filesystem::path& b) {
     std::error_code ec1, ec2;
-    return std::filesystem::weakly_canonical(a, ec1) == std::filesystem::weakly_canonical(b, ec2) && !ec1 && !ec2;
+    const auto ca = std::filesystem::weakly_canonical(a, ec1), cb = std::filesystem::weakly_canonical(b, ec2);
+    return !ec1 && !ec2 && ca == cb;
 }
 }  // namespace
 
-void set_report_path(std::optional<std::string> path) { report_path() = std::move(path); }
-
-void check_outputs(std::initializer_list<OutputSpec> outputs, const std::vector<std::string>& inputs) {
-    for (const auto& o : outputs) check_output(o, inputs);
-    if (const auto& report = report_path()) {
-        for (const auto& in : inputs)
-            if (!in.empty() && same_file(*report, in)) throw UsageError("--report " + *report + " would overwrite the input " + in);
-        for (const auto& o : outputs)
-            if (o.path && same_file(*report, *o.path)) throw UsageError("--report " + *report + " is also the " + o.option + " output");
+void refuse_report_over_arguments(const std::vector<std::string>& args) {
+    std::optional<std::string> report;
+    for (std::size_t k = 0; k < args.size(); ++k) {
+        if (args[k] == "--report" && k + 1 < args.size()) report = args[k + 1];
+        else if (args[k].starts_with("--report=")) report = args[k].substr(9);
+    }
+    if (!report) return;
+    for (std::size_t k = 0; k < args.size(); ++k) {
+        std::string a = args[k];
+        if (a == "--report" || a.starts_with("--report=")) {
+            if (a == "--report") ++k;
+            continue;
+        }
+        if (const auto eq = a.find('='); a.starts_with("--") && eq != std::string::npos) a = a.substr(eq + 1);
+        if (a.empty() || a[0] == '-') continue;
+        // FILE:NAME (a preset in a file) names FILE.
+        const auto colon = a.rfind(':');
+        for (const std::string& named : {a, colon != std::string::npos && colon > 0 ? a.substr(0, colon) : std::string()})
+            if (!named.empty() && same_file(*report, named))
+                throw UsageError("--report " + *report + " would write over " + named + ", which the command line names (an input or an output)");
     }
 }
 

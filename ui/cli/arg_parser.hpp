@@ -55,11 +55,12 @@ struct OutputSpec {
     std::vector<std::string> extensions = {};
 };
 /// Before any work: each given output must name a file (not a folder) with one of its
-/// extensions, in an existing, writable folder, and must not be one of the inputs; nor may
-/// the command's --report (set_report_path) be an input or one of these outputs.
+/// extensions, in an existing, writable folder, and must not be one of the inputs.
 void check_outputs(std::initializer_list<OutputSpec> outputs, const std::vector<std::string>& inputs);
-/// The --report path of the command running, for check_outputs (Report sets it).
-void set_report_path(std::optional<std::string> path);
+/// Throws UsageError when `args` (a command's, as typed) give a --report that is the same
+/// file as any other argument: an input, an output, the FILE of a FILE:NAME. main checks it
+/// for every command, before any work.
+void refuse_report_over_arguments(const std::vector<std::string>& args);
 /// The UsageError of check_outputs for one path.
 void check_output(const OutputSpec& output, const std::vector<std::string>& inputs = {});
 /// `--exposure auto|G` (render, auto-tf): 0 for auto (the default), else the gain G in (0, 64].

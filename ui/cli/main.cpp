@@ -10,6 +10,7 @@
 
 #include "engine/util/errors.hpp"
 #include "engine/util/progress.hpp"
+#include "ui/cli/arg_parser.hpp"
 #include "ui/cli/commands.hpp"
 #include "ui/cli/stderr_progress.hpp"
 
@@ -77,6 +78,7 @@ int run(int argc, char** argv) {
             --k;
         }
     }
+    refuse_report_over_arguments(args);
     const vistf::cli::StderrProgress progress(global.quiet);
     global.progress = &progress;
     if (command == "devices") return cmd_devices(args, global);

@@ -43,7 +43,6 @@ nlohmann::json tidy_numbers(nlohmann::json j) {
 Report::Report(std::string command, std::optional<std::string> path)
     : command_(std::move(command)), path_(std::move(path)), start_(Clock::now()), last_(start_) {
     check_output({"--report", path_, {".json"}});
-    set_report_path(path_);
     json_["command"] = command_;
     json_["timings_s"] = nlohmann::json::object();
 }

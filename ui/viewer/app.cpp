@@ -73,7 +73,7 @@ void App::frame() {
     facts.rules = status_of(rules_job_.get());
     facts.cluster_edit = status_of(cluster_job_.get());
     facts.tf_export = status_of(export_job_.get());
-    facts.last_export = last_export_ ? &*last_export_ : nullptr;
+    facts.last_export = last_export_ && last_export_owner_ == export_owner() ? &*last_export_ : nullptr;  // never a stale table
     facts.last_js = last_js_;
     facts.has_histogram_image = histogram_.has_value();
     facts.histogram_width = histogram_ ? static_cast<int>(histogram_->width) : 0;

@@ -6,6 +6,7 @@
 
 #include "compute/attention/image_files.hpp"
 #include "compute/cluster/overview.hpp"
+#include "engine/tf/interop/foreign_tf.hpp"
 #include "engine/tf/presets.hpp"
 
 namespace vistf::viewer {
@@ -14,13 +15,18 @@ TransferFunction App::read_tf(const std::string& path_or_name) const {
     return scene_->has_volume() ? load_tf_for(path_or_name, scene_->volume()) : load_tf_or_preset(path_or_name);
 }
 
+void App::load_tf(const std::string& path_or_name) {
+    set_tf(read_tf(path_or_name), path_or_name);
+    tf_source_ = tf_argument_file(path_or_name);
+}
+
 void App::open(const std::string& path) {
     showing_errors([&] {
         if (path.ends_with(".json") && is_cluster_session(path)) {
             open_session(path);
             return;
         }
-        if (path.ends_with(".json") || path.ends_with(".vp") || path.find(".xml:") != std::string::npos) {
+        if (path.ends_with(".json") || path.ends_with(".vp") || tf_argument_file(path) != path) {  // FILE:NAME too
             // A TF (vistf's or another tool's); the volume it was made for comes along.
             TransferFunction tf = read_tf(path);
             if (const auto named = provenance_input(tf)) {
@@ -31,6 +37,7 @@ void App::open(const std::string& path) {
                 }
             }
             set_tf(tf, path);
+            tf_source_ = tf_argument_file(path);
             state_.tf_path = path;
             return;
         }
@@ -299,7 +306,7 @@ void App::handle(const Requests& r) {
     if (r.structures_edited) save_structures();
     if (r.load_tf) {
         showing_errors([&] {
-            set_tf(read_tf(*r.load_tf), *r.load_tf);
+            load_tf(*r.load_tf);
         });
     }
     if (r.save_tf) {

@@ -3,6 +3,8 @@
 // loss table once it is done, if it still belongs to the volume and TF open.
 #include "ui/viewer/viewer_app.hpp"
 
+#include "engine/tf/interop/foreign_tf.hpp"
+
 namespace vistf::viewer {
 
 namespace {
@@ -16,7 +18,7 @@ void App::start_export(const Requests::ExportTf& request) {
         if (!scene_->has_volume()) throw UsageError("open a volume first: the loss is measured on the volume the TF is for");
         if (export_job_) throw UsageError("an export is still running");
         const std::filesystem::path out(request.path);
-        check_export_path(out, request.format, {scene_->path(), state_.tf_path});
+        check_export_path(out, request.format, {scene_->path(), tf_source_, tf_argument_file(state_.tf_path)});
         const TfExportParams params = export_params_for(out, request.format);
         validate(params);
         // The snapshot: the scene's shared preparation (never changed once made) and a copy
@@ -62,6 +64,7 @@ void App::collect_export() {
     try {
         write_exported_files(*result, job->out());
         last_export_ = report_of(*result, job->out());
+        last_export_owner_ = job->owner();
         entry.update(to_json(*last_export_));
         set_status(summary(*last_export_), false);
     } catch (const std::exception& e) {  // a folder removed or made read-only meanwhile

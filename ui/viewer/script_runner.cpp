@@ -15,8 +15,7 @@ void App::run_action(const Action& a) {
     if (a.kind == "open") open(v.get<std::string>());
     else if (a.kind == "tf") {
         showing_errors([&] {
-            const std::string name = v.get<std::string>();
-            set_tf(read_tf(name), name);
+            load_tf(v.get<std::string>());
         });
     } else if (a.kind == "save-tf") {
         Requests r;

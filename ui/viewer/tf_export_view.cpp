@@ -35,10 +35,15 @@ void check_export_path(const fs::path& path, TfExportFormat f, const std::vector
     const fs::path folder = path.parent_path().empty() ? fs::path(".") : path.parent_path();
     if (!fs::is_directory(folder, ec)) throw UsageError(path.string() + ": the folder " + folder.string() + " does not exist");
     if (fs::is_directory(path, ec)) throw UsageError(path.string() + " is a folder");
-    for (const auto& input : inputs)
-        if (!input.empty() && fs::equivalent(path, input, ec)) throw UsageError(path.string() + " is read by the viewer (the volume or the TF file): export elsewhere");
-    if (const char* script = script_suffix_of(f); script && fs::is_directory(exported_path(path, {script, ""}), ec))
-        throw UsageError(exported_path(path, {script, ""}).string() + " is a folder");
+    if (::access(folder.c_str(), W_OK) != 0) throw UsageError(path.string() + ": the folder " + folder.string() + " is not writable");
+    std::vector<fs::path> outputs{path};
+    if (const char* script = script_suffix_of(f)) outputs.push_back(exported_path(path, {script, ""}));
+    for (const auto& o : outputs) {
+        if (fs::is_directory(o, ec)) throw UsageError(o.string() + " is a folder");
+        for (const auto& input : inputs)
+            if (!input.empty() && fs::equivalent(o, input, ec))
+                throw UsageError(o.string() + " is read by the viewer (the volume or the TF file): export elsewhere");
+    }
 }
 
 TfExportFormat format_of(const TfExportSettings& s) {

@@ -103,6 +103,8 @@ private:
     void set_tf(const TransferFunction& tf, const std::string& what, bool from_editor = false);
     /// A TF file (vistf's, or another tool's: --tf's forms) or preset, for the open volume.
     TransferFunction read_tf(const std::string& path_or_name) const;
+    /// read_tf, then set_tf; remembers the file it came from (tf_source_).
+    void load_tf(const std::string& path_or_name);
     /// Runs f; what it throws goes to the status line (after `context`): how every action of
     /// the window reports its errors.
     template <class F>
@@ -197,6 +199,8 @@ private:
     std::shared_ptr<RulesOutcome> rules_outcome_;
     std::unique_ptr<TfExportJob> export_job_;
     std::optional<ExportReport> last_export_;  // the last export written, for the panel's table
+    ExportOwner last_export_owner_;            // shown only while the same volume and TF are
+    std::string tf_source_;                    // the file the TF was last read from: never exported over
     nlohmann::json export_log_ = nlohmann::json::array();  // every export's outcome, for the frame log
     std::vector<double> last_js_;
     std::optional<Pixels> histogram_;

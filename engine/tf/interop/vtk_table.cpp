@@ -162,11 +162,11 @@ if __name__ == "__main__":
     auto replace = [&](const std::string& key, const std::string& value) {
         for (std::size_t p = s.find(key); p != std::string::npos; p = s.find(key, p + value.size())) s.replace(p, key.size(), value);
     };
-    replace("@VTI@", python_string(vti_file_name));
     replace("@MIN@", number(t.data_min));
     replace("@MAX@", number(t.data_max));
     replace("@GTOP@", number(t.gradient_top()));
     replace("@DIST@", number(t.sample_distance_mm));
+    replace("@VTI@", python_string(vti_file_name));  // last: a name may hold the other keys
     return s;
 }
 
