@@ -63,6 +63,7 @@ vistf_test(unit_tests
   unit/test_presets.cpp
   unit/test_view_frame.cpp
   unit/test_tf_interop.cpp
+  unit/test_plot.cpp
 )
 add_dependencies(unit_tests render_params_reflection)
 target_compile_definitions(unit_tests PRIVATE VISTF_RENDER_PARAMS_REFLECTION="${render_params_reflect}")
