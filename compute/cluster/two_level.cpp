@@ -153,4 +153,13 @@ ClusterResult run_clustering(const gpu::Context& ctx, const Volume& volume, cons
     return r;
 }
 
+std::vector<std::string> clustering_warnings(const ClusterResult& result, const ClusterParams& params) {
+    std::vector<std::string> out;
+    const int k = static_cast<int>(result.clusters.size());
+    if (k < params.clusters)
+        out.push_back(std::to_string(params.clusters) + " clusters were asked for and " + std::to_string(k) +
+                      " were found: the cut of the SOM's U-matrix gave no more (fewer neurons with hits, or parts that do not split further)");
+    return out;
+}
+
 }  // namespace vistf

@@ -70,6 +70,10 @@ struct ClusterResult {
     } timings_s;
 };
 
+/// What the user should hear about a clustering: fewer clusters than asked for (as many
+/// neurons as had hits, or the cut's components, limit them). Empty when all is as asked.
+std::vector<std::string> clustering_warnings(const ClusterResult& result, const ClusterParams& params);
+
 /// Reports "background", "features", "som" (per epoch), the ncut stages and "assignment";
 /// cancellation is checked between them.
 ClusterResult run_clustering(const gpu::Context& ctx, const Volume& volume, const ClusterParams& params,

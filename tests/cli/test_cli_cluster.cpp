@@ -40,6 +40,20 @@ void write_phantom(const std::filesystem::path& volume, const std::filesystem::p
 
 }  // namespace
 
+TEST(CliCluster, FewerClustersThanAskedForAreSaid) {
+    const auto dir = test::scratch_dir();
+    write_phantom(dir / "p.raw", dir / "l.raw");
+    // 64 neurons, of which fewer than 60 take voxels: the cut cannot give 60.
+    const auto r = run_vistf("cluster " + q(dir / "p.raw") + " --som 8 --clusters 60 --second-level umatrix-hits --features int,mean --sample 1" +
+                             std::string(kRaw) + " -o " + q(dir / "s.json") + " --report " + q(dir / "r.json"));
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = test::read_json(dir / "r.json");
+    EXPECT_EQ(j["clusters_requested"], 60);
+    ASSERT_LT(j["clusters"].size(), 60u);
+    EXPECT_NE(r.err.find("warning: 60 clusters were asked for and " + std::to_string(j["clusters"].size()) + " were found"), std::string::npos) << r.err;
+    EXPECT_EQ(j["warnings"].size(), 1u);
+}
+
 TEST(CliCluster, PhantomEndToEnd) {
     const auto dir = test::scratch_dir();
     write_phantom(dir / "p.raw", dir / "l.raw");

@@ -190,6 +190,8 @@ int cmd_cluster(std::vector<std::string> argv, const GlobalOptions& global) {
     report.stage("read");
     gpu::Context ctx = make_context(global);
     const ClusterResult r = run_clustering(ctx, volume, p, *global.progress);
+    report.json()["clusters_requested"] = p.clusters;
+    warn(clustering_warnings(r, p), report.json());
     report.stages({{"region_growing", r.timings_s.region_growing},
                    {"features", r.timings_s.features},
                    {"som", r.timings_s.som},
