@@ -50,7 +50,11 @@ void App::frame() {
     while (!dropped_.empty()) {
         const std::string p = dropped_.front();
         dropped_.pop_front();
+        state_.status_is_error = false;
         open(p);
+        // Unattended (a script, --screenshot), a FILE on the command line that fails to open
+        // fails the run: nobody is there to read the status line.
+        if (scripted_ && options_.open && p == *options_.open && state_.status_is_error) open_failed_ = true;
     }
     collect_job();
     collect_rules();
@@ -152,6 +156,7 @@ int App::run() {
         std::fprintf(stderr, "vistf-viewer: %zu Vulkan validation message(s)\n", messages.size());
         return 1;
     }
+    if (open_failed_) return 3;  // bad input, as the CLI's
     if (failures_) {
         std::fprintf(stderr, "vistf-viewer: %d script action(s) failed\n", failures_);
         return 1;

@@ -226,6 +226,10 @@ void App::run_action(const Action& a) {
 }
 
 void App::step_script() {
+    if (open_failed_) {  // nothing to run the script on, nor to take a picture of
+        glfwSetWindowShouldClose(window_, GLFW_TRUE);
+        return;
+    }
     if (frames_left_ > 0) {
         --frames_left_;
         return;

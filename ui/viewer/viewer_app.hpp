@@ -215,6 +215,7 @@ private:
     std::optional<std::string> pending_screenshot_;
     int frames_left_ = 0;
     int failures_ = 0;
+    bool open_failed_ = false;  // the command line's FILE did not open in an unattended run
     // What is on screen.
     Pixels view_pixels_;
     std::array<Pixels, 3> slice_pixels_;
