@@ -150,17 +150,25 @@ void save_session(const std::filesystem::path& path, const ClusterSession& s) {
     write_file_atomically(path, j.dump(1) + "\n");
 }
 
-ClusterSession parse_session(const std::string& text, const std::vector<std::byte>& som_bytes, const std::vector<std::byte>& ids_bytes,
-                             const std::string& name) {
+namespace {
+
+// The session's JSON, checked to be a session (its format) before anything else is read:
+// a volume given by mistake is named as no session, not as one missing its sidecars.
+nlohmann::json session_json(const std::string& text, const std::string& name) {
     nlohmann::json j;
     try {
         j = nlohmann::json::parse(text);
     } catch (const nlohmann::json::exception& e) {
-        throw InputError(name + ": not valid JSON (" + e.what() + ")");
+        throw InputError(name + ": not a vistf cluster session (not valid JSON: " + e.what() + "; `vistf cluster` writes sessions)");
     }
-    const Fields f{j, name};
     if (!j.is_object() || !j.contains("format") || !j["format"].is_string() || j["format"] != kClusterSessionFormat)
-        throw InputError(name + ": not a vistf cluster session (no \"format\": \"" + kClusterSessionFormat + "\")");
+        throw InputError(name + ": not a vistf cluster session (no \"format\": \"" + kClusterSessionFormat + "\"; `vistf cluster` writes sessions)");
+    return j;
+}
+
+ClusterSession session_from_json(const nlohmann::json& j, const std::vector<std::byte>& som_bytes, const std::vector<std::byte>& ids_bytes,
+                                 const std::string& name) {
+    const Fields f{j, name};
     if (f.count("version", 1000) != 1) throw InputError(name + ": session version " + j["version"].dump() + " is not supported (1 is)");
     ClusterSession s;
     s.input = f.text("input");
@@ -271,24 +279,21 @@ ClusterSession parse_session(const std::string& text, const std::vector<std::byt
     return s;
 }
 
+}  // namespace
+
+ClusterSession parse_session(const std::string& text, const std::vector<std::byte>& som_bytes, const std::vector<std::byte>& ids_bytes,
+                             const std::string& name) {
+    return session_from_json(session_json(text, name), som_bytes, ids_bytes, name);
+}
+
 ClusterSession load_session(const std::filesystem::path& path) {
     const io::Bytes json = io::read_file(path);
-    const std::string text(io::as_text(json));
-    // Whether it is a session at all, before asking for its sidecars (a volume given by
-    // mistake has none).
-    nlohmann::json head;
-    try {
-        head = nlohmann::json::parse(text);
-    } catch (const nlohmann::json::exception&) {
-        throw InputError(path.string() + ": not a vistf cluster session (not JSON; `vistf cluster` writes sessions)");
-    }
-    if (!head.is_object() || !head.contains("format") || head["format"] != kClusterSessionFormat)
-        throw InputError(path.string() + ": not a vistf cluster session (no \"format\": \"" + kClusterSessionFormat + "\"; `vistf cluster` writes sessions)");
+    const nlohmann::json j = session_json(std::string(io::as_text(json)), path.string());
     const auto sidecar = [&](const std::filesystem::path& p) {
         if (!std::filesystem::exists(p)) throw InputError(path.string() + ": its sidecar " + p.string() + " is missing");
         return io::read_file(p);
     };
-    return parse_session(text, sidecar(session_som_path(path)), sidecar(session_ids_path(path)), path.string());
+    return session_from_json(j, sidecar(session_som_path(path)), sidecar(session_ids_path(path)), path.string());
 }
 
 std::vector<std::uint32_t> session_voxels(const ClusterSession& s) {

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include <fstream>
+#include <stdexcept>
 
 #include <unistd.h>
 
@@ -131,6 +132,12 @@ double relative_l2(const ShownOpacity& form, const ShownOpacity& original, const
 
 }  // namespace
 
+const TfExportLoss& TfExportResult::loss() const {
+    for (const auto& l : formats)
+        if (l.format == format) return l;
+    throw std::logic_error("an export result without its own format's loss");
+}
+
 TfExportParams export_params_for(const std::filesystem::path& out, TfExportFormat format) {
     TfExportParams p;
     p.format = format;
@@ -203,7 +210,6 @@ TfExportResult export_tf(const DeviceVolume& volume, const TransferFunction& tf_
     }
     r.keeps_most = std::min_element(r.formats.begin(), r.formats.end(), [](const auto& a, const auto& b) { return a.js_to_original < b.js_to_original; })->format;
     const auto chosen = static_cast<std::size_t>(std::find(std::begin(kTfExportFormats), std::end(kTfExportFormats), params.format) - std::begin(kTfExportFormats));
-    r.loss = r.formats[chosen];
     r.files = std::move(forms[chosen].files);
     r.niivue_gradient_exponent = forms[chosen].niivue_exponent;
     if (r.niivue_gradient_exponent) r.niivue_gradient_max = grid.gmax;
@@ -215,9 +221,9 @@ nlohmann::json to_json(const TfExportResult& r) {
     nlohmann::json j;
     j["format"] = name_of(r.format);
     j["form"] = form_of(r.format);
-    j["opacity_l2"] = r.loss.opacity_l2;
-    j["js_divergence"] = r.loss.js_divergence;
-    j["js_to_original"] = r.loss.js_to_original;
+    j["opacity_l2"] = r.loss().opacity_l2;
+    j["js_divergence"] = r.loss().js_divergence;
+    j["js_to_original"] = r.loss().js_to_original;
     j["js_divergence_original"] = r.js_divergence_original;
     j["target"] = r.target;
     j["keeps_most"] = name_of(r.keeps_most);

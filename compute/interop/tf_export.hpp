@@ -72,7 +72,6 @@ struct ExportedFile {
 struct TfExportResult {
     TfExportFormat format{};
     std::vector<ExportedFile> files;
-    TfExportLoss loss;                   ///< of `format`
     std::vector<TfExportLoss> formats;   ///< every format, in kTfExportFormats order
     TfExportFormat keeps_most{};         ///< the format of lowest js_to_original
     double js_divergence_original = 0;   ///< the TF itself, to the target
@@ -82,6 +81,8 @@ struct TfExportResult {
     /// True when the TF is an unedited import whose own functions were written as they were.
     bool exact_functions = false;
     std::uint64_t occupied_bins = 0;     ///< of the TF's bins, those voxels fall in
+    /// The loss of `format` (one of `formats`).
+    const TfExportLoss& loss() const;
     /// The fraction of voxels whose gradient is above the top of VTK's 2-D axis (0.25 x the
     /// data range per mean voxel spacing), which VTK clamps into its top row.
     double vtk_gradient_clamped = 0;

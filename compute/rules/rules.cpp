@@ -3,15 +3,13 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "engine/util/text.hpp"
+
 namespace vistf {
 
 namespace {
 
-std::string number(double v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.4g", v);
-    return buf;
-}
+std::string number(double v) { return text::format_g(v, 4); }
 
 }  // namespace
 

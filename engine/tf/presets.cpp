@@ -9,6 +9,7 @@
 #include "engine/tf/tf_widgets.hpp"
 
 #include "engine/util/errors.hpp"
+#include "engine/util/text.hpp"
 #include "engine/volume/volume_stats.hpp"
 
 namespace vistf {
@@ -24,11 +25,7 @@ std::optional<nlohmann::json> preset_json(const std::string& name) {
     return nlohmann::json::parse(it->second);
 }
 
-std::string number(double v) {
-    char b[32];
-    std::snprintf(b, sizeof b, "%.4g", v);
-    return b;
-}
+std::string number(double v) { return text::format_g(v, 4); }
 
 // The "hounsfield" block: control points at HU values, or 2-D widgets whose intensity
 // centre and half width are in HU (gradient in fractions of its "auto" maximum), over a

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <charconv>
+#include <cstdio>
 
 namespace vistf::text {
 
@@ -11,6 +12,12 @@ std::string_view trim(std::string_view s) {
     while (!s.empty() && is_space(s.front())) s.remove_prefix(1);
     while (!s.empty() && is_space(s.back())) s.remove_suffix(1);
     return s;
+}
+
+std::string format_g(double v, int significant) {
+    char b[40];
+    std::snprintf(b, sizeof b, "%.*g", significant, v);
+    return b;
 }
 
 std::string lower(std::string_view s) {

@@ -16,6 +16,8 @@ std::string_view trim(std::string_view s);
 std::string_view trim(std::string&&) = delete;
 inline std::string_view trim(const char* s) { return trim(std::string_view(s)); }
 std::string lower(std::string_view s);
+/// `v` with `significant` significant digits, as printf's %g writes it ("0.42", "1e+30").
+std::string format_g(double v, int significant);
 /// Calls f(line_number, line) for each '\n'-separated line, trimmed, skipping blank lines and
 /// '#' comments; line numbers are 1-based, for messages.
 template <class F>

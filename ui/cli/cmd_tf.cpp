@@ -169,8 +169,8 @@ int tf_export(ArgParser& args, const GlobalOptions& global) {
     for (const auto& w : written) tell(global, "wrote %s\n", w.c_str());
     if (r.exact_functions) tell(global, "%s: the file's own functions, as they were read\n", name_of(r.format));
     tell(global, "%s (%s): opacity L2 %.3f, D_JS %.4f to %s (the TF itself: %.4f), %.4f to what the TF itself shows; %s keeps the most\n",
-         name_of(r.format), form_of(r.format), r.loss.opacity_l2, r.loss.js_divergence, r.target.c_str(), r.js_divergence_original,
-         r.loss.js_to_original, name_of(r.keeps_most));
+         name_of(r.format), form_of(r.format), r.loss().opacity_l2, r.loss().js_divergence, r.target.c_str(), r.js_divergence_original,
+         r.loss().js_to_original, name_of(r.keeps_most));
     if (r.niivue_gradient_exponent)
         tell(global, "niivue: nv.setGradientOpacity(%.2f), for |grad| over 0 .. %.4g per mm (in %s)\n", *r.niivue_gradient_exponent, r.niivue_gradient_max,
              exported_path(out_path, {"_apply.js", ""}).string().c_str());

@@ -123,8 +123,8 @@ void tf_export_section(ViewerState& state, Requests& req, const PanelFacts& fact
     } else if (ImGui::Button("Export")) {
         req.export_tf = Requests::ExportTf{format_of(s), s.path};
     }
-    const ExportReport* r = facts.last_export;
-    if (!r) return;
+    if (!facts.last_export) return;
+    const TfExportResult* r = &facts.last_export->result;
     if (ImGui::BeginTable("export loss", 3, ImGuiTableFlags_Borders | ImGuiTableFlags_SizingStretchProp)) {
         ImGui::TableSetupColumn("format");
         ImGui::TableSetupColumn("opacity L2");
@@ -144,7 +144,7 @@ void tf_export_section(ViewerState& state, Requests& req, const PanelFacts& fact
     }
     ImGui::TextWrapped("highlighted: exported; * keeps the most. D_JS to %s; the TF itself: %.4f", r->target.c_str(), r->js_divergence_original);
     if (r->niivue_gradient_exponent) ImGui::Text("niivue: nv.setGradientOpacity(%.2f)", *r->niivue_gradient_exponent);
-    for (const auto& w : r->written) ImGui::TextWrapped("wrote %s", w.c_str());
+    for (const auto& w : facts.last_export->written) ImGui::TextWrapped("wrote %s", w.c_str());
 }
 
 }  // namespace

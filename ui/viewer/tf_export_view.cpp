@@ -59,37 +59,25 @@ void refresh_default_path(TfExportSettings& s, const std::string& volume_path) {
     s.path_made_for = made_for;
 }
 
-const TfExportLoss& ExportReport::loss() const {
-    const auto it = std::find_if(formats.begin(), formats.end(), [&](const TfExportLoss& l) { return l.format == format; });
-    if (it == formats.end()) throw std::logic_error("an export report without its own format's loss");
-    return *it;
-}
-
 ExportReport report_of(const TfExportResult& result, const fs::path& out) {
-    ExportReport r;
-    r.format = result.format;
-    r.formats = result.formats;
-    if (std::none_of(r.formats.begin(), r.formats.end(), [&](const TfExportLoss& l) { return l.format == r.format; })) r.formats.push_back(result.loss);
-    r.keeps_most = result.keeps_most;
-    r.js_divergence_original = result.js_divergence_original;
-    r.target = result.target;
-    r.niivue_gradient_exponent = result.niivue_gradient_exponent;
+    ExportReport r{result, {}};
     for (const auto& f : result.files) r.written.push_back(exported_path(out, f).string());
-    r.details = vistf::to_json(result);  // the report tf export writes, below ui/
+    r.result.files.clear();  // written; the panel keeps only what it shows
     return r;
 }
 
 std::string summary(const ExportReport& r) {
     char msg[256];
-    std::snprintf(msg, sizeof msg, "exported %s: opacity L2 %.3f, D_JS %.4f (the TF itself %.4f); %s keeps the most", name_of(r.format), r.loss().opacity_l2,
-                  r.loss().js_divergence, r.js_divergence_original, name_of(r.keeps_most));
+    const TfExportResult& x = r.result;
+    std::snprintf(msg, sizeof msg, "exported %s: opacity L2 %.3f, D_JS %.4f (the TF itself %.4f); %s keeps the most", name_of(x.format), x.loss().opacity_l2,
+                  x.loss().js_divergence, x.js_divergence_original, name_of(x.keeps_most));
     std::string s = msg;
     for (std::size_t i = 0; i < r.written.size(); ++i) s += (i ? ", " : "; wrote ") + r.written[i];
     return s;
 }
 
 nlohmann::json to_json(const ExportReport& r) {
-    nlohmann::json j = r.details;
+    nlohmann::json j = vistf::to_json(r.result);  // the report tf export writes, below ui/
     j["outputs"] = r.written;
     return j;
 }

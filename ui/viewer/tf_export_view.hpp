@@ -34,17 +34,10 @@ TfExportFormat format_of(const TfExportSettings& s);
 /// was typed by hand.
 void refresh_default_path(TfExportSettings& s, const std::string& volume_path);
 
-/// A finished export as shown: its losses and the files written (not their texts).
+/// A finished export as shown: its result (without the files' texts) and the files written.
 struct ExportReport {
-    TfExportFormat format{};
-    std::vector<TfExportLoss> formats;  ///< every format, in kTfExportFormats order
-    TfExportFormat keeps_most{};
-    double js_divergence_original = 0;
-    std::string target;
-    std::optional<double> niivue_gradient_exponent;
+    TfExportResult result;
     std::vector<std::string> written;
-    nlohmann::json details;             ///< the report tf export writes (to_json(TfExportResult))
-    const TfExportLoss& loss() const;   ///< of `format`
 };
 /// The report of `result` written with its main file at `out`.
 ExportReport report_of(const TfExportResult& result, const std::filesystem::path& out);

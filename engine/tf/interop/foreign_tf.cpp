@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/io/bytes.hpp"
+#include "engine/tf/interop/json_input.hpp"
 #include "engine/tf/interop/niivue_colormap.hpp"
 #include "engine/tf/interop/paraview_preset.hpp"
 #include "engine/tf/interop/slicer_files.hpp"
@@ -67,27 +68,22 @@ std::optional<TransferFunction> load_file(const std::string& file, const std::st
         return imported(pick(presets, name, file), "slicer-presets", file);
     }
     if (!ends_with(file, ".json")) return std::nullopt;
-    nlohmann::json j;
-    try {
-        j = nlohmann::json::parse(text);
-    } catch (const nlohmann::json::exception& e) {
-        throw InputError(file + ": not valid JSON (" + e.what() + ")");
-    }
+    const nlohmann::json j = parse_json_input(text, file);  // once: the kind, then the reader
     const auto kind = json_kind(j);
     if (!kind) return std::nullopt;
     if (*kind == "slicer-json") {
         if (!name.empty()) throw InputError(file + ": a .vp.json is read as one volume property; drop \":" + name + "\"");
-        return imported(parse_slicer_vp_json(text, file), *kind, file);
+        return imported(slicer_vp_json_from(j, file), *kind, file);
     }
     if (*kind == "paraview") {
-        const auto presets = parse_paraview_presets(text, file);
+        const auto presets = paraview_presets_from(j, file);
         const SeparableTf& s = pick(presets, name, file);
         if (s.scalar_opacity.empty())
             throw InputError(file + ": preset \"" + s.name + "\" has no opacity \"Points\": a colour map alone is no transfer function (save it with its opacity in ParaView)");
         return imported(s, *kind, file);
     }
     if (!name.empty()) throw InputError(file + ": a niivue colormap holds one map; drop \":" + name + "\"");
-    SeparableTf s = niivue_to_separable(parse_niivue_colormap(text, file), file);
+    SeparableTf s = niivue_to_separable(niivue_colormap_from(j, file), file);
     return imported(s, *kind, file);
 }
 
@@ -138,14 +134,9 @@ std::vector<ForeignPreset> foreign_presets(const std::string& file) {
     if (ends_with(file, ".xml") || ends_with(file, ".mrml")) {
         all = parse_slicer_presets(text, file);
     } else {
-        nlohmann::json j;
-        try {
-            j = nlohmann::json::parse(text);
-        } catch (const nlohmann::json::exception& e) {
-            throw InputError(file + ": not valid JSON (" + e.what() + ")");
-        }
+        const nlohmann::json j = parse_json_input(text, file);
         if (json_kind(j) != "paraview") throw InputError(file + ": neither a Slicer presets.xml nor a ParaView preset file");
-        all = parse_paraview_presets(text, file);
+        all = paraview_presets_from(j, file);
     }
     std::vector<ForeignPreset> out;
     for (const auto& s : all) out.push_back({s.name, !s.scalar_opacity.empty()});

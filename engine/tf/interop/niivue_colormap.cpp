@@ -5,17 +5,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include "engine/tf/interop/json_input.hpp"
 #include "engine/util/errors.hpp"
 
 namespace vistf {
 
-NiivueColormap parse_niivue_colormap(std::string_view text, const std::string& file) {
-    nlohmann::json j;
-    try {
-        j = nlohmann::json::parse(text);
-    } catch (const nlohmann::json::exception& e) {
-        throw InputError(file + ": not JSON (" + e.what() + ")");
-    }
+NiivueColormap parse_niivue_colormap(std::string_view text, const std::string& file) { return niivue_colormap_from(parse_json_input(text, file), file); }
+
+NiivueColormap niivue_colormap_from(const nlohmann::json& j, const std::string& file) {
     if (!j.is_object()) throw InputError(file + ": a niivue colormap is an object with R, G, B, A and I");
     NiivueColormap c;
     auto channel = [&](const char* key, std::vector<int>& out) {

@@ -9,6 +9,8 @@
 #include <string_view>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "engine/tf/interop/separable_tf.hpp"
 
 namespace vistf {
@@ -21,6 +23,8 @@ struct NiivueColormap {
 /// Throws InputError naming the file and the field: arrays of equal length (at least 2),
 /// integers in 0..255, I ascending from 0 to 255 (makeLut's rules).
 NiivueColormap parse_niivue_colormap(std::string_view text, const std::string& file);
+/// The same from the file's JSON, already parsed.
+NiivueColormap niivue_colormap_from(const nlohmann::json& j, const std::string& file);
 std::string write_niivue_colormap(const NiivueColormap& c);
 /// The colormap as functions over min..max: anchor I at min + I (max - min) / 255, linear
 /// between, as makeLut fills the table; opacities as they are (per niivue's sample, which

@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "engine/tf/interop/json_input.hpp"
 #include "engine/util/errors.hpp"
 
 namespace vistf {
@@ -24,12 +25,10 @@ std::vector<double> numbers(const nlohmann::json& o, const char* key, std::size_
 }  // namespace
 
 std::vector<SeparableTf> parse_paraview_presets(std::string_view text, const std::string& file) {
-    nlohmann::json j;
-    try {
-        j = nlohmann::json::parse(text);
-    } catch (const nlohmann::json::exception& e) {
-        throw InputError(file + ": not JSON (" + e.what() + ")");
-    }
+    return paraview_presets_from(parse_json_input(text, file), file);
+}
+
+std::vector<SeparableTf> paraview_presets_from(nlohmann::json j, const std::string& file) {
     if (j.is_object()) j = nlohmann::json::array({j});
     if (!j.is_array() || j.empty()) throw InputError(file + ": a ParaView preset file is an array of presets");
     std::vector<SeparableTf> out;

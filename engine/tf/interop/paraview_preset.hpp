@@ -7,6 +7,8 @@
 #include <string_view>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "engine/tf/interop/separable_tf.hpp"
 
 namespace vistf {
@@ -14,6 +16,8 @@ namespace vistf {
 /// Every preset in the file (an array, or one object), in file order; a colour map without
 /// "Points" has no scalar opacity. Throws InputError naming the file, the preset and the field.
 std::vector<SeparableTf> parse_paraview_presets(std::string_view text, const std::string& file);
+/// The same from the file's JSON, already parsed.
+std::vector<SeparableTf> paraview_presets_from(nlohmann::json j, const std::string& file);
 /// One preset (an array of one object): colour and scalar opacity; the gradient opacity is
 /// left out (ParaView's presets cannot hold it).
 std::string write_paraview_preset(const SeparableTf& s);

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "engine/tf/interop/json_input.hpp"
 #include "engine/util/errors.hpp"
 #include "engine/util/text.hpp"
 
@@ -18,11 +19,7 @@ constexpr const char* kSchema =
     "https://raw.githubusercontent.com/Slicer/Slicer/main/Modules/Loadable/VolumeRendering/Resources/Schema/"
     "volume-property-schema-v1.0.0.json#";
 
-std::string number(double v) {
-    char b[32];
-    std::snprintf(b, sizeof b, "%.15g", v);
-    return b;
-}
+std::string number(double v) { return text::format_g(v, 15); }
 
 std::string counted(const std::vector<double>& values) {
     std::string s = std::to_string(values.size());
@@ -119,13 +116,9 @@ std::string write_slicer_vp(const SeparableTf& s) {
            counted(flat(gradient_or_one(s))) + "\n" + counted(flat(s.color)) + "\n";
 }
 
-SeparableTf parse_slicer_vp_json(std::string_view text, const std::string& file) {
-    nlohmann::json j;
-    try {
-        j = nlohmann::json::parse(text);
-    } catch (const nlohmann::json::exception& e) {
-        throw InputError(file + ": not JSON (" + e.what() + ")");
-    }
+SeparableTf parse_slicer_vp_json(std::string_view text, const std::string& file) { return slicer_vp_json_from(parse_json_input(text, file), file); }
+
+SeparableTf slicer_vp_json_from(const nlohmann::json& j, const std::string& file) {
     auto field = [&](const nlohmann::json& o, const char* key, const std::string& where) -> const nlohmann::json& {
         if (!o.is_object() || !o.contains(key)) throw InputError(file + ": " + where + " has no \"" + key + "\"");
         return o[key];

@@ -7,6 +7,8 @@
 #include <string_view>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "engine/tf/interop/separable_tf.hpp"
 
 namespace vistf {
@@ -18,6 +20,8 @@ SeparableTf parse_slicer_vp(std::string_view text, const std::string& file);
 std::string write_slicer_vp(const SeparableTf& s);
 
 SeparableTf parse_slicer_vp_json(std::string_view text, const std::string& file);
+/// The same from the file's JSON, already parsed.
+SeparableTf slicer_vp_json_from(const nlohmann::json& j, const std::string& file);
 std::string write_slicer_vp_json(const SeparableTf& s);
 
 /// Every <VolumeProperty> of a presets.xml (or MRML scene), in file order.

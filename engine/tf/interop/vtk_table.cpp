@@ -2,14 +2,12 @@
 
 #include <cstdio>
 
+#include "engine/util/text.hpp"
+
 namespace vistf {
 
 namespace {
-std::string number(double v) {
-    char b[32];
-    std::snprintf(b, sizeof b, "%.9g", v);
-    return b;
-}
+std::string number(double v) { return text::format_g(v, 9); }
 // A Python string literal of `text`: quotes, backslashes and control bytes escaped.
 std::string python_string(const std::string& text) {
     std::string out = "\"";
