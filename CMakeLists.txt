@@ -40,6 +40,8 @@ find_package(ZLIB REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(GDCM REQUIRED)
+# MINC 2 volumes are HDF5 files (engine/io/minc_reader.cpp); Debian's libhdf5-dev.
+find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(OpenMP REQUIRED)  # Eigen's dense products (normalized cut) on all cores
 find_path(STB_INCLUDE_DIR stb_image_write.h PATH_SUFFIXES stb REQUIRED)
 find_library(STB_LIBRARY stb REQUIRED)  # Debian's libstb-dev ships the implementations
@@ -58,7 +60,7 @@ include(cmake/Shaders.cmake)
 add_library(vistf_engine STATIC)
 target_include_directories(vistf_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(vistf_engine PUBLIC Vulkan::Vulkan ZLIB::ZLIB nlohmann_json::nlohmann_json
-                      Eigen3::Eigen gdcmMSFF ${STB_LIBRARY} OpenMP::OpenMP_CXX)
+                      Eigen3::Eigen gdcmMSFF HDF5::HDF5 ${STB_LIBRARY} OpenMP::OpenMP_CXX)
 target_include_directories(vistf_engine SYSTEM PUBLIC ${STB_INCLUDE_DIR} ${SPECTRA_INCLUDE_DIR})
 # Vulkan-Hpp: dynamic dispatch is not needed (we link the loader); keep exceptions on so an
 # unexpected VkResult throws vk::SystemError naming the call.

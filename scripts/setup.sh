@@ -39,6 +39,14 @@ packages=(
   # The TF-interop tests: the real VTK renders vistf's exports, and Slicer's JSON schema
   # checks the .vp.json (tests/interop, tests/cli/test_cli_tf.cpp).
   python3-vtk9 python3-numpy python3-jsonschema
+  # MINC 2 volumes are HDF5 files (engine/io/minc2_reader.cpp).
+  libhdf5-dev
+  # nibabel, the reference reader of PAR/REC and MINC, and its test data: tests/unit/
+  # test_parrec_minc.cpp reads nibabel's files (h5py: nibabel's MINC 2, make_corpus.py's seeds).
+  python3-nibabel python3-h5py
+  # pydicom's test files are the DICOMDIR and RT dose tests' data (tests/unit/test_dicomdir.cpp,
+  # test_dicom.cpp, tests/cli/test_cli_dicomdir.cpp), and pydicom their reference reader.
+  python3-pydicom
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -46,6 +46,7 @@ vistf_test(unit_tests
   unit/test_tf_widgets.cpp
   unit/test_shared_data.cpp
   unit/test_dicom.cpp
+  unit/test_dicomdir.cpp
   unit/test_volume_math.cpp
   unit/test_ncut.cpp
   unit/test_ncut_solvers.cpp
@@ -64,7 +65,10 @@ vistf_test(unit_tests
   unit/test_view_frame.cpp
   unit/test_tf_interop.cpp
   unit/test_plot.cpp
+  unit/test_parrec_minc.cpp
 )
+# Its helpers' names would meet other files' in a unity batch.
+set_source_files_properties(unit/test_parrec_minc.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 add_dependencies(unit_tests render_params_reflection)
 target_compile_definitions(unit_tests PRIVATE VISTF_RENDER_PARAMS_REFLECTION="${render_params_reflect}")
 vistf_test(gpu_tests
@@ -90,7 +94,7 @@ target_precompile_headers(gpu_tests PRIVATE <vulkan/vulkan_raii.hpp>)
 # and pipeline tests in it, only on more data.
 gtest_discover_tests(gpu_tests TEST_PREFIX "discrete_memory." TEST_FILTER "-*AutoTfConvergesOnEveryRealVolume:*AutoTfPriorMovesVisibilityTowardsItsIntensity:*OnRealData:*GoldenImagesOfRealData"
                      PROPERTIES ENVIRONMENT "${VISTF_TEST_ENV};VISTF_MEMORY=discrete" DISCOVERY_TIMEOUT 60)
-vistf_test(cli_tests cli/test_stderr_progress.cpp ${CMAKE_SOURCE_DIR}/ui/cli/stderr_progress.cpp cli/test_cli.cpp cli/test_cli_readme.cpp cli/test_cli_outputs.cpp cli/test_cli_render.cpp cli/test_cli_ncut.cpp cli/test_cli_attention.cpp cli/test_cli_cluster.cpp cli/test_cli_rules.cpp cli/test_cli_no_data.cpp cli/test_cli_tf.cpp)
+vistf_test(cli_tests cli/test_stderr_progress.cpp ${CMAKE_SOURCE_DIR}/ui/cli/stderr_progress.cpp cli/test_cli.cpp cli/test_cli_readme.cpp cli/test_cli_outputs.cpp cli/test_cli_render.cpp cli/test_cli_ncut.cpp cli/test_cli_attention.cpp cli/test_cli_cluster.cpp cli/test_cli_rules.cpp cli/test_cli_no_data.cpp cli/test_cli_tf.cpp cli/test_cli_parrec_minc.cpp cli/test_cli_dicomdir.cpp)
 add_dependencies(cli_tests vistf)
 
 # The viewer: its window-free logic, and scripts run under Xvfb (tests/viewer/test_viewer_scripts.cpp).
@@ -138,7 +142,11 @@ if(VISTF_BUILD_FUZZERS)
     set(exts_slicer_vp .vp)
     set(exts_tf_xml .xml)
     set(exts_tf_json .json)
-    foreach(format nifti mgh nrrd metaimage vti slc dicom map gaze aoi session rules slicer_vp tf_xml tf_json)
+    set(exts_parrec .PAR .par)
+    set(exts_minc1 .mnc)
+    set(exts_minc2 .mnc)
+    set(exts_dicomdir .dcmdir DICOMDIR)
+    foreach(format nifti mgh nrrd metaimage vti slc dicom map gaze aoi session rules slicer_vp tf_xml tf_json parrec minc1 minc2 dicomdir)
       add_test(NAME fuzz_${format}
                COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzzer.sh ${CMAKE_BINARY_DIR}/fuzz/fuzz_${format}
                        ${VISTF_FUZZ_SECONDS} ${seeds} ${exts_${format}})

@@ -8,23 +8,20 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <sstream>
 #include <string>
 
-#include <cerrno>
-#include <csignal>
 #include <cstdio>
 #include <cstring>
-#include <sys/mman.h>
-#include <sys/resource.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <gdcmDataSet.h>
+#include <gdcmAttribute.h>
 #include <gdcmImageReader.h>
+#include <gdcmWriter.h>
 #include <gdcmScanner.h>
 #include <gdcmTag.h>
-#include <gdcmTrace.h>
 
+#include "engine/io/gdcm_child.hpp"
 #include "engine/io/payload.hpp"
 #include "engine/io/readers.hpp"
 #include "engine/util/errors.hpp"
@@ -41,6 +38,45 @@ const gdcm::Tag kModality(0x0008, 0x0060);
 const gdcm::Tag kImageOrientation(0x0020, 0x0037);
 // The order of the slices that share a position (a 4-D series: time points, phases).
 const gdcm::Tag kTemporalPosition(0x0020, 0x0100), kAcquisitionNumber(0x0020, 0x0012), kInstanceNumber(0x0020, 0x0013);
+// RT dose: a multi-frame grid whose frames lie at the Grid Frame Offset Vector's positions.
+const gdcm::Tag kSopClass(0x0008, 0x0016), kNumberOfFrames(0x0028, 0x0008), kGridFrameOffsets(0x3004, 0x000c);
+constexpr const char* kRtDoseStorage = "1.2.840.10008.5.1.4.1.1.481.2";
+
+// GDCM's spacing of an RT dose (ImageHelper::GetSpacingValue, its Grid Frame Offset Vector
+// branch) reads Number of Frames unconditionally: in a single-frame dose, which need not have
+// it, gdcm::Attribute::SetFromDataElement is handed the empty element GetDataElement returns
+// for a missing tag and its assertion aborts. Such a file is read from a copy in memory with
+// Number of Frames = 1 added; the file itself is what the 1-frame dose says it is.
+void open_image(gdcm::ImageReader& reader, const std::string& file, bool add_number_of_frames, std::stringstream& copy) {
+    if (!add_number_of_frames) {
+        reader.SetFileName(file.c_str());
+        return;
+    }
+    gdcm::Reader raw;
+    raw.SetFileName(file.c_str());
+    if (!raw.Read()) throw InputError(file + ": GDCM cannot read this file as DICOM");
+    const gdcm::Attribute<0x0028, 0x0008> one{1};
+    raw.GetFile().GetDataSet().Replace(one.GetAsDataElement());
+    gdcm::Writer writer;
+    writer.SetStream(copy);
+    writer.SetFile(raw.GetFile());
+    writer.CheckFileMetaInformationOff();  // a copy, not a new file: its header stays as it was
+    if (!writer.Write()) throw InputError(file + ": GDCM cannot re-encode this single-frame RT dose");
+    reader.SetStream(copy);
+}
+
+// The frame positions of an RT dose along the slice normal (mm, relative to the first frame's
+// Image Position): the Grid Frame Offset Vector, one value per frame. Empty when absent.
+std::vector<double> grid_frame_offsets(const char* value, const std::string& file) {
+    std::vector<double> offsets;
+    if (!value) return offsets;
+    for (const auto& item : text::split(std::string_view(value), "\\")) {
+        const auto v = text::parse_double(text::trim(item));
+        if (!v || !std::isfinite(*v)) throw InputError(file + ": Grid Frame Offset Vector (3004,000C) holds \"" + std::string(item) + "\", not a number");
+        offsets.push_back(*v);
+    }
+    return offsets;
+}
 
 // GDCM reads a file whose uncompressed Pixel Data ends early ("Incomplete Pixel Data") and
 // fills the rest with zeros. The (7FE0,0010) element whose length field holds `length` (the
@@ -117,37 +153,52 @@ std::optional<ScalarType> gdcm_type(const gdcm::PixelFormat& pf) {
     }
 }
 
+// GDCM swaps a big-endian OW Pixel Data's 16-bit words to native order when it reads them,
+// whatever the sample size: a 32-bit sample then arrives with its two halves exchanged
+// (pydicom's rtdose_expb.dcm read 23 ... 4292 Gy instead of 0.795 ... 1.254). Puts each
+// sample's words back in order.
+void reorder_words_of_big_endian_samples(Bytes& pixels, std::size_t sample_bytes) {
+    const std::size_t words = sample_bytes / 2;
+    for (std::size_t at = 0; at + sample_bytes <= pixels.size(); at += sample_bytes)
+        for (std::size_t a = 0, b = words - 1; a < b; ++a, --b)
+            std::swap_ranges(pixels.begin() + static_cast<std::ptrdiff_t>(at + 2 * a), pixels.begin() + static_cast<std::ptrdiff_t>(at + 2 * a + 2),
+                             pixels.begin() + static_cast<std::ptrdiff_t>(at + 2 * b));
+}
+
+// The z spacing of a multi-frame RT dose from its frame offsets (the median step, with a note
+// when steps vary). `reversed`: the offsets decrease, so the frames run against the slice
+// normal and are read in reverse order.
+double dose_frame_spacing(const std::vector<double>& offsets, std::int64_t frames, const std::string& file, std::vector<std::string>& notes,
+                          bool& reversed) {
+    if (static_cast<std::int64_t>(offsets.size()) != frames)
+        throw InputError(file + ": Grid Frame Offset Vector (3004,000C) lists " + std::to_string(offsets.size()) + " offsets for " +
+                         std::to_string(frames) + " frames");
+    std::vector<double> steps;
+    for (std::size_t k = 1; k < offsets.size(); ++k) steps.push_back(offsets[k] - offsets[k - 1]);
+    const bool up = std::all_of(steps.begin(), steps.end(), [](double d) { return d > 0; });
+    reversed = std::all_of(steps.begin(), steps.end(), [](double d) { return d < 0; });
+    if (!up && !reversed)
+        throw InputError(file + ": Grid Frame Offset Vector (3004,000C) neither increases nor decreases throughout; the dose frames are not one grid");
+    for (double& d : steps) d = std::fabs(d);
+    std::vector<double> sorted = steps;
+    std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
+    const double median = sorted[sorted.size() / 2];
+    for (double d : steps)
+        if (std::fabs(d - median) > 1e-3 * std::max(1.0, median)) {
+            notes.push_back(file + ": RT dose frame spacing varies (" + std::to_string(d) + " vs " + std::to_string(median) + " mm); using the median");
+            break;
+        }
+    return median;
+}
+
 }  // namespace
 
 // Everything GDCM does happens here; read_dicom runs it in a child process.
-static Volume read_dicom_in_process(const std::filesystem::path& folder_or_file, const Progress& progress, std::int64_t frame);
+static Volume read_dicom_in_process(const std::string& name, const std::vector<std::string>& files, const Progress& progress, std::int64_t frame);
 
 namespace {
 
 // The child hands the volume back through a memfd: header, warnings, then voxels.
-void write_all(int fd, const void* p, std::size_t n) {
-    const auto* b = static_cast<const char*>(p);
-    while (n > 0) {
-        const ssize_t w = ::write(fd, b, n);
-        if (w < 0 && errno == EINTR) continue;
-        if (w <= 0) ::_exit(1);
-        b += w;
-        n -= static_cast<std::size_t>(w);
-    }
-}
-
-bool read_all(int fd, void* p, std::size_t n) {
-    auto* b = static_cast<char*>(p);
-    while (n > 0) {
-        const ssize_t r = ::read(fd, b, n);
-        if (r < 0 && errno == EINTR) continue;
-        if (r <= 0) return false;
-        b += r;
-        n -= static_cast<std::size_t>(r);
-    }
-    return true;
-}
-
 struct WireHeader {
     std::uint64_t dims[3];
     double spacing[3];
@@ -160,130 +211,26 @@ struct WireHeader {
     char modality[16];    // NUL-terminated
 };
 
-// The memory a series may take while it is decoded: room for the slices and the assembled
-// volume of even a strongly compressed series, never more than twice the volume limit. A
-// lying length field in a 100-byte file made GDCM allocate and touch 4 GiB (a libFuzzer
-// find); under this limit the allocation fails and the file is reported instead.
-std::uint64_t decode_budget(const std::filesystem::path& folder_or_file) {
-    std::uint64_t input = 0;
-    std::error_code ec;
-    if (std::filesystem::is_directory(folder_or_file, ec)) {
-        for (const auto& e : std::filesystem::directory_iterator(folder_or_file, ec))
-            if (e.is_regular_file(ec)) input += e.file_size(ec);
-    } else {
-        input = std::filesystem::file_size(folder_or_file, ec);
+void send_volume(int fd, const Volume& v) {
+    WireHeader h{{v.dims[0], v.dims[1], v.dims[2]}, {v.spacing[0], v.spacing[1], v.spacing[2]},
+                 static_cast<std::uint32_t>(v.type), static_cast<std::uint32_t>(v.warnings.size()), v.data.size(), v.frames, {}, 0, {}};
+    if (v.patient_axes) {
+        h.has_axes = 1;
+        for (int k = 0; k < 9; ++k) h.axes[k] = (*v.patient_axes)[static_cast<std::size_t>(k / 3)][static_cast<std::size_t>(k % 3)];
     }
-    const std::uint64_t cap = 2 * static_cast<std::uint64_t>(max_volume_bytes());
-    return std::min<std::uint64_t>(cap, 64 * input + (256ull << 20));
+    std::snprintf(h.modality, sizeof h.modality, "%s", v.modality.c_str());
+    write_all(fd, &h, sizeof h);
+    for (const auto& w : v.warnings) {
+        const std::uint32_t n = static_cast<std::uint32_t>(w.size());
+        write_all(fd, &n, sizeof n);
+        write_all(fd, w.data(), n);
+    }
+    write_all(fd, v.data.data(), v.data.size());
 }
 
-// Limits the child's private memory to what it uses now plus `budget` (RLIMIT_DATA counts
-// malloc's mmaps on Linux >= 4.7). Relative to the current size, so that a sanitizer's
-// reserved shadow memory does not count against it.
-void limit_memory(std::uint64_t budget) {
-    std::uint64_t data_kb = 0;
-    if (FILE* f = std::fopen("/proc/self/status", "r")) {
-        char line[256];
-        while (std::fgets(line, sizeof line, f))
-            if (std::strncmp(line, "VmData:", 7) == 0) data_kb = std::strtoull(line + 7, nullptr, 10);
-        std::fclose(f);
-    }
-    const rlimit lim{static_cast<rlim_t>(data_kb * 1024 + budget), static_cast<rlim_t>(data_kb * 1024 + budget)};
-    ::setrlimit(RLIMIT_DATA, &lim);
-}
-
-[[noreturn]] void child_main(const std::filesystem::path& path, std::int64_t frame, int data_fd, int error_fd, const Progress& progress, std::uint64_t budget) {
-    // Die by the signal if GDCM aborts or faults: handlers inherited from the host (a crash
-    // reporter, a sanitizer, libFuzzer) must not treat the child's crash as their own.
-    for (int sig : {SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL}) std::signal(sig, SIG_DFL);
-    gdcm::Trace::WarningOff();  // vistf reports what matters as one message
-    gdcm::Trace::DebugOff();
-    limit_memory(budget);
-    int code = 1;
-    std::string message;
-    try {
-        const Volume v = read_dicom_in_process(path, progress, frame);
-        WireHeader h{{v.dims[0], v.dims[1], v.dims[2]}, {v.spacing[0], v.spacing[1], v.spacing[2]},
-                     static_cast<std::uint32_t>(v.type), static_cast<std::uint32_t>(v.warnings.size()), v.data.size(), v.frames, {}, 0, {}};
-        if (v.patient_axes) {
-            h.has_axes = 1;
-            for (int k = 0; k < 9; ++k) h.axes[k] = (*v.patient_axes)[static_cast<std::size_t>(k / 3)][static_cast<std::size_t>(k % 3)];
-        }
-        std::snprintf(h.modality, sizeof h.modality, "%s", v.modality.c_str());
-        write_all(data_fd, &h, sizeof h);
-        for (const auto& w : v.warnings) {
-            const std::uint32_t n = static_cast<std::uint32_t>(w.size());
-            write_all(data_fd, &n, sizeof n);
-            write_all(data_fd, w.data(), n);
-        }
-        write_all(data_fd, v.data.data(), v.data.size());
-        ::_exit(0);
-    } catch (const InputError& e) {
-        code = 3;
-        message = e.what();
-    } catch (const std::bad_alloc&) {
-        code = 3;
-        message = path.string() + ": decoding needs more than " + format_bytes(static_cast<double>(budget)) +
-                  " of memory; a length field in a file is probably wrong";
-    } catch (const std::exception& e) {
-        message = path.string() + ": " + e.what();
-    }
-    write_all(error_fd, message.data(), message.size());
-    ::_exit(code);
-}
-
-}  // namespace
-
-Volume read_dicom(const std::filesystem::path& folder_or_file, const Progress& progress, std::int64_t frame,
-                  const std::function<void(std::string_view)>& decoder_log) {
-    // Debian's GDCM asserts (and so aborts the process) on some malformed files. Reading in
-    // a child process turns such a crash into an InputError that names the folder.
-    const std::string name = folder_or_file.string();
-    const int data_fd = ::memfd_create("vistf-dicom", MFD_CLOEXEC);
-    const int log_fd = ::memfd_create("vistf-dicom-stderr", MFD_CLOEXEC);  // the child's stderr
-    int error_pipe[2];
-    if (data_fd < 0 || log_fd < 0 || ::pipe(error_pipe) != 0) throw InputError(name + ": cannot create a pipe (" + std::strerror(errno) + ")");
-    struct FdCloser {
-        int fd;
-        ~FdCloser() { ::close(fd); }
-    } close_data{data_fd}, close_log{log_fd};
-    const std::uint64_t budget = decode_budget(folder_or_file);
-    std::fflush(nullptr);
-    const pid_t pid = ::fork();
-    if (pid < 0) throw InputError(name + ": cannot fork (" + std::strerror(errno) + ")");
-    if (pid == 0) {
-        ::close(error_pipe[0]);
-        ::dup2(log_fd, STDERR_FILENO);  // GDCM's own text: shown by the caller's choice, not on the terminal
-        child_main(folder_or_file, frame, data_fd, error_pipe[1], progress, budget);  // reports through its copy of progress
-    }
-    ::close(error_pipe[1]);
-    std::string message;
-    char buf[4096];
-    for (ssize_t r; (r = ::read(error_pipe[0], buf, sizeof buf)) != 0;) {
-        if (r < 0 && errno == EINTR) continue;
-        if (r < 0) break;
-        message.append(buf, static_cast<std::size_t>(r));
-    }
-    ::close(error_pipe[0]);
-    int status = 0;
-    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {}
-    if (decoder_log) {
-        std::string text;
-        ::lseek(log_fd, 0, SEEK_SET);
-        for (ssize_t r; (r = ::read(log_fd, buf, sizeof buf)) > 0;) text.append(buf, static_cast<std::size_t>(r));
-        if (!text.empty()) decoder_log(text);
-    }
-    progress.throw_if_cancelled("reading DICOM " + name);  // an interrupt reaches the child too
-    if (WIFSIGNALED(status))
-        throw InputError(name + ": the DICOM decoder (GDCM) crashed with signal " + std::to_string(WTERMSIG(status)) +
-                         " (" + strsignal(WTERMSIG(status)) + "); a file in it is malformed");
-    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-        if (WIFEXITED(status) && WEXITSTATUS(status) == 3) throw InputError(message);
-        throw InputError(message.empty() ? name + ": reading the DICOM series failed" : message);
-    }
+Volume receive_volume(int fd, const std::string& name, std::int64_t frame) {
     WireHeader h{};
-    ::lseek(data_fd, 0, SEEK_SET);
-    if (!read_all(data_fd, &h, sizeof h)) throw InputError(name + ": reading the DICOM series failed (no result)");
+    if (!read_all(fd, &h, sizeof h)) throw InputError(name + ": reading the DICOM series failed (no result)");
     std::vector<std::string> unused;
     check_frame(frame, h.frames, name, unused);  // the child read nothing when it is out of range
     Volume v;
@@ -306,18 +253,18 @@ Volume read_dicom(const std::filesystem::path& folder_or_file, const Progress& p
     for (std::uint32_t i = 0; i < h.warnings; ++i) {
         std::uint32_t n = 0;
         std::string w;
-        if (!read_all(data_fd, &n, sizeof n)) break;
+        if (!read_all(fd, &n, sizeof n)) break;
         w.resize(n);
-        if (!read_all(data_fd, w.data(), n)) break;
+        if (!read_all(fd, w.data(), n)) break;
         v.warnings.push_back(std::move(w));
     }
     v.data.resize(h.bytes);
-    if (!read_all(data_fd, v.data.data(), h.bytes)) throw InputError(name + ": reading the DICOM series failed (short result)");
+    if (!read_all(fd, v.data.data(), h.bytes)) throw InputError(name + ": reading the DICOM series failed (short result)");
     return v;
 }
 
-Volume read_dicom_in_process(const std::filesystem::path& folder_or_file, const Progress& progress, std::int64_t frame) {
-    const std::string name = folder_or_file.string();
+// The files of a folder (not those whose names start with a dot), sorted, or the one file.
+std::vector<std::string> files_of(const std::filesystem::path& folder_or_file) {
     std::vector<std::string> files;
     std::error_code ec;
     if (std::filesystem::is_directory(folder_or_file, ec)) {
@@ -325,15 +272,35 @@ Volume read_dicom_in_process(const std::filesystem::path& folder_or_file, const 
             if (e.is_regular_file() && e.path().filename().string()[0] != '.') files.push_back(e.path().string());
         std::sort(files.begin(), files.end());
     } else if (std::filesystem::is_regular_file(folder_or_file, ec)) {
-        files.push_back(name);
+        files.push_back(folder_or_file.string());
     }
+    return files;
+}
+
+}  // namespace
+
+Volume read_dicom_files(const std::string& name, const std::vector<std::string>& files, const Progress& progress, std::int64_t frame,
+                        const std::function<void(std::string_view)>& decoder_log) {
     if (files.empty()) throw InputError(name + ": no files to read as DICOM");
+    Volume v;
+    run_in_gdcm_child(
+        name, decode_budget(files), progress, decoder_log, [&](int fd) { send_volume(fd, read_dicom_in_process(name, files, progress, frame)); },
+        [&](int fd) { v = receive_volume(fd, name, frame); });
+    return v;
+}
+
+Volume read_dicom(const std::filesystem::path& folder_or_file, const Progress& progress, std::int64_t frame,
+                  const std::function<void(std::string_view)>& decoder_log) {
+    return read_dicom_files(folder_or_file.string(), files_of(folder_or_file), progress, frame, decoder_log);
+}
+
+Volume read_dicom_in_process(const std::string& name, const std::vector<std::string>& files, const Progress& progress, std::int64_t frame) {
 
     gdcm::Scanner scanner;
     scanner.AddTag(kSeriesUid);
     scanner.AddTag(kModality);
     scanner.AddTag(kImageOrientation);
-    for (const gdcm::Tag& t : {kTemporalPosition, kAcquisitionNumber, kInstanceNumber}) scanner.AddTag(t);
+    for (const gdcm::Tag& t : {kTemporalPosition, kAcquisitionNumber, kInstanceNumber, kSopClass, kNumberOfFrames, kGridFrameOffsets}) scanner.AddTag(t);
     if (!scanner.Scan(files)) throw InputError(name + ": GDCM could not scan the folder");
     std::vector<std::string> dicom;
     for (const auto& f : files)
@@ -370,11 +337,18 @@ Volume read_dicom_in_process(const std::filesystem::path& folder_or_file, const 
     std::int64_t frames_per_file = 1;
     std::size_t slice_bytes = 0;
     std::string colour_note;  // the conversion of a colour series, as a warning
+    std::vector<std::string> dose_notes;
+    bool reversed_frames = false;  // an RT dose whose frame offsets decrease
     const std::string stage = "reading DICOM " + name;
     for (std::size_t i = 0; i < dicom.size(); ++i) {
         const std::string& file = dicom[i];
+        const char* sop_class = scanner.GetValue(file.c_str(), kSopClass);
+        const char* number_of_frames = scanner.GetValue(file.c_str(), kNumberOfFrames);
+        const bool rt_dose = sop_class && text::trim(sop_class) == kRtDoseStorage;
+        const bool single_frame_dose = rt_dose && (!number_of_frames || text::trim(number_of_frames).empty());
         gdcm::ImageReader reader;
-        reader.SetFileName(file.c_str());
+        std::stringstream copy;  // outlives the reader
+        open_image(reader, file, single_frame_dose, copy);
         if (!reader.Read()) throw InputError(file + ": GDCM cannot read this file as an image");
         const gdcm::Image& img = reader.GetImage();
         const gdcm::DataElement& pixel_data = reader.GetFile().GetDataSet().GetDataElement(gdcm::Tag(0x7fe0, 0x0010));
@@ -400,6 +374,15 @@ Volume read_dicom_in_process(const std::filesystem::path& folder_or_file, const 
             vh.dims = {cols, rows, frames * static_cast<std::int64_t>(dicom.size())};
             frames_per_file = frames;
             vh.spacing = {img.GetSpacing(0), img.GetSpacing(1), frames > 1 ? img.GetSpacing(2) : 1.0};
+            if (rt_dose) {
+                // GDCM takes the first two offsets' difference; all of them must agree.
+                const auto offsets = grid_frame_offsets(scanner.GetValue(file.c_str(), kGridFrameOffsets), file);
+                if (frames > 1)
+                    vh.spacing[2] = dose_frame_spacing(offsets, frames, file, dose_notes, reversed_frames);
+                else if (offsets.size() > 1)
+                    dose_notes.push_back(file + ": its Grid Frame Offset Vector lists " + std::to_string(offsets.size()) +
+                                         " frame positions, but it holds one frame (no Number of Frames): read as one plane");
+            }
             slice_bytes = static_cast<std::size_t>(cols * rows * frames) * scalar_size(vh.type);
             checked_payload_bytes(vh, name);  // before decoding everything
         } else if (*type != vh.type || cols != vh.dims[0] || rows != vh.dims[1] || frames != frames_per_file) {
@@ -412,6 +395,16 @@ Volume read_dicom_in_process(const std::filesystem::path& folder_or_file, const 
         if (samples == 1) {
             if (img.GetBufferLength() != slice_bytes) throw InputError(file + ": pixel data length does not match its dimensions");
             if (!img.GetBuffer(reinterpret_cast<char*>(d.pixels.data()))) throw InputError(file + ": cannot decode pixel data");
+            if (reader.GetFile().GetHeader().GetDataSetTransferSyntax() == gdcm::TransferSyntax::ExplicitVRBigEndian &&
+                pixel_data.GetVR() == gdcm::VR::OW && scalar_size(*type) > 2)
+                reorder_words_of_big_endian_samples(d.pixels, scalar_size(*type));
+            if (reversed_frames) {
+                const std::size_t frame_bytes = slice_bytes / static_cast<std::size_t>(frames);
+                for (std::int64_t a = 0, b = frames - 1; a < b; ++a, --b)
+                    std::swap_ranges(d.pixels.begin() + static_cast<std::ptrdiff_t>(a) * static_cast<std::ptrdiff_t>(frame_bytes),
+                                     d.pixels.begin() + static_cast<std::ptrdiff_t>(a + 1) * static_cast<std::ptrdiff_t>(frame_bytes),
+                                     d.pixels.begin() + static_cast<std::ptrdiff_t>(b) * static_cast<std::ptrdiff_t>(frame_bytes));
+            }
         } else {
             if (img.GetBufferLength() > 3 * slice_bytes) throw InputError(file + ": pixel data length does not match its dimensions");
             Bytes colour(img.GetBufferLength());
@@ -470,6 +463,7 @@ Volume read_dicom_in_process(const std::filesystem::path& folder_or_file, const 
         vh.dims[2] = static_cast<std::int64_t>(slices.size()) * frames_per_file;
     }
     if (!colour_note.empty()) warnings.push_back(colour_note);
+    warnings.insert(warnings.end(), dose_notes.begin(), dose_notes.end());
     Bytes payload;
     payload.reserve(slice_bytes * slices.size());
     std::vector<std::pair<double, double>> rescale;  // per slice (slope, intercept)

@@ -40,13 +40,32 @@ Volume read_slc(ByteView file, const std::string& name);
 /// FreeSurfer .mgh, or .mgz (gzip'd); the first frame of a multi-frame file.
 Volume read_mgh(ByteView file, const std::string& name, const Progress& progress = Progress::none(), std::int64_t frame = 0);
 Volume read_raw(ByteView file, const std::string& name, const RawLayout& layout);
+/// Philips PAR/REC (versions 4, 4.1, 4.2): `file` is the PAR header; `load` fetches the REC
+/// beside it (NAME.REC, else NAME.rec). Values as nibabel's default ("dv": rescale slope and
+/// intercept per image); orientation from the angulation and slice orientation, as nibabel.
+/// `frame`: of several dynamics, echoes or image types, the volume (in PAR line order).
+Volume read_parrec(ByteView file, const std::string& name, const DataFileLoader& load, const Progress& progress = Progress::none(),
+                   std::int64_t frame = 0);
+/// MINC 1 (netCDF classic): image-min / image-max scaling, direction cosines as nibabel.
+/// `frame`: of a file with leading non-spatial dimensions (time), the volume.
+Volume read_minc1(ByteView file, const std::string& name, std::int64_t frame = 0);
+/// MINC 2 (HDF5, read from the bytes in memory by libhdf5 in a forked child: HDF5 is not
+/// safe on malformed files); otherwise as read_minc1.
+Volume read_minc2(ByteView file, const std::string& name, std::int64_t frame = 0);
 /// A DICOM series: every file of `folder` (or one file) via GDCM, one series only, slices
 /// sorted by image position along the slice normal, rescale slope/intercept applied.
 /// `frame`: of a series whose positions each hold several slices (a 4-D series), the volume.
 /// GDCM decodes in a child process; what it writes to stderr (its errors, assertions) is
 /// captured and handed to `decoder_log` when given, else dropped.
+/// An RT dose is a multi-frame grid: Dose Grid Scaling applies (values in Dose Units, Gy or
+/// relative) and the Grid Frame Offset Vector gives the frames' spacing (its median step,
+/// frames reversed when it decreases); a single-frame dose is one plane.
 Volume read_dicom(const std::filesystem::path& folder_or_file, const Progress& progress = Progress::none(), std::int64_t frame = 0,
                   const std::function<void(std::string_view)>& decoder_log = {});
+/// As read_dicom, of the given files (a series a DICOMDIR lists); `name` names it in messages
+/// and becomes the volume's source.
+Volume read_dicom_files(const std::string& name, const std::vector<std::string>& files, const Progress& progress = Progress::none(),
+                        std::int64_t frame = 0, const std::function<void(std::string_view)>& decoder_log = {});
 
 /// Expands a detached-file pattern like "slice.%03d" for index i (NRRD / MetaImage).
 std::string expand_file_pattern(const std::string& pattern, long long i, const std::string& name);

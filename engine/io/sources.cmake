@@ -17,7 +17,14 @@ set(VISTF_IO_SOURCES
   engine/io/vti_reader.cpp
   engine/io/slc_reader.cpp
   engine/io/mgh_reader.cpp
+  engine/io/parrec_reader.cpp
+  engine/io/minc_reader.cpp
+  engine/io/minc1_reader.cpp
+  engine/io/minc2_reader.cpp
+  engine/io/child_process.cpp
+  engine/io/gdcm_child.cpp
   engine/io/dicom_reader.cpp
+  engine/io/dicomdir.cpp
   engine/io/volume_reader.cpp
   engine/io/map_io.cpp
   engine/io/eyelink_asc.cpp

@@ -1,7 +1,7 @@
 #pragma once
 // Reads a volume from any supported format, chosen by the file's first bytes (magic numbers,
 // header sizes; inside gzip too), or by its extension where they announce none. A folder is
-// read as a DICOM series.
+// read as a DICOM series; a DICOMDIR (or a folder holding one) as the series it lists.
 #include <filesystem>
 #include <functional>
 #include <optional>
@@ -20,6 +20,9 @@ struct ReadOptions {
     const Progress* progress = nullptr;
     /// Of a 4-D file (NIfTI, MGH), the volume to read (`--frame`); other formats hold one.
     std::int64_t frame = 0;
+    /// Of a DICOMDIR (`--series`), the series to read: "N" (1-based, as `vistf info` lists them)
+    /// or its Series Instance UID; "" reads its only series. Other inputs take none.
+    std::string series;
     /// Receives what the DICOM decoder (GDCM) wrote to stderr; unset: it is dropped.
     std::function<void(std::string_view)> decoder_log;
 };

@@ -4,6 +4,9 @@
 good/: one tiny volume, value(x, y, z) = x + 10*y + 100*z on a 4 x 3 x 2 grid with spacing
        (0.5, 0.75, 2.0), in every format variant the readers support. tests/unit check that
        each decodes to exactly that; the fuzzers use them as seeds.
+       Exceptions, as their docstrings say: good/dicomdir (a disc of two series, the second the
+       fixture + 1000) and good/rtdose_1frame.dcm (one plane).
+dicomdir/: the DICOMDIR fuzzer's seeds (dicomdirs()).
 bad/:  broken files, one problem each; tests check the error message and exit code 3.
        EXPECTED maps each file to a fragment its error message must contain.
 nodata/: the good volume as float with voxels that hold no data: NaN at NODATA_NAN, +inf and
@@ -208,13 +211,16 @@ def dicom_element(group, elem, vr, value):
     return head + struct.pack("<H", len(value)) + value
 
 
-def dicom_slice(z, values, t=None, jpeg_stream=None):
+def dicom_slice(z, values, t=None, jpeg_stream=None, series=2):
     """One explicit-VR little-endian CT slice of the fixture (4 x 3 pixels, i16), written by hand;
     with `t`, of time point t (TemporalPositionIdentifier t + 1) of a 4-D series. With
-    `jpeg_stream`, the pixel data is that one JPEG Lossless fragment instead (encapsulated)."""
+    `jpeg_stream`, the pixel data is that one JPEG Lossless fragment instead (encapsulated). `series`:
+    the last component of its Series Instance UID (another series than the fixture's when not 2)."""
     uid = "1.2.826.0.1.3680043.2.1125.77"
     sop_class = "1.2.840.10008.5.1.4.1.1.2"
     sop = f"{uid}.3.{z + 1}" if t is None else f"{uid}.4.{t + 1}.{z + 1}"
+    if series != 2:
+        sop = f"{uid}.6.{series}.{z + 1}"
     temporal = b"" if t is None else dicom_element(0x20, 0x100, "IS", str(t + 1))
     meta = (dicom_element(2, 1, "OB", b"\0\1") + dicom_element(2, 2, "UI", sop_class) + dicom_element(2, 3, "UI", sop) +
             dicom_element(2, 0x10, "UI", "1.2.840.10008.1.2.1" if jpeg_stream is None else "1.2.840.10008.1.2.4.70"))
@@ -223,7 +229,7 @@ def dicom_slice(z, values, t=None, jpeg_stream=None):
     instance = z + 1 if t is None else z + 1 + 10 * (1 - t)
     data = b"".join([
         dicom_element(8, 0x16, "UI", sop_class), dicom_element(8, 0x18, "UI", sop), dicom_element(8, 0x60, "CS", "CT"),
-        dicom_element(0x18, 0x50, "DS", "2"), dicom_element(0x20, 0xD, "UI", uid + ".1"), dicom_element(0x20, 0xE, "UI", uid + ".2"),
+        dicom_element(0x18, 0x50, "DS", "2"), dicom_element(0x20, 0xD, "UI", uid + ".1"), dicom_element(0x20, 0xE, "UI", f"{uid}.{series}"),
         dicom_element(0x20, 0x13, "IS", str(instance)), dicom_element(0x20, 0x32, "DS", f"0\\0\\{2 * z}"),
         dicom_element(0x20, 0x37, "DS", "1\\0\\0\\0\\1\\0"), temporal, dicom_element(0x28, 2, "US", us(1)),
         dicom_element(0x28, 4, "CS", "MONOCHROME2"), dicom_element(0x28, 0x10, "US", us(DIMS[1])),
@@ -240,6 +246,152 @@ def encapsulated_pixel_data(fragment):
     fragment += b"\0" * (len(fragment) % 2)
     return (struct.pack("<HH", 0x7FE0, 0x10) + b"OB\0\0" + struct.pack("<I", 0xFFFFFFFF) + item(b"") + item(fragment) +
             struct.pack("<HHI", 0xFFFE, 0xE0DD, 0))
+
+
+def rtdose(planes, offsets, frames_tag=True):
+    """An RT dose of the fixture's 4 x 3 pixels, explicit VR little endian: `planes` (lists of the
+    dose in units of 0.5 Gy, stored as u32 with Dose Grid Scaling 0.5) at Grid Frame Offset Vector
+    `offsets` (mm); Number of Frames only with `frames_tag` (a single-frame dose need not have it)."""
+    uid = "1.2.826.0.1.3680043.2.1125.77.8"
+    sop_class = "1.2.840.10008.5.1.4.1.1.481.2"
+    meta = (dicom_element(2, 1, "OB", b"\0\1") + dicom_element(2, 2, "UI", sop_class) + dicom_element(2, 3, "UI", uid + ".3") +
+            dicom_element(2, 0x10, "UI", "1.2.840.10008.1.2.1"))
+    us = lambda v: struct.pack("<H", v)
+    frames = [dicom_element(0x28, 8, "IS", str(len(planes))), dicom_element(0x28, 9, "AT", struct.pack("<HH", 0x3004, 0xC))] if frames_tag else []
+    data = b"".join([
+        dicom_element(8, 0x16, "UI", sop_class), dicom_element(8, 0x18, "UI", uid + ".3"), dicom_element(8, 0x60, "CS", "RTDOSE"),
+        dicom_element(0x20, 0xD, "UI", uid + ".1"), dicom_element(0x20, 0xE, "UI", uid + ".2"),
+        dicom_element(0x20, 0x32, "DS", "0\\0\\0"), dicom_element(0x20, 0x37, "DS", "1\\0\\0\\0\\1\\0"),
+        dicom_element(0x28, 2, "US", us(1)), dicom_element(0x28, 4, "CS", "MONOCHROME2")] + frames + [
+        dicom_element(0x28, 0x10, "US", us(DIMS[1])), dicom_element(0x28, 0x11, "US", us(DIMS[0])),
+        dicom_element(0x28, 0x30, "DS", "0.75\\0.5"), dicom_element(0x28, 0x100, "US", us(32)), dicom_element(0x28, 0x101, "US", us(32)),
+        dicom_element(0x28, 0x102, "US", us(31)), dicom_element(0x28, 0x103, "US", us(0)),
+        dicom_element(0x3004, 2, "CS", "GY"), dicom_element(0x3004, 4, "CS", "PHYSICAL"), dicom_element(0x3004, 0xA, "CS", "PLAN"),
+        dicom_element(0x3004, 0xC, "DS", "\\".join(str(o) for o in offsets)), dicom_element(0x3004, 0xE, "DS", "0.5"),
+        dicom_element(0x7FE0, 0x10, "OW", pack("I", [v for plane in planes for v in plane]))])
+    return b"\0" * 128 + b"DICM" + dicom_element(2, 0, "UL", struct.pack("<I", len(meta))) + meta + data
+
+
+def rtdoses():
+    """good/rtdose.dcm: the fixture as a 2-frame dose whose offsets decrease (0, -2: the frames run
+    against the slice normal, stored last plane first); good/rtdose_1frame.dcm: its first plane as
+    a single-frame dose without Number of Frames, whose offset vector still lists two frames."""
+    n = DIMS[0] * DIMS[1]
+    planes = [[2 * v for v in VALUES[z * n:(z + 1) * n]] for z in range(DIMS[2])]
+    write(GOOD, "rtdose.dcm", rtdose(planes[::-1], [0, -2]))
+    write(GOOD, "rtdose_1frame.dcm", rtdose(planes[:1], [0, 2], frames_tag=False))
+
+
+def dicomdir_element(group, elem, vr, value, implicit=False):
+    if not implicit:
+        return dicom_element(group, elem, vr, value)
+    if isinstance(value, str):
+        value = value.encode()
+        if len(value) % 2:
+            value += b"\0" if vr == "UI" else b" "
+    return struct.pack("<HHI", group, elem, len(value)) + value
+
+
+def dicomdir(records, order=None, offsets=True, implicit=False, undefined_items=False):
+    """A DICOMDIR (Media Storage Directory) of `records`: (type, [(group, elem, vr, value)...], parent)
+    in tree order, parent an index or None. Its items are stored in `order` (a permutation of the
+    records; default: tree order) and linked by their offsets from the file's first byte, or all
+    offsets 0 (`offsets` False). Explicit VR little endian, or implicit; items of defined length,
+    or undefined (`undefined_items`, closed by an item delimitation)."""
+    order = order or list(range(len(records)))
+    ul = lambda v: struct.pack("<I", v)
+    children = {i: [j for j, r in enumerate(records) if r[2] == i] for i in [None] + list(range(len(records)))}
+    nxt, lower = {}, {}
+    for parent, kids in children.items():
+        for a, b in zip(kids, kids[1:]):
+            nxt[a] = b
+        if parent is not None and kids:
+            lower[parent] = kids[0]
+    el = lambda g, e, vr, v: dicomdir_element(g, e, vr, v, implicit)
+
+    def item(i, at):
+        kind, fields, _ = records[i]
+        body = (el(4, 0x1400, "UL", ul(at.get(nxt.get(i), 0))) + el(4, 0x1410, "US", struct.pack("<H", 0xFFFF)) +
+                el(4, 0x1420, "UL", ul(at.get(lower.get(i), 0))) + el(4, 0x1430, "CS", kind) +
+                b"".join(el(g, e, vr, v) for g, e, vr, v in fields))
+        if undefined_items:
+            return struct.pack("<HHI", 0xFFFE, 0xE000, 0xFFFFFFFF) + body + struct.pack("<HHI", 0xFFFE, 0xE00D, 0)
+        return struct.pack("<HHI", 0xFFFE, 0xE000, len(body)) + body
+
+    ts = "1.2.840.10008.1.2" if implicit else "1.2.840.10008.1.2.1"
+    meta = (dicom_element(2, 1, "OB", b"\0\1") + dicom_element(2, 2, "UI", "1.2.840.10008.1.3.10") +
+            dicom_element(2, 3, "UI", "1.2.826.0.1.3680043.2.1125.77.9") + dicom_element(2, 0x10, "UI", ts))
+    head = b"\0" * 128 + b"DICM" + dicom_element(2, 0, "UL", struct.pack("<I", len(meta))) + meta
+
+    def encode(at):
+        roots = children[None]
+        ds = (el(4, 0x1130, "CS", "VISTF") + el(4, 0x1200, "UL", ul(at.get(roots[0], 0) if roots else 0)) +
+              el(4, 0x1202, "UL", ul(at.get(roots[-1], 0) if roots else 0)) + el(4, 0x1212, "US", struct.pack("<H", 0)))
+        items = [item(i, at) for i in order]
+        seq = b"".join(items)
+        sq_head = struct.pack("<HHI", 4, 0x1220, len(seq)) if implicit else struct.pack("<HH", 4, 0x1220) + b"SQ\0\0" + struct.pack("<I", len(seq))
+        start, positions = len(head) + len(ds) + len(sq_head), {}
+        for i, it in zip(order, items):
+            positions[i] = start
+            start += len(it)
+        return head + ds + sq_head + seq, positions
+
+    _, positions = encode({})  # offsets are 4 bytes whatever their values: the layout is fixed
+    return encode(positions if offsets else {})[0]
+
+
+def dicomdirs():
+    """good/dicomdir: a disc's index of two series, the fixture (1) and the fixture + 1000 (2), whose
+    files the DICOMDIR names in upper case (SER1\\IM1) and the disc holds in lower case (ser1/im1);
+    good/dicomdir_one: one series, the fixture. dicomdir/: the fuzzer's seeds, the two-series index
+    stored otherwise: records out of tree order, no offsets, implicit VR, items of undefined length,
+    none at all; and dicomdir/missing."""
+    n = DIMS[0] * DIMS[1]
+    patient = ("PATIENT", [(0x10, 0x10, "PN", "Fixture^Vistf"), (0x10, 0x20, "LO", "VISTF1")], None)
+    study = ("STUDY", [(8, 0x20, "DA", "20240101"), (8, 0x1030, "LO", "fixture study"), (0x20, 0xD, "UI", "1.2.826.0.1.3680043.2.1125.77.1"),
+                       (0x20, 0x10, "SH", "1")], 0)
+
+    def series(number, parent):
+        return ("SERIES", [(8, 0x60, "CS", "CT"), (0x20, 0xE, "UI", f"1.2.826.0.1.3680043.2.1125.77.{2 if number == 1 else 5}"),
+                           (0x20, 0x11, "IS", str(number))], parent)
+
+    def image(folder, z, parent, sop):
+        return ("IMAGE", [(4, 0x1500, "CS", f"{folder}\\IM{z + 1}"), (4, 0x1510, "UI", "1.2.840.10008.5.1.4.1.1.2"), (4, 0x1511, "UI", sop),
+                          (4, 0x1512, "UI", "1.2.840.10008.1.2.1"), (0x20, 0x13, "IS", str(z + 1))], parent)
+
+    uid = "1.2.826.0.1.3680043.2.1125.77"
+    two = [patient, study, series(1, 1), image("SER1", 0, 2, f"{uid}.3.1"), image("SER1", 1, 2, f"{uid}.3.2"), series(2, 1),
+           image("SER2", 0, 5, f"{uid}.6.5.1"), image("SER2", 1, 5, f"{uid}.6.5.2")]
+    for name, folders, recs in (("dicomdir", ("ser1", "ser2"), two), ("dicomdir_one", ("ser1",), two[:5])):
+        root = os.path.join(GOOD, name)
+        for k, folder in enumerate(folders):
+            os.makedirs(os.path.join(root, folder), exist_ok=True)
+            for z in range(DIMS[2]):
+                values = [v + 1000 * k for v in VALUES[z * n:(z + 1) * n]]
+                write(os.path.join(root, folder), f"im{z + 1}", dicom_slice(z, values, series=2 if k == 0 else 5))
+        write(root, "DICOMDIR", dicomdir(recs))
+    seeds = os.path.join(HERE, "dicomdir")
+    os.makedirs(seeds, exist_ok=True)
+    write(seeds, "reordered.dcmdir", dicomdir(two, order=[3, 2, 1, 0, 4, 5, 7, 6]))
+    write(seeds, "no_offsets.dcmdir", dicomdir(two, offsets=False))
+    write(seeds, "implicit.dcmdir", dicomdir(two, implicit=True))
+    write(seeds, "undefined_items.dcmdir", dicomdir(two, undefined_items=True))
+    write(seeds, "empty.dcmdir", dicomdir([]))
+    dicomdir_missing()
+
+
+def dicomdir_missing():
+    """dicomdir/missing: a disc whose index names a file it does not hold (`info` lists it, with the
+    file missing; opening its series is an error)."""
+    root = os.path.join(HERE, "dicomdir", "missing")
+    os.makedirs(os.path.join(root, "SER1"), exist_ok=True)
+    write(os.path.join(root, "SER1"), "IM1", dicom_slice(0, VALUES[:DIMS[0] * DIMS[1]]))
+    uid = "1.2.826.0.1.3680043.2.1125.77"
+    images = [("IMAGE", [(4, 0x1500, "CS", f"SER1\\IM{z}"), (4, 0x1510, "UI", "1.2.840.10008.5.1.4.1.1.2"), (4, 0x1511, "UI", f"{uid}.3.{z}"),
+                         (4, 0x1512, "UI", "1.2.840.10008.1.2.1"), (0x20, 0x13, "IS", str(z))], 2) for z in (1, 2)]
+    write(root, "DICOMDIR", dicomdir([("PATIENT", [(0x10, 0x10, "PN", "Fixture^Vistf"), (0x10, 0x20, "LO", "VISTF1")], None),
+                                      ("STUDY", [(8, 0x20, "DA", "20240101"), (0x20, 0xD, "UI", f"{uid}.1"), (0x20, 0x10, "SH", "1")], 0),
+                                      ("SERIES", [(8, 0x60, "CS", "CT"), (0x20, 0xE, "UI", f"{uid}.2"), (0x20, 0x11, "IS", "1")], 1)] + images))
 
 
 def npy(values, rows, cols, version=1, dtype="<f4", shape_text=None):
@@ -397,6 +549,140 @@ def bads():
             f.write(f"{k}\t{EXPECTED[k]}\n")
 
 
+def par_header(version="V4.2", dynamics=1, slope=1.0, intercept=0.0):
+    """A Philips PAR header for the fixture grid: 4 x 3 pixels, 2 transverse slices, 16 bit."""
+    cols = {"V4": 41, "V4.1": 48, "V4.2": 49}[version]
+    lines = ["# === DATA DESCRIPTION FILE ======================================================", "#",
+             "# Dataset name: vistf fixture", "#", f"# CLINICAL TRYOUT             Research image export tool     {version}", "#",
+             "# === GENERAL INFORMATION ========================================================", "#"]
+    general = {"Patient name": "fixture", "Max. number of cardiac phases": "1", "Max. number of echoes": "1",
+               "Max. number of slices/locations": "2", "Max. number of dynamics": str(dynamics),
+               "FOV (ap,fh,rl) [mm]": "2.250  4.000  2.000", "Angulation midslice(ap,fh,rl)[degr]": "0.000  0.000  0.000",
+               "Off Centre midslice(ap,fh,rl) [mm]": "0.000  0.000  0.000", "Dynamic scan      <0=no 1=yes> ?": str(int(dynamics > 1)),
+               "Repetition time [ms]": "2000.000", "Diffusion         <0=no 1=yes> ?": "0"}
+    if version != "V4":
+        general.update({"Max. number of diffusion values": "1", "Max. number of gradient orients": "1"})
+    if version == "V4.2":
+        general["Number of label types   <0=no ASL>"] = "0"
+    lines += [f".    {k:<35}:   {v}" for k, v in general.items()]
+    lines += ["#", "# === IMAGE INFORMATION ==========================================================", "#  sl ec dyn ...", ""]
+    index = 0
+    for dyn in range(1, dynamics + 1):
+        for sl in (1, 2):
+            c = [sl, 1, dyn, 1, 0, 2, index, 16, 100, 4, 3, intercept, slope, 1.0, 100, 200, 0, 0, 0, 0, 0, 0,
+                 1.5, 0.5, 0, 1, 0, 2, 0.5, 0.75, 5.0, 0, 0, 0, 1, 90, 0, 0, 0, 0, 0]
+            if version != "V4":
+                c += [1, 1, 0, 0, 0, 0, 0]
+            if version == "V4.2":
+                c += [1]
+            assert len(c) == cols
+            lines.append("  " + " ".join(str(v) for v in c))
+            index += 1
+    lines += ["", "# === END OF DATA DESCRIPTION FILE ==============================================="]
+    return "\n".join(lines) + "\n"
+
+
+def nc_pad(b):
+    return b + b"\0" * ((4 - len(b) % 4) % 4)
+
+
+def nc_name(s):
+    return struct.pack(">I", len(s.encode())) + nc_pad(s.encode())
+
+
+def nc_attrs(attrs):
+    """netCDF attribute list: str values as NC_CHAR, lists as NC_DOUBLE."""
+    if not attrs:
+        return b"\0" * 8
+    out = struct.pack(">II", 0x0C, len(attrs))
+    for k, v in attrs.items():
+        if isinstance(v, str):
+            out += nc_name(k) + struct.pack(">II", 2, len(v)) + nc_pad(v.encode())
+        else:
+            out += nc_name(k) + struct.pack(">II", 6, len(v)) + pack("d", v, ">")
+    return out
+
+
+def minc1(dims, variables):
+    """A netCDF classic (CDF-1) file: dims [(name, length)], variables [(name, dim names,
+    attrs, nc_type, data bytes)], laid out as the classic format specification says."""
+    ids = {n: i for i, (n, _) in enumerate(dims)}
+    head = b"CDF\x01" + struct.pack(">I", 0) + struct.pack(">II", 0x0A, len(dims))
+    head += b"".join(nc_name(n) + struct.pack(">I", l) for n, l in dims) + b"\0" * 8
+    def var_list(begins):
+        out = struct.pack(">II", 0x0B, len(variables))
+        for (name, vdims, attrs, nctype, data), begin in zip(variables, begins):
+            out += nc_name(name) + struct.pack(">I", len(vdims)) + b"".join(struct.pack(">I", ids[d]) for d in vdims)
+            out += nc_attrs(attrs) + struct.pack(">III", nctype, len(nc_pad(data)), begin)
+        return out
+    size = len(head) + len(var_list([0] * len(variables)))
+    begins, at = [], size
+    for v in variables:
+        begins.append(at)
+        at += len(nc_pad(v[4]))
+    return head + var_list(begins) + b"".join(nc_pad(v[4]) for v in variables)
+
+
+MINC_DIM = {"xspace": ("X increases from patient left to right", [1.0, 0, 0]),
+            "yspace": ("Y increases from patient posterior to anterior", [0, 1.0, 0]),
+            "zspace": ("Z increases from patient inferior to superior", [0, 0, 1.0])}
+
+
+def parrec_minc():
+    """Seeds for PAR/REC and MINC: the fixture volume (MINC: its y step negative, so axis y
+    points posterior) and 4-D files whose frame f holds the fixture + 1000 f."""
+    i16 = pack("h", VALUES)
+    write(GOOD, "parrec.PAR", par_header())
+    write(GOOD, "parrec.REC", i16)
+    write(GOOD, "parrec_dyn_v4.PAR", par_header("V4", dynamics=2))
+    write(GOOD, "parrec_dyn_v4.REC", i16 + pack("h", [v + 1000 for v in VALUES]))
+    write(GOOD, "parrec_v41.par", par_header("V4.1", slope=2.0, intercept=-5.0))
+    write(GOOD, "parrec_v41.rec", pack("h", [(v + 5) // 2 for v in VALUES]))
+    steps = {"xspace": 0.5, "yspace": -0.75, "zspace": 2.0}
+    def dim_vars():
+        return [(n, [], {"spacing": "regular__", "step": [steps[n]], "start": [0.0], "direction_cosines": MINC_DIM[n][1],
+                         "comments": MINC_DIM[n][0]}, 4, b"") for n in ("xspace", "yspace", "zspace")]
+    spatial = [("zspace", 2), ("yspace", 3), ("xspace", 4)]
+    write(GOOD, "minc1.mnc", minc1(spatial, dim_vars() + [
+        ("image-max", [], {}, 6, pack("d", [255.0], ">")), ("image-min", [], {}, 6, pack("d", [0.0], ">")),
+        ("image", ["zspace", "yspace", "xspace"], {"signtype": "unsigned", "valid_range": [0.0, 255.0]}, 1, bytes(VALUES))]))
+    frames = pack("h", VALUES, ">") + pack("h", [v + 1000 for v in VALUES], ">")
+    time = [("time", [], {"spacing": "regular__", "step": [1.0], "start": [0.0]}, 4, b"")]
+    write(GOOD, "minc1_frames.mnc", minc1([("time", 2)] + spatial, time + dim_vars() + [
+        ("image-max", ["time", "zspace"], {}, 6, pack("d", [32767.0] * 4, ">")),
+        ("image-min", ["time", "zspace"], {}, 6, pack("d", [-32768.0] * 4, ">")),
+        ("image", ["time", "zspace", "yspace", "xspace"], {"signtype": "signed__"}, 3, frames)]))
+    try:
+        import h5py
+        import numpy as np
+    except ImportError:
+        print("good/minc2*.mnc: skipped (python3-h5py and python3-numpy are needed)")
+        return
+    for name, nframes in (("minc2.mnc", 1), ("minc2_frames.mnc", 2)):
+        with h5py.File(os.path.join(GOOD, name), "w", track_order=True, libver="earliest") as f:
+            root = f.create_group("minc-2.0")
+            for n in ("xspace", "yspace", "zspace"):
+                d = root.create_dataset("dimensions/" + n, data=np.int32(0))
+                d.attrs["spacing"] = np.bytes_("regular__")  # fixed-length strings, as MINC writes them
+                d.attrs["step"] = steps[n]
+                d.attrs["start"] = 0.0
+                d.attrs["direction_cosines"] = np.array(MINC_DIM[n][1])
+            vals = np.array(VALUES, dtype=np.uint8 if nframes == 1 else np.int16).reshape(2, 3, 4)
+            order = "zspace,yspace,xspace"
+            if nframes > 1:
+                t = root.create_dataset("dimensions/time", data=np.int32(0))
+                t.attrs["spacing"] = np.bytes_("regular__")
+                t.attrs["step"] = 1.0
+                vals = np.stack([vals, vals + 1000])
+                order = "time," + order
+            img = root.create_dataset("image/0/image", data=vals, compression="gzip" if nframes > 1 else None)
+            img.attrs["dimorder"] = np.bytes_(order)  # fixed-length, as MINC's own tools write
+            info = np.iinfo(vals.dtype)
+            img.attrs["valid_range"] = np.array([info.min, info.max], dtype=float)
+            lo = root.create_dataset("image/0/image-min", data=np.float64(info.min))
+            hi = root.create_dataset("image/0/image-max", data=np.float64(info.max))
+
+
 COLOUR_DIMS = (16, 8)
 
 
@@ -457,5 +743,8 @@ if __name__ == "__main__":
     colour()
     good()
     maps()
+    dicomdirs()
+    rtdoses()
+    parrec_minc()
     bads()
     nodata()

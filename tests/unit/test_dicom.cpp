@@ -121,3 +121,55 @@ TEST(Dicom, ColourIsReadAsLuminance) {
         EXPECT_LE(worst, c.tolerance) << c.file;
     }
 }
+
+// RT dose (tests/corpus/good, make_corpus.py): Dose Grid Scaling 0.5 on stored 2 x the
+// fixture. rtdose.dcm's Grid Frame Offset Vector decreases (0, -2): its frames are stored
+// against the slice normal. rtdose_1frame.dcm has no Number of Frames, on which GDCM's RT dose
+// spacing asserted (the decoder child aborted, "crashed with signal 6").
+TEST(Dicom, RtDoseGridIsScaledAndOrderedByItsFrameOffsets) {
+    const Volume v = io::read_volume(test::corpus("good/rtdose.dcm"));
+    ASSERT_EQ(v.dims, (std::array<std::size_t, 3>{4, 3, 2}));
+    EXPECT_NEAR(v.spacing[2], 2.0, 1e-9);
+    EXPECT_EQ(v.modality, "RTDOSE");
+    EXPECT_TRUE(v.warnings.empty()) << v.warnings[0];
+    for (std::size_t z = 0; z < 2; ++z)
+        for (std::size_t y = 0; y < 3; ++y)
+            for (std::size_t x = 0; x < 4; ++x) ASSERT_EQ(v.value(v.index(x, y, z)), static_cast<double>(x + 10 * y + 100 * z)) << x << y << z;
+}
+
+TEST(Dicom, SingleFrameRtDoseIsOnePlane) {
+    const Volume v = io::read_volume(test::corpus("good/rtdose_1frame.dcm"));
+    ASSERT_EQ(v.dims, (std::array<std::size_t, 3>{4, 3, 1}));
+    for (std::size_t y = 0; y < 3; ++y)
+        for (std::size_t x = 0; x < 4; ++x) ASSERT_EQ(v.value(v.index(x, y, 0)), static_cast<double>(x + 10 * y));
+    ASSERT_EQ(v.warnings.size(), 1u);
+    EXPECT_NE(v.warnings[0].find("lists 2 frame positions, but it holds one frame"), std::string::npos) << v.warnings[0];
+}
+
+// pydicom's RT doses (python3-pydicom): 10 x 10 pixels of 10 mm, 15 frames 5 mm apart (one in
+// the _1frame files, whose offset vector still lists 15), uncompressed little and big endian
+// and RLE; dose = stored x 1e-6 Gy. Expected values are pydicom's pixel_array x DoseGridScaling.
+TEST(Dicom, PydicomsRtDosesReadAsPydicomReadsThem) {
+    const std::filesystem::path dir = "/usr/lib/python3/dist-packages/pydicom/data/test_files";
+    VISTF_REQUIRE_PRESENT(std::filesystem::exists(dir / "rtdose.dcm"), dir.string() << "/rtdose.dcm is missing (scripts/setup.sh installs python3-pydicom)",
+                          "skipped: pydicom's test files are not installed (apt-get install python3-pydicom)");
+    for (const char* f : {"rtdose.dcm", "rtdose_expb.dcm", "rtdose_rle.dcm", "rtdose_1frame.dcm", "rtdose_expb_1frame.dcm", "rtdose_rle_1frame.dcm"}) {
+        SCOPED_TRACE(f);
+        const bool one = std::string(f).find("1frame") != std::string::npos;
+        const Volume v = io::read_volume(dir / f);
+        ASSERT_EQ(v.dims, (std::array<std::size_t, 3>{10, 10, one ? 1u : 15u}));
+        EXPECT_NEAR(v.spacing[0], 10, 1e-9);
+        EXPECT_NEAR(v.spacing[1], 10, 1e-9);
+        if (!one) EXPECT_NEAR(v.spacing[2], 5, 1e-9);
+        EXPECT_EQ(v.warnings.size(), one ? 1u : 0u);
+        double lo = 1e9, hi = -1e9, sum = 0;
+        for (std::size_t i = 0; i < v.voxel_count(); ++i) {
+            lo = std::min(lo, v.value(i));
+            hi = std::max(hi, v.value(i));
+            sum += v.value(i);
+        }
+        EXPECT_NEAR(lo, 0.795, 1e-6);  // pydicom: 795000 ... 1254000 stored
+        EXPECT_NEAR(hi, 1.254, 1e-6);
+        EXPECT_NEAR(sum / static_cast<double>(v.voxel_count()), one ? 1.01378 : 1.0132733333, 1e-5);
+    }
+}

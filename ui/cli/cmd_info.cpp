@@ -8,6 +8,7 @@
 #include "engine/gpu/context.hpp"
 #include "engine/render/gpu_volume.hpp"
 #include "engine/util/errors.hpp"
+#include "engine/io/dicomdir.hpp"
 #include "engine/io/payload.hpp"
 #include "engine/io/volume_reader.hpp"
 #include "engine/volume/no_data.hpp"
@@ -27,7 +28,8 @@ const char* const kHelp =
     "\n"
     "Prints a volume's dimensions, spacing, type, value range, histogram summary and its\n"
     "memory footprint on the device. FILE is .nii/.nii.gz/.hdr, .nrrd/.nhdr, .mha/.mhd,\n"
-    ".vti, .slc, a DICOM folder, or a raw file with the options below.\n"
+    ".vti, .slc, a DICOM folder, or a raw file with the options below. Of a DICOMDIR (a disc's\n"
+    "index) it lists the patients, studies and series; of one series picked (below), its volume.\n"
     "  --check-device   also open the Vulkan device and check that the volume fits it\n"
     "  --report FILE    write dims, spacing, type, range, histogram, timings_s as JSON\n"
     "\n";
@@ -62,6 +64,43 @@ nlohmann::json device_check(const Volume& v, const TextureEncoding& enc, const G
             {"fits", problem.empty()}, {"problem", problem}};
 }
 
+// `vistf info DICOMDIR`: patients, studies and series, each series with the N --series takes.
+void print_dicomdir(const io::DicomdirListing& l, nlohmann::json& j) {
+    std::printf("file      %s (DICOMDIR: %zu patients, %zu studies, %zu series)\n", l.source.c_str(), l.patients.size(), l.studies.size(), l.series.size());
+    auto or_none = [](const std::string& s, const char* none) { return s.empty() ? std::string(none) : s; };
+    nlohmann::json patients = nlohmann::json::array();
+    std::optional<std::size_t> patient, study;
+    for (std::size_t i = 0; i < l.series.size(); ++i) {
+        const io::DicomdirSeries& s = l.series[i];
+        const io::DicomdirStudy& st = l.studies[s.study];
+        if (patient != st.patient) {
+            patient = st.patient;
+            const io::DicomdirPatient& p = l.patients[st.patient];
+            std::printf("patient   %s (ID %s)\n", or_none(p.name, "(no name)").c_str(), or_none(p.id, "none").c_str());
+            patients.push_back({{"name", p.name}, {"id", p.id}, {"studies", nlohmann::json::array()}});
+        }
+        if (study != s.study) {
+            study = s.study;
+            std::printf("  study   %s%s%s  %s\n", or_none(st.description, "(no description)").c_str(), st.date.empty() ? "" : ", ", st.date.c_str(),
+                        or_none(st.uid, "(no UID)").c_str());
+            patients.back()["studies"].push_back({{"uid", st.uid}, {"id", st.id}, {"date", st.date}, {"description", st.description}, {"series", nlohmann::json::array()}});
+        }
+        std::printf("    %-4zu  %s%s%s  %s\n", i + 1, io::describe_series(s).c_str(), s.description.empty() ? "" : ", ", s.description.c_str(),
+                    or_none(s.uid, "(no UID)").c_str());
+        patients.back()["studies"].back()["series"].push_back({{"n", i + 1}, {"uid", s.uid}, {"modality", s.modality}, {"number", s.number},
+                                                              {"description", s.description}, {"files", s.files.size()}, {"missing", s.missing},
+                                                              {"dims", s.dims}, {"mixed_sizes", s.mixed_sizes}});
+    }
+    // Patients and studies with no series still count above; they have nothing to open.
+    if (l.series.empty()) std::printf("series    none\n");
+    else std::printf("open one with --series N (the number before it) or --series UID\n");
+    for (const auto& w : l.warnings) std::fprintf(stderr, "vistf: warning: %s\n", w.c_str());
+    j["input"] = l.source;
+    j["format"] = "dicomdir";
+    j["dicomdir"] = {{"patients", patients}, {"series_count", l.series.size()}};
+    j["warnings"] = l.warnings;
+}
+
 }  // namespace
 
 int cmd_info(std::vector<std::string> argv, const GlobalOptions& global) {
@@ -78,6 +117,14 @@ int cmd_info(std::vector<std::string> argv, const GlobalOptions& global) {
     args.finish();
     if (files.size() != 1) throw UsageError("info takes exactly one FILE (see vistf info --help)");
 
+    if (const auto dicomdir = read_options.series.empty() && !read_options.raw ? io::dicomdir_at(files[0]) : std::nullopt) {
+        print_dicomdir(io::list_dicomdir(*dicomdir, read_options.progress ? *read_options.progress : Progress::none(), read_options.decoder_log),
+                       report.json());
+        report.stage("read");
+        report.json()["outputs"] = nlohmann::json::array();
+        report.write();
+        return 0;
+    }
     const Volume v = io::read_volume(files[0], read_options);
     report.json()["frame"] = v.frame;  // of a 4-D file; frames: how many it holds
     report.json()["frames"] = v.frames;

@@ -10,6 +10,9 @@ namespace vistf::cli {
 const char* const kVolumeOptionsHelp =
     "  --frame N             of a 4-D file (NIfTI, MGH, NRRD, MetaImage, a DICOM series\n"
     "                        whose positions repeat), the volume to read (default 0)\n"
+    "  --series N|UID        of a DICOMDIR (or a disc's folder holding one), the series to\n"
+    "                        read: N as `vistf info DICOMDIR` lists them, or a Series\n"
+    "                        Instance UID (needed when it lists more than one)\n"
     "Raw volumes (no header) need their layout:\n"
     "  --dims XxYxZ          voxels along x, y, z (e.g. 256x256x128)\n"
     "  --type T              u8 i8 u16 i16 u32 i32 f32 f64\n"
@@ -29,6 +32,11 @@ io::ReadOptions parse_volume_options(ArgParser& args, const GlobalOptions& globa
         const auto n = text::parse_int(*f);
         if (!n || *n < 0) throw UsageError("--frame must be a frame number (0 is the first; the file says how many it holds), got \"" + *f + "\"");
         o.frame = *n;
+    }
+    if (const auto s = args.value("--series")) {
+        // Checked against the DICOMDIR's series once it is read (an InputError listing them).
+        if (text::trim(*s).empty()) throw UsageError("--series needs a series number (as vistf info DICOMDIR lists them) or a Series Instance UID");
+        o.series = *s;
     }
     const auto dims = args.value("--dims");
     const auto type = args.value("--type");

@@ -6,6 +6,7 @@
 
 #include "compute/attention/image_files.hpp"
 #include "compute/cluster/overview.hpp"
+#include "engine/io/dicomdir.hpp"
 #include "engine/tf/interop/foreign_tf.hpp"
 #include "engine/tf/presets.hpp"
 
@@ -42,7 +43,9 @@ void App::open(const std::string& path) {
             return;
         }
         stop_jobs();  // they read the volume open now
-        scene_->open(path);
+        io::ReadOptions read;
+        if (io::dicomdir_at(path)) read.series = state_.open_series;  // the file tab's series field (--series)
+        scene_->open(path, read);
         begin_rules(state_.rules, scene_->volume().dims);
         if (state_.clusters.session && state_.clusters.session->input != path) state_.clusters = ClusterView{};  // made on another volume
         const auto& dims = scene_->volume().dims;

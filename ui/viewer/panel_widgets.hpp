@@ -47,9 +47,10 @@ inline bool tab(const char* name, ViewerState& state) {
 }
 
 inline bool looks_like_volume(const std::filesystem::path& p) {
-    static const char* const exts[] = {".nii", ".gz", ".hdr", ".img", ".mgz", ".mgh", ".nrrd", ".nhdr", ".mha", ".mhd", ".vti", ".slc", ".dcm", ".raw"};
+    static const char* const exts[] = {".nii", ".gz", ".hdr", ".img", ".mgz", ".mgh", ".nrrd", ".nhdr", ".mha", ".mhd", ".vti", ".slc", ".dcm", ".raw", ".PAR", ".par", ".mnc"};
     const std::string e = p.extension().string();
-    return std::any_of(std::begin(exts), std::end(exts), [&](const char* x) { return e == x; });
+    const std::string name = p.filename().string();
+    return name == "DICOMDIR" || name == "dicomdir" || std::any_of(std::begin(exts), std::end(exts), [&](const char* x) { return e == x; });
 }
 
 /// The tabs, one function each over the state they edit (panels.cpp, panels_tf.cpp,

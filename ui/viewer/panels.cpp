@@ -19,6 +19,8 @@ namespace vistf::viewer {
 
 void file_section(ViewerState& state, Requests& req, const PanelFacts& facts) {
     input_text("path", state.open_path);
+    input_text("series", state.open_series);
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("of a DICOMDIR: N as vistf info lists them, or a Series Instance UID");
     if (ImGui::Button("Open") && !state.open_path.empty()) req.open = state.open_path;
     ImGui::SameLine();
     ImGui::TextDisabled("or drop a file on the window");

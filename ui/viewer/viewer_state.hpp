@@ -53,6 +53,7 @@ struct ViewerState {
     bool auto_exposure = true;
     double exposure = 1;
     std::string open_path, tf_path, browse_dir = ".";
+    std::string open_series;  ///< of a DICOMDIR opened from the file tab: N or a Series Instance UID (--series)
     std::string tf_label;  ///< the TF in use: a preset's name, "auto TF", or its file
     std::string status;  ///< the last thing that happened, or went wrong
     bool status_is_error = false;
