@@ -23,11 +23,11 @@ dice() {  # volume labels slices attributes refine
 print(f\"  {'$4':18s} {'$5':8s} Dice {a['dice']:.3f} (P {a['precision']:.3f}, R {a['recall']:.3f})  baseline {a['baseline']['dice']:.3f}  rules {len(l['selected_rules'])}/{l['candidates']}  t={a['threshold']} sel2d={a['sel2d']}  learn {l['timings_s']['total']:.2f} s\")"
 }
 echo "== ch2 brain, slices at 25/50/75% of the brain"
-for a in int int,gmag,std int,gmag,std,size; do for m in thesis learned; do dice $t/ch2.nii.gz $t/ch2bet.nii.gz "" $a $m; done; done
+for a in int int,gmag,std int,gmag,std,size; do for m in template thesis learned; do dice $t/ch2.nii.gz $t/ch2bet.nii.gz "" $a $m; done; done
 data=../shared/data/mr/pyradiomics
 if [ -d "$data" ]; then
   echo "== brain1 tumour, slices 15,16 (its two largest)"
-  for a in std int,gmag,std,size; do for m in thesis learned; do dice $data/brain1_image.nrrd $data/brain1_label.nrrd 15,16 $a $m; done; done
+  for a in std int,gmag,std,size; do for m in template thesis learned; do dice $data/brain1_image.nrrd $data/brain1_label.nrrd 15,16 $a $m; done; done
 fi
 for a in int int,gmag,std,size; do
   echo "== ch2 learn timings and GA, attributes $a"

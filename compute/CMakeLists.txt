@@ -44,8 +44,10 @@ target_sources(vistf_compute PRIVATE
   rules/rule_ga.cpp
   rules/slice_labels.cpp
   rules/refinement.cpp
+  rules/growing_components.cpp
   rules/interval_baseline.cpp
   rules/rule_template.cpp
+  rules/template_fit.cpp
   rules/rule_tf.cpp
   rules/rule_images.cpp
   rules/rule_render.cpp

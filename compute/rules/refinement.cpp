@@ -5,6 +5,7 @@
 #include <limits>
 #include <numeric>
 
+#include "compute/rules/growing_components.hpp"
 #include "engine/util/errors.hpp"
 
 namespace vistf {
@@ -30,6 +31,17 @@ std::vector<std::uint8_t> labelled_slice_mask(const std::array<std::size_t, 3>& 
     std::vector<std::uint8_t> where(dims[0] * dims[1] * dims[2], 0);
     for (const auto i : slice_voxels(dims, l.axis, l.slices)) where[i] = 1;
     return where;
+}
+
+// The voxels i with key(i) < buckets, grouped by key, ascending within each group.
+template <class Key>
+std::vector<std::vector<std::uint32_t>> group_voxels(std::size_t n, std::size_t buckets, Key key) {
+    std::vector<std::vector<std::uint32_t>> groups(buckets);
+    for (std::size_t i = 0; i < n; ++i) {
+        const auto k = static_cast<std::size_t>(key(i));
+        if (k < buckets) groups[k].push_back(static_cast<std::uint32_t>(i));
+    }
+    return groups;
 }
 
 std::vector<std::uint8_t> labelled_targets(const std::array<std::size_t, 3>& dims, const SliceLabels& l) {
@@ -128,6 +140,15 @@ Agreement agreement(const std::vector<std::uint8_t>& predicted, const std::vecto
     return a;
 }
 
+const char* refine_mode_name(RefineMode mode) {
+    switch (mode) {
+        case RefineMode::from_template: return "template";
+        case RefineMode::thesis: return "thesis";
+        case RefineMode::learned: return "learned";
+    }
+    return "?";
+}
+
 RefineResult refine_counts(const std::vector<std::uint8_t>& counts, const std::array<std::size_t, 3>& dims, const SliceLabels* labels,
                            const std::vector<std::uint8_t>& background, const RefineParams& p) {
     if (p.max_sel2d < 1 || p.max_sel2d > 1000) throw InvalidParameter("max-sel2d", p.max_sel2d, "1..1000");
@@ -151,29 +172,50 @@ RefineResult refine_counts(const std::vector<std::uint8_t>& counts, const std::a
         return out;
     };
     auto dice_on_slices = [&](const std::vector<std::uint8_t>& picked) { return agreement(picked, target, where).dice; };
+    // The same Dice, of the component a growing mask picks: the target lies on the slices.
+    const auto truth_on_slices = static_cast<std::size_t>(std::count(target.begin(), target.end(), 1));
+    auto slice_dice = [&](const GrowingComponents::Stats& s) {
+        const std::size_t sum = s.on_slices + truth_on_slices;
+        return sum > 0 ? 2 * static_cast<double>(s.overlap) / static_cast<double>(sum) : 0.0;
+    };
 
     RefineResult r;
-    if (p.mode == RefineMode::learned) {
+    if (p.mode == RefineMode::from_template) {
+        if (!p.threshold || !p.sel2d) throw std::invalid_argument("refine_counts: from_template needs a threshold and n_sel2D");
+        r.threshold = std::max(*p.threshold, 1);
+        r.sel2d = *p.sel2d;
+    } else if (p.mode == RefineMode::learned) {
         if (!labels) throw UsageError("--refine learned needs --labels and --slices to learn from");
         int t_max = 0;
         for (std::size_t i = 0; i < n; ++i)
             if (target[i]) t_max = std::max<int>(t_max, c[i]);
-        double best = -1;
-        for (int t = 1; t <= std::max(t_max, 1); ++t) {
-            const auto th = thresholded(t);
-            const double d = dice_on_slices(pick_component(th, dims, target));
-            if (d > best) {
-                best = d;
-                r.threshold = t;
+        // Dice at each threshold, every 2-D component kept: the mask c >= t grows as t falls.
+        const int top = std::max(t_max, 1);
+        const auto by_count = group_voxels(n, 256, [&](std::size_t i) { return c[i] ? std::size_t{c[i]} : std::size_t{256}; });  // 0 is never in a mask
+        std::vector<double> dice_at(static_cast<std::size_t>(top) + 1, 0);
+        {
+            GrowingComponents grown(dims, target, where);
+            for (int v = 255; v >= 1; --v) {
+                for (const auto i : by_count[static_cast<std::size_t>(v)]) grown.add(i);
+                if (v <= top) dice_at[static_cast<std::size_t>(v)] = slice_dice(grown.best());
             }
         }
+        double best = -1;
+        for (int t = 1; t <= top; ++t)
+            if (dice_at[static_cast<std::size_t>(t)] > best) {
+                best = dice_at[static_cast<std::size_t>(t)];
+                r.threshold = t;
+            }
         const auto th = thresholded(r.threshold);
         const auto rank = slice_component_ranks(th, dims, labels->axis);
         // The fewest components per slice that reach the best Dice; all of them only when
         // that is strictly better (ties go to the more conservative choice).
+        const auto by_rank = group_voxels(n, static_cast<std::size_t>(p.max_sel2d), [&](std::size_t i) { return rank[i]; });
+        GrowingComponents grown(dims, target, where);
         double best_sel = -1;
         for (int sel = 1; sel <= p.max_sel2d; ++sel) {
-            const double d = dice_on_slices(pick_component(select(th, rank, sel), dims, target));
+            for (const auto i : by_rank[static_cast<std::size_t>(sel - 1)]) grown.add(i);
+            const double d = slice_dice(grown.best());
             if (d > best_sel) {
                 best_sel = d;
                 r.sel2d = sel;
@@ -197,11 +239,13 @@ RefineResult refine_counts(const std::vector<std::uint8_t>& counts, const std::a
         r.threshold = std::max(r.threshold, 1);
         const auto th = thresholded(r.threshold);
         const auto rank = slice_component_ranks(th, dims, labels ? labels->axis : p.axis);
+        const auto by_rank = group_voxels(n, static_cast<std::size_t>(p.max_sel2d), [&](std::size_t i) { return rank[i]; });
+        GrowingComponents grown(dims, target, where);
         int unchanged = 0;
         r.sel2d = p.max_sel2d;
         for (int sel = 1; sel <= p.max_sel2d; ++sel) {
-            const auto picked = pick_component(select(th, rank, sel), dims, target);
-            const auto size = static_cast<std::size_t>(std::count(picked.begin(), picked.end(), 1));
+            for (const auto i : by_rank[static_cast<std::size_t>(sel - 1)]) grown.add(i);
+            const std::size_t size = grown.best().size;
             if (!r.sel2d_trace.empty()) {
                 const std::size_t prev = r.sel2d_trace.back();
                 if (size > 2 * prev && prev > 0) {

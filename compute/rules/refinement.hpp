@@ -12,6 +12,8 @@
 // learned (`--refine learned`): t and n_sel2D that maximise Dice against the labels on the
 // labelled slices only: first t (each value 1..max with every 2-D component kept), then n_sel2D
 // 1..cap or all at that t (ties go to the lower t and to fewer components).
+// from_template (`--refine template`, the default of `rules apply`): t and n_sel2D as they
+// were learned with the template (RuleTemplate::refinement), with or without labels.
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -20,12 +22,13 @@
 
 namespace vistf {
 
-enum class RefineMode { thesis, learned };
+enum class RefineMode { from_template, thesis, learned };
 
 struct RefineParams {
     RefineMode mode = RefineMode::thesis;
     int max_sel2d = 30;                 ///< the cap of n_sel2D, 1..1000
-    std::optional<int> threshold;       ///< thesis mode without labels: t from the template
+    std::optional<int> threshold;       ///< from_template, and thesis mode without labels: t from the template
+    std::optional<int> sel2d;           ///< from_template: n_sel2D from the template
     int axis = 2;                       ///< without labels: the slices the 2-D step works on
 };
 
@@ -46,8 +49,12 @@ std::vector<std::uint32_t> slice_component_ranks(const std::vector<std::uint8_t>
 /// overlap: the largest); `target` empty: the largest. Returns its voxels as a 0/1 mask.
 std::vector<std::uint8_t> pick_component(const std::vector<std::uint8_t>& mask, const std::array<std::size_t, 3>& dims, const std::vector<std::uint8_t>& target);
 
+/// As the CLI names them: "template", "thesis", "learned".
+const char* refine_mode_name(RefineMode mode);
+
 /// `labels` may be null (a template on a new volume): then params.threshold is required and
-/// the largest component is kept. `background` marks voxels that are never target.
+/// the largest component is kept; from_template needs params.threshold and params.sel2d.
+/// `background` marks voxels that are never target.
 RefineResult refine_counts(const std::vector<std::uint8_t>& counts, const std::array<std::size_t, 3>& dims, const SliceLabels* labels,
                            const std::vector<std::uint8_t>& background, const RefineParams& params);
 

@@ -20,6 +20,35 @@ int small_int(const JsonFields& f, const char* key, int lo, int hi) {
     return static_cast<int>(v);
 }
 
+LearnedRefinement parse_refinement(const JsonFields& f, const RuleSpace& space) {
+    if (!f.j.is_object()) throw InputError(f.name + ": \"refinement\" must be an object");
+    LearnedRefinement r;
+    r.threshold = small_int(f, "threshold", 1, space.groups());
+    r.sel2d = small_int(f, "sel2d", 0, 1000);
+    r.labelled_dice = f.number("labelled_dice");
+    if (r.labelled_dice < 0 || r.labelled_dice > 1) throw InputError(f.name + ": \"labelled_dice\" must lie in [0, 1]");
+    return r;
+}
+
+TrainingProfile parse_training(const JsonFields& f, const RuleTemplate& t) {
+    if (!f.j.is_object()) throw InputError(f.name + ": \"training\" must be an object");
+    TrainingProfile p;
+    const JsonFields h{f.at("attribute_histograms"), f.name};
+    for (const auto a : t.attributes.attributes) {
+        const auto bins = h.numbers(attribute_name(a), static_cast<std::size_t>(t.frequency.value_bins));
+        double sum = 0;
+        for (const double b : bins) {
+            if (b < 0) throw InputError(f.name + ": \"attribute_histograms\" must hold shares in [0, 1]");
+            sum += b;
+        }
+        if (std::abs(sum - 1) > 1e-3) throw InputError(f.name + ": the \"" + attribute_name(a) + "\" histogram must sum to 1");
+        p.attribute_histograms.push_back(bins);
+    }
+    p.target_share = f.number("target_share");
+    if (p.target_share < 0 || p.target_share > 1) throw InputError(f.name + ": \"target_share\" must lie in [0, 1]");
+    return p;
+}
+
 }  // namespace
 
 nlohmann::json to_json(const RuleTemplate& t) {
@@ -30,7 +59,7 @@ nlohmann::json to_json(const RuleTemplate& t) {
     for (const Rule& r : t.rules)
         rules.push_back({{"attribute", names[static_cast<std::size_t>(r.attribute)]}, {"value_bin", r.value_bin}, {"frequency_bin", r.frequency_bin},
                          {"text", rule_text(space, r)}});
-    return {{"format", kFormat},
+    nlohmann::json j = {{"format", kFormat},
             {"version", 1},
             {"attributes", names},
             {"std_window", t.attributes.std_window},
@@ -47,6 +76,14 @@ nlohmann::json to_json(const RuleTemplate& t) {
             {"fitness", t.fitness},
             {"selected_rules", rules},
             {"provenance", t.provenance}};
+    if (t.refinement)
+        j["refinement"] = {{"threshold", t.refinement->threshold}, {"sel2d", t.refinement->sel2d}, {"labelled_dice", t.refinement->labelled_dice}};
+    if (t.training) {
+        nlohmann::json h = nlohmann::json::object();
+        for (std::size_t a = 0; a < names.size() && a < t.training->attribute_histograms.size(); ++a) h[names[a]] = t.training->attribute_histograms[a];
+        j["training"] = {{"attribute_histograms", h}, {"target_share", t.training->target_share}};
+    }
+    return j;
 }
 
 RuleTemplate parse_rule_template(const nlohmann::json& j, const std::string& name) {
@@ -107,6 +144,8 @@ RuleTemplate parse_rule_template(const nlohmann::json& j, const std::string& nam
         t.rules.push_back(rule);
     }
     if (t.rules.empty()) throw InputError(name + ": the template selects no rule");
+    if (j.contains("refinement")) t.refinement = parse_refinement(JsonFields{j.at("refinement"), name}, space);
+    if (j.contains("training")) t.training = parse_training(JsonFields{j.at("training"), name}, t);
     if (j.contains("provenance") && j.at("provenance").is_object()) t.provenance = j.at("provenance");
     return t;
 }

@@ -1,9 +1,12 @@
 #pragma once
 // A learned rule set as a reusable template (RULES.json): the attributes and how they were
 // computed, the local-distribution window and bins, the selected rules (readable and by
-// index), the thesis's refinement threshold, and where it was learned. Applying it to another
-// volume of the same modality recomputes the attributes' scaling on that volume.
+// index), the thesis's refinement threshold, the refinement learned from the labels, what the
+// learning volume looked like (to tell how well another volume fits), and where it was
+// learned. Applying it to another volume of the same modality recomputes the attributes'
+// scaling on that volume.
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,6 +16,22 @@
 
 namespace vistf {
 
+/// The refinement (threshold t, n_sel2D) with the best Dice on the labelled slices, learned
+/// with the rules: `rules apply` uses it by default, with or without labels.
+struct LearnedRefinement {
+    int threshold = 1;
+    int sel2d = 0;               ///< 0: every 2-D component kept
+    double labelled_dice = 0;    ///< on the learning volume's labelled slices
+};
+
+/// The learning volume as the rules saw it, for template_fit (template_fit.hpp).
+struct TrainingProfile {
+    /// Per attribute (in the template's order), the share of the non-background voxels in
+    /// each value bin.
+    std::vector<std::vector<double>> attribute_histograms;
+    double target_share = 0;     ///< the refined target's share of the non-background voxels
+};
+
 struct RuleTemplate {
     AttributeParams attributes;
     FrequencyParams frequency;
@@ -21,6 +40,8 @@ struct RuleTemplate {
     double fitness = 0;           ///< eq. 5.2 of the rules on the learning samples
     std::optional<double> background_threshold;  ///< as given when learning (nullopt: Otsu on each volume)
     bool background_removal = true;
+    std::optional<LearnedRefinement> refinement;  ///< absent in templates written before it was stored
+    std::optional<TrainingProfile> training;      ///< likewise
     nlohmann::json provenance = nlohmann::json::object();  ///< source, slices, seed, ...
 
     RuleSpace space() const { return {attributes.attributes, frequency.value_bins, frequency.frequency_bins}; }

@@ -16,7 +16,7 @@ double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::
 }  // namespace
 
 RuleVolume rule_volume(const gpu::Context& ctx, const Volume& volume, const BackgroundParams& bg, const AttributeParams& attributes, int value_bins,
-                       const Progress& progress, double* attribute_seconds, const std::vector<std::uint8_t>* region) {
+                       const Progress& progress, double* attribute_seconds) {
     RuleVolume r;
     r.values = voxel_values(volume);
     progress.report("background", 0);
@@ -24,7 +24,7 @@ RuleVolume rule_volume(const gpu::Context& ctx, const Volume& volume, const Back
     progress.throw_if_cancelled("rule attributes");
     const auto t = Clock::now();
     std::vector<std::uint8_t> size_where(volume.voxel_count());
-    for (std::size_t i = 0; i < size_where.size(); ++i) size_where[i] = !r.background.mask[i] && (!region || (*region)[i]);
+    for (std::size_t i = 0; i < size_where.size(); ++i) size_where[i] = !r.background.mask[i];
     const AttributeVolume raw = rule_attributes_gpu(ctx, volume, r.values, attributes, progress, &size_where);
     r.scales = fit_attribute_scales(volume, raw, attributes, r.background.mask);
     r.bins = attribute_bins(raw, r.scales, value_bins);
@@ -43,6 +43,59 @@ void validate(const RuleLearnParams& p) {
                                    " attributes (the rules hold at most 64 groups)");
 }
 
+namespace {
+
+ApplyResult apply_to(const gpu::Context& ctx, const Volume& volume, const RuleVolume& rv, const RuleTemplate& rules, const SliceLabels* labels,
+                     const std::vector<std::uint8_t>* truth, const RuleApplyParams& p, const Progress& progress) {
+    const auto start = Clock::now();
+    ApplyResult r;
+    r.background = rv.background;
+    auto t = Clock::now();
+    FrequencyParams fp = rules.frequency;
+    if (labels) fp.axis = labels->axis;
+    const BinnedVolume binned{volume.dims, static_cast<int>(rules.attributes.attributes.size()), &rv.bins};
+    std::vector<std::uint8_t> foreground(volume.voxel_count());
+    for (std::size_t i = 0; i < foreground.size(); ++i) foreground[i] = !rv.background.mask[i];
+    r.counts = rule_counts_gpu(ctx, binned, rule_masks(rules.space(), rules.rules), fp, progress, &foreground);
+    r.timings_s.evaluation = since(t);
+    progress.throw_if_cancelled("refinement");
+    t = Clock::now();
+    progress.report("refinement", 0);
+    RefineParams rp = p.refine;
+    rp.axis = fp.axis;
+    if (rp.mode == RefineMode::from_template && !rules.refinement) {
+        rp.mode = RefineMode::thesis;
+        r.warnings.push_back("the template has no learned refinement (it was written before templates stored one): the thesis's refinement is used; "
+                             "learn the rules again to store one");
+    }
+    if (rp.mode == RefineMode::from_template) {
+        rp.threshold = rules.refinement->threshold;
+        rp.sel2d = rules.refinement->sel2d;
+    } else if (!labels) {
+        rp.threshold = rules.mean_target;
+    }
+    r.refine_mode = rp.mode;
+    r.refinement = refine_counts(r.counts, volume.dims, labels, rv.background.mask, rp);
+    progress.report("refinement", 1);
+    r.timings_s.refinement = since(t);
+    r.attribute_histograms = attribute_histograms(rv.bins, rv.background.mask, static_cast<int>(rules.attributes.attributes.size()), rules.frequency.value_bins);
+    if (rules.training) {
+        r.fit = template_fit(rules, r.attribute_histograms, target_share(r.refinement.refined, rv.background.mask));
+        for (auto& w : template_fit_warnings(*r.fit)) r.warnings.push_back(std::move(w));
+    }
+    if (truth) r.agreement = agreement(r.refinement.refined, *truth);
+    if (labels && p.baseline) {
+        t = Clock::now();
+        r.baseline = interval_baseline(rv.values, volume.dims, *labels, rv.background.mask);
+        if (truth) r.baseline_agreement = agreement(r.baseline->target, *truth);
+        r.timings_s.baseline = since(t);
+    }
+    r.timings_s.total = since(start);
+    return r;
+}
+
+}  // namespace
+
 LearnResult learn_rules(const gpu::Context& ctx, const Volume& volume, const SliceLabels& labels, const RuleLearnParams& p_in, const Progress& progress) {
     const auto start = Clock::now();
     RuleLearnParams p = p_in;
@@ -52,17 +105,9 @@ LearnResult learn_rules(const gpu::Context& ctx, const Volume& volume, const Sli
     LearnResult r;
     auto t = Clock::now();
     double attribute_seconds = 0;
-    // The windows of the labelled slices: the slices and depth / 2 either side.
-    std::vector<std::uint8_t> region(volume.voxel_count(), 0);
-    const int reach = p.frequency.depth / 2;
-    for (const auto k : labels.slices) {
-        const std::size_t lo = k >= static_cast<std::size_t>(reach) ? k - static_cast<std::size_t>(reach) : 0;
-        const std::size_t hi = std::min(volume.dims[labels.axis] - 1, k + static_cast<std::size_t>(reach));
-        std::vector<std::size_t> near;
-        for (std::size_t q = lo; q <= hi; ++q) near.push_back(q);
-        for (const auto i : slice_voxels(volume.dims, labels.axis, near)) region[i] = 1;
-    }
-    const RuleVolume rv = rule_volume(ctx, volume, p.background, p.attributes, p.frequency.value_bins, progress, &attribute_seconds, &region);
+    // The whole volume's attributes, not only the labelled slices' windows: the learned
+    // refinement below needs them all, and the samples' attributes are the same either way.
+    const RuleVolume rv = rule_volume(ctx, volume, p.background, p.attributes, p.frequency.value_bins, progress, &attribute_seconds);
     r.timings_s.attributes = attribute_seconds;
     r.timings_s.background = since(t) - attribute_seconds;
     r.background = rv.background;
@@ -112,6 +157,17 @@ LearnResult learn_rules(const gpu::Context& ctx, const Volume& volume, const Sli
                      {"target_samples", r.target_samples},
                      {"other_samples", r.other_samples}};
     if (tm.rules.empty()) throw InputError("the GA selected no rule (fitness " + std::to_string(r.ga.best_fitness) + "); label more of the target");
+
+    // The labels are here: learn the refinement now, so that the template carries it (and
+    // what this volume looked like) to every volume it is applied to.
+    t = Clock::now();
+    RuleApplyParams learned;
+    learned.refine.mode = RefineMode::learned;
+    learned.baseline = false;
+    r.applied = apply_to(ctx, volume, rv, tm, &labels, nullptr, learned, progress);
+    tm.refinement = LearnedRefinement{r.applied.refinement.threshold, r.applied.refinement.sel2d, r.applied.refinement.labelled_dice};
+    tm.training = TrainingProfile{r.applied.attribute_histograms, target_share(r.applied.refinement.refined, r.applied.background.mask)};
+    r.timings_s.refinement = since(t);
     r.timings_s.total = since(start);
     return r;
 }
@@ -121,36 +177,13 @@ ApplyResult apply_rules(const gpu::Context& ctx, const Volume& volume, const Rul
     const auto start = Clock::now();
     if (labels && labels->target.size() != volume.voxel_count()) throw std::invalid_argument("apply_rules: labels do not match the volume");
     if (truth && truth->size() != volume.voxel_count()) throw std::invalid_argument("apply_rules: truth does not match the volume");
-    ApplyResult r;
     BackgroundParams bg;
     bg.enabled = rules.background_removal;
     bg.threshold = rules.background_threshold;
-    const RuleVolume rv = rule_volume(ctx, volume, bg, rules.attributes, rules.frequency.value_bins, progress, &r.timings_s.attributes);
-    r.background = rv.background;
-    auto t = Clock::now();
-    FrequencyParams fp = rules.frequency;
-    if (labels) fp.axis = labels->axis;
-    const BinnedVolume binned{volume.dims, static_cast<int>(rules.attributes.attributes.size()), &rv.bins};
-    std::vector<std::uint8_t> foreground(volume.voxel_count());
-    for (std::size_t i = 0; i < foreground.size(); ++i) foreground[i] = !rv.background.mask[i];
-    r.counts = rule_counts_gpu(ctx, binned, rule_masks(rules.space(), rules.rules), fp, progress, &foreground);
-    r.timings_s.evaluation = since(t);
-    progress.throw_if_cancelled("refinement");
-    t = Clock::now();
-    progress.report("refinement", 0);
-    RefineParams rp = p.refine;
-    rp.axis = fp.axis;
-    if (!labels) rp.threshold = rules.mean_target;
-    r.refinement = refine_counts(r.counts, volume.dims, labels, rv.background.mask, rp);
-    progress.report("refinement", 1);
-    r.timings_s.refinement = since(t);
-    if (truth) r.agreement = agreement(r.refinement.refined, *truth);
-    if (labels && p.baseline) {
-        t = Clock::now();
-        r.baseline = interval_baseline(rv.values, volume.dims, *labels, rv.background.mask);
-        if (truth) r.baseline_agreement = agreement(r.baseline->target, *truth);
-        r.timings_s.baseline = since(t);
-    }
+    double attribute_seconds = 0;
+    const RuleVolume rv = rule_volume(ctx, volume, bg, rules.attributes, rules.frequency.value_bins, progress, &attribute_seconds);
+    ApplyResult r = apply_to(ctx, volume, rv, rules, labels, truth, p, progress);
+    r.timings_s.attributes = attribute_seconds;
     r.timings_s.total = since(start);
     return r;
 }
@@ -158,7 +191,15 @@ ApplyResult apply_rules(const gpu::Context& ctx, const Volume& volume, const Rul
 LearnApplyResult learn_and_apply_rules(const gpu::Context& ctx, const Volume& volume, const SliceLabels& labels, const RuleLearnParams& learn,
                                        const RuleApplyParams& apply, const Progress& progress) {
     LearnApplyResult r{learn_rules(ctx, volume, labels, learn, progress), {}};
-    r.applied = apply_rules(ctx, volume, r.learned.rules, &labels, nullptr, apply, progress);
+    if (apply.refine.mode == RefineMode::from_template && !apply.baseline) {
+        r.applied = r.learned.applied;
+        // The learned refinement on these labels is the template's; measured against the
+        // profile it now holds, the fit is exact.
+        r.applied.refine_mode = RefineMode::from_template;
+        r.applied.fit = template_fit(r.learned.rules, r.applied.attribute_histograms, r.learned.rules.training->target_share);
+    } else {
+        r.applied = apply_rules(ctx, volume, r.learned.rules, &labels, nullptr, apply, progress);
+    }
     return r;
 }
 

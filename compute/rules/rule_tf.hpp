@@ -10,6 +10,7 @@
 // gives the factor per voxel for the renderer's multiplier hook.
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "compute/preprocess/background.hpp"
@@ -20,6 +21,7 @@
 #include "compute/rules/rule_ga.hpp"
 #include "compute/rules/rule_template.hpp"
 #include "compute/rules/slice_labels.hpp"
+#include "compute/rules/template_fit.hpp"
 #include "engine/gpu/context.hpp"
 #include "engine/util/progress.hpp"
 #include "engine/volume/volume.hpp"
@@ -44,38 +46,25 @@ struct RuleVolume {
     std::vector<AttributeScale> scales;
     std::vector<std::uint32_t> bins;  ///< per voxel, attribute c's value bin in byte c
 };
-/// The feature size is computed at non-background voxels only, and of those only where
-/// `region` is 1 (null: all): learning reads the labelled slices' windows alone. Elsewhere
-/// it is 0, on every volume alike.
+/// The feature size is computed at non-background voxels only; it is 0 elsewhere, on every
+/// volume alike.
 RuleVolume rule_volume(const gpu::Context& ctx, const Volume& volume, const BackgroundParams& background, const AttributeParams& attributes,
-                       int value_bins, const Progress& progress, double* attribute_seconds = nullptr, const std::vector<std::uint8_t>* region = nullptr);
-
-struct LearnResult {
-    RuleTemplate rules;
-    Background background;
-    std::size_t target_samples = 0, other_samples = 0, candidates = 0;
-    GaResult ga;
-    Confusion confusion;      ///< of the selected rules on the samples
-    double learning_dice = 0; ///< "any selected rule fires" against the labels, on the labelled slices
-    struct {
-        double background = 0, attributes = 0, distributions = 0, ga = 0, total = 0;
-    } timings_s;
-};
-
-/// labels.axis overrides params.frequency.axis. Reports "background", "attributes",
-/// "local distributions" and "ga"; cancellation is checked between them.
-LearnResult learn_rules(const gpu::Context& ctx, const Volume& volume, const SliceLabels& labels, const RuleLearnParams& params,
-                        const Progress& progress = Progress::none());
+                       int value_bins, const Progress& progress, double* attribute_seconds = nullptr);
 
 struct RuleApplyParams {
-    RefineParams refine;
+    RefineParams refine = {.mode = RefineMode::from_template};
     bool baseline = true;  ///< with labels: also the interval baseline
 };
 
 struct ApplyResult {
     Background background;
     std::vector<std::uint8_t> counts;  ///< n_fs per voxel, before refinement
+    RefineMode refine_mode = RefineMode::from_template;  ///< the one that ran (thesis for a template without a learned one)
     RefineResult refinement;           ///< refinement.refined: the target's n_fs, 0 elsewhere
+    /// Per attribute, the share of non-background voxels per value bin (template_fit.hpp).
+    std::vector<std::vector<double>> attribute_histograms;
+    std::optional<TemplateFit> fit;    ///< with a template that has a training profile
+    std::vector<std::string> warnings; ///< a poor fit, an old template
     std::optional<Agreement> agreement;           ///< of the target against `truth`
     std::optional<IntervalBaseline> baseline;     ///< with labels
     std::optional<Agreement> baseline_agreement;  ///< with labels and truth
@@ -84,8 +73,33 @@ struct ApplyResult {
     } timings_s;
 };
 
+struct LearnResult {
+    RuleTemplate rules;
+    Background background;
+    std::size_t target_samples = 0, other_samples = 0, candidates = 0;
+    GaResult ga;
+    Confusion confusion;      ///< of the selected rules on the samples
+    double learning_dice = 0; ///< "any selected rule fires" against the labels, on the labelled slices
+    /// The rules applied to the whole learning volume with the learned refinement: what
+    /// rules.refinement and rules.training were taken from.
+    ApplyResult applied;
+    struct {
+        double background = 0, attributes = 0, distributions = 0, ga = 0, refinement = 0, total = 0;
+    } timings_s;
+};
+
+/// labels.axis overrides params.frequency.axis. Reports "background", "attributes",
+/// "local distributions" and "ga", then the stages of apply_rules with the learned refinement
+/// (which the template stores with the learning volume's profile); cancellation is checked
+/// between them.
+LearnResult learn_rules(const gpu::Context& ctx, const Volume& volume, const SliceLabels& labels, const RuleLearnParams& params,
+                        const Progress& progress = Progress::none());
+
 /// `labels` (may be null) are the slices the thesis's threshold and the learned refinement
 /// read; `truth` (may be null) is the whole label volume as 0/1 the result is scored against.
+/// RefineMode::from_template takes the template's learned refinement; a template without one
+/// gets the thesis's, with a warning. With the template's training profile the result says how
+/// well the volume fits it (warnings past the bounds of template_fit.hpp).
 ApplyResult apply_rules(const gpu::Context& ctx, const Volume& volume, const RuleTemplate& rules, const SliceLabels* labels,
                         const std::vector<std::uint8_t>* truth, const RuleApplyParams& params, const Progress& progress = Progress::none());
 
@@ -95,6 +109,7 @@ struct LearnApplyResult {
 };
 /// learn_rules on the labelled slices, then apply_rules of what it learned to the whole
 /// volume with the same labels (the viewer's "learn" step: the rules and what they find).
+/// The template's own refinement without the baseline is what learning applied already.
 LearnApplyResult learn_and_apply_rules(const gpu::Context& ctx, const Volume& volume, const SliceLabels& labels, const RuleLearnParams& learn,
                                        const RuleApplyParams& apply, const Progress& progress = Progress::none());
 

@@ -45,6 +45,14 @@ TEST(CliRules, PhantomEndToEnd) {
     ASSERT_FALSE(lj["selected_rules"].empty());
     EXPECT_NE(lj["selected_rules"][0].get<std::string>().find("> and <Frequency: ["), std::string::npos);
     for (const char* f : {"r.json", "r_slices.png", "r_fitness.png"}) EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+    // The template stores the refinement learned from the labels, and the learning volume's profile.
+    const auto tj = read_json(dir / "r.json");
+    ASSERT_TRUE(tj.contains("refinement")) << tj.dump();
+    ASSERT_TRUE(tj.contains("training")) << tj.dump();
+    EXPECT_EQ(lj["refinement"]["threshold"], tj["refinement"]["threshold"]);
+    EXPECT_EQ(lj["refinement"]["sel2d"], tj["refinement"]["sel2d"]);
+    EXPECT_GT(tj["refinement"]["labelled_dice"].get<double>(), 0.9);
+    EXPECT_NE(learn.out.find("learned refinement: threshold"), std::string::npos) << learn.out;
 
     // The same seed learns the same rules.
     ASSERT_EQ(run_vistf("rules learn " + volume + " --labels " + labels + " --slices 12,19 --attributes int --window 3 -o " + q(dir / "r2.json") +
@@ -68,18 +76,62 @@ TEST(CliRules, PhantomEndToEnd) {
         EXPECT_TRUE(std::filesystem::exists(dir / (std::string(mode) + "_refinement.png")));
         EXPECT_TRUE(std::filesystem::exists(dir / (std::string(mode) + ".png")));
     }
-    // As a template on a volume without labels: the template's threshold, the largest component.
+    // As a template on a volume without labels: by default the refinement it learned (the
+    // same threshold and 2-D selection as --refine learned on the labels), the largest component.
     const auto bare = run_vistf("rules apply " + volume + " --rules " + q(dir / "r.json") + " -o " + q(dir / "bare.nii") + " --report " + q(dir / "br.json"));
     ASSERT_EQ(bare.code, 0) << bare.err;
     const auto bj = read_json(dir / "br.json");
     EXPECT_FALSE(bj.contains("dice"));
-    const Volume a = io::read_volume(dir / "bare.nii"), b = io::read_volume(dir / "thesis.nii.gz");
+    EXPECT_EQ(bj["refine"], "template");
+    EXPECT_EQ(bj["threshold"], tj["refinement"]["threshold"]);
+    EXPECT_EQ(bj["sel2d"], tj["refinement"]["sel2d"]);
+    // Its own learning volume fits it exactly.
+    EXPECT_EQ(bj["template_fit"]["poor"], false) << bj.dump();
+    for (const auto& [name, d] : bj["template_fit"]["js_divergence"].items()) EXPECT_DOUBLE_EQ(d.get<double>(), 0.0) << name;
+    EXPECT_EQ(bare.err.find("warning"), std::string::npos) << bare.err;
+    const Volume a = io::read_volume(dir / "bare.nii"), b = io::read_volume(dir / "learned.nii.gz");
     std::size_t both = 0, either = 0;
     for (std::size_t i = 0; i < a.voxel_count(); ++i) {
         both += a.data[i] != std::byte{0} && b.data[i] != std::byte{0};
         either += a.data[i] != std::byte{0} || b.data[i] != std::byte{0};
     }
     EXPECT_GT(static_cast<double>(both) / static_cast<double>(either), 0.9) << "the template finds the same ball";
+}
+
+// Issue 36 item 3: a template applied to a volume unlike its learning volume says so.
+TEST(CliRules, APoorlyFittingVolumeIsWarnedAbout) {
+    const auto dir = test::scratch_dir();
+    write_phantom(dir);
+    ASSERT_EQ(run_vistf("--quiet rules learn " + q(dir / "p.nhdr") + " --labels " + q(dir / "l.nhdr") + " --slices 12,19 --attributes int,std --window 3 -o " +
+                        q(dir / "r.json")).code, 0);
+    const auto other = dir / "other";
+    std::filesystem::create_directories(other);
+    test::write_rules_phantom(other, 12);  // the ball fills the shell: another anatomy
+    const auto r = run_vistf("--quiet rules apply " + q(other / "p.nhdr") + " --rules " + q(dir / "r.json") + " -o " + q(dir / "t.nii") + " --report " +
+                             q(dir / "a.json"));
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto aj = read_json(dir / "a.json");
+    ASSERT_TRUE(aj.contains("template_fit")) << aj.dump();
+    const auto& fit = aj["template_fit"];
+    EXPECT_EQ(fit["poor"], true) << fit.dump();
+    EXPECT_GT(fit["js_divergence"]["int"].get<double>(), fit["bounds"]["js_divergence"].get<double>()) << fit.dump();
+    EXPECT_GT(fit["target_share"].get<double>(), 2 * fit["training_target_share"].get<double>()) << fit.dump();
+    EXPECT_NE(r.err.find("vistf: warning: the volume's attributes are distributed unlike the learning volume's: int (D_JS"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("when the template was learned"), std::string::npos) << r.err;
+    ASSERT_TRUE(aj.contains("warnings"));
+    EXPECT_EQ(aj["warnings"].size(), 2u);
+
+    // A template written before templates stored their refinement: the thesis's, said so.
+    auto old = read_json(dir / "r.json");
+    old.erase("refinement");
+    old.erase("training");
+    std::ofstream(dir / "old.json") << old.dump();
+    const auto o = run_vistf("--quiet rules apply " + q(dir / "p.nhdr") + " --rules " + q(dir / "old.json") + " -o " + q(dir / "o.nii") + " --report " +
+                             q(dir / "o.json"));
+    ASSERT_EQ(o.code, 0) << o.err;
+    EXPECT_EQ(read_json(dir / "o.json")["refine"], "thesis");
+    EXPECT_FALSE(read_json(dir / "o.json").contains("template_fit"));
+    EXPECT_NE(o.err.find("no learned refinement"), std::string::npos) << o.err;
 }
 
 TEST(CliRules, BadInputIsRefusedClearly) {
@@ -105,6 +157,7 @@ TEST(CliRules, BadInputIsRefusedClearly) {
         {"rules learn " + volume + " --labels " + labels + " -o " + q(dir / "r.txt"), 2, ".json"},
         {"rules apply " + volume + " --rules " + q(dir / "bad.json") + " -o " + q(dir / "keep.nii"), 3, "bad.json"},
         {"rules apply " + volume + " --rules " + q(dir / "bad.json") + " --refine learned -o " + q(dir / "t.nii"), 2, "--labels"},
+        {"rules apply " + volume + " --rules " + q(dir / "bad.json") + " --refine best -o " + q(dir / "t.nii"), 2, "template, thesis or learned"},
         {"rules apply " + volume + " -o " + q(dir / "t.nii"), 2, "--rules"},
         {"rules frobnicate " + volume, 2, "learn or apply"},
     };

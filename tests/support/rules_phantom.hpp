@@ -10,7 +10,9 @@
 
 namespace vistf::test {
 
-inline void write_rules_phantom(const std::filesystem::path& dir) {
+/// `ball_radius` 7 is the phantom every rules test learns on; another radius makes a volume
+/// the template fits poorly.
+inline void write_rules_phantom(const std::filesystem::path& dir, double ball_radius = 7) {
     std::ofstream v(dir / "p.raw", std::ios::binary), l(dir / "l.raw", std::ios::binary);
     std::mt19937 rng(1);
     std::normal_distribution<float> noise(0, 20);
@@ -18,7 +20,7 @@ inline void write_rules_phantom(const std::filesystem::path& dir) {
         for (int y = 0; y < 32; ++y)
             for (int x = 0; x < 32; ++x) {
                 const double r = std::hypot(x - 15.5, y - 15.5, z - 15.5);
-                const bool ball = r < 7, speck = std::hypot(x - 15.5, y - 4.5, z - 15.5) < 1.5;
+                const bool ball = r < ball_radius, speck = std::hypot(x - 15.5, y - 4.5, z - 15.5) < 1.5;
                 const float value = ball || speck ? 600.0f + noise(rng) : r < 13 ? 300.0f + noise(rng) : 0.0f;
                 v.write(reinterpret_cast<const char*>(&value), 4);
                 const std::uint8_t b = ball;

@@ -3,13 +3,17 @@
 // the refinement (Algorithm 2), the interval baseline, labels, templates and the NIfTI writer.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
+#include <numeric>
 #include <random>
 
+#include "compute/rules/growing_components.hpp"
 #include "compute/rules/interval_baseline.hpp"
 #include "compute/rules/refinement.hpp"
 #include "compute/rules/rule_ga.hpp"
 #include "compute/rules/rule_template.hpp"
+#include "compute/rules/template_fit.hpp"
 #include "compute/rules/rules.hpp"
 #include "compute/rules/slice_labels.hpp"
 #include "engine/io/nifti_writer.hpp"
@@ -165,6 +169,19 @@ TEST(Refinement, ThesisAndLearnedModes) {
     EXPECT_DOUBLE_EQ(agreement(r.refined, truth).dice, 1.0);
     p.mode = RefineMode::learned;
     EXPECT_THROW(refine_counts(counts, dims, nullptr, {}, p), UsageError);
+    // A template's learned refinement, with or without labels: its threshold and n_sel2D as given.
+    RefineParams given;
+    given.mode = RefineMode::from_template;
+    given.threshold = 2;
+    given.sel2d = 1;
+    for (const SliceLabels* l : {static_cast<const SliceLabels*>(nullptr), static_cast<const SliceLabels*>(&labels)}) {
+        const RefineResult t = refine_counts(counts, dims, l, {}, given);
+        EXPECT_EQ(t.threshold, 2);
+        EXPECT_EQ(t.sel2d, 1);
+        EXPECT_DOUBLE_EQ(agreement(t.refined, truth).dice, 1.0);
+    }
+    given.sel2d.reset();
+    EXPECT_THROW(refine_counts(counts, dims, nullptr, {}, given), std::invalid_argument);
 }
 
 TEST(Refinement, AgreementCounts) {
@@ -257,6 +274,75 @@ TEST(RuleTemplate, RoundTripsAndRefusesMalformedFiles) {
     EXPECT_THROW(parse_rule_template_text("{", "r.json"), InputError);
 }
 
+// The learned refinement and the learning volume's profile round-trip; a template without them
+// (written before they were stored) still reads; damaged ones are refused.
+TEST(RuleTemplate, StoresTheLearnedRefinementAndTheTrainingProfile) {
+    RuleTemplate t;
+    t.attributes.attributes = {RuleAttribute::intensity, RuleAttribute::gradient};
+    t.frequency.value_bins = 4;
+    t.rules = {{0, 3, 4}};
+    t.refinement = LearnedRefinement{2, 5, 0.93};
+    t.training = TrainingProfile{{{0.5, 0.25, 0.25, 0}, {0.1, 0.2, 0.3, 0.4}}, 0.125};
+    const nlohmann::json good = nlohmann::json::parse(to_json(t).dump());  // as read from a file
+    const RuleTemplate back = parse_rule_template(good, "r.json");
+    ASSERT_TRUE(back.refinement && back.training);
+    EXPECT_EQ(back.refinement->threshold, 2);
+    EXPECT_EQ(back.refinement->sel2d, 5);
+    EXPECT_DOUBLE_EQ(back.refinement->labelled_dice, 0.93);
+    EXPECT_EQ(back.training->attribute_histograms, t.training->attribute_histograms);
+    EXPECT_DOUBLE_EQ(back.training->target_share, 0.125);
+    nlohmann::json old = good;
+    old.erase("refinement");
+    old.erase("training");
+    const RuleTemplate before = parse_rule_template(old, "r.json");
+    EXPECT_FALSE(before.refinement || before.training);
+    auto broken = [&](auto edit) {
+        nlohmann::json j = good;
+        edit(j);
+        return j;
+    };
+    for (const auto& j : {broken([](nlohmann::json& j) { j["refinement"]["threshold"] = 0; }),
+                          broken([](nlohmann::json& j) { j["refinement"]["labelled_dice"] = 1.5; }),
+                          broken([](nlohmann::json& j) { j["refinement"] = 3; }),
+                          broken([](nlohmann::json& j) { j["training"]["attribute_histograms"]["int"] = {0.5, 0.5, 0.5, 0}; }),
+                          broken([](nlohmann::json& j) { j["training"]["attribute_histograms"]["gmag"] = {1, 0}; }),
+                          broken([](nlohmann::json& j) { j["training"]["attribute_histograms"].erase("gmag"); }),
+                          broken([](nlohmann::json& j) { j["training"]["target_share"] = -0.1; })})
+        EXPECT_THROW(parse_rule_template(j, "r.json"), InputError) << j.dump();
+}
+
+// How well a template fits: D_JS per attribute and the target's share against the bounds.
+TEST(TemplateFit, MeasuresDistanceAndShareAgainstTheBounds) {
+    RuleTemplate t;
+    t.attributes.attributes = {RuleAttribute::intensity, RuleAttribute::std_dev};
+    t.frequency.value_bins = 4;
+    t.training = TrainingProfile{{{0.25, 0.25, 0.25, 0.25}, {0.7, 0.3, 0, 0}}, 0.2};
+    const TemplateFit same = template_fit(t, t.training->attribute_histograms, 0.2);
+    EXPECT_FALSE(same.poor);
+    for (const auto& a : same.attributes) EXPECT_DOUBLE_EQ(a.js_divergence, 0.0);
+    EXPECT_TRUE(template_fit_warnings(same).empty());
+    // The std distribution moved up two bins: far; the intensity the same.
+    const TemplateFit moved = template_fit(t, {{0.25, 0.25, 0.25, 0.25}, {0, 0, 0.7, 0.3}}, 0.25);
+    EXPECT_TRUE(moved.poor);
+    EXPECT_GT(moved.attributes[1].js_divergence, kTemplateFitMaxDivergence);
+    const auto w = template_fit_warnings(moved);
+    ASSERT_EQ(w.size(), 1u);
+    EXPECT_NE(w[0].find("std"), std::string::npos) << w[0];
+    EXPECT_EQ(w[0].find("int ("), std::string::npos) << w[0];
+    // A target five times the learning share.
+    const TemplateFit big = template_fit(t, t.training->attribute_histograms, 1.0);
+    EXPECT_TRUE(big.poor);
+    const auto s = template_fit_warnings(big);
+    ASSERT_EQ(s.size(), 1u);
+    EXPECT_NE(s[0].find("100.0%"), std::string::npos) << s[0];
+    EXPECT_NE(s[0].find("20.0%"), std::string::npos) << s[0];
+    // The histograms of a binned volume: background left out, one row per attribute.
+    const auto h = attribute_histograms({0x0100u, 0x0302u, 0x0302u, 0x0000u}, {0, 0, 0, 1}, 2, 4);
+    EXPECT_EQ(h[0], (std::vector<double>{1.0 / 3, 0, 2.0 / 3, 0}));
+    EXPECT_EQ(h[1], (std::vector<double>{0, 1.0 / 3, 0, 2.0 / 3}));
+    EXPECT_DOUBLE_EQ(target_share({1, 0, 1, 1}, {0, 0, 0, 1}), 2.0 / 3);
+}
+
 TEST(NiftiWriter, WritesWhatTheReaderReads) {
     Volume v;
     v.dims = {5, 4, 3};
@@ -302,4 +388,38 @@ TEST(SliceLabels, TargetOfALabelVolumeAndItsMiddleSlice) {
     EXPECT_EQ(middle_slice_of(any, mask.dims, 0), 1u);   // x 1 only
     EXPECT_EQ(middle_slice_of(std::vector<std::uint8_t>(mask.voxel_count(), 0), mask.dims, 2), 2u) << "no target: the grid's middle";
     EXPECT_EQ(slices_through_target(any, mask.dims, 2, "m"), (std::vector<std::size_t>{2, 3}));  // 25%, 50%, 75% of 1..3, rounded
+}
+
+// The refinement's searches grow one mask instead of labelling each candidate afresh: after
+// every addition, the component they track is the one pick_component chooses.
+TEST(Refinement, GrowingComponentsChooseAsPickComponentDoes) {
+    const std::array<std::size_t, 3> dims{9, 7, 5};
+    const std::size_t n = dims[0] * dims[1] * dims[2];
+    for (const bool with_target : {true, false}) {
+        std::mt19937 rng(with_target ? 3 : 4);
+        std::vector<std::uint8_t> target(with_target ? n : 0), where(n, 0);
+        for (auto& t : target) t = rng() % 3 == 0;
+        for (std::size_t i = 0; i < n; ++i) where[i] = (i / (dims[0] * dims[1])) % 2 == 0;
+        std::vector<std::uint32_t> order(n);
+        std::iota(order.begin(), order.end(), 0u);
+        std::shuffle(order.begin(), order.end(), rng);
+        GrowingComponents grown(dims, target, where);
+        std::vector<std::uint8_t> mask(n, 0);
+        for (std::size_t k = 0; k < n / 2; ++k) {
+            mask[order[k]] = 1;
+            grown.add(order[k]);
+            const auto picked = pick_component(mask, dims, target);
+            std::uint32_t size = 0, overlap = 0, on_slices = 0;
+            for (std::size_t i = 0; i < n; ++i)
+                if (picked[i]) {
+                    ++size;
+                    overlap += with_target && target[i];
+                    on_slices += where[i];
+                }
+            const auto b = grown.best();
+            ASSERT_EQ(b.size, size) << "after " << k + 1 << " voxels";
+            ASSERT_EQ(b.overlap, overlap) << "after " << k + 1 << " voxels";
+            ASSERT_EQ(b.on_slices, on_slices) << "after " << k + 1 << " voxels";
+        }
+    }
 }

@@ -31,7 +31,7 @@ namespace {
 const char* const kRulesHelp =
     "usage: vistf rules learn FILE --labels MASK [--slices 40,60,80] [--axis z] -o RULES.json [options]\n"
     "       vistf rules apply FILE --rules RULES.json -o TARGET.nii.gz [--labels MASK --slices ...]\n"
-    "                         [--refine thesis|learned] [--k 1.0] [--render OUT.png] [options]\n"
+    "                         [--refine template|thesis|learned] [--k 1.0] [--render OUT.png] [options]\n"
     "\n"
     "Rule-enhanced TF (Wang, Chapter 5). `learn` takes a few labelled slices of the target tissue\n"
     "and selects, by a genetic algorithm, rules on local frequency distributions that pick it out:\n"
@@ -61,17 +61,21 @@ const char* const kRulesHelp =
     "                         the GA (defaults 100, 0.3, 0.1, 30, 1000, 0.5)\n"
     "  --background-threshold T | --no-background-removal   as in `vistf cluster`\n"
     "  --seed N               the GA's seed (default 0)\n"
+    "  Then applies the rules to the whole volume and learns the refinement (threshold, 2-D\n"
+    "  selection) with the best Dice on the labelled slices, which the template stores.\n"
     "  Writes RULES.json (a template `apply` reuses on other volumes), RULES_slices.png (the\n"
     "  labelled slices, target outlined) and RULES_fitness.png (best and mean fitness per\n"
     "  generation). Report: fitness_curve, best_fitness, selected_rules, candidates, samples,\n"
-    "  learning_dice, timings_s (features, ga, total).\n"
+    "  learning_dice, refinement, timings_s (features, ga, refinement, total).\n"
     "apply:\n"
     "  --rules RULES.json     a template from `learn`\n"
-    "  --refine thesis|learned  thesis: threshold n_fs at round(mean n_fs of the labelled target)\n"
-    "                         and grow the 2-D selection greedily (the default); learned: the\n"
-    "                         threshold and 2-D selection with the best Dice on the labelled\n"
-    "                         slices (needs --labels). Without labels the template's threshold is\n"
-    "                         used and the largest component kept.\n"
+    "  --refine template|thesis|learned  template (the default): the threshold and 2-D selection\n"
+    "                         learned with the template, with or without labels; thesis: threshold\n"
+    "                         n_fs at round(mean n_fs of the labelled target) and grow the 2-D\n"
+    "                         selection greedily (Algorithm 2; without labels, the template's\n"
+    "                         mean); learned: learn them again on --labels of this volume. The 3-D\n"
+    "                         step keeps the component the labels overlap most, without labels\n"
+    "                         the largest.\n"
     "  --max-sel2d N          cap of the 2-D components kept per slice (default 30)\n"
     "  --k K                  enhancement strength, 0..100 (default 1)\n"
     "  --context C            opacity factor outside the target in the enhanced rendering, 0..1\n"
@@ -84,7 +88,10 @@ const char* const kRulesHelp =
     "  Writes TARGET.nii.gz (u8: n_fs inside the refined target, 0 elsewhere) and\n"
     "  TARGET_refinement.png (one slice: n_fs, thresholded, 2-D selection, 3-D target). With a\n"
     "  label volume the report has dice, precision and recall over all slices, and the same for\n"
-    "  the interval baseline; timings_s (evaluation, refinement, render, total).\n";
+    "  the interval baseline; timings_s (evaluation, refinement, render, total). template_fit\n"
+    "  says how far this volume's attributes are from the learning volume's (D_JS per attribute)\n"
+    "  and the target's share beside the learning share; past the bounds (D_JS 0.05, a factor 2)\n"
+    "  a warning says the template fits poorly.\n";
 
 constexpr double kDefaultContext = 0.25;
 
@@ -151,6 +158,16 @@ nlohmann::json agreement_json(const Agreement& a) {
     return {{"dice", a.dice}, {"precision", a.precision}, {"recall", a.recall}, {"predicted_voxels", a.predicted}, {"truth_voxels", a.truth}};
 }
 
+nlohmann::json template_fit_json(const TemplateFit& fit) {
+    nlohmann::json d = nlohmann::json::object();
+    for (const auto& a : fit.attributes) d[attribute_name(a.attribute)] = a.js_divergence;
+    return {{"js_divergence", d},
+            {"target_share", fit.target_share},
+            {"training_target_share", fit.training_target_share},
+            {"bounds", {{"js_divergence", kTemplateFitMaxDivergence}, {"share_ratio", kTemplateFitMaxShareRatio}}},
+            {"poor", fit.poor}};
+}
+
 int rules_learn(std::vector<std::string> argv, const GlobalOptions& global) {
     ArgParser args("rules learn", std::move(argv));
     Report report("rules learn", args.value("--report"));
@@ -199,7 +216,8 @@ int rules_learn(std::vector<std::string> argv, const GlobalOptions& global) {
     gpu::Context ctx = make_context(global);
     const LearnResult r = learn_rules(ctx, volume, labels->slices, p, *global.progress);
     report.stages({{"features", r.timings_s.background + r.timings_s.attributes + r.timings_s.distributions},
-                   {"ga", r.timings_s.ga}});
+                   {"ga", r.timings_s.ga},
+                   {"refinement", r.timings_s.refinement}});
 
     const std::filesystem::path rules_path(*out);
     RuleTemplate tm = r.rules;
@@ -224,6 +242,9 @@ int rules_learn(std::vector<std::string> argv, const GlobalOptions& global) {
     written.insert(written.end(), {slices_png.string(), fitness_png.string()});
     for (const auto& w : written) tell(global, "wrote %s\n", w.c_str());
     tell(global, "%zu rules of %zu candidates, fitness %.4f after %d generations\n", tm.rules.size(), r.candidates, r.ga.best_fitness, r.ga.generations);
+    const std::string kept = tm.refinement->sel2d ? "the " + std::to_string(tm.refinement->sel2d) + " heaviest 2-D components per slice" : "every 2-D component";
+    tell(global, "learned refinement: threshold %d, %s; Dice %.4f on the labelled slices (the thesis's threshold: %d)\n", tm.refinement->threshold,
+         kept.c_str(), tm.refinement->labelled_dice, tm.mean_target);
 
     const RuleSpace space = tm.space();
     auto& j = report.json();
@@ -250,6 +271,8 @@ int rules_learn(std::vector<std::string> argv, const GlobalOptions& global) {
     j["evaluations"] = r.ga.evaluations;
     j["mean_target"] = tm.mean_target;
     j["learning_dice"] = r.learning_dice;
+    j["refinement"] = {{"threshold", tm.refinement->threshold}, {"sel2d", tm.refinement->sel2d}, {"labelled_dice", tm.refinement->labelled_dice}};
+    j["target_share"] = tm.training->target_share;
     j["seed"] = p.ga.seed;
     j["timings_s"]["attributes"] = r.timings_s.attributes;
     j["timings_s"]["local_distributions"] = r.timings_s.distributions;
@@ -264,8 +287,8 @@ int rules_apply(std::vector<std::string> argv, const GlobalOptions& global) {
     const auto rules_file = args.value("--rules");
     RuleApplyParams p;
     if (const auto m = args.value("--refine")) {
-        if (*m != "thesis" && *m != "learned") throw UsageError("--refine must be thesis or learned, got \"" + *m + "\"");
-        p.refine.mode = *m == "thesis" ? RefineMode::thesis : RefineMode::learned;
+        if (*m != "template" && *m != "thesis" && *m != "learned") throw UsageError("--refine must be template, thesis or learned, got \"" + *m + "\"");
+        p.refine.mode = *m == "template" ? RefineMode::from_template : *m == "thesis" ? RefineMode::thesis : RefineMode::learned;
     }
     if (const auto n = args.integer("--max-sel2d", 1, 1000)) p.refine.max_sel2d = static_cast<int>(*n);
     const double k = args.number("--k", 0, 100).value_or(1.0);
@@ -306,6 +329,7 @@ int rules_apply(std::vector<std::string> argv, const GlobalOptions& global) {
                    {"evaluation", r.timings_s.evaluation},
                    {"refinement", r.timings_s.refinement},
                    {"baseline", r.timings_s.baseline}});
+    warn(r.warnings, report.json());
 
     const std::filesystem::path out_path(*out);
     Volume target;
@@ -345,7 +369,7 @@ int rules_apply(std::vector<std::string> argv, const GlobalOptions& global) {
     j["rules"] = *rules_file;
     j["device"] = ctx.device_name();
     j["outputs"] = written;
-    j["refine"] = p.refine.mode == RefineMode::thesis ? "thesis" : "learned";
+    j["refine"] = refine_mode_name(r.refine_mode);
     j["k"] = k;
     j["context"] = context;
     j["threshold"] = r.refinement.threshold;
@@ -353,6 +377,7 @@ int rules_apply(std::vector<std::string> argv, const GlobalOptions& global) {
     j["sel2d_trace"] = r.refinement.sel2d_trace;
     j["target_voxels"] = static_cast<std::size_t>(std::count_if(r.refinement.refined.begin(), r.refinement.refined.end(), [](std::uint8_t c) { return c > 0; }));
     j["nonbackground_voxels"] = r.background.foreground_voxels;
+    if (r.fit) j["template_fit"] = template_fit_json(*r.fit);
     if (labels) {
         j["labels"] = *lo.labels;
         j["slices"] = labels->slices.slices;

@@ -215,7 +215,9 @@ void App::start_rules(const std::optional<std::string>& template_path) {
             p.ga.seed = static_cast<std::uint64_t>(rv.seed);
             validate(p);
             rules_job_ = std::make_unique<WorkerJob>([ctx, volume, labels, p, out](const Progress& progress) {
-                LearnApplyResult r = learn_and_apply_rules(*ctx, *volume, labels, p, RuleApplyParams{}, progress);
+                RuleApplyParams apply;
+                apply.baseline = false;  // nothing here shows it: what learning applied is the answer
+                LearnApplyResult r = learn_and_apply_rules(*ctx, *volume, labels, p, apply, progress);
                 out->learned = std::move(r.learned);
                 out->applied = std::move(r.applied);
             });
@@ -245,10 +247,12 @@ void App::collect_rules() {
         rv.fitness_curve.clear();
     }
     set_found(rv, std::move(out->applied->refinement.refined));
+    rv.warnings = out->applied->warnings;
     rv.active = true;
     apply_rules_view();
     char msg[200];
-    std::snprintf(msg, sizeof msg, "rules: %zu rules (fitness %.3f) find %zu voxels; k %.2f", rv.rules->rules.size(), rv.rules->fitness, rv.found_voxels, rv.k);
+    std::snprintf(msg, sizeof msg, "rules: %zu rules (fitness %.3f) find %zu voxels; k %.2f%s", rv.rules->rules.size(), rv.rules->fitness, rv.found_voxels, rv.k,
+                  rv.warnings.empty() ? "" : "; the template fits this volume poorly (see the rules tab)");
     set_status(msg, false);
 }
 

@@ -178,6 +178,11 @@ void rules_section(ViewerState& state, Requests& req, const PanelFacts& facts) {
     }
     if (rv.rules) {
         ImGui::Text("%zu rules (fitness %.3f)%s", rv.rules->rules.size(), rv.rules->fitness, rv.fitness_curve.empty() ? ", from a template" : "");
+        for (const auto& w : rv.warnings) {
+            ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.75f, 0.3f, 1.0f));
+            ImGui::TextWrapped("warning: %s", w.c_str());
+            ImGui::PopStyleColor();
+        }
         if (!rv.fitness_curve.empty()) ImGui::Text("Dice on the labelled slices %.3f", rv.learning_dice);
         const RuleSpace space = rv.rules->space();
         for (std::size_t i = 0; i < rv.rules->rules.size() && i < 4; ++i) ImGui::TextDisabled("%s", rule_text(space, rv.rules->rules[i]).c_str());

@@ -30,6 +30,7 @@ struct RulesView {
     double learning_dice = 0;
     std::vector<std::uint8_t> found;    ///< n_fs of the target the rules find, 0 elsewhere
     std::size_t found_voxels = 0;
+    std::vector<std::string> warnings;  ///< of the last apply: a template that fits the volume poorly
 };
 
 /// Starts over on a volume of `dims`: nothing painted, no rules.
