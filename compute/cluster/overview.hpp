@@ -1,8 +1,10 @@
 #pragma once
 // The automatic overview of the two-level clustering (Wang, Chapter 4) and the rendering of
 // clusters and structures through the renderer's label hook.
-//   colour: classical MDS of the cluster centres to one dimension, positions mapped onto a
-//     rainbow (hue red -> violet, lightness rising), so similar clusters get similar colours;
+//   colour: k colours picked far apart in CIELAB (distinct_colours), handed out in hue order
+//     (red, yellow, green, blue, violet) along the classical MDS of the cluster centres to one
+//     dimension: every cluster can be told from every other, and the hue still follows the
+//     MDS order (a rainbow of MDS positions left most of a CT's clusters in one green);
 //   opacity (eq. 4.11): o(i) = alpha N(int(i) gmag(i)) + beta, int and gmag the cluster's
 //     mean intensity and gradient magnitude, N normalising over the clusters to [0, 1].
 #include <array>
@@ -29,8 +31,13 @@ void validate(const OverviewParams& p);
 /// Classical (Torgerson) MDS of the centres to 1-D, scaled to [0, 1]; sign fixed so that the
 /// cluster of lowest mean intensity sits nearest 0. All 0.5 for fewer than two clusters.
 std::vector<double> mds_positions(const ClusterCentres& centres, const std::vector<double>& mean_intensity);
-/// The rainbow colour at position t in [0, 1].
-std::array<float, 3> rainbow(double t);
+/// CIELAB (D65) of an sRGB colour with channels in [0, 1].
+std::array<double, 3> cielab(const std::array<float, 3>& srgb);
+/// `k` sRGB colours (k >= 0) chosen far apart in CIELAB by farthest-point selection over a
+/// 16-level sRGB grid, restricted to L* in [40, 92] and chroma >= 20 (neither dark on the black
+/// background nor grey); deterministic, sorted by hue from red through violet. For k = 35 every
+/// two differ by a CIELAB distance above 25.
+std::vector<std::array<float, 3>> distinct_colours(int k);
 std::vector<ClusterStyle> overview_styles(const ClusterCentres& centres, const std::vector<double>& mean_intensity,
                                           const std::vector<double>& mean_gradient, const OverviewParams& params);
 

@@ -16,7 +16,7 @@ void check_ids(const std::vector<int>& ids, int k, const char* option) {
 
 // Algorithm 1 on the voxels of {cluster} u with: their features again, normalised as in the
 // session, reassigned, written back into the id volume.
-std::size_t edit_weight(const gpu::Context& ctx, const Volume& volume, ClusterSession& s, const WeightEdit& e, const Progress& progress) {
+void edit_weight(const gpu::Context& ctx, const Volume& volume, ClusterSession& s, const WeightEdit& e, StructureOutcome& out, const Progress& progress) {
     if (volume.dims != s.dims) throw InputError(volume.source + ": its grid differs from the session's (" + s.input + ")");
     std::vector<char> involved(static_cast<std::size_t>(s.centres.k), 0);
     involved[e.cluster] = 1;
@@ -29,10 +29,21 @@ std::size_t edit_weight(const gpu::Context& ctx, const Volume& volume, ClusterSe
     normalize(features, s.normalization);
     std::vector<std::uint32_t> labels(voxels.size());
     for (std::size_t r = 0; r < voxels.size(); ++r) labels[r] = s.ids[voxels[r]] - 1u;
-    const std::size_t moved = edit_cluster_weight(features, labels, s.centres, e.cluster, e.weight, e.with);
-    for (std::size_t r = 0; r < voxels.size(); ++r) s.ids[voxels[r]] = static_cast<std::uint16_t>(labels[r] + 1);
+    const std::vector<std::uint32_t> before = labels;
+    out.moved_voxels = edit_cluster_weight(features, labels, s.centres, e.cluster, e.weight, e.with);
+    const auto k = static_cast<std::size_t>(s.centres.k);
+    out.voxels_before.assign(k, 0);
+    out.voxels_lost.assign(k, 0);
+    out.voxels_gained.assign(k, 0);
+    for (std::size_t i = 0; i < k; ++i) out.voxels_before[i] = s.clusters[i].voxels;
+    for (std::size_t r = 0; r < voxels.size(); ++r) {
+        if (labels[r] == before[r]) continue;
+        ++out.voxels_lost[before[r]];
+        ++out.voxels_gained[labels[r]];
+        out.moved.push_back(voxels[r]);
+        s.ids[voxels[r]] = static_cast<std::uint16_t>(labels[r] + 1);
+    }
     s.clusters = summarize_clusters(ctx, volume, values, session_voxels(s), s.ids, s.centres.k);
-    return moved;
 }
 
 }  // namespace
@@ -60,11 +71,15 @@ StructureOutcome apply_structures(const gpu::Context& ctx, const Volume& volume,
 
     StructureOutcome out;
     if (r.weight) {
-        out.moved_voxels = edit_weight(ctx, volume, s, *r.weight, progress);
+        edit_weight(ctx, volume, s, *r.weight, out, progress);
         out.session_changed = true;
+        out.highlight_moved = r.highlight_edit;
     }
     out.styles.assign(static_cast<std::size_t>(k), ClusterStyle{});
-    if (r.show.empty() && fused.empty()) {
+    if (r.show.empty() && fused.empty() && r.weight && r.highlight_edit) {
+        out.styles[r.weight->cluster] = s.overview[r.weight->cluster];
+        for (const int c : r.weight->with) out.styles[c] = s.overview[c];
+    } else if (r.show.empty() && fused.empty()) {
         out.styles = s.overview;
     } else {
         for (const Structure* st : fused)
@@ -79,6 +94,17 @@ StructureOutcome apply_structures(const gpu::Context& ctx, const Volume& volume,
         out.session_changed = true;
     }
     return out;
+}
+
+LabelHook structure_label_hook(const ClusterSession& s, const StructureOutcome& o, double step) {
+    if (!o.highlight_moved || o.moved.empty()) return cluster_label_hook(s.ids, o.styles, step);
+    // The moved voxels as label K + 1, in their own style after the clusters'.
+    std::vector<std::uint16_t> ids = s.ids;
+    const auto moved_label = static_cast<std::uint16_t>(o.styles.size() + 1);
+    for (const std::uint32_t v : o.moved) ids[v] = moved_label;
+    std::vector<ClusterStyle> styles = o.styles;
+    styles.push_back({kMovedVoxelColour, kMovedVoxelOpacity});
+    return cluster_label_hook(std::move(ids), styles, step);
 }
 
 }  // namespace vistf

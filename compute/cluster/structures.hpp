@@ -28,11 +28,24 @@ struct StructureRequest {
     std::optional<WeightEdit> weight;
     std::vector<std::string> fuse;            ///< saved structures shown as well, each in its colour
     std::optional<std::string> save_as;       ///< save the shown clusters as this structure
+    /// With a weight edit: show what it did. Without `show` and `fuse` only the edited clusters
+    /// (the weighted one and `with`) are shown, in their overview styles; and the voxels that
+    /// changed cluster are drawn in kMovedVoxelColour whatever is shown.
+    bool highlight_edit = true;
 };
+
+/// The colour and opacity (per voxel length) of the voxels a highlighted weight edit moved.
+inline constexpr std::array<float, 3> kMovedVoxelColour{1, 1, 1};
+inline constexpr float kMovedVoxelOpacity = 0.6f;
 
 struct StructureOutcome {
     std::vector<ClusterStyle> styles;  ///< per cluster; opacity 0 hides it
     std::size_t moved_voxels = 0;      ///< by the weight edit
+    /// Per cluster (0-based), by the weight edit: voxels it had before, voxels that left it and
+    /// voxels that joined it (all zero without an edit).
+    std::vector<std::size_t> voxels_before, voxels_lost, voxels_gained;
+    std::vector<std::uint32_t> moved;  ///< the voxels (indices into the volume) the edit moved, ascending
+    bool highlight_moved = false;      ///< draw `moved` in kMovedVoxelColour (StructureRequest::highlight_edit)
     bool session_changed = false;      ///< weights, ids or structures: the session should be saved
 };
 
@@ -42,5 +55,10 @@ struct StructureOutcome {
 /// `volume` is the session's volume (read again by the caller); it is used only by a weight edit.
 StructureOutcome apply_structures(const gpu::Context& ctx, const Volume& volume, ClusterSession& session, const StructureRequest& request,
                                   const Progress& progress = Progress::none());
+
+/// The label hook that renders `outcome` over `session`'s ids: its styles, and with
+/// highlight_moved the moved voxels as one more label in kMovedVoxelColour. Opacities are
+/// corrected for `step` voxels.
+LabelHook structure_label_hook(const ClusterSession& session, const StructureOutcome& outcome, double step);
 
 }  // namespace vistf

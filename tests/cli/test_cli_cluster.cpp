@@ -10,6 +10,8 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/io/bytes.hpp"
+#include "engine/render/image_io.hpp"
+#include "engine/render/text.hpp"
 #include "tests/support/paths.hpp"
 #include "tests/support/run_cli.hpp"
 
@@ -79,8 +81,24 @@ TEST(CliCluster, PhantomEndToEnd) {
     std::sort(means.begin(), means.end());
     EXPECT_NEAR(means[0], 300, 60);
     EXPECT_NEAR(means[2], 900, 60);
-    for (const char* f : {"s.json", "s.som.bin", "s.ids.bin", "s_umatrix.png", "s_som.png", "s_som_convergence.png", "ov.png"})
+    for (const char* f : {"s.json", "s.som.bin", "s.ids.bin", "s_umatrix.png", "s_som.png", "s_legend.png", "s_som_convergence.png", "ov.png"})
         EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+    // The legend sheet ties the pictures to the ids --show takes: one row per cluster.
+    EXPECT_EQ(j.value("legend", ""), (dir / "s_legend.png").string());
+    if (std::filesystem::exists(dir / "s_legend.png")) {
+        std::uint32_t lw = 0, lh = 0;
+        read_png_rgba(dir / "s_legend.png", lw, lh);
+        EXPECT_GE(lh, 3u * 20u) << "a row for each of the 3 clusters";
+    }
+    if (has_font()) {
+        // The SOM picture is numbered: white ids on dark boxes (no cluster colour is near white:
+        // chroma 20 or more keeps one channel below 240).
+        std::uint32_t sw = 0, sh = 0;
+        const auto som = read_png_rgba(dir / "s_som.png", sw, sh);
+        std::size_t white = 0;
+        for (std::size_t i = 0; i + 3 < som.size(); i += 4) white += som[i] >= 240 && som[i + 1] >= 240 && som[i + 2] >= 240;
+        EXPECT_GT(white, 5u) << "no cluster id is written on the SOM picture";
+    }
 
     // The same seed gives the same clusters.
     ASSERT_EQ(run_vistf("cluster " + q(dir / "p.raw") + common + " -o " + q(dir / "t.json")).code, 0);
@@ -103,9 +121,34 @@ TEST(CliCluster, PhantomEndToEnd) {
     const auto w = run_vistf("structures " + q(dir / "s.json") + " --weight 2=4 --with 1,3 -o " + q(dir / "c.png") + " --report " + q(dir / "rc.json") + kRaw);
     ASSERT_EQ(w.code, 0) << w.err;
     const auto jc = nlohmann::json::parse(test::slurp(dir / "rc.json"));
-    EXPECT_GT(jc["moved_voxels"].get<std::size_t>(), 0u);
+    const auto moved = jc["moved_voxels"].get<std::size_t>();
+    EXPECT_GT(moved, 0u);
     EXPECT_NE(io::read_file(dir / "s.ids.bin"), before) << "the edit is saved";
     EXPECT_DOUBLE_EQ(jc["clusters"][1]["weight"].get<double>(), 4.0);
+    // The moves per cluster are printed and reported: cluster 2 gains what 1 and 3 lose.
+    EXPECT_NE(w.out.find("cluster 2's weight is now 4: " + std::to_string(moved) + " voxels moved"), std::string::npos) << w.out;
+    ASSERT_EQ(jc["moved_by_cluster"].size(), 3u) << jc.dump();
+    std::size_t gained = 0, lost = 0;
+    for (const auto& c : jc["moved_by_cluster"]) {
+        gained += c["gained"].get<std::size_t>();
+        lost += c["lost"].get<std::size_t>();
+        const auto id = c["id"].get<std::size_t>();
+        EXPECT_EQ(c["voxels_after"].get<std::size_t>(), jc["clusters"][id - 1]["size"].get<std::size_t>());
+        EXPECT_EQ(c["voxels_after"].get<std::size_t>() + c["lost"].get<std::size_t>(), c["voxels_before"].get<std::size_t>() + c["gained"].get<std::size_t>());
+        EXPECT_NE(w.out.find("cluster " + std::string(id < 10 ? "  " : " ") + std::to_string(id) + ":"), std::string::npos) << w.out;
+    }
+    EXPECT_EQ(jc["moved_by_cluster"][1]["gained"].get<std::size_t>(), moved);
+    EXPECT_EQ(gained, moved);
+    EXPECT_EQ(lost, moved);
+    // The edit's picture marks the moved voxels: it differs from the same clusters without the mark.
+    EXPECT_TRUE(jc["moved_voxels_highlighted"].get<bool>());
+    ASSERT_EQ(run_vistf("structures " + q(dir / "s.json") + " --no-highlight -o " + q(dir / "d.png") + kRaw).code, 0);
+    std::uint32_t cw = 0, ch = 0, dw = 0, dh = 0;
+    const auto marked = read_png_rgba(dir / "c.png", cw, ch), plain = read_png_rgba(dir / "d.png", dw, dh);
+    ASSERT_EQ(marked.size(), plain.size());
+    std::size_t changed = 0;
+    for (std::size_t i = 0; i < marked.size(); i += 4) changed += marked[i] != plain[i] || marked[i + 1] != plain[i + 1] || marked[i + 2] != plain[i + 2];
+    EXPECT_GT(changed, marked.size() / 4 / 100) << "the moved voxels are not marked";
 }
 
 TEST(CliCluster, RefusesBadInputWithoutWriting) {

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <map>
 #include <regex>
 #include <sstream>
 
@@ -87,11 +88,25 @@ TEST(CliReadme, ClusterWalkThroughRunsAsWritten) {
     const auto c = test::scratch_dir() / "c";
     const std::string log = run_block("cluster-walkthrough", "build/vistf cluster", "out/cluster", c);
     ASSERT_FALSE(HasFailure());
-    for (const char* f : {"engine.json", "engine.som.bin", "engine.ids.bin", "engine.png", "engine_umatrix.png", "engine_som.png", "engine_report.json",
-                          "block.png", "wider.png", "fused.png"})
+    for (const char* f : {"engine.json", "engine.som.bin", "engine.ids.bin", "engine.png", "engine_umatrix.png", "engine_som.png", "engine_legend.png",
+                          "engine_report.json", "block.png", "wider.png", "wider_report.json", "fused.png"})
         EXPECT_TRUE(std::filesystem::exists(c / f)) << f << " was not written";
     EXPECT_NE(log.find("35 clusters over"), std::string::npos) << log;
     EXPECT_NE(test::slurp(c / "engine.json").find("\"block\""), std::string::npos) << "the structure was not saved";
+    // Issue 36: the weight example must do what its comment says: every cluster named in
+    // --with gives up voxels to the weighted one, and the picture marks them.
+    const std::string script = walkthrough_script("cluster-walkthrough");
+    std::smatch edit;
+    ASSERT_TRUE(std::regex_search(script, edit, std::regex(R"(--weight (\d+)=\S+ --with ([\d,]+))"))) << script;
+    const auto wider = nlohmann::json::parse(test::slurp(c / "wider_report.json"));
+    ASSERT_TRUE(wider.contains("moved_by_cluster")) << "the report does not say which clusters gave up voxels";
+    std::map<int, std::size_t> lost;
+    for (const auto& m : wider["moved_by_cluster"]) lost[m["id"].get<int>()] = m["lost"].get<std::size_t>();
+    std::istringstream with(edit[2].str());
+    for (std::string id; std::getline(with, id, ',');) EXPECT_GT(lost[std::stoi(id)], 0u) << "cluster " << id << " gave up no voxels";
+    EXPECT_GT(wider["moved_voxels"].get<std::size_t>(), 5000u) << "too few voxels move for the picture to show it";
+    EXPECT_TRUE(wider["moved_voxels_highlighted"].get<bool>());
+    EXPECT_NE(log.find("cluster " + edit[1].str() + "'s weight is now"), std::string::npos) << log;
 }
 
 // The rule-enhanced TF's walk-through on the ch2 brain: learned from three slices, Dice over

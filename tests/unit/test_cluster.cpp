@@ -12,6 +12,7 @@
 
 #include "compute/preprocess/background.hpp"
 #include "compute/cluster/cluster_assign.hpp"
+#include "compute/cluster/cluster_images.hpp"
 #include "compute/cluster/label_agreement.hpp"
 #include "compute/cluster/overview.hpp"
 #include "compute/cluster/session.hpp"
@@ -254,6 +255,68 @@ TEST(ClusterOverview, MdsKeepsTheOrderOfCollinearCentresAndStylesFollowEq411) {
     EXPECT_NEAR(styles[3].opacity, 0.45, 1e-6);  // the largest product: alpha + beta
     p.alpha = 0.7;
     EXPECT_THROW(overview_styles(c, intensity, gradient, p), InvalidParameter);
+}
+
+namespace {
+
+// CIELAB (D65) of an sRGB colour, written out here apart from the code under test.
+std::array<double, 3> lab_of(const std::array<float, 3>& rgb) {
+    double lin[3];
+    for (int c = 0; c < 3; ++c) lin[c] = rgb[c] <= 0.04045 ? rgb[c] / 12.92 : std::pow((rgb[c] + 0.055) / 1.055, 2.4);
+    const double xyz[3] = {(0.4124564 * lin[0] + 0.3575761 * lin[1] + 0.1804375 * lin[2]) / 0.95047, 0.2126729 * lin[0] + 0.7151522 * lin[1] + 0.0721750 * lin[2],
+                           (0.0193339 * lin[0] + 0.1191920 * lin[1] + 0.9503041 * lin[2]) / 1.08883};
+    double f[3];
+    for (int c = 0; c < 3; ++c) f[c] = xyz[c] > 0.008856 ? std::cbrt(xyz[c]) : (903.3 * xyz[c] + 16) / 116;
+    return {116 * f[1] - 16, 500 * (f[0] - f[1]), 200 * (f[1] - f[2])};
+}
+
+}  // namespace
+
+// Issue 36: with the rainbow of MDS positions most of the engine CT's 35 clusters were
+// near-identical greens. Here 35 centres crowd the middle of a line, as a CT's soft clusters do.
+TEST(ClusterOverview, ColoursOfManyClustersAreFarApartInCielab) {
+    ClusterCentres c;
+    c.k = 35;
+    c.dims = 2;
+    std::vector<double> intensity, gradient;
+    for (int i = 0; i < c.k; ++i) {
+        const double t = i == 0 ? -10 : i == 1 ? 10 : std::tanh((i - 17) / 20.0);
+        c.values.insert(c.values.end(), {static_cast<float>(t), static_cast<float>(0.01 * i)});
+        intensity.push_back(t);
+        gradient.push_back(1);
+    }
+    c.weights.assign(35, 1.0f);
+    const auto styles = overview_styles(c, intensity, gradient, {});
+    double closest = 1e9;
+    for (int i = 0; i < c.k; ++i)
+        for (int j = i + 1; j < c.k; ++j) {
+            const auto a = lab_of(styles[i].rgb), b = lab_of(styles[j].rgb);
+            closest = std::min(closest, std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]));
+        }
+    EXPECT_GT(closest, 25) << "two clusters' colours are hard to tell apart";
+    // The hue order still follows MDS: the darkest cluster (0) gets the first colour, red.
+    EXPECT_GT(styles[0].rgb[0], styles[0].rgb[1]);
+    EXPECT_GT(styles[0].rgb[0], styles[0].rgb[2]);
+}
+
+TEST(ClusterImages, IdsSitDeepestInsideTheirClustersAndTheLegendHasARowEach) {
+    // A 9 x 9 map: cluster 0 the left 3 columns, cluster 1 the rest, cluster 2 missing.
+    const int m = 9;
+    std::vector<int> labels(m * m);
+    for (int r = 0; r < m; ++r)
+        for (int col = 0; col < m; ++col) labels[r * m + col] = col < 3 ? 0 : 1;
+    const auto where = cluster_label_neurons(labels, m, 3);
+    EXPECT_EQ(where[0], (std::array<int, 2>{1, 1}));  // depth 2: the first of column 1's inner neurons
+    EXPECT_EQ(where[1], (std::array<int, 2>{2, 5}));  // depth 3 in columns 5-6, rows 2-6: the first of them
+    EXPECT_EQ(where[2], (std::array<int, 2>{-1, -1}));
+    std::vector<ClusterSummary> sizes(3, ClusterSummary{10, 1, 2});
+    const std::vector<ClusterStyle> styles{{{1, 0, 0}, 0.1f}, {{0, 1, 0}, 0.1f}, {{0, 0, 1}, 0.1f}};
+    const RgbaImage legend = cluster_legend_image(sizes, styles, "three clusters");
+    EXPECT_GE(legend.height, 4u * 20u);
+    // Cluster 2's swatch (third row) is blue.
+    bool blue = false;
+    for (std::size_t i = 0; i + 3 < legend.rgba.size(); i += 4) blue |= legend.rgba[i] == 0 && legend.rgba[i + 1] == 0 && legend.rgba[i + 2] == 1;
+    EXPECT_TRUE(blue);
 }
 
 namespace {

@@ -273,6 +273,14 @@ TEST(ViewerClusters, ClicksOnTheSomToggleClustersAndStructuresShowTheirOwn) {
     EXPECT_EQ(som.rgba[0], 255) << "cluster 0 in its red";
     EXPECT_GT(som.rgba[(0 * 16 + 14) * 4 + 1], 20) << "hidden cluster 1 still drawn";
     EXPECT_LT(som.rgba[(0 * 16 + 14) * 4 + 1], 100) << "hidden cluster 1 dimmed";
+    // Numbered (as the clusters tab shows it), the ids are written on it in white.
+    auto light = [](const Pixels& p) {  // near-white: the ids' text
+        std::size_t n = 0;
+        for (std::size_t i = 0; i + 3 < p.rgba.size(); i += 4) n += p.rgba[i] > 180 && p.rgba[i + 1] > 180 && p.rgba[i + 2] > 180;
+        return n;
+    };
+    EXPECT_EQ(light(som_picture(v, 32)), 0u);
+    EXPECT_GT(light(som_picture(v, 32, true)), 20u) << "the cluster ids are written on the SOM";
     ASSERT_TRUE(show_structure(v, "vessels"));
     styles = shown_styles(v);
     EXPECT_EQ(styles[0].opacity, 0.0f);

@@ -1,6 +1,7 @@
 // `vistf cluster FILE -o SESSION.json`: the multidimensional TF by two-level clustering
 // (features, SOM, U-matrix cut, assignment, overview), and `vistf structures SESSION.json`:
 // showing, editing, saving and fusing its clusters. Both call compute/cluster.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 
@@ -67,9 +68,11 @@ const char* const kClusterHelp =
     "  --up AXIS, --flip AXIS  how the grid faces the camera, as in `vistf render`\n"
     "  --seed N               seed of the sample, the initial map and the cut (default 0)\n"
     "Writes SESSION_umatrix.png (U-matrix, ridges hot, cluster boundaries dark), SESSION_som.png\n"
-    "(the map in its clusters' colours) and SESSION_som_convergence.png (quantisation error per\n"
-    "epoch). The report has nonbackground_voxels, quantization_error, topographic_error,\n"
-    "clusters (size, mean intensity and gradient), purity and adjusted_rand with --labels, and\n"
+    "(the map in its clusters' colours), both numbered with the ids --show takes,\n"
+    "SESSION_legend.png (per id: colour, voxels, mean intensity and gradient) and\n"
+    "SESSION_som_convergence.png (quantisation error per epoch). The report has\n"
+    "nonbackground_voxels, quantization_error, topographic_error, clusters (size, mean intensity\n"
+    "and gradient), purity and adjusted_rand with --labels, legend (the legend sheet's path) and\n"
     "timings_s (region_growing, features, som, ncut, assignment, total).\n";
 
 const char* const kStructuresHelp =
@@ -82,7 +85,11 @@ const char* const kStructuresHelp =
     "  --opacity O            one opacity in [0, 1] for them (default: their own)\n"
     "  --weight C=VALUE       set cluster C's weight (> 0, default 1) against the clusters of\n"
     "  --with 3,4             (required with --weight): raising it draws their voxels to C,\n"
-    "                         lowering it sends C's voxels to the nearest of them (Algorithm 1)\n"
+    "                         lowering it sends C's voxels to the nearest of them (Algorithm 1);\n"
+    "                         prints the voxels each cluster gained or lost, and the picture shows\n"
+    "                         the edit: without --show or --fuse only C and the --with clusters,\n"
+    "                         and the voxels that moved in white\n"
+    "  --no-highlight         render a weight edit's picture as without one (moved voxels not marked)\n"
     "  --save-structure NAME  save the shown clusters with that colour and opacity as NAME\n"
     "  --fuse A,B             also show the saved structures A and B, each in its own style\n"
     "  --list                 print the clusters and structures of the session\n"
@@ -102,13 +109,13 @@ std::vector<int> cluster_ids_option(const std::string& text, const char* option)
     return out;
 }
 
-RgbaImage render_styles(const gpu::Context& ctx, const Volume& volume, const std::vector<std::uint16_t>& ids, const std::vector<ClusterStyle>& styles,
-                        std::array<std::uint32_t, 2> size, const CameraSpec& camera) {
+// `make_hook(step)` gives the label hook for the renderer's step.
+RgbaImage render_labels(const gpu::Context& ctx, const Volume& volume, auto&& make_hook, std::array<std::uint32_t, 2> size, const CameraSpec& camera) {
     RenderSettings s;
     s.width = size[0];
     s.height = size[1];
     VolumeRenderData vol = prepare_volume(volume);
-    vol.labels = cluster_label_hook(ids, styles, s.step);
+    vol.labels = make_hook(s.step);
     return render_clusters(ctx, vol, s, camera);
 }
 
@@ -204,10 +211,13 @@ int cmd_cluster(std::vector<std::string> argv, const GlobalOptions& global) {
     std::vector<std::string> written;
     save_session(session_path, session);
     written.insert(written.end(), {session_path.string(), session_som_path(session_path).string(), session_ids_path(session_path).string()});
-    const int m = p.som.size, scale = std::max(1, 512 / m);
+    SomLevelPictures pictures = som_level_pictures(r, p.som.size, session_path.filename().string() + ": " + std::to_string(r.centres.k) + " clusters over " +
+                                                                      std::to_string(r.background.foreground_voxels) + " non-background voxels");
+    const auto legend_path = beside(session_path, "_legend.png");
     for (const auto& [suffix, image] :
-         {std::pair{std::string("_umatrix.png"), u_matrix_image(r.u_matrix, r.neuron_cluster, m, scale)},
-          std::pair{std::string("_som.png"), som_cluster_image(r.neuron_cluster, styles, m, scale)},
+         {std::pair{std::string("_umatrix.png"), std::move(pictures.u_matrix)},
+          std::pair{std::string("_som.png"), std::move(pictures.som)},
+          std::pair{std::string("_legend.png"), std::move(pictures.legend)},
           std::pair{std::string("_som_convergence.png"), line_plot({{r.training.quantization_per_epoch, {0.1f, 0.3f, 0.8f}, "quantisation error"}}, 520, 280, 0, 0,
                                                                                {"SOM training", "epoch", "mean distance to the BMU"})}}) {
         const auto path = beside(session_path, suffix);
@@ -215,7 +225,7 @@ int cmd_cluster(std::vector<std::string> argv, const GlobalOptions& global) {
         written.push_back(path.string());
     }
     if (overview_out) {
-        write_png(*overview_out, render_styles(ctx, volume, r.ids, styles, size, camera));
+        write_png(*overview_out, render_labels(ctx, volume, [&](double step) { return cluster_label_hook(r.ids, styles, step); }, size, camera));
         written.push_back(*overview_out);
         report.stage("overview");
     }
@@ -225,6 +235,7 @@ int cmd_cluster(std::vector<std::string> argv, const GlobalOptions& global) {
     j["input"] = files[0];
     j["device"] = ctx.device_name();
     j["outputs"] = written;
+    j["legend"] = legend_path.string();
     j["background_rule"] = r.background.rule;
     j["background_threshold"] = r.background.rule == "none" ? nlohmann::json(nullptr) : nlohmann::json(r.background.threshold);
     j["nonbackground_voxels"] = r.background.foreground_voxels;
@@ -299,6 +310,7 @@ int cmd_structures(std::vector<std::string> argv, const GlobalOptions& global) {
     if (const auto f = args.value("--fuse"))
         for (const auto& name : text::split(*f, ",")) req.fuse.emplace_back(name);
     req.save_as = args.value("--save-structure");
+    req.highlight_edit = !args.flag("--no-highlight");
     const bool list = args.flag("--list");
     const auto out = args.value("-o");
     const auto size = size_option(args);
@@ -335,12 +347,26 @@ int cmd_structures(std::vector<std::string> argv, const GlobalOptions& global) {
     gpu::Context ctx = make_context(global);
     const StructureOutcome outcome = apply_structures(ctx, volume, session, req, *global.progress);
     report.stage("edit");
+    auto moved_by_cluster = nlohmann::json::array();
+    if (req.weight) {
+        // The edit's outcome is what the command is for: printed like --list, also with --quiet.
+        std::printf("cluster %d's weight is now %g: %zu voxels moved\n", req.weight->cluster + 1, static_cast<double>(req.weight->weight), outcome.moved_voxels);
+        for (std::size_t i = 0; i < outcome.voxels_before.size(); ++i) {
+            const bool edited = static_cast<int>(i) == req.weight->cluster || std::ranges::find(req.weight->with, static_cast<int>(i)) != req.weight->with.end();
+            if (!edited) continue;
+            const std::size_t after = session.clusters[i].voxels;
+            std::printf("  cluster %3zu: %9zu -> %9zu voxels (gained %zu, lost %zu)\n", i + 1, outcome.voxels_before[i], after,
+                        outcome.voxels_gained[i], outcome.voxels_lost[i]);
+            moved_by_cluster.push_back({{"id", i + 1}, {"voxels_before", outcome.voxels_before[i]}, {"voxels_after", after},
+                                        {"gained", outcome.voxels_gained[i]}, {"lost", outcome.voxels_lost[i]}});
+        }
+    }
     if (outcome.session_changed) {
         save_session(files[0], session);
         tell(global, "updated %s\n", files[0].c_str());
     }
     global.progress->report("render", 0);
-    write_png(*out, render_styles(ctx, volume, session.ids, outcome.styles, size, camera));
+    write_png(*out, render_labels(ctx, volume, [&](double step) { return structure_label_hook(session, outcome, step); }, size, camera));
     global.progress->report("render", 1);
     tell(global, "wrote %s\n", out->c_str());
     report.stage("render");
@@ -349,6 +375,8 @@ int cmd_structures(std::vector<std::string> argv, const GlobalOptions& global) {
     j["input"] = session.input;
     j["device"] = ctx.device_name();
     j["moved_voxels"] = outcome.moved_voxels;
+    j["moved_by_cluster"] = moved_by_cluster;  // the edited clusters: voxels before and after, gained, lost
+    j["moved_voxels_highlighted"] = outcome.highlight_moved && !outcome.moved.empty();
     std::vector<int> shown;
     for (std::size_t i = 0; i < outcome.styles.size(); ++i)
         if (outcome.styles[i].opacity > 0) shown.push_back(static_cast<int>(i) + 1);

@@ -126,7 +126,7 @@ void toggle(ClusterView& v, int cluster) {
     if (cluster >= 0 && cluster < static_cast<int>(v.shown.size())) v.shown[static_cast<std::size_t>(cluster)] ^= 1;
 }
 
-Pixels som_picture(const ClusterView& v, int scale) {
+Pixels som_picture(const ClusterView& v, int scale, bool numbered) {
     if (!v.session) return {};
     std::vector<ClusterStyle> s = v.styles;
     for (std::size_t i = 0; i < s.size(); ++i)
@@ -142,6 +142,7 @@ Pixels som_picture(const ClusterView& v, int scale) {
                 if (c >= 0 && static_cast<std::size_t>(c) < v.shown.size() && !v.shown[static_cast<std::size_t>(c)])
                     for (int k = 0; k < 3; ++k) img.rgba[(std::size_t{y} * img.width + x) * 4 + static_cast<std::size_t>(k)] *= 0.25f;
             }
+    if (numbered) draw_cluster_ids(img, v.session->neuron_cluster, m, scale, static_cast<int>(v.styles.size()));
     return {img.width, img.height, img.to_rgba8()};
 }
 

@@ -56,8 +56,9 @@ void toggle(ClusterView& v, int cluster);
 
 /// The SOM painted in its clusters' colours (or, with over_u_matrix, its U-matrix on a
 /// hot-to-cold scale with the clusters' boundaries dark), hidden ones dimmed, `scale` pixels
-/// per neuron.
-Pixels som_picture(const ClusterView& v, int scale);
+/// per neuron; `numbered`: each cluster's id (as the list and `--show` give it) written on it,
+/// as `vistf cluster`'s SESSION_som.png has them.
+Pixels som_picture(const ClusterView& v, int scale, bool numbered = false);
 
 /// Whether `path` holds a cluster session (its JSON's "format"), without reading the rest.
 bool is_cluster_session(const std::string& path);

@@ -175,7 +175,9 @@ void App::present(const Layout& l) {
         if (state_.som_image.width > 0 && state_.clusters.session) {
             const Rect& r = state_.som_image;
             int x = 0, y = 0;
-            const Pixels som = resize_nearest(som_picture(state_.clusters, 1), static_cast<std::uint32_t>(r.width), static_cast<std::uint32_t>(r.height));
+            // Drawn near the size it is shown at, so that the cluster ids on it stay legible.
+            const int scale = std::max(1, r.width / std::max(1, state_.clusters.session->som.size));
+            const Pixels som = resize_nearest(som_picture(state_.clusters, scale, true), static_cast<std::uint32_t>(r.width), static_cast<std::uint32_t>(r.height));
             const Pixels visible = crop(som, r.x, r.y, state_.panel_clip, x, y);  // sets x, y: before the blit reads them
             presenter_->blit(visible, x, y, Layer::over);
         }
