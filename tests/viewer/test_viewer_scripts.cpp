@@ -20,7 +20,7 @@
 namespace vistf::test {
 namespace {
 
-constexpr int kPanel = 380;  // ui/viewer/panels.hpp kPanelWidth
+constexpr int kPanel = 380;  // ui/viewer/layout.hpp kPanelWidth
 
 struct Shot {
     std::uint32_t width = 0, height = 0;

@@ -91,6 +91,7 @@ void App::frame() {
     facts.frame_ms = frame_ms_;
     facts.render_ms = render_ms_;
     draw_panels(state_, req, facts, h);
+    clipped_seen_.insert(state_.clipped.begin(), state_.clipped.end());
     ImGui::Render();
     handle(req);
 
@@ -144,6 +145,7 @@ int App::run() {
                                                                       {"swapchain_images", presenter_->swapchain_images()},
                                                                       {"present_semaphores", presenter_->present_semaphores()},
                                                                       {"frames", frame_log_},
+                                                                      {"clipped", clipped_seen_},
                                                                       {"exports", export_log_}}.dump(1));
         } catch (const std::exception& e) {
             std::fprintf(stderr, "vistf-viewer: %s\n", e.what());

@@ -273,8 +273,13 @@ void App::collect_job() {
     } else if (auto r = job_->take_result()) {
         last_js_ = r->js_divergence();
         r->tf.provenance["input"] = scene_->path();
-        const AutoTfDiagnostics d = auto_tf_diagnostics(*r);
-        histogram_ = Pixels{d.histogram.width, d.histogram.height, d.histogram.to_rgba8()};
+        // At the most pixels per bin that fit the panel (less a scrollbar), never shown shrunk:
+        // its axis labels keep the size they are drawn at.
+        const IgmHistogram& h = r->histograms.colour;
+        RgbaImage picture = histogram_picture(h, &r->colors, 1);
+        const int available = state_.panel_content_width - static_cast<int>(ImGui::GetStyle().ScrollbarSize);
+        if (const int scale = pixels_per_bin(h.intensity_bins, static_cast<int>(picture.width), available); scale > 1) picture = histogram_picture(h, &r->colors, scale);
+        histogram_ = Pixels{picture.width, picture.height, picture.to_rgba8()};
         histogram_scaled_ = {};
         char msg[160];
         if (last_js_.empty()) std::snprintf(msg, sizeof msg, "auto TF done");

@@ -4,9 +4,11 @@
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <imgui.h>
 
+#include "ui/viewer/layout.hpp"
 #include "ui/viewer/panels.hpp"
 #include "ui/viewer/setting_ranges.hpp"
 
@@ -39,11 +41,30 @@ inline bool job_progress(const JobStatus& job, bool cancellable) {
     return ImGui::Button("Cancel");
 }
 
-// One tab of the panel; scripts select one by name (ViewerState::force_open_panel).
-inline bool tab(const char* name, ViewerState& state) {
-    const bool forced = state.force_open_panel && *state.force_open_panel == name;
-    if (forced) state.force_open_panel.reset();
-    return ImGui::BeginTabItem(name, nullptr, forced ? ImGuiTabItemFlags_SetSelected : 0);
+// The widest label beside a field (slider, combo, input) in any tab: the fields leave room
+// for it.
+inline constexpr const char* kWidestFieldLabel = "scale of visible structures";
+
+// The panel's tabs as rows of buttons in the tabs' colours, each as wide as its label (Dear
+// ImGui 1.86's tab bar keeps one row and cuts the labels to fit it). Scripts open one by name
+// (ViewerState::force_open_panel).
+inline void tab_rows(ViewerState& state) {
+    if (state.force_open_panel) state.open_tab = *state.force_open_panel, state.force_open_panel.reset();
+    const ImGuiStyle& style = ImGui::GetStyle();
+    const auto& names = panel_names();
+    std::vector<float> widths;
+    for (const auto& n : names) widths.push_back(ImGui::CalcTextSize(n.c_str()).x + 2 * style.FramePadding.x);
+    const std::vector<int> rows = flow_rows(widths, ImGui::GetContentRegionAvail().x, style.ItemSpacing.x);
+    for (std::size_t i = 0; i < names.size(); ++i) {
+        if (i > 0 && rows[i] == rows[i - 1]) ImGui::SameLine();
+        const bool open = names[i] == state.open_tab;
+        ImGui::PushStyleColor(ImGuiCol_Button, ImGui::GetStyleColorVec4(open ? ImGuiCol_TabActive : ImGuiCol_Tab));
+        ImGui::PushStyleColor(ImGuiCol_ButtonHovered, ImGui::GetStyleColorVec4(ImGuiCol_TabHovered));
+        ImGui::PushStyleColor(ImGuiCol_ButtonActive, ImGui::GetStyleColorVec4(ImGuiCol_TabActive));
+        if (ImGui::Button(names[i].c_str(), ImVec2(widths[i], 0))) state.open_tab = names[i];
+        ImGui::PopStyleColor(3);
+        if (ImGui::GetItemRectSize().x + 0.5f < widths[i]) state.clipped.push_back("tab \"" + names[i] + "\": its label is cut");
+    }
 }
 
 inline bool looks_like_volume(const std::filesystem::path& p) {

@@ -105,7 +105,9 @@ void view_section(ViewerState& state, Requests& req) {
             req.view_changed = true;
         }
     }
-    ImGui::TextDisabled("drag: left orbit, right zoom, middle/shift pan; wheel zoom");
+    ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
+    ImGui::TextWrapped("drag: left orbit, right zoom, middle/shift pan; wheel zoom");
+    ImGui::PopStyleColor();
 }
 
 void slices_section(ViewerState& state, Requests& req, const PanelFacts& facts) {
@@ -132,54 +134,45 @@ void draw_panels(ViewerState& state, Requests& req, const PanelFacts& facts, int
     ImGui::SetNextWindowPos(ImVec2(0, 0));
     ImGui::SetNextWindowSize(ImVec2(static_cast<float>(kPanelWidth), static_cast<float>(height)));
     ImGui::Begin("vistf", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
-    ImGui::PushItemWidth(190);  // room for the labels on the right
+    // ImGui measures a frame's content when it ends: what last frame drew wider than the panel
+    // (by more than the pixel its rounding adds to wrapped text that fills a line). Not in the
+    // frame a scrollbar comes or goes: last frame was laid out for the other width.
+    state.clipped.clear();
+    const int content_width = static_cast<int>(ImGui::GetContentRegionAvail().x);
+    if (const float over = ImGui::GetScrollMaxX(); over > 1.5f && content_width == state.panel_content_width)
+        state.clipped.push_back("tab \"" + state.open_tab + "\": a line " + std::to_string(static_cast<int>(std::ceil(over))) + " px wider than the panel");
+    state.panel_content_width = content_width;
+    // The fields leave room on their right for the widest label beside one, in any tab.
+    const ImGuiStyle& style = ImGui::GetStyle();
+    ImGui::PushItemWidth(field_width(ImGui::GetContentRegionAvail().x, ImGui::CalcTextSize(kWidestFieldLabel).x, style.ItemInnerSpacing.x, 100));
     if (!state.status.empty()) {
         if (state.status_is_error) ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.45f, 0.4f, 1.0f));
         ImGui::TextWrapped("%s", state.status.c_str());
         if (state.status_is_error) ImGui::PopStyleColor();
     }
-    ImGui::TextDisabled("%s | frame %.1f ms, render %.0f ms", facts.device.c_str(), facts.frame_ms, facts.render_ms);
+    // The device's name wraps (it can be long); the times have a line of their own, so the
+    // wrapping does not change as they do.
+    ImGui::PushStyleColor(ImGuiCol_Text, style.Colors[ImGuiCol_TextDisabled]);
+    ImGui::TextWrapped("%s", facts.device.c_str());
+    ImGui::PopStyleColor();
+    ImGui::TextDisabled("frame %.1f ms, render %.0f ms", facts.frame_ms, facts.render_ms);
     ImGui::Separator();
     state.histogram_image = {};
     state.tf_canvas = {};
     state.som_image = {};
     state.comparison_image = {};
     state.rules_tab_open = false;
-    if (ImGui::BeginTabBar("sections")) {
-        if (tab("file", state)) {
-            file_section(state, req, facts);
-            ImGui::EndTabItem();
-        }
-        if (tab("view", state)) {
-            view_section(state, req);
-            ImGui::EndTabItem();
-        }
-        if (tab("tf", state)) {
-            tf_section(state, req, facts);
-            ImGui::EndTabItem();
-        }
-        if (tab("slices", state)) {
-            slices_section(state, req, facts);
-            ImGui::EndTabItem();
-        }
-        if (tab("auto-tf", state)) {
-            auto_tf_section(state, req, facts);
-            ImGui::EndTabItem();
-        }
-        if (tab("clusters", state)) {
-            clusters_section(state, req, facts);
-            ImGui::EndTabItem();
-        }
-        if (tab("rules", state)) {
-            rules_section(state, req, facts);
-            ImGui::EndTabItem();
-        }
-        if (tab("attention", state)) {
-            attention_section(state, req);
-            ImGui::EndTabItem();
-        }
-        ImGui::EndTabBar();
-    }
+    tab_rows(state);
+    ImGui::Separator();
+    const std::string& open = state.open_tab;
+    if (open == "file") file_section(state, req, facts);
+    else if (open == "view") view_section(state, req);
+    else if (open == "tf") tf_section(state, req, facts);
+    else if (open == "slices") slices_section(state, req, facts);
+    else if (open == "auto-tf") auto_tf_section(state, req, facts);
+    else if (open == "clusters") clusters_section(state, req, facts);
+    else if (open == "rules") rules_section(state, req, facts);
+    else if (open == "attention") attention_section(state, req);
     ImGui::PopItemWidth();
     const ImVec2 pos = ImGui::GetWindowPos(), size = ImGui::GetWindowSize();
     state.panel_clip = {static_cast<int>(pos.x), static_cast<int>(pos.y), static_cast<int>(size.x), static_cast<int>(size.y)};

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "ui/viewer/layout.hpp"
 #include "ui/viewer/viewer_state.hpp"
 
 namespace vistf::viewer {
@@ -35,8 +36,6 @@ struct PanelFacts {
     std::string device;                         ///< where the engine renders
     double frame_ms = 0, render_ms = 0;         ///< last frame, last 3-D render
 };
-
-inline constexpr int kPanelWidth = 380;
 
 /// Draws the panel at the window's left edge, `height` pixels high.
 void draw_panels(ViewerState& state, Requests& requests, const PanelFacts& facts, int height);

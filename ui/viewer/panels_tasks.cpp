@@ -185,7 +185,9 @@ void rules_section(ViewerState& state, Requests& req, const PanelFacts& facts) {
         }
         if (!rv.fitness_curve.empty()) ImGui::Text("Dice on the labelled slices %.3f", rv.learning_dice);
         const RuleSpace space = rv.rules->space();
-        for (std::size_t i = 0; i < rv.rules->rules.size() && i < 4; ++i) ImGui::TextDisabled("%s", rule_text(space, rv.rules->rules[i]).c_str());
+        ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
+        for (std::size_t i = 0; i < rv.rules->rules.size() && i < 4; ++i) ImGui::TextWrapped("%s", rule_text(space, rv.rules->rules[i]).c_str());
+        ImGui::PopStyleColor();
         if (rv.rules->rules.size() > 4) ImGui::TextDisabled("... and %zu more", rv.rules->rules.size() - 4);
         ImGui::Text("they find %zu voxels", rv.found_voxels);
         req.rules_changed |= ImGui::Checkbox("enhance the 3-D view", &rv.active);

@@ -177,10 +177,10 @@ void auto_tf_section(ViewerState& state, Requests& req, const PanelFacts& facts)
     AutoTfSettings& s = state.auto_tf;
     ImGui::Combo("target", &s.target, kAutoTfTargets, IM_ARRAYSIZE(kAutoTfTargets));
     // The thesis's interface (section 3.4): two sliders in the user's terms.
-    float scale = static_cast<float>(std::log10(s.threshold));
-    if (ImGui::SliderFloat("scale of visible structures", &scale, static_cast<float>(std::log10(setting_range("threshold").min)),
-                           static_cast<float>(std::log10(setting_range("threshold").max)), "1e%.1f"))
-        s.threshold = std::pow(10.0, scale);
+    float threshold = static_cast<float>(s.threshold);
+    if (ImGui::SliderFloat("scale of visible structures", &threshold, static_cast<float>(setting_range("threshold").min),
+                           static_cast<float>(setting_range("threshold").max), "%.1e", ImGuiSliderFlags_Logarithmic))
+        s.threshold = threshold;
     ImGui::Checkbox("tissue type", &s.use_prior);
     if (s.use_prior) {
         float pi = static_cast<float>(s.prior_intensity), ps = static_cast<float>(s.prior_sigma);
@@ -223,6 +223,8 @@ void auto_tf_section(ViewerState& state, Requests& req, const PanelFacts& facts)
         ImGui::TextUnformatted("segmented IGM histogram (gradient upwards)");
         const float w = std::min(ImGui::GetContentRegionAvail().x, static_cast<float>(facts.histogram_width));
         const float h = w * facts.histogram_height / std::max(facts.histogram_width, 1);
+        if (w + 0.5f < facts.histogram_width)
+            state.clipped.push_back("the segmented IGM histogram shrunk to " + std::to_string(static_cast<int>(100 * w / facts.histogram_width)) + " %, its labels with it");
         const ImVec2 at = ImGui::GetCursorScreenPos();
         ImGui::Dummy(ImVec2(w, h));
         state.histogram_image = {static_cast<int>(at.x), static_cast<int>(at.y), static_cast<int>(w), static_cast<int>(h)};

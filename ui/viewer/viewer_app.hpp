@@ -7,6 +7,7 @@
 #include <deque>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,7 @@
 #include "engine/util/errors.hpp"
 #include "ui/viewer/app.hpp"
 #include "ui/viewer/auto_tf_job.hpp"
+#include "ui/viewer/layout.hpp"
 #include "ui/viewer/panels.hpp"
 #include "ui/viewer/presenter.hpp"
 #include "ui/viewer/scene.hpp"
@@ -64,21 +66,12 @@ struct GlfwBackendGuard {
     ~GlfwBackendGuard() { ImGui_ImplGlfw_Shutdown(); }
 };
 
-/// Where the 3-D view and the slices go in the window.
-struct Layout {
-    Rect view;
-    std::array<Rect, 3> slices;  // axial, coronal, sagittal, left to right
-    bool show_slices = false;
-};
-
-/// The layout for a window of `w` x `h` (views.cpp).
-Layout layout_for(int w, int h, bool slices);
 /// The part of `p`, placed at (x, y), inside `clip`; (out_x, out_y) where that part goes.
 Pixels crop(const Pixels& p, int x, int y, const Rect& clip, int& out_x, int& out_y);
 
 /// The viewer's window and what it shows. One class over four files by concern: app.cpp (the
 /// loop, start and exit), controller.cpp (what requests do: open, TFs, jobs, clusters,
-/// rules, attention), script_runner.cpp (script actions) and views.cpp (layout, the 3-D view,
+/// rules, attention), script_runner.cpp (script actions) and views.cpp (the 3-D view,
 /// slices, pictures, the mouse).
 class App {
 public:
@@ -232,6 +225,7 @@ private:
     bool scripted_ = false;
     Clock::time_point started_ = Clock::now();
     nlohmann::json frame_log_ = nlohmann::json::array();
+    std::set<std::string> clipped_seen_;  // what the panel could not show whole, over the run
 };
 
 }  // namespace vistf::viewer

@@ -65,12 +65,17 @@ struct ViewerState {
     RulesView rules;          ///< the rules tab's painting and rules
     bool rules_tab_open = false;  ///< set by the panels each frame: the slice views take the brush
     std::optional<std::string> force_open_panel;  ///< scripts open a panel by name
+    std::string open_tab = "file";  ///< the panel's tab shown (one of panel_names())
+    int panel_content_width = 0;  ///< what the panel's lines may fill, in pixels (set each frame)
     // Filled by the panels each frame, for the app:
     Rect panel_clip;          ///< the panel window's visible area
     Rect histogram_image;     ///< where the segmented IGM histogram goes (empty: not shown)
     Rect tf_canvas;           ///< where the TF editor's canvas goes (empty: not shown)
     Rect som_image;           ///< where the clusters tab's SOM goes (empty: not shown)
     Rect comparison_image;    ///< where the six variants' sheet goes (empty: not shown)
+    /// What the panel could not show whole this frame (a tab's label cut, a line wider than
+    /// the panel, a picture shrunk): the frame log lists it, so tests can see it.
+    std::vector<std::string> clipped;
 };
 
 struct Requests {

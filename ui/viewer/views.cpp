@@ -1,4 +1,4 @@
-// The window's layout, the 3-D view's coarse and full frames, the slices, the panels' pictures
+// The 3-D view's coarse and full frames, the slices, the panels' pictures
 // and the mouse on the views.
 #include "ui/viewer/viewer_app.hpp"
 
@@ -9,16 +9,6 @@
 #include "ui/viewer/slice_fit.hpp"
 
 namespace vistf::viewer {
-
-Layout layout_for(int w, int h, bool slices) {
-    Layout l;
-    const int x0 = kPanelWidth, width = std::max(w - x0, 0);
-    const int strip = slices ? std::min(width / 3, h / 3) : 0;
-    l.view = {x0, 0, width, std::max(h - strip, 0)};
-    l.show_slices = slices && strip > 0;
-    for (int i = 0; i < 3; ++i) l.slices[i] = {x0 + i * (width / 3), h - strip, width / 3, strip};
-    return l;
-}
 
 Pixels crop(const Pixels& p, int x, int y, const Rect& clip, int& out_x, int& out_y) {
     const int x0 = std::max(x, clip.x), y0 = std::max(y, clip.y);
