@@ -61,17 +61,19 @@ std::vector<std::string> template_fit_warnings(const TemplateFit& fit) {
             std::snprintf(buf, sizeof buf, "%s%s (D_JS %.3f)", far.empty() ? "" : ", ", attribute_name(a.attribute), a.js_divergence);
             far += buf;
         }
-    char buf[400];
+    char buf[600];
     if (!far.empty()) {
         std::snprintf(buf, sizeof buf,
-                      "the volume's attributes are distributed unlike the learning volume's: %s, above %.2f; the template may find other tissue",
+                      "the volume's attributes are distributed unlike the learning volume's: %s, above %.2f; the template may find other tissue "
+                      "(label two or three slices of this volume and learn rules on it, or apply with --labels and --refine learned)",
                       far.c_str(), kTemplateFitMaxDivergence);
         out.emplace_back(buf);
     }
     const double lo = fit.training_target_share / kTemplateFitMaxShareRatio, hi = fit.training_target_share * kTemplateFitMaxShareRatio;
     if (fit.target_share < lo || fit.target_share > hi) {
         std::snprintf(buf, sizeof buf,
-                      "the target is %.1f%% of the non-background voxels, %.1f%% when the template was learned (more than %.0fx apart)",
+                      "the target is %.1f%% of the non-background voxels, %.1f%% when the template was learned (more than %.0fx apart): "
+                      "check the refinement picture, and learn rules on this volume if it is not the tissue you labelled",
                       100 * fit.target_share, 100 * fit.training_target_share, kTemplateFitMaxShareRatio);
         out.emplace_back(buf);
     }

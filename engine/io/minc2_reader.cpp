@@ -223,10 +223,14 @@ Volume read_hdf5(ByteView file, const std::string& name, std::int64_t frame) {
     if (dcpl.ok() && H5Pget_layout(dcpl.get()) == H5D_CHUNKED) {
         std::vector<hsize_t> chunk(rank);
         if (H5Pget_chunk(dcpl.get(), static_cast<int>(rank), chunk.data()) != static_cast<int>(rank)) throw InputError(name + ": unreadable chunk shape");
-        long double chunk_bytes = static_cast<long double>(scalar_size(m.type));
-        for (hsize_t c : chunk) chunk_bytes *= static_cast<long double>(c);
-        if (chunk_bytes > static_cast<long double>(std::max<std::size_t>(bytes, 1u << 20)))
-            throw InputError(name + ": HDF5 chunks of " + format_bytes(static_cast<double>(chunk_bytes)) + " are larger than the volume");
+        // Its spatial part as one volume; a chunk may span frames, up to the volume limit.
+        long double spatial = static_cast<long double>(scalar_size(m.type)), whole = spatial;
+        for (std::size_t k = 0; k < rank; ++k) {
+            whole *= static_cast<long double>(chunk[k]);
+            if (k + 3 >= rank) spatial *= static_cast<long double>(chunk[k]);
+        }
+        if (spatial > static_cast<long double>(std::max<std::size_t>(bytes, 1u << 20)) || whole > static_cast<long double>(max_volume_bytes()))
+            throw InputError(name + ": HDF5 chunks of " + format_bytes(static_cast<double>(whole)) + " are larger than the volume");
     }
     m.data.resize(bytes);
     const Handle filespace(H5Dget_space(ds.get()), H5Sclose);

@@ -5,6 +5,7 @@
 // map linearly onto [image-min, image-max], which vary over the image's first one or two
 // dimensions (per slice, per frame) or are scalars. Floating-point voxels are kept as stored.
 #include <algorithm>
+#include <limits>
 #include <bit>
 #include <cmath>
 #include <string>
@@ -17,6 +18,13 @@
 namespace vistf::io {
 
 namespace {
+
+// a * b for sizes taken from the file, refused where the product would not fit.
+std::size_t checked_product(std::size_t a, std::int64_t b, const std::string& name) {
+    if (b < 0 || (b > 0 && a > std::numeric_limits<std::size_t>::max() / static_cast<std::size_t>(b)))
+        throw InputError(name + ": the image's dimensions are too large");
+    return a * static_cast<std::size_t>(b);
+}
 
 int spatial_axis(const std::string& dim) { return dim == "xspace" ? 0 : dim == "yspace" ? 1 : dim == "zspace" ? 2 : -1; }
 
@@ -83,6 +91,7 @@ Volume minc_volume(MincImage image, std::int64_t frame, const std::string& forma
     }
     sanitize_spacing(vh, name);
     vh.patient_axes = normalized_axes(columns);
+    if (!vh.patient_axes) vh.warnings.push_back(name + ": the direction cosines give no orientation (zero, not finite or not independent): the volume is shown unoriented");
     const std::size_t volume_bytes = checked_payload_bytes(vh, name);
     if (image.data.size() != volume_bytes)
         throw InputError(name + ": the image holds " + std::to_string(image.data.size()) + " bytes for a volume of " + std::to_string(volume_bytes));
@@ -105,9 +114,9 @@ Volume minc_volume(MincImage image, std::int64_t frame, const std::string& forma
     for (std::size_t k = 0; k < image.dims.size(); ++k) {
         if (k < nscales) {
             if (image.min_dims[k] != image.dims[k].name) throw InputError(name + ": image-min / image-max dimensions do not lead the image's");
-            scale_count *= static_cast<std::size_t>(image.dims[k].length);
+            scale_count = checked_product(scale_count, image.dims[k].length, name);
         } else {
-            inner *= static_cast<std::size_t>(image.dims[k].length);
+            inner = checked_product(inner, image.dims[k].length, name);
         }
     }
     if (image.image_min.size() != scale_count || image.image_max.size() != scale_count)
@@ -122,7 +131,11 @@ Volume minc_volume(MincImage image, std::int64_t frame, const std::string& forma
     if (!(range[0] < range[1])) throw InputError(name + ": empty valid_range");
     const std::size_t n = volume_bytes / scalar_size(image.type);
     const std::size_t first = static_cast<std::size_t>(frame) * n;  // this frame's first voxel in the whole image
-    Bytes scaled(n * sizeof(float));
+    if (inner == 0 || (first + n - 1) / inner >= scale_count)
+        throw InputError(name + ": image-min / image-max do not cover frame " + std::to_string(frame) + " of the image");
+    VolumeHeader as_float = vh;  // within the size limits as floats, before they are made
+    as_float.type = ScalarType::f32;
+    Bytes scaled(checked_payload_bytes(as_float, name));
     const bool swapped = image.big_endian != (std::endian::native == std::endian::big);
     for (std::size_t i = 0; i < n; ++i) {
         const std::size_t s = (first + i) / inner;

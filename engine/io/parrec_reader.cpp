@@ -278,6 +278,7 @@ Volume read_parrec(ByteView file, const std::string& name, const DataFileLoader&
     if (!angles || !std::all_of(angles->begin(), angles->end(), [](double a) { return std::isfinite(a); }))
         throw InputError(name + ": \"Angulation midslice(ap,fh,rl)[degr]\" is not three numbers: \"" + angulation->second + "\"");
     vh.patient_axes = par_axes(orientation, {(*angles)[0], (*angles)[1], (*angles)[2]});
+    if (!vh.patient_axes) vh.warnings.push_back(name + ": the angulation gives no orientation: the volume is shown unoriented");
 
     const std::size_t volume_bytes = checked_payload_bytes(vh, name);
     const std::size_t image_bytes = volume_bytes / static_cast<std::size_t>(max_slices);
@@ -305,20 +306,21 @@ Volume read_parrec(ByteView file, const std::string& name, const DataFileLoader&
         v.frames = frames;
         return v;
     }
-    // A rescale per image (phantom_varscale): values in float.
+    // A rescale per image (phantom_varscale): values in float, within the size limits as floats.
     const std::size_t per_image = image_bytes / scalar_size(vh.type);
-    Bytes scaled(per_image * lines.size() * sizeof(float));
+    const ScalarType stored = vh.type;
+    vh.type = ScalarType::f32;
+    Bytes scaled(checked_payload_bytes(vh, name));
     for (std::size_t s = 0; s < lines.size(); ++s) {
         const ImageLine& im = h.images[lines[s]];
         for (std::size_t p = 0; p < per_image; ++p) {
             const std::size_t i = s * per_image + p;
-            const double pv = vh.type == ScalarType::u8 ? static_cast<double>(static_cast<std::uint8_t>(payload[i]))
+            const double pv = stored == ScalarType::u8 ? static_cast<double>(static_cast<std::uint8_t>(payload[i]))
                                                         : static_cast<double>(load_le<std::uint16_t>(payload.data() + 2 * i));
             if (!store_scalar(pv * im.slope + im.intercept, ScalarType::f32, scaled.data() + 4 * i))
                 throw InputError(name + ": rescaled value out of float range in slice " + std::to_string(s + 1));
         }
     }
-    vh.type = ScalarType::f32;
     Volume v = make_volume(std::move(vh), std::move(scaled), name);
     v.frame = frame;
     v.frames = frames;

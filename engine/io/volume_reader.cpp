@@ -123,7 +123,7 @@ Volume read_volume(const std::filesystem::path& path, const ReadOptions& options
     if (format == "vti") return read_vti(bytes, name);
     if (format == "slc") return read_slc(bytes, name);
     throw InputError("unknown volume format '" + name + "' (known: .nii .nii.gz .hdr/.img .mgz .mgh .nrrd .nhdr .mha .mhd .vti .slc .PAR/.REC .mnc, "
-                     "DICOM files or folders, raw with --dims and --type)");
+                     "DICOM files or folders, a DICOMDIR, raw with --dims and --type)");
 }
 
 }  // namespace vistf::io

@@ -349,7 +349,7 @@ TEST(Viewer, ScreenshotWithoutAScriptWritesTheShotAndExits) {
     const auto vol = shared_data("sim/neghip.slc");
     VISTF_REQUIRE_SHARED(vol);
     const auto dir = scratch_dir();
-    const std::string viewer = "timeout 120 xvfb-run -a -s '-screen 0 1600x1000x24' '" + std::string(VISTF_VIEWER) + "' --size 800x600 ";
+    const std::string viewer = "timeout 120 " + xvfb_run() + " -s '-screen 0 1600x1000x24' '" + std::string(VISTF_VIEWER) + "' --size 800x600 ";
     const auto shot = dir / "shot.png", empty = dir / "empty.png", log = dir / "frames.json";
     const auto r = run_command(dir, "VISTF_VALIDATION=1 " + viewer + "'" + vol.string() + "' --screenshot '" + shot.string() + "' --frame-log '" + log.string() + "'");
     ASSERT_EQ(r.code, 0) << "124 is the timeout: " << r.err;

@@ -6,6 +6,8 @@
 #include <fstream>
 #include <string>
 
+#include <unistd.h>
+
 #include "tests/support/paths.hpp"
 #include "tests/support/run_cli.hpp"
 
@@ -15,6 +17,11 @@ inline bool have_xvfb() { return std::system("command -v xvfb-run >/dev/null 2>&
 
 #define VISTF_REQUIRE_XVFB() \
     VISTF_REQUIRE_PRESENT(vistf::test::have_xvfb(), "xvfb-run is missing (scripts/setup.sh installs xvfb)", "skipped: xvfb-run is not installed (apt-get install xvfb xauth)")
+
+/// `xvfb-run -a` searching from a display number of this test process's own: ctest runs
+/// tests side by side, and two xvfb-run -a started at once from the same number can take the
+/// same display, and one of them fails.
+inline std::string xvfb_run() { return "xvfb-run -a -n " + std::to_string(100 + ::getpid() % 4000); }
 
 /// Runs `command` in a shell, its stdout and stderr kept in `dir`.
 inline CliResult run_command(const std::filesystem::path& dir, const std::string& command) {
@@ -32,7 +39,7 @@ inline CliResult run_command(const std::filesystem::path& dir, const std::string
 inline CliResult run_viewer(const std::filesystem::path& dir, const std::string& script, const std::string& extra = "--size 1000x700") {
     const auto path = dir / "script.json";
     std::ofstream(path) << script;
-    return run_command(dir, "VISTF_VALIDATION=1 xvfb-run -a -s '-screen 0 1600x1000x24' '" + std::string(VISTF_VIEWER) + "' --script '" + path.string() + "' " + extra);
+    return run_command(dir, "VISTF_VALIDATION=1 " + xvfb_run() + " -s '-screen 0 1600x1000x24' '" + std::string(VISTF_VIEWER) + "' --script '" + path.string() + "' " + extra);
 }
 
 /// `p` as a JSON string in a script.

@@ -8,8 +8,8 @@
 namespace vistf::cli {
 
 const char* const kVolumeOptionsHelp =
-    "  --frame N             of a 4-D file (NIfTI, MGH, NRRD, MetaImage, a DICOM series\n"
-    "                        whose positions repeat), the volume to read (default 0)\n"
+    "  --frame N             of a 4-D file (NIfTI, MGH, NRRD, MetaImage, PAR/REC, MINC, a\n"
+    "                        DICOM series whose positions repeat), the volume to read (default 0)\n"
     "  --series N|UID        of a DICOMDIR (or a disc's folder holding one), the series to\n"
     "                        read: N as `vistf info DICOMDIR` lists them, or a Series\n"
     "                        Instance UID (needed when it lists more than one)\n"

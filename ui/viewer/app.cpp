@@ -42,6 +42,7 @@ App::App(const ViewerOptions& o) : options_(o), script_(o.script ? load_script(*
         scene_->set_tf(*tf);
         state_.tf_label = "mr-head";
     }
+    state_.open_series = o.series;  // the file tab's series field, as if typed there
     if (o.open) dropped_.push_back(*o.open);  // opened like a dropped file, errors shown the same way
 }
 

@@ -15,6 +15,7 @@ struct ViewerOptions {
     std::optional<std::string> frame_log;   ///< JSON of every frame's time and kind, written at exit
     std::uint32_t width = 1280, height = 800;
     std::string device;                     ///< --device, as the CLI's
+    std::string series;                     ///< --series, as the CLI's: of a DICOMDIR FILE, N or a UID
 };
 
 /// Runs the viewer; returns the process exit code.

@@ -10,13 +10,15 @@
 namespace {
 
 const char* const kHelp =
-    "usage: vistf-viewer [FILE | TF.json] [--script ACTIONS.json] [--screenshot OUT.png] [--size WxH] [--device NAME]\n"
+    "usage: vistf-viewer [FILE | TF.json] [--series N|UID] [--script ACTIONS.json] [--screenshot OUT.png] [--size WxH] [--device NAME]\n"
     "\n"
     "Interactive volume rendering: the 3-D view (drag: left orbit, right zoom, middle or shift+left\n"
     "pan; wheel zoom), axial, coronal and sagittal slices with window/level, TF presets and files\n"
     "(and Export... for Slicer, ParaView/VTK and niivue, with the loss), and the automatic TF of\n"
     "vistf auto-tf with progress and cancel. FILE is any volume vistf reads (or drop one on the\n"
     "window); a TF.json written by vistf opens the volume it was made for as well.\n"
+    "  --series N|UID      of a DICOMDIR FILE, the series to open (as `vistf info DICOMDIR` lists\n"
+    "                      them; the file tab's series field)\n"
     "  --script A.json     run the actions of A.json one per frame, then exit (README: the viewer)\n"
     "  --screenshot P.png  write the whole window once it is drawn at full quality, then exit\n"
     "                      (after the script, with --script)\n"
@@ -57,6 +59,7 @@ int main(int argc, char** argv) {
                 o.width = static_cast<std::uint32_t>(*w);
                 o.height = static_cast<std::uint32_t>(*h);
             } else if (a == "--device") o.device = value();
+            else if (a == "--series") o.series = value();
             else if (a == "--frame-log") {
                 o.frame_log = value();
                 if (!o.frame_log->ends_with(".json")) throw UsageError("--frame-log writes a .json, got \"" + *o.frame_log + "\"");

@@ -49,7 +49,10 @@ inline constexpr const char* kWidestFieldLabel = "scale of visible structures";
 // ImGui 1.86's tab bar keeps one row and cuts the labels to fit it). Scripts open one by name
 // (ViewerState::force_open_panel).
 inline void tab_rows(ViewerState& state) {
-    if (state.force_open_panel) state.open_tab = *state.force_open_panel, state.force_open_panel.reset();
+    if (state.force_open_panel) {
+        state.open_tab = *state.force_open_panel;
+        state.force_open_panel.reset();
+    }
     const ImGuiStyle& style = ImGui::GetStyle();
     const auto& names = panel_names();
     std::vector<float> widths;
@@ -63,7 +66,9 @@ inline void tab_rows(ViewerState& state) {
         ImGui::PushStyleColor(ImGuiCol_ButtonActive, ImGui::GetStyleColorVec4(ImGuiCol_TabActive));
         if (ImGui::Button(names[i].c_str(), ImVec2(widths[i], 0))) state.open_tab = names[i];
         ImGui::PopStyleColor(3);
-        if (ImGui::GetItemRectSize().x + 0.5f < widths[i]) state.clipped.push_back("tab \"" + names[i] + "\": its label is cut");
+        // A button past the panel's right edge (a label wider than a row) is cut by the panel.
+        if (ImGui::GetItemRectMax().x > ImGui::GetWindowPos().x + ImGui::GetWindowContentRegionMax().x + 0.5f)
+            state.clipped.push_back("tab \"" + names[i] + "\": its label is cut");
     }
 }
 

@@ -15,6 +15,7 @@ void forget_results(RulesView& v) {
     v.learning_dice = 0;
     v.found.clear();
     v.found_voxels = 0;
+    v.warnings.clear();
     v.active = false;
 }
 
