@@ -33,6 +33,20 @@ namespace vistf::io {
 
 namespace {
 
+// The median of `steps` (non-empty), with a note "`what` varies (...)" when a step differs
+// from it: the spacing of slices or dose frames read from their positions.
+double median_step(const std::vector<double>& steps, const std::string& what, std::vector<std::string>& notes) {
+    std::vector<double> sorted = steps;
+    std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
+    const double median = sorted[sorted.size() / 2];
+    for (double d : steps)
+        if (std::fabs(d - median) > 1e-3 * std::max(1.0, median)) {
+            notes.push_back(what + " varies (" + std::to_string(d) + " vs " + std::to_string(median) + " mm); using the median");
+            break;
+        }
+    return median;
+}
+
 const gdcm::Tag kSeriesUid(0x0020, 0x000e);
 const gdcm::Tag kModality(0x0008, 0x0060);
 const gdcm::Tag kImageOrientation(0x0020, 0x0037);
@@ -180,15 +194,7 @@ double dose_frame_spacing(const std::vector<double>& offsets, std::int64_t frame
     if (!up && !reversed)
         throw InputError(file + ": Grid Frame Offset Vector (3004,000C) neither increases nor decreases throughout; the dose frames are not one grid");
     for (double& d : steps) d = std::fabs(d);
-    std::vector<double> sorted = steps;
-    std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
-    const double median = sorted[sorted.size() / 2];
-    for (double d : steps)
-        if (std::fabs(d - median) > 1e-3 * std::max(1.0, median)) {
-            notes.push_back(file + ": RT dose frame spacing varies (" + std::to_string(d) + " vs " + std::to_string(median) + " mm); using the median");
-            break;
-        }
-    return median;
+    return median_step(steps, file + ": RT dose frame spacing", notes);
 }
 
 }  // namespace
@@ -476,15 +482,7 @@ Volume read_dicom_in_process(const std::string& name, const std::vector<std::str
         // Slice spacing from positions: the median step, and a warning if steps vary.
         std::vector<double> steps;
         for (std::size_t i = 1; i < slices.size(); ++i) steps.push_back(slices[i].position - slices[i - 1].position);
-        std::vector<double> sorted = steps;
-        std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
-        const double median = sorted[sorted.size() / 2];
-        vh.spacing[2] = median;
-        for (double s : steps)
-            if (std::fabs(s - median) > 1e-3 * std::max(1.0, median)) {
-                warnings.push_back(name + ": slice spacing varies (" + std::to_string(s) + " vs " + std::to_string(median) + " mm); using the median");
-                break;
-            }
+        vh.spacing[2] = median_step(steps, name + ": slice spacing", warnings);
     }
     vh.warnings = warnings;
 

@@ -13,6 +13,7 @@
 #include "engine/io/readers.hpp"
 #include "engine/io/volume_reader.hpp"
 #include "engine/util/errors.hpp"
+#include "tests/support/fixture_volume.hpp"
 #include "tests/support/paths.hpp"
 
 using namespace vistf;
@@ -121,20 +122,7 @@ INSTANTIATE_TEST_SUITE_P(Nibabel, NibabelFile, ::testing::ValuesIn(kReference), 
 
 namespace {
 
-// The fixture's value at (x, y, z) in frame f, through a stored -> value map.
-template <class F>
-void expect_fixture(const Volume& v, std::int64_t frame, F&& value_of) {
-    ASSERT_EQ(v.dims, (std::array<std::size_t, 3>{4, 3, 2}));
-    EXPECT_NEAR(v.spacing[0], 0.5, 1e-6);
-    EXPECT_NEAR(v.spacing[1], 0.75, 1e-6);
-    EXPECT_NEAR(v.spacing[2], 2.0, 1e-6);
-    for (std::size_t z = 0; z < 2; ++z)
-        for (std::size_t y = 0; y < 3; ++y)
-            for (std::size_t x = 0; x < 4; ++x) {
-                const int stored = static_cast<int>(x + 10 * y + 100 * z + 1000 * static_cast<std::size_t>(frame));
-                ASSERT_EQ(v.value(v.index(x, y, z)), value_of(stored)) << "at " << x << "," << y << "," << z << " frame " << frame;
-            }
-}
+using test::expect_fixture;
 
 void expect_axes(const Volume& v, const std::array<std::array<double, 3>, 3>& axes) {
     ASSERT_TRUE(v.patient_axes.has_value()) << v.source;

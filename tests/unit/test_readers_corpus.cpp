@@ -9,6 +9,7 @@
 #include "engine/io/payload.hpp"
 #include "engine/io/volume_reader.hpp"
 #include "engine/util/errors.hpp"
+#include "tests/support/fixture_volume.hpp"
 #include "tests/support/paths.hpp"
 
 using namespace vistf;
@@ -16,14 +17,7 @@ using namespace vistf;
 namespace {
 
 void expect_fixture_volume(const Volume& v) {
-    ASSERT_EQ(v.dims, (std::array<std::size_t, 3>{4, 3, 2}));
-    EXPECT_NEAR(v.spacing[0], 0.5, 1e-6);
-    EXPECT_NEAR(v.spacing[1], 0.75, 1e-6);
-    EXPECT_NEAR(v.spacing[2], 2.0, 1e-6);
-    for (std::size_t z = 0; z < 2; ++z)
-        for (std::size_t y = 0; y < 3; ++y)
-            for (std::size_t x = 0; x < 4; ++x)
-                ASSERT_EQ(v.value(v.index(x, y, z)), static_cast<double>(x + 10 * y + 100 * z)) << "at " << x << "," << y << "," << z;
+    test::expect_fixture(v, 0, [](int stored) { return static_cast<double>(stored); });
 }
 
 class GoodFixture : public ::testing::TestWithParam<std::string> {};
