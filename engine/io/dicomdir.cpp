@@ -12,16 +12,7 @@
 #include <set>
 #include <unordered_map>
 
-#include <gdcmDataSet.h>
-#include <gdcmExplicitDataElement.h>
-#include <gdcmImplicitDataElement.h>
-#include <gdcmMediaStorage.h>
-#include <gdcmReader.h>
-#include <gdcmScanner.h>
-#include <gdcmSequenceOfItems.h>
-#include <gdcmTag.h>
-
-#include "engine/io/gdcm_child.hpp"
+#include "engine/io/dicom_elements.hpp"
 #include "engine/io/readers.hpp"
 #include "engine/util/errors.hpp"
 #include "engine/util/text.hpp"
@@ -33,44 +24,40 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr std::string_view kDirectoryStorage = "1.2.840.10008.1.3.10";
+// An index lists a few thousand records in a few MiB; a bigger "DICOMDIR" is no index.
+constexpr std::uintmax_t kMaxIndexBytes = 256ull << 20;
 
-const gdcm::Tag kRecordSequence(0x0004, 0x1220), kFirstRoot(0x0004, 0x1200), kNext(0x0004, 0x1400), kLower(0x0004, 0x1420),
-    kInUse(0x0004, 0x1410), kRecordType(0x0004, 0x1430), kFileId(0x0004, 0x1500);
-const gdcm::Tag kPatientName(0x0010, 0x0010), kPatientId(0x0010, 0x0020);
-const gdcm::Tag kStudyUid(0x0020, 0x000d), kStudyId(0x0020, 0x0010), kStudyDate(0x0008, 0x0020), kStudyDescription(0x0008, 0x1030);
-const gdcm::Tag kSeriesUid(0x0020, 0x000e), kModality(0x0008, 0x0060), kSeriesNumber(0x0020, 0x0011), kSeriesDescription(0x0008, 0x103e);
-const gdcm::Tag kRows(0x0028, 0x0010), kColumns(0x0028, 0x0011), kFrames(0x0028, 0x0008);
-
-// The value of a text element, without the padding (spaces, NULs) DICOM adds.
-std::string text_of(const gdcm::DataSet& ds, const gdcm::Tag& t) {
-    if (!ds.FindDataElement(t)) return "";
-    const gdcm::ByteValue* bv = ds.GetDataElement(t).GetByteValue();
-    if (!bv || !bv->GetPointer()) return "";
-    std::string s(bv->GetPointer(), bv->GetLength());
-    while (!s.empty() && (s.back() == ' ' || s.back() == '\0')) s.pop_back();
-    std::size_t start = 0;
-    while (start < s.size() && s[start] == ' ') ++start;
-    return s.substr(start);
-}
-
-// A binary value of N bytes (UL, US). GDCM holds binary values in native byte order, swapped
-// on reading a big-endian data set.
-template <class T>
-std::optional<T> binary_of(const gdcm::DataSet& ds, const gdcm::Tag& t) {
-    if (!ds.FindDataElement(t)) return std::nullopt;
-    const gdcm::ByteValue* bv = ds.GetDataElement(t).GetByteValue();
-    if (!bv || !bv->GetPointer() || bv->GetLength() != sizeof(T)) return std::nullopt;
-    T v;
-    std::memcpy(&v, bv->GetPointer(), sizeof v);
-    return v;
-}
+using dicom::tag;
+constexpr std::uint32_t kRecordSequence = tag(0x0004, 0x1220), kFirstRoot = tag(0x0004, 0x1200), kNext = tag(0x0004, 0x1400),
+                        kLower = tag(0x0004, 0x1420), kInUse = tag(0x0004, 0x1410), kRecordType = tag(0x0004, 0x1430),
+                        kFileId = tag(0x0004, 0x1500);
+constexpr std::uint32_t kPatientName = tag(0x0010, 0x0010), kPatientId = tag(0x0010, 0x0020);
+constexpr std::uint32_t kStudyUid = tag(0x0020, 0x000d), kStudyId = tag(0x0020, 0x0010), kStudyDate = tag(0x0008, 0x0020),
+                        kStudyDescription = tag(0x0008, 0x1030);
+constexpr std::uint32_t kSeriesUid = tag(0x0020, 0x000e), kModality = tag(0x0008, 0x0060), kSeriesNumber = tag(0x0020, 0x0011),
+                        kSeriesDescription = tag(0x0008, 0x103e);
+constexpr std::uint32_t kRows = tag(0x0028, 0x0010), kColumns = tag(0x0028, 0x0011), kFrames = tag(0x0028, 0x0008);
 
 struct Record {
     std::string type;  // PATIENT, STUDY, SERIES, IMAGE, RT DOSE, ...
     std::uint32_t next = 0, lower = 0;
-    std::uint64_t offset = 0;  // of its item, from the file's first byte, when known
+    std::uint64_t offset = 0;  // of its item, from the file's first byte
     bool in_use = true;
-    const gdcm::DataSet* ds = nullptr;
+    std::vector<dicom::Element> elements;
+    dicom::Syntax syntax;
+
+    std::string text(std::uint32_t t) const {
+        const dicom::Element* e = dicom::find(elements, t);
+        return e ? dicom::text(e->value) : "";
+    }
+    std::optional<std::uint16_t> u16(std::uint32_t t) const {
+        const dicom::Element* e = dicom::find(elements, t);
+        return e ? dicom::u16(e->value, syntax) : std::nullopt;
+    }
+    std::optional<std::uint32_t> u32(std::uint32_t t) const {
+        const dicom::Element* e = dicom::find(elements, t);
+        return e ? dicom::u32(e->value, syntax) : std::nullopt;
+    }
 };
 
 // The records' tree: `roots` and each record's children, in their order.
@@ -195,54 +182,96 @@ private:
     std::map<std::string, std::map<std::string, std::string>> cache_;
 };
 
-// The records of the file at `path` as GDCM reads them (in the child).
-DicomdirListing list_in_process(const fs::path& path, const Progress& progress) {
+// The index's directory records, in the order they are stored. A record that runs past the
+// end of the file (pydicom's DICOMDIR-nooffset) keeps the elements that are there.
+std::vector<Record> read_records(ByteView file, const std::string& name, std::uint32_t& first_root, std::vector<std::string>& warnings) {
+    const auto meta = dicom::read_meta(file, name);
+    if (!meta) throw InputError(name + ": not a DICOM file (no \"DICM\" after its 128-byte preamble)");
+    if (meta->media_storage_class != kDirectoryStorage)
+        throw InputError(name + ": not a DICOMDIR (its Media Storage SOP Class is not " + std::string(kDirectoryStorage) + ")");
+    const dicom::Syntax syntax = dicom::syntax_of(*meta, name);
+    const ByteView data_set = file.subspan(meta->data_set);
+    const dicom::Walk top = dicom::walk(data_set, meta->data_set, syntax, kRecordSequence);
+    const dicom::Element* sequence = dicom::find(top.elements, kRecordSequence);
+    if (!sequence) {
+        if (top.truncated) throw InputError(name + ": its data set runs past the end of the file before the Directory Record Sequence (0004,1220)");
+        throw InputError(name + ": a DICOMDIR without a Directory Record Sequence (0004,1220)");
+    }
+    first_root = [&] {
+        const dicom::Element* e = dicom::find(top.elements, kFirstRoot);
+        return e ? dicom::u32(e->value, syntax).value_or(0) : 0;
+    }();
+    const std::size_t sequence_value = static_cast<std::size_t>(sequence->value.data() - file.data());
+    std::vector<Record> records;
+    std::size_t cut = 0;
+    for (const dicom::Item& item : dicom::items_of(sequence->value, sequence_value, syntax)) {
+        const std::size_t item_data = static_cast<std::size_t>(item.data_set.data() - file.data());
+        dicom::Walk w = dicom::walk(item.data_set, item_data, syntax);
+        Record r;
+        r.elements = std::move(w.elements);
+        r.syntax = syntax;
+        r.type = r.text(kRecordType);
+        r.next = r.u32(kNext).value_or(0);
+        r.lower = r.u32(kLower).value_or(0);
+        r.in_use = r.u16(kInUse).value_or(0xffff) != 0;
+        r.offset = item.offset;
+        records.push_back(std::move(r));
+        if (item.truncated || w.truncated) ++cut;
+    }
+    if (top.truncated && &top.elements.back() == sequence)
+        warnings.push_back(name + ": its Directory Record Sequence (0004,1220) is cut short by the end of the file; the records before the cut (" +
+                           std::to_string(records.size()) + ") are read");
+    else if (cut)
+        warnings.push_back(name + ": " + std::to_string(cut) + " of its " + std::to_string(records.size()) +
+                           " directory records run past their item or the file; the elements before the cut are read");
+    return records;
+}
+
+// Rows, columns and frames from the header of the file at `path`; zeros where it does not
+// say or cannot be read. Only the elements up to Columns (0028,0011) are read.
+std::array<std::int64_t, 3> header_size(const fs::path& path) {
+    constexpr std::size_t kHead = 1u << 20;
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    if (!f) return {0, 0, 0};
+    Bytes head(kHead);
+    head.resize(std::fread(head.data(), 1, head.size(), f));
+    std::fclose(f);
+    try {
+        const std::string name = path.string();
+        const auto meta = dicom::read_meta(head, name);
+        const dicom::Syntax syntax = meta ? dicom::syntax_of(*meta, name) : dicom::Syntax{false, false};  // no preamble: bare implicit VR
+        const std::size_t start = meta ? meta->data_set : 0;
+        const dicom::Walk w = dicom::walk(ByteView(head).subspan(start), start, syntax, kColumns);
+        auto number = [&](std::uint32_t t) -> std::int64_t {
+            const dicom::Element* e = dicom::find(w.elements, t);
+            if (!e) return 0;
+            if (t == kFrames) {
+                const auto n = text::parse_int(dicom::text(e->value));
+                return n && *n > 0 ? *n : 0;
+            }
+            return dicom::u16(e->value, syntax).value_or(0);
+        };
+        return {number(kColumns), number(kRows), number(kFrames)};
+    } catch (const InputError&) {
+        return {0, 0, 0};
+    }
+}
+
+// What the index at `path` lists, and the sizes of the series its files hold.
+DicomdirListing list_records(const fs::path& path, const Progress& progress) {
     const std::string name = path.string();
-    gdcm::Reader reader;
-    reader.SetFileName(name.c_str());
-    if (!reader.Read()) throw InputError(name + ": GDCM cannot read this file as DICOM");
-    const gdcm::File& file = reader.GetFile();
-    gdcm::MediaStorage ms;
-    ms.SetFromFile(file);
-    if (ms != gdcm::MediaStorage::MediaStorageDirectoryStorage) throw InputError(name + ": not a DICOMDIR (its Media Storage SOP Class is not " + std::string(kDirectoryStorage) + ")");
-    const gdcm::DataSet& ds = file.GetDataSet();
+    std::error_code ec;
+    const std::uintmax_t size = fs::file_size(path, ec);
+    if (ec) throw InputError(name + ": cannot be read (" + ec.message() + ")");
+    if (size > kMaxIndexBytes) throw InputError(name + ": " + std::to_string(size >> 20) + " MiB is no DICOMDIR index (those are a few MiB at most)");
+    const Bytes file = read_file(path);
     DicomdirListing out;
     out.source = name;
-    std::vector<Record> records;
-    gdcm::SmartPointer<gdcm::SequenceOfItems> sq;
-    if (ds.FindDataElement(kRecordSequence)) sq = ds.GetDataElement(kRecordSequence).GetValueAsSQ();
-    if (!sq && ds.FindDataElement(kRecordSequence) && !ds.GetDataElement(kRecordSequence).IsEmpty())
-        throw InputError(name + ": its Directory Record Sequence (0004,1220) cannot be read as a sequence");
-    if (!ds.FindDataElement(kRecordSequence)) throw InputError(name + ": a DICOMDIR without a Directory Record Sequence (0004,1220)");
-    const bool implicit = file.GetHeader().GetDataSetTransferSyntax().GetNegociatedType() == gdcm::TransferSyntax::Implicit;
-    // Item offsets relative to the first item's, from each item's length as encoded.
-    std::uint64_t relative = 0;
-    for (gdcm::SequenceOfItems::SizeType i = 1; sq && i <= sq->GetNumberOfItems(); ++i) {
-        const gdcm::Item& item = sq->GetItem(i);
-        const gdcm::DataSet& r = item.GetNestedDataSet();
-        Record rec;
-        rec.type = text_of(r, kRecordType);
-        rec.next = binary_of<std::uint32_t>(r, kNext).value_or(0);
-        rec.lower = binary_of<std::uint32_t>(r, kLower).value_or(0);
-        rec.in_use = binary_of<std::uint16_t>(r, kInUse).value_or(0xffff) != 0;
-        rec.offset = relative;
-        rec.ds = &r;
-        records.push_back(rec);
-        const gdcm::VL length = implicit ? item.GetLength<gdcm::ImplicitDataElement>() : item.GetLength<gdcm::ExplicitDataElement>();
-        relative += length.IsUndefined() ? 0 : static_cast<std::uint64_t>(length);
-    }
-    // Every record but the root's first is some record's next or lower one, and the first
-    // item is some record: the smallest offset named is the first item's.
-    const std::uint32_t first_root = binary_of<std::uint32_t>(ds, kFirstRoot).value_or(0);
-    std::uint64_t base = first_root ? first_root : ~0ull;
-    for (const Record& r : records)
-        for (std::uint32_t o : {r.next, r.lower})
-            if (o) base = std::min<std::uint64_t>(base, o);
+    std::uint32_t first_root = 0;
+    std::vector<Record> records = read_records(file, name, first_root, out.warnings);
     std::optional<Tree> tree;
-    if (base != ~0ull && !records.empty()) {
-        for (Record& r : records) r.offset += base;
-        tree = tree_by_offsets(records, first_root, out.warnings, name);
-    }
+    const bool linked = first_root != 0 || std::any_of(records.begin(), records.end(), [](const Record& r) { return r.next || r.lower; });
+    if (linked) tree = tree_by_offsets(records, first_root, out.warnings, name);
     if (!tree) {
         if (records.size() > 1)
             out.warnings.push_back(name + ": its records' offsets do not point at its records; they are nested in the order they are stored");
@@ -276,14 +305,13 @@ DicomdirListing list_in_process(const fs::path& path, const Progress& progress) 
             return;
         }
         if (depth > 32) throw InputError(name + ": its directory records nest more than 32 deep");
-        const gdcm::DataSet& d = *r.ds;
         if (r.type == "PATIENT") {
             c = {out.patients.size(), std::nullopt, std::nullopt};
-            out.patients.push_back({text_of(d, kPatientName), text_of(d, kPatientId)});
+            out.patients.push_back({r.text(kPatientName), r.text(kPatientId)});
         } else if (r.type == "STUDY") {
             const std::size_t p = patient_for(c);
             c = {p, out.studies.size(), std::nullopt};
-            out.studies.push_back({p, text_of(d, kStudyUid), text_of(d, kStudyId), text_of(d, kStudyDate), text_of(d, kStudyDescription)});
+            out.studies.push_back({p, r.text(kStudyUid), r.text(kStudyId), r.text(kStudyDate), r.text(kStudyDescription)});
         } else if (r.type == "SERIES") {
             if (!c.study) {
                 const std::size_t p = patient_for(c);
@@ -293,21 +321,21 @@ DicomdirListing list_in_process(const fs::path& path, const Progress& progress) 
             c.series = out.series.size();
             DicomdirSeries series;
             series.study = *c.study;
-            series.uid = text_of(d, kSeriesUid);
-            series.modality = text_of(d, kModality);
-            series.number = text_of(d, kSeriesNumber);
-            series.description = text_of(d, kSeriesDescription);
+            series.uid = r.text(kSeriesUid);
+            series.modality = r.text(kModality);
+            series.number = r.text(kSeriesNumber);
+            series.description = r.text(kSeriesDescription);
             out.series.push_back(std::move(series));
             refs.emplace_back();
-        } else if (d.FindDataElement(kFileId)) {
+        } else if (dicom::find(r.elements, kFileId)) {
             if (!c.series) {
                 ++files_outside;
             } else {
                 FileRef ref;
-                const std::string id = text_of(d, kFileId);
+                const std::string id = r.text(kFileId);
                 for (const auto part : text::split(std::string_view(id), "\\")) ref.components.emplace_back(text::trim(part));
-                ref.rows = binary_of<std::uint16_t>(d, kRows).value_or(0);
-                ref.columns = binary_of<std::uint16_t>(d, kColumns).value_or(0);
+                ref.rows = r.u16(kRows).value_or(0);
+                ref.columns = r.u16(kColumns).value_or(0);
                 refs[*c.series].push_back(std::move(ref));
             }
         } else if (!tree->children[i].empty()) {
@@ -329,7 +357,6 @@ DicomdirListing list_in_process(const fs::path& path, const Progress& progress) 
     const fs::path root = path.has_parent_path() ? path.parent_path() : fs::path(".");
     FileFinder finder(root);
     std::vector<std::vector<bool>> present(out.series.size());
-    std::vector<std::string> existing;
     for (std::size_t s = 0; s < out.series.size(); ++s)
         for (const FileRef& ref : refs[s]) {
             const auto found = finder.find(ref.components);
@@ -337,23 +364,20 @@ DicomdirListing list_in_process(const fs::path& path, const Progress& progress) 
             for (const auto& c : ref.components) joined += (joined.empty() ? "" : "/") + c;
             out.series[s].files.push_back(found ? found->string() : (root / joined).string());
             present[s].push_back(found.has_value());
-            if (found) existing.push_back(found->string());
-            else ++out.series[s].missing;
+            if (!found) ++out.series[s].missing;
         }
-    gdcm::Scanner scanner;
-    for (const gdcm::Tag& t : {kRows, kColumns, kFrames}) scanner.AddTag(t);
-    if (!existing.empty()) scanner.Scan(existing);
-    auto number = [&](const std::string& f, const gdcm::Tag& t) -> std::int64_t {
-        const char* v = scanner.GetValue(f.c_str(), t);
-        const auto n = v ? text::parse_int(text::trim(v)) : std::nullopt;
-        return n && *n > 0 ? *n : 0;
-    };
+    std::size_t total = 0, done = 0;
+    for (const auto& series : out.series) total += series.files.size();
     for (std::size_t s = 0; s < out.series.size(); ++s) {
         DicomdirSeries& series = out.series[s];
-        for (std::size_t k = 0; k < series.files.size(); ++k) {
-            const std::string& f = series.files[k];
-            const std::int64_t rows = present[s][k] ? number(f, kRows) : refs[s][k].rows;
-            const std::int64_t columns = present[s][k] ? number(f, kColumns) : refs[s][k].columns;
+        for (std::size_t k = 0; k < series.files.size(); ++k, ++done) {
+            if (done % 64 == 0) {
+                progress.report("reading the headers of the DICOMDIR's files", 0.5 + 0.5 * static_cast<double>(done) / static_cast<double>(total));
+                progress.throw_if_cancelled("reading DICOMDIR " + name);
+            }
+            const std::array<std::int64_t, 3> header = present[s][k] ? header_size(series.files[k]) : std::array<std::int64_t, 3>{0, 0, 0};
+            const std::int64_t rows = present[s][k] ? header[1] : refs[s][k].rows;
+            const std::int64_t columns = present[s][k] ? header[0] : refs[s][k].columns;
             if (rows <= 0 || columns <= 0) continue;  // no image, or a header that does not say
             if (series.dims[2] == 0) {
                 series.dims[0] = columns;
@@ -361,70 +385,10 @@ DicomdirListing list_in_process(const fs::path& path, const Progress& progress) 
             } else if (series.dims[0] != columns || series.dims[1] != rows) {
                 series.mixed_sizes = true;
             }
-            series.dims[2] += present[s][k] ? std::max<std::int64_t>(1, number(f, kFrames)) : 1;
+            series.dims[2] += present[s][k] ? std::max<std::int64_t>(1, header[2]) : 1;
         }
     }
     return out;
-}
-
-void send_listing(int fd, const DicomdirListing& l) {
-    write_string(fd, l.source);
-    write_u64(fd, l.patients.size());
-    for (const auto& p : l.patients) {
-        write_string(fd, p.name);
-        write_string(fd, p.id);
-    }
-    write_u64(fd, l.studies.size());
-    for (const auto& s : l.studies) {
-        write_u64(fd, s.patient);
-        for (const std::string* t : {&s.uid, &s.id, &s.date, &s.description}) write_string(fd, *t);
-    }
-    write_u64(fd, l.series.size());
-    for (const auto& s : l.series) {
-        write_u64(fd, s.study);
-        for (const std::string* t : {&s.uid, &s.modality, &s.number, &s.description}) write_string(fd, *t);
-        write_u64(fd, s.files.size());
-        for (const auto& f : s.files) write_string(fd, f);
-        write_u64(fd, s.missing);
-        for (std::int64_t d : s.dims) write_u64(fd, static_cast<std::uint64_t>(d));
-        write_u64(fd, s.mixed_sizes);
-    }
-    write_u64(fd, l.warnings.size());
-    for (const auto& w : l.warnings) write_string(fd, w);
-}
-
-DicomdirListing receive_listing(int fd, const std::string& name) {
-    DicomdirListing l;
-    // Counts are bounded by what the child could have written; a wrong one ends in a short read.
-    auto count = [&] {
-        const std::uint64_t n = read_u64(fd, name);
-        if (n > (16u << 20)) throw InputError(name + ": reading the DICOM decoder's result failed (bad count)");
-        return static_cast<std::size_t>(n);
-    };
-    l.source = read_string(fd, name);
-    l.patients.resize(count());
-    for (auto& p : l.patients) {
-        p.name = read_string(fd, name);
-        p.id = read_string(fd, name);
-    }
-    l.studies.resize(count());
-    for (auto& s : l.studies) {
-        s.patient = static_cast<std::size_t>(read_u64(fd, name));
-        for (std::string* t : {&s.uid, &s.id, &s.date, &s.description}) *t = read_string(fd, name);
-    }
-    l.series.resize(count());
-    for (auto& s : l.series) {
-        s.study = static_cast<std::size_t>(read_u64(fd, name));
-        for (std::string* t : {&s.uid, &s.modality, &s.number, &s.description}) *t = read_string(fd, name);
-        s.files.resize(count());
-        for (auto& f : s.files) f = read_string(fd, name);
-        s.missing = static_cast<std::size_t>(read_u64(fd, name));
-        for (std::int64_t& d : s.dims) d = static_cast<std::int64_t>(read_u64(fd, name));
-        s.mixed_sizes = read_u64(fd, name) != 0;
-    }
-    l.warnings.resize(count());
-    for (auto& w : l.warnings) w = read_string(fd, name);
-    return l;
 }
 
 // The choices, one a line, for messages: "  N  UID  (CT, 4 images, ...)".
@@ -438,33 +402,12 @@ std::string choices(const DicomdirListing& l) {
 }  // namespace
 
 bool is_dicomdir(ByteView b) {
-    // The file meta group is explicit VR little endian (PS3.10 §7.1) and comes first.
-    if (b.size() < 132 || std::memcmp(b.data() + 128, "DICM", 4) != 0) return false;
-    for (std::size_t at = 132; at + 8 <= b.size();) {
-        const auto u8 = [&](std::size_t i) { return static_cast<unsigned>(b[i]); };
-        const unsigned group = u8(at) | u8(at + 1) << 8, element = u8(at + 2) | u8(at + 3) << 8;
-        if (group != 0x0002) return false;
-        const char vr[2] = {static_cast<char>(b[at + 4]), static_cast<char>(b[at + 5])};
-        const bool long_form = std::string_view(vr, 2) == "OB" || std::string_view(vr, 2) == "OW" || std::string_view(vr, 2) == "UN" ||
-                               std::string_view(vr, 2) == "SQ" || std::string_view(vr, 2) == "UT" || std::string_view(vr, 2) == "OF";
-        std::size_t length, value;
-        if (long_form) {
-            if (at + 12 > b.size()) return false;
-            length = u8(at + 8) | u8(at + 9) << 8 | u8(at + 10) << 16 | static_cast<std::size_t>(u8(at + 11)) << 24;
-            value = at + 12;
-        } else {
-            length = u8(at + 6) | u8(at + 7) << 8;
-            value = at + 8;
-        }
-        if (length > b.size() - value) return false;
-        if (element == 0x0002) {
-            std::string uid(reinterpret_cast<const char*>(b.data() + value), length);
-            while (!uid.empty() && (uid.back() == '\0' || uid.back() == ' ')) uid.pop_back();
-            return uid == kDirectoryStorage;
-        }
-        at = value + length;
+    try {
+        const auto meta = dicom::read_meta(b, "");
+        return meta && meta->media_storage_class == kDirectoryStorage;
+    } catch (const InputError&) {  // a meta group cut short: not one we can read as an index
+        return false;
     }
-    return false;
 }
 
 std::optional<fs::path> dicomdir_at(const fs::path& path) {
@@ -484,15 +427,10 @@ std::optional<fs::path> dicomdir_at(const fs::path& path) {
     return is_dicomdir(head) ? std::optional(path) : std::nullopt;
 }
 
-DicomdirListing list_dicomdir(const fs::path& dicomdir, const Progress& progress, const std::function<void(std::string_view)>& decoder_log) {
-    const std::string name = dicomdir.string();
+DicomdirListing list_dicomdir(const fs::path& dicomdir, const Progress& progress) {
     std::error_code ec;
-    if (!fs::is_regular_file(dicomdir, ec)) throw InputError(name + ": no such file");
-    DicomdirListing listing;
-    run_in_gdcm_child(
-        name, decode_budget({name}), progress, decoder_log, [&](int fd) { send_listing(fd, list_in_process(dicomdir, progress)); },
-        [&](int fd) { listing = receive_listing(fd, name); });
-    return listing;
+    if (!fs::is_regular_file(dicomdir, ec)) throw InputError(dicomdir.string() + ": no such file");
+    return list_records(dicomdir, progress);
 }
 
 std::size_t select_series(const DicomdirListing& l, std::string_view selector) {
@@ -516,7 +454,7 @@ std::size_t select_series(const DicomdirListing& l, std::string_view selector) {
 
 Volume read_dicomdir_series(const fs::path& dicomdir, std::string_view selector, const Progress& progress, std::int64_t frame,
                             const std::function<void(std::string_view)>& decoder_log) {
-    const DicomdirListing l = list_dicomdir(dicomdir, progress, decoder_log);
+    const DicomdirListing l = list_dicomdir(dicomdir, progress);
     const std::size_t i = select_series(l, selector);
     const DicomdirSeries& s = l.series[i];
     const std::string name = l.source + " series " + std::to_string(i + 1);

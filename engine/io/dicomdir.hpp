@@ -2,8 +2,9 @@
 // DICOMDIR: the index of a patient CD or DVD (DICOM PS3.10 Media Storage Directory). Its
 // directory records form a tree, PATIENT > STUDY > SERIES > IMAGE (or another record naming
 // a file), linked by byte offsets; each file record's Referenced File ID names a file by path
-// components relative to the DICOMDIR's folder. GDCM reads the index in a child process, as
-// it decodes series (gdcm_child.hpp); a series it lists is read by read_dicom_files.
+// components relative to the DICOMDIR's folder. The index and the files' headers are read by
+// vistf's own bounded element walk (dicom_elements.hpp), so a malformed index is an error or
+// a warning, not a decoder abort; a series it lists is decoded by GDCM (read_dicom_files).
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -63,8 +64,7 @@ std::optional<std::filesystem::path> dicomdir_at(const std::filesystem::path& pa
 
 /// Reads the index and the headers of the files it names. Throws InputError naming the file
 /// when it is no DICOMDIR, or its records cannot be read.
-DicomdirListing list_dicomdir(const std::filesystem::path& dicomdir, const Progress& progress = Progress::none(),
-                              const std::function<void(std::string_view)>& decoder_log = {});
+DicomdirListing list_dicomdir(const std::filesystem::path& dicomdir, const Progress& progress = Progress::none());
 
 /// The index into listing.series that `selector` picks: "N" (1-based) or a Series Instance
 /// UID; "" picks the only series. Throws InputError naming --series and listing the choices

@@ -24,6 +24,7 @@ set(VISTF_IO_SOURCES
   engine/io/child_process.cpp
   engine/io/gdcm_child.cpp
   engine/io/dicom_reader.cpp
+  engine/io/dicom_elements.cpp
   engine/io/dicomdir.cpp
   engine/io/volume_reader.cpp
   engine/io/map_io.cpp

@@ -98,7 +98,11 @@ TEST(CliDicomdir, PydicomsDiscAndDoses) {
         EXPECT_EQ(r.code, 0) << f << ": " << r.err;
         EXPECT_NE(r.out.find("6 studies, 13 series"), std::string::npos) << f << ": " << r.out;
     }
-    EXPECT_EQ(run_vistf("info " + q(kPydicom / "dicomdirtests/DICOMDIR-nooffset")).code, 3);  // a record overruns the file: GDCM aborts, contained
+    // Its last record overruns the file: listed as DICOMDIR is, with a warning naming the cut.
+    const auto cut = run_vistf("info " + q(kPydicom / "dicomdirtests/DICOMDIR-nooffset"));
+    EXPECT_EQ(cut.code, 0) << cut.err;
+    EXPECT_NE(cut.out.find("6 studies, 13 series"), std::string::npos) << cut.out;
+    EXPECT_NE(cut.err.find("1 of its 52 directory records run past"), std::string::npos) << cut.err;
     const auto dose = run_vistf("info " + q(kPydicom / "rtdose_1frame.dcm"));
     ASSERT_EQ(dose.code, 0) << dose.err;
     EXPECT_NE(dose.out.find("dims      10 x 10 x 1"), std::string::npos) << dose.out;

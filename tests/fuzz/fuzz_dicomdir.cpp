@@ -1,7 +1,8 @@
-// DICOMDIR goes through GDCM, which reads files: each input is written as DICOMDIR into a
-// private folder that also holds the corpus disc's series (tests/corpus/good/dicomdir: ser1/,
-// ser2/), so that the records the seeds name resolve. The index is listed, and each series it
-// lists (the first two) is opened.
+// A DICOMDIR names files beside it: each input is written as DICOMDIR into a private folder
+// that also holds the corpus disc's series (tests/corpus/good/dicomdir: ser1/, ser2/), so that
+// the records the seeds name resolve. The index is listed in-process (dicom_elements.hpp: the
+// element walk, the records' tree, the files' headers), and each series it lists (the first
+// two) is opened, which GDCM decodes in a forked child.
 #include <cstdio>
 #include <filesystem>
 #include <pthread.h>

@@ -142,16 +142,14 @@ TEST(Dicomdir, IsRecognisedByItsMediaStorageClass) {
 // 16 x 16, series 6 the CT of Doe^Peter, 5 slices. DICOMDIR-nopatient's PATIENT records have an
 // invalid type and its root offset points at an IMAGE record (pydicom refuses it).
 // DICOMDIR-nooffset's last record claims 24 bytes more than the file holds (its elements were
-// deleted without fixing the item's length): GDCM's reader aborts on it, which is contained.
+// deleted without fixing the item's length): pydicom reads the elements that are there, and so
+// does vistf, with a warning (GDCM's reader aborted on it).
 TEST(Dicomdir, PydicomsTestDiscsListAsPydicomReadsThem) {
     REQUIRE_PYDICOM();
-    try {
-        io::list_dicomdir(kPydicomDirs / "DICOMDIR-nooffset");
-        ADD_FAILURE() << "DICOMDIR-nooffset read";
-    } catch (const InputError& e) {
-        EXPECT_NE(std::string(e.what()).find("DICOMDIR-nooffset"), std::string::npos) << e.what();
-    }
-    for (const char* f : {"DICOMDIR", "DICOMDIR-bigEnd", "DICOMDIR-implicit", "DICOMDIR-reordered", "DICOMDIR-nopatient"}) {
+    const auto cut = io::list_dicomdir(kPydicomDirs / "DICOMDIR-nooffset");
+    ASSERT_EQ(cut.warnings.size(), 1u);
+    EXPECT_NE(cut.warnings[0].find("DICOMDIR-nooffset: 1 of its 52 directory records run past"), std::string::npos) << cut.warnings[0];
+    for (const char* f : {"DICOMDIR", "DICOMDIR-bigEnd", "DICOMDIR-implicit", "DICOMDIR-reordered", "DICOMDIR-nopatient", "DICOMDIR-nooffset"}) {
         SCOPED_TRACE(f);
         const auto l = io::list_dicomdir(kPydicomDirs / f);
         const bool nopatient = std::string(f) == "DICOMDIR-nopatient";  // its PATIENT records have an invalid type
@@ -166,7 +164,7 @@ TEST(Dicomdir, PydicomsTestDiscsListAsPydicomReadsThem) {
         EXPECT_EQ(l.series[3].dims, (std::array<std::int64_t, 3>{16, 16, 4}));
         EXPECT_EQ(l.series[12].dims, (std::array<std::int64_t, 3>{16, 16, 7}));
         for (const auto& s : l.series) EXPECT_EQ(s.missing, 0u) << s.uid;
-        EXPECT_EQ(l.warnings.empty(), !nopatient);
+        EXPECT_EQ(l.warnings.empty(), !nopatient && std::string(f) != "DICOMDIR-nooffset");
     }
     const auto tiny = io::list_dicomdir(kPydicomDirs / "TINY_ALPHA/DICOMDIR");
     ASSERT_EQ(tiny.series.size(), 1u);
@@ -182,4 +180,72 @@ TEST(Dicomdir, PydicomsTestDiscsListAsPydicomReadsThem) {
     EXPECT_EQ(ct.modality, "CT");
     o.series = "1.3.6.1.4.1.5962.1.1.0.0.0.1196533885.18148.0.118";  // MR700: 7 slices
     EXPECT_EQ(io::read_volume(kPydicomDirs / "DICOMDIR-reordered", o).dims, (std::array<std::size_t, 3>{16, 16, 7}));
+}
+
+// An index cut anywhere lists the records before the cut, with a warning, or says where it
+// ends; it never throws anything but InputError, and names the file.
+TEST(Dicomdir, AnIndexCutShortListsWhatIsThereOrSaysWhy) {
+    const fs::path whole = test::corpus("good/dicomdir/DICOMDIR");
+    const auto bytes = io::read_file(whole);
+    std::size_t listed = 0, refused = 0;
+    for (std::size_t keep = 0; keep < bytes.size(); keep += 7) {
+        const fs::path disc = disc_with(whole);
+        {
+            std::FILE* f = std::fopen((disc / "DICOMDIR").c_str(), "wb");
+            ASSERT_TRUE(f);
+            std::fwrite(bytes.data(), 1, keep, f);
+            std::fclose(f);
+        }
+        try {
+            const auto l = io::list_dicomdir(disc / "DICOMDIR");
+            ++listed;
+            EXPECT_LE(l.series.size(), 2u);
+            if (l.series.size() < 2) EXPECT_FALSE(l.warnings.empty()) << "cut at " << keep << " without a warning";
+        } catch (const InputError& e) {
+            ++refused;
+            EXPECT_NE(std::string(e.what()).find((disc / "DICOMDIR").string()), std::string::npos) << e.what();
+        }
+        fs::remove_all(disc);
+    }
+    EXPECT_GT(listed, 0u);   // cuts inside the records list those before
+    EXPECT_GT(refused, 0u);  // cuts before the record sequence say so
+}
+
+// A file meta group (explicit VR little endian) of a DICOMDIR in transfer syntax `ts`.
+std::string meta_group(const std::string& ts) {
+    auto element = [](std::uint16_t element, std::string value) {
+        if (value.size() % 2) value += '\0';
+        std::string e = {'\x02', '\0', static_cast<char>(element & 0xff), static_cast<char>(element >> 8), 'U', 'I',
+                         static_cast<char>(value.size()), '\0'};
+        return e + value;
+    };
+    return std::string(128, '\0') + "DICM" + element(0x0002, "1.2.840.10008.1.3.10") + element(0x0010, ts);
+}
+
+TEST(Dicomdir, ADeflatedOrNonDicomIndexIsRefusedByName) {
+    const fs::path file = test::scratch_dir() / "DICOMDIR";
+    auto error_listing = [&](const std::string& content) -> std::string {
+        std::FILE* f = std::fopen(file.c_str(), "wb");
+        std::fwrite(content.data(), 1, content.size(), f);
+        std::fclose(f);
+        try {
+            io::list_dicomdir(file);
+        } catch (const InputError& e) {
+            EXPECT_NE(std::string(e.what()).find(file.string()), std::string::npos) << e.what();
+            return e.what();
+        }
+        return "(listed)";
+    };
+    EXPECT_NE(error_listing(meta_group("1.2.840.10008.1.2.1.99") + std::string(64, '\0')).find("deflated"), std::string::npos);
+    EXPECT_NE(error_listing(meta_group("1.2.840.10008.1.2.1")).find("without a Directory Record Sequence"), std::string::npos);
+    EXPECT_NE(error_listing(meta_group("1.2.840.10008.1.2.1").substr(0, 150)).find("runs past the end of the file"), std::string::npos);
+    EXPECT_NE(error_listing(std::string(200, 'x')).find("not a DICOM file"), std::string::npos);
+    // A sequence that nests deeper than any real one (and would overflow a recursive reader).
+    std::string deep;
+    for (int i = 0; i < 5000; ++i) deep += std::string("\x04\0\x20\x12SQ\0\0\xff\xff\xff\xff\xfe\xff\0\xe0\xff\xff\xff\xff", 20);
+    EXPECT_EQ(error_listing(meta_group("1.2.840.10008.1.2.1") + deep), "(listed)");
+    const auto l = io::list_dicomdir(file);
+    EXPECT_TRUE(l.series.empty());
+    ASSERT_FALSE(l.warnings.empty());
+    EXPECT_NE(l.warnings[0].find("cut short by the end of the file"), std::string::npos) << l.warnings[0];
 }

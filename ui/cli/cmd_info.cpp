@@ -118,7 +118,7 @@ int cmd_info(std::vector<std::string> argv, const GlobalOptions& global) {
     if (files.size() != 1) throw UsageError("info takes exactly one FILE (see vistf info --help)");
 
     if (const auto dicomdir = read_options.series.empty() && !read_options.raw ? io::dicomdir_at(files[0]) : std::nullopt) {
-        print_dicomdir(io::list_dicomdir(*dicomdir, read_options.progress ? *read_options.progress : Progress::none(), read_options.decoder_log),
+        print_dicomdir(io::list_dicomdir(*dicomdir, read_options.progress ? *read_options.progress : Progress::none()),
                        report.json());
         report.stage("read");
         report.json()["outputs"] = nlohmann::json::array();
