@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstring>
 
 #include "engine/util/errors.hpp"
 
@@ -10,7 +11,6 @@ namespace vistf::io::dicom {
 namespace {
 
 constexpr std::uint32_t kItem = tag(0xfffe, 0xe000), kItemEnd = tag(0xfffe, 0xe00d), kSequenceEnd = tag(0xfffe, 0xe0dd);
-constexpr int kMaxDepth = 32;  // nested sequences; real files nest a few deep
 
 std::uint16_t read16(ByteView b, std::size_t at, bool big) { return big ? load_swapped<std::uint16_t>(&b[at]) : load_le<std::uint16_t>(&b[at]); }
 std::uint32_t read32(ByteView b, std::size_t at, bool big) { return big ? load_swapped<std::uint32_t>(&b[at]) : load_le<std::uint32_t>(&b[at]); }
@@ -53,23 +53,29 @@ std::optional<Header> header_at(ByteView b, std::size_t at, Syntax s) {
     return h;
 }
 
-std::optional<std::size_t> end_of_items(ByteView b, std::size_t at, Syntax s, int depth);
+// Each function below returns where what it reads ends, or nullopt with `why` set.
+std::optional<std::size_t> end_of_items(ByteView b, std::size_t at, Syntax s, int depth, Cut& why);
 
-// Where the element whose header is `h` ends; nullopt when it runs past the bytes.
-std::optional<std::size_t> value_end(ByteView b, const Header& h, Syntax s, int depth) {
-    if (h.length == kUndefinedLength) return end_of_items(b, h.value, s, depth + 1);
-    if (h.length > b.size() - h.value) return std::nullopt;
+std::optional<std::size_t> cut(Cut& why, Cut reason) {
+    why = reason;
+    return std::nullopt;
+}
+
+// Where the element whose header is `h` ends.
+std::optional<std::size_t> value_end(ByteView b, const Header& h, Syntax s, int depth, Cut& why) {
+    if (h.length == kUndefinedLength) return end_of_items(b, h.value, s, depth + 1, why);
+    if (h.length > b.size() - h.value) return cut(why, Cut::at_end);
     return h.value + h.length;
 }
 
 // After the item delimiter that ends an undefined-length item's data set starting at `at`.
-std::optional<std::size_t> end_of_data_set(ByteView b, std::size_t at, Syntax s, int depth) {
-    if (depth > kMaxDepth) return std::nullopt;
+std::optional<std::size_t> end_of_data_set(ByteView b, std::size_t at, Syntax s, int depth, Cut& why) {
+    if (depth > kMaxNesting) return cut(why, Cut::too_deep);
     for (;;) {
         const auto h = header_at(b, at, s);
-        if (!h) return std::nullopt;
+        if (!h) return cut(why, Cut::at_end);
         if (h->tag == kItemEnd) return h->value;
-        const auto end = value_end(b, *h, s, depth);
+        const auto end = value_end(b, *h, s, depth, why);
         if (!end) return std::nullopt;
         at = *end;
     }
@@ -77,14 +83,13 @@ std::optional<std::size_t> end_of_data_set(ByteView b, std::size_t at, Syntax s,
 
 // After the sequence delimiter that ends an undefined-length value (a sequence's items or
 // encapsulated fragments) starting at `at`.
-std::optional<std::size_t> end_of_items(ByteView b, std::size_t at, Syntax s, int depth) {
-    if (depth > kMaxDepth) return std::nullopt;
+std::optional<std::size_t> end_of_items(ByteView b, std::size_t at, Syntax s, int depth, Cut& why) {
+    if (depth > kMaxNesting) return cut(why, Cut::too_deep);
     for (;;) {
         const auto h = header_at(b, at, s);
-        if (!h) return std::nullopt;
+        if (!h || (h->tag != kSequenceEnd && h->tag != kItem)) return cut(why, Cut::at_end);
         if (h->tag == kSequenceEnd) return h->value;
-        if (h->tag != kItem) return std::nullopt;
-        const auto end = h->length == kUndefinedLength ? end_of_data_set(b, h->value, s, depth + 1) : value_end(b, *h, s, depth);
+        const auto end = h->length == kUndefinedLength ? end_of_data_set(b, h->value, s, depth + 1, why) : value_end(b, *h, s, depth, why);
         if (!end) return std::nullopt;
         at = *end;
     }
@@ -129,17 +134,18 @@ Walk walk(ByteView b, std::size_t base, Syntax s, std::uint32_t stop_after) {
     for (std::size_t at = 0; at < b.size();) {
         const auto h = header_at(b, at, s);
         if (!h) {
-            w.truncated = true;
+            w.cut = Cut::at_end;
             break;
         }
         if (h->tag > stop_after) break;
-        const auto end = value_end(b, *h, s, 0);
+        Cut why = Cut::none;
+        const auto end = value_end(b, *h, s, 0, why);
         // A value that runs past the bytes keeps the part there is, and ends the walk.
         const std::size_t stop = end ? *end : b.size();
         const std::size_t value_size = h->length == kUndefinedLength ? (end ? stop - 8 - h->value : stop - h->value) : stop - h->value;
         w.elements.push_back({h->tag, h->vr, base + at, b.subspan(h->value, std::min(value_size, b.size() - h->value))});
         if (!end) {
-            w.truncated = true;
+            w.cut = why;
             break;
         }
         at = stop;
@@ -153,15 +159,16 @@ std::vector<Item> items_of(ByteView b, std::size_t base, Syntax s) {
         const auto h = header_at(b, at, s);
         if (!h || h->tag == kSequenceEnd) break;
         if (h->tag != kItem) {  // not an item: what follows cannot be read as items
-            if (!items.empty()) items.back().truncated = true;
+            if (!items.empty()) items.back().cut = Cut::at_end;
             break;
         }
-        const auto end = h->length == kUndefinedLength ? end_of_data_set(b, h->value, s, 1) : value_end(b, *h, s, 0);
+        Cut why = Cut::none;
+        const auto end = h->length == kUndefinedLength ? end_of_data_set(b, h->value, s, 1, why) : value_end(b, *h, s, 0, why);
         Item item;
         item.offset = base + at;
         if (!end) {
             item.data_set = b.subspan(h->value);
-            item.truncated = true;
+            item.cut = why;
             items.push_back(item);
             break;
         }

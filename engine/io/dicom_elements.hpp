@@ -49,12 +49,24 @@ std::optional<Meta> read_meta(ByteView file, const std::string& name);
 /// The data set's encoding; InputError naming `name` for a deflated or unknown one.
 Syntax syntax_of(const Meta& meta, const std::string& name);
 
+/// How deep sequences may nest (an item's data set holding a sequence is one level): real
+/// files nest a few deep; the bound keeps a crafted file from exhausting the stack.
+constexpr int kMaxNesting = 32;
+
+/// Why a walk or an item ends before its bytes do.
+enum class Cut : std::uint8_t {
+    none,
+    at_end,    ///< a value or item runs past the bytes, or what follows is no element header
+    too_deep,  ///< its sequences nest more than kMaxNesting deep
+};
+
 /// The elements of the data set in `bytes` (its top level only), each read to its end.
-/// `base` is the offset of bytes[0] in the file. An element whose value runs past the bytes
-/// ends the walk: `truncated` is then set and the elements before it are returned.
+/// `base` is the offset of bytes[0] in the file. An element whose value runs past the bytes,
+/// or nests too deep, ends the walk: `cut` then says which, the elements before it are
+/// returned, and the last keeps the part of its value there is.
 struct Walk {
     std::vector<Element> elements;
-    bool truncated = false;
+    Cut cut = Cut::none;
 };
 Walk walk(ByteView bytes, std::size_t base, Syntax syntax, std::uint32_t stop_after = 0xffffffffu);
 
@@ -62,7 +74,7 @@ Walk walk(ByteView bytes, std::size_t base, Syntax syntax, std::uint32_t stop_af
 struct Item {
     std::size_t offset = 0;
     ByteView data_set;
-    bool truncated = false;  ///< its length runs past the sequence: the part there is
+    Cut cut = Cut::none;  ///< its end was not found (the part there is): why
 };
 std::vector<Item> items_of(ByteView sequence_value, std::size_t base, Syntax syntax);
 

@@ -1,8 +1,9 @@
 #pragma once
 // GDCM in a child process (child_process.hpp). Debian's GDCM asserts (and so aborts the
 // process) on some malformed files, and a lying length field makes it allocate gigabytes:
-// everything GDCM does for vistf (decoding a series, reading a DICOMDIR) runs in a forked
-// child whose memory is bounded and whose stderr is captured.
+// everything GDCM does for vistf (decoding a series, a DICOMDIR's included) runs in a forked
+// child whose memory is bounded and whose stderr is captured. A DICOMDIR's index and its
+// files' headers are read without GDCM, in-process (dicom_elements.hpp, dicomdir.hpp).
 #include <cstdint>
 #include <functional>
 #include <string>

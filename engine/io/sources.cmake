@@ -26,6 +26,8 @@ set(VISTF_IO_SOURCES
   engine/io/dicom_reader.cpp
   engine/io/dicom_elements.cpp
   engine/io/dicomdir.cpp
+  engine/io/dicomdir_files.cpp
+  engine/io/dicomdir_tree.cpp
   engine/io/volume_reader.cpp
   engine/io/map_io.cpp
   engine/io/eyelink_asc.cpp

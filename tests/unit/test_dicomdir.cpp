@@ -4,6 +4,9 @@
 // expected listing is pydicom's own reading of them.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
+
 #include "engine/io/dicomdir.hpp"
 #include "engine/io/volume_reader.hpp"
 #include "engine/util/errors.hpp"
@@ -124,6 +127,7 @@ TEST(Dicomdir, RecordsAreLinkedByOffsetsWhateverTheirOrderAndEncoding) {
     expect_two_series(l);
     ASSERT_EQ(l.warnings.size(), 1u);
     EXPECT_NE(l.warnings[0].find("nested in the order they are stored"), std::string::npos) << l.warnings[0];
+    EXPECT_NE(l.warnings[0].find("has no offsets"), std::string::npos) << l.warnings[0];  // they are all 0
     const auto empty = io::list_dicomdir(disc_with(test::corpus("dicomdir/empty.dcmdir")) / "DICOMDIR");
     EXPECT_TRUE(empty.series.empty());
     EXPECT_NE(error_of(test::corpus("dicomdir/empty.dcmdir"), "").find("lists no series"), std::string::npos);
@@ -247,5 +251,196 @@ TEST(Dicomdir, ADeflatedOrNonDicomIndexIsRefusedByName) {
     const auto l = io::list_dicomdir(file);
     EXPECT_TRUE(l.series.empty());
     ASSERT_FALSE(l.warnings.empty());
-    EXPECT_NE(l.warnings[0].find("cut short by the end of the file"), std::string::npos) << l.warnings[0];
+    EXPECT_NE(l.warnings[0].find("nests sequences more than 32 deep"), std::string::npos) << l.warnings[0];
+    for (const auto& w : l.warnings) EXPECT_EQ(w.find("end of the file"), std::string::npos) << w;
+}
+
+// Synthetic indexes, built byte by byte: explicit VR little endian, items of defined length.
+namespace {
+
+std::string le16(std::uint16_t v) { return {static_cast<char>(v & 0xff), static_cast<char>(v >> 8)}; }
+std::string le32(std::uint32_t v) { return le16(static_cast<std::uint16_t>(v & 0xffff)) + le16(static_cast<std::uint16_t>(v >> 16)); }
+// One element with a short (16-bit) length, its value padded to an even size with `pad`.
+std::string short_element(std::uint16_t group, std::uint16_t element, const char* vr, std::string value, char pad = ' ') {
+    if (value.size() % 2) value += pad;
+    return le16(group) + le16(element) + vr + le16(static_cast<std::uint16_t>(value.size())) + value;
+}
+
+// A directory record: its type, the records its Offset of the Next Directory Record and of the
+// Referenced Lower-Level Directory Entity point at (indices into the index's records; -1: 0),
+// and the Referenced File ID it names ("": none).
+struct SyntheticRecord {
+    std::string type;
+    int next = -1, lower = -1;
+    std::string file;
+};
+
+// A DICOMDIR of `records`, in their order, whose root is records[first_root]; without
+// `offsets`, the offset elements (0004,1200), (0004,1400) and (0004,1420) are left out.
+std::string index_of(const std::vector<SyntheticRecord>& records, int first_root = 0, bool offsets = true) {
+    auto item = [&](const SyntheticRecord& r, const std::vector<std::uint32_t>& at) {
+        auto offset_of = [&](int i) { return le32(i < 0 || at.empty() ? 0 : at[static_cast<std::size_t>(i)]); };
+        std::string body;
+        if (offsets) body += short_element(0x0004, 0x1400, "UL", offset_of(r.next));
+        body += short_element(0x0004, 0x1410, "US", le16(0xffff));
+        if (offsets) body += short_element(0x0004, 0x1420, "UL", offset_of(r.lower));
+        body += short_element(0x0004, 0x1430, "CS", r.type);
+        if (!r.file.empty()) body += short_element(0x0004, 0x1500, "CS", r.file);
+        return le16(0xfffe) + le16(0xe000) + le32(static_cast<std::uint32_t>(body.size())) + body;
+    };
+    const std::string meta = meta_group("1.2.840.10008.1.2.1");
+    auto encode = [&](const std::vector<std::uint32_t>& at) {
+        std::string items;
+        for (const auto& r : records) items += item(r, at);
+        std::string root = offsets ? short_element(0x0004, 0x1200, "UL", le32(at.empty() ? 0 : at[static_cast<std::size_t>(first_root)])) : "";
+        return meta + root + le16(0x0004) + le16(0x1220) + "SQ" + le16(0) + le32(static_cast<std::uint32_t>(items.size())) + items;
+    };
+    // The offsets' values do not change the layout: find where each item lands, then fill them in.
+    std::vector<std::uint32_t> at;
+    std::size_t items = 0;
+    for (const auto& r : records) items += item(r, {}).size();
+    for (std::size_t position = encode({}).size() - items; const auto& r : records) {
+        at.push_back(static_cast<std::uint32_t>(position));
+        position += item(r, {}).size();
+    }
+    return encode(at);
+}
+
+void write_file(const fs::path& p, const std::string& bytes) {
+    std::FILE* f = std::fopen(p.c_str(), "wb");
+    ASSERT_TRUE(f) << p;
+    std::fwrite(bytes.data(), 1, bytes.size(), f);
+    std::fclose(f);
+}
+
+// PATIENT > STUDY > SERIES, records 0, 1 and 2; the SERIES' lower record is record 3.
+std::vector<SyntheticRecord> one_series() { return {{"PATIENT", -1, 1, ""}, {"STUDY", -1, 2, ""}, {"SERIES", -1, 3, ""}}; }
+
+bool any_warning_has(const io::DicomdirListing& l, const std::string& text) {
+    return std::any_of(l.warnings.begin(), l.warnings.end(), [&](const std::string& w) { return w.find(text) != std::string::npos; });
+}
+
+}  // namespace
+
+// 20,000 SERIES records chained by their next offsets, each of whose lower offsets points at
+// the first of them (the old linking walked the whole chain once per record: 4e8 steps, 15 s).
+// Each record is linked once, by its first parent: the STUDY.
+TEST(Dicomdir, ManyRecordsPointingAtOneChainAreLinkedOnce) {
+    constexpr int kSeries = 20000;
+    std::vector<SyntheticRecord> records = {{"PATIENT", -1, 1, ""}, {"STUDY", -1, 2, ""}};
+    for (int i = 0; i < kSeries; ++i) records.push_back({"SERIES", i + 1 < kSeries ? 2 + i + 1 : -1, 2, ""});
+    const fs::path file = test::scratch_dir() / "DICOMDIR";
+    write_file(file, index_of(records));
+    const auto l = io::list_dicomdir(file);
+    ASSERT_EQ(l.patients.size(), 1u);
+    ASSERT_EQ(l.studies.size(), 1u);
+    ASSERT_EQ(l.series.size(), static_cast<std::size_t>(kSeries));
+    EXPECT_TRUE(std::all_of(l.series.begin(), l.series.end(), [](const auto& s) { return s.study == 0 && s.files.empty(); }));
+    EXPECT_TRUE(l.warnings.empty()) << l.warnings[0];
+}
+
+// Offsets that loop: the root's chain (PATIENT a -> b -> a) and a series' files (a -> b -> a)
+// list each record once; two records whose lower offsets point at each other, which no root
+// reaches, are left out with a warning.
+TEST(Dicomdir, OffsetsThatLoopListEachRecordOnceAndSayWhatTheyLeaveOut) {
+    std::vector<SyntheticRecord> records = one_series();
+    records[0].next = 5;
+    records.push_back({"IMAGE", 4, -1, "A"});   // 3
+    records.push_back({"IMAGE", 3, -1, "B"});   // 4
+    records.push_back({"PATIENT", 0, -1, ""});  // 5
+    records.push_back({"SERIES", -1, 7, ""});   // 6: its lower record's lower record is itself
+    records.push_back({"IMAGE", -1, 6, "C"});   // 7
+    const fs::path file = test::scratch_dir() / "DICOMDIR";
+    write_file(file, index_of(records));
+    const auto l = io::list_dicomdir(file);
+    ASSERT_EQ(l.patients.size(), 2u);
+    ASSERT_EQ(l.series.size(), 1u);
+    EXPECT_EQ(l.series[0].files.size(), 2u);
+    ASSERT_EQ(l.warnings.size(), 1u);
+    EXPECT_NE(l.warnings[0].find("2 of its 8 directory records"), std::string::npos) << l.warnings[0];
+    EXPECT_NE(l.warnings[0].find("loop"), std::string::npos) << l.warnings[0];
+}
+
+// An index without offset elements at all nests its records in their order, and says it has none.
+TEST(Dicomdir, AnIndexWithoutOffsetsSaysSo) {
+    std::vector<SyntheticRecord> records = one_series();
+    records.push_back({"IMAGE", -1, -1, "A"});
+    const fs::path file = test::scratch_dir() / "DICOMDIR";
+    write_file(file, index_of(records, 0, false));
+    const auto l = io::list_dicomdir(file);
+    ASSERT_EQ(l.series.size(), 1u);
+    EXPECT_EQ(l.series[0].files.size(), 1u);
+    ASSERT_EQ(l.warnings.size(), 1u);
+    EXPECT_NE(l.warnings[0].find("has no offsets"), std::string::npos) << l.warnings[0];
+    EXPECT_NE(l.warnings[0].find("nested in the order they are stored"), std::string::npos) << l.warnings[0];
+}
+
+// A file header (explicit VR little endian) of `elements`, after a file meta group.
+std::string header_with(const std::string& elements) { return meta_group("1.2.840.10008.1.2.1") + elements; }
+std::string size_elements(std::uint16_t rows, std::uint16_t columns) {
+    return short_element(0x0028, 0x0010, "US", le16(rows)) + short_element(0x0028, 0x0011, "US", le16(columns));
+}
+
+// Two records name one file whose Number of Frames is 2^63 - 1: each file counts 2^20 frames
+// at most, with a warning naming it, and the series' sum cannot overflow.
+TEST(Dicomdir, AHugeNumberOfFramesIsBoundedWithAWarning) {
+    const fs::path dir = test::scratch_dir();
+    write_file(dir / "BIG", header_with(short_element(0x0028, 0x0008, "IS", "9223372036854775807") + size_elements(3, 4)));
+    std::vector<SyntheticRecord> records = one_series();
+    records.push_back({"IMAGE", 4, -1, "BIG"});
+    records.push_back({"IMAGE", -1, -1, "BIG"});
+    write_file(dir / "DICOMDIR", index_of(records));
+    const auto l = io::list_dicomdir(dir / "DICOMDIR");
+    ASSERT_EQ(l.series.size(), 1u);
+    EXPECT_EQ(l.series[0].dims, (std::array<std::int64_t, 3>{4, 3, 2 << 20}));
+    ASSERT_EQ(l.warnings.size(), 1u);
+    EXPECT_NE(l.warnings[0].find((dir / "BIG").string()), std::string::npos) << l.warnings[0];
+    EXPECT_NE(l.warnings[0].find("Number of Frames"), std::string::npos) << l.warnings[0];
+}
+
+// The headers are read 64 KiB first: a header whose Rows and Columns come after 100 KB of other
+// elements is read further (up to 1 MiB), one whose come after 1.1 MB says no size.
+TEST(Dicomdir, AHeaderLongerThanTheFirstReadStillGivesItsSize) {
+    const fs::path dir = test::scratch_dir();
+    auto long_element = [](std::size_t n) { return le16(0x0009) + le16(0x1001) + "OB" + le16(0) + le32(static_cast<std::uint32_t>(n)) + std::string(n, '\0'); };
+    write_file(dir / "LONG", header_with(long_element(100000) + size_elements(3, 4)));
+    write_file(dir / "HUGE", header_with(long_element(1100000) + size_elements(3, 4)));
+    std::vector<SyntheticRecord> records = one_series();
+    records.push_back({"IMAGE", -1, -1, "LONG"});
+    records.push_back({"SERIES", -1, 5, ""});
+    records.push_back({"IMAGE", -1, -1, "HUGE"});
+    records[2].next = 4;
+    write_file(dir / "DICOMDIR", index_of(records));
+    const auto l = io::list_dicomdir(dir / "DICOMDIR");
+    ASSERT_EQ(l.series.size(), 2u);
+    EXPECT_EQ(l.series[0].dims, (std::array<std::int64_t, 3>{4, 3, 1}));
+    EXPECT_EQ(l.series[1].dims, (std::array<std::int64_t, 3>{0, 0, 0}));
+    EXPECT_EQ(l.series[1].missing, 0u);
+}
+
+// A file of the disc that is a link to a file outside the disc's folder is not read (it counts
+// as missing, with a warning); links inside the folder, and a link to the folder, are followed.
+TEST(Dicomdir, AFileLinkedFromOutsideTheDiscIsNotRead) {
+    const fs::path disc = disc_with(test::corpus("good/dicomdir/DICOMDIR"));
+    const fs::path outside = disc.string() + "-outside";
+    fs::remove_all(outside);
+    fs::create_directories(outside);
+    fs::rename(disc / "ser1/im2", outside / "im2");
+    fs::create_symlink(outside / "im2", disc / "ser1/im2");
+    fs::rename(disc / "ser2/im2", disc / "ser2/real2");
+    fs::create_symlink("real2", disc / "ser2/im2");
+    const fs::path link = disc.string() + "-link";
+    fs::remove(link);
+    fs::create_directory_symlink(disc, link);
+    for (const fs::path& p : {disc, link}) {
+        SCOPED_TRACE(p);
+        const auto l = io::list_dicomdir(p / "DICOMDIR");
+        ASSERT_EQ(l.series.size(), 2u);
+        EXPECT_EQ(l.series[0].missing, 1u);
+        EXPECT_EQ(l.series[1].missing, 0u);
+        EXPECT_TRUE(any_warning_has(l, "outside")) << (l.warnings.empty() ? "(no warnings)" : l.warnings[0]);
+    }
+    EXPECT_NE(error_of(disc, "1").find("1 of the 2 files it names are not on the disc"), std::string::npos);
+    fs::remove(link);
+    fs::remove_all(outside);
 }
