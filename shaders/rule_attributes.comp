@@ -3,6 +3,7 @@
 // intensity, gradient magnitude, local standard deviation and feature size (the shortest chord
 // of the structure through the voxel over 13 lines).
 // Reference: compute/rules/attributes.cpp (attributes_at), operation for operation.
+#extension GL_GOOGLE_include_directive : require
 layout(local_size_x_id = 0, local_size_y_id = 1, local_size_z_id = 2) in;
 
 layout(std430, binding = 0) readonly buffer Values { float values[]; };        // slices lo.. of the volume
@@ -21,6 +22,7 @@ const ivec3 kLines[13] = ivec3[](ivec3(1, 0, 0), ivec3(0, 1, 0), ivec3(0, 0, 1),
                                  ivec3(0, 1, 1), ivec3(0, 1, -1), ivec3(1, 1, 1), ivec3(1, 1, -1), ivec3(1, -1, 1), ivec3(1, -1, -1));
 
 float at(int x, int y, int z) { return values[uint(x) + pc.dims.x * (uint(y) + pc.dims.y * (uint(z) - pc.dims.w))]; }
+#include "neighbourhood.glsl"
 
 bool wants(uint a) { return any(equal(pc.order, uvec4(a))); }
 
@@ -33,32 +35,9 @@ void main() {
     float a[4] = float[](0.0, 0.0, 0.0, 0.0);
     const float c = at(x, y, z);
     a[0] = c;
-    const int xm = max(x - 1, 0), xp = min(x + 1, nx - 1), ym = max(y - 1, 0), yp = min(y + 1, ny - 1);
-    const int zm = max(z - 1, 0), zp = min(z + 1, nz - 1);
-    precise const float dx = float(xp - xm) * pc.spacing.x, dy = float(yp - ym) * pc.spacing.y, dz = float(zp - zm) * pc.spacing.z;
-    precise const float gx = dx > 0.0 ? (at(xp, y, z) - at(xm, y, z)) / dx : 0.0;
-    precise const float gy = dy > 0.0 ? (at(x, yp, z) - at(x, ym, z)) / dy : 0.0;
-    precise const float gz = dz > 0.0 ? (at(x, y, zp) - at(x, y, zm)) / dz : 0.0;
-    precise const float g2 = gx * gx + gy * gy + gz * gz;
-    a[1] = sqrt(g2);
-    if (wants(2u)) {
-        // Moments of d = v - c about the centre value: small numbers, so float keeps them.
-        precise float s1 = 0.0, s2 = 0.0;
-        const ivec3 rad = ivec3(pc.window.xyz);
-        const int x0 = max(x - rad.x, 0), x1 = min(x + rad.x, nx - 1);
-        const int y0 = max(y - rad.y, 0), y1 = min(y + rad.y, ny - 1);
-        const int z0 = max(z - rad.z, 0), z1 = min(z + rad.z, nz - 1);
-        for (int k = z0; k <= z1; ++k)
-            for (int j = y0; j <= y1; ++j)
-                for (int l = x0; l <= x1; ++l) {
-                    precise const float d = at(l, j, k) - c;
-                    s1 += d;
-                    s2 += d * d;
-                }
-        const float count = float((x1 - x0 + 1) * (y1 - y0 + 1) * (z1 - z0 + 1));
-        precise const float mu = s1 / count, e2 = s2 / count;
-        a[2] = sqrt(max(e2 - mu * mu, 0.0));
-    }
+    const ivec3 n = ivec3(nx, ny, nz);
+    a[1] = sqrt(central_differences(ivec3(x, y, z), n, pc.spacing.xyz).g2);
+    if (wants(2u)) a[2] = window_statistics(ivec3(x, y, z), ivec3(pc.window.xyz), n, c, false).sd;
     if (wants(3u) && ((size_where[r / 32u] >> (r % 32u)) & 1u) != 0u) {
         const int steps = int(pc.window.w);
         float shortest = 3.0e38;

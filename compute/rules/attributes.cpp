@@ -5,7 +5,7 @@
 #include <set>
 #include <shaders/spirv.hpp>
 
-#include "engine/gpu/barriers.hpp"
+#include "compute/preprocess/neighbourhood.hpp"
 #include "engine/gpu/buffer.hpp"
 #include "engine/gpu/compute_pipeline.hpp"
 #include "engine/gpu/slabs.hpp"
@@ -22,42 +22,13 @@ constexpr int kLines[13][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 0}, {1, -
                                {0, 1, 1}, {0, 1, -1}, {1, 1, 1}, {1, 1, -1}, {1, -1, 1}, {1, -1, -1}};
 
 // Mirrors shaders/rule_attributes.comp operation for operation, so both round alike.
-struct Grid {
-    int nx, ny, nz;
-    float hx, hy, hz;
-    const float* v;
-    float at(int x, int y, int z) const { return v[static_cast<std::size_t>(x) + static_cast<std::size_t>(nx) * (static_cast<std::size_t>(y) + static_cast<std::size_t>(ny) * static_cast<std::size_t>(z))]; }
-};
-
-std::array<float, kRuleAttributeCount> attributes_at(const Grid& g, int x, int y, int z, const std::array<int, 3>& radius, int steps, float tolerance,
+std::array<float, kRuleAttributeCount> attributes_at(const VoxelGrid& g, int x, int y, int z, const std::array<int, 3>& radius, int steps, float tolerance,
                                                      bool want_std, bool want_size) {
     std::array<float, kRuleAttributeCount> a{};
     const float c = g.at(x, y, z);
     a[0] = c;
-    const int xm = std::max(x - 1, 0), xp = std::min(x + 1, g.nx - 1), ym = std::max(y - 1, 0), yp = std::min(y + 1, g.ny - 1);
-    const int zm = std::max(z - 1, 0), zp = std::min(z + 1, g.nz - 1);
-    const float dx = static_cast<float>(xp - xm) * g.hx, dy = static_cast<float>(yp - ym) * g.hy, dz = static_cast<float>(zp - zm) * g.hz;
-    const float gx = dx > 0 ? (g.at(xp, y, z) - g.at(xm, y, z)) / dx : 0.0f;
-    const float gy = dy > 0 ? (g.at(x, yp, z) - g.at(x, ym, z)) / dy : 0.0f;
-    const float gz = dz > 0 ? (g.at(x, y, zp) - g.at(x, y, zm)) / dz : 0.0f;
-    a[1] = std::sqrt(gx * gx + gy * gy + gz * gz);
-    if (want_std) {
-        // Moments of d = v - c about the centre value: small numbers, so float keeps them.
-        float s1 = 0, s2 = 0;
-        const int x0 = std::max(x - radius[0], 0), x1 = std::min(x + radius[0], g.nx - 1);
-        const int y0 = std::max(y - radius[1], 0), y1 = std::min(y + radius[1], g.ny - 1);
-        const int z0 = std::max(z - radius[2], 0), z1 = std::min(z + radius[2], g.nz - 1);
-        for (int k = z0; k <= z1; ++k)
-            for (int j = y0; j <= y1; ++j)
-                for (int i = x0; i <= x1; ++i) {
-                    const float d = g.at(i, j, k) - c;
-                    s1 += d;
-                    s2 += d * d;
-                }
-        const auto count = static_cast<float>((x1 - x0 + 1) * (y1 - y0 + 1) * (z1 - z0 + 1));
-        const float mu = s1 / count, e2 = s2 / count;
-        a[2] = std::sqrt(std::max(e2 - mu * mu, 0.0f));
-    }
+    a[1] = std::sqrt(central_differences(g, x, y, z).g2);
+    if (want_std) a[2] = window_statistics(g, x, y, z, radius, c, false, [](float) {}).sd;
     if (want_size) {
         float shortest = 3.0e38f;
         for (const auto& d : kLines) {
@@ -101,8 +72,8 @@ AttributeVolume empty_attributes(const Volume& v, const std::vector<float>& valu
 AttributeVolume rule_attributes_reference(const Volume& v, const std::vector<float>& values, const AttributeParams& p,
                                           const std::vector<std::uint8_t>* size_where) {
     AttributeVolume out = empty_attributes(v, values, p);
-    const Grid g{static_cast<int>(v.dims[0]), static_cast<int>(v.dims[1]), static_cast<int>(v.dims[2]), static_cast<float>(v.spacing[0]),
-                 static_cast<float>(v.spacing[1]), static_cast<float>(v.spacing[2]), values.data()};
+    const VoxelGrid g{static_cast<int>(v.dims[0]), static_cast<int>(v.dims[1]), static_cast<int>(v.dims[2]), static_cast<float>(v.spacing[0]),
+                      static_cast<float>(v.spacing[1]), static_cast<float>(v.spacing[2]), values.data()};
     const std::array<int, 3> radius{p.std_window[0] / 2, p.std_window[1] / 2, p.std_window[2] / 2};
     const float tol = tolerance_of(v, p);
     const bool want_std = wants(p, RuleAttribute::std_dev), want_size = wants(p, RuleAttribute::size);
@@ -150,11 +121,8 @@ AttributeVolume rule_attributes_gpu(const gpu::Context& ctx, const Volume& v, co
     const bool want_size = wants(p, RuleAttribute::size);
     const std::size_t halo = std::max<std::size_t>({1, static_cast<std::size_t>(p.std_window[2] / 2), want_size ? static_cast<std::size_t>(p.size_steps) : 0});
     const auto slabs = gpu::z_slabs(ctx, nx, ny, nz, halo, 4, 4 * cols);
-    std::size_t max_in = 0, max_out = 0;
-    for (const auto& s : slabs) {
-        max_in = std::max(max_in, (s.hi - s.lo) * slice);
-        max_out = std::max(max_out, (s.z1 - s.z0) * slice);
-    }
+    const gpu::SlabExtent largest = gpu::largest_slab(slabs);
+    const std::size_t max_in = largest.input_slices * slice, max_out = largest.output_slices * slice;
     gpu::ComputePipeline pipeline(ctx, {.spirv = spirv::rule_attributes,
                                         .bindings = {vk::DescriptorType::eStorageBuffer, vk::DescriptorType::eStorageBuffer, vk::DescriptorType::eStorageBuffer},
                                         .push_constant_bytes = sizeof(Push),
@@ -177,23 +145,20 @@ AttributeVolume rule_attributes_gpu(const gpu::Context& ctx, const Volume& v, co
     // Columns the caller did not ask for are not computed (window radius 0 / no steps would
     // still cost reads): the shader checks which attributes appear.
     for (std::size_t c = 0; c < 4; ++c) push.order[c] = c < cols ? static_cast<std::uint32_t>(p.attributes[c]) : 0xffffffffu;
-    for (const auto& s : slabs) {
-        progress.throw_if_cancelled("rule attributes");
-        progress.report("attributes", static_cast<double>(s.z0) / static_cast<double>(nz));
+    auto prepare = [&](const gpu::ZSlab& s, Push& q) {
         in.upload(std::as_bytes(std::span(values.data() + s.lo * slice, (s.hi - s.lo) * slice)));
         const std::size_t count = (s.z1 - s.z0) * slice;
         const std::vector<std::uint32_t> bits = voxel_bits(size_where, s.z0 * slice, count);
         where.upload(std::as_bytes(std::span(bits)));
-        push.dims[3] = static_cast<std::uint32_t>(s.lo);
-        push.run[0] = static_cast<std::uint32_t>(count);
-        push.run[3] = static_cast<std::uint32_t>(s.z0);
-        ctx.submit_and_wait([&](vk::CommandBuffer cmd) {
-            pipeline.dispatch_rows(cmd, set, count, kGroup, push, [](Push& q, std::uint32_t at) { q.run[1] = at; });
-            gpu::barrier::compute_to_host(cmd);
-        });
+        q.dims[3] = static_cast<std::uint32_t>(s.lo);
+        q.run[0] = static_cast<std::uint32_t>(count);
+        q.run[3] = static_cast<std::uint32_t>(s.z0);
+        return count;
+    };
+    auto collect = [&](const gpu::ZSlab& s, std::size_t count) {
         result.download(std::as_writable_bytes(std::span(out.values.data() + s.z0 * slice * cols, count * cols)));
-    }
-    progress.report("attributes", 1);
+    };
+    gpu::run_slabs(ctx, pipeline, set, kGroup, push, slabs, progress, {"attributes", "rule attributes"}, prepare, collect);
     return out;
 }
 

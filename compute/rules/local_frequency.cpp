@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <shaders/spirv.hpp>
 
-#include "engine/gpu/barriers.hpp"
 #include "engine/gpu/buffer.hpp"
 #include "engine/gpu/compute_pipeline.hpp"
 #include "engine/gpu/slabs.hpp"
@@ -55,19 +54,18 @@ static_assert(sizeof(Push) == 64);
 
 constexpr std::uint32_t kGroup = 64;
 
-// Runs the kernel slab by slab; `emit(slab, count, words)` stores what one slab produced.
+// Runs the kernel slab by slab; `rows(slab)` lists mode 0's voxels of a slab, `emit(slab,
+// count, words)` stores what one slab produced.
 template <class Rows, class Emit>
-void run_slabs(const gpu::Context& ctx, const BinnedVolume& v, const FrequencyParams& p, std::uint32_t mode, std::size_t words_per_row,
+void run_frequency_kernel(const gpu::Context& ctx, const BinnedVolume& v, const FrequencyParams& p, std::uint32_t mode, std::size_t words_per_row,
                const std::vector<std::uint32_t>& masks, Rows&& rows, Emit&& emit, const Progress& progress, const char* stage,
                const std::vector<std::uint8_t>* where) {
     const std::size_t nx = v.dims[0], ny = v.dims[1], nz = v.dims[2], slice = nx * ny;
     const auto rad = window_radii(p);
     const auto slabs = gpu::z_slabs(ctx, nx, ny, nz, static_cast<std::size_t>(rad[2]), 4, 4 * words_per_row + (mode == 0 ? 4 : 0));
-    std::size_t max_in = 0, max_rows = 1;
-    for (const auto& s : slabs) {
-        max_in = std::max(max_in, (s.hi - s.lo) * slice);
-        max_rows = std::max(max_rows, mode == 0 ? rows(s).size() : (s.z1 - s.z0) * slice);
-    }
+    const std::size_t max_in = gpu::largest_slab(slabs).input_slices * slice;
+    std::size_t max_rows = 1;
+    for (const auto& s : slabs) max_rows = std::max(max_rows, mode == 0 ? rows(s).size() : (s.z1 - s.z0) * slice);
     gpu::ComputePipeline pipeline(ctx, {.spirv = spirv::local_frequency,
                                         .bindings = {vk::DescriptorType::eStorageBuffer, vk::DescriptorType::eStorageBuffer,
                                                      vk::DescriptorType::eStorageBuffer, vk::DescriptorType::eStorageBuffer,
@@ -94,28 +92,23 @@ void run_slabs(const gpu::Context& ctx, const BinnedVolume& v, const FrequencyPa
     push.bins[0] = static_cast<std::uint32_t>(p.value_bins);
     push.bins[1] = static_cast<std::uint32_t>(p.frequency_bins);
     push.bins[2] = static_cast<std::uint32_t>(words_per_row);
-    for (const auto& s : slabs) {
-        progress.throw_if_cancelled(stage);
-        progress.report(stage, static_cast<double>(s.z0) / static_cast<double>(nz));
+    auto prepare = [&](const gpu::ZSlab& s, Push& q) -> std::size_t {
         const std::vector<std::uint32_t> r = rows(s);
         const std::size_t count = mode == 0 ? r.size() : (s.z1 - s.z0) * slice;
-        if (count == 0) continue;
+        if (count == 0) return 0;
         in.upload(std::as_bytes(std::span(v.bins->data() + s.lo * slice, (s.hi - s.lo) * slice)));
         if (mode == 0) list.upload_span(std::span(r));
         if (mode == 1) {
             const std::vector<std::uint32_t> bits = voxel_bits(where, s.z0 * slice, count);
             where_bits.upload(std::as_bytes(std::span(bits)));
         }
-        push.dims[3] = static_cast<std::uint32_t>(s.lo);
-        push.run[0] = static_cast<std::uint32_t>(count);
-        push.run[3] = static_cast<std::uint32_t>(s.z0);
-        ctx.submit_and_wait([&](vk::CommandBuffer cmd) {
-            pipeline.dispatch_rows(cmd, set, count, kGroup, push, [](Push& q, std::uint32_t at) { q.run[1] = at; });
-            gpu::barrier::compute_to_host(cmd);
-        });
-        emit(s, count, out.download_vector<std::uint32_t>(count * words_per_row));
-    }
-    progress.report(stage, 1);
+        q.dims[3] = static_cast<std::uint32_t>(s.lo);
+        q.run[0] = static_cast<std::uint32_t>(count);
+        q.run[3] = static_cast<std::uint32_t>(s.z0);
+        return count;
+    };
+    auto collect = [&](const gpu::ZSlab& s, std::size_t count) { emit(s, count, out.download_vector<std::uint32_t>(count * words_per_row)); };
+    gpu::run_slabs(ctx, pipeline, set, kGroup, push, slabs, progress, {stage, stage}, prepare, collect);
 }
 
 }  // namespace
@@ -177,7 +170,7 @@ Signatures local_signatures_gpu(const gpu::Context& ctx, const BinnedVolume& v, 
         for (std::size_t r = 0; r < count; ++r, ++row)
             for (int g = 0; g < s.groups; ++g) s.intervals[row * s.groups + g] = static_cast<std::uint8_t>(packed[r * words + g / 4] >> (8 * (g % 4)));
     };
-    run_slabs(ctx, v, p, 0, words, {}, rows, emit, progress, "local distributions", nullptr);
+    run_frequency_kernel(ctx, v, p, 0, words, {}, rows, emit, progress, "local distributions", nullptr);
     return s;
 }
 
@@ -192,7 +185,7 @@ std::vector<std::uint8_t> rule_counts_gpu(const gpu::Context& ctx, const BinnedV
     auto emit = [&](const gpu::ZSlab& slab, std::size_t count, const std::vector<std::uint32_t>& n) {
         for (std::size_t r = 0; r < count; ++r) out[slab.z0 * slice + r] = static_cast<std::uint8_t>(n[r]);
     };
-    run_slabs(ctx, v, p, 1, 1, masks, rows, emit, progress, "rule counts", where);
+    run_frequency_kernel(ctx, v, p, 1, 1, masks, rows, emit, progress, "rule counts", where);
     return out;
 }
 

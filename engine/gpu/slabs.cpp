@@ -28,4 +28,23 @@ std::vector<ZSlab> z_slabs(const Context& ctx, std::size_t nx, std::size_t ny, s
     return slabs;
 }
 
+SlabExtent largest_slab(std::span<const ZSlab> slabs) {
+    SlabExtent e;
+    for (const auto& s : slabs) {
+        e.input_slices = std::max(e.input_slices, s.hi - s.lo);
+        e.output_slices = std::max(e.output_slices, s.z1 - s.z0);
+    }
+    return e;
+}
+
+void for_each_slab(std::span<const ZSlab> slabs, const Progress& progress, SlabStage names, const std::function<void(const ZSlab&)>& work) {
+    const double nz = slabs.empty() ? 1.0 : static_cast<double>(slabs.back().z1);
+    for (const auto& s : slabs) {
+        progress.throw_if_cancelled(names.task);
+        progress.report(names.stage, static_cast<double>(s.z0) / nz);
+        work(s);
+    }
+    progress.report(names.stage, 1);
+}
+
 }  // namespace vistf::gpu

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstring>
 #include <random>
+#include <string>
+#include <vector>
 
 #include "compute/preprocess/background.hpp"
 #include "compute/rules/attributes.hpp"
@@ -47,6 +49,14 @@ gpu::Context capped_context(std::uint64_t bytes) {
     return gpu::Context(o);
 }
 
+// Records the reports; cancels once `cancel_after` of them came in (-1: never).
+struct SlabRecorder : Progress {
+    mutable std::vector<std::pair<std::string, double>> reports;
+    int cancel_after = -1;
+    void report(std::string_view stage, double fraction) const override { reports.emplace_back(std::string(stage), fraction); }
+    bool cancelled() const override { return cancel_after >= 0 && static_cast<int>(reports.size()) >= cancel_after; }
+};
+
 std::vector<std::uint32_t> random_bins(std::size_t n, int attributes, int bins, std::uint32_t seed) {
     std::mt19937 rng(seed);
     std::vector<std::uint32_t> out(n);
@@ -82,6 +92,34 @@ TEST_F(GpuTest, RuleAttributesMatchReference) {
     EXPECT_LT(worst_relative(rule_attributes_gpu(ctx(), v, values, p), sub, column), 1e-4) << "subset, attribute " << column;
     const gpu::Context small = capped_context(2 * 4 * 23 * 21 * (2 * 4 + 1));
     EXPECT_LT(worst_relative(rule_attributes_gpu(small, v, values, p), sub, column), 1e-4) << "slabs, attribute " << column;
+    EXPECT_TRUE(small.validation_messages().empty());
+}
+
+TEST_F(GpuTest, RuleAttributesReportEachSlabAndStopWhenCancelled) {
+    const Volume v = layered({23, 21, 19}, 3);
+    const std::vector<float> values = voxel_values(v);
+    AttributeParams p;
+    p.attributes = {RuleAttribute::intensity, RuleAttribute::std_dev};  // halo 1, 8 bytes out per voxel
+    // Half the cap holds 5 slices of input or 2.5 of output: slabs of 2 slices, z0 = 0, 2, .. 18.
+    const gpu::Context small = capped_context(2 * 4 * 23 * 21 * 5);
+    SlabRecorder rec;
+    rule_attributes_gpu(small, v, values, p, rec);
+    ASSERT_EQ(rec.reports.size(), 11u);
+    for (std::size_t k = 0; k < 10; ++k) {
+        EXPECT_EQ(rec.reports[k].first, "attributes");
+        EXPECT_DOUBLE_EQ(rec.reports[k].second, 2.0 * static_cast<double>(k) / 19.0) << "slab " << k;
+    }
+    EXPECT_EQ(rec.reports.back(), std::make_pair(std::string("attributes"), 1.0));
+    // Cancelled before the fourth slab: it says which work stopped, and reports no more.
+    SlabRecorder cancel;
+    cancel.cancel_after = 3;
+    try {
+        rule_attributes_gpu(small, v, values, p, cancel);
+        ADD_FAILURE() << "not cancelled";
+    } catch (const Cancelled& e) {
+        EXPECT_NE(std::string(e.what()).find("rule attributes"), std::string::npos) << e.what();
+    }
+    EXPECT_EQ(cancel.reports.size(), 3u);
     EXPECT_TRUE(small.validation_messages().empty());
 }
 
