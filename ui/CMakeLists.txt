@@ -37,7 +37,7 @@ target_link_libraries(vistf_imgui_backends PUBLIC ${IMGUI_LIBRARY} ${STB_LIBRARY
 # tests link too.
 # Everything of the viewer that needs no window (the scene and the jobs included), so that the
 # tests can drive it directly.
-add_library(vistf_viewer_logic STATIC viewer/script.cpp viewer/camera_control.cpp viewer/tf_editor.cpp viewer/cluster_view.cpp viewer/attention_view.cpp
+add_library(vistf_viewer_logic STATIC viewer/script.cpp viewer/script_requests.cpp viewer/camera_control.cpp viewer/tf_editor.cpp viewer/cluster_view.cpp viewer/attention_view.cpp
             viewer/rules_view.cpp viewer/scene.cpp viewer/auto_tf_job.cpp viewer/worker_job.cpp viewer/tf_export_view.cpp viewer/tf_export_job.cpp)
 target_link_libraries(vistf_viewer_logic PUBLIC vistf_core)
 vistf_warnings(vistf_viewer_logic)

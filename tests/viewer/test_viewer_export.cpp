@@ -118,18 +118,20 @@ TEST_F(ViewerExportJob, MeasuresEveryFormatAndWritesNothing) {
     // The snapshot is prepared for the TF's gradient maximum now, not at the next render.
     EXPECT_DOUBLE_EQ(scene.render_data_for_tf()->gradient_max, 7.5);
     const auto out = scratch_dir() / "le.vti";
-    viewer::TfExportJob job(ctx(), scene.render_data_for_tf(), scene.tf(), export_params_for(out, TfExportFormat::vtk), out,
-                            {scene.volume_generation(), scene.tf_generation()});
-    job.stop();  // cancels: the job may or may not have finished first
-    viewer::TfExportJob done(ctx(), scene.render_data_for_tf(), scene.tf(), export_params_for(out, TfExportFormat::vtk), out, {1, 1});
-    while (!done.finished()) std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    ASSERT_EQ(done.error(), "");
-    const auto r = done.take_result();
+    const viewer::JobOwner owner{scene.volume_generation(), scene.tf_generation(), std::nullopt};
+    auto job = viewer::start_tf_export(ctx(), scene.render_data_for_tf(), scene.tf(), export_params_for(out, TfExportFormat::vtk), out, owner);
+    job->stop();  // cancels: the job may or may not have finished first
+    auto done = viewer::start_tf_export(ctx(), scene.render_data_for_tf(), scene.tf(), export_params_for(out, TfExportFormat::vtk), out, owner);
+    while (!done->finished()) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    ASSERT_EQ(done->error(), "");
+    EXPECT_EQ(done->request().out, out);
+    EXPECT_EQ(done->request().format, TfExportFormat::vtk);
+    const auto r = done->take_result();
     ASSERT_TRUE(r);
     EXPECT_EQ(r->formats.size(), std::size(kTfExportFormats));
     EXPECT_EQ(r->files.size(), 2u) << "the .vti and its _apply.py";
     EXPECT_FALSE(std::filesystem::exists(out)) << "the job wrote its file itself";
-    EXPECT_FALSE(done.take_result()) << "a result is taken once";
+    EXPECT_FALSE(done->take_result()) << "a result is taken once";
 }
 
 std::filesystem::path neghip() { return shared_data("sim/neghip.slc"); }

@@ -1,5 +1,7 @@
 // The viewer's logic without a window: script checking, camera gestures and the TF editor.
+#include <chrono>
 #include <cmath>
+#include <thread>
 #include <map>
 #include <sstream>
 
@@ -10,8 +12,10 @@
 #include "ui/viewer/attention_view.hpp"
 #include "ui/viewer/camera_control.hpp"
 #include "ui/viewer/cluster_view.hpp"
+#include "ui/viewer/jobs.hpp"
 #include "ui/viewer/rules_view.hpp"
 #include "ui/viewer/script.hpp"
+#include "ui/viewer/script_requests.hpp"
 #include "ui/viewer/setting_ranges.hpp"
 #include "ui/viewer/slice_fit.hpp"
 #include "ui/viewer/tf_editor.hpp"
@@ -86,6 +90,102 @@ TEST(ViewerScript, SettingsTakeTheRangesThePanelsOffer) {
     }
     EXPECT_NE(script_error(R"([{"set": {"name": "rules-k", "value": 50}}])").find("\"rules-k\" takes a number in 0..10"), std::string::npos);
     EXPECT_NE(script_error(R"([{"set": {"name": "rules-brush", "value": 100}}])").find("0.5..30"), std::string::npos);
+}
+
+// A job's result carries what it was started for: taken while that is still open, dropped
+// (and the reason said) once another volume, session or TF replaced it. Parts a job does not
+// read never make it stale.
+TEST(ViewerJobs, AResultIsTakenOnlyWhileWhatItBelongsToIsOpen) {
+    auto finished = [](auto& job) {
+        while (!job.finished()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    };
+    const JobOwner started{1, 4, 2};
+    Job<int> job("count", {1, std::nullopt, 2}, [](const Progress&, JobLog& log) {
+        log.post(0.5);
+        log.post(0.25);
+        return 7;
+    });
+    finished(job);
+    EXPECT_EQ(job.log(), (std::vector<double>{0.5, 0.25}));
+    std::optional<std::string> stale;
+    EXPECT_FALSE(job.take_result_for({2, 4, 2}, stale));
+    ASSERT_TRUE(stale);
+    EXPECT_EQ(*stale, "another volume was opened while it ran");
+    EXPECT_FALSE(job.take_result()) << "a dropped result is gone";
+
+    Job<int, std::string> edit("cluster edit", {1, std::nullopt, 2}, [](const Progress&, JobLog&) { return 3; }, "cluster 2 at weight 1.5");
+    finished(edit);
+    EXPECT_EQ(edit.request(), "cluster 2 at weight 1.5");
+    EXPECT_FALSE(edit.take_result_for({1, 4, 3}, stale));
+    EXPECT_EQ(stale.value_or(""), "another clustering session was opened while it ran");
+    Job<int> fresh("rules", {1, std::nullopt, std::nullopt}, [](const Progress&, JobLog&) { return 5; });
+    finished(fresh);
+    EXPECT_EQ(fresh.take_result_for({1, 9, 9}, stale), 5) << "a TF or session it does not read changed";
+    EXPECT_FALSE(stale);
+    EXPECT_EQ(JobOwner({1, 4, std::nullopt}).stale_against(started), std::nullopt);
+    EXPECT_EQ(JobOwner({1, 3, std::nullopt}).stale_against(started).value_or(""), "the TF was changed while it ran");
+
+    // What threw is the error, and no result comes back.
+    Job<int> failing("auto TF", {}, [](const Progress&, JobLog&) -> int { throw InputError("x.nii: truncated"); });
+    finished(failing);
+    EXPECT_EQ(failing.error(), "x.nii: truncated");
+    EXPECT_FALSE(failing.take_result_for(started, stale));
+    EXPECT_FALSE(stale);
+    // Cancelling ends the work at its next check.
+    Job<int> long_one("comparison", {}, [](const Progress& p, JobLog&) {
+        for (;;) {
+            p.throw_if_cancelled("waiting");
+            std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        }
+        return 0;
+    });
+    EXPECT_TRUE(status_of(&long_one).running);
+    long_one.stop();
+    EXPECT_EQ(long_one.error(), "cancelled");
+    EXPECT_FALSE(status_of(&long_one).running);
+}
+
+// A script action asks what the panel's widget asks: the same state edit and the same Request,
+// so App::handle is the one dispatcher. Pacing and mouse actions are not requests.
+TEST(ViewerScript, EachActionBecomesThePanelsRequests) {
+    const auto actions = parse_script(R"([{"open": "a.nii"}, {"tf": "ct-bone"}, {"camera": {"view": "+y", "zoom": 2}},
+        {"set": {"name": "rules-k", "value": 2.5}}, {"set": {"name": "window", "value": 40}}, {"cluster-weight": {"cluster": 3, "weight": 1.5}},
+        {"rules-learn": true}, {"export-tf": {"format": "vtk", "path": "t.vti"}}, {"cancel": "export"}, {"run": "compare"},
+        {"attention": {"fixations": ["f.asc"], "cutoff": 4}}, {"set": {"name": "progressive", "value": true}}, {"wait": "render"},
+        {"drag": {"dx": 5, "dy": 0}}, {"cluster-toggle": 2}, {"use-variant": "gmag"}])",
+                                      "s.json");
+    ViewerState state;
+    const ScriptContext context{true, false};
+    auto request = [&](std::size_t i) { return requests_for(actions[i], state, context); };
+    EXPECT_EQ(request(0)->open, "a.nii");
+    EXPECT_EQ(request(1)->load_tf, "ct-bone");
+    EXPECT_TRUE(request(2)->view_changed);
+    EXPECT_EQ(state.camera.axis_view, "+y");
+    EXPECT_DOUBLE_EQ(state.camera.zoom, 2);
+    const auto k = request(3);
+    EXPECT_TRUE(k->rules_changed);
+    EXPECT_DOUBLE_EQ(state.rules.k, 2.5);
+    EXPECT_TRUE(state.rules.active);
+    EXPECT_TRUE(request(4)->slices_changed);
+    EXPECT_DOUBLE_EQ(state.window, 40);
+    const auto weight = request(5);
+    ASSERT_TRUE(weight->cluster_weight);
+    EXPECT_EQ(weight->cluster_weight->cluster, 2) << "the script's ids are 1-based, the request's 0-based";
+    EXPECT_FLOAT_EQ(weight->cluster_weight->weight, 1.5f);
+    EXPECT_TRUE(request(6)->learn_rules);
+    const auto exported = request(7);
+    ASSERT_TRUE(exported->export_tf);
+    EXPECT_EQ(exported->export_tf->format, TfExportFormat::vtk);
+    EXPECT_EQ(exported->export_tf->path, "t.vti");
+    EXPECT_EQ(state.tf_export.path, "t.vti") << "the panel's field shows what the script exported to";
+    EXPECT_TRUE(request(8)->cancel_export);
+    EXPECT_TRUE(request(9)->run_comparison);
+    EXPECT_TRUE(request(10)->run_attention);
+    EXPECT_EQ(state.attention.fixation_files, std::vector<std::string>{"f.asc"});
+    EXPECT_DOUBLE_EQ(state.attention.cutoff, 4);
+    for (std::size_t i : {11u, 12u, 13u}) EXPECT_FALSE(request(i)) << actions[i].kind << " is the script runner's";
+    EXPECT_THROW(request(14), UsageError) << "no clustering session is open";
+    EXPECT_THROW(request(15), UsageError) << "no comparison has finished";
 }
 
 TEST(ViewerCamera, DraggingRightTurnsTheAzimuthAndElevationStopsShortOfThePoles) {

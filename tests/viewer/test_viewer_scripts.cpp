@@ -290,8 +290,21 @@ TEST(Viewer, ShowsFixationsOverTheStimulusWithTheAoisAndQ) {
     const auto r = run_viewer(dir, "[{\"panel\": \"attention\"}, {\"attention\": {\"fixations\": [" + fix + "]}}, {\"expect\": {\"error\": true}}, "
                                    "{\"attention\": {\"fixations\": [" + fix + "], \"image\": " + json_str(osie / "1001.jpg") + ", \"aoi\": " + json_str(aoi) + "}}, "
                                    "{\"expect\": {\"error\": false}}, {\"expect\": {\"status\": \"centre\"}}, {\"expect\": {\"status\": \"141 fixations, 15 participants\"}}, "
-                                   "{\"screenshot\": " + json_str(shot) + "}]");
+                                   "{\"screenshot\": " + json_str(shot) + "}]",
+                            "--size 1000x700 --frame-log " + (dir / "frames.json").string());
     ASSERT_EQ(r.code, 0) << r.err;
+    // The analysis ran as a job beside the window: it started in one frame and its result was
+    // taken in a later one (on the window thread it would be neither).
+    std::optional<std::size_t> started, ended;
+    const auto frames = read_json(dir / "frames.json").at("frames");
+    for (std::size_t i = 0; i < frames.size(); ++i) {
+        for (const auto& j : frames[i].at("started"))
+            if (j == "attention" && !started) started = i;
+        for (const auto& j : frames[i].at("ended"))
+            if (j == "attention" && !ended) ended = i;
+    }
+    ASSERT_TRUE(started && ended) << "no attention job in the frame log";
+    EXPECT_GT(*ended, *started);
     const Shot s = read_shot(shot);
     // The 3-D view's place shows the photograph with the map over it: hot (red) where people
     // looked, and the AOI's white outline.
@@ -305,6 +318,19 @@ TEST(Viewer, ShowsFixationsOverTheStimulusWithTheAoisAndQ) {
     EXPECT_GT(s.lit(kPanel, 0, 1000, 700), 0.5) << "the stimulus is not shown";
     EXPECT_GT(hot, 200u) << "no fixation hot spot";
     EXPECT_GT(white, 300u) << "no AOI outline";
+}
+
+// As `vistf render --tf ct-bone` warns on data that do not read as HU, so does the viewer:
+// on stderr and in the status line, naming the presets that suit the volume.
+TEST(Viewer, ACtPresetOnDataThatAreNotHuIsWarnedOf) {
+    VISTF_REQUIRE_XVFB();
+    const auto dir = scratch_dir();
+    const auto r = run_viewer(dir, "[{\"open\": " + json_str(corpus("good/le.nii")) + "}, {\"tf\": \"ct-bone\"}, "
+                                   "{\"expect\": {\"status\": \"warning\"}}, {\"expect\": {\"status\": \"mr-\"}}, {\"tf\": \"mr-head\"}, "
+                                   "{\"expect\": {\"status\": \"transfer function: mr-head\"}}, {\"close\": true}]");
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.err.find("vistf-viewer: warning:"), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("warning", r.err.find("mr-head")), std::string::npos) << "mr-head suits it: no warning\n" << r.err;
 }
 
 TEST(Viewer, ABadFileIsReportedInTheWindowAndTheViewerCarriesOn) {

@@ -8,18 +8,6 @@
 // for where the rest of App lives).
 namespace vistf::viewer {
 
-namespace {
-
-// A job as the panels show it (running while not yet collected, as before).
-template <class Job>
-JobStatus status_of(const Job* job) {
-    if (!job) return {};
-    const auto [stage, fraction] = job->progress();
-    return {!job->finished(), stage, fraction};
-}
-
-}  // namespace
-
 App::App(const ViewerOptions& o) : options_(o), script_(o.script ? load_script(*o.script) : std::vector<Action>{}) {
     progressive_ = !o.script;
     scripted_ = o.script || o.screenshot;
@@ -61,6 +49,7 @@ void App::frame() {
     collect_rules();
     collect_cluster_edit();
     collect_export();
+    collect_attention();
     ImGui_ImplGlfw_NewFrame();
     ImGui::NewFrame();
     int w = 0, h = 0;
@@ -73,12 +62,13 @@ void App::frame() {
     Requests req;
     PanelFacts facts;
     facts.scene = scene_.get();
-    facts.auto_tf = status_of(job_.get());
-    if (facts.auto_tf.running) facts.running_js = job_->js();
-    facts.rules = status_of(rules_job_.get());
-    facts.cluster_edit = status_of(cluster_job_.get());
-    facts.tf_export = status_of(export_job_.get());
-    facts.last_export = last_export_ && last_export_owner_ == export_owner() ? &*last_export_ : nullptr;  // never a stale table
+    facts.auto_tf = status_of(jobs_.auto_tf.get());
+    if (facts.auto_tf.running) facts.running_js = jobs_.auto_tf->log();
+    facts.rules = status_of(jobs_.rules.get());
+    facts.cluster_edit = status_of(jobs_.cluster_edit.get());
+    facts.tf_export = status_of(jobs_.tf_export.get());
+    facts.attention = status_of(jobs_.attention.get());
+    facts.last_export = last_export_ && !last_export_owner_.stale_against(current_owner()) ? &*last_export_ : nullptr;  // never a stale table
     facts.last_js = last_js_;
     facts.has_histogram_image = histogram_.has_value();
     facts.histogram_width = histogram_ ? static_cast<int>(histogram_->width) : 0;
@@ -102,37 +92,40 @@ void App::frame() {
     render_views(l, drawn, divisor_used);
     present(l);
     frame_ms_ = 1000 * seconds_since(start);
-    if (options_.frame_log)
+    if (options_.frame_log) {
+        // The jobs at work at the end of this frame, and those started or ended since the last.
+        nlohmann::json running = nlohmann::json::array(), started = nlohmann::json::array(), ended = nlohmann::json::array();
+        const auto now = jobs_.all();
+        for (std::size_t i = 0; i < now.size(); ++i) {
+            if (now[i] && !now[i]->finished()) running.push_back(now[i]->what());
+            if (now[i] == logged_jobs_[i].first) continue;  // identity only: a pointer logged earlier is never dereferenced
+            if (logged_jobs_[i].first) ended.push_back(logged_jobs_[i].second);
+            if (now[i]) started.push_back(now[i]->what());
+            logged_jobs_[i] = {now[i], now[i] ? now[i]->what() : ""};
+        }
         frame_log_.push_back({{"t_s", std::chrono::duration<double>(start - started_).count()}, {"ms", frame_ms_}, {"kind", drawn},
-                              {"divisor", divisor_used}, {"render_ms", drawn == std::string("ui") ? 0.0 : render_ms_last_}});
+                              {"divisor", divisor_used}, {"render_ms", drawn == std::string("ui") ? 0.0 : render_ms_last_},
+                              {"jobs", running}, {"started", started}, {"ended", ended}});
+    }
 }
 
 void App::stop_jobs_at_close() {
     const auto say = [](const char* what, const std::string& error) {
         std::fprintf(stderr, "vistf-viewer: closing: %s %s\n", what, error == "cancelled" ? "cancelled" : error.empty() ? "had finished" : error.c_str());
     };
-    if (job_ && !job_->finished()) {
-        job_->stop();
-        say("auto TF", job_->error());
-    }
-    for (const auto& [job, what] : {std::pair{&rules_job_, "rules"}, std::pair{&cluster_job_, "cluster edit"}}) {
-        if (*job && !(*job)->finished()) {
-            (*job)->stop();
-            say(what, (*job)->error());
+    for (AnyJob* job : jobs_.all())
+        if (job && !job->finished()) {
+            job->stop();
+            say(job->what().c_str(), job->error());
         }
-    }
-    if (export_job_ && !export_job_->finished()) {
-        export_job_->stop();
-        say("export", export_job_->error());
-    }
-    if (export_job_) drop_export("the viewer was closed");  // one finished but not yet collected writes nothing either
+    if (jobs_.tf_export) drop_export("the viewer was closed");  // one finished but not yet collected writes nothing either
     stop_jobs();
 }
 
 int App::run() {
     while (!glfwWindowShouldClose(window_)) {
         // Idle without a script: sleep until input, but wake for work in progress.
-        const bool busy = view_dirty_ || coarse_shown_ || slices_dirty_ || job_ || rules_job_ || cluster_job_ || export_job_ || !dropped_.empty();
+        const bool busy = view_dirty_ || coarse_shown_ || slices_dirty_ || jobs_.any() || !dropped_.empty();
         if (scripted_) glfwPollEvents();
         else if (busy) glfwWaitEventsTimeout(0.05);
         else glfwWaitEventsTimeout(0.5);

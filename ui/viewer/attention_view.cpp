@@ -19,11 +19,16 @@ attention::AttentionParams attention_params(const AttentionView& v, const std::s
     return p;
 }
 
-void analyse(AttentionView& v, const attention::RgbImage& stimulus, const std::string& name) {
-    attention::AttentionResult r = attention::analyse_attention(stimulus.width, stimulus.height, attention_params(v, name));
-    v.overlay = attention_picture(stimulus, r.map, r.aois);
-    v.result = std::move(r);
-    v.stimulus_name = name;
+AttentionAnalysis analyse(const attention::RgbImage& stimulus, const attention::AttentionParams& params, const std::string& name, const Progress& progress) {
+    attention::AttentionResult r = attention::analyse_attention(stimulus.width, stimulus.height, params, progress);
+    Pixels overlay = attention_picture(stimulus, r.map, r.aois);
+    return {std::move(r), std::move(overlay), name};
+}
+
+void show(AttentionView& v, AttentionAnalysis a) {
+    v.result = std::move(a.result);
+    v.overlay = std::move(a.overlay);
+    v.stimulus_name = std::move(a.stimulus_name);
 }
 
 void clear_result(AttentionView& v) {

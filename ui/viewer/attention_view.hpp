@@ -33,9 +33,19 @@ struct AttentionView {
 
 attention::AttentionParams attention_params(const AttentionView& v, const std::string& stimulus_name);
 
-/// Runs the analysis on `stimulus` (named `name` for the trials) and draws the overlay.
-/// Throws what the pipeline throws; the view keeps its last result then.
-void analyse(AttentionView& v, const attention::RgbImage& stimulus, const std::string& name);
+/// What the analysis of one stimulus gives the tab: the result and its overlay.
+struct AttentionAnalysis {
+    attention::AttentionResult result;
+    Pixels overlay;             ///< the fixation map over the stimulus, AOIs outlined
+    std::string stimulus_name;  ///< what the result was selected for
+};
+
+/// Runs the analysis on `stimulus` (named `name` for the trials) and draws the overlay; reads
+/// nothing else, so it runs on a worker thread. Throws what the pipeline throws.
+AttentionAnalysis analyse(const attention::RgbImage& stimulus, const attention::AttentionParams& params, const std::string& name,
+                          const Progress& progress = Progress::none());
+/// The view shows `a` from now on.
+void show(AttentionView& v, AttentionAnalysis a);
 /// Forgets the result (new files, or another volume).
 void clear_result(AttentionView& v);
 

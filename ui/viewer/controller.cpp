@@ -17,8 +17,10 @@ TransferFunction App::read_tf(const std::string& path_or_name) const {
 }
 
 void App::load_tf(const std::string& path_or_name) {
-    set_tf(read_tf(path_or_name), path_or_name);
+    const TransferFunction tf = read_tf(path_or_name);
+    set_tf(tf, path_or_name);
     tf_source_ = tf_argument_file(path_or_name);
+    warn_about_fit(path_or_name, tf);
 }
 
 void App::open(const std::string& path) {
@@ -47,7 +49,10 @@ void App::open(const std::string& path) {
         if (io::dicomdir_at(path)) read.series = state_.open_series;  // the file tab's series field (--series)
         scene_->open(path, read);
         begin_rules(state_.rules, scene_->volume().dims);
-        if (state_.clusters.session && state_.clusters.session->input != path) state_.clusters = ClusterView{};  // made on another volume
+        if (state_.clusters.session && state_.clusters.session->input != path) {  // made on another volume
+            state_.clusters = ClusterView{};
+            ++session_generation_;
+        }
         const auto& dims = scene_->volume().dims;
         for (int a = 0; a < 3; ++a) state_.slice[a] = static_cast<int>(dims[a] / 2);
         reset_slices();
@@ -69,10 +74,9 @@ void App::open_session(const std::string& path) {
     }
     if (scene_->volume().dims != session.dims) throw InputError(session.input + ": its grid differs from the one " + path + " was made on");
     // A running edit belongs to the session as it was opened before (another file, or this one
-    // before it was read again): it is stopped and its result dropped, so an edit that
-    // finishes always belongs to the session open now.
-    cluster_job_.reset();
-    cluster_edit_.reset();
+    // before it was read again): it is stopped, and its owner is stale from here on.
+    jobs_.cluster_edit.reset();
+    ++session_generation_;
     begin_clusters(state_.clusters, std::move(session), path);
     apply_clusters();
     state_.force_open_panel = "clusters";
@@ -84,6 +88,15 @@ void App::apply_preset(const std::string& name) {
     if (!tf) return;
     set_tf(*tf, name);
     if (tf->provenance.contains("fit")) set_status("transfer function: " + name + " (" + tf->provenance["fit"]["reason"].get<std::string>() + ")", false);
+    warn_about_fit(name, *tf);
+}
+
+void App::warn_about_fit(const std::string& path_or_name, const TransferFunction& tf) {
+    if (!scene_->has_volume()) return;
+    // As `vistf render --tf` warns: a preset made for other data, or a file far from its values.
+    const auto warnings = tf_fit_warnings(choose_tf(path_or_name), tf, scene_->volume(), scene_->path());
+    for (const auto& w : warnings) std::fprintf(stderr, "vistf-viewer: warning: %s\n", w.c_str());
+    if (!warnings.empty()) set_status("transfer function: " + std::filesystem::path(path_or_name).filename().string() + "; warning: " + warnings.front(), false);
 }
 
 void App::reset_slices() {
@@ -112,7 +125,7 @@ void App::edit_clusters(const std::optional<Requests::ClusterWeight>& weight, co
     ClusterView& cv = state_.clusters;
     showing_errors([&] {
         if (!cv.session) throw UsageError("open a clustering session first");
-        if (cluster_job_) throw UsageError("a weight edit is still running");
+        if (jobs_.cluster_edit) throw UsageError("a weight edit is still running");
         StructureRequest r;
         const std::vector<int> shown = shown_clusters(cv);
         if (weight) {
@@ -132,33 +145,38 @@ void App::edit_clusters(const std::optional<Requests::ClusterWeight>& weight, co
         if (save_as) what = "saved structure \"" + *save_as + "\"; " + what;
         // On a copy of the session, on a worker thread (Algorithm 1 recomputes the involved
         // voxels' features on the GPU): the window keeps drawing the session as it was.
-        auto edit = std::make_shared<ClusterEdit>();
-        edit->session = *cv.session;
-        edit->what = what;
         const gpu::Context* ctx = ctx_.get();
-        const Volume* volume = &scene_->volume();
-        cluster_job_ = std::make_unique<WorkerJob>([ctx, volume, edit, r](const Progress& progress) {
-            edit->outcome = apply_structures(*ctx, *volume, edit->session, r, progress);
-        });
-        cluster_edit_ = edit;
+        JobOwner owner = current_owner();
+        owner.tf.reset();  // the TF does not change what an edit finds
+        jobs_.cluster_edit = std::make_unique<ClusterEditJob>(
+            "cluster edit", owner,
+            [ctx, volume = scene_->shared_volume(), session = *cv.session, r](const Progress& progress, JobLog&) mutable {
+                ClusterEditOutcome out;
+                out.outcome = apply_structures(*ctx, *volume, session, r, progress);
+                out.session = std::move(session);
+                return out;
+            },
+            what);
         set_status(weight ? "weighting cluster " + std::to_string(weight->cluster + 1) : "saving structure \"" + *save_as + "\"", false);
     });
 }
 
 void App::collect_cluster_edit() {
-    const std::optional<std::string> done = take_finished(cluster_job_);
-    if (!done) return;
-    const std::string& error = *done;
-    const std::shared_ptr<ClusterEdit> edit = std::move(cluster_edit_);
+    if (!jobs_.cluster_edit || !jobs_.cluster_edit->finished()) return;
+    const std::unique_ptr<ClusterEditJob> job = std::move(jobs_.cluster_edit);
+    std::optional<std::string> stale;
+    std::optional<ClusterEditOutcome> edit = job->take_result_for(current_owner(), stale);
     ClusterView& cv = state_.clusters;
-    if (!error.empty() || !edit || !cv.session) {
-        set_status(error.empty() ? "the clustering session was closed" : error, error != "cancelled");
+    if (stale || !edit || !cv.session) {
+        const std::string error = job->error();
+        set_status(stale ? "cluster edit dropped (" + *stale + "): nothing written" : error.empty() ? "the clustering session was closed" : error,
+                   !stale && !error.empty() && error != "cancelled");
         return;
     }
     showing_errors([&] {
         cv.session = std::move(edit->session);
         if (edit->outcome.session_changed) save_session(cv.path, *cv.session);
-        std::string what = edit->what;
+        std::string what = job->request();
         if (what.ends_with("moved ")) what += std::to_string(edit->outcome.moved_voxels) + " voxels; ";
         apply_clusters();
         set_status(what + "wrote " + cv.path, false);
@@ -177,63 +195,89 @@ void App::save_structures() {
 void App::run_attention() {
     AttentionView& av = state_.attention;
     showing_errors([&] {
-        if (av.fixation_files.empty()) throw UsageError("attention: add the fixation files first");
-        attention::RgbImage stimulus;
+        if (av.fixation_files.empty()) throw UsageError("add the fixation files first");
+        if (jobs_.attention) throw UsageError("an analysis is still running");
         std::string name = av.stimulus;
-        if (!av.image_path.empty()) {
-            stimulus = attention::read_rgb_image(av.image_path);
-            if (name.empty()) name = std::filesystem::path(av.image_path).filename().string();
-        } else {
-            if (view_pixels_.width == 0) throw UsageError("attention: no image given and no 3-D view to take as the stimulus");
+        std::optional<attention::RgbImage> stimulus;
+        JobOwner owner;
+        if (av.image_path.empty()) {
+            if (view_pixels_.width == 0) throw UsageError("no image given and no 3-D view to take as the stimulus");
             stimulus = rgb_of(view_pixels_);
+            owner.volume = scene_->volume_generation();  // the view as it is now
+        } else if (name.empty()) {
+            name = std::filesystem::path(av.image_path).filename().string();
         }
-        analyse(av, stimulus, name);
-        attention_fitted_ = {};
-        set_status("attention: " + attention_summary(av), false);
+        // A snapshot: the parameters and the stimulus (or its file) as they are now.
+        jobs_.attention = std::make_unique<AttentionJob>(
+            "attention", owner,
+            [params = attention_params(av, name), image_path = av.image_path, stimulus = std::move(stimulus), name](const Progress& progress, JobLog&) {
+                const attention::RgbImage image = stimulus ? *stimulus : attention::read_rgb_image(image_path);
+                return analyse(image, params, name, progress);
+            });
+        set_status("attention: analysing " + (name.empty() ? std::string("the 3-D view") : name), false);
     }, "attention: ");
+}
+
+void App::collect_attention() {
+    if (!jobs_.attention || !jobs_.attention->finished()) return;
+    const std::unique_ptr<AttentionJob> job = std::move(jobs_.attention);
+    std::optional<std::string> stale;
+    std::optional<AttentionAnalysis> out = job->take_result_for(current_owner(), stale);
+    if (!out) {
+        const std::string error = job->error();
+        set_status("attention: " + (stale ? "dropped (" + *stale + ")" : error), !stale && error != "cancelled");
+        return;
+    }
+    show(state_.attention, std::move(*out));
+    attention_fitted_ = {};
+    set_status("attention: " + attention_summary(state_.attention), false);
 }
 
 void App::start_rules(const std::optional<std::string>& template_path) {
     RulesView& rv = state_.rules;
     showing_errors([&] {
         if (!scene_->has_volume()) throw UsageError("rules: open a volume first");
-        if (rules_job_ && !rules_job_->finished()) return;
-        auto out = std::make_shared<RulesOutcome>();
-        const Volume* volume = &scene_->volume();
+        if (jobs_.rules) return;
         const gpu::Context* ctx = ctx_.get();
+        JobOwner owner;
+        owner.volume = scene_->volume_generation();
+        RulesJob::Work work;
         if (template_path) {
-            out->loaded = load_rule_template(*template_path);
+            RuleTemplate loaded = load_rule_template(*template_path);
             std::optional<SliceLabels> labels;
             if (!rv.slices.empty()) labels = painted_labels(rv);  // the thesis's threshold reads them
-            rules_job_ = std::make_unique<WorkerJob>([ctx, volume, labels, out](const Progress& progress) {
-                out->applied = apply_rules(*ctx, *volume, *out->loaded, labels ? &*labels : nullptr, nullptr, RuleApplyParams{}, progress);
-            });
+            work = [ctx, volume = scene_->shared_volume(), labels, loaded = std::move(loaded)](const Progress& progress, JobLog&) {
+                RulesOutcome out;
+                out.applied = apply_rules(*ctx, *volume, loaded, labels ? &*labels : nullptr, nullptr, RuleApplyParams{}, progress);
+                out.loaded = loaded;
+                return out;
+            };
             set_status("rules: applying " + *template_path, false);
         } else {
             const SliceLabels labels = painted_labels(rv);
             RuleLearnParams p;
             p.ga.seed = static_cast<std::uint64_t>(rv.seed);
             validate(p);
-            rules_job_ = std::make_unique<WorkerJob>([ctx, volume, labels, p, out](const Progress& progress) {
+            work = [ctx, volume = scene_->shared_volume(), labels, p](const Progress& progress, JobLog&) {
                 RuleApplyParams apply;
                 apply.baseline = false;  // nothing here shows it: what learning applied is the answer
                 LearnApplyResult r = learn_and_apply_rules(*ctx, *volume, labels, p, apply, progress);
-                out->learned = std::move(r.learned);
-                out->applied = std::move(r.applied);
-            });
+                return RulesOutcome{std::move(r.learned), std::nullopt, std::move(r.applied)};
+            };
             set_status("rules: learning from " + std::to_string(labels.slices.size()) + " slices", false);
         }
-        rules_outcome_ = out;
+        jobs_.rules = std::make_unique<RulesJob>("rules", owner, std::move(work));
     });
 }
 
 void App::collect_rules() {
-    const std::optional<std::string> done = take_finished(rules_job_);
-    if (!done) return;
-    const std::string& error = *done;
-    const std::shared_ptr<RulesOutcome> out = std::move(rules_outcome_);
-    if (!error.empty() || !out || !out->applied) {
-        set_status("rules: " + (error.empty() ? std::string("nothing came back") : error), error != "cancelled");
+    if (!jobs_.rules || !jobs_.rules->finished()) return;
+    const std::unique_ptr<RulesJob> job = std::move(jobs_.rules);
+    std::optional<std::string> stale;
+    std::optional<RulesOutcome> out = job->take_result_for(current_owner(), stale);
+    if (!out) {
+        const std::string error = job->error();
+        set_status("rules: " + (stale ? "dropped (" + *stale + ")" : error), !stale && error != "cancelled");
         return;
     }
     RulesView& rv = state_.rules;
@@ -246,13 +290,14 @@ void App::collect_rules() {
         rv.rules = out->loaded;
         rv.fitness_curve.clear();
     }
-    set_found(rv, std::move(out->applied->refinement.refined));
-    rv.warnings = out->applied->warnings;
+    set_found(rv, std::move(out->applied.refinement.refined));
+    rv.warnings = out->applied.warnings;
     rv.active = true;
     apply_rules_view();
     char msg[200];
+    const bool poor_fit = out->applied.fit && out->applied.fit->poor;  // other warnings (an old template) are not a poor fit
     std::snprintf(msg, sizeof msg, "rules: %zu rules (fitness %.3f) find %zu voxels; k %.2f%s", rv.rules->rules.size(), rv.rules->fitness, rv.found_voxels, rv.k,
-                  rv.warnings.empty() ? "" : "; the template fits this volume poorly (see the rules tab)");
+                  poor_fit ? "; the template fits this volume poorly (see the rules tab)" : rv.warnings.empty() ? "" : "; see the rules tab's warnings");
     set_status(msg, false);
 }
 
@@ -264,13 +309,19 @@ void App::apply_rules_view() {
 }
 
 void App::collect_job() {
-    if (!job_ || !job_->finished()) return;
-    if (auto c = job_->take_comparison()) {
-        comparison_ = std::move(*c);
+    if (!jobs_.auto_tf || !jobs_.auto_tf->finished()) return;
+    const std::unique_ptr<AutoTfJob> job = std::move(jobs_.auto_tf);
+    std::optional<std::string> stale;
+    std::optional<AutoTfOutcome> out = job->take_result_for(current_owner(), stale);
+    if (!out) {
+        const std::string error = job->error();
+        set_status(job->what() + (stale ? " dropped (" + *stale + ")" : ": " + error), !stale && error != "cancelled");
+    } else if (out->comparison) {
+        comparison_ = std::move(*out->comparison);
         comparison_sheet_ = Pixels{comparison_->sheet.width, comparison_->sheet.height, comparison_->sheet.to_rgba8()};
         for (auto& v : comparison_->variants) v.tf.provenance["input"] = scene_->path();
         set_status("compared the six variants (int, gmag, occ-int / occ-gmag, prop-int, prop-gmag)", false);
-    } else if (auto r = job_->take_result()) {
+    } else if (AutoTfResult* r = out->result ? &*out->result : nullptr) {
         last_js_ = r->js_divergence();
         r->tf.provenance["input"] = scene_->path();
         // At the most pixels per bin that fit the panel (less a scrollbar), never shown shrunk:
@@ -288,10 +339,7 @@ void App::collect_job() {
                           r->level ? r->level->scale : 1.0);
         set_tf(r->tf, "auto TF");
         set_status(msg, false);
-    } else {
-        set_status("auto TF: " + job_->error(), job_->error() != "cancelled");
     }
-    job_.reset();
 }
 
 void App::handle(const Requests& r) {
@@ -304,7 +352,7 @@ void App::handle(const Requests& r) {
     if (r.run_attention) run_attention();
     if (r.learn_rules) start_rules(std::nullopt);
     if (r.load_rules) start_rules(*r.load_rules);
-    if (r.cancel_rules && rules_job_) rules_job_->cancel();
+    if (r.cancel_rules && jobs_.rules) jobs_.rules->cancel();
     if (r.rules_changed) apply_rules_view();
     if (r.rules_painted) slices_dirty_ = true;
     if (r.save_rules) {
@@ -335,14 +383,14 @@ void App::handle(const Requests& r) {
     if (r.view_changed) camera_changed();
     if (r.slices_changed) slices_dirty_ = true;
     if (r.reset_window && scene_->has_volume()) reset_slices();
-    if (r.cancel_auto_tf && job_) job_->cancel();
+    if (r.cancel_auto_tf && jobs_.auto_tf) jobs_.auto_tf->cancel();
     if (r.use_variant && comparison_) {
         for (const auto& v : comparison_->variants)
             if (v.target == *r.use_variant) set_tf(v.tf, "auto TF (" + v.target + ")");
     }
     if (r.export_tf) start_export(*r.export_tf);  // after the TF edits above: it exports the TF they made
-    if (r.cancel_export && export_job_) export_job_->cancel();
-    if ((r.run_auto_tf || r.run_comparison) && !job_running()) {
+    if (r.cancel_export && jobs_.tf_export) jobs_.tf_export->cancel();
+    if ((r.run_auto_tf || r.run_comparison) && !jobs_.auto_tf) {
         if (!scene_->has_volume()) {
             set_status("open a volume before running auto TF", true);
         } else {
@@ -359,7 +407,9 @@ void App::handle(const Requests& r) {
             p.color.ncut.seed = 0;
             showing_errors([&] {
                 validate(p);
-                job_ = std::make_unique<AutoTfJob>(*ctx_, scene_->shared_render_data(), p, r.run_comparison, 192, scene_->frame());
+                JobOwner owner;
+                owner.volume = scene_->volume_generation();
+                jobs_.auto_tf = start_auto_tf(*ctx_, scene_->shared_render_data(), p, owner, r.run_comparison, 192, scene_->frame());
                 set_status(r.run_comparison ? "comparing the six variants" : "auto TF running", false);
             });
         }

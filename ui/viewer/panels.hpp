@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "ui/viewer/jobs.hpp"
 #include "ui/viewer/layout.hpp"
 #include "ui/viewer/viewer_state.hpp"
 
@@ -13,18 +14,10 @@ namespace vistf::viewer {
 
 class Scene;
 
-/// A job as the panel shows it: a copy taken by the app each frame, so that panel code never
-/// holds a job the app may destroy.
-struct JobStatus {
-    bool running = false;
-    std::string stage;
-    double fraction = 0;
-};
-
 /// What the panels show about work in progress and its results.
 struct PanelFacts {
     const Scene* scene = nullptr;
-    JobStatus auto_tf, rules, cluster_edit, tf_export;
+    JobStatus auto_tf, rules, cluster_edit, tf_export, attention;
     const ExportReport* last_export = nullptr;  ///< the last export written (the app's, for this frame)
     std::vector<double> running_js;             ///< D_JS per evaluation of the auto TF running now
     std::vector<double> last_js;                ///< D_JS per evaluation of the last finished run

@@ -28,6 +28,8 @@ public:
     void open(const std::string& path, const io::ReadOptions& options = {});
     bool has_volume() const { return volume_ != nullptr; }
     const Volume& volume() const { return *volume_; }
+    /// The same, for work on another thread: immutable, and kept alive after another is opened.
+    std::shared_ptr<const Volume> shared_volume() const { return volume_; }
     /// How the open volume faces the camera: its file's patient axes, as `vistf render` shows them.
     const ViewFrame& frame() const { return frame_; }
     const VolumeRenderData& render_data() const { return *render_data_; }
@@ -92,7 +94,7 @@ private:
     void upload(const Volume& volume);
     const gpu::Context& ctx_;
     std::string path_;
-    std::unique_ptr<Volume> volume_;
+    std::shared_ptr<const Volume> volume_;
     ViewFrame frame_;
     std::shared_ptr<const VolumeRenderData> render_data_;  // never changed once made: jobs share it
     std::unique_ptr<DeviceVolume> device_volume_;

@@ -107,8 +107,8 @@ void check(const Action& a) {
                                   std::end(kAutoTfComparisonTargets),
              w, "\"use-variant\" takes int, gmag, occ-int, occ-gmag, prop-int or prop-gmag");
     } else if (a.kind == "wait") {
-        need(v == "auto-tf" || v == "render" || v == "rules" || v == "clusters" || v == "export", w,
-             "\"wait\" takes \"auto-tf\", \"rules\", \"clusters\" (a weight edit), \"export\" or \"render\"");
+        need(v == "auto-tf" || v == "render" || v == "rules" || v == "clusters" || v == "export" || v == "attention", w,
+             "\"wait\" takes \"auto-tf\", \"rules\", \"clusters\" (a weight edit), \"export\", \"attention\" or \"render\"");
     } else if (a.kind == "frames") {
         need(v.is_number_integer() && v.get<long long>() >= 1 && v.get<long long>() <= 100000, w, "\"frames\" takes an integer in 1..100000");
     } else if (a.kind == "resize") {

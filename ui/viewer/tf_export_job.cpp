@@ -4,19 +4,16 @@
 
 namespace vistf::viewer {
 
-TfExportJob::TfExportJob(const gpu::Context& ctx, std::shared_ptr<const VolumeRenderData> volume, TransferFunction tf, TfExportParams params,
-                         std::filesystem::path out, ExportOwner owner)
-    : volume_(std::move(volume)), tf_(std::move(tf)), out_(std::move(out)), owner_(owner), format_(params.format),
-      work_([this, &ctx, p = std::move(params)](const Progress& progress) {
-          const DeviceVolume device_volume(ctx, *volume_);
-          TfExportResult r = export_tf(device_volume, tf_, p, progress);
-          std::lock_guard lock(mutex_);
-          result_ = std::move(r);
-      }) {}
-
-std::optional<TfExportResult> TfExportJob::take_result() {
-    std::lock_guard lock(mutex_);
-    return std::exchange(result_, std::nullopt);
+std::unique_ptr<TfExportJob> start_tf_export(const gpu::Context& ctx, std::shared_ptr<const VolumeRenderData> volume, TransferFunction tf, TfExportParams params,
+                                             std::filesystem::path out, JobOwner owner) {
+    ExportTarget target{std::move(out), params.format};
+    return std::make_unique<TfExportJob>(
+        "export", std::move(owner),
+        [&ctx, volume = std::move(volume), tf = std::move(tf), p = std::move(params)](const Progress& progress, JobLog&) {
+            const DeviceVolume device_volume(ctx, *volume);
+            return export_tf(device_volume, tf, p, progress);
+        },
+        std::move(target));
 }
 
 }  // namespace vistf::viewer

@@ -23,14 +23,12 @@
 #include "engine/gpu/context.hpp"
 #include "engine/util/errors.hpp"
 #include "ui/viewer/app.hpp"
-#include "ui/viewer/auto_tf_job.hpp"
 #include "ui/viewer/layout.hpp"
 #include "ui/viewer/panels.hpp"
 #include "ui/viewer/presenter.hpp"
 #include "ui/viewer/scene.hpp"
 #include "ui/viewer/script.hpp"
-#include "ui/viewer/tf_export_job.hpp"
-#include "ui/viewer/worker_job.hpp"
+#include "ui/viewer/viewer_jobs.hpp"
 
 namespace vistf::viewer {
 
@@ -110,6 +108,9 @@ private:
     }
     /// The preset `name`, fitted to the open volume (HU, foreground percentiles) when there is one.
     void apply_preset(const std::string& name);
+    /// What `vistf render` warns of the TF `path_or_name` on the open volume, on stderr and in
+    /// the status line.
+    void warn_about_fit(const std::string& path_or_name, const TransferFunction& tf);
     /// The editor's canvas picture at the size the panel asked for.
     Pixels tf_canvas();
     /// Opens a clustering session and the volume it was made on.
@@ -121,8 +122,10 @@ private:
     void collect_cluster_edit();
     /// Renamed or recoloured structures: the session is written back.
     void save_structures();
-    /// The attention tab's analysis on its image, or on the 3-D view as it is now.
+    /// The attention tab's analysis on its image, or on the 3-D view as it is now, on a
+    /// worker thread; collect_attention shows it.
     void run_attention();
+    void collect_attention();
     /// Learns rules from the painted slices (or, with a template, loads them) and applies
     /// them to the volume, on a worker thread.
     void start_rules(const std::optional<std::string>& template_path);
@@ -137,15 +140,13 @@ private:
     void collect_export();
     /// Stops a running export and drops it, saying `why` (nothing is written).
     void drop_export(const std::string& why);
-    /// The volume and TF open now, as an export's owner.
-    ExportOwner export_owner() const { return {scene_->volume_generation(), scene_->tf_generation()}; }
-    /// Stops work that reads the open volume (before another replaces it): an export stopped
-    /// here is dropped, its files never written.
+    /// What is open now, as the owner jobs are started for and their results checked against.
+    JobOwner current_owner() const { return {scene_->volume_generation(), scene_->tf_generation(), session_generation_}; }
+    /// Stops all work (before another volume replaces what it reads): an export stopped here
+    /// is dropped, its files never written.
     void stop_jobs() {
-        job_.reset();
-        rules_job_.reset();
-        cluster_job_.reset();
-        if (export_job_) drop_export("another volume was opened while it ran");
+        if (jobs_.tf_export) drop_export("another volume was opened while it ran");
+        jobs_.stop_all();
     }
     /// At close: stops the jobs and says, for each that was still running, whether the
     /// cancel ended it ("cancelled") or it had finished first.
@@ -162,7 +163,7 @@ private:
     void collect_job();
     void reset_slices();
     bool up_to_date() const { return !view_dirty_ && !coarse_shown_ && !slices_dirty_; }
-    bool job_running() const { return job_ && !job_->finished(); }
+
 
     ViewerOptions options_;
     std::vector<Action> script_;  // loaded before any window: a typo fails at once
@@ -174,25 +175,10 @@ private:
     std::unique_ptr<Presenter> presenter_;
     std::unique_ptr<Scene> scene_;
     ViewerState state_;
-    std::unique_ptr<AutoTfJob> job_;
-    // What a rules job leaves: the rules learned (or loaded) and what they find.
-    struct RulesOutcome {
-        std::optional<LearnResult> learned;
-        std::optional<RuleTemplate> loaded;
-        std::optional<ApplyResult> applied;
-    };
-    std::unique_ptr<WorkerJob> rules_job_;
-    struct ClusterEdit {
-        ClusterSession session;  // the copy the worker edits
-        StructureOutcome outcome;
-        std::string what;
-    };
-    std::unique_ptr<WorkerJob> cluster_job_;
-    std::shared_ptr<ClusterEdit> cluster_edit_;
-    std::shared_ptr<RulesOutcome> rules_outcome_;
-    std::unique_ptr<TfExportJob> export_job_;
+    Jobs jobs_;
+    std::uint64_t session_generation_ = 0;     // clustering sessions opened (or closed by another volume)
     std::optional<ExportReport> last_export_;  // the last export written, for the panel's table
-    ExportOwner last_export_owner_;            // shown only while the same volume and TF are
+    JobOwner last_export_owner_;               // shown only while the same volume and TF are
     std::string tf_source_;                    // the file the TF was last read from: never exported over
     nlohmann::json export_log_ = nlohmann::json::array();  // every export's outcome, for the frame log
     std::vector<double> last_js_;
@@ -225,6 +211,7 @@ private:
     bool scripted_ = false;
     Clock::time_point started_ = Clock::now();
     nlohmann::json frame_log_ = nlohmann::json::array();
+    std::array<std::pair<const AnyJob*, std::string>, 5> logged_jobs_{};  // jobs_.all() as the last frame log entry saw it
     std::set<std::string> clipped_seen_;  // what the panel could not show whole, over the run
 };
 

@@ -45,11 +45,4 @@ std::string WorkerJob::error() const {
     return error_;
 }
 
-std::optional<std::string> take_finished(std::unique_ptr<WorkerJob>& job) {
-    if (!job || !job->finished()) return std::nullopt;
-    std::string error = job->error();
-    job.reset();
-    return error;
-}
-
 }  // namespace vistf::viewer

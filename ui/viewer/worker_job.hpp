@@ -1,8 +1,7 @@
 #pragma once
-// Library work on a worker thread, so the window stays live: the panel reads the stage and
-// fraction the work reports, can cancel it, and the app collects what the work stored once it
-// has finished. The work must not touch what the window thread changes meanwhile: give it
-// copies, or stop the job (destroy it) before changing what it reads.
+// The thread under every viewer Job (jobs.hpp): library work on a worker thread, so the window
+// stays live. The panel reads the stage and fraction the work reports and can cancel it. The
+// work must not touch what the window thread changes meanwhile: Job gives it a snapshot.
 #include <atomic>
 #include <functional>
 #include <memory>
@@ -41,8 +40,5 @@ private:
     std::thread thread_;  // last: started once the rest exists
 };
 
-/// Once `job` has finished: destroys it and returns its error ("" when the work returned);
-/// nullopt while it runs or when there is none.
-std::optional<std::string> take_finished(std::unique_ptr<WorkerJob>& job);
 
 }  // namespace vistf::viewer
