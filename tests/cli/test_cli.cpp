@@ -145,6 +145,24 @@ TEST(Cli, FrameOptionPicksTheVolumeAndTheReportSaysWhich) {
     EXPECT_EQ(nlohmann::json::parse(test::slurp(dir / "m.json"))["frames"], 1);
 }
 
+// What a reader repaired or chose (here: the first volume of a 4-D file) is said by every
+// command that reads a volume, on stderr and in its report, not by `info` alone.
+TEST(Cli, EveryCommandSaysWhatTheReaderChose) {
+    const auto dir = test::scratch_dir();
+    const std::string file = q(test::corpus("good/frames2.nii"));
+    for (const std::string command : {"render " + file + " --tf mr-head --size 32x32 -o " + q(dir / "r.png"),
+                                      "auto-tf " + file + " --iterations 1 -o " + q(dir / "tf.json"),
+                                      "igm-histogram " + file + " -o " + q(dir / "h.npy")}) {
+        SCOPED_TRACE(command);
+        const auto r = run_vistf(command + " --report " + q(dir / "report.json"));
+        ASSERT_EQ(r.code, 0) << r.err;
+        EXPECT_NE(r.err.find("has 2 volumes (4-D); using the first"), std::string::npos) << r.err;
+        const auto warnings = nlohmann::json::parse(test::slurp(dir / "report.json")).at("warnings");
+        ASSERT_FALSE(warnings.empty());
+        EXPECT_NE(warnings[0].get<std::string>().find("4-D"), std::string::npos) << warnings;
+    }
+}
+
 TEST(Cli, TheDicomDecodersOwnTextShowsOnlyUnderVerbose) {
     // This slice's JPEG stream makes the JPEG library inside GDCM print its complaint and fail,
     // whatever flags vistf was built with (Debian's library decides, not our build): the user

@@ -146,6 +146,7 @@ int cmd_auto_tf(std::vector<std::string> argv, const GlobalOptions& global) {
     check_outputs({{"-o", out, {compare_variants ? ".png" : ".json"}}, {"--render", render_out, {".png"}}}, {files[0]});
 
     const Volume volume = io::read_volume(files[0], ro);
+    warn(volume.warnings, report.json());  // what the reader repaired or chose (a 4-D file's frame, a slice gap)
     report.json()["frame"] = volume.frame;  // of a 4-D file; frames: how many it holds
     report.json()["frames"] = volume.frames;
     report.stage("read");

@@ -182,6 +182,7 @@ int cmd_cluster(std::vector<std::string> argv, const GlobalOptions& global) {
     check_outputs({{"-o", out, {".json"}}, {"--overview", overview_out, {".png"}}}, inputs);
 
     const Volume volume = io::read_volume(files[0], ro);
+    warn(volume.warnings, report.json());  // what the reader repaired or chose (a 4-D file's frame, a slice gap)
     camera.frame = view_frame(volume.patient_axes, frame_opts);
     report.json()["frame"] = volume.frame;  // of a 4-D file; frames: how many it holds
     report.json()["frames"] = volume.frames;
@@ -339,6 +340,7 @@ int cmd_structures(std::vector<std::string> argv, const GlobalOptions& global) {
         if (!out) return 0;
     }
     const Volume volume = io::read_volume(session.input, ro);
+    warn(volume.warnings, report.json());  // what the reader repaired or chose (a 4-D file's frame, a slice gap)
     camera.frame = view_frame(volume.patient_axes, frame_opts);
     report.json()["frame"] = volume.frame;  // of a 4-D file; frames: how many it holds
     report.json()["frames"] = volume.frames;

@@ -271,6 +271,7 @@ int cmd_igm_histogram(std::vector<std::string> argv, const GlobalOptions& global
     if (files.size() != 1 || !out) throw UsageError("usage: vistf igm-histogram FILE -o HIST.npy (see --help)");
     check_outputs({{"-o", out, {".npy"}}, {"--png", png, {".png"}}}, {files[0]});
     const Volume v = io::read_volume(files[0], ro);
+    warn(v.warnings, report.json());  // what the reader repaired or chose (a 4-D file's frame, a slice gap)
     report.json()["frame"] = v.frame;  // of a 4-D file; frames: how many it holds
     report.json()["frames"] = v.frames;
     report.stage("read");

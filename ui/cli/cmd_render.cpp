@@ -150,6 +150,7 @@ int cmd_render(std::vector<std::string> argv, const GlobalOptions& global) {
     const TfChoice tf_choice = choose_tf(*tf_arg);
 
     const Volume volume = io::read_volume(files[0], read_options);
+    warn(volume.warnings, report.json());  // what the reader repaired or chose (a 4-D file's frame, a slice gap)
     const TransferFunction tf = tf_choice.for_volume(volume, tf_units);
     warn(tf_fit_warnings(tf_choice, tf, volume, files[0], tf_units), report.json());
     cam.frame = view_frame(volume.patient_axes, frame_opts);

@@ -150,6 +150,7 @@ int tf_export(ArgParser& args, const GlobalOptions& global) {
         check_outputs({{"-o (the script beside it)", exported_path(out_path, {script, ""}).string()}}, inputs);
 
     const Volume volume = io::read_volume(volume_path, read_options);
+    warn(volume.warnings, report.json());  // what the reader repaired or chose (a 4-D file's frame, a slice gap)
     const TransferFunction tf = choice.for_volume(volume, units);
     warn(tf_fit_warnings(choice, tf, volume, volume_path, units), report.json());
     report.stage("read");
