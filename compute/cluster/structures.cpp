@@ -55,6 +55,9 @@ StructureOutcome apply_structures(const gpu::Context& ctx, const Volume& volume,
         check_ids({r.weight->cluster}, k, "weight");
         check_ids(r.weight->with, k, "with");
         if (r.weight->with.empty()) throw InvalidParameter("with", "nothing", "one or more cluster ids");
+        // A cluster cannot compete with itself: the edit would move nothing yet save the weight.
+        if (std::find(r.weight->with.begin(), r.weight->with.end(), r.weight->cluster) != r.weight->with.end())
+            throw InvalidParameter("with", r.weight->cluster + 1, "clusters other than the weighted one (" + std::to_string(r.weight->cluster + 1) + ")");
     }
     std::vector<const Structure*> fused;
     for (const auto& name : r.fuse) {

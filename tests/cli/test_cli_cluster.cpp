@@ -173,6 +173,7 @@ TEST(CliCluster, RefusesBadInputWithoutWriting) {
              {" --show 9 -o x.png", "--show"},
              {" --fuse nothing -o x.png", "--fuse"},
              {" --weight 1=2 -o x.png", "--with"},
+             {" --weight 2=2 --with 2 -o x.png", "--with must be in clusters other than the weighted one (2), got 2"},
              {" --weight 1=-2 --with 2 -o x.png", "--weight"},
              {" --save-structure a -o x.png", "--save-structure"},
              {" --view up -o x.png", "view"},
