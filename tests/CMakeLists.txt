@@ -66,9 +66,10 @@ vistf_test(unit_tests
   unit/test_tf_interop.cpp
   unit/test_plot.cpp
   unit/test_parrec_minc.cpp
+  unit/test_volume_origin.cpp
 )
-# Its helpers' names would meet other files' in a unity batch.
-set_source_files_properties(unit/test_parrec_minc.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+# Their helpers' names would meet other files' in a unity batch.
+set_source_files_properties(unit/test_parrec_minc.cpp unit/test_volume_origin.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 add_dependencies(unit_tests render_params_reflection)
 target_compile_definitions(unit_tests PRIVATE VISTF_RENDER_PARAMS_REFLECTION="${render_params_reflect}")
 vistf_test(gpu_tests

@@ -214,15 +214,21 @@ struct WireHeader {
     std::int64_t frames;  // volumes in the series; no voxels when --frame is beyond them
     double axes[9];       // patient_axes, when has_axes
     std::uint32_t has_axes;
+    std::uint32_t has_origin;
+    double origin[3];     // origin, when has_origin
     char modality[16];    // NUL-terminated
 };
 
 void send_volume(int fd, const Volume& v) {
     WireHeader h{{v.dims[0], v.dims[1], v.dims[2]}, {v.spacing[0], v.spacing[1], v.spacing[2]},
-                 static_cast<std::uint32_t>(v.type), static_cast<std::uint32_t>(v.warnings.size()), v.data.size(), v.frames, {}, 0, {}};
+                 static_cast<std::uint32_t>(v.type), static_cast<std::uint32_t>(v.warnings.size()), v.data.size(), v.frames, {}, 0, 0, {}, {}};
     if (v.patient_axes) {
         h.has_axes = 1;
         for (int k = 0; k < 9; ++k) h.axes[k] = (*v.patient_axes)[static_cast<std::size_t>(k / 3)][static_cast<std::size_t>(k % 3)];
+    }
+    if (v.origin) {
+        h.has_origin = 1;
+        for (std::size_t k = 0; k < 3; ++k) h.origin[k] = (*v.origin)[k];
     }
     std::snprintf(h.modality, sizeof h.modality, "%s", v.modality.c_str());
     write_all(fd, &h, sizeof h);
@@ -255,6 +261,7 @@ Volume receive_volume(int fd, const std::string& name, std::int64_t frame) {
         PatientAxes axes{};
         for (int k = 0; k < 9; ++k) axes[static_cast<std::size_t>(k / 3)][static_cast<std::size_t>(k % 3)] = h.axes[k];
         v.patient_axes = axes;
+        if (h.has_origin) v.origin = std::array<double, 3>{h.origin[0], h.origin[1], h.origin[2]};
     }
     for (std::uint32_t i = 0; i < h.warnings; ++i) {
         std::uint32_t n = 0;
@@ -329,6 +336,7 @@ Volume read_dicom_in_process(const std::string& name, const std::vector<std::str
         Bytes pixels;
         double slope = 1, intercept = 0;
         std::array<long long, 3> order{};  // temporal position, acquisition, instance number
+        std::array<double, 3> ipp{};       // Image Position (Patient), LPS mm: of its first frame
     };
     auto number = [&](const std::string& file, const gdcm::Tag& tag) {
         const char* v = scanner.GetValue(file.c_str(), tag);
@@ -345,6 +353,7 @@ Volume read_dicom_in_process(const std::string& name, const std::vector<std::str
     std::string colour_note;  // the conversion of a colour series, as a warning
     std::vector<std::string> dose_notes;
     bool reversed_frames = false;  // an RT dose whose frame offsets decrease
+    double first_frame_shift = 0;   // then: how far its last frame, read first, lies along the normal
     const std::string stage = "reading DICOM " + name;
     for (std::size_t i = 0; i < dicom.size(); ++i) {
         const std::string& file = dicom[i];
@@ -383,11 +392,13 @@ Volume read_dicom_in_process(const std::string& name, const std::vector<std::str
             if (rt_dose) {
                 // GDCM takes the first two offsets' difference; all of them must agree.
                 const auto offsets = grid_frame_offsets(scanner.GetValue(file.c_str(), kGridFrameOffsets), file);
-                if (frames > 1)
+                if (frames > 1) {
                     vh.spacing[2] = dose_frame_spacing(offsets, frames, file, dose_notes, reversed_frames);
-                else if (offsets.size() > 1)
+                    if (reversed_frames) first_frame_shift = offsets.back() - offsets.front();
+                } else if (offsets.size() > 1) {
                     dose_notes.push_back(file + ": its Grid Frame Offset Vector lists " + std::to_string(offsets.size()) +
                                          " frame positions, but it holds one frame (no Number of Frames): read as one plane");
+                }
             }
             slice_bytes = static_cast<std::size_t>(cols * rows * frames) * scalar_size(vh.type);
             checked_payload_bytes(vh, name);  // before decoding everything
@@ -429,6 +440,7 @@ Volume read_dicom_in_process(const std::string& name, const std::vector<std::str
         }
         const double* p = img.GetOrigin();
         d.position = p[0] * normal[0] + p[1] * normal[1] + p[2] * normal[2];
+        d.ipp = {p[0], p[1], p[2]};
         slices.push_back(std::move(d));
         progress.report(stage, static_cast<double>(i + 1) / static_cast<double>(dicom.size()));
         progress.throw_if_cancelled(stage);
@@ -485,6 +497,15 @@ Volume read_dicom_in_process(const std::string& name, const std::vector<std::str
         vh.spacing[2] = median_step(steps, name + ": slice spacing", warnings);
     }
     vh.warnings = warnings;
+    // The volume's first voxel: the first slice in its order (after sorting along the normal
+    // and choosing the frame), at the first frame it holds: an RT dose read last frame first
+    // starts first_frame_shift along the normal. LPS to RAS, as the axes.
+    if (vh.patient_axes) {
+        std::array<double, 3> o = slices.front().ipp;
+        const double n = std::sqrt(normal[0] * normal[0] + normal[1] * normal[1] + normal[2] * normal[2]);
+        for (std::size_t k = 0; k < 3; ++k) o[k] += first_frame_shift * normal[k] / n;
+        if (std::isfinite(o[0]) && std::isfinite(o[1]) && std::isfinite(o[2])) vh.origin = std::array<double, 3>{-o[0], -o[1], o[2]};
+    }
 
     const bool uniform = std::all_of(rescale.begin(), rescale.end(), [&](const auto& r) { return r == rescale[0]; });
     if (uniform) {

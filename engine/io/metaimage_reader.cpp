@@ -1,6 +1,11 @@
 // MetaImage (.mha with the voxels inline, .mhd with ElementDataFile), per ITK's MetaIO:
-// raw or zlib-compressed (CompressedData = True), either byte order, one channel.
+// raw or zlib-compressed (CompressedData = True), either byte order, one channel. Its
+// TransformMatrix (or Rotation, Orientation) lists each grid axis's direction in turn and
+// Offset (or Origin, Position) the centre of the first voxel, both in ITK's LPS patient
+// space, as ITK's MetaImageIO reads them; vistf turns them into RAS+.
 #include <algorithm>
+#include <cmath>
+#include <initializer_list>
 #include <map>
 #include <string>
 
@@ -9,6 +14,7 @@
 #include "engine/io/readers.hpp"
 #include "engine/util/errors.hpp"
 #include "engine/util/text.hpp"
+#include "engine/volume/patient_axes.hpp"
 
 namespace vistf::io {
 
@@ -26,6 +32,14 @@ std::optional<ScalarType> met_type(const std::string& t) {
 }
 
 bool is_true(const std::string& v) { return text::lower(v) == "true" || v == "1"; }
+
+// The first of `keys` (MetaIO's synonyms) that the header has.
+template <class Get>
+std::optional<std::string> first_of(const Get& get, std::initializer_list<const char*> keys) {
+    for (const char* k : keys)
+        if (auto v = get(k)) return v;
+    return std::nullopt;
+}
 
 }  // namespace
 
@@ -73,6 +87,28 @@ Volume read_metaimage(ByteView file, const std::string& name, const DataFileLoad
         const auto sp = text::parse_doubles(*spacing_text, static_cast<std::size_t>(*ndims));
         if (!sp) throw InputError(name + ": ElementSpacing must list " + std::to_string(*ndims) + " numbers");
         for (int a = 0; a < std::min<int>(3, static_cast<int>(*ndims)); ++a) vh.spacing[a] = (*sp)[a];
+    }
+    if (*ndims >= 3) {
+        // Orientation: of a 4-D file, the spatial 3 x 3 block of its 4 x 4 matrix.
+        const auto n = static_cast<std::size_t>(*ndims);
+        if (const auto tm = first_of(get, {"TransformMatrix", "Rotation", "Orientation"})) {
+            // Malformed values were ignored before they were read: they still leave the volume
+            // readable, unoriented or unplaced, with a warning.
+            const auto m = text::parse_doubles(*tm, n * n);
+            PatientAxes cols{};
+            if (m)
+                for (std::size_t a = 0; a < 3; ++a)
+                    for (std::size_t r = 0; r < 3; ++r) cols[a][r] = (*m)[a * n + r];
+            vh.patient_axes = m ? normalized_axes(lps_to_ras(cols)) : std::nullopt;
+            if (!vh.patient_axes)
+                vh.warnings.push_back(name + ": the TransformMatrix \"" + *tm + "\" gives no orientation (not " + std::to_string(n * n) +
+                                      " numbers, or directions zero, not finite or not independent): the volume is shown unoriented");
+        }
+        if (const auto off = first_of(get, {"Offset", "Origin", "Position"}); off && vh.patient_axes) {
+            const auto o = text::parse_doubles(*off, n);
+            if (o && std::isfinite((*o)[0]) && std::isfinite((*o)[1]) && std::isfinite((*o)[2])) vh.origin = std::array<double, 3>{-(*o)[0], -(*o)[1], (*o)[2]};
+            else vh.warnings.push_back(name + ": the Offset \"" + *off + "\" is not " + std::to_string(n) + " finite numbers: the volume's position is left out");
+        }
     }
     check_frame(frame, frames, name, vh.warnings);
     const auto type = met_type(need("ElementType"));

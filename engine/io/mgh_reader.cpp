@@ -1,8 +1,14 @@
 // FreeSurfer MGH (.mgh) and its gzip'd form MGZ (.mgz), as FreeSurfer's mghformat describes:
 // a big-endian header (version 1; width, height, depth, frames, type, dof; a flag saying
 // whether spacing and the direction cosines are valid), the voxels at byte 284 with x
-// fastest, frame after frame, then optional tags (ignored here).
+// fastest, frame after frame, then optional tags (ignored here). With that flag set, the
+// header's direction cosines (Mdc, one RAS+ unit vector per grid axis), spacing (delta) and
+// c_ras (the RAS+ position of the volume's centre) place the grid as FreeSurfer and nibabel
+// do: grid axis j is the column Mdc_j * delta_j, and voxel (0,0,0) lies at
+// c_ras - sum_j Mdc_j * delta_j * dims_j / 2. Like a NIfTI sform, the columns give the
+// spacing (their lengths: delta where Mdc is unit, as FreeSurfer writes it) and the axes.
 #include <bit>
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -10,6 +16,7 @@
 #include "engine/io/payload.hpp"
 #include "engine/io/readers.hpp"
 #include "engine/util/errors.hpp"
+#include "engine/volume/patient_axes.hpp"
 
 namespace vistf::io {
 
@@ -65,8 +72,25 @@ Volume read_mgh(ByteView file, const std::string& name, const Progress& progress
     vh.type = *type;
     // Spacing is valid only with goodRASFlag set; FreeSurfer then also gives direction cosines.
     if (load_be<std::int16_t>(bytes, 28) > 0) {
-        for (int a = 0; a < 3; ++a) vh.spacing[static_cast<std::size_t>(a)] = load_be<float>(bytes, 30 + 4 * static_cast<std::size_t>(a));
+        PatientAxes columns{};  // Mdc rows x_r x_a x_s, y_r y_a y_s, z_r z_a z_s, times delta
+        std::array<double, 3> c_ras{};
+        for (std::size_t a = 0; a < 3; ++a) {
+            const double delta = load_be<float>(bytes, 30 + 4 * a);
+            for (std::size_t r = 0; r < 3; ++r) columns[a][r] = load_be<float>(bytes, 42 + 12 * a + 4 * r) * delta;
+            c_ras[a] = load_be<float>(bytes, 78 + 4 * a);
+            const double norm = std::sqrt(columns[a][0] * columns[a][0] + columns[a][1] * columns[a][1] + columns[a][2] * columns[a][2]);
+            vh.spacing[a] = std::isfinite(norm) && norm > 0 ? norm : delta;  // no direction: delta alone, unoriented below
+        }
         sanitize_spacing(vh, name);
+        vh.patient_axes = normalized_axes(columns);
+        if (!vh.patient_axes) {
+            vh.warnings.push_back(name + ": the direction cosines give no orientation (zero, not finite or not independent): the volume is shown unoriented");
+        } else if (std::isfinite(c_ras[0]) && std::isfinite(c_ras[1]) && std::isfinite(c_ras[2])) {
+            std::array<double, 3> o = c_ras;
+            for (std::size_t a = 0; a < 3; ++a)
+                for (std::size_t r = 0; r < 3; ++r) o[r] -= columns[a][r] * static_cast<double>(vh.dims[a]) / 2;
+            vh.origin = o;
+        }
     }
     const std::size_t payload_bytes = checked_payload_bytes(vh, name);  // one frame
     if (static_cast<double>(payload_bytes) * static_cast<double>(frame + 1) > 1e15) throw InputError(name + ": frame offset overflows");

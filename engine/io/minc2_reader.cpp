@@ -257,6 +257,8 @@ void send_volume(int fd, const Volume& v) {
     write_u64(fd, static_cast<std::uint64_t>(v.type));
     write_u64(fd, v.patient_axes ? 1 : 0);
     if (v.patient_axes) write_all(fd, v.patient_axes->data(), sizeof *v.patient_axes);
+    write_u64(fd, v.origin ? 1 : 0);
+    if (v.origin) write_all(fd, v.origin->data(), sizeof *v.origin);
     write_u64(fd, static_cast<std::uint64_t>(v.frame));
     write_u64(fd, static_cast<std::uint64_t>(v.frames));
     write_u64(fd, v.warnings.size());
@@ -277,6 +279,10 @@ Volume receive_volume(int fd, const std::string& name) {
     if (read_u64(fd, name)) {
         v.patient_axes.emplace();
         get(v.patient_axes->data(), sizeof *v.patient_axes);
+    }
+    if (read_u64(fd, name)) {
+        v.origin.emplace();
+        get(v.origin->data(), sizeof *v.origin);
     }
     v.frame = static_cast<std::int64_t>(read_u64(fd, name));
     v.frames = static_cast<std::int64_t>(read_u64(fd, name));

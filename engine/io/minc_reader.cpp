@@ -4,6 +4,8 @@
 // (default 1); integer voxels clipped to the valid range (valid_range, else the type's)
 // map linearly onto [image-min, image-max], which vary over the image's first one or two
 // dimensions (per slice, per frame) or are scalars. Floating-point voxels are kept as stored.
+// The first voxel's centre is sum_k cosines_k * start_k over the spatial dimensions, nibabel's
+// affine translation: MINC's world coordinates, always defined (start defaults to 0).
 #include <algorithm>
 #include <limits>
 #include <bit>
@@ -74,6 +76,7 @@ Volume minc_volume(MincImage image, std::int64_t frame, const std::string& forma
     const std::size_t lead = image.dims.size() - 3;  // the non-spatial dimensions
     PatientAxes columns{};
     std::array<bool, 3> used{};
+    std::array<double, 3> origin{};
     for (std::size_t k = 0; k < 3; ++k) {
         const MincDimension& d = image.dims[lead + k];
         const auto axis = static_cast<std::size_t>(2 - k);  // the fastest MINC dimension is grid axis 0
@@ -88,9 +91,11 @@ Volume minc_volume(MincImage image, std::int64_t frame, const std::string& forma
         cosines[static_cast<std::size_t>(world)] = 1;
         if (d.direction_cosines) cosines = *d.direction_cosines;
         for (std::size_t r = 0; r < 3; ++r) columns[axis][r] = cosines[r] * step;
+        for (std::size_t r = 0; r < 3; ++r) origin[r] += cosines[r] * d.start.value_or(0.0);
     }
     sanitize_spacing(vh, name);
     vh.patient_axes = normalized_axes(columns);
+    if (std::isfinite(origin[0]) && std::isfinite(origin[1]) && std::isfinite(origin[2])) vh.origin = origin;
     if (!vh.patient_axes) vh.warnings.push_back(name + ": the direction cosines give no orientation (zero, not finite or not independent): the volume is shown unoriented");
     const std::size_t volume_bytes = checked_payload_bytes(vh, name);
     if (image.data.size() != volume_bytes)

@@ -76,6 +76,7 @@ struct NiftiFields {
     int sform_code = 0, qform_code = 0;
     std::array<double, 12> srow{};
     std::array<double, 3> quatern{};  ///< b, c, d
+    std::array<double, 3> qoffset{};  ///< x, y, z: the qform's translation (mm)
     double qfac = 1;                  ///< pixdim[0]: -1 flips the third axis
 };
 
@@ -105,6 +106,7 @@ NiftiFields nifti1_fields(ByteView bytes, bool swapped, const std::string& name)
     if (!f.analyze) {
         f.qform_code = h.get<std::int16_t>(252);
         for (int k = 0; k < 3; ++k) f.quatern[k] = h.get<float>(256 + 4 * k);
+        for (int k = 0; k < 3; ++k) f.qoffset[k] = h.get<float>(268 + 4 * k);
         f.qfac = h.get<float>(76) < 0 ? -1 : 1;
     }
     return f;
@@ -133,6 +135,7 @@ NiftiFields nifti2_fields(ByteView bytes, bool swapped, const std::string& name)
     for (int k = 0; k < 12; ++k) f.srow[k] = h.get<double>(400 + 8 * k);
     f.qform_code = h.get<std::int32_t>(344);
     for (int k = 0; k < 3; ++k) f.quatern[k] = h.get<double>(352 + 8 * k);
+    for (int k = 0; k < 3; ++k) f.qoffset[k] = h.get<double>(376 + 8 * k);
     f.qfac = h.get<double>(104) < 0 ? -1 : 1;
     return f;
 }
@@ -155,6 +158,19 @@ std::optional<PatientAxes> nifti_patient_axes(const NiftiFields& f) {
     for (std::size_t j = 0; j < 3; ++j)
         for (std::size_t row = 0; row < 3; ++row) c[j][row] = r[row][j] * (j == 2 ? f.qfac : 1);
     return normalized_axes(c);
+}
+
+// The centre of voxel (0, 0, 0) in RAS+ mm, from the transform nifti_patient_axes takes: the
+// sform's translation column, else the qform's offsets; nullopt with neither, or when it is
+// not finite.
+std::optional<std::array<double, 3>> nifti_origin(const NiftiFields& f) {
+    std::array<double, 3> o{};
+    if (f.sform_code > 0) o = {f.srow[3], f.srow[7], f.srow[11]};
+    else if (f.qform_code > 0) o = f.qoffset;
+    else return std::nullopt;
+    for (const double x : o)
+        if (!std::isfinite(x)) return std::nullopt;
+    return o;
 }
 
 }  // namespace
@@ -219,7 +235,10 @@ Volume read_nifti(ByteView file, const std::string& name, const DataFileLoader& 
         for (int j = 0; j < 3; ++j) vh.spacing[static_cast<std::size_t>(j)] = std::fabs(f.pixdim[static_cast<std::size_t>(j)]);
     }
     for (std::int64_t j = ndim; j < 3; ++j) vh.spacing[static_cast<std::size_t>(j)] = 1;  // axes the file does not have
-    if (ndim >= 3) vh.patient_axes = nifti_patient_axes(f);
+    if (ndim >= 3) {
+        vh.patient_axes = nifti_patient_axes(f);
+        vh.origin = nifti_origin(f);
+    }
 
     if (std::isfinite(f.slope) && f.slope != 0) {
         vh.slope = f.slope;

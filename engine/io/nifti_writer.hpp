@@ -1,7 +1,8 @@
 #pragma once
 // A NIfTI-1 single file (.nii, or gzip'd .nii.gz) of a volume vistf made (rule counts, labels):
-// the grid, the spacing in mm (pixdim), the orientation as an sform when the volume has one
-// (Volume::patient_axes), the data in native little-endian order.
+// the grid, the spacing in mm (pixdim), the placement when the volume has an orientation
+// (Volume::patient_axes, with Volume::origin, else 0) as an sform and, where the axes are
+// orthonormal, the same as a qform, the data in native little-endian order.
 #include <filesystem>
 
 #include "engine/volume/volume.hpp"

@@ -281,6 +281,19 @@ NrrdHeader parse_header(const HeaderLines& lines, const std::string& name) {
                     for (std::size_t k = 0; k < 3; ++k) cols[a][k] = c[k] * (*signs)[k];
             }
             if (complete) h.vh.patient_axes = normalized_axes(cols);
+            // "space origin": the centre of the first sample, in the same space. One that is
+            // malformed is left out (the volume was read without it before), with a warning.
+            if (const auto o = fields.find("space origin"); h.vh.patient_axes && o != fields.end()) {
+                std::vector<double> c;
+                try {
+                    c = vector_components(o->second, name);
+                } catch (const InputError&) {
+                }
+                if (c.size() == 3 && std::all_of(c.begin(), c.end(), [](double x) { return std::isfinite(x); }))
+                    h.vh.origin = std::array<double, 3>{c[0] * (*signs)[0], c[1] * (*signs)[1], c[2] * (*signs)[2]};
+                else
+                    h.vh.warnings.push_back(name + ": \"space origin: " + o->second + "\" is not three finite numbers; the volume's position is left out");
+            }
         }
     } else if (const auto sp = fields.find("spacings"); sp != fields.end()) {
         const auto parts = text::split(sp->second);

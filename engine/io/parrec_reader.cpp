@@ -197,6 +197,25 @@ std::optional<PatientAxes> par_axes(std::int64_t orientation, const std::array<d
     return normalized_axes(columns);
 }
 
+// nibabel's get_affine translation (origin 'scanner'): the grid centred on the field of view's
+// middle, (dims - 1) / 2, then moved by the off-centre, which is given in Philips' (ap, fh,
+// rl), that is PSL, turned into RAS+ as (-rl, -ap, fh). Needs the axes `vh` holds; nullopt
+// without them or without an off-centre line, and, with a warning, when that is malformed
+// (which does not keep the volume from being read).
+std::optional<std::array<double, 3>> par_origin(const ParHeader& h, VolumeHeader& vh, const std::string& name) {
+    const auto off = h.general.find("Off Centre midslice(ap,fh,rl) [mm]");
+    if (!vh.patient_axes || off == h.general.end()) return std::nullopt;
+    const auto c = text::parse_doubles(off->second, 3);
+    if (!c || !std::all_of(c->begin(), c->end(), [](double a) { return std::isfinite(a); })) {
+        vh.warnings.push_back(name + ": \"Off Centre midslice(ap,fh,rl) [mm]\" is not three numbers: \"" + off->second + "\": the volume's position is left out");
+        return std::nullopt;
+    }
+    std::array<double, 3> o{-(*c)[2], -(*c)[0], (*c)[1]};
+    for (std::size_t j = 0; j < 3; ++j)
+        for (std::size_t r = 0; r < 3; ++r) o[r] -= (*vh.patient_axes)[j][r] * vh.spacing[j] * static_cast<double>(vh.dims[j] - 1) / 2;
+    return o;
+}
+
 // The REC beside `par`: its extension's letters mapped P->R, A->E, R->C keeping their case,
 // then .REC, then .rec (nibabel accepts either case).
 Bytes load_rec(const std::string& name, const DataFileLoader& load) {
@@ -279,6 +298,7 @@ Volume read_parrec(ByteView file, const std::string& name, const DataFileLoader&
         throw InputError(name + ": \"Angulation midslice(ap,fh,rl)[degr]\" is not three numbers: \"" + angulation->second + "\"");
     vh.patient_axes = par_axes(orientation, {(*angles)[0], (*angles)[1], (*angles)[2]});
     if (!vh.patient_axes) vh.warnings.push_back(name + ": the angulation gives no orientation: the volume is shown unoriented");
+    vh.origin = par_origin(h, vh, name);
 
     const std::size_t volume_bytes = checked_payload_bytes(vh, name);
     const std::size_t image_bytes = volume_bytes / static_cast<std::size_t>(max_slices);

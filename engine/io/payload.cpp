@@ -172,6 +172,7 @@ Volume make_volume(VolumeHeader h, Bytes payload, const std::string& name) {
     v.source = name;
     v.format = h.format;
     v.patient_axes = h.patient_axes;
+    if (h.patient_axes) v.origin = h.origin;
     v.warnings = std::move(h.warnings);
 
     if (!std::isfinite(h.slope) || !std::isfinite(h.intercept))

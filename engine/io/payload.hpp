@@ -21,6 +21,7 @@ struct VolumeHeader {
     std::string format;
     std::vector<std::string> warnings;
     std::optional<std::array<std::array<double, 3>, 3>> patient_axes;  ///< as Volume::patient_axes
+    std::optional<std::array<double, 3>> origin;                       ///< as Volume::origin; set only with patient_axes
 };
 
 /// Largest volume we will allocate, in bytes (default: this machine's physical memory).

@@ -26,9 +26,18 @@ struct Volume {
     std::string modality;               ///< DICOM Modality ("CT", "MR", ...) when the file says; else empty
     /// The patient direction of each grid axis (x, y, z) as a unit vector in RAS+ (towards the
     /// patient's right, anterior, superior), from the file's orientation (NIfTI sform or
-    /// qform, NRRD space directions in a patient space, DICOM image orientation); nullopt
-    /// when the file gives none. Views follow it (engine/render/view_frame.hpp).
+    /// qform, NRRD space directions in a patient space, DICOM image orientation, MGH direction
+    /// cosines, MetaImage TransformMatrix, PAR/REC angulation, MINC direction cosines);
+    /// nullopt when the file gives none. Views follow it (engine/render/view_frame.hpp).
     std::optional<std::array<std::array<double, 3>, 3>> patient_axes;
+    /// The position in mm, in RAS+ (the frame of patient_axes), of the centre of voxel
+    /// (0, 0, 0), from the file's origin (NIfTI sform or qform offset, NRRD space origin,
+    /// MetaImage Offset, MGH c_ras, DICOM ImagePositionPatient of the first slice, MINC start
+    /// values, PAR/REC off-centre); nullopt when the file gives none, and always without
+    /// patient_axes. Voxel (x, y, z) then lies at
+    /// origin + sum_i index_i * spacing_i * patient_axes[i]. Code that resamples, crops, flips
+    /// or reorders the grid keeps it right or drops it.
+    std::optional<std::array<double, 3>> origin;
     std::int64_t frame = 0, frames = 1;  ///< of a 4-D file: the volume read, and how many there are
 
     std::size_t voxel_count() const { return dims[0] * dims[1] * dims[2]; }

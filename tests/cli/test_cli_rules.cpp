@@ -5,6 +5,7 @@
 #include <cstring>
 #include <fstream>
 #include <random>
+#include <sstream>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -25,6 +26,46 @@ using test::q;
 void write_phantom(const std::filesystem::path& dir) { test::write_rules_phantom(dir); }
 
 using test::read_json;
+
+bool debian_nibabel() { return std::system("/usr/bin/python3 -c 'import nibabel' 2>/dev/null") == 0; }
+
+/// tests/cli/nibabel_affine.py with `args`; its stdout.
+std::string nibabel_affine(const std::string& args, const std::filesystem::path& dir) {
+    const auto out = dir / "affine.txt";
+    const std::string cmd = "/usr/bin/python3 " + q(test::source_dir() / "tests/cli/nibabel_affine.py") + " " + args + " > " + q(out);
+    EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    return test::slurp(out);
+}
+
+/// The rows of each file's 3 x 4 affine as nibabel_affine.py prints them (the last 12 words of a line).
+std::vector<std::array<double, 12>> affines_in(const std::string& text) {
+    std::vector<std::array<double, 12>> out;
+    std::istringstream lines(text);
+    for (std::string line; std::getline(lines, line);) {
+        std::istringstream words(line);
+        std::vector<std::string> w;
+        for (std::string x; words >> x;) w.push_back(x);
+        if (w.size() < 12) continue;
+        std::array<double, 12> a{};
+        for (std::size_t k = 0; k < 12; ++k) a[k] = std::stod(w[w.size() - 12 + k]);
+        out.push_back(a);
+    }
+    return out;
+}
+
+/// `target`'s affine as nibabel reads it is `input`'s (nibabel's, or a NRRD header's); so is
+/// the target's qform alone, for readers that take that.
+void expect_same_affine(const std::filesystem::path& input, const std::filesystem::path& target, const std::filesystem::path& dir) {
+    const auto a = affines_in(nibabel_affine(q(input) + " " + q(target), dir));
+    const auto qform = affines_in(nibabel_affine("--qform " + q(target), dir));
+    ASSERT_EQ(a.size(), 2u) << input << " " << target;
+    ASSERT_EQ(qform.size(), 1u) << target;
+    for (std::size_t k = 0; k < 12; ++k) {
+        EXPECT_NEAR(a[1][k], a[0][k], 1e-4 * std::max(1.0, std::fabs(a[0][k]))) << target.filename() << ": affine row " << k / 4 << " column " << k % 4;
+        // float32 quaternion b, c, d: near a half turn, a = sqrt(1 - b^2 - c^2 - d^2) is good to ~3e-4
+        EXPECT_NEAR(qform[0][k], a[0][k], 2e-3 * std::max(1.0, std::fabs(a[0][k]))) << target.filename() << ": qform row " << k / 4 << " column " << k % 4;
+    }
+}
 
 }  // namespace
 
@@ -170,6 +211,31 @@ TEST(CliRules, BadInputIsRefusedClearly) {
     EXPECT_FALSE(std::filesystem::exists(dir / "r.json"));
 }
 
+// Issue 32: the target volume lies where its input does. nibabel reads the same affine from
+// both, for an oblique, left-handed NIfTI (sform and qform) and an MGZ (FreeSurfer's c_ras),
+// each written by nibabel; brain1's NRRD below.
+TEST(CliRules, TheTargetKeepsTheInputsOrientationAndOrigin) {
+    VISTF_REQUIRE_PRESENT(debian_nibabel(), "python3-nibabel is missing; the set-up installs it",
+                          "skipped: /usr/bin/python3 has no nibabel (apt-get install python3-nibabel)");
+    const auto dir = test::scratch_dir();
+    write_phantom(dir);
+    ASSERT_EQ(run_vistf("--quiet rules learn " + q(dir / "p.nhdr") + " --labels " + q(dir / "l.nhdr") + " --slices 12,19 --attributes int --window 3 -o " +
+                        q(dir / "r.json")).code, 0);
+    const std::vector<std::pair<std::string, std::string>> inputs{
+        // 1.2, 0.9, 1.5 mm; x and y turned 30 degrees about z, x mirrored (left-handed).
+        {"oblique.nii.gz", "-1.0392304845413265 -0.45 0 -17.5  -0.6 0.7794228634059948 0 42.25  0 0 1.5 -8"},
+        {"lia.mgz", "-1 0 0 12.5  0 0 0.8 -30  0 -1.1 0 7"},
+    };
+    for (const auto& [name, affine] : inputs) {
+        SCOPED_TRACE(name);
+        nibabel_affine("--write " + q(dir / "p.raw") + " 32 32 32 " + q(dir / name) + " " + affine, dir);
+        const auto target = dir / ("t_" + name.substr(0, name.find('.')) + ".nii.gz");
+        const auto apply = run_vistf("--quiet rules apply " + q(dir / name) + " --rules " + q(dir / "r.json") + " -o " + q(target));
+        ASSERT_EQ(apply.code, 0) << apply.err;
+        expect_same_affine(dir / name, target, dir);
+    }
+}
+
 // The ch2 brain goal (Dice >= 0.90 from three slices, above the interval baseline) is checked
 // by CliReadme.RulesWalkThroughRunsAsWritten on the README's own commands.
 
@@ -185,4 +251,6 @@ TEST(CliRules, Brain1TumourFromTwoSlices) {
                                  q(dir / "t.nii.gz") + " --report " + q(dir / "a.json"));
     ASSERT_EQ(apply.code, 0) << apply.err;
     EXPECT_GE(read_json(dir / "a.json")["dice"].get<double>(), 0.55);
+    // The target lies where the scan does (its NRRD header's LPS space origin and directions).
+    if (debian_nibabel()) expect_same_affine(image, dir / "t.nii.gz", dir);
 }

@@ -34,6 +34,7 @@ struct Reference {
     std::int64_t frames;
     std::array<double, 3> spacing;
     std::array<std::array<double, 3>, 3> axes;  ///< per grid axis, RAS+
+    std::array<double, 3> origin;               ///< voxel (0,0,0)'s centre, RAS+ mm: the affine's translation
     std::size_t rec_bytes;                      ///< PAR: the REC size its header describes
     std::vector<Sample> samples;                ///< where the data is there (the REC, the .mnc)
 };
@@ -55,6 +56,8 @@ void expect_reference(const Volume& v, const Reference& r) {
     ASSERT_TRUE(v.patient_axes.has_value());
     for (std::size_t a = 0; a < 3; ++a)
         for (std::size_t c = 0; c < 3; ++c) EXPECT_NEAR((*v.patient_axes)[a][c], r.axes[a][c], 1e-6) << "axis " << a << " component " << c;
+    ASSERT_TRUE(v.origin.has_value());
+    for (std::size_t c = 0; c < 3; ++c) EXPECT_NEAR((*v.origin)[c], r.origin[c], 1e-4) << "origin component " << c;
 }
 
 class NibabelFile : public ::testing::TestWithParam<Reference> {};

@@ -85,7 +85,8 @@ const char* const kRulesHelp =
     "  --tf-units auto|hu|range  how a preset is fitted to the volume, as in `vistf render`\n"
     "  --render OUT.png       default and enhanced renderings side by side\n"
     "  --size WxH, --view V | --azimuth A --elevation E, --up AXIS, --flip AXIS   as in `vistf render`\n"
-    "  Writes TARGET.nii.gz (u8: n_fs inside the refined target, 0 elsewhere) and\n"
+    "  Writes TARGET.nii.gz (u8: n_fs inside the refined target, 0 elsewhere, placed as FILE:\n"
+    "  its grid, orientation and origin) and\n"
     "  TARGET_refinement.png (one slice: n_fs, thresholded, 2-D selection, 3-D target). With a\n"
     "  label volume the report has dice, precision and recall over all slices, and the same for\n"
     "  the interval baseline; timings_s (evaluation, refinement, render, total). template_fit\n"
@@ -209,6 +210,7 @@ int rules_learn(std::vector<std::string> argv, const GlobalOptions& global) {
     check_outputs({{"-o", out, {".json"}}}, inputs_of(files[0], lo));
 
     const Volume volume = io::read_volume(files[0], ro);
+    warn(volume.warnings, report.json());  // what the reader repaired or chose (a 4-D file's frame, a slice gap)
     report.json()["frame"] = volume.frame;  // of a 4-D file; frames: how many it holds
     report.json()["frames"] = volume.frames;
     const auto labels = read_labels(lo, volume, files[0], ro);
@@ -315,6 +317,7 @@ int rules_apply(std::vector<std::string> argv, const GlobalOptions& global) {
     const std::optional<TfChoice> tf_choice = tf_arg ? std::optional<TfChoice>(choose_tf(*tf_arg)) : std::nullopt;
 
     const Volume volume = io::read_volume(files[0], ro);
+    warn(volume.warnings, report.json());  // what the reader repaired or chose (a 4-D file's frame, a slice gap)
     camera.frame = view_frame(volume.patient_axes, frame_opts);
     const TransferFunction tf = tf_choice ? tf_choice->for_volume(volume, tf_units) : intensity_gradient_tf();
     if (tf_choice) warn(tf_fit_warnings(*tf_choice, tf, volume, files[0], tf_units), report.json());
@@ -335,6 +338,8 @@ int rules_apply(std::vector<std::string> argv, const GlobalOptions& global) {
     Volume target;
     target.dims = volume.dims;
     target.spacing = volume.spacing;
+    target.patient_axes = volume.patient_axes;  // on the input's grid: placed where the input is
+    target.origin = volume.origin;
     target.type = ScalarType::u8;
     target.data.resize(volume.voxel_count());
     std::memcpy(target.data.data(), r.refinement.refined.data(), target.data.size());
