@@ -3,6 +3,7 @@
 // slice's Modality LUT (rescale slope/intercept) applied. Slices without a position all
 // sit at the origin and are reported as duplicates rather than silently misordered.
 #include <algorithm>
+#include <functional>
 #include <array>
 #include <tuple>
 #include <cmath>
@@ -33,17 +34,23 @@ namespace vistf::io {
 
 namespace {
 
-// The median of `steps` (non-empty), with a note "`what` varies (...)" when a step differs
-// from it: the spacing of slices or dose frames read from their positions.
-double median_step(const std::vector<double>& steps, const std::string& what, std::vector<std::string>& notes) {
+// The median of `steps` (non-empty), with a note when a step differs from it: the spacing of
+// slices or dose frames read from their positions. The note names the step furthest from the
+// median (`between(i)`: the ends of step i), since distances across it are wrong in a grid
+// built at the median: a gap in a series, or slices that overlap.
+double median_step(const std::vector<double>& steps, const std::string& what, std::vector<std::string>& notes,
+                   const std::function<std::string(std::size_t)>& between) {
     std::vector<double> sorted = steps;
     std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
     const double median = sorted[sorted.size() / 2];
-    for (double d : steps)
-        if (std::fabs(d - median) > 1e-3 * std::max(1.0, median)) {
-            notes.push_back(what + " varies (" + std::to_string(d) + " vs " + std::to_string(median) + " mm); using the median");
-            break;
-        }
+    std::size_t worst = 0;
+    for (std::size_t i = 1; i < steps.size(); ++i)
+        if (std::fabs(steps[i] - median) > std::fabs(steps[worst] - median)) worst = i;
+    if (std::fabs(steps[worst] - median) > 1e-3 * std::max(1.0, median)) {
+        char msg[160];
+        std::snprintf(msg, sizeof msg, " varies: %.4g mm between %s, where the median step is %.4g mm", steps[worst], between(worst).c_str(), median);
+        notes.push_back(what + msg + "; the volume is built at the median, so distances across that step are wrong");
+    }
     return median;
 }
 
@@ -194,7 +201,8 @@ double dose_frame_spacing(const std::vector<double>& offsets, std::int64_t frame
     if (!up && !reversed)
         throw InputError(file + ": Grid Frame Offset Vector (3004,000C) neither increases nor decreases throughout; the dose frames are not one grid");
     for (double& d : steps) d = std::fabs(d);
-    return median_step(steps, file + ": RT dose frame spacing", notes);
+    return median_step(steps, file + ": RT dose frame spacing", notes,
+                       [](std::size_t i) { return "frames " + std::to_string(i + 1) + " and " + std::to_string(i + 2); });
 }
 
 }  // namespace
@@ -348,6 +356,7 @@ Volume read_dicom_in_process(const std::string& name, const std::vector<std::str
     VolumeHeader vh;
     vh.format = "dicom";
     std::array<double, 3> normal{0, 0, 1};
+    std::array<double, 6> first_orientation{};
     std::int64_t frames_per_file = 1;
     std::size_t slice_bytes = 0;
     std::string colour_note;  // the conversion of a colour series, as a warning
@@ -438,6 +447,12 @@ Volume read_dicom_in_process(const std::string& name, const std::vector<std::str
                 colour_note = name + ": colour DICOM (" + std::string(text::trim(pi_name ? pi_name : "")) + ") read as luminance: " +
                               (pi == gdcm::PhotometricInterpretation::RGB ? "0.299 R + 0.587 G + 0.114 B (ITU-R BT.601)" : "its Y samples");
         }
+        // One grid needs one orientation: a radial or multi-stack series is several volumes.
+        const double* o = img.GetDirectionCosines();
+        if (i == 0) std::copy(o, o + 6, first_orientation.begin());
+        else if (!std::equal(o, o + 6, first_orientation.begin(), [](double a, double b) { return std::fabs(a - b) <= 1e-3; }))
+            throw InputError(name + ": its slices lie in different orientations (Image Orientation (Patient) of " + file + " differs from " + dicom.front() +
+                             "'s): a radial or multi-stack series is not one volume; open the files of one stack");
         const double* p = img.GetOrigin();
         d.position = p[0] * normal[0] + p[1] * normal[1] + p[2] * normal[2];
         d.ipp = {p[0], p[1], p[2]};
@@ -494,7 +509,9 @@ Volume read_dicom_in_process(const std::string& name, const std::vector<std::str
         // Slice spacing from positions: the median step, and a warning if steps vary.
         std::vector<double> steps;
         for (std::size_t i = 1; i < slices.size(); ++i) steps.push_back(slices[i].position - slices[i - 1].position);
-        vh.spacing[2] = median_step(steps, name + ": slice spacing", warnings);
+        vh.spacing[2] = median_step(steps, name + ": slice spacing", warnings, [&](std::size_t i) {
+            return std::filesystem::path(slices[i].file).filename().string() + " and " + std::filesystem::path(slices[i + 1].file).filename().string();
+        });
     }
     vh.warnings = warnings;
     // The volume's first voxel: the first slice in its order (after sorting along the normal

@@ -182,8 +182,22 @@ TEST(Dicomdir, PydicomsTestDiscsListAsPydicomReadsThem) {
     const Volume ct = io::read_volume(kPydicomDirs / "DICOMDIR", o);
     EXPECT_EQ(ct.dims, (std::array<std::size_t, 3>{16, 16, 5}));
     EXPECT_EQ(ct.modality, "CT");
-    o.series = "1.3.6.1.4.1.5962.1.1.0.0.0.1196533885.18148.0.118";  // MR700: 7 slices
-    EXPECT_EQ(io::read_volume(kPydicomDirs / "DICOMDIR-reordered", o).dims, (std::array<std::size_t, 3>{16, 16, 7}));
+    // MR700's 7 slices lie in 7 orientations (pydicom: a different Image Orientation each): a
+    // radial series, not one grid; stacking them gave a 16 x 16 x 7 volume at a median spacing.
+    o.series = "1.3.6.1.4.1.5962.1.1.0.0.0.1196533885.18148.0.118";
+    try {
+        io::read_volume(kPydicomDirs / "DICOMDIR-reordered", o);
+        ADD_FAILURE() << "a radial series read as one volume";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("different orientations"), std::string::npos) << e.what();
+    }
+    // Series 4's slices sit at z -99.5, 103, 104.3, 105.5 (pydicom): the gap is named, and what it does.
+    o.series = "4";
+    const Volume gap = io::read_volume(kPydicomDirs / "DICOMDIR", o);
+    ASSERT_FALSE(gap.warnings.empty());
+    const std::string& w = gap.warnings.back();
+    EXPECT_NE(w.find("varies: 202.5 mm between"), std::string::npos) << w;
+    EXPECT_NE(w.find("distances across that step are wrong"), std::string::npos) << w;
 }
 
 // An index cut anywhere lists the records before the cut, with a warning, or says where it
