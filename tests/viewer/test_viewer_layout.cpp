@@ -1,8 +1,10 @@
 // The viewer's layout (issue 36 item 6): the window's views and slices, the panel's tabs in
 // rows, fields beside their labels, the segmented histogram at a size where its labels can
-// be read; and a scripted run at the default window size whose frame log lists everything
-// the panel could not show whole.
+// be read; text wrapped at spaces, never inside a number; and scripted runs at the default
+// window size whose frame log lists everything the panel could not show whole.
+#include <algorithm>
 #include <numeric>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -56,6 +58,72 @@ TEST(ViewerLayout, FieldsLeaveRoomForTheWidestLabel) {
     EXPECT_EQ(field_width(200, 190, 4, 80), 80) << "never narrower than the minimum";
 }
 
+// ProggyClean: 7 px per character.
+float text_width(std::string_view s) { return 7.0f * static_cast<float>(s.size()); }
+
+std::vector<std::string> words_of(const std::string& text) {
+    std::istringstream in(text);
+    std::vector<std::string> words;
+    for (std::string w; in >> w;) words.push_back(w);
+    return words;
+}
+
+// The status lines and result lines the new-user test saw split ("(opacity scale" / "1.00)",
+// "k 1." / "00", "the TF itself: 0." / "0000": Dear ImGui's wrap also breaks after a '.'),
+// wrapped at every width from a narrow column to the panel's: each line fits, every word
+// (every number) stays whole and in order, and a number stays on the line of the word it
+// belongs to wherever the two fit a line.
+TEST(ViewerLayout, WrappedTextBreaksAtSpacesOnlyAndKeepsANumberWithItsLabel) {
+    const std::vector<std::string> texts = {
+        "auto TF done: D_JS 0.3990 -> 0.0430 (opacity scale 1.00)",
+        "rules: 3 rules (fitness 0.912) find 1234 voxels; k 1.00 (surroundings 0.25)",
+        "highlighted: exported; * keeps the most. D_JS to the visibility of the TF itself; the TF itself: 0.0000",
+        "Fig. 3.4's variants (D_JS of what each shows, to the int target):",
+        "labelled slices: 12, 19, 25, 31, 40, 41, 42, 43, 44, 45, 46, 47, 48, 49, 50"};
+    const std::vector<std::string> together = {"scale 1.00)", "k 1.00", "itself: 0.0000", "D_JS 0.3990", "fitness 0.912)", "find 1234"};
+    for (const auto& text : texts) {
+        // From the narrowest column that holds the longest word ("(surroundings").
+        for (float available = 91; available <= kPanelWidth - 16; available += 7) {
+            SCOPED_TRACE(text + " at " + std::to_string(static_cast<int>(available)) + " px");
+            const std::vector<std::string> lines = wrap_words(text, available, text_width);
+            std::vector<std::string> words;
+            for (const auto& line : lines) {
+                EXPECT_LE(text_width(line), available) << "\"" << line << "\" is wider than the line";
+                EXPECT_FALSE(line.empty());
+                for (const auto& w : words_of(line)) words.push_back(w);
+            }
+            EXPECT_EQ(words, words_of(text)) << "a word was split, lost or moved";
+            for (const auto& t : together) {
+                if (text.find(t) == std::string::npos || available < 112) continue;  // at 16 characters each fits, "(" included
+                EXPECT_TRUE(std::any_of(lines.begin(), lines.end(), [&](const std::string& l) { return l.find(t) != std::string::npos; }))
+                    << "\"" << t << "\" is parted over two lines";
+            }
+        }
+    }
+}
+
+TEST(ViewerLayout, OnlyAWordWiderThanALineIsBrokenAfterASlashWhereItCanBe) {
+    // 10 characters a line.
+    EXPECT_EQ(wrap_words("see /a/very/long/path/of/a/volume.nii.gz now", 70, text_width),
+              (std::vector<std::string>{"see /a/", "very/long/", "path/of/a/", "volume.nii", ".gz now"}));
+    EXPECT_EQ(wrap_words("wrote /tmp/x_vtk.vti, /tmp/x_apply.py", 70, text_width),
+              (std::vector<std::string>{"wrote", "/tmp/", "x_vtk.vti,", "/tmp/", "x_apply.py"}));
+    EXPECT_EQ(wrap_words("one two\nthree", 300, text_width), (std::vector<std::string>{"one two", "three"}));
+    EXPECT_EQ(wrap_words("", 300, text_width), std::vector<std::string>{});
+    EXPECT_EQ(wrap_words("a list: 1, 2, 3, 4", 70, text_width), (std::vector<std::string>{"a list: 1,", "2, 3, 4"})) << "a list may break after its commas";
+    EXPECT_EQ(wrap_words("abc", 3, text_width), (std::vector<std::string>{"a", "b", "c"})) << "at least a character a line";
+}
+
+// A path wider than its field shows its end, which names the file: "...mplates/ch2.nii.gz".
+TEST(ViewerLayout, APathTooLongForItsFieldShowsItsEnd) {
+    const std::string path = "/usr/share/mricron/templates/ch2.nii.gz";
+    EXPECT_EQ(path_tail(path, 400, text_width), path) << "a path that fits is shown whole";
+    const std::string shown = path_tail(path, 150, text_width);
+    EXPECT_LE(text_width(shown), 150);
+    EXPECT_EQ(shown, "...mplates/ch2.nii.gz");
+    EXPECT_EQ(path_tail(path, 10, text_width), "...") << "not even the file's last letter fits";
+}
+
 TEST(ViewerLayout, TheSegmentedHistogramIsDrawnToFitThePanelNeverShrunk) {
     // auto-tf's colour histogram: 256 intensity bins, 62 px of axis labels and margins.
     const int bins = 256, at_one = 256 + 62, panel = kPanelWidth - 16 - 14;  // less a scrollbar
@@ -96,6 +164,14 @@ TEST(ViewerLayout, TheCoronalSliceShowsTheWholeVolumeInsideTheWindow) {
 namespace vistf::test {
 namespace {
 
+// The frame log's list of what the panel could not show whole (a tab's label, a line wider
+// than the panel, a field's text, the histogram shrunk), one entry a line.
+std::string clipped_of(const nlohmann::json& frames) {
+    std::string clipped;
+    for (const auto& c : frames["clipped"]) clipped += "\n  " + c.get<std::string>();
+    return clipped;
+}
+
 // At the default 1280 x 800, every tab, with auto TF's histogram, learned rules and a
 // clustering session with a saved structure shown: nothing is cut (tab labels, the status
 // line, slider labels, the rules' "=> target", the cluster list under a scrollbar) and the
@@ -121,9 +197,32 @@ TEST(ViewerLayout, AtTheDefaultSizeThePanelShowsEveryLabelWhole) {
     ASSERT_EQ(r.code, 0) << r.err;
     const nlohmann::json frames = nlohmann::json::parse(slurp(log));
     ASSERT_TRUE(frames.contains("clipped")) << "the frame log does not say what was clipped";
-    std::string clipped;
-    for (const auto& c : frames["clipped"]) clipped += "\n  " + c.get<std::string>();
-    EXPECT_TRUE(frames["clipped"].empty()) << "the panel cut or shrank:" << clipped;
+    EXPECT_TRUE(frames["clipped"].empty()) << "the panel cut or shrank:" << clipped_of(frames);
+}
+
+// At the default size, as the new-user test met them: the file tab with the volume's path in
+// its field; the auto-TF tab after "Compare the six targets" (the variants' heading is a
+// sentence); the TF tab's editor on a curve (its hints) and, after an export, its Export...
+// section open with the loss table and the paths; then a 2-D widget selected (the widgets'
+// hint and fields). Nothing is cut.
+TEST(ViewerLayout, AtTheDefaultSizeTheComparisonAndTheExportSectionShowEveryLineWhole) {
+    VISTF_REQUIRE_XVFB();
+    const auto vol = shared_data("sim/neghip.slc");
+    VISTF_REQUIRE_SHARED(vol);
+    const auto dir = scratch_dir();
+    const auto log = dir / "frames.json";
+    const auto shot = [&](const char* name) { return ", {\"frames\": 3}, {\"screenshot\": " + json_str(dir / name) + "}"; };
+    const std::string script = "[{\"open\": " + json_str(vol) + "}, {\"panel\": \"file\"}" + shot("file.png") +
+                               ", {\"panel\": \"auto-tf\"}, {\"set\": {\"name\": \"iterations\", \"value\": 5}}, {\"run\": \"compare\"}, {\"wait\": \"auto-tf\"}" +
+                               shot("compare.png") + ", {\"panel\": \"tf\"}" + shot("curve.png") +
+                               ", {\"export-tf\": {\"format\": \"vtk\", \"path\": " + json_str(dir / "neghip_tf.vti") + "}}" + shot("export.png") +
+                               ", {\"tf-widget\": {\"shape\": \"gaussian\", \"centre\": [0.5, 0.3], \"half_size\": [0.12, 0.25], \"rgba\": [1, 0.6, 0.3, 0.6]}}" +
+                               shot("widget.png") + "]";
+    const auto r = run_viewer(dir, script, "--frame-log '" + log.string() + "'");  // no --size: the default
+    ASSERT_EQ(r.code, 0) << r.err;
+    const nlohmann::json frames = nlohmann::json::parse(slurp(log));
+    ASSERT_TRUE(frames.contains("clipped")) << "the frame log does not say what was clipped";
+    EXPECT_TRUE(frames["clipped"].empty()) << "the panel cut or shrank:" << clipped_of(frames);
 }
 
 }  // namespace

@@ -18,8 +18,8 @@
 namespace vistf::viewer {
 
 void file_section(ViewerState& state, Requests& req, const PanelFacts& facts) {
-    input_text("path", state.open_path);
-    input_text("series", state.open_series);
+    path_field("path", state.open_path);
+    input_text(state, "series", state.open_series);
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("of a DICOMDIR: N as vistf info lists them, or a Series Instance UID");
     if (ImGui::Button("Open") && !state.open_path.empty()) req.open = state.open_path;
     ImGui::SameLine();
@@ -28,7 +28,7 @@ void file_section(ViewerState& state, Requests& req, const PanelFacts& facts) {
         namespace fs = std::filesystem;
         std::error_code ec;
         fs::path dir = fs::absolute(state.browse_dir, ec);
-        ImGui::TextWrapped("%s", dir.string().c_str());
+        wrapped_text(dir.string());
         if (ImGui::Selectable("..")) state.browse_dir = dir.parent_path().string();
         std::vector<fs::directory_entry> entries;
         for (fs::directory_iterator it(dir, fs::directory_options::skip_permission_denied, ec), end; !ec && it != end; it.increment(ec))
@@ -105,9 +105,7 @@ void view_section(ViewerState& state, Requests& req) {
             req.view_changed = true;
         }
     }
-    ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
-    ImGui::TextWrapped("drag: left orbit, right zoom, middle/shift pan; wheel zoom");
-    ImGui::PopStyleColor();
+    wrapped_hint("drag: left orbit, right zoom, middle/shift pan; wheel zoom");
 }
 
 void slices_section(ViewerState& state, Requests& req, const PanelFacts& facts) {
@@ -145,16 +143,12 @@ void draw_panels(ViewerState& state, Requests& req, const PanelFacts& facts, int
     // The fields leave room on their right for the widest label beside one, in any tab.
     const ImGuiStyle& style = ImGui::GetStyle();
     ImGui::PushItemWidth(field_width(ImGui::GetContentRegionAvail().x, ImGui::CalcTextSize(kWidestFieldLabel).x, style.ItemInnerSpacing.x, 100));
-    if (!state.status.empty()) {
-        if (state.status_is_error) ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.45f, 0.4f, 1.0f));
-        ImGui::TextWrapped("%s", state.status.c_str());
-        if (state.status_is_error) ImGui::PopStyleColor();
-    }
+    // Wrapped at spaces: "(opacity scale 1.00)" and "k 1.00" keep their numbers whole.
+    if (state.status_is_error) wrapped_text(state.status, ImVec4(1.0f, 0.45f, 0.4f, 1.0f));
+    else wrapped_text(state.status);
     // The device's name wraps (it can be long); the times have a line of their own, so the
     // wrapping does not change as they do.
-    ImGui::PushStyleColor(ImGuiCol_Text, style.Colors[ImGuiCol_TextDisabled]);
-    ImGui::TextWrapped("%s", facts.device.c_str());
-    ImGui::PopStyleColor();
+    wrapped_hint(facts.device);
     ImGui::TextDisabled("frame %.1f ms, render %.0f ms", facts.frame_ms, facts.render_ms);
     ImGui::Separator();
     state.histogram_image = {};

@@ -54,7 +54,7 @@ void structures_list(ViewerState& state, Requests& req) {
         }
         ImGui::PopID();
     }
-    input_text("new name", cv.rename_to);
+    input_text(state, "new name", cv.rename_to);
     if (ImGui::Button("show the ticked fused")) {
         const auto names = fuse_selection(cv);
         if (!names.empty()) req.clusters_changed |= show_fused(cv, names);
@@ -68,11 +68,11 @@ void structures_list(ViewerState& state, Requests& req) {
 void clusters_section(ViewerState& state, Requests& req, const PanelFacts& facts) {
     ClusterView& cv = state.clusters;
     if (!cv.session) {
-        ImGui::TextWrapped("Open a SESSION.json written by `vistf cluster` (file tab, or drop it on the window) to explore its clusters here.");
+        wrapped_text("Open a SESSION.json written by `vistf cluster` (file tab, or drop it on the window) to explore its clusters here.");
         return;
     }
     const ClusterSession& s = *cv.session;
-    ImGui::TextWrapped("%s: %d clusters over %zu voxels", std::filesystem::path(cv.path).filename().string().c_str(), s.centres.k, s.nonbackground_voxels);
+    wrapped_text(printed("%s: %d clusters over %zu voxels", std::filesystem::path(cv.path).filename().string().c_str(), s.centres.k, s.nonbackground_voxels));
     if (ImGui::Checkbox("show the clusters (else the TF)", &cv.active)) req.clusters_changed = true;
     ImGui::Checkbox("the SOM over its U-matrix", &cv.over_u_matrix);
     ImGui::TextDisabled("click a neuron to show or hide its cluster");
@@ -111,7 +111,7 @@ void clusters_section(ViewerState& state, Requests& req, const PanelFacts& facts
     } else if (ImGui::Button("apply weight against the shown")) {
         req.cluster_weight = Requests::ClusterWeight{cv.weight_cluster - 1, cv.weight};
     }
-    input_text("name", cv.structure_name);
+    input_text(state, "name", cv.structure_name);
     ImGui::SameLine();
     if (ImGui::Button("save shown") && !cv.structure_name.empty()) req.save_structure = cv.structure_name;
     if (!s.structures.empty()) structures_list(state, req);
@@ -138,7 +138,7 @@ void clusters_section(ViewerState& state, Requests& req, const PanelFacts& facts
 void rules_section(ViewerState& state, Requests& req, const PanelFacts& facts) {
     RulesView& rv = state.rules;
     if (!facts.scene || !facts.scene->has_volume()) {
-        ImGui::TextWrapped("Open a volume, then paint the structure you want on a slice or two: rules learned from them find it in the whole volume.");
+        wrapped_text("Open a volume, then paint the structure you want on a slice or two: rules learned from them find it in the whole volume.");
         return;
     }
     state.rules_tab_open = true;
@@ -148,7 +148,7 @@ void rules_section(ViewerState& state, Requests& req, const PanelFacts& facts) {
         set_axis(rv, axis);
         req.rules_painted = true;
     }
-    ImGui::TextWrapped("Paint the target with the left button on the %s slice view below (shift: erase).", axes[rv.axis]);
+    wrapped_text(printed("Paint the target with the left button on the %s slice view below (shift: erase).", axes[rv.axis]));
     const auto& dims = facts.scene->volume().dims;
     if (ImGui::SliderInt("slice", &state.slice[rv.axis], 0, static_cast<int>(dims[static_cast<std::size_t>(rv.axis)]) - 1)) req.slices_changed = true;
     float brush = static_cast<float>(rv.brush);
@@ -161,7 +161,7 @@ void rules_section(ViewerState& state, Requests& req, const PanelFacts& facts) {
     }
     std::string painted;
     for (const auto k : rv.slices) painted += (painted.empty() ? "" : ", ") + std::to_string(k);
-    ImGui::TextWrapped("labelled slices: %s", painted.empty() ? "none yet" : painted.c_str());
+    wrapped_text("labelled slices: " + (painted.empty() ? std::string("none yet") : painted));
     ImGui::InputInt("GA seed", &rv.seed);
     rv.seed = std::clamp(rv.seed, static_cast<int>(setting_range("rules-seed").min), static_cast<int>(setting_range("rules-seed").max));
     const bool running = facts.rules.running;
@@ -179,15 +179,11 @@ void rules_section(ViewerState& state, Requests& req, const PanelFacts& facts) {
     if (rv.rules) {
         ImGui::Text("%zu rules (fitness %.3f)%s", rv.rules->rules.size(), rv.rules->fitness, rv.fitness_curve.empty() ? ", from a template" : "");
         for (const auto& w : rv.warnings) {
-            ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.75f, 0.3f, 1.0f));
-            ImGui::TextWrapped("warning: %s", w.c_str());
-            ImGui::PopStyleColor();
+            wrapped_text("warning: " + w, ImVec4(1.0f, 0.75f, 0.3f, 1.0f));
         }
         if (!rv.fitness_curve.empty()) ImGui::Text("Dice on the labelled slices %.3f", rv.learning_dice);
         const RuleSpace space = rv.rules->space();
-        ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
-        for (std::size_t i = 0; i < rv.rules->rules.size() && i < 4; ++i) ImGui::TextWrapped("%s", rule_text(space, rv.rules->rules[i]).c_str());
-        ImGui::PopStyleColor();
+        for (std::size_t i = 0; i < rv.rules->rules.size() && i < 4; ++i) wrapped_hint(rule_text(space, rv.rules->rules[i]));
         if (rv.rules->rules.size() > 4) ImGui::TextDisabled("... and %zu more", rv.rules->rules.size() - 4);
         ImGui::Text("they find %zu voxels", rv.found_voxels);
         req.rules_changed |= ImGui::Checkbox("enhance the 3-D view", &rv.active);
@@ -201,7 +197,7 @@ void rules_section(ViewerState& state, Requests& req, const PanelFacts& facts) {
             req.rules_changed = rv.active = true;
         }
     }
-    input_text("template", rv.template_path);
+    path_field("template", rv.template_path);
     if (ImGui::Button("Save rules") && !rv.template_path.empty()) req.save_rules = rv.template_path;
     ImGui::SameLine();
     if (ImGui::Button("Load and apply") && !rv.template_path.empty() && !running) req.load_rules = rv.template_path;
@@ -211,8 +207,8 @@ void rules_section(ViewerState& state, Requests& req, const PanelFacts& facts) {
 // or the 3-D view as it is; the fixation map over it, the AOIs, ap per AOI and Q.
 void attention_section(ViewerState& state, Requests& req) {
     AttentionView& av = state.attention;
-    ImGui::TextWrapped("Where people looked: eye-tracking fixations (EyeLink ASC or CSV) on a stimulus, the fixation map, "
-                       "the attention percentage per area of interest (eq. 6.1) and Q (eq. 6.2).");
+    wrapped_text("Where people looked: eye-tracking fixations (EyeLink ASC or CSV) on a stimulus, the fixation map, "
+                 "the attention percentage per area of interest (eq. 6.1) and Q (eq. 6.2).");
     ImGui::TextUnformatted("fixation files:");
     for (std::size_t i = 0; i < av.fixation_files.size(); ++i) {
         ImGui::PushID(static_cast<int>(i));
@@ -225,17 +221,18 @@ void attention_section(ViewerState& state, Requests& req) {
         ImGui::TextUnformatted(std::filesystem::path(av.fixation_files[i]).filename().string().c_str());
         ImGui::PopID();
     }
-    input_text("file", av.new_file);
+    const ImGuiStyle& style = ImGui::GetStyle();
+    path_field("file", av.new_file, style.ItemSpacing.x + ImGui::CalcTextSize("add").x + 2 * style.FramePadding.x);
     ImGui::SameLine();
     if (ImGui::Button("add") && !av.new_file.empty()) {
         av.fixation_files.push_back(av.new_file);
         av.new_file.clear();
     }
-    input_text("image shown", av.image_path);
+    path_field("image shown", av.image_path);
     ImGui::TextDisabled("empty: the 3-D view as it is now");
-    input_text("AOI file", av.aoi_path);
-    input_text("stimulus name", av.stimulus);
-    input_text("stimulus message", av.stimulus_msg);
+    path_field("AOI file", av.aoi_path);
+    input_text(state, "stimulus name", av.stimulus);
+    input_text(state, "stimulus message", av.stimulus_msg);
     ImGui::Combo("eye", &av.eye, kEyeChoices, IM_ARRAYSIZE(kEyeChoices));
     float cutoff = static_cast<float>(av.cutoff);
     if (slider("cut-off (cycles)", &cutoff, "cutoff", "%.1f", ImGuiSliderFlags_Logarithmic)) av.cutoff = cutoff;

@@ -35,7 +35,7 @@ void tf_editor_section(ViewerState& state, Requests& req, const PanelFacts& fact
         req.tf_edited = true;
     }
     if (ed.mode == TfEditor::Mode::none) {
-        ImGui::TextWrapped("This TF is bins only (no widgets or curve): start a new one to edit it by hand.");
+        wrapped_text("This TF is bins only (no widgets or curve): start a new one to edit it by hand.");
         return;
     }
     if (ed.mode == TfEditor::Mode::widgets) {
@@ -50,8 +50,8 @@ void tf_editor_section(ViewerState& state, Requests& req, const PanelFacts& fact
             req.tf_edited = true;
         }
     }
-    ImGui::TextDisabled(ed.mode == TfEditor::Mode::widgets ? "intensity ->, gradient magnitude up; drag to move, corner to resize"
-                                                           : "intensity ->, opacity up; drag points, click to add");
+    wrapped_hint(ed.mode == TfEditor::Mode::widgets ? "intensity ->, gradient magnitude up; drag to move, corner to resize"
+                                                    : "intensity ->, opacity up; drag points, click to add");
     const float w = ImGui::GetContentRegionAvail().x, h = 200;
     const ImVec2 at = ImGui::GetCursorScreenPos();
     ImGui::InvisibleButton("canvas", ImVec2(w, h));
@@ -69,7 +69,7 @@ void tf_editor_section(ViewerState& state, Requests& req, const PanelFacts& fact
         req.tf_edited |= drag(ed, from[0], from[1], to[0], to[1]);
     }
     if (ed.selected < 0) {
-        if (facts.scene && facts.scene->has_volume()) ImGui::TextDisabled("click a widget or point to edit its colour and size");
+        if (facts.scene && facts.scene->has_volume()) wrapped_hint("click a widget or point to edit its colour and size");
         return;
     }
     if (ed.mode == TfEditor::Mode::widgets && ed.selected < static_cast<int>(ed.widgets.size())) {
@@ -112,10 +112,10 @@ void tf_export_section(ViewerState& state, Requests& req, const PanelFacts& fact
         }
         ImGui::EndCombo();
     }
-    ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
-    ImGui::TextWrapped("the tool renders it as: %s", form_of(format_of(s)));
-    ImGui::PopStyleColor();
-    if (input_text("file", s.path)) s.path_edited = true;
+    wrapped_hint(std::string("the tool renders it as: ") + form_of(format_of(s)));
+    // The path fills the row up to its "default" button; a long one shows its end.
+    const ImGuiStyle& style = ImGui::GetStyle();
+    if (path_field("file", s.path, style.ItemSpacing.x + ImGui::CalcTextSize("default").x + 2 * style.FramePadding.x)) s.path_edited = true;
     ImGui::SameLine();
     if (ImGui::SmallButton("default")) s.path_edited = false, s.path_made_for.clear();
     if (facts.tf_export.running) {
@@ -142,9 +142,12 @@ void tf_export_section(ViewerState& state, Requests& req, const PanelFacts& fact
         }
         ImGui::EndTable();
     }
-    ImGui::TextWrapped("highlighted: exported; * keeps the most. D_JS to %s; the TF itself: %.4f", r->target.c_str(), r->js_divergence_original);
+    wrapped_hint("highlighted: exported; * keeps the most");
+    // What D_JS is measured to, in words, then the TF's own D_JS on a row of its own.
+    wrapped_text("D_JS to " + r->target);
+    ImGui::Text("D_JS of the TF itself: %.4f", r->js_divergence_original);
     if (r->niivue_gradient_exponent) ImGui::Text("niivue: nv.setGradientOpacity(%.2f)", *r->niivue_gradient_exponent);
-    for (const auto& w : facts.last_export->written) ImGui::TextWrapped("wrote %s", w.c_str());
+    for (const auto& w : facts.last_export->written) wrapped_text("wrote " + w);
 }
 
 }  // namespace
@@ -159,7 +162,7 @@ void tf_section(ViewerState& state, Requests& req, const PanelFacts& facts) {
             ImGui::EndCombo();
         }
     }
-    input_text("TF file", state.tf_path);
+    path_field("TF file", state.tf_path);
     if (ImGui::Button("Load") && !state.tf_path.empty()) req.load_tf = state.tf_path;
     ImGui::SameLine();
     if (ImGui::Button("Save") && !state.tf_path.empty()) req.save_tf = state.tf_path;
@@ -205,7 +208,7 @@ void auto_tf_section(ViewerState& state, Requests& req, const PanelFacts& facts)
         ImGui::PlotLines("D_JS", f.data(), static_cast<int>(f.size()), 0, overlay, 0.0f, FLT_MAX, ImVec2(0, 70));
     }
     if (!facts.variants.empty()) {
-        ImGui::TextUnformatted("Fig. 3.4's variants (D_JS of what each shows, to the int target):");
+        wrapped_text("Fig. 3.4's variants (D_JS of what each shows, to the int target):");
         for (const auto& [target, variant_js] : facts.variants) {
             ImGui::PushID(target.c_str());
             if (ImGui::SmallButton("use")) req.use_variant = target;
