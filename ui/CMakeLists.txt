@@ -47,6 +47,7 @@ add_executable(vistf-viewer
   viewer/app.cpp
   viewer/controller.cpp
   viewer/controller_export.cpp
+  viewer/controller_rules.cpp
   viewer/script_runner.cpp
   viewer/views.cpp
   viewer/presenter.cpp

@@ -67,9 +67,10 @@ struct GlfwBackendGuard {
 /// The part of `p`, placed at (x, y), inside `clip`; (out_x, out_y) where that part goes.
 Pixels crop(const Pixels& p, int x, int y, const Rect& clip, int& out_x, int& out_y);
 
-/// The viewer's window and what it shows. One class over four files by concern: app.cpp (the
+/// The viewer's window and what it shows. One class over files by concern: app.cpp (the
 /// loop, start and exit), controller.cpp (what requests do: open, TFs, jobs, clusters,
-/// rules, attention), script_runner.cpp (script actions) and views.cpp (the 3-D view,
+/// attention; controller_rules.cpp and controller_export.cpp), script_runner.cpp (the script's
+/// pace; its actions become Requests, script_requests.hpp) and views.cpp (the 3-D view,
 /// slices, pictures, the mouse).
 class App {
 public:
