@@ -1,4 +1,5 @@
-# Every compute shader of the engine, compiled by glslc and embedded into vistf_core.
+# Every shader, compiled by glslc and embedded into vistf_core: the engine's compute shaders
+# and the viewer's two for its panel pictures.
 # Included from the top level: custom-command outputs must live in the directory of the
 # target that compiles them.
 vistf_add_shaders(TARGET vistf_engine SOURCES
@@ -13,4 +14,7 @@ vistf_add_shaders(TARGET vistf_engine SOURCES
   ${CMAKE_SOURCE_DIR}/shaders/cluster_assign.comp
   ${CMAKE_SOURCE_DIR}/shaders/rule_attributes.comp
   ${CMAKE_SOURCE_DIR}/shaders/local_frequency.comp
+  # The viewer's panel pictures, drawn inside Dear ImGui's frame (ui/viewer/picture_layer.cpp).
+  ${CMAKE_SOURCE_DIR}/shaders/picture_vert.vert
+  ${CMAKE_SOURCE_DIR}/shaders/picture_frag.frag
 )

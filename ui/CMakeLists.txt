@@ -52,6 +52,7 @@ add_executable(vistf-viewer
   viewer/views.cpp
   viewer/presenter.cpp
   viewer/presenter_setup.cpp
+  viewer/picture_layer.cpp
   viewer/panels.cpp
   viewer/panels_tf.cpp
   viewer/panels_tasks.cpp

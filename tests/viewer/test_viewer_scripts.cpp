@@ -320,6 +320,30 @@ TEST(Viewer, ShowsFixationsOverTheStimulusWithTheAoisAndQ) {
     EXPECT_GT(white, 300u) << "no AOI outline";
 }
 
+// The panels' pictures are drawn inside ImGui's frame, in its order: what ImGui draws after
+// the TF canvas (here the tooltip under the pointer, saying what it is over) covers it. When
+// the pictures were copied over the finished UI, the canvas hid it.
+TEST(Viewer, WhatImGuiDrawsOverAPanelPictureIsSeen) {
+    VISTF_REQUIRE_XVFB();
+    const auto dir = scratch_dir();
+    const std::string setup = "[{\"open\": " + json_str(corpus("good/le.nii")) + "}, {\"panel\": \"tf\"}, {\"tf-curve\": true}, {\"frames\": 3}";
+    const auto first = run_viewer(dir, setup + "]", "--size 1000x700 --frame-log " + (dir / "frames.json").string());
+    ASSERT_EQ(first.code, 0) << first.err;
+    const auto canvas = read_json(dir / "frames.json").at("tf_canvas").get<std::array<int, 4>>();
+    ASSERT_GT(canvas[2], 50);
+    ASSERT_GT(canvas[3], 50);
+    const int cx = canvas[0] + canvas[2] / 3, cy = canvas[1] + canvas[3] / 3;
+    const auto plain = dir / "plain.png", hovered = dir / "hovered.png";
+    const auto r = run_viewer(dir, setup + ", {\"screenshot\": " + json_str(plain) + "}, {\"hover\": [" + std::to_string(cx) + ", " + std::to_string(cy) +
+                                       "]}, {\"frames\": 3}, {\"screenshot\": " + json_str(hovered) + "}]",
+                              "--size 1000x700");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const Shot a = read_shot(plain), b = read_shot(hovered);
+    const auto x0 = static_cast<std::uint32_t>(canvas[0]), y0 = static_cast<std::uint32_t>(canvas[1]);
+    EXPECT_GT(b.diff(a, x0, y0, x0 + static_cast<std::uint32_t>(canvas[2]), y0 + static_cast<std::uint32_t>(canvas[3])), 0.5)
+        << "the tooltip over the TF canvas is hidden by the canvas";
+}
+
 // As `vistf render --tf ct-bone` warns on data that do not read as HU, so does the viewer:
 // on stderr and in the status line, naming the presets that suit the volume.
 TEST(Viewer, ACtPresetOnDataThatAreNotHuIsWarnedOf) {

@@ -51,6 +51,7 @@ void App::frame() {
     collect_export();
     collect_attention();
     ImGui_ImplGlfw_NewFrame();
+    if (scripted_pointer_) ImGui::GetIO().MousePos = ImVec2((*scripted_pointer_)[0], (*scripted_pointer_)[1]);  // over the window's own
     ImGui::NewFrame();
     int w = 0, h = 0;
     glfwGetFramebufferSize(window_, &w, &h);
@@ -81,6 +82,7 @@ void App::frame() {
     facts.device = ctx_->device_name();
     facts.frame_ms = frame_ms_;
     facts.render_ms = render_ms_;
+    facts.pictures = presenter_->picture_hooks();
     draw_panels(state_, req, facts, h);
     clipped_seen_.insert(state_.clipped.begin(), state_.clipped.end());
     ImGui::Render();
@@ -140,6 +142,8 @@ int App::run() {
                                                                       {"present_semaphores", presenter_->present_semaphores()},
                                                                       {"frames", frame_log_},
                                                                       {"clipped", clipped_seen_},
+                                                                      {"tf_canvas", {state_.tf_canvas.x, state_.tf_canvas.y, state_.tf_canvas.width,
+                                                                                     state_.tf_canvas.height}},
                                                                       {"exports", export_log_}}.dump(1));
         } catch (const std::exception& e) {
             std::fprintf(stderr, "vistf-viewer: %s\n", e.what());

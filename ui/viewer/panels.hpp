@@ -8,6 +8,7 @@
 
 #include "ui/viewer/jobs.hpp"
 #include "ui/viewer/layout.hpp"
+#include "ui/viewer/picture_layer.hpp"
 #include "ui/viewer/viewer_state.hpp"
 
 namespace vistf::viewer {
@@ -28,6 +29,7 @@ struct PanelFacts {
     int comparison_width = 0, comparison_height = 0;  ///< of its sheet (0: none)
     std::string device;                         ///< where the engine renders
     double frame_ms = 0, render_ms = 0;         ///< last frame, last 3-D render
+    PictureHooks pictures;                      ///< where the panels' pictures are drawn (none: not drawn)
 };
 
 /// Draws the panel at the window's left edge, `height` pixels high.

@@ -80,6 +80,7 @@ void clusters_section(ViewerState& state, Requests& req, const PanelFacts& facts
     const ImVec2 at = ImGui::GetCursorScreenPos();
     ImGui::InvisibleButton("som", ImVec2(side, side));
     state.som_image = {static_cast<int>(at.x), static_cast<int>(at.y), static_cast<int>(side), static_cast<int>(side)};
+    picture_callback(facts.pictures, PictureSlot::som);
     if (ImGui::IsItemClicked(ImGuiMouseButton_Left)) {
         const ImVec2 m = ImGui::GetIO().MousePos;
         toggle(cv, cluster_at(cv, (m.x - at.x) / side, (m.y - at.y) / side));

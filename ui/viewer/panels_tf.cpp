@@ -56,8 +56,20 @@ void tf_editor_section(ViewerState& state, Requests& req, const PanelFacts& fact
     const ImVec2 at = ImGui::GetCursorScreenPos();
     ImGui::InvisibleButton("canvas", ImVec2(w, h));
     state.tf_canvas = {static_cast<int>(at.x), static_cast<int>(at.y), static_cast<int>(w), static_cast<int>(h)};
+    picture_callback(facts.pictures, PictureSlot::tf_canvas);
     const ImGuiIO& io = ImGui::GetIO();
     auto normalised = [&](ImVec2 m) { return std::array<double, 2>{(m.x - at.x) / w, 1.0 - (m.y - at.y) / h}; };
+    if (ImGui::IsItemHovered() && facts.scene && facts.scene->has_volume()) {
+        // What the pointer is over, in the volume's units: the TF's intensity domain across,
+        // gradient magnitude (widgets) or opacity (curve) up.
+        const TransferFunction& tf = facts.scene->tf();
+        const VolumeRenderData& d = facts.scene->render_data();
+        const auto domain = tf.intensity_domain.value_or(std::array<double, 2>{d.range.min, d.range.max});
+        const auto n = normalised(io.MousePos);
+        const double value = domain[0] + std::clamp(n[0], 0.0, 1.0) * (domain[1] - domain[0]), up = std::clamp(n[1], 0.0, 1.0);
+        if (ed.mode == TfEditor::Mode::widgets) ImGui::SetTooltip("intensity %.4g, gradient %.4g /mm", value, up * tf.gradient_max.value_or(d.gradient_max));
+        else ImGui::SetTooltip("intensity %.4g, opacity %.2f", value, up);
+    }
     if (ImGui::IsItemClicked(ImGuiMouseButton_Left)) {
         const auto n = normalised(io.MousePos);
         const std::size_t points = ed.curve.size();
@@ -221,6 +233,7 @@ void auto_tf_section(ViewerState& state, Requests& req, const PanelFacts& facts)
         const ImVec2 at = ImGui::GetCursorScreenPos();
         ImGui::Dummy(ImVec2(w, h));
         state.comparison_image = {static_cast<int>(at.x), static_cast<int>(at.y), static_cast<int>(w), static_cast<int>(h)};
+        picture_callback(facts.pictures, PictureSlot::comparison);
     }
     if (facts.has_histogram_image) {
         ImGui::TextUnformatted("segmented IGM histogram (gradient upwards)");
@@ -231,6 +244,7 @@ void auto_tf_section(ViewerState& state, Requests& req, const PanelFacts& facts)
         const ImVec2 at = ImGui::GetCursorScreenPos();
         ImGui::Dummy(ImVec2(w, h));
         state.histogram_image = {static_cast<int>(at.x), static_cast<int>(at.y), static_cast<int>(w), static_cast<int>(h)};
+        picture_callback(facts.pictures, PictureSlot::histogram);
     }
 }
 

@@ -14,15 +14,6 @@ void Presenter::Impl::record(ImDrawData* draw, bool screenshot) {
                                  .image = image, .subresourceRange = all};
         cmd.pipelineBarrier(src_stage, dst_stage, {}, {}, {}, b);
     };
-    const auto copy_layer = [&](Layer layer) {
-        for (const Blit& b : blits)
-            if (b.layer == layer)
-                cmd.copyBufferToImage(*staging.buffer, image, vk::ImageLayout::eTransferDstOptimal,
-                                      vk::BufferImageCopy{.bufferOffset = b.offset, .bufferRowLength = b.row_length, .bufferImageHeight = 0,
-                                                          .imageSubresource = {vk::ImageAspectFlagBits::eColor, 0, 0, 1},
-                                                          .imageOffset = b.at, .imageExtent = b.extent});
-    };
-    const bool over = std::any_of(blits.begin(), blits.end(), [](const Blit& b) { return b.layer == Layer::over; });
     using S = vk::PipelineStageFlagBits;
     using A = vk::AccessFlagBits;
     cmd.begin(vk::CommandBufferBeginInfo{.flags = vk::CommandBufferUsageFlagBits::eOneTimeSubmit});
@@ -30,23 +21,24 @@ void Presenter::Impl::record(ImDrawData* draw, bool screenshot) {
     barrier(vk::ImageLayout::eUndefined, vk::ImageLayout::eTransferDstOptimal, S::eTransfer, {}, S::eTransfer, A::eTransferWrite);
     cmd.clearColorImage(image, vk::ImageLayout::eTransferDstOptimal, vk::ClearColorValue{std::array<float, 4>{0.06f, 0.06f, 0.07f, 1.0f}}, all);
     barrier(vk::ImageLayout::eTransferDstOptimal, vk::ImageLayout::eTransferDstOptimal, S::eTransfer, A::eTransferWrite, S::eTransfer, A::eTransferWrite);
-    copy_layer(Layer::under);
+    for (const Blit& b : blits)
+        cmd.copyBufferToImage(*staging.buffer, image, vk::ImageLayout::eTransferDstOptimal,
+                              vk::BufferImageCopy{.bufferOffset = b.offset, .bufferRowLength = b.row_length, .bufferImageHeight = 0,
+                                                  .imageSubresource = {vk::ImageAspectFlagBits::eColor, 0, 0, 1}, .imageOffset = b.at,
+                                                  .imageExtent = b.extent});
+    pictures->record_uploads(cmd);
     barrier(vk::ImageLayout::eTransferDstOptimal, vk::ImageLayout::eColorAttachmentOptimal, S::eTransfer, A::eTransferWrite, S::eColorAttachmentOutput,
             A::eColorAttachmentRead | A::eColorAttachmentWrite);
     const vk::Framebuffer fb = *framebuffers[image_index];
     cmd.beginRenderPass(vk::RenderPassBeginInfo{.renderPass = *render_pass, .framebuffer = fb, .renderArea = {{0, 0}, extent}}, vk::SubpassContents::eInline);
-    if (draw) ImGui_ImplVulkan_RenderDrawData(draw, static_cast<VkCommandBuffer>(*cmd));
+    if (draw) {
+        pictures->begin_ui(*cmd, extent, draw->DisplayPos.x, draw->DisplayPos.y, draw->FramebufferScale.x, draw->FramebufferScale.y);
+        ImGui_ImplVulkan_RenderDrawData(draw, static_cast<VkCommandBuffer>(*cmd));
+    }
     cmd.endRenderPass();
     vk::ImageLayout now = vk::ImageLayout::eColorAttachmentOptimal;
     vk::PipelineStageFlags last_stage = S::eColorAttachmentOutput;
     vk::AccessFlags last_access = A::eColorAttachmentWrite;
-    if (over) {
-        barrier(now, vk::ImageLayout::eTransferDstOptimal, last_stage, last_access, S::eTransfer, A::eTransferWrite);
-        copy_layer(Layer::over);
-        now = vk::ImageLayout::eTransferDstOptimal;
-        last_stage = S::eTransfer;
-        last_access = A::eTransferWrite;
-    }
     if (screenshot) {
         barrier(now, vk::ImageLayout::eTransferSrcOptimal, last_stage, last_access, S::eTransfer, A::eTransferRead);
         cmd.copyImageToBuffer(image, vk::ImageLayout::eTransferSrcOptimal, *readback.buffer,
@@ -99,7 +91,13 @@ bool Presenter::begin_frame() {
     return false;
 }
 
-void Presenter::blit(const Pixels& p, int x, int y, Layer layer) {
+PictureHooks Presenter::picture_hooks() { return impl_->pictures->hooks(); }
+
+void Presenter::picture(PictureSlot slot, const Pixels& pixels, const Rect& rect) {
+    if (impl_->in_frame) impl_->pictures->set(slot, pixels, rect);
+}
+
+void Presenter::blit(const Pixels& p, int x, int y) {
     Impl& m = *impl_;
     if (!m.in_frame || p.width == 0 || p.height == 0) return;
     const int x0 = std::max(x, 0), y0 = std::max(y, 0);
@@ -121,7 +119,7 @@ void Presenter::blit(const Pixels& p, int x, int y, Layer layer) {
             d[3] = 255;
         }
     }
-    m.blits.push_back({offset, {x0, y0, 0}, {w, h, 1}, w, layer});
+    m.blits.push_back({offset, {x0, y0, 0}, {w, h, 1}, w});
 }
 
 void Presenter::end_frame(ImDrawData* draw_data, Pixels* screenshot) {

@@ -4,22 +4,20 @@
 // viewer code that calls Vulkan; panels and the app see frames, rectangles and RGBA8 pixels.
 //
 // The engine renders on its own gpu::Context (the same device by name where it can present);
-// its images reach the frame as host pixels copied into the swapchain image, under the UI
-// ("under" layer: the 3-D and slice views) or over it ("over": pictures inside panels).
+// its images reach the frame as host pixels: the 3-D and slice views copied into the swapchain
+// image under the UI, the panels' pictures as textures drawn inside the UI (picture_layer.hpp).
 #include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "ui/viewer/picture_layer.hpp"
 #include "ui/viewer/pixels.hpp"
 
 struct GLFWwindow;
 struct ImDrawData;
 
 namespace vistf::viewer {
-
-/// Where a blit goes: under the UI (the views) or over it (pictures inside panels).
-enum class Layer { under, over };
 
 class Presenter {
 public:
@@ -35,8 +33,12 @@ public:
     /// swapchain when the window was resized or it went out of date. False while the window
     /// has no area (minimised): draw nothing then.
     bool begin_frame();
-    /// Queues `pixels` to be copied to (x, y) of this frame, clipped to it.
-    void blit(const Pixels& pixels, int x, int y, Layer layer);
+    /// Queues `pixels` to be copied to (x, y) of this frame, clipped to it, under the UI.
+    void blit(const Pixels& pixels, int x, int y);
+    /// The panels' picture callbacks (valid while the presenter lives).
+    PictureHooks picture_hooks();
+    /// This frame's picture in `slot`, where its panel placed it (window pixels).
+    void picture(PictureSlot slot, const Pixels& pixels, const Rect& rect);
     /// Records the UI over the views, submits and presents. With `screenshot`, the whole frame
     /// as it was presented is read back into it.
     void end_frame(ImDrawData* draw_data, Pixels* screenshot = nullptr);

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -30,7 +31,6 @@ struct Blit {
     vk::Offset3D at;
     vk::Extent3D extent;
     std::uint32_t row_length;  // of the source, in texels
-    Layer layer;
 };
 
 // One host-visible buffer that grows as needed (staging and readback).
@@ -74,6 +74,7 @@ struct Presenter::Impl {
     bool stale = true;  // recreate before the next acquire
     int generation = 0;
     bool imgui_ready = false;
+    std::unique_ptr<PictureLayer> pictures;  // needs the render pass; before ImGui's backend goes
     // This frame.
     std::uint32_t image_index = 0;
     bool in_frame = false;

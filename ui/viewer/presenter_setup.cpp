@@ -113,6 +113,7 @@ Presenter::Impl::Impl(GLFWwindow* w, bool validation, const std::string& preferr
     info.CheckVkResultFn = &check_imgui;
     if (!ImGui_ImplVulkan_Init(&info, static_cast<VkRenderPass>(*render_pass))) throw DeviceError("Dear ImGui's Vulkan backend failed to start");
     imgui_ready = true;
+    pictures = std::make_unique<PictureLayer>(device, physical, *render_pass);
     // The font atlas, uploaded once.
     cmd.begin(vk::CommandBufferBeginInfo{.flags = vk::CommandBufferUsageFlagBits::eOneTimeSubmit});
     ImGui_ImplVulkan_CreateFontsTexture(static_cast<VkCommandBuffer>(*cmd));

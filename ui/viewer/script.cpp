@@ -21,7 +21,7 @@ const std::vector<std::string> kKinds{"open", "tf", "save-tf", "camera", "drag",
                                       "tf-widget", "tf-curve", "tf-click", "tf-drag", "cluster-toggle", "cluster-structure",
                                       "cluster-weight", "cluster-save", "use-variant", "attention", "rules-paint", "rules-click",
                                       "rules-learn", "rules-load", "rules-save", "cluster-fuse", "cluster-rename", "cluster-recolour",
-                                      "export-tf"};
+                                      "export-tf", "hover"};
 
 bool canvas_point(const nlohmann::json& p) {
     return p.is_array() && p.size() == 2 && p[0].is_number() && p[1].is_number() && p[0].get<double>() >= 0 && p[0].get<double>() <= 1 &&
@@ -115,6 +115,8 @@ void check(const Action& a) {
         need(v.is_array() && v.size() == 2 && v[0].is_number_integer() && v[1].is_number_integer() && v[0].get<long long>() >= 0 &&
                  v[1].get<long long>() >= 0 && v[0].get<long long>() <= 8192 && v[1].get<long long>() <= 8192,
              w, "\"resize\" takes [width, height] in 0..8192 (0 minimises)");
+    } else if (a.kind == "hover") {
+        need(v.is_array() && v.size() == 2 && v[0].is_number() && v[1].is_number(), w, "\"hover\" takes [x, y], a window point");
     } else if (a.kind == "expect") {
         need(v.is_object() && v.size() == 1 && ((v.contains("status") && v["status"].is_string()) || (v.contains("error") && v["error"].is_boolean())), w,
              "\"expect\" takes {\"status\": \"substring\"} or {\"error\": true|false}");

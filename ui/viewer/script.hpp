@@ -13,6 +13,7 @@
 //   {"frames": 5}  {"resize": [800, 600]}  {"screenshot": "shot.png"}
 //   {"expect": {"status": "substring"}}  {"expect": {"error": true}}
 //   {"close": true}                    closes the window (cancelling work in progress)
+//   {"hover": [x, y]}                  the pointer rests at that window point from now on (tooltips)
 //   {"attention": {"fixations": ["a.asc"], "image": "shot.png", "aoi": "aoi.json", "stimulus": "shot.png",
 //                  "stimulus-msg": "IMAGE %s", "eye": "dominant", "cutoff": 8}}   the attention tab's
 //                                      analysis (without "image": on the 3-D view as it is now)

@@ -24,6 +24,8 @@ void App::run_action(const Action& a) {
     } else if (a.kind == "set") {  // "progressive", the one setting no panel has
         if (!v["value"].is_boolean()) throw UsageError(a.where + ": \"progressive\" takes true or false");
         progressive_ = v["value"].get<bool>();
+    } else if (a.kind == "hover") {
+        scripted_pointer_ = {v[0].get<float>(), v[1].get<float>()};
     } else if (a.kind == "wait") {
         waiting_for_ = v.get<std::string>();
     } else if (a.kind == "frames") {

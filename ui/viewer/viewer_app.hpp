@@ -64,8 +64,6 @@ struct GlfwBackendGuard {
     ~GlfwBackendGuard() { ImGui_ImplGlfw_Shutdown(); }
 };
 
-/// The part of `p`, placed at (x, y), inside `clip`; (out_x, out_y) where that part goes.
-Pixels crop(const Pixels& p, int x, int y, const Rect& clip, int& out_x, int& out_y);
 
 /// The viewer's window and what it shows. One class over files by concern: app.cpp (the
 /// loop, start and exit), controller.cpp (what requests do: open, TFs, jobs, clusters,
@@ -194,6 +192,7 @@ private:
     std::optional<std::string> waiting_for_;
     std::optional<std::string> pending_screenshot_;
     int frames_left_ = 0;
+    std::optional<std::array<float, 2>> scripted_pointer_;  // a "hover" action's window point
     int failures_ = 0;
     bool open_failed_ = false;  // the command line's FILE did not open in an unattended run
     // What is on screen.

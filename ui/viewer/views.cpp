@@ -10,21 +10,6 @@
 
 namespace vistf::viewer {
 
-Pixels crop(const Pixels& p, int x, int y, const Rect& clip, int& out_x, int& out_y) {
-    const int x0 = std::max(x, clip.x), y0 = std::max(y, clip.y);
-    const int x1 = std::min(x + static_cast<int>(p.width), clip.x + clip.width), y1 = std::min(y + static_cast<int>(p.height), clip.y + clip.height);
-    Pixels out;
-    out_x = x0;
-    out_y = y0;
-    if (x1 <= x0 || y1 <= y0) return out;
-    out.width = static_cast<std::uint32_t>(x1 - x0);
-    out.height = static_cast<std::uint32_t>(y1 - y0);
-    out.rgba.resize(std::size_t{out.width} * out.height * 4);
-    for (std::uint32_t r = 0; r < out.height; ++r)
-        std::copy_n(p.rgba.data() + ((std::size_t(r) + (y0 - y)) * p.width + (x0 - x)) * 4, out.width * 4, out.rgba.data() + std::size_t(r) * out.width * 4);
-    return out;
-}
-
 void App::apply_drag(const std::string& button, double dx, double dy, double view_height) {
     if (button == "left") orbit(state_.camera, dx, dy);
     else if (button == "right") zoom(state_.camera, -dy / 40.0);
@@ -140,42 +125,32 @@ void App::present(const Layout& l) {
         if (av.show && av.result && av.overlay.width > 0 && l.view.width > 0 && l.view.height > 0) {
             if (attention_fitted_.width != static_cast<std::uint32_t>(l.view.width) || attention_fitted_.height != static_cast<std::uint32_t>(l.view.height))
                 attention_fitted_ = fit_into(av.overlay, static_cast<std::uint32_t>(l.view.width), static_cast<std::uint32_t>(l.view.height));
-            presenter_->blit(attention_fitted_, l.view.x, l.view.y, Layer::under);
+            presenter_->blit(attention_fitted_, l.view.x, l.view.y);
         } else {
-            presenter_->blit(view_pixels_, l.view.x, l.view.y, Layer::under);
+            presenter_->blit(view_pixels_, l.view.x, l.view.y);
         }
         if (l.show_slices)
-            for (int i = 0; i < 3; ++i) presenter_->blit(slice_pixels_[i], l.slices[i].x + 1, l.slices[i].y + 1, Layer::under);
-        if (histogram_ && state_.histogram_image.width > 0) {
-            const Rect& r = state_.histogram_image;
-            // Scaled once per size, not every frame.
-            if (histogram_scaled_.width != static_cast<std::uint32_t>(r.width) || histogram_scaled_.height != static_cast<std::uint32_t>(r.height))
-                histogram_scaled_ = resize_nearest(*histogram_, static_cast<std::uint32_t>(r.width), static_cast<std::uint32_t>(r.height));
-            int x = 0, y = 0;
-            const Pixels visible = crop(histogram_scaled_, r.x, r.y, state_.panel_clip, x, y);
-            presenter_->blit(visible, x, y, Layer::over);
-        }
-        if (state_.comparison_image.width > 0 && comparison_) {
-            const Rect& r = state_.comparison_image;
-            int x = 0, y = 0;
-            const Pixels sheet = resize_nearest(comparison_sheet_, static_cast<std::uint32_t>(r.width), static_cast<std::uint32_t>(r.height));
-            const Pixels visible = crop(sheet, r.x, r.y, state_.panel_clip, x, y);
-            presenter_->blit(visible, x, y, Layer::over);
-        }
-        if (state_.som_image.width > 0 && state_.clusters.session) {
-            const Rect& r = state_.som_image;
-            int x = 0, y = 0;
+            for (int i = 0; i < 3; ++i) presenter_->blit(slice_pixels_[i], l.slices[i].x + 1, l.slices[i].y + 1);
+        // The panels' pictures, drawn inside the UI where the panels placed them (ImGui's clip
+        // rectangle crops them), each at the size it is shown at.
+        const Pixels none;
+        const Rect& hr = state_.histogram_image;
+        if (histogram_ && hr.width > 0 &&
+            (histogram_scaled_.width != static_cast<std::uint32_t>(hr.width) || histogram_scaled_.height != static_cast<std::uint32_t>(hr.height)))
+            histogram_scaled_ = resize_nearest(*histogram_, static_cast<std::uint32_t>(hr.width), static_cast<std::uint32_t>(hr.height));  // once per size
+        presenter_->picture(PictureSlot::histogram, histogram_ && hr.width > 0 ? histogram_scaled_ : none, hr);
+        const Rect& cr = state_.comparison_image;
+        presenter_->picture(PictureSlot::comparison,
+                            comparison_ && cr.width > 0 ? resize_nearest(comparison_sheet_, static_cast<std::uint32_t>(cr.width), static_cast<std::uint32_t>(cr.height)) : none, cr);
+        const Rect& sr = state_.som_image;
+        if (sr.width > 0 && state_.clusters.session) {
             // Drawn near the size it is shown at, so that the cluster ids on it stay legible.
-            const int scale = std::max(1, r.width / std::max(1, state_.clusters.session->som.size));
-            const Pixels som = resize_nearest(som_picture(state_.clusters, scale, true), static_cast<std::uint32_t>(r.width), static_cast<std::uint32_t>(r.height));
-            const Pixels visible = crop(som, r.x, r.y, state_.panel_clip, x, y);  // sets x, y: before the blit reads them
-            presenter_->blit(visible, x, y, Layer::over);
+            const int scale = std::max(1, sr.width / std::max(1, state_.clusters.session->som.size));
+            presenter_->picture(PictureSlot::som, resize_nearest(som_picture(state_.clusters, scale, true), static_cast<std::uint32_t>(sr.width), static_cast<std::uint32_t>(sr.height)), sr);
+        } else {
+            presenter_->picture(PictureSlot::som, none, sr);
         }
-        if (state_.tf_canvas.width > 0 && state_.tf_canvas.height > 0) {
-            int x = 0, y = 0;
-            const Pixels visible = crop(tf_canvas(), state_.tf_canvas.x, state_.tf_canvas.y, state_.panel_clip, x, y);
-            presenter_->blit(visible, x, y, Layer::over);
-        }
+        presenter_->picture(PictureSlot::tf_canvas, state_.tf_canvas.width > 0 && state_.tf_canvas.height > 0 ? tf_canvas() : none, state_.tf_canvas);
         const bool shoot = pending_screenshot_ && !waiting_for_;
         Pixels shot;
         presenter_->end_frame(ImGui::GetDrawData(), shoot ? &shot : nullptr);
