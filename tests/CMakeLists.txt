@@ -67,6 +67,7 @@ vistf_test(unit_tests
   unit/test_plot.cpp
   unit/test_parrec_minc.cpp
   unit/test_volume_origin.cpp
+  unit/test_child_process.cpp
 )
 # Their helpers' names would meet other files' in a unity batch.
 set_source_files_properties(unit/test_parrec_minc.cpp unit/test_volume_origin.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

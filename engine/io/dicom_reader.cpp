@@ -25,6 +25,7 @@
 #include "engine/io/gdcm_child.hpp"
 #include "engine/io/payload.hpp"
 #include "engine/io/readers.hpp"
+#include "engine/io/volume_wire.hpp"
 #include "engine/util/errors.hpp"
 #include "engine/util/progress.hpp"
 #include "engine/util/text.hpp"
@@ -212,78 +213,6 @@ static Volume read_dicom_in_process(const std::string& name, const std::vector<s
 
 namespace {
 
-// The child hands the volume back through a memfd: header, warnings, then voxels.
-struct WireHeader {
-    std::uint64_t dims[3];
-    double spacing[3];
-    std::uint32_t type;
-    std::uint32_t warnings;
-    std::uint64_t bytes;
-    std::int64_t frames;  // volumes in the series; no voxels when --frame is beyond them
-    double axes[9];       // patient_axes, when has_axes
-    std::uint32_t has_axes;
-    std::uint32_t has_origin;
-    double origin[3];     // origin, when has_origin
-    char modality[16];    // NUL-terminated
-};
-
-void send_volume(int fd, const Volume& v) {
-    WireHeader h{{v.dims[0], v.dims[1], v.dims[2]}, {v.spacing[0], v.spacing[1], v.spacing[2]},
-                 static_cast<std::uint32_t>(v.type), static_cast<std::uint32_t>(v.warnings.size()), v.data.size(), v.frames, {}, 0, 0, {}, {}};
-    if (v.patient_axes) {
-        h.has_axes = 1;
-        for (int k = 0; k < 9; ++k) h.axes[k] = (*v.patient_axes)[static_cast<std::size_t>(k / 3)][static_cast<std::size_t>(k % 3)];
-    }
-    if (v.origin) {
-        h.has_origin = 1;
-        for (std::size_t k = 0; k < 3; ++k) h.origin[k] = (*v.origin)[k];
-    }
-    std::snprintf(h.modality, sizeof h.modality, "%s", v.modality.c_str());
-    write_all(fd, &h, sizeof h);
-    for (const auto& w : v.warnings) {
-        const std::uint32_t n = static_cast<std::uint32_t>(w.size());
-        write_all(fd, &n, sizeof n);
-        write_all(fd, w.data(), n);
-    }
-    write_all(fd, v.data.data(), v.data.size());
-}
-
-Volume receive_volume(int fd, const std::string& name, std::int64_t frame) {
-    WireHeader h{};
-    if (!read_all(fd, &h, sizeof h)) throw InputError(name + ": reading the DICOM series failed (no result)");
-    std::vector<std::string> unused;
-    check_frame(frame, h.frames, name, unused);  // the child read nothing when it is out of range
-    Volume v;
-    v.frame = frame;
-    v.frames = h.frames;
-    for (int a = 0; a < 3; ++a) {
-        v.dims[a] = h.dims[a];
-        v.spacing[a] = h.spacing[a];
-    }
-    v.type = static_cast<ScalarType>(h.type);
-    v.source = name;
-    v.format = "dicom";
-    h.modality[sizeof h.modality - 1] = '\0';
-    v.modality = h.modality;
-    if (h.has_axes) {
-        PatientAxes axes{};
-        for (int k = 0; k < 9; ++k) axes[static_cast<std::size_t>(k / 3)][static_cast<std::size_t>(k % 3)] = h.axes[k];
-        v.patient_axes = axes;
-        if (h.has_origin) v.origin = std::array<double, 3>{h.origin[0], h.origin[1], h.origin[2]};
-    }
-    for (std::uint32_t i = 0; i < h.warnings; ++i) {
-        std::uint32_t n = 0;
-        std::string w;
-        if (!read_all(fd, &n, sizeof n)) break;
-        w.resize(n);
-        if (!read_all(fd, w.data(), n)) break;
-        v.warnings.push_back(std::move(w));
-    }
-    v.data.resize(h.bytes);
-    if (!read_all(fd, v.data.data(), h.bytes)) throw InputError(name + ": reading the DICOM series failed (short result)");
-    return v;
-}
-
 // The files of a folder (not those whose names start with a dot), sorted, or the one file.
 std::vector<std::string> files_of(const std::filesystem::path& folder_or_file) {
     std::vector<std::string> files;
@@ -304,8 +233,17 @@ Volume read_dicom_files(const std::string& name, const std::vector<std::string>&
                         const std::function<void(std::string_view)>& decoder_log) {
     if (files.empty()) throw InputError(name + ": no files to read as DICOM");
     Volume v;
+    // The body reports to the child's own Progress (run_in_child hands its reports on to
+    // `progress` here); a --frame beyond the series is an InvalidParameter from the child.
     run_in_gdcm_child(
-        name, decode_budget(files), progress, decoder_log, [&](int fd) { send_volume(fd, read_dicom_in_process(name, files, progress, frame)); },
+        name, decode_budget(files), progress, decoder_log,
+        [&](int fd, const Progress& child_progress) {
+            Volume r = read_dicom_in_process(name, files, child_progress, frame);
+            std::vector<std::string> unused;
+            check_frame(frame, r.frames, name, unused);
+            r.frame = frame;
+            send_volume(fd, r);
+        },
         [&](int fd) { v = receive_volume(fd, name, frame); });
     return v;
 }

@@ -1,11 +1,8 @@
 #include "engine/io/gdcm_child.hpp"
 
-#include <algorithm>
 #include <filesystem>
 
 #include <gdcmTrace.h>
-
-#include "engine/io/payload.hpp"
 
 namespace vistf::io {
 
@@ -18,12 +15,11 @@ std::uint64_t decode_budget(const std::vector<std::string>& files) {
         const auto size = std::filesystem::file_size(f, ec);
         if (!ec) input += size;
     }
-    const std::uint64_t cap = 2 * static_cast<std::uint64_t>(max_volume_bytes());
-    return std::min<std::uint64_t>(cap, 64 * input + (256ull << 20));
+    return child_memory_budget(input);
 }
 
 void run_in_gdcm_child(const std::string& name, std::uint64_t budget, const Progress& progress,
-                       const std::function<void(std::string_view)>& decoder_log, const std::function<void(int out_fd)>& body,
+                       const std::function<void(std::string_view)>& decoder_log, const ChildBody& body,
                        const std::function<void(int in_fd)>& receive) {
     const ChildTask task{.name = name,
                          .budget = budget,

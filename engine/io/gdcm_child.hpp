@@ -15,14 +15,16 @@
 
 namespace vistf::io {
 
-/// The memory decoding `files` may take: room for the slices and the assembled volume of
-/// even a strongly compressed series, never more than twice the volume limit.
+/// The memory decoding `files` may take: child_memory_budget of their total size (room for
+/// the slices and the assembled volume of a strongly compressed series, never more than
+/// twice the volume limit).
 std::uint64_t decode_budget(const std::vector<std::string>& files);
 
 /// run_in_child with GDCM's warnings off in the child, its messages naming "the DICOM
-/// decoder (GDCM)" and `name`; `decoder_log` receives what GDCM printed, when set.
+/// decoder (GDCM)" and `name`; `decoder_log` receives what GDCM printed, when set. `body`
+/// reports to the Progress it is given (the child's), never to `progress`.
 void run_in_gdcm_child(const std::string& name, std::uint64_t budget, const Progress& progress,
-                       const std::function<void(std::string_view)>& decoder_log, const std::function<void(int out_fd)>& body,
+                       const std::function<void(std::string_view)>& decoder_log, const ChildBody& body,
                        const std::function<void(int in_fd)>& receive);
 
 }  // namespace vistf::io

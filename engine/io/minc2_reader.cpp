@@ -23,6 +23,7 @@
 #include "engine/io/minc.hpp"
 #include "engine/io/payload.hpp"
 #include "engine/io/readers.hpp"
+#include "engine/io/volume_wire.hpp"
 #include "engine/util/errors.hpp"
 #include "engine/util/text.hpp"
 
@@ -250,58 +251,13 @@ Volume read_hdf5(ByteView file, const std::string& name, std::int64_t frame) {
     return minc_volume(std::move(m), frame, "minc2", name);
 }
 
-// The volume over the memfd, in native byte order (the same machine reads it).
-void send_volume(int fd, const Volume& v) {
-    for (std::size_t d : v.dims) write_u64(fd, d);
-    write_all(fd, v.spacing.data(), sizeof v.spacing);
-    write_u64(fd, static_cast<std::uint64_t>(v.type));
-    write_u64(fd, v.patient_axes ? 1 : 0);
-    if (v.patient_axes) write_all(fd, v.patient_axes->data(), sizeof *v.patient_axes);
-    write_u64(fd, v.origin ? 1 : 0);
-    if (v.origin) write_all(fd, v.origin->data(), sizeof *v.origin);
-    write_u64(fd, static_cast<std::uint64_t>(v.frame));
-    write_u64(fd, static_cast<std::uint64_t>(v.frames));
-    write_u64(fd, v.warnings.size());
-    for (const std::string& w : v.warnings) write_string(fd, w);
-    write_string(fd, v.format);
-    write_u64(fd, v.data.size());
-    write_all(fd, v.data.data(), v.data.size());
-}
-
-Volume receive_volume(int fd, const std::string& name) {
-    const auto get = [&](void* p, std::size_t n) {
-        if (!read_all(fd, p, n)) throw InputError(name + ": the MINC 2 reader's result is cut short");
-    };
-    Volume v;
-    for (std::size_t& d : v.dims) d = read_u64(fd, name);
-    get(v.spacing.data(), sizeof v.spacing);
-    v.type = static_cast<ScalarType>(read_u64(fd, name));
-    if (read_u64(fd, name)) {
-        v.patient_axes.emplace();
-        get(v.patient_axes->data(), sizeof *v.patient_axes);
-    }
-    if (read_u64(fd, name)) {
-        v.origin.emplace();
-        get(v.origin->data(), sizeof *v.origin);
-    }
-    v.frame = static_cast<std::int64_t>(read_u64(fd, name));
-    v.frames = static_cast<std::int64_t>(read_u64(fd, name));
-    for (std::uint64_t n = read_u64(fd, name); n-- > 0;) v.warnings.push_back(read_string(fd, name));
-    v.format = read_string(fd, name);
-    if (read_u64(fd, name) != v.byte_count()) throw InputError(name + ": the MINC 2 reader's result has the wrong size");
-    v.data.resize(v.byte_count());
-    get(v.data.data(), v.data.size());
-    v.source = name;
-    return v;
-}
-
 }  // namespace
 
 Volume read_minc2(ByteView file, const std::string& name, std::int64_t frame) {
     if (file.size() < 8 || as_text(file.subspan(0, 8)) != std::string_view("\x89HDF\r\n\x1a\n", 8))
         throw InputError(name + ": not a MINC 2 file (no HDF5 signature)");
     const ChildTask task{.name = name,
-                         .budget = 2 * static_cast<std::uint64_t>(max_volume_bytes()) + 64 * file.size() + (256ull << 20),
+                         .budget = child_memory_budget(file.size()),
                          .library = "the HDF5 library",
                          .after_crash = " on this MINC 2 file; it is malformed",
                          .failed = "the HDF5 library failed on this MINC 2 file; it is malformed",
@@ -311,8 +267,8 @@ Volume read_minc2(ByteView file, const std::string& name, std::int64_t frame) {
                          .setup = {}};
     // HDF5's own error stacks on stderr are dropped: vistf's message names the file.
     Volume v;
-    run_in_child(task, Progress::none(), {}, [&](int fd) { send_volume(fd, read_hdf5(file, name, frame)); },
-                 [&](int fd) { v = receive_volume(fd, name); });
+    run_in_child(task, Progress::none(), {}, [&](int fd, const Progress&) { send_volume(fd, read_hdf5(file, name, frame)); },
+                 [&](int fd) { v = receive_volume(fd, name, frame); });
     return v;
 }
 

@@ -22,6 +22,7 @@ set(VISTF_IO_SOURCES
   engine/io/minc1_reader.cpp
   engine/io/minc2_reader.cpp
   engine/io/child_process.cpp
+  engine/io/volume_wire.cpp
   engine/io/gdcm_child.cpp
   engine/io/dicom_reader.cpp
   engine/io/dicom_elements.cpp
