@@ -40,7 +40,7 @@ done
 echo "[$actions, {\"wait\": \"auto-tf\"}, {\"expect\": {\"status\": \"auto TF done\"}}]" > "$out/race.json"
 
 if xvfb-run -a -s "-screen 0 1600x1000x24" "$dir"/vistf-viewer --size 1000x700 --script "$out/race.json"; then
-  echo "tsan: no data race while clusters and k changed under auto TF"
+  echo "tsan: no data race while clusters and the overview changed under auto TF"
 else
   code=$?
   echo "tsan: the viewer failed (exit $code; 66 is a data race, reported above)" >&2

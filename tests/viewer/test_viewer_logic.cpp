@@ -166,6 +166,10 @@ TEST(ViewerScript, EachActionBecomesThePanelsRequests) {
     EXPECT_TRUE(k->rules_changed);
     EXPECT_DOUBLE_EQ(state.rules.k, 2.5);
     EXPECT_TRUE(state.rules.active);
+    state.rules.active = false;
+    const auto surroundings = requests_for(parse_script(R"([{"set": {"name": "rules-context", "value": 0.5}}])", "c.json")[0], state, {});
+    EXPECT_TRUE(surroundings->rules_changed);
+    EXPECT_TRUE(state.rules.active) << "the surroundings slider switches the enhancement on; so does the script";
     EXPECT_TRUE(request(4)->slices_changed);
     EXPECT_DOUBLE_EQ(state.window, 40);
     const auto weight = request(5);
@@ -186,6 +190,16 @@ TEST(ViewerScript, EachActionBecomesThePanelsRequests) {
     for (std::size_t i : {11u, 12u, 13u}) EXPECT_FALSE(request(i)) << actions[i].kind << " is the script runner's";
     EXPECT_THROW(request(14), UsageError) << "no clustering session is open";
     EXPECT_THROW(request(15), UsageError) << "no comparison has finished";
+    // A rename while a weight edit runs would be written over by the edit's copy of the session.
+    ViewerState with_session;
+    with_session.clusters.session = ClusterSession{};
+    with_session.clusters.session->structures.push_back({});
+    with_session.clusters.session->structures.back().name = "bone";
+    const auto rename = parse_script(R"([{"cluster-rename": {"from": "bone", "to": "skull"}}])", "r.json");
+    EXPECT_THROW(requests_for(rename[0], with_session, {true, false, true}), UsageError);
+    EXPECT_EQ(with_session.clusters.session->structures[0].name, "bone") << "refused before any edit";
+    EXPECT_TRUE(requests_for(rename[0], with_session, {true, false, false})->structures_edited);
+    EXPECT_EQ(with_session.clusters.session->structures[0].name, "skull");
 }
 
 TEST(ViewerCamera, DraggingRightTurnsTheAzimuthAndElevationStopsShortOfThePoles) {

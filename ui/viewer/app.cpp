@@ -100,10 +100,11 @@ void App::frame() {
         const auto now = jobs_.all();
         for (std::size_t i = 0; i < now.size(); ++i) {
             if (now[i] && !now[i]->finished()) running.push_back(now[i]->what());
-            if (now[i] == logged_jobs_[i].first) continue;  // identity only: a pointer logged earlier is never dereferenced
+            const std::uint64_t id = now[i] ? now[i]->id() : 0;
+            if (id == logged_jobs_[i].first) continue;
             if (logged_jobs_[i].first) ended.push_back(logged_jobs_[i].second);
             if (now[i]) started.push_back(now[i]->what());
-            logged_jobs_[i] = {now[i], now[i] ? now[i]->what() : ""};
+            logged_jobs_[i] = {id, now[i] ? now[i]->what() : ""};
         }
         frame_log_.push_back({{"t_s", std::chrono::duration<double>(start - started_).count()}, {"ms", frame_ms_}, {"kind", drawn},
                               {"divisor", divisor_used}, {"render_ms", drawn == std::string("ui") ? 0.0 : render_ms_last_},

@@ -44,10 +44,10 @@ void App::open(const std::string& path) {
             state_.tf_path = path;
             return;
         }
-        stop_jobs();  // they read the volume open now
         io::ReadOptions read;
         if (io::dicomdir_at(path)) read.series = state_.open_series;  // the file tab's series field (--series)
-        scene_->open(path, read);
+        scene_->open(path, read);  // throws, keeping the volume open before, and its jobs, on a bad file
+        stop_jobs();  // their results belong to the volume open before
         begin_rules(state_.rules, scene_->volume().dims);
         if (state_.clusters.session && state_.clusters.session->input != path) {  // made on another volume
             state_.clusters = ClusterView{};
@@ -187,6 +187,7 @@ void App::save_structures() {
     ClusterView& cv = state_.clusters;
     showing_errors([&] {
         if (!cv.session) throw UsageError("open a clustering session first");
+        if (jobs_.cluster_edit) throw UsageError("a weight edit is running: its copy of the session would write over this; edit after it");
         save_session(cv.path, *cv.session);
         set_status("wrote " + cv.path, false);
     });
@@ -278,6 +279,7 @@ void App::handle(const Requests& r) {
     if (r.learn_rules) start_rules(std::nullopt);
     if (r.load_rules) start_rules(*r.load_rules);
     if (r.cancel_rules && jobs_.rules) jobs_.rules->cancel();
+    if (r.cancel_attention && jobs_.attention) jobs_.attention->cancel();
     if (r.rules_changed) apply_rules_view();
     if (r.rules_painted) slices_dirty_ = true;
     if (r.save_rules) {

@@ -5,6 +5,7 @@
 // and keeps its result with the owner it was started for. The window thread takes a result
 // only while that owner is still what is open (take_result_for), so a stale one is dropped,
 // never shown or saved over another's file.
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -54,12 +55,21 @@ private:
 class AnyJob {
 public:
     virtual ~AnyJob() = default;
+    /// Unique over the run: which job this is, for logs (an address may be reused).
+    std::uint64_t id() const { return id_; }
     virtual const std::string& what() const = 0;  ///< "auto TF", "rules", ...: for messages
     virtual void cancel() = 0;
     virtual void stop() = 0;  ///< cancels and waits; error() then tells how it ended
     virtual bool finished() const = 0;
     virtual std::pair<std::string, double> progress() const = 0;
     virtual std::string error() const = 0;  ///< once finished: "", "cancelled", or what it threw
+
+private:
+    static std::uint64_t next_id() {
+        static std::atomic<std::uint64_t> n{0};
+        return ++n;
+    }
+    const std::uint64_t id_ = next_id();
 };
 
 struct NoRequest {};

@@ -18,10 +18,14 @@
 namespace vistf::viewer {
 
 // A slider over the range that setting_ranges.hpp gives `setting`: a script's "set" accepts
-// the same values.
+// the same values. AlwaysClamp: a value typed after ctrl+click stays in the range too.
 inline bool slider(const char* label, float* value, std::string_view setting, const char* format, ImGuiSliderFlags flags = 0) {
     const SettingRange& r = setting_range(setting);
-    return ImGui::SliderFloat(label, value, static_cast<float>(r.min), static_cast<float>(r.max), format, flags);
+    return ImGui::SliderFloat(label, value, static_cast<float>(r.min), static_cast<float>(r.max), format, flags | ImGuiSliderFlags_AlwaysClamp);
+}
+inline bool slider(const char* label, int* value, std::string_view setting) {
+    const SettingRange& r = setting_range(setting);
+    return ImGui::SliderInt(label, value, static_cast<int>(r.min), static_cast<int>(r.max), "%d", ImGuiSliderFlags_AlwaysClamp);
 }
 
 inline float text_width(std::string_view s) { return ImGui::CalcTextSize(s.data(), s.data() + s.size()).x; }
@@ -177,6 +181,6 @@ void slices_section(ViewerState& state, Requests& req, const PanelFacts& facts);
 void auto_tf_section(ViewerState& state, Requests& req, const PanelFacts& facts);
 void clusters_section(ViewerState& state, Requests& req, const PanelFacts& facts);
 void rules_section(ViewerState& state, Requests& req, const PanelFacts& facts);
-void attention_section(ViewerState& state, Requests& req);
+void attention_section(ViewerState& state, Requests& req, const PanelFacts& facts);
 
 }  // namespace vistf::viewer

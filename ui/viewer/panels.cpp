@@ -166,7 +166,7 @@ void draw_panels(ViewerState& state, Requests& req, const PanelFacts& facts, int
     else if (open == "auto-tf") auto_tf_section(state, req, facts);
     else if (open == "clusters") clusters_section(state, req, facts);
     else if (open == "rules") rules_section(state, req, facts);
-    else if (open == "attention") attention_section(state, req);
+    else if (open == "attention") attention_section(state, req, facts);
     ImGui::PopItemWidth();
     const ImVec2 pos = ImGui::GetWindowPos(), size = ImGui::GetWindowSize();
     state.panel_clip = {static_cast<int>(pos.x), static_cast<int>(pos.y), static_cast<int>(size.x), static_cast<int>(size.y)};

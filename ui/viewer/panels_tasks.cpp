@@ -115,7 +115,11 @@ void clusters_section(ViewerState& state, Requests& req, const PanelFacts& facts
     input_text(state, "name", cv.structure_name);
     ImGui::SameLine();
     if (ImGui::Button("save shown") && !cv.structure_name.empty()) req.save_structure = cv.structure_name;
+    // A running weight edit works on a copy of the session and writes it back when it ends:
+    // renames and colours made meanwhile would be lost, so they wait for it.
+    ImGui::BeginDisabled(facts.cluster_edit.running);
     if (!s.structures.empty()) structures_list(state, req);
+    ImGui::EndDisabled();
     for (int i = 0; i < s.centres.k && i < static_cast<int>(cv.shown.size()); ++i) {
         ImGui::PushID(i);
         bool on = cv.shown[static_cast<std::size_t>(i)] != 0;
@@ -206,7 +210,7 @@ void rules_section(ViewerState& state, Requests& req, const PanelFacts& facts) {
 
 // Fixation recordings on a stimulus: the image that was shown (a screenshot of a rendering)
 // or the 3-D view as it is; the fixation map over it, the AOIs, ap per AOI and Q.
-void attention_section(ViewerState& state, Requests& req) {
+void attention_section(ViewerState& state, Requests& req, const PanelFacts& facts) {
     AttentionView& av = state.attention;
     wrapped_text("Where people looked: eye-tracking fixations (EyeLink ASC or CSV) on a stimulus, the fixation map, "
                  "the attention percentage per area of interest (eq. 6.1) and Q (eq. 6.2).");
@@ -238,9 +242,13 @@ void attention_section(ViewerState& state, Requests& req) {
     float cutoff = static_cast<float>(av.cutoff);
     if (slider("cut-off (cycles)", &cutoff, "cutoff", "%.1f", ImGuiSliderFlags_Logarithmic)) av.cutoff = cutoff;
     ImGui::Checkbox("weight by duration", &av.duration_weighting);
-    if (ImGui::Button("Analyse")) req.run_attention = true;
+    if (facts.attention.running) {
+        if (job_progress(facts.attention, true)) req.cancel_attention = true;
+    } else if (ImGui::Button("Analyse")) {
+        req.run_attention = true;
+    }
     if (!av.result) return;
-    if (ImGui::Checkbox("show over the 3-D view", &av.show)) req.attention_shown = true;
+    ImGui::Checkbox("show over the 3-D view", &av.show);
     // The overlay's colour scale: the normalised fixation map, 0 (blue) to 1 (red).
     const ImVec2 at = ImGui::GetCursorScreenPos();
     const float w = 190, h = 12;

@@ -193,8 +193,7 @@ void auto_tf_section(ViewerState& state, Requests& req, const PanelFacts& facts)
     ImGui::Combo("target", &s.target, kAutoTfTargets, IM_ARRAYSIZE(kAutoTfTargets));
     // The thesis's interface (section 3.4): two sliders in the user's terms.
     float threshold = static_cast<float>(s.threshold);
-    if (ImGui::SliderFloat("scale of visible structures", &threshold, static_cast<float>(setting_range("threshold").min),
-                           static_cast<float>(setting_range("threshold").max), "%.1e", ImGuiSliderFlags_Logarithmic))
+    if (slider("scale of visible structures", &threshold, "threshold", "%.1e", ImGuiSliderFlags_Logarithmic))
         s.threshold = threshold;
     ImGui::Checkbox("tissue type", &s.use_prior);
     if (s.use_prior) {
@@ -202,7 +201,7 @@ void auto_tf_section(ViewerState& state, Requests& req, const PanelFacts& facts)
         if (slider("intensity", &pi, "prior-intensity", "%.0f")) s.prior_intensity = pi;
         if (slider("width", &ps, "prior-sigma", "%.0f")) s.prior_sigma = ps;
     }
-    ImGui::SliderInt("iterations", &s.iterations, static_cast<int>(setting_range("iterations").min), static_cast<int>(setting_range("iterations").max));
+    slider("iterations", &s.iterations, "iterations");
     ImGui::Checkbox("raise the opacity level as far as D_JS allows", &s.raise_opacity);
     const bool running = facts.auto_tf.running;
     if (!running) {

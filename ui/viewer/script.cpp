@@ -91,7 +91,7 @@ void check(const Action& a) {
     } else if (a.kind == "run") {
         need(v == "auto-tf" || v == "compare", w, "\"run\" takes \"auto-tf\" or \"compare\" (the six variants)");
     } else if (a.kind == "cancel") {
-        need(v == "auto-tf" || v == "export", w, "\"cancel\" takes \"auto-tf\" or \"export\"");
+        need(v == "auto-tf" || v == "export" || v == "attention", w, "\"cancel\" takes \"auto-tf\", \"export\" or \"attention\"");
     } else if (a.kind == "export-tf") {
         std::string formats;
         for (const auto f : kTfExportFormats) formats += std::string(formats.empty() ? "" : ", ") + name_of(f);

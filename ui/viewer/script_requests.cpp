@@ -66,11 +66,11 @@ void setting(const nlohmann::json& v, ViewerState& state, Requests& r, const std
     else if (name == "iterations") s.iterations = static_cast<int>(num());
     else if (name == "raise-opacity") s.raise_opacity = flag();
     else if (name == "show-clusters") state.clusters.active = flag(), r.clusters_changed = true;
-    else if (name == "show-attention") state.attention.show = flag(), r.attention_shown = true;
+    else if (name == "show-attention") state.attention.show = flag();
     else if (name == "som-u-matrix") state.clusters.over_u_matrix = flag();
     else if (name == "rules-axis") set_axis(rv, std::clamp(static_cast<int>(num()), 0, 2)), r.slices_changed = true;
     else if (name == "rules-k") rv.k = num(), rv.active = true, r.rules_changed = true;
-    else if (name == "rules-context") rv.context = num(), r.rules_changed = true;
+    else if (name == "rules-context") rv.context = num(), rv.active = true, r.rules_changed = true;  // as the panel's slider
     else if (name == "rules-brush") rv.brush = num();
     else if (name == "rules-seed") rv.seed = static_cast<int>(num());
     else if (name == "show-rules") rv.active = flag(), r.rules_changed = true;
@@ -134,6 +134,8 @@ std::optional<Requests> requests_for(const Action& a, ViewerState& state, const 
         r.clusters_changed = true;
     } else if (a.kind == "cluster-rename" || a.kind == "cluster-recolour") {
         ClusterView& cv = session_of(state, a);
+        // As the panel's controls wait: the edit's copy of the session would write over it.
+        if (context.cluster_edit_running) throw UsageError(a.where + ": \"" + a.kind + "\" while a weight edit runs; {\"wait\": \"clusters\"} first");
         if (a.kind == "cluster-rename") rename_structure(cv, v["from"].get<std::string>(), v["to"].get<std::string>());
         else restyle_structure(cv, v["name"].get<std::string>(), v["rgb"].get<std::array<float, 3>>(), v["opacity"].get<float>());
         r.structures_edited = r.clusters_changed = true;
@@ -164,7 +166,7 @@ std::optional<Requests> requests_for(const Action& a, ViewerState& state, const 
         e.path_edited = true;
         r.export_tf = Requests::ExportTf{format_of(e), e.path};
     } else if (a.kind == "cancel") {
-        (v == "export" ? r.cancel_export : r.cancel_auto_tf) = true;
+        (v == "export" ? r.cancel_export : v == "attention" ? r.cancel_attention : r.cancel_auto_tf) = true;
     } else {
         return std::nullopt;
     }

@@ -15,6 +15,7 @@ namespace vistf::viewer {
 struct ScriptContext {
     bool has_volume = false;      ///< a volume is open
     bool has_comparison = false;  ///< a six-variant comparison has finished
+    bool cluster_edit_running = false;  ///< a weight edit works on a copy of the session
 };
 
 /// The Requests `a` makes after editing `state` as the panel's widgets would; nullopt for the

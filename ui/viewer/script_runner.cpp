@@ -11,7 +11,7 @@ namespace vistf::viewer {
 void App::run_action(const Action& a) {
     const auto& v = a.arg;
     // Whatever a panel could do arrives as the panel's Requests, carried out by handle().
-    if (const auto r = requests_for(a, state_, {scene_->has_volume(), comparison_.has_value()})) {
+    if (const auto r = requests_for(a, state_, {scene_->has_volume(), comparison_.has_value(), jobs_.cluster_edit != nullptr})) {
         handle(*r);
         if (a.kind == "attention") waiting_for_ = "attention";  // the next action sees its result
         if (a.kind == "export-tf" && v.value("wait", true)) waiting_for_ = "export";

@@ -141,8 +141,9 @@ private:
     void drop_export(const std::string& why);
     /// What is open now, as the owner jobs are started for and their results checked against.
     JobOwner current_owner() const { return {scene_->volume_generation(), scene_->tf_generation(), session_generation_}; }
-    /// Stops all work (before another volume replaces what it reads): an export stopped here
-    /// is dropped, its files never written.
+    /// Stops all work once another volume is open (jobs hold snapshots, so nothing they read
+    /// goes away; their results would belong to what is no longer open): an export stopped
+    /// here is dropped, its files never written.
     void stop_jobs() {
         if (jobs_.tf_export) drop_export("another volume was opened while it ran");
         jobs_.stop_all();
@@ -211,7 +212,7 @@ private:
     bool scripted_ = false;
     Clock::time_point started_ = Clock::now();
     nlohmann::json frame_log_ = nlohmann::json::array();
-    std::array<std::pair<const AnyJob*, std::string>, 5> logged_jobs_{};  // jobs_.all() as the last frame log entry saw it
+    std::array<std::pair<std::uint64_t, std::string>, 5> logged_jobs_{};  // jobs_.all()'s ids and names as the last frame log entry saw them
     std::set<std::string> clipped_seen_;  // what the panel could not show whole, over the run
 };
 

@@ -102,8 +102,7 @@ struct Requests {
     bool rules_changed = false;   ///< k, context, or the enhancement switched on or off
     bool rules_painted = false;   ///< the painting changed: draw the slices again
     std::optional<std::string> save_rules, load_rules;  ///< a rule template (RULES.json)
-    bool run_attention = false;   ///< the attention tab's analysis
-    bool attention_shown = false; ///< its overlay was switched on or off
+    bool run_attention = false, cancel_attention = false;  ///< the attention tab's analysis
     bool view_changed = false;    ///< camera or lighting: render the 3-D view again
     bool slices_changed = false;  ///< slice index or window/level
     bool reset_window = false;
