@@ -383,7 +383,10 @@ NcutEigen leading_eigenvectors(const WeightOperator& w, const Eigen::VectorXd& d
         // vectors and the solver's (filtered Lanczos alone ends with one already).
         if (method == EigenMethod::shift_invert || n_known > 0) {
             Eigen::MatrixXd basis(n, rq.k);
-            basis << known, out.vectors;
+            // Without known vectors `known` is 0 x 0, which Eigen's comma initializer refuses
+            // (an assertion: debug and sanitizer builds abort) beside n-row blocks.
+            if (n_known > 0) basis << known, out.vectors;
+            else basis = out.vectors;
             Eigen::HouseholderQR<Eigen::MatrixXd> qr(basis);
             const Eigen::MatrixXd q = qr.householderQ() * Eigen::MatrixXd::Identity(n, rq.k);
             rayleigh_ritz(m, q, out);
