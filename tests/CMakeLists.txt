@@ -172,8 +172,10 @@ add_test(NAME layering
 set(VISTF_VTK_PYTHON /usr/bin/python3 CACHE FILEPATH "a Python with vtk (python3-vtk9) and numpy, for the VTK interop test")
 find_program(XVFB_RUN xvfb-run)
 if(XVFB_RUN)
+  # Its display is searched from 5000: the viewer's tests take 100..4099 (viewer_runner.hpp),
+  # and two xvfb-run -a searching from the same number can pick the same display.
   add_test(NAME interop_vtk_agreement
-           COMMAND ${XVFB_RUN} -a ${VISTF_VTK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/interop/vtk_agreement.py
+           COMMAND ${XVFB_RUN} -a -n 5000 ${VISTF_VTK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/interop/vtk_agreement.py
                    --vistf $<TARGET_FILE:vistf>
                    --volume ${CMAKE_SOURCE_DIR}/../shared/data/ct/totalseg/example_ct_sm.nii.gz
                    --workdir ${CMAKE_CURRENT_BINARY_DIR}/interop_vtk --json ${CMAKE_CURRENT_BINARY_DIR}/interop_vtk/figures.json --png)
