@@ -1,4 +1,5 @@
 // The viewer's logic without a window: script checking, camera gestures and the TF editor.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <thread>
@@ -170,6 +171,20 @@ TEST(ViewerScript, EachActionBecomesThePanelsRequests) {
     const auto surroundings = requests_for(parse_script(R"([{"set": {"name": "rules-context", "value": 0.5}}])", "c.json")[0], state, {});
     EXPECT_TRUE(surroundings->rules_changed);
     EXPECT_TRUE(state.rules.active) << "the surroundings slider switches the enhancement on; so does the script";
+    // Every ranged setting asks, from a script, what the table says its slider asks.
+    for (const SettingRange& range : kSettingRanges) {
+        const auto& names = setting_names();
+        if (std::find(names.begin(), names.end(), std::string(range.name)) == names.end()) continue;  // a field of another action
+        const auto set = parse_script("[{\"set\": {\"name\": \"" + std::string(range.name) + "\", \"value\": " + nlohmann::json(range.min).dump() + "}}]", "t.json");
+        ViewerState scratch;
+        const auto asked = requests_for(set[0], scratch, {});
+        ASSERT_TRUE(asked) << range.name;
+        Requests expected;
+        expected.changed(range.effect);
+        EXPECT_EQ(asked->view_changed, expected.view_changed) << range.name;
+        EXPECT_EQ(asked->rules_changed, expected.rules_changed) << range.name;
+        EXPECT_EQ(asked->clusters_changed, expected.clusters_changed) << range.name;
+    }
     EXPECT_TRUE(request(4)->slices_changed);
     EXPECT_DOUBLE_EQ(state.window, 40);
     const auto weight = request(5);

@@ -17,15 +17,20 @@
 
 namespace vistf::viewer {
 
-// A slider over the range that setting_ranges.hpp gives `setting`: a script's "set" accepts
-// the same values. AlwaysClamp: a value typed after ctrl+click stays in the range too.
-inline bool slider(const char* label, float* value, std::string_view setting, const char* format, ImGuiSliderFlags flags = 0) {
+// A slider over the range that setting_ranges.hpp gives `setting`, asking what the table says
+// a change asks: a script's "set" accepts the same values and asks the same. AlwaysClamp: a
+// value typed after ctrl+click stays in the range too.
+inline bool slider(Requests& req, const char* label, float* value, std::string_view setting, const char* format, ImGuiSliderFlags flags = 0) {
     const SettingRange& r = setting_range(setting);
-    return ImGui::SliderFloat(label, value, static_cast<float>(r.min), static_cast<float>(r.max), format, flags | ImGuiSliderFlags_AlwaysClamp);
+    const bool moved = ImGui::SliderFloat(label, value, static_cast<float>(r.min), static_cast<float>(r.max), format, flags | ImGuiSliderFlags_AlwaysClamp);
+    if (moved) req.changed(r.effect);
+    return moved;
 }
-inline bool slider(const char* label, int* value, std::string_view setting) {
+inline bool slider(Requests& req, const char* label, int* value, std::string_view setting) {
     const SettingRange& r = setting_range(setting);
-    return ImGui::SliderInt(label, value, static_cast<int>(r.min), static_cast<int>(r.max), "%d", ImGuiSliderFlags_AlwaysClamp);
+    const bool moved = ImGui::SliderInt(label, value, static_cast<int>(r.min), static_cast<int>(r.max), "%d", ImGuiSliderFlags_AlwaysClamp);
+    if (moved) req.changed(r.effect);
+    return moved;
 }
 
 inline float text_width(std::string_view s) { return ImGui::CalcTextSize(s.data(), s.data() + s.size()).x; }

@@ -79,31 +79,21 @@ void view_section(ViewerState& state, Requests& req) {
         state.camera.azimuth_deg = az;
         req.view_changed = true;
     }
-    if (slider("elevation", &el, "elevation", "%.0f deg")) {
+    if (slider(req, "elevation", &el, "elevation", "%.0f deg")) {
         state.camera.axis_view.reset();
         state.camera.elevation_deg = el;
-        req.view_changed = true;
     }
     float zoom = static_cast<float>(state.camera.zoom);
-    if (slider("zoom", &zoom, "zoom", "%.2fx", ImGuiSliderFlags_Logarithmic)) {
-        state.camera.zoom = zoom;
-        req.view_changed = true;
-    }
+    if (slider(req, "zoom", &zoom, "zoom", "%.2fx", ImGuiSliderFlags_Logarithmic)) state.camera.zoom = zoom;
     req.view_changed |= ImGui::Checkbox("orthographic", &state.camera.orthographic);
     ImGui::SameLine();
     req.view_changed |= ImGui::Checkbox("shading", &state.shading);
     float step = static_cast<float>(state.step);
-    if (slider("step (voxels)", &step, "step", "%.2f")) {
-        state.step = step;
-        req.view_changed = true;
-    }
+    if (slider(req, "step (voxels)", &step, "step", "%.2f")) state.step = step;
     req.view_changed |= ImGui::Checkbox("auto exposure", &state.auto_exposure);
     if (!state.auto_exposure) {
         float g = static_cast<float>(state.exposure);
-        if (slider("gain", &g, "exposure", "%.2f", ImGuiSliderFlags_Logarithmic)) {
-            state.exposure = g;
-            req.view_changed = true;
-        }
+        if (slider(req, "gain", &g, "exposure", "%.2f", ImGuiSliderFlags_Logarithmic)) state.exposure = g;
     }
     wrapped_hint("drag: left orbit, right zoom, middle/shift pan; wheel zoom");
 }

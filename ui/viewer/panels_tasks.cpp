@@ -88,11 +88,8 @@ void clusters_section(ViewerState& state, Requests& req, const PanelFacts& facts
         req.clusters_changed = true;
     }
     float alpha = static_cast<float>(cv.alpha), beta = static_cast<float>(cv.beta);
-    const bool a = slider("alpha", &alpha, "overview-alpha", "%.3f"), b = slider("beta", &beta, "overview-beta", "%.4f");
-    if (a || b) {
-        set_overview(cv, alpha, beta);
-        req.clusters_changed = true;
-    }
+    const bool a = slider(req, "alpha", &alpha, "overview-alpha", "%.3f"), b = slider(req, "beta", &beta, "overview-beta", "%.4f");
+    if (a || b) set_overview(cv, alpha, beta);
     if (ImGui::Button("show all")) {
         std::fill(cv.shown.begin(), cv.shown.end(), 1);
         req.clusters_changed = true;
@@ -106,7 +103,7 @@ void clusters_section(ViewerState& state, Requests& req, const PanelFacts& facts
     // the session file is written back, as `vistf structures` does.
     ImGui::InputInt("cluster", &cv.weight_cluster);
     cv.weight_cluster = std::clamp(cv.weight_cluster, 1, std::max(s.centres.k, 1));
-    slider("weight", &cv.weight, "cluster-weight", "%.2f", ImGuiSliderFlags_Logarithmic);
+    slider(req, "weight", &cv.weight, "cluster-weight", "%.2f", ImGuiSliderFlags_Logarithmic);
     if (facts.cluster_edit.running) {
         job_progress(facts.cluster_edit, false);
     } else if (ImGui::Button("apply weight against the shown")) {
@@ -157,7 +154,7 @@ void rules_section(ViewerState& state, Requests& req, const PanelFacts& facts) {
     const auto& dims = facts.scene->volume().dims;
     if (ImGui::SliderInt("slice", &state.slice[rv.axis], 0, static_cast<int>(dims[static_cast<std::size_t>(rv.axis)]) - 1)) req.slices_changed = true;
     float brush = static_cast<float>(rv.brush);
-    if (slider("brush (voxels)", &brush, "rules-brush", "%.1f")) rv.brush = brush;
+    if (slider(req, "brush (voxels)", &brush, "rules-brush", "%.1f")) rv.brush = brush;
     ImGui::Checkbox("erase", &rv.erase);
     ImGui::SameLine();
     if (ImGui::Button("clear")) {
@@ -193,13 +190,13 @@ void rules_section(ViewerState& state, Requests& req, const PanelFacts& facts) {
         ImGui::Text("they find %zu voxels", rv.found_voxels);
         req.rules_changed |= ImGui::Checkbox("enhance the 3-D view", &rv.active);
         float k = static_cast<float>(rv.k), context = static_cast<float>(rv.context);
-        if (slider("k", &k, "rules-k", "%.2f")) {
+        if (slider(req, "k", &k, "rules-k", "%.2f")) {
             rv.k = k;
-            req.rules_changed = rv.active = true;
+            rv.active = true;  // moving k shows what it enhances
         }
-        if (slider("surroundings", &context, "rules-context", "%.2f")) {
+        if (slider(req, "surroundings", &context, "rules-context", "%.2f")) {
             rv.context = context;
-            req.rules_changed = rv.active = true;
+            rv.active = true;
         }
     }
     path_field("template", rv.template_path);
@@ -240,7 +237,7 @@ void attention_section(ViewerState& state, Requests& req, const PanelFacts& fact
     input_text(state, "stimulus message", av.stimulus_msg);
     ImGui::Combo("eye", &av.eye, kEyeChoices, IM_ARRAYSIZE(kEyeChoices));
     float cutoff = static_cast<float>(av.cutoff);
-    if (slider("cut-off (cycles)", &cutoff, "cutoff", "%.1f", ImGuiSliderFlags_Logarithmic)) av.cutoff = cutoff;
+    if (slider(req, "cut-off (cycles)", &cutoff, "cutoff", "%.1f", ImGuiSliderFlags_Logarithmic)) av.cutoff = cutoff;
     ImGui::Checkbox("weight by duration", &av.duration_weighting);
     if (facts.attention.running) {
         if (job_progress(facts.attention, true)) req.cancel_attention = true;

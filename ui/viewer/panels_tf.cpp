@@ -193,15 +193,15 @@ void auto_tf_section(ViewerState& state, Requests& req, const PanelFacts& facts)
     ImGui::Combo("target", &s.target, kAutoTfTargets, IM_ARRAYSIZE(kAutoTfTargets));
     // The thesis's interface (section 3.4): two sliders in the user's terms.
     float threshold = static_cast<float>(s.threshold);
-    if (slider("scale of visible structures", &threshold, "threshold", "%.1e", ImGuiSliderFlags_Logarithmic))
+    if (slider(req, "scale of visible structures", &threshold, "threshold", "%.1e", ImGuiSliderFlags_Logarithmic))
         s.threshold = threshold;
     ImGui::Checkbox("tissue type", &s.use_prior);
     if (s.use_prior) {
         float pi = static_cast<float>(s.prior_intensity), ps = static_cast<float>(s.prior_sigma);
-        if (slider("intensity", &pi, "prior-intensity", "%.0f")) s.prior_intensity = pi;
-        if (slider("width", &ps, "prior-sigma", "%.0f")) s.prior_sigma = ps;
+        if (slider(req, "intensity", &pi, "prior-intensity", "%.0f")) s.prior_intensity = pi;
+        if (slider(req, "width", &ps, "prior-sigma", "%.0f")) s.prior_sigma = ps;
     }
-    slider("iterations", &s.iterations, "iterations");
+    slider(req, "iterations", &s.iterations, "iterations");
     ImGui::Checkbox("raise the opacity level as far as D_JS allows", &s.raise_opacity);
     const bool running = facts.auto_tf.running;
     if (!running) {

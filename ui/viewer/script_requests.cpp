@@ -51,14 +51,16 @@ void setting(const nlohmann::json& v, ViewerState& state, Requests& r, const std
     };
     AutoTfSettings& s = state.auto_tf;
     RulesView& rv = state.rules;
-    // Numbers with a range were checked against setting_ranges.hpp when the script was read.
+    // Numbers with a range were checked against setting_ranges.hpp when the script was read,
+    // which also says what their change asks for, as their sliders ask it.
+    if (has_setting_range(name)) r.changed(setting_range(name).effect);
     if (name == "window") state.window = std::max(num(), 1e-9), r.slices_changed = true;
     else if (name == "level") state.level = num(), r.slices_changed = true;
     else if (name.starts_with("slice-")) state.slice[name[6] - 'x'] = std::max(0, static_cast<int>(num())), r.slices_changed = true;
     else if (name == "show-slices") state.show_slices = flag(), r.view_changed = r.slices_changed = true;
     else if (name == "shading") state.shading = flag(), r.view_changed = true;
-    else if (name == "step") state.step = num(), r.view_changed = true;
-    else if (name == "exposure") state.auto_exposure = false, state.exposure = num(), r.view_changed = true;
+    else if (name == "step") state.step = num();
+    else if (name == "exposure") state.auto_exposure = false, state.exposure = num();
     else if (name == "threshold") s.threshold = num();
     else if (name == "use-prior") s.use_prior = flag();
     else if (name == "prior-intensity") s.prior_intensity = num();
@@ -69,15 +71,14 @@ void setting(const nlohmann::json& v, ViewerState& state, Requests& r, const std
     else if (name == "show-attention") state.attention.show = flag();
     else if (name == "som-u-matrix") state.clusters.over_u_matrix = flag();
     else if (name == "rules-axis") set_axis(rv, std::clamp(static_cast<int>(num()), 0, 2)), r.slices_changed = true;
-    else if (name == "rules-k") rv.k = num(), rv.active = true, r.rules_changed = true;
-    else if (name == "rules-context") rv.context = num(), rv.active = true, r.rules_changed = true;  // as the panel's slider
+    else if (name == "rules-k") rv.k = num(), rv.active = true;  // as the panel's slider: moving it shows what it enhances
+    else if (name == "rules-context") rv.context = num(), rv.active = true;
     else if (name == "rules-brush") rv.brush = num();
     else if (name == "rules-seed") rv.seed = static_cast<int>(num());
     else if (name == "show-rules") rv.active = flag(), r.rules_changed = true;
     else if (name == "overview-alpha" || name == "overview-beta") {
         ClusterView& cv = state.clusters;
         set_overview(cv, name == "overview-alpha" ? num() : cv.alpha, name == "overview-beta" ? num() : cv.beta);
-        r.clusters_changed = true;
     } else if (name == "target") {
         const auto it = x.is_string() ? std::find(std::begin(kAutoTfTargets), std::end(kAutoTfTargets), x.get<std::string>()) : std::end(kAutoTfTargets);
         if (it == std::end(kAutoTfTargets)) throw UsageError(where + ": \"target\" takes int, gmag, occ-int or occ-gmag");

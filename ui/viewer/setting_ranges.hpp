@@ -1,30 +1,36 @@
 #pragma once
-// The ranges of the viewer's numeric settings, one table for the panels' sliders and for the
-// script's "set" (and the fields of its actions), so that the two accept the same values.
+// The viewer's numeric settings, one table for the panels' sliders and for the script's "set"
+// (and the fields of its actions): the range each accepts, so that both accept the same
+// values, and what a change asks the app to do again, so that both ask the same.
 #include <stdexcept>
 #include <string_view>
 
 namespace vistf::viewer {
 
+/// What a change of a setting asks for (Requests::changed): the 3-D view drawn again, the
+/// slices, the rules' enhancement, the clusters shown; none: it is read when a job starts.
+enum class SettingEffect { none, view, slices, rules, clusters };
+
 struct SettingRange {
     std::string_view name;  ///< the script's name for it
     double min, max;
+    SettingEffect effect = SettingEffect::none;
 };
 
 inline constexpr SettingRange kSettingRanges[] = {
-    {"elevation", -87, 87},          // degrees: short of the poles, where the orbit flips
-    {"zoom", 0.1, 50},
-    {"step", 0.1, 2.0},              // voxels
-    {"exposure", 1, 16},             // gain
+    {"elevation", -87, 87, SettingEffect::view},  // degrees: short of the poles, where the orbit flips
+    {"zoom", 0.1, 50, SettingEffect::view},
+    {"step", 0.1, 2.0, SettingEffect::view},      // voxels
+    {"exposure", 1, 16, SettingEffect::view},     // gain
     {"threshold", 1e-8, 1e-2},       // the scale of visible structures (auto TF)
     {"prior-intensity", 0, 255},
     {"prior-sigma", 1, 100},
     {"iterations", 0, 50},
-    {"overview-alpha", 0, 0.5},
-    {"overview-beta", 0, 0.1},
+    {"overview-alpha", 0, 0.5, SettingEffect::clusters},
+    {"overview-beta", 0, 0.1, SettingEffect::clusters},
     {"cluster-weight", 0.1, 10},
-    {"rules-k", 0, 10},
-    {"rules-context", 0, 1},
+    {"rules-k", 0, 10, SettingEffect::rules},
+    {"rules-context", 0, 1, SettingEffect::rules},
     {"rules-brush", 0.5, 30},        // radius in voxels
     {"rules-seed", 0, 1 << 30},
     {"cutoff", 1, 64},               // attention's low-pass, cycles per image

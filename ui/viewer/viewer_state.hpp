@@ -11,6 +11,7 @@
 #include "ui/viewer/attention_view.hpp"
 #include "ui/viewer/cluster_view.hpp"
 #include "ui/viewer/rules_view.hpp"
+#include "ui/viewer/setting_ranges.hpp"
 #include "ui/viewer/tf_editor.hpp"
 #include "ui/viewer/tf_export_view.hpp"
 
@@ -107,6 +108,14 @@ struct Requests {
     bool slices_changed = false;  ///< slice index or window/level
     bool reset_window = false;
     bool reset_camera = false;
+
+    /// What a change of a setting asks for (setting_ranges.hpp), as its slider or "set" made it.
+    void changed(SettingEffect e) {
+        view_changed |= e == SettingEffect::view;
+        slices_changed |= e == SettingEffect::slices;
+        rules_changed |= e == SettingEffect::rules;
+        clusters_changed |= e == SettingEffect::clusters;
+    }
 };
 
 }  // namespace vistf::viewer
