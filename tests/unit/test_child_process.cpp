@@ -285,6 +285,18 @@ void write_minc2_with_a_huge_image_min(const std::filesystem::path& path) {
 
 }  // namespace child_test
 
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kAddressSanitizer = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kAddressSanitizer = true;
+#else
+constexpr bool kAddressSanitizer = false;
+#endif
+#else
+constexpr bool kAddressSanitizer = false;
+#endif
+
 TEST(Minc, TheHdf5ChildMayNotTakeMoreThanTwiceTheVolumeLimit) {
     const auto path = test::scratch_dir() / "huge_image_min.mnc";
     write_minc2_with_a_huge_image_min(path);
@@ -305,7 +317,10 @@ TEST(Minc, TheHdf5ChildMayNotTakeMoreThanTwiceTheVolumeLimit) {
     io::set_max_volume_bytes(16u << 20);
     const std::string e = error_of();
     io::set_max_volume_bytes(saved);
-    EXPECT_NE(e.find(path.filename().string() + ": reading needs more than 32.0 MiB of memory; the HDF5 file is probably malformed"), std::string::npos) << e;
+    // Depends on the build: under AddressSanitizer an allocation past the child's limit aborts
+    // it (ASan's operator new does not throw), and the file is refused as malformed instead.
+    if (kAddressSanitizer) EXPECT_NE(e.find(path.filename().string() + ": the HDF5 library failed on this MINC 2 file"), std::string::npos) << e;
+    else EXPECT_NE(e.find(path.filename().string() + ": reading needs more than 32.0 MiB of memory; the HDF5 file is probably malformed"), std::string::npos) << e;
 }
 
 namespace child_test {
