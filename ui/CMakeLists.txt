@@ -1,4 +1,5 @@
-# Front ends: the `vistf` command line (headless renderer and tool) and, later, the viewer.
+# Front ends: the `vistf` command line (headless renderer and tool), the viewer and the Python
+# module.
 add_executable(vistf
   cli/main.cpp
   cli/arg_parser.cpp
@@ -60,3 +61,10 @@ add_executable(vistf-viewer
 target_link_libraries(vistf-viewer PRIVATE vistf_viewer_logic vistf_imgui_backends)
 vistf_warnings(vistf-viewer)
 set_target_properties(vistf-viewer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# The Python module, where it can be loaded: not in the sanitizer build, whose ASan runtime a
+# Python interpreter would have to preload (that build's tests say so by its absence).
+option(VISTF_PYTHON "Build the Python module vistf (pybind11) into build/python" ON)
+if(VISTF_PYTHON AND NOT VISTF_SANITIZE)
+  add_subdirectory(python)
+endif()
