@@ -47,6 +47,9 @@ packages=(
   # pydicom's test files are the DICOMDIR and RT dose tests' data (tests/unit/test_dicomdir.cpp,
   # test_dicom.cpp, tests/cli/test_cli_dicomdir.cpp), and pydicom their reference reader.
   python3-pydicom
+  # The Python module (ui/python, pybind11) and its tests, the cohort runner on Dask, and the
+  # README's Python example (matplotlib).
+  pybind11-dev python3-dev python3-pytest python3-dask python3-distributed python3-matplotlib
 )
 missing=()
 for p in "${packages[@]}"; do

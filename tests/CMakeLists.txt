@@ -161,6 +161,20 @@ if(VISTF_BUILD_FUZZERS)
   endif()
 endif()
 
+# The Python module (ui/python), by pytest (Debian's python3-pytest): one test per file, so that
+# ctest -j runs them side by side. Validation layers on; a message fails the test (conftest.py).
+if(TARGET vistf_python)
+  file(GLOB python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(file ${python_tests})
+    get_filename_component(name ${file} NAME_WE)
+    add_test(NAME python_${name}
+             COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider --basetemp=${CMAKE_CURRENT_BINARY_DIR}/python_tmp/${name} ${file}
+             WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties(python_${name} PROPERTIES TIMEOUT 600 LABELS python
+                         ENVIRONMENT "${VISTF_TEST_ENV};VISTF_VALIDATION=1;PYTHONPATH=${CMAKE_BINARY_DIR}/python;VISTF_CLI=$<TARGET_FILE:vistf>")
+  endforeach()
+endif()
+
 # The build's layers, checked on the sources (cmake/CheckLayers.cmake says what is checked).
 add_test(NAME layering
          COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_SOURCE_DIR} -DCXX=${CMAKE_CXX_COMPILER}

@@ -13,15 +13,13 @@ namespace vistf::python {
 
 namespace {
 
+// By kind and size, in either byte order (nibabel gives big-endian arrays of big-endian files).
 std::optional<ScalarType> scalar_type_of(const py::dtype& d) {
-    if (d.is(py::dtype::of<std::uint8_t>())) return ScalarType::u8;
-    if (d.is(py::dtype::of<std::int8_t>())) return ScalarType::i8;
-    if (d.is(py::dtype::of<std::uint16_t>())) return ScalarType::u16;
-    if (d.is(py::dtype::of<std::int16_t>())) return ScalarType::i16;
-    if (d.is(py::dtype::of<std::uint32_t>())) return ScalarType::u32;
-    if (d.is(py::dtype::of<std::int32_t>())) return ScalarType::i32;
-    if (d.is(py::dtype::of<float>())) return ScalarType::f32;
-    if (d.is(py::dtype::of<double>())) return ScalarType::f64;
+    const char kind = d.kind();
+    const auto size = d.itemsize();
+    if (kind == 'u') return size == 1 ? ScalarType::u8 : size == 2 ? ScalarType::u16 : size == 4 ? std::optional(ScalarType::u32) : std::nullopt;
+    if (kind == 'i') return size == 1 ? ScalarType::i8 : size == 2 ? ScalarType::i16 : size == 4 ? std::optional(ScalarType::i32) : std::nullopt;
+    if (kind == 'f') return size == 4 ? ScalarType::f32 : size == 8 ? std::optional(ScalarType::f64) : std::nullopt;
     return std::nullopt;
 }
 
@@ -57,7 +55,8 @@ Volume volume_from_array(const py::array& array, const std::array<double, 3>& sp
     v.format = "numpy";
     v.data.resize(v.byte_count());
     // C order makes (z, y, x) the engine's x-fastest layout; any other strides are copied so.
-    const auto contiguous = py::array::ensure(array, py::array::c_style);
+    const py::array native = array.dtype().attr("isnative").cast<bool>() ? array : py::array(array.attr("astype")(array.dtype().attr("newbyteorder")("=")));
+    const auto contiguous = py::array::ensure(native, py::array::c_style);
     std::memcpy(v.data.data(), contiguous.data(), v.data.size());
     if (direction) {
         const auto d = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(*direction);
@@ -95,7 +94,7 @@ py::array image_array(const RgbaImage& image) {
 
 RgbaImage image_from_array(const py::array& array, const char* argument) {
     const auto a = py::array_t<std::uint8_t, py::array::c_style>::ensure(array);
-    if (!a || !array.dtype().is(py::dtype::of<std::uint8_t>()) || a.ndim() != 3 || a.shape(2) != 4)
+    if (!a || array.dtype().kind() != 'u' || array.dtype().itemsize() != 1 || a.ndim() != 3 || a.shape(2) != 4)
         throw py::value_error(std::string(argument) + " must be a (height, width, 4) uint8 RGBA array");
     RgbaImage image;
     image.height = static_cast<std::uint32_t>(a.shape(0));

@@ -33,7 +33,8 @@ histogram in CIELAB. The keywords are the CLI's options, with its defaults:
   prior_sigma    its width in intensity bins
   views          "all6" (or 6): the axis views; another N spreads N viewpoints on a sphere
   rays           rays per view side; None: the volume's largest dimension, at most 256
-  iterations     Newton iterations; tolerance stops earlier when D_JS changes by less
+  iterations     Newton iterations
+  tolerance      stop earlier when D_JS changes by less (0: run them all)
   newton_step    Newton's step s
   step_rule      "limit" (each opacity moves by at most s) or "scale" (the thesis's eq. 3.13)
   opacity_scale  "auto" (as opaque as D_JS allows) or a fixed optical-depth factor in [1, 64]
