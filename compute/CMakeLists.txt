@@ -33,6 +33,7 @@ target_sources(vistf_compute PRIVATE
   cluster/cluster_assign.cpp
   cluster/label_agreement.cpp
   cluster/overview.cpp
+  cluster/cluster_visibility.cpp
   cluster/two_level.cpp
   cluster/session.cpp
   cluster/structures.cpp

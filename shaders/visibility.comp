@@ -27,6 +27,7 @@ layout(std430, binding = 3) readonly buffer Opacity { float opacity[]; };  // pe
 layout(std430, binding = 4) buffer Sums { uvec2 sums[]; };              // per bin: e lo, hi
 
 layout(binding = 5) uniform usampler3D no_data_tex;  // R8_UINT, 1 = no data (NO_DATA)
+layout(binding = 6) uniform usampler3D label_tex;    // R16_UINT label ids (LABEL_BINS)
 RenderParams p;  // the current view; raycast_common.glsl reads it
 #include "raycast_common.glsl"
 #include "visibility_ray.glsl"

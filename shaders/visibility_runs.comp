@@ -42,6 +42,7 @@ const uint NONE = 0xffffffffu;
 const uint RUNS_PER_BLOCK = 15u;  // + 1 link word: 16-word blocks
 
 layout(binding = 8) uniform usampler3D no_data_tex;  // R8_UINT, 1 = no data (NO_DATA)
+layout(binding = 9) uniform usampler3D label_tex;    // R16_UINT label ids (LABEL_BINS)
 RenderParams p;
 #include "raycast_common.glsl"
 #include "visibility_ray.glsl"

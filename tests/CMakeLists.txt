@@ -87,6 +87,7 @@ vistf_test(gpu_tests
   gpu/test_autotf_pipeline.cpp
   gpu/test_cluster_kernels.cpp
   gpu/test_rule_kernels.cpp
+  gpu/test_cluster_visibility.cpp
 )
 target_precompile_headers(gpu_tests PRIVATE <vulkan/vulkan_raii.hpp>)
 # The GPU suite again with the discrete-GPU memory paths (staging for all device data), so a
@@ -165,6 +166,8 @@ endif()
 # ctest -j runs them side by side. Validation layers on; a message fails the test (conftest.py).
 if(TARGET vistf_python)
   file(GLOB python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  # pytest makes --basetemp's folder but not its parent.
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/python_tmp)
   foreach(file ${python_tests})
     get_filename_component(name ${file} NAME_WE)
     add_test(NAME python_${name}
@@ -173,6 +176,10 @@ if(TARGET vistf_python)
     set_tests_properties(python_${name} PROPERTIES TIMEOUT 600 LABELS python
                          ENVIRONMENT "${VISTF_TEST_ENV};VISTF_VALIDATION=1;PYTHONPATH=${CMAKE_BINARY_DIR}/python;VISTF_CLI=$<TARGET_FILE:vistf>")
   endforeach()
+  # A client and a LocalCluster of two worker processes.
+  if(TEST python_test_cohort)
+    set_tests_properties(python_test_cohort PROPERTIES PROCESSORS 2)
+  endif()
 endif()
 
 # The build's layers, checked on the sources (cmake/CheckLayers.cmake says what is checked).

@@ -79,10 +79,13 @@ std::vector<RenderParams> visibility_params(const VolumeRenderData& vol, const V
     return out;
 }
 
-VisibilityBins visibility_reference(const VolumeRenderData& vol, const std::vector<float>& corrected, const std::vector<RenderParams>& views) {
+VisibilityBins visibility_reference(const VolumeRenderData& vol, const std::vector<float>& corrected, const std::vector<RenderParams>& views,
+                                    const std::vector<std::uint16_t>* label_ids) {
     using namespace reference;
     const std::uint32_t ni = views.at(0).intensity_bins, ng = views[0].gradient_bins;
     if (corrected.size() != std::size_t{ni} * ng) throw std::invalid_argument("visibility_reference: opacity table size");
+    if (label_ids && (label_ids->size() != std::size_t{vol.dims[0]} * vol.dims[1] * vol.dims[2] || ng != 1))
+        throw std::invalid_argument("visibility_reference: one label id per voxel, one gradient bin");
     const Sampler sampler(vol);
     const unsigned threads = worker_count();
     // Per-thread fixed-point sums, added at the end: integer sums, so order does not matter.
@@ -103,11 +106,16 @@ VisibilityBins visibility_reference(const VolumeRenderData& vol, const std::vect
                             const V3 v = o_v + d_v * tt;
                             // No data: opacity 0 and the extra bin the kernels drop, so acc is unchanged.
                             if ((p.flags & flag_no_data) && sampler.no_data(v)) continue;
-                            const float intensity = std::clamp(sampler.trilinear_level(v) * p.level_scale + p.level_offset, 0.0f, 1.0f);
-                            const std::uint32_t bi = std::min(static_cast<std::uint32_t>(intensity * static_cast<float>(ni)), ni - 1);
-                            std::uint32_t bg = 0;
-                            if (ng > 1) bg = std::min(static_cast<std::uint32_t>(sampler.trilinear_gradient(v)[3] * static_cast<float>(ng)), ng - 1);
-                            const std::size_t bin = bi + std::size_t{ni} * bg;
+                            std::size_t bin = 0;
+                            if (label_ids) {  // the nearest voxel's id, as the renderer's label hook looks it up
+                                bin = std::min<std::size_t>((*label_ids)[sampler.nearest(v)], ni - 1);
+                            } else {
+                                const float intensity = std::clamp(sampler.trilinear_level(v) * p.level_scale + p.level_offset, 0.0f, 1.0f);
+                                const std::uint32_t bi = std::min(static_cast<std::uint32_t>(intensity * static_cast<float>(ni)), ni - 1);
+                                std::uint32_t bg = 0;
+                                if (ng > 1) bg = std::min(static_cast<std::uint32_t>(sampler.trilinear_gradient(v)[3] * static_cast<float>(ng)), ng - 1);
+                                bin = bi + std::size_t{ni} * bg;
+                            }
                             const float transparency = 1.0f - acc;
                             const float alpha = corrected[bin];
                             e[t][bin] += to_fixed(transparency);
@@ -138,7 +146,7 @@ GpuVisibility::GpuVisibility(std::unique_ptr<DeviceVolume> owned, const Visibili
     owned_ = std::move(owned);
 }
 
-GpuVisibility::GpuVisibility(const DeviceVolume& device_volume, const VisibilityParams& params)
+GpuVisibility::GpuVisibility(const DeviceVolume& device_volume, const VisibilityParams& params, const std::vector<std::uint16_t>* label_ids)
     : ctx_(device_volume.context()), params_(params), views_(visibility_params(device_volume.data(), params)) {
     const gpu::Context& ctx = ctx_;
     const VolumeRenderData& vol = device_volume.data();
@@ -149,6 +157,16 @@ GpuVisibility::GpuVisibility(const DeviceVolume& device_volume, const Visibility
     gradient_ = images.gradient.get();
     no_data_ = images.no_data.get();
     no_data_flag_ = vol.no_data.empty() ? 0u : 1u;
+    if (label_ids) {
+        if (label_ids->size() != std::size_t{vol.dims[0]} * vol.dims[1] * vol.dims[2] || params.gradient_bins != 1)
+            throw std::invalid_argument("GpuVisibility: one label id per voxel, one gradient bin");
+        labels_ = std::make_unique<gpu::Image3D>(ctx, vol.dims, vk::Format::eR16Uint);
+        labels_->upload(std::as_bytes(std::span(*label_ids)));
+        label_flag_ = 1;
+    } else {
+        labels_ = std::make_unique<gpu::Image3D>(ctx, std::array<std::uint32_t, 3>{1, 1, 1}, vk::Format::eR16Uint);
+        labels_->upload(std::as_bytes(std::span<const std::uint16_t>(std::array<std::uint16_t, 1>{0})));
+    }
     sampler_ = gpu::make_nearest_sampler(ctx);
     // One more bin than the TF's: samples without data fall there, with opacity 0 (dropped).
     const std::size_t bins = std::size_t{params.intensity_bins} * params.gradient_bins + 1;
@@ -162,12 +180,13 @@ GpuVisibility::GpuVisibility(const DeviceVolume& device_volume, const Visibility
     pipeline_ = std::make_unique<gpu::ComputePipeline>(
         ctx, gpu::PipelineDesc{.spirv = spirv::visibility,
                                .bindings = {DT::eStorageBuffer, DT::eCombinedImageSampler, DT::eCombinedImageSampler, DT::eStorageBuffer, DT::eStorageBuffer,
-                                            DT::eCombinedImageSampler},
-                               .specialization = {kGroup, kGroup, 0, no_data_flag_},
+                                            DT::eCombinedImageSampler, DT::eCombinedImageSampler},
+                               .specialization = {kGroup, kGroup, 0, no_data_flag_, label_flag_},
                                .max_sets = 1});
     const gpu::Resource res[] = {gpu::Resource::storage_buffer(*views_buf_), gpu::Resource::sampled_image(*volume_, *sampler_),
                                  gpu::Resource::sampled_image(*gradient_, *sampler_), gpu::Resource::storage_buffer(*opacity_),
-                                 gpu::Resource::storage_buffer(*sums_), gpu::Resource::sampled_image(*no_data_, *sampler_)};
+                                 gpu::Resource::storage_buffer(*sums_), gpu::Resource::sampled_image(*no_data_, *sampler_),
+                                 gpu::Resource::sampled_image(*labels_, *sampler_)};
     set_ = pipeline_->make_set(res);
 }
 
@@ -201,9 +220,9 @@ bool GpuVisibility::record_runs() {
         return gpu::ComputePipeline(ctx_, gpu::PipelineDesc{.spirv = spirv::visibility_runs,
                                                             .bindings = {DT::eStorageBuffer, DT::eCombinedImageSampler, DT::eCombinedImageSampler, DT::eStorageBuffer,
                                                                          DT::eStorageBuffer, DT::eStorageBuffer, DT::eStorageBuffer, DT::eStorageBuffer,
-                                                                         DT::eCombinedImageSampler},
+                                                                         DT::eCombinedImageSampler, DT::eCombinedImageSampler},
                                                             .push_constant_bytes = 4,
-                                                            .specialization = {kGroup, kGroup, accumulate, no_data_flag_},
+                                                            .specialization = {kGroup, kGroup, accumulate, no_data_flag_, label_flag_},
                                                             .max_sets = accumulate ? groups : view_count});
     };
     gpu::ComputePipeline first_recorder = recorder(1);
@@ -224,7 +243,7 @@ bool GpuVisibility::record_runs() {
                                      gpu::Resource::sampled_image(*gradient_, *sampler_), gpu::Resource::storage_buffer(*chunk.heads),
                                      gpu::Resource::storage_buffer(*chunk.runs), gpu::Resource::storage_buffer(pool),
                                      gpu::Resource::storage_buffer(*opacity_), gpu::Resource::storage_buffer(*sums_),
-                                     gpu::Resource::sampled_image(*no_data_, *sampler_)};
+                                     gpu::Resource::sampled_image(*no_data_, *sampler_), gpu::Resource::sampled_image(*labels_, *sampler_)};
         const vk::DescriptorSet set = pipe.make_set(res);
         ctx_.submit_and_wait([&](vk::CommandBuffer cmd) {
             if (clear_sums) gpu::barrier::clear_for_accumulation(cmd, sums_->handle());

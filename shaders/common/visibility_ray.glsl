@@ -5,12 +5,15 @@
 // its `gradient_tex` is the R8_UINT gradient-magnitude image (the renderer's RGBA texels' w),
 // and `no_data_tex` the R8_UINT no-data mask, read when the NO_DATA specialization constant
 // is 1: a sample whose nearest voxel has no data falls in the extra bin after the TF's
-// (opacity 0), which the host drops.
+// (opacity 0), which the host drops. With the LABEL_BINS specialization constant 1, a sample's
+// bin is instead the label id of its nearest voxel (`label_tex`, R16_UINT): the visibility per
+// cluster of the label hook's overview, which colours each sample by that voxel's label.
 // Reference: compute/visibility/visibility.cpp (visibility_reference).
 
 #define VisRay VoxelRay
 
 layout(constant_id = 3) const uint NO_DATA = 0u;
+layout(constant_id = 4) const uint LABEL_BINS = 0u;
 
 // False when the pixel's ray misses the volume. Each view jitters with its own seed.
 bool visibility_ray(uvec2 px, uint view, out VisRay r) { return voxel_ray(px, p.seed + view, r); }
@@ -26,6 +29,7 @@ float trilinear_gradient_magnitude(vec3 v) {
 uint sample_bin(VisRay r, float t) {
     precise vec3 v = r.o_v + r.d_v * t;
     if (NO_DATA != 0u && texelFetch(no_data_tex, clamp_voxel(ivec3(floor(v + 0.5))), 0).r != 0u) return p.intensity_bins * p.gradient_bins;
+    if (LABEL_BINS != 0u) return min(texelFetch(label_tex, clamp_voxel(ivec3(floor(v + 0.5))), 0).r, p.intensity_bins * p.gradient_bins - 1u);
     precise float mapped = trilinear_level(v) * p.level_scale + p.level_offset;
     const float intensity = clamp(mapped, 0.0, 1.0);
     const uint bi = min(uint(intensity * float(p.intensity_bins)), p.intensity_bins - 1u);

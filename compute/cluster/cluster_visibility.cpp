@@ -1,0 +1,82 @@
+#include "compute/cluster/cluster_visibility.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "engine/util/errors.hpp"
+
+namespace vistf {
+
+void validate(const ClusterVisibilityParams& p) {
+    if (p.importance != "uniform" && p.importance != "size" && p.importance != "weights")
+        throw InvalidParameter("importance", "\"" + p.importance + "\"", "uniform, size or a file of weights");
+    if (!(p.size_floor >= 0 && p.size_floor < 1)) throw InvalidParameter("size-floor", p.size_floor, "[0, 1)");
+    for (const double w : p.weights)
+        if (!(w >= 0 && std::isfinite(w))) throw InvalidParameter("importance weights", w, "finite values >= 0");
+    if (p.newton.iterations < 0 || p.newton.iterations > 1000) throw InvalidParameter("iterations", p.newton.iterations, "0..1000");
+    validate(p.visibility);
+}
+
+std::vector<double> cluster_target(const std::vector<std::size_t>& cluster_voxels, const ClusterVisibilityParams& p) {
+    validate(p);
+    const std::size_t k = cluster_voxels.size();
+    if (p.importance == "weights" && p.weights.size() != k)
+        throw InvalidParameter("importance weights", std::to_string(p.weights.size()) + " values", "one per cluster (" + std::to_string(k) + ")");
+    const double total = static_cast<double>(std::accumulate(cluster_voxels.begin(), cluster_voxels.end(), std::size_t{0}));
+    std::vector<double> q(k + 1, 0.0);
+    for (std::size_t i = 0; i < k; ++i) {
+        const double n = static_cast<double>(cluster_voxels[i]);
+        if (n == 0 || n < p.size_floor * total) continue;  // too small to be a structure: no share
+        q[i + 1] = p.importance == "size" ? n : p.importance == "weights" ? p.weights[i] : 1.0;
+    }
+    const double sum = std::accumulate(q.begin(), q.end(), 0.0);
+    if (!(sum > 0)) throw InvalidParameter("importance", "no cluster", "at least one cluster above the size floor with a weight > 0");
+    for (double& v : q) v /= sum;
+    return q;
+}
+
+std::vector<double> cluster_shares(const VisibilityBins& vis) {
+    std::vector<double> share(vis.vis.size() > 0 ? vis.vis.size() - 1 : 0, 0.0);
+    double total = 0;
+    for (std::size_t b = 1; b < vis.vis.size(); ++b) total += vis.vis[b];
+    if (total > 0)
+        for (std::size_t b = 1; b < vis.vis.size(); ++b) share[b - 1] = vis.vis[b] / total;
+    return share;
+}
+
+ClusterVisibilityResult balance_cluster_visibility(const DeviceVolume& volume, const std::vector<std::uint16_t>& ids,
+                                                   const std::vector<std::size_t>& cluster_voxels, const std::vector<float>& initial,
+                                                   const ClusterVisibilityParams& params, const Progress& progress) {
+    const std::size_t k = cluster_voxels.size();
+    if (initial.size() != k) throw std::invalid_argument("balance_cluster_visibility: one initial opacity per cluster");
+    if (k + 1 > 65535) throw InvalidParameter("clusters", k, "1..65534");
+    const std::vector<double> q = cluster_target(cluster_voxels, params);
+    VisibilityParams vp = params.visibility;
+    vp.intensity_bins = static_cast<std::uint32_t>(k + 1);  // bin 0: the background, never seen
+    vp.gradient_bins = 1;
+    GpuVisibility visibility(volume, vp, &ids);
+
+    std::vector<float> start(k + 1, 0.0f);
+    std::copy(initial.begin(), initial.end(), start.begin() + 1);
+    const int evaluations = params.newton.iterations + 1;
+    int done = 0;
+    auto observe = [&](const std::vector<float>& corrected) {
+        progress.throw_if_cancelled("cluster visibility");
+        VisibilityBins vis = visibility.compute(corrected);
+        progress.report("cluster visibility", static_cast<double>(++done) / evaluations);
+        return vis;
+    };
+    progress.report("cluster visibility", 0);
+    NewtonResult newton = optimize_opacity(observe, start, q, vp.step, params.newton);
+
+    ClusterVisibilityResult r;
+    r.opacity.assign(newton.opacity.begin() + 1, newton.opacity.end());
+    r.target.assign(q.begin() + 1, q.end());
+    r.share_before = cluster_shares(newton.initial_visibility);
+    r.share_after = cluster_shares(newton.final_visibility);
+    r.js_divergence = std::move(newton.js_divergence);
+    return r;
+}
+
+}  // namespace vistf

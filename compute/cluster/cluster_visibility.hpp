@@ -1,0 +1,57 @@
+#pragma once
+// Cluster opacities that let every cluster be seen (issue 35): the visibility method of
+// auto-tf (Wang, Chapter 3) applied to the clusters of the two-level clustering. The observed
+// distribution is the visibility per cluster of the overview as the renderer shows it (each
+// sample takes the label of its nearest voxel: the shaders' LABEL_BINS), the target gives
+// each cluster a share in proportion to its importance, and Newton's method on D_JS moves the
+// cluster opacities from eq. 4.11's towards it.
+//
+// Importance: uniform over the clusters of at least `size_floor` of the clustered voxels
+// (tiny clusters get no target and fade), or in proportion to their voxel counts ("size"),
+// or given per cluster (`weights`, from --importance FILE).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "compute/autotf/optimize.hpp"
+#include "compute/visibility/visibility.hpp"
+#include "engine/render/device_volume.hpp"
+#include "engine/util/progress.hpp"
+
+namespace vistf {
+
+struct ClusterVisibilityParams {
+    VisibilityParams visibility;  ///< views, rays, step; bins are set from the clusters
+    NewtonParams newton;
+    std::string importance = "uniform";  ///< uniform, size, or "weights" (use `weights`)
+    std::vector<double> weights;         ///< per cluster, >= 0, with importance "weights"
+    double size_floor = 0.002;           ///< of the clustered voxels, [0, 1)
+};
+/// Throws InvalidParameter naming the first parameter out of range.
+void validate(const ClusterVisibilityParams& params);
+
+/// Target visibility per bin (bin 0 the background, always 0; bin i + 1 cluster i), summing to
+/// 1, from the clusters' voxel counts. Throws InvalidParameter when no cluster gets a share.
+std::vector<double> cluster_target(const std::vector<std::size_t>& cluster_voxels, const ClusterVisibilityParams& params);
+
+struct ClusterVisibilityResult {
+    std::vector<float> opacity;       ///< per cluster, per voxel length (as ClusterStyle::opacity)
+    std::vector<double> target;       ///< per cluster: its share of the target visibility
+    std::vector<double> share_before; ///< per cluster: its share of the visibility, initial opacities
+    std::vector<double> share_after;  ///< the same with `opacity`
+    std::vector<double> js_divergence;  ///< per Newton evaluation, the initial first
+    double js_before() const { return js_divergence.empty() ? 0 : js_divergence.front(); }
+    double js_after() const { return js_divergence.empty() ? 0 : js_divergence.back(); }
+};
+
+/// `ids`: per voxel of `volume`, 0 background or cluster + 1; `initial`: per cluster, the
+/// opacities Newton starts from (eq. 4.11's). Reports "cluster visibility" per evaluation;
+/// cancellation is checked between evaluations.
+ClusterVisibilityResult balance_cluster_visibility(const DeviceVolume& volume, const std::vector<std::uint16_t>& ids,
+                                                   const std::vector<std::size_t>& cluster_voxels, const std::vector<float>& initial,
+                                                   const ClusterVisibilityParams& params, const Progress& progress = Progress::none());
+
+/// Each cluster's share of `vis` (bin 0, the background, left out).
+std::vector<double> cluster_shares(const VisibilityBins& vis);
+
+}  // namespace vistf
