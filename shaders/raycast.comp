@@ -87,7 +87,7 @@ void main() {
             if ((flags & (FLAG_LABELS_REPLACE | FLAG_LABELS_MODULATE | FLAG_MULTIPLIER)) != 0u) {
                 const ivec3 nearest = clamp_voxel(ivec3(floor(v + 0.5)));
                 if ((flags & (FLAG_LABELS_REPLACE | FLAG_LABELS_MODULATE)) != 0u) {
-                    const uint id = texelFetch(label_tex, nearest, 0).r;
+                    const uint id = (flags & FLAG_LABELS_SMOOTH) != 0u ? smooth_label(label_tex, v) : texelFetch(label_tex, nearest, 0).r;
                     const vec4 lc = id < p.label_count ? label_rgba[id] : vec4(0.0);
                     c = (flags & FLAG_LABELS_REPLACE) != 0u ? lc : c * lc;
                 }

@@ -88,6 +88,7 @@ vistf_test(gpu_tests
   gpu/test_cluster_kernels.cpp
   gpu/test_rule_kernels.cpp
   gpu/test_cluster_visibility.cpp
+  gpu/test_smooth_labels.cpp
 )
 target_precompile_headers(gpu_tests PRIVATE <vulkan/vulkan_raii.hpp>)
 # The GPU suite again with the discrete-GPU memory paths (staging for all device data), so a

@@ -55,7 +55,7 @@ ClusterVisibilityResult balance_cluster_visibility(const DeviceVolume& volume, c
     VisibilityParams vp = params.visibility;
     vp.intensity_bins = static_cast<std::uint32_t>(k + 1);  // bin 0: the background, never seen
     vp.gradient_bins = 1;
-    GpuVisibility visibility(volume, vp, &ids);
+    GpuVisibility visibility(volume, vp, LabelBins{&ids, params.smooth_labels});
 
     std::vector<float> start(k + 1, 0.0f);
     std::copy(initial.begin(), initial.end(), start.begin() + 1);
@@ -68,11 +68,18 @@ ClusterVisibilityResult balance_cluster_visibility(const DeviceVolume& volume, c
         return vis;
     };
     progress.report("cluster visibility", 0);
+    ClusterVisibilityResult r;
+    r.target.assign(q.begin() + 1, q.end());
+    if (params.newton.iterations == 0) {  // the shares of `initial` as they are (Newton would hide clusters without a target)
+        const VisibilityBins vis = observe(corrected_opacity(start, vp.step));
+        r.opacity = initial;
+        r.share_before = r.share_after = cluster_shares(vis);
+        r.js_divergence = {js_divergence(vis.distribution(), q)};
+        return r;
+    }
     NewtonResult newton = optimize_opacity(observe, start, q, vp.step, params.newton);
 
-    ClusterVisibilityResult r;
     r.opacity.assign(newton.opacity.begin() + 1, newton.opacity.end());
-    r.target.assign(q.begin() + 1, q.end());
     r.share_before = cluster_shares(newton.initial_visibility);
     r.share_after = cluster_shares(newton.final_visibility);
     r.js_divergence = std::move(newton.js_divergence);

@@ -26,6 +26,7 @@ struct ClusterVisibilityParams {
     std::string importance = "uniform";  ///< uniform, size, or "weights" (use `weights`)
     std::vector<double> weights;         ///< per cluster, >= 0, with importance "weights"
     double size_floor = 0.002;           ///< of the clustered voxels, [0, 1)
+    bool smooth_labels = true;           ///< as the overview renders them (LabelHook::smooth)
 };
 /// Throws InvalidParameter naming the first parameter out of range.
 void validate(const ClusterVisibilityParams& params);
@@ -45,7 +46,8 @@ struct ClusterVisibilityResult {
 };
 
 /// `ids`: per voxel of `volume`, 0 background or cluster + 1; `initial`: per cluster, the
-/// opacities Newton starts from (eq. 4.11's). Reports "cluster visibility" per evaluation;
+/// opacities Newton starts from (eq. 4.11's); with newton.iterations 0 only their shares are
+/// measured, and `opacity` is `initial`. Reports "cluster visibility" per evaluation;
 /// cancellation is checked between evaluations.
 ClusterVisibilityResult balance_cluster_visibility(const DeviceVolume& volume, const std::vector<std::uint16_t>& ids,
                                                    const std::vector<std::size_t>& cluster_voxels, const std::vector<float>& initial,

@@ -16,7 +16,16 @@ namespace vistf {
 void validate(const OverviewParams& p) {
     if (!(p.alpha >= 0 && p.alpha <= 0.5)) throw InvalidParameter("alpha", p.alpha, "[0, 0.5]");
     if (!(p.beta >= 0 && p.beta <= 0.1)) throw InvalidParameter("beta", p.beta, "[0, 0.1]");
+    validate(p.balance);
 }
+
+std::optional<OverviewParams::Style> parse_overview_style(const std::string& name) {
+    if (name == "eq411") return OverviewParams::Style::eq411;
+    if (name == "visibility") return OverviewParams::Style::visibility;
+    return std::nullopt;
+}
+
+const char* name_of(OverviewParams::Style style) { return style == OverviewParams::Style::eq411 ? "eq411" : "visibility"; }
 
 std::vector<double> mds_positions(const ClusterCentres& c, const std::vector<double>& mean_intensity) {
     const int k = c.k;

@@ -6,12 +6,17 @@
 //     dimension: every cluster can be told from every other, and the hue still follows the
 //     MDS order (a rainbow of MDS positions left most of a CT's clusters in one green);
 //   opacity (eq. 4.11): o(i) = alpha N(int(i) gmag(i)) + beta, int and gmag the cluster's
-//     mean intensity and gradient magnitude, N normalising over the clusters to [0, 1].
+//     mean intensity and gradient magnitude, N normalising over the clusters to [0, 1]; by
+//     default then balanced by visibility (OverviewParams::Style::visibility), since eq. 4.11
+//     gives the bright outer layer of a head the most opacity and it hides the rest.
 #include <array>
 #include <cstdint>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "compute/cluster/cluster_assign.hpp"
+#include "compute/cluster/cluster_visibility.hpp"
 #include "engine/gpu/context.hpp"
 #include "engine/render/render_inputs.hpp"
 
@@ -23,9 +28,17 @@ struct ClusterStyle {
 };
 
 struct OverviewParams {
+    /// eq411: the thesis's opacities (above); visibility: eq. 4.11's moved by Newton on D_JS
+    /// until each cluster gets its share of the visibility (cluster_visibility.hpp).
+    enum class Style { eq411, visibility } style = Style::visibility;
     double alpha = 0.5;   ///< [0, 0.5]
     double beta = 0.01;   ///< [0, 0.1]
+    /// The visibility style's target and Newton; eq411 uses its views to measure the shares.
+    ClusterVisibilityParams balance;
 };
+/// "eq411" or "visibility"; nullopt for another word.
+std::optional<OverviewParams::Style> parse_overview_style(const std::string& name);
+const char* name_of(OverviewParams::Style style);
 void validate(const OverviewParams& p);
 
 /// Classical (Torgerson) MDS of the centres to 1-D, scaled to [0, 1]; sign fixed so that the

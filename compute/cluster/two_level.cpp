@@ -5,6 +5,7 @@
 #include <cmath>
 #include <random>
 
+#include "engine/render/device_volume.hpp"
 #include "engine/util/errors.hpp"
 
 namespace vistf {
@@ -22,6 +23,24 @@ int compact_labels(std::vector<int>& labels) {
     present.erase(std::unique(present.begin(), present.end()), present.end());
     for (int& l : labels) l = static_cast<int>(std::lower_bound(present.begin(), present.end(), l) - present.begin());
     return static_cast<int>(present.size());
+}
+
+// The overview's visibility per cluster as the label hook shows it; with the visibility style
+// the opacities are moved by Newton until each cluster gets its share, and written back.
+ClusterVisibilityResult balance_overview(const gpu::Context& ctx, const Volume& volume, ClusterResult& r, const OverviewParams& p, const Progress& progress) {
+    std::vector<std::size_t> voxels;
+    std::vector<float> opacity;
+    for (std::size_t i = 0; i < r.clusters.size(); ++i) {
+        voxels.push_back(r.clusters[i].voxels);
+        opacity.push_back(r.overview[i].opacity);
+    }
+    ClusterVisibilityParams balance = p.balance;
+    if (p.style == OverviewParams::Style::eq411) balance.newton.iterations = 0;  // the shares of eq. 4.11's opacities only
+    const VolumeRenderData vol = prepare_volume(volume);
+    const DeviceVolume device(ctx, vol);
+    ClusterVisibilityResult shown = balance_cluster_visibility(device, r.ids, voxels, opacity, balance, progress);
+    for (std::size_t i = 0; i < r.overview.size(); ++i) r.overview[i].opacity = shown.opacity[i];
+    return shown;
 }
 
 }  // namespace
@@ -149,6 +168,11 @@ ClusterResult run_clustering(const gpu::Context& ctx, const Volume& volume, cons
     r.overview = overview_styles(r.centres, mean_intensity, mean_gradient, p.overview);
     progress.report("assignment", 1);
     r.timings_s.assignment = seconds_since(t);
+    progress.throw_if_cancelled("clustering");
+
+    t = Clock::now();
+    r.overview_visibility = balance_overview(ctx, volume, r, p.overview, progress);
+    r.timings_s.overview = seconds_since(t);
     r.timings_s.total = seconds_since(start);
     return r;
 }

@@ -65,8 +65,11 @@ struct ClusterResult {
     std::vector<std::uint16_t> ids;      ///< per voxel: 0 background, else cluster + 1
     std::vector<ClusterSummary> clusters;
     std::vector<ClusterStyle> overview;  ///< per cluster: the automatic overview's colour and opacity
+    /// The overview's visibility per cluster: eq. 4.11's shares first, and with the visibility
+    /// style Newton's evaluations on to the opacities in `overview`.
+    ClusterVisibilityResult overview_visibility;
     struct {
-        double region_growing = 0, features = 0, som = 0, ncut = 0, assignment = 0, total = 0;
+        double region_growing = 0, features = 0, som = 0, ncut = 0, assignment = 0, overview = 0, total = 0;
     } timings_s;
 };
 
@@ -74,7 +77,8 @@ struct ClusterResult {
 /// neurons as had hits, or the cut's components, limit them). Empty when all is as asked.
 std::vector<std::string> clustering_warnings(const ClusterResult& result, const ClusterParams& params);
 
-/// Reports "background", "features", "som" (per epoch), the ncut stages and "assignment";
+/// Reports "background", "features", "som" (per epoch), the ncut stages, "assignment" and
+/// "cluster visibility" (the overview's);
 /// cancellation is checked between them.
 ClusterResult run_clustering(const gpu::Context& ctx, const Volume& volume, const ClusterParams& params,
                              const Progress& progress = Progress::none());

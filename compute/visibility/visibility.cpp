@@ -80,10 +80,11 @@ std::vector<RenderParams> visibility_params(const VolumeRenderData& vol, const V
 }
 
 VisibilityBins visibility_reference(const VolumeRenderData& vol, const std::vector<float>& corrected, const std::vector<RenderParams>& views,
-                                    const std::vector<std::uint16_t>* label_ids) {
+                                    const LabelBins& labels) {
     using namespace reference;
     const std::uint32_t ni = views.at(0).intensity_bins, ng = views[0].gradient_bins;
     if (corrected.size() != std::size_t{ni} * ng) throw std::invalid_argument("visibility_reference: opacity table size");
+    const std::vector<std::uint16_t>* label_ids = labels.ids;
     if (label_ids && (label_ids->size() != std::size_t{vol.dims[0]} * vol.dims[1] * vol.dims[2] || ng != 1))
         throw std::invalid_argument("visibility_reference: one label id per voxel, one gradient bin");
     const Sampler sampler(vol);
@@ -107,8 +108,9 @@ VisibilityBins visibility_reference(const VolumeRenderData& vol, const std::vect
                             // No data: opacity 0 and the extra bin the kernels drop, so acc is unchanged.
                             if ((p.flags & flag_no_data) && sampler.no_data(v)) continue;
                             std::size_t bin = 0;
-                            if (label_ids) {  // the nearest voxel's id, as the renderer's label hook looks it up
-                                bin = std::min<std::size_t>((*label_ids)[sampler.nearest(v)], ni - 1);
+                            if (label_ids) {  // the label, as the renderer's label hook looks it up
+                                const std::uint16_t id = labels.smooth ? sampler.smooth_label(*label_ids, v) : (*label_ids)[sampler.nearest(v)];
+                                bin = std::min<std::size_t>(id, ni - 1);
                             } else {
                                 const float intensity = std::clamp(sampler.trilinear_level(v) * p.level_scale + p.level_offset, 0.0f, 1.0f);
                                 const std::uint32_t bi = std::min(static_cast<std::uint32_t>(intensity * static_cast<float>(ni)), ni - 1);
@@ -146,7 +148,7 @@ GpuVisibility::GpuVisibility(std::unique_ptr<DeviceVolume> owned, const Visibili
     owned_ = std::move(owned);
 }
 
-GpuVisibility::GpuVisibility(const DeviceVolume& device_volume, const VisibilityParams& params, const std::vector<std::uint16_t>* label_ids)
+GpuVisibility::GpuVisibility(const DeviceVolume& device_volume, const VisibilityParams& params, const LabelBins& labels)
     : ctx_(device_volume.context()), params_(params), views_(visibility_params(device_volume.data(), params)) {
     const gpu::Context& ctx = ctx_;
     const VolumeRenderData& vol = device_volume.data();
@@ -157,12 +159,12 @@ GpuVisibility::GpuVisibility(const DeviceVolume& device_volume, const Visibility
     gradient_ = images.gradient.get();
     no_data_ = images.no_data.get();
     no_data_flag_ = vol.no_data.empty() ? 0u : 1u;
-    if (label_ids) {
+    if (const std::vector<std::uint16_t>* label_ids = labels.ids) {
         if (label_ids->size() != std::size_t{vol.dims[0]} * vol.dims[1] * vol.dims[2] || params.gradient_bins != 1)
             throw std::invalid_argument("GpuVisibility: one label id per voxel, one gradient bin");
         labels_ = std::make_unique<gpu::Image3D>(ctx, vol.dims, vk::Format::eR16Uint);
         labels_->upload(std::as_bytes(std::span(*label_ids)));
-        label_flag_ = 1;
+        label_flag_ = labels.smooth ? 2 : 1;
     } else {
         labels_ = std::make_unique<gpu::Image3D>(ctx, std::array<std::uint32_t, 3>{1, 1, 1}, vk::Format::eR16Uint);
         labels_->upload(std::as_bytes(std::span<const std::uint16_t>(std::array<std::uint16_t, 1>{0})));

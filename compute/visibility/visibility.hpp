@@ -56,20 +56,25 @@ std::vector<CameraSpec> visibility_cameras(int count);
 /// One RenderParams per view (image size, step, bins, intensity over the volume's range).
 std::vector<RenderParams> visibility_params(const VolumeRenderData& vol, const VisibilityParams& params);
 
+/// Bins by label instead of intensity x gradient magnitude (the shaders' LABEL_BINS): each
+/// sample falls in the bin of its label, by the rule a label hook renders it with.
+struct LabelBins {
+    const std::vector<std::uint16_t>* ids = nullptr;  ///< one per voxel, each < the bin count; null: no labels
+    bool smooth = true;  ///< LabelHook::smooth: the 8 neighbours' membership, else the nearest voxel
+};
+
 /// Plain C++ reference of shaders/visibility.comp on the same inputs (fixed-point sums too).
-/// With `label_ids` (one per voxel, each < the views' bin count), a sample's bin is its nearest
-/// voxel's id instead of its intensity x gradient bin (the shaders' LABEL_BINS).
 VisibilityBins visibility_reference(const VolumeRenderData& vol, const std::vector<float>& corrected, const std::vector<RenderParams>& views,
-                                    const std::vector<std::uint16_t>* label_ids = nullptr);
+                                    const LabelBins& labels = {});
 
 /// The volume resident on the device; compute() runs all views in one submission.
 class GpuVisibility {
 public:
     /// Reads `volume`'s magnitude-only images (uploaded there once, shared with the histograms);
     /// `volume` must outlive this object.
-    /// With `label_ids` (one per voxel, uploaded here), bins are label ids instead:
-    /// params.intensity_bins of them, gradient_bins 1 (the visibility of a label overview).
-    GpuVisibility(const DeviceVolume& volume, const VisibilityParams& params, const std::vector<std::uint16_t>* label_ids = nullptr);
+    /// With `labels` (their ids uploaded here), bins are label ids instead: params.intensity_bins
+    /// of them, gradient_bins 1 (the visibility of a label overview).
+    GpuVisibility(const DeviceVolume& volume, const VisibilityParams& params, const LabelBins& labels = {});
     /// Uploads `vol` for itself (tests, one-off uses).
     GpuVisibility(const gpu::Context& ctx, const VolumeRenderData& vol, const VisibilityParams& params);
     VisibilityBins compute(const std::vector<float>& corrected_opacity);
@@ -98,7 +103,7 @@ private:
     const gpu::Image3D* no_data_ = nullptr;
     std::uint32_t no_data_flag_ = 0;  // the kernels' NO_DATA specialization constant
     std::unique_ptr<gpu::Image3D> labels_;  // R16 ids, or a 1-voxel placeholder
-    std::uint32_t label_flag_ = 0;          // the kernels' LABEL_BINS specialization constant
+    std::uint32_t label_flag_ = 0;          // the kernels' LABEL_BINS: 0 none, 1 nearest, 2 smooth
     vk::raii::Sampler sampler_{nullptr};
     std::unique_ptr<gpu::Buffer> views_buf_, opacity_, sums_;
     std::unique_ptr<gpu::ComputePipeline> pipeline_;

@@ -43,7 +43,7 @@ std::array<float, 4> render_pixel(const Sampler& s, const VolumeRenderData& vol,
             if (flags & (flag_labels_replace | flag_labels_modulate | flag_multiplier)) {
                 const std::size_t nearest = s.nearest(v);
                 if (flags & (flag_labels_replace | flag_labels_modulate)) {
-                    const std::uint16_t id = vol.labels->ids[nearest];
+                    const std::uint16_t id = (flags & flag_labels_smooth) ? s.smooth_label(vol.labels->ids, v) : vol.labels->ids[nearest];
                     const std::array<float, 4> lc = id < p.label_count ? vol.labels->rgba[id] : std::array<float, 4>{0, 0, 0, 0};
                     for (int ch = 0; ch < 4; ++ch) c[ch] = (flags & flag_labels_replace) ? lc[ch] : c[ch] * lc[ch];
                 }

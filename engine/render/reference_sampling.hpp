@@ -74,6 +74,34 @@ public:
     std::size_t nearest(V3 v) const {
         return index(static_cast<int>(std::floor(v.x + 0.5f)), static_cast<int>(std::floor(v.y + 0.5f)), static_cast<int>(std::floor(v.z + 0.5f)));
     }
+    /// smooth_label of shaders/common/raycast_common.glsl on `ids` (one per voxel): of the 8
+    /// neighbours' ids, the one of the largest summed trilinear weight, ties to the smaller id.
+    std::uint16_t smooth_label(const std::vector<std::uint16_t>& ids, V3 v) const {
+        const float fx = std::floor(v.x), fy = std::floor(v.y), fz = std::floor(v.z);
+        const float w[3] = {v.x - fx, v.y - fy, v.z - fz};
+        const int x = static_cast<int>(fx), y = static_cast<int>(fy), z = static_cast<int>(fz);
+        std::uint16_t id[8];
+        float weight[8];
+        for (int k = 0; k < 8; ++k) {
+            const int o[3] = {k & 1, (k >> 1) & 1, k >> 2};
+            id[k] = ids[index(x + o[0], y + o[1], z + o[2])];
+            const float wx = o[0] == 1 ? w[0] : 1.0f - w[0], wy = o[1] == 1 ? w[1] : 1.0f - w[1], wz = o[2] == 1 ? w[2] : 1.0f - w[2];
+            const float wxy = wx * wy;
+            weight[k] = wxy * wz;
+        }
+        std::uint16_t best = id[0];
+        float best_membership = -1.0f;
+        for (int a = 0; a < 8; ++a) {
+            float m = 0.0f;
+            for (int b = 0; b < 8; ++b)
+                if (id[b] == id[a]) m += weight[b];
+            if (m > best_membership || (m == best_membership && id[a] < best)) {
+                best_membership = m;
+                best = id[a];
+            }
+        }
+        return best;
+    }
     /// Whether the nearest voxel has no data (FLAG_NO_DATA's test in the shaders).
     bool no_data(V3 v) const { return !v_.no_data.empty() && v_.no_data[nearest(v)] != 0; }
 

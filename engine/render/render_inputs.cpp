@@ -241,7 +241,7 @@ RenderParams make_render_params(const Camera& cam, const RenderSettings& s, cons
     if (s.jitter) flags |= flag_jitter;
     if (s.shading) flags |= flag_shading | flag_gradient;
     if (tf.gradient_bins > 1) flags |= flag_gradient;
-    if (hooks.labels) flags |= hooks.labels->replace ? flag_labels_replace : flag_labels_modulate;
+    if (hooks.labels) flags |= (hooks.labels->replace ? flag_labels_replace : flag_labels_modulate) | (hooks.labels->smooth ? flag_labels_smooth : 0u);
     if (hooks.opacity_multiplier) flags |= flag_multiplier;
     if (!vol.no_data.empty()) flags |= flag_no_data;
     // Label replacement ignores the TF, so TF-based occupancy would be wrong: no skipping then.

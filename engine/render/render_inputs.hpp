@@ -39,6 +39,10 @@ struct LabelHook {
     std::vector<std::uint16_t> ids;                 ///< one per voxel
     std::vector<std::array<float, 4>> rgba;         ///< per id
     bool replace = true;                            ///< replace the TF (true) or modulate it
+    /// Each sample's label by the membership of its 8 neighbouring voxels (smooth boundaries,
+    /// shaders/common/raycast_common.glsl's smooth_label); false: the nearest voxel's, whose
+    /// cube faces show as a weave on the voxel grid.
+    bool smooth = true;
 };
 
 struct VolumeRenderData {

@@ -16,6 +16,7 @@ enum RenderFlags : std::uint32_t {
     flag_multiplier = 64,
     flag_x_pairs = 128,  ///< set by GpuRenderer when its volume images are x-paired
     flag_no_data = 256,  ///< the volume has voxels without data (VolumeRenderData::no_data)
+    flag_labels_smooth = 512,  ///< labels by the 8 neighbours' membership (LabelHook::smooth)
 };
 
 // Field by field as the GLSL struct, at the offsets it states; tests compare these with

@@ -35,6 +35,41 @@ float trilinear_red(usampler3D tex, vec3 v) {
 // Interpolated raw level (0 ... max level).
 float trilinear_level(vec3 v) { return trilinear_red(volume_tex, v); }
 
+// The label of the sample at v with smooth boundaries (issue 35): of the ids of its 8
+// neighbouring voxels, the one whose voxels carry the largest summed trilinear weight, ties to
+// the smaller id. A boundary then runs where two labels' memberships cross, smooth within a
+// cell, instead of along the nearest voxel's cube faces; a cell of one label keeps it exactly.
+// Reference: reference::Sampler::smooth_label (engine/render/reference_sampling.hpp).
+uint smooth_label(usampler3D tex, vec3 v) {
+    const vec3 f = floor(v);
+    precise vec3 w = v - f;
+    const ivec3 c = ivec3(f);
+    uint ids[8];
+    float weight[8];
+    for (int k = 0; k < 8; ++k) {
+        const ivec3 o = ivec3(k & 1, (k >> 1) & 1, k >> 2);
+        ids[k] = texelFetch(tex, clamp_voxel(c + o), 0).r;
+        precise float wx = o.x == 1 ? w.x : 1.0 - w.x;
+        precise float wy = o.y == 1 ? w.y : 1.0 - w.y;
+        precise float wz = o.z == 1 ? w.z : 1.0 - w.z;
+        precise float wxy = wx * wy;
+        precise float wxyz = wxy * wz;
+        weight[k] = wxyz;
+    }
+    uint best = ids[0];
+    float best_membership = -1.0;
+    for (int a = 0; a < 8; ++a) {
+        precise float m = 0.0;
+        for (int b = 0; b < 8; ++b)
+            if (ids[b] == ids[a]) m += weight[b];
+        if (m > best_membership || (m == best_membership && ids[a] < best)) {
+            best_membership = m;
+            best = ids[a];
+        }
+    }
+    return best;
+}
+
 // Interpolated gradient texel in [0, 1]: xyz = normal * 0.5 + 0.5, w = |g| / gmax.
 vec4 trilinear_gradient(vec3 v) {
     const vec3 f = floor(v);

@@ -12,6 +12,7 @@ const uint FLAG_LABELS_MODULATE = 32u;  // TF colour/opacity times the per-label
 const uint FLAG_MULTIPLIER = 64u;       // opacity times the per-voxel multiplier
 const uint FLAG_X_PAIRS = 128u;         // the volume images are x-paired (raycast_pairs.glsl)
 const uint FLAG_NO_DATA = 256u;         // samples whose nearest voxel has no data are skipped (no_data_tex)
+const uint FLAG_LABELS_SMOOTH = 512u;   // a sample's label by the 8 neighbours' membership (smooth_label), not the nearest voxel's
 
 // Every scalar has a name; it packs after a vec3 (std140 and std430 agree here). The
 // offsets are fixed: engine/render/render_params.hpp asserts them, and a unit test compares

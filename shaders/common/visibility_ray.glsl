@@ -6,8 +6,9 @@
 // and `no_data_tex` the R8_UINT no-data mask, read when the NO_DATA specialization constant
 // is 1: a sample whose nearest voxel has no data falls in the extra bin after the TF's
 // (opacity 0), which the host drops. With the LABEL_BINS specialization constant 1, a sample's
-// bin is instead the label id of its nearest voxel (`label_tex`, R16_UINT): the visibility per
-// cluster of the label hook's overview, which colours each sample by that voxel's label.
+// bin is instead the label id of its nearest voxel (`label_tex`, R16_UINT), with 2 its
+// smooth_label: the visibility per cluster of a label-hook overview, by the rule its
+// rendering colours each sample with.
 // Reference: compute/visibility/visibility.cpp (visibility_reference).
 
 #define VisRay VoxelRay
@@ -29,7 +30,10 @@ float trilinear_gradient_magnitude(vec3 v) {
 uint sample_bin(VisRay r, float t) {
     precise vec3 v = r.o_v + r.d_v * t;
     if (NO_DATA != 0u && texelFetch(no_data_tex, clamp_voxel(ivec3(floor(v + 0.5))), 0).r != 0u) return p.intensity_bins * p.gradient_bins;
-    if (LABEL_BINS != 0u) return min(texelFetch(label_tex, clamp_voxel(ivec3(floor(v + 0.5))), 0).r, p.intensity_bins * p.gradient_bins - 1u);
+    if (LABEL_BINS != 0u) {
+        const uint id = LABEL_BINS == 2u ? smooth_label(label_tex, v) : texelFetch(label_tex, clamp_voxel(ivec3(floor(v + 0.5))), 0).r;
+        return min(id, p.intensity_bins * p.gradient_bins - 1u);
+    }
     precise float mapped = trilinear_level(v) * p.level_scale + p.level_offset;
     const float intensity = clamp(mapped, 0.0, 1.0);
     const uint bi = min(uint(intensity * float(p.intensity_bins)), p.intensity_bins - 1u);

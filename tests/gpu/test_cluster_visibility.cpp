@@ -49,6 +49,7 @@ TEST_F(GpuTest, VisibilityPerLabelEqualsTheReference) {
     const DeviceVolume device(ctx(), vol);
     const std::vector<float> alpha = corrected_opacity({0.0f, 0.3f, 0.2f}, 0.5);
     using On = VisibilityParams::ReplayOn;
+    for (const bool smooth : {false, true})
     for (int views : {6, 5})
         for (const bool replay : {false, true})
             for (const On on : {On::device, On::host}) {
@@ -60,14 +61,14 @@ TEST_F(GpuTest, VisibilityPerLabelEqualsTheReference) {
                 vp.gradient_bins = 1;
                 vp.replay = replay;
                 vp.replay_on = on;
-                GpuVisibility gv(device, vp, &ids);
-                const VisibilityBins reference = visibility_reference(vol, alpha, gv.views(), &ids);
+                GpuVisibility gv(device, vp, LabelBins{&ids, smooth});
+                const VisibilityBins reference = visibility_reference(vol, alpha, gv.views(), LabelBins{&ids, smooth});
                 for (int pass = 0; pass < 2; ++pass) {  // the first records the runs, the second replays them
                     const VisibilityBins g = gv.compute(alpha);
                     const double tol = exact_driver() ? 0.0 : 1e-4;
                     for (std::size_t b = 0; b < 3; ++b) {
-                        EXPECT_NEAR(g.e[b], reference.e[b], tol * reference.e[b]) << views << " views, replay " << replay << ", bin " << b;
-                        EXPECT_NEAR(g.vis[b], reference.vis[b], tol * reference.vis[b]) << views << " views, replay " << replay << ", bin " << b;
+                        EXPECT_NEAR(g.e[b], reference.e[b], tol * reference.e[b]) << views << " views, replay " << replay << ", smooth " << smooth << ", bin " << b;
+                        EXPECT_NEAR(g.vis[b], reference.vis[b], tol * reference.vis[b]) << views << " views, replay " << replay << ", smooth " << smooth << ", bin " << b;
                     }
                 }
                 EXPECT_GT(reference.vis[1], 0.0) << "the ball is seen through the shell";
@@ -75,7 +76,7 @@ TEST_F(GpuTest, VisibilityPerLabelEqualsTheReference) {
             }
 }
 
-TEST_F(GpuTest, VisibilityPerLabelCountsEachSampleInItsNearestVoxelsLabel) {
+TEST_F(GpuTest, VisibilityPerLabelCountsEachSampleInItsLabelNotAnInterpolation) {
     // Labels that change every voxel along x (a checkerboard of ids 1 and 2): trilinear
     // interpolation would mix them; the nearest voxel's id keeps both at half the samples.
     std::vector<std::uint16_t> ids(kSide * kSide * kSide);
@@ -86,7 +87,7 @@ TEST_F(GpuTest, VisibilityPerLabelCountsEachSampleInItsNearestVoxelsLabel) {
     vp.intensity_bins = 3;
     vp.gradient_bins = 1;
     const DeviceVolume device(ctx(), vol);
-    GpuVisibility gv(device, vp, &ids);
+    GpuVisibility gv(device, vp, LabelBins{&ids, false});
     const VisibilityBins g = gv.compute({0.0f, 0.0f, 0.0f});  // all transparent: e counts samples
     EXPECT_EQ(g.e[0], 0.0);
     EXPECT_GT(g.e[1], 0.0);

@@ -44,7 +44,11 @@ void set_overview(ClusterView& v, double alpha, double beta) {
         mean_i.push_back(c.mean_intensity);
         mean_g.push_back(c.mean_gradient);
     }
-    v.styles = overview_styles(v.session->centres, mean_i, mean_g, {alpha, beta});
+    OverviewParams params;  // the sliders are eq. 4.11's alpha and beta
+    params.style = OverviewParams::Style::eq411;
+    params.alpha = alpha;
+    params.beta = beta;
+    v.styles = overview_styles(v.session->centres, mean_i, mean_g, params);
 }
 
 bool show_structure(ClusterView& v, const std::string& name) {
