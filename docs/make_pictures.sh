@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Makes the README's pictures (docs/*.png) with vistf itself: the main job's TF on the
 # embedded default and its diagnostics, the Fig. 3.4-style comparison on the Engine CT, and
-# an auto-TF in vistf beside the same TF exported to VTK.
+# an auto-TF in vistf beside the same TF exported to VTK, and the cluster overview's two styles.
 # Run after scripts/setup.sh; the comparison and the attention overlay need ../shared. The
 # overlay is shrunk to 320 pixels wide: on the full photograph it is 1 MB as PNG.
 set -euo pipefail
@@ -20,4 +20,6 @@ build/vistf --quiet attention fixmap --fixations "$osie/osie_fixations_1001-1011
 # and .vp (tests/interop/vtk_agreement.py; Debian's python3-vtk9 under xvfb-run).
 xvfb-run -a /usr/bin/python3 tests/interop/vtk_agreement.py --vistf build/vistf --workdir "$work/vtk_compare" \
   --picture docs/ct_vtk_compare.png >/dev/null
+# The cluster overview's two styles on ch2 and the engine CT (bench/overview_styles.py).
+/usr/bin/python3 bench/overview_styles.py --build build --picture docs/cluster_overview.png >/dev/null
 ls -la docs/*.png

@@ -10,6 +10,7 @@
 // (tiny clusters get no target and fade), or in proportion to their voxel counts ("size"),
 // or given per cluster (`weights`, from --importance FILE).
 #include <cstdint>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -43,6 +44,12 @@ struct ClusterVisibilityResult {
     std::vector<double> js_divergence;  ///< per Newton evaluation, the initial first
     double js_before() const { return js_divergence.empty() ? 0 : js_divergence.front(); }
     double js_after() const { return js_divergence.empty() ? 0 : js_divergence.back(); }
+    /// How many clusters get at least `share` of the visibility (issue 35's measure: 1%).
+    std::size_t clusters_seen(double share = 0.01) const {
+        std::size_t n = 0;
+        for (const double s : share_after) n += s >= share ? 1 : 0;
+        return n;
+    }
 };
 
 /// `ids`: per voxel of `volume`, 0 background or cluster + 1; `initial`: per cluster, the
@@ -52,6 +59,10 @@ struct ClusterVisibilityResult {
 ClusterVisibilityResult balance_cluster_visibility(const DeviceVolume& volume, const std::vector<std::uint16_t>& ids,
                                                    const std::vector<std::size_t>& cluster_voxels, const std::vector<float>& initial,
                                                    const ClusterVisibilityParams& params, const Progress& progress = Progress::none());
+
+/// --importance FILE: a JSON array of one weight >= 0 per cluster, in id order. Throws
+/// InputError naming the file.
+std::vector<double> load_importance_weights(const std::filesystem::path& path);
 
 /// Each cluster's share of `vis` (bin 0, the background, left out).
 std::vector<double> cluster_shares(const VisibilityBins& vis);

@@ -205,3 +205,69 @@ TEST(CliCluster, LabelledCtPurityAndAdjustedRand) {
     EXPECT_GT(j["adjusted_rand"].get<double>(), 0.21);
     EXPECT_GT(j["nonbackground_voxels"].get<std::size_t>(), 200000u);
 }
+
+TEST(CliCluster, TheOverviewIsBalancedByVisibilityAndTheReportSaysHow) {
+    // The nested phantom: eq. 4.11 makes the bright inner regions the most opaque; the
+    // visibility style gives each of the clusters a share and lowers D_JS.
+    const auto dir = test::scratch_dir();
+    write_phantom(dir / "p.raw", dir / "l.raw");
+    const std::string common = "cluster " + q(dir / "p.raw") + " --som 8 --clusters 4 --features int,mean --sample 1" + std::string(kRaw);
+    const auto vis = run_vistf(common + " -o " + q(dir / "v.json") + " --overview " + q(dir / "v.png") + " --report " + q(dir / "v_report.json"));
+    ASSERT_EQ(vis.code, 0) << vis.err;
+    const auto eq = run_vistf(common + " -o " + q(dir / "e.json") + " --overview eq411 --overview " + q(dir / "e.png") + " --report " + q(dir / "e_report.json"));
+    ASSERT_EQ(eq.code, 0) << eq.err;
+    const auto v = test::read_json(dir / "v_report.json"), e = test::read_json(dir / "e_report.json");
+    EXPECT_EQ(v["overview"]["style"], "visibility");
+    EXPECT_EQ(e["overview"]["style"], "eq411");
+    EXPECT_EQ(v["overview"]["importance"], "uniform");
+    EXPECT_DOUBLE_EQ(e["overview"]["js_divergence_after"].get<double>(), e["overview"]["js_divergence_before"].get<double>());
+    EXPECT_DOUBLE_EQ(v["overview"]["js_divergence_before"].get<double>(), e["overview"]["js_divergence_before"].get<double>());
+    EXPECT_LT(v["overview"]["js_divergence_after"].get<double>(), 0.5 * v["overview"]["js_divergence_before"].get<double>());
+    EXPECT_EQ(v["overview"]["js_divergence"].size(), 11u);
+    for (const auto* j : {&v, &e}) {
+        double total = 0;
+        std::size_t seen = 0;
+        for (const auto& c : (*j)["clusters"]) {
+            ASSERT_TRUE(c.contains("visibility_share") && c.contains("opacity")) << c.dump();
+            total += c["visibility_share"].get<double>();
+            seen += c["visibility_share"].get<double>() >= 0.01;
+        }
+        EXPECT_NEAR(total, 1.0, 1e-9);
+        EXPECT_EQ((*j)["overview"]["clusters_above_1_percent"], seen);
+    }
+    EXPECT_GE(v["overview"]["clusters_above_1_percent"].get<int>(), e["overview"]["clusters_above_1_percent"].get<int>());
+    // The session keeps the balanced opacities, which structures shows.
+    EXPECT_NEAR(test::read_json(dir / "v.json")["clusters"][0]["opacity"].get<double>(), v["clusters"][0]["opacity"].get<double>(), 1e-6);
+}
+
+TEST(CliCluster, OverviewStyleAndImportanceAreChecked) {
+    const auto dir = test::scratch_dir();
+    write_phantom(dir / "p.raw", dir / "l.raw");
+    const std::string common = "cluster " + q(dir / "p.raw") + " --som 8 --clusters 4 --features int,mean --sample 1" + std::string(kRaw) + " -o " + q(dir / "s.json");
+    const auto two = run_vistf(common + " --overview " + q(dir / "a.png") + " --overview " + q(dir / "b.png"));
+    EXPECT_EQ(two.code, 2);
+    EXPECT_NE(two.err.find("one picture"), std::string::npos) << two.err;
+    {
+        std::ofstream(dir / "bad.json") << "{\"weights\": 3}";
+    }
+    const auto bad = run_vistf(common + " --importance " + q(dir / "bad.json"));
+    EXPECT_EQ(bad.code, 3);
+    EXPECT_NE(bad.err.find("bad.json"), std::string::npos) << bad.err;
+    {
+        std::ofstream(dir / "short.json") << "[1, 2]";
+    }
+    const auto few = run_vistf(common + " --importance " + q(dir / "short.json"));
+    EXPECT_EQ(few.code, 2);
+    EXPECT_NE(few.err.find("one per cluster"), std::string::npos) << few.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "s.json")) << "nothing is written when the importance is refused";
+    const auto floor = run_vistf(common + " --size-floor 1");
+    EXPECT_EQ(floor.code, 2);
+    {
+        std::ofstream(dir / "w.json") << "[0, 0, 1, 1]";
+    }
+    const auto weights = run_vistf(common + " --importance " + q(dir / "w.json") + " --report " + q(dir / "w_report.json"));
+    ASSERT_EQ(weights.code, 0) << weights.err;
+    const auto w = test::read_json(dir / "w_report.json");
+    EXPECT_EQ(w["clusters"][0]["visibility_share"].get<double>(), 0.0) << "a cluster of weight 0 gets no share";
+    EXPECT_EQ(w["clusters"][1]["visibility_share"].get<double>(), 0.0);
+}
