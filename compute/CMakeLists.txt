@@ -10,6 +10,7 @@ target_sources(vistf_compute PRIVATE
   attention/aoi_file.cpp
   attention/ranking.cpp
   attention/attention_analysis.cpp
+  attention/saliency_scores.cpp
   histogram/igm_histogram.cpp
   ncut/ncut.cpp
   visibility/visibility.cpp
@@ -25,6 +26,7 @@ target_sources(vistf_compute PRIVATE
   ncut/ncut_eigen.cpp
   ncut/ncut_graph.cpp
   ncut/ncut_refine.cpp
+  ncut/ncut_images.cpp
   preprocess/background.cpp
   cluster/voxel_features.cpp
   cluster/feature_params.cpp
@@ -38,6 +40,7 @@ target_sources(vistf_compute PRIVATE
   cluster/session.cpp
   cluster/structures.cpp
   cluster/cluster_images.cpp
+  cluster/cluster_outputs.cpp
   rules/attributes.cpp
   rules/rule_params.cpp
   rules/local_frequency.cpp

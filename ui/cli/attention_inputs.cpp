@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <set>
 
+#include "compute/attention/saliency_scores.hpp"
 #include "engine/io/gaze_file.hpp"
 #include "engine/util/errors.hpp"
 #include "engine/util/text.hpp"
@@ -30,12 +31,6 @@ const char* const kFixationOptionsHelp =
     "                         (default, the MIT benchmark's) or from summed fixation durations\n"
     "  --cutoff C             Gaussian low-pass cut-off in cycles per image (default 8)\n"
     "Fixations outside the stimulus are dropped and counted.\n";
-
-namespace {
-
-std::string file_name(const std::string& s) { return std::filesystem::path(s).filename().string(); }
-
-}  // namespace
 
 void FixationInputs::require_files(const ArgParser& args) const {
     if (files.empty()) throw UsageError("--fixations F... is required (see vistf " + args.command() + " --help)");
@@ -86,17 +81,7 @@ attention::SelectedFixations FixationInputs::select(const std::string& stimulus,
 }
 
 attention::Map FixationInputs::others_binary(const std::string& stimulus, int width, int height, std::size_t& stimuli) const {
-    std::set<std::string> names;
-    for (const auto& rec : recordings)
-        for (const auto& t : rec.trials)
-            if (!t.stimulus.empty() && !attention::same_stimulus(t.stimulus, stimulus)) names.insert(file_name(t.stimulus));
-    stimuli = names.size();
-    attention::Map other(width, height);
-    for (const auto& name : names) {
-        const auto m = attention::binary_fixation_map(select(name, width, height));
-        for (std::size_t i = 0; i < m.size(); ++i) other.v[i] = std::max(other.v[i], m.v[i]);
-    }
-    return other;
+    return attention::other_stimuli_fixations(recordings, stimulus, width, height, selection, stimuli);
 }
 
 nlohmann::json fixation_parameters(const FixationInputs& in) {

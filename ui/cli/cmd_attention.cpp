@@ -12,6 +12,7 @@
 #include "compute/attention/image_files.hpp"
 #include "compute/attention/itti_koch.hpp"
 #include "compute/attention/saliency_metrics.hpp"
+#include "compute/attention/saliency_scores.hpp"
 #include "engine/util/atomic_file.hpp"
 #include "engine/util/errors.hpp"
 #include "engine/util/text.hpp"
@@ -53,7 +54,7 @@ const char* const kAoiFormatHelp =
     "(summed over the stimulus);\n"
     "Q = sum_i importance_i x ap_i / 100.\n";
 
-const char* const kMetricNames[] = {"auc_judd", "auc_judd_jitter", "auc_borji", "auc_shuffled", "nss", "cc", "sim", "kl", "ig"};
+constexpr const auto& kMetricNames = attention::kSaliencyMetricNames;
 
 std::string file_name(const std::string& s) { return std::filesystem::path(s).filename().string(); }
 
@@ -388,10 +389,7 @@ int score(ArgParser& args, Report& report) {
     in.load();
     if (stimulus.empty() && !all_images) {
         // Pooling the fixations of several stimuli against one saliency map is rarely meant.
-        std::set<std::string> names;
-        for (const auto& rec : in.recordings)
-            for (const auto& t : rec.trials)
-                if (!t.stimulus.empty()) names.insert(file_name(t.stimulus));
+        const std::set<std::string> names = attention::named_stimuli(in.recordings);
         if (names.size() > 1)
             throw UsageError("score: the fixation files hold " + std::to_string(names.size()) + " stimuli (" + *names.begin() + ", ...); name one with "
                              "--image STIM or --stimulus NAME, or pool them all with --all-images");
@@ -407,26 +405,14 @@ int score(ArgParser& args, Report& report) {
     report.stage("read");
 
     auto& j = report.json();
+    std::optional<Map> baseline;  // read only when ig is asked for
+    if (baseline_path && std::find(wanted.begin(), wanted.end(), "ig") != wanted.end()) baseline = attention::read_grey_map(*baseline_path);
+    const attention::SaliencyScores scores =
+        attention::saliency_scores(wanted, {&sal, &fixated, &fc, &other, other_stimuli, baseline ? &*baseline : nullptr, in.cutoff, splits, seed});
     nlohmann::json metrics = nlohmann::json::object(), skipped = nlohmann::json::object();
-    for (const auto& name : wanted) {
-        if (name == "auc_judd") metrics[name] = attention::auc_judd(sal, fixated);
-        else if (name == "auc_judd_jitter") metrics[name] = attention::auc_judd(sal, fixated, true, seed);
-        else if (name == "auc_borji") metrics[name] = attention::auc_borji(sal, fixated, splits, 0.1, seed);
-        else if (name == "auc_shuffled") {
-            if (other_stimuli == 0 || attention::sum(other) == 0) skipped[name] = "no fixations on other stimuli in the fixation files";
-            else metrics[name] = attention::auc_shuffled(sal, fixated, other, splits, 0.1, seed);
-        } else if (name == "nss") metrics[name] = attention::nss(sal, fixated);
-        else if (name == "cc") metrics[name] = attention::cc(sal, fc);
-        else if (name == "sim") metrics[name] = attention::sim(sal, fc);
-        else if (name == "kl") metrics[name] = attention::kl_divergence(sal, fc);
-        else if (name == "ig") {
-            if (baseline_path) metrics[name] = attention::information_gain(sal, fixated, attention::read_grey_map(*baseline_path));
-            else if (other_stimuli > 0 && attention::sum(other) > 0) {
-                j["ig_baseline"] = "fixation map of the " + std::to_string(other_stimuli) + " other stimuli";
-                metrics[name] = attention::information_gain(sal, fixated, attention::min_max_normalized(attention::mit_gaussian_blur(other, in.cutoff)));
-            } else skipped[name] = "needs --baseline or fixations on other stimuli";
-        }
-    }
+    for (const auto& [name, value] : scores.metrics) metrics[name] = value;
+    for (const auto& [name, why] : scores.skipped) skipped[name] = why;
+    if (!scores.ig_baseline.empty()) j["ig_baseline"] = scores.ig_baseline;
     report.stage("metrics");
     for (const auto& [k, v] : metrics.items()) std::printf("%-16s %.6f\n", k.c_str(), v.get<double>());
     for (const auto& [k, v] : skipped.items()) std::printf("%-16s skipped: %s\n", k.c_str(), v.get<std::string>().c_str());

@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "compute/cluster/cluster_images.hpp"
+#include "compute/cluster/cluster_outputs.hpp"
 #include "compute/cluster/label_agreement.hpp"
 #include "compute/cluster/overview.hpp"
 #include "compute/cluster/session.hpp"
@@ -63,6 +64,16 @@ const char* const kClusterHelp =
     "                         and adjusted Rand index of the clusters over its labelled (non-zero),\n"
     "                         non-background voxels\n"
     "  --overview OUT.png     the overview rendering (every cluster in its overview style)\n"
+    "  --overview STYLE       the overview's opacities: visibility (default) moves eq. 4.11's by\n"
+    "                         Newton on D_JS until each cluster gets its share of the visibility\n"
+    "                         (as auto-tf does per bin), so that inner structures are not hidden\n"
+    "                         behind the outer ones; eq411 keeps the thesis's alpha N(int gmag) + beta.\n"
+    "                         Give both forms to choose the style and write the picture\n"
+    "  --importance I         each cluster's share of the visibility: uniform (default) over the\n"
+    "                         clusters above --size-floor, size (in proportion to their voxels), or\n"
+    "                         FILE, a JSON array of one weight per cluster in id order\n"
+    "  --size-floor F         clusters under F of the clustered voxels get no share, [0, 1)\n"
+    "                         (default 0.002)\n"
     "  --size WxH             of the overview, default 512x512\n"
     "  --view V | --azimuth A --elevation E   its camera, as in `vistf render` (default 30, 20)\n"
     "  --up AXIS, --flip AXIS  how the grid faces the camera, as in `vistf render`\n"
@@ -73,7 +84,9 @@ const char* const kClusterHelp =
     "SESSION_som_convergence.png (quantisation error per epoch). The report has\n"
     "nonbackground_voxels, quantization_error, topographic_error, clusters (size, mean intensity\n"
     "and gradient), purity and adjusted_rand with --labels, legend (the legend sheet's path) and\n"
-    "timings_s (region_growing, features, som, ncut, assignment, total).\n";
+    "timings_s (region_growing, features, som, ncut, assignment, overview, total). Each cluster\n"
+    "also has its overview opacity and visibility_share (its fraction of the overview's visibility),\n"
+    "and overview has the style, the importance and D_JS before and after.\n";
 
 const char* const kStructuresHelp =
     "usage: vistf structures SESSION.json -o OUT.png [options] [--report FILE.json]\n"
@@ -107,16 +120,6 @@ std::vector<int> cluster_ids_option(const std::string& text, const char* option)
         out.push_back(static_cast<int>(*v) - 1);
     }
     return out;
-}
-
-// `make_hook(step)` gives the label hook for the renderer's step.
-RgbaImage render_labels(const gpu::Context& ctx, const Volume& volume, auto&& make_hook, std::array<std::uint32_t, 2> size, const CameraSpec& camera) {
-    RenderSettings s;
-    s.width = size[0];
-    s.height = size[1];
-    VolumeRenderData vol = prepare_volume(volume);
-    vol.labels = make_hook(s.step);
-    return render_clusters(ctx, vol, s, camera);
 }
 
 nlohmann::json cluster_table(const ClusterSession& s) {
@@ -166,7 +169,22 @@ int cmd_cluster(std::vector<std::string> argv, const GlobalOptions& global) {
     if (const auto b = args.number("--beta", 0, 0.1)) p.overview.beta = *b;
     const auto labels_file = args.value("--labels");
     const auto out = args.value("-o");
-    const auto overview_out = args.value("--overview");
+    std::optional<std::string> overview_out;
+    for (const auto& v : args.values("--overview")) {  // a style word or the picture's path
+        if (const auto style = parse_overview_style(v)) p.overview.style = *style;
+        else if (overview_out) throw UsageError("--overview takes one picture (OUT.png) and one style (visibility or eq411); got two pictures");
+        else overview_out = v;
+    }
+    const auto importance = args.value("--importance");
+    if (importance) {
+        if (*importance == "uniform" || *importance == "size") {
+            p.overview.balance.importance = *importance;
+        } else {
+            p.overview.balance.importance = "weights";
+            p.overview.balance.weights = load_importance_weights(*importance);
+        }
+    }
+    if (const auto f = args.number("--size-floor", 0, 0.999999)) p.overview.balance.size_floor = *f;
     const auto size = size_option(args);
     CameraSpec camera = camera_options(args);
     const ViewFrameOptions frame_opts = frame_options(args);
@@ -204,7 +222,8 @@ int cmd_cluster(std::vector<std::string> argv, const GlobalOptions& global) {
                    {"features", r.timings_s.features},
                    {"som", r.timings_s.som},
                    {"ncut", r.timings_s.ncut},
-                   {"assignment", r.timings_s.assignment}});
+                   {"assignment", r.timings_s.assignment},
+                   {"overview", r.timings_s.overview}});
 
     const std::vector<ClusterStyle>& styles = r.overview;
     const ClusterSession session = make_session(r, p, files[0], volume.dims, styles);
@@ -212,21 +231,14 @@ int cmd_cluster(std::vector<std::string> argv, const GlobalOptions& global) {
     std::vector<std::string> written;
     save_session(session_path, session);
     written.insert(written.end(), {session_path.string(), session_som_path(session_path).string(), session_ids_path(session_path).string()});
-    SomLevelPictures pictures = som_level_pictures(r, p.som.size, session_path.filename().string() + ": " + std::to_string(r.centres.k) + " clusters over " +
-                                                                      std::to_string(r.background.foreground_voxels) + " non-background voxels");
     const auto legend_path = beside(session_path, "_legend.png");
-    for (const auto& [suffix, image] :
-         {std::pair{std::string("_umatrix.png"), std::move(pictures.u_matrix)},
-          std::pair{std::string("_som.png"), std::move(pictures.som)},
-          std::pair{std::string("_legend.png"), std::move(pictures.legend)},
-          std::pair{std::string("_som_convergence.png"), line_plot({{r.training.quantization_per_epoch, {0.1f, 0.3f, 0.8f}, "quantisation error"}}, 520, 280, 0, 0,
-                                                                               {"SOM training", "epoch", "mean distance to the BMU"})}}) {
+    for (const auto& [suffix, image] : session_pictures(r, p.som.size, session_path.filename().string())) {
         const auto path = beside(session_path, suffix);
         write_png(path, image);
         written.push_back(path.string());
     }
     if (overview_out) {
-        write_png(*overview_out, render_labels(ctx, volume, [&](double step) { return cluster_label_hook(r.ids, styles, step); }, size, camera));
+        write_png(*overview_out, render_label_view(ctx, volume, [&](double step) { return cluster_label_hook(r.ids, styles, step); }, size, camera));
         written.push_back(*overview_out);
         report.stage("overview");
     }
@@ -259,6 +271,18 @@ int cmd_cluster(std::vector<std::string> argv, const GlobalOptions& global) {
     j["second_level"] = p.second_level == ClusterParams::SecondLevel::umatrix ? "umatrix" : "umatrix-hits";
     j["centre_refinement_iterations"] = r.refinement_iterations;
     j["clusters"] = cluster_table(session);
+    const ClusterVisibilityResult& shown = r.overview_visibility;
+    for (std::size_t i = 0; i < j["clusters"].size(); ++i) {
+        j["clusters"][i]["opacity"] = styles[i].opacity;
+        j["clusters"][i]["visibility_share"] = shown.share_after[i];
+    }
+    j["overview"] = {{"style", name_of(p.overview.style)},
+                     {"importance", importance.value_or("uniform")},
+                     {"size_floor", p.overview.balance.size_floor},
+                     {"js_divergence_before", shown.js_before()},
+                     {"js_divergence_after", shown.js_after()},
+                     {"js_divergence", shown.js_divergence},
+                     {"clusters_above_1_percent", shown.clusters_seen(0.01)}};
     j["seed"] = p.seed;
     if (labels) {
         std::vector<std::int64_t> l(labels->voxel_count());
@@ -368,7 +392,7 @@ int cmd_structures(std::vector<std::string> argv, const GlobalOptions& global) {
         tell(global, "updated %s\n", files[0].c_str());
     }
     global.progress->report("render", 0);
-    write_png(*out, render_labels(ctx, volume, [&](double step) { return structure_label_hook(session, outcome, step); }, size, camera));
+    write_png(*out, render_label_view(ctx, volume, [&](double step) { return structure_label_hook(session, outcome, step); }, size, camera));
     global.progress->report("render", 1);
     tell(global, "wrote %s\n", out->c_str());
     report.stage("render");
