@@ -28,6 +28,16 @@ pybind11_add_module(_vistf
   src/bind_auto_tf.cpp
   src/bind_render.cpp
   src/options.cpp
+  src/method_args.cpp
+  src/bind_cluster.cpp
+  src/bind_structures.cpp
+  src/bind_rules.cpp
+  src/bind_rules_apply.cpp
+  src/bind_ncut.cpp
+  src/bind_attention.cpp
+  src/bind_attention_rank.cpp
+  src/bind_attention_score.cpp
+  src/bind_tf_export.cpp
 )
 target_link_libraries(_vistf PRIVATE vistf_core)
 vistf_warnings(_vistf)

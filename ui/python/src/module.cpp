@@ -23,4 +23,15 @@ PYBIND11_MODULE(_vistf, m) {
     bind_tf(m);
     bind_auto_tf(m);
     bind_render(m);
+    bind_structures(m);
+    bind_cluster(m);
+    bind_ncut(m);
+    bind_tf_export(m);
+    auto rules = m.def_submodule("rules", "The rule-enhanced TF (Wang, Chapter 5): learn rules from labelled slices, apply them to volumes.");
+    bind_rules(rules);
+    bind_rules_apply(rules);
+    auto attention = m.def_submodule("attention", "Attention analysis: fixation maps, attention on areas of interest, rankings, saliency and its metrics.");
+    bind_attention(attention);
+    bind_attention_rank(attention);
+    bind_attention_score(attention);
 }

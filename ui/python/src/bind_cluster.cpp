@@ -1,0 +1,248 @@
+// vistf.cluster and vistf.ClusterSession: `vistf cluster`'s two-level clustering
+// (compute/cluster: run_clustering), with the CLI's option names; the result saves what the
+// CLI writes (SESSION.json with its sidecars and pictures).
+#include <cstring>
+#include <filesystem>
+#include <map>
+
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include "compute/cluster/cluster_outputs.hpp"
+#include "compute/cluster/label_agreement.hpp"
+#include "compute/cluster/overview.hpp"
+#include "compute/cluster/session.hpp"
+#include "compute/cluster/two_level.hpp"
+#include "engine/render/image_io.hpp"
+#include "engine/util/errors.hpp"
+#include "ui/python/src/arrays.hpp"
+#include "ui/python/src/bindings.hpp"
+#include "ui/python/src/cluster_tables.hpp"
+#include "ui/python/src/method_args.hpp"
+#include "ui/python/src/python_progress.hpp"
+#include "ui/python/src/session.hpp"
+
+namespace py = pybind11;
+
+namespace vistf::python {
+
+namespace {
+
+const char* const kClusterDoc = R"(cluster(volume, *, features=None, neighbourhood=5, entropy_bins=32, normalization="zscore",
+        background_threshold=None, background_removal=True, som=256, epochs=10, sample=0.01,
+        mode="batch", init="pca", clusters=35, second_level="umatrix", refine_centres=200,
+        alpha=0.5, beta=0.01, labels=None, overview=False, size=(512, 512), view=None,
+        azimuth=30, elevation=20, up=None, flip=(), seed=0, progress=None) -> ClusterResult
+
+The multidimensional TF by two-level clustering of ``vistf cluster`` (Wang, Chapter 4):
+background removal, voxel features, a self-organizing map over a sample of the voxels, a
+normalized cut of its U-matrix into clusters, each voxel assigned to the nearest cluster
+centre. ``volume`` is a vistf.Volume or a volume file's path. The keywords are the CLI's
+options, with its defaults:
+
+  features              None (all eight) or a list / comma-separated string of int, gmag,
+                        d2, mean, std, entropy, skew, kurt
+  neighbourhood         side of the neighbourhood cube, odd 3..15
+  entropy_bins          histogram bins for the entropy, 2..64
+  normalization         "zscore" or "minmax": feature scaling before the SOM
+  background_threshold  voxels below it connected to the border are background; None: Otsu
+  background_removal    False: keep every voxel (--no-background-removal)
+  som                   map of som x som neurons, 2..1024
+  epochs                training epochs, 1..1000
+  sample                fraction of the non-background voxels that trains the map, (0, 1]
+  mode                  "batch" (Kohonen's batch map) or "online" (the thesis's online SOM)
+  init                  "pca" or "random": the initial map
+  clusters              clusters cut from the U-matrix, 1..256
+  second_level          "umatrix" or "umatrix-hits"
+  refine_centres        at most this many Lloyd steps on the centres, 0..10000
+  alpha                 overview opacity alpha x N(int x gmag) + beta: alpha in [0, 0.5]
+  beta                  ... and beta in [0, 0.1]
+  labels                a label volume on the same grid (vistf.Volume or path): purity and
+                        adjusted Rand index of the clusters
+  overview              render the overview (every cluster in its overview style)
+  size                  its (width, height), 16..8192 pixels a side
+  view                  "+x" "-x" "+y" "-y" "+z" "-z": the camera on that side; None: orbit
+  azimuth               degrees about +z (0 = on +x), [-360, 360]
+  elevation             degrees above the xy plane, [-90, 90]
+  up                    the grid axis that points up (+x ... -z); None: the file's orientation
+  flip                  grid axes to mirror ("x", "y", "z")
+  seed                  seed of the sample, the initial map and the cut
+  progress              None or callable(stage, fraction)
+
+The GIL is released while it runs; Ctrl-C cancels it between stages (KeyboardInterrupt).
+Parameters out of range raise ValueError naming the keyword; unreadable files OSError.
+What the CLI would warn about (fewer clusters than asked for) is issued as UserWarning.)";
+
+struct ClusterOutput {
+    std::shared_ptr<Volume> volume;
+    ClusterParams params;
+    ClusterResult result;
+    std::shared_ptr<ClusterSession> session;
+    std::optional<RgbaImage> overview;
+    std::optional<LabelAgreement> agreement;
+    std::vector<std::string> warnings;
+};
+
+template <class T>
+py::array square_array(const std::vector<T>& v, int m) {
+    py::array_t<T> a({static_cast<py::ssize_t>(m), static_cast<py::ssize_t>(m)});
+    if (v.size() == static_cast<std::size_t>(m) * m) std::copy(v.begin(), v.end(), a.mutable_data());
+    return a;
+}
+
+// SESSION.json's "_umatrix.png" ... beside it, as the CLI names them.
+std::filesystem::path beside_json(const std::filesystem::path& session, const std::string& suffix) {
+    std::string stem = session.filename().string();
+    if (stem.size() > 5 && stem.ends_with(".json")) stem.resize(stem.size() - 5);
+    else stem = session.stem().string();
+    return session.parent_path() / (stem + suffix);
+}
+
+std::vector<VoxelFeature> features_argument(const py::object& features) {
+    if (features.is_none()) return FeatureParams{}.features;
+    if (py::isinstance<py::str>(features)) return parse_features(features.cast<std::string>());
+    std::string list;
+    for (const auto& f : features) list += (list.empty() ? "" : ",") + py::str(f).cast<std::string>();
+    return parse_features(list);
+}
+
+}  // namespace
+
+void bind_cluster(py::module_& m) {
+    py::class_<ClusterOutput, std::shared_ptr<ClusterOutput>>(m, "ClusterResult", "What cluster found: the clusters, the SOM, the session to save.")
+        .def_property_readonly("session", [](const ClusterOutput& o) { return o.session; }, "The ClusterSession (what structures() takes).")
+        .def_property_readonly("k", [](const ClusterOutput& o) { return o.result.centres.k; }, "Clusters found (at most clusters=).")
+        .def_property_readonly("clusters", [](const ClusterOutput& o) { return cluster_table(*o.session); },
+                               "Per cluster: id, size, mean_intensity, mean_gradient, weight (the CLI report's clusters).")
+        .def_property_readonly("ids", [](const ClusterOutput& o) { return ids_array(o.result.ids, o.volume->dims); },
+                               "(z, y, x) uint16: 0 background, else cluster id 1..k.")
+        .def_property_readonly("overview_styles", [](const ClusterOutput& o) { return style_table(o.result.overview); }, "Per cluster: rgb, opacity.")
+        .def_property_readonly("u_matrix", [](const ClusterOutput& o) { return square_array(o.result.u_matrix, o.params.som.size); }, "(som, som) float32.")
+        .def_property_readonly("neuron_cluster", [](const ClusterOutput& o) { return square_array(o.result.neuron_cluster, o.params.som.size); },
+                               "(som, som): each neuron's cluster, 0..k-1.")
+        .def_property_readonly("hits", [](const ClusterOutput& o) { return square_array(o.result.training.hits, o.params.som.size); },
+                               "(som, som): training samples each neuron is the BMU of.")
+        .def_property_readonly("samples", [](const ClusterOutput& o) { return o.result.training.samples; })
+        .def_property_readonly("quantization_error", [](const ClusterOutput& o) { return o.result.training.quantization_error; })
+        .def_property_readonly("topographic_error", [](const ClusterOutput& o) { return o.result.training.topographic_error; })
+        .def_property_readonly("quantization_per_epoch", [](const ClusterOutput& o) { return o.result.training.quantization_per_epoch; })
+        .def_property_readonly("som_online_on_device", [](const ClusterOutput& o) { return o.result.training.online_on_device; })
+        .def_property_readonly("background_rule", [](const ClusterOutput& o) { return o.result.background.rule; }, "\"otsu\", \"given\" or \"none\".")
+        .def_property_readonly("background_threshold", [](const ClusterOutput& o) -> std::optional<double> {
+            if (o.result.background.rule == "none") return std::nullopt;
+            return o.result.background.threshold;
+        })
+        .def_property_readonly("nonbackground_voxels", [](const ClusterOutput& o) { return o.result.background.foreground_voxels; })
+        .def_property_readonly("ncut_value", [](const ClusterOutput& o) { return o.result.ncut.ncut_value; }, "Of the U-matrix's cut.")
+        .def_property_readonly("centre_refinement_iterations", [](const ClusterOutput& o) { return o.result.refinement_iterations; })
+        .def_property_readonly("purity", [](const ClusterOutput& o) { return o.agreement ? py::cast(o.agreement->purity) : py::none(); }, "With labels=, else None.")
+        .def_property_readonly("adjusted_rand", [](const ClusterOutput& o) { return o.agreement ? py::cast(o.agreement->adjusted_rand) : py::none(); })
+        .def_property_readonly("scored_voxels", [](const ClusterOutput& o) { return o.agreement ? py::cast(o.agreement->scored_voxels) : py::none(); })
+        .def_property_readonly("overview", [](const ClusterOutput& o) { return o.overview ? image_array(*o.overview) : py::object(py::none()); },
+                               "With overview=True: the overview rendering, (height, width, 4) uint8; else None.")
+        .def_property_readonly("warnings", [](const ClusterOutput& o) { return o.warnings; })
+        .def_property_readonly("timings", [](const ClusterOutput& o) {
+            const auto& t = o.result.timings_s;
+            return std::map<std::string, double>{{"region_growing", t.region_growing}, {"features", t.features}, {"som", t.som},
+                                                 {"ncut", t.ncut}, {"assignment", t.assignment}, {"total", t.total}};
+        }, "Seconds per stage.")
+        .def("pictures",
+             [](const ClusterOutput& o, const std::string& session_name) {
+                 py::dict d;
+                 for (const auto& [suffix, image] : session_pictures(o.result, o.params.som.size, session_name))
+                     d[py::str(suffix.substr(1, suffix.size() - 5))] = image_array(image);
+                 return d;
+             },
+             py::arg("session_name") = "session.json",
+             "The pictures the CLI writes beside SESSION.json, as (height, width, 4) uint8: 'umatrix', 'som', 'legend' (titled with "
+             "session_name) and 'som_convergence'.")
+        .def("save",
+             [](const ClusterOutput& o, const std::filesystem::path& path) {
+                 if (path.extension() != ".json") throw py::value_error("path must end in .json (SESSION.json), got " + path.string());
+                 save_session(path, *o.session);
+                 std::vector<std::string> written{path.string(), session_som_path(path).string(), session_ids_path(path).string()};
+                 for (const auto& [suffix, image] : session_pictures(o.result, o.params.som.size, path.filename().string())) {
+                     const auto p = beside_json(path, suffix);
+                     write_png(p, image);
+                     written.push_back(p.string());
+                 }
+                 return written;
+             },
+             py::arg("path"),
+             "Writes what ``vistf cluster -o PATH`` writes: the session (PATH, PATH's .som.bin and .ids.bin) and PATH_umatrix.png, "
+             "PATH_som.png, PATH_legend.png, PATH_som_convergence.png; returns the paths written.");
+
+    m.def("cluster",
+          [](const py::object& volume_arg, const py::object& features, int neighbourhood, int entropy_bins, const std::string& normalization,
+             std::optional<double> background_threshold, bool background_removal, int som, int epochs, double sample, const std::string& mode,
+             const std::string& init, int clusters, const std::string& second_level, int refine_centres, double alpha, double beta,
+             const py::object& labels_arg, bool overview, const std::array<std::int64_t, 2>& size, const std::optional<std::string>& view, double azimuth,
+             double elevation, const std::optional<std::string>& up, const std::vector<std::string>& flip, std::int64_t seed, py::object progress) {
+              ClusterParams p;
+              p.features.features = features_argument(features);
+              p.features.neighbourhood = neighbourhood;
+              p.features.entropy_bins = entropy_bins;
+              p.normalization = normalization;
+              p.background.threshold = background_threshold;
+              p.background.enabled = background_removal;
+              if (background_threshold && !background_removal) throw py::value_error("give background_threshold or background_removal=False, not both");
+              p.som.size = som;
+              p.som.epochs = epochs;
+              p.sample_fraction = sample;
+              if (mode != "batch" && mode != "online") throw py::value_error("mode must be \"batch\" or \"online\", got \"" + mode + "\"");
+              p.som.mode = mode == "batch" ? SomParams::Mode::batch : SomParams::Mode::online;
+              if (init != "pca" && init != "random") throw py::value_error("init must be \"pca\" or \"random\", got \"" + init + "\"");
+              p.som.init = init == "pca" ? SomParams::Init::pca : SomParams::Init::random;
+              p.clusters = clusters;
+              if (second_level != "umatrix" && second_level != "umatrix-hits")
+                  throw py::value_error("second_level must be \"umatrix\" or \"umatrix-hits\", got \"" + second_level + "\"");
+              p.second_level = second_level == "umatrix" ? ClusterParams::SecondLevel::umatrix : ClusterParams::SecondLevel::umatrix_hits;
+              p.centre_refinement = refine_centres;
+              p.overview.alpha = alpha;
+              p.overview.beta = beta;
+              if (seed < 0 || seed > 0xffffffffll) throw InvalidParameter("seed", seed, "0..4294967295");
+              p.seed = static_cast<std::uint32_t>(seed);
+              validate(p);
+              const auto wh = size_argument(size);
+
+              auto o = std::make_shared<ClusterOutput>();
+              o->volume = volume_argument(volume_arg, "volume");
+              o->params = p;
+              const CameraSpec camera = camera_argument(view, azimuth, elevation, up, flip, *o->volume);
+              std::shared_ptr<Volume> labels;
+              if (!labels_arg.is_none()) {
+                  labels = volume_argument(labels_arg, "labels");
+                  if (labels->dims != o->volume->dims)
+                      throw py::value_error("labels: its grid " + std::to_string(labels->dims[0]) + "x" + std::to_string(labels->dims[1]) + "x" +
+                                            std::to_string(labels->dims[2]) + " differs from the volume's");
+              }
+              o->result = run_released(progress, [&](const Progress& pr) { return run_clustering(context(), *o->volume, p, pr); });
+              o->warnings = clustering_warnings(o->result, p);
+              warn_all(o->warnings);
+              o->session = std::make_shared<ClusterSession>(make_session(o->result, p, o->volume->source, o->volume->dims, o->result.overview));
+              if (labels) {
+                  std::vector<std::int64_t> l(labels->voxel_count());
+                  for (std::size_t i = 0; i < l.size(); ++i) l[i] = static_cast<std::int64_t>(labels->value(i));
+                  o->agreement = label_agreement(o->result.ids, l);
+                  if (o->agreement->scored_voxels == 0)
+                      throw InputError((labels->source.empty() ? std::string("labels") : labels->source) + ": no labelled voxel lies outside the background; nothing to score");
+              }
+              if (overview)
+                  o->overview = run_released(py::none(), [&](const Progress&) {
+                      return render_label_view(context(), *o->volume, [&](double step) { return cluster_label_hook(o->result.ids, o->result.overview, step); }, wh, camera);
+                  });
+              return o;
+          },
+          py::arg("volume"), py::kw_only(), py::arg("features") = py::none(), py::arg("neighbourhood") = FeatureParams{}.neighbourhood,
+          py::arg("entropy_bins") = FeatureParams{}.entropy_bins, py::arg("normalization") = ClusterParams{}.normalization,
+          py::arg("background_threshold") = py::none(), py::arg("background_removal") = BackgroundParams{}.enabled, py::arg("som") = SomParams{}.size,
+          py::arg("epochs") = SomParams{}.epochs, py::arg("sample") = ClusterParams{}.sample_fraction, py::arg("mode") = "batch", py::arg("init") = "pca",
+          py::arg("clusters") = ClusterParams{}.clusters, py::arg("second_level") = "umatrix", py::arg("refine_centres") = ClusterParams{}.centre_refinement,
+          py::arg("alpha") = OverviewParams{}.alpha, py::arg("beta") = OverviewParams{}.beta, py::arg("labels") = py::none(), py::arg("overview") = false,
+          py::arg("size") = std::array<std::int64_t, 2>{512, 512}, py::arg("view") = py::none(), py::arg("azimuth") = CameraSpec{}.azimuth_deg,
+          py::arg("elevation") = CameraSpec{}.elevation_deg, py::arg("up") = py::none(), py::arg("flip") = std::vector<std::string>{},
+          py::arg("seed") = ClusterParams{}.seed, py::arg("progress") = py::none(), kClusterDoc);
+}
+
+}  // namespace vistf::python

@@ -1,0 +1,144 @@
+#include "ui/python/src/method_args.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "engine/io/volume_reader.hpp"
+#include "engine/render/view_frame.hpp"
+#include "engine/tf/presets.hpp"
+#include "engine/util/errors.hpp"
+#include "ui/python/src/bindings.hpp"
+#include "ui/python/src/python_progress.hpp"
+
+namespace py = pybind11;
+
+namespace vistf::python {
+
+bool is_path(const py::handle& value) { return py::isinstance<py::str>(value) || py::hasattr(value, "__fspath__"); }
+
+std::string path_string(const py::handle& value) { return py::str(py::module_::import("os").attr("fspath")(value)); }
+
+std::shared_ptr<Volume> volume_argument(const py::object& value, const char* keyword) {
+    if (py::isinstance<Volume>(value)) return value.cast<std::shared_ptr<Volume>>();
+    if (!is_path(value)) throw py::value_error(std::string(keyword) + " must be a vistf.Volume or a volume file's path");
+    const std::string path = path_string(value);
+    auto volume = run_released(py::none(), [&](const Progress& p) {
+        io::ReadOptions options;
+        options.progress = &p;
+        return std::make_shared<Volume>(io::read_volume(path, options));
+    });
+    warn_all(volume->warnings);
+    return volume;
+}
+
+std::array<std::uint32_t, 2> size_argument(const std::array<std::int64_t, 2>& size) {
+    for (const auto v : size)
+        if (v < 16 || v > 8192) throw InvalidParameter("size", v, "16..8192 pixels a side");
+    return {static_cast<std::uint32_t>(size[0]), static_cast<std::uint32_t>(size[1])};
+}
+
+CameraSpec camera_argument(const std::optional<std::string>& view, double azimuth, double elevation, const std::optional<std::string>& up,
+                           const std::vector<std::string>& flip, const Volume& volume) {
+    CameraSpec cam;
+    if (view && !is_axis_view(*view)) throw py::value_error("view must be +x, -x, +y, -y, +z, -z or None, got \"" + *view + "\"");
+    if (!(azimuth >= -360 && azimuth <= 360)) throw InvalidParameter("azimuth", azimuth, "[-360, 360] degrees");
+    if (!(elevation >= -90 && elevation <= 90)) throw InvalidParameter("elevation", elevation, "[-90, 90] degrees");
+    cam.axis_view = view;
+    cam.azimuth_deg = azimuth;
+    cam.elevation_deg = elevation;
+    cam.frame = view_frame(volume.patient_axes, parse_view_frame_options(up, flip));
+    return cam;
+}
+
+io::Map2D map_argument(const py::object& value, const char* keyword) {
+    if (is_path(value)) {
+        const std::string path = path_string(value);
+        return io::read_map(path);
+    }
+    if (!py::isinstance<py::array>(value)) throw py::value_error(std::string(keyword) + " must be a 2-D numpy array or a map file's path (PNG, CSV, .npy)");
+    const auto a = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(value);
+    if (!a || a.ndim() != 2 || a.shape(0) < 1 || a.shape(1) < 1)
+        throw py::value_error(std::string(keyword) + " must be a non-empty 2-D (height, width) numeric array");
+    io::Map2D m;
+    m.height = static_cast<int>(a.shape(0));
+    m.width = static_cast<int>(a.shape(1));
+    m.values.assign(a.data(), a.data() + a.size());
+    return m;
+}
+
+py::array map_array(const io::Map2D& map) {
+    py::array_t<float> a({static_cast<py::ssize_t>(map.height), static_cast<py::ssize_t>(map.width)});
+    std::copy(map.values.begin(), map.values.end(), a.mutable_data());
+    return a;
+}
+
+py::array label_array(int width, int height, const std::vector<int>& labels) {
+    py::array_t<std::int32_t> a({static_cast<py::ssize_t>(height), static_cast<py::ssize_t>(width)});
+    std::copy(labels.begin(), labels.end(), a.mutable_data());
+    return a;
+}
+
+py::array rgba8_array(int width, int height, std::vector<std::uint8_t> rgba) {
+    auto* pixels = new std::vector<std::uint8_t>(std::move(rgba));
+    const py::capsule owner(pixels, [](void* p) { delete static_cast<std::vector<std::uint8_t>*>(p); });
+    return py::array_t<std::uint8_t>({static_cast<py::ssize_t>(height), static_cast<py::ssize_t>(width), py::ssize_t{4}}, pixels->data(), owner);
+}
+
+attention::Map attention_map_argument(const py::object& value, const char* keyword) {
+    if (is_path(value)) return attention::read_grey_map(path_string(value));
+    if (!py::isinstance<py::array>(value)) throw py::value_error(std::string(keyword) + " must be a 2-D numpy array or an image file's path");
+    const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(value);
+    if (!a || a.ndim() != 2 || a.shape(0) < 1 || a.shape(1) < 1)
+        throw py::value_error(std::string(keyword) + " must be a non-empty 2-D (height, width) numeric array");
+    attention::Map m(static_cast<int>(a.shape(1)), static_cast<int>(a.shape(0)));
+    std::copy(a.data(), a.data() + a.size(), m.v.begin());
+    return m;
+}
+
+py::array attention_map_array(const attention::Map& map) {
+    py::array_t<double> a({static_cast<py::ssize_t>(map.height), static_cast<py::ssize_t>(map.width)});
+    std::copy(map.v.begin(), map.v.end(), a.mutable_data());
+    return a;
+}
+
+attention::RgbImage rgb_image_argument(const py::object& value, const char* keyword) {
+    if (is_path(value)) return attention::read_rgb_image(path_string(value));
+    const auto a = py::array_t<std::uint8_t, py::array::c_style>::ensure(value);
+    if (!a || !py::isinstance<py::array>(value) || !value.cast<py::array>().dtype().is(py::dtype::of<std::uint8_t>()) || a.ndim() != 3 ||
+        (a.shape(2) != 3 && a.shape(2) != 4) || a.shape(0) < 1 || a.shape(1) < 1)
+        throw py::value_error(std::string(keyword) + " must be an image file's path or a (height, width, 3 or 4) uint8 array");
+    attention::RgbImage img;
+    img.height = static_cast<int>(a.shape(0));
+    img.width = static_cast<int>(a.shape(1));
+    const auto channels = static_cast<std::size_t>(a.shape(2));
+    img.rgb.resize(3 * static_cast<std::size_t>(img.width) * static_cast<std::size_t>(img.height));
+    const std::uint8_t* p = a.data();
+    for (std::size_t i = 0; i < img.rgb.size() / 3; ++i)
+        for (std::size_t k = 0; k < 3; ++k) img.rgb[3 * i + k] = p[channels * i + k] / 255.0f;
+    return img;
+}
+
+py::array rgb_image_array(const attention::RgbImage& image) {
+    // As write_rgb_png quantises it.
+    std::vector<std::uint8_t> rgba(4 * static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height));
+    for (std::size_t i = 0; i < rgba.size() / 4; ++i) {
+        for (std::size_t k = 0; k < 3; ++k) rgba[4 * i + k] = static_cast<std::uint8_t>(std::lround(std::clamp(image.rgb[3 * i + k], 0.0f, 1.0f) * 255.0f));
+        rgba[4 * i + 3] = 255;
+    }
+    return rgba8_array(image.width, image.height, std::move(rgba));
+}
+
+TransferFunction tf_argument(const py::object& tf, const Volume& volume, const std::string& units, const char* keyword) {
+    TfChoice choice;
+    if (py::isinstance<TransferFunction>(tf)) choice.file = tf.cast<TransferFunction>();  // as a TF file is taken
+    else if (is_path(tf)) choice = choose_tf(path_string(tf));
+    else throw py::value_error(std::string(keyword) + " must be a TransferFunction, a TF file's path or a preset name");
+    const TfUnits u = parse_tf_units(units);
+    TransferFunction fitted = choice.for_volume(volume, u);
+    warn_all(tf_fit_warnings(choice, fitted, volume, volume.source.empty() ? "the volume" : volume.source, u));
+    return fitted;
+}
+
+py::object json_object(const std::string& json_text) { return py::module_::import("json").attr("loads")(json_text); }
+
+}  // namespace vistf::python
