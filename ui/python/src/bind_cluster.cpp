@@ -32,7 +32,8 @@ namespace {
 const char* const kClusterDoc = R"(cluster(volume, *, features=None, neighbourhood=5, entropy_bins=32, normalization="zscore",
         background_threshold=None, background_removal=True, som=256, epochs=10, sample=0.01,
         mode="batch", init="pca", clusters=35, second_level="umatrix", refine_centres=200,
-        alpha=0.5, beta=0.01, labels=None, overview=False, size=(512, 512), view=None,
+        alpha=0.5, beta=0.01, overview_style="visibility", importance="uniform", size_floor=0.002,
+        labels=None, overview=False, size=(512, 512), view=None,
         azimuth=30, elevation=20, up=None, flip=(), seed=0, progress=None) -> ClusterResult
 
 The multidimensional TF by two-level clustering of ``vistf cluster`` (Wang, Chapter 4):
@@ -58,6 +59,12 @@ options, with its defaults:
   refine_centres        at most this many Lloyd steps on the centres, 0..10000
   alpha                 overview opacity alpha x N(int x gmag) + beta: alpha in [0, 0.5]
   beta                  ... and beta in [0, 0.1]
+  overview_style        "visibility": eq. 4.11's opacities moved by Newton on D_JS until each
+                        cluster gets its share of the overview's visibility; "eq411": the
+                        thesis's (vistf cluster --overview STYLE)
+  importance            each cluster's share: "uniform" over the clusters above size_floor,
+                        "size" (by voxels), a JSON file's path, or a list of weights per cluster
+  size_floor            clusters under this fraction of the clustered voxels get no share, [0, 1)
   labels                a label volume on the same grid (vistf.Volume or path): purity and
                         adjusted Rand index of the clusters
   overview              render the overview (every cluster in its overview style)
@@ -142,10 +149,24 @@ void bind_cluster(py::module_& m) {
         .def_property_readonly("overview", [](const ClusterOutput& o) { return o.overview ? image_array(*o.overview) : py::object(py::none()); },
                                "With overview=True: the overview rendering, (height, width, 4) uint8; else None.")
         .def_property_readonly("warnings", [](const ClusterOutput& o) { return o.warnings; })
+        .def_property_readonly("overview_visibility", [](const ClusterOutput& o) {
+            const ClusterVisibilityResult& v = o.result.overview_visibility;
+            py::dict d;
+            d["style"] = name_of(o.params.overview.style);
+            d["visibility_share"] = v.share_after;
+            d["opacity"] = v.opacity;
+            d["target"] = v.target;
+            d["js_divergence_before"] = v.js_before();
+            d["js_divergence_after"] = v.js_after();
+            d["js_divergence"] = v.js_divergence;
+            d["clusters_above_1_percent"] = v.clusters_seen(0.01);
+            return d;
+        }, "The overview's visibility per cluster (as `vistf cluster --report` gives it): visibility_share and opacity per cluster, "
+           "the target shares, D_JS before and after and per Newton evaluation, and how many clusters get at least 1%.")
         .def_property_readonly("timings", [](const ClusterOutput& o) {
             const auto& t = o.result.timings_s;
             return std::map<std::string, double>{{"region_growing", t.region_growing}, {"features", t.features}, {"som", t.som},
-                                                 {"ncut", t.ncut}, {"assignment", t.assignment}, {"total", t.total}};
+                                                 {"ncut", t.ncut}, {"assignment", t.assignment}, {"overview", t.overview}, {"total", t.total}};
         }, "Seconds per stage.")
         .def("pictures",
              [](const ClusterOutput& o, const std::string& session_name) {
@@ -177,7 +198,7 @@ void bind_cluster(py::module_& m) {
           [](const py::object& volume_arg, const py::object& features, int neighbourhood, int entropy_bins, const std::string& normalization,
              std::optional<double> background_threshold, bool background_removal, int som, int epochs, double sample, const std::string& mode,
              const std::string& init, int clusters, const std::string& second_level, int refine_centres, double alpha, double beta,
-             const py::object& labels_arg, bool overview, const std::array<std::int64_t, 2>& size, const std::optional<std::string>& view, double azimuth,
+             const std::string& overview_style, const py::object& importance, double size_floor, const py::object& labels_arg, bool overview, const std::array<std::int64_t, 2>& size, const std::optional<std::string>& view, double azimuth,
              double elevation, const std::optional<std::string>& up, const std::vector<std::string>& flip, std::int64_t seed, py::object progress) {
               ClusterParams p;
               p.features.features = features_argument(features);
@@ -201,6 +222,19 @@ void bind_cluster(py::module_& m) {
               p.centre_refinement = refine_centres;
               p.overview.alpha = alpha;
               p.overview.beta = beta;
+              const auto style = parse_overview_style(overview_style);
+              if (!style) throw py::value_error("overview_style must be \"visibility\" or \"eq411\", got \"" + overview_style + "\"");
+              p.overview.style = *style;
+              if (py::isinstance<py::str>(importance) && (importance.cast<std::string>() == "uniform" || importance.cast<std::string>() == "size")) {
+                  p.overview.balance.importance = importance.cast<std::string>();
+              } else if (py::isinstance<py::str>(importance) || py::hasattr(importance, "__fspath__")) {
+                  p.overview.balance.importance = "weights";
+                  p.overview.balance.weights = load_importance_weights(path_string(importance));
+              } else {
+                  p.overview.balance.importance = "weights";
+                  p.overview.balance.weights = importance.cast<std::vector<double>>();
+              }
+              p.overview.balance.size_floor = size_floor;
               if (seed < 0 || seed > 0xffffffffll) throw InvalidParameter("seed", seed, "0..4294967295");
               p.seed = static_cast<std::uint32_t>(seed);
               validate(p);
@@ -239,7 +273,9 @@ void bind_cluster(py::module_& m) {
           py::arg("background_threshold") = py::none(), py::arg("background_removal") = BackgroundParams{}.enabled, py::arg("som") = SomParams{}.size,
           py::arg("epochs") = SomParams{}.epochs, py::arg("sample") = ClusterParams{}.sample_fraction, py::arg("mode") = "batch", py::arg("init") = "pca",
           py::arg("clusters") = ClusterParams{}.clusters, py::arg("second_level") = "umatrix", py::arg("refine_centres") = ClusterParams{}.centre_refinement,
-          py::arg("alpha") = OverviewParams{}.alpha, py::arg("beta") = OverviewParams{}.beta, py::arg("labels") = py::none(), py::arg("overview") = false,
+          py::arg("alpha") = OverviewParams{}.alpha, py::arg("beta") = OverviewParams{}.beta,
+          py::arg("overview_style") = name_of(OverviewParams{}.style), py::arg("importance") = ClusterVisibilityParams{}.importance,
+          py::arg("size_floor") = ClusterVisibilityParams{}.size_floor, py::arg("labels") = py::none(), py::arg("overview") = false,
           py::arg("size") = std::array<std::int64_t, 2>{512, 512}, py::arg("view") = py::none(), py::arg("azimuth") = CameraSpec{}.azimuth_deg,
           py::arg("elevation") = CameraSpec{}.elevation_deg, py::arg("up") = py::none(), py::arg("flip") = std::vector<std::string>{},
           py::arg("seed") = ClusterParams{}.seed, py::arg("progress") = py::none(), kClusterDoc);

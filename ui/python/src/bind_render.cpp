@@ -13,6 +13,7 @@
 #include "engine/tf/presets.hpp"
 #include "ui/python/src/arrays.hpp"
 #include "ui/python/src/bindings.hpp"
+#include "ui/python/src/method_args.hpp"
 #include "ui/python/src/options.hpp"
 #include "ui/python/src/python_progress.hpp"
 #include "ui/python/src/session.hpp"
@@ -49,17 +50,6 @@ What ``vistf auto-tf --render OUT.png`` writes: {"view": the default view at ``s
 "sheet": the six axis views at ``tile`` pixels each, 3 columns, labelled, "exposure_gain": the
 gain both were shown with}.)";
 
-std::pair<TransferFunction, std::vector<std::string>> tf_argument(const py::object& tf, const Volume& volume, const std::string& units) {
-    if (py::isinstance<TransferFunction>(tf)) return {tf.cast<TransferFunction>(), {}};
-    if (!py::isinstance<py::str>(tf) && !py::hasattr(tf, "__fspath__")) throw py::value_error("tf must be a TransferFunction, a TF file's path or a preset name");
-    const std::string argument = py::str(py::module_::import("os").attr("fspath")(tf));
-    const TfChoice choice = choose_tf(argument);
-    const TfUnits u = parse_tf_units(units);
-    TransferFunction fitted = choice.for_volume(volume, u);
-    auto warnings = tf_fit_warnings(choice, fitted, volume, volume.source.empty() ? "the volume" : volume.source, u);
-    return {std::move(fitted), std::move(warnings)};
-}
-
 ViewFrame frame_of(const Volume& volume, const std::optional<std::string>& up, const std::vector<std::string>& flip) {
     return view_frame(volume.patient_axes, parse_view_frame_options(up, flip));
 }
@@ -95,9 +85,7 @@ void bind_render(py::module_& m) {
              double distance, double fov, bool ortho, const std::array<std::int64_t, 2>& size, double step, bool shading, const std::vector<double>& background,
              const py::object& exposure, std::uint32_t seed, bool jitter, bool skipping, const std::optional<std::string>& up,
              const std::vector<std::string>& flip, const std::string& tf_units) {
-              const auto fitted = tf_argument(tf_arg, *volume, tf_units);
-              warn_all(fitted.second);
-              const TransferFunction& tf = fitted.first;
+              const TransferFunction tf = tf_argument(tf_arg, *volume, tf_units, "tf");  // as the CLI takes --tf: a file's gradient in mm
               RenderSettings s = settings_from(size, step, shading, exposure);
               s.background = background_argument(background);
               s.seed = seed;
@@ -132,9 +120,7 @@ void bind_render(py::module_& m) {
     m.def("render_views",
           [](std::shared_ptr<Volume> volume, const py::object& tf_arg, const std::array<std::int64_t, 2>& size, std::uint32_t tile, double step, bool shading,
              const py::object& exposure, const std::optional<std::string>& up, const std::vector<std::string>& flip) {
-              const auto fitted = tf_argument(tf_arg, *volume, "auto");
-              warn_all(fitted.second);
-              const TransferFunction& tf = fitted.first;
+              const TransferFunction tf = tf_argument(tf_arg, *volume, "auto", "tf");  // as the CLI takes --tf: a file's gradient in mm
               const RenderSettings s = settings_from(size, step, shading, exposure);
               if (tile < 16 || tile > 4096) throw InvalidParameter("tile", tile, "16..4096 pixels");
               const ViewFrame frame = frame_of(*volume, up, flip);
