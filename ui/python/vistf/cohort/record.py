@@ -1,10 +1,11 @@
 """study.json: what ran on a study, and the key that decides whether a later run may reuse it.
 
 The key is a sha256 over the input's bytes, the pipeline (with its RULES/TF file's bytes),
-the study's parameters and the vistf version: equal keys give the same outputs, so a study
+the study's parameters and the vistf build (version and the compiled module's hash): equal keys give the same outputs, so a study
 whose stored key equals the one a run computes is complete and is not run again.
 """
 
+import functools
 import hashlib
 import json
 from pathlib import Path
@@ -18,9 +19,19 @@ def jsonable(options: dict) -> dict:
     return {k: list(v) if isinstance(v, tuple) else v for k, v in sorted(options.items())}
 
 
+@functools.lru_cache(maxsize=None)
+def _build_id(path: str) -> str:
+    with open(path, "rb") as f:
+        return hashlib.file_digest(f, "sha256").hexdigest()[:16]
+
+
 def vistf_version(vistf) -> str:
+    """The version and the compiled module's own hash: a rebuild that changes the code gives
+    another key (0.1.0 stays 0.1.0 while the methods change), so its studies run again."""
     v = getattr(vistf, "__version__", None) or getattr(vistf, "version", None)
-    return str(v() if callable(v) else v) if v is not None else "unknown"
+    version = str(v() if callable(v) else v) if v is not None else "unknown"
+    compiled = getattr(getattr(vistf, "_vistf", None), "__file__", None)
+    return f"{version}+{_build_id(compiled)}" if compiled else version
 
 
 def study_key(input_sha256: str, pipeline_kind: str, pipeline_file_sha256, options: dict, version: str) -> str:
