@@ -11,12 +11,23 @@
 
 namespace vistf {
 
+namespace {
+
+// Weights given in a call name the keyword; weights from a file are that file's problem.
+[[noreturn]] void weights_problem(const ClusterVisibilityParams& p, const std::string& what) {
+    if (p.weights_source == "importance") throw UsageError("importance: " + what);
+    throw InputError(p.weights_source + ": " + what);
+}
+
+}  // namespace
+
 void validate(const ClusterVisibilityParams& p) {
     if (p.importance != "uniform" && p.importance != "size" && p.importance != "weights")
         throw InvalidParameter("importance", "\"" + p.importance + "\"", "uniform, size or a file of weights");
     if (!(p.size_floor >= 0 && p.size_floor < 1)) throw InvalidParameter("size-floor", p.size_floor, "[0, 1)");
+    if (p.importance == "weights" && p.weights.empty()) weights_problem(p, "no weights: give one weight >= 0 per cluster");
     for (const double w : p.weights)
-        if (!(w >= 0 && std::isfinite(w))) throw InvalidParameter("importance weights", w, "finite values >= 0");
+        if (!(w >= 0 && std::isfinite(w))) weights_problem(p, "weight " + std::to_string(w) + " is not a finite number >= 0");
     if (p.newton.iterations < 0 || p.newton.iterations > 1000) throw InvalidParameter("iterations", p.newton.iterations, "0..1000");
     validate(p.visibility);
 }
@@ -25,7 +36,7 @@ std::vector<double> cluster_target(const std::vector<std::size_t>& cluster_voxel
     validate(p);
     const std::size_t k = cluster_voxels.size();
     if (p.importance == "weights" && p.weights.size() != k)
-        throw InvalidParameter("importance weights", std::to_string(p.weights.size()) + " values", "one per cluster (" + std::to_string(k) + ")");
+        weights_problem(p, std::to_string(p.weights.size()) + " weights for " + std::to_string(k) + " clusters: give one weight per cluster, in id order");
     const double total = static_cast<double>(std::accumulate(cluster_voxels.begin(), cluster_voxels.end(), std::size_t{0}));
     std::vector<double> q(k + 1, 0.0);
     for (std::size_t i = 0; i < k; ++i) {
@@ -53,6 +64,17 @@ std::vector<double> load_importance_weights(const std::filesystem::path& path) {
     return w;
 }
 
+void set_importance(ClusterVisibilityParams& p, const std::string& value) {
+    if (value == "uniform" || value == "size") {
+        p.importance = value;
+        p.weights.clear();
+        return;
+    }
+    p.importance = "weights";
+    p.weights = load_importance_weights(value);
+    p.weights_source = value;
+}
+
 std::vector<double> cluster_shares(const VisibilityBins& vis) {
     std::vector<double> share(vis.vis.size() > 0 ? vis.vis.size() - 1 : 0, 0.0);
     double total = 0;
@@ -76,7 +98,7 @@ ClusterVisibilityResult balance_cluster_visibility(const DeviceVolume& volume, c
 
     std::vector<float> start(k + 1, 0.0f);
     std::copy(initial.begin(), initial.end(), start.begin() + 1);
-    const int evaluations = params.newton.iterations + 1;
+    const int evaluations = params.newton.iterations + 2;  // the opacities as given, then Newton's (at most)
     int done = 0;
     auto observe = [&](const std::vector<float>& corrected) {
         progress.throw_if_cancelled("cluster visibility");
@@ -87,19 +109,21 @@ ClusterVisibilityResult balance_cluster_visibility(const DeviceVolume& volume, c
     progress.report("cluster visibility", 0);
     ClusterVisibilityResult r;
     r.target.assign(q.begin() + 1, q.end());
-    if (params.newton.iterations == 0) {  // the shares of `initial` as they are (Newton would hide clusters without a target)
-        const VisibilityBins vis = observe(corrected_opacity(start, vp.step));
+    // The opacities as given first: Newton's own first evaluation already hides the clusters
+    // without a share, so "before" would differ between the styles.
+    const VisibilityBins given = observe(corrected_opacity(start, vp.step));
+    r.share_before = cluster_shares(given);
+    r.js_divergence = {js_divergence(given.distribution(), q)};
+    if (params.newton.iterations == 0) {
         r.opacity = initial;
-        r.share_before = r.share_after = cluster_shares(vis);
-        r.js_divergence = {js_divergence(vis.distribution(), q)};
-        return r;
+        r.share_after = r.share_before;
+    } else {
+        NewtonResult newton = optimize_opacity(observe, start, q, vp.step, params.newton);
+        r.opacity.assign(newton.opacity.begin() + 1, newton.opacity.end());
+        r.share_after = cluster_shares(newton.final_visibility);
+        r.js_divergence.insert(r.js_divergence.end(), newton.js_divergence.begin(), newton.js_divergence.end());
     }
-    NewtonResult newton = optimize_opacity(observe, start, q, vp.step, params.newton);
-
-    r.opacity.assign(newton.opacity.begin() + 1, newton.opacity.end());
-    r.share_before = cluster_shares(newton.initial_visibility);
-    r.share_after = cluster_shares(newton.final_visibility);
-    r.js_divergence = std::move(newton.js_divergence);
+    progress.report("cluster visibility", 1);  // Newton's tolerance may have stopped it early
     return r;
 }
 

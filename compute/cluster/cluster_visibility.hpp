@@ -26,6 +26,9 @@ struct ClusterVisibilityParams {
     NewtonParams newton;
     std::string importance = "uniform";  ///< uniform, size, or "weights" (use `weights`)
     std::vector<double> weights;         ///< per cluster, >= 0, with importance "weights"
+    /// Where they came from, for messages: "importance" (a parameter: UsageError) or a file's
+    /// name (InputError naming it).
+    std::string weights_source = "importance";
     double size_floor = 0.002;           ///< of the clustered voxels, [0, 1)
     bool smooth_labels = true;           ///< as the overview renders them (LabelHook::smooth)
 };
@@ -41,7 +44,9 @@ struct ClusterVisibilityResult {
     std::vector<double> target;       ///< per cluster: its share of the target visibility
     std::vector<double> share_before; ///< per cluster: its share of the visibility, initial opacities
     std::vector<double> share_after;  ///< the same with `opacity`
-    std::vector<double> js_divergence;  ///< per Newton evaluation, the initial first
+    /// D_JS of `initial` as given, then per Newton evaluation (whose first has the clusters
+    /// without a share already hidden): iterations + 2 values, or 1 with iterations 0.
+    std::vector<double> js_divergence;
     double js_before() const { return js_divergence.empty() ? 0 : js_divergence.front(); }
     double js_after() const { return js_divergence.empty() ? 0 : js_divergence.back(); }
     /// How many clusters get at least `share` of the visibility (issue 35's measure: 1%).
@@ -63,6 +68,8 @@ ClusterVisibilityResult balance_cluster_visibility(const DeviceVolume& volume, c
 /// --importance FILE: a JSON array of one weight >= 0 per cluster, in id order. Throws
 /// InputError naming the file.
 std::vector<double> load_importance_weights(const std::filesystem::path& path);
+/// --importance as the front ends take it: uniform, size, or FILE (load_importance_weights).
+void set_importance(ClusterVisibilityParams& params, const std::string& uniform_size_or_file);
 
 /// Each cluster's share of `vis` (bin 0, the background, left out).
 std::vector<double> cluster_shares(const VisibilityBins& vis);

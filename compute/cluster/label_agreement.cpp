@@ -1,5 +1,9 @@
 #include "compute/cluster/label_agreement.hpp"
 
+#include <string>
+
+#include "engine/util/errors.hpp"
+
 #include <algorithm>
 #include <map>
 #include <stdexcept>
@@ -35,6 +39,17 @@ LabelAgreement label_agreement(const std::vector<std::uint16_t>& clusters, const
     for (const auto& [l, count] : column) sum_b += pairs(count);
     const double expected = n > 1 ? sum_a * sum_b / pairs(n) : 0, max_index = 0.5 * (sum_a + sum_b);
     a.adjusted_rand = max_index == expected ? 1.0 : (sum_ij - expected) / (max_index - expected);
+    return a;
+}
+
+LabelAgreement label_agreement(const std::vector<std::uint16_t>& clusters, const Volume& labels, const std::string& labels_name) {
+    if (labels.voxel_count() != clusters.size())
+        throw InputError(labels_name + ": its grid " + std::to_string(labels.dims[0]) + "x" + std::to_string(labels.dims[1]) + "x" + std::to_string(labels.dims[2]) +
+                         " differs from the clustered volume's");
+    std::vector<std::int64_t> l(labels.voxel_count());
+    for (std::size_t i = 0; i < l.size(); ++i) l[i] = static_cast<std::int64_t>(labels.value(i));
+    const LabelAgreement a = label_agreement(clusters, l);
+    if (a.scored_voxels == 0) throw InputError(labels_name + ": no labelled voxel lies outside the background; nothing to score");
     return a;
 }
 

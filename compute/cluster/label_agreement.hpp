@@ -5,7 +5,10 @@
 //   adjusted Rand index (Hubert & Arabie 1985).
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
+
+#include "engine/volume/volume.hpp"
 
 namespace vistf {
 
@@ -16,5 +19,10 @@ struct LabelAgreement {
 
 /// `clusters` and `labels` per voxel, of one length; throws std::invalid_argument otherwise.
 LabelAgreement label_agreement(const std::vector<std::uint16_t>& clusters, const std::vector<std::int64_t>& labels);
+
+/// The same against a label volume on the clusters' grid (its values as integer labels);
+/// throws InputError naming `labels_name` when its grid differs or no labelled voxel lies
+/// outside the background (nothing to score).
+LabelAgreement label_agreement(const std::vector<std::uint16_t>& clusters, const Volume& labels, const std::string& labels_name);
 
 }  // namespace vistf

@@ -74,7 +74,8 @@ ClusterSession make_session(const ClusterResult& r, const ClusterParams& p, cons
                             const std::vector<ClusterStyle>& overview) {
     ClusterSession s;
     s.dims = dims;
-    s.input = std::filesystem::absolute(input).lexically_normal().string();
+    // Empty for a volume made in memory (the Python module's Volume(array)): it has no file.
+    s.input = input.empty() ? std::string() : std::filesystem::absolute(input).lexically_normal().string();
     s.features = p.features;
     s.normalization = r.normalization;
     s.background_rule = r.background.rule;

@@ -28,7 +28,7 @@ struct Structure {
 };
 
 struct ClusterSession {
-    std::string input;                 ///< the volume, as an absolute path
+    std::string input;                 ///< the volume, as an absolute path; empty for one made in memory
     std::array<std::size_t, 3> dims{};
     FeatureParams features;
     FeatureNormalization normalization;

@@ -269,7 +269,7 @@ void write_exported_files(const TfExportResult& result, const std::filesystem::p
         o << f.text;
         if (!o.flush()) {
             remove_temporaries();
-            throw Error(ExitCode::failure, "cannot write " + path.string());
+            throw OutputError("cannot write " + path.string());
         }
     }
     for (const auto& [temporary, path] : moves) {
@@ -277,7 +277,7 @@ void write_exported_files(const TfExportResult& result, const std::filesystem::p
         fs::rename(temporary, path, ec);
         if (ec) {
             remove_temporaries();
-            throw Error(ExitCode::failure, "cannot write " + path.string() + ": " + ec.message());
+            throw OutputError("cannot write " + path.string() + ": " + ec.message());
         }
     }
 }

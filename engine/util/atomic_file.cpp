@@ -16,7 +16,7 @@ void write_file_atomically(const std::filesystem::path& path, std::span<const st
     const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : ".";
     std::string tmpl = (dir / ("." + path.filename().string() + ".tmpXXXXXX")).string();
     const int fd = ::mkstemp(tmpl.data());
-    if (fd < 0) throw Error(ExitCode::failure, "cannot write " + path.string() + ": " + std::strerror(errno));
+    if (fd < 0) throw OutputError("cannot write " + path.string() + ": " + std::strerror(errno));
     std::size_t done = 0;
     bool ok = true;
     while (done < bytes.size()) {
@@ -36,7 +36,7 @@ void write_file_atomically(const std::filesystem::path& path, std::span<const st
     if (!ok || std::rename(tmpl.c_str(), path.c_str()) != 0) {
         const int err = ok ? errno : saved;
         std::remove(tmpl.c_str());
-        throw Error(ExitCode::failure, "cannot write " + path.string() + ": " + std::strerror(err));
+        throw OutputError("cannot write " + path.string() + ": " + std::strerror(err));
     }
 }
 

@@ -57,6 +57,12 @@ struct InputError : Error {
     explicit InputError(const std::string& what) : Error(ExitCode::bad_input, what) {}
 };
 
+/// An output cannot be written: no such folder, no permission, a full disk (exit 1). Nothing
+/// is left half written (atomic_file.hpp).
+struct OutputError : Error {
+    explicit OutputError(const std::string& what) : Error(ExitCode::failure, what) {}
+};
+
 /// No usable Vulkan device, or the device cannot hold what was asked of it (exit 4).
 struct DeviceError : Error {
     explicit DeviceError(const std::string& what) : Error(ExitCode::device, what) {}

@@ -223,7 +223,7 @@ TEST(CliCluster, TheOverviewIsBalancedByVisibilityAndTheReportSaysHow) {
     EXPECT_DOUBLE_EQ(e["overview"]["js_divergence_after"].get<double>(), e["overview"]["js_divergence_before"].get<double>());
     EXPECT_DOUBLE_EQ(v["overview"]["js_divergence_before"].get<double>(), e["overview"]["js_divergence_before"].get<double>());
     EXPECT_LT(v["overview"]["js_divergence_after"].get<double>(), 0.5 * v["overview"]["js_divergence_before"].get<double>());
-    EXPECT_EQ(v["overview"]["js_divergence"].size(), 11u);
+    EXPECT_EQ(v["overview"]["js_divergence"].size(), 12u);
     for (const auto* j : {&v, &e}) {
         double total = 0;
         std::size_t seen = 0;
@@ -232,7 +232,7 @@ TEST(CliCluster, TheOverviewIsBalancedByVisibilityAndTheReportSaysHow) {
             total += c["visibility_share"].get<double>();
             seen += c["visibility_share"].get<double>() >= 0.01;
         }
-        EXPECT_NEAR(total, 1.0, 1e-9);
+        EXPECT_NEAR(total, 1.0, 1e-9) << "every cluster's share is reported";
         EXPECT_EQ((*j)["overview"]["clusters_above_1_percent"], seen);
     }
     EXPECT_GE(v["overview"]["clusters_above_1_percent"].get<int>(), e["overview"]["clusters_above_1_percent"].get<int>());
@@ -257,8 +257,8 @@ TEST(CliCluster, OverviewStyleAndImportanceAreChecked) {
         std::ofstream(dir / "short.json") << "[1, 2]";
     }
     const auto few = run_vistf(common + " --importance " + q(dir / "short.json"));
-    EXPECT_EQ(few.code, 2);
-    EXPECT_NE(few.err.find("one per cluster"), std::string::npos) << few.err;
+    EXPECT_EQ(few.code, 3) << "the file does not fit the clustering";
+    EXPECT_NE(few.err.find("short.json: 2 weights for 4 clusters"), std::string::npos) << few.err;
     EXPECT_FALSE(std::filesystem::exists(dir / "s.json")) << "nothing is written when the importance is refused";
     const auto floor = run_vistf(common + " --size-floor 1");
     EXPECT_EQ(floor.code, 2);

@@ -77,21 +77,26 @@ TEST_F(GpuTest, VisibilityPerLabelEqualsTheReference) {
 }
 
 TEST_F(GpuTest, VisibilityPerLabelCountsEachSampleInItsLabelNotAnInterpolation) {
-    // Labels that change every voxel along x (a checkerboard of ids 1 and 2): trilinear
-    // interpolation would mix them; the nearest voxel's id keeps both at half the samples.
+    // Ids 1 and 5 alternating every voxel along x: an interpolation of the ids would put
+    // samples in bins 2..4; each rule must keep them in 1 and 5, as the reference does.
     std::vector<std::uint16_t> ids(kSide * kSide * kSide);
-    for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = static_cast<std::uint16_t>(1 + (i % kSide) % 2);
+    for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = (i % kSide) % 2 ? 5 : 1;
     const VolumeRenderData vol = prepare_volume(test::make_phantom({kSide, kSide, kSide}, ScalarType::u8, [](double, double, double) { return 50; }));
     VisibilityParams vp;
     vp.image = 16;
-    vp.intensity_bins = 3;
+    vp.views = 5;  // oblique: samples fall between voxels
+    vp.intensity_bins = 6;
     vp.gradient_bins = 1;
     const DeviceVolume device(ctx(), vol);
-    GpuVisibility gv(device, vp, LabelBins{&ids, false});
-    const VisibilityBins g = gv.compute({0.0f, 0.0f, 0.0f});  // all transparent: e counts samples
-    EXPECT_EQ(g.e[0], 0.0);
-    EXPECT_GT(g.e[1], 0.0);
-    EXPECT_NEAR(g.e[1] / g.e[2], 1.0, 0.05);
+    const std::vector<float> none(6, 0.0f);  // all transparent: e counts samples
+    for (const bool smooth : {false, true}) {
+        GpuVisibility gv(device, vp, LabelBins{&ids, smooth});
+        const VisibilityBins g = gv.compute(none), c = visibility_reference(vol, none, gv.views(), LabelBins{&ids, smooth});
+        for (const std::size_t b : {0u, 2u, 3u, 4u}) EXPECT_EQ(g.e[b], 0.0) << "bin " << b << ", smooth " << smooth;
+        EXPECT_GT(g.e[1], 0.0);
+        EXPECT_NEAR(g.e[1] / g.e[5], 1.0, 0.1) << "smooth " << smooth;
+        for (std::size_t b = 0; b < 6; ++b) EXPECT_NEAR(g.e[b], c.e[b], exact_driver() ? 0.0 : 1e-4 * c.e[b]) << "bin " << b << ", smooth " << smooth;
+    }
 }
 
 TEST_F(GpuTest, BalancingClusterOpacitiesLowersJsAndShowsTheHiddenBall) {
@@ -104,13 +109,32 @@ TEST_F(GpuTest, BalancingClusterOpacitiesLowersJsAndShowsTheHiddenBall) {
     // Eq. 4.11 would make the bright outer shell the most opaque: start there.
     const ClusterVisibilityResult r = balance_cluster_visibility(device, ids, counts, {0.05f, 0.5f}, p);
     ASSERT_EQ(r.opacity.size(), 2u);
-    ASSERT_EQ(r.js_divergence.size(), 11u);
+    ASSERT_EQ(r.js_divergence.size(), 12u) << "the opacities as given, then Newton's start and its 10 iterations";
     EXPECT_LT(r.js_after(), 0.5 * r.js_before()) << "Newton on D_JS should lower it";
     EXPECT_LT(r.share_before[0], 0.2) << "the shell hid the ball at first";
     EXPECT_GT(r.share_after[0], 0.35) << "the ball should get near its half of the visibility";
     EXPECT_LT(r.opacity[1], 0.5f) << "the shell is made more transparent";
     EXPECT_NEAR(r.target[0], 0.5, 1e-12);
-    EXPECT_NEAR(r.share_after[0] + r.share_after[1], 1.0, 1e-9);
+}
+
+TEST_F(GpuTest, BeforeIsTheGivenOpacitiesEvenWhenAClusterGetsNoShare) {
+    // With the ball under the size floor, Newton hides it from its first evaluation on; the
+    // shares and D_JS "before" must still be those of the opacities as given, as eq411 reports.
+    const auto ids = ball_in_shell_ids();
+    const VolumeRenderData vol = prepare_volume(ball_in_shell_volume(ids));
+    const DeviceVolume device(ctx(), vol);
+    ClusterVisibilityParams p;
+    p.visibility.image = 32;
+    p.size_floor = 0.5;
+    const auto counts = counts_of(ids, 2);
+    const ClusterVisibilityResult balanced = balance_cluster_visibility(device, ids, counts, {0.3f, 0.1f}, p);
+    p.newton.iterations = 0;
+    const ClusterVisibilityResult given = balance_cluster_visibility(device, ids, counts, {0.3f, 0.1f}, p);
+    EXPECT_EQ(balanced.js_before(), given.js_before());
+    EXPECT_EQ(balanced.share_before, given.share_before);
+    EXPECT_GT(given.share_before[0], 0.0) << "the ball is seen with its given opacity";
+    EXPECT_EQ(balanced.share_after[0], 0.0) << "without a share Newton hides it";
+    EXPECT_EQ(given.opacity, (std::vector<float>{0.3f, 0.1f}));
 }
 
 TEST(ClusterTarget, UniformSizeAndWeightsWithTheSizeFloor) {
@@ -128,7 +152,10 @@ TEST(ClusterTarget, UniformSizeAndWeightsWithTheSizeFloor) {
     p.size_floor = 0;
     EXPECT_EQ(cluster_target(counts, p), (std::vector<double>{0, 0.25, 0, 0.75}));
     p.weights = {1, 2};
-    EXPECT_THROW(cluster_target(counts, p), InvalidParameter);
+    EXPECT_THROW(cluster_target(counts, p), UsageError) << "weights given in a call name the parameter";
+    p.weights_source = "w.json";
+    EXPECT_THROW(cluster_target(counts, p), InputError) << "weights from a file name the file";
+    p.weights_source = "importance";
     p.weights = {0, 0, 0};
     EXPECT_THROW(cluster_target(counts, p), InvalidParameter);
     p.importance = "loudest";

@@ -27,7 +27,7 @@ def test_importance_takes_a_list_of_weights_and_checks_it():
     volume = vistf.read_volume(shared("sim/fuel.nii.gz"))
     shares = vistf.cluster(volume, importance=[0, 0, 1, 1], size_floor=0, **SMALL).overview_visibility["visibility_share"]
     assert shares[0] == 0 and shares[1] == 0 and shares[2] > 0 and shares[3] > 0
-    with pytest.raises(ValueError, match="one per cluster"):
+    with pytest.raises(ValueError, match="one weight per cluster"):
         vistf.cluster(volume, importance=[1, 2], **SMALL)
     with pytest.raises(ValueError, match="overview_style"):
         vistf.cluster(volume, overview_style="brightest", **SMALL)

@@ -176,14 +176,7 @@ int cmd_cluster(std::vector<std::string> argv, const GlobalOptions& global) {
         else overview_out = v;
     }
     const auto importance = args.value("--importance");
-    if (importance) {
-        if (*importance == "uniform" || *importance == "size") {
-            p.overview.balance.importance = *importance;
-        } else {
-            p.overview.balance.importance = "weights";
-            p.overview.balance.weights = load_importance_weights(*importance);
-        }
-    }
+    if (importance) set_importance(p.overview.balance, *importance);
     if (const auto f = args.number("--size-floor", 0, 0.999999)) p.overview.balance.size_floor = *f;
     const auto size = size_option(args);
     CameraSpec camera = camera_options(args);
@@ -209,7 +202,7 @@ int cmd_cluster(std::vector<std::string> argv, const GlobalOptions& global) {
         io::ReadOptions lo;  // a label file has its own header; the raw layout options are the volume's
         lo.progress = ro.progress;
         labels = io::read_volume(*labels_file, lo);
-        if (labels->dims != volume.dims)
+        if (labels->dims != volume.dims)  // before the clustering's minutes
             throw InputError(*labels_file + ": its grid " + std::to_string(labels->dims[0]) + "x" + std::to_string(labels->dims[1]) + "x" +
                              std::to_string(labels->dims[2]) + " differs from " + files[0] + "'s");
     }
@@ -224,6 +217,8 @@ int cmd_cluster(std::vector<std::string> argv, const GlobalOptions& global) {
                    {"ncut", r.timings_s.ncut},
                    {"assignment", r.timings_s.assignment},
                    {"overview", r.timings_s.overview}});
+    // Scored before anything is written: labels with nothing to score are refused whole.
+    const std::optional<LabelAgreement> agreement = labels ? std::optional(label_agreement(r.ids, *labels, *labels_file)) : std::nullopt;
 
     const std::vector<ClusterStyle>& styles = r.overview;
     const ClusterSession session = make_session(r, p, files[0], volume.dims, styles);
@@ -284,11 +279,8 @@ int cmd_cluster(std::vector<std::string> argv, const GlobalOptions& global) {
                      {"js_divergence", shown.js_divergence},
                      {"clusters_above_1_percent", shown.clusters_seen(0.01)}};
     j["seed"] = p.seed;
-    if (labels) {
-        std::vector<std::int64_t> l(labels->voxel_count());
-        for (std::size_t i = 0; i < l.size(); ++i) l[i] = static_cast<std::int64_t>(labels->value(i));
-        const LabelAgreement a = label_agreement(r.ids, l);
-        if (a.scored_voxels == 0) throw InputError(*labels_file + ": no labelled voxel lies outside the background; nothing to score");
+    if (agreement) {
+        const LabelAgreement& a = *agreement;
         j["purity"] = a.purity;
         j["adjusted_rand"] = a.adjusted_rand;
         j["scored_voxels"] = a.scored_voxels;
@@ -363,6 +355,8 @@ int cmd_structures(std::vector<std::string> argv, const GlobalOptions& global) {
         }
         if (!out) return 0;
     }
+    if (session.input.empty())
+        throw InputError(files[0] + ": the session was made from a volume in memory (vistf.cluster on an array) and names no volume file to render");
     const Volume volume = io::read_volume(session.input, ro);
     warn(volume.warnings, report.json());  // what the reader repaired or chose (a 4-D file's frame, a slice gap)
     camera.frame = view_frame(volume.patient_axes, frame_opts);

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/volume/no_data.hpp"
 #include "engine/volume/patient_axes.hpp"
 
 namespace py = pybind11;
@@ -66,6 +67,11 @@ Volume volume_from_array(const py::array& array, const std::array<double, 3>& sp
             for (int i = 0; i < 3; ++i) columns[j][i] = d.at(i, j);
         v.patient_axes = normalized_axes(columns);
         if (!v.patient_axes) throw py::value_error("direction's columns must be finite, non-zero and independent");
+    }
+    // NaN and infinite voxels are "no data", as every reader treats them (engine/io/payload.cpp).
+    if (const std::size_t bad = count_no_data(v)) {
+        if (bad == v.voxel_count()) throw py::value_error("array: every voxel is NaN or infinite: there is no data to show");
+        v.warnings.push_back("array: " + std::to_string(bad) + " voxels are NaN or infinite: treated as no data (transparent, left out of statistics, histograms and features)");
     }
     if (origin) {
         if (!v.patient_axes) throw py::value_error("origin needs direction: the position of voxel 0 means something only in an oriented grid");

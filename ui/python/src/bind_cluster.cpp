@@ -225,14 +225,16 @@ void bind_cluster(py::module_& m) {
               const auto style = parse_overview_style(overview_style);
               if (!style) throw py::value_error("overview_style must be \"visibility\" or \"eq411\", got \"" + overview_style + "\"");
               p.overview.style = *style;
-              if (py::isinstance<py::str>(importance) && (importance.cast<std::string>() == "uniform" || importance.cast<std::string>() == "size")) {
-                  p.overview.balance.importance = importance.cast<std::string>();
-              } else if (py::isinstance<py::str>(importance) || py::hasattr(importance, "__fspath__")) {
-                  p.overview.balance.importance = "weights";
-                  p.overview.balance.weights = load_importance_weights(path_string(importance));
+              if (is_path(importance)) {  // uniform, size or a JSON file
+                  set_importance(p.overview.balance, path_string(importance));
               } else {
                   p.overview.balance.importance = "weights";
-                  p.overview.balance.weights = importance.cast<std::vector<double>>();
+                  try {
+                      p.overview.balance.weights = importance.cast<std::vector<double>>();
+                  } catch (const py::cast_error&) {
+                      throw py::value_error("importance must be \"uniform\", \"size\", a JSON file's path or a list of one weight per cluster, got " +
+                                            std::string(py::repr(importance)));
+                  }
               }
               p.overview.balance.size_floor = size_floor;
               if (seed < 0 || seed > 0xffffffffll) throw InvalidParameter("seed", seed, "0..4294967295");
@@ -255,13 +257,7 @@ void bind_cluster(py::module_& m) {
               o->warnings = clustering_warnings(o->result, p);
               warn_all(o->warnings);
               o->session = std::make_shared<ClusterSession>(make_session(o->result, p, o->volume->source, o->volume->dims, o->result.overview));
-              if (labels) {
-                  std::vector<std::int64_t> l(labels->voxel_count());
-                  for (std::size_t i = 0; i < l.size(); ++i) l[i] = static_cast<std::int64_t>(labels->value(i));
-                  o->agreement = label_agreement(o->result.ids, l);
-                  if (o->agreement->scored_voxels == 0)
-                      throw InputError((labels->source.empty() ? std::string("labels") : labels->source) + ": no labelled voxel lies outside the background; nothing to score");
-              }
+              if (labels) o->agreement = label_agreement(o->result.ids, *labels, labels->source.empty() ? std::string("labels") : labels->source);
               if (overview)
                   o->overview = run_released(py::none(), [&](const Progress&) {
                       return render_label_view(context(), *o->volume, [&](double step) { return cluster_label_hook(o->result.ids, o->result.overview, step); }, wh, camera);

@@ -27,9 +27,11 @@ GetArrayFromImage gives it; ``dims`` and ``spacing`` are (x, y, z). ``direction`
 None) has grid axis j's direction in RAS+ as column j, and ``origin`` is the RAS+ position in
 mm of voxel (0, 0, 0), as nibabel's affine gives them (``affine``).
 
-Volume(array, spacing, origin=None, direction=None) copies ``array`` (3-D, (z, y, x); uint8,
-int8, uint16, int16, uint32, int32, float32 or float64). Volume.from_nibabel(img) takes a
-nibabel image with its affine.)";
+Volume(array, spacing, origin=None, direction=None, *, frame=0, frames=1) copies ``array``
+(3-D, (z, y, x); uint8, int8, uint16, int16, uint32, int32, float32 or float64); NaN and
+infinite voxels are no data, as the readers treat them (a UserWarning says how many).
+``frame`` and ``frames`` say which volume of a 4-D source it is. Volume.from_nibabel(img,
+frame=None) takes a nibabel image with its affine.)";
 
 const char* const kReadDoc = R"(read_volume(path, frame=None, series=None) -> Volume
 
@@ -53,8 +55,16 @@ py::object optional_axes(const Volume& v) {
 void bind_volume(py::module_& m) {
     py::class_<Volume, std::shared_ptr<Volume>>(m, "Volume", kVolumeDoc)
         .def(py::init([](const py::array& array, const std::array<double, 3>& spacing, const std::optional<std::array<double, 3>>& origin,
-                         const std::optional<py::array>& direction) { return std::make_shared<Volume>(volume_from_array(array, spacing, origin, direction)); }),
-             py::arg("array"), py::arg("spacing"), py::arg("origin") = py::none(), py::arg("direction") = py::none())
+                         const std::optional<py::array>& direction, std::int64_t frame, std::int64_t frames) {
+                 if (frames < 1 || frame < 0 || frame >= frames) throw py::value_error("frame must be in 0..frames - 1 and frames >= 1");
+                 auto v = std::make_shared<Volume>(volume_from_array(array, spacing, origin, direction));
+                 v->frame = frame;
+                 v->frames = frames;
+                 warn_all(v->warnings);
+                 return v;
+             }),
+             py::arg("array"), py::arg("spacing"), py::arg("origin") = py::none(), py::arg("direction") = py::none(), py::kw_only(),
+             py::arg("frame") = 0, py::arg("frames") = 1)
         .def_property_readonly("array", [](py::object self) { return volume_view(self.cast<const Volume&>(), self); },
                                "The voxels, a read-only numpy view (no copy) of shape (z, y, x).")
         .def_property_readonly("dims", [](const Volume& v) { return v.dims; }, "Grid size (x, y, z).")

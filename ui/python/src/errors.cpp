@@ -35,6 +35,8 @@ void register_errors(py::module_& m) {
             PyErr_SetString(input_error.ptr(), e.what());
         } catch (const DeviceError& e) {
             PyErr_SetString(device_error.ptr(), e.what());
+        } catch (const OutputError& e) {
+            PyErr_SetString(PyExc_OSError, e.what());
         } catch (const Cancelled& e) {
             PyErr_SetString(PyExc_KeyboardInterrupt, e.what());
         } catch (const Error& e) {

@@ -1,6 +1,7 @@
 #pragma once
 // vistf's errors as the Python exceptions users expect: a parameter out of range is a
-// ValueError naming the keyword argument, a bad file an OSError (vistf.InputError), no usable
+// ValueError naming the keyword argument, a bad file an OSError (vistf.InputError), an output
+// that cannot be written an OSError, no usable
 // device a RuntimeError (vistf.DeviceError), a cancel KeyboardInterrupt. Nothing aborts the
 // interpreter.
 #include <pybind11/pybind11.h>

@@ -1,6 +1,5 @@
 #include "ui/python/src/session.hpp"
 
-#include <memory>
 #include <mutex>
 
 #include "engine/util/errors.hpp"
@@ -9,8 +8,10 @@ namespace vistf::python {
 
 namespace {
 
-std::mutex mutex;                         // guards the two below
-std::unique_ptr<gpu::Context> instance;   // never destroyed before exit: calls may still hold it
+std::mutex mutex;                  // guards the two below
+// Never destroyed: at exit a daemon thread (or a Dask worker's) may still be inside a call, and
+// the Vulkan loader's own teardown order is not ours to rely on. The OS reclaims it.
+gpu::Context* instance = nullptr;
 std::string chosen_device;
 
 }  // namespace
@@ -20,7 +21,7 @@ const gpu::Context& context() {
     if (!instance) {
         gpu::ContextOptions options = gpu::with_environment({});
         if (!chosen_device.empty()) options.device_name = chosen_device;
-        instance = std::make_unique<gpu::Context>(options);
+        instance = new gpu::Context(options);
     }
     return *instance;
 }

@@ -10,6 +10,8 @@ The same pipeline calls as the ``vistf`` command line, on numpy arrays:
 Axis order: ``Volume.array`` is (z, y, x), as SimpleITK's GetArrayFromImage; nibabel's
 arrays are (x, y, z), which ``Volume.from_nibabel`` transposes (a view, with the affine kept).
 """
+import warnings as _warnings
+
 import numpy as _np
 
 from ._vistf import *  # noqa: F401,F403  (the compiled calls and classes)
@@ -18,19 +20,26 @@ from ._vistf import Volume, __version__  # noqa: F401
 
 def _from_nibabel(img, frame=None):
     """A Volume from a nibabel image: its data (x, y, z) as (z, y, x), its affine as spacing,
-    direction (RAS+) and origin. ``frame`` picks the volume of a 4-D image (default 0)."""
-    data = _np.asanyarray(img.dataobj)
-    if data.ndim == 4:
-        data = data[..., 0 if frame is None else frame]
-    elif frame not in (None, 0):
-        raise ValueError(f"frame must be 0 or None for a {data.ndim}-D image, got {frame}")
-    if data.ndim != 3:
-        raise ValueError(f"img must be a 3-D or 4-D image, got shape {data.shape}")
+    direction (RAS+) and origin. ``frame`` picks the volume of a 4-D image (None: the first,
+    with a warning, as read_volume does)."""
+    if not (hasattr(img, "dataobj") and hasattr(img, "affine")):
+        raise ValueError(f"img must be a nibabel image (with dataobj and affine), got {type(img).__name__}")
+    shape = tuple(img.shape)
+    frames = shape[3] if len(shape) == 4 else 1
+    if len(shape) not in (3, 4) or (len(shape) == 4 and frames < 1):
+        raise ValueError(f"img must be a 3-D or 4-D image, got shape {shape}")
+    chosen = 0 if frame is None else frame
+    if not 0 <= chosen < frames:
+        raise ValueError(f"frame must be in 0..{frames - 1}, got {frame}")
+    if frames > 1 and frame is None:
+        _warnings.warn(f"img has {frames} volumes (4-D); using the first (frame=0)", UserWarning, stacklevel=3)
+    data = _np.asanyarray(img.dataobj[..., chosen] if len(shape) == 4 else img.dataobj)
     affine = _np.asarray(img.affine, dtype=float)
     spacing = _np.linalg.norm(affine[:3, :3], axis=0)
     if not _np.all(spacing > 0):
         raise ValueError(f"img's affine has a zero axis: {affine[:3, :3].tolist()}")
-    return Volume(data.transpose(2, 1, 0), spacing=tuple(spacing), origin=tuple(affine[:3, 3]), direction=affine[:3, :3] / spacing)
+    return Volume(data.transpose(2, 1, 0), spacing=tuple(spacing), origin=tuple(affine[:3, 3]), direction=affine[:3, :3] / spacing,
+                  frame=chosen, frames=frames)
 
 
 def _affine(self):
