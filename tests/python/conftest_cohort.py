@@ -11,7 +11,10 @@ SHARED_DATA = Path(__file__).resolve().parents[2].parent / "shared" / "data"
 
 # Small enough that a study takes about a second on lavapipe.
 FAST_OPTIONS = {"iterations": 2, "rays": 16, "size": (64, 64), "tile": 64}
-GOOD_VOLUMES = ["sim/fuel.nii.gz", "mr/monai/anatomical.nii", "sim/neghip.slc", "ct/headsq/quarter.nhdr"]
+GOOD_VOLUMES = ["sim/fuel.nii.gz", "mr/monai/anatomical.nii", "sim/neghip.slc", "ct/headsq/quarter.nhdr",
+                "mr/monai/anatomical_label.nii.gz"]
+# A small GA (as tests/python/test_methods.py's): learning on the 33 x 41 x 25 MR takes well under a second.
+GA_OPTIONS = {"population": 20, "generations": 20, "stall": 5, "seed": 3}
 
 
 def require(condition: bool, why: str) -> None:
@@ -42,6 +45,28 @@ def dask_client():
     yield client
     client.close()
     cluster.close()
+
+
+@pytest.fixture(scope="module")
+def rules_file(shared_data, tmp_path_factory) -> Path:
+    """A RULES.json learnt on the small labelled MR."""
+    import vistf
+
+    path = tmp_path_factory.mktemp("rules") / "rules.json"
+    mr = shared_data / "mr/monai"
+    vistf.rules.learn(mr / "anatomical.nii", mr / "anatomical_label.nii.gz", **GA_OPTIONS).save(path)
+    return path
+
+
+@pytest.fixture(scope="module")
+def tf_file(shared_data, tmp_path_factory) -> Path:
+    """A TF.json from one Newton iteration of auto_tf on the small MR."""
+    import vistf
+
+    path = tmp_path_factory.mktemp("tf") / "tf.json"
+    volume = vistf.read_volume(shared_data / "mr/monai/anatomical.nii")
+    vistf.auto_tf(volume, iterations=1, rays=16).tf.save(str(path))
+    return path
 
 
 def corrupt_copy(source: Path, target: Path) -> Path:

@@ -14,10 +14,18 @@ MANIFEST is a CSV with a column 'path' (relative paths are relative to the CSV's
 optional column 'study' (the output folder's name; default: the file or folder name less its
 suffix, made unique) and optional columns named like the options above (e.g. target,
 iterations, frame, views, segments), which override them for that row. Or MANIFEST is a
-folder: each volume file in it and each subfolder holding DICOM is a study.
+folder: each volume file in it and each subfolder holding DICOM is a study. Every option and
+cell is checked against the module's ranges before any study runs.
 
-Each study writes OUTDIR/STUDY/ (for auto-tf: tf.json, tf_histogram.png, tf_visibility.png,
-tf_convergence.png, render.png, render_views.png, study.json), all at once or not at all, and
+Each study writes OUTDIR/STUDY/, all at once or not at all, with study.json and
+  auto-tf:         tf.json, tf_histogram.png, tf_visibility.png, tf_convergence.png, render.png
+                   (the default view) and render_views.png (the six axis views), as
+                   `vistf auto-tf -o tf.json --render render.png` writes them
+  rules:RULES.json target.nii.gz (as `vistf rules apply -o target.nii.gz`: n_fs inside the
+                   refined target), render.png (the enhanced view) and render_views.png (the
+                   default and the enhanced view side by side: what `--render` writes); size,
+                   up and flip apply, exposure and tile do not
+  render:TF.json   tf.json (the TF), render.png and render_views.png as for auto-tf
 OUTDIR/summary.csv has a row per study (status ok or failed; pending while it runs, cancelled
 after Ctrl-C). A study whose study.json matches its input's bytes, its parameters and the vistf
 version is not run again. Workers must see MANIFEST's files and OUTDIR at the same paths.

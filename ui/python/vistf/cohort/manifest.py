@@ -14,7 +14,7 @@ from .options import convert, option_name, unusable
 
 
 class ManifestError(ValueError):
-    """The manifest itself is unusable (a missing `path` column, an unknown column, a bad value)."""
+    """The manifest itself is unusable (a missing `path` column, an unknown column, a bad value, no rows)."""
 
 
 @dataclass(frozen=True)
@@ -124,6 +124,8 @@ def read_csv(manifest: Path, pipeline: str, defaults: dict) -> list:
         path = Path(os.path.expanduser(cells["path"]))
         path = path if path.is_absolute() else manifest.parent / path
         entries.append((line, Path(os.path.abspath(path)), cells.get("study") or None, options))
+    if not entries:
+        raise ManifestError(f"{manifest}: no studies: the manifest has a header but no rows")
     names = unique_names([(p, n) for _, p, n, _ in entries], lambda i: f"{manifest} line {entries[i][0]}")
     return [Study(name, path, options) for name, (_, path, _, options) in zip(names, entries)]
 

@@ -9,6 +9,8 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
+from .options import RULES_RENDER_OPTIONS
+
 
 class PipelineError(ValueError):
     """A --pipeline that cannot run: a bad spelling, a missing file, a module without it."""
@@ -46,6 +48,17 @@ def check_available(pipeline: Pipeline, vistf) -> None:
     if missing:
         raise PipelineError(f"--pipeline {pipeline.kind} needs vistf.{', vistf.'.join(missing)}, "
                             f"which this vistf module ({getattr(vistf, '__file__', '?')}) does not have")
+    # A RULES.json or TF.json that does not load would fail every study: say so once, up front.
+    load = None
+    if pipeline.kind == "rules" and hasattr(vistf.rules, "RuleTemplate"):
+        load = vistf.rules.RuleTemplate.load
+    elif pipeline.kind == "render":
+        load = vistf.TransferFunction.load
+    if load is not None:
+        try:
+            load(pipeline.file)
+        except (OSError, ValueError) as e:
+            raise PipelineError(f"--pipeline {pipeline}: {' '.join(str(e).split())}") from None
 
 
 def _write_renderings(vistf, volume, tf, render_options: dict, folder: Path, results: dict) -> None:
@@ -74,18 +87,37 @@ def run_auto_tf(vistf, volume, stages: dict, folder: Path, pipeline: Pipeline) -
     return results
 
 
+def _plain(value):
+    """A module result's value (dicts, lists, numbers) as JSON holds it."""
+    if isinstance(value, dict):
+        return {str(k): _plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    if isinstance(value, (bool, int, float, str)) or value is None:
+        return value
+    return float(value) if hasattr(value, "__float__") else str(value)
+
+
 def run_rules(vistf, volume, stages: dict, folder: Path, pipeline: Pipeline) -> dict:
-    r = vistf.rules.apply(volume, pipeline.file)
-    results = {"outputs": [], "timings_s": dict(getattr(r, "timings", {}) or {})}
-    tf = getattr(r, "tf", None)
-    if tf is not None:
-        tf.save(str(folder / "tf.json"))
-        results["outputs"].append("tf.json")
-        _write_renderings(vistf, volume, tf, stages.get("render", {}), folder, results)
-    elif getattr(r, "image", None) is not None:
-        vistf.write_png(str(folder / "render.png"), r.image)
-        results["outputs"].append("render.png")
-    return results
+    # What `vistf rules apply FILE --rules RULES.json -o target.nii.gz --render ...` writes, under
+    # the cohort's names: target.nii.gz; render.png the enhanced view alone (as auto-tf's
+    # render.png is its one view) and render_views.png the default and enhanced views side by
+    # side (the CLI's --render OUT.png). The CLI's TARGET_refinement.png the module does not give.
+    render = {k: v for k, v in stages.get("render", {}).items() if k in RULES_RENDER_OPTIONS}
+    started = time.perf_counter()
+    r = vistf.rules.apply(volume, pipeline.file, render=True, **render)
+    elapsed = time.perf_counter() - started
+    r.save(str(folder / "target.nii.gz"))
+    vistf.write_png(str(folder / "render.png"), r.images["enhanced"])
+    vistf.write_png(str(folder / "render_views.png"), r.images["sheet"])
+    timings = {f"rules_{k}": float(v) for k, v in dict(r.timings or {}).items() if k != "total"}
+    fit = r.template_fit
+    return {"outputs": ["target.nii.gz", "render.png", "render_views.png"],
+            "timings_s": timings | {"rules_apply": elapsed},
+            "target_voxels": int(r.target_voxels),
+            # js_divergence per attribute, target_share beside training_target_share, poor
+            "template_fit": _plain(fit) if fit is not None else None,
+            "warnings": [str(w) for w in (r.warnings or [])]}
 
 
 def run_render(vistf, volume, stages: dict, folder: Path, pipeline: Pipeline) -> dict:

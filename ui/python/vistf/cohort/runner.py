@@ -1,6 +1,7 @@
 """run_cohort: every study of a manifest through one pipeline on Dask, reusing complete ones."""
 
 import fcntl
+import os
 import shutil
 import sys
 import uuid
@@ -10,11 +11,11 @@ from pathlib import Path
 from .cluster import cohort_client
 from .inputs import file_sha256, input_sha256
 from .manifest import read_manifest
-from .options import unusable
+from .options import check
 from .pipelines import Pipeline, check_available
 from .record import is_complete, load_record, study_key, vistf_version
-from .study import OLD_PREFIX, TEMP_PREFIX, run_study
-from .summary import Summary, failed_row, row_of
+from .study import LOCK_NAME, OLD_PREFIX, TEMP_PREFIX, run_study, study_of, writer_pid
+from .summary import TEMP_GLOB, Summary, failed_row, row_of
 
 
 class CohortBusy(RuntimeError):
@@ -25,21 +26,74 @@ def _stderr(line: str) -> None:
     print(line, file=sys.stderr, flush=True)
 
 
-def _remove_stale_temps(outdir: Path) -> None:
-    # Left by a killed worker or run; no study of this run is writing while this runs.
-    for p in outdir.iterdir():
-        if p.is_dir() and p.name.startswith((TEMP_PREFIX, OLD_PREFIX)):
+def _pid_alive(pid) -> bool:
+    """Whether process `pid` exists on this host."""
+    if pid is None or pid <= 0:
+        return False
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True  # someone else's
+    return True
+
+
+def _is_stale(folder: Path, prefix: str, since: float) -> bool:
+    """A temp folder no writer uses: its writer (the pid in its name) is dead on this host, or
+    it was last changed before this run took OUTDIR (`since`, the lock's mtime)."""
+    try:
+        older = folder.stat().st_mtime < since
+    except OSError:
+        return False  # gone meanwhile
+    return older or not _pid_alive(writer_pid(folder.name, prefix))
+
+
+def _remove_stale_temps(outdir: Path, since: float) -> None:
+    """Removes what killed workers and runs left: their .tmp-* folders and summary.csv's
+    temporary files; a .old-STUDY-* whose STUDY is missing (a crash between commit's two
+    renames) is put back as STUDY instead. Called while holding OUTDIR's lock: no other run
+    writes the summary, and this run's studies are not running."""
+    for p in sorted(outdir.iterdir(), key=lambda q: q.name):
+        if p.is_dir() and p.name.startswith(TEMP_PREFIX) and _is_stale(p, TEMP_PREFIX, since):
             shutil.rmtree(p, ignore_errors=True)
+        elif p.is_dir() and p.name.startswith(OLD_PREFIX) and _is_stale(p, OLD_PREFIX, since):
+            study = outdir / study_of(p.name, OLD_PREFIX)
+            if not study.exists() and not study.name.startswith("."):
+                try:
+                    os.rename(p, study)  # the only copy of the previous result
+                    continue
+                except OSError:
+                    pass
+            shutil.rmtree(p, ignore_errors=True)
+    for p in outdir.glob(TEMP_GLOB):
+        p.unlink(missing_ok=True)
 
 
-def _lock(outdir: Path):
-    f = open(outdir / ".cohort.lock", "w")
+def _write_run_id(lock, run_id: str) -> float:
+    """Writes `run_id` ('' when the run ends) into the held lock file; returns its mtime."""
+    lock.seek(0)
+    lock.truncate()
+    lock.write(f"{run_id}\n" if run_id else "")
+    lock.flush()
+    os.fsync(lock.fileno())
+    return os.fstat(lock.fileno()).st_mtime
+
+
+def _lock(outdir: Path, run_id: str):
+    # "a+": not truncated before the lock is ours, so a busy OUTDIR keeps its run's id.
+    f = open(outdir / LOCK_NAME, "a+", encoding="utf-8")
     try:
         fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
     except BlockingIOError:
         f.close()
         raise CohortBusy(f"{outdir}: another cohort run is writing here") from None
-    return f
+    try:
+        since = _write_run_id(f, run_id)
+    except BaseException:
+        f.close()
+        raise
+    return f, since
 
 
 def stored_record(study, pipeline: Pipeline, pipeline_sha, version: str, outdir: Path):
@@ -70,11 +124,14 @@ def run_cohort(manifest, outdir, pipeline="auto-tf", options=None, *, scheduler=
     LocalCluster of `workers` processes (one started only when some study needs running).
     Returns the summary rows (dicts, manifest order), as OUTDIR/summary.csv has them; a
     study that failed has status 'failed' and its error. ManifestError, PipelineError and
-    CohortBusy are raised before any work."""
+    CohortBusy are raised before any work, and ValueError for an option `options` gives
+    that does not apply or is out of the module's range.
+
+    Row values: study, path, status, error str; reused bool; js_before, js_after,
+    opacity_scale, seconds float or None."""
     pipeline = pipeline if isinstance(pipeline, Pipeline) else Pipeline.parse(pipeline)
-    for name in options or {}:
-        if problem := unusable(name, pipeline.kind):
-            raise ValueError(f"run_cohort options: {problem}")
+    for name, value in (options or {}).items():
+        check(name, value, pipeline.kind, "run_cohort options")
     import vistf
 
     check_available(pipeline, vistf)
@@ -82,9 +139,10 @@ def run_cohort(manifest, outdir, pipeline="auto-tf", options=None, *, scheduler=
     log = (lambda line: None) if quiet else _stderr
     outdir = Path(outdir).absolute()
     outdir.mkdir(parents=True, exist_ok=True)
-    lock = _lock(outdir)
+    run_id = uuid.uuid4().hex[:12]
+    lock, since = _lock(outdir, run_id)
     try:
-        _remove_stale_temps(outdir)
+        _remove_stale_temps(outdir, since)
         summary = Summary(outdir, studies)
         pipeline_sha = file_sha256(pipeline.file) if pipeline.file else None
         version = vistf_version(vistf)
@@ -102,28 +160,31 @@ def run_cohort(manifest, outdir, pipeline="auto-tf", options=None, *, scheduler=
             log(f"cohort: {reused} of {len(studies)} studies complete from an earlier run")
         try:
             if todo and client is not None:
-                _run_on(client, todo, pipeline, outdir, summary, reused, log)
+                _run_on(client, todo, pipeline, outdir, summary, reused, log, run_id)
             elif todo:
                 with cohort_client(scheduler, workers, retries, dashboard_address, log) as c:
-                    _run_on(c, todo, pipeline, outdir, summary, reused, log)
+                    _run_on(c, todo, pipeline, outdir, summary, reused, log, run_id)
         except KeyboardInterrupt:
             for row in summary.rows.values():
                 if row["status"] == "pending":
                     row["status"] = "cancelled"
             summary.write()
             raise
-        _remove_stale_temps(outdir)
+        _remove_stale_temps(outdir, since)
         log(f"cohort: {len(studies)} studies: {summary.count('ok')} ok ({reused} reused), "
             f"{summary.count('failed')} failed; {summary.path}")
         return list(summary.rows.values())
     finally:
-        lock.close()
+        try:
+            _write_run_id(lock, "")  # this run's tasks still running somewhere commit nothing now
+        finally:
+            lock.close()
 
 
-def _run_on(client, studies, pipeline: Pipeline, outdir: Path, summary: Summary, reused: int, log) -> None:
+def _run_on(client, studies, pipeline: Pipeline, outdir: Path, summary: Summary, reused: int, log, run_id: str) -> None:
     from dask.distributed import KilledWorker, as_completed
 
-    run_id = uuid.uuid4().hex[:8]  # keys unique per run: a reused client may still hold old results
+    # The run id is in each key (a reused client may still hold old results) and task (see commit).
     waiting = list(studies)  # manifest order
     by_key = {}
     done = as_completed()
@@ -136,7 +197,8 @@ def _run_on(client, studies, pipeline: Pipeline, outdir: Path, summary: Summary,
         while waiting and len(by_key) < threads:
             study = waiting.pop(0)
             task = {"study": study.name, "path": str(study.path), "options": study.options,
-                    "pipeline": pipeline.kind, "pipeline_file": pipeline.file, "outdir": str(outdir)}
+                    "pipeline": pipeline.kind, "pipeline_file": pipeline.file, "outdir": str(outdir),
+                    "run_id": run_id}
             future = client.submit(run_study, task, key=f"cohort-{study.name}-{run_id}", pure=False)
             by_key[future.key] = study
             done.add(future)
