@@ -102,7 +102,8 @@ vistf_test(cli_tests cli/test_stderr_progress.cpp ${CMAKE_SOURCE_DIR}/ui/cli/std
 add_dependencies(cli_tests vistf)
 
 # The viewer: its window-free logic, and scripts run under Xvfb (tests/viewer/test_viewer_scripts.cpp).
-vistf_test(viewer_tests viewer/test_viewer_logic.cpp viewer/test_viewer_scene.cpp viewer/test_viewer_scripts.cpp viewer/test_viewer_export.cpp viewer/test_viewer_unattended.cpp viewer/test_viewer_layout.cpp)
+vistf_test(viewer_tests viewer/test_viewer_logic.cpp viewer/test_viewer_scene.cpp viewer/test_viewer_scripts.cpp viewer/test_viewer_export.cpp viewer/test_viewer_unattended.cpp viewer/test_viewer_layout.cpp
+           viewer/test_viewer_clustering.cpp)
 target_link_libraries(viewer_tests PRIVATE vistf_viewer_logic)
 target_compile_definitions(viewer_tests PRIVATE VISTF_VIEWER="$<TARGET_FILE:vistf-viewer>")
 add_dependencies(viewer_tests vistf-viewer)

@@ -39,7 +39,8 @@ target_link_libraries(vistf_imgui_backends PUBLIC ${IMGUI_LIBRARY} ${STB_LIBRARY
 # Everything of the viewer that needs no window (the scene and the jobs included), so that the
 # tests can drive it directly.
 add_library(vistf_viewer_logic STATIC viewer/script.cpp viewer/script_requests.cpp viewer/camera_control.cpp viewer/tf_editor.cpp viewer/cluster_view.cpp viewer/attention_view.cpp
-            viewer/rules_view.cpp viewer/scene.cpp viewer/auto_tf_job.cpp viewer/worker_job.cpp viewer/tf_export_view.cpp viewer/tf_export_job.cpp)
+            viewer/rules_view.cpp viewer/scene.cpp viewer/auto_tf_job.cpp viewer/worker_job.cpp viewer/tf_export_view.cpp viewer/tf_export_job.cpp
+            viewer/cluster_run.cpp)
 target_link_libraries(vistf_viewer_logic PUBLIC vistf_core)
 vistf_warnings(vistf_viewer_logic)
 
@@ -47,6 +48,7 @@ add_executable(vistf-viewer
   viewer/main.cpp
   viewer/app.cpp
   viewer/controller.cpp
+  viewer/controller_clusters.cpp
   viewer/controller_export.cpp
   viewer/controller_rules.cpp
   viewer/script_runner.cpp
@@ -57,6 +59,7 @@ add_executable(vistf-viewer
   viewer/panels.cpp
   viewer/panels_tf.cpp
   viewer/panels_tasks.cpp
+  viewer/panels_clusters.cpp
 )
 target_link_libraries(vistf-viewer PRIVATE vistf_viewer_logic vistf_imgui_backends)
 vistf_warnings(vistf-viewer)

@@ -69,7 +69,15 @@ TEST(ViewerScript, SettingsTakeTheRangesThePanelsOffer) {
                                                        {"zoom", R"([{"camera": {"zoom": V}}])"},
                                                        {"cluster-weight", R"([{"cluster-weight": {"cluster": 1, "weight": V}}])"},
                                                        {"cutoff", R"([{"attention": {"fixations": ["f.csv"], "cutoff": V}}])"},
-                                                       {"rules-brush", R"([{"rules-paint": {"slice": 0, "at": [1, 1], "radius": V}}])"}};
+                                                       {"rules-brush", R"([{"rules-paint": {"slice": 0, "at": [1, 1], "radius": V}}])"},
+                                                       {"clusters", R"([{"cluster": {"clusters": V}}])"},
+                                                       {"som", R"([{"cluster": {"som": V}}])"},
+                                                       {"epochs", R"([{"cluster": {"epochs": V}}])"},
+                                                       {"sample", R"([{"cluster": {"sample": V}}])"},
+                                                       {"cluster-seed", R"([{"cluster": {"seed": V}}])"},
+                                                       {"size-floor", R"([{"cluster": {"size-floor": V}}])"},
+                                                       {"overview-alpha", R"([{"cluster": {"alpha": V}}])"},
+                                                       {"overview-beta", R"([{"cluster": {"beta": V}}])"}};
     for (const SettingRange& r : kSettingRanges) {
         const std::string name(r.name);
         std::vector<std::string> scripts;

@@ -48,6 +48,7 @@ void App::frame() {
     collect_job();
     collect_rules();
     collect_cluster_edit();
+    collect_clustering();
     collect_export();
     collect_attention();
     ImGui_ImplGlfw_NewFrame();
@@ -67,6 +68,7 @@ void App::frame() {
     if (facts.auto_tf.running) facts.running_js = jobs_.auto_tf->log();
     facts.rules = status_of(jobs_.rules.get());
     facts.cluster_edit = status_of(jobs_.cluster_edit.get());
+    facts.cluster_run = status_of(jobs_.cluster_run.get());
     facts.tf_export = status_of(jobs_.tf_export.get());
     facts.attention = status_of(jobs_.attention.get());
     facts.last_export = last_export_ && !last_export_owner_.stale_against(current_owner()) ? &*last_export_ : nullptr;  // never a stale table

@@ -1,6 +1,7 @@
 #include "ui/viewer/cluster_view.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <fstream>
 
 #include <nlohmann/json.hpp>
@@ -17,7 +18,7 @@ void begin_clusters(ClusterView& v, ClusterSession session, const std::string& p
     v.shown.assign(v.styles.size(), 1);
     v.u_matrix = u_matrix(session.som);
     v.session = std::move(session);
-    v.path = path;
+    v.path = v.save_path = path;
     v.active = true;
 }
 
@@ -49,6 +50,42 @@ void set_overview(ClusterView& v, double alpha, double beta) {
     params.alpha = alpha;
     params.beta = beta;
     v.styles = overview_styles(v.session->centres, mean_i, mean_g, params);
+    v.sliders_overview = true;
+}
+
+void restore_overview(ClusterView& v) {
+    if (!v.session) return;
+    v.styles = v.session->overview;
+    v.sliders_overview = false;
+}
+
+std::vector<std::string> overview_lines(const ClusterView& v) {
+    if (!v.session) return {};
+    char line[200];
+    if (v.sliders_overview) {
+        std::snprintf(line, sizeof line, "overview: eq. 4.11 at the sliders' alpha %.3f, beta %.4f", v.alpha, v.beta);
+        return {line};
+    }
+    if (!v.run_style) return {"overview: as the session file saved it"};
+    const bool balanced = *v.run_style == OverviewParams::Style::visibility;
+    std::vector<std::string> out{balanced ? "overview: visibility style (eq. 4.11's opacities balanced by visibility)"
+                                          : "overview: eq. 4.11 style (the thesis's opacities)"};
+    if (!v.visibility) {
+        out.emplace_back("(its visibility was measured before the weight edit)");
+        return out;
+    }
+    const ClusterVisibilityResult& vis = *v.visibility;
+    if (balanced) std::snprintf(line, sizeof line, "D_JS to the target %.4f -> %.4f", vis.js_before(), vis.js_after());
+    else std::snprintf(line, sizeof line, "D_JS to the target %.4f", vis.js_after());
+    out.emplace_back(line);
+    std::snprintf(line, sizeof line, "%zu of %d clusters get 1%% of the visibility or more", vis.clusters_seen(0.01), v.session->centres.k);
+    out.emplace_back(line);
+    return out;
+}
+
+std::optional<double> visibility_share(const ClusterView& v, int i) {
+    if (!v.session || v.sliders_overview || !v.visibility || i < 0 || static_cast<std::size_t>(i) >= v.visibility->share_after.size()) return std::nullopt;
+    return v.visibility->share_after[static_cast<std::size_t>(i)];
 }
 
 bool show_structure(ClusterView& v, const std::string& name) {

@@ -1,7 +1,8 @@
 #pragma once
 // The clusters tab's state, without a window: a clustering session (`vistf cluster`'s
-// SESSION.json) opened in the viewer, which of its clusters are shown, the overview's alpha
-// and beta (eq. 4.11), and the SOM picture the panel shows and takes clicks on.
+// SESSION.json opened in the viewer, or a clustering run from the tab, cluster_run.hpp), which
+// of its clusters are shown, the overview's alpha and beta (eq. 4.11), and the SOM picture the
+// panel shows and takes clicks on.
 #include <optional>
 #include <string>
 #include <vector>
@@ -13,10 +14,18 @@ namespace vistf::viewer {
 
 struct ClusterView {
     std::optional<ClusterSession> session;
-    std::string path;
+    std::string path;                  ///< its SESSION.json; empty: made by a run here and not saved yet
     std::vector<ClusterStyle> styles;  ///< per cluster: the overview's colour and opacity
     std::vector<char> shown;           ///< per cluster
-    double alpha = 0.5, beta = 0.01;   ///< of the overview (OverviewParams)
+    double alpha = OverviewParams{}.alpha, beta = OverviewParams{}.beta;  ///< the sliders' eq. 4.11
+    /// The sliders moved: `styles` are eq. 4.11's at alpha and beta, not the session's own overview.
+    bool sliders_overview = false;
+    /// How the session's own overview was made, when a run here made it (nullopt: opened from
+    /// a file, which does not say): its style, and the visibility per cluster and D_JS it
+    /// measured (reset once a weight edit moves voxels).
+    std::optional<OverviewParams::Style> run_style;
+    std::optional<ClusterVisibilityResult> visibility;
+    std::string save_path;             ///< the tab's "save session" field
     bool active = false;               ///< the 3-D view shows the clusters (else the TF)
     int weight_cluster = 1;            ///< the panel's weight edit: cluster id (1-based)
     float weight = 1;                  ///< and its weight
@@ -34,13 +43,22 @@ std::vector<int> shown_clusters(const ClusterView& v);
 void begin_clusters(ClusterView& v, ClusterSession session, const std::string& path);
 /// The styles the renderer gets: hidden clusters at opacity 0.
 std::vector<ClusterStyle> shown_styles(const ClusterView& v);
-/// Recomputes the overview's opacities and colours for new alpha and beta.
+/// Recomputes the overview's opacities and colours for new alpha and beta (eq. 4.11, whatever
+/// style made the session's own).
 void set_overview(ClusterView& v, double alpha, double beta);
+/// Back to the session's own overview (as opened or as the run made it), every style of a
+/// structure shown replaced too.
+void restore_overview(ClusterView& v);
+/// What the 3-D view's overview is, in words, for the tab: which style made it (or the
+/// sliders' eq. 4.11), and after a run here D_JS before and after and how many clusters get
+/// 1% of the visibility.
+std::vector<std::string> overview_lines(const ClusterView& v);
+/// Cluster `i`'s share of the overview's visibility (0..1) as the run measured it; nullopt
+/// when not known (opened from a file, the sliders moved, a weight edit since).
+std::optional<double> visibility_share(const ClusterView& v, int i);
 /// Shows the clusters of the saved structure `name` only, in its colour and opacity; false if
 /// there is none of that name.
 bool show_structure(ClusterView& v, const std::string& name);
-/// The cluster (0-based) of the neuron at normalised (x, y) of the SOM picture (y downwards,
-/// row 0 at the top, as som_cluster_image draws it); -1 outside.
 /// Shows the clusters of every named structure, each in its own colour and opacity (later
 /// names over earlier ones), and hides the rest; false if a name is unknown (nothing changes).
 bool show_fused(ClusterView& v, const std::vector<std::string>& names);
@@ -51,6 +69,8 @@ void rename_structure(ClusterView& v, const std::string& from, const std::string
 void restyle_structure(ClusterView& v, const std::string& name, const std::array<float, 3>& rgb, float opacity);
 /// The names of the structures ticked for fusing, in the session's order.
 std::vector<std::string> fuse_selection(const ClusterView& v);
+/// The cluster (0-based) of the neuron at normalised (x, y) of the SOM picture (y downwards,
+/// row 0 at the top, as som_cluster_image draws it); -1 outside.
 int cluster_at(const ClusterView& v, double x, double y);
 void toggle(ClusterView& v, int cluster);
 

@@ -1,11 +1,11 @@
-// What the viewer's requests do: open volumes, sessions and TFs, start and collect the jobs
-// (auto TF, cluster edits, attention; rules: controller_rules.cpp). Panels and scripts both arrive here.
+// What the viewer's requests do: open volumes and TFs, start and collect the jobs (auto TF,
+// attention; clustering sessions, runs and edits: controller_clusters.cpp; rules:
+// controller_rules.cpp; the TF export: controller_export.cpp). Panels and scripts both arrive here.
 #include "ui/viewer/viewer_app.hpp"
 
 #include <filesystem>
 
 #include "compute/attention/image_files.hpp"
-#include "compute/cluster/overview.hpp"
 #include "engine/io/dicomdir.hpp"
 #include "engine/tf/interop/foreign_tf.hpp"
 #include "engine/tf/presets.hpp"
@@ -66,23 +66,6 @@ void App::open(const std::string& path) {
     });
 }
 
-void App::open_session(const std::string& path) {
-    ClusterSession session = load_session(path);
-    if (!scene_->has_volume() || scene_->path() != session.input) {
-        open(session.input);
-        if (!scene_->has_volume() || scene_->path() != session.input) return;  // its error is in the status
-    }
-    if (scene_->volume().dims != session.dims) throw InputError(session.input + ": its grid differs from the one " + path + " was made on");
-    // A running edit belongs to the session as it was opened before (another file, or this one
-    // before it was read again): it is stopped, and its owner is stale from here on.
-    jobs_.cluster_edit.reset();
-    ++session_generation_;
-    begin_clusters(state_.clusters, std::move(session), path);
-    apply_clusters();
-    state_.force_open_panel = "clusters";
-    set_status("opened " + path + ": " + std::to_string(state_.clusters.session->centres.k) + " clusters", false);
-}
-
 void App::apply_preset(const std::string& name) {
     const auto tf = scene_->has_volume() ? fit_preset(name, scene_->volume()) : find_preset(name);
     if (!tf) return;
@@ -112,85 +95,6 @@ void App::set_tf(const TransferFunction& tf, const std::string& what, bool from_
     state_.tf_label = std::filesystem::path(what).filename().string();
     view_dirty_ = true;
     set_status("transfer function: " + what, false);
-}
-
-void App::apply_clusters() {
-    const ClusterView& cv = state_.clusters;
-    if (cv.session && cv.active) scene_->set_labels(cluster_label_hook(cv.session->ids, shown_styles(cv), scene_->settings.step));
-    else if (scene_->has_labels()) scene_->set_labels(std::nullopt);
-    view_dirty_ = true;
-}
-
-void App::edit_clusters(const std::optional<Requests::ClusterWeight>& weight, const std::optional<std::string>& save_as) {
-    ClusterView& cv = state_.clusters;
-    showing_errors([&] {
-        if (!cv.session) throw UsageError("open a clustering session first");
-        if (jobs_.cluster_edit) throw UsageError("a weight edit is still running");
-        StructureRequest r;
-        const std::vector<int> shown = shown_clusters(cv);
-        if (weight) {
-            std::vector<int> with;
-            for (const int c : shown)
-                if (c != weight->cluster) with.push_back(c);
-            if (with.empty()) throw UsageError("show the clusters that cluster " + std::to_string(weight->cluster + 1) + "'s weight competes with");
-            r.weight = WeightEdit{weight->cluster, weight->weight, with};
-        }
-        if (save_as) {
-            if (shown.empty()) throw UsageError("show the clusters to save as \"" + *save_as + "\"");
-            r.show = shown;
-            r.save_as = *save_as;
-        }
-        std::string what;
-        if (weight) what = "cluster " + std::to_string(weight->cluster + 1) + " at weight " + std::to_string(weight->weight).substr(0, 4) + ": moved ";
-        if (save_as) what = "saved structure \"" + *save_as + "\"; " + what;
-        // On a copy of the session, on a worker thread (Algorithm 1 recomputes the involved
-        // voxels' features on the GPU): the window keeps drawing the session as it was.
-        const gpu::Context* ctx = ctx_.get();
-        JobOwner owner = current_owner();
-        owner.tf.reset();  // the TF does not change what an edit finds
-        jobs_.cluster_edit = std::make_unique<ClusterEditJob>(
-            "cluster edit", owner,
-            [ctx, volume = scene_->shared_volume(), session = *cv.session, r](const Progress& progress, JobLog&) mutable {
-                ClusterEditOutcome out;
-                out.outcome = apply_structures(*ctx, *volume, session, r, progress);
-                out.session = std::move(session);
-                return out;
-            },
-            what);
-        set_status(weight ? "weighting cluster " + std::to_string(weight->cluster + 1) : "saving structure \"" + *save_as + "\"", false);
-    });
-}
-
-void App::collect_cluster_edit() {
-    if (!jobs_.cluster_edit || !jobs_.cluster_edit->finished()) return;
-    const std::unique_ptr<ClusterEditJob> job = std::move(jobs_.cluster_edit);
-    std::optional<std::string> stale;
-    std::optional<ClusterEditOutcome> edit = job->take_result_for(current_owner(), stale);
-    ClusterView& cv = state_.clusters;
-    if (stale || !edit || !cv.session) {
-        const std::string error = job->error();
-        set_status(stale ? "cluster edit dropped (" + *stale + "): nothing written" : error.empty() ? "the clustering session was closed" : error,
-                   !stale && !error.empty() && error != "cancelled");
-        return;
-    }
-    showing_errors([&] {
-        cv.session = std::move(edit->session);
-        if (edit->outcome.session_changed) save_session(cv.path, *cv.session);
-        std::string what = job->request();
-        if (what.ends_with("moved ")) what += std::to_string(edit->outcome.moved_voxels) + " voxels; ";
-        apply_clusters();
-        set_status(what + "wrote " + cv.path, false);
-    });
-}
-
-void App::save_structures() {
-    ClusterView& cv = state_.clusters;
-    showing_errors([&] {
-        if (!cv.session) throw UsageError("open a clustering session first");
-        if (jobs_.cluster_edit) throw UsageError("a weight edit is running: its copy of the session would write over this; edit after it");
-        save_session(cv.path, *cv.session);
-        set_status("wrote " + cv.path, false);
-    });
 }
 
 void App::run_attention() {
@@ -291,6 +195,9 @@ void App::handle(const Requests& r) {
     }
     if (r.cluster_weight || r.save_structure) edit_clusters(r.cluster_weight, r.save_structure);
     if (r.structures_edited) save_structures();
+    if (r.run_clustering) start_clustering();
+    if (r.cancel_clustering && jobs_.cluster_run) jobs_.cluster_run->cancel();
+    if (r.save_session) save_session_as(*r.save_session);  // after the edits above: it saves what they made
     if (r.load_tf) {
         showing_errors([&] {
             load_tf(*r.load_tf);

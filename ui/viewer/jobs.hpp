@@ -1,6 +1,6 @@
 #pragma once
 // The viewer's background work, one type for every kind (auto TF and its comparison, rules,
-// cluster edits, TF export, attention): Job<Result, Request> runs on a worker thread
+// cluster edits, TF export, attention, clustering): Job<Result, Request> runs on a worker thread
 // (WorkerJob) over an immutable snapshot it was given, reports progress, can be cancelled,
 // and keeps its result with the owner it was started for. The window thread takes a result
 // only while that owner is still what is open (take_result_for), so a stale one is dropped,

@@ -178,7 +178,7 @@ inline bool looks_like_volume(const std::filesystem::path& p) {
 }
 
 /// The tabs, one function each over the state they edit (panels.cpp, panels_tf.cpp,
-/// panels_tasks.cpp), drawn by draw_panels.
+/// panels_tasks.cpp, panels_clusters.cpp), drawn by draw_panels.
 void file_section(ViewerState& state, Requests& req, const PanelFacts& facts);
 void view_section(ViewerState& state, Requests& req);
 void tf_section(ViewerState& state, Requests& req, const PanelFacts& facts);

@@ -18,7 +18,7 @@ class Scene;
 /// What the panels show about work in progress and its results.
 struct PanelFacts {
     const Scene* scene = nullptr;
-    JobStatus auto_tf, rules, cluster_edit, tf_export, attention;
+    JobStatus auto_tf, rules, cluster_edit, tf_export, attention, cluster_run;
     const ExportReport* last_export = nullptr;  ///< the last export written (the app's, for this frame)
     std::vector<double> running_js;             ///< D_JS per evaluation of the auto TF running now
     std::vector<double> last_js;                ///< D_JS per evaluation of the last finished run

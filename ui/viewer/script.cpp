@@ -6,6 +6,8 @@
 #include <sstream>
 
 #include "compute/autotf/auto_tf.hpp"
+#include "compute/cluster/overview.hpp"
+#include "compute/cluster/voxel_features.hpp"
 #include "compute/interop/tf_export.hpp"
 #include "engine/tf/tf_widgets.hpp"
 #include "engine/util/errors.hpp"
@@ -21,7 +23,7 @@ const std::vector<std::string> kKinds{"open", "tf", "save-tf", "camera", "drag",
                                       "tf-widget", "tf-curve", "tf-click", "tf-drag", "cluster-toggle", "cluster-structure",
                                       "cluster-weight", "cluster-save", "use-variant", "attention", "rules-paint", "rules-click",
                                       "rules-learn", "rules-load", "rules-save", "cluster-fuse", "cluster-rename", "cluster-recolour",
-                                      "export-tf", "hover"};
+                                      "export-tf", "hover", "cluster", "save-session"};
 
 bool canvas_point(const nlohmann::json& p) {
     return p.is_array() && p.size() == 2 && p[0].is_number() && p[1].is_number() && p[0].get<double>() >= 0 && p[0].get<double>() <= 1 &&
@@ -50,6 +52,39 @@ std::string number_text(double x) {
 void need_in_range(const nlohmann::json& x, std::string_view setting, const std::string& where, const std::string& what) {
     const SettingRange& r = setting_range(setting);
     need(finite_number(x) && x.get<double>() >= r.min && x.get<double>() <= r.max, where, what + " takes a number in " + number_text(r.min) + ".." + number_text(r.max));
+}
+
+// {"cluster": {...}}: `vistf cluster`'s options by their names without the dashes, each in
+// the range the tab's field has.
+void check_cluster_run(const nlohmann::json& v, const std::string& w) {
+    const std::string known = "clusters, som, epochs, sample, mode, features, seed, overview, importance, size-floor, alpha, beta";
+    need(v.is_object(), w, "\"cluster\" takes {" + known + "}, as vistf cluster's options");
+    for (const auto& [key, x] : v.items()) {
+        if (key == "clusters" || key == "som" || key == "epochs" || key == "seed") {
+            const std::string range = key == "seed" ? "cluster-seed" : key;
+            need(x.is_number_integer(), w, "cluster \"" + key + "\" takes an integer");
+            need_in_range(x, range, w, "cluster \"" + key + "\"");
+        } else if (key == "sample" || key == "size-floor") {
+            need_in_range(x, key, w, "cluster \"" + key + "\"");
+        } else if (key == "alpha" || key == "beta") {
+            need_in_range(x, "overview-" + key, w, "cluster \"" + key + "\"");
+        } else if (key == "mode") {
+            need(x == "batch" || x == "online", w, "cluster \"mode\" is batch or online");
+        } else if (key == "overview") {
+            need(x.is_string() && parse_overview_style(x.get<std::string>()), w, "cluster \"overview\" is visibility or eq411");
+        } else if (key == "importance") {
+            need(x.is_string() && !x.get<std::string>().empty(), w, "cluster \"importance\" is uniform, size, or a JSON file of one weight per cluster");
+        } else if (key == "features") {
+            need(x.is_string(), w, "cluster \"features\" is a list such as \"int,gmag,d2\"");
+            try {
+                parse_features(x.get<std::string>());
+            } catch (const InvalidParameter& e) {
+                need(false, w, std::string("cluster \"features\": ") + e.what());
+            }
+        } else {
+            need(false, w, "unknown cluster field \"" + key + "\" (known: " + known + ")");
+        }
+    }
 }
 
 void check(const Action& a) {
@@ -91,7 +126,12 @@ void check(const Action& a) {
     } else if (a.kind == "run") {
         need(v == "auto-tf" || v == "compare", w, "\"run\" takes \"auto-tf\" or \"compare\" (the six variants)");
     } else if (a.kind == "cancel") {
-        need(v == "auto-tf" || v == "export" || v == "attention", w, "\"cancel\" takes \"auto-tf\", \"export\" or \"attention\"");
+        need(v == "auto-tf" || v == "export" || v == "attention" || v == "clusters", w,
+             "\"cancel\" takes \"auto-tf\", \"export\", \"attention\" or \"clusters\" (a clustering run)");
+    } else if (a.kind == "cluster") {
+        check_cluster_run(v, w);
+    } else if (a.kind == "save-session") {
+        need(v.is_string() && v.get<std::string>().ends_with(".json"), w, "\"save-session\" takes a SESSION.json path");
     } else if (a.kind == "export-tf") {
         std::string formats;
         for (const auto f : kTfExportFormats) formats += std::string(formats.empty() ? "" : ", ") + name_of(f);
@@ -108,7 +148,7 @@ void check(const Action& a) {
              w, "\"use-variant\" takes int, gmag, occ-int, occ-gmag, prop-int or prop-gmag");
     } else if (a.kind == "wait") {
         need(v == "auto-tf" || v == "render" || v == "rules" || v == "clusters" || v == "export" || v == "attention", w,
-             "\"wait\" takes \"auto-tf\", \"rules\", \"clusters\" (a weight edit), \"export\", \"attention\" or \"render\"");
+             "\"wait\" takes \"auto-tf\", \"rules\", \"clusters\" (a clustering run or a weight edit), \"export\", \"attention\" or \"render\"");
     } else if (a.kind == "frames") {
         need(v.is_number_integer() && v.get<long long>() >= 1 && v.get<long long>() <= 100000, w, "\"frames\" takes an integer in 1..100000");
     } else if (a.kind == "resize") {

@@ -25,6 +25,12 @@
 //                                      use for slicer-vp, slicer-json, paraview, vtk or niivue; the next action
 //                                      waits for it unless "wait" is false (then {"wait": "export"},
 //                                      {"cancel": "export"}); --frame-log records its loss under "exports"
+//   {"cluster": {"clusters": 4, "som": 8, "epochs": 10, "sample": 1, "mode": "batch", "features": "int,gmag",
+//                "seed": 0, "overview": "visibility" | "eq411", "importance": "uniform" | "size" | "w.json",
+//                "size-floor": 0.002, "alpha": 0.5, "beta": 0.01}}   the clusters tab's run on the open volume,
+//                                      with `vistf cluster`'s options (those not given keep the tab's values);
+//                                      then {"wait": "clusters"} or {"cancel": "clusters"};
+//                                      {"save-session": "s.json"} saves the session shown
 #include <filesystem>
 #include <string>
 #include <vector>

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "compute/cluster/overview.hpp"
+#include "compute/cluster/voxel_features.hpp"
 #include "engine/tf/tf_widgets.hpp"
 #include "engine/util/errors.hpp"
 #include "ui/viewer/camera_control.hpp"
@@ -86,6 +88,28 @@ void setting(const nlohmann::json& v, ViewerState& state, Requests& r, const std
     }
 }
 
+// {"cluster": {...}}: the run section's fields, as the panel's widgets set them.
+void cluster_run(const nlohmann::json& v, ClusterRunSettings& s) {
+    ClusterParams& p = s.params;
+    if (v.contains("clusters")) p.clusters = v["clusters"].get<int>();
+    if (v.contains("som")) p.som.size = v["som"].get<int>();
+    if (v.contains("epochs")) p.som.epochs = v["epochs"].get<int>();
+    if (v.contains("sample")) p.sample_fraction = v["sample"].get<double>();
+    if (v.contains("mode")) p.som.mode = v["mode"] == "online" ? SomParams::Mode::online : SomParams::Mode::batch;
+    if (v.contains("features")) p.features.features = parse_features(v["features"].get<std::string>());
+    if (v.contains("seed")) p.seed = v["seed"].get<std::uint32_t>();
+    if (v.contains("overview")) p.overview.style = *parse_overview_style(v["overview"].get<std::string>());  // checked when read
+    if (v.contains("importance")) {
+        const std::string i = v["importance"].get<std::string>();
+        const bool word = i == "uniform" || i == "size";
+        p.overview.balance.importance = word ? i : "weights";  // --importance FILE, as the CLI reads it
+        if (!word) s.importance_file = i;
+    }
+    if (v.contains("size-floor")) p.overview.balance.size_floor = v["size-floor"].get<double>();
+    if (v.contains("alpha")) p.overview.alpha = v["alpha"].get<double>();
+    if (v.contains("beta")) p.overview.beta = v["beta"].get<double>();
+}
+
 ClusterView& session_of(ViewerState& state, const Action& a) {
     if (!state.clusters.session) throw UsageError(a.where + ": \"" + a.kind + "\" needs an open clustering session");
     return state.clusters;
@@ -128,6 +152,11 @@ std::optional<Requests> requests_for(const Action& a, ViewerState& state, const 
     else if (a.kind == "rules-save") r.save_rules = v.get<std::string>();
     else if (a.kind == "cluster-weight") r.cluster_weight = Requests::ClusterWeight{v["cluster"].get<int>() - 1, v["weight"].get<float>()};
     else if (a.kind == "cluster-save") r.save_structure = v.get<std::string>();
+    else if (a.kind == "cluster") cluster_run(v, state.cluster_run), r.run_clustering = true;
+    else if (a.kind == "save-session") {
+        state.clusters.save_path = v.get<std::string>();  // the tab's field shows where it went
+        r.save_session = v.get<std::string>();
+    }
     else if (a.kind == "cluster-fuse") {
         ClusterView& cv = session_of(state, a);
         if (!show_fused(cv, v.get<std::vector<std::string>>())) throw UsageError(a.where + ": a structure named there is not saved in the session");
@@ -167,7 +196,7 @@ std::optional<Requests> requests_for(const Action& a, ViewerState& state, const 
         e.path_edited = true;
         r.export_tf = Requests::ExportTf{format_of(e), e.path};
     } else if (a.kind == "cancel") {
-        (v == "export" ? r.cancel_export : v == "attention" ? r.cancel_attention : r.cancel_auto_tf) = true;
+        (v == "export" ? r.cancel_export : v == "attention" ? r.cancel_attention : v == "clusters" ? r.cancel_clustering : r.cancel_auto_tf) = true;
     } else {
         return std::nullopt;
     }

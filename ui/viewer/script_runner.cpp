@@ -72,7 +72,7 @@ void App::step_script() {
     if (waiting_for_) {
         if (*waiting_for_ == "auto-tf" && jobs_.auto_tf) return;
         if (*waiting_for_ == "rules" && jobs_.rules) return;
-        if (*waiting_for_ == "clusters" && jobs_.cluster_edit) return;
+        if (*waiting_for_ == "clusters" && (jobs_.cluster_edit || jobs_.cluster_run)) return;
         if (*waiting_for_ == "export" && jobs_.tf_export) return;
         if (*waiting_for_ == "attention" && jobs_.attention) return;
         if (*waiting_for_ == "render" && !up_to_date()) return;

@@ -34,6 +34,13 @@ inline constexpr SettingRange kSettingRanges[] = {
     {"rules-brush", 0.5, 30},        // radius in voxels
     {"rules-seed", 0, 1 << 30},
     {"cutoff", 1, 64},               // attention's low-pass, cycles per image
+    // The clusters tab's run (the script's "cluster"), as `vistf cluster` takes them.
+    {"clusters", 1, 256},            // kMaxClusters (checked in cluster_run.cpp)
+    {"som", 2, 1024},                // neurons a side
+    {"epochs", 1, 1000},
+    {"sample", 1e-6, 1},             // of the non-background voxels
+    {"cluster-seed", 0, 4294967295.0},
+    {"size-floor", 0, 0.999999},     // of the clustered voxels
 };
 
 /// The range of setting `name`. A name not in the table throws (and, in a constant

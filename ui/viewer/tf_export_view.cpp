@@ -13,8 +13,11 @@ namespace vistf::viewer {
 namespace fs = std::filesystem;
 
 std::string default_export_path(const std::string& volume_path, TfExportFormat f) {
-    const std::string tail = std::string("_") + name_of(f) + file_extension_of(f);
-    if (volume_path.empty()) return "vistf_tf" + tail;
+    return beside_volume(volume_path, std::string("_") + name_of(f) + file_extension_of(f), "vistf_tf");
+}
+
+std::string beside_volume(const std::string& volume_path, const std::string& tail, const std::string& without_volume) {
+    if (volume_path.empty()) return without_volume + tail;
     fs::path volume(volume_path);
     if (volume.filename().empty()) volume = volume.parent_path();  // a DICOM folder given as "dir/"
     std::string stem = volume.filename().string();

@@ -16,6 +16,10 @@ namespace vistf::viewer {
 /// `<the volume's folder>/<its stem>_<format><extension>`; in the current folder when that
 /// folder cannot be written, and "vistf_tf_<format><extension>" there without a volume.
 std::string default_export_path(const std::string& volume_path, TfExportFormat f);
+/// `<the volume's folder>/<its stem><tail>` (ch2.nii.gz's stem is ch2; a DICOM folder's, its
+/// name); in the current folder when that folder cannot be written, and `without_volume` +
+/// `tail` there when no volume is open. Where the viewer's outputs go by default.
+std::string beside_volume(const std::string& volume_path, const std::string& tail, const std::string& without_volume);
 
 /// Throws UsageError naming `path` when it cannot be written as `f`: empty, a folder, in a
 /// folder that does not exist, without the format's extension, or one of `inputs` (the

@@ -66,8 +66,8 @@ struct GlfwBackendGuard {
 
 
 /// The viewer's window and what it shows. One class over files by concern: app.cpp (the
-/// loop, start and exit), controller.cpp (what requests do: open, TFs, jobs, clusters,
-/// attention; controller_rules.cpp and controller_export.cpp), script_runner.cpp (the script's
+/// loop, start and exit), controller.cpp (what requests do: open, TFs, jobs, attention;
+/// controller_clusters.cpp, controller_rules.cpp and controller_export.cpp), script_runner.cpp (the script's
 /// pace; its actions become Requests, script_requests.hpp) and views.cpp (the 3-D view,
 /// slices, pictures, the mouse).
 class App {
@@ -119,6 +119,13 @@ private:
     /// A weight edit or a structure saved: the session changes and is written back.
     void edit_clusters(const std::optional<Requests::ClusterWeight>& weight, const std::optional<std::string>& save_as);
     void collect_cluster_edit();
+    /// The clusters tab's clustering of the open volume, on a worker thread (controller_clusters.cpp);
+    /// collect_clustering shows its session as if it had been opened, not saved yet.
+    void start_clustering();
+    void collect_clustering();
+    /// Writes the session shown to `path` (SESSION.json and its sidecars); edits are written
+    /// back there from then on.
+    void save_session_as(const std::string& path);
     /// Renamed or recoloured structures: the session is written back.
     void save_structures();
     /// The attention tab's analysis on its image, or on the 3-D view as it is now, on a
@@ -212,7 +219,7 @@ private:
     bool scripted_ = false;
     Clock::time_point started_ = Clock::now();
     nlohmann::json frame_log_ = nlohmann::json::array();
-    std::array<std::pair<std::uint64_t, std::string>, 5> logged_jobs_{};  // jobs_.all()'s ids and names as the last frame log entry saw them
+    std::array<std::pair<std::uint64_t, std::string>, Jobs::kKinds> logged_jobs_{};  // jobs_.all()'s ids and names as the last frame log entry saw them
     std::set<std::string> clipped_seen_;  // what the panel could not show whole, over the run
 };
 

@@ -1,6 +1,7 @@
 #pragma once
 // The viewer's jobs (jobs.hpp), at most one of each kind, and what each leaves behind. Each
-// reads a snapshot: the scene's shared volume or preparation, and copies of the rest.
+// reads a snapshot: the scene's shared volume or preparation, and copies of the rest. The
+// clustering run's types are in cluster_run.hpp.
 #include <array>
 #include <memory>
 #include <optional>
@@ -10,6 +11,7 @@
 #include "compute/rules/rule_tf.hpp"
 #include "ui/viewer/attention_view.hpp"
 #include "ui/viewer/auto_tf_job.hpp"
+#include "ui/viewer/cluster_run.hpp"
 #include "ui/viewer/tf_export_job.hpp"
 
 namespace vistf::viewer {
@@ -38,9 +40,13 @@ struct Jobs {
     std::unique_ptr<ClusterEditJob> cluster_edit;
     std::unique_ptr<TfExportJob> tf_export;
     std::unique_ptr<AttentionJob> attention;
+    std::unique_ptr<ClusterRunJob> cluster_run;  ///< the clusters tab's clustering of the open volume
 
+    static constexpr std::size_t kKinds = 6;
     /// Each job there is (null where none), in this order.
-    std::array<AnyJob*, 5> all() const { return {auto_tf.get(), rules.get(), cluster_edit.get(), tf_export.get(), attention.get()}; }
+    std::array<AnyJob*, kKinds> all() const {
+        return {auto_tf.get(), rules.get(), cluster_edit.get(), tf_export.get(), attention.get(), cluster_run.get()};
+    }
     bool any() const {
         for (const AnyJob* j : all())
             if (j) return true;
@@ -53,6 +59,7 @@ struct Jobs {
         cluster_edit.reset();
         tf_export.reset();
         attention.reset();
+        cluster_run.reset();
     }
 };
 

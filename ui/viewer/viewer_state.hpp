@@ -9,6 +9,7 @@
 
 #include "engine/render/camera.hpp"
 #include "ui/viewer/attention_view.hpp"
+#include "ui/viewer/cluster_run.hpp"
 #include "ui/viewer/cluster_view.hpp"
 #include "ui/viewer/rules_view.hpp"
 #include "ui/viewer/setting_ranges.hpp"
@@ -62,6 +63,7 @@ struct ViewerState {
     TfEditor editor;  ///< the TF tab's widgets or curve
     TfExportSettings tf_export;  ///< the TF tab's Export...: format and file
     ClusterView clusters;  ///< the clusters tab's session
+    ClusterRunSettings cluster_run;  ///< the clusters tab's options for clustering the open volume
     AttentionView attention;  ///< the attention tab's recordings and result
     RulesView rules;          ///< the rules tab's painting and rules
     bool rules_tab_open = false;  ///< set by the panels each frame: the slice views take the brush
@@ -99,6 +101,8 @@ struct Requests {
     std::optional<ClusterWeight> cluster_weight;  ///< Algorithm 1 against the shown clusters
     std::optional<std::string> save_structure;    ///< the shown clusters, under this name
     bool structures_edited = false;  ///< renamed or recoloured: write the session back
+    bool run_clustering = false, cancel_clustering = false;  ///< the open volume, with ViewerState::cluster_run
+    std::optional<std::string> save_session;  ///< the session shown, to this SESSION.json
     bool learn_rules = false, cancel_rules = false;
     bool rules_changed = false;   ///< k, context, or the enhancement switched on or off
     bool rules_painted = false;   ///< the painting changed: draw the slices again
