@@ -1,7 +1,8 @@
 """The cluster overview's two styles (issue 35) on ch2 and the engine CT: eq. 4.11's opacities
 against those balanced by visibility. Prints BENCHMARKS.md's table (the share of clusters with
-at least 1% of the overview's visibility, D_JS to the uniform target, times) and writes
-docs/cluster_overview.png, the four overviews labelled.
+at least 1% of the overview's visibility, D_JS to the target, times) for eq411, the visibility style (uniform importance, the default) and
+the visibility style with --importance size, and writes docs/cluster_overview.png, the six
+overviews labelled.
 
 usage: /usr/bin/python3 bench/overview_styles.py [--build build] [--picture docs/cluster_overview.png]
 Run with VK_DRIVER_FILES pointing at lavapipe for this machine's numbers."""
@@ -20,7 +21,10 @@ import matplotlib.pyplot as plt  # noqa: E402
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 VOLUMES = {"ch2 (MR head)": pathlib.Path("/usr/share/mricron/templates/ch2.nii.gz"),
            "engine CT": ROOT.parent / "shared/data/ct/engine.nii.gz"}
-STYLES = {"eq411": "eq. 4.11 (thesis)", "visibility": "balanced by visibility (default)"}
+# Style name -> (the CLI's options, the picture's title).
+STYLES = {"eq411": (["--overview", "eq411"], "eq. 4.11 (thesis)"),
+          "visibility": (["--overview", "visibility"], "by visibility (default)"),
+          "visibility, size": (["--overview", "visibility", "--importance", "size"], "by visibility, --importance size")}
 
 
 def main():
@@ -33,9 +37,9 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         tmp = pathlib.Path(tmp)
         for name, volume in VOLUMES.items():
-            for style in STYLES:
-                stem = tmp / f"{volume.stem.split('.')[0]}_{style}"
-                subprocess.run([cli, "--quiet", "cluster", volume, "-o", f"{stem}.json", "--overview", f"{stem}.png", "--overview", style,
+            for style, (options, _) in STYLES.items():
+                stem = tmp / f"{volume.stem.split('.')[0]}_{style.replace(', ', '_')}"
+                subprocess.run([cli, "--quiet", "cluster", volume, "-o", f"{stem}.json", "--overview", f"{stem}.png", *options,
                                 "--size", "320x320", "--report", f"{stem}_report.json"], check=True)
                 r = json.loads(pathlib.Path(f"{stem}_report.json").read_text())
                 o, k = r["overview"], len(r["clusters"])
@@ -45,15 +49,15 @@ def main():
     print("| volume | style | clusters | clusters with >= 1% of the visibility | D_JS, eq. 4.11's opacities | D_JS, shown | overview step | whole run |")
     print("|---|---|---|---|---|---|---|---|")
     print("\n".join(rows))
-    fig, axes = plt.subplots(2, 2, figsize=(6.4, 6.8), dpi=100)
+    fig, axes = plt.subplots(2, 3, figsize=(9.6, 7.2), dpi=100)
     for i, name in enumerate(VOLUMES):
         for j, style in enumerate(STYLES):
             ax = axes[i][j]
             ax.imshow(pictures[(name, style)])
-            ax.set_title(f"{name}: {STYLES[style]}", fontsize=8)
+            ax.set_title(f"{name}: {STYLES[style][1]}", fontsize=8)
             ax.axis("off")
     fig.suptitle("vistf cluster --overview: every cluster in its colour", fontsize=10)
-    fig.tight_layout()
+    fig.tight_layout(h_pad=2.0)  # room for the second row's titles
     fig.savefig(a.picture, facecolor="white")
     print(f"wrote {a.picture}")
 

@@ -37,10 +37,15 @@ for i in $(seq 0 23); do
   actions="$actions, {\"cluster-toggle\": $((1 + i % 5))}, {\"set\": {\"name\": \"overview-alpha\", \"value\": 0.$((i % 5))}}"
   actions="$actions, {\"set\": {\"name\": \"show-clusters\", \"value\": $([ $((i % 3)) = 0 ] && echo false || echo true)}}"
 done
-echo "[$actions, {\"wait\": \"auto-tf\"}, {\"expect\": {\"status\": \"auto TF done\"}}]" > "$out/race.json"
+# Then a clustering run of the open volume, with the same edits racing it.
+actions="$actions, {\"wait\": \"auto-tf\"}, {\"expect\": {\"status\": \"auto TF done\"}}, {\"cluster\": {\"som\": 16, \"clusters\": 5, \"sample\": 0.2}}"
+for i in $(seq 0 11); do
+  actions="$actions, {\"cluster-toggle\": $((1 + i % 5))}, {\"set\": {\"name\": \"overview-alpha\", \"value\": 0.$((i % 5))}}"
+done
+echo "[$actions, {\"wait\": \"clusters\"}]" > "$out/race.json"
 
 if xvfb-run -a -s "-screen 0 1600x1000x24" "$dir"/vistf-viewer --size 1000x700 --script "$out/race.json"; then
-  echo "tsan: no data race while clusters and the overview changed under auto TF"
+  echo "tsan: no data race while clusters and the overview changed under auto TF and a clustering run"
 else
   code=$?
   echo "tsan: the viewer failed (exit $code; 66 is a data race, reported above)" >&2
