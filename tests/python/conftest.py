@@ -1,6 +1,7 @@
 """Shared by the Python module's tests: the shared data (skipped with a message where absent,
-failed in CI, as the C++ tests do), the CLI beside the module, and the rule of every GPU test
-here that a Vulkan validation message fails the test."""
+failed in CI, as the C++ tests do), the CLI beside the module, the comparisons with its files
+and reports, and the rule of every test here that a Vulkan validation message fails it (and
+that without a usable device it is skipped, saying why; failed in CI)."""
 import os
 import pathlib
 import subprocess
@@ -34,13 +35,14 @@ def shared(relative):
 
 @pytest.fixture
 def cli():
-    """Runs build/vistf (VISTF_CLI, set by ctest) and returns the completed process."""
+    """Runs build/vistf (VISTF_CLI, set by ctest), with --quiet unless quiet=False, and returns
+    the completed process."""
     binary = os.environ.get("VISTF_CLI")
     if not binary:
         pytest.fail("VISTF_CLI is not set: run these tests through ctest, or set it to build/vistf")
 
-    def run(*args, check=True):
-        done = subprocess.run([binary, "--quiet", *map(str, args)], capture_output=True, text=True)
+    def run(*args, check=True, quiet=True):
+        done = subprocess.run([binary, *(["--quiet"] if quiet else []), *map(str, args)], capture_output=True, text=True)
         if check and done.returncode != 0:
             raise AssertionError(f"vistf {' '.join(map(str, args))} exited {done.returncode}: {done.stderr}")
         return done
@@ -48,10 +50,43 @@ def cli():
     return run
 
 
+def same_bytes(a, b):
+    return pathlib.Path(a).read_bytes() == pathlib.Path(b).read_bytes()
+
+
+def close(report_value, value):
+    """The CLI's reports print 13 significant digits."""
+    return value == pytest.approx(report_value, rel=1e-11, abs=1e-13)
+
+
+def option_args(options):
+    """{"som": 12, "refine_centres": 5} as the CLI's ["--som", 12, "--refine-centres", 5]."""
+    return [a for k, v in options.items() for a in (f"--{k.replace('_', '-')}", v)]
+
+
+@pytest.fixture
+def mr():
+    """A small MR volume and its label volume (../shared/data/mr/monai)."""
+    return shared("mr/monai/anatomical.nii"), shared("mr/monai/anatomical_label.nii.gz")
+
+
+_no_device = []  # the DeviceError's message, once the context could not be made
+
+
 @pytest.fixture(autouse=True)
 def no_validation_messages():
-    """Fails a test during which the validation layers (VISTF_VALIDATION=1) said anything."""
-    before = len(vistf.validation_messages())
+    """Fails a test during which the validation layers (VISTF_VALIDATION=1) said anything.
+    Without a usable Vulkan device the test is skipped, saying why (failed in CI, which has
+    one): the context is made here, once, before the first test."""
+    if not _no_device:
+        try:
+            before = len(vistf.validation_messages())
+        except vistf.DeviceError as e:
+            _no_device.append(str(e))
+    if _no_device:
+        if in_ci():
+            pytest.fail(f"no usable Vulkan device, and CI provides one: {_no_device[0]}")
+        pytest.skip(f"skipped: no usable Vulkan device ({_no_device[0]})")
     yield
     new = vistf.validation_messages()[before:]
     assert not new, "Vulkan validation messages:\n" + "\n".join(new)

@@ -1,62 +1,16 @@
-"""The methods' bindings (issue 34): vistf.cluster, structures, rules.learn/apply, ncut,
-attention.*, tf_export/tf_import/tf_list. Each gives what the CLI gives for the same input (the
-files it writes, bit for bit, and its report's fields), a parameter out of range raises
-ValueError naming the keyword, a bad file OSError, and help() lists every keyword."""
+"""The methods' bindings (issue 34): vistf.ncut, rules.learn/apply, tf_export/tf_import/tf_list,
+and what the calls share (their keywords' errors, help). Each gives what the CLI gives for the
+same input (the files it writes, bit for bit, and its report's fields), a parameter out of range
+raises ValueError naming the keyword, a bad file OSError, and help() lists every keyword.
+test_methods_cluster.py and test_methods_attention.py hold cluster/structures and attention."""
 import json
-import os
-import pathlib
-import shutil
-import subprocess
+import re
 
 import numpy as np
 import pytest
 import vistf
 
-ROOT = pathlib.Path(__file__).resolve().parents[2]
-SHARED = ROOT.parent / "shared"
-
-
-def need(path):
-    """`path`, or a skip naming it (a failure under CI=true, where ../shared exists)."""
-    path = pathlib.Path(path)
-    if not path.exists():
-        if os.environ.get("CI") == "true":
-            pytest.fail(f"{path} is missing, and CI provides it")
-        pytest.skip(f"skipped: {path} is not present (../shared is provided in CI; see its README)")
-    return path
-
-
-def data(relative):
-    return need(SHARED / "data" / relative)
-
-
-def osie(name):
-    return need(SHARED / "attention" / "osie" / name)
-
-
-@pytest.fixture
-def run_cli():
-    """Runs the CLI (env VISTF_CLI, which ctest sets) with --quiet; returns the completed process."""
-    binary = os.environ.get("VISTF_CLI")
-    if not binary:
-        pytest.fail("VISTF_CLI is not set: run these tests through ctest, or set it to build/vistf")
-
-    def run(*args, quiet=True):
-        done = subprocess.run([binary, *(["--quiet"] if quiet else []), *map(str, args)], capture_output=True, text=True)
-        if done.returncode != 0:
-            raise AssertionError(f"vistf {' '.join(map(str, args))} exited {done.returncode}: {done.stderr}")
-        return done
-
-    return run
-
-
-def same_bytes(a, b):
-    return pathlib.Path(a).read_bytes() == pathlib.Path(b).read_bytes()
-
-
-def close(report_value, value):
-    """The CLI's report prints 13 significant digits."""
-    return value == pytest.approx(report_value, rel=1e-11, abs=1e-13)
+from conftest import close, option_args, same_bytes, shared
 
 
 def documents(function, keywords):
@@ -75,13 +29,13 @@ def two_blobs(tmp_path):
     return tmp_path / "map.npy"
 
 
-def test_ncut_writes_the_clis_labels_and_pictures(run_cli, tmp_path, two_blobs):
-    run_cli("ncut", two_blobs, "--k", 3, "--radius", 2, "--seed", 1, "--no-refine", "-o", tmp_path / "cli.png", "--overlay", tmp_path / "cli_o.png",
+def test_ncut_writes_the_clis_labels_and_pictures(cli, tmp_path, two_blobs):
+    cli("ncut", two_blobs, "--k", 3, "--radius", 2, "--seed", 1, "--no-refine", "-o", tmp_path / "cli.png", "--overlay", tmp_path / "cli_o.png",
             "--report", tmp_path / "report.json")
     result = vistf.ncut(two_blobs, 3, radius=2, seed=1, refine=False)
     assert result.save(tmp_path / "py.png", overlay=tmp_path / "py_o.png") == [str(tmp_path / n) for n in ("py.png", "py.csv", "py_o.png")]
-    for cli, py in [("cli.png", "py.png"), ("cli.csv", "py.csv"), ("cli_o.png", "py_o.png")]:
-        assert same_bytes(tmp_path / cli, tmp_path / py), cli
+    for theirs, ours in [("cli.png", "py.png"), ("cli.csv", "py.csv"), ("cli_o.png", "py_o.png")]:
+        assert same_bytes(tmp_path / theirs, tmp_path / ours), theirs
     report = json.loads((tmp_path / "report.json").read_text())
     assert result.segment_sizes == report["segment_sizes"]
     assert close(report["ncut_value"], result.ncut_value) and close(report["sigma_i"], result.sigma_i)
@@ -125,138 +79,14 @@ def test_ncut_bad_map_raises(tmp_path):
         vistf.ncut(np.zeros((2, 2, 2)), 2)
 
 
-# --- cluster and structures ------------------------------------------------------------------
-
-CLUSTER_OPTIONS = {"som": 12, "epochs": 3, "clusters": 6, "seed": 2}
-
-
-def cluster_args(options):
-    return [a for k, v in options.items() for a in (f"--{k.replace('_', '-')}", v)]
-
-
-@pytest.fixture
-def mr():
-    return data("mr/monai/anatomical.nii"), data("mr/monai/anatomical_label.nii.gz")
-
-
-def test_cluster_writes_the_clis_session_pictures_and_overview(run_cli, tmp_path, mr):
-    volume, labels = mr
-    (tmp_path / "cli").mkdir()
-    (tmp_path / "py").mkdir()
-    run_cli("cluster", volume, "-o", tmp_path / "cli/s.json", "--labels", labels, "--overview", tmp_path / "cli/overview.png", "--size", "64x48",
-            "--report", tmp_path / "report.json", *cluster_args(CLUSTER_OPTIONS))
-    result = vistf.cluster(volume, labels=labels, overview=True, size=(64, 48), **CLUSTER_OPTIONS)
-    written = result.save(tmp_path / "py/s.json")
-    vistf.write_png(tmp_path / "py/overview.png", result.overview)
-    names = ["s.json", "s.som.bin", "s.ids.bin", "s_umatrix.png", "s_som.png", "s_legend.png", "s_som_convergence.png"]
-    assert written == [str(tmp_path / "py" / n) for n in names]
-    for name in names + ["overview.png"]:
-        assert same_bytes(tmp_path / "cli" / name, tmp_path / "py" / name), name
-    report = json.loads((tmp_path / "report.json").read_text())
-    assert result.k == len(report["clusters"]) and [c["size"] for c in result.clusters] == [c["size"] for c in report["clusters"]]
-    assert close(report["quantization_error"], result.quantization_error) and close(report["topographic_error"], result.topographic_error)
-    assert close(report["purity"], result.purity) and close(report["adjusted_rand"], result.adjusted_rand)
-    assert result.scored_voxels == report["scored_voxels"] and result.nonbackground_voxels == report["nonbackground_voxels"]
-    assert result.background_rule == report["background_rule"] and result.samples == report["samples"]
-    assert result.ids.shape == (25, 41, 33) and result.ids.max() == result.k
-    assert result.u_matrix.shape == (12, 12) and set(result.pictures()) == {"umatrix", "som", "legend", "som_convergence"}
-    assert result.session.k == result.k and result.session.input == str(volume.resolve())
-
-
-@pytest.fixture
-def session(tmp_path, mr):
-    """A session vistf.cluster made, saved twice (for the CLI and for Python)."""
-    result = vistf.cluster(mr[0], **CLUSTER_OPTIONS)
-    for d in ("cli", "py"):
-        (tmp_path / d).mkdir()
-        result.save(tmp_path / d / "s.json")
-    return tmp_path
-
-
-def test_structures_render_and_edit_as_the_cli(run_cli, session):
-    cli, py = session / "cli", session / "py"
-    run_cli("structures", cli / "s.json", "-o", cli / "shown.png", "--show", "1,2", "--color", "1,0.5,0", "--size", "64x48")
-    result = vistf.structures(py / "s.json", show=[1, 2], color=(1, 0.5, 0), size=(64, 48))
-    vistf.write_png(py / "shown.png", result.image)
-    assert same_bytes(cli / "shown.png", py / "shown.png")
-    assert result.shown_clusters == [1, 2] and result.written is None and not result.session_changed
-    # A weight edit and a saved structure: the session is written back as the CLI writes it.
-    run_cli("structures", cli / "s.json", "-o", cli / "edit.png", "--weight", "1=3", "--with", "2,3", "--show", "1,2", "--save-structure", "bone",
-            "--size", "64x48", "--report", cli / "report.json")
-    result = vistf.structures(py / "s.json", weight=(1, 3.0), with_=[2, 3], show=[1, 2], save_structure="bone", size=(64, 48))
-    vistf.write_png(py / "edit.png", result.image)
-    for name in ["s.json", "s.som.bin", "s.ids.bin", "edit.png"]:
-        assert same_bytes(cli / name, py / name), name
-    report = json.loads((cli / "report.json").read_text())
-    assert result.moved_voxels == report["moved_voxels"] > 0 and result.moved_by_cluster == report["moved_by_cluster"]
-    assert result.written == str(py / "s.json") and [s["name"] for s in result.session.structures] == report["structures"] == ["bone"]
-    # Fusing the saved structure, on a session object (edited in place, not written).
-    loaded = vistf.ClusterSession.load(py / "s.json")
-    run_cli("structures", cli / "s.json", "-o", cli / "fused.png", "--fuse", "bone", "--size", "64x48")
-    fused = vistf.structures(loaded, fuse=["bone"], volume=vistf.read_volume(loaded.input), size=(64, 48))
-    vistf.write_png(py / "fused.png", fused.image)
-    assert same_bytes(cli / "fused.png", py / "fused.png") and fused.written is None
-
-
-@pytest.mark.parametrize("keywords, message", [
-    ({"som": 1}, "som must be in 2..1024, got 1"),
-    ({"epochs": 0}, "epochs must be in"),
-    ({"clusters": 0}, "clusters must be in"),
-    ({"neighbourhood": 4}, "neighbourhood must be in"),
-    ({"entropy_bins": 100}, "entropy_bins must be in"),
-    ({"sample": 2}, "sample must be in"),
-    ({"refine_centres": -1}, "refine_centres must be in"),
-    ({"alpha": 0.9}, "alpha must be in"),
-    ({"features": "int,colour"}, "features must be in"),
-    ({"normalization": "l2"}, "normalization must be in"),
-    ({"mode": "stochastic"}, "mode must be"),
-    ({"second_level": "hits"}, "second_level must be"),
-    ({"size": (8, 8)}, "size must be in"),
-    ({"elevation": 100}, "elevation must be in"),
-    ({"background_threshold": 5, "background_removal": False}, "not both"),
-])
-def test_cluster_parameter_out_of_range_raises_value_error_naming_it(keywords, message):
-    volume = vistf.Volume(np.arange(512, dtype=np.uint8).reshape(8, 8, 8), spacing=(1, 1, 1))
-    with pytest.raises(ValueError, match=message):
-        vistf.cluster(volume, **keywords)
-
-
-@pytest.mark.parametrize("keywords, message", [
-    ({"show": [0]}, "show must be in cluster ids 1..256, got 0"),
-    ({"show": [99]}, "show must be in cluster ids 1..6, got 99"),
-    ({"fuse": ["nothing"]}, "fuse must be in"),
-    ({"weight": (1, 2.0)}, "weight needs with_"),
-    ({"weight": (1, 0.0), "with_": [2]}, "weight must be in"),
-    ({"weight": (1, 2.0), "with_": [50]}, "with_ must be in cluster ids 1..6, got 50"),
-    ({"with_": [2]}, "with_ applies to weight only"),
-    ({"opacity": 2}, "opacity must be in"),
-    ({"color": (1, 2, 0)}, "color must be in"),
-    ({"save_structure": "bone"}, "save_structure must be in"),
-])
-def test_structures_bad_parameter_raises_value_error_naming_it(session, keywords, message):
-    loaded = vistf.ClusterSession.load(session / "py" / "s.json")
-    with pytest.raises(ValueError, match=message):
-        vistf.structures(loaded, size=(16, 16), **keywords)
-
-
-def test_cluster_and_session_bad_files_raise_os_error(tmp_path, session):
-    with pytest.raises(OSError, match="nothing.nii"):
-        vistf.cluster(tmp_path / "nothing.nii")
-    with pytest.raises(OSError, match="nothing.json"):
-        vistf.ClusterSession.load(tmp_path / "nothing.json")
-    (session / "py" / "s.ids.bin").write_bytes(b"short")
-    with pytest.raises(OSError, match="s.ids.bin"):
-        vistf.structures(session / "py" / "s.json")
-
-
 # --- rules -----------------------------------------------------------------------------------
 
 GA_OPTIONS = {"population": 20, "generations": 20, "stall": 5, "seed": 3}
 
 
-def test_rules_learn_and_apply_write_the_clis_files(run_cli, tmp_path, mr):
+def test_rules_learn_and_apply_write_the_clis_files(cli, tmp_path, mr):
     volume, labels = mr
-    run_cli("rules", "learn", volume, "--labels", labels, "-o", tmp_path / "cli.json", "--report", tmp_path / "learn.json", *cluster_args(GA_OPTIONS))
+    cli("rules", "learn", volume, "--labels", labels, "-o", tmp_path / "cli.json", "--report", tmp_path / "learn.json", *option_args(GA_OPTIONS))
     learned = vistf.rules.learn(volume, labels, **GA_OPTIONS)
     learned.save(tmp_path / "py.json")
     assert same_bytes(tmp_path / "cli.json", tmp_path / "py.json")
@@ -266,7 +96,7 @@ def test_rules_learn_and_apply_write_the_clis_files(run_cli, tmp_path, mr):
     assert learned.refinement["threshold"] == report["refinement"]["threshold"] and learned.candidates == report["candidates"]
     assert len(learned.fitness_curve) == len(report["fitness_curve"])
 
-    run_cli("rules", "apply", volume, "--rules", tmp_path / "cli.json", "--labels", labels, "-o", tmp_path / "cli.nii.gz", "--render", tmp_path / "cli.png",
+    cli("rules", "apply", volume, "--rules", tmp_path / "cli.json", "--labels", labels, "-o", tmp_path / "cli.nii.gz", "--render", tmp_path / "cli.png",
             "--size", "64x48", "--k", 2, "--report", tmp_path / "apply.json")
     applied = vistf.rules.apply(volume, vistf.rules.RuleTemplate.load(tmp_path / "py.json"), labels=labels, render=True, size=(64, 48), k=2)
     applied.save(tmp_path / "py.nii.gz")
@@ -322,108 +152,6 @@ def test_rules_bad_files_raise_os_error(tmp_path, mr):
         vistf.rules.learn(mr[0], tmp_path / "nothing.nii")
 
 
-# --- attention -------------------------------------------------------------------------------
-
-@pytest.fixture
-def aoi_file(tmp_path):
-    path = tmp_path / "aoi.json"
-    path.write_text(json.dumps({"aois": [{"name": "centre", "importance": 2, "circle": [400, 300, 120]},
-                                         {"name": "left", "polygon": [[0, 0], [200, 0], [200, 600], [0, 600]]}]}))
-    return path
-
-
-def test_attention_fixmap_and_aoi_as_the_cli(run_cli, tmp_path, aoi_file):
-    fixations, image = osie("osie_fixations_1001-1011.csv"), osie("1001.jpg")
-    run_cli("attention", "fixmap", "--fixations", fixations, "--image", image, "-o", tmp_path / "cli.png", "--overlay", tmp_path / "cli_o.png",
-            "--overlay-width", 200, "--binary", tmp_path / "cli_b.png", "--report", tmp_path / "fixmap.json")
-    result = vistf.attention.fixmap(fixations, image)
-    result.save(tmp_path / "py.png", overlay=tmp_path / "py_o.png", overlay_width=200, binary=tmp_path / "py_b.png")
-    for cli, py in [("cli.png", "py.png"), ("cli_o.png", "py_o.png"), ("cli_b.png", "py_b.png")]:
-        assert same_bytes(tmp_path / cli, tmp_path / py), cli
-    report = json.loads((tmp_path / "fixmap.json").read_text())
-    assert result.fixations.used == report["fixations_used"] and result.fixations.read == report["fixations_read"]
-    assert result.fixations.dropped_by_reason == report["dropped_by_reason"] and result.fixated_pixels == report["fixated_pixels"]
-    assert result.stimulus == "1001.jpg" and result.map.shape == (600, 800) and result.map.max() == 1
-    vistf.attention.write_map(tmp_path / "again.png", result.map)
-    assert same_bytes(tmp_path / "cli.png", tmp_path / "again.png")
-
-    run_cli("attention", "aoi", "--map", tmp_path / "cli.png", "--aoi", aoi_file, "--report", tmp_path / "aoi_report.json")
-    quality = vistf.attention.aoi(aoi_file, map=tmp_path / "cli.png")
-    report = json.loads((tmp_path / "aoi_report.json").read_text())
-    assert close(report["q"], quality["q"]) and [a["pixels"] for a in quality["aois"]] == [a["pixels"] for a in report["aois"]]
-    run_cli("attention", "aoi", "--fixations", fixations, "--image", image, "--aoi", aoi_file, "--report", tmp_path / "aoi_report2.json")
-    quality = vistf.attention.aoi(aoi_file, fixations=fixations, image=image)
-    assert close(json.loads((tmp_path / "aoi_report2.json").read_text())["q"], quality["q"]) and quality["fixations"].used == result.fixations.used
-
-
-def test_attention_rank_saliency_and_score_as_the_cli(run_cli, tmp_path, aoi_file):
-    fixations, images = osie("osie_fixations_1001-1011.csv"), [osie("1001.jpg"), osie("1002.jpg")]
-    (tmp_path / "cli").mkdir()
-    (tmp_path / "py").mkdir()
-    run_cli("attention", "rank", "--fixations", fixations, "--images", *images, "--aoi", aoi_file, "--csv", tmp_path / "cli.csv",
-            "--markdown", tmp_path / "cli.md", "--overlays", tmp_path / "cli", "--report", tmp_path / "rank.json")
-    ranked = vistf.attention.rank(fixations, images, aoi_file)
-    ranked.save(csv=tmp_path / "py.csv", markdown=tmp_path / "py.md", overlays=tmp_path / "py")
-    for cli, py in [("cli.csv", "py.csv"), ("cli.md", "py.md"), ("cli/1001_attention.png", "py/1001_attention.png"),
-                    ("cli/1002_attention.png", "py/1002_attention.png")]:
-        assert same_bytes(tmp_path / cli, tmp_path / py), cli
-    report = json.loads((tmp_path / "rank.json").read_text())
-    assert [(r["image"], r["rank"]) for r in ranked.rows] == [(r["image"], r["rank"]) for r in report["ranking"]]
-    assert all(close(a["q"], b["q"]) for a, b in zip(report["ranking"], ranked.rows))
-
-    run_cli("attention", "saliency", "--image", images[0], "-o", tmp_path / "cli_s.png", "--overlay", tmp_path / "cli_so.png", "--conspicuity",
-            "--border", 0.2)
-    saliency = vistf.attention.saliency(images[0], border=0.2)
-    saliency.save(tmp_path / "py_s.png", overlay=tmp_path / "py_so.png", conspicuity=True)
-    for suffix in ["s.png", "so.png", "s_intensity.png", "s_color.png", "s_orientation.png"]:
-        assert same_bytes(tmp_path / f"cli_{suffix}", tmp_path / f"py_{suffix}"), suffix
-    assert saliency.saliency.shape == (600, 800)
-
-    run_cli("attention", "score", "--saliency", tmp_path / "cli_s.png", "--fixations", fixations, "--image", images[0], "--splits", 10,
-            "--report", tmp_path / "score.json")
-    scores = vistf.attention.score(tmp_path / "cli_s.png", fixations, image=images[0], splits=10)
-    report = json.loads((tmp_path / "score.json").read_text())
-    assert set(scores["metrics"]) == set(report["metrics"]) and not scores["skipped"]
-    assert all(close(report["metrics"][k], v) for k, v in scores["metrics"].items())
-    assert scores["ig_baseline"] == report["ig_baseline"] and scores["other_stimuli"] == report["other_stimuli"] == 10
-    # Only some metrics, the saliency map as an array.
-    some = vistf.attention.score(vistf.attention.read_map(tmp_path / "cli_s.png"), fixations, stimulus="1001.jpg", metrics="nss,cc")
-    assert set(some["metrics"]) == {"nss", "cc"} and some["grid"] == [800, 600]
-
-
-@pytest.mark.parametrize("keywords, message", [
-    ({"eye": "middle"}, "eye must be in"),
-    ({"cutoff": 0}, "cutoff must be in"),
-    ({"stimulus_scale": 0}, "stimulus_scale must be in"),
-    ({"weighting": "time"}, "weighting must be"),
-])
-def test_attention_bad_parameter_raises_value_error_naming_it(keywords, message):
-    with pytest.raises(ValueError, match=message):
-        vistf.attention.fixmap(osie("osie_fixations_1001-1011.csv"), osie("1001.jpg"), **keywords)
-
-
-@pytest.mark.parametrize("call, message", [
-    (lambda: vistf.attention.saliency(np.zeros((20, 20, 3), np.uint8), map_level=9), "map_level must be in"),
-    (lambda: vistf.attention.saliency(np.zeros((20, 20, 3), np.uint8), weights=(0, 0, 0)), "weights must be"),
-    (lambda: vistf.attention.saliency(np.zeros((20, 20), np.uint8)), "image must be"),
-    (lambda: vistf.attention.score(np.zeros((20, 20)), osie("osie_fixations_1001-1011.csv"), metrics="nss,auc"), "unknown metric \"auc\""),
-    (lambda: vistf.attention.score(np.zeros((20, 20)), osie("osie_fixations_1001-1011.csv")), "11 stimuli"),
-    (lambda: vistf.attention.aoi("aoi.json"), "either map or fixations"),
-])
-def test_attention_bad_arguments_raise_value_error(call, message):
-    with pytest.raises(ValueError, match=message):
-        call()
-
-
-def test_attention_bad_files_raise_os_error(tmp_path):
-    with pytest.raises(OSError, match="nothing.csv"):
-        vistf.attention.fixmap(tmp_path / "nothing.csv", osie("1001.jpg"))
-    with pytest.raises(OSError, match="nothing.jpg"):
-        vistf.attention.saliency(tmp_path / "nothing.jpg")
-    with pytest.raises(OSError, match="nothing.json"):
-        vistf.attention.aoi(tmp_path / "nothing.json", map=np.ones((10, 10)))
-
-
 # --- TF export and import ----------------------------------------------------------------------
 
 @pytest.mark.parametrize("to, out, files", [
@@ -433,11 +161,11 @@ def test_attention_bad_files_raise_os_error(tmp_path):
     ("vtk", "x.vti", ["x.vti", "x_apply.py"]),
     ("niivue", "x.json", ["x.json", "x_apply.js"]),
 ])
-def test_tf_export_writes_the_clis_files_and_loss(run_cli, tmp_path, to, out, files):
-    volume = data("sim/neghip.slc")
+def test_tf_export_writes_the_clis_files_and_loss(cli, tmp_path, to, out, files):
+    volume = shared("sim/neghip.slc")
     (tmp_path / "cli").mkdir()
     (tmp_path / "py").mkdir()
-    run_cli("tf", "export", "ct-bone", "--to", to, "-o", tmp_path / "cli" / out, "--volume", volume, "--tf-units", "range", "--views", 2,
+    cli("tf", "export", "ct-bone", "--to", to, "-o", tmp_path / "cli" / out, "--volume", volume, "--tf-units", "range", "--views", 2,
             "--report", tmp_path / "report.json")
     result = vistf.tf_export("ct-bone", to=to, out=tmp_path / "py" / out, volume=volume, tf_units="range", views=2)
     assert result.written == [str(tmp_path / "py" / f) for f in files]
@@ -450,11 +178,11 @@ def test_tf_export_writes_the_clis_files_and_loss(run_cli, tmp_path, to, out, fi
     assert all(close(a["js_divergence"], b["js_divergence"]) for a, b in zip(report["formats"], result.formats))
 
 
-def test_tf_import_and_list_as_the_cli(run_cli, tmp_path):
-    volume = data("sim/neghip.slc")
+def test_tf_import_and_list_as_the_cli(cli, tmp_path):
+    volume = shared("sim/neghip.slc")
     exported = vistf.tf_export("ct-bone", to="slicer-vp", out=tmp_path / "x.vp", volume=volume, tf_units="range", views=2)
     assert set(exported.files) == {""}
-    run_cli("tf", "import", tmp_path / "x.vp", "-o", tmp_path / "cli.json")
+    cli("tf", "import", tmp_path / "x.vp", "-o", tmp_path / "cli.json")
     tf = vistf.tf_import(tmp_path / "x.vp")
     tf.save(tmp_path / "py.json")
     assert same_bytes(tmp_path / "cli.json", tmp_path / "py.json") and tf == vistf.TransferFunction.load(tmp_path / "cli.json")
@@ -462,7 +190,7 @@ def test_tf_import_and_list_as_the_cli(run_cli, tmp_path):
     again = vistf.tf_export(tf, to="slicer-vp", volume=volume, views=2)
     assert again.exact_functions and again.written == []
     vistf.tf_export("ct-bone", to="paraview", out=tmp_path / "pv.json", volume=volume, tf_units="range", views=2)
-    listed = run_cli("tf", "list", tmp_path / "pv.json", quiet=False).stdout.split("\n")
+    listed = cli("tf", "list", tmp_path / "pv.json", quiet=False).stdout.split("\n")
     assert [p["name"] for p in vistf.tf_list(tmp_path / "pv.json")] == [line for line in listed if line] == ["pv"]
 
 
@@ -475,7 +203,7 @@ def test_tf_import_and_list_as_the_cli(run_cli, tmp_path):
 ])
 def test_tf_export_bad_parameter_raises_value_error_naming_it(keywords, message):
     with pytest.raises(ValueError, match=message):
-        vistf.tf_export("ct-bone", volume=data("sim/neghip.slc"), **keywords)
+        vistf.tf_export("ct-bone", volume=shared("sim/neghip.slc"), **keywords)
 
 
 def test_tf_export_and_import_bad_files_raise(tmp_path):
@@ -487,7 +215,66 @@ def test_tf_export_and_import_bad_files_raise(tmp_path):
     with pytest.raises(OSError, match="nothing.nii"):
         vistf.tf_export("ct-bone", to="vtk", volume=tmp_path / "nothing.nii")
     with pytest.raises(ValueError, match="needs volume="):
-        vistf.tf_export(vistf.TransferFunction.preset("ct-bone", vistf.read_volume(data("sim/neghip.slc")), units="range"), to="vtk")
+        vistf.tf_export(vistf.TransferFunction.preset("ct-bone", vistf.read_volume(shared("sim/neghip.slc")), units="range"), to="vtk")
+
+
+# --- what the calls share: keywords in their own words, TF paths, pairs ------------------------
+
+@pytest.fixture
+def tiny():
+    return vistf.Volume(np.zeros((4, 4, 4), np.uint8), spacing=(1, 1, 1))
+
+
+@pytest.mark.parametrize("call, message", [
+    (lambda v: vistf.render(v, "no-such-preset"), r'^tf "no-such-preset" is neither a file nor a preset \(presets: ct-bone'),
+    (lambda v: vistf.render(v, "ct-bone", up="sideways"), r'^up must be one of \+x -x \+y -y \+z -z .*got "sideways"'),
+    (lambda v: vistf.render(v, "ct-bone", flip=["w"]), r'^flip takes x, y or z .*got "w"'),
+    (lambda v: vistf.render(v, "ct-bone", tf_units="kelvin"), r'^tf_units must be auto, hu or range, got "kelvin"'),
+    (lambda v: vistf.render_views(v, "ct-bone", tf_units="kelvin"), r'^tf_units must be'),
+    (lambda v: vistf.render_views(v, "ct-bone", up="+w"), r'^up must be one of'),
+    (lambda v: vistf.cluster(v, flip=["q"]), r'^flip takes x, y or z'),
+    (lambda v: vistf.tf_export("no-such-preset", to="vtk", volume=v), r'^tf "no-such-preset" is neither'),
+])
+def test_the_clis_option_names_are_the_keywords_names(tiny, call, message):
+    with pytest.raises(ValueError, match=message) as e:
+        call(tiny)
+    assert "--" not in str(e.value), e.value
+
+
+def test_a_tf_file_that_is_not_there_is_an_os_error_naming_it(tmp_path, tiny):
+    for missing in [str(tmp_path / "missing_tf.json"), "missing_tf.json", "no/such/ct-bone", tmp_path / "missing"]:
+        with pytest.raises(vistf.InputError, match=re.escape(str(missing))):
+            vistf.render(tiny, missing)
+    with pytest.raises(OSError, match="missing_tf.json"):
+        vistf.render_views(tiny, tmp_path / "missing_tf.json", tf_units="range")
+    with pytest.raises(OSError, match="missing_tf.json"):
+        vistf.tf_export(str(tmp_path / "missing_tf.json"), to="vtk", volume=tiny)
+
+
+def test_tf_export_into_a_folder_that_is_not_there_is_an_os_error(tmp_path, tiny):
+    with pytest.raises(OSError, match="no_folder"):
+        vistf.tf_export("ct-bone", to="slicer-vp", out=tmp_path / "no_folder" / "x.vp", volume=tiny, views=1)
+
+
+@pytest.mark.parametrize("call, message", [
+    (lambda v: vistf.render(v, "ct-bone", size=(10,)), r"^size must be \(width, height\), got \(10,\)$"),
+    (lambda v: vistf.render(v, "ct-bone", size="64x48"), r"^size must be \(width, height\), got '64x48'$"),
+    (lambda v: vistf.render(v, "ct-bone", size=(16.5, 16)), r"^size must be \(width, height\)"),
+    (lambda v: vistf.render_views(v, "ct-bone", size=(1, 2, 3)), r"^size must be \(width, height\)"),
+    (lambda v: vistf.structures("nothing.json", size=(16,)), r"^size must be \(width, height\)"),
+    (lambda v: vistf.tf_export("ct-bone", to="vtk", volume=v, vtk_size=[8]), r"^vtk_size must be \(width, height\), got \[8\]$"),
+])
+def test_a_pair_of_the_wrong_shape_is_a_value_error_naming_it(tiny, call, message):
+    with pytest.raises(ValueError, match=message):  # not pybind11's TypeError listing every argument
+        call(tiny)
+
+
+def test_render_views_fits_a_preset_by_tf_units_and_takes_size_as_an_array():
+    volume = vistf.Volume(np.arange(16 ** 3, dtype=np.int16).reshape(16, 16, 16) - 1000, spacing=(1, 1, 1))
+    as_hu = vistf.render_views(volume, "ct-bone", size=np.array([32, 16]), tile=16, tf_units="hu")
+    as_range = vistf.render_views(volume, "ct-bone", size=(32, 16), tile=16, tf_units="range")
+    assert as_hu["view"].shape == as_range["view"].shape == (16, 32, 4)
+    assert not (as_hu["sheet"] == as_range["sheet"]).all()  # the preset fitted two ways
 
 
 # --- help ------------------------------------------------------------------------------------
@@ -509,19 +296,3 @@ def test_tf_export_and_import_bad_files_raise(tmp_path):
 ])
 def test_help_documents_every_keyword(function, keywords):
     documents(function, keywords)
-
-
-def test_progress_and_cancel_reach_the_clustering(mr):
-    seen = []
-    vistf.cluster(mr[0], progress=lambda stage, fraction: seen.append(stage), **CLUSTER_OPTIONS)
-    assert "som" in seen and "assignment" in seen, seen
-
-    class Stop(Exception):
-        pass
-
-    def stop(stage, fraction):
-        if stage == "som":
-            raise Stop("enough")
-
-    with pytest.raises(Stop, match="enough"):
-        vistf.cluster(mr[0], progress=stop, **CLUSTER_OPTIONS)

@@ -61,7 +61,7 @@ def test_the_image_owns_its_pixels_once():
         ({"exposure": -1}, "exposure must be"),
         ({"elevation": 100}, "elevation must be in"),
         ({"background": (2, 0, 0)}, "background"),
-        ({"up": "sideways"}, "--up"),
+        ({"up": "sideways"}, "up must be one of"),
     ],
 )
 def test_bad_render_parameters_raise_value_error(keywords, message):

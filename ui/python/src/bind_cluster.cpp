@@ -4,6 +4,7 @@
 #include <cstring>
 #include <filesystem>
 #include <map>
+#include <stdexcept>
 
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
@@ -93,8 +94,10 @@ struct ClusterOutput {
 
 template <class T>
 py::array square_array(const std::vector<T>& v, int m) {
+    if (m < 0 || v.size() != static_cast<std::size_t>(m) * static_cast<std::size_t>(m))
+        throw std::logic_error("internal error: " + std::to_string(v.size()) + " values for a " + std::to_string(m) + " x " + std::to_string(m) + " map");
     py::array_t<T> a({static_cast<py::ssize_t>(m), static_cast<py::ssize_t>(m)});
-    if (v.size() == static_cast<std::size_t>(m) * m) std::copy(v.begin(), v.end(), a.mutable_data());
+    std::copy(v.begin(), v.end(), a.mutable_data());
     return a;
 }
 
@@ -198,7 +201,7 @@ void bind_cluster(py::module_& m) {
           [](const py::object& volume_arg, const py::object& features, int neighbourhood, int entropy_bins, const std::string& normalization,
              std::optional<double> background_threshold, bool background_removal, int som, int epochs, double sample, const std::string& mode,
              const std::string& init, int clusters, const std::string& second_level, int refine_centres, double alpha, double beta,
-             const std::string& overview_style, const py::object& importance, double size_floor, const py::object& labels_arg, bool overview, const std::array<std::int64_t, 2>& size, const std::optional<std::string>& view, double azimuth,
+             const std::string& overview_style, const py::object& importance, double size_floor, const py::object& labels_arg, bool overview, const py::object& size, const std::optional<std::string>& view, double azimuth,
              double elevation, const std::optional<std::string>& up, const std::vector<std::string>& flip, std::int64_t seed, py::object progress) {
               ClusterParams p;
               p.features.features = features_argument(features);
@@ -272,7 +275,7 @@ void bind_cluster(py::module_& m) {
           py::arg("alpha") = OverviewParams{}.alpha, py::arg("beta") = OverviewParams{}.beta,
           py::arg("overview_style") = name_of(OverviewParams{}.style), py::arg("importance") = ClusterVisibilityParams{}.importance,
           py::arg("size_floor") = ClusterVisibilityParams{}.size_floor, py::arg("labels") = py::none(), py::arg("overview") = false,
-          py::arg("size") = std::array<std::int64_t, 2>{512, 512}, py::arg("view") = py::none(), py::arg("azimuth") = CameraSpec{}.azimuth_deg,
+          py::arg("size") = py::make_tuple(512, 512), py::arg("view") = py::none(), py::arg("azimuth") = CameraSpec{}.azimuth_deg,
           py::arg("elevation") = CameraSpec{}.elevation_deg, py::arg("up") = py::none(), py::arg("flip") = std::vector<std::string>{},
           py::arg("seed") = ClusterParams{}.seed, py::arg("progress") = py::none(), kClusterDoc);
 }

@@ -30,7 +30,8 @@ const char* const kRenderDoc = R"(render(volume, tf, *, view=None, azimuth=30, e
 
 One view by GPU ray casting, as ``vistf render`` writes it, returned as a (height, width, 4)
 uint8 RGBA array (the top row first). ``tf`` is a TransferFunction, a TF file's path or a
-preset name (ct-bone, mr-brain, ...; fitted by ``tf_units``: auto, hu or range).
+preset name (ct-bone, mr-brain, ...; fitted by ``tf_units``: auto, hu or range); a TF file
+that is not there raises OSError (vistf.InputError), a bad keyword ValueError naming it.
 
   view          "+x" "-x" "+y" "-y" "+z" "-z": the camera on that side; None: the orbit camera
   azimuth       degrees about +z (0 = on +x); elevation: degrees above the xy plane
@@ -44,15 +45,12 @@ preset name (ct-bone, mr-brain, ...; fitted by ``tf_units``: auto, hu or range).
 )";
 
 const char* const kRenderViewsDoc = R"(render_views(volume, tf, *, size=(512, 512), tile=256, step=0.5, shading=True, exposure="auto",
-             up=None, flip=()) -> dict
+             up=None, flip=(), tf_units="auto") -> dict
 
 What ``vistf auto-tf --render OUT.png`` writes: {"view": the default view at ``size``,
 "sheet": the six axis views at ``tile`` pixels each, 3 columns, labelled, "exposure_gain": the
-gain both were shown with}.)";
-
-ViewFrame frame_of(const Volume& volume, const std::optional<std::string>& up, const std::vector<std::string>& flip) {
-    return view_frame(volume.patient_axes, parse_view_frame_options(up, flip));
-}
+gain both were shown with}. ``tf`` is taken as render's: a TransferFunction, a TF file's path
+or a preset name fitted by ``tf_units`` (auto, hu or range).)";
 
 std::array<float, 4> background_argument(const std::vector<double>& rgba) {
     if (rgba.size() != 3 && rgba.size() != 4) throw py::value_error("background must be (r, g, b) or (r, g, b, a) in [0, 1]");
@@ -64,8 +62,9 @@ std::array<float, 4> background_argument(const std::vector<double>& rgba) {
     return out;
 }
 
-RenderSettings settings_from(const std::array<std::int64_t, 2>& size, double step, bool shading, const py::object& exposure) {
+RenderSettings settings_from(const py::object& size_arg, double step, bool shading, const py::object& exposure) {
     RenderSettings s;
+    const auto size = int_pair_argument(size_arg, "size", "(width, height)");
     for (const auto v : size)
         if (v < 1 || v > 16384) throw InvalidParameter("size", v, "1..16384 pixels a side");
     if (!(step >= 0.01 && step <= 16)) throw InvalidParameter("step", step, "[0.01, 16] voxels");
@@ -82,10 +81,9 @@ RenderSettings settings_from(const std::array<std::int64_t, 2>& size, double ste
 void bind_render(py::module_& m) {
     m.def("render",
           [](std::shared_ptr<Volume> volume, const py::object& tf_arg, const std::optional<std::string>& view, double azimuth, double elevation,
-             double distance, double fov, bool ortho, const std::array<std::int64_t, 2>& size, double step, bool shading, const std::vector<double>& background,
+             double distance, double fov, bool ortho, const py::object& size, double step, bool shading, const std::vector<double>& background,
              const py::object& exposure, std::uint32_t seed, bool jitter, bool skipping, const std::optional<std::string>& up,
              const std::vector<std::string>& flip, const std::string& tf_units) {
-              const TransferFunction tf = tf_argument(tf_arg, *volume, tf_units, "tf");  // as the CLI takes --tf: a file's gradient in mm
               RenderSettings s = settings_from(size, step, shading, exposure);
               s.background = background_argument(background);
               s.seed = seed;
@@ -103,7 +101,9 @@ void bind_render(py::module_& m) {
               cam.distance = distance;
               cam.fov_deg = fov;
               cam.orthographic = ortho;
-              cam.frame = frame_of(*volume, up, flip);
+              cam.frame = view_frame_argument(*volume, up, flip);
+              // After the keywords' checks, so that a bad one is not preceded by the fit's warnings.
+              const TransferFunction tf = tf_argument(tf_arg, *volume, tf_units, "tf");  // as the CLI takes --tf: a file's gradient in mm
               const RgbaImage image = run_released(py::none(), [&](const Progress&) {
                   const VolumeRenderData vol = prepare_volume(*volume, tf.gradient_max);
                   return render_view(context(), vol, tf, s, cam);
@@ -112,18 +112,18 @@ void bind_render(py::module_& m) {
           },
           py::arg("volume"), py::arg("tf"), py::kw_only(), py::arg("view") = py::none(), py::arg("azimuth") = CameraSpec{}.azimuth_deg,
           py::arg("elevation") = CameraSpec{}.elevation_deg, py::arg("distance") = 0.0, py::arg("fov") = CameraSpec{}.fov_deg, py::arg("ortho") = false,
-          py::arg("size") = std::array<std::int64_t, 2>{512, 512}, py::arg("step") = RenderSettings{}.step, py::arg("shading") = true,
+          py::arg("size") = py::make_tuple(512, 512), py::arg("step") = RenderSettings{}.step, py::arg("shading") = true,
           py::arg("background") = std::vector<double>{0, 0, 0, 1}, py::arg("exposure") = "auto", py::arg("seed") = RenderSettings{}.seed,
           py::arg("jitter") = true, py::arg("skipping") = true, py::arg("up") = py::none(), py::arg("flip") = std::vector<std::string>{},
           py::arg("tf_units") = "auto", kRenderDoc);
 
     m.def("render_views",
-          [](std::shared_ptr<Volume> volume, const py::object& tf_arg, const std::array<std::int64_t, 2>& size, std::uint32_t tile, double step, bool shading,
-             const py::object& exposure, const std::optional<std::string>& up, const std::vector<std::string>& flip) {
-              const TransferFunction tf = tf_argument(tf_arg, *volume, "auto", "tf");  // as the CLI takes --tf: a file's gradient in mm
+          [](std::shared_ptr<Volume> volume, const py::object& tf_arg, const py::object& size, std::uint32_t tile, double step, bool shading,
+             const py::object& exposure, const std::optional<std::string>& up, const std::vector<std::string>& flip, const std::string& tf_units) {
               const RenderSettings s = settings_from(size, step, shading, exposure);
               if (tile < 16 || tile > 4096) throw InvalidParameter("tile", tile, "16..4096 pixels");
-              const ViewFrame frame = frame_of(*volume, up, flip);
+              const ViewFrame frame = view_frame_argument(*volume, up, flip);
+              const TransferFunction tf = tf_argument(tf_arg, *volume, tf_units, "tf");  // as the CLI takes --tf: a file's gradient in mm
               const TfRenderings r = run_released(py::none(), [&](const Progress&) {
                   const VolumeRenderData vol = prepare_volume(*volume);
                   const DeviceVolume device_volume(context(), vol);
@@ -135,9 +135,9 @@ void bind_render(py::module_& m) {
               out["exposure_gain"] = r.exposure_gain;
               return out;
           },
-          py::arg("volume"), py::arg("tf"), py::kw_only(), py::arg("size") = std::array<std::int64_t, 2>{512, 512}, py::arg("tile") = 256,
+          py::arg("volume"), py::arg("tf"), py::kw_only(), py::arg("size") = py::make_tuple(512, 512), py::arg("tile") = 256,
           py::arg("step") = RenderSettings{}.step, py::arg("shading") = true, py::arg("exposure") = "auto", py::arg("up") = py::none(),
-          py::arg("flip") = std::vector<std::string>{}, kRenderViewsDoc);
+          py::arg("flip") = std::vector<std::string>{}, py::arg("tf_units") = "auto", kRenderViewsDoc);
 
     m.def("write_png",
           [](const std::filesystem::path& path, const py::array& image) {

@@ -4,6 +4,7 @@
 #include <cstring>
 #include <filesystem>
 #include <map>
+#include <stdexcept>
 
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
@@ -70,6 +71,8 @@ struct ApplyOutput {
 };
 
 py::array counts_array(const std::vector<std::uint8_t>& counts, const std::array<std::size_t, 3>& dims) {
+    if (counts.size() != dims[0] * dims[1] * dims[2])
+        throw std::logic_error("internal error: " + std::to_string(counts.size()) + " counts for a grid of " + std::to_string(dims[0] * dims[1] * dims[2]) + " voxels");
     py::array_t<std::uint8_t> a({static_cast<py::ssize_t>(dims[2]), static_cast<py::ssize_t>(dims[1]), static_cast<py::ssize_t>(dims[0])});
     std::copy(counts.begin(), counts.end(), a.mutable_data());
     return a;
@@ -144,7 +147,7 @@ void bind_rules_apply(py::module_& rules) {
     rules.def("apply",
               [](const py::object& volume_arg, const py::object& rules_arg, const py::object& labels_arg, const py::object& slices, const std::string& axis,
                  std::optional<double> target_label, const std::string& refine, int max_sel2d, double k, double context_factor, const py::object& tf_arg,
-                 const std::string& tf_units, bool render, const std::array<std::int64_t, 2>& size, const std::optional<std::string>& view, double azimuth,
+                 const std::string& tf_units, bool render, const py::object& size, const std::optional<std::string>& view, double azimuth,
                  double elevation, const std::optional<std::string>& up, const std::vector<std::string>& flip, py::object progress) {
                   RuleApplyParams p;
                   if (refine != "template" && refine != "thesis" && refine != "learned")
@@ -196,7 +199,7 @@ void bind_rules_apply(py::module_& rules) {
               py::arg("volume"), py::arg("rules"), py::kw_only(), py::arg("labels") = py::none(), py::arg("slices") = py::none(), py::arg("axis") = "z",
               py::arg("target_label") = py::none(), py::arg("refine") = "template", py::arg("max_sel2d") = RefineParams{}.max_sel2d, py::arg("k") = 1.0,
               py::arg("context") = 0.25, py::arg("tf") = py::none(), py::arg("tf_units") = "auto", py::arg("render") = false,
-              py::arg("size") = std::array<std::int64_t, 2>{512, 512}, py::arg("view") = py::none(), py::arg("azimuth") = CameraSpec{}.azimuth_deg,
+              py::arg("size") = py::make_tuple(512, 512), py::arg("view") = py::none(), py::arg("azimuth") = CameraSpec{}.azimuth_deg,
               py::arg("elevation") = CameraSpec{}.elevation_deg, py::arg("up") = py::none(), py::arg("flip") = std::vector<std::string>{},
               py::arg("progress") = py::none(), kApplyDoc);
 }

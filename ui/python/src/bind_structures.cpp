@@ -2,6 +2,7 @@
 // fusing of a clustering session's clusters (compute/cluster: apply_structures), with the
 // CLI's option names.
 #include <filesystem>
+#include <stdexcept>
 
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
@@ -24,6 +25,8 @@ namespace py = pybind11;
 namespace vistf::python {
 
 py::array ids_array(const std::vector<std::uint16_t>& ids, const std::array<std::size_t, 3>& dims) {
+    if (ids.size() != dims[0] * dims[1] * dims[2])
+        throw std::logic_error("internal error: " + std::to_string(ids.size()) + " cluster ids for a grid of " + std::to_string(dims[0] * dims[1] * dims[2]) + " voxels");
     py::array_t<std::uint16_t> a({static_cast<py::ssize_t>(dims[2]), static_cast<py::ssize_t>(dims[1]), static_cast<py::ssize_t>(dims[0])});
     std::copy(ids.begin(), ids.end(), a.mutable_data());
     return a;
@@ -78,8 +81,11 @@ const char* const kStructuresDoc = R"(structures(session, *, volume=None, show=N
 Renders clusters of a session made by vistf.cluster, edits a cluster's weight, saves and fuses
 structures, as ``vistf structures``. ``session`` is a ClusterSession (edited in place; save it
 with session.save) or SESSION.json's path (written back, atomically, when the edit or a saved
-structure changes it, as the CLI does). Without show or fuse every cluster is shown in its
-overview colour and opacity. The keywords are the CLI's options:
+structure changes it, as the CLI does). The edit works on a copy that replaces the session
+only when the call succeeds: a call that raises (a bad keyword, Ctrl-C, an exception of the
+progress callback) leaves it as it was, and other threads see it before or after the edit,
+never half edited (of two edits of one session at once, the one that ends last stays).
+Without show or fuse every cluster is shown in its overview colour and opacity. The keywords are the CLI's options:
 
   volume          the session's volume (vistf.Volume or path); None: read again from the path
                   the session names
@@ -106,8 +112,16 @@ struct StructuresOutput {
     std::shared_ptr<ClusterSession> session;
     StructureOutcome outcome;
     std::optional<WeightEdit> weight;
+    std::vector<std::size_t> voxels_after;  // per cluster, after the edit (the session may be edited again)
     RgbaImage image;
     std::optional<std::string> written;
+};
+
+// What apply_structures and the rendering give for one edited copy of a session.
+struct EditedSession {
+    ClusterSession session;
+    StructureOutcome outcome;
+    RgbaImage image;
 };
 
 int cluster_id(std::int64_t id, const char* keyword) {
@@ -143,7 +157,7 @@ py::list moved_by_cluster(const StructuresOutput& o) {
         py::dict d;
         d["id"] = i + 1;
         d["voxels_before"] = oc.voxels_before[i];
-        d["voxels_after"] = o.session->clusters[i].voxels;
+        d["voxels_after"] = o.voxels_after[i];
         d["gained"] = oc.voxels_gained[i];
         d["lost"] = oc.voxels_lost[i];
         list.append(d);
@@ -197,7 +211,7 @@ void bind_structures(py::module_& m) {
           [](const py::object& session_arg, const py::object& volume_arg, const std::optional<std::vector<std::int64_t>>& show,
              const std::optional<std::array<double, 3>>& color, std::optional<double> opacity, const std::optional<std::pair<std::int64_t, double>>& weight,
              const std::optional<std::vector<std::int64_t>>& with, const std::optional<std::string>& save_structure, const py::object& fuse, bool highlight,
-             const std::array<std::int64_t, 2>& size, const std::optional<std::string>& view, double azimuth, double elevation,
+             const py::object& size, const std::optional<std::string>& view, double azimuth, double elevation,
              const std::optional<std::string>& up, const std::vector<std::string>& flip, py::object progress) {
               StructureRequest req;
               if (show) req.show = cluster_ids(*show, "show");
@@ -240,24 +254,37 @@ void bind_structures(py::module_& m) {
                   throw InputError(o->session->input + ": its grid differs from the one " + (session_path ? session_path->string() : "the session") + " was made on");
               const CameraSpec camera = camera_argument(view, azimuth, elevation, up, flip, *volume);
               o->weight = req.weight;
+              // The session object is Python's (ClusterResult.session is the same one): it is
+              // read and written only with the GIL held. The work edits a copy made here, with
+              // the GIL, and the copy replaces it below, with the GIL, once all has succeeded.
+              // (A session read from a path is no one else's: moved, not copied.)
+              ClusterSession copy = session_path ? std::move(*o->session) : *o->session;
+              EditedSession edited;
               try {
-                  o->outcome = run_released(progress, [&](const Progress& p) { return apply_structures(context(), *volume, *o->session, req, p); });
+                  edited = run_released(progress, [&](const Progress& p) {
+                      EditedSession e{std::move(copy), {}, {}};
+                      e.outcome = apply_structures(context(), *volume, e.session, req, p);
+                      p.throw_if_cancelled("structures");  // before the rendering, so that Ctrl-C stops it too
+                      e.image = render_label_view(context(), *volume, [&](double step) { return structure_label_hook(e.session, e.outcome, step); }, wh, camera);
+                      return e;
+                  });
               } catch (const InvalidParameter& e) {
                   if (e.name() == "with") throw InvalidParameter("with_", e.value(), e.range());
                   throw;
               }
-              if (o->outcome.session_changed && session_path) {
-                  save_session(*session_path, *o->session);
+              if (edited.outcome.session_changed && session_path) {
+                  save_session(*session_path, edited.session);
                   o->written = session_path->string();
               }
-              o->image = run_released(py::none(), [&](const Progress&) {
-                  return render_label_view(context(), *volume, [&](double step) { return structure_label_hook(*o->session, o->outcome, step); }, wh, camera);
-              });
+              for (const auto& c : edited.session.clusters) o->voxels_after.push_back(c.voxels);
+              o->outcome = std::move(edited.outcome);
+              o->image = std::move(edited.image);
+              if (o->outcome.session_changed || session_path) *o->session = std::move(edited.session);
               return o;
           },
           py::arg("session"), py::kw_only(), py::arg("volume") = py::none(), py::arg("show") = py::none(), py::arg("color") = py::none(),
           py::arg("opacity") = py::none(), py::arg("weight") = py::none(), py::arg("with_") = py::none(), py::arg("save_structure") = py::none(),
-          py::arg("fuse") = py::none(), py::arg("highlight") = StructureRequest{}.highlight_edit, py::arg("size") = std::array<std::int64_t, 2>{512, 512},
+          py::arg("fuse") = py::none(), py::arg("highlight") = StructureRequest{}.highlight_edit, py::arg("size") = py::make_tuple(512, 512),
           py::arg("view") = py::none(), py::arg("azimuth") = CameraSpec{}.azimuth_deg, py::arg("elevation") = CameraSpec{}.elevation_deg,
           py::arg("up") = py::none(), py::arg("flip") = std::vector<std::string>{}, py::arg("progress") = py::none(), kStructuresDoc);
 }

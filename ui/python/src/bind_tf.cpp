@@ -9,6 +9,7 @@
 #include "engine/tf/presets.hpp"
 #include "engine/tf/transfer_function.hpp"
 #include "ui/python/src/bindings.hpp"
+#include "ui/python/src/method_args.hpp"
 
 namespace py = pybind11;
 
@@ -30,9 +31,9 @@ void bind_tf(py::module_& m) {
         .def_static("load", [](const std::filesystem::path& path) { return std::make_shared<TransferFunction>(load_transfer_function(path)); },
                     py::arg("path"), "Reads a TF.json; ValueError naming the file for a malformed one, OSError for a missing one.")
         .def_static("preset", [](const std::string& name, const Volume& volume, const std::string& units) {
-                        const TfChoice choice = choose_tf(name);
+                        const TfChoice choice = parse_keywords([&] { return choose_tf(name); });
                         if (choice.preset.empty()) throw py::value_error("name must be a preset (" + [] { std::string s; for (const auto& p : preset_names()) s += (s.empty() ? "" : ", ") + p; return s; }() + "), got \"" + name + "\"");
-                        const TfUnits u = parse_tf_units(units);
+                        const TfUnits u = parse_keywords([&] { return parse_tf_units(units); });
                         auto tf = std::make_shared<TransferFunction>(choice.for_volume(volume, u));
                         warn_all(tf_fit_warnings(choice, *tf, volume, volume.source.empty() ? "the volume" : volume.source, u));
                         return tf;

@@ -33,7 +33,8 @@ file) for another tool and measures what the conversion loses on the volume the 
             1-D), "vtk" (the 2-D table as .vti, with OUT_apply.py) or "niivue" (colormap .json,
             with OUT_apply.js)
   out       the file to write (and the script beside it); its name is the preset's name and
-            the file the VTK script opens; None: nothing written (result.files holds the texts)
+            the file the VTK script opens; None: nothing written (result.files holds the texts);
+            in a folder that is not there: OSError before any work
   volume    the volume the TF is for (vistf.Volume or path); None: the one its provenance names
   name      the name inside the file (default: out's name)
   tf_units  how a preset TF fits the volume: "auto", "hu" or "range"
@@ -95,10 +96,21 @@ void bind_tf_export(py::module_& m) {
     m.def("tf_export",
           [](const py::object& tf_arg, const std::string& to, const std::optional<std::filesystem::path>& out, const py::object& volume_arg,
              const std::optional<std::string>& name, const std::string& tf_units, std::optional<int> views,
-             const std::optional<std::array<std::int64_t, 2>>& vtk_size, py::object progress) {
+             const py::object& vtk_size_arg, py::object progress) {
               const auto format = parse_tf_export_format(to);
               if (!format) throw py::value_error("to must be one of " + formats_list() + ", got \"" + to + "\"");
-              if (vtk_size && *format != TfExportFormat::vtk) throw py::value_error("vtk_size applies to to=\"vtk\" only");
+              if (!vtk_size_arg.is_none() && *format != TfExportFormat::vtk) throw py::value_error("vtk_size applies to to=\"vtk\" only");
+              std::optional<std::array<std::int64_t, 2>> vtk_size;
+              if (!vtk_size_arg.is_none()) vtk_size = int_pair_argument(vtk_size_arg, "vtk_size", "(width, height)");
+              if (out) {
+                  // Before the work, as the CLI checks -o: a folder that is not there is an
+                  // output that cannot be written (OSError), found in a moment, not after the
+                  // loss has been measured.
+                  std::error_code ec;
+                  const std::filesystem::path folder = out->has_parent_path() ? out->parent_path() : std::filesystem::path(".");
+                  if (!std::filesystem::is_directory(folder, ec))
+                      throw OutputError("cannot write " + out->string() + ": folder " + folder.string() + " does not exist");
+              }
               TfExportParams p = out ? export_params_for(*out, *format) : TfExportParams{};
               p.format = *format;
               if (name) p.name = *name;
@@ -120,7 +132,7 @@ void bind_tf_export(py::module_& m) {
                   std::optional<std::string> named;
                   if (py::isinstance<TransferFunction>(tf_arg)) named = provenance_input(tf_arg.cast<const TransferFunction&>());
                   else if (is_path(tf_arg)) {
-                      const TfChoice choice = choose_tf(path_string(tf_arg));
+                      const TfChoice choice = tf_choice(tf_arg);
                       if (choice.file) named = provenance_input(*choice.file);
                   }
                   if (!named) throw py::value_error("tf_export needs volume=: the volume the TF is for (its range, spacing and gradients give the axes and the loss)");

@@ -54,10 +54,19 @@ py::object optional_axes(const Volume& v) {
 
 void bind_volume(py::module_& m) {
     py::class_<Volume, std::shared_ptr<Volume>>(m, "Volume", kVolumeDoc)
-        .def(py::init([](const py::array& array, const std::array<double, 3>& spacing, const std::optional<std::array<double, 3>>& origin,
+        .def(py::init([](const py::object& array, const py::object& spacing, const std::optional<std::array<double, 3>>& origin,
                          const std::optional<py::array>& direction, std::int64_t frame, std::int64_t frames) {
                  if (frames < 1 || frame < 0 || frame >= frames) throw py::value_error("frame must be in 0..frames - 1 and frames >= 1");
-                 auto v = std::make_shared<Volume>(volume_from_array(array, spacing, origin, direction));
+                 if (!py::isinstance<py::array>(array)) throw py::value_error("array must be a numpy array of shape (z, y, x), got " + std::string(py::str(py::type::of(array))));
+                 std::array<double, 3> xyz{};
+                 try {
+                     const auto values = spacing.cast<std::vector<double>>();
+                     if (values.size() != 3) throw py::cast_error();
+                     std::copy(values.begin(), values.end(), xyz.begin());
+                 } catch (const py::cast_error&) {
+                     throw py::value_error("spacing must be three lengths (x, y, z) in mm, got " + std::string(py::repr(spacing)));
+                 }
+                 auto v = std::make_shared<Volume>(volume_from_array(array.cast<py::array>(), xyz, origin, direction));
                  v->frame = frame;
                  v->frames = frames;
                  warn_all(v->warnings);

@@ -1,10 +1,15 @@
 #include "ui/python/src/method_args.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <filesystem>
+#include <string>
+#include <utility>
 
 #include "engine/io/volume_reader.hpp"
 #include "engine/render/view_frame.hpp"
+#include "engine/tf/interop/foreign_tf.hpp"
 #include "engine/tf/presets.hpp"
 #include "engine/util/errors.hpp"
 #include "ui/python/src/bindings.hpp"
@@ -31,10 +36,57 @@ std::shared_ptr<Volume> volume_argument(const py::object& value, const char* key
     return volume;
 }
 
+std::string keyword_words(const std::string& message) {
+    // Longest first: --tf-units before --tf.
+    static const std::pair<const char*, const char*> kFlags[] = {{"--tf-units", "tf_units"}, {"--tf", "tf"}, {"--up", "up"}, {"--flip", "flip"}};
+    const auto word_char = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_'; };
+    std::string out;
+    std::size_t i = 0;
+    while (i < message.size()) {
+        bool replaced = false;
+        if (i == 0 || !word_char(message[i - 1]))
+            for (const auto& [flag, keyword] : kFlags) {
+                const std::size_t n = std::char_traits<char>::length(flag);
+                if (message.compare(i, n, flag) == 0 && (i + n == message.size() || !word_char(message[i + n]))) {
+                    out += keyword;
+                    i += n;
+                    replaced = true;
+                    break;
+                }
+            }
+        if (!replaced) out += message[i++];
+    }
+    return out;
+}
+
+std::array<std::int64_t, 2> int_pair_argument(const py::handle& value, const char* keyword, const char* form) {
+    const auto wrong = [&] { return py::value_error(std::string(keyword) + " must be " + form + ", got " + std::string(py::repr(value))); };
+    if (py::isinstance<py::str>(value) || py::isinstance<py::bytes>(value) || !py::isinstance<py::sequence>(value)) throw wrong();
+    const auto items = py::reinterpret_borrow<py::sequence>(value);
+    if (items.size() != 2) throw wrong();
+    std::array<std::int64_t, 2> out{};
+    for (std::size_t k = 0; k < 2; ++k) {
+        const py::object item = items[k];
+        if (py::isinstance<py::bool_>(item) || !PyIndex_Check(item.ptr())) throw wrong();  // ints and numpy's integers
+        try {
+            out[k] = item.cast<std::int64_t>();
+        } catch (const py::cast_error&) {
+            throw wrong();  // beyond 64 bits
+        }
+    }
+    return out;
+}
+
 std::array<std::uint32_t, 2> size_argument(const std::array<std::int64_t, 2>& size) {
     for (const auto v : size)
         if (v < 16 || v > 8192) throw InvalidParameter("size", v, "16..8192 pixels a side");
     return {static_cast<std::uint32_t>(size[0]), static_cast<std::uint32_t>(size[1])};
+}
+
+std::array<std::uint32_t, 2> size_argument(const py::handle& size) { return size_argument(int_pair_argument(size, "size", "(width, height)")); }
+
+ViewFrame view_frame_argument(const Volume& volume, const std::optional<std::string>& up, const std::vector<std::string>& flip) {
+    return view_frame(volume.patient_axes, parse_keywords([&] { return parse_view_frame_options(up, flip); }));
 }
 
 CameraSpec camera_argument(const std::optional<std::string>& view, double azimuth, double elevation, const std::optional<std::string>& up,
@@ -46,7 +98,7 @@ CameraSpec camera_argument(const std::optional<std::string>& view, double azimut
     cam.axis_view = view;
     cam.azimuth_deg = azimuth;
     cam.elevation_deg = elevation;
-    cam.frame = view_frame(volume.patient_axes, parse_view_frame_options(up, flip));
+    cam.frame = view_frame_argument(volume, up, flip);
     return cam;
 }
 
@@ -128,14 +180,28 @@ py::array rgb_image_array(const attention::RgbImage& image) {
     return rgba8_array(image.width, image.height, std::move(rgba));
 }
 
+TfChoice tf_choice(const py::handle& path_or_name) {
+    const std::string argument = path_string(path_or_name);
+    // A preset's name has neither a folder nor an extension: what has one names a file, and a
+    // missing file is a bad input (OSError), not a misspelt preset. FILE:NAME reads FILE.
+    const bool names_a_file = !py::isinstance<py::str>(path_or_name) || argument.find_first_of("/\\") != std::string::npos ||
+                              argument.ends_with(".json") || argument.ends_with(".vp") || argument.ends_with(".xml");
+    std::error_code ec;
+    if (names_a_file && !std::filesystem::exists(tf_argument_file(argument), ec))
+        throw InputError(argument + ": no such transfer-function file");
+    return parse_keywords([&] { return choose_tf(argument); });
+}
+
 TransferFunction tf_argument(const py::object& tf, const Volume& volume, const std::string& units, const char* keyword) {
     TfChoice choice;
     if (py::isinstance<TransferFunction>(tf)) choice.file = tf.cast<TransferFunction>();  // as a TF file is taken
-    else if (is_path(tf)) choice = choose_tf(path_string(tf));
+    else if (is_path(tf)) choice = tf_choice(tf);
     else throw py::value_error(std::string(keyword) + " must be a TransferFunction, a TF file's path or a preset name");
-    const TfUnits u = parse_tf_units(units);
+    const TfUnits u = parse_keywords([&] { return parse_tf_units(units); });
     TransferFunction fitted = choice.for_volume(volume, u);
-    warn_all(tf_fit_warnings(choice, fitted, volume, volume.source.empty() ? "the volume" : volume.source, u));
+    std::vector<std::string> warnings = tf_fit_warnings(choice, fitted, volume, volume.source.empty() ? "the volume" : volume.source, u);
+    for (auto& w : warnings) w = keyword_words(w);
+    warn_all(warnings);
     return fitted;
 }
 

@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <pybind11/numpy.h>
@@ -17,7 +18,9 @@
 #include "compute/attention/map.hpp"
 #include "engine/io/map_io.hpp"
 #include "engine/render/camera.hpp"
+#include "engine/tf/presets.hpp"
 #include "engine/tf/transfer_function.hpp"
+#include "engine/util/errors.hpp"
 #include "engine/volume/volume.hpp"
 
 namespace vistf::python {
@@ -30,8 +33,33 @@ std::string path_string(const pybind11::handle& value);
 /// A vistf.Volume as it is, or a path read as read_volume reads it (its warnings issued).
 std::shared_ptr<Volume> volume_argument(const pybind11::object& value, const char* keyword);
 
+/// `message` with the CLI's option names that the engine's parsers use (--tf, --tf-units, --up,
+/// --flip) replaced by the keywords that carry them here (tf, tf_units, up, flip).
+std::string keyword_words(const std::string& message);
+
+/// Returns `parse()`, a call of the engine's parsers of the CLI's options (choose_tf,
+/// parse_tf_units, parse_view_frame_options); a UsageError it throws is raised as ValueError
+/// in the keywords' words (keyword_words).
+template <class F>
+decltype(auto) parse_keywords(F&& parse) {
+    try {
+        return std::forward<F>(parse)();
+    } catch (const UsageError& e) {
+        throw pybind11::value_error(keyword_words(e.what()));
+    }
+}
+
+/// Two integers given as a sequence of two (tuple, list, array): ValueError "`keyword` must be
+/// `form`, got ..." for anything else, in place of pybind11's TypeError that lists every
+/// argument of the call.
+std::array<std::int64_t, 2> int_pair_argument(const pybind11::handle& value, const char* keyword, const char* form);
+
 /// --size WxH (16..8192 a side, as the CLI's).
 std::array<std::uint32_t, 2> size_argument(const std::array<std::int64_t, 2>& size);
+/// The same from a Python (width, height) (int_pair_argument).
+std::array<std::uint32_t, 2> size_argument(const pybind11::handle& size);
+/// --up / --flip resolved on `volume`'s axes; ValueError naming up or flip for a bad one.
+ViewFrame view_frame_argument(const Volume& volume, const std::optional<std::string>& up, const std::vector<std::string>& flip);
 /// --view V or --azimuth A --elevation E, and --up / --flip resolved on `volume`'s axes.
 CameraSpec camera_argument(const std::optional<std::string>& view, double azimuth, double elevation, const std::optional<std::string>& up,
                            const std::vector<std::string>& flip, const Volume& volume);
@@ -57,9 +85,14 @@ attention::RgbImage rgb_image_argument(const pybind11::object& value, const char
 /// (height, width, 4) uint8, as the CLI writes the picture (alpha 255).
 pybind11::array rgb_image_array(const attention::RgbImage& image);
 
+/// A TF file's path or a preset's name, as --tf takes it (choose_tf): OSError (InputError)
+/// naming a path that is not there (a path-like object, or a string with a folder separator or
+/// a TF file's extension), ValueError naming tf for a string that is neither.
+TfChoice tf_choice(const pybind11::handle& path_or_name);
+
 /// A TF argument as --tf takes it: a vistf.TransferFunction (taken as a TF file is), a TF
-/// file's path or a preset name, fitted to `volume` by `units` ("auto", "hu", "range"), with the CLI's warnings
-/// about the fit issued as UserWarning.
+/// file's path or a preset name, fitted to `volume` by `units` ("auto", "hu", "range"; ValueError naming tf_units
+/// otherwise), with the CLI's warnings about the fit issued as UserWarning.
 TransferFunction tf_argument(const pybind11::object& tf, const Volume& volume, const std::string& units, const char* keyword);
 
 /// A JSON value as the Python object json.loads gives.

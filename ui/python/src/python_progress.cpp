@@ -2,6 +2,8 @@
 
 #include <string>
 
+#include <pythread.h>
+
 namespace py = pybind11;
 
 namespace vistf::python {
@@ -9,22 +11,19 @@ namespace vistf::python {
 namespace {
 // Often enough that Ctrl-C feels immediate, rarely enough that taking the GIL costs nothing.
 constexpr auto kSignalCheckInterval = std::chrono::milliseconds(20);
+
+unsigned long main_thread_ident() { return py::module_::import("threading").attr("main_thread")().attr("ident").cast<unsigned long>(); }
 }  // namespace
 
 PythonProgress::PythonProgress(py::object callback) : callback_(std::move(callback)) {
     if (!callback_.is_none() && !PyCallable_Check(callback_.ptr())) throw py::type_error("progress must be None or a callable(stage, fraction)");
-}
-
-PythonProgress::~PythonProgress() {
-    // The error holds Python objects: released with the GIL (the destructor runs with it held,
-    // after run_released has taken it back).
-    delete error_;
+    if (const unsigned long self = PyThread_get_thread_ident(); self == main_thread_ident()) signal_thread_ = self;
 }
 
 void PythonProgress::keep(py::error_already_set&& e) const {
     const std::lock_guard lock(mutex_);
     cancelled_ = true;
-    if (!error_) error_ = new py::error_already_set(std::move(e));
+    if (!error_) error_.emplace(std::move(e));
 }
 
 void PythonProgress::report(std::string_view stage, double fraction) const {
@@ -46,6 +45,9 @@ void PythonProgress::report(std::string_view stage, double fraction) const {
 }
 
 void PythonProgress::check_signals() const {
+    // The thread first, without the GIL: from worker threads (and from a caller that is not the
+    // main thread) PyErr_CheckSignals would only return 0.
+    if (!signal_thread_ || PyThread_get_thread_ident() != *signal_thread_) return;
     {
         const std::lock_guard lock(mutex_);
         const auto now = std::chrono::steady_clock::now();
@@ -53,7 +55,6 @@ void PythonProgress::check_signals() const {
         last_check_ = now;
     }
     py::gil_scoped_acquire gil;
-    // Only the main thread runs signal handlers; elsewhere this returns 0 at once.
     if (PyErr_CheckSignals() != 0) keep(py::error_already_set());
 }
 
@@ -64,13 +65,12 @@ bool PythonProgress::cancelled() const {
 }
 
 void PythonProgress::rethrow_python_error() const {
-    const std::lock_guard lock(mutex_);
-    if (error_) {
-        py::error_already_set e = std::move(*error_);
-        delete error_;
-        error_ = nullptr;
-        throw e;
+    std::optional<py::error_already_set> e;
+    {
+        const std::lock_guard lock(mutex_);
+        e.swap(error_);
     }
+    if (e) throw std::move(*e);
 }
 
 }  // namespace vistf::python

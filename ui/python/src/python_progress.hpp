@@ -15,25 +15,30 @@ namespace vistf::python {
 
 class PythonProgress : public Progress {
 public:
-    /// `callback`: None or callable(stage: str, fraction: float).
+    /// `callback`: None or callable(stage: str, fraction: float). Constructed with the GIL
+    /// held, on the thread that makes the call.
     explicit PythonProgress(pybind11::object callback);
+    /// With the GIL held (run_released takes it back before its progress goes).
+    ~PythonProgress() override = default;
     void report(std::string_view stage, double fraction) const override;
     bool cancelled() const override;
     /// With the GIL held: raises the Python error that stopped the work, if one did.
     void rethrow_python_error() const;
 
 private:
-    /// Runs the handlers of pending signals (KeyboardInterrupt) at most every few ms.
+    /// Runs the handlers of pending signals (KeyboardInterrupt) at most every few ms, and only
+    /// on the thread that made the call when that is the interpreter's main thread: Python runs
+    /// signal handlers there alone, so elsewhere taking the GIL for it would be wasted.
     void check_signals() const;
-    pybind11::object callback_;
-    mutable std::mutex mutex_;  // the three below; report() may come from worker threads
-    mutable bool cancelled_ = false;
-    mutable pybind11::error_already_set* error_ = nullptr;  // owned; the first error raised
-    mutable std::chrono::steady_clock::time_point last_check_{};
     void keep(pybind11::error_already_set&& e) const;
 
-public:
-    ~PythonProgress() override;
+    pybind11::object callback_;
+    /// The thread whose checks run signal handlers: the caller's, if it is the main thread.
+    std::optional<unsigned long> signal_thread_;
+    mutable std::mutex mutex_;  // the three below; report() may come from worker threads
+    mutable bool cancelled_ = false;
+    mutable std::optional<pybind11::error_already_set> error_;  // the first error raised
+    mutable std::chrono::steady_clock::time_point last_check_{};
 };
 
 /// Runs `work(progress)` with the GIL released and returns its result; Python errors raised
