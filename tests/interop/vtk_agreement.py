@@ -499,9 +499,35 @@ def write_picture(vtk, ns, figures, images, path):
                      "r: correlation of VTK's opacity with vistf's", path)
 
 
+def wait_for_display(seconds=20.0):
+    """Waits until $DISPLAY accepts a connection. On a loaded machine xvfb-run's server has
+    once refused VTK's first connection (VTK then aborts); a late server is waited for, and a
+    missing one is a clear failure rather than VTK's abort."""
+    import ctypes
+    import ctypes.util
+    import time
+    name = ctypes.util.find_library("X11")
+    if not name or not os.environ.get("DISPLAY"):
+        return
+    x11 = ctypes.CDLL(name)
+    x11.XOpenDisplay.restype = ctypes.c_void_p
+    x11.XOpenDisplay.argtypes = [ctypes.c_char_p]
+    x11.XCloseDisplay.argtypes = [ctypes.c_void_p]
+    deadline = time.monotonic() + seconds
+    while True:
+        display = x11.XOpenDisplay(None)
+        if display:
+            x11.XCloseDisplay(display)
+            return
+        if time.monotonic() > deadline:
+            sys.exit("the X display %s accepted no connection in %.0f s" % (os.environ["DISPLAY"], seconds))
+        time.sleep(0.2)
+
+
 def main():
     args = parse_args()
     vtk, ns = import_vtk()
+    wait_for_display()
     if not os.path.exists(args.volume):
         if os.environ.get("CI") == "true":
             sys.exit("missing in CI: " + args.volume)

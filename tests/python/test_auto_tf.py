@@ -1,6 +1,7 @@
 """auto_tf: the CLI's TF bit for bit, its keywords, errors, progress and cancel."""
 import _thread
 import json
+import os
 import threading
 import time
 
@@ -99,7 +100,7 @@ def test_ctrl_c_cancels_between_steps():
 
 def test_the_provenance_names_the_volumes_file():
     path = shared("sim/fuel.nii.gz")
-    assert vistf.auto_tf(vistf.read_volume(path), iterations=1).tf.provenance["input"] == str(path.resolve())
+    assert vistf.auto_tf(vistf.read_volume(path), iterations=1).tf.provenance["input"] == os.path.abspath(path)  # absolute, symlinks kept, as the CLI writes it
     from_array = vistf.Volume(np.asarray(vistf.read_volume(path).array), spacing=(1, 1, 1))
     assert "input" not in vistf.auto_tf(from_array, iterations=1).tf.provenance
 

@@ -1,6 +1,7 @@
 """vistf.cluster and vistf.structures as the CLI's (issue 34), their errors, progress and cancel,
 and a ClusterSession shared between threads and calls that fail."""
 import json
+import os
 import threading
 
 import numpy as np
@@ -36,7 +37,7 @@ def test_cluster_writes_the_clis_session_pictures_and_overview(cli, tmp_path, mr
     assert result.background_rule == report["background_rule"] and result.samples == report["samples"]
     assert result.ids.shape == (25, 41, 33) and result.ids.max() == result.k
     assert result.u_matrix.shape == (12, 12) and set(result.pictures()) == {"umatrix", "som", "legend", "som_convergence"}
-    assert result.session.k == result.k and result.session.input == str(volume.resolve())
+    assert result.session.k == result.k and result.session.input == os.path.abspath(volume)  # absolute, symlinks kept, as the CLI writes it
 
 
 @pytest.fixture

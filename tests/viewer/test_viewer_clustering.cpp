@@ -133,7 +133,12 @@ TEST(ViewerClusterRun, ASessionIsSavedOnlyWhereItCanBeAndNeverOverTheVolume) {
     std::filesystem::create_directories(dir / "d.json");
     EXPECT_THROW(check_session_path(dir / "d.json", {}), UsageError);
     std::ofstream(dir / "v.json") << "{}";
-    EXPECT_THROW(check_session_path(dir / "v.json", {(dir / "v.json").string()}), UsageError) << "the volume open is never written over";
+    EXPECT_THROW(check_session_path(dir / "v.json", {(dir / "v.json").string()}, (dir / "v.json").string()), UsageError)
+        << "a file the viewer read is never written over";
+    std::ofstream(dir / "other.json") << "{}";
+    EXPECT_THROW(check_session_path(dir / "other.json", {}), UsageError) << "another session is not replaced unasked";
+    EXPECT_THROW(check_session_path(dir / "other.json", {}, (dir / "s.json").string()), UsageError);
+    EXPECT_NO_THROW(check_session_path(dir / "other.json", {}, (dir / "other.json").string())) << "the session's own file takes its edits";
     EXPECT_EQ(default_session_path((dir / "fuel.nii.gz").string()), (dir / "fuel_clusters.json").string());
 }
 

@@ -52,7 +52,7 @@ void show_run(ClusterView& v, ClusterRunOutcome outcome, const ClusterParams& pa
 
 std::string default_session_path(const std::string& volume_path) { return beside_volume(volume_path, "_clusters.json", "vistf"); }
 
-void check_session_path(const fs::path& path, const std::vector<std::string>& inputs) {
+void check_session_path(const fs::path& path, const std::vector<std::string>& inputs, const std::string& own_path) {
     if (path.empty()) throw UsageError("give the SESSION.json to save the session to");
     const std::string name = path.filename().string();
     if (!name.ends_with(".json") || name.size() == 5) throw UsageError(path.string() + ": a session is saved as a .json file (with .som.bin and .ids.bin beside it)");
@@ -63,8 +63,12 @@ void check_session_path(const fs::path& path, const std::vector<std::string>& in
     for (const fs::path& out : {path, session_som_path(path), session_ids_path(path)}) {
         if (fs::is_directory(out, ec)) throw UsageError(out.string() + " is a folder");
         for (const auto& input : inputs)
-            if (!input.empty() && fs::equivalent(out, input, ec)) throw UsageError(out.string() + " is the volume the viewer has open: save elsewhere");
+            if (!input.empty() && fs::equivalent(out, input, ec)) throw UsageError(out.string() + " is a file the viewer read (the volume, the TF or the importance): save elsewhere");
     }
+    // Another session (an earlier `vistf cluster` result, say) is not replaced unasked; the
+    // session's own file is, as its edits are.
+    if (fs::exists(path, ec) && (own_path.empty() || !fs::equivalent(path, own_path, ec)))
+        throw UsageError(path.string() + " exists and is another session: choose another name, or delete it first");
 }
 
 std::string run_summary(const ClusterRunOutcome& o, const ClusterParams& p) {

@@ -63,9 +63,10 @@ void show_run(ClusterView& v, ClusterRunOutcome outcome, const ClusterParams& pa
 std::string default_session_path(const std::string& volume_path);
 
 /// Throws UsageError naming `path` when a session cannot be saved there: not a .json file, a
-/// folder, in a folder that does not exist, or it or one of its sidecars (.som.bin, .ids.bin)
-/// is one of `inputs` (the volume open).
-void check_session_path(const std::filesystem::path& path, const std::vector<std::string>& inputs);
+/// folder, in a folder that does not exist, it or one of its sidecars (.som.bin, .ids.bin) is
+/// one of `inputs` (the files the viewer read), or it exists and is not `own_path` (the
+/// session's own file, which its edits are written to).
+void check_session_path(const std::filesystem::path& path, const std::vector<std::string>& inputs, const std::string& own_path = {});
 
 /// The status line of a finished run: "clustered NAME: K clusters; overview STYLE, D_JS a -> b".
 std::string run_summary(const ClusterRunOutcome& outcome, const ClusterParams& params);

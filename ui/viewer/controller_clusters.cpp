@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "compute/cluster/overview.hpp"
+#include "engine/tf/interop/foreign_tf.hpp"
 
 namespace vistf::viewer {
 
@@ -162,7 +163,9 @@ void App::save_session_as(const std::string& path) {
     showing_errors([&] {
         if (!cv.session) throw UsageError("no clustering session to save");
         if (jobs_.cluster_edit) throw UsageError("a weight edit is running: save after it");
-        check_session_path(path, {scene_->path(), cv.session->input});
+        // Every file the viewer read is an input not to write over (as the TF export's are).
+        check_session_path(path, {scene_->path(), cv.session->input, tf_source_, tf_argument_file(state_.tf_path), state_.cluster_run.importance_file},
+                           cv.path);
         save_session(path, *cv.session);
         cv.path = cv.save_path = path;
         set_status("wrote " + path + " (with its .som.bin and .ids.bin); edits are saved there", false);
