@@ -21,20 +21,13 @@
 #include "tests/viewer/viewer_runner.hpp"
 #include "ui/viewer/cluster_run.hpp"
 #include "ui/viewer/script.hpp"
+#include "tests/viewer/script_error.hpp"
 #include "ui/viewer/script_requests.hpp"
 #include "ui/viewer/viewer_jobs.hpp"
 
 namespace vistf::viewer {
 namespace {
 
-std::string script_error(const std::string& text) {
-    try {
-        parse_script(text, "s.json");
-    } catch (const UsageError& e) {
-        return e.what();
-    }
-    return "";
-}
 
 TEST(ViewerClusterRun, TheTabsOptionsStartAtTheClisDefaults) {
     const ClusterRunSettings s;

@@ -16,6 +16,7 @@
 #include "ui/viewer/jobs.hpp"
 #include "ui/viewer/rules_view.hpp"
 #include "ui/viewer/script.hpp"
+#include "tests/viewer/script_error.hpp"
 #include "ui/viewer/script_requests.hpp"
 #include "ui/viewer/setting_ranges.hpp"
 #include "ui/viewer/slice_fit.hpp"
@@ -24,14 +25,6 @@
 namespace vistf::viewer {
 namespace {
 
-std::string script_error(const std::string& text) {
-    try {
-        parse_script(text, "s.json");
-    } catch (const UsageError& e) {
-        return e.what();
-    }
-    return "";
-}
 
 TEST(ViewerScript, ParsesEveryKindOfAction) {
     const auto actions = parse_script(R"([{"open": "a.nii"}, {"tf": "ct-bone"}, {"camera": {"azimuth": 10, "view": "+x", "zoom": 2}},
