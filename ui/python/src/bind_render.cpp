@@ -89,19 +89,12 @@ void bind_render(py::module_& m) {
               s.seed = seed;
               s.jitter = jitter;
               s.skipping = skipping;
-              CameraSpec cam;
-              if (view && !is_axis_view(*view)) throw py::value_error("view must be +x, -x, +y, -y, +z, -z or None, got \"" + *view + "\"");
-              if (!(azimuth >= -360 && azimuth <= 360)) throw InvalidParameter("azimuth", azimuth, "[-360, 360] degrees");
-              if (!(elevation >= -90 && elevation <= 90)) throw InvalidParameter("elevation", elevation, "[-90, 90] degrees");
+              CameraSpec cam = camera_argument(view, azimuth, elevation, up, flip, *volume);  // the other methods' camera
               if (!(distance == 0 || (distance >= 1.01 && distance <= 1000))) throw InvalidParameter("distance", distance, "0 or [1.01, 1000] radii");
               if (!(fov >= 1 && fov <= 150)) throw InvalidParameter("fov", fov, "[1, 150] degrees");
-              cam.axis_view = view;
-              cam.azimuth_deg = azimuth;
-              cam.elevation_deg = elevation;
               cam.distance = distance;
               cam.fov_deg = fov;
               cam.orthographic = ortho;
-              cam.frame = view_frame_argument(*volume, up, flip);
               // After the keywords' checks, so that a bad one is not preceded by the fit's warnings.
               const TransferFunction tf = tf_argument(tf_arg, *volume, tf_units, "tf");  // as the CLI takes --tf: a file's gradient in mm
               const RgbaImage image = run_released(py::none(), [&](const Progress&) {
