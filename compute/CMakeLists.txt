@@ -11,6 +11,8 @@ target_sources(vistf_compute PRIVATE
   attention/ranking.cpp
   attention/attention_analysis.cpp
   attention/saliency_scores.cpp
+  attention/attention_score.cpp
+  attention/attention_pictures.cpp
   histogram/igm_histogram.cpp
   ncut/ncut.cpp
   visibility/visibility.cpp
@@ -36,6 +38,7 @@ target_sources(vistf_compute PRIVATE
   cluster/label_agreement.cpp
   cluster/overview.cpp
   cluster/cluster_visibility.cpp
+  cluster/importance_file.cpp
   cluster/two_level.cpp
   cluster/session.cpp
   cluster/structures.cpp
@@ -55,6 +58,7 @@ target_sources(vistf_compute PRIVATE
   rules/rule_tf.cpp
   rules/rule_images.cpp
   rules/rule_render.cpp
+  rules/rule_outputs.cpp
   interop/separable_fit.cpp
   interop/tf_export.cpp
   interop/export_forms.cpp

@@ -151,7 +151,8 @@ if(VISTF_BUILD_FUZZERS)
     set(exts_minc1 .mnc)
     set(exts_minc2 .mnc)
     set(exts_dicomdir .dcmdir DICOMDIR)
-    foreach(format nifti mgh nrrd metaimage vti slc dicom map gaze aoi session rules slicer_vp tf_xml tf_json parrec minc1 minc2 dicomdir)
+    set(exts_importance .importance)
+    foreach(format nifti mgh nrrd metaimage vti slc dicom map gaze aoi session rules slicer_vp tf_xml tf_json parrec minc1 minc2 dicomdir importance)
       add_test(NAME fuzz_${format}
                COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzzer.sh ${CMAKE_BINARY_DIR}/fuzz/fuzz_${format}
                        ${VISTF_FUZZ_SECONDS} ${seeds} ${exts_${format}})

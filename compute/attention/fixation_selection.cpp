@@ -40,9 +40,11 @@ EyeChoice parse_eye_choice(const std::string& t) {
 bool same_stimulus(const std::string& a, const std::string& b) { return a == b || file_name(a) == file_name(b); }
 
 void require_fixations(const SelectedFixations& fixations, const std::string& stimulus) {
-    if (fixations.total.used == 0)
-        throw InputError("no fixation falls on " + (stimulus.empty() ? std::string("the stimulus") : stimulus) + " (" +
-                         std::to_string(fixations.total.read) + " read; check --stimulus, --stimulus-msg, --eye and the placement options)");
+    if (fixations.total.used > 0) return;
+    std::string dropped;  // why, so that a caller who has not printed the summary still sees it
+    for (const auto& [reason, n] : fixations.dropped_by_reason) dropped += ", " + std::to_string(n) + " " + reason;
+    throw InputError("no fixation falls on " + (stimulus.empty() ? std::string("the stimulus") : stimulus) + " (" + std::to_string(fixations.total.read) +
+                     " read" + dropped + "; check --stimulus, --stimulus-msg, --eye and the placement options)");
 }
 
 SelectedFixations select_fixations(const std::vector<io::GazeRecording>& recordings, int width, int height, const SelectionOptions& opt) {

@@ -16,7 +16,8 @@
 namespace vistf::attention {
 
 struct RankingParams {
-    SelectionOptions selection;  ///< its stimulus is set per image
+    SelectionOptions selection;  ///< its stimulus is set per image (none may be given)
+    std::string stimulus_msg;    ///< the ASC message that named the trials' images, if one was given
     FixationWeighting weighting = FixationWeighting::participants;
     double cutoff = 8.0;  ///< the MIT blur's cut-off, cycles per image
 };

@@ -4,9 +4,7 @@
 #include <cmath>
 #include <numeric>
 
-#include <nlohmann/json.hpp>
-
-#include "engine/io/bytes.hpp"
+#include "compute/cluster/importance_file.hpp"
 #include "engine/util/errors.hpp"
 
 namespace vistf {
@@ -48,20 +46,6 @@ std::vector<double> cluster_target(const std::vector<std::size_t>& cluster_voxel
     if (!(sum > 0)) throw InvalidParameter("importance", "no cluster", "at least one cluster above the size floor with a weight > 0");
     for (double& v : q) v /= sum;
     return q;
-}
-
-std::vector<double> load_importance_weights(const std::filesystem::path& path) {
-    const std::string name = path.string();
-    const io::Bytes bytes = io::read_file(path);
-    const nlohmann::json j = nlohmann::json::parse(reinterpret_cast<const char*>(bytes.data()), reinterpret_cast<const char*>(bytes.data()) + bytes.size(), nullptr, false);
-    if (j.is_discarded() || !j.is_array() || j.empty()) throw InputError(name + ": not a JSON array of importance weights, one per cluster in id order");
-    std::vector<double> w;
-    for (const auto& v : j) {
-        if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < 0)
-            throw InputError(name + ": weight " + std::to_string(w.size() + 1) + " is not a finite number >= 0");
-        w.push_back(v.get<double>());
-    }
-    return w;
 }
 
 void set_importance(ClusterVisibilityParams& p, const std::string& value) {

@@ -65,10 +65,7 @@ ClusterVisibilityResult balance_cluster_visibility(const DeviceVolume& volume, c
                                                    const std::vector<std::size_t>& cluster_voxels, const std::vector<float>& initial,
                                                    const ClusterVisibilityParams& params, const Progress& progress = Progress::none());
 
-/// --importance FILE: a JSON array of one weight >= 0 per cluster, in id order. Throws
-/// InputError naming the file.
-std::vector<double> load_importance_weights(const std::filesystem::path& path);
-/// --importance as the front ends take it: uniform, size, or FILE (load_importance_weights).
+/// --importance as the front ends take it: uniform, size, or FILE (importance_file.hpp).
 void set_importance(ClusterVisibilityParams& params, const std::string& uniform_size_or_file);
 
 /// Each cluster's share of `vis` (bin 0, the background, left out).

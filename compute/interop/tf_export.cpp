@@ -138,6 +138,15 @@ const TfExportLoss& TfExportResult::loss() const {
     throw std::logic_error("an export result without its own format's loss");
 }
 
+std::string provenance_volume(const TransferFunction* tf) {
+    const std::optional<std::string> named = tf ? provenance_input(*tf) : std::nullopt;
+    if (!named) throw OptionError("tf export needs {volume=}: the volume the TF is for (its range, spacing and gradients give the axes and the loss)");
+    std::error_code ec;
+    if (!std::filesystem::exists(*named, ec))
+        throw OptionError("the TF's provenance names its volume " + *named + ", which is not there (from this folder); give {volume=}");
+    return *named;
+}
+
 TfExportParams export_params_for(const std::filesystem::path& out, TfExportFormat format) {
     TfExportParams p;
     p.format = format;

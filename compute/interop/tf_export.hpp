@@ -93,6 +93,11 @@ struct TfExportResult {
 TfExportResult export_tf(const DeviceVolume& volume, const TransferFunction& tf, const TfExportParams& params,
                          const Progress& progress = Progress::none());
 
+/// The volume a TF is for when the caller names none: the file its provenance names (`tf`
+/// null: a preset, which names none). Throws OptionError asking for {volume} when there is
+/// none, or when that file is not there (a relative name is read from this folder).
+std::string provenance_volume(const TransferFunction* tf);
+
 /// The parameters for writing `out`: its file name (which the VTK script opens) and the
 /// preset's name inside the file (out's name without extensions).
 TfExportParams export_params_for(const std::filesystem::path& out, TfExportFormat format);

@@ -1,6 +1,8 @@
 #include "compute/rules/rule_render.hpp"
 
+#include "compute/rules/rule_tf.hpp"
 #include "engine/render/gpu_renderer.hpp"
+#include "engine/render/image_io.hpp"
 
 namespace vistf {
 
@@ -18,11 +20,15 @@ TransferFunction intensity_gradient_tf() {
     return tf;
 }
 
-RgbaImage render_with_multiplier(const gpu::Context& ctx, const Volume& volume, const TransferFunction& tf, const std::vector<float>* multiplier,
-                                 const RenderSettings& settings, const CameraSpec& camera) {
-    VolumeRenderData vol = prepare_volume(volume);
-    if (multiplier) vol.opacity_multiplier = *multiplier;
-    return render_view(ctx, vol, tf, settings, camera);
+EnhancedRenders render_enhanced(const gpu::Context& ctx, const Volume& volume, const TransferFunction& tf, const std::vector<std::uint8_t>& refined, double k,
+                                double context, const RenderSettings& settings, const CameraSpec& camera) {
+    VolumeRenderData vol = prepare_volume(volume);  // once for both renderings
+    EnhancedRenders r;
+    r.plain = render_view(ctx, vol, tf, settings, camera);
+    vol.opacity_multiplier = enhancement_multiplier(refined, k, context);
+    r.enhanced = render_view(ctx, vol, tf, settings, camera);
+    r.sheet = labelled_sheet({r.plain, r.enhanced}, 2, {"default opacity", "enhanced (eq. 5.3)"});
+    return r;
 }
 
 }  // namespace vistf

@@ -18,8 +18,12 @@ namespace vistf {
 /// The default o_d.
 TransferFunction intensity_gradient_tf();
 
-/// `multiplier` null: the default rendering.
-RgbaImage render_with_multiplier(const gpu::Context& ctx, const Volume& volume, const TransferFunction& tf, const std::vector<float>* multiplier,
-                                 const RenderSettings& settings, const CameraSpec& camera);
+/// The default and the enhanced opacity (eq. 5.3, o_e = o_d (1 + k log(n_fs + 1)), `context`
+/// outside the target) from one camera, and both side by side labelled: `rules apply --render`.
+struct EnhancedRenders {
+    RgbaImage plain, enhanced, sheet;
+};
+EnhancedRenders render_enhanced(const gpu::Context& ctx, const Volume& volume, const TransferFunction& tf, const std::vector<std::uint8_t>& refined, double k,
+                                double context, const RenderSettings& settings, const CameraSpec& camera);
 
 }  // namespace vistf

@@ -2,6 +2,7 @@
 # libFuzzer sub-build (tests/fuzz), which compiles them with clang and sanitizers.
 set(VISTF_IO_SOURCES
   engine/util/text.cpp
+  engine/util/sibling_path.cpp
   engine/util/progress.cpp
   engine/util/atomic_file.cpp
   engine/volume/scalar_type.cpp

@@ -52,6 +52,42 @@ private:
     std::string name_, value_, range_;
 };
 
+/// The caller must choose differently (exit 2), said in words that name options in braces
+/// as the command line does, without dashes: "{stimulus-msg}", "{volume=}", "{all-images=True}".
+/// Each front end spells them its own way: what() is the command line's ("--stimulus-msg",
+/// "--volume", "--all-images"), python_words() Python's keywords ("stimulus_msg", "volume=",
+/// "all_images=True": what follows '=' is Python's alone).
+class OptionError : public UsageError {
+public:
+    explicit OptionError(const std::string& words) : UsageError(spelled(words, false)), words_(words) {}
+    std::string python_words() const { return spelled(words_, true); }
+
+private:
+    static std::string spelled(const std::string& words, bool python) {
+        std::string out;
+        for (std::size_t i = 0; i < words.size(); ++i) {
+            const std::size_t end = words[i] == '{' ? words.find('}', i) : std::string::npos;
+            if (end == std::string::npos) {
+                out += words[i];
+                continue;
+            }
+            const std::string option = words.substr(i + 1, end - i - 1);
+            const std::size_t eq = option.find('=');
+            std::string name = option.substr(0, eq);
+            if (python) {
+                for (char& c : name)
+                    if (c == '-') c = '_';
+                out += name + (eq == std::string::npos ? "" : option.substr(eq));
+            } else {
+                out += "--" + name;
+            }
+            i = end;
+        }
+        return out;
+    }
+    std::string words_;
+};
+
 /// An input file is unreadable, truncated, inconsistent or unsupported (exit 3).
 struct InputError : Error {
     explicit InputError(const std::string& what) : Error(ExitCode::bad_input, what) {}

@@ -273,4 +273,10 @@ TEST(CliAttention, RankWithAStimulusMessageThatNamesNoTrialIsAnError) {
     EXPECT_EQ(r.code, 3) << r.err;
     EXPECT_NE(r.err.find("NO_SUCH %s"), std::string::npos) << r.err;
     EXPECT_FALSE(std::filesystem::exists(dir / "rank.csv"));
+    // Each image takes its own trials, so a --stimulus is refused (exit 2), naming it.
+    const auto named = run_vistf("attention rank --fixations " + q(test::corpus("gaze/good/tiny.asc")) + " --stimulus-msg 'IMAGE %s' --stimulus a.png --images " +
+                                 q(dir / "a.png") + " " + q(dir / "b.png") + " --aoi " + q(dir / "aoi.json") + " --csv " + q(dir / "rank.csv"));
+    EXPECT_EQ(named.code, 2) << named.err;
+    EXPECT_NE(named.err.find("--stimulus does not apply"), std::string::npos) << named.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "rank.csv"));
 }

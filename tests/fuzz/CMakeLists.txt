@@ -38,15 +38,19 @@ target_link_libraries(vistf_session_fuzz PUBLIC vistf_io_fuzz nlohmann_json::nlo
 add_library(vistf_rules_fuzz STATIC ${VISTF_ROOT}/compute/rules/rule_template.cpp ${VISTF_ROOT}/compute/rules/rule_params.cpp ${VISTF_ROOT}/compute/rules/rules.cpp)
 target_link_libraries(vistf_rules_fuzz PUBLIC vistf_io_fuzz nlohmann_json::nlohmann_json)
 
+# The overview's importance weights (--importance FILE).
+add_library(vistf_importance_fuzz STATIC ${VISTF_ROOT}/compute/cluster/importance_file.cpp)
+target_link_libraries(vistf_importance_fuzz PUBLIC vistf_io_fuzz nlohmann_json::nlohmann_json)
+
 # Other tools' transfer-function files (engine/tf/interop): text and JSON only.
 include(${VISTF_ROOT}/engine/tf/interop/sources.cmake)
 list(TRANSFORM VISTF_TF_INTEROP_SOURCES PREPEND ${VISTF_ROOT}/)
 add_library(vistf_tf_fuzz STATIC ${VISTF_TF_INTEROP_SOURCES})
 target_link_libraries(vistf_tf_fuzz PUBLIC vistf_io_fuzz nlohmann_json::nlohmann_json)
 
-foreach(format nifti mgh nrrd metaimage vti slc dicom map gaze aoi session rules slicer_vp tf_xml tf_json parrec minc1 minc2 dicomdir)
+foreach(format nifti mgh nrrd metaimage vti slc dicom map gaze aoi session rules slicer_vp tf_xml tf_json parrec minc1 minc2 dicomdir importance)
   add_executable(fuzz_${format} fuzz_${format}.cpp)
-  target_link_libraries(fuzz_${format} PRIVATE vistf_io_fuzz vistf_aoi_fuzz vistf_session_fuzz vistf_rules_fuzz vistf_tf_fuzz)
+  target_link_libraries(fuzz_${format} PRIVATE vistf_io_fuzz vistf_aoi_fuzz vistf_session_fuzz vistf_rules_fuzz vistf_tf_fuzz vistf_importance_fuzz)
   target_link_options(fuzz_${format} PRIVATE -fsanitize=fuzzer)
 endforeach()
 # The DICOMDIR target copies the corpus disc's series beside each input (fuzz_dicomdir.cpp).

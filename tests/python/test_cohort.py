@@ -518,14 +518,14 @@ def test_rules_pipeline_writes_the_target_and_its_renderings(shared_data, rules_
     rows = cohort.run_cohort(manifest, outdir, pipeline, {"size": (64, 48)}, client=dask_client, quiet=True)
     assert [(r["study"], r["status"], r["reused"]) for r in rows] == [("anatomical", "ok", False)], rows
     folder = outdir / "anatomical"
-    names = ["target.nii.gz", "render.png", "render_views.png", "study.json"]
+    names = ["target.nii.gz", "target_refinement.png", "render.png", "render_views.png", "study.json"]
     assert sorted(p.name for p in folder.iterdir()) == sorted(names)
     assert all((folder / n).stat().st_size > 0 for n in names)
     assert png_size(folder / "render.png") == (64, 48)  # the enhanced view
     sheet = png_size(folder / "render_views.png")  # the default and the enhanced view side by side
     assert sheet[0] > 2 * 64 and sheet[1] >= 48
     record = json.loads((folder / "study.json").read_text())
-    assert record["outputs"] == ["target.nii.gz", "render.png", "render_views.png"]
+    assert record["outputs"] == ["target.nii.gz", "target_refinement.png", "render.png", "render_views.png"]
     assert record["target_voxels"] > 0 and record["template_fit"]["poor"] is False
     assert set(record["template_fit"]["js_divergence"]) == {"int", "gmag", "std", "size"}
     assert record["warnings"] == [] and record["timings_s"]["rules_apply"] > 0

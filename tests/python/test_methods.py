@@ -88,8 +88,12 @@ def test_rules_learn_and_apply_write_the_clis_files(cli, tmp_path, mr):
     volume, labels = mr
     cli("rules", "learn", volume, "--labels", labels, "-o", tmp_path / "cli.json", "--report", tmp_path / "learn.json", *option_args(GA_OPTIONS))
     learned = vistf.rules.learn(volume, labels, **GA_OPTIONS)
-    learned.save(tmp_path / "py.json")
-    assert same_bytes(tmp_path / "cli.json", tmp_path / "py.json")
+    assert learned.save(tmp_path / "py.json") == [str(tmp_path / f"py{s}") for s in (".json", "_slices.png", "_fitness.png")]
+    for suffix in (".json", "_slices.png", "_fitness.png"):
+        assert same_bytes(tmp_path / f"cli{suffix}", tmp_path / f"py{suffix}"), suffix
+    vistf.write_png(tmp_path / "slices.png", learned.images["slices"])
+    assert same_bytes(tmp_path / "cli_slices.png", tmp_path / "slices.png")
+    assert learned.save(tmp_path / "bare.json", pictures=False) == [str(tmp_path / "bare.json")] and not (tmp_path / "bare_slices.png").exists()
     report = json.loads((tmp_path / "learn.json").read_text())
     assert learned.selected_rules == report["selected_rules"] == learned.template.rules and learned.slices == report["slices"]
     assert learned.generations == report["generations"] and close(report["best_fitness"], learned.best_fitness)
@@ -99,10 +103,19 @@ def test_rules_learn_and_apply_write_the_clis_files(cli, tmp_path, mr):
     cli("rules", "apply", volume, "--rules", tmp_path / "cli.json", "--labels", labels, "-o", tmp_path / "cli.nii.gz", "--render", tmp_path / "cli.png",
             "--size", "64x48", "--k", 2, "--report", tmp_path / "apply.json")
     applied = vistf.rules.apply(volume, vistf.rules.RuleTemplate.load(tmp_path / "py.json"), labels=labels, render=True, size=(64, 48), k=2)
-    applied.save(tmp_path / "py.nii.gz")
-    assert same_bytes(tmp_path / "cli.nii.gz", tmp_path / "py.nii.gz")
-    vistf.write_png(tmp_path / "py.png", applied.images["sheet"])
-    assert same_bytes(tmp_path / "cli.png", tmp_path / "py.png")
+    assert applied.save(tmp_path / "py.nii.gz", render=tmp_path / "py.png") == [str(tmp_path / f) for f in ("py.nii.gz", "py_refinement.png", "py.png")]
+    for name in ("cli.nii.gz", "cli_refinement.png", "cli.png"):
+        assert same_bytes(tmp_path / name, tmp_path / name.replace("cli", "py")), name
+    vistf.write_png(tmp_path / "sheet.png", applied.images["sheet"])
+    assert same_bytes(tmp_path / "cli.png", tmp_path / "sheet.png")
+    vistf.write_png(tmp_path / "steps.png", applied.images["refinement"])
+    assert same_bytes(tmp_path / "cli_refinement.png", tmp_path / "steps.png")
+    assert set(applied.images) == {"refinement", "default", "enhanced", "sheet"}
+    unrendered = vistf.rules.apply(volume, tmp_path / "py.json")
+    assert set(unrendered.images) == {"refinement"}
+    with pytest.raises(ValueError, match="render=True"):
+        unrendered.save(tmp_path / "u.nii.gz", render=tmp_path / "u.png")
+    assert not (tmp_path / "u.nii.gz").exists()
     report = json.loads((tmp_path / "apply.json").read_text())
     assert applied.refine == report["refine"] and applied.threshold == report["threshold"] and applied.sel2d == report["sel2d"]
     assert applied.target_voxels == report["target_voxels"] and close(report["dice"], applied.agreement["dice"])

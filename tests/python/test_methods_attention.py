@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import vistf
 
-from conftest import SHARED_DATA, close, require, same_bytes
+from conftest import ROOT, SHARED_DATA, close, require, same_bytes
 
 
 def osie(name):
@@ -99,11 +99,25 @@ def test_attention_bad_parameter_raises_value_error_naming_it(keywords, message)
     (lambda: vistf.attention.saliency(np.zeros((20, 20), np.uint8)), "image must be"),
     (lambda: vistf.attention.score(np.zeros((20, 20)), osie("osie_fixations_1001-1011.csv"), metrics="nss,auc"), "unknown metric \"auc\""),
     (lambda: vistf.attention.score(np.zeros((20, 20)), osie("osie_fixations_1001-1011.csv")), "11 stimuli"),
+    # The library's message names the options as Python spells them.
+    (lambda: vistf.attention.score(np.zeros((20, 20)), osie("osie_fixations_1001-1011.csv")), "image or stimulus, or pool them all with all_images=True"),
     (lambda: vistf.attention.aoi("aoi.json"), "either map or fixations"),
 ])
 def test_attention_bad_arguments_raise_value_error(call, message):
     with pytest.raises(ValueError, match=message):
         call()
+
+
+def test_attention_rank_with_a_stimulus_message_that_names_no_trial_raises_os_error(tmp_path):
+    # Every image would get every fixation: identical rows. Refused as the CLI refuses it.
+    tiny = ROOT / "tests" / "corpus" / "gaze" / "good" / "tiny.asc"
+    aoi_file = tmp_path / "aoi.json"
+    aoi_file.write_text(json.dumps({"aois": [{"name": "centre", "circle": [200, 150, 20]}]}))
+    images = [tmp_path / "a.png", tmp_path / "b.png"]
+    for image in images:
+        vistf.write_png(image, np.full((300, 400, 4), 100, np.uint8))
+    with pytest.raises(OSError, match="stimulus message \"NO_SUCH %s\""):
+        vistf.attention.rank(tiny, images, aoi_file, stimulus_msg="NO_SUCH %s")
 
 
 def test_attention_bad_files_raise_os_error(tmp_path):

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include "engine/util/errors.hpp"
 #include "engine/util/text.hpp"
 #include "engine/volume/scalar_type.hpp"
 
@@ -31,4 +32,13 @@ TEST(ScalarType, NamesAndAliases) {
     for (auto t : {ScalarType::u8, ScalarType::i8, ScalarType::u16, ScalarType::i16, ScalarType::u32, ScalarType::i32, ScalarType::f32,
                    ScalarType::f64})
         EXPECT_EQ(parse_scalar_type(scalar_name(t)), t);
+}
+
+TEST(OptionError, SpellsItsOptionsAsEachFrontEndDoes) {
+    const vistf::OptionError e("name one with {image} or {stimulus-msg} \"X\", or pool them all with {all-images=True}; give {volume=}");
+    EXPECT_STREQ(e.what(), "name one with --image or --stimulus-msg \"X\", or pool them all with --all-images; give --volume");
+    EXPECT_EQ(e.python_words(), "name one with image or stimulus_msg \"X\", or pool them all with all_images=True; give volume=");
+    EXPECT_EQ(e.code(), vistf::ExitCode::usage);
+    // An unclosed brace is text.
+    EXPECT_STREQ(vistf::OptionError("a {b").what(), "a {b");
 }

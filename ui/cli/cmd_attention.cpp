@@ -7,6 +7,8 @@
 #include <set>
 
 #include "compute/attention/aoi.hpp"
+#include "compute/attention/attention_pictures.hpp"
+#include "compute/attention/attention_score.hpp"
 #include "compute/attention/ranking.hpp"
 #include "compute/attention/fixation_map.hpp"
 #include "compute/attention/image_files.hpp"
@@ -53,8 +55,6 @@ const char* const kAoiFormatHelp =
     "JSON file. --aoi MASK.png is a single AOI. ap_i = 100 x (fixation map summed over AOI i) /\n"
     "(summed over the stimulus);\n"
     "Q = sum_i importance_i x ap_i / 100.\n";
-
-constexpr const auto& kMetricNames = attention::kSaliencyMetricNames;
 
 std::string file_name(const std::string& s) { return std::filesystem::path(s).filename().string(); }
 
@@ -110,10 +110,8 @@ int fixmap(ArgParser& args, Report& report, const GlobalOptions& global) {
     const Map& m = r.map;
     report.stage("fixation_map");
     attention::write_grey16_png(*out, m);
-    if (overlay) {
-        const auto heat = attention::heat_overlay(stim, m);  // shrunk before the bar, so that its labels stay legible
-        attention::write_rgb_png(*overlay, attention::with_colour_bar(overlay_width ? attention::shrunk_to_width(heat, static_cast<int>(*overlay_width)) : heat, m, "fixations"));
-    }
+    if (overlay)
+        attention::write_rgb_png(*overlay, attention::map_overlay(stim, m, "fixations", overlay_width ? std::optional<int>(static_cast<int>(*overlay_width)) : std::nullopt));
     if (binary) attention::write_grey16_png(*binary, attention::binary_fixation_map(sel));
     tell(global, "wrote %s (%d x %d, %zu fixations of %zu participants)\n", out->c_str(), m.width, m.height, sel.total.used, sel.participants.size());
     auto& j = report.json();
@@ -201,7 +199,6 @@ int rank(ArgParser& args, Report& report, const Progress& progress) {
     args.finish();
     in.require_files(args);
     if (images.size() < 1 || !aoi_path) throw UsageError("rank needs --images A.png B.png ... and --aoi AOI.json (see vistf attention rank --help)");
-    if (!in.selection.stimulus.empty()) throw UsageError("rank takes each image's own fixations; --stimulus does not apply");
     std::vector<std::string> inputs = in.files;
     inputs.insert(inputs.end(), images.begin(), images.end());
     inputs.push_back(*aoi_path);
@@ -210,15 +207,8 @@ int rank(ArgParser& args, Report& report, const Progress& progress) {
     if (overlays && !std::filesystem::is_directory(*overlays, ec)) throw UsageError("--overlays: folder " + *overlays + " does not exist");
     const auto aois = attention::read_aois(*aoi_path);
     in.load();
-    if (!in.stimulus_msg.empty()) {
-        // Without a trial named by it, every image would get every fixation: identical rows.
-        const bool named = std::any_of(in.recordings.begin(), in.recordings.end(), [](const auto& rec) {
-            return std::any_of(rec.trials.begin(), rec.trials.end(), [](const auto& t) { return !t.stimulus.empty(); });
-        });
-        if (!named) throw InputError("rank: --stimulus-msg \"" + in.stimulus_msg + "\" matches no MSG line of the fixation files, so no trial names its image");
-    }
     report.stage("read");
-    attention::RankingParams rp{in.selection, in.weighting, in.cutoff};
+    const attention::RankingParams rp{in.selection, in.stimulus_msg, in.weighting, in.cutoff};
     const attention::Ranking ranked = attention::rank_visualizations(in.recordings, images, aois, rp, progress);
     nlohmann::json per_image = nlohmann::json::array();
     std::size_t read = 0, used = 0;  // every image's selection reads all fixations once
@@ -227,11 +217,7 @@ int rank(ArgParser& args, Report& report, const Progress& progress) {
         print_fixation_summary(im.fixations, file_name(im.path));
         if (overlays) {
             const auto path = std::filesystem::path(*overlays) / (std::filesystem::path(im.path).stem().string() + "_attention.png");
-            attention::write_rgb_png(path,
-                                     // the AOIs drawn white, so that a ranking's pictures show what was scored
-                                     attention::with_colour_bar(attention::with_outline(attention::heat_overlay(im.stimulus, im.fixation_map),
-                                                                                        attention::aoi_outlines(aois, im.stimulus.width, im.stimulus.height)),
-                                                                im.fixation_map, "fixations"));
+            attention::write_rgb_png(path, attention::ranked_overlay(im.stimulus, im.fixation_map, aois));
             written.push_back(path.string());
         }
         nlohmann::json r = fixation_report(im.fixations, in.recordings);
@@ -313,14 +299,14 @@ int saliency(ArgParser& args, Report& report, const GlobalOptions& global) {
     auto& j = report.json();
     j["outputs"] = {*out};
     if (overlay) {
-        attention::write_rgb_png(*overlay, attention::with_colour_bar(attention::heat_overlay(stim, maps.saliency), maps.saliency, "saliency"));
+        attention::write_rgb_png(*overlay, attention::map_overlay(stim, maps.saliency, "saliency"));
         j["outputs"].push_back(*overlay);
     }
     if (conspicuity) {
         const std::filesystem::path o(*out);
         for (const auto& [name, m] : {std::pair{"intensity", &maps.intensity}, std::pair{"color", &maps.color}, std::pair{"orientation", &maps.orientation}}) {
             const auto path = o.parent_path() / (o.stem().string() + "_" + name + ".png");
-            attention::write_grey16_png(path, attention::min_max_normalized(attention::resized_bilinear(*m, stim.width, stim.height)));
+            attention::write_grey16_png(path, attention::conspicuity_picture(*m, stim.width, stim.height));
             j["outputs"].push_back(path.string());
         }
     }
@@ -364,51 +350,32 @@ int score(ArgParser& args, Report& report) {
     args.finish();
     in.require_files(args);
     if (!sal_path) throw UsageError("score needs --saliency SAL.png (see vistf attention score --help)");
-    std::vector<std::string> wanted;
-    if (metrics_arg == "all") wanted.assign(std::begin(kMetricNames), std::end(kMetricNames));
-    else
-        for (auto t : text::split(metrics_arg, ", ")) {
-            const std::string name = text::lower(t);
-            if (std::find(std::begin(kMetricNames), std::end(kMetricNames), name) == std::end(kMetricNames))
-                throw UsageError("--metrics: unknown metric \"" + name + "\" (auc_judd, auc_judd_jitter, auc_borji, auc_shuffled, nss, cc, sim, kl, ig, or all)");
-            wanted.push_back(name);
-        }
-    bool colour = false;
-    const Map sal = attention::read_grey_map_noting_colour(*sal_path, colour);
-    if (colour)
-        std::fprintf(stderr, "warning: --saliency %s is a colour picture (its red, green and blue differ); a saliency map is grey, so it is read as the "
-                     "mean of its channels. Is it the stimulus itself?\n", sal_path->c_str());
-    int w = sal.width, h = sal.height;
-    std::string stimulus = in.selection.stimulus;
+    attention::ScoreParams p;
+    p.metrics = attention::saliency_metric_names(metrics_arg);
+    p.selection = in.selection;
+    p.all_images = all_images;
+    p.weighting = in.weighting;
+    p.cutoff_cycles = in.cutoff;
+    p.splits = splits;
+    p.seed = seed;
+    std::vector<std::string> warnings;
+    const Map sal = attention::read_saliency_map(*sal_path, warnings);
+    warn(warnings, report.json());
     if (image) {
         const auto stim = attention::read_rgb_image(*image);
-        w = stim.width;
-        h = stim.height;
-        if (stimulus.empty()) stimulus = file_name(*image);
+        p.image_size = {stim.width, stim.height};
+        p.image_name = file_name(*image);
     }
     in.load();
-    if (stimulus.empty() && !all_images) {
-        // Pooling the fixations of several stimuli against one saliency map is rarely meant.
-        const std::set<std::string> names = attention::named_stimuli(in.recordings);
-        if (names.size() > 1)
-            throw UsageError("score: the fixation files hold " + std::to_string(names.size()) + " stimuli (" + *names.begin() + ", ...); name one with "
-                             "--image STIM or --stimulus NAME, or pool them all with --all-images");
-    }
-    const auto sel = in.select(stimulus, w, h);
-    print_fixation_summary(sel, stimulus);
-    attention::require_fixations(sel, stimulus);
-    const Map fixated = attention::binary_fixation_map(sel);
-    Map fc = fc_path ? attention::read_grey_map(*fc_path) : attention::fixation_map(sel, in.weighting, in.cutoff);
-    if (!fc.same_size(fixated)) throw InputError(*fc_path + ": fixation map is " + std::to_string(fc.width) + " x " + std::to_string(fc.height) + ", the grid " + std::to_string(w) + " x " + std::to_string(h));
-    std::size_t other_stimuli = 0;
-    const Map other = in.others_binary(stimulus, w, h, other_stimuli);
+    const std::optional<Map> fc = fc_path ? std::optional<Map>(attention::read_grey_map(*fc_path)) : std::nullopt;
+    const std::optional<Map> baseline = baseline_path && attention::takes_baseline(p.metrics) ? std::optional<Map>(attention::read_grey_map(*baseline_path)) : std::nullopt;
     report.stage("read");
-
+    const attention::ScoreResult r =
+        attention::score_saliency({&sal, &in.recordings, fc ? &*fc : nullptr, fc_path.value_or(""), baseline ? &*baseline : nullptr}, p);
+    print_fixation_summary(r.fixations, r.stimulus);
+    const auto& sel = r.fixations;
+    const auto& scores = r.scores;
     auto& j = report.json();
-    std::optional<Map> baseline;  // read only when ig is asked for
-    if (baseline_path && std::find(wanted.begin(), wanted.end(), "ig") != wanted.end()) baseline = attention::read_grey_map(*baseline_path);
-    const attention::SaliencyScores scores =
-        attention::saliency_scores(wanted, {&sal, &fixated, &fc, &other, other_stimuli, baseline ? &*baseline : nullptr, in.cutoff, splits, seed});
     nlohmann::json metrics = nlohmann::json::object(), skipped = nlohmann::json::object();
     for (const auto& [name, value] : scores.metrics) metrics[name] = value;
     for (const auto& [name, why] : scores.skipped) skipped[name] = why;
@@ -419,11 +386,11 @@ int score(ArgParser& args, Report& report) {
     add_fixation_fields(j, sel, in.recordings);
     j["fixation_parameters"] = fixation_parameters(in);
     j["saliency"] = *sal_path;
-    j["stimulus"] = stimulus;
-    j["grid"] = {w, h};
-    j["fixated_pixels"] = attention::sum(fixated);
+    j["stimulus"] = r.stimulus;
+    j["grid"] = {r.width, r.height};
+    j["fixated_pixels"] = r.fixated_pixels;
     j["fixation_map"] = fc_path ? *fc_path : std::string("built from the fixations");
-    j["other_stimuli"] = other_stimuli;
+    j["other_stimuli"] = r.other_stimuli;
     j["seed"] = seed;
     j["splits"] = splits;
     j["metrics"] = metrics;

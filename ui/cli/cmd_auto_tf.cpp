@@ -59,11 +59,6 @@ const char* const kHelp =
     "target in black, the visibility before in blue and after in red) and TF_convergence.png\n"
     "(D_JS per iteration).\n";
 
-std::filesystem::path beside(const std::string& out, const std::string& suffix) {
-    const std::filesystem::path p(out);
-    return p.parent_path() / (p.stem().string() + suffix);
-}
-
 // Options to parameters; ranges are checked again by validate() below the CLI.
 AutoTfParams parse_params(ArgParser& args, const GlobalOptions& global) {
     AutoTfParams p;

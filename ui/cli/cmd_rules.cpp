@@ -3,17 +3,15 @@
 // compute/rules/rule_tf.hpp.
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <cstdio>
 #include <filesystem>
 
-#include "compute/rules/rule_images.hpp"
+#include "compute/rules/rule_outputs.hpp"
 #include "compute/rules/rule_render.hpp"
 #include "compute/rules/rule_tf.hpp"
 #include "engine/io/nifti_writer.hpp"
 #include "engine/io/volume_reader.hpp"
 #include "engine/render/image_io.hpp"
-#include "engine/render/plot.hpp"
 #include "engine/tf/interop/foreign_tf.hpp"
 #include "engine/tf/presets.hpp"
 #include "engine/util/errors.hpp"
@@ -227,21 +225,11 @@ int rules_learn(std::vector<std::string> argv, const GlobalOptions& global) {
     tm.provenance["labels"] = *lo.labels;
     save_rule_template(rules_path, tm);
     std::vector<std::string> written{rules_path.string()};
-    // The labelled slices with the target outlined, and the fitness curves.
-    const std::vector<float> values = voxel_values(volume);
-    const ValueRange range = value_range(volume);
-    std::vector<RgbaImage> tiles;
-    for (const auto k : labels->slices.slices)
-        tiles.push_back(slice_with_outline(values, volume.dims, labels->slices.axis, k, static_cast<float>(range.min), static_cast<float>(range.max),
-                                           labels->slices.target, {1.0f, 0.2f, 0.1f}));
-    const auto slices_png = beside(rules_path, "_slices.png");
-    std::vector<std::string> slice_names;
-    for (const auto k : labels->slices.slices) slice_names.push_back("slice " + std::to_string(k));
-    write_png(slices_png, labelled_sheet(tiles, static_cast<std::uint32_t>(tiles.size()), slice_names));
-    const auto fitness_png = beside(rules_path, "_fitness.png");
-    write_png(fitness_png, line_plot({{r.ga.fitness_curve, {0.8f, 0.2f, 0.1f}, "best"}, {r.ga.mean_curve, {0.2f, 0.4f, 0.8f}, "population mean"}}, 520, 280, 0, 0,
-                                     {"GA fitness (eq. 5.2)", "generation", "fitness"}));
-    written.insert(written.end(), {slices_png.string(), fitness_png.string()});
+    for (const auto& [suffix, image] : learn_pictures(volume, labels->slices, r)) {
+        const auto path = beside(rules_path, suffix);
+        write_png(path, image);
+        written.push_back(path.string());
+    }
     for (const auto& w : written) tell(global, "wrote %s\n", w.c_str());
     tell(global, "%zu rules of %zu candidates, fitness %.4f after %d generations\n", tm.rules.size(), r.candidates, r.ga.best_fitness, r.ga.generations);
     const std::string kept = tm.refinement->sel2d ? "the " + std::to_string(tm.refinement->sel2d) + " heaviest 2-D components per slice" : "every 2-D component";
@@ -335,35 +323,19 @@ int rules_apply(std::vector<std::string> argv, const GlobalOptions& global) {
     warn(r.warnings, report.json());
 
     const std::filesystem::path out_path(*out);
-    Volume target;
-    target.dims = volume.dims;
-    target.spacing = volume.spacing;
-    target.patient_axes = volume.patient_axes;  // on the input's grid: placed where the input is
-    target.origin = volume.origin;
-    target.type = ScalarType::u8;
-    target.data.resize(volume.voxel_count());
-    std::memcpy(target.data.data(), r.refinement.refined.data(), target.data.size());
-    io::write_nifti(out_path, target);
+    io::write_nifti(out_path, target_volume(volume, r));
     std::vector<std::string> written{out_path.string()};
-    // The refinement steps on the middle labelled slice (or the slice through the target's middle).
-    const int axis = labels ? labels->slices.axis : tm.frequency.axis;
-    const std::size_t slice = labels ? labels->slices.slices[labels->slices.slices.size() / 2] : middle_slice_of(r.refinement.refined, volume.dims, axis);
-    int max_count = 1;
-    for (const auto i : slice_voxels(volume.dims, axis, {slice})) max_count = std::max<int>(max_count, r.counts[i]);
-    const auto steps_png = beside(out_path, "_refinement.png");
-    write_png(steps_png, labelled_sheet({slice_counts(r.counts, volume.dims, axis, slice, max_count), slice_counts(r.refinement.thresholded, volume.dims, axis, slice, max_count),
-                                         slice_counts(r.refinement.selected2d, volume.dims, axis, slice, max_count),
-                                         slice_counts(r.refinement.refined, volume.dims, axis, slice, max_count)},
-                                        4, {"n_fs", "thresholded", "2-D selection", "refined"}));
-    written.push_back(steps_png.string());
+    for (const auto& [suffix, image] : apply_pictures(volume, r, labels ? &labels->slices : nullptr, tm)) {
+        const auto path = beside(out_path, suffix);
+        write_png(path, image);
+        written.push_back(path.string());
+    }
     report.stage("images");
     if (render_out) {
         RenderSettings s;
         s.width = size[0];
         s.height = size[1];
-        const std::vector<float> m = enhancement_multiplier(r.refinement.refined, k, context);
-        write_png(*render_out, labelled_sheet({render_with_multiplier(ctx, volume, tf, nullptr, s, camera), render_with_multiplier(ctx, volume, tf, &m, s, camera)}, 2,
-                                              {"default opacity", "enhanced (eq. 5.3)"}));
+        write_png(*render_out, render_enhanced(ctx, volume, tf, r.refinement.refined, k, context, s, camera).sheet);
         written.push_back(*render_out);
         report.stage("render");
     }

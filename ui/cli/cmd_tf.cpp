@@ -99,17 +99,6 @@ int tf_import(ArgParser& args, const GlobalOptions& global) {
     return 0;
 }
 
-// The volume the TF is for: --volume, else the one its provenance names, if it is there.
-std::string volume_for(const std::optional<std::string>& given, const TfChoice& choice) {
-    if (given) return *given;
-    const std::optional<std::string> named = choice.file ? provenance_input(*choice.file) : std::nullopt;
-    if (!named) throw UsageError("tf export needs --volume FILE: the volume the TF is for (its range, spacing and gradients give the axes and the loss)");
-    std::error_code ec;
-    if (!std::filesystem::exists(*named, ec))
-        throw UsageError("the TF's provenance names its volume " + *named + ", which is not there (from this folder); give --volume FILE");
-    return *named;
-}
-
 int tf_export(ArgParser& args, const GlobalOptions& global) {
     Report report("tf export", args.value("--report"));
     const auto to = args.value("--to");
@@ -142,7 +131,7 @@ int tf_export(ArgParser& args, const GlobalOptions& global) {
         p.vtk_height = static_cast<std::uint32_t>(wh[1]);
     }
     const TfChoice choice = choose_tf(files[0]);
-    const std::string volume_path = volume_for(volume_arg, choice);
+    const std::string volume_path = volume_arg ? *volume_arg : provenance_volume(choice.file ? &*choice.file : nullptr);
     const std::vector<std::string> inputs{tf_argument_file(files[0]), volume_path};
     const std::filesystem::path out_path(*out);
     check_outputs({{"-o", out, {extension}}}, inputs);

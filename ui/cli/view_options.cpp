@@ -53,14 +53,4 @@ gpu::Context make_context(const GlobalOptions& global) {
     return gpu::Context(gpu::with_environment(co));
 }
 
-std::filesystem::path beside(const std::filesystem::path& p, const std::string& suffix) {
-    std::string stem = p.filename().string();
-    for (const char* ext : {".nii.gz", ".json", ".nii", ".png"})
-        if (stem.size() > std::string(ext).size() && stem.ends_with(ext)) {
-            stem.resize(stem.size() - std::string(ext).size());
-            return p.parent_path() / (stem + suffix);
-        }
-    return p.parent_path() / (p.stem().string() + suffix);
-}
-
 }  // namespace vistf::cli

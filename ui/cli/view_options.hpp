@@ -9,6 +9,7 @@
 #include "engine/gpu/context.hpp"
 #include "engine/render/camera.hpp"
 #include "engine/render/view_frame.hpp"
+#include "engine/util/sibling_path.hpp"
 #include "ui/cli/arg_parser.hpp"
 #include "ui/cli/commands.hpp"
 
@@ -28,8 +29,6 @@ int parse_views(const std::string& text);
 /// --size WxH, default 512x512.
 std::array<std::uint32_t, 2> size_option(ArgParser& args);
 gpu::Context make_context(const GlobalOptions& global);
-/// A file beside `p` named after it: "out/x.json" + "_umatrix.png" -> "out/x_umatrix.png"
-/// (".nii.gz" counts as one extension).
-std::filesystem::path beside(const std::filesystem::path& p, const std::string& suffix);
+using vistf::beside;  // engine/util/sibling_path.hpp
 
 }  // namespace vistf::cli

@@ -29,9 +29,6 @@ pybind11::list recordings_table(const std::vector<io::GazeRecording>& recordings
 
 /// An AttentionQuality as {"aois": [{name, importance, ap, pixels}], "ap_outside", "q"}.
 pybind11::dict quality_dict(const attention::AttentionQuality& q);
-/// The CLI's overlay: `map` blended over `stimulus` with a colour bar titled `title`; `width`
-/// (16..100000, keyword overlay_width) shrinks it first.
-attention::RgbImage overlay_of(const attention::RgbImage& stimulus, const attention::Map& map, const std::string& title, std::optional<int> width);
 
 /// The fixation keywords with the CLI's defaults, after `fixations` (pybind11 py::arg list).
 #define VISTF_FIXATION_ARGS                                                                                                                      \

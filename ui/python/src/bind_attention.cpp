@@ -7,6 +7,7 @@
 #include <pybind11/stl/filesystem.h>
 
 #include "compute/attention/aoi.hpp"
+#include "compute/attention/attention_pictures.hpp"
 #include "compute/attention/attention_analysis.hpp"
 #include "compute/attention/fixation_map.hpp"
 #include "compute/attention/image_files.hpp"
@@ -98,12 +99,6 @@ py::dict quality_dict(const attention::AttentionQuality& q) {
     return d;
 }
 
-attention::RgbImage overlay_of(const attention::RgbImage& stimulus, const attention::Map& map, const std::string& title, std::optional<int> width) {
-    if (width && (*width < 16 || *width > 100000)) throw InvalidParameter("overlay_width", *width, "16..100000 pixels");
-    const auto heat = attention::heat_overlay(stimulus, map);  // shrunk before the bar, so that its labels stay legible
-    return attention::with_colour_bar(width ? attention::shrunk_to_width(heat, *width) : heat, map, title);
-}
-
 namespace {
 
 std::string file_name(const std::string& s) { return std::filesystem::path(s).filename().string(); }
@@ -176,7 +171,7 @@ void bind_attention(py::module_& a) {
         .def_property_readonly("fixated_pixels", [](const FixmapOutput& o) { return attention::sum(attention::binary_fixation_map(o.result.fixations)); })
         .def_property_readonly("stimulus", [](const FixmapOutput& o) { return o.stimulus_name; }, "The trials' stimulus name used.")
         .def_property_readonly("recordings", [](const FixmapOutput& o) { return recordings_table(o.result.recordings); })
-        .def("overlay", [](const FixmapOutput& o, std::optional<int> width) { return rgb_image_array(overlay_of(o.stimulus, o.result.map, "fixations", width)); },
+        .def("overlay", [](const FixmapOutput& o, std::optional<int> width) { return rgb_image_array(attention::map_overlay(o.stimulus, o.result.map, "fixations", width)); },
              py::arg("overlay_width") = py::none(), "The CLI's --overlay picture (--overlay-width shrinks it), (height, width, 4) uint8.")
         .def("save",
              [](const FixmapOutput& o, const std::filesystem::path& path, const std::optional<std::filesystem::path>& overlay,
@@ -185,7 +180,7 @@ void bind_attention(py::module_& a) {
                  attention::write_grey16_png(path, o.result.map);
                  std::vector<std::string> written{path.string()};
                  if (overlay) {
-                     attention::write_rgb_png(*overlay, overlay_of(o.stimulus, o.result.map, "fixations", overlay_width));
+                     attention::write_rgb_png(*overlay, attention::map_overlay(o.stimulus, o.result.map, "fixations", overlay_width));
                      written.push_back(overlay->string());
                  }
                  if (binary) {
@@ -262,7 +257,7 @@ quality q (eq. 6.2) of a fixation map (``map``: array or path) or of the fixatio
               const auto stim = rgb_image_argument(image, "image");
               const auto m = attention_map_argument(map, "map");
               if (m.width != stim.width || m.height != stim.height) throw py::value_error("map must have the image's size");
-              return rgb_image_array(overlay_of(stim, m, title, width));
+              return rgb_image_array(attention::map_overlay(stim, m, title, width));
           },
           py::arg("image"), py::arg("map"), py::kw_only(), py::arg("title") = "fixations", py::arg("overlay_width") = py::none(),
           "``map`` on a cold-to-hot scale blended over ``image`` with a colour bar titled ``title``, as the CLI's overlays; (height, width, 4) uint8.");

@@ -7,6 +7,7 @@
 #include <pybind11/stl/filesystem.h>
 
 #include "compute/attention/aoi.hpp"
+#include "compute/attention/attention_pictures.hpp"
 #include "compute/attention/attention_analysis.hpp"
 #include "compute/attention/image_files.hpp"
 #include "compute/attention/itti_koch.hpp"
@@ -30,22 +31,11 @@ struct SaliencyOutput {
     attention::RgbImage stimulus;
 };
 
-attention::Map conspicuity_of(const attention::Map& m, const attention::RgbImage& stim) {
-    return attention::min_max_normalized(attention::resized_bilinear(m, stim.width, stim.height));
-}
-
 struct RankOutput {
     attention::Ranking ranking;
     std::vector<attention::Aoi> aois;
     std::vector<io::GazeRecording> recordings;
 };
-
-attention::RgbImage rank_overlay(const attention::RankedImage& im, const std::vector<attention::Aoi>& aois) {
-    // the AOIs drawn white, so that a ranking's pictures show what was scored
-    return attention::with_colour_bar(
-        attention::with_outline(attention::heat_overlay(im.stimulus, im.fixation_map), attention::aoi_outlines(aois, im.stimulus.width, im.stimulus.height)),
-        im.fixation_map, "fixations");
-}
 
 }  // namespace
 
@@ -78,7 +68,7 @@ void bind_attention_rank(py::module_& a) {
         }, "In input order: image, fixations, map (its fixation map).")
         .def("overlays", [](const RankOutput& o) {
             py::dict d;
-            for (const auto& im : o.ranking.images) d[py::str(std::filesystem::path(im.path).stem().string() + "_attention.png")] = rgb_image_array(rank_overlay(im, o.aois));
+            for (const auto& im : o.ranking.images) d[py::str(std::filesystem::path(im.path).stem().string() + "_attention.png")] = rgb_image_array(attention::ranked_overlay(im.stimulus, im.fixation_map, o.aois));
             return d;
         }, "The pictures --overlays DIR writes, by file name, (height, width, 4) uint8.")
         .def("save",
@@ -88,7 +78,7 @@ void bind_attention_rank(py::module_& a) {
                  if (overlays)
                      for (const auto& im : o.ranking.images) {
                          const auto path = *overlays / (std::filesystem::path(im.path).stem().string() + "_attention.png");
-                         attention::write_rgb_png(path, rank_overlay(im, o.aois));
+                         attention::write_rgb_png(path, attention::ranked_overlay(im.stimulus, im.fixation_map, o.aois));
                          written.push_back(path.string());
                      }
                  if (csv) {
@@ -115,16 +105,9 @@ void bind_attention_rank(py::module_& a) {
               o->aois = attention::read_aois(path_string(aoi_path));
               o->recordings = attention::read_fixation_files(p.fixation_files, p.stimulus_msg, p.zero_based);
               warn_recordings(o->recordings);
-              if (!p.stimulus_msg.empty()) {
-                  // Without a trial named by it, every image would get every fixation: identical rows.
-                  const bool named = std::any_of(o->recordings.begin(), o->recordings.end(), [](const auto& rec) {
-                      return std::any_of(rec.trials.begin(), rec.trials.end(), [](const auto& t) { return !t.stimulus.empty(); });
-                  });
-                  if (!named) throw InputError("rank: stimulus_msg \"" + p.stimulus_msg + "\" matches no MSG line of the fixation files, so no trial names its image");
-              }
               std::vector<std::string> paths;
               for (const auto& i : images) paths.push_back(i.string());
-              const attention::RankingParams rp{p.selection, p.weighting, p.cutoff_cycles};
+              const attention::RankingParams rp{p.selection, p.stimulus_msg, p.weighting, p.cutoff_cycles};
               o->ranking = run_released(progress, [&](const Progress& pr) { return attention::rank_visualizations(o->recordings, paths, o->aois, rp, pr); });
               return o;
           },
@@ -146,25 +129,25 @@ fixations are the trials that showed it (by file name).
         .def_property_readonly("orientation", [](const SaliencyOutput& o) { return attention_map_array(o.maps.orientation); })
         .def("conspicuity", [](const SaliencyOutput& o) {
             py::dict d;
-            d["intensity"] = attention_map_array(conspicuity_of(o.maps.intensity, o.stimulus));
-            d["color"] = attention_map_array(conspicuity_of(o.maps.color, o.stimulus));
-            d["orientation"] = attention_map_array(conspicuity_of(o.maps.orientation, o.stimulus));
+            d["intensity"] = attention_map_array(attention::conspicuity_picture(o.maps.intensity, o.stimulus.width, o.stimulus.height));
+            d["color"] = attention_map_array(attention::conspicuity_picture(o.maps.color, o.stimulus.width, o.stimulus.height));
+            d["orientation"] = attention_map_array(attention::conspicuity_picture(o.maps.orientation, o.stimulus.width, o.stimulus.height));
             return d;
         }, "The conspicuity maps as --conspicuity writes them: at the image's size, min-max to [0, 1].")
-        .def("overlay", [](const SaliencyOutput& o) { return rgb_image_array(overlay_of(o.stimulus, o.maps.saliency, "saliency", std::nullopt)); },
+        .def("overlay", [](const SaliencyOutput& o) { return rgb_image_array(attention::map_overlay(o.stimulus, o.maps.saliency, "saliency", std::nullopt)); },
              "The CLI's --overlay picture, (height, width, 4) uint8.")
         .def("save",
              [](const SaliencyOutput& o, const std::filesystem::path& path, const std::optional<std::filesystem::path>& overlay, bool conspicuity) {
                  attention::write_grey16_png(path, o.maps.saliency);
                  std::vector<std::string> written{path.string()};
                  if (overlay) {
-                     attention::write_rgb_png(*overlay, overlay_of(o.stimulus, o.maps.saliency, "saliency", std::nullopt));
+                     attention::write_rgb_png(*overlay, attention::map_overlay(o.stimulus, o.maps.saliency, "saliency", std::nullopt));
                      written.push_back(overlay->string());
                  }
                  if (conspicuity)
                      for (const auto& [name, m] : {std::pair{"intensity", &o.maps.intensity}, std::pair{"color", &o.maps.color}, std::pair{"orientation", &o.maps.orientation}}) {
                          const auto p = path.parent_path() / (path.stem().string() + "_" + name + ".png");
-                         attention::write_grey16_png(p, conspicuity_of(*m, o.stimulus));
+                         attention::write_grey16_png(p, attention::conspicuity_picture(*m, o.stimulus.width, o.stimulus.height));
                          written.push_back(p.string());
                      }
                  return written;

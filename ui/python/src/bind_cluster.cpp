@@ -16,6 +16,7 @@
 #include "compute/cluster/session.hpp"
 #include "compute/cluster/two_level.hpp"
 #include "engine/render/image_io.hpp"
+#include "engine/util/sibling_path.hpp"
 #include "engine/util/errors.hpp"
 #include "ui/python/src/arrays.hpp"
 #include "ui/python/src/bindings.hpp"
@@ -101,14 +102,6 @@ py::array square_array(const std::vector<T>& v, int m) {
     return a;
 }
 
-// SESSION.json's "_umatrix.png" ... beside it, as the CLI names them.
-std::filesystem::path beside_json(const std::filesystem::path& session, const std::string& suffix) {
-    std::string stem = session.filename().string();
-    if (stem.size() > 5 && stem.ends_with(".json")) stem.resize(stem.size() - 5);
-    else stem = session.stem().string();
-    return session.parent_path() / (stem + suffix);
-}
-
 std::vector<VoxelFeature> features_argument(const py::object& features) {
     if (features.is_none()) return FeatureParams{}.features;
     if (py::isinstance<py::str>(features)) return parse_features(features.cast<std::string>());
@@ -187,7 +180,7 @@ void bind_cluster(py::module_& m) {
                  save_session(path, *o.session);
                  std::vector<std::string> written{path.string(), session_som_path(path).string(), session_ids_path(path).string()};
                  for (const auto& [suffix, image] : session_pictures(o.result, o.params.som.size, path.filename().string())) {
-                     const auto p = beside_json(path, suffix);
+                     const auto p = beside(path, suffix);
                      write_png(p, image);
                      written.push_back(p.string());
                  }

@@ -7,10 +7,14 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include "compute/rules/rule_outputs.hpp"
 #include "compute/rules/rule_template.hpp"
 #include "compute/rules/rule_tf.hpp"
+#include "engine/render/image_io.hpp"
 #include "engine/util/errors.hpp"
+#include "engine/util/sibling_path.hpp"
 #include "engine/util/text.hpp"
+#include "ui/python/src/arrays.hpp"
 #include "ui/python/src/bindings.hpp"
 #include "ui/python/src/method_args.hpp"
 #include "ui/python/src/python_progress.hpp"
@@ -63,6 +67,7 @@ struct LearnOutput {
     LearnResult result;
     std::shared_ptr<RuleTemplate> rules;
     SliceLabels labels;
+    std::shared_ptr<const Volume> volume;  ///< for the pictures
 };
 
 std::vector<RuleAttribute> attributes_argument(const py::object& attributes) {
@@ -165,8 +170,27 @@ void bind_rules(py::module_& rules) {
 
     py::class_<LearnOutput, std::shared_ptr<LearnOutput>>(rules, "RulesLearnResult", "What rules.learn found: the template, the GA's course, the samples.")
         .def_property_readonly("template", [](const LearnOutput& o) { return o.rules; }, "The RuleTemplate (save it as RULES.json).")
-        .def("save", [](const LearnOutput& o, const std::filesystem::path& path) { save_rule_template(path, *o.rules); }, py::arg("path"),
-             "Writes the template as ``vistf rules learn -o PATH`` does (RULES.json, atomically).")
+        .def("save",
+             [](const LearnOutput& o, const std::filesystem::path& path, bool pictures) {
+                 save_rule_template(path, *o.rules);
+                 std::vector<std::string> written{path.string()};
+                 if (pictures)
+                     for (const auto& [suffix, image] : learn_pictures(*o.volume, o.labels, o.result)) {
+                         const auto p = beside(path, suffix);
+                         write_png(p, image);
+                         written.push_back(p.string());
+                     }
+                 return written;
+             },
+             py::arg("path"), py::kw_only(), py::arg("pictures") = true,
+             "Writes what ``vistf rules learn -o PATH`` writes: the template (RULES.json, atomically) and, with pictures, "
+             "PATH_slices.png and PATH_fitness.png; returns the paths written.")
+        .def_property_readonly("images", [](const LearnOutput& o) {
+            py::dict d;
+            for (const auto& [suffix, image] : learn_pictures(*o.volume, o.labels, o.result)) d[py::str(suffix.substr(1, suffix.size() - 5))] = image_array(image);
+            return d;
+        }, "The pictures save() writes beside RULES.json: 'slices' (the labelled slices, the target outlined) and 'fitness' (the GA's "
+           "best and mean fitness per generation), (height, width, 4) uint8.")
         .def_property_readonly("selected_rules", [](const LearnOutput& o) { return rule_texts(*o.rules); })
         .def_property_readonly("best_fitness", [](const LearnOutput& o) { return o.result.ga.best_fitness; })
         .def_property_readonly("fitness_curve", [](const LearnOutput& o) { return o.result.ga.fitness_curve; })
@@ -224,6 +248,7 @@ void bind_rules(py::module_& rules) {
                   const auto labels = rule_labels(labels_arg, slices, axis, target_label, *volume);
                   auto o = std::make_shared<LearnOutput>();
                   o->labels = labels->slices;
+                  o->volume = volume;
                   o->result = run_released(progress, [&](const Progress& pr) { return learn_rules(context(), *volume, labels->slices, p, pr); });
                   o->rules = std::make_shared<RuleTemplate>(o->result.rules);
                   // As the CLI's template names where it was learned.

@@ -1,7 +1,6 @@
 // vistf.rules.apply: `vistf rules apply`'s rule-enhanced TF on a volume (compute/rules:
 // apply_rules), with the CLI's option names; the result saves TARGET.nii.gz as the CLI writes it.
 #include <algorithm>
-#include <cstring>
 #include <filesystem>
 #include <map>
 #include <stdexcept>
@@ -10,12 +9,14 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include "compute/rules/rule_outputs.hpp"
 #include "compute/rules/rule_render.hpp"
 #include "compute/rules/rule_template.hpp"
 #include "compute/rules/rule_tf.hpp"
 #include "engine/io/nifti_writer.hpp"
 #include "engine/render/image_io.hpp"
 #include "engine/util/errors.hpp"
+#include "engine/util/sibling_path.hpp"
 #include "ui/python/src/arrays.hpp"
 #include "ui/python/src/bindings.hpp"
 #include "ui/python/src/method_args.hpp"
@@ -64,10 +65,11 @@ What the CLI warns about (a template that fits the volume poorly) is issued as U
 
 struct ApplyOutput {
     std::shared_ptr<Volume> volume;
+    std::shared_ptr<RuleTemplate> rules;
     ApplyResult result;
     std::shared_ptr<Volume> target;
     std::optional<RuleLabels> labels;
-    py::dict images;
+    std::optional<EnhancedRenders> renders;  ///< with render=True
 };
 
 py::array counts_array(const std::vector<std::uint8_t>& counts, const std::array<std::size_t, 3>& dims) {
@@ -107,8 +109,26 @@ void bind_rules_apply(py::module_& rules) {
     py::class_<ApplyOutput, std::shared_ptr<ApplyOutput>>(rules, "RulesApplyResult", "What rules.apply found: n_fs, the refined target, the scores.")
         .def_property_readonly("target", [](const ApplyOutput& o) { return o.target; },
                                "The refined target as a vistf.Volume (uint8: n_fs inside it, 0 elsewhere), placed as the input.")
-        .def("save", [](const ApplyOutput& o, const std::filesystem::path& path) { io::write_nifti(path, *o.target); }, py::arg("path"),
-             "Writes the target as ``vistf rules apply -o TARGET.nii.gz`` does (NIfTI, .nii or .nii.gz).")
+        .def("save",
+             [](const ApplyOutput& o, const std::filesystem::path& path, bool pictures, const std::optional<std::filesystem::path>& render) {
+                 if (render && !o.renders) throw py::value_error("render= needs the renderings: call rules.apply(..., render=True)");
+                 io::write_nifti(path, *o.target);
+                 std::vector<std::string> written{path.string()};
+                 if (pictures)
+                     for (const auto& [suffix, image] : apply_pictures(*o.volume, o.result, o.labels ? &o.labels->slices : nullptr, *o.rules)) {
+                         const auto p = beside(path, suffix);
+                         write_png(p, image);
+                         written.push_back(p.string());
+                     }
+                 if (render) {
+                     write_png(*render, o.renders->sheet);
+                     written.push_back(render->string());
+                 }
+                 return written;
+             },
+             py::arg("path"), py::kw_only(), py::arg("pictures") = true, py::arg("render") = py::none(),
+             "Writes what ``vistf rules apply -o PATH [--render R.png]`` writes: the target (NIfTI, .nii or .nii.gz), with pictures "
+             "PATH_refinement.png, and with render=R.png the default and enhanced renderings side by side; returns the paths written.")
         .def_property_readonly("counts", [](const ApplyOutput& o) { return counts_array(o.result.counts, o.volume->dims); }, "n_fs per voxel before refinement, (z, y, x) uint8.")
         .def_property_readonly("thresholded", [](const ApplyOutput& o) { return counts_array(o.result.refinement.thresholded, o.volume->dims); })
         .def_property_readonly("selected2d", [](const ApplyOutput& o) { return counts_array(o.result.refinement.selected2d, o.volume->dims); })
@@ -136,8 +156,18 @@ void bind_rules_apply(py::module_& rules) {
             return d;
         }, "With labels: the interval baseline (interval, labelled_dice, and with a label volume its agreement); else None.")
         .def_property_readonly("warnings", [](const ApplyOutput& o) { return o.result.warnings; })
-        .def_property_readonly("images", [](const ApplyOutput& o) { return o.images; },
-                               "With render=True: 'default', 'enhanced' and 'sheet' (both side by side, as --render writes it), (height, width, 4) uint8.")
+        .def_property_readonly("images", [](const ApplyOutput& o) {
+            py::dict d;
+            for (const auto& [suffix, image] : apply_pictures(*o.volume, o.result, o.labels ? &o.labels->slices : nullptr, *o.rules))
+                d[py::str(suffix.substr(1, suffix.size() - 5))] = image_array(image);
+            if (o.renders) {
+                d["default"] = image_array(o.renders->plain);
+                d["enhanced"] = image_array(o.renders->enhanced);
+                d["sheet"] = image_array(o.renders->sheet);
+            }
+            return d;
+        }, "'refinement' (the refinement steps on one slice, as save() writes it) and, with render=True, 'default', 'enhanced' and "
+           "'sheet' (both side by side, as --render writes it); (height, width, 4) uint8.")
         .def_property_readonly("timings", [](const ApplyOutput& o) {
             const auto& t = o.result.timings_s;
             return std::map<std::string, double>{{"attributes", t.attributes}, {"evaluation", t.evaluation}, {"refinement", t.refinement},
@@ -173,26 +203,15 @@ void bind_rules_apply(py::module_& rules) {
                       return apply_rules(context(), volume, *tm, labels ? &labels->slices : nullptr, labels && labels->truth ? &*labels->truth : nullptr, p, pr);
                   });
                   warn_all(o->result.warnings);
-                  auto target = std::make_shared<Volume>();
-                  target->dims = volume.dims;
-                  target->spacing = volume.spacing;
-                  target->patient_axes = volume.patient_axes;  // on the input's grid: placed where the input is
-                  target->origin = volume.origin;
-                  target->type = ScalarType::u8;
-                  target->data.resize(volume.voxel_count());
-                  std::memcpy(target->data.data(), o->result.refinement.refined.data(), target->data.size());
-                  o->target = target;
+                  o->target = std::make_shared<Volume>(target_volume(volume, o->result));
+                  o->rules = tm;
                   if (render) {
                       RenderSettings s;
                       s.width = wh[0];
                       s.height = wh[1];
-                      const std::vector<float> mult = enhancement_multiplier(o->result.refinement.refined, k, context_factor);
-                      auto [plain, enhanced] = run_released(py::none(), [&](const Progress&) {
-                          return std::pair{render_with_multiplier(context(), volume, tf, nullptr, s, camera), render_with_multiplier(context(), volume, tf, &mult, s, camera)};
+                      o->renders = run_released(py::none(), [&](const Progress&) {
+                          return render_enhanced(context(), volume, tf, o->result.refinement.refined, k, context_factor, s, camera);
                       });
-                      o->images["sheet"] = image_array(labelled_sheet({plain, enhanced}, 2, {"default opacity", "enhanced (eq. 5.3)"}));
-                      o->images["default"] = image_array(plain);
-                      o->images["enhanced"] = image_array(enhanced);
                   }
                   return o;
               },

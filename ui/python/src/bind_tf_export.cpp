@@ -129,17 +129,12 @@ void bind_tf_export(py::module_& m) {
               // The volume the TF is for: volume=, else the one its provenance names.
               py::object volume_source = volume_arg;
               if (volume_source.is_none()) {
-                  std::optional<std::string> named;
-                  if (py::isinstance<TransferFunction>(tf_arg)) named = provenance_input(tf_arg.cast<const TransferFunction&>());
-                  else if (is_path(tf_arg)) {
-                      const TfChoice choice = tf_choice(tf_arg);
-                      if (choice.file) named = provenance_input(*choice.file);
-                  }
-                  if (!named) throw py::value_error("tf_export needs volume=: the volume the TF is for (its range, spacing and gradients give the axes and the loss)");
-                  std::error_code ec;
-                  if (!std::filesystem::exists(*named, ec))
-                      throw py::value_error("the TF's provenance names its volume " + *named + ", which is not there (from this folder); give volume=");
-                  volume_source = py::str(*named);
+                  std::optional<TfChoice> choice;
+                  if (!py::isinstance<TransferFunction>(tf_arg) && is_path(tf_arg)) choice = tf_choice(tf_arg);
+                  const TransferFunction* named_by = py::isinstance<TransferFunction>(tf_arg) ? &tf_arg.cast<const TransferFunction&>()
+                                                     : choice && choice->file                 ? &*choice->file
+                                                                                              : nullptr;
+                  volume_source = py::str(provenance_volume(named_by));
               }
               const auto volume = volume_argument(volume_source, "volume");
               const TransferFunction tf = tf_argument(tf_arg, *volume, tf_units, "tf");

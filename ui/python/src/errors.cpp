@@ -29,6 +29,8 @@ void register_errors(py::module_& m) {
         } catch (const InvalidParameter& e) {
             const std::string name = keyword_name(e.name());
             PyErr_SetString(PyExc_ValueError, (name + " must be in " + e.range() + ", got " + e.value()).c_str());
+        } catch (const OptionError& e) {
+            PyErr_SetString(PyExc_ValueError, e.python_words().c_str());
         } catch (const UsageError& e) {
             PyErr_SetString(PyExc_ValueError, e.what());
         } catch (const InputError& e) {

@@ -100,19 +100,19 @@ def _plain(value):
 
 def run_rules(vistf, volume, stages: dict, folder: Path, pipeline: Pipeline) -> dict:
     # What `vistf rules apply FILE --rules RULES.json -o target.nii.gz --render ...` writes, under
-    # the cohort's names: target.nii.gz; render.png the enhanced view alone (as auto-tf's
-    # render.png is its one view) and render_views.png the default and enhanced views side by
-    # side (the CLI's --render OUT.png). The CLI's TARGET_refinement.png the module does not give.
+    # the cohort's names: target.nii.gz and target_refinement.png; render.png the enhanced view
+    # alone (as auto-tf's render.png is its one view) and render_views.png the default and
+    # enhanced views side by side (the CLI's --render OUT.png).
     render = {k: v for k, v in stages.get("render", {}).items() if k in RULES_RENDER_OPTIONS}
     started = time.perf_counter()
     r = vistf.rules.apply(volume, pipeline.file, render=True, **render)
     elapsed = time.perf_counter() - started
-    r.save(str(folder / "target.nii.gz"))
+    saved = [Path(p).name for p in r.save(str(folder / "target.nii.gz"))]
     vistf.write_png(str(folder / "render.png"), r.images["enhanced"])
     vistf.write_png(str(folder / "render_views.png"), r.images["sheet"])
     timings = {f"rules_{k}": float(v) for k, v in dict(r.timings or {}).items() if k != "total"}
     fit = r.template_fit
-    return {"outputs": ["target.nii.gz", "render.png", "render_views.png"],
+    return {"outputs": saved + ["render.png", "render_views.png"],
             "timings_s": timings | {"rules_apply": elapsed},
             "target_voxels": int(r.target_voxels),
             # js_divergence per attribute, target_share beside training_target_share, poor

@@ -1,0 +1,26 @@
+#pragma once
+// The pictures the attention commands write beside their maps, one definition for every front
+// end: a map on a cold-to-hot scale over its stimulus with a labelled colour bar, a ranked
+// image's overlay with its areas of interest outlined, and a conspicuity map at the image's size.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "compute/attention/aoi.hpp"
+#include "compute/attention/image_files.hpp"
+#include "compute/attention/map.hpp"
+
+namespace vistf::attention {
+
+/// `map` blended over `stimulus` with a colour bar titled `title`. `width` (16..100000 pixels)
+/// shrinks the overlay before the bar is added, so that the bar's labels stay legible.
+RgbImage map_overlay(const RgbImage& stimulus, const Map& map, const std::string& title, std::optional<int> width = std::nullopt);
+
+/// `vistf attention rank --overlays`' picture: the fixation map over the image, the areas of
+/// interest outlined in white (what was scored), and the colour bar.
+RgbImage ranked_overlay(const RgbImage& stimulus, const Map& fixation_map, const std::vector<Aoi>& aois);
+
+/// A conspicuity map (at its pyramid level) resized to width x height and scaled to [0, 1].
+Map conspicuity_picture(const Map& map, int width, int height);
+
+}  // namespace vistf::attention
