@@ -1,5 +1,7 @@
 #include "compute/attention/attention_pictures.hpp"
 
+#include <filesystem>
+
 #include "engine/util/errors.hpp"
 
 namespace vistf::attention {
@@ -14,6 +16,13 @@ RgbImage ranked_overlay(const RgbImage& stimulus, const Map& fixation_map, const
     return with_colour_bar(with_outline(heat_overlay(stimulus, fixation_map), aoi_outlines(aois, stimulus.width, stimulus.height)), fixation_map, "fixations");
 }
 
-Map conspicuity_picture(const Map& map, int width, int height) { return min_max_normalized(resized_bilinear(map, width, height)); }
+std::vector<std::pair<std::string, RgbImage>> ranked_overlays(const Ranking& ranking, const std::vector<Aoi>& aois) {
+    std::vector<std::pair<std::string, RgbImage>> out;
+    for (const auto& im : ranking.images)
+        out.emplace_back(std::filesystem::path(im.path).stem().string() + "_attention.png", ranked_overlay(im.stimulus, im.fixation_map, aois));
+    return out;
+}
+
+Map conspicuity_at_image_size(const Map& map, int width, int height) { return min_max_normalized(resized_bilinear(map, width, height)); }
 
 }  // namespace vistf::attention

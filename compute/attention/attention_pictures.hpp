@@ -3,12 +3,14 @@
 // end: a map on a cold-to-hot scale over its stimulus with a labelled colour bar, a ranked
 // image's overlay with its areas of interest outlined, and a conspicuity map at the image's size.
 #include <optional>
+#include <utility>
 #include <string>
 #include <vector>
 
 #include "compute/attention/aoi.hpp"
 #include "compute/attention/image_files.hpp"
 #include "compute/attention/map.hpp"
+#include "compute/attention/ranking.hpp"
 
 namespace vistf::attention {
 
@@ -20,7 +22,11 @@ RgbImage map_overlay(const RgbImage& stimulus, const Map& map, const std::string
 /// interest outlined in white (what was scored), and the colour bar.
 RgbImage ranked_overlay(const RgbImage& stimulus, const Map& fixation_map, const std::vector<Aoi>& aois);
 
+/// `vistf attention rank --overlays DIR`'s pictures, each with its file name in DIR
+/// (NAME_attention.png for image NAME.png), in the ranking's input order.
+std::vector<std::pair<std::string, RgbImage>> ranked_overlays(const Ranking& ranking, const std::vector<Aoi>& aois);
+
 /// A conspicuity map (at its pyramid level) resized to width x height and scaled to [0, 1].
-Map conspicuity_picture(const Map& map, int width, int height);
+Map conspicuity_at_image_size(const Map& map, int width, int height);
 
 }  // namespace vistf::attention

@@ -15,7 +15,7 @@ std::vector<std::string> saliency_metric_names(const std::vector<std::string>& n
     for (const auto& n : names) {
         const std::string name = text::lower(n);
         if (std::find(std::begin(kSaliencyMetricNames), std::end(kSaliencyMetricNames), name) == std::end(kSaliencyMetricNames))
-            throw OptionError("{metrics}: unknown metric \"" + name + "\" (auc_judd, auc_judd_jitter, auc_borji, auc_shuffled, nss, cc, sim, kl, ig, or all)");
+            throw OptionError("{metrics}: unknown metric \"" + literal_in_option_words(name) + "\" (auc_judd, auc_judd_jitter, auc_borji, auc_shuffled, nss, cc, sim, kl, ig, or all)");
         wanted.push_back(name);
     }
     if (wanted.empty()) throw OptionError("{metrics}: no metric named (auc_judd, ..., ig, or all)");
@@ -41,16 +41,19 @@ Map read_saliency_map(const std::filesystem::path& path, std::vector<std::string
 
 ScoreResult score_saliency(const ScoreInputs& in, const ScoreParams& p) {
     if (p.splits < 1 || p.splits > 100000) throw InvalidParameter("splits", p.splits, "1..100000");
-    const auto& recordings = *in.recordings;
+    const auto& recordings = in.recordings;
     ScoreResult r;
-    r.width = p.image_size ? (*p.image_size)[0] : in.saliency->width;
-    r.height = p.image_size ? (*p.image_size)[1] : in.saliency->height;
-    r.stimulus = p.selection.stimulus.empty() ? p.image_name : p.selection.stimulus;
+    r.width = p.image_size ? (*p.image_size)[0] : in.saliency.width;
+    r.height = p.image_size ? (*p.image_size)[1] : in.saliency.height;
+    if (p.all_images && !p.selection.stimulus.empty()) throw OptionError("score: give {stimulus} or {all-images=True}, not both");
+    // All images: every stimulus's fixations, on the image's grid when one is given.
+    r.stimulus = p.all_images ? std::string() : p.selection.stimulus.empty() ? p.image_name : p.selection.stimulus;
     if (r.stimulus.empty() && !p.all_images) {
         // Pooling the fixations of several stimuli against one saliency map is rarely meant.
         const auto names = named_stimuli(recordings);
         if (names.size() > 1)
-            throw OptionError("score: the fixation files hold " + std::to_string(names.size()) + " stimuli (" + *names.begin() + ", ...); name one with " +
+            throw OptionError("score: the fixation files hold " + std::to_string(names.size()) + " stimuli (" + literal_in_option_words(*names.begin()) +
+                              ", ...); name one with " +
                               "{image} or {stimulus}, or pool them all with {all-images=True}");
     }
     SelectionOptions selection = p.selection;
@@ -60,11 +63,14 @@ ScoreResult score_saliency(const ScoreInputs& in, const ScoreParams& p) {
     const Map fixated = binary_fixation_map(r.fixations);
     const Map built = in.fixation_map ? Map() : fixation_map(r.fixations, p.weighting, p.cutoff_cycles);
     const Map& fc = in.fixation_map ? *in.fixation_map : built;
-    if (!fc.same_size(fixated))
-        throw InputError(in.fixation_map_name + ": fixation map is " + std::to_string(fc.width) + " x " + std::to_string(fc.height) + ", the grid " +
-                         std::to_string(r.width) + " x " + std::to_string(r.height));
+    if (!fc.same_size(fixated)) {
+        const std::string sizes = " is " + std::to_string(fc.width) + " x " + std::to_string(fc.height) + ", the grid " + std::to_string(r.width) + " x " +
+                                  std::to_string(r.height) + " (the stimulus image's size, else the saliency map's)";
+        if (in.fixation_map_file.empty()) throw OptionError("{fixation-map}" + sizes);
+        throw InputError(in.fixation_map_file + ": the fixation map" + sizes);
+    }
     const Map other = other_stimuli_fixations(recordings, r.stimulus, r.width, r.height, p.selection, r.other_stimuli);
-    r.scores = saliency_scores(p.metrics, {in.saliency, &fixated, &fc, &other, r.other_stimuli, takes_baseline(p.metrics) ? in.baseline : nullptr, p.cutoff_cycles, p.splits, p.seed});
+    r.scores = saliency_scores(p.metrics, {&in.saliency, &fixated, &fc, &other, r.other_stimuli, takes_baseline(p.metrics) ? in.baseline : nullptr, p.cutoff_cycles, p.splits, p.seed});
     r.fixated_pixels = sum(fixated);
     return r;
 }

@@ -36,7 +36,7 @@ struct ScoreParams {
     SelectionOptions selection;        ///< .stimulus: the trials to take; empty: the image's
     std::optional<std::array<int, 2>> image_size;  ///< the stimulus image's, the grid; none: the map's
     std::string image_name;            ///< the stimulus image's file name, when there is one
-    bool all_images = false;           ///< pool every stimulus's fixations when none is named
+    bool all_images = false;           ///< pool every stimulus's fixations (the image, if any, is the grid)
     FixationWeighting weighting = FixationWeighting::participants;
     double cutoff_cycles = 8.0;
     int splits = 100;                  ///< of the random AUCs
@@ -44,10 +44,10 @@ struct ScoreParams {
 };
 
 struct ScoreInputs {
-    const Map* saliency = nullptr;
-    const std::vector<io::GazeRecording>* recordings = nullptr;
+    const Map& saliency;
+    const std::vector<io::GazeRecording>& recordings;
     const Map* fixation_map = nullptr;  ///< the continuous map given; null: built as fixmap does
-    std::string fixation_map_name;      ///< its path (or name), for messages
+    std::string fixation_map_file;      ///< the file it was read from; empty: it came as an array
     const Map* baseline = nullptr;      ///< information gain's; null: the other stimuli's fixations
 };
 
@@ -61,7 +61,8 @@ struct ScoreResult {
 };
 
 /// Throws OptionError when the files hold several stimuli and none is named (nor all_images),
-/// InputError when no fixation falls on the stimulus or the fixation map is not on the grid.
+/// InputError when no fixation falls on the stimulus, and when the fixation map is not on the
+/// grid an InputError naming its file (or, for an array, an OptionError naming {fixation-map}).
 ScoreResult score_saliency(const ScoreInputs& in, const ScoreParams& p);
 
 }  // namespace vistf::attention

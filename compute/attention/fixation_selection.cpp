@@ -43,8 +43,9 @@ void require_fixations(const SelectedFixations& fixations, const std::string& st
     if (fixations.total.used > 0) return;
     std::string dropped;  // why, so that a caller who has not printed the summary still sees it
     for (const auto& [reason, n] : fixations.dropped_by_reason) dropped += ", " + std::to_string(n) + " " + reason;
-    throw InputError("no fixation falls on " + (stimulus.empty() ? std::string("the stimulus") : stimulus) + " (" + std::to_string(fixations.total.read) +
-                     " read" + dropped + "; check --stimulus, --stimulus-msg, --eye and the placement options)");
+    throw OptionInputError("no fixation falls on " + (stimulus.empty() ? std::string("the stimulus") : literal_in_option_words(stimulus)) + " (" +
+                           std::to_string(fixations.total.read) + " read" + dropped +
+                           "; check {stimulus} (the image's file name, with its extension), {stimulus-msg}, {eye} and the placement options)");
 }
 
 SelectedFixations select_fixations(const std::vector<io::GazeRecording>& recordings, int width, int height, const SelectionOptions& opt) {

@@ -7,18 +7,22 @@
 
 namespace vistf::attention {
 
+void validate(const RankingParams& params) {
+    if (!params.selection.stimulus.empty()) throw OptionError("rank takes each image's own fixations; {stimulus} does not apply");
+}
+
 Ranking rank_visualizations(const std::vector<io::GazeRecording>& recordings, const std::vector<std::string>& image_paths,
                             const std::vector<Aoi>& aois, const RankingParams& params, const Progress& progress) {
     if (image_paths.empty()) throw InvalidParameter("the images", "none", "one or more images");
-    if (!params.selection.stimulus.empty()) throw OptionError("rank takes each image's own fixations; {stimulus} does not apply");
+    validate(params);
     if (!params.stimulus_msg.empty()) {
         // Without a trial named by it, every image would get every fixation: identical rows.
         const bool named = std::any_of(recordings.begin(), recordings.end(), [](const auto& rec) {
             return std::any_of(rec.trials.begin(), rec.trials.end(), [](const auto& t) { return !t.stimulus.empty(); });
         });
         if (!named)
-            throw InputError("rank: no MSG line of the fixation files matches the stimulus message \"" + params.stimulus_msg +
-                             "\", so no trial names its image");
+            throw OptionInputError("rank: {stimulus-msg} \"" + literal_in_option_words(params.stimulus_msg) +
+                                   "\" matches no MSG line of the fixation files, so no trial names its image");
     }
     Ranking r;
     for (std::size_t i = 0; i < image_paths.size(); ++i) {

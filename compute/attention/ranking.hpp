@@ -36,6 +36,10 @@ struct Ranking {
 
 /// Throws InputError naming the image when no fixation falls on it. Reports the stage
 /// "attention" per image and stops between images when cancelled.
+/// Throws OptionError for a stimulus (each image takes its own trials); rank_visualizations
+/// calls it too, and front ends call it before they read any file.
+void validate(const RankingParams& params);
+
 Ranking rank_visualizations(const std::vector<io::GazeRecording>& recordings, const std::vector<std::string>& image_paths,
                             const std::vector<Aoi>& aois, const RankingParams& params, const Progress& progress = Progress::none());
 

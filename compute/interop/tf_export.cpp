@@ -140,10 +140,12 @@ const TfExportLoss& TfExportResult::loss() const {
 
 std::string provenance_volume(const TransferFunction* tf) {
     const std::optional<std::string> named = tf ? provenance_input(*tf) : std::nullopt;
-    if (!named) throw OptionError("tf export needs {volume=}: the volume the TF is for (its range, spacing and gradients give the axes and the loss)");
+    if (!named)
+        throw OptionError(std::string("tf export needs {volume=}: the volume the TF is for (its range, spacing and gradients give the axes and the loss); ") +
+                          (tf ? "this TF's provenance names no volume file (it was designed on a volume in memory, or made elsewhere)" : "a preset names none"));
     std::error_code ec;
     if (!std::filesystem::exists(*named, ec))
-        throw OptionError("the TF's provenance names its volume " + *named + ", which is not there (from this folder); give {volume=}");
+        throw OptionError("the TF's provenance names its volume " + literal_in_option_words(*named) + ", which is not there (from this folder); give {volume=}");
     return *named;
 }
 

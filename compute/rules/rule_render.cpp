@@ -22,7 +22,7 @@ TransferFunction intensity_gradient_tf() {
 
 EnhancedRenders render_enhanced(const gpu::Context& ctx, const Volume& volume, const TransferFunction& tf, const std::vector<std::uint8_t>& refined, double k,
                                 double context, const RenderSettings& settings, const CameraSpec& camera) {
-    VolumeRenderData vol = prepare_volume(volume);  // once for both renderings
+    VolumeRenderData vol = prepare_volume(volume);  // the host's preparation, once for both renderings
     EnhancedRenders r;
     r.plain = render_view(ctx, vol, tf, settings, camera);
     vol.opacity_multiplier = enhancement_multiplier(refined, k, context);

@@ -52,45 +52,68 @@ private:
     std::string name_, value_, range_;
 };
 
-/// The caller must choose differently (exit 2), said in words that name options in braces
-/// as the command line does, without dashes: "{stimulus-msg}", "{volume=}", "{all-images=True}".
-/// Each front end spells them its own way: what() is the command line's ("--stimulus-msg",
-/// "--volume", "--all-images"), python_words() Python's keywords ("stimulus_msg", "volume=",
-/// "all_images=True": what follows '=' is Python's alone).
+/// Words that name options in braces as the command line does, without dashes:
+/// "{stimulus-msg}", "{volume=}", "{all-images=True}", spelled for the command line
+/// ("--stimulus-msg", "--volume", "--all-images") or for Python's keywords ("stimulus_msg",
+/// "volume=", "all_images=True": what follows '=' is Python's alone). "{{" is a brace.
+inline std::string spell_options(const std::string& words, bool python) {
+    std::string out;
+    for (std::size_t i = 0; i < words.size(); ++i) {
+        if (words[i] == '{' && i + 1 < words.size() && words[i + 1] == '{') {
+            out += '{';
+            ++i;
+            continue;
+        }
+        const std::size_t end = words[i] == '{' ? words.find('}', i) : std::string::npos;
+        if (end == std::string::npos) {
+            out += words[i];
+            continue;
+        }
+        const std::string option = words.substr(i + 1, end - i - 1);
+        const std::size_t eq = option.find('=');
+        std::string name = option.substr(0, eq);
+        if (python) {
+            for (char& c : name)
+                if (c == '-') c = '_';
+            out += name + (eq == std::string::npos ? "" : option.substr(eq));
+        } else {
+            out += "--" + name;
+        }
+        i = end;
+    }
+    return out;
+}
+/// `text` (a file or stimulus name) as it reads in such words: its braces doubled.
+inline std::string literal_in_option_words(const std::string& text) {
+    std::string out;
+    for (const char c : text) out += c == '{' ? std::string("{{") : std::string(1, c);
+    return out;
+}
+
+/// The caller must choose differently (exit 2), in words that name options (spell_options).
+/// what() is the command line's spelling, python_words() Python's.
 class OptionError : public UsageError {
 public:
-    explicit OptionError(const std::string& words) : UsageError(spelled(words, false)), words_(words) {}
-    std::string python_words() const { return spelled(words_, true); }
+    explicit OptionError(const std::string& words) : UsageError(spell_options(words, false)), words_(words) {}
+    std::string python_words() const { return spell_options(words_, true); }
 
 private:
-    static std::string spelled(const std::string& words, bool python) {
-        std::string out;
-        for (std::size_t i = 0; i < words.size(); ++i) {
-            const std::size_t end = words[i] == '{' ? words.find('}', i) : std::string::npos;
-            if (end == std::string::npos) {
-                out += words[i];
-                continue;
-            }
-            const std::string option = words.substr(i + 1, end - i - 1);
-            const std::size_t eq = option.find('=');
-            std::string name = option.substr(0, eq);
-            if (python) {
-                for (char& c : name)
-                    if (c == '-') c = '_';
-                out += name + (eq == std::string::npos ? "" : option.substr(eq));
-            } else {
-                out += "--" + name;
-            }
-            i = end;
-        }
-        return out;
-    }
     std::string words_;
 };
 
 /// An input file is unreadable, truncated, inconsistent or unsupported (exit 3).
 struct InputError : Error {
     explicit InputError(const std::string& what) : Error(ExitCode::bad_input, what) {}
+};
+
+/// An InputError whose words name options to check (spell_options), for each front end.
+class OptionInputError : public InputError {
+public:
+    explicit OptionInputError(const std::string& words) : InputError(spell_options(words, false)), words_(words) {}
+    std::string python_words() const { return spell_options(words_, true); }
+
+private:
+    std::string words_;
 };
 
 /// An output cannot be written: no such folder, no permission, a full disk (exit 1). Nothing

@@ -251,8 +251,17 @@ TEST(CliAttention, ScoreOnSeveralStimuliNeedsOneNamedOrAllImages) {
     EXPECT_EQ(refused.code, 2) << refused.err;
     EXPECT_NE(refused.err.find("hold 11 stimuli"), std::string::npos) << refused.err;
     EXPECT_NE(refused.err.find("--all-images"), std::string::npos) << refused.err;
-    const auto pooled = run_vistf(base + " --all-images");
+    const auto pooled = run_vistf(base + " --all-images --report " + q(dir / "pooled.json"));
     EXPECT_EQ(pooled.code, 0) << pooled.err;
+    // With an --image it is the grid, and every stimulus's fixations still count.
+    const auto on_image = run_vistf(base + " --all-images --image " + q(osie("1001.jpg")) + " --report " + q(dir / "on_image.json"));
+    EXPECT_EQ(on_image.code, 0) << on_image.err;
+    EXPECT_EQ(read_json(dir / "on_image.json")["fixations_used"], read_json(dir / "pooled.json")["fixations_used"]);
+    EXPECT_EQ(read_json(dir / "on_image.json")["stimulus"], "");
+    // --stimulus names one, --all-images all: not both.
+    const auto both = run_vistf(base + " --all-images --stimulus 1001.jpg");
+    EXPECT_EQ(both.code, 2) << both.err;
+    EXPECT_NE(both.err.find("give --stimulus or --all-images, not both"), std::string::npos) << both.err;
     const auto named = run_vistf(base + " --stimulus 1001.jpg");
     EXPECT_EQ(named.code, 0) << named.err;
     EXPECT_EQ(named.err.find("colour picture"), std::string::npos) << named.err;
@@ -271,10 +280,11 @@ TEST(CliAttention, RankWithAStimulusMessageThatNamesNoTrialIsAnError) {
     const auto r = run_vistf("attention rank --fixations " + q(test::corpus("gaze/good/tiny.asc")) + " --stimulus-msg 'NO_SUCH %s' --images " + q(dir / "a.png") +
                              " " + q(dir / "b.png") + " --aoi " + q(dir / "aoi.json") + " --csv " + q(dir / "rank.csv"));
     EXPECT_EQ(r.code, 3) << r.err;
-    EXPECT_NE(r.err.find("NO_SUCH %s"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("--stimulus-msg \"NO_SUCH %s\" matches no MSG line"), std::string::npos) << r.err;
     EXPECT_FALSE(std::filesystem::exists(dir / "rank.csv"));
-    // Each image takes its own trials, so a --stimulus is refused (exit 2), naming it.
-    const auto named = run_vistf("attention rank --fixations " + q(test::corpus("gaze/good/tiny.asc")) + " --stimulus-msg 'IMAGE %s' --stimulus a.png --images " +
+    // Each image takes its own trials, so a --stimulus is refused (exit 2), naming it, before
+    // any file is read (the fixation file named here does not exist).
+    const auto named = run_vistf("attention rank --fixations " + q(dir / "none.asc") + " --stimulus-msg 'IMAGE %s' --stimulus a.png --images " +
                                  q(dir / "a.png") + " " + q(dir / "b.png") + " --aoi " + q(dir / "aoi.json") + " --csv " + q(dir / "rank.csv"));
     EXPECT_EQ(named.code, 2) << named.err;
     EXPECT_NE(named.err.find("--stimulus does not apply"), std::string::npos) << named.err;

@@ -102,6 +102,10 @@ def test_attention_bad_parameter_raises_value_error_naming_it(keywords, message)
     # The library's message names the options as Python spells them.
     (lambda: vistf.attention.score(np.zeros((20, 20)), osie("osie_fixations_1001-1011.csv")), "image or stimulus, or pool them all with all_images=True"),
     (lambda: vistf.attention.aoi("aoi.json"), "either map or fixations"),
+    (lambda: vistf.attention.score(np.zeros((600, 800)), osie("osie_fixations_1001-1011.csv"), stimulus="1001.jpg", fixation_map=np.ones((5, 5))),
+     "fixation_map is 5 x 5, the grid 800 x 600"),
+    (lambda: vistf.attention.score(np.zeros((600, 800)), osie("osie_fixations_1001-1011.csv"), stimulus="1001.jpg", all_images=True),
+     "give stimulus or all_images=True, not both"),
 ])
 def test_attention_bad_arguments_raise_value_error(call, message):
     with pytest.raises(ValueError, match=message):
@@ -116,7 +120,7 @@ def test_attention_rank_with_a_stimulus_message_that_names_no_trial_raises_os_er
     images = [tmp_path / "a.png", tmp_path / "b.png"]
     for image in images:
         vistf.write_png(image, np.full((300, 400, 4), 100, np.uint8))
-    with pytest.raises(OSError, match="stimulus message \"NO_SUCH %s\""):
+    with pytest.raises(OSError, match="stimulus_msg \"NO_SUCH %s\" matches no MSG line"):
         vistf.attention.rank(tiny, images, aoi_file, stimulus_msg="NO_SUCH %s")
 
 

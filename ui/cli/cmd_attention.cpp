@@ -199,6 +199,8 @@ int rank(ArgParser& args, Report& report, const Progress& progress) {
     args.finish();
     in.require_files(args);
     if (images.size() < 1 || !aoi_path) throw UsageError("rank needs --images A.png B.png ... and --aoi AOI.json (see vistf attention rank --help)");
+    const attention::RankingParams rp{in.selection, in.stimulus_msg, in.weighting, in.cutoff};
+    validate(rp);  // before any file is read
     std::vector<std::string> inputs = in.files;
     inputs.insert(inputs.end(), images.begin(), images.end());
     inputs.push_back(*aoi_path);
@@ -208,18 +210,12 @@ int rank(ArgParser& args, Report& report, const Progress& progress) {
     const auto aois = attention::read_aois(*aoi_path);
     in.load();
     report.stage("read");
-    const attention::RankingParams rp{in.selection, in.stimulus_msg, in.weighting, in.cutoff};
     const attention::Ranking ranked = attention::rank_visualizations(in.recordings, images, aois, rp, progress);
     nlohmann::json per_image = nlohmann::json::array();
     std::size_t read = 0, used = 0;  // every image's selection reads all fixations once
     std::vector<std::string> written;
     for (const auto& im : ranked.images) {
         print_fixation_summary(im.fixations, file_name(im.path));
-        if (overlays) {
-            const auto path = std::filesystem::path(*overlays) / (std::filesystem::path(im.path).stem().string() + "_attention.png");
-            attention::write_rgb_png(path, attention::ranked_overlay(im.stimulus, im.fixation_map, aois));
-            written.push_back(path.string());
-        }
         nlohmann::json r = fixation_report(im.fixations, in.recordings);
         r.erase("fixation_files");
         r["image"] = im.path;
@@ -227,6 +223,12 @@ int rank(ArgParser& args, Report& report, const Progress& progress) {
         read = im.fixations.total.read;
         used += im.fixations.total.used;
     }
+    if (overlays)
+        for (const auto& [name, picture] : attention::ranked_overlays(ranked, aois)) {
+            const auto path = std::filesystem::path(*overlays) / name;
+            attention::write_rgb_png(path, picture);
+            written.push_back(path.string());
+        }
     report.stage("attention");
     const std::vector<attention::RankedVisualization>& rows = ranked.rows;
     const std::string table = attention::ranking_markdown(rows);
@@ -306,7 +308,7 @@ int saliency(ArgParser& args, Report& report, const GlobalOptions& global) {
         const std::filesystem::path o(*out);
         for (const auto& [name, m] : {std::pair{"intensity", &maps.intensity}, std::pair{"color", &maps.color}, std::pair{"orientation", &maps.orientation}}) {
             const auto path = o.parent_path() / (o.stem().string() + "_" + name + ".png");
-            attention::write_grey16_png(path, attention::conspicuity_picture(*m, stim.width, stim.height));
+            attention::write_grey16_png(path, attention::conspicuity_at_image_size(*m, stim.width, stim.height));
             j["outputs"].push_back(path.string());
         }
     }
@@ -332,7 +334,8 @@ int score(ArgParser& args, Report& report) {
                            "Shuffled AUC draws negatives from the fixations on the other stimuli of the same files;\n"
                            "ig needs --baseline, else the fixation map of those other stimuli is the baseline.\n"
                            "The grid is the --image's size, else the saliency map's. Fixation files that hold several\n"
-                           "stimuli need --image or --stimulus, or --all-images to pool them.\n").c_str(), stdout);
+                           "stimuli need --image or --stimulus (a file name, with its extension), or --all-images to\n"
+                           "pool them all (on the --image's grid, when one is given).\n").c_str(), stdout);
         return 0;
     }
     FixationInputs in;
@@ -371,7 +374,7 @@ int score(ArgParser& args, Report& report) {
     const std::optional<Map> baseline = baseline_path && attention::takes_baseline(p.metrics) ? std::optional<Map>(attention::read_grey_map(*baseline_path)) : std::nullopt;
     report.stage("read");
     const attention::ScoreResult r =
-        attention::score_saliency({&sal, &in.recordings, fc ? &*fc : nullptr, fc_path.value_or(""), baseline ? &*baseline : nullptr}, p);
+        attention::score_saliency({sal, in.recordings, fc ? &*fc : nullptr, fc_path.value_or(""), baseline ? &*baseline : nullptr}, p);
     print_fixation_summary(r.fixations, r.stimulus);
     const auto& sel = r.fixations;
     const auto& scores = r.scores;

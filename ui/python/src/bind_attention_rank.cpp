@@ -37,6 +37,14 @@ struct RankOutput {
     std::vector<io::GazeRecording> recordings;
 };
 
+// Each image takes the trials that showed it, so rank has no stimulus keyword.
+std::string fixation_keywords_but_stimulus() {
+    std::string doc = kFixationKeywordsDoc;
+    const std::size_t line = doc.find("\n  stimulus ");
+    if (line != std::string::npos) doc.erase(line, doc.find('\n', line + 1) - line);
+    return doc;
+}
+
 }  // namespace
 
 void bind_attention_rank(py::module_& a) {
@@ -68,17 +76,20 @@ void bind_attention_rank(py::module_& a) {
         }, "In input order: image, fixations, map (its fixation map).")
         .def("overlays", [](const RankOutput& o) {
             py::dict d;
-            for (const auto& im : o.ranking.images) d[py::str(std::filesystem::path(im.path).stem().string() + "_attention.png")] = rgb_image_array(attention::ranked_overlay(im.stimulus, im.fixation_map, o.aois));
+            for (const auto& [name, picture] : attention::ranked_overlays(o.ranking, o.aois)) d[py::str(name)] = rgb_image_array(picture);
             return d;
         }, "The pictures --overlays DIR writes, by file name, (height, width, 4) uint8.")
         .def("save",
              [](const RankOutput& o, const std::optional<std::filesystem::path>& csv, const std::optional<std::filesystem::path>& markdown,
                 const std::optional<std::filesystem::path>& overlays) {
+                 if (!csv && !markdown && !overlays) throw py::value_error("save needs csv, markdown or overlays");
+                 std::error_code ec;
+                 if (overlays && !std::filesystem::is_directory(*overlays, ec)) throw OutputError("overlays: folder " + overlays->string() + " does not exist");
                  std::vector<std::string> written;
                  if (overlays)
-                     for (const auto& im : o.ranking.images) {
-                         const auto path = *overlays / (std::filesystem::path(im.path).stem().string() + "_attention.png");
-                         attention::write_rgb_png(path, attention::ranked_overlay(im.stimulus, im.fixation_map, o.aois));
+                     for (const auto& [name, picture] : attention::ranked_overlays(o.ranking, o.aois)) {
+                         const auto path = *overlays / name;
+                         attention::write_rgb_png(path, picture);
                          written.push_back(path.string());
                      }
                  if (csv) {
@@ -91,7 +102,7 @@ void bind_attention_rank(py::module_& a) {
                  }
                  return written;
              },
-             py::kw_only(), py::arg("csv") = py::none(), py::arg("markdown") = py::none(), py::arg("overlays") = py::none(),
+             py::arg("csv") = py::none(), py::kw_only(), py::arg("markdown") = py::none(), py::arg("overlays") = py::none(),
              "Writes what ``vistf attention rank --csv T.csv --markdown T.md --overlays DIR`` writes; returns the paths written.");
 
     a.def("rank",
@@ -120,7 +131,7 @@ void bind_attention_rank(py::module_& a) {
 quality q of the attention on the areas of interest (``aoi``: AOI.json's path). Each image's
 fixations are the trials that showed it (by file name).
 
-)") + kFixationKeywordsDoc).c_str());
+)") + fixation_keywords_but_stimulus()).c_str());
 
     py::class_<SaliencyOutput, std::shared_ptr<SaliencyOutput>>(a, "SaliencyResult", "Itti-Koch-Niebur saliency and its conspicuity maps.")
         .def_property_readonly("saliency", [](const SaliencyOutput& o) { return attention_map_array(o.maps.saliency); }, "(height, width) float64 in [0, 1], the image's size.")
@@ -129,9 +140,9 @@ fixations are the trials that showed it (by file name).
         .def_property_readonly("orientation", [](const SaliencyOutput& o) { return attention_map_array(o.maps.orientation); })
         .def("conspicuity", [](const SaliencyOutput& o) {
             py::dict d;
-            d["intensity"] = attention_map_array(attention::conspicuity_picture(o.maps.intensity, o.stimulus.width, o.stimulus.height));
-            d["color"] = attention_map_array(attention::conspicuity_picture(o.maps.color, o.stimulus.width, o.stimulus.height));
-            d["orientation"] = attention_map_array(attention::conspicuity_picture(o.maps.orientation, o.stimulus.width, o.stimulus.height));
+            d["intensity"] = attention_map_array(attention::conspicuity_at_image_size(o.maps.intensity, o.stimulus.width, o.stimulus.height));
+            d["color"] = attention_map_array(attention::conspicuity_at_image_size(o.maps.color, o.stimulus.width, o.stimulus.height));
+            d["orientation"] = attention_map_array(attention::conspicuity_at_image_size(o.maps.orientation, o.stimulus.width, o.stimulus.height));
             return d;
         }, "The conspicuity maps as --conspicuity writes them: at the image's size, min-max to [0, 1].")
         .def("overlay", [](const SaliencyOutput& o) { return rgb_image_array(attention::map_overlay(o.stimulus, o.maps.saliency, "saliency", std::nullopt)); },
@@ -147,7 +158,7 @@ fixations are the trials that showed it (by file name).
                  if (conspicuity)
                      for (const auto& [name, m] : {std::pair{"intensity", &o.maps.intensity}, std::pair{"color", &o.maps.color}, std::pair{"orientation", &o.maps.orientation}}) {
                          const auto p = path.parent_path() / (path.stem().string() + "_" + name + ".png");
-                         attention::write_grey16_png(p, attention::conspicuity_picture(*m, o.stimulus.width, o.stimulus.height));
+                         attention::write_grey16_png(p, attention::conspicuity_at_image_size(*m, o.stimulus.width, o.stimulus.height));
                          written.push_back(p.string());
                      }
                  return written;

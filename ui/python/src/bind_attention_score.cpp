@@ -31,11 +31,12 @@ auc_borji, auc_shuffled, nss, cc, sim, kl, ig.
 
   image         the stimulus (path): its size is the grid and its name picks the trials;
                 None: the saliency map's size, and stimulus= (or all_images) picks them
-  all_images    pool the fixations of every stimulus in the files
+  all_images    pool the fixations of every stimulus in the files (on image's grid, if given;
+                not with stimulus=, which names one; a name is a file name with its extension)
   metrics       "all", or a list / comma-separated string of the names above
   fixation_map  the continuous map for cc, sim, kl (path or array); None: built as fixmap builds it
   baseline      information gain's baseline map; None: the fixation map of the other stimuli
-  seed          of the random AUCs
+  seed          of the random AUCs (auc_borji, auc_shuffled)
   splits        of the random AUCs, 1..100000
 
 Returns {"metrics": {name: value}, "skipped": {name: why}, "fixations", "stimulus", "grid",
@@ -86,9 +87,9 @@ void bind_attention_score(py::module_& a) {
               const std::optional<attention::Map> baseline = !baseline_arg.is_none() && attention::takes_baseline(sp.metrics)
                                                                  ? std::optional<attention::Map>(attention_map_argument(baseline_arg, "baseline"))
                                                                  : std::nullopt;
-              const std::string fc_name = is_path(fixation_map_arg) ? path_string(fixation_map_arg) : "fixation_map";
+              const std::string fc_file = is_path(fixation_map_arg) ? path_string(fixation_map_arg) : "";
               const attention::ScoreResult r = run_released(py::none(), [&](const Progress&) {
-                  return attention::score_saliency({&sal, &recordings, fc ? &*fc : nullptr, fc_name, baseline ? &*baseline : nullptr}, sp);
+                  return attention::score_saliency({sal, recordings, fc ? &*fc : nullptr, fc_file, baseline ? &*baseline : nullptr}, sp);
               });
               const auto& scores = r.scores;
               py::dict d;

@@ -8,6 +8,7 @@
 #include "compute/autotf/diagnostics.hpp"
 #include "ui/python/src/arrays.hpp"
 #include "ui/python/src/bindings.hpp"
+#include "ui/python/src/method_args.hpp"
 #include "ui/python/src/options.hpp"
 #include "ui/python/src/python_progress.hpp"
 #include "ui/python/src/session.hpp"
@@ -25,7 +26,8 @@ const char* const kAutoTfDoc = R"(auto_tf(volume, *, target="int", threshold=1e-
 The visibility-driven 2-D TF of ``vistf auto-tf`` (256 intensity x 16 gradient-magnitude
 bins): opacities by Newton's method on the Jensen-Shannon divergence between the visibility
 seen from ``views`` viewpoints and a target, colours by normalized cut of the 256 x 256 log IGM
-histogram in CIELAB. The keywords are the CLI's options, with its defaults:
+histogram in CIELAB. ``volume``: a vistf.Volume or a path. The keywords are the CLI's
+options, with its defaults:
 
   target         int, gmag, occ-int, occ-gmag; or the baselines prop-int, prop-gmag
   threshold      bins with occurrence < threshold x voxels get zero target
@@ -97,9 +99,10 @@ void bind_auto_tf(py::module_& m) {
              "The CLI's pictures beside TF.json as (height, width, 4) uint8 arrays: 'histogram', and after Newton 'visibility' and 'convergence'.");
 
     m.def("auto_tf",
-          [](std::shared_ptr<Volume> volume, const std::string& target, double threshold, std::optional<double> prior_int, double prior_sigma,
+          [](const py::object& volume_arg, const std::string& target, double threshold, std::optional<double> prior_int, double prior_sigma,
              const py::object& views, std::optional<std::uint32_t> rays, int iterations, double tolerance, double newton_step,
              const std::string& step_rule, const py::object& opacity_scale, int segments, py::object progress) {
+              const std::shared_ptr<Volume> volume = volume_argument(volume_arg, "volume");
               const AutoTfParams params = params_from(target, threshold, prior_int, prior_sigma, views, rays, iterations, tolerance, newton_step, step_rule,
                                                       opacity_scale, segments);
               auto result = run_released(progress, [&](const Progress& p) {

@@ -29,7 +29,7 @@ const char* const kRenderDoc = R"(render(volume, tf, *, view=None, azimuth=30, e
        seed=1, jitter=True, skipping=True, up=None, flip=(), tf_units="auto") -> numpy array
 
 One view by GPU ray casting, as ``vistf render`` writes it, returned as a (height, width, 4)
-uint8 RGBA array (the top row first). ``tf`` is a TransferFunction, a TF file's path or a
+uint8 RGBA array (the top row first). ``volume`` is a vistf.Volume or a path; ``tf`` is a TransferFunction, a TF file's path or a
 preset name (ct-bone, mr-brain, ...; fitted by ``tf_units``: auto, hu or range); a TF file
 that is not there raises OSError (vistf.InputError), a bad keyword ValueError naming it.
 
@@ -80,10 +80,11 @@ RenderSettings settings_from(const py::object& size_arg, double step, bool shadi
 
 void bind_render(py::module_& m) {
     m.def("render",
-          [](std::shared_ptr<Volume> volume, const py::object& tf_arg, const std::optional<std::string>& view, double azimuth, double elevation,
+          [](const py::object& volume_arg, const py::object& tf_arg, const std::optional<std::string>& view, double azimuth, double elevation,
              double distance, double fov, bool ortho, const py::object& size, double step, bool shading, const std::vector<double>& background,
              const py::object& exposure, std::uint32_t seed, bool jitter, bool skipping, const std::optional<std::string>& up,
              const std::vector<std::string>& flip, const std::string& tf_units) {
+              const std::shared_ptr<Volume> volume = volume_argument(volume_arg, "volume");
               RenderSettings s = settings_from(size, step, shading, exposure);
               s.background = background_argument(background);
               s.seed = seed;
@@ -111,8 +112,9 @@ void bind_render(py::module_& m) {
           py::arg("tf_units") = "auto", kRenderDoc);
 
     m.def("render_views",
-          [](std::shared_ptr<Volume> volume, const py::object& tf_arg, const py::object& size, std::uint32_t tile, double step, bool shading,
+          [](const py::object& volume_arg, const py::object& tf_arg, const py::object& size, std::uint32_t tile, double step, bool shading,
              const py::object& exposure, const std::optional<std::string>& up, const std::vector<std::string>& flip, const std::string& tf_units) {
+              const std::shared_ptr<Volume> volume = volume_argument(volume_arg, "volume");
               const RenderSettings s = settings_from(size, step, shading, exposure);
               if (tile < 16 || tile > 4096) throw InvalidParameter("tile", tile, "16..4096 pixels");
               const ViewFrame frame = view_frame_argument(*volume, up, flip);

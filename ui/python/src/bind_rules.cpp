@@ -67,7 +67,7 @@ struct LearnOutput {
     LearnResult result;
     std::shared_ptr<RuleTemplate> rules;
     SliceLabels labels;
-    std::shared_ptr<const Volume> volume;  ///< for the pictures
+    std::vector<std::pair<std::string, RgbaImage>> pictures;  ///< learn_pictures, made with the result
 };
 
 std::vector<RuleAttribute> attributes_argument(const py::object& attributes) {
@@ -163,19 +163,20 @@ void bind_rules(py::module_& rules) {
         .def_property_readonly("mean_target", [](const RuleTemplate& t) { return t.mean_target; }, "The thesis's refinement threshold.")
         .def_property_readonly("fitness", [](const RuleTemplate& t) { return t.fitness; })
         .def_property_readonly("refinement", [](const RuleTemplate& t) { return t.refinement ? py::object(refinement_dict(*t.refinement)) : py::object(py::none()); },
-                               "The learned refinement: threshold, sel2d, labelled_dice (None in old templates).")
+                               "The learned refinement: threshold (n_fs a voxel needs), sel2d (the heaviest 2-D components kept per slice; "
+                               "0: every one) and labelled_dice (its Dice on the labelled slices); None in old templates.")
         .def_property_readonly("target_share", [](const RuleTemplate& t) { return t.training ? py::cast(t.training->target_share) : py::none(); })
         .def_property_readonly("provenance", [](const RuleTemplate& t) { return json_object(t.provenance.dump()); })
         .def("__repr__", [](const RuleTemplate& t) { return "<vistf.rules.RuleTemplate " + std::to_string(t.rules.size()) + " rules>"; });
 
     py::class_<LearnOutput, std::shared_ptr<LearnOutput>>(rules, "RulesLearnResult", "What rules.learn found: the template, the GA's course, the samples.")
-        .def_property_readonly("template", [](const LearnOutput& o) { return o.rules; }, "The RuleTemplate (save it as RULES.json).")
+        .def_property_readonly("template", [](const LearnOutput& o) { return o.rules; }, "The RuleTemplate: save it as RULES.json, or give it to rules.apply.")
         .def("save",
              [](const LearnOutput& o, const std::filesystem::path& path, bool pictures) {
                  save_rule_template(path, *o.rules);
                  std::vector<std::string> written{path.string()};
                  if (pictures)
-                     for (const auto& [suffix, image] : learn_pictures(*o.volume, o.labels, o.result)) {
+                     for (const auto& [suffix, image] : o.pictures) {
                          const auto p = beside(path, suffix);
                          write_png(p, image);
                          written.push_back(p.string());
@@ -187,7 +188,7 @@ void bind_rules(py::module_& rules) {
              "PATH_slices.png and PATH_fitness.png; returns the paths written.")
         .def_property_readonly("images", [](const LearnOutput& o) {
             py::dict d;
-            for (const auto& [suffix, image] : learn_pictures(*o.volume, o.labels, o.result)) d[py::str(suffix.substr(1, suffix.size() - 5))] = image_array(image);
+            for (const auto& [suffix, image] : o.pictures) d[py::str(suffix.substr(1, suffix.size() - 5))] = image_array(image);  // "_slices.png": "slices"
             return d;
         }, "The pictures save() writes beside RULES.json: 'slices' (the labelled slices, the target outlined) and 'fitness' (the GA's "
            "best and mean fitness per generation), (height, width, 4) uint8.")
@@ -200,9 +201,12 @@ void bind_rules(py::module_& rules) {
         .def_property_readonly("candidates", [](const LearnOutput& o) { return o.result.candidates; })
         .def_property_readonly("target_samples", [](const LearnOutput& o) { return o.result.target_samples; })
         .def_property_readonly("other_samples", [](const LearnOutput& o) { return o.result.other_samples; })
-        .def_property_readonly("learning_dice", [](const LearnOutput& o) { return o.result.learning_dice; })
+        .def_property_readonly("learning_dice", [](const LearnOutput& o) { return o.result.learning_dice; },
+                               "Dice of 'any selected rule fires' against the labels on the labelled slices, before refinement (the "
+                               "refined target's Dice is refinement['labelled_dice']).")
         .def_property_readonly("mean_target", [](const LearnOutput& o) { return o.rules->mean_target; })
-        .def_property_readonly("refinement", [](const LearnOutput& o) { return refinement_dict(*o.rules->refinement); })
+        .def_property_readonly("refinement", [](const LearnOutput& o) { return refinement_dict(*o.rules->refinement); },
+                               "The learned refinement: threshold, sel2d (0: every 2-D component), labelled_dice (the refined target's).")
         .def_property_readonly("target_share", [](const LearnOutput& o) { return o.rules->training->target_share; })
         .def_property_readonly("background_rule", [](const LearnOutput& o) { return o.result.background.rule; })
         .def_property_readonly("nonbackground_voxels", [](const LearnOutput& o) { return o.result.background.foreground_voxels; })
@@ -248,8 +252,11 @@ void bind_rules(py::module_& rules) {
                   const auto labels = rule_labels(labels_arg, slices, axis, target_label, *volume);
                   auto o = std::make_shared<LearnOutput>();
                   o->labels = labels->slices;
-                  o->volume = volume;
-                  o->result = run_released(progress, [&](const Progress& pr) { return learn_rules(context(), *volume, labels->slices, p, pr); });
+                  run_released(progress, [&](const Progress& pr) {
+                      o->result = learn_rules(context(), *volume, labels->slices, p, pr);
+                      o->pictures = learn_pictures(*volume, labels->slices, o->result);
+                      return 0;
+                  });
                   o->rules = std::make_shared<RuleTemplate>(o->result.rules);
                   // As the CLI's template names where it was learned.
                   if (!volume->source.empty()) o->rules->provenance["source"] = std::filesystem::absolute(volume->source).lexically_normal().string();

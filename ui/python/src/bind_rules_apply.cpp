@@ -61,14 +61,17 @@ a path; ``rules``: a RuleTemplate or RULES.json's path. The keywords are the CLI
   flip            grid axes to mirror ("x", "y", "z")
   progress        None or callable(stage, fraction)
 
+The result's ``images`` are 'refinement' (the refinement steps on one slice) and, with
+render=True, 'default', 'enhanced' and 'sheet'; ``save(PATH, render=R.png)`` writes what
+``-o PATH --render R.png`` writes. ``rules`` may be rules.learn's ``result.template``.
 What the CLI warns about (a template that fits the volume poorly) is issued as UserWarning.)";
 
 struct ApplyOutput {
     std::shared_ptr<Volume> volume;
-    std::shared_ptr<RuleTemplate> rules;
     ApplyResult result;
     std::shared_ptr<Volume> target;
     std::optional<RuleLabels> labels;
+    std::vector<std::pair<std::string, RgbaImage>> pictures;  ///< apply_pictures, made with the result
     std::optional<EnhancedRenders> renders;  ///< with render=True
 };
 
@@ -115,7 +118,7 @@ void bind_rules_apply(py::module_& rules) {
                  io::write_nifti(path, *o.target);
                  std::vector<std::string> written{path.string()};
                  if (pictures)
-                     for (const auto& [suffix, image] : apply_pictures(*o.volume, o.result, o.labels ? &o.labels->slices : nullptr, *o.rules)) {
+                     for (const auto& [suffix, image] : o.pictures) {
                          const auto p = beside(path, suffix);
                          write_png(p, image);
                          written.push_back(p.string());
@@ -158,8 +161,7 @@ void bind_rules_apply(py::module_& rules) {
         .def_property_readonly("warnings", [](const ApplyOutput& o) { return o.result.warnings; })
         .def_property_readonly("images", [](const ApplyOutput& o) {
             py::dict d;
-            for (const auto& [suffix, image] : apply_pictures(*o.volume, o.result, o.labels ? &o.labels->slices : nullptr, *o.rules))
-                d[py::str(suffix.substr(1, suffix.size() - 5))] = image_array(image);
+            for (const auto& [suffix, image] : o.pictures) d[py::str(suffix.substr(1, suffix.size() - 5))] = image_array(image);  // "_refinement.png": "refinement"
             if (o.renders) {
                 d["default"] = image_array(o.renders->plain);
                 d["enhanced"] = image_array(o.renders->enhanced);
@@ -199,12 +201,13 @@ void bind_rules_apply(py::module_& rules) {
                   const TransferFunction tf = tf_arg.is_none() ? intensity_gradient_tf() : tf_argument(tf_arg, volume, tf_units, "tf");
                   o->labels = rule_labels(labels_arg, slices, axis, target_label, volume);
                   const auto& labels = o->labels;
-                  o->result = run_released(progress, [&](const Progress& pr) {
-                      return apply_rules(context(), volume, *tm, labels ? &labels->slices : nullptr, labels && labels->truth ? &*labels->truth : nullptr, p, pr);
+                  run_released(progress, [&](const Progress& pr) {
+                      o->result = apply_rules(context(), volume, *tm, labels ? &labels->slices : nullptr, labels && labels->truth ? &*labels->truth : nullptr, p, pr);
+                      o->pictures = apply_pictures(volume, o->result, labels ? &labels->slices : nullptr, *tm);
+                      return 0;
                   });
                   warn_all(o->result.warnings);
                   o->target = std::make_shared<Volume>(target_volume(volume, o->result));
-                  o->rules = tm;
                   if (render) {
                       RenderSettings s;
                       s.width = wh[0];

@@ -33,6 +33,8 @@ void register_errors(py::module_& m) {
             PyErr_SetString(PyExc_ValueError, e.python_words().c_str());
         } catch (const UsageError& e) {
             PyErr_SetString(PyExc_ValueError, e.what());
+        } catch (const OptionInputError& e) {
+            PyErr_SetString(input_error.ptr(), e.python_words().c_str());
         } catch (const InputError& e) {
             PyErr_SetString(input_error.ptr(), e.what());
         } catch (const DeviceError& e) {
