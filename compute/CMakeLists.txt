@@ -59,6 +59,7 @@ target_sources(vistf_compute PRIVATE
   rules/rule_images.cpp
   rules/rule_render.cpp
   rules/rule_outputs.cpp
+  rules/rule_labels.cpp
   interop/separable_fit.cpp
   interop/tf_export.cpp
   interop/export_forms.cpp

@@ -59,10 +59,10 @@ std::vector<std::size_t> parse_slices(const std::string& text) {
     std::vector<std::size_t> out;
     for (const auto& part : text::split(text, ",")) {
         const auto v = text::parse_int(std::string(part));
-        if (!v || *v < 0 || *v > 1000000) throw UsageError("--slices takes slice indices separated by commas, got \"" + text + "\"");
+        if (!v || *v < 0 || *v > 1000000) throw OptionError("{slices} takes slice indices separated by commas, got \"" + literal_in_option_words(text) + "\"");
         out.push_back(static_cast<std::size_t>(*v));
     }
-    if (out.empty()) throw UsageError("--slices takes slice indices separated by commas, got \"" + text + "\"");
+    if (out.empty()) throw OptionError("{slices} takes slice indices separated by commas, got \"" + literal_in_option_words(text) + "\"");
     return out;
 }
 
@@ -70,7 +70,7 @@ int parse_axis(const std::string& text) {
     if (text == "x") return 0;
     if (text == "y") return 1;
     if (text == "z") return 2;
-    throw UsageError("--axis must be x, y or z, got \"" + text + "\"");
+    throw OptionError("{axis} must be x, y or z, got \"" + literal_in_option_words(text) + "\"");
 }
 
 }  // namespace vistf

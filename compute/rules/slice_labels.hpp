@@ -46,9 +46,9 @@ std::size_t slice_voxel(const std::array<std::size_t, 3>& dims, int axis, std::s
 /// The voxels of the slices, ascending.
 std::vector<std::uint32_t> slice_voxels(const std::array<std::size_t, 3>& dims, int axis, const std::vector<std::size_t>& slices);
 
-/// Parses "40,60,80"; throws UsageError naming --slices.
+/// Parses "40,60,80"; throws OptionError naming {slices}.
 std::vector<std::size_t> parse_slices(const std::string& text);
-/// "x", "y" or "z"; throws UsageError naming --axis.
+/// "x", "y" or "z"; throws OptionError naming {axis}.
 int parse_axis(const std::string& text);
 
 }  // namespace vistf

@@ -134,11 +134,21 @@ def test_rules_learn_and_apply_write_the_clis_files(cli, tmp_path, mr):
     ({"size_steps": 0}, "size_steps must be in"),
     ({"attributes": "int,hue"}, "attributes must be in"),
     ({"axis": "w"}, "axis must be"),
+    ({"slices": "3,x"}, "slices takes slice indices"),
     ({"seed": -2}, "seed must be in"),
 ])
 def test_rules_learn_parameter_out_of_range_raises_value_error_naming_it(mr, keywords, message):
     with pytest.raises(ValueError, match=message):
         vistf.rules.learn(mr[0], mr[1], **keywords)
+
+
+@pytest.mark.parametrize("labels, keywords, message", [
+    (["a.png", "b.png"], {}, "PNG masks need slices"),
+    (["a.png"], {"slices": [3], "target_label": 2}, "target_label applies to a label volume"),
+])
+def test_rules_learn_png_masks_need_their_slices_and_no_target_label(mr, labels, keywords, message):
+    with pytest.raises(ValueError, match=message):
+        vistf.rules.learn(mr[0], labels, **keywords)
 
 
 @pytest.mark.parametrize("keywords, message", [

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "compute/rules/rule_labels.hpp"
 #include "compute/rules/rule_outputs.hpp"
 #include "compute/rules/rule_render.hpp"
 #include "compute/rules/rule_tf.hpp"
@@ -111,39 +112,20 @@ LabelOptions label_options(ArgParser& args) {
     return o;
 }
 
-bool is_png_list(const std::string& s) {
-    for (const auto& part : text::split(s, ","))
-        if (!text::lower(std::string(part)).ends_with(".png")) return false;
-    return true;
-}
-
-struct Labels {
-    SliceLabels slices;
-    std::optional<std::vector<std::uint8_t>> truth;  // the whole label volume, with a volume
-};
-
-std::optional<Labels> read_labels(const LabelOptions& o, const Volume& volume, const std::string& file, const io::ReadOptions& ro) {
+std::optional<RuleLabels> read_labels(const LabelOptions& o, const Volume& volume, const io::ReadOptions& ro) {
     if (!o.labels) return std::nullopt;
-    Labels l;
+    LabelSource source{.name = *o.labels, .axis = o.axis, .target_label = o.target_label};
+    if (o.slices) source.slices = parse_slices(*o.slices);
+    std::optional<Volume> mask;
     if (is_png_list(*o.labels)) {
-        if (!o.slices) throw UsageError("PNG masks need --slices naming the slice of each");
-        if (o.target_label) throw UsageError("--target-label applies to a label volume, not to PNG masks");
-        std::vector<std::filesystem::path> pngs;
-        for (const auto& p : text::split(*o.labels, ",")) pngs.emplace_back(std::string(p));
-        l.slices = labels_from_pngs(volume.dims, o.axis, parse_slices(*o.slices), pngs);
-        return l;
+        for (const auto& p : text::split(*o.labels, ",")) source.pngs.emplace_back(std::string(p));
+    } else {
+        io::ReadOptions lo;  // a label file has its own header; the raw layout options are the volume's
+        lo.progress = ro.progress;
+        mask = io::read_volume(*o.labels, lo);
+        source.mask = &*mask;
     }
-    io::ReadOptions lo;  // a label file has its own header; the raw layout options are the volume's
-    lo.progress = ro.progress;
-    const Volume mask = io::read_volume(*o.labels, lo);
-    if (mask.dims != volume.dims)
-        throw InputError(*o.labels + ": its grid " + std::to_string(mask.dims[0]) + "x" + std::to_string(mask.dims[1]) + "x" + std::to_string(mask.dims[2]) +
-                         " differs from " + file + "'s");
-    std::vector<std::uint8_t> truth = target_of(mask, o.target_label);
-    const auto slices = o.slices ? parse_slices(*o.slices) : slices_through_target(truth, volume.dims, o.axis, *o.labels);
-    l.slices = labels_from_volume(mask, o.axis, slices, o.target_label, *o.labels);
-    l.truth = std::move(truth);
-    return l;
+    return rule_labels(volume, source);
 }
 
 std::vector<std::string> inputs_of(const std::string& file, const LabelOptions& o) {
@@ -211,7 +193,7 @@ int rules_learn(std::vector<std::string> argv, const GlobalOptions& global) {
     warn(volume.warnings, report.json());  // what the reader repaired or chose (a 4-D file's frame, a slice gap)
     report.json()["frame"] = volume.frame;  // of a 4-D file; frames: how many it holds
     report.json()["frames"] = volume.frames;
-    const auto labels = read_labels(lo, volume, files[0], ro);
+    const auto labels = read_labels(lo, volume, ro);
     report.stage("read");
     gpu::Context ctx = make_context(global);
     const LearnResult r = learn_rules(ctx, volume, labels->slices, p, *global.progress);
@@ -311,7 +293,7 @@ int rules_apply(std::vector<std::string> argv, const GlobalOptions& global) {
     if (tf_choice) warn(tf_fit_warnings(*tf_choice, tf, volume, files[0], tf_units), report.json());
     report.json()["frame"] = volume.frame;  // of a 4-D file; frames: how many it holds
     report.json()["frames"] = volume.frames;
-    const auto labels = read_labels(lo, volume, files[0], ro);
+    const auto labels = read_labels(lo, volume, ro);
     report.stage("read");
     gpu::Context ctx = make_context(global);
     const ApplyResult r = apply_rules(ctx, volume, tm, labels ? &labels->slices : nullptr, labels && labels->truth ? &*labels->truth : nullptr, p,

@@ -93,58 +93,33 @@ std::vector<std::string> rule_texts(const RuleTemplate& t) {
     return texts;
 }
 
-bool is_png_list(const std::string& s) {
-    for (const auto& part : text::split(s, ","))
-        if (!text::lower(std::string(part)).ends_with(".png")) return false;
-    return true;
-}
-
 }  // namespace
 
-int axis_argument(const std::string& axis) {
-    if (axis == "x") return 0;
-    if (axis == "y") return 1;
-    if (axis == "z") return 2;
-    throw py::value_error("axis must be \"x\", \"y\" or \"z\", got \"" + axis + "\"");
-}
-
-std::optional<RuleLabels> rule_labels(const py::object& labels, const py::object& slices_arg, const std::string& axis_name,
+std::optional<RuleLabels> rule_labels(const py::object& labels, const py::object& slices_arg, const std::string& axis,
                                       std::optional<double> target_label, const Volume& volume) {
-    const int axis = axis_argument(axis_name);
+    LabelSource source{.axis = parse_axis(axis), .target_label = target_label};
     if (labels.is_none()) {
         if (!slices_arg.is_none() || target_label) throw py::value_error("slices and target_label go with labels");
         return std::nullopt;
     }
-    std::optional<std::vector<std::size_t>> slices;
-    if (py::isinstance<py::str>(slices_arg)) slices = parse_slices(slices_arg.cast<std::string>());
-    else if (!slices_arg.is_none()) slices = slices_arg.cast<std::vector<std::size_t>>();
-    RuleLabels l;
-    std::vector<std::filesystem::path> pngs;
+    if (py::isinstance<py::str>(slices_arg)) source.slices = parse_slices(slices_arg.cast<std::string>());
+    else if (!slices_arg.is_none()) source.slices = slices_arg.cast<std::vector<std::size_t>>();
     if (py::isinstance<py::list>(labels) || py::isinstance<py::tuple>(labels)) {
         for (const auto& p : labels) {
-            pngs.emplace_back(path_string(p));
-            l.name += (l.name.empty() ? "" : ",") + pngs.back().string();
+            source.pngs.emplace_back(path_string(p));
+            source.name += (source.name.empty() ? "" : ",") + source.pngs.back().string();
         }
     } else if (py::isinstance<py::str>(labels) && is_png_list(labels.cast<std::string>())) {
-        l.name = labels.cast<std::string>();
-        for (const auto& p : text::split(l.name, ",")) pngs.emplace_back(std::string(p));
+        source.name = labels.cast<std::string>();
+        for (const auto& p : text::split(source.name, ",")) source.pngs.emplace_back(std::string(p));
     }
-    if (!pngs.empty()) {
-        if (!slices) throw py::value_error("PNG masks need slices naming the slice of each");
-        if (target_label) throw py::value_error("target_label applies to a label volume, not to PNG masks");
-        l.slices = labels_from_pngs(volume.dims, axis, *slices, pngs);
-        return l;
+    std::shared_ptr<Volume> mask;
+    if (source.pngs.empty()) {
+        mask = volume_argument(labels, "labels");
+        source.name = is_path(labels) ? path_string(labels) : mask->source;
+        source.mask = mask.get();
     }
-    const auto mask = volume_argument(labels, "labels");
-    l.name = is_path(labels) ? path_string(labels) : mask->source;
-    const std::string name = l.name.empty() ? "labels" : l.name;
-    if (mask->dims != volume.dims)
-        throw InputError(name + ": its grid " + std::to_string(mask->dims[0]) + "x" + std::to_string(mask->dims[1]) + "x" + std::to_string(mask->dims[2]) +
-                         " differs from " + (volume.source.empty() ? std::string("the volume") : volume.source) + "'s");
-    std::vector<std::uint8_t> truth = target_of(*mask, target_label);
-    l.slices = labels_from_volume(*mask, axis, slices ? *slices : slices_through_target(truth, volume.dims, axis, name), target_label, name);
-    l.truth = std::move(truth);
-    return l;
+    return vistf::rule_labels(volume, source);
 }
 
 void bind_rules(py::module_& rules) {
