@@ -140,6 +140,12 @@ Agreement agreement(const std::vector<std::uint8_t>& predicted, const std::vecto
     return a;
 }
 
+RefineMode parse_refine_mode(const std::string& name) {
+    for (const RefineMode m : {RefineMode::from_template, RefineMode::thesis, RefineMode::learned})
+        if (name == refine_mode_name(m)) return m;
+    throw OptionError("{refine} must be template, thesis or learned, got \"" + literal_in_option_words(name) + "\"");
+}
+
 const char* refine_mode_name(RefineMode mode) {
     switch (mode) {
         case RefineMode::from_template: return "template";

@@ -51,6 +51,8 @@ std::vector<std::uint8_t> pick_component(const std::vector<std::uint8_t>& mask, 
 
 /// As the CLI names them: "template", "thesis", "learned".
 const char* refine_mode_name(RefineMode mode);
+/// "template", "thesis" or "learned"; throws OptionError naming {refine}.
+RefineMode parse_refine_mode(const std::string& name);
 
 /// `labels` may be null (a template on a new volume): then params.threshold is required and
 /// the largest component is kept; from_template needs params.threshold and params.sel2d.

@@ -3,6 +3,7 @@
 #include "compute/rules/rule_tf.hpp"
 #include "engine/render/gpu_renderer.hpp"
 #include "engine/render/image_io.hpp"
+#include "engine/util/errors.hpp"
 
 namespace vistf {
 
@@ -20,12 +21,18 @@ TransferFunction intensity_gradient_tf() {
     return tf;
 }
 
-EnhancedRenders render_enhanced(const gpu::Context& ctx, const Volume& volume, const TransferFunction& tf, const std::vector<std::uint8_t>& refined, double k,
-                                double context, const RenderSettings& settings, const CameraSpec& camera) {
+void validate(const Enhancement& e) {
+    if (!(e.k >= 0 && e.k <= 100)) throw InvalidParameter("k", e.k, "[0, 100]");
+    if (!(e.context >= 0 && e.context <= 1)) throw InvalidParameter("context", e.context, "[0, 1]");
+}
+
+EnhancedRenders render_enhanced(const gpu::Context& ctx, const Volume& volume, const TransferFunction& tf, const std::vector<std::uint8_t>& refined,
+                                const Enhancement& enhancement, const RenderSettings& settings, const CameraSpec& camera) {
+    validate(enhancement);
     VolumeRenderData vol = prepare_volume(volume);  // the host's preparation, once for both renderings
     EnhancedRenders r;
     r.plain = render_view(ctx, vol, tf, settings, camera);
-    vol.opacity_multiplier = enhancement_multiplier(refined, k, context);
+    vol.opacity_multiplier = enhancement_multiplier(refined, enhancement.k, enhancement.context);
     r.enhanced = render_view(ctx, vol, tf, settings, camera);
     r.sheet = labelled_sheet({r.plain, r.enhanced}, 2, {"default opacity", "enhanced (eq. 5.3)"});
     return r;

@@ -18,12 +18,20 @@ namespace vistf {
 /// The default o_d.
 TransferFunction intensity_gradient_tf();
 
-/// The default and the enhanced opacity (eq. 5.3, o_e = o_d (1 + k log(n_fs + 1)), `context`
-/// outside the target) from one camera, and both side by side labelled: `rules apply --render`.
+/// The enhanced opacity o_e = o_d (1 + k log(n_fs + 1)) (eq. 5.3), o_d x context outside the target.
+struct Enhancement {
+    double k = 1.0;         ///< --k, [0, 100]
+    double context = 0.25;  ///< --context, [0, 1]
+};
+/// Throws InvalidParameter naming k or context.
+void validate(const Enhancement& e);
+
+/// The default and the enhanced opacity from one camera, and both side by side labelled:
+/// `rules apply --render`.
 struct EnhancedRenders {
     RgbaImage plain, enhanced, sheet;
 };
-EnhancedRenders render_enhanced(const gpu::Context& ctx, const Volume& volume, const TransferFunction& tf, const std::vector<std::uint8_t>& refined, double k,
-                                double context, const RenderSettings& settings, const CameraSpec& camera);
+EnhancedRenders render_enhanced(const gpu::Context& ctx, const Volume& volume, const TransferFunction& tf, const std::vector<std::uint8_t>& refined,
+                                const Enhancement& enhancement, const RenderSettings& settings, const CameraSpec& camera);
 
 }  // namespace vistf

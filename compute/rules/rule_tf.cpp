@@ -32,6 +32,11 @@ RuleVolume rule_volume(const gpu::Context& ctx, const Volume& volume, const Back
     return r;
 }
 
+void validate(const RuleApplyParams& params, bool labelled) {
+    if (params.refine.max_sel2d < 1 || params.refine.max_sel2d > 1000) throw InvalidParameter("max-sel2d", params.refine.max_sel2d, "1..1000");
+    if (params.refine.mode == RefineMode::learned && !labelled) throw OptionError("{refine} learned needs {labels} (and {slices}) to learn from");
+}
+
 void validate(const RuleLearnParams& p) {
     validate(p.attributes);
     validate(p.frequency);

@@ -56,6 +56,10 @@ struct RuleApplyParams {
     bool baseline = true;  ///< with labels: also the interval baseline
 };
 
+/// Checks max_sel2d (1..1000) and that learning the refinement again has labels to learn from
+/// (OptionError naming {refine} and {labels}).
+void validate(const RuleApplyParams& params, bool labelled);
+
 struct ApplyResult {
     Background background;
     std::vector<std::uint8_t> counts;  ///< n_fs per voxel, before refinement

@@ -93,8 +93,6 @@ const char* const kRulesHelp =
     "  and the target's share beside the learning share; past the bounds (D_JS 0.05, a factor 2)\n"
     "  a warning says the template fits poorly.\n";
 
-constexpr double kDefaultContext = 0.25;
-
 struct LabelOptions {
     std::optional<std::string> labels;
     std::optional<std::string> slices;
@@ -258,13 +256,11 @@ int rules_apply(std::vector<std::string> argv, const GlobalOptions& global) {
     const LabelOptions lo = label_options(args);
     const auto rules_file = args.value("--rules");
     RuleApplyParams p;
-    if (const auto m = args.value("--refine")) {
-        if (*m != "template" && *m != "thesis" && *m != "learned") throw UsageError("--refine must be template, thesis or learned, got \"" + *m + "\"");
-        p.refine.mode = *m == "template" ? RefineMode::from_template : *m == "thesis" ? RefineMode::thesis : RefineMode::learned;
-    }
+    if (const auto m = args.value("--refine")) p.refine.mode = parse_refine_mode(*m);
     if (const auto n = args.integer("--max-sel2d", 1, 1000)) p.refine.max_sel2d = static_cast<int>(*n);
-    const double k = args.number("--k", 0, 100).value_or(1.0);
-    const double context = args.number("--context", 0, 1).value_or(kDefaultContext);
+    Enhancement enhancement;
+    if (const auto k = args.number("--k", 0, 100)) enhancement.k = *k;
+    if (const auto c = args.number("--context", 0, 1)) enhancement.context = *c;
     const auto tf_arg = args.value("--tf");
     const TfUnits tf_units = parse_tf_units(args.value("--tf-units").value_or("auto"));
     const auto out = args.value("-o");
@@ -278,7 +274,7 @@ int rules_apply(std::vector<std::string> argv, const GlobalOptions& global) {
     if (files.size() != 1) throw UsageError("rules apply takes exactly one FILE (see vistf rules --help)");
     if (!rules_file) throw UsageError("rules apply needs --rules RULES.json (made by `vistf rules learn`)");
     if (!out) throw UsageError("rules apply needs -o TARGET.nii.gz");
-    if (p.refine.mode == RefineMode::learned && !lo.labels) throw UsageError("--refine learned needs --labels (and --slices) to learn from");
+    validate(p, lo.labels.has_value());
     std::vector<std::string> inputs = inputs_of(files[0], lo);
     inputs.push_back(*rules_file);
     if (tf_arg) inputs.push_back(tf_argument_file(*tf_arg));
@@ -317,7 +313,7 @@ int rules_apply(std::vector<std::string> argv, const GlobalOptions& global) {
         RenderSettings s;
         s.width = size[0];
         s.height = size[1];
-        write_png(*render_out, render_enhanced(ctx, volume, tf, r.refinement.refined, k, context, s, camera).sheet);
+        write_png(*render_out, render_enhanced(ctx, volume, tf, r.refinement.refined, enhancement, s, camera).sheet);
         written.push_back(*render_out);
         report.stage("render");
     }
@@ -329,8 +325,8 @@ int rules_apply(std::vector<std::string> argv, const GlobalOptions& global) {
     j["device"] = ctx.device_name();
     j["outputs"] = written;
     j["refine"] = refine_mode_name(r.refine_mode);
-    j["k"] = k;
-    j["context"] = context;
+    j["k"] = enhancement.k;
+    j["context"] = enhancement.context;
     j["threshold"] = r.refinement.threshold;
     j["sel2d"] = r.refinement.sel2d;
     j["sel2d_trace"] = r.refinement.sel2d_trace;

@@ -182,14 +182,11 @@ void bind_rules_apply(py::module_& rules) {
                  const std::string& tf_units, bool render, const py::object& size, const std::optional<std::string>& view, double azimuth,
                  double elevation, const std::optional<std::string>& up, const std::vector<std::string>& flip, py::object progress) {
                   RuleApplyParams p;
-                  if (refine != "template" && refine != "thesis" && refine != "learned")
-                      throw py::value_error("refine must be \"template\", \"thesis\" or \"learned\", got \"" + refine + "\"");
-                  p.refine.mode = refine == "template" ? RefineMode::from_template : refine == "thesis" ? RefineMode::thesis : RefineMode::learned;
-                  if (max_sel2d < 1 || max_sel2d > 1000) throw InvalidParameter("max_sel2d", max_sel2d, "1..1000");
+                  p.refine.mode = parse_refine_mode(refine);
                   p.refine.max_sel2d = max_sel2d;
-                  if (!(k >= 0 && k <= 100)) throw InvalidParameter("k", k, "[0, 100]");
-                  if (!(context_factor >= 0 && context_factor <= 1)) throw InvalidParameter("context", context_factor, "[0, 1]");
-                  if (p.refine.mode == RefineMode::learned && labels_arg.is_none()) throw py::value_error("refine=\"learned\" needs labels (and slices) to learn from");
+                  validate(p, !labels_arg.is_none());
+                  const Enhancement enhancement{k, context_factor};
+                  validate(enhancement);
                   const auto wh = size_argument(size);
                   const std::shared_ptr<RuleTemplate> tm = py::isinstance<RuleTemplate>(rules_arg) ? rules_arg.cast<std::shared_ptr<RuleTemplate>>()
                                                            : is_path(rules_arg) ? std::make_shared<RuleTemplate>(load_rule_template(path_string(rules_arg)))
@@ -213,14 +210,14 @@ void bind_rules_apply(py::module_& rules) {
                       s.width = wh[0];
                       s.height = wh[1];
                       o->renders = run_released(py::none(), [&](const Progress&) {
-                          return render_enhanced(context(), volume, tf, o->result.refinement.refined, k, context_factor, s, camera);
+                          return render_enhanced(context(), volume, tf, o->result.refinement.refined, enhancement, s, camera);
                       });
                   }
                   return o;
               },
               py::arg("volume"), py::arg("rules"), py::kw_only(), py::arg("labels") = py::none(), py::arg("slices") = py::none(), py::arg("axis") = "z",
-              py::arg("target_label") = py::none(), py::arg("refine") = "template", py::arg("max_sel2d") = RefineParams{}.max_sel2d, py::arg("k") = 1.0,
-              py::arg("context") = 0.25, py::arg("tf") = py::none(), py::arg("tf_units") = "auto", py::arg("render") = false,
+              py::arg("target_label") = py::none(), py::arg("refine") = "template", py::arg("max_sel2d") = RefineParams{}.max_sel2d, py::arg("k") = Enhancement{}.k,
+              py::arg("context") = Enhancement{}.context, py::arg("tf") = py::none(), py::arg("tf_units") = "auto", py::arg("render") = false,
               py::arg("size") = py::make_tuple(512, 512), py::arg("view") = py::none(), py::arg("azimuth") = CameraSpec{}.azimuth_deg,
               py::arg("elevation") = CameraSpec{}.elevation_deg, py::arg("up") = py::none(), py::arg("flip") = std::vector<std::string>{},
               py::arg("progress") = py::none(), kApplyDoc);
