@@ -37,6 +37,47 @@ endif()
 # own target), so that a plain `cmake --build` leaves them out.
 option(VISTF_BUILD_BENCH "Configure the benchmarks (bench/), built on demand" ON)
 
+# The optional CUDA fast path for NVIDIA GPUs (issue 37): on by default where CMake finds a
+# CUDA toolkit. Off, the build and every behaviour are as without it. The kernels' per-thread
+# bodies are headers the host compiler builds too, so their twin tests run in every build.
+# Sanitizer builds leave CUDA out: -fsanitize is a host-compiler flag that nvcc does not take,
+# and ASan does not see inside cudart.
+include(CheckLanguage)
+# NVIDIA's default install, which CMake does not search unless it is on PATH.
+if(NOT DEFINED CMAKE_CUDA_COMPILER AND NOT DEFINED ENV{CUDACXX} AND EXISTS /usr/local/cuda/bin/nvcc)
+  set(ENV{CUDACXX} /usr/local/cuda/bin/nvcc)
+endif()
+check_language(CUDA)
+if(CMAKE_CUDA_COMPILER AND NOT VISTF_SANITIZE)
+  set(vistf_cuda_default ON)
+else()
+  set(vistf_cuda_default OFF)
+endif()
+option(VISTF_CUDA "Build the CUDA kernels and link cudart (needs nvcc)" ${vistf_cuda_default})
+if(VISTF_CUDA AND VISTF_SANITIZE)
+  message(STATUS "VISTF_SANITIZE: VISTF_CUDA turned off (nvcc takes no -fsanitize)")
+  set(VISTF_CUDA OFF CACHE BOOL "Build the CUDA kernels and link cudart (needs nvcc)" FORCE)
+endif()
+if(VISTF_CUDA)
+  if(NOT CMAKE_CUDA_COMPILER)
+    message(FATAL_ERROR "VISTF_CUDA=ON but no CUDA compiler was found (set CMAKE_CUDA_COMPILER or turn VISTF_CUDA off)")
+  endif()
+  # The H100/H200 the project targets (sm_90, with PTX that newer GPUs compile on load).
+  if(NOT DEFINED CMAKE_CUDA_ARCHITECTURES)
+    set(CMAKE_CUDA_ARCHITECTURES 90)
+  endif()
+  # nvcc's host compiler stays its default (g++ 12 on Debian 12), even where C++ is built by
+  # clang: the .cu files' host side only launches kernels, and both use libstdc++.
+  enable_language(CUDA)
+  find_package(CUDAToolkit REQUIRED)
+  # CUDA sources take CXX_STANDARD (20) when they set none, and CMake 3.25 knows no nvcc flag
+  # for C++20 (nvcc 12+ takes -std=c++20): give it the flag.
+  if(NOT CMAKE_CUDA20_STANDARD_COMPILE_OPTION AND CMAKE_CUDA_COMPILER_VERSION VERSION_GREATER_EQUAL 12.0)
+    set(CMAKE_CUDA20_STANDARD_COMPILE_OPTION -std=c++20)
+    set(CMAKE_CUDA20_EXTENSION_COMPILE_OPTION -std=c++20)
+  endif()
+endif()
+
 find_package(Vulkan REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
@@ -68,15 +109,17 @@ target_include_directories(vistf_engine SYSTEM PUBLIC ${STB_INCLUDE_DIR} ${SPECT
 # unexpected VkResult throws vk::SystemError naming the call.
 target_compile_definitions(vistf_engine PUBLIC VULKAN_HPP_NO_CONSTRUCTORS VULKAN_HPP_NO_SPACESHIP_OPERATOR)
 vistf_warnings(vistf_engine)
+# Both for C++ only: nvcc rejects them; CUDA sources get theirs through -Xcompiler
+# (compute/CMakeLists.txt).
 if(VISTF_NATIVE AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   # PUBLIC: everything that shares Eigen types with the core must agree on vector width.
-  target_compile_options(vistf_engine PUBLIC -march=native)
+  target_compile_options(vistf_engine PUBLIC $<$<COMPILE_LANGUAGE:CXX>:-march=native>)
 endif()
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   # The C++ references must do exactly the arithmetic the shaders do (`precise`: no fused
   # multiply-add). GCC contracts a * b + c into an FMA by default in C++ whenever the target
   # has one (-march=native does), which moved samples across bin edges on oblique rays.
-  target_compile_options(vistf_engine PUBLIC -ffp-contract=off)
+  target_compile_options(vistf_engine PUBLIC $<$<COMPILE_LANGUAGE:CXX>:-ffp-contract=off>)
 endif()
 
 add_library(vistf_compute STATIC)

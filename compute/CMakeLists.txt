@@ -74,3 +74,19 @@ set_source_files_properties(
   rules/rule_params.cpp rules/rules.cpp rules/rule_ga.cpp rules/refinement.cpp rules/interval_baseline.cpp rules/rule_template.cpp rules/slice_labels.cpp rules/rule_images.cpp
   visibility/visibility_bins.cpp visibility/host_replay.cpp interop/separable_fit.cpp
   PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
+# The CUDA fast path (issue 37): the launch wrappers (*_cuda.cu) in a small static library of
+# their own, beside their shaders' C++ references. It links no engine target, so none of the
+# C++-only flags reach nvcc. -ffp-contract=off goes to its host side through -Xcompiler
+# (-march=native is left out: that side only launches), and --fmad=false makes the device,
+# like the host twins and the `precise` shaders, never fuse a * b + c.
+# The per-thread bodies (*_body.hpp) are headers the host compiler builds too (tests/cuda).
+if(VISTF_CUDA)
+  add_library(vistf_cuda_kernels STATIC cluster/som_cuda.cu visibility/replay_cuda.cu)
+  target_include_directories(vistf_cuda_kernels PRIVATE ${CMAKE_SOURCE_DIR})
+  target_link_libraries(vistf_cuda_kernels PUBLIC CUDA::cudart)
+  target_compile_options(vistf_cuda_kernels PRIVATE --fmad=false -Xcompiler=-ffp-contract=off)
+  target_link_libraries(vistf_compute PUBLIC vistf_cuda_kernels)
+  # Only the callers of the wrappers see the switch, so turning it over rebuilds little
+  # (TARGET_DIRECTORY: vistf_compute is made in the root directory).
+  set_property(SOURCE cluster/som.cpp cluster/som_online.cpp visibility/visibility.cpp TARGET_DIRECTORY vistf_compute APPEND PROPERTY COMPILE_DEFINITIONS VISTF_HAS_CUDA=1)
+endif()

@@ -18,6 +18,7 @@ target_sources(vistf_engine PRIVATE
   gpu/barriers.cpp
   gpu/sequence.cpp
   gpu/slabs.cpp
+  gpu/backend.cpp
   tf/transfer_function.cpp
   tf/tf_widgets.cpp
   render/camera.cpp
@@ -36,3 +37,12 @@ target_sources(vistf_engine PRIVATE
 # does the same for its GPU sources only).
 target_precompile_headers(vistf_engine PRIVATE <vulkan/vulkan_raii.hpp>)
 
+# The backend choice (--backend) is plain C++; with VISTF_CUDA it asks cudart for a device.
+# TARGET_DIRECTORY: source properties are seen by the directory that made the target (the root).
+set_source_files_properties(gpu/backend.cpp TARGET_DIRECTORY vistf_engine PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
+if(VISTF_CUDA)
+  # cuda_device.cpp: the CUDA device of a Vulkan context's GPU, by UUID (CUDA builds only).
+  target_sources(vistf_engine PRIVATE gpu/cuda_device.cpp)
+  set_property(SOURCE gpu/backend.cpp TARGET_DIRECTORY vistf_engine APPEND PROPERTY COMPILE_DEFINITIONS VISTF_HAS_CUDA=1)
+  target_link_libraries(vistf_engine PRIVATE CUDA::cudart)
+endif()

@@ -98,8 +98,16 @@ target_precompile_headers(gpu_tests PRIVATE <vulkan/vulkan_raii.hpp>)
 # and pipeline tests in it, only on more data.
 gtest_discover_tests(gpu_tests TEST_PREFIX "discrete_memory." TEST_FILTER "-*AutoTfConvergesOnEveryRealVolume:*AutoTfPriorMovesVisibilityTowardsItsIntensity:*OnRealData:*GoldenImagesOfRealData"
                      PROPERTIES ENVIRONMENT "${VISTF_TEST_ENV};VISTF_MEMORY=discrete" DISCOVERY_TIMEOUT 60)
-vistf_test(cli_tests cli/test_stderr_progress.cpp ${CMAKE_SOURCE_DIR}/ui/cli/stderr_progress.cpp cli/test_cli.cpp cli/test_cli_readme.cpp cli/test_cli_outputs.cpp cli/test_cli_render.cpp cli/test_cli_ncut.cpp cli/test_cli_attention.cpp cli/test_cli_cluster.cpp cli/test_cli_rules.cpp cli/test_cli_no_data.cpp cli/test_cli_tf.cpp cli/test_cli_parrec_minc.cpp cli/test_cli_dicomdir.cpp)
+vistf_test(cli_tests cli/test_stderr_progress.cpp ${CMAKE_SOURCE_DIR}/ui/cli/stderr_progress.cpp cli/test_cli.cpp cli/test_cli_readme.cpp cli/test_cli_outputs.cpp cli/test_cli_render.cpp cli/test_cli_ncut.cpp cli/test_cli_attention.cpp cli/test_cli_cluster.cpp cli/test_cli_rules.cpp cli/test_cli_no_data.cpp cli/test_cli_tf.cpp cli/test_cli_parrec_minc.cpp cli/test_cli_dicomdir.cpp cli/test_cli_backend.cpp)
 add_dependencies(cli_tests vistf)
+
+# The CUDA kernels' per-thread bodies on the CPU against the C++ references (tests/cuda), in
+# every build: they need no nvcc. The launch wrappers' tests only with VISTF_CUDA; without an
+# NVIDIA GPU they skip.
+vistf_test(cuda_twin_tests cuda/test_som_twins.cpp cuda/test_replay_twin.cpp)
+if(VISTF_CUDA)
+  vistf_test(cuda_tests cuda/test_cuda_kernels.cpp)
+endif()
 
 # The viewer: its window-free logic, and scripts run under Xvfb (tests/viewer/test_viewer_scripts.cpp).
 vistf_test(viewer_tests viewer/test_viewer_logic.cpp viewer/test_viewer_scene.cpp viewer/test_viewer_scripts.cpp viewer/test_viewer_export.cpp viewer/test_viewer_unattended.cpp viewer/test_viewer_layout.cpp
@@ -112,7 +120,7 @@ if(VISTF_SANITIZE)
   # Test code does no heavy work of its own (the library it calls stays at -O1, and the CLI
   # and viewer suites run the binaries), so in the sanitizer build it compiles at -O0: a fifth
   # less time, where CI has 30 minutes. (Precompiled gtest/json headers made CI's build slower.)
-  foreach(t unit_tests gpu_tests cli_tests viewer_tests)
+  foreach(t unit_tests gpu_tests cli_tests viewer_tests cuda_twin_tests)
     target_compile_options(${t} PRIVATE -O0)
   endforeach()
 endif()

@@ -173,7 +173,7 @@ AutoTfResult run_auto_tf(const DeviceVolume& volume, const AutoTfParams& params,
         r.newton = std::move(d.newton);
         r.level = std::move(d.level);
         r.visibility_runs = gv->recorded_runs();  // recorded by the first evaluation
-        r.visibility_replay = gv->replays_on_host() ? "host" : gv->recorded_runs() > 0 ? "device" : "march";
+        r.visibility_replay = gv->replays_on_host() ? "host" : gv->replays_on_cuda() ? "cuda" : gv->recorded_runs() > 0 ? "device" : "march";
         r.rays_per_view = gv->views().front().image[0];
     }
     r.timings_s.optimization = since(t);

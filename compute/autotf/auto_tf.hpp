@@ -76,7 +76,8 @@ struct AutoTfResult {
     AutoTfHistograms histograms;
     std::uint64_t visibility_runs = 0;  ///< runs recorded for replay (0: marched every time)
     /// Where the evaluations after the first ran: "host" (the runs replayed on the host's
-    /// threads), "device" (replayed by the shader) or "march" (no runs kept).
+    /// threads), "device" (replayed by the shader), "cuda" (by the CUDA kernel,
+    /// params.visibility.backend) or "march" (no runs kept).
     std::string visibility_replay;
     std::uint32_t rays_per_view = 0;    ///< rays per view side the visibility was cast with
     struct Timings {

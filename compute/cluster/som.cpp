@@ -16,6 +16,10 @@
 #include "engine/gpu/compute_pipeline.hpp"
 #include "engine/util/errors.hpp"
 #include "engine/util/parallel.hpp"
+#if VISTF_HAS_CUDA
+#include "compute/cluster/som_cuda.hpp"
+#include "engine/gpu/cuda_device.hpp"
+#endif
 
 namespace vistf {
 
@@ -127,6 +131,26 @@ BmuResult som_bmu_reference(const Som& som, const std::vector<float>& samples, s
         }
     });
     return r;
+}
+
+BmuResult som_bmu_cuda(const Som& som, const std::vector<float>& samples, std::size_t count) {
+    if (samples.size() < count * static_cast<std::size_t>(som.dims)) throw std::invalid_argument("som bmu: fewer samples than count");
+#if VISTF_HAS_CUDA
+    std::vector<BmuPair> pairs(count);
+    cuda::som_bmu(samples.data(), count, som.weights.data(), static_cast<std::uint32_t>(som.size) * static_cast<std::uint32_t>(som.size), som.dims, pairs.data());
+    BmuResult r;
+    r.first.resize(count);
+    r.second.resize(count);
+    r.distance2.resize(count);
+    for (std::size_t s = 0; s < count; ++s) {
+        r.first[s] = pairs[s].first;
+        r.second[s] = pairs[s].second;
+        r.distance2[s] = pairs[s].best;
+    }
+    return r;
+#else
+    throw DeviceError("SOM BMU search on CUDA: " + cuda_unavailable_reason());
+#endif
 }
 
 struct GpuBmuSearch::State {
@@ -304,15 +328,20 @@ SomTraining train_som(const gpu::Context* ctx, const std::vector<float>& samples
     t.samples = count;
     t.som = initial_som(samples, count, dims, p);
     const int neurons = p.size * p.size;
+    const bool cuda = p.backend == Backend::cuda;
+    t.backend = cuda ? Backend::cuda : Backend::vulkan;
+#if VISTF_HAS_CUDA
+    if (cuda && ctx) gpu::use_cuda_device_of(*ctx);  // the Vulkan context's GPU, where CUDA has it
+#endif
     std::unique_ptr<GpuBmuSearch> gpu;
-    if (ctx) {
+    if (ctx && !cuda) {
         gpu = std::make_unique<GpuBmuSearch>(*ctx, neurons, dims, count);
         gpu->set_samples(samples, count);
     }
     using Clock = std::chrono::steady_clock;
     auto search = [&] {
         const auto a = Clock::now();
-        BmuResult b = gpu ? gpu->run(t.som) : som_bmu_reference(t.som, samples, count);
+        BmuResult b = cuda ? som_bmu_cuda(t.som, samples, count) : gpu ? gpu->run(t.som) : som_bmu_reference(t.som, samples, count);
         t.bmu_seconds_per_search.push_back(std::chrono::duration<double>(Clock::now() - a).count());
         t.bmu_seconds += t.bmu_seconds_per_search.back();
         if (gpu) t.patches_searched_per_epoch.push_back(static_cast<double>(b.patches_searched) / static_cast<double>(count));
@@ -340,10 +369,10 @@ SomTraining train_som(const gpu::Context* ctx, const std::vector<float>& samples
         // steps run on it (som_online.hpp), an epoch per submission; else on the host.
         std::mt19937_64 rng(p.seed ^ 0x9e3779b97f4a7c15ull);
         std::unique_ptr<GpuOnlineSom> online;
-        const bool on_device = ctx && (p.online_device == SomParams::OnlineDevice::device ||
+        const bool on_device = ctx && !cuda && (p.online_device == SomParams::OnlineDevice::device ||
                                        (p.online_device == SomParams::OnlineDevice::automatic && !ctx->is_cpu_device()));
         if (on_device) online = std::make_unique<GpuOnlineSom>(*ctx, t.som, samples, count);
-        t.online_on_device = on_device;
+        t.online_on_device = on_device || cuda;
         OnlineSteps steps;
         steps.sample.resize(count);
         steps.eta.resize(count);
@@ -359,7 +388,9 @@ SomTraining train_som(const gpu::Context* ctx, const std::vector<float>& samples
                 steps.sigma[j] = static_cast<float>(sigma_at(time, p.size, p.epochs));
             }
             const auto a = Clock::now();
-            if (online) {
+            if (cuda) {
+                som_online_cuda(t.som, samples, count, steps);
+            } else if (online) {
                 online->run(steps);
                 online->download(t.som);
             } else {

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/gpu/backend.hpp"
 #include "engine/gpu/context.hpp"
 #include "engine/util/progress.hpp"
 
@@ -40,6 +41,9 @@ struct SomParams {
     /// arithmetic, som_online_reference). auto: the device unless it is a CPU implementation,
     /// where one workgroup stepping through 200k dependent steps is ~6x slower than the host.
     enum class OnlineDevice { automatic, device, host } online_device = OnlineDevice::automatic;
+    /// cuda: the BMU searches and the online steps by the CUDA kernels (som_cuda.hpp) instead
+    /// of Vulkan or the host; resolve it with resolve_backend first. automatic is vulkan here.
+    Backend backend = Backend::vulkan;
 };
 void validate(const SomParams& params);
 
@@ -50,6 +54,8 @@ struct BmuResult {
     std::uint64_t patches_searched = 0;  ///< GPU: over all samples, of the map's patches of 8 x 8 neurons
 };
 BmuResult som_bmu_reference(const Som& som, const std::vector<float>& samples, std::size_t count);
+/// The same result by the CUDA kernel (a VISTF_CUDA build on an NVIDIA GPU; else DeviceError).
+BmuResult som_bmu_cuda(const Som& som, const std::vector<float>& samples, std::size_t count);
 
 /// The BMU kernel with its buffers, reused over the epochs.
 class GpuBmuSearch {
@@ -78,6 +84,7 @@ struct SomTraining {
     std::vector<double> bmu_seconds_per_search;
     std::vector<double> patches_searched_per_epoch;  ///< GPU: mean patches searched per sample, of patches()
     bool online_on_device = false;               ///< online mode: whether the steps ran on the device
+    Backend backend = Backend::vulkan;           ///< what ran the searches and steps (vulkan also for the host's)
 };
 
 /// `samples`: count x dims normalised features. `ctx` null: BMUs by the C++ reference.

@@ -7,17 +7,21 @@
 #include <thread>
 #include <shaders/spirv.hpp>
 
+#include "compute/cluster/som_online_body.hpp"
 #include "engine/gpu/barriers.hpp"
 #include "engine/gpu/buffer.hpp"
 #include "engine/gpu/compute_pipeline.hpp"
 #include "engine/util/errors.hpp"
 #include "engine/util/parallel.hpp"
+#if VISTF_HAS_CUDA
+#include "compute/cluster/som_cuda.hpp"
+#endif
 
 namespace vistf {
 
 namespace {
 
-constexpr float kNegligible = 1e-6f;
+constexpr float kNegligible = kOnlineNegligible;
 constexpr std::uint32_t kGroup = 256;   // the shader's local size
 constexpr int kMaxSide = 1024;          // its kernel table
 constexpr int kMaxDims = 8;             // its sample registers
@@ -38,21 +42,11 @@ static_assert(sizeof(Push) == 24);
 
 }  // namespace
 
-float kernel_exp(float x) {
-    // Mirrors shaders/som_online.comp's kernel_exp operation for operation.
-    const float t = std::max(x * 1.44269504f, -126.0f);
-    const float n = std::floor(t);
-    const float f = t - n;
-    float p = 1.53527e-05f;
-    p = p * f + 0.000154035304f;
-    p = p * f + 0.00133335581f;
-    p = p * f + 0.00961812911f;
-    p = p * f + 0.0555041087f;
-    p = p * f + 0.240226507f;
-    p = p * f + 0.693147181f;
-    p = p * f + 1.0f;
-    return std::ldexp(p, static_cast<int>(n));
-}
+float som_online_reach_factor() { return reach_factor(); }
+
+// The one implementation, shared with the CUDA kernel (som_online_body.hpp); it mirrors
+// shaders/som_online.comp's kernel_exp operation for operation.
+float kernel_exp(float x) { return kernel_exp_body(x); }
 
 namespace {
 
@@ -127,6 +121,21 @@ void som_online_reference(Som& som, const std::vector<float>& samples, const Onl
     const std::size_t n = static_cast<std::size_t>(som.size) * som.size;
     const unsigned workers = n >= 4096 ? std::max(1u, std::min(worker_count(0), 8u)) : 1u;
     online_steps(som, samples, steps, bmus, workers);
+}
+
+void som_online_cuda(Som& som, const std::vector<float>& samples, std::size_t count, const OnlineSteps& steps, std::vector<std::uint32_t>* bmus) {
+    check(som, steps);
+    if (samples.size() < count * static_cast<std::size_t>(som.dims)) throw std::invalid_argument("online SOM: fewer samples than count");
+    for (const std::uint32_t j : steps.sample)
+        if (j >= count) throw std::invalid_argument("online SOM: a step's sample is out of range");
+#if VISTF_HAS_CUDA
+    if (bmus) bmus->assign(steps.sample.size(), 0);
+    cuda::som_online(som.weights.data(), som.size, som.dims, samples.data(), count, {steps.sample.data(), steps.eta.data(), steps.sigma.data(), steps.sample.size()},
+                     kNegligible, reach_factor(), bmus ? bmus->data() : nullptr);
+#else
+    (void)bmus;
+    throw DeviceError("online SOM on CUDA: " + cuda_unavailable_reason());
+#endif
 }
 
 struct GpuOnlineSom::State {

@@ -22,11 +22,19 @@ struct OnlineSteps {
     std::vector<float> eta, sigma;      ///< per step
 };
 
-/// exp(x) for x <= 0 to ~1e-6 relative: 2^(x log2 e) by range reduction and a degree-7 polynomial.
+/// exp(x) for x <= 0 to 4e-6 relative: 2^(x log2 e) by range reduction and a degree-7 polynomial.
 float kernel_exp(float x);
+
+/// The reach of a step, ceil(sigma x this) grid cells: where the kernel falls below 1e-6
+/// (kOnlineNegligible), the weights are not touched. The value every implementation uses.
+float som_online_reach_factor();
 
 /// Runs `steps` on `som`; `bmus` (may be null) receives each step's BMU.
 void som_online_reference(Som& som, const std::vector<float>& samples, const OnlineSteps& steps, std::vector<std::uint32_t>* bmus = nullptr);
+/// The same steps by the CUDA kernel, one cooperative launch (a VISTF_CUDA build on an NVIDIA
+/// GPU; else DeviceError). `samples` holds `count` rows.
+void som_online_cuda(Som& som, const std::vector<float>& samples, std::size_t count, const OnlineSteps& steps,
+                     std::vector<std::uint32_t>* bmus = nullptr);
 
 /// The weights live on the GPU between runs.
 class GpuOnlineSom {

@@ -1,4 +1,8 @@
 #include "compute/visibility/visibility.hpp"
+#if VISTF_HAS_CUDA
+#include "compute/visibility/replay_cuda.hpp"
+#include "engine/gpu/cuda_device.hpp"
+#endif
 
 #include <cmath>
 #include <optional>
@@ -289,6 +293,10 @@ bool GpuVisibility::record_runs() {
     }
     recorded_runs_ = 0;
     for (std::uint32_t v = 0; v < view_count; ++v) recorded_runs_ += view_runs[v];
+    if (params_.backend == Backend::cuda) {
+        move_runs_to_cuda();
+        return true;
+    }
     const bool on_host = params_.replay_on == VisibilityParams::ReplayOn::host ||
                          (params_.replay_on == VisibilityParams::ReplayOn::automatic && ctx_.is_cpu_device());
     if (on_host) {
@@ -334,12 +342,31 @@ void GpuVisibility::move_runs_to_host() {
     }
 }
 
+void GpuVisibility::move_runs_to_cuda() {
+#if VISTF_HAS_CUDA
+    gpu::use_cuda_device_of(ctx_);  // the runs go to the Vulkan device's GPU, where CUDA has it
+    const std::uint64_t per_view = std::uint64_t{views_[0].image[0]} * views_[0].image[1];
+    for (RunChunk& chunk : chunks_) {
+        std::vector<std::uint32_t> heads, blocks;  // only where the buffers are not mapped
+        std::vector<float> termination;
+        for (std::uint32_t v = 0; v < chunk.views; ++v) termination.push_back(views_[chunk.first_view + v].termination_opacity);
+        cuda_runs_.push_back(std::make_shared<cuda::CudaReplay>(words_of(*chunk.heads, chunk.views * per_view, heads),
+                                                                words_of(*chunk.runs, chunk.used_blocks * 16, blocks), termination,
+                                                                static_cast<std::uint32_t>(per_view)));
+        chunk.heads.reset();  // the Vulkan copies are not needed again
+        chunk.runs.reset();
+    }
+#else
+    throw DeviceError("visibility replay on CUDA: " + cuda_unavailable_reason());
+#endif
+}
+
 VisibilityBins GpuVisibility::compute(const std::vector<float>& corrected) {
     const std::size_t bins = std::size_t{params_.intensity_bins} * params_.gradient_bins;
     if (corrected.size() != bins) throw std::invalid_argument("GpuVisibility: opacity table size");
     // The device's kernels read the table from its buffer (the no-data bin after it stays 0);
-    // the host's replay takes it as it is.
-    if (host_runs_.empty()) opacity_->upload(std::as_bytes(std::span(corrected)));
+    // the host's and CUDA's replays take it as it is.
+    if (host_runs_.empty() && cuda_runs_.empty()) opacity_->upload(std::as_bytes(std::span(corrected)));
     const std::uint32_t w = views_[0].image[0], h = views_[0].image[1];
     const auto device_sums = [&] {
         const auto raw = sums_->download_vector<std::uint32_t>(2 * bins);
@@ -359,6 +386,13 @@ VisibilityBins GpuVisibility::compute(const std::vector<float>& corrected) {
         std::vector<float> opacity = corrected;
         opacity.push_back(0.0f);  // the no-data bin
         fixed = replay_runs_on_host(host_runs_, views_, w * h, opacity);
+    } else if (!cuda_runs_.empty()) {
+#if VISTF_HAS_CUDA
+        std::vector<float> opacity = corrected;
+        opacity.push_back(0.0f);  // the no-data bin
+        fixed.assign(opacity.size(), 0);
+        for (const auto& chunk : cuda_runs_) chunk->add(opacity, fixed.data());  // integer sums: any order
+#endif
     } else {
         if (!evaluate_) {
             // The same dispatches for every opacity table (only the table's contents change):

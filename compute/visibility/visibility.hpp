@@ -11,6 +11,7 @@
 
 #include "compute/visibility/host_replay.hpp"
 #include "compute/visibility/visibility_bins.hpp"
+#include "engine/gpu/backend.hpp"
 #include "engine/gpu/buffer.hpp"
 #include "engine/gpu/compute_pipeline.hpp"
 #include "engine/gpu/image3d.hpp"
@@ -19,6 +20,10 @@
 #include "engine/render/render_inputs.hpp"
 
 namespace vistf {
+
+namespace cuda {
+class CudaReplay;
+}
 
 /// The ray budget: a distribution over a few thousand bins needs far fewer rays than a 512²
 /// grid. On the 512 x 512 x 40 DICOM series, 256 rays per side cut the optimisation from
@@ -44,6 +49,10 @@ struct VisibilityParams {
     /// thread's own sums (host_replay.hpp); otherwise on the device. Same sums bit for bit.
     enum class ReplayOn { automatic, device, host } replay_on = ReplayOn::automatic;
     std::uint64_t run_buffer_bytes = 0;  ///< largest run buffer (0: maxStorageBufferRange); tests force chunks
+    /// cuda: the replay by the CUDA kernel (replay_cuda.hpp) on an NVIDIA GPU, the runs copied
+    /// to it once after the Vulkan recording pass; resolve it with resolve_backend first.
+    /// Same sums bit for bit. Without replay (the runs do not fit) the march stays on Vulkan.
+    Backend backend = Backend::vulkan;
 };
 
 /// Throws InvalidParameter naming the first parameter out of range.
@@ -86,6 +95,8 @@ public:
     std::size_t run_chunks() const { return chunks_.size(); }
     /// True when the runs were read back and are replayed on the host's threads.
     bool replays_on_host() const { return !host_runs_.empty(); }
+    /// True when the runs were copied to CUDA and are replayed there (params.backend cuda).
+    bool replays_on_cuda() const { return !cuda_runs_.empty(); }
 
 private:
     GpuVisibility(std::unique_ptr<DeviceVolume> owned, const VisibilityParams& params);
@@ -124,6 +135,11 @@ private:
     std::unique_ptr<gpu::ComputePipeline> replay_;
     std::unique_ptr<gpu::Sequence> evaluate_;  // every evaluation after the first: recorded once
     std::vector<HostRuns> host_runs_;            // the runs, when replayed on the host
+    /// Reads every chunk's runs back into CUDA and frees their Vulkan buffers.
+    void move_runs_to_cuda();
+    // The runs, when replayed by CUDA: shared_ptr, whose deleter is bound where it is made
+    // (visibility.cpp, VISTF_CUDA builds only), so builds without CUDA never name its destructor.
+    std::vector<std::shared_ptr<cuda::CudaReplay>> cuda_runs_;
 };
 
 }  // namespace vistf

@@ -66,6 +66,7 @@ AutoTfParams parse_params(ArgParser& args, const GlobalOptions& global) {
     if (const auto x = args.number("--threshold", 0, 1)) p.target_params.threshold = *x;
     if (const auto x = args.number("--prior-int", 0, 255)) p.target_params.prior_intensity = *x;
     if (const auto x = args.number("--prior-sigma", 0.1, 1000)) p.target_params.prior_sigma = *x;
+    p.visibility.backend = global.backend;
     if (const auto x = args.value("--views")) p.visibility.views = parse_views(*x);
     if (const auto x = args.integer("--rays", 16, 2048)) p.visibility.image = static_cast<std::uint32_t>(*x);
     if (!global.quiet)  // each evaluation as it lands (the first also records the rays)
@@ -102,6 +103,8 @@ int compare(const std::string& input, const DeviceVolume& volume, const AutoTfPa
                             {"js_divergence_to_int_target", v.js_divergence_to_int_target}});
     auto& j = report.json();
     j["visibility_runs"] = c.visibility_runs;
+    // The replays ran by CUDA when it was asked for and the runs were kept (else the march, on Vulkan).
+    j["backend"] = backend_name(params.visibility.backend == Backend::cuda && c.visibility_runs > 0 ? Backend::cuda : Backend::vulkan);
     j["input"] = input;
     j["compare"] = variants;
     j["layout"] = "3 columns: int, gmag, occ-int / occ-gmag, prop-int, prop-gmag";
@@ -200,6 +203,7 @@ int cmd_auto_tf(std::vector<std::string> argv, const GlobalOptions& global) {
     auto& j = report.json();
     j["visibility_runs"] = r.visibility_runs;
     j["visibility_replay"] = r.visibility_replay;
+    j["backend"] = backend_name(r.visibility_replay == "cuda" ? Backend::cuda : Backend::vulkan);  // what ran the optimisation's kernels
     j["input"] = files[0];
     j["target"] = params.target;
     j["js_divergence"] = js;

@@ -208,6 +208,7 @@ int cmd_cluster(std::vector<std::string> argv, const GlobalOptions& global) {
     }
     report.stage("read");
     gpu::Context ctx = make_context(global);
+    p.som.backend = global.backend;
     const ClusterResult r = run_clustering(ctx, volume, p, *global.progress);
     report.json()["clusters_requested"] = p.clusters;
     warn(clustering_warnings(r, p), report.json());
@@ -253,6 +254,7 @@ int cmd_cluster(std::vector<std::string> argv, const GlobalOptions& global) {
     j["som_size"] = p.som.size;
     j["som_mode"] = p.som.mode == SomParams::Mode::batch ? "batch" : "online";
     if (p.som.mode == SomParams::Mode::online) j["som_online_on_device"] = r.training.online_on_device;
+    j["backend"] = backend_name(r.training.backend);  // what ran the SOM's kernels
     j["epochs"] = p.som.epochs;
     j["samples"] = r.training.samples;
     j["quantization_error"] = r.training.quantization_error;

@@ -6,12 +6,15 @@
 
 #include <nlohmann/json.hpp>
 
+#include "engine/gpu/backend.hpp"
 #include "engine/util/progress.hpp"
 
 namespace vistf::cli {
 
 struct GlobalOptions {
     std::string device;  ///< --device NAME
+    /// --backend / VISTF_BACKEND as resolve_backend leaves it: vulkan or cuda (main checks it).
+    Backend backend = Backend::vulkan;
     bool quiet = false;  ///< --quiet: no progress on stderr, no "wrote ..." lines on stdout
     bool verbose = false;  ///< --verbose: the DICOM decoder's own messages on stderr too
     /// Where long work reports (stderr lines, Ctrl-C cancels): set by main.

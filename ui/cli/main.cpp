@@ -17,7 +17,7 @@
 namespace {
 
 const char* const kUsage =
-    "usage: vistf [--device NAME] [--quiet] [--verbose] COMMAND [options]\n"
+    "usage: vistf [--device NAME] [--backend vulkan|cuda|auto] [--quiet] [--verbose] COMMAND [options]\n"
     "\n"
     "commands:\n"
     "  devices   list Vulkan devices and which one is used\n"
@@ -36,11 +36,15 @@ const char* const kUsage =
     "what the DICOM decoder (GDCM) itself printed, which is hidden otherwise.\n"
     "Every command takes --help and --report FILE.json. Exit codes: 0 ok, 2 usage error,\n"
     "3 bad input, 4 device error. VISTF_DEVICE picks a device, VISTF_VALIDATION=1 turns on\n"
-    "the Vulkan validation layers.\n";
+    "the Vulkan validation layers.\n"
+    "--backend (or VISTF_BACKEND) picks what runs the kernels with a CUDA twin (the SOM, the\n"
+    "visibility replay): vulkan, cuda (an NVIDIA GPU and a build with CUDA, else exit 4) or\n"
+    "auto (the default: Vulkan). Reports say which ran under \"backend\".\n";
 
 int run(int argc, char** argv) {
     using namespace vistf::cli;
     GlobalOptions global;
+    std::string backend;  // --backend as given
     int i = 1;
     for (; i < argc && argv[i][0] == '-'; ++i) {
         const std::string a = argv[i];
@@ -56,6 +60,8 @@ int run(int argc, char** argv) {
             global.verbose = true;
         } else if (a == "--device" && i + 1 < argc) {
             global.device = argv[++i];
+        } else if (a == "--backend" && i + 1 < argc) {
+            backend = argv[++i];
         } else {
             throw vistf::UsageError("unknown option \"" + a + "\" before the command (see vistf --help)");
         }
@@ -66,10 +72,10 @@ int run(int argc, char** argv) {
     }
     const std::string command = argv[i];
     std::vector<std::string> args(argv + i + 1, argv + argc);
-    // --device, --quiet and --verbose are also accepted after the command.
+    // --device, --backend, --quiet and --verbose are also accepted after the command.
     for (std::size_t k = 0; k < args.size(); ++k) {
-        if (args[k] == "--device" && k + 1 < args.size()) {
-            global.device = args[k + 1];
+        if ((args[k] == "--device" || args[k] == "--backend") && k + 1 < args.size()) {
+            (args[k] == "--device" ? global.device : backend) = args[k + 1];
             args.erase(args.begin() + static_cast<std::ptrdiff_t>(k), args.begin() + static_cast<std::ptrdiff_t>(k + 2));
             --k;
         } else if (args[k] == "--quiet" || args[k] == "--verbose") {
@@ -79,6 +85,7 @@ int run(int argc, char** argv) {
         }
     }
     refuse_report_over_arguments(args);
+    global.backend = vistf::resolve_backend(vistf::requested_backend(backend));
     const vistf::cli::StderrProgress progress(global.quiet);
     global.progress = &progress;
     if (command == "devices") return cmd_devices(args, global);
