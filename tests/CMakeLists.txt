@@ -60,6 +60,7 @@ vistf_test(unit_tests
   unit/test_attention_analysis.cpp
   unit/test_labels.cpp
   unit/test_cluster.cpp
+  unit/test_som_online_host.cpp
   unit/test_rules.cpp
   unit/test_presets.cpp
   unit/test_view_frame.cpp

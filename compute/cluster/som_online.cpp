@@ -1,13 +1,12 @@
 #include "compute/cluster/som_online.hpp"
 
 #include <algorithm>
-#include <barrier>
 #include <cmath>
 #include <limits>
-#include <thread>
 #include <shaders/spirv.hpp>
 
 #include "compute/cluster/som_online_body.hpp"
+#include "compute/cluster/som_online_host.hpp"
 #include "engine/gpu/barriers.hpp"
 #include "engine/gpu/buffer.hpp"
 #include "engine/gpu/compute_pipeline.hpp"
@@ -48,79 +47,12 @@ float som_online_reach_factor() { return reach_factor(); }
 // shaders/som_online.comp's kernel_exp operation for operation.
 float kernel_exp(float x) { return kernel_exp_body(x); }
 
-namespace {
-
-// The steps of som_online_reference on `workers` threads: each searches a contiguous range of
-// neurons and updates a share of the box's rows, two barriers per step. The BMU is combined
-// in worker order with the serial rule (strictly smaller wins), so the result is the serial
-// one to the bit.
-void online_steps(Som& som, const std::vector<float>& samples, const OnlineSteps& steps, std::vector<std::uint32_t>* bmus, unsigned workers) {
-    const int m = som.size, dims = som.dims;
-    const std::size_t n = static_cast<std::size_t>(m) * m;
-    const float rf = reach_factor();
-    std::vector<float> best_d(workers);
-    std::vector<std::uint32_t> best_i(workers);
-    std::barrier sync(static_cast<std::ptrdiff_t>(workers));
-    auto work = [&](unsigned w) {
-        std::vector<float> kernel(static_cast<std::size_t>(m));
-        const std::size_t lo = n * w / workers, hi = n * (w + 1) / workers;
-        for (std::size_t s = 0; s < steps.sample.size(); ++s) {
-            const float* x = samples.data() + static_cast<std::size_t>(steps.sample[s]) * dims;
-            float best = std::numeric_limits<float>::max();
-            std::uint32_t bmu = 0xffffffffu;
-            for (std::size_t i = lo; i < hi; ++i) {
-                float d = 0;
-                for (int k = 0; k < dims; ++k) {
-                    const float e = x[k] - som.weights[i * dims + k];
-                    d += e * e;
-                }
-                if (d < best) {
-                    best = d;
-                    bmu = static_cast<std::uint32_t>(i);
-                }
-            }
-            best_d[w] = best;
-            best_i[w] = bmu;
-            sync.arrive_and_wait();
-            best = std::numeric_limits<float>::max();
-            for (unsigned v = 0; v < workers; ++v)
-                if (best_d[v] < best) {
-                    best = best_d[v];
-                    bmu = best_i[v];
-                }
-            const float eta = steps.eta[s], sigma = steps.sigma[s];
-            const int reach = std::min(m - 1, static_cast<int>(std::ceil(sigma * rf)));
-            const float two_s2 = 2.0f * sigma * sigma;
-            for (int d = 0; d <= reach; ++d) kernel[d] = kernel_exp(-static_cast<float>(d * d) / two_s2);
-            const int br = static_cast<int>(bmu / m), bc = static_cast<int>(bmu % m);
-            const int r0 = std::max(0, br - reach), rows = std::min(m - 1, br + reach) - r0 + 1;
-            for (int r = r0 + rows * static_cast<int>(w) / static_cast<int>(workers); r < r0 + rows * static_cast<int>(w + 1) / static_cast<int>(workers); ++r)
-                for (int c = std::max(0, bc - reach); c <= std::min(m - 1, bc + reach); ++c) {
-                    const float h = kernel[std::abs(r - br)] * kernel[std::abs(c - bc)];
-                    if (h < kNegligible) continue;
-                    const float g = eta * h;
-                    float* wt = som.weights.data() + (static_cast<std::size_t>(r) * m + c) * dims;
-                    for (int k = 0; k < dims; ++k) wt[k] = wt[k] + g * (x[k] - wt[k]);
-                }
-            if (w == 0 && bmus) (*bmus)[s] = bmu;
-            sync.arrive_and_wait();  // the next search reads every row
-        }
-    };
-    std::vector<std::thread> threads;
-    for (unsigned w = 1; w < workers; ++w) threads.emplace_back(work, w);
-    work(0);
-    for (auto& t : threads) t.join();
-}
-
-}  // namespace
-
 void som_online_reference(Som& som, const std::vector<float>& samples, const OnlineSteps& steps, std::vector<std::uint32_t>* bmus) {
     check(som, steps);
-    if (bmus) bmus->assign(steps.sample.size(), 0);
-    // Threads pay off from a few thousand neurons (two barriers per step).
+    // Threads pay off from a few thousand neurons (a barrier per step).
     const std::size_t n = static_cast<std::size_t>(som.size) * som.size;
     const unsigned workers = n >= 4096 ? std::max(1u, std::min(worker_count(0), 8u)) : 1u;
-    online_steps(som, samples, steps, bmus, workers);
+    som_online_host(som, samples, steps, bmus, workers);
 }
 
 void som_online_cuda(Som& som, const std::vector<float>& samples, std::size_t count, const OnlineSteps& steps, std::vector<std::uint32_t>* bmus) {
