@@ -29,6 +29,7 @@ target_sources(vistf_compute PRIVATE
   ncut/ncut_graph.cpp
   ncut/ncut_refine.cpp
   ncut/ncut_images.cpp
+  ncut/ncut_inputs.cpp
   preprocess/background.cpp
   cluster/voxel_features.cpp
   cluster/feature_params.cpp

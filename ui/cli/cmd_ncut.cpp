@@ -12,6 +12,7 @@
 #include "compute/histogram/igm_histogram.hpp"
 #include "compute/ncut/ncut.hpp"
 #include "compute/ncut/ncut_images.hpp"
+#include "compute/ncut/ncut_inputs.hpp"
 #include "engine/io/map_io.hpp"
 #include "engine/io/volume_reader.hpp"
 #include "engine/render/image_io.hpp"
@@ -90,18 +91,8 @@ int cmd_ncut(std::vector<std::string> argv, const GlobalOptions& global) {
     if (const auto s = args.number("--sigma-i", 1e-12, 1e12)) p.sigma_i = *s;
     if (const auto s = args.number("--sigma-x", 1e-12, 1e12)) p.sigma_x = *s;
     if (const auto s = args.integer("--seed", 0, 0xffffffffll)) p.seed = static_cast<std::uint32_t>(*s);
-    if (const auto m = args.value("--method")) {
-        if (*m == "multiclass") p.method = NcutParams::Method::multiclass;
-        else if (*m == "recursive") p.method = NcutParams::Method::recursive;
-        else throw UsageError("--method must be multiclass or recursive, got \"" + *m + "\"");
-    }
-    if (const auto m = args.value("--eigen-method")) {
-        if (*m == "auto") p.eigen_method = EigenMethod::automatic;
-        else if (*m == "shift-invert") p.eigen_method = EigenMethod::shift_invert;
-        else if (*m == "lanczos") p.eigen_method = EigenMethod::lanczos;
-        else if (*m == "dense") p.eigen_method = EigenMethod::dense;
-        else throw UsageError("--eigen-method must be auto, shift-invert, lanczos or dense, got \"" + *m + "\"");
-    }
+    if (const auto m = args.value("--method")) p.method = parse_ncut_method(*m);
+    if (const auto m = args.value("--eigen-method")) p.eigen_method = parse_eigen_method(*m);
     if (const auto t = args.number("--tolerance", 1e-12, 0.1)) p.tolerance = *t;
     if (const auto r = args.integer("--restarts", 1, 1000)) p.restarts = static_cast<int>(*r);
     if (args.flag("--no-refine")) p.refine = false;
@@ -116,21 +107,14 @@ int cmd_ncut(std::vector<std::string> argv, const GlobalOptions& global) {
     const std::filesystem::path out_png(*out);
     std::error_code ec;
 
-    const auto csv = out_png.parent_path() / (out_png.stem().string() + ".csv");
+    const auto csv = ncut_labels_csv(out_png);
     for (const auto& o : {out_png, csv})
         for (const std::string& input : {files[0], mask_path.value_or("")})
             if (!input.empty() && std::filesystem::exists(o, ec) && std::filesystem::equivalent(o, input, ec))
                 throw UsageError("-o " + out_png.string() + " would overwrite the input " + input + " (labels go to " + csv.string() + ")");
     const io::Map2D map = io::read_map(files[0]);
-    NcutInput in{map.width, map.height, map.values, {}};
-    if (mask_path) {
-        const io::Map2D mask = io::read_map(*mask_path);
-        if (mask.width != map.width || mask.height != map.height)
-            throw InputError(*mask_path + ": mask is " + std::to_string(mask.width) + " x " + std::to_string(mask.height) + ", the map " +
-                             std::to_string(map.width) + " x " + std::to_string(map.height));
-        in.valid.resize(mask.values.size());
-        for (std::size_t i = 0; i < mask.values.size(); ++i) in.valid[i] = mask.values[i] > 0;
-    }
+    const std::optional<io::Map2D> mask = mask_path ? std::optional<io::Map2D>(io::read_map(*mask_path)) : std::nullopt;
+    const NcutInput in = ncut_input(map, mask ? &*mask : nullptr, mask_path.value_or(""));
     report.stage("read");
     if (!global.quiet) std::fprintf(stderr, "ncut: %d x %d map, k = %d\n", map.width, map.height, p.k);
     const NcutResult res = normalized_cut(in, p, *global.progress);

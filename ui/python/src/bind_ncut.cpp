@@ -8,6 +8,7 @@
 
 #include "compute/ncut/ncut.hpp"
 #include "compute/ncut/ncut_images.hpp"
+#include "compute/ncut/ncut_inputs.hpp"
 #include "engine/render/image_io.hpp"
 #include "engine/util/errors.hpp"
 #include "ui/python/src/bindings.hpp"
@@ -64,14 +65,8 @@ NcutParams params_from(int k, double radius, std::optional<double> sigma_i, std:
     if (sigma_x) p.sigma_x = in_range("sigma_x", *sigma_x, 1e-12, 1e12, "[1e-12, 1e12] pixels or None");
     if (seed < 0 || seed > 0xffffffffll) throw InvalidParameter("seed", seed, "0..4294967295");
     p.seed = static_cast<std::uint32_t>(seed);
-    if (method == "multiclass") p.method = NcutParams::Method::multiclass;
-    else if (method == "recursive") p.method = NcutParams::Method::recursive;
-    else throw py::value_error("method must be \"multiclass\" or \"recursive\", got \"" + method + "\"");
-    if (eigen_method == "auto") p.eigen_method = EigenMethod::automatic;
-    else if (eigen_method == "shift-invert") p.eigen_method = EigenMethod::shift_invert;
-    else if (eigen_method == "lanczos") p.eigen_method = EigenMethod::lanczos;
-    else if (eigen_method == "dense") p.eigen_method = EigenMethod::dense;
-    else throw py::value_error("eigen_method must be \"auto\", \"shift-invert\", \"lanczos\" or \"dense\", got \"" + eigen_method + "\"");
+    p.method = parse_ncut_method(method);
+    p.eigen_method = parse_eigen_method(eigen_method);
     p.tolerance = in_range("tolerance", tolerance, 1e-12, 0.1, "[1e-12, 0.1]");
     if (restarts) {
         if (*restarts < 1 || *restarts > 1000) throw InvalidParameter("restarts", *restarts, "1..1000 or None");
@@ -80,9 +75,6 @@ NcutParams params_from(int k, double radius, std::optional<double> sigma_i, std:
     p.refine = refine;
     return p;
 }
-
-// LABELS.png's CSV beside it, as the CLI names it.
-std::filesystem::path csv_beside(const std::filesystem::path& png) { return png.parent_path() / (png.stem().string() + ".csv"); }
 
 }  // namespace
 
@@ -126,7 +118,7 @@ void bind_ncut(py::module_& m) {
         .def("save",
              [](const NcutOutput& o, const std::filesystem::path& path, const std::optional<std::filesystem::path>& overlay) {
                  const auto w = static_cast<std::uint32_t>(o.map.width), h = static_cast<std::uint32_t>(o.map.height);
-                 const auto csv = csv_beside(path);
+                 const auto csv = ncut_labels_csv(path);
                  write_png(path, w, h, ncut_label_rgba(o.map.width, o.map.height, o.result.labels));
                  io::write_label_csv(csv, o.map.width, o.map.height, o.result.labels);
                  std::vector<std::string> written{path.string(), csv.string()};
@@ -147,15 +139,8 @@ void bind_ncut(py::module_& m) {
               const NcutParams params = params_from(k, radius, sigma_i, sigma_x, method, eigen_method, tolerance, restarts, refine, seed);
               auto out = std::make_shared<NcutOutput>();
               out->map = map_argument(map_arg, "map");
-              NcutInput in{out->map.width, out->map.height, out->map.values, {}};
-              if (!mask_arg.is_none()) {
-                  const io::Map2D mask = map_argument(mask_arg, "mask");
-                  if (mask.width != out->map.width || mask.height != out->map.height)
-                      throw py::value_error("mask is " + std::to_string(mask.width) + " x " + std::to_string(mask.height) + ", the map " +
-                                            std::to_string(out->map.width) + " x " + std::to_string(out->map.height));
-                  in.valid.resize(mask.values.size());
-                  for (std::size_t i = 0; i < mask.values.size(); ++i) in.valid[i] = mask.values[i] > 0;
-              }
+              const std::optional<io::Map2D> mask = mask_arg.is_none() ? std::nullopt : std::optional<io::Map2D>(map_argument(mask_arg, "mask"));
+              const NcutInput in = ncut_input(out->map, mask ? &*mask : nullptr, is_path(mask_arg) ? path_string(mask_arg) : "");
               out->result = run_released(progress, [&](const Progress& p) { return normalized_cut(in, params, p); });
               return out;
           },
