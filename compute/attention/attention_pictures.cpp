@@ -25,4 +25,10 @@ std::vector<std::pair<std::string, RgbImage>> ranked_overlays(const Ranking& ran
 
 Map conspicuity_at_image_size(const Map& map, int width, int height) { return min_max_normalized(resized_bilinear(map, width, height)); }
 
+std::vector<std::pair<std::string, Map>> conspicuity_maps(const IttiKochMaps& maps, int width, int height) {
+    return {{"_intensity.png", conspicuity_at_image_size(maps.intensity, width, height)},
+            {"_color.png", conspicuity_at_image_size(maps.color, width, height)},
+            {"_orientation.png", conspicuity_at_image_size(maps.orientation, width, height)}};
+}
+
 }  // namespace vistf::attention

@@ -9,6 +9,7 @@
 
 #include "compute/attention/aoi.hpp"
 #include "compute/attention/image_files.hpp"
+#include "compute/attention/itti_koch.hpp"
 #include "compute/attention/map.hpp"
 #include "compute/attention/ranking.hpp"
 
@@ -28,5 +29,8 @@ std::vector<std::pair<std::string, RgbImage>> ranked_overlays(const Ranking& ran
 
 /// A conspicuity map (at its pyramid level) resized to width x height and scaled to [0, 1].
 Map conspicuity_at_image_size(const Map& map, int width, int height);
+/// `vistf attention saliency --conspicuity`'s maps so, each with the suffix that replaces
+/// SAL.png's ".png": "_intensity.png", "_color.png", "_orientation.png".
+std::vector<std::pair<std::string, Map>> conspicuity_maps(const IttiKochMaps& maps, int width, int height);
 
 }  // namespace vistf::attention

@@ -103,6 +103,12 @@ Map mit_gaussian_blur(const Map& in, double cutoff) {
     return m;
 }
 
+FixationWeighting parse_fixation_weighting(const std::string& name) {
+    if (name == "participants") return FixationWeighting::participants;
+    if (name == "duration") return FixationWeighting::duration;
+    throw OptionError("{weighting} must be participants or duration, got \"" + literal_in_option_words(name) + "\"");
+}
+
 Map fixation_map(const SelectedFixations& sel, FixationWeighting weighting, double cutoff) {
     const Map raw = weighting == FixationWeighting::duration ? duration_map(sel) : participant_count_map(sel);
     return min_max_normalized(mit_gaussian_blur(raw, cutoff));

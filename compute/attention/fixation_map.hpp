@@ -26,6 +26,8 @@ Map duration_map(const SelectedFixations& fixations);
 Map mit_gaussian_blur(const Map& map, double cutoff_cycles = 8.0);
 
 enum class FixationWeighting { participants, duration };
+/// "participants" or "duration"; throws OptionError naming {weighting}.
+FixationWeighting parse_fixation_weighting(const std::string& name);
 /// The normalised fixation map: weighting picks participant_count_map or duration_map.
 Map fixation_map(const SelectedFixations& fixations, FixationWeighting weighting = FixationWeighting::participants, double cutoff_cycles = 8.0);
 

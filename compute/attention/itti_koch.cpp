@@ -158,6 +158,10 @@ Map itti_normalize(const Map& m) {
     return n;
 }
 
+void require_saliency_model(const std::string& model) {
+    if (model != "itti") throw OptionError("{model}: only \"itti\" (Itti-Koch-Niebur) is available, got \"" + literal_in_option_words(model) + "\"");
+}
+
 IttiKochMaps itti_koch(const RgbImage& image, const IttiKochParams& p) {
     if (p.map_level < 0 || p.map_level > 8) throw InvalidParameter("map-level", p.map_level, "0..8");
     if (p.centre_levels.empty()) throw InvalidParameter("centre-levels", "none", "one or more of 0..7");
@@ -166,8 +170,11 @@ IttiKochMaps itti_koch(const RgbImage& image, const IttiKochParams& p) {
         for (int d : p.surround_deltas)
             if (c < 0 || d < 1 || c + d >= kLevels)
                 throw InvalidParameter("centre-levels", std::to_string(c) + " + " + std::to_string(d), "centre >= 0, delta >= 1, their sum 1..8");
-    if (!(p.border_fraction >= 0 && p.border_fraction < 0.5)) throw InvalidParameter("border-fraction", p.border_fraction, "[0, 0.5)");
-    if (!(p.blur_fraction >= 0)) throw InvalidParameter("blur-fraction", p.blur_fraction, "[0, inf)");
+    if (!(p.border_fraction >= 0 && p.border_fraction < 0.5)) throw InvalidParameter("border", p.border_fraction, "[0, 0.5)");
+    if (!(p.blur_fraction >= 0 && p.blur_fraction <= 1)) throw InvalidParameter("blur", p.blur_fraction, "[0, 1]");
+    const double weights[] = {p.weight_intensity, p.weight_color, p.weight_orientation};
+    if (!(weights[0] >= 0 && weights[1] >= 0 && weights[2] >= 0 && weights[0] + weights[1] + weights[2] > 0))
+        throw OptionError("{weights} must be the intensity, colour and orientation weights: non-negative, not all zero");
     if (!(p.gabor_wavelength > 0)) throw InvalidParameter("gabor-wavelength", p.gabor_wavelength, "(0, inf)");
     if (!(p.gabor_sigma > 0)) throw InvalidParameter("gabor-sigma", p.gabor_sigma, "(0, inf)");
     const int w = image.width, h = image.height;

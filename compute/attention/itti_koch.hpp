@@ -47,7 +47,11 @@ struct IttiKochMaps {
     Map intensity, color, orientation;           ///< conspicuity maps at map_level, N(.) applied
 };
 
+/// Throws InvalidParameter or OptionError naming the parameter (map-level, border, blur, weights).
 IttiKochMaps itti_koch(const RgbImage& image, const IttiKochParams& params = {});
+
+/// The saliency models there are: "itti"; throws OptionError naming {model}.
+void require_saliency_model(const std::string& model);
 
 /// The N(.) operator of step 3 (exposed for tests).
 Map itti_normalize(const Map& map);

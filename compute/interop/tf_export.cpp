@@ -138,6 +138,12 @@ const TfExportLoss& TfExportResult::loss() const {
     throw std::logic_error("an export result without its own format's loss");
 }
 
+std::string export_format_names() {
+    std::string s;
+    for (auto f : kTfExportFormats) s += std::string(s.empty() ? "" : ", ") + name_of(f);
+    return s;
+}
+
 std::string provenance_volume(const TransferFunction* tf) {
     const std::optional<std::string> named = tf ? provenance_input(*tf) : std::nullopt;
     if (!named)

@@ -33,6 +33,8 @@ inline constexpr TfExportFormat kTfExportFormats[] = {TfExportFormat::slicer_vp,
                                                       TfExportFormat::vtk, TfExportFormat::niivue};
 /// "slicer-vp", "slicer-json", "paraview", "vtk", "niivue".
 const char* name_of(TfExportFormat f);
+/// Every format's name, comma-separated, for messages and help.
+std::string export_format_names();
 std::optional<TfExportFormat> parse_tf_export_format(const std::string& name);
 /// The extension its file takes: ".vp", ".vp.json", ".json" (ParaView, niivue), ".vti".
 const char* file_extension_of(TfExportFormat f);

@@ -49,11 +49,7 @@ void FixationInputs::parse_options(ArgParser& args) {
     }
     if (const auto s = args.number("--stimulus-scale", 1e-6, 1e6)) selection.placement.scale = *s;
     zero_based = args.flag("--zero-based");
-    if (const auto w = args.value("--weighting")) {
-        if (*w == "participants") weighting = attention::FixationWeighting::participants;
-        else if (*w == "duration") weighting = attention::FixationWeighting::duration;
-        else throw UsageError("--weighting must be participants or duration, got \"" + *w + "\"");
-    }
+    if (const auto w = args.value("--weighting")) weighting = attention::parse_fixation_weighting(*w);
     if (const auto c = args.number("--cutoff", 0.01, 10000)) cutoff = *c;
 }
 

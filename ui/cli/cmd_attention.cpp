@@ -17,6 +17,7 @@
 #include "compute/attention/saliency_scores.hpp"
 #include "engine/util/atomic_file.hpp"
 #include "engine/util/errors.hpp"
+#include "engine/util/sibling_path.hpp"
 #include "engine/util/text.hpp"
 #include "ui/cli/arg_parser.hpp"
 #include "ui/cli/attention_inputs.hpp"
@@ -284,13 +285,13 @@ int saliency(ArgParser& args, Report& report, const GlobalOptions& global) {
     if (const auto b = args.number("--blur", 0, 1)) p.blur_fraction = *b;
     if (const auto w = args.value("--weights")) {
         const auto v = text::parse_doubles(*w, 3);
-        if (!v || (*v)[0] < 0 || (*v)[1] < 0 || (*v)[2] < 0 || (*v)[0] + (*v)[1] + (*v)[2] <= 0) throw UsageError("--weights must be I,C,O (non-negative, not all zero)");
+        if (!v) throw UsageError("--weights must be I,C,O, three numbers, got \"" + *w + "\"");
         p.weight_intensity = (*v)[0];
         p.weight_color = (*v)[1];
         p.weight_orientation = (*v)[2];
     }
     args.finish();
-    if (model != "itti") throw UsageError("--model: only \"itti\" (Itti-Koch-Niebur) is available, got \"" + model + "\"");
+    attention::require_saliency_model(model);
     if (!image || !out) throw UsageError("saliency needs --image STIM.png and -o SAL.png (see vistf attention saliency --help)");
     check_outputs({{"-o", out, {".png"}}, {"--overlay", overlay, {".png"}}}, {*image});
     const auto stim = attention::read_rgb_image(*image);
@@ -305,10 +306,9 @@ int saliency(ArgParser& args, Report& report, const GlobalOptions& global) {
         j["outputs"].push_back(*overlay);
     }
     if (conspicuity) {
-        const std::filesystem::path o(*out);
-        for (const auto& [name, m] : {std::pair{"intensity", &maps.intensity}, std::pair{"color", &maps.color}, std::pair{"orientation", &maps.orientation}}) {
-            const auto path = o.parent_path() / (o.stem().string() + "_" + name + ".png");
-            attention::write_grey16_png(path, attention::conspicuity_at_image_size(*m, stim.width, stim.height));
+        for (const auto& [suffix, m] : attention::conspicuity_maps(maps, stim.width, stim.height)) {
+            const auto path = beside(*out, suffix);
+            attention::write_grey16_png(path, m);
             j["outputs"].push_back(path.string());
         }
     }

@@ -63,12 +63,6 @@ const char* const kHelp =
     "A malformed or foreign file is named with its line or field (exit 3).\n"
     "list prints the presets a Slicer presets.xml or ParaView preset file holds.\n\n";
 
-std::string formats_list() {
-    std::string s;
-    for (auto f : kTfExportFormats) s += std::string(s.empty() ? "" : ", ") + name_of(f);
-    return s;
-}
-
 int tf_list(ArgParser& args, const GlobalOptions& global) {
     const auto files = args.positionals();
     args.finish();
@@ -86,15 +80,12 @@ int tf_import(ArgParser& args, const GlobalOptions& global) {
     if (!out) throw UsageError("tf import needs -o TF.json");
     const std::string file = tf_argument_file(files[0]);
     check_outputs({{"-o", out, {".json"}}}, {file});
-    std::error_code ec;
-    if (!std::filesystem::exists(file, ec)) throw InputError(file + ": no such file");
-    const auto tf = load_foreign_tf(files[0]);
-    if (!tf) throw InputError(file + ": not a Slicer .vp, .vp.json or presets.xml, a ParaView preset or a niivue colormap");
-    save_transfer_function(*out, *tf);
+    const TransferFunction tf = import_foreign_tf(files[0]);
+    save_transfer_function(*out, tf);
     tell(global, "wrote %s\n", out->c_str());
     report.json()["input"] = files[0];
     report.json()["outputs"] = {*out};
-    report.json()["imported"] = tf->provenance["imported"]["format"];
+    report.json()["imported"] = tf.provenance["imported"]["format"];
     report.write();
     return 0;
 }
@@ -113,9 +104,9 @@ int tf_export(ArgParser& args, const GlobalOptions& global) {
     const auto files = args.positionals();
     args.finish();
     if (files.size() != 1) throw UsageError("tf export takes exactly one TF (see vistf tf --help)");
-    if (!to) throw UsageError("tf export needs --to FORMAT (" + formats_list() + ")");
+    if (!to) throw UsageError("tf export needs --to FORMAT (" + export_format_names() + ")");
     const auto format = parse_tf_export_format(*to);
-    if (!format) throw UsageError("--to must be one of " + formats_list() + ", got \"" + *to + "\"");
+    if (!format) throw UsageError("--to must be one of " + export_format_names() + ", got \"" + *to + "\"");
     const std::string extension = file_extension_of(*format);
     if (!out) throw UsageError("tf export needs -o OUT" + extension);
     if (vtk_size && *format != TfExportFormat::vtk) throw UsageError("--vtk-size applies to --to vtk only");

@@ -143,6 +143,15 @@ std::vector<ForeignPreset> foreign_presets(const std::string& file) {
     return out;
 }
 
+TransferFunction import_foreign_tf(const std::string& argument) {
+    const std::string file = tf_argument_file(argument);
+    std::error_code ec;
+    if (!std::filesystem::exists(file, ec)) throw InputError(file + ": no such file");
+    auto tf = load_foreign_tf(argument);
+    if (!tf) throw InputError(file + ": not a Slicer .vp, .vp.json or presets.xml, a ParaView preset or a niivue colormap");
+    return std::move(*tf);
+}
+
 std::string tf_argument_file(const std::string& argument) {
     if (is_file(argument)) return argument;
     const auto colon = argument.rfind(':');

@@ -19,6 +19,9 @@ namespace vistf {
 /// the file and the line or field for a foreign file that is malformed, or a preset name
 /// it does not hold (listing those it does).
 std::optional<TransferFunction> load_foreign_tf(const std::string& argument);
+/// `tf import`: load_foreign_tf where the argument must name another tool's file; throws
+/// InputError naming the file when it is not there or is no such file.
+TransferFunction import_foreign_tf(const std::string& argument);
 
 struct ImportedFunctions {
     std::string format;  ///< "slicer-vp", "slicer-json", "slicer-presets", "paraview", "niivue"

@@ -55,9 +55,7 @@ attention::AttentionParams fixation_params(const py::object& fixations, const st
         p.selection.placement.offset_y = (*stimulus_offset)[1];
     }
     p.selection.placement.scale = stimulus_scale;
-    if (weighting == "participants") p.weighting = attention::FixationWeighting::participants;
-    else if (weighting == "duration") p.weighting = attention::FixationWeighting::duration;
-    else throw py::value_error("weighting must be \"participants\" or \"duration\", got \"" + weighting + "\"");
+    p.weighting = attention::parse_fixation_weighting(weighting);
     p.cutoff_cycles = cutoff;
     if (p.fixation_files.empty()) throw py::value_error("fixations must name at least one fixation file");
     attention::validate(p);

@@ -14,6 +14,7 @@
 #include "compute/attention/ranking.hpp"
 #include "engine/util/atomic_file.hpp"
 #include "engine/util/errors.hpp"
+#include "engine/util/sibling_path.hpp"
 #include "ui/python/src/attention_args.hpp"
 #include "ui/python/src/bindings.hpp"
 #include "ui/python/src/method_args.hpp"
@@ -140,9 +141,8 @@ fixations are the trials that showed it (by file name).
         .def_property_readonly("orientation", [](const SaliencyOutput& o) { return attention_map_array(o.maps.orientation); })
         .def("conspicuity", [](const SaliencyOutput& o) {
             py::dict d;
-            d["intensity"] = attention_map_array(attention::conspicuity_at_image_size(o.maps.intensity, o.stimulus.width, o.stimulus.height));
-            d["color"] = attention_map_array(attention::conspicuity_at_image_size(o.maps.color, o.stimulus.width, o.stimulus.height));
-            d["orientation"] = attention_map_array(attention::conspicuity_at_image_size(o.maps.orientation, o.stimulus.width, o.stimulus.height));
+            for (const auto& [suffix, m] : attention::conspicuity_maps(o.maps, o.stimulus.width, o.stimulus.height))
+                d[py::str(suffix.substr(1, suffix.size() - 5))] = attention_map_array(m);  // "_color.png": "color"
             return d;
         }, "The conspicuity maps as --conspicuity writes them: at the image's size, min-max to [0, 1].")
         .def("overlay", [](const SaliencyOutput& o) { return rgb_image_array(attention::map_overlay(o.stimulus, o.maps.saliency, "saliency", std::nullopt)); },
@@ -156,9 +156,9 @@ fixations are the trials that showed it (by file name).
                      written.push_back(overlay->string());
                  }
                  if (conspicuity)
-                     for (const auto& [name, m] : {std::pair{"intensity", &o.maps.intensity}, std::pair{"color", &o.maps.color}, std::pair{"orientation", &o.maps.orientation}}) {
-                         const auto p = path.parent_path() / (path.stem().string() + "_" + name + ".png");
-                         attention::write_grey16_png(p, attention::conspicuity_at_image_size(*m, o.stimulus.width, o.stimulus.height));
+                     for (const auto& [suffix, m] : attention::conspicuity_maps(o.maps, o.stimulus.width, o.stimulus.height)) {
+                         const auto p = beside(path, suffix);
+                         attention::write_grey16_png(p, m);
                          written.push_back(p.string());
                      }
                  return written;
@@ -168,13 +168,8 @@ fixations are the trials that showed it (by file name).
 
     a.def("saliency",
           [](const py::object& image, const std::string& model, int map_level, double border, double blur, const std::array<double, 3>& weights) {
-              if (model != "itti") throw py::value_error("model: only \"itti\" (Itti-Koch-Niebur) is available, got \"" + model + "\"");
+              attention::require_saliency_model(model);
               attention::IttiKochParams p;
-              if (map_level < 0 || map_level > 8) throw InvalidParameter("map_level", map_level, "0..8");
-              if (!(border >= 0 && border <= 0.49)) throw InvalidParameter("border", border, "[0, 0.49]");
-              if (!(blur >= 0 && blur <= 1)) throw InvalidParameter("blur", blur, "[0, 1]");
-              if (!(weights[0] >= 0 && weights[1] >= 0 && weights[2] >= 0 && weights[0] + weights[1] + weights[2] > 0))
-                  throw py::value_error("weights must be (i, c, o): non-negative, not all zero");
               p.map_level = map_level;
               p.border_fraction = border;
               p.blur_fraction = blur;

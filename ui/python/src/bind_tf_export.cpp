@@ -59,12 +59,6 @@ py::dict loss_dict(const TfExportLoss& l) {
     return d;
 }
 
-std::string formats_list() {
-    std::string s;
-    for (auto f : kTfExportFormats) s += std::string(s.empty() ? "" : ", ") + name_of(f);
-    return s;
-}
-
 }  // namespace
 
 void bind_tf_export(py::module_& m) {
@@ -98,7 +92,7 @@ void bind_tf_export(py::module_& m) {
              const std::optional<std::string>& name, const std::string& tf_units, std::optional<int> views,
              const py::object& vtk_size_arg, py::object progress) {
               const auto format = parse_tf_export_format(to);
-              if (!format) throw py::value_error("to must be one of " + formats_list() + ", got \"" + to + "\"");
+              if (!format) throw py::value_error("to must be one of " + export_format_names() + ", got \"" + to + "\"");
               if (!vtk_size_arg.is_none() && *format != TfExportFormat::vtk) throw py::value_error("vtk_size applies to to=\"vtk\" only");
               std::optional<std::array<std::int64_t, 2>> vtk_size;
               if (!vtk_size_arg.is_none()) vtk_size = int_pair_argument(vtk_size_arg, "vtk_size", "(width, height)");
@@ -156,13 +150,7 @@ void bind_tf_export(py::module_& m) {
     m.def("tf_import",
           [](const py::object& file_arg) {
               if (!is_path(file_arg)) throw py::value_error("file must be a path (FILE or FILE:NAME)");
-              const std::string argument = path_string(file_arg);
-              const std::string file = tf_argument_file(argument);
-              std::error_code ec;
-              if (!std::filesystem::exists(file, ec)) throw InputError(file + ": no such file");
-              auto tf = load_foreign_tf(argument);
-              if (!tf) throw InputError(file + ": not a Slicer .vp, .vp.json or presets.xml, a ParaView preset or a niivue colormap");
-              return std::make_shared<TransferFunction>(std::move(*tf));
+              return std::make_shared<TransferFunction>(import_foreign_tf(path_string(file_arg)));
           },
           py::arg("file"),
           R"(tf_import(file) -> TransferFunction
