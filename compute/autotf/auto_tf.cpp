@@ -1,6 +1,7 @@
 #include "compute/autotf/auto_tf.hpp"
 
 #include <chrono>
+#include <filesystem>
 #include <cstdio>
 #include <memory>
 
@@ -74,7 +75,7 @@ nlohmann::json provenance(const AutoTfParams& p, const std::string& target, cons
               {"views", p.visibility.views},
               {"iterations", p.newton.iterations},
               {"step", p.newton.step},
-              {"step_rule", p.newton.rule == NewtonParams::StepRule::limit ? "limit" : "scale"},
+              {"step_rule", step_rule_name(p.newton.rule)},
               {"segments", p.color.segments},
               {"prior_int", p.target_params.prior_intensity ? nlohmann::json(*p.target_params.prior_intensity) : nlohmann::json(nullptr)},
               {"prior_sigma", p.target_params.prior_sigma},
@@ -82,6 +83,13 @@ nlohmann::json provenance(const AutoTfParams& p, const std::string& target, cons
             {"js_divergence", js},
             {"opacity_scale", level ? level->scale : 1.0},
             {"js_divergence_shown", level ? nlohmann::json(level->js_divergence) : nlohmann::json(nullptr)}};
+}
+
+// The provenance run_auto_tf writes, with the volume's file when there is one.
+nlohmann::json provenance_of(const AutoTfParams& p, const std::string& target, const std::vector<double>& js, const std::optional<OpacityLevel>& level) {
+    nlohmann::json j = provenance(p, target, js, level);
+    if (!p.source.empty()) j["input"] = std::filesystem::absolute(p.source).lexically_normal().string();
+    return j;
 }
 
 }  // namespace
@@ -174,6 +182,7 @@ AutoTfResult run_auto_tf(const DeviceVolume& volume, const AutoTfParams& params,
         r.level = std::move(d.level);
         r.visibility_runs = gv->recorded_runs();  // recorded by the first evaluation
         r.visibility_replay = gv->replays_on_host() ? "host" : gv->replays_on_cuda() ? "cuda" : gv->recorded_runs() > 0 ? "device" : "march";
+        r.backend = gv->replays_on_cuda() ? Backend::cuda : Backend::vulkan;
         r.rays_per_view = gv->views().front().image[0];
     }
     r.timings_s.optimization = since(t);
@@ -184,7 +193,7 @@ AutoTfResult run_auto_tf(const DeviceVolume& volume, const AutoTfParams& params,
     r.timings_s.color = since(t);
 
     r.tf = assemble_tf(r.opacity, r.colors, vol);
-    r.tf.provenance = provenance(params, params.target, r.js_divergence(), r.level);
+    r.tf.provenance = provenance_of(params, params.target, r.js_divergence(), r.level);
     return r;
 }
 
@@ -226,7 +235,7 @@ AutoTfComparison run_auto_tf_comparison(const DeviceVolume& volume, const AutoTf
         if (d.newton) v.js_divergence = d.newton->js_divergence;
         if (d.level) v.opacity_scale = d.level->scale;
         v.tf = assemble_tf(d.opacity, c.colors, vol);
-        v.tf.provenance = provenance(params, target, v.js_divergence, d.level);
+        v.tf.provenance = provenance_of(params, target, v.js_divergence, d.level);
         const TfRenderData tfd = prepare_tf(v.tf, vol, s.step);
         renderer.set_transfer_function(tfd);
         CameraSpec cam;
@@ -240,6 +249,7 @@ AutoTfComparison run_auto_tf_comparison(const DeviceVolume& volume, const AutoTf
         progress.report(stage, 1);
     }
     c.visibility_runs = gv->recorded_runs();
+    c.backend = gv->replays_on_cuda() ? Backend::cuda : Backend::vulkan;
     // One gain for every variant, so that their brightness compares.
     c.exposure_gain = expose(tiles, exposure, shown.background).gain;
     for (std::size_t i = 0; i < tiles.size(); ++i) c.variants[i].image = tiles[i];

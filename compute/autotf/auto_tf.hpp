@@ -43,6 +43,9 @@ struct AutoTfParams {
     /// exactly as Newton left it, the thesis's form).
     double opacity_scale = kAutoOpacityScale;
     ColorTfParams color;
+    /// The volume's file, if it came from one: the TF's provenance names it ("input"), made
+    /// absolute, so that `tf export` and the viewer find it from any folder.
+    std::string source;
 };
 
 /// The target an auto-TF was designed for, read back from the provenance run_auto_tf writes
@@ -79,6 +82,7 @@ struct AutoTfResult {
     /// threads), "device" (replayed by the shader), "cuda" (by the CUDA kernel,
     /// params.visibility.backend) or "march" (no runs kept).
     std::string visibility_replay;
+    Backend backend = Backend::vulkan;  ///< what ran the visibility's kernels (cuda: the replays)
     std::uint32_t rays_per_view = 0;    ///< rays per view side the visibility was cast with
     struct Timings {
         double histogram = 0, visibility_setup = 0, optimization = 0, color = 0, ncut = 0;
@@ -111,6 +115,7 @@ struct AutoTfComparison {
     std::vector<AutoTfVariant> variants;
     ColorTf colors;  ///< shared by every variant
     std::uint64_t visibility_runs = 0;
+    Backend backend = Backend::vulkan;  ///< what ran the visibility's kernels
     RgbaImage sheet;  ///< 3 columns, the variants in order, shown with one exposure gain
     double exposure_gain = 1;
     struct Timings {

@@ -1,9 +1,19 @@
 #include "compute/autotf/optimize.hpp"
 
+#include "engine/util/errors.hpp"
+
 #include <algorithm>
 #include <cmath>
 
 namespace vistf {
+
+NewtonParams::StepRule parse_step_rule(const std::string& name) {
+    if (name == "limit") return NewtonParams::StepRule::limit;
+    if (name == "scale") return NewtonParams::StepRule::scale;
+    throw OptionError("{step-rule} must be limit or scale, got \"" + literal_in_option_words(name) + "\"");
+}
+
+const char* step_rule_name(NewtonParams::StepRule rule) { return rule == NewtonParams::StepRule::limit ? "limit" : "scale"; }
 
 namespace {
 constexpr double kLn2 = 0.69314718055994530942;

@@ -16,6 +16,7 @@
 // volumes of ../shared/data; `scale` leaves it at 0.16-0.30 (it needs s ~ 0.3 for that).
 // (The thesis's eqs. 3.13, 3.20 and 3.21; see the issue note on how they were read.)
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "compute/visibility/visibility_bins.hpp"
@@ -26,7 +27,7 @@ namespace vistf {
 double js_divergence(const std::vector<double>& p, const std::vector<double>& q);
 
 struct NewtonParams {
-    enum class StepRule { limit, scale };
+    enum class StepRule { limit, scale };  ///< parse_step_rule, step_rule_name
     int iterations = 10;
     double step = 0.05;       ///< s in the update
     StepRule rule = StepRule::limit;
@@ -35,6 +36,10 @@ struct NewtonParams {
     /// Called after each evaluation with its index (0: the initial TF) and D_JS: progress.
     std::function<void(int, double)> on_evaluation;
 };
+
+/// "limit" or "scale"; throws OptionError naming {step-rule}.
+NewtonParams::StepRule parse_step_rule(const std::string& name);
+const char* step_rule_name(NewtonParams::StepRule rule);
 
 struct NewtonResult {
     std::vector<float> opacity;        ///< per bin, uncorrected (per reference length)

@@ -126,7 +126,7 @@ TEST(Viewer, RunsAutoTfFromItsPanelWithProgressAndShowsTheSegmentedHistogram) {
     EXPECT_GT(sa.diff(sb, 0, 0, kPanel, 700), 5.0) << "the panel shows neither the D_JS curve nor the histogram";
     const TransferFunction saved = load_transfer_function(tf);
     EXPECT_TRUE(saved.is_2d());
-    EXPECT_EQ(saved.provenance.value("input", ""), vol.string());
+    EXPECT_EQ(saved.provenance.value("input", ""), std::filesystem::absolute(vol).lexically_normal().string());  // absolute: found from any folder
     EXPECT_EQ(saved.provenance["parameters"]["opacity_scale"], "auto");  // the level is raised by default
 }
 
@@ -239,7 +239,7 @@ TEST(Viewer, ComparesTheSixVariantsAndShowsTheOneChosen) {
     EXPECT_GT(sa.diff(sb, 0, 0, kPanel, 700), 3.0) << "the panel shows neither the variants nor their sheet";
     const TransferFunction saved = load_transfer_function(tf);
     EXPECT_TRUE(saved.is_2d());
-    EXPECT_EQ(saved.provenance.value("input", ""), vol.string());
+    EXPECT_EQ(saved.provenance.value("input", ""), std::filesystem::absolute(vol).lexically_normal().string());  // absolute: found from any folder
 }
 
 TEST(Viewer, LearnsRulesFromPaintedSlicesAndEnhancesWhatTheyFind) {

@@ -75,14 +75,9 @@ AutoTfParams parse_params(ArgParser& args, const GlobalOptions& global) {
     if (const auto x = args.number("--tolerance", 0, 1)) p.newton.tolerance = *x;
     if (const auto x = args.number("--newton-step", 1e-6, 10)) p.newton.step = *x;
     else if (const auto y = args.number("--step", 1e-6, 10)) p.newton.step = *y;  // the old name
-    if (const auto r = args.value("--step-rule")) {
-        if (*r == "limit") p.newton.rule = NewtonParams::StepRule::limit;
-        else if (*r == "scale") p.newton.rule = NewtonParams::StepRule::scale;
-        else throw UsageError("--step-rule must be limit or scale, got \"" + *r + "\"");
-    }
+    if (const auto r = args.value("--step-rule")) p.newton.rule = parse_step_rule(*r);
     if (const auto k = auto_or_number(args, "--opacity-scale", 1, 64, false, "a factor in [1, 64]")) p.opacity_scale = *k;
     if (const auto x = args.integer("--segments", 1, 1000)) p.color.segments = static_cast<int>(*x);
-    p.color.ncut.seed = 0;
     return p;
 }
 
@@ -103,8 +98,7 @@ int compare(const std::string& input, const DeviceVolume& volume, const AutoTfPa
                             {"js_divergence_to_int_target", v.js_divergence_to_int_target}});
     auto& j = report.json();
     j["visibility_runs"] = c.visibility_runs;
-    // The replays ran by CUDA when it was asked for and the runs were kept (else the march, on Vulkan).
-    j["backend"] = backend_name(params.visibility.backend == Backend::cuda && c.visibility_runs > 0 ? Backend::cuda : Backend::vulkan);
+    j["backend"] = backend_name(c.backend);
     j["input"] = input;
     j["compare"] = variants;
     j["layout"] = "3 columns: int, gmag, occ-int / occ-gmag, prop-int, prop-gmag";
@@ -143,6 +137,7 @@ int cmd_auto_tf(std::vector<std::string> argv, const GlobalOptions& global) {
     if (tile && !compare_variants) throw UsageError("--tile applies to --compare only");
     check_outputs({{"-o", out, {compare_variants ? ".png" : ".json"}}, {"--render", render_out, {".png"}}}, {files[0]});
 
+    params.source = files[0];
     const Volume volume = io::read_volume(files[0], ro);
     warn(volume.warnings, report.json());  // what the reader repaired or chose (a 4-D file's frame, a slice gap)
     report.json()["frame"] = volume.frame;  // of a 4-D file; frames: how many it holds
@@ -166,8 +161,6 @@ int cmd_auto_tf(std::vector<std::string> argv, const GlobalOptions& global) {
                    {"optimization", r.timings_s.optimization},
                    {"ncut", r.timings_s.ncut},
                    {"color", r.timings_s.color}});
-    // Absolute, so that the TF finds its volume from any folder (tf export, the viewer).
-    r.tf.provenance["input"] = std::filesystem::absolute(files[0]).lexically_normal().string();
     const std::vector<double>& js = r.js_divergence();
     save_transfer_function(*out, r.tf);
     const std::string summary = js.empty() ? ""
@@ -203,7 +196,7 @@ int cmd_auto_tf(std::vector<std::string> argv, const GlobalOptions& global) {
     auto& j = report.json();
     j["visibility_runs"] = r.visibility_runs;
     j["visibility_replay"] = r.visibility_replay;
-    j["backend"] = backend_name(r.visibility_replay == "cuda" ? Backend::cuda : Backend::vulkan);  // what ran the optimisation's kernels
+    j["backend"] = backend_name(r.backend);  // what ran the optimisation's kernels
     j["input"] = files[0];
     j["target"] = params.target;
     j["js_divergence"] = js;

@@ -34,7 +34,9 @@ void App::open(const std::string& path) {
             TransferFunction tf = read_tf(path);
             if (const auto named = provenance_input(tf)) {
                 const std::string input = *named;
-                if (!scene_->has_volume() || scene_->path() != input) {
+                std::error_code ec;  // TFs name their volume absolute; the scene may have opened it by another name
+                const bool open_already = scene_->has_volume() && (scene_->path() == input || std::filesystem::equivalent(scene_->path(), input, ec));
+                if (!open_already) {
                     open(input);
                     tf = read_tf(path);  // again, for the volume now open (its spacing, its fit)
                 }
@@ -149,11 +151,9 @@ void App::collect_job() {
     } else if (out->comparison) {
         comparison_ = std::move(*out->comparison);
         comparison_sheet_ = Pixels{comparison_->sheet.width, comparison_->sheet.height, comparison_->sheet.to_rgba8()};
-        for (auto& v : comparison_->variants) v.tf.provenance["input"] = scene_->path();
         set_status("compared the six variants (int, gmag, occ-int / occ-gmag, prop-int, prop-gmag)", false);
     } else if (AutoTfResult* r = out->result ? &*out->result : nullptr) {
         last_js_ = r->js_divergence();
-        r->tf.provenance["input"] = scene_->path();
         // At the most pixels per bin that fit the panel (less a scrollbar), never shown shrunk:
         // its axis labels keep the size they are drawn at.
         const IgmHistogram& h = r->histograms.colour;
@@ -238,7 +238,7 @@ void App::handle(const Requests& r) {
             }
             p.newton.iterations = s.iterations;
             p.opacity_scale = s.raise_opacity ? kAutoOpacityScale : 1.0;
-            p.color.ncut.seed = 0;
+            p.source = scene_->path();  // the TF names its volume (absolute), as the CLI's does
             showing_errors([&] {
                 validate(p);
                 JobOwner owner;

@@ -62,9 +62,7 @@ AutoTfParams params_from(const std::string& target, double threshold, std::optio
     p.newton.iterations = iterations;
     p.newton.tolerance = tolerance;
     p.newton.step = newton_step;
-    if (step_rule == "limit") p.newton.rule = NewtonParams::StepRule::limit;
-    else if (step_rule == "scale") p.newton.rule = NewtonParams::StepRule::scale;
-    else throw py::value_error("step_rule must be \"limit\" or \"scale\", got \"" + step_rule + "\"");
+    p.newton.rule = parse_step_rule(step_rule);
     p.opacity_scale = auto_or_number(opacity_scale, "opacity_scale", kAutoOpacityScale, 1, 64);
     p.color.segments = segments;
     validate(p);
@@ -103,15 +101,14 @@ void bind_auto_tf(py::module_& m) {
              const py::object& views, std::optional<std::uint32_t> rays, int iterations, double tolerance, double newton_step,
              const std::string& step_rule, const py::object& opacity_scale, int segments, py::object progress) {
               const std::shared_ptr<Volume> volume = volume_argument(volume_arg, "volume");
-              const AutoTfParams params = params_from(target, threshold, prior_int, prior_sigma, views, rays, iterations, tolerance, newton_step, step_rule,
-                                                      opacity_scale, segments);
+              AutoTfParams params = params_from(target, threshold, prior_int, prior_sigma, views, rays, iterations, tolerance, newton_step, step_rule,
+                                                opacity_scale, segments);
+              params.source = volume->source;  // the TF names its file, as the CLI's does
               auto result = run_released(progress, [&](const Progress& p) {
                   const VolumeRenderData vol = prepare_volume(*volume);
                   const DeviceVolume device_volume(context(), vol);
                   return std::make_shared<AutoTfResult>(run_auto_tf(device_volume, params, p));
               });
-              // As the CLI's TF names its volume: absolute, so that it is found from any folder.
-              if (!volume->source.empty()) result->tf.provenance["input"] = std::filesystem::absolute(volume->source).lexically_normal().string();
               return result;
           },
           py::arg("volume"), py::kw_only(), py::arg("target") = "int", py::arg("threshold") = TargetParams{}.threshold, py::arg("prior_int") = py::none(),
