@@ -81,6 +81,14 @@ std::vector<double> intensity_marginal(const std::vector<double>& p, std::size_t
     return m;
 }
 
+std::vector<std::pair<std::string, RgbaImage>> auto_tf_pictures(const AutoTfResult& result) {
+    AutoTfDiagnostics d = auto_tf_diagnostics(result);
+    std::vector<std::pair<std::string, RgbaImage>> out{{"_histogram.png", std::move(d.histogram)}};
+    if (d.visibility) out.emplace_back("_visibility.png", std::move(*d.visibility));
+    if (d.convergence) out.emplace_back("_convergence.png", std::move(*d.convergence));
+    return out;
+}
+
 AutoTfDiagnostics auto_tf_diagnostics(const AutoTfResult& r) {
     AutoTfDiagnostics d;
     d.histogram = histogram_picture(r.histograms.colour, &r.colors);

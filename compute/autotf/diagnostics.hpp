@@ -3,6 +3,9 @@
 // segments' boundaries and centroids (gradient magnitude upwards), the target and observed
 // visibility (intensity marginals) before and after, and the D_JS convergence curve.
 #include <optional>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "compute/autotf/auto_tf.hpp"
 #include "engine/render/render_inputs.hpp"
@@ -15,6 +18,9 @@ struct AutoTfDiagnostics {
 };
 
 AutoTfDiagnostics auto_tf_diagnostics(const AutoTfResult& result);
+/// The pictures `vistf auto-tf -o TF.json` writes beside it, each with the suffix that replaces
+/// ".json": "_histogram.png", and after Newton "_visibility.png" and "_convergence.png".
+std::vector<std::pair<std::string, RgbaImage>> auto_tf_pictures(const AutoTfResult& result);
 
 /// The log IGM histogram as a picture: density dark on white, gradient magnitude upwards,
 /// `scale` pixels per bin, axes with the intensity and gradient values when a font is found.

@@ -108,11 +108,19 @@ def test_the_provenance_names_the_volumes_file():
 def test_diagnostics_are_the_clis_pictures(cli, tmp_path):
     path = shared("sim/fuel.nii.gz")
     cli("auto-tf", path, "-o", tmp_path / "cli.json", "--iterations", 2)
-    pictures = vistf.auto_tf(vistf.read_volume(path), iterations=2).diagnostics()
+    result = vistf.auto_tf(vistf.read_volume(path), iterations=2)
+    pictures = result.diagnostics()
     assert set(pictures) == {"histogram", "visibility", "convergence"}
     for name, image in pictures.items():
         vistf.write_png(tmp_path / f"python_{name}.png", image)
         assert (tmp_path / f"python_{name}.png").read_bytes() == (tmp_path / f"cli_{name}.png").read_bytes(), name
+    # save() writes what -o writes: the TF and the three pictures beside it.
+    written = result.save(tmp_path / "saved.json")
+    assert written == [str(tmp_path / f"saved{s}") for s in (".json", "_histogram.png", "_visibility.png", "_convergence.png")]
+    for suffix in (".json", "_histogram.png", "_visibility.png", "_convergence.png"):
+        assert (tmp_path / f"saved{suffix}").read_bytes() == (tmp_path / f"cli{suffix}").read_bytes(), suffix
+    with pytest.raises(ValueError, match="must end in .json"):
+        result.save(tmp_path / "saved.txt")
 
 
 def test_d_js_per_evaluation_is_the_clis_report(cli, tmp_path):

@@ -168,13 +168,10 @@ int cmd_auto_tf(std::vector<std::string> argv, const GlobalOptions& global) {
                                                  std::to_string(r.level->scale) + ")";
     tell(global, "wrote %s%s\n", out->c_str(), summary.c_str());
 
-    const AutoTfDiagnostics d = auto_tf_diagnostics(r);
     std::vector<std::string> images;
-    for (const auto& [suffix, image] : {std::pair{"_histogram.png", &d.histogram}, {"_visibility.png", d.visibility ? &*d.visibility : nullptr},
-                                        {"_convergence.png", d.convergence ? &*d.convergence : nullptr}}) {
-        if (!image) continue;
+    for (const auto& [suffix, image] : auto_tf_pictures(r)) {
         const auto path = beside(*out, suffix);
-        write_png(path, *image);
+        write_png(path, image);
         images.push_back(path.string());
         tell(global, "wrote %s\n", path.c_str());
     }

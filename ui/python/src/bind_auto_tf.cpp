@@ -3,9 +3,12 @@
 #include <map>
 
 #include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
 
 #include "compute/autotf/auto_tf.hpp"
 #include "compute/autotf/diagnostics.hpp"
+#include "engine/render/image_io.hpp"
+#include "engine/util/sibling_path.hpp"
 #include "ui/python/src/arrays.hpp"
 #include "ui/python/src/bindings.hpp"
 #include "ui/python/src/method_args.hpp"
@@ -70,11 +73,8 @@ AutoTfParams params_from(const std::string& target, double threshold, std::optio
 }
 
 py::dict diagnostics_of(const AutoTfResult& r) {
-    const AutoTfDiagnostics d = auto_tf_diagnostics(r);
     py::dict images;
-    images["histogram"] = image_array(d.histogram);
-    if (d.visibility) images["visibility"] = image_array(*d.visibility);
-    if (d.convergence) images["convergence"] = image_array(*d.convergence);
+    for (const auto& [suffix, image] : auto_tf_pictures(r)) images[py::str(suffix.substr(1, suffix.size() - 5))] = image_array(image);  // "_histogram.png": "histogram"
     return images;
 }
 
@@ -94,7 +94,21 @@ void bind_auto_tf(py::module_& m) {
                                                  {"ncut", t.ncut}, {"color", t.color}};
         }, "Seconds per stage, as the CLI's report's stages.")
         .def("diagnostics", &diagnostics_of,
-             "The CLI's pictures beside TF.json as (height, width, 4) uint8 arrays: 'histogram', and after Newton 'visibility' and 'convergence'.");
+             "The CLI's pictures beside TF.json as (height, width, 4) uint8 arrays: 'histogram', and after Newton 'visibility' and 'convergence'.")
+        .def("save",
+             [](const AutoTfResult& r, const std::filesystem::path& path) {
+                 if (path.extension() != ".json") throw py::value_error("path must end in .json (TF.json), got " + path.string());
+                 save_transfer_function(path, r.tf);
+                 std::vector<std::string> written{path.string()};
+                 for (const auto& [suffix, image] : auto_tf_pictures(r)) {
+                     const auto p = beside(path, suffix);
+                     write_png(p, image);
+                     written.push_back(p.string());
+                 }
+                 return written;
+             },
+             py::arg("path"), "Writes what ``vistf auto-tf -o PATH`` writes: the TF and PATH_histogram.png, PATH_visibility.png and PATH_convergence.png "
+             "(the last two after Newton); returns the paths written.");
 
     m.def("auto_tf",
           [](const py::object& volume_arg, const std::string& target, double threshold, std::optional<double> prior_int, double prior_sigma,

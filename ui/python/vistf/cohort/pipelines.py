@@ -74,15 +74,11 @@ def _write_renderings(vistf, volume, tf, render_options: dict, folder: Path, res
 
 def run_auto_tf(vistf, volume, stages: dict, folder: Path, pipeline: Pipeline) -> dict:
     r = vistf.auto_tf(volume, **stages.get("auto_tf", {}))
-    r.tf.save(str(folder / "tf.json"))
+    written = r.save(str(folder / "tf.json"))  # and tf_histogram.png, tf_visibility.png, tf_convergence.png
     js = [float(x) for x in r.js_divergence]
     results = {"js_divergence": js, "js_before": js[0] if js else None,
                "js_after": float(r.js_divergence_shown) if js else None,
-               "opacity_scale": float(r.opacity_scale), "timings_s": dict(r.timings), "outputs": ["tf.json"]}
-    for name, image in (r.diagnostics() or {}).items():  # histogram, visibility, convergence
-        if image is not None:
-            vistf.write_png(str(folder / f"tf_{name}.png"), image)
-            results["outputs"].append(f"tf_{name}.png")
+               "opacity_scale": float(r.opacity_scale), "timings_s": dict(r.timings), "outputs": [Path(p).name for p in written]}
     _write_renderings(vistf, volume, r.tf, stages.get("render", {}), folder, results)
     return results
 
