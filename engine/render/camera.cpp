@@ -27,6 +27,15 @@ bool is_axis_view(const std::string& name) {
     return std::find(n.begin(), n.end(), name) != n.end();
 }
 
+void validate(const CameraSpec& c) {
+    if (c.axis_view && !is_axis_view(*c.axis_view))
+        throw OptionError("{view} must be +x, -x, +y, -y, +z or -z, got \"" + literal_in_option_words(*c.axis_view) + "\"");
+    if (!(c.azimuth_deg >= -360 && c.azimuth_deg <= 360)) throw InvalidParameter("azimuth", c.azimuth_deg, "[-360, 360] degrees");
+    if (!(c.elevation_deg >= -90 && c.elevation_deg <= 90)) throw InvalidParameter("elevation", c.elevation_deg, "[-90, 90] degrees");
+    if (!(c.distance == 0 || (c.distance >= 1.01 && c.distance <= 1000))) throw InvalidParameter("distance", c.distance, "0 or [1.01, 1000] radii");
+    if (!(c.fov_deg >= 1 && c.fov_deg <= 150)) throw InvalidParameter("fov", c.fov_deg, "[1, 150] degrees");
+}
+
 Camera make_camera(const CameraSpec& spec, const Vec3& extent_mm) {
     const double radius = 0.5 * std::sqrt(extent_mm[0] * extent_mm[0] + extent_mm[1] * extent_mm[1] + extent_mm[2] * extent_mm[2]);
     Vec3 dir;  // from the centre to the eye

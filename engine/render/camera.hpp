@@ -43,6 +43,10 @@ struct Camera {
 /// The six axis view names, in contact-sheet order.
 const std::vector<std::string>& axis_view_names();
 bool is_axis_view(const std::string& name);
+/// A camera a user asked for: the view's name, azimuth [-360, 360], elevation [-90, 90],
+/// distance 0 or [1.01, 1000] radii, fov [1, 150] degrees; throws naming the parameter. (The
+/// viewer's orbit is not checked: its azimuth runs on.)
+void validate(const CameraSpec& camera);
 
 /// `extent_mm` is the volume's physical size; throws UsageError for an unknown view.
 Camera make_camera(const CameraSpec& spec, const Vec3& extent_mm);

@@ -1,6 +1,7 @@
 #include "engine/render/gpu_renderer.hpp"
 
 #include "engine/gpu/barriers.hpp"
+#include "engine/io/payload.hpp"
 #include "engine/render/device_volume.hpp"
 #include "engine/render/exposure.hpp"
 #include "engine/render/gpu_volume.hpp"
@@ -86,6 +87,13 @@ void GpuRenderer::set_transfer_function(const TfRenderData& tf) {
 
 void GpuRenderer::ensure_targets(std::size_t count, std::uint32_t width, std::uint32_t height) {
     if (count > kMaxBatch) throw std::invalid_argument("GpuRenderer: at most 8 images per batch");
+    // Each image is one storage buffer of float RGBA: a size the device cannot bind is the
+    // caller's to change (lavapipe: 128 MiB, 2896 x 2896).
+    const std::uint64_t pixel_bytes = std::uint64_t{width} * height * 16;
+    if (pixel_bytes > ctx_.limits().maxStorageBufferRange)
+        throw OptionError("{size} " + std::to_string(width) + "x" + std::to_string(height) + " needs a " + io::format_bytes(static_cast<double>(pixel_bytes)) +
+                          " image buffer, more than " + literal_in_option_words(ctx_.device_name()) + " allows (maxStorageBufferRange " +
+                          io::format_bytes(static_cast<double>(ctx_.limits().maxStorageBufferRange)) + ")");
     if (width != target_w_ || height != target_h_) {
         drop_sets();
         targets_.clear();

@@ -106,6 +106,13 @@ double robust_gradient_max(const Volume& v) {
     return percentile_999(with_data(gradient_magnitudes(v, filled_values(v, mask), mask.empty() ? nullptr : mask.data()), mask));
 }
 
+void validate(const RenderSettings& s) {
+    for (const std::uint32_t side : {s.width, s.height})
+        if (side < 1 || side > 16384) throw InvalidParameter("size", side, "1..16384 pixels a side");
+    if (!(s.step >= 0.01 && s.step <= 16)) throw InvalidParameter("step", s.step, "[0.01, 16] voxels");
+    if (!(s.exposure == 0 || (s.exposure >= 1e-6 && s.exposure <= 64))) throw InvalidParameter("exposure", s.exposure, "auto (0) or [1e-6, 64]");
+}
+
 VolumeRenderData prepare_volume(const Volume& v, std::optional<double> gradient_max) {
     for (int a = 0; a < 3; ++a)
         if (v.dims[a] == 0 || v.dims[a] > 65535) throw InputError(v.source + ": cannot render a volume with " + std::to_string(v.dims[a]) + " voxels along an axis");

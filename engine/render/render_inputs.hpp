@@ -33,6 +33,10 @@ struct RenderSettings {
     double exposure = 0;
 };
 
+/// Settings a user asked for: 1..16384 pixels a side, step [0.01, 16] voxels, exposure 0
+/// (automatic) or [1e-6, 64]; throws InvalidParameter naming the parameter.
+void validate(const RenderSettings& settings);
+
 /// Label hook (two-level clustering): a u16 id per voxel (nearest voxel), an RGBA per id.
 /// An id whose alpha is 0 is hidden (the visibility mask).
 struct LabelHook {

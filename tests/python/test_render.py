@@ -62,6 +62,10 @@ def test_the_image_owns_its_pixels_once():
         ({"elevation": 100}, "elevation must be in"),
         ({"background": (2, 0, 0)}, "background"),
         ({"up": "sideways"}, "up must be one of"),
+        ({"fov": 200}, "fov must be in"),
+        ({"distance": 0.5}, "distance must be in"),
+        # Past what the device can bind as one image buffer (lavapipe: 128 MiB): said, naming size.
+        ({"size": (8000, 8000)}, "size 8000x8000 needs a .* image buffer, more than"),
     ],
 )
 def test_bad_render_parameters_raise_value_error(keywords, message):

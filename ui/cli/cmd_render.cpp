@@ -190,11 +190,6 @@ int cmd_render(std::vector<std::string> argv, const GlobalOptions& global) {
         options.device_name = global.device;
         gpu::Context ctx(gpu::with_environment(options));
         device = ctx.device_name();
-        const std::uint64_t pixel_bytes = std::uint64_t{s.width} * s.height * 16;
-        if (pixel_bytes > ctx.limits().maxStorageBufferRange)
-            throw UsageError("--size " + std::to_string(s.width) + "x" + std::to_string(s.height) + " needs a " + io::format_bytes(static_cast<double>(pixel_bytes)) +
-                             " image buffer, more than " + device + " allows (maxStorageBufferRange " +
-                             io::format_bytes(static_cast<double>(ctx.limits().maxStorageBufferRange)) + ")");
         GpuRenderer renderer(ctx, vol);
         renderer.set_transfer_function(tfd);
         report.stage("upload");

@@ -66,13 +66,13 @@ RenderSettings settings_from(const py::object& size_arg, double step, bool shadi
     RenderSettings s;
     const auto size = int_pair_argument(size_arg, "size", "(width, height)");
     for (const auto v : size)
-        if (v < 1 || v > 16384) throw InvalidParameter("size", v, "1..16384 pixels a side");
-    if (!(step >= 0.01 && step <= 16)) throw InvalidParameter("step", step, "[0.01, 16] voxels");
+        if (v < 1 || v > 16384) throw InvalidParameter("size", v, "1..16384 pixels a side");  // before the cast
     s.width = static_cast<std::uint32_t>(size[0]);
     s.height = static_cast<std::uint32_t>(size[1]);
     s.step = step;
     s.shading = shading;
     s.exposure = auto_or_number(exposure, "exposure", 0, 1e-6, 64);
+    validate(s);
     return s;
 }
 
@@ -91,11 +91,10 @@ void bind_render(py::module_& m) {
               s.jitter = jitter;
               s.skipping = skipping;
               CameraSpec cam = camera_argument(view, azimuth, elevation, up, flip, *volume);  // the other methods' camera
-              if (!(distance == 0 || (distance >= 1.01 && distance <= 1000))) throw InvalidParameter("distance", distance, "0 or [1.01, 1000] radii");
-              if (!(fov >= 1 && fov <= 150)) throw InvalidParameter("fov", fov, "[1, 150] degrees");
               cam.distance = distance;
               cam.fov_deg = fov;
               cam.orthographic = ortho;
+              validate(cam);
               // After the keywords' checks, so that a bad one is not preceded by the fit's warnings.
               const TransferFunction tf = tf_argument(tf_arg, *volume, tf_units, "tf");  // as the CLI takes --tf: a file's gradient in mm
               const RgbaImage image = run_released(py::none(), [&](const Progress&) {

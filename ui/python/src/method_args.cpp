@@ -92,12 +92,10 @@ ViewFrame view_frame_argument(const Volume& volume, const std::optional<std::str
 CameraSpec camera_argument(const std::optional<std::string>& view, double azimuth, double elevation, const std::optional<std::string>& up,
                            const std::vector<std::string>& flip, const Volume& volume) {
     CameraSpec cam;
-    if (view && !is_axis_view(*view)) throw py::value_error("view must be +x, -x, +y, -y, +z, -z or None, got \"" + *view + "\"");
-    if (!(azimuth >= -360 && azimuth <= 360)) throw InvalidParameter("azimuth", azimuth, "[-360, 360] degrees");
-    if (!(elevation >= -90 && elevation <= 90)) throw InvalidParameter("elevation", elevation, "[-90, 90] degrees");
     cam.axis_view = view;
     cam.azimuth_deg = azimuth;
     cam.elevation_deg = elevation;
+    validate(cam);
     cam.frame = view_frame_argument(volume, up, flip);
     return cam;
 }
