@@ -103,6 +103,8 @@ Map mit_gaussian_blur(const Map& in, double cutoff) {
     return m;
 }
 
+const char* fixation_weighting_name(FixationWeighting w) { return w == FixationWeighting::duration ? "duration" : "participants"; }
+
 FixationWeighting parse_fixation_weighting(const std::string& name) {
     if (name == "participants") return FixationWeighting::participants;
     if (name == "duration") return FixationWeighting::duration;

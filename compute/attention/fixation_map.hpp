@@ -28,6 +28,7 @@ Map mit_gaussian_blur(const Map& map, double cutoff_cycles = 8.0);
 enum class FixationWeighting { participants, duration };
 /// "participants" or "duration"; throws OptionError naming {weighting}.
 FixationWeighting parse_fixation_weighting(const std::string& name);
+const char* fixation_weighting_name(FixationWeighting weighting);
 /// The normalised fixation map: weighting picks participant_count_map or duration_map.
 Map fixation_map(const SelectedFixations& fixations, FixationWeighting weighting = FixationWeighting::participants, double cutoff_cycles = 8.0);
 

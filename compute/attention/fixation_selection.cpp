@@ -29,6 +29,10 @@ char dominant_eye(const io::GazeRecording& rec) {
 
 }  // namespace
 
+std::string trial_stimulus(const std::string& stimulus, const std::string& image_path) {
+    return !stimulus.empty() || image_path.empty() ? stimulus : std::filesystem::path(image_path).filename().string();
+}
+
 EyeChoice parse_eye_choice(const std::string& t) {
     if (t == "left" || t == "L") return EyeChoice::left;
     if (t == "right" || t == "R") return EyeChoice::right;

@@ -15,7 +15,10 @@ namespace vistf::attention {
 /// tracker followed best; for monocular recordings the recorded eye); ties go to the right
 /// eye, the dominant one for about two thirds of people. `both`: fixations of both eyes.
 enum class EyeChoice { left, right, both, dominant };
-EyeChoice parse_eye_choice(const std::string& text);  ///< throws InvalidParameter "eye"
+EyeChoice parse_eye_choice(const std::string& text);
+/// The trials to take for a stimulus image: those named `stimulus` when it is given, else
+/// those showing the image's file name ("img/1001.jpg": "1001.jpg"; no image: all trials).
+std::string trial_stimulus(const std::string& stimulus, const std::string& image_path);  ///< throws InvalidParameter "eye"
 
 struct Placement {
     /// Screen position of the stimulus's top-left corner (screen pixels). Unset: centred on

@@ -84,7 +84,7 @@ nlohmann::json fixation_parameters(const FixationInputs& in) {
     static const char* const eyes[] = {"left", "right", "both", "dominant"};
     const auto& place = in.selection.placement;
     nlohmann::json j = {{"eye", eyes[static_cast<int>(in.selection.eye)]},
-                        {"weighting", in.weighting == attention::FixationWeighting::duration ? "duration" : "participants"},
+                        {"weighting", attention::fixation_weighting_name(in.weighting)},
                         {"cutoff_cycles", in.cutoff},
                         {"stimulus_scale", place.scale},
                         {"zero_based", in.zero_based},

@@ -105,7 +105,7 @@ int fixmap(ArgParser& args, Report& report, const GlobalOptions& global) {
     inputs.push_back(*image);
     check_outputs({{"-o", out, {".png"}}, {"--overlay", overlay, {".png"}}, {"--binary", binary, {".png"}}}, inputs);
     const auto stim = attention::read_rgb_image(*image);
-    const std::string stimulus = in.selection.stimulus.empty() ? file_name(*image) : in.selection.stimulus;
+    const std::string stimulus = attention::trial_stimulus(in.selection.stimulus, *image);
     const auto r = analyse(in, stimulus, stim.width, stim.height, "");
     const auto& sel = r.fixations;
     const Map& m = r.map;
@@ -118,7 +118,7 @@ int fixmap(ArgParser& args, Report& report, const GlobalOptions& global) {
     auto& j = report.json();
     j["image"] = *image;
     j["stimulus"] = stimulus;
-    j["weighting"] = in.weighting == attention::FixationWeighting::duration ? "duration" : "participants";
+    j["weighting"] = attention::fixation_weighting_name(in.weighting);
     j["cutoff_cycles"] = in.cutoff;
     j["fixation_parameters"] = fixation_parameters(in);
     add_fixation_fields(j, sel, r.recordings);
@@ -164,7 +164,7 @@ int aoi(ArgParser& args, Report& report) {
     } else {
         if (!image) throw UsageError("aoi with --fixations needs --image STIM.png");
         const auto stim = attention::read_rgb_image(*image);
-        const std::string stimulus = in.selection.stimulus.empty() ? file_name(*image) : in.selection.stimulus;
+        const std::string stimulus = attention::trial_stimulus(in.selection.stimulus, *image);
         const auto r = analyse(in, stimulus, stim.width, stim.height, *aoi_path);
         add_fixation_fields(j, r.fixations, r.recordings);
         j["fixation_parameters"] = fixation_parameters(in);

@@ -99,8 +99,6 @@ py::dict quality_dict(const attention::AttentionQuality& q) {
 
 namespace {
 
-std::string file_name(const std::string& s) { return std::filesystem::path(s).filename().string(); }
-
 py::dict counts_dict(const attention::FixationCounts& c) {
     py::dict d;
     d["read"] = c.read;
@@ -198,7 +196,7 @@ void bind_attention(py::module_& a) {
               attention::AttentionParams p = fixation_params(fixations, stimulus_msg, stimulus, eye, offset, scale, zero_based, weighting, cutoff);
               auto o = std::make_shared<FixmapOutput>();
               o->stimulus = rgb_image_argument(image, "image");
-              o->stimulus_name = stimulus ? *stimulus : is_path(image) ? file_name(path_string(image)) : std::string();
+              o->stimulus_name = attention::trial_stimulus(stimulus.value_or(""), is_path(image) ? path_string(image) : "");
               p.selection.stimulus = o->stimulus_name;
               o->result = run_released(progress, [&](const Progress& pr) { return attention::analyse_attention(o->stimulus.width, o->stimulus.height, p, pr); });
               warn_recordings(o->result.recordings);
@@ -227,7 +225,7 @@ summed, Gaussian low-pass at ``cutoff`` cycles per image, min-max to [0, 1]) on 
               if (image.is_none()) throw py::value_error("aoi with fixations needs image");
               attention::AttentionParams p = fixation_params(fixations, stimulus_msg, stimulus, eye, offset, scale, zero_based, weighting, cutoff);
               const auto stim = rgb_image_argument(image, "image");
-              p.selection.stimulus = stimulus ? *stimulus : is_path(image) ? file_name(path_string(image)) : std::string();
+              p.selection.stimulus = attention::trial_stimulus(stimulus.value_or(""), is_path(image) ? path_string(image) : "");
               p.aoi_file = aoi_file;
               const auto r = run_released(py::none(), [&](const Progress& pr) { return attention::analyse_attention(stim.width, stim.height, p, pr); });
               warn_recordings(r.recordings);
