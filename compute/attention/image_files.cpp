@@ -183,13 +183,17 @@ RgbImage heat_overlay(const RgbImage& stimulus, const Map& map, double opacity) 
     return out;
 }
 
-void write_rgb_png(const std::filesystem::path& path, const RgbImage& image) {
-    std::vector<std::uint8_t> rgba(4 * static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height));
+std::vector<std::uint8_t> RgbImage::to_rgba8() const {
+    std::vector<std::uint8_t> rgba(4 * static_cast<std::size_t>(width) * static_cast<std::size_t>(height));
     for (std::size_t i = 0; i < rgba.size() / 4; ++i) {
-        for (int k = 0; k < 3; ++k) rgba[4 * i + static_cast<std::size_t>(k)] = static_cast<std::uint8_t>(std::lround(std::clamp(image.rgb[3 * i + static_cast<std::size_t>(k)], 0.0f, 1.0f) * 255.0f));
+        for (std::size_t k = 0; k < 3; ++k) rgba[4 * i + k] = static_cast<std::uint8_t>(std::lround(std::clamp(rgb[3 * i + k], 0.0f, 1.0f) * 255.0f));
         rgba[4 * i + 3] = 255;
     }
-    write_png(path, static_cast<std::uint32_t>(image.width), static_cast<std::uint32_t>(image.height), rgba);
+    return rgba;
+}
+
+void write_rgb_png(const std::filesystem::path& path, const RgbImage& image) {
+    write_png(path, static_cast<std::uint32_t>(image.width), static_cast<std::uint32_t>(image.height), image.to_rgba8());
 }
 
 RgbImage with_colour_bar(const RgbImage& image, const Map& map, const std::string& title, double opacity) {

@@ -14,6 +14,8 @@ namespace vistf::attention {
 struct RgbImage {
     int width = 0, height = 0;
     std::vector<float> rgb;  ///< 3 per pixel, row-major, in [0, 1]
+    /// 8-bit RGBA, opaque, rounded as write_rgb_png writes it.
+    std::vector<std::uint8_t> to_rgba8() const;
 };
 
 Map read_grey_map(const std::filesystem::path& path);

@@ -39,13 +39,7 @@ void clear_result(AttentionView& v) {
 
 Pixels attention_picture(const attention::RgbImage& stimulus, const attention::Map& map, const std::vector<attention::Aoi>& aois) {
     const attention::RgbImage heat = attention::with_outline(attention::heat_overlay(stimulus, map), attention::aoi_outlines(aois, stimulus.width, stimulus.height));
-    Pixels p{static_cast<std::uint32_t>(heat.width), static_cast<std::uint32_t>(heat.height), {}};
-    p.rgba.resize(std::size_t{p.width} * p.height * 4);
-    for (std::size_t i = 0; i < std::size_t{p.width} * p.height; ++i) {
-        for (std::size_t k = 0; k < 3; ++k) p.rgba[4 * i + k] = static_cast<std::uint8_t>(std::lround(std::clamp(heat.rgb[3 * i + k], 0.0f, 1.0f) * 255));
-        p.rgba[4 * i + 3] = 255;
-    }
-    return p;
+    return Pixels{static_cast<std::uint32_t>(heat.width), static_cast<std::uint32_t>(heat.height), heat.to_rgba8()};
 }
 
 std::string attention_summary(const AttentionView& v) {

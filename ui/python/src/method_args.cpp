@@ -168,15 +168,7 @@ attention::RgbImage rgb_image_argument(const py::object& value, const char* keyw
     return img;
 }
 
-py::array rgb_image_array(const attention::RgbImage& image) {
-    // As write_rgb_png quantises it.
-    std::vector<std::uint8_t> rgba(4 * static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height));
-    for (std::size_t i = 0; i < rgba.size() / 4; ++i) {
-        for (std::size_t k = 0; k < 3; ++k) rgba[4 * i + k] = static_cast<std::uint8_t>(std::lround(std::clamp(image.rgb[3 * i + k], 0.0f, 1.0f) * 255.0f));
-        rgba[4 * i + 3] = 255;
-    }
-    return rgba8_array(image.width, image.height, std::move(rgba));
-}
+py::array rgb_image_array(const attention::RgbImage& image) { return rgba8_array(image.width, image.height, image.to_rgba8()); }
 
 TfChoice tf_choice(const py::handle& path_or_name) {
     const std::string argument = path_string(path_or_name);
