@@ -34,6 +34,7 @@ target_sources(vistf_compute PRIVATE
   cluster/voxel_features.cpp
   cluster/feature_params.cpp
   cluster/som.cpp
+  cluster/som_names.cpp
   cluster/som_online.cpp
   cluster/som_online_host.cpp
   cluster/cluster_assign.cpp

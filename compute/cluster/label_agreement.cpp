@@ -42,6 +42,12 @@ LabelAgreement label_agreement(const std::vector<std::uint16_t>& clusters, const
     return a;
 }
 
+void check_label_grid(const Volume& volume, const std::string& volume_name, const Volume& labels, const std::string& labels_name) {
+    if (labels.dims != volume.dims)
+        throw InputError(labels_name + ": its grid " + std::to_string(labels.dims[0]) + "x" + std::to_string(labels.dims[1]) + "x" + std::to_string(labels.dims[2]) +
+                         " differs from " + volume_name + "'s");
+}
+
 LabelAgreement label_agreement(const std::vector<std::uint16_t>& clusters, const Volume& labels, const std::string& labels_name) {
     if (labels.voxel_count() != clusters.size())
         throw InputError(labels_name + ": its grid " + std::to_string(labels.dims[0]) + "x" + std::to_string(labels.dims[1]) + "x" + std::to_string(labels.dims[2]) +

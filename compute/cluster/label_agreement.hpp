@@ -25,4 +25,8 @@ LabelAgreement label_agreement(const std::vector<std::uint16_t>& clusters, const
 /// outside the background (nothing to score).
 LabelAgreement label_agreement(const std::vector<std::uint16_t>& clusters, const Volume& labels, const std::string& labels_name);
 
+/// Before the clustering's minutes: throws InputError naming `labels_name` when `labels` lies
+/// on another grid than `volume` (named `volume_name`).
+void check_label_grid(const Volume& volume, const std::string& volume_name, const Volume& labels, const std::string& labels_name);
+
 }  // namespace vistf

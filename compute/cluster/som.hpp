@@ -46,6 +46,12 @@ struct SomParams {
     Backend backend = Backend::vulkan;
 };
 void validate(const SomParams& params);
+/// "batch" or "online"; throws OptionError naming {mode}.
+SomParams::Mode parse_som_mode(const std::string& name);
+/// The name parse_som_mode reads.
+const char* som_mode_name(SomParams::Mode mode);
+/// "pca" or "random"; throws OptionError naming {init}.
+SomParams::Init parse_som_init(const std::string& name);
 
 /// Per sample: its best and second-best neurons and the squared distance to the best.
 struct BmuResult {

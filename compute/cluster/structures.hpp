@@ -4,8 +4,10 @@
 // named structure, fuse saved structures into one rendering. What `vistf structures` and the
 // viewer call.
 #include <array>
+#include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "compute/cluster/session.hpp"
@@ -34,6 +36,26 @@ struct StructureRequest {
     bool highlight_edit = true;
 };
 
+/// Cluster ids as users write them (1..kMaxClusters) as a request's 0-based ones; throws
+/// InvalidParameter naming `option` ("show", "with").
+std::vector<int> cluster_indices(const std::vector<std::int64_t>& ids, const std::string& option);
+/// "3,4,7", the command line's form of ids for cluster_indices; throws OptionError naming
+/// {option} for text that is no list of integers.
+std::vector<std::int64_t> parse_cluster_ids(const std::string& text, const std::string& option);
+/// "R,G,B", each in [0, 1]; throws OptionError naming {color}.
+std::array<float, 3> parse_structure_colour(const std::string& text);
+/// "C=VALUE": a cluster id and a weight, as weight_edit takes them; throws OptionError naming {weight}.
+std::pair<std::int64_t, double> parse_weight_option(const std::string& text);
+/// The edit of cluster `weight->first` (an id, 1-based) to weight `weight->second` against the
+/// clusters `with` (ids); nullopt without a weight. Throws InvalidParameter for ids or a weight
+/// out of range or a weight without `with`, OptionError for `with` without a weight.
+std::optional<WeightEdit> weight_edit(const std::optional<std::pair<std::int64_t, double>>& weight, const std::optional<std::vector<std::int64_t>>& with);
+
+/// What a request can be refused for without its session: colour and opacity outside [0, 1]
+/// (OptionError naming {color}, InvalidParameter "opacity"), a weight outside (0, 1e6], a
+/// weight edit with no or itself among its `with` clusters (InvalidParameter).
+void validate(const StructureRequest& request);
+
 /// The colour and opacity (per voxel length) of the voxels a highlighted weight edit moved.
 inline constexpr std::array<float, 3> kMovedVoxelColour{1, 1, 1};
 inline constexpr float kMovedVoxelOpacity = 0.6f;
@@ -47,10 +69,18 @@ struct StructureOutcome {
     std::vector<std::uint32_t> moved;  ///< the voxels (indices into the volume) the edit moved, ascending
     bool highlight_moved = false;      ///< draw `moved` in kMovedVoxelColour (StructureRequest::highlight_edit)
     bool session_changed = false;      ///< weights, ids or structures: the session should be saved
+    std::vector<std::size_t> voxels_after;  ///< per cluster after the edit (empty without one)
+    std::vector<int> edited_clusters;  ///< the weighted cluster and its `with` clusters, ascending (0-based)
+    std::vector<int> shown_clusters;   ///< those with an opacity above 0, ascending (0-based)
 };
 
-/// Throws InvalidParameter for cluster ids out of range or unknown structure names (naming
-/// the option: "show", "weight", "with", "fuse", "save-structure"). With neither `show` nor
+/// The volume file `session` (read from `session_name`) names, to be read again; throws
+/// InputError for a session made from a volume in memory, which names none.
+const std::string& session_volume_path(const ClusterSession& session, const std::string& session_name);
+
+/// Throws as validate does, InvalidParameter for cluster ids out of range or unknown structure
+/// names (naming the option: "show", "weight", "with", "fuse", "save-structure"), and
+/// InputError when `volume` lies on another grid than the session. With neither `show` nor
 /// `fuse`, every cluster is shown in its overview style.
 /// `volume` is the session's volume (read again by the caller); it is used only by a weight edit.
 StructureOutcome apply_structures(const gpu::Context& ctx, const Volume& volume, ClusterSession& session, const StructureRequest& request,

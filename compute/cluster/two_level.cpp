@@ -46,6 +46,7 @@ ClusterVisibilityResult balance_overview(const gpu::Context& ctx, const Volume& 
 }  // namespace
 
 void validate(const ClusterParams& p) {
+    validate(p.background);
     validate(p.features);
     validate(p.som);
     if (p.normalization != "zscore" && p.normalization != "minmax") throw InvalidParameter("normalization", "\"" + p.normalization + "\"", "zscore or minmax");
@@ -55,6 +56,15 @@ void validate(const ClusterParams& p) {
     if (p.centre_refinement < 0 || p.centre_refinement > 10000) throw InvalidParameter("refine-centres", p.centre_refinement, "0..10000");
     if (p.clusters > p.som.size * p.som.size) throw InvalidParameter("clusters", p.clusters, "1..the SOM's neurons (" + std::to_string(p.som.size * p.som.size) + ")");
 }
+
+ClusterParams::SecondLevel parse_second_level(const std::string& name) {
+    using Level = ClusterParams::SecondLevel;
+    for (const Level l : {Level::umatrix, Level::umatrix_hits})
+        if (name == second_level_name(l)) return l;
+    throw OptionError("{second-level} must be umatrix or umatrix-hits, got \"" + literal_in_option_words(name) + "\"");
+}
+
+const char* second_level_name(ClusterParams::SecondLevel level) { return level == ClusterParams::SecondLevel::umatrix ? "umatrix" : "umatrix-hits"; }
 
 std::size_t sample_size(std::size_t rows, double fraction, std::size_t floor) {
     const auto wanted = static_cast<std::size_t>(std::llround(fraction * static_cast<double>(rows)));

@@ -44,6 +44,10 @@ struct ClusterParams {
     OverviewParams overview;
 };
 void validate(const ClusterParams& params);
+/// "umatrix" or "umatrix-hits"; throws OptionError naming {second-level}.
+ClusterParams::SecondLevel parse_second_level(const std::string& name);
+/// The name parse_second_level reads.
+const char* second_level_name(ClusterParams::SecondLevel level);
 
 struct ClusterSummary {
     std::size_t voxels = 0;

@@ -20,7 +20,16 @@ double otsu_threshold(const std::vector<float>& values, double lo, double hi, in
 
 std::vector<float> voxel_values(const Volume& v) { return filled_values(v, no_data_mask(v)); }
 
+void validate(const BackgroundParams& params) {
+    // Python's keyword is background_removal=False, the CLI's --no-background-removal: the
+    // words name the threshold only, which both spell alike.
+    if (params.threshold && !params.enabled) throw OptionError("give {background-threshold} or turn background removal off, not both");
+    if (params.threshold && !std::isfinite(*params.threshold)) throw InvalidParameter("background-threshold", *params.threshold, "finite numbers");
+}
+
 Background remove_background(const Volume& v, const std::vector<float>& values, const BackgroundParams& params) {
+    // With removal off a threshold is ignored, not refused: a rule template edited by hand may hold both.
+    if (params.enabled) validate(params);
     Background bg;
     const std::size_t n = v.voxel_count();
     // Voxels without data are background whatever the rule, and seed the region growing as
@@ -39,7 +48,6 @@ Background remove_background(const Volume& v, const std::vector<float>& values, 
         return bg;
     }
     if (params.threshold) {
-        if (!std::isfinite(*params.threshold)) throw InvalidParameter("background-threshold", *params.threshold, "finite numbers");
         bg.threshold = *params.threshold;
         bg.rule = "given";
     } else {
@@ -78,8 +86,8 @@ Background remove_background(const Volume& v, const std::vector<float>& values, 
     bg.background_voxels = queue.size();
     bg.foreground_voxels = n - queue.size();
     if (bg.foreground_voxels == 0)
-        throw InputError(v.source + ": every voxel is background (below " + std::to_string(bg.threshold) +
-                         " and connected to the border); give a lower --background-threshold or --no-background-removal");
+        throw OptionInputError(literal_in_option_words(v.source) + ": every voxel is background (below " + std::to_string(bg.threshold) +
+                               " and connected to the border); give a lower {background-threshold} or turn background removal off");
     return bg;
 }
 

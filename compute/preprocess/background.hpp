@@ -22,6 +22,9 @@ struct BackgroundParams {
     std::optional<double> threshold;  ///< voxels below it may be background; nullopt: Otsu
     bool enabled = true;              ///< false: no voxel is background
 };
+/// Throws InvalidParameter ("background-threshold") for a non-finite threshold and OptionError
+/// for a threshold given with removal turned off: what each front end checks its options by.
+void validate(const BackgroundParams& params);
 
 struct Background {
     std::vector<std::uint8_t> mask;  ///< per voxel: 1 = background
@@ -38,8 +41,8 @@ double otsu_threshold(const std::vector<float>& values, double lo, double hi, in
 /// without data filled as on the device (no_data.hpp: filled_values).
 std::vector<float> voxel_values(const Volume& v);
 
-/// Throws InvalidParameter ("background-threshold") for a non-finite threshold and
-/// InputError when no voxel would be left (everything background).
+/// Throws as validate does (with removal on), and OptionInputError (naming
+/// {background-threshold}) when no voxel would be left (everything background).
 Background remove_background(const Volume& v, const std::vector<float>& values, const BackgroundParams& params);
 
 }  // namespace vistf

@@ -38,6 +38,7 @@ void validate(const RuleApplyParams& params, bool labelled) {
 }
 
 void validate(const RuleLearnParams& p) {
+    validate(p.background);
     validate(p.attributes);
     validate(p.frequency);
     validate(p.ga);

@@ -191,6 +191,57 @@ TEST(CliCluster, RefusesBadInputWithoutWriting) {
     EXPECT_FALSE(std::filesystem::exists(dir / "x.png"));
 }
 
+TEST(CliCluster, RefusalsBelowTheCliNameTheirOptions) {
+    // These checks live in compute/ (shared with Python): exit code and words as the CLI spells them.
+    const auto dir = test::scratch_dir();
+    write_phantom(dir / "p.raw", dir / "l.raw");
+    std::ofstream(dir / "small.nhdr") << "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 14 28 28\nencoding: raw\ndata file: l.raw\n";
+    const std::string in = "cluster " + q(dir / "p.raw") + kRaw + " -o " + q(dir / "s.json");
+    struct Case {
+        std::string args;
+        int code;
+        std::string says;
+    };
+    for (const auto& c : std::vector<Case>{
+             {" --mode fast", 2, "--mode must be batch or online, got \"fast\""},
+             {" --init grid", 2, "--init must be pca or random, got \"grid\""},
+             {" --second-level hits", 2, "--second-level must be umatrix or umatrix-hits, got \"hits\""},
+             {" --background-threshold 5 --no-background-removal", 2, "give --background-threshold or turn background removal off, not both"},
+             {" --labels " + q(dir / "small.nhdr"), 3, "small.nhdr: its grid 14x28x28 differs from "}}) {
+        const auto r = run_vistf(in + c.args);
+        EXPECT_EQ(r.code, c.code) << c.args << ": " << r.err;
+        EXPECT_NE(r.err.find(c.says), std::string::npos) << c.args << ": " << r.err;
+        EXPECT_FALSE(std::filesystem::exists(dir / "s.json")) << c.args;
+    }
+    ASSERT_EQ(run_vistf(in + " --som 8 --clusters 3 --features int,gmag").code, 0);
+    const std::string session = "structures " + q(dir / "s.json");
+    for (const auto& c : std::vector<Case>{
+             {" --color 1,2,0", 2, "--color must be R,G,B in [0, 1], got \"1,2,0\""},
+             {" --show 0", 2, "--show must be in cluster ids 1..256, got 0"},
+             {" --show 1,x", 2, "--show takes cluster ids separated by commas, got \"1,x\""},
+             {" --weight 2", 2, "--weight takes C=VALUE, a cluster id and a weight, got \"2\""},
+             {" --weight 2=2e7 --with 1", 2, "--weight must be in (0, 1e6], got 2e+07"},
+             {" --weight 1=2", 2, "--with must be in one or more cluster ids, got nothing"},
+             {" --with 2", 2, "clusters to compete with were given without --weight"}}) {
+        const auto r = run_vistf(session + c.args + " -o " + q(dir / "x.png") + kRaw);
+        EXPECT_EQ(r.code, c.code) << c.args << ": " << r.err;
+        EXPECT_NE(r.err.find(c.says), std::string::npos) << c.args << ": " << r.err;
+    }
+    // The session's volume on another grid, and a session that names no volume (made from an array).
+    std::ofstream(dir / "small_volume.nhdr") << "NRRD0004\ntype: float\ndimension: 3\nsizes: 14 28 28\nendian: little\nencoding: raw\ndata file: p.raw\n";
+    auto json = test::read_json(dir / "s.json");
+    for (const auto& [input, says] : std::vector<std::pair<std::string, std::string>>{
+             {(dir / "small_volume.nhdr").string(), "small_volume.nhdr: its grid differs from the one the session was made on"},
+             {"", "s.json was made from a volume in memory (vistf.cluster on an array) and names no volume file to render"}}) {
+        json["input"] = input;
+        std::ofstream(dir / "s.json") << json.dump();
+        const auto r = run_vistf(session + " -o " + q(dir / "x.png"));
+        EXPECT_EQ(r.code, 3) << input << ": " << r.err;
+        EXPECT_NE(r.err.find(says), std::string::npos) << input << ": " << r.err;
+    }
+    EXPECT_FALSE(std::filesystem::exists(dir / "x.png"));
+}
+
 TEST(CliCluster, LabelledCtPurityAndAdjustedRand) {
     const auto ct = test::shared_data("ct/totalseg/example_ct_sm.nii.gz"), seg = test::shared_data("ct/totalseg/example_seg.nii.gz");
     VISTF_REQUIRE_SHARED(ct);

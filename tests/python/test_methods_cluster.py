@@ -86,11 +86,12 @@ def test_structures_render_and_edit_as_the_cli(cli, session):
     ({"alpha": 0.9}, "alpha must be in"),
     ({"features": "int,colour"}, "features must be in"),
     ({"normalization": "l2"}, "normalization must be in"),
-    ({"mode": "stochastic"}, "mode must be"),
-    ({"second_level": "hits"}, "second_level must be"),
+    ({"mode": "stochastic"}, "mode must be batch or online, got \"stochastic\""),
+    ({"init": "grid"}, "init must be pca or random, got \"grid\""),
+    ({"second_level": "hits"}, "second_level must be umatrix or umatrix-hits, got \"hits\""),
     ({"size": (8, 8)}, "size must be in"),
     ({"elevation": 100}, "elevation must be in"),
-    ({"background_threshold": 5, "background_removal": False}, "not both"),
+    ({"background_threshold": 5, "background_removal": False}, "give background_threshold or turn background removal off, not both"),
 ])
 def test_cluster_parameter_out_of_range_raises_value_error_naming_it(keywords, message):
     volume = vistf.Volume(np.arange(512, dtype=np.uint8).reshape(8, 8, 8), spacing=(1, 1, 1))
@@ -102,18 +103,41 @@ def test_cluster_parameter_out_of_range_raises_value_error_naming_it(keywords, m
     ({"show": [0]}, "show must be in cluster ids 1..256, got 0"),
     ({"show": [99]}, "show must be in cluster ids 1..6, got 99"),
     ({"fuse": ["nothing"]}, "fuse must be in"),
-    ({"weight": (1, 2.0)}, "weight needs with_"),
+    ({"weight": (1, 2.0)}, "with_ must be in one or more cluster ids, got nothing"),
+    ({"weight": (1, 2.0), "with_": [1]}, r"with_ must be in clusters other than the weighted one \(1\), got 1"),
+    ({"weight": (1, 2e7), "with_": [2]}, r"weight must be in \(0, 1e6\], got 2e\+07"),
     ({"weight": (1, 0.0), "with_": [2]}, "weight must be in"),
     ({"weight": (1, 2.0), "with_": [50]}, "with_ must be in cluster ids 1..6, got 50"),
-    ({"with_": [2]}, "with_ applies to weight only"),
+    ({"with_": [2]}, "clusters to compete with were given without weight: they apply to a weight edit only"),
     ({"opacity": 2}, "opacity must be in"),
-    ({"color": (1, 2, 0)}, "color must be in"),
+    ({"color": (1, 2, 0)}, r"color must be R,G,B in \[0, 1\], got \"1,2,0\""),
     ({"save_structure": "bone"}, "save_structure must be in"),
 ])
 def test_structures_bad_parameter_raises_value_error_naming_it(session, keywords, message):
     loaded = vistf.ClusterSession.load(session / "py" / "s.json")
     with pytest.raises(ValueError, match=message):
         vistf.structures(loaded, size=(16, 16), **keywords)
+
+
+def test_labels_on_another_grid_are_refused_before_the_clustering(mr):
+    volume = vistf.read_volume(mr[0])
+    labels = vistf.Volume(np.zeros((4, 4, 4), dtype=np.uint8), spacing=(1, 1, 1))
+    with pytest.raises(vistf.InputError, match="labels: its grid 4x4x4 differs from "):
+        vistf.cluster(volume, labels=labels, **CLUSTER_OPTIONS)
+
+
+def test_structures_of_a_session_from_an_array_need_its_volume(mr):
+    """A session made in memory names no volume file: the CLI's InputError, unless volume= is given."""
+    on_disk = vistf.read_volume(mr[0])
+    volume = vistf.Volume(on_disk.array, spacing=on_disk.spacing)
+    session = vistf.cluster(volume, **CLUSTER_OPTIONS).session
+    assert session.input == ""
+    with pytest.raises(vistf.InputError, match=r"the session was made from a volume in memory \(vistf.cluster on an array\) and names no volume file to render"):
+        vistf.structures(session, size=(16, 16))
+    assert vistf.structures(session, volume=volume, size=(16, 16)).image.shape == (16, 16, 4)
+    other = vistf.Volume(np.zeros((4, 4, 4), dtype=np.float32), spacing=(1, 1, 1))
+    with pytest.raises(vistf.InputError, match="the volume: its grid differs from the one the session was made on"):
+        vistf.structures(session, volume=other, size=(16, 16))
 
 
 def test_cluster_and_session_bad_files_raise_os_error(tmp_path, session):

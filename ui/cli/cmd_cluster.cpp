@@ -112,16 +112,6 @@ const char* const kStructuresHelp =
     "A weight edit or a saved structure is written back to SESSION.json (atomically). The volume\n"
     "is read again from the path the session names.\n";
 
-std::vector<int> cluster_ids_option(const std::string& text, const char* option) {
-    std::vector<int> out;
-    for (const auto& part : text::split(text, ",")) {
-        const auto v = text::parse_int(std::string(part));
-        if (!v || *v < 1 || *v > kMaxClusters) throw UsageError(std::string(option) + " takes cluster ids 1.." + std::to_string(kMaxClusters) + " separated by commas, got \"" + text + "\"");
-        out.push_back(static_cast<int>(*v) - 1);
-    }
-    return out;
-}
-
 nlohmann::json cluster_table(const ClusterSession& s) {
     auto list = nlohmann::json::array();
     for (int i = 0; i < s.centres.k; ++i)
@@ -150,20 +140,11 @@ int cmd_cluster(std::vector<std::string> argv, const GlobalOptions& global) {
     if (const auto m = args.integer("--som", 2, 1024)) p.som.size = static_cast<int>(*m);
     if (const auto e = args.integer("--epochs", 1, 1000)) p.som.epochs = static_cast<int>(*e);
     if (const auto f = args.number("--sample", 1e-6, 1)) p.sample_fraction = *f;
-    if (const auto m = args.value("--mode")) {
-        if (*m != "batch" && *m != "online") throw UsageError("--mode must be batch or online, got \"" + *m + "\"");
-        p.som.mode = *m == "batch" ? SomParams::Mode::batch : SomParams::Mode::online;
-    }
-    if (const auto i = args.value("--init")) {
-        if (*i != "pca" && *i != "random") throw UsageError("--init must be pca or random, got \"" + *i + "\"");
-        p.som.init = *i == "pca" ? SomParams::Init::pca : SomParams::Init::random;
-    }
+    if (const auto m = args.value("--mode")) p.som.mode = parse_som_mode(*m);
+    if (const auto i = args.value("--init")) p.som.init = parse_som_init(*i);
     if (const auto k = args.integer("--clusters", 1, kMaxClusters)) p.clusters = static_cast<int>(*k);
     if (const auto n = args.integer("--refine-centres", 0, 10000)) p.centre_refinement = static_cast<int>(*n);
-    if (const auto l = args.value("--second-level")) {
-        if (*l != "umatrix" && *l != "umatrix-hits") throw UsageError("--second-level must be umatrix or umatrix-hits, got \"" + *l + "\"");
-        p.second_level = *l == "umatrix" ? ClusterParams::SecondLevel::umatrix : ClusterParams::SecondLevel::umatrix_hits;
-    }
+    if (const auto l = args.value("--second-level")) p.second_level = parse_second_level(*l);
     if (const auto s = args.integer("--seed", 0, 0xffffffffll)) p.seed = static_cast<std::uint32_t>(*s);
     if (const auto a = args.number("--alpha", 0, 0.5)) p.overview.alpha = *a;
     if (const auto b = args.number("--beta", 0, 0.1)) p.overview.beta = *b;
@@ -186,7 +167,6 @@ int cmd_cluster(std::vector<std::string> argv, const GlobalOptions& global) {
     args.finish();
     if (files.size() != 1) throw UsageError("cluster takes exactly one FILE (see vistf cluster --help)");
     if (!out) throw UsageError("cluster needs -o SESSION.json");
-    if (p.background.threshold && !p.background.enabled) throw UsageError("give --background-threshold or --no-background-removal, not both");
     validate(p);
     std::vector<std::string> inputs{files[0]};
     if (labels_file) inputs.push_back(*labels_file);
@@ -202,9 +182,7 @@ int cmd_cluster(std::vector<std::string> argv, const GlobalOptions& global) {
         io::ReadOptions lo;  // a label file has its own header; the raw layout options are the volume's
         lo.progress = ro.progress;
         labels = io::read_volume(*labels_file, lo);
-        if (labels->dims != volume.dims)  // before the clustering's minutes
-            throw InputError(*labels_file + ": its grid " + std::to_string(labels->dims[0]) + "x" + std::to_string(labels->dims[1]) + "x" +
-                             std::to_string(labels->dims[2]) + " differs from " + files[0] + "'s");
+        check_label_grid(volume, files[0], *labels, *labels_file);
     }
     report.stage("read");
     gpu::Context ctx = make_context(global);
@@ -252,7 +230,7 @@ int cmd_cluster(std::vector<std::string> argv, const GlobalOptions& global) {
     for (const auto f : p.features.features) names.push_back(feature_name(f));
     j["features"] = names;
     j["som_size"] = p.som.size;
-    j["som_mode"] = p.som.mode == SomParams::Mode::batch ? "batch" : "online";
+    j["som_mode"] = som_mode_name(p.som.mode);
     if (p.som.mode == SomParams::Mode::online) j["som_online_on_device"] = r.training.online_on_device;
     j["backend"] = backend_name(r.training.backend);  // what ran the SOM's kernels
     j["epochs"] = p.som.epochs;
@@ -265,7 +243,7 @@ int cmd_cluster(std::vector<std::string> argv, const GlobalOptions& global) {
     j["som_update_seconds"] = r.training.update_seconds;
     j["som_patches_searched"] = r.training.patches_searched_per_epoch;
     j["ncut_value"] = r.ncut.ncut_value;
-    j["second_level"] = p.second_level == ClusterParams::SecondLevel::umatrix ? "umatrix" : "umatrix-hits";
+    j["second_level"] = second_level_name(p.second_level);
     j["centre_refinement_iterations"] = r.refinement_iterations;
     j["clusters"] = cluster_table(session);
     const ClusterVisibilityResult& shown = r.overview_visibility;
@@ -300,32 +278,13 @@ int cmd_structures(std::vector<std::string> argv, const GlobalOptions& global) {
     }
     Report report("structures", args.value("--report"));
     StructureRequest req;
-    if (const auto s = args.value("--show")) req.show = cluster_ids_option(*s, "--show");
-    if (const auto c = args.value("--color")) {
-        const auto parts = text::split(*c, ",");
-        std::array<float, 3> rgb{};
-        if (parts.size() != 3) throw UsageError("--color must be R,G,B in [0, 1], got \"" + *c + "\"");
-        for (int k = 0; k < 3; ++k) {
-            const auto v = text::parse_double(parts[k]);
-            if (!v || *v < 0 || *v > 1) throw UsageError("--color must be R,G,B in [0, 1], got \"" + *c + "\"");
-            rgb[k] = static_cast<float>(*v);
-        }
-        req.rgb = rgb;
-    }
+    if (const auto s = args.value("--show")) req.show = cluster_indices(parse_cluster_ids(*s, "show"), "show");
+    if (const auto c = args.value("--color")) req.rgb = parse_structure_colour(*c);
     if (const auto o = args.number("--opacity", 0, 1)) req.opacity = static_cast<float>(*o);
     const auto weight = args.value("--weight");
     const auto with = args.value("--with");
-    if (weight) {
-        const auto eq = weight->find('=');
-        const auto c = eq == std::string::npos ? std::nullopt : text::parse_int(weight->substr(0, eq));
-        const auto v = eq == std::string::npos ? std::nullopt : text::parse_double(weight->substr(eq + 1));
-        if (!c || !v || *c < 1 || *c > kMaxClusters || !(*v > 0) || *v > 1e6)
-            throw UsageError("--weight takes C=VALUE, a cluster id and a weight in (0, 1e6], got \"" + *weight + "\"");
-        if (!with) throw UsageError("--weight needs --with naming the clusters it competes with");
-        req.weight = WeightEdit{static_cast<int>(*c) - 1, static_cast<float>(*v), cluster_ids_option(*with, "--with")};
-    } else if (with) {
-        throw UsageError("--with applies to --weight only");
-    }
+    req.weight = weight_edit(weight ? std::optional(parse_weight_option(*weight)) : std::nullopt,
+                             with ? std::optional(parse_cluster_ids(*with, "with")) : std::nullopt);
     if (const auto f = args.value("--fuse"))
         for (const auto& name : text::split(*f, ",")) req.fuse.emplace_back(name);
     req.save_as = args.value("--save-structure");
@@ -357,14 +316,11 @@ int cmd_structures(std::vector<std::string> argv, const GlobalOptions& global) {
         }
         if (!out) return 0;
     }
-    if (session.input.empty())
-        throw InputError(files[0] + ": the session was made from a volume in memory (vistf.cluster on an array) and names no volume file to render");
-    const Volume volume = io::read_volume(session.input, ro);
+    const Volume volume = io::read_volume(session_volume_path(session, files[0]), ro);
     warn(volume.warnings, report.json());  // what the reader repaired or chose (a 4-D file's frame, a slice gap)
     camera.frame = view_frame(volume.patient_axes, frame_opts);
     report.json()["frame"] = volume.frame;  // of a 4-D file; frames: how many it holds
     report.json()["frames"] = volume.frames;
-    if (volume.dims != session.dims) throw InputError(session.input + ": its grid differs from the one " + files[0] + " was made on");
     report.stage("read");
     gpu::Context ctx = make_context(global);
     const StructureOutcome outcome = apply_structures(ctx, volume, session, req, *global.progress);
@@ -373,13 +329,10 @@ int cmd_structures(std::vector<std::string> argv, const GlobalOptions& global) {
     if (req.weight) {
         // The edit's outcome is what the command is for: printed like --list, also with --quiet.
         std::printf("cluster %d's weight is now %g: %zu voxels moved\n", req.weight->cluster + 1, static_cast<double>(req.weight->weight), outcome.moved_voxels);
-        for (std::size_t i = 0; i < outcome.voxels_before.size(); ++i) {
-            const bool edited = static_cast<int>(i) == req.weight->cluster || std::ranges::find(req.weight->with, static_cast<int>(i)) != req.weight->with.end();
-            if (!edited) continue;
-            const std::size_t after = session.clusters[i].voxels;
-            std::printf("  cluster %3zu: %9zu -> %9zu voxels (gained %zu, lost %zu)\n", i + 1, outcome.voxels_before[i], after,
+        for (const int i : outcome.edited_clusters) {
+            std::printf("  cluster %3d: %9zu -> %9zu voxels (gained %zu, lost %zu)\n", i + 1, outcome.voxels_before[i], outcome.voxels_after[i],
                         outcome.voxels_gained[i], outcome.voxels_lost[i]);
-            moved_by_cluster.push_back({{"id", i + 1}, {"voxels_before", outcome.voxels_before[i]}, {"voxels_after", after},
+            moved_by_cluster.push_back({{"id", i + 1}, {"voxels_before", outcome.voxels_before[i]}, {"voxels_after", outcome.voxels_after[i]},
                                         {"gained", outcome.voxels_gained[i]}, {"lost", outcome.voxels_lost[i]}});
         }
     }
@@ -400,8 +353,7 @@ int cmd_structures(std::vector<std::string> argv, const GlobalOptions& global) {
     j["moved_by_cluster"] = moved_by_cluster;  // the edited clusters: voxels before and after, gained, lost
     j["moved_voxels_highlighted"] = outcome.highlight_moved && !outcome.moved.empty();
     std::vector<int> shown;
-    for (std::size_t i = 0; i < outcome.styles.size(); ++i)
-        if (outcome.styles[i].opacity > 0) shown.push_back(static_cast<int>(i) + 1);
+    for (const int c : outcome.shown_clusters) shown.push_back(c + 1);
     j["shown_clusters"] = shown;
     j["clusters"] = cluster_table(session);
     j["structures"] = nlohmann::json::array();

@@ -183,7 +183,6 @@ int rules_learn(std::vector<std::string> argv, const GlobalOptions& global) {
     if (files.size() != 1) throw UsageError("rules learn takes exactly one FILE (see vistf rules --help)");
     if (!out) throw UsageError("rules learn needs -o RULES.json");
     if (!lo.labels) throw UsageError("rules learn needs --labels (a label volume or PNG masks of the slices)");
-    if (p.background.threshold && !p.background.enabled) throw UsageError("give --background-threshold or --no-background-removal, not both");
     validate(p);
     check_outputs({{"-o", out, {".json"}}}, inputs_of(files[0], lo));
 

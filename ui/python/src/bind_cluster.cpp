@@ -203,18 +203,13 @@ void bind_cluster(py::module_& m) {
               p.normalization = normalization;
               p.background.threshold = background_threshold;
               p.background.enabled = background_removal;
-              if (background_threshold && !background_removal) throw py::value_error("give background_threshold or background_removal=False, not both");
               p.som.size = som;
               p.som.epochs = epochs;
               p.sample_fraction = sample;
-              if (mode != "batch" && mode != "online") throw py::value_error("mode must be \"batch\" or \"online\", got \"" + mode + "\"");
-              p.som.mode = mode == "batch" ? SomParams::Mode::batch : SomParams::Mode::online;
-              if (init != "pca" && init != "random") throw py::value_error("init must be \"pca\" or \"random\", got \"" + init + "\"");
-              p.som.init = init == "pca" ? SomParams::Init::pca : SomParams::Init::random;
+              p.som.mode = parse_som_mode(mode);
+              p.som.init = parse_som_init(init);
               p.clusters = clusters;
-              if (second_level != "umatrix" && second_level != "umatrix-hits")
-                  throw py::value_error("second_level must be \"umatrix\" or \"umatrix-hits\", got \"" + second_level + "\"");
-              p.second_level = second_level == "umatrix" ? ClusterParams::SecondLevel::umatrix : ClusterParams::SecondLevel::umatrix_hits;
+              p.second_level = parse_second_level(second_level);
               p.centre_refinement = refine_centres;
               p.overview.alpha = alpha;
               p.overview.beta = beta;
@@ -243,17 +238,17 @@ void bind_cluster(py::module_& m) {
               o->params = p;
               const CameraSpec camera = camera_argument(view, azimuth, elevation, up, flip, *o->volume);
               std::shared_ptr<Volume> labels;
+              std::string labels_name;  // in messages: its file, or the keyword for an array
               if (!labels_arg.is_none()) {
                   labels = volume_argument(labels_arg, "labels");
-                  if (labels->dims != o->volume->dims)
-                      throw py::value_error("labels: its grid " + std::to_string(labels->dims[0]) + "x" + std::to_string(labels->dims[1]) + "x" +
-                                            std::to_string(labels->dims[2]) + " differs from the volume's");
+                  labels_name = labels->source.empty() ? std::string("labels") : labels->source;
+                  check_label_grid(*o->volume, o->volume->source.empty() ? std::string("the volume") : o->volume->source, *labels, labels_name);
               }
               o->result = run_released(progress, [&](const Progress& pr) { return run_clustering(context(), *o->volume, p, pr); });
               o->warnings = clustering_warnings(o->result, p);
               warn_all(o->warnings);
               o->session = std::make_shared<ClusterSession>(make_session(o->result, p, o->volume->source, o->volume->dims, o->result.overview));
-              if (labels) o->agreement = label_agreement(o->result.ids, *labels, labels->source.empty() ? std::string("labels") : labels->source);
+              if (labels) o->agreement = label_agreement(o->result.ids, *labels, labels_name);
               if (overview)
                   o->overview = run_released(py::none(), [&](const Progress&) {
                       return render_label_view(context(), *o->volume, [&](double step) { return cluster_label_hook(o->result.ids, o->result.overview, step); }, wh, camera);
@@ -263,8 +258,8 @@ void bind_cluster(py::module_& m) {
           py::arg("volume"), py::kw_only(), py::arg("features") = py::none(), py::arg("neighbourhood") = FeatureParams{}.neighbourhood,
           py::arg("entropy_bins") = FeatureParams{}.entropy_bins, py::arg("normalization") = ClusterParams{}.normalization,
           py::arg("background_threshold") = py::none(), py::arg("background_removal") = BackgroundParams{}.enabled, py::arg("som") = SomParams{}.size,
-          py::arg("epochs") = SomParams{}.epochs, py::arg("sample") = ClusterParams{}.sample_fraction, py::arg("mode") = "batch", py::arg("init") = "pca",
-          py::arg("clusters") = ClusterParams{}.clusters, py::arg("second_level") = "umatrix", py::arg("refine_centres") = ClusterParams{}.centre_refinement,
+          py::arg("epochs") = SomParams{}.epochs, py::arg("sample") = ClusterParams{}.sample_fraction, py::arg("mode") = som_mode_name(SomParams{}.mode), py::arg("init") = "pca",
+          py::arg("clusters") = ClusterParams{}.clusters, py::arg("second_level") = second_level_name(ClusterParams{}.second_level), py::arg("refine_centres") = ClusterParams{}.centre_refinement,
           py::arg("alpha") = OverviewParams{}.alpha, py::arg("beta") = OverviewParams{}.beta,
           py::arg("overview_style") = name_of(OverviewParams{}.style), py::arg("importance") = ClusterVisibilityParams{}.importance,
           py::arg("size_floor") = ClusterVisibilityParams{}.size_floor, py::arg("labels") = py::none(), py::arg("overview") = false,

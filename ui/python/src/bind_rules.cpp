@@ -220,7 +220,6 @@ void bind_rules(py::module_& rules) {
                   p.ga.seed = static_cast<std::uint64_t>(seed);
                   p.background.threshold = background_threshold;
                   p.background.enabled = background_removal;
-                  if (background_threshold && !background_removal) throw py::value_error("give background_threshold or background_removal=False, not both");
                   if (labels_arg.is_none()) throw py::value_error("labels is required: a label volume or PNG masks of the slices");
                   validate(p);
                   const auto volume = volume_argument(volume_arg, "volume");

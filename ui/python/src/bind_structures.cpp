@@ -88,7 +88,7 @@ never half edited (of two edits of one session at once, the one that ends last s
 Without show or fuse every cluster is shown in its overview colour and opacity. The keywords are the CLI's options:
 
   volume          the session's volume (vistf.Volume or path); None: read again from the path
-                  the session names
+                  the session names (vistf.InputError for a session made from an array)
   show            cluster ids to show (1..k, as in the session)
   color           one (r, g, b) in [0, 1] for the shown clusters (default: their own)
   opacity         one opacity in [0, 1] for them (default: their own)
@@ -111,8 +111,6 @@ Out-of-range ids or unknown structure names raise ValueError naming the keyword.
 struct StructuresOutput {
     std::shared_ptr<ClusterSession> session;
     StructureOutcome outcome;
-    std::optional<WeightEdit> weight;
-    std::vector<std::size_t> voxels_after;  // per cluster, after the edit (the session may be edited again)
     RgbaImage image;
     std::optional<std::string> written;
 };
@@ -124,15 +122,15 @@ struct EditedSession {
     RgbaImage image;
 };
 
-int cluster_id(std::int64_t id, const char* keyword) {
-    if (id < 1 || id > kMaxClusters) throw InvalidParameter(keyword, id, "cluster ids 1.." + std::to_string(kMaxClusters));
-    return static_cast<int>(id) - 1;
-}
-
-std::vector<int> cluster_ids(const std::vector<std::int64_t>& ids, const char* keyword) {
-    std::vector<int> out;
-    for (const auto id : ids) out.push_back(cluster_id(id, keyword));
-    return out;
+// The library names the CLI's --with "with"; Python's keyword is with_ (`with` is reserved).
+template <class F>
+auto with_keyword(F&& f) {
+    try {
+        return f();
+    } catch (const InvalidParameter& e) {
+        if (e.name() == "with") throw InvalidParameter("with_", e.value(), e.range());
+        throw;
+    }
 }
 
 std::vector<std::string> names_argument(const py::object& names) {
@@ -149,15 +147,12 @@ std::vector<std::string> names_argument(const py::object& names) {
 
 py::list moved_by_cluster(const StructuresOutput& o) {
     py::list list;
-    if (!o.weight) return list;
     const auto& oc = o.outcome;
-    for (std::size_t i = 0; i < oc.voxels_before.size(); ++i) {
-        const bool edited = static_cast<int>(i) == o.weight->cluster || std::ranges::find(o.weight->with, static_cast<int>(i)) != o.weight->with.end();
-        if (!edited) continue;
+    for (const int i : oc.edited_clusters) {
         py::dict d;
         d["id"] = i + 1;
         d["voxels_before"] = oc.voxels_before[i];
-        d["voxels_after"] = o.voxels_after[i];
+        d["voxels_after"] = oc.voxels_after[i];
         d["gained"] = oc.voxels_gained[i];
         d["lost"] = oc.voxels_lost[i];
         list.append(d);
@@ -198,8 +193,7 @@ void bind_structures(py::module_& m) {
         .def_property_readonly("moved_voxels_highlighted", [](const StructuresOutput& o) { return o.outcome.highlight_moved && !o.outcome.moved.empty(); })
         .def_property_readonly("shown_clusters", [](const StructuresOutput& o) {
             std::vector<int> shown;
-            for (std::size_t i = 0; i < o.outcome.styles.size(); ++i)
-                if (o.outcome.styles[i].opacity > 0) shown.push_back(static_cast<int>(i) + 1);
+            for (const int c : o.outcome.shown_clusters) shown.push_back(c + 1);
             return shown;
         }, "Ids of the clusters shown.")
         .def_property_readonly("styles", [](const StructuresOutput& o) { return style_table(o.outcome.styles); }, "Per cluster as shown (opacity 0: hidden).")
@@ -214,29 +208,14 @@ void bind_structures(py::module_& m) {
              const py::object& size, const std::optional<std::string>& view, double azimuth, double elevation,
              const std::optional<std::string>& up, const std::vector<std::string>& flip, py::object progress) {
               StructureRequest req;
-              if (show) req.show = cluster_ids(*show, "show");
-              if (color) {
-                  std::array<float, 3> rgb{};
-                  for (int k = 0; k < 3; ++k) {
-                      if (!((*color)[k] >= 0 && (*color)[k] <= 1)) throw InvalidParameter("color", (*color)[k], "[0, 1] for each of r, g, b");
-                      rgb[k] = static_cast<float>((*color)[k]);
-                  }
-                  req.rgb = rgb;
-              }
-              if (opacity) {
-                  if (!(*opacity >= 0 && *opacity <= 1)) throw InvalidParameter("opacity", *opacity, "[0, 1]");
-                  req.opacity = static_cast<float>(*opacity);
-              }
-              if (weight) {
-                  if (!(weight->second > 0 && weight->second <= 1e6)) throw InvalidParameter("weight", weight->second, "(0, 1e6]");
-                  if (!with) throw py::value_error("weight needs with_ naming the clusters it competes with");
-                  req.weight = WeightEdit{cluster_id(weight->first, "weight"), static_cast<float>(weight->second), cluster_ids(*with, "with_")};
-              } else if (with) {
-                  throw py::value_error("with_ applies to weight only");
-              }
+              if (show) req.show = cluster_indices(*show, "show");
+              if (color) req.rgb = std::array<float, 3>{static_cast<float>((*color)[0]), static_cast<float>((*color)[1]), static_cast<float>((*color)[2])};
+              if (opacity) req.opacity = static_cast<float>(*opacity);
+              req.weight = with_keyword([&] { return weight_edit(weight, with); });
               req.fuse = names_argument(fuse);
               req.save_as = save_structure;
               req.highlight_edit = highlight;
+              validate(req);  // before the volume is read
               const auto wh = size_argument(size);
 
               auto o = std::make_shared<StructuresOutput>();
@@ -249,34 +228,28 @@ void bind_structures(py::module_& m) {
               } else {
                   throw py::value_error("session must be a vistf.ClusterSession or SESSION.json's path");
               }
-              const std::shared_ptr<Volume> volume = volume_argument(volume_arg.is_none() ? py::cast(o->session->input) : volume_arg, "volume");
-              if (volume->dims != o->session->dims)
-                  throw InputError(o->session->input + ": its grid differs from the one " + (session_path ? session_path->string() : "the session") + " was made on");
+              const std::string session_name = session_path ? session_path->string() : std::string("the session");
+              const std::shared_ptr<Volume> volume =
+                  volume_argument(volume_arg.is_none() ? py::cast(session_volume_path(*o->session, session_name)) : volume_arg, "volume");
               const CameraSpec camera = camera_argument(view, azimuth, elevation, up, flip, *volume);
-              o->weight = req.weight;
               // The session object is Python's (ClusterResult.session is the same one): it is
               // read and written only with the GIL held. The work edits a copy made here, with
               // the GIL, and the copy replaces it below, with the GIL, once all has succeeded.
               // (A session read from a path is no one else's: moved, not copied.)
               ClusterSession copy = session_path ? std::move(*o->session) : *o->session;
-              EditedSession edited;
-              try {
-                  edited = run_released(progress, [&](const Progress& p) {
+              EditedSession edited = with_keyword([&] {
+                  return run_released(progress, [&](const Progress& p) {
                       EditedSession e{std::move(copy), {}, {}};
                       e.outcome = apply_structures(context(), *volume, e.session, req, p);
                       p.throw_if_cancelled("structures");  // before the rendering, so that Ctrl-C stops it too
                       e.image = render_label_view(context(), *volume, [&](double step) { return structure_label_hook(e.session, e.outcome, step); }, wh, camera);
                       return e;
                   });
-              } catch (const InvalidParameter& e) {
-                  if (e.name() == "with") throw InvalidParameter("with_", e.value(), e.range());
-                  throw;
-              }
+              });
               if (edited.outcome.session_changed && session_path) {
                   save_session(*session_path, edited.session);
                   o->written = session_path->string();
               }
-              for (const auto& c : edited.session.clusters) o->voxels_after.push_back(c.voxels);
               o->outcome = std::move(edited.outcome);
               o->image = std::move(edited.image);
               if (o->outcome.session_changed || session_path) *o->session = std::move(edited.session);
