@@ -499,10 +499,16 @@ def write_picture(vtk, ns, figures, images, path):
                      "r: correlation of VTK's opacity with vistf's", path)
 
 
+_held_display = None  # kept open: an X server resets when its last client leaves
+
+
 def wait_for_display(seconds=20.0):
-    """Waits until $DISPLAY accepts a connection. On a loaded machine xvfb-run's server has
-    once refused VTK's first connection (VTK then aborts); a late server is waited for, and a
-    missing one is a clear failure rather than VTK's abort."""
+    """Waits until $DISPLAY accepts a connection, and holds that connection open. On a loaded
+    machine xvfb-run's server has refused VTK's first connection (VTK then aborts): a late
+    server is waited for, and a missing one is a clear failure rather than VTK's abort. The
+    connection is not closed, because Xvfb resets when its last client disconnects and
+    refuses connections while it does; VTK connected in that moment once (CI, 2026-12-22)."""
+    global _held_display
     import ctypes
     import ctypes.util
     import time
@@ -512,12 +518,11 @@ def wait_for_display(seconds=20.0):
     x11 = ctypes.CDLL(name)
     x11.XOpenDisplay.restype = ctypes.c_void_p
     x11.XOpenDisplay.argtypes = [ctypes.c_char_p]
-    x11.XCloseDisplay.argtypes = [ctypes.c_void_p]
     deadline = time.monotonic() + seconds
     while True:
         display = x11.XOpenDisplay(None)
         if display:
-            x11.XCloseDisplay(display)
+            _held_display = (x11, display)  # closed at exit, after VTK's windows
             return
         if time.monotonic() > deadline:
             sys.exit("the X display %s accepted no connection in %.0f s" % (os.environ["DISPLAY"], seconds))
