@@ -30,6 +30,7 @@ target_sources(vistf_engine PRIVATE
   render/device_volume.cpp
   render/image_io.cpp
   render/text.cpp
+  render/pictures_beside.cpp
   render/exposure.cpp
   render/plot.cpp
 )

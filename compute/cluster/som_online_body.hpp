@@ -74,10 +74,11 @@ VISTF_HD inline float som_online_kernel(int d, float sigma) {
 struct SomBox {
     int br, bc, r0, r1, c0, c1;
     VISTF_HD int width() const { return c1 - c0 + 1; }
-    VISTF_HD int size() const { return (r1 - r0 + 1) * width(); }
+    VISTF_HD int size() const { return r1 < r0 ? 0 : (r1 - r0 + 1) * width(); }
 };
 VISTF_HD inline SomBox som_online_box(std::uint32_t bmu, int reach, int m) {
     SomBox b;
+    if (bmu == kNoNeuron) return {0, 0, 0, -1, 0, -1};  // no neuron was nearer than FLT_MAX (NaN features): nothing moves
     b.br = static_cast<int>(bmu / static_cast<std::uint32_t>(m));
     b.bc = static_cast<int>(bmu % static_cast<std::uint32_t>(m));
     b.r0 = b.br - reach < 0 ? 0 : b.br - reach;

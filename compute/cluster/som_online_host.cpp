@@ -113,12 +113,17 @@ void som_online_host(Som& som, const std::vector<float>& samples, const OnlineSt
     // passed step s + 1's barrier, that is, after each has read step s's. One barrier a step.
     std::vector<Nearest> shares(2 * static_cast<std::size_t>(workers));
     std::barrier sync(static_cast<std::ptrdiff_t>(workers));
+    // Each worker's scratch, made here so that no allocation can fail inside a thread.
+    std::vector<std::vector<float>> scratch(3 * static_cast<std::size_t>(workers), std::vector<float>(static_cast<std::size_t>(m)));
     auto work = [&](unsigned w) {
-        std::vector<float> kernel(m), column_kernel(m), dist(m);
+        std::vector<float>& kernel = scratch[3 * w];
+        std::vector<float>& column_kernel = scratch[3 * w + 1];
+        std::vector<float>& dist = scratch[3 * w + 2];
         const int row0 = static_cast<int>(static_cast<std::size_t>(m) * w / workers), row1 = static_cast<int>(static_cast<std::size_t>(m) * (w + 1) / workers);
         std::uint32_t last_bmu = 0;
         for (std::size_t s = 0; s <= count; ++s) {
-            if (s > 0) update_band(planes.data(), n, m, dims, step(s - 1), last_bmu, row0, row1, reach_factor, kernel, column_kernel);
+            // No BMU (every distance NaN): nothing moves, as in the serial loop's empty box.
+            if (s > 0 && last_bmu != kNoNeuron) update_band(planes.data(), n, m, dims, step(s - 1), last_bmu, row0, row1, reach_factor, kernel, column_kernel);
             if (s == count) break;
             Nearest* share = shares.data() + (s % 2) * workers;
             share[w] = search_band(planes.data(), n, m, dims, step(s).x, row0, row1, dist);

@@ -1,10 +1,10 @@
 #pragma once
 // The online SOM's steps on the host, fast: som_online_reference's arithmetic to the bit, laid
-// out for the CPU. Each step is one pass over the map, row by row: the previous step's update
-// where its neighbourhood reaches, then this step's distances while the row is in cache. The
-// weights are kept feature by feature (7 planes of m x m) so that both loops run across neurons
-// in vector registers; every neuron's sums are still taken in feature order, so each value is
-// the one the serial loop computes. Workers take bands of rows and meet once per step.
+// out for the CPU. Each worker takes a band of rows; on it, each step does the previous step's
+// update where its neighbourhood reaches and then this step's distances, and the workers meet
+// once per step to agree on the BMU. The weights are kept feature by feature (7 planes of
+// m x m) so that both loops run across neurons in vector registers; every neuron's sums are
+// still taken in feature order, so each value is the one the serial loop computes.
 #include <cstdint>
 #include <vector>
 

@@ -107,7 +107,7 @@ std::pair<std::int64_t, double> parse_weight_option(const std::string& text) {
 std::optional<WeightEdit> weight_edit(const std::optional<std::pair<std::int64_t, double>>& weight, const std::optional<std::vector<std::int64_t>>& with) {
     if (!weight) {
         // Python's keyword is with_, the CLI's --with: the words name the weight only.
-        if (with) throw OptionError("clusters to compete with were given without {weight}: they apply to a weight edit only");
+        if (with) throw OptionError("{with|with_} was given without {weight}: it applies to a weight edit only");
         return std::nullopt;
     }
     WeightEdit e{cluster_indices({weight->first}, "weight").front(), static_cast<float>(weight->second), with ? cluster_indices(*with, "with") : std::vector<int>{}};

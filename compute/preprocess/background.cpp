@@ -23,7 +23,7 @@ std::vector<float> voxel_values(const Volume& v) { return filled_values(v, no_da
 void validate(const BackgroundParams& params) {
     // Python's keyword is background_removal=False, the CLI's --no-background-removal: the
     // words name the threshold only, which both spell alike.
-    if (params.threshold && !params.enabled) throw OptionError("give {background-threshold} or turn background removal off, not both");
+    if (params.threshold && !params.enabled) throw OptionError("give {background-threshold} or {no-background-removal|background_removal=False}, not both");
     if (params.threshold && !std::isfinite(*params.threshold)) throw InvalidParameter("background-threshold", *params.threshold, "finite numbers");
 }
 
@@ -87,7 +87,7 @@ Background remove_background(const Volume& v, const std::vector<float>& values, 
     bg.foreground_voxels = n - queue.size();
     if (bg.foreground_voxels == 0)
         throw OptionInputError(literal_in_option_words(v.source) + ": every voxel is background (below " + std::to_string(bg.threshold) +
-                               " and connected to the border); give a lower {background-threshold} or turn background removal off");
+                               " and connected to the border); give a lower {background-threshold} or {no-background-removal|background_removal=False}");
     return bg;
 }
 

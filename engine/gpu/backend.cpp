@@ -28,7 +28,13 @@ const char* backend_name(Backend backend) {
 
 Backend requested_backend(const std::string& option) {
     if (!option.empty()) return parse_backend(option);
-    if (const char* env = std::getenv("VISTF_BACKEND"); env && *env) return parse_backend(env);
+    if (const char* env = std::getenv("VISTF_BACKEND"); env && *env) {
+        try {
+            return parse_backend(env);
+        } catch (const InvalidParameter&) {  // the environment's, not an option's
+            throw UsageError(std::string("VISTF_BACKEND must be vulkan, cuda or auto, got \"") + env + "\"");
+        }
+    }
     return Backend::automatic;
 }
 

@@ -14,7 +14,8 @@ Backend parse_backend(const std::string& name);
 /// The name parse_backend reads.
 const char* backend_name(Backend backend);
 
-/// `option` as given (--backend), else VISTF_BACKEND, else automatic.
+/// `option` as given (--backend), else VISTF_BACKEND, else automatic; a bad name is a
+/// UsageError naming the option or the variable.
 Backend requested_backend(const std::string& option);
 
 /// Why CUDA cannot run here (a build without VISTF_CUDA, no NVIDIA GPU or driver, with the

@@ -55,7 +55,8 @@ private:
 /// Words that name options in braces as the command line does, without dashes:
 /// "{stimulus-msg}", "{volume=}", "{all-images=True}", spelled for the command line
 /// ("--stimulus-msg", "--volume", "--all-images") or for Python's keywords ("stimulus_msg",
-/// "volume=", "all_images=True": what follows '=' is Python's alone). "{{" is a brace.
+/// "volume=", "all_images=True": what follows '=' is Python's alone). "{no-x|x=False}" names an
+/// option whose Python form differs: --no-x, x=False. "{{" is a brace.
 inline std::string spell_options(const std::string& words, bool python) {
     std::string out;
     for (std::size_t i = 0; i < words.size(); ++i) {
@@ -69,7 +70,13 @@ inline std::string spell_options(const std::string& words, bool python) {
             out += words[i];
             continue;
         }
-        const std::string option = words.substr(i + 1, end - i - 1);
+        std::string option = words.substr(i + 1, end - i - 1);
+        // {cli|python}: an option whose Python keyword has another form altogether.
+        if (const std::size_t bar = option.find('|'); bar != std::string::npos) {
+            out += python ? option.substr(bar + 1) : "--" + option.substr(0, bar);
+            i = end;
+            continue;
+        }
         const std::size_t eq = option.find('=');
         std::string name = option.substr(0, eq);
         if (python) {

@@ -253,11 +253,20 @@ TEST(CliAttention, ScoreOnSeveralStimuliNeedsOneNamedOrAllImages) {
     EXPECT_NE(refused.err.find("--all-images"), std::string::npos) << refused.err;
     const auto pooled = run_vistf(base + " --all-images --report " + q(dir / "pooled.json"));
     EXPECT_EQ(pooled.code, 0) << pooled.err;
-    // With an --image it is the grid, and every stimulus's fixations still count.
-    const auto on_image = run_vistf(base + " --all-images --image " + q(osie("1001.jpg")) + " --report " + q(dir / "on_image.json"));
+    // With an --image it is the grid, and every stimulus's fixations still count: a saliency map
+    // of half the size scores on its own grid without the image and on the image's with it.
+    attention::Map small(400, 300);
+    for (auto& v : small.v) v = 0.5;
+    attention::write_grey16_png(dir / "small.png", small);
+    const std::string small_base = "attention score --saliency " + q(dir / "small.png") + " --fixations " + fixations + " --metrics nss --all-images";
+    ASSERT_EQ(run_vistf(small_base + " --report " + q(dir / "small.json")).code, 0);
+    const auto on_image = run_vistf(small_base + " --image " + q(osie("1001.jpg")) + " --report " + q(dir / "on_image.json"));
     EXPECT_EQ(on_image.code, 0) << on_image.err;
-    EXPECT_EQ(read_json(dir / "on_image.json")["fixations_used"], read_json(dir / "pooled.json")["fixations_used"]);
+    EXPECT_EQ(read_json(dir / "small.json")["grid"], nlohmann::json({400, 300}));
+    EXPECT_EQ(read_json(dir / "on_image.json")["grid"], nlohmann::json({800, 600}));
     EXPECT_EQ(read_json(dir / "on_image.json")["stimulus"], "");
+    EXPECT_EQ(read_json(dir / "on_image.json")["fixations_used"], read_json(dir / "pooled.json")["fixations_used"]) << "every stimulus's, on 800 x 600";
+    EXPECT_LT(read_json(dir / "small.json")["fixations_used"], read_json(dir / "pooled.json")["fixations_used"]) << "fewer fall on 400 x 300";
     // --stimulus names one, --all-images all: not both.
     const auto both = run_vistf(base + " --all-images --stimulus 1001.jpg");
     EXPECT_EQ(both.code, 2) << both.err;

@@ -30,22 +30,31 @@ void write_backend_phantom(const std::filesystem::path& path) {
 
 TEST(CliBackend, CudaWithoutAnNvidiaGpuExits4SayingWhy) {
     if (cuda_unavailable_reason().empty()) GTEST_SKIP() << "not run: a CUDA device is here, so --backend cuda runs";
-    for (const std::string args : {"--backend cuda devices", "devices --backend cuda"}) {
+    const auto dir = test::scratch_dir();
+    write_backend_phantom(dir / "p.raw");
+    const std::string cluster = "cluster " + q(dir / "p.raw") + " --dims 20x20x20 --type f32 --som 4 --clusters 2 --features int,mean --sample 1 -o " + q(dir / "s.json");
+    for (const std::string& args : {"--backend cuda " + cluster, cluster + " --backend cuda"}) {
         const auto r = run_vistf(args);
         EXPECT_EQ(r.code, 4) << args << ": " << r.err;
         EXPECT_NE(r.err.find("vistf: error: backend cuda: "), std::string::npos) << r.err;
         EXPECT_TRUE(r.err.find("no NVIDIA GPU") != std::string::npos || r.err.find("built without CUDA") != std::string::npos) << r.err;
     }
-    const auto env = run_vistf("devices", "VISTF_BACKEND=cuda");
+    const auto env = run_vistf(cluster, "VISTF_BACKEND=cuda");
     EXPECT_EQ(env.code, 4) << env.err;
-    EXPECT_EQ(run_vistf("devices --backend vulkan", "VISTF_BACKEND=cuda").code, 0) << "the option wins over the environment";
+    EXPECT_FALSE(std::filesystem::exists(dir / "s.json"));
+    EXPECT_EQ(run_vistf(cluster + " --backend vulkan", "VISTF_BACKEND=cuda").code, 0) << "the option wins over the environment";
+    // Commands that run no kernel with a CUDA twin do not look for CUDA.
+    EXPECT_EQ(run_vistf("devices", "VISTF_BACKEND=cuda").code, 0);
+    EXPECT_EQ(run_vistf("render --help", "VISTF_BACKEND=cuda").code, 0);
 }
 
 TEST(CliBackend, AnUnknownBackendIsAUsageError) {
     const auto r = run_vistf("--backend bogus devices");
     EXPECT_EQ(r.code, 2);
     EXPECT_NE(r.err.find("--backend must be in vulkan, cuda, auto, got \"bogus\""), std::string::npos) << r.err;
-    EXPECT_EQ(run_vistf("devices", "VISTF_BACKEND=opencl").code, 2);
+    const auto env = run_vistf("devices", "VISTF_BACKEND=opencl");
+    EXPECT_EQ(env.code, 2);
+    EXPECT_NE(env.err.find("VISTF_BACKEND must be vulkan, cuda or auto, got \"opencl\""), std::string::npos) << env.err;
 }
 
 TEST(CliBackend, VulkanAndAutoRunAndTheReportSaysVulkan) {

@@ -206,7 +206,7 @@ TEST(CliCluster, RefusalsBelowTheCliNameTheirOptions) {
              {" --mode fast", 2, "--mode must be batch or online, got \"fast\""},
              {" --init grid", 2, "--init must be pca or random, got \"grid\""},
              {" --second-level hits", 2, "--second-level must be umatrix or umatrix-hits, got \"hits\""},
-             {" --background-threshold 5 --no-background-removal", 2, "give --background-threshold or turn background removal off, not both"},
+             {" --background-threshold 5 --no-background-removal", 2, "give --background-threshold or --no-background-removal, not both"},
              {" --labels " + q(dir / "small.nhdr"), 3, "small.nhdr: its grid 14x28x28 differs from "}}) {
         const auto r = run_vistf(in + c.args);
         EXPECT_EQ(r.code, c.code) << c.args << ": " << r.err;
@@ -222,7 +222,7 @@ TEST(CliCluster, RefusalsBelowTheCliNameTheirOptions) {
              {" --weight 2", 2, "--weight takes C=VALUE, a cluster id and a weight, got \"2\""},
              {" --weight 2=2e7 --with 1", 2, "--weight must be in (0, 1e6], got 2e+07"},
              {" --weight 1=2", 2, "--with must be in one or more cluster ids, got nothing"},
-             {" --with 2", 2, "clusters to compete with were given without --weight"}}) {
+             {" --with 2", 2, "--with was given without --weight: it applies to a weight edit only"}}) {
         const auto r = run_vistf(session + c.args + " -o " + q(dir / "x.png") + kRaw);
         EXPECT_EQ(r.code, c.code) << c.args << ": " << r.err;
         EXPECT_NE(r.err.find(c.says), std::string::npos) << c.args << ": " << r.err;

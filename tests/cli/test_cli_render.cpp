@@ -161,7 +161,7 @@ TEST(CliRender, BadInputExits2AndWritesNothing) {
         {"--tf ct-bone --view +w", "unknown view"},
         {"--tf ct-bone --size 0x64", "--size"},
         {"--tf ct-bone --size 64", "--size"},
-        {"--tf ct-bone --size 8000x8000", "maxStorageBufferRange"},
+        {"--tf ct-bone --size 16384x16384", "maxStorageBufferRange"},  // 4 GiB: over any device's 32-bit range
         {"--tf ct-bone --step 0", "--step"},
         {"--tf ct-bone --shading maybe", "--shading"},
         {"--tf ct-bone --exposure 0", "--exposure"},

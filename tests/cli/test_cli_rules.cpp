@@ -200,7 +200,7 @@ TEST(CliRules, BadInputIsRefusedClearly) {
         {"rules learn " + volume + " --labels " + labels + " --slices 3,x" + out, 2, "--slices takes slice indices"},
         {"rules learn " + volume + " --labels " + labels + " --axis w" + out, 2, "--axis must be x, y or z"},
         {"rules learn " + volume + " --labels " + labels + " --background-threshold 5 --no-background-removal" + out, 2,
-         "give --background-threshold or turn background removal off, not both"},
+         "give --background-threshold or --no-background-removal, not both"},
         {"rules learn " + volume + " --labels " + labels + " -o " + q(dir / "r.txt"), 2, ".json"},
         {"rules apply " + volume + " --rules " + q(dir / "bad.json") + " -o " + q(dir / "keep.nii"), 3, "bad.json"},
         {"rules apply " + volume + " --rules " + q(dir / "bad.json") + " --refine learned -o " + q(dir / "t.nii"), 2, "--labels"},

@@ -135,7 +135,7 @@ def test_rules_learn_and_apply_write_the_clis_files(cli, tmp_path, mr):
     ({"attributes": "int,hue"}, "attributes must be in"),
     ({"axis": "w"}, "axis must be"),
     ({"slices": "3,x"}, "slices takes slice indices"),
-    ({"background_threshold": 5, "background_removal": False}, "give background_threshold or turn background removal off, not both"),
+    ({"background_threshold": 5, "background_removal": False}, "give background_threshold or background_removal=False, not both"),
     ({"seed": -2}, "seed must be in"),
 ])
 def test_rules_learn_parameter_out_of_range_raises_value_error_naming_it(mr, keywords, message):

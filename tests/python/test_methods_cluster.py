@@ -91,7 +91,7 @@ def test_structures_render_and_edit_as_the_cli(cli, session):
     ({"second_level": "hits"}, "second_level must be umatrix or umatrix-hits, got \"hits\""),
     ({"size": (8, 8)}, "size must be in"),
     ({"elevation": 100}, "elevation must be in"),
-    ({"background_threshold": 5, "background_removal": False}, "give background_threshold or turn background removal off, not both"),
+    ({"background_threshold": 5, "background_removal": False}, "give background_threshold or background_removal=False, not both"),
 ])
 def test_cluster_parameter_out_of_range_raises_value_error_naming_it(keywords, message):
     volume = vistf.Volume(np.arange(512, dtype=np.uint8).reshape(8, 8, 8), spacing=(1, 1, 1))
@@ -108,7 +108,7 @@ def test_cluster_parameter_out_of_range_raises_value_error_naming_it(keywords, m
     ({"weight": (1, 2e7), "with_": [2]}, r"weight must be in \(0, 1e6\], got 2e\+07"),
     ({"weight": (1, 0.0), "with_": [2]}, "weight must be in"),
     ({"weight": (1, 2.0), "with_": [50]}, "with_ must be in cluster ids 1..6, got 50"),
-    ({"with_": [2]}, "clusters to compete with were given without weight: they apply to a weight edit only"),
+    ({"with_": [2]}, "with_ was given without weight: it applies to a weight edit only"),
     ({"opacity": 2}, "opacity must be in"),
     ({"color": (1, 2, 0)}, r"color must be R,G,B in \[0, 1\], got \"1,2,0\""),
     ({"save_structure": "bone"}, "save_structure must be in"),

@@ -64,8 +64,8 @@ def test_the_image_owns_its_pixels_once():
         ({"up": "sideways"}, "up must be one of"),
         ({"fov": 200}, "fov must be in"),
         ({"distance": 0.5}, "distance must be in"),
-        # Past what the device can bind as one image buffer (lavapipe: 128 MiB): said, naming size.
-        ({"size": (8000, 8000)}, "size 8000x8000 needs a .* image buffer, more than"),
+        # 4 GiB, past what any device binds as one image buffer (a 32-bit range): said, naming size.
+        ({"size": (16384, 16384)}, "size 16384x16384 needs a .* image buffer, more than"),
     ],
 )
 def test_bad_render_parameters_raise_value_error(keywords, message):

@@ -39,6 +39,10 @@ TEST(OptionError, SpellsItsOptionsAsEachFrontEndDoes) {
     EXPECT_STREQ(e.what(), "name one with --image or --stimulus-msg \"X\", or pool them all with --all-images; give --volume");
     EXPECT_EQ(e.python_words(), "name one with image or stimulus_msg \"X\", or pool them all with all_images=True; give volume=");
     EXPECT_EQ(e.code(), vistf::ExitCode::usage);
-    // An unclosed brace is text.
+    const vistf::OptionError other("give {no-background-removal|background_removal=False}");
+    EXPECT_STREQ(other.what(), "give --no-background-removal");
+    EXPECT_EQ(other.python_words(), "give background_removal=False");
+    // An unclosed brace is text, and a doubled one a brace.
+    EXPECT_STREQ(vistf::OptionError("{{a}").what(), "{a}");
     EXPECT_STREQ(vistf::OptionError("a {b").what(), "a {b");
 }

@@ -9,6 +9,7 @@
 #include "engine/gpu/context.hpp"
 #include "engine/io/volume_reader.hpp"
 #include "engine/render/image_io.hpp"
+#include "engine/render/pictures_beside.hpp"
 #include "engine/util/errors.hpp"
 #include "ui/cli/arg_parser.hpp"
 #include "ui/cli/commands.hpp"
@@ -66,7 +67,7 @@ AutoTfParams parse_params(ArgParser& args, const GlobalOptions& global) {
     if (const auto x = args.number("--threshold", 0, 1)) p.target_params.threshold = *x;
     if (const auto x = args.number("--prior-int", 0, 255)) p.target_params.prior_intensity = *x;
     if (const auto x = args.number("--prior-sigma", 0.1, 1000)) p.target_params.prior_sigma = *x;
-    p.visibility.backend = global.backend;
+    p.visibility.backend = resolve_backend(global.backend);
     if (const auto x = args.value("--views")) p.visibility.views = parse_views(*x);
     if (const auto x = args.integer("--rays", 16, 2048)) p.visibility.image = static_cast<std::uint32_t>(*x);
     if (!global.quiet)  // each evaluation as it lands (the first also records the rays)
@@ -169,10 +170,8 @@ int cmd_auto_tf(std::vector<std::string> argv, const GlobalOptions& global) {
     tell(global, "wrote %s%s\n", out->c_str(), summary.c_str());
 
     std::vector<std::string> images;
-    for (const auto& [suffix, image] : auto_tf_pictures(r)) {
-        const auto path = beside(*out, suffix);
-        write_png(path, image);
-        images.push_back(path.string());
+    for (const auto& path : write_pictures_beside(*out, auto_tf_pictures(r))) {
+        images.push_back(path);
         tell(global, "wrote %s\n", path.c_str());
     }
 

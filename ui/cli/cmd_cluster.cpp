@@ -14,6 +14,7 @@
 #include "compute/cluster/two_level.hpp"
 #include "engine/io/volume_reader.hpp"
 #include "engine/render/image_io.hpp"
+#include "engine/render/pictures_beside.hpp"
 #include "engine/render/plot.hpp"
 #include "engine/util/errors.hpp"
 #include "engine/util/text.hpp"
@@ -186,7 +187,7 @@ int cmd_cluster(std::vector<std::string> argv, const GlobalOptions& global) {
     }
     report.stage("read");
     gpu::Context ctx = make_context(global);
-    p.som.backend = global.backend;
+    p.som.backend = resolve_backend(global.backend);
     const ClusterResult r = run_clustering(ctx, volume, p, *global.progress);
     report.json()["clusters_requested"] = p.clusters;
     warn(clustering_warnings(r, p), report.json());
@@ -206,11 +207,7 @@ int cmd_cluster(std::vector<std::string> argv, const GlobalOptions& global) {
     save_session(session_path, session);
     written.insert(written.end(), {session_path.string(), session_som_path(session_path).string(), session_ids_path(session_path).string()});
     const auto legend_path = beside(session_path, "_legend.png");
-    for (const auto& [suffix, image] : session_pictures(r, p.som.size, session_path.filename().string())) {
-        const auto path = beside(session_path, suffix);
-        write_png(path, image);
-        written.push_back(path.string());
-    }
+    for (const auto& path : write_pictures_beside(session_path, session_pictures(r, p.som.size, session_path.filename().string()))) written.push_back(path);
     if (overview_out) {
         write_png(*overview_out, render_label_view(ctx, volume, [&](double step) { return cluster_label_hook(r.ids, styles, step); }, size, camera));
         written.push_back(*overview_out);

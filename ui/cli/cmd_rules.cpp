@@ -13,6 +13,7 @@
 #include "engine/io/nifti_writer.hpp"
 #include "engine/io/volume_reader.hpp"
 #include "engine/render/image_io.hpp"
+#include "engine/render/pictures_beside.hpp"
 #include "engine/tf/interop/foreign_tf.hpp"
 #include "engine/tf/presets.hpp"
 #include "engine/util/errors.hpp"
@@ -204,11 +205,7 @@ int rules_learn(std::vector<std::string> argv, const GlobalOptions& global) {
     tm.provenance["labels"] = *lo.labels;
     save_rule_template(rules_path, tm);
     std::vector<std::string> written{rules_path.string()};
-    for (const auto& [suffix, image] : learn_pictures(volume, labels->slices, r)) {
-        const auto path = beside(rules_path, suffix);
-        write_png(path, image);
-        written.push_back(path.string());
-    }
+    for (const auto& path : write_pictures_beside(rules_path, learn_pictures(volume, labels->slices, r))) written.push_back(path);
     for (const auto& w : written) tell(global, "wrote %s\n", w.c_str());
     tell(global, "%zu rules of %zu candidates, fitness %.4f after %d generations\n", tm.rules.size(), r.candidates, r.ga.best_fitness, r.ga.generations);
     const std::string kept = tm.refinement->sel2d ? "the " + std::to_string(tm.refinement->sel2d) + " heaviest 2-D components per slice" : "every 2-D component";
@@ -302,11 +299,7 @@ int rules_apply(std::vector<std::string> argv, const GlobalOptions& global) {
     const std::filesystem::path out_path(*out);
     io::write_nifti(out_path, target_volume(volume, r));
     std::vector<std::string> written{out_path.string()};
-    for (const auto& [suffix, image] : apply_pictures(volume, r, labels ? &labels->slices : nullptr, tm)) {
-        const auto path = beside(out_path, suffix);
-        write_png(path, image);
-        written.push_back(path.string());
-    }
+    for (const auto& path : write_pictures_beside(out_path, apply_pictures(volume, r, labels ? &labels->slices : nullptr, tm))) written.push_back(path);
     report.stage("images");
     if (render_out) {
         RenderSettings s;

@@ -13,8 +13,9 @@ namespace vistf::cli {
 
 struct GlobalOptions {
     std::string device;  ///< --device NAME
-    /// --backend / VISTF_BACKEND as resolve_backend leaves it: vulkan or cuda (main checks it).
-    Backend backend = Backend::vulkan;
+    /// --backend / VISTF_BACKEND as asked; the commands that run kernels with a CUDA twin
+    /// (auto-tf, cluster) resolve it (resolve_backend), so that no other command needs CUDA.
+    Backend backend = Backend::automatic;
     bool quiet = false;  ///< --quiet: no progress on stderr, no "wrote ..." lines on stdout
     bool verbose = false;  ///< --verbose: the DICOM decoder's own messages on stderr too
     /// Where long work reports (stderr lines, Ctrl-C cancels): set by main.

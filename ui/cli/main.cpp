@@ -85,7 +85,7 @@ int run(int argc, char** argv) {
         }
     }
     refuse_report_over_arguments(args);
-    global.backend = vistf::resolve_backend(vistf::requested_backend(backend));
+    global.backend = vistf::requested_backend(backend);  // a bad name fails every command; CUDA is looked for where it runs
     const vistf::cli::StderrProgress progress(global.quiet);
     global.progress = &progress;
     if (command == "devices") return cmd_devices(args, global);

@@ -14,6 +14,7 @@
 #include "compute/attention/ranking.hpp"
 #include "engine/util/atomic_file.hpp"
 #include "engine/util/errors.hpp"
+#include "engine/render/pictures_beside.hpp"
 #include "engine/util/sibling_path.hpp"
 #include "ui/python/src/attention_args.hpp"
 #include "ui/python/src/bindings.hpp"
@@ -142,7 +143,7 @@ fixations are the trials that showed it (by file name).
         .def("conspicuity", [](const SaliencyOutput& o) {
             py::dict d;
             for (const auto& [suffix, m] : attention::conspicuity_maps(o.maps, o.stimulus.width, o.stimulus.height))
-                d[py::str(suffix.substr(1, suffix.size() - 5))] = attention_map_array(m);  // "_color.png": "color"
+                d[py::str(picture_name(suffix))] = attention_map_array(m);
             return d;
         }, "The conspicuity maps as --conspicuity writes them: at the image's size, min-max to [0, 1].")
         .def("overlay", [](const SaliencyOutput& o) { return rgb_image_array(attention::map_overlay(o.stimulus, o.maps.saliency, "saliency", std::nullopt)); },
@@ -192,7 +193,7 @@ fixations are the trials that showed it (by file name).
 
   model      "itti" (the only one)
   map_level  pyramid level of the conspicuity maps, 0..8 (3: 1/8 of the image)
-  border     border attenuation, fraction of the larger side, [0, 0.49]
+  border     border attenuation, fraction of the larger side, [0, 0.5)
   blur       final Gaussian blur sigma, fraction of the larger side, [0, 1]
   weights    (intensity, colour, orientation) channel weights)");
 

@@ -8,6 +8,7 @@
 #include "compute/autotf/auto_tf.hpp"
 #include "compute/autotf/diagnostics.hpp"
 #include "engine/render/image_io.hpp"
+#include "engine/render/pictures_beside.hpp"
 #include "engine/util/sibling_path.hpp"
 #include "ui/python/src/arrays.hpp"
 #include "ui/python/src/bindings.hpp"
@@ -74,7 +75,7 @@ AutoTfParams params_from(const std::string& target, double threshold, std::optio
 
 py::dict diagnostics_of(const AutoTfResult& r) {
     py::dict images;
-    for (const auto& [suffix, image] : auto_tf_pictures(r)) images[py::str(suffix.substr(1, suffix.size() - 5))] = image_array(image);  // "_histogram.png": "histogram"
+    for (const auto& [suffix, image] : auto_tf_pictures(r)) images[py::str(picture_name(suffix))] = image_array(image);
     return images;
 }
 
@@ -100,11 +101,7 @@ void bind_auto_tf(py::module_& m) {
                  if (path.extension() != ".json") throw py::value_error("path must end in .json (TF.json), got " + path.string());
                  save_transfer_function(path, r.tf);
                  std::vector<std::string> written{path.string()};
-                 for (const auto& [suffix, image] : auto_tf_pictures(r)) {
-                     const auto p = beside(path, suffix);
-                     write_png(p, image);
-                     written.push_back(p.string());
-                 }
+                 for (const auto& p : write_pictures_beside(path, auto_tf_pictures(r))) written.push_back(p);
                  return written;
              },
              py::arg("path"), "Writes what ``vistf auto-tf -o PATH`` writes: the TF and PATH_histogram.png, PATH_visibility.png and PATH_convergence.png "

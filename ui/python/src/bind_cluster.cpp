@@ -16,6 +16,7 @@
 #include "compute/cluster/session.hpp"
 #include "compute/cluster/two_level.hpp"
 #include "engine/render/image_io.hpp"
+#include "engine/render/pictures_beside.hpp"
 #include "engine/util/sibling_path.hpp"
 #include "engine/util/errors.hpp"
 #include "ui/python/src/arrays.hpp"
@@ -168,7 +169,7 @@ void bind_cluster(py::module_& m) {
              [](const ClusterOutput& o, const std::string& session_name) {
                  py::dict d;
                  for (const auto& [suffix, image] : session_pictures(o.result, o.params.som.size, session_name))
-                     d[py::str(suffix.substr(1, suffix.size() - 5))] = image_array(image);
+                     d[py::str(picture_name(suffix))] = image_array(image);
                  return d;
              },
              py::arg("session_name") = "session.json",
@@ -179,11 +180,7 @@ void bind_cluster(py::module_& m) {
                  if (path.extension() != ".json") throw py::value_error("path must end in .json (SESSION.json), got " + path.string());
                  save_session(path, *o.session);
                  std::vector<std::string> written{path.string(), session_som_path(path).string(), session_ids_path(path).string()};
-                 for (const auto& [suffix, image] : session_pictures(o.result, o.params.som.size, path.filename().string())) {
-                     const auto p = beside(path, suffix);
-                     write_png(p, image);
-                     written.push_back(p.string());
-                 }
+                 for (const auto& p : write_pictures_beside(path, session_pictures(o.result, o.params.som.size, path.filename().string()))) written.push_back(p);
                  return written;
              },
              py::arg("path"),

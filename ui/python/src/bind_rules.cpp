@@ -11,6 +11,7 @@
 #include "compute/rules/rule_template.hpp"
 #include "compute/rules/rule_tf.hpp"
 #include "engine/render/image_io.hpp"
+#include "engine/render/pictures_beside.hpp"
 #include "engine/util/errors.hpp"
 #include "engine/util/sibling_path.hpp"
 #include "engine/util/text.hpp"
@@ -151,11 +152,7 @@ void bind_rules(py::module_& rules) {
                  save_rule_template(path, *o.rules);
                  std::vector<std::string> written{path.string()};
                  if (pictures)
-                     for (const auto& [suffix, image] : o.pictures) {
-                         const auto p = beside(path, suffix);
-                         write_png(p, image);
-                         written.push_back(p.string());
-                     }
+                     for (const auto& p : write_pictures_beside(path, o.pictures)) written.push_back(p);
                  return written;
              },
              py::arg("path"), py::kw_only(), py::arg("pictures") = true,
@@ -163,7 +160,7 @@ void bind_rules(py::module_& rules) {
              "PATH_slices.png and PATH_fitness.png; returns the paths written.")
         .def_property_readonly("images", [](const LearnOutput& o) {
             py::dict d;
-            for (const auto& [suffix, image] : o.pictures) d[py::str(suffix.substr(1, suffix.size() - 5))] = image_array(image);  // "_slices.png": "slices"
+            for (const auto& [suffix, image] : o.pictures) d[py::str(picture_name(suffix))] = image_array(image);
             return d;
         }, "The pictures save() writes beside RULES.json: 'slices' (the labelled slices, the target outlined) and 'fitness' (the GA's "
            "best and mean fitness per generation), (height, width, 4) uint8.")

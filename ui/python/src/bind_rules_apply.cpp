@@ -15,6 +15,7 @@
 #include "compute/rules/rule_tf.hpp"
 #include "engine/io/nifti_writer.hpp"
 #include "engine/render/image_io.hpp"
+#include "engine/render/pictures_beside.hpp"
 #include "engine/util/errors.hpp"
 #include "engine/util/sibling_path.hpp"
 #include "ui/python/src/arrays.hpp"
@@ -118,11 +119,7 @@ void bind_rules_apply(py::module_& rules) {
                  io::write_nifti(path, *o.target);
                  std::vector<std::string> written{path.string()};
                  if (pictures)
-                     for (const auto& [suffix, image] : o.pictures) {
-                         const auto p = beside(path, suffix);
-                         write_png(p, image);
-                         written.push_back(p.string());
-                     }
+                     for (const auto& p : write_pictures_beside(path, o.pictures)) written.push_back(p);
                  if (render) {
                      write_png(*render, o.renders->sheet);
                      written.push_back(render->string());
@@ -161,7 +158,7 @@ void bind_rules_apply(py::module_& rules) {
         .def_property_readonly("warnings", [](const ApplyOutput& o) { return o.result.warnings; })
         .def_property_readonly("images", [](const ApplyOutput& o) {
             py::dict d;
-            for (const auto& [suffix, image] : o.pictures) d[py::str(suffix.substr(1, suffix.size() - 5))] = image_array(image);  // "_refinement.png": "refinement"
+            for (const auto& [suffix, image] : o.pictures) d[py::str(picture_name(suffix))] = image_array(image);
             if (o.renders) {
                 d["default"] = image_array(o.renders->plain);
                 d["enhanced"] = image_array(o.renders->enhanced);
