@@ -2,6 +2,7 @@
 
 #include <omp.h>
 
+#include "compute/visibility/replay_body.hpp"
 #include "compute/visibility/visibility_bins.hpp"
 
 namespace vistf {
@@ -12,20 +13,9 @@ namespace {
 void replay_ray(const std::uint32_t* run, const std::uint32_t* end, float early_termination, const float* opacity, std::uint64_t* sums) {
     float acc = 0.0f;
     for (; run != end; ++run) {
-        const std::uint32_t bin = *run >> 16, length = *run & 0xffffu;
-        const float alpha = opacity[bin];
+        const std::uint32_t bin = *run >> 16;
         std::uint64_t e = 0;
-        bool done = false;
-        for (std::uint32_t k = 0; k < length; ++k) {
-            const float transparency = 1.0f - acc;
-            const float contribution = transparency * alpha;  // rounded before the add, as `precise` in the shader
-            e += to_fixed(transparency);
-            acc += contribution;
-            if (acc >= early_termination) {
-                done = true;
-                break;
-            }
-        }
+        const bool done = replay_run(opacity[bin], *run & 0xffffu, early_termination, acc, e);
         sums[bin] += e;
         if (done) return;
     }

@@ -16,6 +16,20 @@ namespace vistf {
 inline constexpr std::uint32_t kNoBlock = 0xffffffffu;  ///< a ray without runs, or the end of its chain
 inline constexpr std::uint32_t kRunsPerBlock = 15;      ///< a block: 15 runs (0 ends a partly filled one), then the next block
 
+/// One run of `length` samples of opacity `alpha` behind `acc` (the ray's accumulated opacity,
+/// advanced): (1 - acc) summed per sample into `e` in fixed point. True when the ray reached
+/// `early_termination` and stops. The arithmetic of every replay: shader, host, CUDA.
+VISTF_HD inline bool replay_run(float alpha, std::uint32_t length, float early_termination, float& acc, std::uint64_t& e) {
+    for (std::uint32_t k = 0; k < length; ++k) {
+        const float transparency = 1.0f - acc;
+        const float contribution = transparency * alpha;  // rounded before the add, as `precise` in the shader
+        e += to_fixed(transparency);
+        acc += contribution;
+        if (acc >= early_termination) return true;
+    }
+    return false;
+}
+
 /// Ray `ray`: heads[ray] its first block; `opacity` the step-corrected opacity per bin;
 /// flush(bin, e) receives each run's sum. Stops at `early_termination` accumulated opacity.
 template <class Flush>
@@ -31,20 +45,9 @@ VISTF_HD inline void replay_ray_body(const std::uint32_t* heads, const std::uint
         }
         const std::uint32_t run = blocks[static_cast<std::size_t>(block) * 16 + slot++];
         if (run == 0) break;  // the end of a partly filled last block
-        const std::uint32_t bin = run >> 16, length = run & 0xffffu;
-        const float alpha = opacity[bin];
+        const std::uint32_t bin = run >> 16;
         std::uint64_t e = 0;
-        bool done = false;
-        for (std::uint32_t k = 0; k < length; ++k) {
-            const float transparency = 1.0f - acc;
-            const float contribution = transparency * alpha;  // rounded before the add, as `precise` in the shader
-            e += to_fixed(transparency);
-            acc += contribution;
-            if (acc >= early_termination) {
-                done = true;
-                break;
-            }
-        }
+        const bool done = replay_run(opacity[bin], run & 0xffffu, early_termination, acc, e);
         flush(bin, e);
         if (done) return;
     }
