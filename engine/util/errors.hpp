@@ -97,31 +97,26 @@ inline std::string literal_in_option_words(const std::string& text) {
     return out;
 }
 
-/// The caller must choose differently (exit 2), in words that name options (spell_options).
-/// what() is the command line's spelling, python_words() Python's.
-class OptionError : public UsageError {
-public:
-    explicit OptionError(const std::string& words) : UsageError(spell_options(words, false)), words_(words) {}
-    std::string python_words() const { return spell_options(words_, true); }
-
-private:
-    std::string words_;
-};
-
 /// An input file is unreadable, truncated, inconsistent or unsupported (exit 3).
 struct InputError : Error {
     explicit InputError(const std::string& what) : Error(ExitCode::bad_input, what) {}
 };
 
-/// An InputError whose words name options to check (spell_options), for each front end.
-class OptionInputError : public InputError {
+/// An error of kind `Base` in words that name options (spell_options): what() is the command
+/// line's spelling, python_words() Python's.
+template <class Base>
+class WithOptionWords : public Base {
 public:
-    explicit OptionInputError(const std::string& words) : InputError(spell_options(words, false)), words_(words) {}
+    explicit WithOptionWords(const std::string& words) : Base(spell_options(words, false)), words_(words) {}
     std::string python_words() const { return spell_options(words_, true); }
 
 private:
     std::string words_;
 };
+/// The caller must choose differently (exit 2).
+using OptionError = WithOptionWords<UsageError>;
+/// An input to check, naming the options that choose it (exit 3).
+using OptionInputError = WithOptionWords<InputError>;
 
 /// An output cannot be written: no such folder, no permission, a full disk (exit 1). Nothing
 /// is left half written (atomic_file.hpp).
